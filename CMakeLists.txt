@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.25)
+project(hso VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_C_STANDARD 99)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(HSO_WERROR "Treat warnings as errors" OFF)
+option(HSO_BUILD_TESTS "Build the test suite" ON)
+set(HSO_SANITIZE "" CACHE STRING "Sanitizer build: '', 'address' (ASan+UBSan) or 'thread' (TSan)")
+
+add_compile_options(-Wall -Wextra)
+if(HSO_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(HSO_SANITIZE STREQUAL "address")
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+elseif(HSO_SANITIZE STREQUAL "thread")
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+elseif(NOT HSO_SANITIZE STREQUAL "")
+  message(FATAL_ERROR "HSO_SANITIZE must be '', 'address' or 'thread'")
+endif()
+
+find_package(Threads REQUIRED)
+
+add_subdirectory(platform)
+add_subdirectory(engine)
+
+# The tools are the only code that uses OpenImageIO (and zlib); without them the library and
+# its tests still build. OpenImageIO comes through pkg-config: Debian 12's CMake package config
+# names /usr/include/opencv4, which only exists with OpenCV installed.
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(OIIO QUIET IMPORTED_TARGET OpenImageIO)
+endif()
+find_package(ZLIB QUIET)
+if(OIIO_FOUND AND ZLIB_FOUND)
+  add_subdirectory(tools)
+else()
+  message(STATUS "hso: OpenImageIO or zlib not found; tools are not built")
+endif()
+
+if(HSO_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,363 @@
+/*
+ * hso.h — the whole public API of hso, a CPU volume ray caster built on the half-skewed octree
+ * of Lim & Shin (2007). C99; link libhso.a (and -lpthread).
+ *
+ * ============================================================================================
+ * QUICK START
+ * ============================================================================================
+ *
+ *     hso_engine_desc desc = {0};
+ *     desc.volume.voxels = voxels;              // caller's array, x fastest; must outlive the engine
+ *     desc.volume.type = HSO_VOXEL_UINT8;
+ *     desc.volume.dims[0] = 256; desc.volume.dims[1] = 256; desc.volume.dims[2] = 128;
+ *
+ *     hso_memory_requirements req;
+ *     hso_engine_memory_requirements(&desc, &req);
+ *     void *block = aligned_alloc(req.alignment, req.size);   // any memory the caller owns
+ *     hso_engine *engine;
+ *     if (hso_engine_create(&desc, block, req.size, &engine) != HSO_OK) ...
+ *
+ *     float rgba[2 * 4] = {0, 0, 0, 0,   1, 1, 1, 0.05f};  // two entries: a linear ramp
+ *     hso_transfer_function_desc tf = {0};
+ *     tf.rgba = rgba; tf.entry_count = 2; tf.window_lo = 20; tf.window_hi = 255;
+ *     hso_engine_set_transfer_function(engine, &tf);
+ *
+ *     hso_render_desc rd = {0};                 // zero = defaults; the camera frames the volume
+ *     hso_image image = {0};
+ *     image.pixels = pixels; image.width = 512; image.height = 512; image.format = HSO_FORMAT_RGBA8;
+ *     hso_render(engine, &rd, &image, NULL);
+ *
+ *     hso_engine_destroy(engine);               // joins the worker thread
+ *     free(block);
+ *
+ * ============================================================================================
+ * MEMORY MODEL
+ * ============================================================================================
+ * The engine never allocates. hso_engine_memory_requirements() states exactly how many bytes
+ * (and which alignment) the engine needs for a given desc; hso_engine_create() places everything
+ * inside that block: engine state, the min/max octree, the half-skewed overlay, the distance
+ * templates, transfer-function tables, the optional Euclidean distance map, the job queue and
+ * per-worker scratch. One private layout function feeds both calls, so they cannot disagree.
+ * A block smaller than required gives HSO_ERROR_OUT_OF_MEMORY and nothing in it is written. The
+ * engine never writes beyond the required size even if the block is larger. After
+ * hso_engine_destroy() the block belongs to the caller again.
+ *
+ * The voxel array is read in place: never copied, never written. It must stay valid and
+ * unchanged from hso_engine_create() until hso_engine_destroy() (the acceleration structures are
+ * built from it at creation; changing voxels means creating a new engine). Transfer-function
+ * tables passed to hso_engine_set_transfer_function() are copied; the caller may free them on
+ * return. Images are written only inside width x height pixels of the caller's buffer.
+ *
+ * ============================================================================================
+ * THREADING
+ * ============================================================================================
+ * hso_engine_create() starts worker_count - 1 threads (default 2 workers: the calling thread plus
+ * one). They are the only threads the engine ever creates; rendering and transfer-function
+ * updates run on them and on the calling thread, which is worker 0. Work is split into 16x16
+ * pixel tiles handed out by an atomic counter; the image is bit-identical for any worker count
+ * and any schedule. Calls on one engine must not overlap: a call that finds the engine busy with
+ * another call returns HSO_ERROR_BUSY and changes nothing. Different engines are fully
+ * independent (there is no global state), so two engines may render at once on two threads.
+ *
+ * ============================================================================================
+ * ERRORS
+ * ============================================================================================
+ * Every fallible call returns an hso_status: HSO_OK (0) or a negative error code;
+ * hso_status_string() names each one. Out-parameters are cleared on failure. The library never
+ * aborts or throws on caller error.
+ *
+ * ============================================================================================
+ * COORDINATES
+ * ============================================================================================
+ * Voxel (i, j, k) sits at world position (i * spacing[0], j * spacing[1], k * spacing[2]) and
+ * stands for the cube of side spacing centred there, so the volume occupies the world box
+ * [-0.5 * spacing, (dims - 0.5) * spacing] on each axis. Inside that box the scalar field is
+ * the trilinear interpolation of the voxel values, clamped to the edge voxels near the faces.
+ * Cameras are given in the same world units. Image row 0 is the top of the image; the camera's
+ * up vector points up in the image and the camera's right (forward x up) points right.
+ *
+ * A ray starts at its camera (or image plane, for orthographic views) and samples the volume
+ * at t_k = t_entry + k * step, k = 0, 1, 2, ..., where t_entry is where it enters the volume box
+ * (0 if it starts inside) and t is measured in "reference voxels": the smallest of the three
+ * spacings. The transfer function's opacity is per reference voxel; each sample's opacity is
+ * corrected for the step as 1 - (1 - alpha)^step. Every accelerator takes exactly the samples
+ * of this lattice whose opacity can be non-zero, so every accelerator produces the same image,
+ * bit for bit, as HSO_ACCEL_NONE.
+ */
+#ifndef HSO_HSO_H
+#define HSO_HSO_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define HSO_VERSION_MAJOR 0
+#define HSO_VERSION_MINOR 1
+#define HSO_VERSION_PATCH 0
+/* One number that grows with every release: major * 10000 + minor * 100 + patch. */
+#define HSO_VERSION (HSO_VERSION_MAJOR * 10000 + HSO_VERSION_MINOR * 100 + HSO_VERSION_PATCH)
+
+/* Limits the API enforces. */
+#define HSO_MAX_DIM 65535u                 /* per volume axis */
+#define HSO_MAX_IMAGE_DIM 16384u           /* per image axis */
+#define HSO_MAX_TRANSFER_FUNCTION_ENTRIES 4096u
+#define HSO_MAX_WORKERS 8u
+#define HSO_MAX_OCTREE_LEVELS 16u
+#define HSO_DEFAULT_OCTREE_LEVELS 6u       /* the paper's maximum level */
+
+/* ------------------------------------------------------------------------------------------ */
+/* Status codes                                                                               */
+/* ------------------------------------------------------------------------------------------ */
+
+typedef enum hso_status {
+    HSO_OK = 0,
+    HSO_ERROR_NULL_POINTER = -1,          /* a required pointer argument is NULL */
+    HSO_ERROR_INVALID_ARGUMENT = -2,      /* a value is NaN, infinite or out of its range */
+    HSO_ERROR_INVALID_ENUM = -3,          /* an enum field holds no listed value */
+    HSO_ERROR_INVALID_DIMS = -4,          /* a volume dim is 0 or above HSO_MAX_DIM */
+    HSO_ERROR_INVALID_SPACING = -5,       /* a spacing is negative, NaN or infinite */
+    HSO_ERROR_INVALID_STRIDE = -6,        /* a volume or image stride is too small or misaligned */
+    HSO_ERROR_SIZE_OVERFLOW = -7,         /* a size computation overflows size_t */
+    HSO_ERROR_OUT_OF_MEMORY = -8,         /* the caller's block is smaller than required */
+    HSO_ERROR_MISALIGNED = -9,            /* the caller's block is not aligned as required */
+    HSO_ERROR_INVALID_TRANSFER_FUNCTION = -10, /* bad entry count, window or table values */
+    HSO_ERROR_NO_TRANSFER_FUNCTION = -11, /* hso_render before any hso_engine_set_transfer_function */
+    HSO_ERROR_INVALID_CAMERA = -12,       /* camera position == target, up parallel to the view... */
+    HSO_ERROR_INVALID_IMAGE = -13,        /* image size 0 or above HSO_MAX_IMAGE_DIM, bad stride */
+    HSO_ERROR_NOT_BUILT = -14,            /* the accelerator asks for a structure the desc left out */
+    HSO_ERROR_BUSY = -15,                 /* another call is running on this engine */
+    HSO_ERROR_THREAD = -16,               /* the operating system refused to start the worker */
+    HSO_STATUS_FORCE_32 = 0x7fffffff
+} hso_status;
+
+/* A static English string for any value (unknown values give "unknown status"). Never NULL. */
+const char *hso_status_string(hso_status status);
+
+/* HSO_VERSION of the compiled library (compare with the header's HSO_VERSION). */
+uint32_t hso_version(void);
+
+/* ------------------------------------------------------------------------------------------ */
+/* Enums (0 always means "default"; every enum is pinned to 32 bits)                          */
+/* ------------------------------------------------------------------------------------------ */
+
+typedef enum hso_voxel_type {
+    HSO_VOXEL_DEFAULT = 0,  /* = HSO_VOXEL_UINT8 */
+    HSO_VOXEL_UINT8 = 1,
+    HSO_VOXEL_UINT16 = 2,   /* native byte order */
+    HSO_VOXEL_INT16 = 3,    /* native byte order, e.g. CT in Hounsfield units */
+    HSO_VOXEL_FORCE_32 = 0x7fffffff
+} hso_voxel_type;
+
+typedef enum hso_projection {
+    HSO_PROJECTION_DEFAULT = 0,     /* = HSO_PROJECTION_PERSPECTIVE */
+    HSO_PROJECTION_PERSPECTIVE = 1,
+    HSO_PROJECTION_ORTHOGRAPHIC = 2,
+    HSO_PROJECTION_FORCE_32 = 0x7fffffff
+} hso_projection;
+
+typedef enum hso_pixel_format {
+    HSO_FORMAT_DEFAULT = 0,   /* = HSO_FORMAT_RGBA8 */
+    HSO_FORMAT_RGBA8 = 1,     /* 4 x uint8, premultiplied alpha, value = round(255 * clamp(x, 0, 1)) */
+    HSO_FORMAT_RGBA32F = 2,   /* 4 x float, premultiplied alpha; buffer 4-byte aligned */
+    HSO_FORMAT_FORCE_32 = 0x7fffffff
+} hso_pixel_format;
+
+typedef enum hso_shading {
+    HSO_SHADING_DEFAULT = 0,  /* = HSO_SHADING_NONE */
+    HSO_SHADING_NONE = 1,     /* emission-absorption with the transfer function's colour */
+    HSO_SHADING_PHONG = 2,    /* Blinn-Phong headlight on the central-difference gradient */
+    HSO_SHADING_FORCE_32 = 0x7fffffff
+} hso_shading;
+
+/* Empty-space skipping. All of them give the same image as HSO_ACCEL_NONE, bit for bit. */
+typedef enum hso_accelerator {
+    HSO_ACCEL_DEFAULT = 0,        /* = HSO_ACCEL_HALF_SKEWED */
+    HSO_ACCEL_NONE = 1,           /* sample every lattice point */
+    HSO_ACCEL_OCTREE = 2,         /* conventional min/max octree C (the paper's method B) */
+    HSO_ACCEL_HALF_SKEWED = 3,    /* C plus the half-skewed overlay H (the paper's method C) */
+    HSO_ACCEL_DISTANCE_MAP = 4,   /* Euclidean distance map (method A); needs build_distance_map */
+    HSO_ACCEL_FORCE_32 = 0x7fffffff
+} hso_accelerator;
+
+/* How far a ray leaps over a transparent octant (octree accelerators only). */
+typedef enum hso_leap {
+    HSO_LEAP_DEFAULT = 0,    /* = HSO_LEAP_EXACT */
+    HSO_LEAP_TEMPLATE = 1,   /* the paper's distance template: distance to the octant's boundary */
+    HSO_LEAP_EXACT = 2,      /* the ray's exit distance from the octant box */
+    HSO_LEAP_FORCE_32 = 0x7fffffff
+} hso_leap;
+
+/* At which octree level a ray resumes after a leap (the paper leaves this open). */
+typedef enum hso_resume {
+    HSO_RESUME_DEFAULT = 0,  /* = HSO_RESUME_UP_ONE */
+    HSO_RESUME_TOP = 1,      /* restart at the top level after every leap and sample */
+    HSO_RESUME_STAY = 2,     /* stay at the level of the leap (never climbs back up) */
+    HSO_RESUME_UP_ONE = 3,   /* one level above the leap; stay at the leaf after a sample */
+    HSO_RESUME_CLIMB = 4,    /* climb while the parent at the new position is transparent */
+    HSO_RESUME_FORCE_32 = 0x7fffffff
+} hso_resume;
+
+/* ------------------------------------------------------------------------------------------ */
+/* Engine creation                                                                            */
+/* ------------------------------------------------------------------------------------------ */
+
+typedef struct hso_volume_desc {
+    const void *voxels;      /* required; x varies fastest; read only; must outlive the engine */
+    hso_voxel_type type;     /* 0 = uint8 */
+    uint32_t dims[3];        /* each 1 .. HSO_MAX_DIM */
+    float spacing[3];        /* world size of a voxel per axis; 0 = 1; otherwise finite and > 0 */
+    size_t row_stride;       /* bytes from (x, y, z) to (x, y + 1, z); 0 = dims[0] * voxel size */
+    size_t slice_stride;     /* bytes from (x, y, z) to (x, y, z + 1); 0 = dims[1] * row stride */
+} hso_volume_desc;
+/* Strides must be multiples of the voxel size, and voxels aligned to the voxel size. */
+
+typedef struct hso_engine_desc {
+    hso_volume_desc volume;
+    uint32_t worker_count;       /* 0 = 2; 1 .. HSO_MAX_WORKERS; the calling thread is worker 0 */
+    uint32_t octree_levels;      /* 0 = HSO_DEFAULT_OCTREE_LEVELS; 1 .. HSO_MAX_OCTREE_LEVELS; the
+                                    leaf level is 1 (octants 2 cells wide); level l is 2^l wide.
+                                    Levels above the one that covers the volume are not built. */
+    uint32_t build_distance_map; /* 0 = no; 1 = also build the Euclidean distance map (about
+                                    3 bytes per voxel; rebuilt by every transfer-function change) */
+} hso_engine_desc;
+
+typedef struct hso_memory_requirements {
+    size_t size;                 /* bytes the engine needs: pass at least this to create */
+    size_t alignment;            /* the block's required alignment (a power of two) */
+    /* Parts of size, for reports. They do not add up to size exactly (alignment padding). */
+    size_t octree_bytes;         /* conventional octree C, all levels */
+    size_t half_skewed_bytes;    /* half-skewed overlay H, all levels */
+    size_t template_bytes;       /* distance templates */
+    size_t transfer_function_bytes;
+    size_t distance_map_bytes;   /* map plus its build scratch; 0 unless build_distance_map */
+    size_t scratch_bytes;        /* per-worker scratch and the job system */
+} hso_memory_requirements;
+
+typedef struct hso_engine hso_engine;  /* opaque; lives inside the caller's block */
+
+/* Validates desc and states the memory the engine needs. Does not read the voxels.
+   Returns HSO_OK, HSO_ERROR_NULL_POINTER, HSO_ERROR_INVALID_* or HSO_ERROR_SIZE_OVERFLOW.
+   *out is zeroed on failure. Thread safe. */
+hso_status hso_engine_memory_requirements(const hso_engine_desc *desc,
+                                          hso_memory_requirements *out);
+
+/* Builds an engine inside memory[0 .. required size): validates desc, checks size and alignment
+   (nothing is written if they fall short), starts the worker thread(s) and builds the octrees
+   (and their min/max range) from the voxels on all workers. *out_engine is NULL on failure.
+   The engine has no transfer function yet: set one before rendering. */
+hso_status hso_engine_create(const hso_engine_desc *desc, void *memory, size_t memory_size,
+                             hso_engine **out_engine);
+
+/* Stops and joins the worker threads. The block is the caller's again. NULL is a no-op.
+   Must not overlap another call on the same engine. */
+void hso_engine_destroy(hso_engine *engine);
+
+/* ------------------------------------------------------------------------------------------ */
+/* Transfer function                                                                          */
+/* ------------------------------------------------------------------------------------------ */
+
+typedef struct hso_transfer_function_desc {
+    const float *rgba;       /* entry_count x (r, g, b, alpha), each finite and in [0, 1];
+                                colour is not premultiplied; alpha is opacity per reference voxel */
+    uint32_t entry_count;    /* 1 .. HSO_MAX_TRANSFER_FUNCTION_ENTRIES */
+    float window_lo;         /* scalar (in voxel units) that maps to entry 0 */
+    float window_hi;         /* scalar that maps to entry entry_count - 1; must be > window_lo */
+} hso_transfer_function_desc;
+/* A scalar s maps to the table position (s - lo) / (hi - lo) * (entry_count - 1), clamped to the
+   table, and entries are interpolated linearly. Values outside the window take the end entries. */
+
+/* Copies the table into the engine and bakes what depends on it: the "is this value range fully
+   transparent" table the octrees consult (O(table), no octree is rebuilt) and, when the engine
+   has one, the Euclidean distance map (rebuilt on all workers). Allocates nothing. On failure the
+   previous transfer function stays in force. */
+hso_status hso_engine_set_transfer_function(hso_engine *engine,
+                                            const hso_transfer_function_desc *tf);
+
+/* ------------------------------------------------------------------------------------------ */
+/* Rendering                                                                                  */
+/* ------------------------------------------------------------------------------------------ */
+
+typedef struct hso_camera {
+    hso_projection projection;  /* 0 = perspective */
+    float position[3];          /* world units; a perspective ray starts here */
+    float target[3];            /* the point at the image centre */
+    float up[3];                /* 0,0,0 = world +y (or +z when the view runs along y) */
+    float fov_y_degrees;        /* perspective: full vertical field of view; 0 = 30; (0, 179] */
+    float view_height;          /* orthographic: world height of the image; 0 = the volume's
+                                   bounding-box diagonal. Rays start on the plane through
+                                   position perpendicular to the view direction. */
+} hso_camera;
+/* A camera whose position, target and up are all zero is the default camera: perspective (or the
+   given projection), looking at the volume centre from 1.5 bounding-box diagonals away along
+   world -z, so the whole volume is in view. */
+
+typedef struct hso_render_desc {
+    hso_camera camera;
+    float step;                  /* sample spacing in reference voxels; 0 = 0.5; [1/1024, 64] */
+    float termination_opacity;   /* early ray termination; 0 = 0.99; (0, 1]; 1 = only when opaque */
+    float background[4];         /* premultiplied RGBA composited behind the volume; default 0 */
+    hso_shading shading;         /* 0 = none */
+    hso_accelerator accelerator; /* 0 = half-skewed octree */
+    hso_leap leap;               /* 0 = exact exit distance */
+    hso_resume resume;           /* 0 = one level up after a leap */
+} hso_render_desc;
+
+typedef struct hso_image {
+    void *pixels;                /* required; written only in width x height pixels */
+    uint32_t width, height;      /* each 1 .. HSO_MAX_IMAGE_DIM */
+    size_t row_stride;           /* bytes between rows; 0 = width * pixel size; a multiple of 4 */
+    hso_pixel_format format;     /* 0 = RGBA8 */
+} hso_image;
+
+/* Deterministic counters of one render; identical for any worker count and schedule. */
+typedef struct hso_render_stats {
+    uint64_t rays;               /* width * height */
+    uint64_t rays_hit;           /* rays that cross the volume box */
+    uint64_t lattice_points;     /* lattice points inside the box up to termination */
+    uint64_t samples;            /* trilinear samples taken (and classified) */
+    uint64_t node_visits;        /* octant transparency tests (C and H each count; DM lookups too) */
+    uint64_t level_shifts_down;  /* descents to a child level */
+    uint64_t level_shifts_up;    /* climbs to a parent level */
+    uint64_t leaps;              /* leaps over transparent space */
+    uint64_t skipped;            /* lattice points leapt over without sampling */
+    uint64_t terminated;         /* rays stopped by early ray termination */
+    uint64_t nanoseconds;        /* wall time of the render (the only non-deterministic field) */
+} hso_render_stats;
+
+/* Renders one image. stats may be NULL. Requires a transfer function. Allocates nothing and
+   creates no thread; runs on the engine's workers, the calling thread included. Returns
+   HSO_ERROR_INVALID_CAMERA for a degenerate camera, HSO_ERROR_INVALID_IMAGE for a bad image,
+   HSO_ERROR_NOT_BUILT for the distance map on an engine without one. On failure nothing is
+   written to the image and *stats is zeroed. */
+hso_status hso_render(hso_engine *engine, const hso_render_desc *desc, const hso_image *image,
+                      hso_render_stats *stats);
+
+/* ------------------------------------------------------------------------------------------ */
+/* Introspection                                                                              */
+/* ------------------------------------------------------------------------------------------ */
+
+typedef struct hso_engine_info {
+    uint32_t dims[3];
+    uint32_t worker_count;
+    uint32_t octree_levels;          /* levels actually built (top level included) */
+    float value_min, value_max;      /* the voxels' range, in voxel units */
+    uint64_t octree_nodes;           /* C, all levels */
+    uint64_t half_skewed_nodes;      /* H, all levels (levels 2 .. top) */
+    size_t memory_size;              /* the required size the engine lives in */
+    uint64_t octree_build_ns;        /* wall time to build C at creation */
+    uint64_t half_skewed_build_ns;   /* wall time to build H at creation */
+    uint64_t transfer_function_ns;   /* last transfer-function bake (tables only) */
+    uint64_t distance_map_ns;        /* last distance-map rebuild; 0 without one */
+} hso_engine_info;
+
+/* Fills *out. Thread safe against nothing else running on the engine. */
+hso_status hso_engine_get_info(const hso_engine *engine, hso_engine_info *out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* HSO_HSO_H */

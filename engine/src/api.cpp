@@ -1,0 +1,180 @@
+// The C API: argument checks, the busy guard, and the calls into the pipeline.
+#include <atomic>
+#include <cstring>
+#include <new>
+
+#include "config.h"
+#include "distance_map.h"
+#include "engine.h"
+#include "hso_platform/clock.h"
+#include "layout.h"
+#include "octree_build.h"
+#include "render.h"
+#include "transfer_function.h"
+
+using namespace hso;
+
+namespace {
+
+Engine *live(hso_engine *handle) {
+    Engine *e = reinterpret_cast<Engine *>(handle);
+    return e && e->magic == kEngineMagic ? e : nullptr;
+}
+
+// Holds the engine's busy flag for one call; a second, overlapping call is refused.
+class BusyGuard {
+   public:
+    explicit BusyGuard(Engine *e) : e_(e) {
+        uint32_t expected = 0;
+        acquired_ = e_->busy.compare_exchange_strong(expected, 1, std::memory_order_acquire);
+    }
+    ~BusyGuard() {
+        if (acquired_) e_->busy.store(0, std::memory_order_release);
+    }
+    bool acquired() const { return acquired_; }
+
+   private:
+    Engine *e_;
+    bool acquired_;
+};
+
+void fill_requirements(const Layout &l, hso_memory_requirements *out) {
+    out->size = l.total;
+    out->alignment = kArenaAlignment;
+    out->octree_bytes = l.conventional_bytes;
+    out->half_skewed_bytes = l.skewed_bytes;
+    out->template_bytes = l.template_bytes;
+    out->transfer_function_bytes = l.tf_bytes;
+    out->distance_map_bytes = l.dm_bytes;
+    out->scratch_bytes = l.scratch_bytes;
+}
+
+}  // namespace
+
+extern "C" {
+
+const char *hso_status_string(hso_status status) {
+    switch (status) {
+        case HSO_OK: return "ok";
+        case HSO_ERROR_NULL_POINTER: return "a required pointer is NULL";
+        case HSO_ERROR_INVALID_ARGUMENT: return "an argument is NaN, infinite or out of range";
+        case HSO_ERROR_INVALID_ENUM: return "an enum field holds an unknown value";
+        case HSO_ERROR_INVALID_DIMS: return "a volume dimension is 0 or larger than HSO_MAX_DIM";
+        case HSO_ERROR_INVALID_SPACING: return "a voxel spacing is not finite and positive, or the spacings differ by more than 1000x";
+        case HSO_ERROR_INVALID_STRIDE: return "a stride is too small or not a multiple of the element size";
+        case HSO_ERROR_SIZE_OVERFLOW: return "a size computation overflows";
+        case HSO_ERROR_OUT_OF_MEMORY: return "the memory block is smaller than required";
+        case HSO_ERROR_MISALIGNED: return "the memory block is not aligned as required";
+        case HSO_ERROR_INVALID_TRANSFER_FUNCTION: return "invalid transfer function (entry count, window or values)";
+        case HSO_ERROR_NO_TRANSFER_FUNCTION: return "no transfer function has been set";
+        case HSO_ERROR_INVALID_CAMERA: return "degenerate camera (position equals target, or up is parallel to the view)";
+        case HSO_ERROR_INVALID_IMAGE: return "invalid image (size 0 or too large, or misaligned pixels)";
+        case HSO_ERROR_NOT_BUILT: return "the engine was created without the structure this accelerator needs";
+        case HSO_ERROR_BUSY: return "another call is running on this engine";
+        case HSO_ERROR_THREAD: return "the worker thread could not be started";
+        default: return "unknown status";
+    }
+}
+
+uint32_t hso_version(void) { return HSO_VERSION; }
+
+hso_status hso_engine_memory_requirements(const hso_engine_desc *desc, hso_memory_requirements *out) {
+    if (!out) return HSO_ERROR_NULL_POINTER;
+    *out = hso_memory_requirements{};
+    EngineConfig cfg;
+    if (hso_status s = resolve_engine_desc(desc, &cfg); s != HSO_OK) return s;
+    Layout l;
+    if (hso_status s = plan_layout(cfg, &l); s != HSO_OK) return s;
+    fill_requirements(l, out);
+    return HSO_OK;
+}
+
+hso_status hso_engine_create(const hso_engine_desc *desc, void *memory, size_t memory_size,
+                             hso_engine **out_engine) {
+    if (!out_engine) return HSO_ERROR_NULL_POINTER;
+    *out_engine = nullptr;
+    EngineConfig cfg;
+    if (hso_status s = resolve_engine_desc(desc, &cfg); s != HSO_OK) return s;
+    Layout layout;
+    if (hso_status s = plan_layout(cfg, &layout); s != HSO_OK) return s;
+    if (!memory) return HSO_ERROR_NULL_POINTER;
+    if (memory_size < layout.total) return HSO_ERROR_OUT_OF_MEMORY;
+    if (reinterpret_cast<uintptr_t>(memory) % kArenaAlignment != 0) return HSO_ERROR_MISALIGNED;
+
+    Engine *e = new (memory) Engine{};
+    e->config = cfg;
+    e->layout = layout;
+    e->base = static_cast<unsigned char *>(memory);
+    if (!jobs_start(&e->jobs, cfg.workers)) {
+        e->~Engine();
+        return HSO_ERROR_THREAD;
+    }
+    uint64_t t0 = platform::clock_ns();
+    scan_value_range(e);
+    build_conventional_octree(e);
+    uint64_t t1 = platform::clock_ns();
+    e->octree_build_ns = t1 - t0;
+    build_half_skewed_octree(e);
+    e->skewed_build_ns = platform::clock_ns() - t1;
+    build_distance_templates(e);
+    e->magic = kEngineMagic;
+    *out_engine = reinterpret_cast<hso_engine *>(e);
+    return HSO_OK;
+}
+
+void hso_engine_destroy(hso_engine *engine) {
+    Engine *e = live(engine);
+    if (!e) return;
+    jobs_stop(&e->jobs);
+    e->magic = 0;
+    e->~Engine();
+}
+
+hso_status hso_engine_set_transfer_function(hso_engine *engine, const hso_transfer_function_desc *tf) {
+    Engine *e = live(engine);
+    if (!e) return engine ? HSO_ERROR_INVALID_ARGUMENT : HSO_ERROR_NULL_POINTER;
+    BusyGuard guard(e);
+    if (!guard.acquired()) return HSO_ERROR_BUSY;
+    if (hso_status s = validate_transfer_function(tf); s != HSO_OK) return s;
+    const uint64_t t0 = platform::clock_ns();
+    store_transfer_function(e, tf);
+    const uint64_t t1 = platform::clock_ns();
+    e->tf_ns = t1 - t0;
+    if (e->config.distance_map) {
+        build_distance_map(e);
+        e->dm_ns = platform::clock_ns() - t1;
+    }
+    return HSO_OK;
+}
+
+hso_status hso_render(hso_engine *engine, const hso_render_desc *desc, const hso_image *image,
+                      hso_render_stats *stats) {
+    if (stats) *stats = hso_render_stats{};
+    Engine *e = live(engine);
+    if (!e) return engine ? HSO_ERROR_INVALID_ARGUMENT : HSO_ERROR_NULL_POINTER;
+    BusyGuard guard(e);
+    if (!guard.acquired()) return HSO_ERROR_BUSY;
+    return render_image(e, desc, image, stats);
+}
+
+hso_status hso_engine_get_info(const hso_engine *engine, hso_engine_info *out) {
+    if (!out) return HSO_ERROR_NULL_POINTER;
+    *out = hso_engine_info{};
+    const Engine *e = live(const_cast<hso_engine *>(engine));
+    if (!e) return engine ? HSO_ERROR_INVALID_ARGUMENT : HSO_ERROR_NULL_POINTER;
+    for (int a = 0; a < 3; ++a) out->dims[a] = e->config.volume.dims[a];
+    out->worker_count = e->config.workers;
+    out->octree_levels = e->layout.levels;
+    out->value_min = float(e->value_min);
+    out->value_max = float(e->value_max);
+    out->octree_nodes = e->layout.conventional_nodes;
+    out->half_skewed_nodes = e->layout.skewed_nodes;
+    out->memory_size = e->layout.total;
+    out->octree_build_ns = e->octree_build_ns;
+    out->half_skewed_build_ns = e->skewed_build_ns;
+    out->transfer_function_ns = e->tf_ns;
+    out->distance_map_ns = e->dm_ns;
+    return HSO_OK;
+}
+
+}  // extern "C"

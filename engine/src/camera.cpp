@@ -1,0 +1,154 @@
+// Cameras and ray set-up: see camera.h.
+#include "camera.h"
+
+#include <cmath>
+
+namespace hso {
+namespace {
+
+struct V3 {
+    double x, y, z;
+};
+V3 v3(const float a[3]) { return {a[0], a[1], a[2]}; }
+V3 sub(V3 a, V3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+V3 add(V3 a, V3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+V3 scale(V3 a, double s) { return {a.x * s, a.y * s, a.z * s}; }
+double dot(V3 a, V3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+V3 cross(V3 a, V3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+double length(V3 a) { return std::sqrt(dot(a, a)); }
+bool finite3(const float a[3]) { return std::isfinite(a[0]) && std::isfinite(a[1]) && std::isfinite(a[2]); }
+bool zero3(const float a[3]) { return a[0] == 0.0f && a[1] == 0.0f && a[2] == 0.0f; }
+void store(double out[3], V3 a) {
+    out[0] = a.x;
+    out[1] = a.y;
+    out[2] = a.z;
+}
+
+// Below this a direction component is treated as exactly zero: over the longest possible ray it
+// would move the position by far less than one float ulp, and zero keeps 0 * inf out of the
+// slab test and the leaps.
+constexpr double kTinyDirection = 1e-20;
+
+}  // namespace
+
+RaySpace make_ray_space(const VolumeConfig &v) {
+    RaySpace s{};
+    s.reference = v.spacing[0];
+    for (int a = 0; a < 3; ++a) {
+        s.lo[a] = -0.5;
+        s.hi[a] = double(v.dims[a]) - 0.5;
+        s.spacing[a] = v.spacing[a];
+        s.reference = v.spacing[a] < s.reference ? v.spacing[a] : s.reference;
+    }
+    return s;
+}
+
+hso_status resolve_camera(const hso_camera &c, const RaySpace &space, uint32_t width,
+                          uint32_t height, CameraFrame *out) {
+    *out = CameraFrame{};
+    if (!finite3(c.position) || !finite3(c.target) || !finite3(c.up) ||
+        !std::isfinite(c.fov_y_degrees) || !std::isfinite(c.view_height))
+        return HSO_ERROR_INVALID_ARGUMENT;
+    if (c.projection != HSO_PROJECTION_DEFAULT && c.projection != HSO_PROJECTION_PERSPECTIVE &&
+        c.projection != HSO_PROJECTION_ORTHOGRAPHIC)
+        return HSO_ERROR_INVALID_ENUM;
+    const double fov = c.fov_y_degrees == 0.0f ? 30.0 : c.fov_y_degrees;
+    if (!(fov > 0.0 && fov <= 179.0) || c.view_height < 0.0f) return HSO_ERROR_INVALID_ARGUMENT;
+
+    // World-space bounding box of the volume, for the defaults.
+    V3 lo{}, hi{};
+    double *l = &lo.x, *h = &hi.x;
+    for (int a = 0; a < 3; ++a) {
+        l[a] = space.lo[a] * space.spacing[a];
+        h[a] = space.hi[a] * space.spacing[a];
+    }
+    const V3 centre = scale(add(lo, hi), 0.5);
+    const double diagonal = length(sub(hi, lo));
+
+    V3 eye = v3(c.position), target = v3(c.target), up = v3(c.up);
+    if (zero3(c.position) && zero3(c.target) && zero3(c.up)) {
+        eye = sub(centre, V3{0.0, 0.0, 1.5 * diagonal});
+        target = centre;
+    }
+    V3 forward = sub(target, eye);
+    const double distance = length(forward);
+    // Relative test: position and target must differ by more than float noise at their size.
+    const double size = length(eye) + length(target);
+    if (!(distance > 1e-6 * size) || distance == 0.0) return HSO_ERROR_INVALID_CAMERA;
+    forward = scale(forward, 1.0 / distance);
+    if (zero3(c.up)) up = std::fabs(forward.y) < 0.999 ? V3{0, 1, 0} : V3{0, 0, 1};
+    V3 right = cross(forward, up);
+    const double rl = length(right);
+    if (!(rl > 1e-6 * length(up))) return HSO_ERROR_INVALID_CAMERA;
+    right = scale(right, 1.0 / rl);
+    up = cross(right, forward);
+
+    out->orthographic = c.projection == HSO_PROJECTION_ORTHOGRAPHIC;
+    store(out->eye, eye);
+    store(out->forward, forward);
+    store(out->right, right);
+    store(out->up, up);
+    const double aspect = double(width) / double(height);
+    if (out->orthographic) {
+        const double view = c.view_height == 0.0f ? diagonal : double(c.view_height);
+        if (!(view > 0.0)) return HSO_ERROR_INVALID_ARGUMENT;
+        out->half_height = 0.5 * view;
+    } else {
+        out->half_height = std::tan(0.5 * fov * 3.14159265358979323846 / 180.0);
+    }
+    out->half_width = out->half_height * aspect;
+    out->width = width;
+    out->height = height;
+    return HSO_OK;
+}
+
+void make_ray(const CameraFrame &cam, const RaySpace &space, uint32_t x, uint32_t y, double step,
+              Ray *out) {
+    const double sx = (2.0 * (x + 0.5) / cam.width - 1.0) * cam.half_width;
+    const double sy = (1.0 - 2.0 * (y + 0.5) / cam.height) * cam.half_height;
+    double origin[3], dir[3];
+    for (int a = 0; a < 3; ++a) {
+        if (cam.orthographic) {
+            origin[a] = cam.eye[a] + sx * cam.right[a] + sy * cam.up[a];
+            dir[a] = cam.forward[a];
+        } else {
+            origin[a] = cam.eye[a];
+            dir[a] = cam.forward[a] + sx * cam.right[a] + sy * cam.up[a];
+        }
+    }
+    const double len = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+    double t0 = 0.0, t1 = INFINITY;
+    double o[3], d[3];
+    for (int a = 0; a < 3; ++a) {
+        out->view[a] = float(dir[a] / len);
+        // Index space; t in reference voxels.
+        o[a] = origin[a] / space.spacing[a];
+        d[a] = dir[a] / len * space.reference / space.spacing[a];
+        if (std::fabs(d[a]) < kTinyDirection) d[a] = 0.0;  // also turns -0 into +0
+        if (d[a] == 0.0) {
+            if (o[a] < space.lo[a] || o[a] > space.hi[a]) t1 = -1.0;  // parallel and outside
+            continue;
+        }
+        double ta = (space.lo[a] - o[a]) / d[a], tb = (space.hi[a] - o[a]) / d[a];
+        if (ta > tb) {
+            const double swap = ta;
+            ta = tb;
+            tb = swap;
+        }
+        t0 = ta > t0 ? ta : t0;
+        t1 = tb < t1 ? tb : t1;
+    }
+    out->count = 0;
+    if (!(t0 <= t1)) return;
+    for (int a = 0; a < 3; ++a) {
+        out->dir[a] = float(d[a]);
+        // Clamp the entry into the box: rounding must not put lattice point 0 outside it.
+        double e = o[a] + d[a] * t0;
+        e = e < space.lo[a] ? space.lo[a] : (e > space.hi[a] ? space.hi[a] : e);
+        out->entry[a] = float(e);
+    }
+    const double points = std::floor((t1 - t0) / step) + 1.0;
+    out->count = int64_t(points);
+}
+
+}  // namespace hso

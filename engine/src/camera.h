@@ -1,0 +1,39 @@
+// Cameras: validating an hso_camera against the volume, and turning pixels into rays that are
+// clipped to the volume box. Ray set-up runs in double so a far camera loses no precision.
+#pragma once
+
+#include <cstdint>
+
+#include "config.h"
+#include "ray.h"
+
+namespace hso {
+
+struct CameraFrame {
+    bool orthographic;
+    double eye[3];
+    double forward[3], right[3], up[3];   // orthonormal, world space
+    double half_width, half_height;       // image-plane half extents at distance 1 (perspective)
+                                          // or in world units (orthographic)
+    uint32_t width, height;
+};
+
+// The volume box in index space and the map between world and index space.
+struct RaySpace {
+    double lo[3], hi[3];        // box: [-0.5, dim - 0.5]
+    double spacing[3];
+    double reference;           // smallest spacing: the unit of t and of the step
+};
+
+RaySpace make_ray_space(const VolumeConfig &v);
+
+// Resolves defaults and checks the camera. HSO_ERROR_INVALID_ARGUMENT for NaN/Inf or an
+// out-of-range field of view or view height, HSO_ERROR_INVALID_CAMERA for a degenerate frame.
+hso_status resolve_camera(const hso_camera &c, const RaySpace &space, uint32_t width,
+                          uint32_t height, CameraFrame *out);
+
+// The ray through the centre of pixel (x, y), clipped to the box. count = 0 if it misses.
+void make_ray(const CameraFrame &cam, const RaySpace &space, uint32_t x, uint32_t y, double step,
+              Ray *out);
+
+}  // namespace hso

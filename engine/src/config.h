@@ -1,0 +1,36 @@
+// The engine desc after validation, with every default filled in. Everything downstream (the
+// layout, the builders, the renderer) reads this, never the caller's desc.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "hso/hso.h"
+
+namespace hso {
+
+struct VolumeConfig {
+    const unsigned char *voxels;
+    hso_voxel_type type;      // never DEFAULT
+    uint32_t voxel_bytes;     // 1 or 2
+    uint32_t dims[3];
+    float spacing[3];         // all > 0
+    size_t row_stride;        // bytes
+    size_t slice_stride;      // bytes
+};
+
+struct EngineConfig {
+    VolumeConfig volume;
+    uint32_t workers;         // 1 .. HSO_MAX_WORKERS
+    uint32_t levels;          // octree levels to build (already capped by useful_levels)
+    bool distance_map;
+};
+
+// The largest ratio between spacings the engine accepts. Rays are marched in units of the
+// smallest spacing, so the ratio bounds the lattice points per ray.
+constexpr float kMaxSpacingRatio = 1000.0f;
+
+// Validates desc and fills *out. Returns HSO_OK or the status naming the first problem.
+hso_status resolve_engine_desc(const hso_engine_desc *desc, EngineConfig *out);
+
+}  // namespace hso

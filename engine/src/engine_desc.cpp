@@ -1,0 +1,71 @@
+// Validation of hso_engine_desc and its defaults.
+#include <cmath>
+
+#include "config.h"
+#include "octree_index.h"
+
+namespace hso {
+namespace {
+
+hso_status resolve_volume(const hso_volume_desc &v, VolumeConfig *out) {
+    if (!v.voxels) return HSO_ERROR_NULL_POINTER;
+    switch (v.type) {
+        case HSO_VOXEL_DEFAULT:
+        case HSO_VOXEL_UINT8: out->type = HSO_VOXEL_UINT8; out->voxel_bytes = 1; break;
+        case HSO_VOXEL_UINT16: out->type = HSO_VOXEL_UINT16; out->voxel_bytes = 2; break;
+        case HSO_VOXEL_INT16: out->type = HSO_VOXEL_INT16; out->voxel_bytes = 2; break;
+        default: return HSO_ERROR_INVALID_ENUM;
+    }
+    for (int a = 0; a < 3; ++a) {
+        if (v.dims[a] < 1 || v.dims[a] > HSO_MAX_DIM) return HSO_ERROR_INVALID_DIMS;
+        out->dims[a] = v.dims[a];
+    }
+    float smin = INFINITY, smax = 0.0f;
+    for (int a = 0; a < 3; ++a) {
+        const float s = v.spacing[a] == 0.0f ? 1.0f : v.spacing[a];
+        if (!std::isfinite(s) || s <= 0.0f) return HSO_ERROR_INVALID_SPACING;
+        out->spacing[a] = s;
+        smin = s < smin ? s : smin;
+        smax = s > smax ? s : smax;
+    }
+    if (smax > smin * kMaxSpacingRatio) return HSO_ERROR_INVALID_SPACING;
+
+    const size_t bpv = out->voxel_bytes;
+    if (reinterpret_cast<uintptr_t>(v.voxels) % bpv != 0) return HSO_ERROR_INVALID_STRIDE;
+    // dims <= 65535 each, so dims[0] * bpv and the row stride products below fit in 64 bits
+    // only when checked; size_t is 64-bit on every supported target but check anyway.
+    const size_t tight_row = size_t(out->dims[0]) * bpv;
+    const size_t row = v.row_stride ? v.row_stride : tight_row;
+    if (row < tight_row || row % bpv != 0) return HSO_ERROR_INVALID_STRIDE;
+    if (row > SIZE_MAX / out->dims[1]) return HSO_ERROR_SIZE_OVERFLOW;
+    const size_t tight_slice = row * out->dims[1];
+    const size_t slice = v.slice_stride ? v.slice_stride : tight_slice;
+    // A slice must hold its rows: (dims[1] - 1) rows of stride plus one tight row.
+    const size_t min_slice = row * (out->dims[1] - 1) + tight_row;
+    if (slice < min_slice || slice % bpv != 0) return HSO_ERROR_INVALID_STRIDE;
+    if (slice > SIZE_MAX / out->dims[2]) return HSO_ERROR_SIZE_OVERFLOW;
+    out->row_stride = row;
+    out->slice_stride = slice;
+    out->voxels = static_cast<const unsigned char *>(v.voxels);
+    return HSO_OK;
+}
+
+}  // namespace
+
+hso_status resolve_engine_desc(const hso_engine_desc *desc, EngineConfig *out) {
+    *out = EngineConfig{};
+    if (!desc) return HSO_ERROR_NULL_POINTER;
+    EngineConfig c{};
+    if (hso_status s = resolve_volume(desc->volume, &c.volume); s != HSO_OK) return s;
+    c.workers = desc->worker_count ? desc->worker_count : 2u;
+    if (c.workers > HSO_MAX_WORKERS) return HSO_ERROR_INVALID_ARGUMENT;
+    const uint32_t levels = desc->octree_levels ? desc->octree_levels : HSO_DEFAULT_OCTREE_LEVELS;
+    if (levels > HSO_MAX_OCTREE_LEVELS) return HSO_ERROR_INVALID_ARGUMENT;
+    c.levels = useful_levels(c.volume.dims, levels);
+    if (desc->build_distance_map > 1) return HSO_ERROR_INVALID_ARGUMENT;
+    c.distance_map = desc->build_distance_map == 1;
+    *out = c;
+    return HSO_OK;
+}
+
+}  // namespace hso

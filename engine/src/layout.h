@@ -1,0 +1,52 @@
+// The one private layout function: where every part of the engine lives inside the caller's
+// block. hso_engine_memory_requirements() reports its total and hso_engine_create() carves the
+// block by it, so the two can never disagree (the miniaudio "heap layout" pattern).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "config.h"
+
+namespace hso {
+
+constexpr size_t kArenaAlignment = 64;
+
+// One dense level of min/max octants, x fastest.
+struct LevelGrid {
+    uint32_t n[3];
+    uint64_t count;   // n[0] * n[1] * n[2]
+    size_t offset;    // of its first RangeNode
+};
+
+struct Layout {
+    uint32_t levels;                                  // C has levels 1 .. levels
+    LevelGrid conventional[HSO_MAX_OCTREE_LEVELS + 1];  // [0] unused
+    LevelGrid skewed[HSO_MAX_OCTREE_LEVELS + 1];        // [0], [1] unused (H has no leaf level)
+    uint64_t conventional_nodes, skewed_nodes;
+
+    size_t templates[HSO_MAX_OCTREE_LEVELS + 1];      // uint16 chamfer table per level
+    size_t template_stride[HSO_MAX_OCTREE_LEVELS + 1]; // entries, padded for vector loads
+
+    size_t tf_source;        // float[4 * HSO_MAX_TRANSFER_FUNCTION_ENTRIES]: the caller's table
+    size_t tf_baked;         // float[4 * ...]: colour + step-corrected opacity, per render step
+    size_t tf_entry_prefix;  // uint32[entries + 1]: count of entries with opacity > 0 below i
+    size_t tf_bin_prefix;    // uint32[257]: count of non-transparent 8-bit bins below q
+
+    uint64_t cells;          // dims[0] * dims[1] * dims[2]
+    size_t dm_map;           // uint8[cells] safe distances, or 0 without a distance map
+    size_t dm_scratch;       // uint16[cells] squared distances between transform passes
+
+    size_t workers;          // first WorkerScratch
+    size_t worker_stride;    // bytes per worker
+    size_t edt_line;         // entries per distance-transform line buffer (0: no distance map)
+
+    size_t total;
+    // Byte counts reported in hso_memory_requirements.
+    size_t conventional_bytes, skewed_bytes, template_bytes, tf_bytes, dm_bytes, scratch_bytes;
+};
+
+// Fills *out for cfg. Returns HSO_ERROR_SIZE_OVERFLOW if any size exceeds size_t.
+hso_status plan_layout(const EngineConfig &cfg, Layout *out);
+
+}  // namespace hso

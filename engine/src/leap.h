@@ -1,0 +1,58 @@
+// Turning "this octant (or ball) is empty" into a whole number of lattice points to skip.
+//
+// A leap at lattice point k over an empty region skips k itself and the next m points, where m
+// is the largest count whose exact displacement m * step * |dir| stays at least `margin` inside
+// the region. `margin` exceeds twice the worst rounding error of lattice_position() at this
+// volume's size, so the float positions the sampler would compute for the skipped points lie
+// inside the region too: skipping changes nothing in the image. A leap always advances at least
+// one point (k itself is in the empty region), so every loop ends.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+#include "ray.h"
+
+namespace hso {
+
+struct LeapRay {
+    float inv_abs_dir[3];   // 1 / |dir[a]|; unused where dir[a] == 0
+    bool zero[3];           // dir[a] == 0: the ray never moves along axis a
+    bool positive[3];       // dir[a] > 0: it leaves a box through the upper face
+    float inv_max_abs;      // 1 / max |dir[a]|  (a cube of half-width D holds D / max|dir| of t)
+    float inv_length;       // 1 / |dir|         (a ball of radius R holds R / |dir| of t)
+    float inv_step;
+};
+
+inline LeapRay make_leap_ray(const Ray &r, float step) {
+    LeapRay l;
+    float max_abs = 0.0f, len2 = 0.0f;
+    for (int a = 0; a < 3; ++a) {
+        const float d = r.dir[a];
+        l.zero[a] = d == 0.0f;
+        l.positive[a] = d > 0.0f;
+        const float ad = std::fabs(d);
+        l.inv_abs_dir[a] = l.zero[a] ? 0.0f : 1.0f / ad;
+        max_abs = ad > max_abs ? ad : max_abs;
+        len2 += d * d;
+    }
+    // A ray that reaches a traversal has a non-zero direction (camera validation).
+    l.inv_max_abs = 1.0f / max_abs;
+    l.inv_length = 1.0f / std::sqrt(len2);
+    l.inv_step = 1.0f / step;
+    return l;
+}
+
+// Lattice points to advance, given the distance `t` (in reference voxels, already shortened by
+// the margin, possibly +inf) that the ray may travel from point k without leaving the region.
+// Always >= 1 and never past the end of the lattice.
+inline int64_t leap_points(const LeapRay &l, float t, int64_t k, int64_t count) {
+    const int64_t remaining = count - k;
+    // 1 - 2^-20 absorbs the rounding of the products here.
+    const float m = t * l.inv_step * 0.99999905f;
+    if (!(m >= 0.0f)) return 1;  // NaN cannot happen by construction; never trust it anyway
+    if (!(m < float(remaining))) return remaining;
+    return int64_t(m) + 1;
+}
+
+}  // namespace hso

@@ -1,0 +1,153 @@
+// Builders for the value range, C and the distance templates (see octree_build.h).
+#include "octree_build.h"
+
+#include "job_system.h"
+#include "octree_index.h"
+#include "volume.h"
+
+namespace hso {
+namespace {
+
+template <class T>
+void scan_slice(void *raw, uint32_t z, uint32_t worker) {
+    Engine *e = static_cast<Engine *>(raw);
+    const VolumeView v(e->config.volume);
+    WorkerScratch *s = e->scratch(worker);
+    int32_t lo = s->value_min, hi = s->value_max;
+    for (int32_t y = 0; y < v.dim[1]; ++y) {
+        const T *row = v.row_at<T>(y, int32_t(z));
+        for (int32_t x = 0; x < v.dim[0]; ++x) {
+            const int32_t value = int32_t(row[x]);
+            lo = value < lo ? value : lo;
+            hi = value > hi ? value : hi;
+        }
+    }
+    s->value_min = lo;
+    s->value_max = hi;
+}
+
+// Leaf octant (i, j, k) covers cells [2i, 2i + 2) and so voxels 2i .. 2i + 2 (clamped).
+template <class T>
+void build_leaf_slab(void *raw, uint32_t k, uint32_t) {
+    Engine *e = static_cast<Engine *>(raw);
+    const VolumeView v(e->config.volume);
+    const LevelGrid &g = e->layout.conventional[1];
+    RangeNode *nodes = e->conventional(1);
+    const Quantizer q = e->quantizer;
+    const int32_t z0 = int32_t(2 * k), z1 = z0 + 2 < v.dim[2] ? z0 + 2 : v.dim[2] - 1;
+    for (uint32_t j = 0; j < g.n[1]; ++j) {
+        const int32_t y0 = int32_t(2 * j), y1 = y0 + 2 < v.dim[1] ? y0 + 2 : v.dim[1] - 1;
+        for (uint32_t i = 0; i < g.n[0]; ++i) {
+            const int32_t x0 = int32_t(2 * i), x1 = x0 + 2 < v.dim[0] ? x0 + 2 : v.dim[0] - 1;
+            int32_t lo = INT32_MAX, hi = INT32_MIN;
+            for (int32_t z = z0; z <= z1; ++z)
+                for (int32_t y = y0; y <= y1; ++y) {
+                    const T *row = v.row_at<T>(y, z);
+                    for (int32_t x = x0; x <= x1; ++x) {
+                        const int32_t value = int32_t(row[x]);
+                        lo = value < lo ? value : lo;
+                        hi = value > hi ? value : hi;
+                    }
+                }
+            nodes[octant_linear(g.n, i, j, k)] = RangeNode{q.bin(lo), q.bin(hi)};
+        }
+    }
+}
+
+// Runs the job instantiated for the engine's voxel type.
+void run_typed(Engine *e, JobFunction u8, JobFunction u16, JobFunction s16, uint32_t items) {
+    switch (e->config.volume.type) {
+        case HSO_VOXEL_UINT16: jobs_run(&e->jobs, u16, e, items); break;
+        case HSO_VOXEL_INT16: jobs_run(&e->jobs, s16, e, items); break;
+        default: jobs_run(&e->jobs, u8, e, items); break;
+    }
+}
+
+// Combines child octants of `from` into `to`: to(i, j, k) is the union of the children
+// (2i + a + shift, 2j + b + shift, 2k + c + shift), a, b, c in {0, 1}, that exist. shift 0 is
+// the conventional parent (eq. 1), shift 1 the half-skewed one (eq. 2).
+struct MergeJob {
+    const RangeNode *from;
+    const LevelGrid *from_grid;
+    RangeNode *to;
+    const LevelGrid *to_grid;
+    uint32_t shift;
+};
+
+void merge_slab(void *raw, uint32_t k, uint32_t) {
+    const MergeJob &m = *static_cast<const MergeJob *>(raw);
+    const uint32_t *fn = m.from_grid->n, *tn = m.to_grid->n;
+    for (uint32_t j = 0; j < tn[1]; ++j)
+        for (uint32_t i = 0; i < tn[0]; ++i) {
+            uint8_t lo = 255, hi = 0;
+            for (uint32_t c = 0; c < 2; ++c) {
+                const uint32_t z = 2 * k + c + m.shift;
+                if (z >= fn[2]) break;
+                for (uint32_t b = 0; b < 2; ++b) {
+                    const uint32_t y = 2 * j + b + m.shift;
+                    if (y >= fn[1]) break;
+                    for (uint32_t a = 0; a < 2; ++a) {
+                        const uint32_t x = 2 * i + a + m.shift;
+                        if (x >= fn[0]) break;
+                        const RangeNode n = m.from[octant_linear(fn, x, y, z)];
+                        lo = n.lo < lo ? n.lo : lo;
+                        hi = n.hi > hi ? n.hi : hi;
+                    }
+                }
+            }
+            m.to[octant_linear(tn, i, j, k)] = RangeNode{lo, hi};
+        }
+}
+
+void merge_level(Engine *e, const RangeNode *from, const LevelGrid &from_grid, RangeNode *to,
+                 const LevelGrid &to_grid, uint32_t shift) {
+    MergeJob m{from, &from_grid, to, &to_grid, shift};
+    jobs_run(&e->jobs, merge_slab, &m, to_grid.n[2]);
+}
+
+}  // namespace
+
+void scan_value_range(Engine *e) {
+    for (uint32_t w = 0; w < e->config.workers; ++w) {
+        e->scratch(w)->value_min = INT32_MAX;
+        e->scratch(w)->value_max = INT32_MIN;
+    }
+    run_typed(e, scan_slice<uint8_t>, scan_slice<uint16_t>, scan_slice<int16_t>,
+                        e->config.volume.dims[2]);
+    int32_t lo = INT32_MAX, hi = INT32_MIN;
+    for (uint32_t w = 0; w < e->config.workers; ++w) {
+        lo = e->scratch(w)->value_min < lo ? e->scratch(w)->value_min : lo;
+        hi = e->scratch(w)->value_max > hi ? e->scratch(w)->value_max : hi;
+    }
+    e->value_min = lo;
+    e->value_max = hi;
+    if (e->config.volume.type == HSO_VOXEL_UINT8)
+        e->quantizer = Quantizer{0, 256};
+    else
+        e->quantizer = Quantizer{lo, uint32_t(hi - lo) + 1};
+}
+
+void build_conventional_octree(Engine *e) {
+    run_typed(e, build_leaf_slab<uint8_t>, build_leaf_slab<uint16_t>,
+                        build_leaf_slab<int16_t>, e->layout.conventional[1].n[2]);
+    for (uint32_t level = 2; level <= e->layout.levels; ++level)
+        merge_level(e, e->conventional(level - 1), e->layout.conventional[level - 1],
+                    e->conventional(level), e->layout.conventional[level], 0);
+}
+
+void build_half_skewed_octree(Engine *e) {
+    for (uint32_t level = 2; level <= e->layout.levels; ++level)
+        merge_level(e, e->conventional(level - 1), e->layout.conventional[level - 1],
+                    e->skewed(level), e->layout.skewed[level], 1);
+}
+
+void build_distance_templates(Engine *e) {
+    for (uint32_t level = 1; level <= e->layout.levels; ++level) {
+        uint16_t *t = e->at<uint16_t>(e->layout.templates[level]);
+        const uint32_t w = octant_width(level);
+        for (size_t j = 0; j < e->layout.template_stride[level]; ++j)
+            t[j] = j < w ? template_distance(w, uint32_t(j)) : 0;
+    }
+}
+
+}  // namespace hso

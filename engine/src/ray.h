@@ -1,0 +1,25 @@
+// A ray in voxel-index space and its sample lattice. Positions are always computed from the
+// lattice index k, never accumulated, so every traversal lands on the same points bit for bit.
+#pragma once
+
+#include <cstdint>
+
+namespace hso {
+
+struct Ray {
+    float entry[3];   // index-space position of lattice point 0 (where the ray enters the box)
+    float dir[3];     // index-space displacement per reference voxel of t; |dir| <= 1
+    float view[3];    // world-space unit direction, for shading
+    int64_t count;    // lattice points inside the box; 0 for a ray that misses it
+};
+
+// Position of lattice point k: t_k - t_entry = k * step, measured from the entry point so
+// that coordinates stay small (a camera 10^6 voxels away loses no precision).
+inline void lattice_position(const Ray &r, int64_t k, float step, float p[3]) {
+    const float t = float(k) * step;
+    p[0] = r.entry[0] + r.dir[0] * t;
+    p[1] = r.entry[1] + r.dir[1] * t;
+    p[2] = r.entry[2] + r.dir[2] * t;
+}
+
+}  // namespace hso

@@ -1,0 +1,223 @@
+// Rendering: see render.h. The traversal is chosen once per render (voxel type x accelerator x
+// leap mode x shading are template parameters), then every ray of a tile runs through it.
+#include "render.h"
+
+#include <cmath>
+#include <cstring>
+
+#include "camera.h"
+#include "hso_platform/clock.h"
+#include "traverse_distance_map.h"
+#include "traverse_none.h"
+#include "traverse_octree.h"
+
+namespace hso {
+namespace {
+
+using TraceFunction = void (*)(const RenderSetup &, const Ray &, RayAccum &, WorkerCounters &);
+
+template <class T, bool Shade>
+TraceFunction pick_for_type(hso_accelerator accel, bool exact) {
+    switch (accel) {
+        case HSO_ACCEL_NONE: return trace_none<T, Shade>;
+        case HSO_ACCEL_OCTREE:
+            return exact ? trace_octree<T, Shade, false, true> : trace_octree<T, Shade, false, false>;
+        case HSO_ACCEL_DISTANCE_MAP: return trace_distance_map<T, Shade>;
+        default:
+            return exact ? trace_octree<T, Shade, true, true> : trace_octree<T, Shade, true, false>;
+    }
+}
+
+template <class T>
+TraceFunction pick_for_shading(hso_accelerator accel, bool exact, bool shade) {
+    return shade ? pick_for_type<T, true>(accel, exact) : pick_for_type<T, false>(accel, exact);
+}
+
+TraceFunction pick_trace(hso_voxel_type type, hso_accelerator accel, bool exact, bool shade) {
+    switch (type) {
+        case HSO_VOXEL_UINT16: return pick_for_shading<uint16_t>(accel, exact, shade);
+        case HSO_VOXEL_INT16: return pick_for_shading<int16_t>(accel, exact, shade);
+        default: return pick_for_shading<uint8_t>(accel, exact, shade);
+    }
+}
+
+// The render desc with defaults applied.
+struct RenderOptions {
+    float step, termination, background[4];
+    bool shade;
+    hso_accelerator accel;
+    bool exact;
+    hso_resume resume;
+};
+
+hso_status resolve_options(const Engine &e, const hso_render_desc &d, RenderOptions *o) {
+    o->step = d.step == 0.0f ? 0.5f : d.step;
+    if (!(o->step >= 1.0f / 1024.0f && o->step <= 64.0f)) return HSO_ERROR_INVALID_ARGUMENT;
+    o->termination = d.termination_opacity == 0.0f ? 0.99f : d.termination_opacity;
+    if (!(o->termination > 0.0f && o->termination <= 1.0f)) return HSO_ERROR_INVALID_ARGUMENT;
+    for (int i = 0; i < 4; ++i) {
+        if (!(d.background[i] >= 0.0f && d.background[i] <= 1.0f)) return HSO_ERROR_INVALID_ARGUMENT;
+        o->background[i] = d.background[i];
+    }
+    if (uint32_t(d.shading) > HSO_SHADING_PHONG) return HSO_ERROR_INVALID_ENUM;
+    o->shade = d.shading == HSO_SHADING_PHONG;
+    if (uint32_t(d.accelerator) > HSO_ACCEL_DISTANCE_MAP) return HSO_ERROR_INVALID_ENUM;
+    o->accel = d.accelerator == HSO_ACCEL_DEFAULT ? HSO_ACCEL_HALF_SKEWED : d.accelerator;
+    if (uint32_t(d.leap) > HSO_LEAP_EXACT) return HSO_ERROR_INVALID_ENUM;
+    o->exact = d.leap != HSO_LEAP_TEMPLATE;
+    if (uint32_t(d.resume) > HSO_RESUME_CLIMB) return HSO_ERROR_INVALID_ENUM;
+    o->resume = d.resume == HSO_RESUME_DEFAULT ? HSO_RESUME_UP_ONE : d.resume;
+    if (o->accel == HSO_ACCEL_DISTANCE_MAP && !e.config.distance_map) return HSO_ERROR_NOT_BUILT;
+    return HSO_OK;
+}
+
+uint32_t pixel_bytes(hso_pixel_format f) { return f == HSO_FORMAT_RGBA32F ? 16u : 4u; }
+
+hso_status check_image(const hso_image &im, size_t *stride) {
+    if (!im.pixels) return HSO_ERROR_NULL_POINTER;
+    if (uint32_t(im.format) > HSO_FORMAT_RGBA32F) return HSO_ERROR_INVALID_ENUM;
+    if (im.width < 1 || im.height < 1 || im.width > HSO_MAX_IMAGE_DIM || im.height > HSO_MAX_IMAGE_DIM)
+        return HSO_ERROR_INVALID_IMAGE;
+    const size_t tight = size_t(im.width) * pixel_bytes(im.format);
+    *stride = im.row_stride ? im.row_stride : tight;
+    if (*stride < tight || *stride % 4 != 0) return HSO_ERROR_INVALID_STRIDE;
+    size_t bytes;
+    if (__builtin_mul_overflow(*stride, size_t(im.height), &bytes)) return HSO_ERROR_SIZE_OVERFLOW;
+    if (im.format == HSO_FORMAT_RGBA32F && reinterpret_cast<uintptr_t>(im.pixels) % 4 != 0)
+        return HSO_ERROR_INVALID_IMAGE;
+    return HSO_OK;
+}
+
+struct TileJob {
+    Engine *engine;
+    const RenderSetup *setup;
+    const CameraFrame *camera;
+    const RaySpace *space;
+    TraceFunction trace;
+    unsigned char *pixels;
+    size_t stride;
+    bool float_pixels;
+    uint32_t width, height, tiles_x;
+    float background[4];
+};
+
+uint8_t to_unorm8(float v) {
+    v = v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f;
+    return uint8_t(v * 255.0f + 0.5f);
+}
+
+void render_tile(void *raw, uint32_t tile, uint32_t worker) {
+    const TileJob &job = *static_cast<const TileJob *>(raw);
+    WorkerCounters &counters = job.engine->scratch(worker)->counters;
+    const uint32_t x0 = (tile % job.tiles_x) * kTileSize, y0 = (tile / job.tiles_x) * kTileSize;
+    const uint32_t x1 = x0 + kTileSize < job.width ? x0 + kTileSize : job.width;
+    const uint32_t y1 = y0 + kTileSize < job.height ? y0 + kTileSize : job.height;
+    for (uint32_t y = y0; y < y1; ++y) {
+        unsigned char *row = job.pixels + size_t(y) * job.stride;
+        for (uint32_t x = x0; x < x1; ++x) {
+            Ray ray;
+            make_ray(*job.camera, *job.space, x, y, job.setup->step, &ray);
+            RayAccum acc{{0.0f, 0.0f, 0.0f, 0.0f}};
+            if (ray.count > 0) {
+                ++counters.rays_hit;
+                job.trace(*job.setup, ray, acc, counters);
+            }
+            const float behind = 1.0f - acc.rgba[3];
+            float out[4];
+            for (int c = 0; c < 4; ++c) out[c] = acc.rgba[c] + behind * job.background[c];
+            if (job.float_pixels) {
+                std::memcpy(row + size_t(x) * 16, out, sizeof out);
+            } else {
+                unsigned char *px = row + size_t(x) * 4;
+                for (int c = 0; c < 4; ++c) px[c] = to_unorm8(out[c]);
+            }
+        }
+    }
+}
+
+void fill_setup(const Engine &e, const RenderOptions &o, RenderSetup *rs) {
+    const VolumeConfig &v = e.config.volume;
+    rs->volume = VolumeView(v);
+    rs->classifier = make_classifier(e);
+    rs->bin_prefix = e.at<const uint32_t>(e.layout.tf_bin_prefix);
+    rs->step = o.step;
+    rs->termination = o.termination;
+    rs->resume = o.resume;
+    float reference = v.spacing[0];
+    for (int a = 1; a < 3; ++a) reference = v.spacing[a] < reference ? v.spacing[a] : reference;
+    for (int a = 0; a < 3; ++a) rs->gradient_scale[a] = 0.5f * reference / v.spacing[a];
+    rs->top = e.layout.levels;
+    for (uint32_t l = 1; l <= e.layout.levels; ++l) {
+        const uint16_t *t = e.at<const uint16_t>(e.layout.templates[l]);
+        const LevelGrid &c = e.layout.conventional[l], &h = e.layout.skewed[l];
+        rs->conventional[l] = OctreeLevel{e.at<const RangeNode>(c.offset), {c.n[0], c.n[1], c.n[2]}, t};
+        rs->skewed[l] = OctreeLevel{e.at<const RangeNode>(h.offset), {h.n[0], h.n[1], h.n[2]}, t};
+    }
+    rs->distance_map = e.config.distance_map ? e.at<const uint8_t>(e.layout.dm_map) : nullptr;
+    uint32_t longest = v.dims[0] > v.dims[1] ? v.dims[0] : v.dims[1];
+    longest = longest > v.dims[2] ? longest : v.dims[2];
+    // |error of lattice_position| <= (|entry| + |dir * t|) * 2^-22 per axis, both terms below
+    // longest + 1; two positions differ from their exact difference by at most twice that.
+    rs->margin = float(longest + 2) * std::ldexp(1.0f, -19);
+}
+
+}  // namespace
+
+hso_status render_image(Engine *e, const hso_render_desc *desc, const hso_image *image,
+                        hso_render_stats *stats) {
+    const uint64_t start = platform::clock_ns();
+    if (!desc || !image) return HSO_ERROR_NULL_POINTER;
+    RenderOptions o;
+    if (hso_status s = resolve_options(*e, *desc, &o); s != HSO_OK) return s;
+    size_t stride;
+    if (hso_status s = check_image(*image, &stride); s != HSO_OK) return s;
+    const RaySpace space = make_ray_space(e->config.volume);
+    CameraFrame camera;
+    if (hso_status s = resolve_camera(desc->camera, space, image->width, image->height, &camera);
+        s != HSO_OK)
+        return s;
+    if (!e->tf.set) return HSO_ERROR_NO_TRANSFER_FUNCTION;
+
+    bake_for_step(e, o.step);
+    RenderSetup setup{};
+    fill_setup(*e, o, &setup);
+    for (uint32_t w = 0; w < e->config.workers; ++w) e->scratch(w)->counters = WorkerCounters{};
+
+    TileJob job{};
+    job.engine = e;
+    job.setup = &setup;
+    job.camera = &camera;
+    job.space = &space;
+    job.trace = pick_trace(e->config.volume.type, o.accel, o.exact, o.shade);
+    job.pixels = static_cast<unsigned char *>(image->pixels);
+    job.stride = stride;
+    job.float_pixels = image->format == HSO_FORMAT_RGBA32F;
+    job.width = image->width;
+    job.height = image->height;
+    job.tiles_x = (image->width + kTileSize - 1) / kTileSize;
+    std::memcpy(job.background, o.background, sizeof job.background);
+    const uint32_t tiles = job.tiles_x * ((image->height + kTileSize - 1) / kTileSize);
+    jobs_run(&e->jobs, render_tile, &job, tiles);
+
+    if (stats) {
+        hso_render_stats s{};
+        s.rays = uint64_t(image->width) * image->height;
+        for (uint32_t w = 0; w < e->config.workers; ++w) {
+            const WorkerCounters &c = e->scratch(w)->counters;
+            s.rays_hit += c.rays_hit;
+            s.lattice_points += c.lattice_points;
+            s.samples += c.samples;
+            s.node_visits += c.node_visits;
+            s.level_shifts_down += c.shifts_down;
+            s.level_shifts_up += c.shifts_up;
+            s.leaps += c.leaps;
+            s.skipped += c.skipped;
+            s.terminated += c.terminated;
+        }
+        s.nanoseconds = platform::clock_ns() - start;
+        *stats = s;
+    }
+    return HSO_OK;
+}
+
+}  // namespace hso

@@ -1,0 +1,91 @@
+// Transfer-function tables: see transfer_function.h.
+#include "transfer_function.h"
+
+#include <cmath>
+#include <cstring>
+
+namespace hso {
+
+hso_status validate_transfer_function(const hso_transfer_function_desc *tf) {
+    if (!tf || !tf->rgba) return HSO_ERROR_NULL_POINTER;
+    if (tf->entry_count < 1 || tf->entry_count > HSO_MAX_TRANSFER_FUNCTION_ENTRIES)
+        return HSO_ERROR_INVALID_TRANSFER_FUNCTION;
+    if (!std::isfinite(tf->window_lo) || !std::isfinite(tf->window_hi) ||
+        !(tf->window_hi > tf->window_lo))
+        return HSO_ERROR_INVALID_TRANSFER_FUNCTION;
+    // The scale (entries - 1) / (hi - lo) must be finite in float.
+    if (!std::isfinite(float(tf->entry_count - 1) / (tf->window_hi - tf->window_lo)))
+        return HSO_ERROR_INVALID_TRANSFER_FUNCTION;
+    for (uint32_t i = 0; i < 4 * tf->entry_count; ++i) {
+        const float v = tf->rgba[i];
+        if (!(v >= 0.0f && v <= 1.0f)) return HSO_ERROR_INVALID_TRANSFER_FUNCTION;  // NaN too
+    }
+    return HSO_OK;
+}
+
+void store_transfer_function(Engine *e, const hso_transfer_function_desc *tf) {
+    const uint32_t n = tf->entry_count;
+    float *source = e->at<float>(e->layout.tf_source);
+    std::memcpy(source, tf->rgba, sizeof(float) * 4 * n);
+    e->tf.set = true;
+    e->tf.entries = n;
+    e->tf.lo = tf->window_lo;
+    e->tf.hi = tf->window_hi;
+    e->tf.baked_step = 0.0f;
+
+    uint32_t *entry_prefix = e->at<uint32_t>(e->layout.tf_entry_prefix);
+    entry_prefix[0] = 0;
+    for (uint32_t i = 0; i < n; ++i) entry_prefix[i + 1] = entry_prefix[i] + (source[4 * i + 3] > 0.0f);
+
+    // Bin q spans voxel values [edge(q), edge(q + 1)). A float trilinear sample of values in
+    // [min, max] can stray a few ulps outside; widen by delta to cover that, and by a little
+    // in table positions to cover the rounding of (s - lo) * scale.
+    const Quantizer &q = e->quantizer;
+    const double magnitude = std::fabs(q.edge(0)) > std::fabs(q.edge(256)) ? std::fabs(q.edge(0))
+                                                                           : std::fabs(q.edge(256));
+    const double delta = magnitude * std::ldexp(1.0, -20) + 1e-6;
+    const double lo = tf->window_lo, scale = double(n - 1) / (double(tf->window_hi) - lo);
+    const double last = double(n - 1);
+    auto position = [&](double s) {
+        const double u = (s - lo) * scale;
+        return u < 0.0 ? 0.0 : (u > last ? last : u);
+    };
+    uint32_t *bin_prefix = e->at<uint32_t>(e->layout.tf_bin_prefix);
+    bin_prefix[0] = 0;
+    for (uint32_t b = 0; b < 256; ++b) {
+        const double u0 = position(q.edge(b) - delta), u1 = position(q.edge(b + 1) + delta);
+        const double first = std::floor(u0 - 1e-3), end = std::ceil(u1 + 1e-3);
+        const uint32_t e0 = first < 0.0 ? 0u : uint32_t(first);
+        const uint32_t e1 = end > last ? n - 1 : uint32_t(end);
+        const bool opaque = entry_prefix[e1 + 1] != entry_prefix[e0];
+        bin_prefix[b + 1] = bin_prefix[b] + opaque;
+    }
+}
+
+void bake_for_step(Engine *e, float step) {
+    if (e->tf.baked_step == step) return;
+    const float *source = e->at<float>(e->layout.tf_source);
+    float *baked = e->at<float>(e->layout.tf_baked);
+    for (uint32_t i = 0; i < e->tf.entries; ++i) {
+        const float *s = source + 4 * i;
+        float *b = baked + 4 * i;
+        b[0] = s[0];
+        b[1] = s[1];
+        b[2] = s[2];
+        // Exactly 0 stays exactly 0 (what transparency means), exactly 1 stays 1; log1p/expm1
+        // keep tiny opacities from rounding away.
+        b[3] = s[3] >= 1.0f ? 1.0f : float(-std::expm1(double(step) * std::log1p(-double(s[3]))));
+    }
+    e->tf.baked_step = step;
+}
+
+Classifier make_classifier(const Engine &e) {
+    Classifier c;
+    c.rgba = e.at<const float>(e.layout.tf_baked);
+    c.last = int32_t(e.tf.entries) - 1;
+    c.lo = e.tf.lo;
+    c.scale = float(double(e.tf.entries - 1) / (double(e.tf.hi) - double(e.tf.lo)));
+    return c;
+}
+
+}  // namespace hso

@@ -1,0 +1,68 @@
+// The caller's voxels, read in place, and the trilinear filter every sample goes through.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "config.h"
+#include "octree_index.h"
+
+namespace hso {
+
+struct VolumeView {
+    const unsigned char *voxels = nullptr;
+    int32_t dim[3] = {0, 0, 0};
+    ptrdiff_t row = 0, slice = 0;  // bytes
+
+    VolumeView() = default;
+    explicit VolumeView(const VolumeConfig &v)
+        : voxels(v.voxels),
+          dim{int32_t(v.dims[0]), int32_t(v.dims[1]), int32_t(v.dims[2])},
+          row(ptrdiff_t(v.row_stride)),
+          slice(ptrdiff_t(v.slice_stride)) {}
+
+    template <class T>
+    const T *row_at(int32_t y, int32_t z) const {
+        return reinterpret_cast<const T *>(voxels + y * row + z * slice);
+    }
+    template <class T>
+    int32_t voxel(int32_t x, int32_t y, int32_t z) const {
+        return int32_t(row_at<T>(y, z)[x]);
+    }
+};
+
+// One axis of the filter: the cell a coordinate lies in, the neighbour it blends with, and the
+// weight. Outside [0, dim - 1] the weight is 0 or the neighbour is the voxel itself, which
+// clamps the field to the edge voxels.
+struct FilterAxis {
+    int32_t c0, c1;
+    float f;
+};
+
+inline FilterAxis filter_axis(float p, int32_t dim) {
+    FilterAxis a;
+    a.c0 = cell_of(p, dim);
+    a.c1 = a.c0 + 1 < dim ? a.c0 + 1 : a.c0;
+    const float f = p - float(a.c0);
+    a.f = f > 0.0f ? f : 0.0f;
+    return a;
+}
+
+inline float lerp(float a, float b, float t) { return a + t * (b - a); }
+
+// The trilinear sample at index-space position p. Reads only voxels c0 and c1 of each axis.
+template <class T>
+inline float sample_trilinear(const VolumeView &v, const float p[3]) {
+    const FilterAxis x = filter_axis(p[0], v.dim[0]);
+    const FilterAxis y = filter_axis(p[1], v.dim[1]);
+    const FilterAxis z = filter_axis(p[2], v.dim[2]);
+    const T *r00 = v.row_at<T>(y.c0, z.c0), *r10 = v.row_at<T>(y.c1, z.c0);
+    const T *r01 = v.row_at<T>(y.c0, z.c1), *r11 = v.row_at<T>(y.c1, z.c1);
+    const float a = lerp(float(r00[x.c0]), float(r00[x.c1]), x.f);
+    const float b = lerp(float(r10[x.c0]), float(r10[x.c1]), x.f);
+    const float c = lerp(float(r01[x.c0]), float(r01[x.c1]), x.f);
+    const float d = lerp(float(r11[x.c0]), float(r11[x.c1]), x.f);
+    return lerp(lerp(a, b, y.f), lerp(c, d, y.f), z.f);
+}
+
+}  // namespace hso

@@ -1,0 +1,71 @@
+// Dataset facts and transfer-function presets. Every preset keeps the dataset's background
+// (MANIFEST.md: cthead air at 20-60, tooth at 74-79, lobster resin at ~10, noise below ~32 in
+// engine, bonsai and teapot) fully transparent, so empty space stays empty and can be skipped.
+#include "datasets.h"
+
+namespace hso_tools {
+
+static const DatasetInfo kDatasets[] = {
+    {"engine", {1, 1, 1}, 1, "engine", "engine-iso"},
+    {"bonsai", {1, 1, 1}, 1, "bonsai", "bonsai-iso"},
+    {"aneurism", {1, 1, 1}, 1, "aneurism", "aneurism-iso"},
+    {"boston_teapot", {1, 1, 1}, 1, "teapot", "teapot-iso"},
+    {"cthead", {1, 1, 2}, -1, "cthead", "cthead-iso"},
+    {"lobster", {1, 1, 1.4f}, 1, "lobster", "lobster-iso"},
+    {"tooth", {1, 1, 1}, 1, "tooth", "tooth-iso"},
+    {"hydrogen_atom", {1, 1, 1}, 1, "hydrogen", "hydrogen-iso"},
+};
+
+const DatasetInfo *find_dataset(const std::string &name) {
+    for (const DatasetInfo &d : kDatasets)
+        if (name == d.name) return &d;
+    return nullptr;
+}
+
+const std::vector<Preset> &presets() {
+    static const std::vector<Preset> list = {
+        {"engine", "engine block: translucent metal, dense parts orange",
+         "0 0 0 0 0\n60 0 0 0 0\n90 0.45 0.55 0.85 0.01\n150 0.8 0.8 0.9 0.04\n200 1 0.6 0.2 0.4\n255 1 0.9 0.6 0.8\n"},
+        {"engine-iso", "engine block: opaque surface at 100",
+         "0 0 0 0 0\n95 0 0 0 0\n105 0.85 0.85 0.9 1\n255 0.95 0.9 0.8 1\n"},
+        {"bonsai", "bonsai: translucent leaves, brown trunk, pot",
+         "0 0 0 0 0\n35 0 0 0 0\n50 0.3 0.8 0.2 0.03\n90 0.35 0.7 0.2 0.06\n130 0.6 0.4 0.2 0.3\n255 0.95 0.85 0.7 0.7\n"},
+        {"bonsai-iso", "bonsai: opaque surface at 40",
+         "0 0 0 0 0\n38 0 0 0 0\n45 0.4 0.75 0.3 1\n120 0.6 0.45 0.25 1\n255 0.9 0.85 0.75 1\n"},
+        {"aneurism", "aneurysm: translucent vessels",
+         "0 0 0 0 0\n40 0 0 0 0\n80 0.8 0.2 0.1 0.05\n160 1 0.5 0.3 0.3\n255 1 0.9 0.8 0.9\n"},
+        {"aneurism-iso", "aneurysm: opaque vessel surface at 80",
+         "0 0 0 0 0\n75 0 0 0 0\n85 0.9 0.35 0.25 1\n255 1 0.85 0.75 1\n"},
+        {"teapot", "Boston teapot: translucent pot, lobster inside",
+         "0 0 0 0 0\n30 0 0 0 0\n50 0.5 0.6 0.85 0.01\n90 0.9 0.8 0.6 0.05\n128 1 1 1 0.5\n255 1 1 1 0.8\n"},
+        {"teapot-iso", "Boston teapot: opaque surface at 45",
+         "0 0 0 0 0\n42 0 0 0 0\n50 0.75 0.8 0.9 1\n255 1 1 1 1\n"},
+        {"cthead", "CT head (raw units): faint skin, translucent bone",
+         "0 0 0 0 0\n600 0 0 0 0\n900 0.9 0.6 0.5 0.004\n1100 0.9 0.7 0.6 0.008\n1350 0.9 0.8 0.7 0\n1600 1 1 0.9 0.15\n3272 1 1 1 0.8\n"},
+        {"cthead-iso", "CT head (raw units): opaque bone surface at 1500",
+         "0 0 0 0 0\n1450 0 0 0 0\n1550 0.95 0.92 0.85 1\n3272 1 1 1 1\n"},
+        {"lobster", "lobster in resin: translucent shell",
+         "0 0 0 0 0\n40 0 0 0 0\n60 0.8 0.3 0.2 0.02\n130 1 0.6 0.4 0.2\n255 1 0.9 0.8 0.6\n"},
+        {"lobster-iso", "lobster in resin: opaque shell surface at 50",
+         "0 0 0 0 0\n45 0 0 0 0\n55 0.95 0.45 0.3 1\n255 1 0.85 0.75 1\n"},
+        {"tooth", "tooth (background 74-79): translucent dentin, bright enamel",
+         "0 0 0 0 0\n100 0 0 0 0\n140 0.9 0.8 0.6 0.02\n180 0.9 0.8 0.7 0.05\n220 1 1 1 0.3\n255 1 1 1 0.6\n"},
+        {"tooth-iso", "tooth: opaque surface at 130",
+         "0 0 0 0 0\n125 0 0 0 0\n135 0.95 0.9 0.8 1\n255 1 1 1 1\n"},
+        {"hydrogen", "hydrogen atom: translucent probability cloud",
+         "0 0 0 0 0\n8 0 0 0 0\n20 0.2 0.4 1 0.02\n50 0.9 0.5 0.2 0.1\n255 1 1 1 0.5\n"},
+        {"hydrogen-iso", "hydrogen atom: opaque surface at 30",
+         "0 0 0 0 0\n28 0 0 0 0\n34 0.3 0.5 1 1\n255 1 0.9 0.8 1\n"},
+        {"ramp", "generic uint8 ramp: transparent below 32, then grey to white",
+         "0 0 0 0 0\n32 0 0 0 0\n255 1 1 1 0.3\n"},
+    };
+    return list;
+}
+
+const Preset *find_preset(const std::string &name) {
+    for (const Preset &p : presets())
+        if (name == p.name) return &p;
+    return nullptr;
+}
+
+}  // namespace hso_tools

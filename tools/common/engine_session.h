@@ -1,0 +1,39 @@
+// The tools' side of the engine: one engine in memory the tool allocates, errors turned into
+// ToolError, and the orbit camera the command-line options describe.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "hso/hso.h"
+#include "volume_file.h"
+
+namespace hso_tools {
+
+// Throws ToolError("what: <status string>") unless s is HSO_OK.
+void check(hso_status s, const std::string &what);
+
+class EngineSession {
+   public:
+    EngineSession(const VolumeFile &volume, uint32_t workers, uint32_t levels, bool distance_map);
+    ~EngineSession();
+    EngineSession(const EngineSession &) = delete;
+    EngineSession &operator=(const EngineSession &) = delete;
+
+    hso_engine *get() const { return engine_; }
+    const hso_memory_requirements &requirements() const { return requirements_; }
+    hso_engine_info info() const;
+
+   private:
+    void *memory_ = nullptr;
+    hso_engine *engine_ = nullptr;
+    hso_memory_requirements requirements_{};
+};
+
+// Orbit around the volume centre: azimuth about the volume's z axis, elevation above its x-y
+// plane (any values; the poles work because "up" follows the orbit), distance in bounding-box
+// diagonals. up_sign -1 turns the image upside down (for volumes stored head-down).
+hso_camera orbit_camera(const VolumeFile &volume, double azimuth_deg, double elevation_deg,
+                        double distance, double fov_deg, bool orthographic, float up_sign);
+
+}  // namespace hso_tools

@@ -1,0 +1,85 @@
+#include "transfer_function_file.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "datasets.h"
+#include "tool_error.h"
+
+namespace hso_tools {
+
+std::vector<ControlPoint> parse_transfer_function(const std::string &text, const std::string &source) {
+    std::vector<ControlPoint> points;
+    std::istringstream in(text);
+    std::string line;
+    for (int number = 1; std::getline(in, line); ++number) {
+        const size_t hash = line.find('#');
+        if (hash != std::string::npos) line.resize(hash);
+        std::istringstream fields(line);
+        std::vector<std::string> words;
+        for (std::string w; fields >> w;) words.push_back(w);
+        if (words.empty()) continue;
+        const std::string where = source + ":" + std::to_string(number);
+        if (words.size() != 5)
+            throw ToolError(where + ": expected 'scalar r g b a', got " + std::to_string(words.size()) + " fields");
+        double v[5];
+        for (int i = 0; i < 5; ++i) {
+            char *end = nullptr;
+            v[i] = std::strtod(words[i].c_str(), &end);
+            if (*end != '\0' || !std::isfinite(v[i]))
+                throw ToolError(where + ": '" + words[i] + "' is not a finite number");
+        }
+        for (int i = 1; i < 5; ++i)
+            if (v[i] < 0.0 || v[i] > 1.0)
+                throw ToolError(where + ": colour and opacity must lie in [0, 1], got " + words[i]);
+        if (!points.empty() && v[0] < points.back().scalar)
+            throw ToolError(where + ": scalar " + words[0] + " is smaller than the previous point's");
+        points.push_back({v[0], {float(v[1]), float(v[2]), float(v[3]), float(v[4])}});
+    }
+    if (points.empty()) throw ToolError(source + ": no control points");
+    return points;
+}
+
+std::vector<ControlPoint> load_transfer_function(const std::string &preset_or_path) {
+    if (const Preset *p = find_preset(preset_or_path))
+        return parse_transfer_function(p->points, std::string("preset ") + p->name);
+    std::ifstream f(preset_or_path, std::ios::binary);
+    if (!f) throw ToolError("'" + preset_or_path + "' is neither a preset (see --list-presets) nor a readable file");
+    std::ostringstream text;
+    text << f.rdbuf();
+    return parse_transfer_function(text.str(), preset_or_path);
+}
+
+TransferTable bake_transfer_function(const std::vector<ControlPoint> &points, uint32_t entries) {
+    TransferTable t;
+    t.lo = float(points.front().scalar);
+    t.hi = float(points.back().scalar);
+    if (!(t.hi > t.lo)) t.hi = t.lo + 1.0f;
+    t.rgba.resize(size_t(entries) * 4);
+    size_t seg = 0;
+    for (uint32_t i = 0; i < entries; ++i) {
+        const double s = t.lo + (double(t.hi) - t.lo) * i / double(entries - 1);
+        while (seg + 1 < points.size() && points[seg + 1].scalar <= s) ++seg;
+        const ControlPoint &a = points[seg];
+        const ControlPoint &b = seg + 1 < points.size() ? points[seg + 1] : a;
+        const double span = b.scalar - a.scalar;
+        const double f = span > 0.0 ? (s - a.scalar) / span : 0.0;
+        for (int c = 0; c < 4; ++c) {
+            const double v = a.rgba[c] + f * (b.rgba[c] - a.rgba[c]);
+            t.rgba[size_t(i) * 4 + c] = float(v < 0.0 ? 0.0 : (v > 1.0 ? 1.0 : v));
+        }
+    }
+    return t;
+}
+
+hso_transfer_function_desc TransferTable::desc() const {
+    hso_transfer_function_desc d{};
+    d.rgba = rgba.data();
+    d.entry_count = uint32_t(rgba.size() / 4);
+    d.window_lo = lo;
+    d.window_hi = hi;
+    return d;
+}
+
+}  // namespace hso_tools

@@ -1,0 +1,35 @@
+// Transfer functions as text: one control point per line, "scalar r g b a" (scalar in voxel
+// units, colour and opacity in [0, 1], opacity per reference voxel), '#' starts a comment.
+// Scalars must not decrease; two points at one scalar make a step. Between points the function
+// is linear; outside them it keeps the end values.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "hso/hso.h"
+
+namespace hso_tools {
+
+struct ControlPoint {
+    double scalar;
+    float rgba[4];
+};
+
+// Throws ToolError naming `source` and the line for garbage, NaN, out-of-range or
+// out-of-order values, or a text without points.
+std::vector<ControlPoint> parse_transfer_function(const std::string &text, const std::string &source);
+
+// A preset name or a file path.
+std::vector<ControlPoint> load_transfer_function(const std::string &preset_or_path);
+
+// The piecewise-linear function sampled into an engine table over [first, last scalar].
+struct TransferTable {
+    std::vector<float> rgba;
+    float lo = 0, hi = 1;
+    hso_transfer_function_desc desc() const;
+};
+TransferTable bake_transfer_function(const std::vector<ControlPoint> &points, uint32_t entries = 4096);
+
+}  // namespace hso_tools

@@ -1,0 +1,106 @@
+#include "volume_file.h"
+
+#include <zlib.h>
+
+#include <cstring>
+#include <regex>
+
+#include "datasets.h"
+#include "tool_error.h"
+
+namespace hso_tools {
+
+hso_voxel_type parse_voxel_type(const std::string &text) {
+    if (text == "uint8") return HSO_VOXEL_UINT8;
+    if (text == "uint16") return HSO_VOXEL_UINT16;
+    if (text == "int16") return HSO_VOXEL_INT16;
+    throw UsageError("unknown voxel type '" + text + "' (uint8, uint16 or int16)");
+}
+
+const char *voxel_type_name(hso_voxel_type type) {
+    switch (type) {
+        case HSO_VOXEL_UINT16: return "uint16";
+        case HSO_VOXEL_INT16: return "int16";
+        default: return "uint8";
+    }
+}
+
+static std::string base_name(const std::string &path) {
+    const size_t slash = path.find_last_of('/');
+    return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+bool parse_volume_name(const std::string &path, std::string *name, uint32_t dims[3],
+                       hso_voxel_type *type) {
+    static const std::regex pattern(R"(^(.*)_([0-9]{1,6})x([0-9]{1,6})x([0-9]{1,6})_(uint8|uint16|int16)\.raw(\.gz)?$)");
+    std::smatch m;
+    const std::string file = base_name(path);
+    if (!std::regex_match(file, m, pattern)) return false;
+    *name = m[1];
+    for (int a = 0; a < 3; ++a) dims[a] = uint32_t(std::stoul(m[2 + a]));
+    *type = parse_voxel_type(m[5]);
+    return true;
+}
+
+VolumeFile load_volume(const std::string &path, const VolumeOverrides &o,
+                       void (*progress)(double, void *), void *user) {
+    VolumeFile v;
+    v.path = path;
+    std::string name;
+    uint32_t dims[3];
+    hso_voxel_type type;
+    const bool named = parse_volume_name(path, &name, dims, &type);
+    v.name = named ? name : base_name(path);
+    if (o.has_dims) std::memcpy(v.dims, o.dims, sizeof dims);
+    else if (named) std::memcpy(v.dims, dims, sizeof dims);
+    else throw UsageError(path + ": the file name does not give NAME_XxYxZ_TYPE; pass --dims X Y Z and --type");
+    v.type = o.has_type ? o.type : (named ? type : HSO_VOXEL_UINT8);
+    if (!o.has_type && !named)
+        throw UsageError(path + ": pass --type uint8|uint16|int16 (the file name does not say)");
+    for (int a = 0; a < 3; ++a)
+        if (v.dims[a] < 1 || v.dims[a] > HSO_MAX_DIM)
+            throw ToolError(path + ": dimension " + std::to_string(v.dims[a]) + " is outside 1.." +
+                            std::to_string(HSO_MAX_DIM));
+    const DatasetInfo *known = find_dataset(v.name);
+    for (int a = 0; a < 3; ++a)
+        v.spacing[a] = o.has_spacing ? o.spacing[a] : (known ? known->spacing[a] : 1.0f);
+
+    const uint64_t expected = v.voxel_count() * v.voxel_bytes();
+    gzFile f = gzopen(path.c_str(), "rb");
+    if (!f) throw ToolError(path + ": cannot open (" + std::strerror(errno) + ")");
+    gzbuffer(f, 1 << 20);
+    v.storage.resize(size_t((expected + 1) / 2));
+    unsigned char *out = reinterpret_cast<unsigned char *>(v.storage.data());
+    uint64_t got = 0;
+    while (got < expected) {
+        const unsigned chunk = unsigned(expected - got < (1u << 24) ? expected - got : (1u << 24));
+        const int n = gzread(f, out + got, chunk);
+        if (n < 0) {
+            int code;
+            const std::string why = gzerror(f, &code);
+            gzclose(f);
+            throw ToolError(path + ": corrupt or unreadable data (" + why + ")");
+        }
+        if (n == 0) break;
+        got += uint64_t(n);
+        if (progress) progress(double(got) / double(expected), user);
+    }
+    unsigned char extra;
+    const int more = got == expected ? gzread(f, &extra, 1) : 0;
+    int code = Z_OK;
+    const std::string why = gzerror(f, &code);
+    gzclose(f);
+    if (code != Z_OK && code != Z_STREAM_END)
+        throw ToolError(path + ": corrupt or truncated compressed data (" + why + ")");
+    if (got < expected)
+        throw ToolError(path + ": holds " + std::to_string(got) + " bytes of voxels but " +
+                        std::to_string(v.dims[0]) + "x" + std::to_string(v.dims[1]) + "x" +
+                        std::to_string(v.dims[2]) + " " + voxel_type_name(v.type) + " needs " +
+                        std::to_string(expected) + " (truncated, or wrong dims/type)");
+    if (more > 0)
+        throw ToolError(path + ": holds more than the " + std::to_string(expected) +
+                        " bytes its dims and type need (wrong dims/type?)");
+    return v;
+}
+
+}  // namespace hso_tools

@@ -1,0 +1,262 @@
+// hso-render: render a volume file to an image.
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <vector>
+
+#include "common/cli.h"
+#include "common/datasets.h"
+#include "common/engine_session.h"
+#include "common/image_file.h"
+#include "common/json_writer.h"
+#include "common/progress.h"
+#include "common/transfer_function_file.h"
+#include "common/volume_file.h"
+
+using namespace hso_tools;
+
+namespace {
+
+const char *kUsage = R"(usage: hso-render VOLUME [options]
+
+VOLUME is a raw voxel file, gzip-compressed or not, named NAME_XxYxZ_TYPE.raw[.gz]
+(or give --dims and --type).
+
+volume      --dims X Y Z  --type uint8|uint16|int16  --spacing X Y Z
+transfer    --tf FILE|PRESET   (default: the dataset's preset)   --list-presets
+            --opaque           (use the dataset's isosurface-like preset)
+camera      --azimuth DEG (0)  --elevation DEG (20)  --distance D (1.5, in bounding-box
+            diagonals; below ~0.5 the camera is inside)  --fov DEG (30) | --ortho
+image       --size WxH (512x512)  -o OUT.png|.exr|.tif  (EXR/TIFF keep float RGBA32F)
+            --background R,G,B,A (0,0,0,1)
+rendering   --step S (0.5 voxels)  --termination A (0.99; 1 disables)  --shade
+            --accel none|octree|half-skewed|distance-map (half-skewed)
+            --leap template|exact (exact)  --resume top|stay|up-one|climb (up-one)
+            --levels N (6)  --threads N (2)
+output      --frames N (1; reports the median)  --json  --quiet
+)";
+
+struct Options {
+    std::string volume_path, tf, output;
+    VolumeOverrides overrides;
+    bool opaque = false, ortho = false, shade = false, json = false, quiet = false;
+    double azimuth = 0, elevation = 20, distance = 1.5, fov = 30;
+    uint32_t width = 512, height = 512, frames = 1, levels = 0, threads = 2;
+    float step = 0.5f, termination = 0.99f, background[4] = {0, 0, 0, 1};
+    hso_accelerator accel = HSO_ACCEL_HALF_SKEWED;
+    hso_leap leap = HSO_LEAP_EXACT;
+    hso_resume resume = HSO_RESUME_UP_ONE;
+};
+
+template <class E>
+E pick(const std::string &option, const std::string &value,
+       std::initializer_list<std::pair<const char *, E>> choices) {
+    std::string names;
+    for (const auto &c : choices) {
+        if (value == c.first) return c.second;
+        names += names.empty() ? c.first : std::string("|") + c.first;
+    }
+    throw UsageError(option + ": '" + value + "' is not one of " + names);
+}
+
+const char *accel_name(hso_accelerator a) {
+    switch (a) {
+        case HSO_ACCEL_NONE: return "none";
+        case HSO_ACCEL_OCTREE: return "octree";
+        case HSO_ACCEL_DISTANCE_MAP: return "distance-map";
+        default: return "half-skewed";
+    }
+}
+
+Options parse(int argc, char **argv) {
+    Options o;
+    ArgReader r(argc, argv);
+    std::string a;
+    while (r.next(&a)) {
+        if (a == "-h" || a == "--help") {
+            std::fputs(kUsage, stdout);
+            std::exit(0);
+        } else if (a == "--list-presets") {
+            for (const Preset &p : presets()) std::printf("%-14s %s\n", p.name, p.description);
+            std::exit(0);
+        } else if (a == "--dims") {
+            for (uint32_t &d : o.overrides.dims) d = r.integer("--dims", 1, HSO_MAX_DIM);
+            o.overrides.has_dims = true;
+        } else if (a == "--type") {
+            o.overrides.type = parse_voxel_type(r.value(a));
+            o.overrides.has_type = true;
+        } else if (a == "--spacing") {
+            for (float &s : o.overrides.spacing) s = float(r.number("--spacing", 1e-6, 1e6));
+            o.overrides.has_spacing = true;
+        } else if (a == "--tf") o.tf = r.value(a);
+        else if (a == "--opaque") o.opaque = true;
+        else if (a == "--azimuth") o.azimuth = r.number(a, -1e6, 1e6);
+        else if (a == "--elevation") o.elevation = r.number(a, -1e6, 1e6);
+        else if (a == "--distance") o.distance = r.number(a, 1e-3, 1e4);
+        else if (a == "--fov") o.fov = r.number(a, 0.01, 179);
+        else if (a == "--ortho") o.ortho = true;
+        else if (a == "--size") {
+            const auto wh = parse_list(r.value(a), 'x', 2, a, 1, HSO_MAX_IMAGE_DIM);
+            o.width = uint32_t(wh[0]);
+            o.height = uint32_t(wh[1]);
+            if (o.width != wh[0] || o.height != wh[1]) throw UsageError("--size takes whole numbers");
+        } else if (a == "-o" || a == "--output") o.output = r.value(a);
+        else if (a == "--background") {
+            const auto c = parse_list(r.value(a), ',', 4, a, 0, 1);
+            for (int i = 0; i < 4; ++i) o.background[i] = float(c[size_t(i)]);
+        } else if (a == "--step") o.step = float(r.number(a, 1.0 / 1024, 64));
+        else if (a == "--termination") o.termination = float(r.number(a, 1e-6, 1));
+        else if (a == "--shade") o.shade = true;
+        else if (a == "--accel")
+            o.accel = pick<hso_accelerator>(a, r.value(a), {{"none", HSO_ACCEL_NONE}, {"octree", HSO_ACCEL_OCTREE},
+                                                            {"half-skewed", HSO_ACCEL_HALF_SKEWED},
+                                                            {"distance-map", HSO_ACCEL_DISTANCE_MAP}});
+        else if (a == "--leap")
+            o.leap = pick<hso_leap>(a, r.value(a), {{"template", HSO_LEAP_TEMPLATE}, {"exact", HSO_LEAP_EXACT}});
+        else if (a == "--resume")
+            o.resume = pick<hso_resume>(a, r.value(a), {{"top", HSO_RESUME_TOP}, {"stay", HSO_RESUME_STAY},
+                                                        {"up-one", HSO_RESUME_UP_ONE}, {"climb", HSO_RESUME_CLIMB}});
+        else if (a == "--levels") o.levels = r.integer(a, 1, HSO_MAX_OCTREE_LEVELS);
+        else if (a == "--threads") o.threads = r.integer(a, 1, HSO_MAX_WORKERS);
+        else if (a == "--frames") o.frames = r.integer(a, 1, 10000);
+        else if (a == "--json") o.json = true;
+        else if (a == "--quiet") o.quiet = true;
+        else if (!a.empty() && a[0] == '-') throw UsageError("unknown option '" + a + "' (see --help)");
+        else if (o.volume_path.empty()) o.volume_path = a;
+        else throw UsageError("more than one volume given: '" + o.volume_path + "' and '" + a + "'");
+    }
+    if (o.volume_path.empty()) throw UsageError("no volume given (see --help)");
+    if (!o.output.empty()) check_image_path(o.output);
+    return o;
+}
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+void report_load(double fraction, void *) {
+    (void)fraction;  // SlowPhaseNote reports slow loads; nothing per chunk
+}
+
+int run(int argc, char **argv) {
+    const Options o = parse(argc, argv);
+    VolumeFile volume = [&] {
+        SlowPhaseNote note("loading " + o.volume_path);
+        return load_volume(o.volume_path, o.overrides, report_load, nullptr);
+    }();
+    const DatasetInfo *known = find_dataset(volume.name);
+    std::string tf_name = o.tf;
+    if (tf_name.empty()) tf_name = known ? (o.opaque ? known->opaque : known->translucent) : "ramp";
+    const TransferTable table = bake_transfer_function(load_transfer_function(tf_name));
+
+    const bool use_dm = o.accel == HSO_ACCEL_DISTANCE_MAP;
+    const double t_create = seconds_now();
+    std::unique_ptr<EngineSession> session;
+    {
+        SlowPhaseNote note("building octrees");
+        session = std::make_unique<EngineSession>(volume, o.threads, o.levels, use_dm);
+    }
+    const double create_ms = (seconds_now() - t_create) * 1e3;
+    const hso_transfer_function_desc tfd = table.desc();
+    const double t_tf = seconds_now();
+    {
+        SlowPhaseNote note(use_dm ? "building the distance map" : "setting the transfer function");
+        check(hso_engine_set_transfer_function(session->get(), &tfd), "transfer function " + tf_name);
+    }
+    const double tf_ms = (seconds_now() - t_tf) * 1e3;
+
+    hso_render_desc rd{};
+    rd.camera = orbit_camera(volume, o.azimuth, o.elevation, o.distance, o.fov, o.ortho,
+                             known ? known->up_sign : 1.0f);
+    rd.step = o.step;
+    rd.termination_opacity = o.termination;
+    std::memcpy(rd.background, o.background, sizeof rd.background);
+    rd.shading = o.shade ? HSO_SHADING_PHONG : HSO_SHADING_NONE;
+    rd.accelerator = o.accel;
+    rd.leap = o.leap;
+    rd.resume = o.resume;
+
+    const bool is_float = !o.output.empty() && wants_float_pixels(o.output);
+    hso_image image{};
+    image.width = o.width;
+    image.height = o.height;
+    image.format = is_float ? HSO_FORMAT_RGBA32F : HSO_FORMAT_RGBA8;
+    std::vector<float> pixels(size_t(o.width) * o.height * (is_float ? 4 : 1));
+    image.pixels = pixels.data();
+
+    std::vector<double> times;
+    hso_render_stats stats{};
+    for (uint32_t f = 0; f < o.frames; ++f) {
+        check(hso_render(session->get(), &rd, &image, &stats), "render");
+        times.push_back(double(stats.nanoseconds) * 1e-6);
+    }
+    if (!o.output.empty()) write_image(o.output, o.width, o.height, pixels.data(), is_float);
+
+    const hso_engine_info info = session->info();
+    const hso_memory_requirements &req = session->requirements();
+    if (o.json) {
+        JsonWriter j;
+        j.begin_object();
+        j.value("dataset", volume.name).value("file", volume.path);
+        j.begin_array("dims");
+        for (uint32_t d : volume.dims) j.value(nullptr, d);
+        j.end_array();
+        j.value("type", voxel_type_name(volume.type));
+        j.begin_object("settings")
+            .value("width", o.width).value("height", o.height)
+            .value("projection", o.ortho ? "orthographic" : "perspective")
+            .value("azimuth", o.azimuth).value("elevation", o.elevation).value("distance", o.distance)
+            .value("fov", o.fov).value("step", double(o.step)).value("termination", double(o.termination))
+            .value("shade", o.shade).value("tf", tf_name).value("accel", accel_name(o.accel))
+            .value("leap", o.leap == HSO_LEAP_TEMPLATE ? "template" : "exact")
+            .value("levels", info.octree_levels).value("threads", o.threads).value("frames", o.frames)
+            .end_object();
+        j.begin_object("memory_bytes")
+            .value("total", uint64_t(req.size)).value("octree", uint64_t(req.octree_bytes))
+            .value("half_skewed", uint64_t(req.half_skewed_bytes)).value("templates", uint64_t(req.template_bytes))
+            .value("transfer_function", uint64_t(req.transfer_function_bytes))
+            .value("distance_map", uint64_t(req.distance_map_bytes)).value("scratch", uint64_t(req.scratch_bytes))
+            .end_object();
+        j.begin_object("timings_ms")
+            .value("create", create_ms).value("octree_build", double(info.octree_build_ns) * 1e-6)
+            .value("half_skewed_build", double(info.half_skewed_build_ns) * 1e-6)
+            .value("transfer_function", tf_ms).value("transfer_function_tables", double(info.transfer_function_ns) * 1e-6)
+            .value("distance_map_build", double(info.distance_map_ns) * 1e-6)
+            .value("render_median", median(times)).value("render_min", *std::min_element(times.begin(), times.end()));
+        j.begin_array("render_frames");
+        for (double t : times) j.value(nullptr, t);
+        j.end_array().end_object();
+        j.begin_object("stats")
+            .value("rays", stats.rays).value("rays_hit", stats.rays_hit).value("lattice_points", stats.lattice_points)
+            .value("samples", stats.samples).value("node_visits", stats.node_visits)
+            .value("level_shifts", stats.level_shifts_down + stats.level_shifts_up)
+            .value("level_shifts_down", stats.level_shifts_down).value("level_shifts_up", stats.level_shifts_up)
+            .value("leaps", stats.leaps).value("skipped", stats.skipped).value("terminated", stats.terminated)
+            .end_object();
+        j.value("output", o.output);
+        j.end_object();
+        std::printf("%s\n", j.str().c_str());
+    } else if (!o.quiet) {
+        std::printf("%s %ux%u %s: %.1f ms (median of %u), %llu samples%s%s\n", volume.name.c_str(), o.width,
+                    o.height, accel_name(o.accel), median(times), o.frames,
+                    static_cast<unsigned long long>(stats.samples), o.output.empty() ? "" : " -> ",
+                    o.output.c_str());
+    }
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char **argv) {
+    try {
+        return run(argc, argv);
+    } catch (const ToolError &e) {
+        std::fprintf(stderr, "hso-render: %s\n", e.what());
+        return e.exit_code;
+    } catch (const std::exception &e) {
+        std::fprintf(stderr, "hso-render: %s\n", e.what());
+        return 1;
+    }
+}
