@@ -40,11 +40,14 @@ if(PkgConfig_FOUND)
   pkg_check_modules(OIIO QUIET IMPORTED_TARGET OpenImageIO)
 endif()
 find_package(ZLIB QUIET)
-if(OIIO_FOUND AND ZLIB_FOUND)
+if(ZLIB_FOUND)
   add_subdirectory(tools)
 else()
-  message(STATUS "hso: OpenImageIO or zlib not found; tools are not built")
+  message(STATUS "hso: zlib not found; tools and tests are not built")
 endif()
+
+# The datasets of ../shared/data (tests use the small ones; they are never copied in).
+set(HSO_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Directory holding the shared datasets")
 
 if(HSO_BUILD_TESTS)
   enable_testing()

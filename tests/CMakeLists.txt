@@ -1,1 +1,36 @@
+# The test suite: doctest suites for the engine, a plain C99 test of the public header, and
+# command-line tests of the tools.
+find_package(doctest REQUIRED)
 
+if(NOT TARGET hso_tools_io)
+  message(FATAL_ERROR "the tests need zlib (for reading the shared datasets)")
+endif()
+
+add_library(hso_test_support STATIC support/test_support.cpp)
+target_include_directories(hso_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hso_test_support PUBLIC hso hso_tools_io)
+target_compile_definitions(hso_test_support PRIVATE HSO_DATA_DIR="${HSO_DATA_DIR}")
+
+# Suites that see only the public API.
+add_executable(hso_api_tests
+  doctest_main.cpp
+  analytic_test.cpp
+  api_misuse_test.cpp
+  determinism_test.cpp
+  engine_memory_test.cpp)
+target_link_libraries(hso_api_tests PRIVATE hso_test_support doctest::doctest)
+add_test(NAME api COMMAND hso_api_tests)
+
+# The C99 compile-and-run test of hso.h.
+add_executable(hso_c_api_test c_api_test.c)
+set_target_properties(hso_c_api_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_compile_options(hso_c_api_test PRIVATE -std=c99 -pedantic -Wall -Wextra -Werror)
+target_link_libraries(hso_c_api_test PRIVATE hso)
+add_test(NAME c_api COMMAND hso_c_api_test)
+
+# The allocation counter replaces malloc, which sanitizers must own.
+if(HSO_SANITIZE STREQUAL "")
+  add_executable(hso_no_allocation_test doctest_main.cpp no_allocation_test.cpp)
+  target_link_libraries(hso_no_allocation_test PRIVATE hso_test_support doctest::doctest)
+  add_test(NAME no_allocation COMMAND hso_no_allocation_test)
+endif()

@@ -1,15 +1,25 @@
 # Command-line tools. The only code in the project that uses OpenImageIO and zlib.
-add_library(hso_tools_common STATIC
+
+# File formats, options and presets (zlib only; the tests use it too).
+add_library(hso_tools_io STATIC
   common/cli.cpp
   common/datasets.cpp
   common/engine_session.cpp
-  common/image_file.cpp
   common/json_writer.cpp
   common/progress.cpp
   common/transfer_function_file.cpp
   common/volume_file.cpp)
-target_include_directories(hso_tools_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hso_tools_common PUBLIC hso PkgConfig::OIIO ZLIB::ZLIB Threads::Threads)
+target_include_directories(hso_tools_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hso_tools_io PUBLIC hso ZLIB::ZLIB Threads::Threads)
+
+if(NOT OIIO_FOUND)
+  message(STATUS "hso: OpenImageIO not found; the command-line tools are not built")
+  return()
+endif()
+
+# Image output through OpenImageIO.
+add_library(hso_tools_image STATIC common/image_file.cpp)
+target_link_libraries(hso_tools_image PUBLIC hso_tools_io PkgConfig::OIIO)
 
 add_executable(hso-render hso_render.cpp)
-target_link_libraries(hso-render PRIVATE hso_tools_common)
+target_link_libraries(hso-render PRIVATE hso_tools_image)

@@ -2,6 +2,7 @@
 #include <atomic>
 #include <cstring>
 #include <new>
+#include <type_traits>
 
 #include "config.h"
 #include "distance_map.h"
@@ -15,6 +16,8 @@
 using namespace hso;
 
 namespace {
+
+static_assert(std::is_trivially_destructible_v<Engine>, "the engine is dropped, never destroyed");
 
 Engine *live(hso_engine *handle) {
     Engine *e = reinterpret_cast<Engine *>(handle);
@@ -105,10 +108,7 @@ hso_status hso_engine_create(const hso_engine_desc *desc, void *memory, size_t m
     e->config = cfg;
     e->layout = layout;
     e->base = static_cast<unsigned char *>(memory);
-    if (!jobs_start(&e->jobs, cfg.workers)) {
-        e->~Engine();
-        return HSO_ERROR_THREAD;
-    }
+    if (!jobs_start(&e->jobs, cfg.workers)) return HSO_ERROR_THREAD;
     uint64_t t0 = platform::clock_ns();
     scan_value_range(e);
     build_conventional_octree(e);
@@ -126,8 +126,7 @@ void hso_engine_destroy(hso_engine *engine) {
     Engine *e = live(engine);
     if (!e) return;
     jobs_stop(&e->jobs);
-    e->magic = 0;
-    e->~Engine();
+    e->magic = 0;  // later calls with this handle are refused (the Engine is trivially destructible)
 }
 
 hso_status hso_engine_set_transfer_function(hso_engine *engine, const hso_transfer_function_desc *tf) {

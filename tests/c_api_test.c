@@ -1,0 +1,91 @@
+/* The public header from plain C99 (compiled -std=c99 -pedantic -Werror): query, create in
+   caller memory, set a transfer function, render a procedural sphere, check pixels, destroy. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "hso/hso.h"
+
+#define N 32
+
+static int failures = 0;
+#define EXPECT(cond)                                                       \
+    do {                                                                   \
+        if (!(cond)) {                                                     \
+            fprintf(stderr, "%s:%d: expected %s\n", __FILE__, __LINE__, #cond); \
+            ++failures;                                                    \
+        }                                                                  \
+    } while (0)
+
+int main(void) {
+    static unsigned char voxels[N * N * N];
+    static unsigned char pixels[64 * 48 * 4];
+    float rgba[2 * 4] = {1, 1, 1, 0, 1, 0.5f, 0.25f, 0.5f};
+    hso_engine_desc desc;
+    hso_memory_requirements req;
+    hso_transfer_function_desc tf;
+    hso_render_desc rd;
+    hso_image image;
+    hso_render_stats stats;
+    hso_engine *engine = NULL;
+    void *block;
+    int x, y, z;
+
+    for (z = 0; z < N; ++z)
+        for (y = 0; y < N; ++y)
+            for (x = 0; x < N; ++x) {
+                const int dx = x - N / 2, dy = y - N / 2, dz = z - N / 2;
+                voxels[x + N * (y + N * z)] = (unsigned char)(dx * dx + dy * dy + dz * dz < 100 ? 200 : 0);
+            }
+
+    EXPECT(hso_version() == HSO_VERSION);
+    EXPECT(strcmp(hso_status_string(HSO_OK), "ok") == 0);
+    EXPECT(hso_status_string((hso_status)12345) != NULL);
+
+    memset(&desc, 0, sizeof desc);
+    desc.volume.voxels = voxels;
+    desc.volume.type = HSO_VOXEL_UINT8;
+    desc.volume.dims[0] = desc.volume.dims[1] = desc.volume.dims[2] = N;
+    EXPECT(hso_engine_memory_requirements(&desc, &req) == HSO_OK);
+    EXPECT(req.size > 0 && req.alignment == 64);
+
+    block = malloc(req.size + req.alignment);
+    {
+        /* Align by hand: aligned_alloc is C11. */
+        unsigned char *p = (unsigned char *)block;
+        size_t misalign = (size_t)((uintptr_t)p % req.alignment);
+        void *aligned = p + (misalign ? req.alignment - misalign : 0);
+        EXPECT(hso_engine_create(&desc, aligned, req.size - 1, &engine) == HSO_ERROR_OUT_OF_MEMORY);
+        EXPECT(engine == NULL);
+        EXPECT(hso_engine_create(&desc, aligned, req.size, &engine) == HSO_OK);
+    }
+    EXPECT(engine != NULL);
+
+    memset(&tf, 0, sizeof tf);
+    tf.rgba = rgba;
+    tf.entry_count = 2;
+    tf.window_lo = 100;
+    tf.window_hi = 200;
+    EXPECT(hso_engine_set_transfer_function(engine, &tf) == HSO_OK);
+
+    memset(&rd, 0, sizeof rd); /* default camera, step, accelerator */
+    memset(&image, 0, sizeof image);
+    image.pixels = pixels;
+    image.width = 64;
+    image.height = 48;
+    EXPECT(hso_render(engine, &rd, &image, &stats) == HSO_OK);
+    EXPECT(stats.rays == 64 * 48);
+    EXPECT(stats.samples > 0);
+    /* The sphere is in the middle of the default view; the corner sees only background. */
+    EXPECT(pixels[(24 * 64 + 32) * 4 + 3] > 200);
+    EXPECT(pixels[3] == 0);
+
+    image.width = 0;
+    EXPECT(hso_render(engine, &rd, &image, &stats) == HSO_ERROR_INVALID_IMAGE);
+    EXPECT(stats.rays == 0);
+
+    hso_engine_destroy(engine);
+    free(block);
+    if (failures) fprintf(stderr, "%d failure(s)\n", failures);
+    return failures ? 1 : 0;
+}

@@ -1,0 +1,207 @@
+#include "test_support.h"
+
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+#include <sys/stat.h>
+
+#include "common/volume_file.h"
+
+#ifndef HSO_DATA_DIR
+#error "HSO_DATA_DIR must be defined by the build"
+#endif
+
+namespace hso_test {
+
+int32_t Volume::get(uint32_t x, uint32_t y, uint32_t z) const {
+    const size_t i = x + size_t(dims[0]) * (y + size_t(dims[1]) * z);
+    if (type == HSO_VOXEL_UINT8) return reinterpret_cast<const uint8_t *>(storage.data())[i];
+    if (type == HSO_VOXEL_INT16) return reinterpret_cast<const int16_t *>(storage.data())[i];
+    return storage[i];
+}
+
+Volume make_volume(hso_voxel_type type, uint32_t nx, uint32_t ny, uint32_t nz,
+                   const std::function<int32_t(uint32_t, uint32_t, uint32_t)> &f) {
+    Volume v;
+    v.type = type;
+    v.dims[0] = nx;
+    v.dims[1] = ny;
+    v.dims[2] = nz;
+    v.storage.resize((v.bytes() + 1) / 2);
+    int32_t lo = 0, hi = 255;
+    if (type == HSO_VOXEL_UINT16) hi = 65535;
+    if (type == HSO_VOXEL_INT16) lo = -32768, hi = 32767;
+    for (uint32_t z = 0; z < nz; ++z)
+        for (uint32_t y = 0; y < ny; ++y)
+            for (uint32_t x = 0; x < nx; ++x) {
+                int32_t value = f(x, y, z);
+                value = value < lo ? lo : (value > hi ? hi : value);
+                const size_t i = x + size_t(nx) * (y + size_t(ny) * z);
+                if (type == HSO_VOXEL_UINT8)
+                    reinterpret_cast<uint8_t *>(v.storage.data())[i] = uint8_t(value);
+                else if (type == HSO_VOXEL_INT16)
+                    reinterpret_cast<int16_t *>(v.storage.data())[i] = int16_t(value);
+                else
+                    v.storage[i] = uint16_t(value);
+            }
+    return v;
+}
+
+static std::string data_file(const std::string &file) { return std::string(HSO_DATA_DIR) + "/" + file; }
+
+bool have_dataset(const std::string &file) {
+    struct stat st;
+    return stat(data_file(file).c_str(), &st) == 0;
+}
+
+Volume load_dataset(const std::string &file) {
+    const hso_tools::VolumeFile f = hso_tools::load_volume(data_file(file), hso_tools::VolumeOverrides{});
+    Volume v;
+    v.type = f.type;
+    std::memcpy(v.dims, f.dims, sizeof v.dims);
+    std::memcpy(v.spacing, f.spacing, sizeof v.spacing);
+    v.storage = f.storage;
+    v.name = f.name;
+    return v;
+}
+
+hso_engine_desc engine_desc(const Volume &v, uint32_t workers, bool distance_map, uint32_t levels) {
+    hso_engine_desc d{};
+    d.volume.voxels = v.data();
+    d.volume.type = v.type;
+    for (int a = 0; a < 3; ++a) {
+        d.volume.dims[a] = v.dims[a];
+        d.volume.spacing[a] = v.spacing[a];
+    }
+    d.worker_count = workers;
+    d.build_distance_map = distance_map ? 1 : 0;
+    d.octree_levels = levels;
+    return d;
+}
+
+Engine::Engine(const hso_engine_desc &desc) {
+    hso_memory_requirements req;
+    status_ = hso_engine_memory_requirements(&desc, &req);
+    if (status_ != HSO_OK) return;
+    size_ = req.size;
+    raw_.reset(new unsigned char[req.size + req.alignment]);
+    unsigned char *aligned = raw_.get();
+    aligned += (req.alignment - reinterpret_cast<uintptr_t>(aligned) % req.alignment) % req.alignment;
+    status_ = hso_engine_create(&desc, aligned, req.size, &engine_);
+}
+
+Engine::~Engine() { hso_engine_destroy(engine_); }
+
+hso_transfer_function_desc Table::desc() const {
+    hso_transfer_function_desc d{};
+    d.rgba = rgba.data();
+    d.entry_count = uint32_t(rgba.size() / 4);
+    d.window_lo = lo;
+    d.window_hi = hi;
+    return d;
+}
+
+Table ramp_table(float lo, float hi, float alpha, uint32_t entries) {
+    Table t;
+    t.lo = lo;
+    t.hi = hi;
+    for (uint32_t i = 0; i < entries; ++i) {
+        const float f = float(i) / float(entries - 1);
+        t.rgba.insert(t.rgba.end(), {0.3f + 0.7f * f, 0.8f - 0.5f * f, 1.0f - f, alpha * f});
+    }
+    return t;
+}
+
+Table band_table(float window_lo, float window_hi, float lo, float hi, float alpha, uint32_t entries) {
+    Table t;
+    t.lo = window_lo;
+    t.hi = window_hi;
+    for (uint32_t i = 0; i < entries; ++i) {
+        const float s = window_lo + (window_hi - window_lo) * float(i) / float(entries - 1);
+        const bool in = s >= lo && s <= hi;
+        t.rgba.insert(t.rgba.end(), {0.9f, 0.7f, 0.5f, in ? alpha : 0.0f});
+    }
+    return t;
+}
+
+Table constant_table(float r, float g, float b, float alpha) {
+    Table t;
+    t.lo = 0;
+    t.hi = 1;
+    t.rgba = {r, g, b, alpha};
+    return t;
+}
+
+void set_table(const Engine &e, const Table &t) {
+    const hso_transfer_function_desc d = t.desc();
+    const hso_status s = hso_engine_set_transfer_function(e.get(), &d);
+    if (s != HSO_OK) throw std::runtime_error(std::string("set_transfer_function: ") + hso_status_string(s));
+}
+
+hso_camera orbit(const Volume &v, double azimuth, double elevation, double distance, bool ortho, double fov) {
+    const double pi = 3.14159265358979323846;
+    const double az = azimuth * pi / 180.0, el = elevation * pi / 180.0;
+    double centre[3], diag2 = 0;
+    for (int a = 0; a < 3; ++a) {
+        const double lo = -0.5 * v.spacing[a], hi = (v.dims[a] - 0.5) * v.spacing[a];
+        centre[a] = 0.5 * (lo + hi);
+        diag2 += (hi - lo) * (hi - lo);
+    }
+    const double diag = std::sqrt(diag2);
+    const double dir[3] = {std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)};
+    const double up[3] = {-std::sin(el) * std::cos(az), -std::sin(el) * std::sin(az), std::cos(el)};
+    hso_camera c{};
+    c.projection = ortho ? HSO_PROJECTION_ORTHOGRAPHIC : HSO_PROJECTION_PERSPECTIVE;
+    for (int a = 0; a < 3; ++a) {
+        c.position[a] = float(centre[a] + distance * diag * dir[a]);
+        c.target[a] = float(centre[a]);
+        c.up[a] = float(up[a]);
+    }
+    c.fov_y_degrees = float(fov);
+    c.view_height = ortho ? float(diag) : 0.0f;
+    return c;
+}
+
+static void render_into(const Engine &e, const hso_render_desc &rd, void *pixels, uint32_t w, uint32_t h,
+                        hso_pixel_format f, hso_render_stats *stats) {
+    hso_image im{};
+    im.pixels = pixels;
+    im.width = w;
+    im.height = h;
+    im.format = f;
+    const hso_status s = hso_render(e.get(), &rd, &im, stats);
+    if (s != HSO_OK) throw std::runtime_error(std::string("hso_render: ") + hso_status_string(s));
+}
+
+std::vector<float> render_f32(const Engine &e, const hso_render_desc &rd, uint32_t w, uint32_t h,
+                              hso_render_stats *stats) {
+    std::vector<float> px(size_t(w) * h * 4, -1.0f);
+    render_into(e, rd, px.data(), w, h, HSO_FORMAT_RGBA32F, stats);
+    return px;
+}
+
+std::vector<uint8_t> render_u8(const Engine &e, const hso_render_desc &rd, uint32_t w, uint32_t h,
+                               hso_render_stats *stats) {
+    std::vector<uint8_t> px(size_t(w) * h * 4, 0xCD);
+    render_into(e, rd, px.data(), w, h, HSO_FORMAT_RGBA8, stats);
+    return px;
+}
+
+bool same_bits(const std::vector<float> &a, const std::vector<float> &b, size_t *first) {
+    if (a.size() != b.size()) return false;
+    for (size_t i = 0; i < a.size(); ++i)
+        if (std::memcmp(&a[i], &b[i], sizeof(float)) != 0) {
+            if (first) *first = i;
+            return false;
+        }
+    return true;
+}
+
+uint64_t fnv1a(const void *data, size_t bytes) {
+    const unsigned char *p = static_cast<const unsigned char *>(data);
+    uint64_t h = 1469598103934665603ull;
+    for (size_t i = 0; i < bytes; ++i) h = (h ^ p[i]) * 1099511628211ull;
+    return h;
+}
+
+}  // namespace hso_test

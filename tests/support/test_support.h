@@ -1,0 +1,84 @@
+// Shared helpers for the doctest suites: procedural and real volumes, an engine in test-owned
+// memory, transfer functions, cameras and rendering into float images.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "hso/hso.h"
+
+namespace hso_test {
+
+struct Volume {
+    hso_voxel_type type = HSO_VOXEL_UINT8;
+    uint32_t dims[3] = {1, 1, 1};
+    float spacing[3] = {1, 1, 1};
+    std::vector<uint16_t> storage;  // tightly packed voxels of `type`
+    std::string name;
+
+    const void *data() const { return storage.data(); }
+    size_t voxel_bytes() const { return type == HSO_VOXEL_UINT8 ? 1 : 2; }
+    size_t bytes() const { return size_t(dims[0]) * dims[1] * dims[2] * voxel_bytes(); }
+    int32_t get(uint32_t x, uint32_t y, uint32_t z) const;
+};
+
+// A volume whose voxel (x, y, z) holds f(x, y, z) (clamped to the type's range).
+Volume make_volume(hso_voxel_type type, uint32_t nx, uint32_t ny, uint32_t nz,
+                   const std::function<int32_t(uint32_t, uint32_t, uint32_t)> &f);
+
+// Datasets from HSO_DATA_DIR. have_dataset() is false when the directory is missing (a machine
+// without ../shared/data): tests that need one report that and skip.
+bool have_dataset(const std::string &file);
+Volume load_dataset(const std::string &file);
+
+hso_engine_desc engine_desc(const Volume &v, uint32_t workers = 2, bool distance_map = false,
+                            uint32_t levels = 0);
+
+// An engine living in a test-owned, 64-byte aligned block.
+class Engine {
+   public:
+    explicit Engine(const hso_engine_desc &desc);
+    ~Engine();
+    Engine(const Engine &) = delete;
+    Engine &operator=(const Engine &) = delete;
+    hso_engine *get() const { return engine_; }
+    size_t size() const { return size_; }
+    hso_status status() const { return status_; }
+
+   private:
+    std::unique_ptr<unsigned char[]> raw_;
+    hso_engine *engine_ = nullptr;
+    size_t size_ = 0;
+    hso_status status_ = HSO_OK;
+};
+
+// Transfer functions as tables. ramp: alpha rises linearly from 0 at lo to `alpha` at hi.
+struct Table {
+    std::vector<float> rgba;
+    float lo = 0, hi = 1;
+    hso_transfer_function_desc desc() const;
+};
+Table ramp_table(float lo, float hi, float alpha, uint32_t entries = 256);
+// Opaque-ish band: zero outside [lo, hi], `alpha` inside (an isosurface-like function).
+Table band_table(float window_lo, float window_hi, float lo, float hi, float alpha, uint32_t entries = 256);
+Table constant_table(float r, float g, float b, float alpha);
+void set_table(const Engine &e, const Table &t);
+
+// Orbit camera about the volume centre (index space x spacing), as hso-render builds it.
+hso_camera orbit(const Volume &v, double azimuth, double elevation, double distance, bool ortho,
+                 double fov = 30.0);
+
+std::vector<float> render_f32(const Engine &e, const hso_render_desc &rd, uint32_t w, uint32_t h,
+                              hso_render_stats *stats = nullptr);
+std::vector<uint8_t> render_u8(const Engine &e, const hso_render_desc &rd, uint32_t w, uint32_t h,
+                               hso_render_stats *stats = nullptr);
+
+// Bitwise image equality, and the first differing float (for messages).
+bool same_bits(const std::vector<float> &a, const std::vector<float> &b, size_t *first = nullptr);
+
+uint64_t fnv1a(const void *data, size_t bytes);
+
+}  // namespace hso_test
