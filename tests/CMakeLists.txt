@@ -20,6 +20,7 @@ add_executable(hso_api_tests
   engine_memory_test.cpp)
 target_link_libraries(hso_api_tests PRIVATE hso_test_support doctest::doctest)
 add_test(NAME api COMMAND hso_api_tests)
+set_tests_properties(api PROPERTIES LABELS "threads")
 
 # The C99 compile-and-run test of hso.h.
 add_executable(hso_c_api_test c_api_test.c)

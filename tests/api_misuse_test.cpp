@@ -21,6 +21,12 @@ Volume small_volume() {
     return make_volume(HSO_VOXEL_UINT8, 8, 8, 8, [](uint32_t x, uint32_t y, uint32_t z) { return int32_t(x * y * z); });
 }
 
+// Stores any 32-bit value in an enum field, as a C caller can (a C++ cast would be undefined).
+template <class E>
+void set_bits(E &field, int32_t value) {
+    std::memcpy(&field, &value, sizeof field);
+}
+
 struct DescCase {
     const char *what;
     std::function<void(hso_engine_desc &)> spoil;
@@ -36,7 +42,7 @@ TEST_CASE("hso_engine_memory_requirements and hso_engine_create reject bad engin
         {"null voxels", [](hso_engine_desc &d) { d.volume.voxels = nullptr; }, HSO_ERROR_NULL_POINTER},
         {"zero dim", [](hso_engine_desc &d) { d.volume.dims[1] = 0; }, HSO_ERROR_INVALID_DIMS},
         {"dim above max", [](hso_engine_desc &d) { d.volume.dims[2] = HSO_MAX_DIM + 1; }, HSO_ERROR_INVALID_DIMS},
-        {"unknown voxel type", [](hso_engine_desc &d) { d.volume.type = hso_voxel_type(7); }, HSO_ERROR_INVALID_ENUM},
+        {"unknown voxel type", [](hso_engine_desc &d) { set_bits(d.volume.type, 7); }, HSO_ERROR_INVALID_ENUM},
         {"negative spacing", [](hso_engine_desc &d) { d.volume.spacing[0] = -1; }, HSO_ERROR_INVALID_SPACING},
         {"NaN spacing", [](hso_engine_desc &d) { d.volume.spacing[1] = kNaN; }, HSO_ERROR_INVALID_SPACING},
         {"infinite spacing", [](hso_engine_desc &d) { d.volume.spacing[2] = kInf; }, HSO_ERROR_INVALID_SPACING},
@@ -172,7 +178,7 @@ TEST_CASE("hso_render rejects bad render descs, cameras and images without touch
         {"height above max", [](hso_render_desc &, hso_image &i) { i.height = HSO_MAX_IMAGE_DIM + 1; }, HSO_ERROR_INVALID_IMAGE},
         {"stride below a row", [](hso_render_desc &, hso_image &i) { i.row_stride = 8 * 16 - 4; }, HSO_ERROR_INVALID_STRIDE},
         {"stride not a multiple of 4", [](hso_render_desc &, hso_image &i) { i.row_stride = 8 * 16 + 2; }, HSO_ERROR_INVALID_STRIDE},
-        {"unknown format", [](hso_render_desc &, hso_image &i) { i.format = hso_pixel_format(9); }, HSO_ERROR_INVALID_ENUM},
+        {"unknown format", [](hso_render_desc &, hso_image &i) { set_bits(i.format, 9); }, HSO_ERROR_INVALID_ENUM},
         {"misaligned float pixels", [](hso_render_desc &, hso_image &i) {
              i.pixels = static_cast<unsigned char *>(i.pixels) + 2; }, HSO_ERROR_INVALID_IMAGE},
         {"overflowing image", [](hso_render_desc &, hso_image &i) { i.row_stride = (SIZE_MAX / 2) & ~size_t(3); }, HSO_ERROR_SIZE_OVERFLOW},
@@ -184,14 +190,14 @@ TEST_CASE("hso_render rejects bad render descs, cameras and images without touch
         {"NaN termination", [](hso_render_desc &r, hso_image &) { r.termination_opacity = kNaN; }, HSO_ERROR_INVALID_ARGUMENT},
         {"NaN background", [](hso_render_desc &r, hso_image &) { r.background[2] = kNaN; }, HSO_ERROR_INVALID_ARGUMENT},
         {"background above 1", [](hso_render_desc &r, hso_image &) { r.background[0] = 2; }, HSO_ERROR_INVALID_ARGUMENT},
-        {"unknown shading", [](hso_render_desc &r, hso_image &) { r.shading = hso_shading(5); }, HSO_ERROR_INVALID_ENUM},
-        {"unknown accelerator", [](hso_render_desc &r, hso_image &) { r.accelerator = hso_accelerator(9); }, HSO_ERROR_INVALID_ENUM},
-        {"negative enum", [](hso_render_desc &r, hso_image &) { r.accelerator = hso_accelerator(-1); }, HSO_ERROR_INVALID_ENUM},
-        {"unknown leap", [](hso_render_desc &r, hso_image &) { r.leap = hso_leap(7); }, HSO_ERROR_INVALID_ENUM},
-        {"unknown resume", [](hso_render_desc &r, hso_image &) { r.resume = hso_resume(9); }, HSO_ERROR_INVALID_ENUM},
+        {"unknown shading", [](hso_render_desc &r, hso_image &) { set_bits(r.shading, 5); }, HSO_ERROR_INVALID_ENUM},
+        {"unknown accelerator", [](hso_render_desc &r, hso_image &) { set_bits(r.accelerator, 9); }, HSO_ERROR_INVALID_ENUM},
+        {"negative enum", [](hso_render_desc &r, hso_image &) { set_bits(r.accelerator, -1); }, HSO_ERROR_INVALID_ENUM},
+        {"unknown leap", [](hso_render_desc &r, hso_image &) { set_bits(r.leap, 7); }, HSO_ERROR_INVALID_ENUM},
+        {"unknown resume", [](hso_render_desc &r, hso_image &) { set_bits(r.resume, 9); }, HSO_ERROR_INVALID_ENUM},
         {"distance map not built", [](hso_render_desc &r, hso_image &) { r.accelerator = HSO_ACCEL_DISTANCE_MAP; },
          HSO_ERROR_NOT_BUILT},
-        {"unknown projection", [](hso_render_desc &r, hso_image &) { r.camera.projection = hso_projection(3); }, HSO_ERROR_INVALID_ENUM},
+        {"unknown projection", [](hso_render_desc &r, hso_image &) { set_bits(r.camera.projection, 3); }, HSO_ERROR_INVALID_ENUM},
         {"NaN position", [](hso_render_desc &r, hso_image &) { r.camera.position[0] = kNaN; }, HSO_ERROR_INVALID_ARGUMENT},
         {"infinite target", [](hso_render_desc &r, hso_image &) { r.camera.target[1] = -kInf; }, HSO_ERROR_INVALID_ARGUMENT},
         {"NaN up", [](hso_render_desc &r, hso_image &) { r.camera.up[2] = kNaN; }, HSO_ERROR_INVALID_ARGUMENT},

@@ -49,9 +49,8 @@ hso_status resolve_camera(const hso_camera &c, const RaySpace &space, uint32_t w
     if (!finite3(c.position) || !finite3(c.target) || !finite3(c.up) ||
         !std::isfinite(c.fov_y_degrees) || !std::isfinite(c.view_height))
         return HSO_ERROR_INVALID_ARGUMENT;
-    if (c.projection != HSO_PROJECTION_DEFAULT && c.projection != HSO_PROJECTION_PERSPECTIVE &&
-        c.projection != HSO_PROJECTION_ORTHOGRAPHIC)
-        return HSO_ERROR_INVALID_ENUM;
+    const uint32_t projection = enum_bits(c.projection);
+    if (projection > HSO_PROJECTION_ORTHOGRAPHIC) return HSO_ERROR_INVALID_ENUM;
     const double fov = c.fov_y_degrees == 0.0f ? 30.0 : c.fov_y_degrees;
     if (!(fov > 0.0 && fov <= 179.0) || c.view_height < 0.0f) return HSO_ERROR_INVALID_ARGUMENT;
 
@@ -83,7 +82,7 @@ hso_status resolve_camera(const hso_camera &c, const RaySpace &space, uint32_t w
     right = scale(right, 1.0 / rl);
     up = cross(right, forward);
 
-    out->orthographic = c.projection == HSO_PROJECTION_ORTHOGRAPHIC;
+    out->orthographic = projection == HSO_PROJECTION_ORTHOGRAPHIC;
     store(out->eye, eye);
     store(out->forward, forward);
     store(out->right, right);

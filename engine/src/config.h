@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 
 #include "hso/hso.h"
 
@@ -25,6 +26,16 @@ struct EngineConfig {
     uint32_t levels;          // octree levels to build (already capped by useful_levels)
     bool distance_map;
 };
+
+// The raw bits of an enum field. C callers may store any 32-bit value there, and loading one
+// outside the enum's range as the enum type is undefined in C++, so validation reads bits.
+template <class E>
+inline uint32_t enum_bits(const E &field) {
+    static_assert(sizeof(E) == sizeof(uint32_t), "hso enums are 32 bits");
+    uint32_t v;
+    std::memcpy(&v, &field, sizeof v);
+    return v;
+}
 
 // The largest ratio between spacings the engine accepts. Rays are marched in units of the
 // smallest spacing, so the ratio bounds the lattice points per ray.

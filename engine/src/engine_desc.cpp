@@ -9,7 +9,7 @@ namespace {
 
 hso_status resolve_volume(const hso_volume_desc &v, VolumeConfig *out) {
     if (!v.voxels) return HSO_ERROR_NULL_POINTER;
-    switch (v.type) {
+    switch (enum_bits(v.type)) {
         case HSO_VOXEL_DEFAULT:
         case HSO_VOXEL_UINT8: out->type = HSO_VOXEL_UINT8; out->voxel_bytes = 1; break;
         case HSO_VOXEL_UINT16: out->type = HSO_VOXEL_UINT16; out->voxel_bytes = 2; break;

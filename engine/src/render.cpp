@@ -59,14 +59,15 @@ hso_status resolve_options(const Engine &e, const hso_render_desc &d, RenderOpti
         if (!(d.background[i] >= 0.0f && d.background[i] <= 1.0f)) return HSO_ERROR_INVALID_ARGUMENT;
         o->background[i] = d.background[i];
     }
-    if (uint32_t(d.shading) > HSO_SHADING_PHONG) return HSO_ERROR_INVALID_ENUM;
-    o->shade = d.shading == HSO_SHADING_PHONG;
-    if (uint32_t(d.accelerator) > HSO_ACCEL_DISTANCE_MAP) return HSO_ERROR_INVALID_ENUM;
-    o->accel = d.accelerator == HSO_ACCEL_DEFAULT ? HSO_ACCEL_HALF_SKEWED : d.accelerator;
-    if (uint32_t(d.leap) > HSO_LEAP_EXACT) return HSO_ERROR_INVALID_ENUM;
-    o->exact = d.leap != HSO_LEAP_TEMPLATE;
-    if (uint32_t(d.resume) > HSO_RESUME_CLIMB) return HSO_ERROR_INVALID_ENUM;
-    o->resume = d.resume == HSO_RESUME_DEFAULT ? HSO_RESUME_UP_ONE : d.resume;
+    const uint32_t shading = enum_bits(d.shading), accel = enum_bits(d.accelerator),
+                   leap = enum_bits(d.leap), resume = enum_bits(d.resume);
+    if (shading > HSO_SHADING_PHONG || accel > HSO_ACCEL_DISTANCE_MAP || leap > HSO_LEAP_EXACT ||
+        resume > HSO_RESUME_CLIMB)
+        return HSO_ERROR_INVALID_ENUM;
+    o->shade = shading == HSO_SHADING_PHONG;
+    o->accel = accel == HSO_ACCEL_DEFAULT ? HSO_ACCEL_HALF_SKEWED : hso_accelerator(accel);
+    o->exact = leap != HSO_LEAP_TEMPLATE;
+    o->resume = resume == HSO_RESUME_DEFAULT ? HSO_RESUME_UP_ONE : hso_resume(resume);
     if (o->accel == HSO_ACCEL_DISTANCE_MAP && !e.config.distance_map) return HSO_ERROR_NOT_BUILT;
     return HSO_OK;
 }
@@ -75,15 +76,16 @@ uint32_t pixel_bytes(hso_pixel_format f) { return f == HSO_FORMAT_RGBA32F ? 16u 
 
 hso_status check_image(const hso_image &im, size_t *stride) {
     if (!im.pixels) return HSO_ERROR_NULL_POINTER;
-    if (uint32_t(im.format) > HSO_FORMAT_RGBA32F) return HSO_ERROR_INVALID_ENUM;
+    const uint32_t format = enum_bits(im.format);
+    if (format > HSO_FORMAT_RGBA32F) return HSO_ERROR_INVALID_ENUM;
     if (im.width < 1 || im.height < 1 || im.width > HSO_MAX_IMAGE_DIM || im.height > HSO_MAX_IMAGE_DIM)
         return HSO_ERROR_INVALID_IMAGE;
-    const size_t tight = size_t(im.width) * pixel_bytes(im.format);
+    const size_t tight = size_t(im.width) * pixel_bytes(hso_pixel_format(format));
     *stride = im.row_stride ? im.row_stride : tight;
     if (*stride < tight || *stride % 4 != 0) return HSO_ERROR_INVALID_STRIDE;
     size_t bytes;
     if (__builtin_mul_overflow(*stride, size_t(im.height), &bytes)) return HSO_ERROR_SIZE_OVERFLOW;
-    if (im.format == HSO_FORMAT_RGBA32F && reinterpret_cast<uintptr_t>(im.pixels) % 4 != 0)
+    if (format == HSO_FORMAT_RGBA32F && reinterpret_cast<uintptr_t>(im.pixels) % 4 != 0)
         return HSO_ERROR_INVALID_IMAGE;
     return HSO_OK;
 }
@@ -191,7 +193,7 @@ hso_status render_image(Engine *e, const hso_render_desc *desc, const hso_image 
     job.trace = pick_trace(e->config.volume.type, o.accel, o.exact, o.shade);
     job.pixels = static_cast<unsigned char *>(image->pixels);
     job.stride = stride;
-    job.float_pixels = image->format == HSO_FORMAT_RGBA32F;
+    job.float_pixels = enum_bits(image->format) == HSO_FORMAT_RGBA32F;
     job.width = image->width;
     job.height = image->height;
     job.tiles_x = (image->width + kTileSize - 1) / kTileSize;

@@ -2,8 +2,8 @@
 
 #include <zlib.h>
 
+#include <cerrno>
 #include <cstring>
-#include <regex>
 
 #include "datasets.h"
 #include "tool_error.h"
@@ -30,15 +30,35 @@ static std::string base_name(const std::string &path) {
     return slash == std::string::npos ? path : path.substr(slash + 1);
 }
 
+static bool parse_dim(const std::string &text, uint32_t *out) {
+    if (text.empty() || text.size() > 6 || text.find_first_not_of("0123456789") != std::string::npos) return false;
+    *out = uint32_t(std::stoul(text));
+    return true;
+}
+
 bool parse_volume_name(const std::string &path, std::string *name, uint32_t dims[3],
                        hso_voxel_type *type) {
-    static const std::regex pattern(R"(^(.*)_([0-9]{1,6})x([0-9]{1,6})x([0-9]{1,6})_(uint8|uint16|int16)\.raw(\.gz)?$)");
-    std::smatch m;
-    const std::string file = base_name(path);
-    if (!std::regex_match(file, m, pattern)) return false;
-    *name = m[1];
-    for (int a = 0; a < 3; ++a) dims[a] = uint32_t(std::stoul(m[2 + a]));
-    *type = parse_voxel_type(m[5]);
+    // NAME_XxYxZ_TYPE.raw[.gz]: peel the suffixes off the end, so NAME may hold underscores.
+    std::string file = base_name(path);
+    for (const char *suffix : {".gz", ".raw"}) {
+        const size_t n = std::strlen(suffix);
+        if (file.size() > n && file.compare(file.size() - n, n, suffix) == 0) file.resize(file.size() - n);
+        else if (std::strcmp(suffix, ".raw") == 0) return false;
+    }
+    const size_t type_cut = file.rfind('_');
+    if (type_cut == std::string::npos) return false;
+    const std::string type_text = file.substr(type_cut + 1);
+    if (type_text != "uint8" && type_text != "uint16" && type_text != "int16") return false;
+    const size_t dims_cut = file.rfind('_', type_cut - 1);
+    if (dims_cut == std::string::npos || dims_cut == 0 || type_cut == 0) return false;
+    const std::string dims_text = file.substr(dims_cut + 1, type_cut - dims_cut - 1);
+    const size_t x1 = dims_text.find('x'), x2 = dims_text.find('x', x1 + 1);
+    if (x1 == std::string::npos || x2 == std::string::npos) return false;
+    if (!parse_dim(dims_text.substr(0, x1), &dims[0]) || !parse_dim(dims_text.substr(x1 + 1, x2 - x1 - 1), &dims[1]) ||
+        !parse_dim(dims_text.substr(x2 + 1), &dims[2]))
+        return false;
+    *name = file.substr(0, dims_cut);
+    *type = parse_voxel_type(type_text);
     return true;
 }
 
