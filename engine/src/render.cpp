@@ -41,15 +41,6 @@ TraceFunction pick_trace(hso_voxel_type type, hso_accelerator accel, bool exact,
     }
 }
 
-// The render desc with defaults applied.
-struct RenderOptions {
-    float step, termination, background[4];
-    bool shade;
-    hso_accelerator accel;
-    bool exact;
-    hso_resume resume;
-};
-
 hso_status resolve_options(const Engine &e, const hso_render_desc &d, RenderOptions *o) {
     o->step = d.step == 0.0f ? 0.5f : d.step;
     if (!(o->step >= 1.0f / 1024.0f && o->step <= 64.0f)) return HSO_ERROR_INVALID_ARGUMENT;
@@ -92,15 +83,10 @@ hso_status check_image(const hso_image &im, size_t *stride) {
 
 struct TileJob {
     Engine *engine;
-    const RenderSetup *setup;
-    const CameraFrame *camera;
-    const RaySpace *space;
+    const PreparedRender *prepared;
     TraceFunction trace;
     unsigned char *pixels;
-    size_t stride;
-    bool float_pixels;
     uint32_t width, height, tiles_x;
-    float background[4];
 };
 
 uint8_t to_unorm8(float v) {
@@ -110,29 +96,23 @@ uint8_t to_unorm8(float v) {
 
 void render_tile(void *raw, uint32_t tile, uint32_t worker) {
     const TileJob &job = *static_cast<const TileJob *>(raw);
+    const PreparedRender &pr = *job.prepared;
     WorkerCounters &counters = job.engine->scratch(worker)->counters;
     const uint32_t x0 = (tile % job.tiles_x) * kTileSize, y0 = (tile / job.tiles_x) * kTileSize;
     const uint32_t x1 = x0 + kTileSize < job.width ? x0 + kTileSize : job.width;
     const uint32_t y1 = y0 + kTileSize < job.height ? y0 + kTileSize : job.height;
+    const size_t pixel = pr.float_pixels ? 16 : 4;
     for (uint32_t y = y0; y < y1; ++y) {
-        unsigned char *row = job.pixels + size_t(y) * job.stride;
+        unsigned char *row = job.pixels + size_t(y) * pr.stride;
         for (uint32_t x = x0; x < x1; ++x) {
             Ray ray;
-            make_ray(*job.camera, *job.space, x, y, job.setup->step, &ray);
+            make_ray(pr.camera, pr.space, x, y, pr.setup.step, &ray);
             RayAccum acc{{0.0f, 0.0f, 0.0f, 0.0f}};
             if (ray.count > 0) {
                 ++counters.rays_hit;
-                job.trace(*job.setup, ray, acc, counters);
+                job.trace(pr.setup, ray, acc, counters);
             }
-            const float behind = 1.0f - acc.rgba[3];
-            float out[4];
-            for (int c = 0; c < 4; ++c) out[c] = acc.rgba[c] + behind * job.background[c];
-            if (job.float_pixels) {
-                std::memcpy(row + size_t(x) * 16, out, sizeof out);
-            } else {
-                unsigned char *px = row + size_t(x) * 4;
-                for (int c = 0; c < 4; ++c) px[c] = to_unorm8(out[c]);
-            }
+            store_pixel(acc.rgba, pr.options.background, pr.float_pixels, row + x * pixel);
         }
     }
 }
@@ -165,59 +145,72 @@ void fill_setup(const Engine &e, const RenderOptions &o, RenderSetup *rs) {
 
 }  // namespace
 
-hso_status render_image(Engine *e, const hso_render_desc *desc, const hso_image *image,
-                        hso_render_stats *stats) {
-    const uint64_t start = platform::clock_ns();
+void store_pixel(const float rgba[4], const float background[4], bool float_pixels, unsigned char *px) {
+    const float behind = 1.0f - rgba[3];
+    float out[4];
+    for (int c = 0; c < 4; ++c) out[c] = rgba[c] + behind * background[c];
+    if (float_pixels) {
+        std::memcpy(px, out, sizeof out);
+    } else {
+        for (int c = 0; c < 4; ++c) px[c] = to_unorm8(out[c]);
+    }
+}
+
+hso_status prepare_render(Engine *e, const hso_render_desc *desc, const hso_image *image,
+                          PreparedRender *out) {
     if (!desc || !image) return HSO_ERROR_NULL_POINTER;
-    RenderOptions o;
-    if (hso_status s = resolve_options(*e, *desc, &o); s != HSO_OK) return s;
-    size_t stride;
-    if (hso_status s = check_image(*image, &stride); s != HSO_OK) return s;
-    const RaySpace space = make_ray_space(e->config.volume);
-    CameraFrame camera;
-    if (hso_status s = resolve_camera(desc->camera, space, image->width, image->height, &camera);
+    if (hso_status s = resolve_options(*e, *desc, &out->options); s != HSO_OK) return s;
+    if (hso_status s = check_image(*image, &out->stride); s != HSO_OK) return s;
+    out->space = make_ray_space(e->config.volume);
+    if (hso_status s = resolve_camera(desc->camera, out->space, image->width, image->height, &out->camera);
         s != HSO_OK)
         return s;
     if (!e->tf.set) return HSO_ERROR_NO_TRANSFER_FUNCTION;
-
-    bake_for_step(e, o.step);
-    RenderSetup setup{};
-    fill_setup(*e, o, &setup);
+    out->float_pixels = enum_bits(image->format) == HSO_FORMAT_RGBA32F;
+    bake_for_step(e, out->options.step);
+    out->setup = RenderSetup{};
+    fill_setup(*e, out->options, &out->setup);
     for (uint32_t w = 0; w < e->config.workers; ++w) e->scratch(w)->counters = WorkerCounters{};
+    return HSO_OK;
+}
 
+void sum_counters(const Engine &e, uint64_t rays, hso_render_stats *stats) {
+    hso_render_stats s{};
+    s.rays = rays;
+    for (uint32_t w = 0; w < e.config.workers; ++w) {
+        const WorkerCounters &c = e.scratch(w)->counters;
+        s.rays_hit += c.rays_hit;
+        s.lattice_points += c.lattice_points;
+        s.samples += c.samples;
+        s.node_visits += c.node_visits;
+        s.level_shifts_down += c.shifts_down;
+        s.level_shifts_up += c.shifts_up;
+        s.leaps += c.leaps;
+        s.skipped += c.skipped;
+        s.terminated += c.terminated;
+    }
+    *stats = s;
+}
+
+hso_status render_image(Engine *e, const hso_render_desc *desc, const hso_image *image,
+                        hso_render_stats *stats) {
+    const uint64_t start = platform::clock_ns();
+    PreparedRender pr;
+    if (hso_status s = prepare_render(e, desc, image, &pr); s != HSO_OK) return s;
+    const RenderOptions &o = pr.options;
     TileJob job{};
     job.engine = e;
-    job.setup = &setup;
-    job.camera = &camera;
-    job.space = &space;
+    job.prepared = &pr;
     job.trace = pick_trace(e->config.volume.type, o.accel, o.exact, o.shade);
     job.pixels = static_cast<unsigned char *>(image->pixels);
-    job.stride = stride;
-    job.float_pixels = enum_bits(image->format) == HSO_FORMAT_RGBA32F;
     job.width = image->width;
     job.height = image->height;
     job.tiles_x = (image->width + kTileSize - 1) / kTileSize;
-    std::memcpy(job.background, o.background, sizeof job.background);
     const uint32_t tiles = job.tiles_x * ((image->height + kTileSize - 1) / kTileSize);
     jobs_run(&e->jobs, render_tile, &job, tiles);
-
     if (stats) {
-        hso_render_stats s{};
-        s.rays = uint64_t(image->width) * image->height;
-        for (uint32_t w = 0; w < e->config.workers; ++w) {
-            const WorkerCounters &c = e->scratch(w)->counters;
-            s.rays_hit += c.rays_hit;
-            s.lattice_points += c.lattice_points;
-            s.samples += c.samples;
-            s.node_visits += c.node_visits;
-            s.level_shifts_down += c.shifts_down;
-            s.level_shifts_up += c.shifts_up;
-            s.leaps += c.leaps;
-            s.skipped += c.skipped;
-            s.terminated += c.terminated;
-        }
-        s.nanoseconds = platform::clock_ns() - start;
-        *stats = s;
+        sum_counters(*e, uint64_t(image->width) * image->height, stats);
+        stats->nanoseconds = platform::clock_ns() - start;
     }
     return HSO_OK;
 }

@@ -2,11 +2,43 @@
 // image, set up the traversal, render 16x16 tiles on all workers and sum the counters.
 #pragma once
 
+#include "camera.h"
 #include "engine.h"
+#include "render_setup.h"
 
 namespace hso {
 
 constexpr uint32_t kTileSize = 16;
+
+// The render desc with defaults applied.
+struct RenderOptions {
+    float step, termination, background[4];
+    bool shade;
+    hso_accelerator accel;
+    bool exact;
+    hso_resume resume;
+};
+
+// Everything one render needs, checked and resolved; shared with the benchmark's oracle.
+struct PreparedRender {
+    RenderOptions options;
+    RenderSetup setup;
+    CameraFrame camera;
+    RaySpace space;
+    size_t stride;           // image row stride in bytes
+    bool float_pixels;
+};
+
+// Validates desc and image against the engine, bakes the transfer function for the step and
+// clears the workers' counters. Writes nothing to the image.
+hso_status prepare_render(Engine *e, const hso_render_desc *desc, const hso_image *image,
+                          PreparedRender *out);
+
+// Final pixel: the ray's colour over the background, stored as RGBA32F or RGBA8.
+void store_pixel(const float rgba[4], const float background[4], bool float_pixels, unsigned char *px);
+
+// Sums the workers' counters into stats (nanoseconds left to the caller).
+void sum_counters(const Engine &e, uint64_t rays, hso_render_stats *stats);
 
 hso_status render_image(Engine *e, const hso_render_desc *desc, const hso_image *image,
                         hso_render_stats *stats);
