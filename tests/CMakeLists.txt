@@ -14,6 +14,7 @@ target_compile_definitions(hso_test_support PRIVATE HSO_DATA_DIR="${HSO_DATA_DIR
 # Suites that see only the public API.
 add_executable(hso_api_tests
   doctest_main.cpp
+  accel_identity_test.cpp
   analytic_test.cpp
   api_misuse_test.cpp
   determinism_test.cpp

@@ -1,0 +1,184 @@
+// Every accelerator, leap mode and resume policy renders the same RGBA32F image as
+// HSO_ACCEL_NONE, bit for bit: on procedural volumes built to trip space leaping (thin
+// features on octant faces, lone voxels at node corners, noise), on the small real datasets,
+// for cameras that put rays exactly on octant faces, at 45 degrees, grazing the volume's faces,
+// close up in perspective and inside the volume, with translucent and isosurface-like transfer
+// functions, and after a transfer-function change.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <string>
+
+#include "support/test_support.h"
+
+using namespace hso_test;
+
+namespace {
+
+struct Variant {
+    hso_accelerator accel;
+    hso_leap leap;
+    hso_resume resume;
+    std::string name() const {
+        static const char *accels[] = {"", "none", "octree", "half-skewed", "distance-map"};
+        static const char *leaps[] = {"", "template", "exact"};
+        static const char *resumes[] = {"", "top", "stay", "up-one", "climb"};
+        return std::string(accels[accel]) + "/" + leaps[leap] + "/" + resumes[resume];
+    }
+};
+
+std::vector<Variant> all_variants() {
+    std::vector<Variant> v;
+    for (hso_accelerator a : {HSO_ACCEL_OCTREE, HSO_ACCEL_HALF_SKEWED})
+        for (hso_leap l : {HSO_LEAP_TEMPLATE, HSO_LEAP_EXACT})
+            for (hso_resume r : {HSO_RESUME_TOP, HSO_RESUME_STAY, HSO_RESUME_UP_ONE, HSO_RESUME_CLIMB})
+                v.push_back({a, l, r});
+    v.push_back({HSO_ACCEL_DISTANCE_MAP, HSO_LEAP_EXACT, HSO_RESUME_UP_ONE});
+    return v;
+}
+
+// An orthographic camera looking along +axis with one pixel per voxel whose pixel centres land
+// exactly on integer coordinates: voxel centres, cell faces, and so octant faces at every level.
+// shift -0.5 puts them on half-integers instead, which includes the volume's faces at -0.5.
+hso_camera axis_camera(const Volume &v, int axis, uint32_t pixels, float shift = 0.0f) {
+    hso_camera c{};
+    c.projection = HSO_PROJECTION_ORTHOGRAPHIC;
+    const int u = (axis + 1) % 3, w = (axis + 2) % 3;
+    c.target[axis] = 0.5f * v.dims[axis] * v.spacing[axis];
+    c.position[axis] = c.target[axis] - 4.0f * v.dims[axis] * v.spacing[axis];
+    // With an even pixel count P, centre i sits at target + i + 0.5 - P/2 (in voxels): integers
+    // when target is a half-integer. Centre the window on the volume (or its low corner, for
+    // the grazing view, so the first column runs along the face).
+    for (int a : {u, w}) {
+        const float middle = shift < 0.0f ? float(pixels / 2) : float(v.dims[a] / 2);
+        c.target[a] = c.position[a] = (middle - 0.5f + shift) * v.spacing[a];
+    }
+    c.up[w] = 1.0f;
+    c.view_height = float(pixels) * v.spacing[w];  // one pixel per voxel (square spacing assumed)
+    return c;
+}
+
+struct Scene {
+    std::string what;
+    hso_camera camera;
+    uint32_t width, height;
+};
+
+std::vector<Scene> camera_set(const Volume &v) {
+    std::vector<Scene> s;
+    const uint32_t n = 40;  // pixels per axis view: a window of 40 x 40 voxels
+    for (int axis = 0; axis < 3; ++axis) {
+        s.push_back({"ortho on octant faces, axis " + std::to_string(axis), axis_camera(v, axis, n), n, n});
+        // Grazing: rays exactly on the volume's lower faces (-0.5) and along its edges.
+        s.push_back({"ortho grazing faces, axis " + std::to_string(axis), axis_camera(v, axis, n, -0.5f), n, n});
+    }
+    s.push_back({"45 degrees", orbit(v, 45, 0, 1.6, true), 40, 40});
+    s.push_back({"space diagonal", orbit(v, 45, 35.2643897, 1.6, false), 40, 40});
+    s.push_back({"perspective close-up", orbit(v, 200, 20, 0.7, false, 60), 40, 40});
+    s.push_back({"camera inside", orbit(v, 30, -15, 0.15, false, 90), 40, 40});
+    s.push_back({"from below, steep", orbit(v, 10, -80, 1.2, false), 40, 40});
+    return s;
+}
+
+void check_all_equal(const Engine &e, const Volume &v, const std::string &label, bool shade, float step) {
+    for (const Scene &scene : camera_set(v)) {
+        hso_render_desc rd{};
+        rd.camera = scene.camera;
+        rd.step = step;
+        rd.shading = shade ? HSO_SHADING_PHONG : HSO_SHADING_NONE;
+        rd.accelerator = HSO_ACCEL_NONE;
+        hso_render_stats ref_stats;
+        const std::vector<float> ref = render_f32(e, rd, scene.width, scene.height, &ref_stats);
+        for (const Variant &var : all_variants()) {
+            rd.accelerator = var.accel;
+            rd.leap = var.leap;
+            rd.resume = var.resume;
+            hso_render_stats stats;
+            const std::vector<float> img = render_f32(e, rd, scene.width, scene.height, &stats);
+            size_t first = 0;
+            const bool same = same_bits(img, ref, &first);
+            if (!same) {
+                const size_t px = first / 4;
+                FAIL_CHECK(label << " | " << scene.what << " | " << var.name() << ": pixel ("
+                                 << px % scene.width << ", " << px / scene.width << ") channel " << first % 4
+                                 << " is " << img[first] << ", unaccelerated " << ref[first]);
+            }
+            // Lattice points consumed up to termination do not depend on the method, and every
+            // one of them was either sampled or leapt over.
+            CHECK(stats.lattice_points == ref_stats.lattice_points);
+            CHECK(stats.samples + stats.skipped == stats.lattice_points);
+            CHECK(stats.samples <= ref_stats.samples);
+        }
+    }
+}
+
+// A sparse scene that trips space leaping: one-voxel planes on octant faces at several levels,
+// lone voxels at node corners, a small dense ball.
+Volume tricky_volume(hso_voxel_type type, uint32_t nx, uint32_t ny, uint32_t nz, int32_t high) {
+    return make_volume(type, nx, ny, nz, [=](uint32_t x, uint32_t y, uint32_t z) -> int32_t {
+        if (x == 32 && y >= 8 && y < 40 && z >= 4 && z < 30) return high;       // plane on a level-5 face
+        if (y == 16 && x >= 40 && z < 20) return high / 2;                     // plane on a level-4 face
+        if ((x == 8 && y == 8 && z == 8) || (x == 63 && y == 0 && z == 31)) return high;  // node corners
+        const int dx = int(x) - 50, dy = int(y) - 40, dz = int(z) - 22;
+        if (dx * dx + dy * dy + dz * dz <= 16) return high;                    // a ball
+        return 0;
+    });
+}
+
+}  // namespace
+
+TEST_CASE("accelerated == unaccelerated on procedural volumes (uint8, uint16, int16)") {
+    struct Case {
+        hso_voxel_type type;
+        int32_t high, window_lo, window_hi;
+    };
+    for (const Case &c : {Case{HSO_VOXEL_UINT8, 250, 0, 255}, Case{HSO_VOXEL_UINT16, 60000, 0, 65535},
+                          Case{HSO_VOXEL_INT16, 3000, -1024, 3071}}) {
+        CAPTURE(c.type);
+        const Volume v = tricky_volume(c.type, 64, 48, 37, c.high);
+        Engine e(engine_desc(v, 2, true));
+        REQUIRE(e.status() == HSO_OK);
+        const float lo = float(c.window_lo), hi = float(c.window_hi), span = hi - lo;
+        set_table(e, ramp_table(lo, hi, 0.6f));
+        check_all_equal(e, v, "translucent ramp", false, 0.5f);
+        set_table(e, band_table(lo, hi, lo + 0.45f * span, lo + 0.55f * span, 1.0f));  // thin iso band
+        check_all_equal(e, v, "iso band after a change", true, 0.5f);
+    }
+}
+
+TEST_CASE("accelerated == unaccelerated with other octree heights and steps") {
+    const Volume v = tricky_volume(HSO_VOXEL_UINT8, 64, 64, 64, 255);
+    for (uint32_t levels : {1u, 2u, 3u, 6u, 16u}) {
+        CAPTURE(levels);
+        Engine e(engine_desc(v, 2, true, levels));
+        REQUIRE(e.status() == HSO_OK);
+        set_table(e, band_table(0, 255, 100, 255, 0.8f));
+        for (float step : {0.3f, 1.0f, 3.0f}) {
+            CAPTURE(step);
+            check_all_equal(e, v, "levels/steps", false, step);
+        }
+    }
+}
+
+TEST_CASE("accelerated == unaccelerated on the small real datasets") {
+    struct Case {
+        const char *file;
+        float translucent_lo, translucent_hi, iso_lo;
+    };
+    // Backgrounds from MANIFEST.md: tooth sits at 74-79, hydrogen near 0.
+    for (const Case &c : {Case{"tooth_103x94x161_uint8.raw.gz", 100, 255, 130},
+                          Case{"hydrogen_atom_128x128x128_uint8.raw.gz", 8, 80, 30}}) {
+        CAPTURE(c.file);
+        if (!have_dataset(c.file)) {
+            MESSAGE("dataset missing, skipped: " << c.file);
+            continue;
+        }
+        const Volume v = load_dataset(c.file);
+        Engine e(engine_desc(v, 2, true));
+        REQUIRE(e.status() == HSO_OK);
+        set_table(e, ramp_table(c.translucent_lo, c.translucent_hi, 0.3f));
+        check_all_equal(e, v, "translucent", false, 0.5f);
+        set_table(e, band_table(0, 255, c.iso_lo, 255, 1.0f));
+        check_all_equal(e, v, "iso after a change", true, 0.5f);
+    }
+}
