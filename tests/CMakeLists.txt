@@ -23,6 +23,16 @@ target_link_libraries(hso_api_tests PRIVATE hso_test_support doctest::doctest)
 add_test(NAME api COMMAND hso_api_tests)
 set_tests_properties(api PROPERTIES LABELS "threads")
 
+# Suites that check the engine's internal structures against brute force.
+add_executable(hso_internal_tests
+  doctest_main.cpp
+  distance_map_test.cpp
+  octree_structure_test.cpp
+  traversal_counting_test.cpp)
+target_include_directories(hso_internal_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/platform/include)
+target_link_libraries(hso_internal_tests PRIVATE hso_test_support doctest::doctest)
+add_test(NAME internal COMMAND hso_internal_tests)
+
 # The C99 compile-and-run test of hso.h.
 add_executable(hso_c_api_test c_api_test.c)
 set_target_properties(hso_c_api_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
