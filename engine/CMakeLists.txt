@@ -9,6 +9,7 @@ add_library(hso STATIC
   src/job_system.cpp
   src/layout.cpp
   src/octree_build.cpp
+  src/oracle.cpp
   src/render.cpp
   src/transfer_function.cpp
   $<TARGET_OBJECTS:hso_platform>)

@@ -46,3 +46,11 @@ if(HSO_SANITIZE STREQUAL "")
   target_link_libraries(hso_no_allocation_test PRIVATE hso_test_support doctest::doctest)
   add_test(NAME no_allocation COMMAND hso_no_allocation_test)
 endif()
+
+# The benchmark's oracle, an internal engine module (engine/src/oracle.h): this suite sees
+# engine/src, the others only the public header.
+add_executable(hso_oracle_tests doctest_main.cpp oracle_test.cpp)
+target_include_directories(hso_oracle_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
+target_link_libraries(hso_oracle_tests PRIVATE hso_test_support doctest::doctest)
+add_test(NAME oracle COMMAND hso_oracle_tests)
+set_tests_properties(oracle PROPERTIES LABELS "threads")

@@ -1,0 +1,243 @@
+// BENCHMARK-ONLY oracle: see oracle.h. Tiles, rays and samples go through the same functions
+// as render.cpp (prepare_render, make_ray, lattice_position, integrate_sample, store_pixel,
+// sum_counters), so the only thing the oracle leaves out is deciding where to sample.
+#include "oracle.h"
+
+#include <atomic>
+#include <cstring>
+
+#include "camera.h"
+#include "engine.h"
+#include "hso_platform/clock.h"
+#include "integrate.h"
+#include "render.h"
+
+namespace hso {
+namespace {
+
+enum class Pass { Count, Record, Replay };
+
+struct OracleJob {
+    Engine *engine;
+    const PreparedRender *prepared;
+    uint32_t width, height, tiles_x;
+    uint64_t *counts;              // Count: runs per ray
+    const uint64_t *ray_start;     // Record, Replay
+    OracleRun *runs_out;           // Record
+    const OracleRun *runs_in;      // Replay
+    unsigned char *pixels;         // Replay
+    std::atomic<bool> mismatch;    // Record: a ray found a different number of runs
+};
+
+// Gathers the contributing lattice points of one ray into runs. Writes them only when it has
+// somewhere to write, and never more than `capacity`; `n` counts them all regardless.
+struct RunSink {
+    OracleRun *out = nullptr;
+    uint64_t capacity = 0, n = 0;
+    int64_t first = 0, count = 0;
+
+    void add(int64_t k) {
+        if (count > 0 && first + count == k) {
+            ++count;
+            return;
+        }
+        flush();
+        first = k;
+        count = 1;
+    }
+    void flush() {
+        if (count == 0) return;
+        if (out && n < capacity) out[n] = OracleRun{first, count};
+        ++n;
+        count = 0;
+    }
+};
+
+// The dense walk of HSO_ACCEL_NONE (trace_none), noting every point whose sample changed the
+// accumulator and the point that terminated the ray.
+template <class T, bool Shade>
+void dense_walk(const RenderSetup &rs, const Ray &ray, WorkerCounters &counters, RunSink &sink) {
+    RayAccum acc{{0.0f, 0.0f, 0.0f, 0.0f}};
+    for (int64_t k = 0; k < ray.count; ++k) {
+        float p[3];
+        lattice_position(ray, k, rs.step, p);
+        const RayAccum before = acc;
+        const bool terminated = integrate_sample<T, Shade>(rs, ray, p, acc, counters);
+        if (terminated || std::memcmp(&before, &acc, sizeof acc) != 0) sink.add(k);
+        if (terminated) break;
+    }
+    sink.flush();
+}
+
+// Samples exactly the recorded points. Counts lattice points as trace_none does (up to and
+// including the terminating point, else all of them).
+template <class T, bool Shade>
+void replay_ray(const RenderSetup &rs, const Ray &ray, const OracleRun *runs, uint64_t n,
+                RayAccum &acc, WorkerCounters &counters) {
+    const uint64_t samples_before = counters.samples;
+    int64_t points = ray.count;
+    for (uint64_t i = 0; i < n && points == ray.count; ++i) {
+        const int64_t begin = runs[i].first > 0 ? runs[i].first : 0;
+        const int64_t end = runs[i].first + runs[i].count < ray.count ? runs[i].first + runs[i].count : ray.count;
+        for (int64_t k = begin; k < end; ++k) {
+            float p[3];
+            lattice_position(ray, k, rs.step, p);
+            if (integrate_sample<T, Shade>(rs, ray, p, acc, counters)) {
+                ++counters.terminated;
+                points = k + 1;
+                break;
+            }
+        }
+    }
+    counters.lattice_points += uint64_t(points);
+    counters.skipped += uint64_t(points) - (counters.samples - samples_before);
+}
+
+template <class T, bool Shade, Pass P>
+void oracle_tile(void *raw, uint32_t tile, uint32_t worker) {
+    OracleJob &job = *static_cast<OracleJob *>(raw);
+    const PreparedRender &pr = *job.prepared;
+    const RenderSetup &rs = pr.setup;
+    WorkerCounters &counters = job.engine->scratch(worker)->counters;
+    const uint32_t x0 = (tile % job.tiles_x) * kTileSize, y0 = (tile / job.tiles_x) * kTileSize;
+    const uint32_t x1 = x0 + kTileSize < job.width ? x0 + kTileSize : job.width;
+    const uint32_t y1 = y0 + kTileSize < job.height ? y0 + kTileSize : job.height;
+    const size_t pixel = pr.float_pixels ? 16 : 4;
+    for (uint32_t y = y0; y < y1; ++y) {
+        for (uint32_t x = x0; x < x1; ++x) {
+            const size_t r = size_t(y) * job.width + x;
+            Ray ray;
+            make_ray(pr.camera, pr.space, x, y, rs.step, &ray);
+            if (P == Pass::Replay) {
+                RayAccum acc{{0.0f, 0.0f, 0.0f, 0.0f}};
+                if (ray.count > 0) {
+                    ++counters.rays_hit;
+                    replay_ray<T, Shade>(rs, ray, job.runs_in + job.ray_start[r],
+                                         job.ray_start[r + 1] - job.ray_start[r], acc, counters);
+                }
+                store_pixel(acc.rgba, pr.options.background, pr.float_pixels,
+                            job.pixels + size_t(y) * pr.stride + x * pixel);
+                continue;
+            }
+            RunSink sink;
+            if (P == Pass::Record) {
+                sink.out = job.runs_out + job.ray_start[r];
+                sink.capacity = job.ray_start[r + 1] - job.ray_start[r];
+            }
+            if (ray.count > 0) dense_walk<T, Shade>(rs, ray, counters, sink);
+            if (P == Pass::Count) job.counts[r] = sink.n;
+            if (P == Pass::Record && sink.n != sink.capacity) job.mismatch.store(true, std::memory_order_relaxed);
+        }
+    }
+}
+
+template <class T, bool Shade>
+JobFunction pick_pass(Pass p) {
+    switch (p) {
+        case Pass::Count: return oracle_tile<T, Shade, Pass::Count>;
+        case Pass::Record: return oracle_tile<T, Shade, Pass::Record>;
+        default: return oracle_tile<T, Shade, Pass::Replay>;
+    }
+}
+
+template <class T>
+JobFunction pick_shading(bool shade, Pass p) {
+    return shade ? pick_pass<T, true>(p) : pick_pass<T, false>(p);
+}
+
+JobFunction pick_tile(hso_voxel_type type, bool shade, Pass p) {
+    switch (type) {
+        case HSO_VOXEL_UINT16: return pick_shading<uint16_t>(shade, p);
+        case HSO_VOXEL_INT16: return pick_shading<int16_t>(shade, p);
+        default: return pick_shading<uint8_t>(shade, p);
+    }
+}
+
+// The engine's busy flag for one call, as api.cpp holds it for hso_render.
+class BusyFlag {
+   public:
+    explicit BusyFlag(Engine *e) : e_(e) {
+        uint32_t expected = 0;
+        held_ = e_->busy.compare_exchange_strong(expected, 1, std::memory_order_acquire);
+    }
+    ~BusyFlag() {
+        if (held_) e_->busy.store(0, std::memory_order_release);
+    }
+    bool held() const { return held_; }
+
+   private:
+    Engine *e_;
+    bool held_;
+};
+
+// Checks the engine, prepares the render like hso_render and runs pass P over all tiles.
+hso_status run_pass(hso_engine *handle, const hso_render_desc *desc, const hso_image *image, Pass pass,
+                    OracleJob *job, hso_render_stats *stats) {
+    const uint64_t start = platform::clock_ns();
+    if (stats) *stats = hso_render_stats{};
+    if (!handle) return HSO_ERROR_NULL_POINTER;
+    Engine *e = reinterpret_cast<Engine *>(handle);
+    if (e->magic != kEngineMagic) return HSO_ERROR_INVALID_ARGUMENT;
+    BusyFlag busy(e);
+    if (!busy.held()) return HSO_ERROR_BUSY;
+    PreparedRender pr;
+    if (hso_status s = prepare_render(e, desc, image, &pr); s != HSO_OK) return s;
+    const uint64_t rays = uint64_t(image->width) * image->height;
+    if (pass != Pass::Count && job->ray_start[rays] > 0 && !(pass == Pass::Record ? job->runs_out : job->runs_in))
+        return HSO_ERROR_NULL_POINTER;
+    job->engine = e;
+    job->prepared = &pr;
+    job->width = image->width;
+    job->height = image->height;
+    job->tiles_x = (image->width + kTileSize - 1) / kTileSize;
+    job->pixels = static_cast<unsigned char *>(image->pixels);
+    const uint32_t tiles = job->tiles_x * ((image->height + kTileSize - 1) / kTileSize);
+    jobs_run(&e->jobs, pick_tile(e->config.volume.type, pr.options.shade, pass), job, tiles);
+    if (stats) {
+        sum_counters(*e, rays, stats);
+        stats->nanoseconds = platform::clock_ns() - start;
+    }
+    return HSO_OK;
+}
+
+}  // namespace
+
+hso_status oracle_count(hso_engine *engine, const hso_render_desc *desc, const hso_image *image,
+                        uint64_t *ray_start) {
+    if (!ray_start) return HSO_ERROR_NULL_POINTER;
+    OracleJob job{};
+    job.counts = ray_start;
+    if (hso_status s = run_pass(engine, desc, image, Pass::Count, &job, nullptr); s != HSO_OK) return s;
+    // Counts to offsets: an exclusive prefix sum, with the total after the last ray.
+    const uint64_t rays = uint64_t(image->width) * image->height;
+    uint64_t total = 0;
+    for (uint64_t r = 0; r < rays; ++r) {
+        const uint64_t n = ray_start[r];
+        ray_start[r] = total;
+        total += n;
+    }
+    ray_start[rays] = total;
+    return HSO_OK;
+}
+
+hso_status oracle_record(hso_engine *engine, const hso_render_desc *desc, const hso_image *image,
+                         const OracleRecording &recording) {
+    if (!recording.ray_start) return HSO_ERROR_NULL_POINTER;  // runs may be NULL when there are none
+    OracleJob job{};
+    job.ray_start = recording.ray_start;
+    job.runs_out = recording.runs;
+    if (hso_status s = run_pass(engine, desc, image, Pass::Record, &job, nullptr); s != HSO_OK) return s;
+    return job.mismatch.load(std::memory_order_relaxed) ? HSO_ERROR_INVALID_ARGUMENT : HSO_OK;
+}
+
+hso_status oracle_render(hso_engine *engine, const hso_render_desc *desc, const hso_image *image,
+                         const OracleRecording &recording, hso_render_stats *stats) {
+    if (stats) *stats = hso_render_stats{};
+    if (!recording.ray_start) return HSO_ERROR_NULL_POINTER;  // runs may be NULL when there are none
+    OracleJob job{};
+    job.ray_start = recording.ray_start;
+    job.runs_in = recording.runs;
+    return run_pass(engine, desc, image, Pass::Replay, &job, stats);
+}
+
+}  // namespace hso
