@@ -8,7 +8,18 @@ add_library(hso_tools_io STATIC
   common/json_writer.cpp
   common/progress.cpp
   common/transfer_function_file.cpp
-  common/volume_file.cpp)
+  common/volume_file.cpp
+  common/volume_statistics.cpp
+  common/formats/header_text.cpp
+  common/formats/metaimage_reader.cpp
+  common/formats/nifti_reader.cpp
+  common/formats/nrrd_reader.cpp
+  common/formats/payload_reader.cpp
+  common/formats/sample_type.cpp
+  common/formats/slice_list.cpp
+  common/formats/text_samples.cpp
+  common/formats/volume_formats.cpp
+  common/formats/volume_header.cpp)
 target_include_directories(hso_tools_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hso_tools_io PUBLIC hso ZLIB::ZLIB Threads::Threads)
 
@@ -18,8 +29,11 @@ if(NOT OIIO_FOUND)
 endif()
 
 # Image output through OpenImageIO.
-add_library(hso_tools_image STATIC common/image_file.cpp)
+add_library(hso_tools_image STATIC common/image_file.cpp common/formats/slice_stack_reader.cpp)
 target_link_libraries(hso_tools_image PUBLIC hso_tools_io PkgConfig::OIIO)
 
 add_executable(hso-render hso_render.cpp)
 target_link_libraries(hso-render PRIVATE hso_tools_image)
+
+add_executable(hso-info hso_info.cpp)
+target_link_libraries(hso-info PRIVATE hso_tools_image)

@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "datasets.h"
+#include "formats/volume_formats.h"
 #include "tool_error.h"
 
 namespace hso_tools {
@@ -65,6 +66,7 @@ bool parse_volume_name(const std::string &path, std::string *name, uint32_t dims
 VolumeFile load_volume(const std::string &path, const VolumeOverrides &o,
                        void (*progress)(double, void *), void *user) {
     VolumeFile v;
+    if (load_formatted_volume(path, o, progress, user, &v)) return v;
     v.path = path;
     std::string name;
     uint32_t dims[3];

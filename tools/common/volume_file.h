@@ -17,6 +17,8 @@ struct VolumeFile {
     uint32_t dims[3] = {0, 0, 0};
     float spacing[3] = {1, 1, 1};
     std::vector<uint16_t> storage; // voxels (uint16 storage keeps 16-bit data aligned)
+    std::string format = "raw";    // which reader: raw, nrrd, metaimage, nifti, slices
+    std::vector<std::string> notes; // what the reader changed or ignored (scaling, spacing...)
 
     const void *voxels() const { return storage.data(); }
     size_t voxel_bytes() const { return type == HSO_VOXEL_UINT8 ? 1 : 2; }
@@ -39,7 +41,8 @@ const char *voxel_type_name(hso_voxel_type type);
 bool parse_volume_name(const std::string &path, std::string *name, uint32_t dims[3],
                        hso_voxel_type *type);
 
-// Loads a raw volume. Throws ToolError with a clear message for a missing, unreadable,
+// Loads a volume: NRRD, MetaImage, NIfTI-1 or a slice stack (see formats/volume_formats.h)
+// when the path is one, otherwise a raw volume. Throws ToolError with a clear message for a missing, unreadable,
 // corrupt, truncated or oversized file, or one whose size does not match the dims.
 // `progress` (may be null) is called with the fraction read so far.
 VolumeFile load_volume(const std::string &path, const VolumeOverrides &overrides,

@@ -1,0 +1,16 @@
+// MetaImage volumes (ITK's MetaIO): .mha with the data after the header, .mhd with the data
+// in the file ElementDataFile names. Scalar 2D/3D images, either byte order, optionally
+// zlib-compressed (CompressedData = True), spacing from ElementSpacing (or ElementSize).
+#pragma once
+
+#include <string>
+
+#include "../volume_file.h"
+
+namespace hso_tools {
+
+// Throws ToolError for a malformed or unsupported header or payload.
+VolumeFile load_metaimage(const std::string &path, const VolumeOverrides &overrides,
+                          void (*progress)(double, void *), void *user);
+
+}  // namespace hso_tools

@@ -1,0 +1,143 @@
+#include "nifti_reader.h"
+
+#include <cmath>
+#include <cstring>
+
+#include "../tool_error.h"
+#include "header_text.h"
+#include "payload_reader.h"
+#include "volume_header.h"
+
+namespace hso_tools {
+
+namespace {
+
+constexpr uint64_t kHeaderBytes = 348;
+// Byte offsets of the fields used, from the NIfTI-1 header layout.
+constexpr size_t kDim = 40, kDatatype = 70, kBitpix = 72, kPixdim = 76, kVoxOffset = 108, kSclSlope = 112,
+                 kSclInter = 116, kMagic = 344;
+
+struct RawHeader {
+    std::vector<unsigned char> bytes;
+    bool swap = false;  // the file's byte order differs from the host's
+
+    template <class T>
+    T get(size_t offset) const {
+        unsigned char b[sizeof(T)];
+        for (size_t i = 0; i < sizeof(T); ++i) b[i] = bytes[offset + (swap ? sizeof(T) - 1 - i : i)];
+        T v;
+        std::memcpy(&v, b, sizeof v);
+        return v;
+    }
+};
+
+Compression compression_of(const std::string &path) {
+    return starts_with_gzip_magic(path) ? Compression::Deflate : Compression::None;
+}
+
+RawHeader read_header(const std::string &path) {
+    PayloadRegion region;
+    region.path = path;
+    region.compression = compression_of(path);
+    RawHeader h;
+    try {
+        h.bytes = read_payload(region, kHeaderBytes);
+    } catch (const ToolError &) {
+        throw ToolError(path + ": not a NIfTI-1 file (shorter than its 348-byte header, or corrupt)");
+    }
+    const int32_t size = h.get<int32_t>(0);
+    if (size != int32_t(kHeaderBytes)) {
+        h.swap = true;
+        if (h.get<int32_t>(0) != int32_t(kHeaderBytes)) {
+            if (size == 540 || h.get<int32_t>(0) == 540) throw ToolError(path + ": NIfTI-2 files are not supported (NIfTI-1 only)");
+            throw ToolError(path + ": not a NIfTI-1 file (sizeof_hdr is " + std::to_string(size) + ", not 348)");
+        }
+    }
+    return h;
+}
+
+SampleType datatype(const std::string &path, int16_t code, int16_t bitpix) {
+    SampleType t;
+    switch (code) {
+        case 2: t = SampleType::UInt8; break;
+        case 4: t = SampleType::Int16; break;
+        case 8: t = SampleType::Int32; break;
+        case 16: t = SampleType::Float32; break;
+        case 64: t = SampleType::Float64; break;
+        case 256: t = SampleType::Int8; break;
+        case 512: t = SampleType::UInt16; break;
+        case 768: t = SampleType::UInt32; break;
+        default:
+            throw ToolError(path + ": NIfTI datatype " + std::to_string(code) +
+                            " is not supported (scalar 8/16/32-bit integers, float32, float64)");
+    }
+    if (bitpix != int16_t(8 * sample_bytes(t)))
+        throw ToolError(path + ": NIfTI bitpix " + std::to_string(bitpix) + " contradicts datatype " +
+                        std::to_string(code) + " (" + sample_type_name(t) + ")");
+    return t;
+}
+
+}  // namespace
+
+bool has_nifti_header(const std::string &path) {
+    try {
+        read_header(path);
+        return true;
+    } catch (const ToolError &) {
+        return false;
+    }
+}
+
+VolumeFile load_nifti(const std::string &path, const VolumeOverrides &overrides,
+                      void (*progress)(double, void *), void *user) {
+    const RawHeader h = read_header(path);
+    const char *magic = reinterpret_cast<const char *>(h.bytes.data() + kMagic);
+    const bool single_file = std::memcmp(magic, "n+1", 4) == 0;
+    if (!single_file && std::memcmp(magic, "ni1", 4) != 0)
+        throw ToolError(path + ": NIfTI magic is neither 'n+1' nor 'ni1' (an ANALYZE 7.5 file?)");
+
+    VolumeHeader v;
+    v.format = "nifti";
+    v.big_endian = h.swap != host_is_big_endian();
+    const int16_t rank = h.get<int16_t>(kDim);
+    if (rank < 1 || rank > 7) throw ToolError(path + ": NIfTI dim[0] = " + std::to_string(rank) + " is outside 1..7");
+    for (int a = 1; a <= rank; ++a) {
+        const int16_t n = h.get<int16_t>(kDim + 2 * size_t(a));
+        if (a <= 3) v.dims[a - 1] = checked_dim(n, path + ": NIfTI dim[" + std::to_string(a) + "]");
+        else if (n != 1)
+            throw ToolError(path + ": NIfTI dim[" + std::to_string(a) + "] = " + std::to_string(n) +
+                            ": only 3D volumes are supported (this one has more than one volume)");
+    }
+    v.sample = datatype(path, h.get<int16_t>(kDatatype), h.get<int16_t>(kBitpix));
+    for (int a = 0; a < 3 && a < rank; ++a) v.set_spacing(a, double(h.get<float>(kPixdim + 4 * size_t(a + 1))));
+
+    const float slope = h.get<float>(kSclSlope), inter = h.get<float>(kSclInter);
+    // The standard: a slope of 0 (or a non-finite one) means "no scaling".
+    if (std::isfinite(slope) && slope != 0.0f && std::isfinite(inter)) {
+        v.map.slope = double(slope);
+        v.map.intercept = double(inter);
+    }
+
+    const float offset = h.get<float>(kVoxOffset);
+    if (!(offset >= 0.0f && offset < 1e12f) || offset != std::floor(offset))
+        throw ToolError(path + ": NIfTI vox_offset " + std::to_string(offset) + " is not a whole, non-negative byte count");
+    PayloadRegion region;
+    if (single_file) {
+        if (offset < float(kHeaderBytes)) throw ToolError(path + ": NIfTI vox_offset " + std::to_string(offset) + " lies inside the header");
+        region.path = path;
+    } else {
+        std::string image = path;
+        if (ends_with_ci(image, ".hdr")) image.replace(image.size() - 4, 4, ".img");
+        else if (ends_with_ci(image, ".hdr.gz")) image.replace(image.size() - 7, 7, ".img.gz");
+        else throw ToolError(path + ": a NIfTI 'ni1' header should be a .hdr file beside its .img");
+        region.path = image;
+    }
+    region.compression = compression_of(region.path);
+    // vox_offset counts bytes of the uncompressed file, so it is skipped after decoding.
+    if (region.compression == Compression::Deflate) region.skip = uint64_t(offset);
+    else region.offset = uint64_t(offset);
+    v.check_overrides(path, overrides);
+    return v.finish(path, read_payload(region, v.payload_bytes(), progress, user), overrides);
+}
+
+}  // namespace hso_tools

@@ -1,0 +1,135 @@
+#include "payload_reader.h"
+
+#include <sys/stat.h>
+#include <zlib.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+
+#include "../tool_error.h"
+
+namespace hso_tools {
+
+namespace {
+
+// Decoded data is appended in pieces of this size, so a lying header costs at most one piece.
+constexpr uint64_t kGrowBytes = uint64_t(32) << 20;
+
+struct FileCloser {
+    void operator()(std::FILE *f) const { std::fclose(f); }
+};
+using File = std::unique_ptr<std::FILE, FileCloser>;
+
+File open_at(const std::string &path, uint64_t offset) {
+    File f(std::fopen(path.c_str(), "rb"));
+    if (!f) throw ToolError(path + ": cannot open (" + std::strerror(errno) + ")");
+    if (fseeko(f.get(), off_t(offset), SEEK_SET) != 0) throw ToolError(path + ": cannot seek to byte " + std::to_string(offset));
+    return f;
+}
+
+std::string count_text(uint64_t n) { return std::to_string(n) + (n == 1 ? " byte" : " bytes"); }
+
+void grow(std::vector<unsigned char> *out, uint64_t target) {
+    const uint64_t next = out->size() + kGrowBytes < target ? out->size() + kGrowBytes : target;
+    out->resize(size_t(next));
+}
+
+std::vector<unsigned char> read_stored(const PayloadRegion &r, uint64_t bytes, void (*progress)(double, void *),
+                                       void *user) {
+    const uint64_t size = regular_file_size(r.path);
+    const uint64_t need = r.offset + r.skip;
+    if (need > size || size - need < bytes)
+        throw ToolError(r.path + ": holds " + count_text(size > need ? size - need : 0) +
+                        " of voxel data after its header, but the header needs " + count_text(bytes) +
+                        " (truncated file, or wrong sizes/type in the header)");
+    const uint64_t start = r.from_end ? size - bytes : need;
+    File f = open_at(r.path, start);
+    std::vector<unsigned char> out(static_cast<size_t>(bytes));
+    uint64_t got = 0;
+    while (got < bytes) {
+        const size_t chunk = size_t(bytes - got < kGrowBytes ? bytes - got : kGrowBytes);
+        const size_t n = std::fread(out.data() + got, 1, chunk, f.get());
+        if (n == 0) throw ToolError(r.path + ": read error after " + count_text(got) + " of voxel data");
+        got += n;
+        if (progress) progress(double(got) / double(bytes), user);
+    }
+    return out;
+}
+
+std::vector<unsigned char> read_deflated(const PayloadRegion &r, uint64_t bytes, void (*progress)(double, void *),
+                                         void *user) {
+    const uint64_t size = regular_file_size(r.path);
+    if (r.offset > size) throw ToolError(r.path + ": the compressed data would start past the end of the file");
+    const uint64_t compressed = size - r.offset;
+    const uint64_t wanted = bytes + r.skip;
+    if (wanted < bytes || wanted / kMaxDeflateRatio > compressed)
+        throw ToolError(r.path + ": the header claims " + count_text(wanted) + " of voxel data, but " +
+                        count_text(compressed) + " of compressed data cannot hold that much (wrong sizes in the header?)");
+    File f = open_at(r.path, r.offset);
+    z_stream z{};
+    if (inflateInit2(&z, 15 + 32) != Z_OK) throw ToolError(r.path + ": cannot start zlib");  // 32: gzip or zlib header
+    std::unique_ptr<z_stream, int (*)(z_stream *)> guard(&z, inflateEnd);
+    std::vector<unsigned char> in(1 << 18), discard(1 << 16), out;
+    out.reserve(size_t(bytes < kGrowBytes ? bytes : kGrowBytes));
+    uint64_t skipped = 0, got = 0;
+    bool ended = false;
+    while (got < bytes && !ended) {
+        if (z.avail_in == 0) {
+            const size_t n = std::fread(in.data(), 1, in.size(), f.get());
+            if (n == 0) break;  // input exhausted before the stream ended: truncated
+            z.next_in = in.data();
+            z.avail_in = uInt(n);
+        }
+        if (skipped < r.skip) {
+            const uint64_t left = r.skip - skipped;
+            z.next_out = discard.data();
+            z.avail_out = uInt(left < discard.size() ? left : discard.size());
+        } else {
+            if (out.size() == got) grow(&out, bytes);
+            z.next_out = out.data() + got;
+            z.avail_out = uInt(out.size() - got);
+        }
+        const uInt before = z.avail_out;
+        const int rc = inflate(&z, Z_NO_FLUSH);
+        if (rc == Z_DATA_ERROR || rc == Z_NEED_DICT || rc == Z_MEM_ERROR)
+            throw ToolError(r.path + ": corrupt compressed data (" + (z.msg ? z.msg : "zlib error") + ")");
+        const uInt produced = before - z.avail_out;
+        if (skipped < r.skip) skipped += produced;
+        else got += produced;
+        if (rc == Z_STREAM_END) ended = true;
+        if (progress && produced) progress(double(got) / double(bytes), user);
+    }
+    if (got < bytes)
+        throw ToolError(r.path + ": the compressed data decodes to " + count_text(skipped + got) +
+                        ", but the header needs " + count_text(wanted) + " (truncated, or wrong sizes/type)");
+    return out;
+}
+
+}  // namespace
+
+uint64_t regular_file_size(const std::string &path) {
+    struct stat st;
+    if (stat(path.c_str(), &st) != 0) throw ToolError(path + ": cannot open (" + std::strerror(errno) + ")");
+    if (!S_ISREG(st.st_mode)) throw ToolError(path + ": not a regular file");
+    return uint64_t(st.st_size);
+}
+
+bool starts_with_gzip_magic(const std::string &path) {
+    std::FILE *f = std::fopen(path.c_str(), "rb");
+    if (!f) return false;
+    unsigned char b[2] = {0, 0};
+    const size_t n = std::fread(b, 1, 2, f);
+    std::fclose(f);
+    return n == 2 && b[0] == 0x1f && b[1] == 0x8b;
+}
+
+std::vector<unsigned char> read_payload(const PayloadRegion &region, uint64_t bytes,
+                                        void (*progress)(double, void *), void *user) {
+    if (region.compression == Compression::None) return read_stored(region, bytes, progress, user);
+    if (region.from_end) throw ToolError(region.path + ": compressed data cannot be located from the end of the file");
+    return read_deflated(region, bytes, progress, user);
+}
+
+}  // namespace hso_tools

@@ -1,0 +1,39 @@
+// Reading a volume's voxel bytes from a region of a file, stored as they are or deflate-
+// compressed (gzip or zlib wrapper, as NRRD, MetaImage and .nii.gz use). Sizes come from
+// headers, and headers can lie, so the reader checks each claim against the file before it
+// allocates: a raw payload must fit in the file, a compressed one must be reachable at
+// deflate's best ratio, and the buffer grows only as decoded data actually arrives.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace hso_tools {
+
+enum class Compression { None, Deflate };
+
+struct PayloadRegion {
+    std::string path;
+    uint64_t offset = 0;        // file bytes before the payload (before decompression)
+    Compression compression = Compression::None;
+    uint64_t skip = 0;          // decoded bytes to drop before the voxels (after decompression)
+    bool from_end = false;      // uncompressed only: the voxels are the file's last bytes
+};
+
+// Deflate never compresses better than about 1032:1; a claim beyond that is a lie.
+constexpr uint64_t kMaxDeflateRatio = 1032;
+
+// Exactly `bytes` payload bytes. Throws ToolError naming the file for a missing, unreadable,
+// short, corrupt or implausible payload. `progress` may be null.
+std::vector<unsigned char> read_payload(const PayloadRegion &region, uint64_t bytes,
+                                        void (*progress)(double, void *) = nullptr,
+                                        void *user = nullptr);
+
+// The size of a regular file in bytes (throws ToolError if it is missing or not a file).
+uint64_t regular_file_size(const std::string &path);
+
+// True if the file's first two bytes are the gzip magic number.
+bool starts_with_gzip_magic(const std::string &path);
+
+}  // namespace hso_tools

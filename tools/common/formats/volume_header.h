@@ -1,0 +1,41 @@
+// What a volume file's header says (sample type, byte order, dims, spacing, value scaling),
+// shared by the NRRD, MetaImage and NIfTI readers, and the one place that turns a header plus
+// its payload into a VolumeFile: overrides, spacing checks and the exact type conversion.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "../volume_file.h"
+#include "sample_type.h"
+
+namespace hso_tools {
+
+struct VolumeHeader {
+    std::string format;                 // "nrrd", "metaimage", "nifti"
+    SampleType sample = SampleType::UInt8;
+    bool big_endian = false;
+    uint32_t dims[3] = {1, 1, 1};
+    float spacing[3] = {1, 1, 1};
+    LinearMap map;                      // applied when every mapped value is exact, else reported
+    std::vector<std::string> notes;
+
+    // Records a header spacing: finite and > 0 is kept (a negative one is a flip: its size is
+    // kept), anything else stays 1 with a note.
+    void set_spacing(int axis, double value);
+    uint64_t voxel_count() const { return uint64_t(dims[0]) * dims[1] * dims[2]; }
+    uint64_t payload_bytes() const { return voxel_count() * sample_bytes(sample); }
+
+    // --dims and --type describe headerless files; with a header they are a mistake.
+    void check_overrides(const std::string &path, const VolumeOverrides &overrides) const;
+    // Converts the payload (payload_bytes() long) into the engine's types. Throws ToolError if
+    // the values cannot be held exactly.
+    VolumeFile finish(const std::string &path, const std::vector<unsigned char> &payload,
+                      const VolumeOverrides &overrides) const;
+};
+
+// The file name without its directory and without a volume extension (.nrrd, .nii.gz, ...).
+std::string volume_stem(const std::string &path);
+
+}  // namespace hso_tools
