@@ -20,7 +20,7 @@ struct RayAccum {
 constexpr float kAmbient = 0.25f, kDiffuse = 0.75f, kSpecular = 0.3f;  // shininess 32
 
 template <class T>
-inline float shade_factor_and_specular(const RenderSetup &rs, const Ray &ray, const float p[3],
+HSO_INLINE float shade_factor_and_specular(const RenderSetup &rs, const Ray &ray, const float p[3],
                                        float *specular) {
     float g[3];
     for (int a = 0; a < 3; ++a) {
@@ -50,7 +50,7 @@ inline float shade_factor_and_specular(const RenderSetup &rs, const Ray &ray, co
 // Samples lattice point k at position p and composites it. Returns true when the ray is
 // terminated (its opacity reached rs.termination).
 template <class T, bool Shade>
-inline bool integrate_sample(const RenderSetup &rs, const Ray &ray, const float p[3],
+HSO_INLINE bool integrate_sample(const RenderSetup &rs, const Ray &ray, const float p[3],
                              RayAccum &acc, WorkerCounters &counters) {
     ++counters.samples;
     float c[4];

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "octree_index.h"
 #include "ray.h"
 
 namespace hso {
@@ -46,7 +47,7 @@ inline LeapRay make_leap_ray(const Ray &r, float step) {
 // Lattice points to advance, given the distance `t` (in reference voxels, already shortened by
 // the margin, possibly +inf) that the ray may travel from point k without leaving the region.
 // Always >= 1 and never past the end of the lattice.
-inline int64_t leap_points(const LeapRay &l, float t, int64_t k, int64_t count) {
+HSO_INLINE int64_t leap_points(const LeapRay &l, float t, int64_t k, int64_t count) {
     const int64_t remaining = count - k;
     // 1 - 2^-20 absorbs the rounding of the products here.
     const float m = t * l.inv_step * 0.99999905f;

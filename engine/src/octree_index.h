@@ -14,15 +14,19 @@
 // octant's value range covers the voxels its cells' samples read: [first cell, last cell + 1].
 #pragma once
 
-#include <cmath>
 #include <cstdint>
 
 namespace hso {
 
+// Hot helpers are forced inline: as calls they cost more than they compute.
+#define HSO_INLINE inline __attribute__((always_inline))
+
 // The cell of a coordinate, clamped into the grid; the one definition both the sampler and
-// the traversals use, so they can never disagree about where a sample lies.
-inline int32_t cell_of(float p, int32_t dim) {
-    int32_t c = int32_t(std::floor(p));
+// the traversals use, so they can never disagree about where a sample lies. Truncation equals
+// floor for p >= 0 and every p < 0 clamps to cell 0 either way, so this is clamp(floor(p))
+// without floor's cost (baseline x86-64 has no rounding instruction). Needs |p| < 2^31.
+HSO_INLINE int32_t cell_of(float p, int32_t dim) {
+    int32_t c = int32_t(p);
     c = c < 0 ? 0 : c;
     return c > dim - 1 ? dim - 1 : c;
 }

@@ -4,6 +4,8 @@
 
 #include <cstdint>
 
+#include "octree_index.h"
+
 namespace hso {
 
 struct Ray {
@@ -15,7 +17,7 @@ struct Ray {
 
 // Position of lattice point k: t_k - t_entry = k * step, measured from the entry point so
 // that coordinates stay small (a camera 10^6 voxels away loses no precision).
-inline void lattice_position(const Ray &r, int64_t k, float step, float p[3]) {
+HSO_INLINE void lattice_position(const Ray &r, int64_t k, float step, float p[3]) {
     const float t = float(k) * step;
     p[0] = r.entry[0] + r.dir[0] * t;
     p[1] = r.entry[1] + r.dir[1] * t;

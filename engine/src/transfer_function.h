@@ -11,6 +11,7 @@
 #include <cstdint>
 
 #include "engine.h"
+#include "octree_index.h"
 
 namespace hso {
 
@@ -33,7 +34,7 @@ struct Classifier {
     float lo, scale;     // table position = (s - lo) * scale
 
     // Colour (not premultiplied) and step-corrected opacity of scalar s.
-    void classify(float s, float out[4]) const {
+    HSO_INLINE void classify(float s, float out[4]) const {
         float u = (s - lo) * scale;
         u = u > 0.0f ? u : 0.0f;
         u = u < float(last) ? u : float(last);

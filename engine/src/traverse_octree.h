@@ -26,7 +26,7 @@ struct Probe {
 };
 
 template <bool Skewed>
-inline Probe probe(const RenderSetup &rs, const int32_t c[3], uint32_t level,
+HSO_INLINE Probe probe(const RenderSetup &rs, const int32_t c[3], uint32_t level,
                    WorkerCounters &counters) {
     Probe pr;
     const OctreeLevel &cl = rs.conventional[level];
@@ -56,7 +56,7 @@ inline Probe probe(const RenderSetup &rs, const int32_t c[3], uint32_t level,
 // How far (reference voxels, margin deducted) the ray may travel from p, which lies in cell c,
 // before it could leave the octant whose cells start at `first` at this level.
 template <bool Exact>
-inline float octant_reach(const RenderSetup &rs, const LeapRay &lr, const OctreeLevel &lv,
+HSO_INLINE float octant_reach(const RenderSetup &rs, const LeapRay &lr, const OctreeLevel &lv,
                           const float p[3], const int32_t c[3], const int32_t first[3],
                           uint32_t level) {
     if (Exact) {
@@ -108,12 +108,24 @@ void trace_octree(const RenderSetup &rs, const Ray &ray, RayAccum &acc, WorkerCo
                     ++counters.shifts_down;
                     continue;
                 }
+                // A visible leaf: sample every lattice point it holds, without probing each.
+                // (Stopping short of its far face is harmless: the next point is probed.)
+                const int32_t first[3] = {pr.c_first[0], pr.c_first[1], pr.c_first[2]};
+                const float reach = octant_reach<true>(rs, lr, rs.conventional[1], p, c, first, 1);
+                const int64_t end = k + leap_points(lr, reach, k, ray.count);
                 if (integrate_sample<T, Shade>(rs, ray, p, acc, counters)) {
                     ++counters.terminated;
                     counters.lattice_points += uint64_t(k + 1);
                     return;
                 }
-                ++k;
+                for (++k; k < end; ++k) {
+                    lattice_position(ray, k, rs.step, p);
+                    if (integrate_sample<T, Shade>(rs, ray, p, acc, counters)) {
+                        ++counters.terminated;
+                        counters.lattice_points += uint64_t(k + 1);
+                        return;
+                    }
+                }
                 if (rs.resume == HSO_RESUME_TOP) {
                     counters.shifts_up += top - level;
                     level = top;

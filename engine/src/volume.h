@@ -39,7 +39,7 @@ struct FilterAxis {
     float f;
 };
 
-inline FilterAxis filter_axis(float p, int32_t dim) {
+HSO_INLINE FilterAxis filter_axis(float p, int32_t dim) {
     FilterAxis a;
     a.c0 = cell_of(p, dim);
     a.c1 = a.c0 + 1 < dim ? a.c0 + 1 : a.c0;
@@ -48,11 +48,11 @@ inline FilterAxis filter_axis(float p, int32_t dim) {
     return a;
 }
 
-inline float lerp(float a, float b, float t) { return a + t * (b - a); }
+HSO_INLINE float lerp(float a, float b, float t) { return a + t * (b - a); }
 
 // The trilinear sample at index-space position p. Reads only voxels c0 and c1 of each axis.
 template <class T>
-inline float sample_trilinear(const VolumeView &v, const float p[3]) {
+HSO_INLINE float sample_trilinear(const VolumeView &v, const float p[3]) {
     const FilterAxis x = filter_axis(p[0], v.dim[0]);
     const FilterAxis y = filter_axis(p[1], v.dim[1]);
     const FilterAxis z = filter_axis(p[2], v.dim[2]);
