@@ -7,6 +7,7 @@ add_library(hso_tools_io STATIC
   common/engine_session.cpp
   common/json_writer.cpp
   common/progress.cpp
+  common/progress_bar.cpp
   common/transfer_function_file.cpp
   common/volume_file.cpp
   common/volume_statistics.cpp
@@ -37,3 +38,6 @@ target_link_libraries(hso-render PRIVATE hso_tools_image)
 
 add_executable(hso-info hso_info.cpp)
 target_link_libraries(hso-info PRIVATE hso_tools_image)
+
+add_executable(hso-diff hso_diff.cpp)
+target_link_libraries(hso-diff PRIVATE hso_tools_image)

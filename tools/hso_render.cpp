@@ -7,9 +7,11 @@
 #include "common/cli.h"
 #include "common/datasets.h"
 #include "common/engine_session.h"
+#include "common/formats/slice_stack_reader.h"
 #include "common/image_file.h"
 #include "common/json_writer.h"
 #include "common/progress.h"
+#include "common/progress_bar.h"
 #include "common/transfer_function_file.h"
 #include "common/volume_file.h"
 
@@ -20,7 +22,8 @@ namespace {
 const char *kUsage = R"(usage: hso-render VOLUME [options]
 
 VOLUME is a raw voxel file, gzip-compressed or not, named NAME_XxYxZ_TYPE.raw[.gz]
-(or give --dims and --type).
+(or give --dims and --type), a NRRD (.nrrd/.nhdr), MetaImage (.mha/.mhd) or NIfTI-1
+(.nii/.nii.gz) file, or a directory or printf pattern (slice_%03d.png) of TIFF/PNG slices.
 
 volume      --dims X Y Z  --type uint8|uint16|int16  --spacing X Y Z
 transfer    --tf FILE|PRESET   (default: the dataset's preset)   --list-presets
@@ -34,6 +37,8 @@ rendering   --step S (0.5 voxels)  --termination A (0.99; 1 disables)  --shade
             --leap template|exact (exact)  --resume top|stay|up-one|climb (up-one)
             --levels N (6)  --threads N (2)
 output      --frames N (1; reports the median)  --json  --quiet
+            --turntable N  (N frames orbiting the volume from --azimuth, written to
+                           OUT_0000.png, OUT_0001.png, ...; a progress bar on stderr)
 )";
 
 struct Options {
@@ -41,7 +46,7 @@ struct Options {
     VolumeOverrides overrides;
     bool opaque = false, ortho = false, shade = false, json = false, quiet = false;
     double azimuth = 0, elevation = 20, distance = 1.5, fov = 30;
-    uint32_t width = 512, height = 512, frames = 1, levels = 0, threads = 2;
+    uint32_t width = 512, height = 512, frames = 1, levels = 0, threads = 2, turntable = 0;
     float step = 0.5f, termination = 0.99f, background[4] = {0, 0, 0, 1};
     hso_accelerator accel = HSO_ACCEL_HALF_SKEWED;
     hso_leap leap = HSO_LEAP_EXACT;
@@ -119,6 +124,7 @@ Options parse(int argc, char **argv) {
         else if (a == "--levels") o.levels = r.integer(a, 1, HSO_MAX_OCTREE_LEVELS);
         else if (a == "--threads") o.threads = r.integer(a, 1, HSO_MAX_WORKERS);
         else if (a == "--frames") o.frames = r.integer(a, 1, 10000);
+        else if (a == "--turntable") o.turntable = r.integer(a, 1, 10000);
         else if (a == "--json") o.json = true;
         else if (a == "--quiet") o.quiet = true;
         else if (!a.empty() && a[0] == '-') throw UsageError("unknown option '" + a + "' (see --help)");
@@ -127,6 +133,8 @@ Options parse(int argc, char **argv) {
     }
     if (o.volume_path.empty()) throw UsageError("no volume given (see --help)");
     if (!o.output.empty()) check_image_path(o.output);
+    if (o.turntable && o.output.empty()) throw UsageError("--turntable needs -o OUT.png to name the frames");
+    if (o.turntable && o.frames > 1) throw UsageError("--turntable renders each frame once; drop --frames");
     return o;
 }
 
@@ -140,7 +148,16 @@ void report_load(double fraction, void *) {
     (void)fraction;  // SlowPhaseNote reports slow loads; nothing per chunk
 }
 
+// OUT.png -> OUT_0007.png: the frame number goes before the extension.
+std::string frame_path(const std::string &output, uint32_t frame) {
+    const size_t dot = output.find_last_of('.');
+    char number[16];
+    std::snprintf(number, sizeof number, "_%04u", frame);
+    return output.substr(0, dot) + number + output.substr(dot);
+}
+
 int run(int argc, char **argv) {
+    enable_slice_stacks();
     const Options o = parse(argc, argv);
     VolumeFile volume = [&] {
         SlowPhaseNote note("loading " + o.volume_path);
@@ -188,11 +205,25 @@ int run(int argc, char **argv) {
 
     std::vector<double> times;
     hso_render_stats stats{};
-    for (uint32_t f = 0; f < o.frames; ++f) {
-        check(hso_render(session->get(), &rd, &image, &stats), "render");
-        times.push_back(double(stats.nanoseconds) * 1e-6);
+    if (o.turntable) {
+        // Equal azimuth steps over a full circle; frame 0 is the --azimuth view.
+        ProgressBar bar("turntable", o.turntable, !o.quiet);
+        bar.update(0);
+        for (uint32_t f = 0; f < o.turntable; ++f) {
+            rd.camera = orbit_camera(volume, o.azimuth + 360.0 * f / o.turntable, o.elevation, o.distance, o.fov,
+                                     o.ortho, known ? known->up_sign : 1.0f);
+            check(hso_render(session->get(), &rd, &image, &stats), "render");
+            times.push_back(double(stats.nanoseconds) * 1e-6);
+            write_image(frame_path(o.output, f), o.width, o.height, pixels.data(), is_float);
+            bar.update(f + 1);
+        }
+    } else {
+        for (uint32_t f = 0; f < o.frames; ++f) {
+            check(hso_render(session->get(), &rd, &image, &stats), "render");
+            times.push_back(double(stats.nanoseconds) * 1e-6);
+        }
+        if (!o.output.empty()) write_image(o.output, o.width, o.height, pixels.data(), is_float);
     }
-    if (!o.output.empty()) write_image(o.output, o.width, o.height, pixels.data(), is_float);
 
     const hso_engine_info info = session->info();
     const hso_memory_requirements &req = session->requirements();
@@ -212,6 +243,7 @@ int run(int argc, char **argv) {
             .value("shade", o.shade).value("tf", tf_name).value("accel", accel_name(o.accel))
             .value("leap", o.leap == HSO_LEAP_TEMPLATE ? "template" : "exact")
             .value("levels", info.octree_levels).value("threads", o.threads).value("frames", o.frames)
+            .value("turntable", o.turntable)
             .end_object();
         j.begin_object("memory_bytes")
             .value("total", uint64_t(req.size)).value("octree", uint64_t(req.octree_bytes))
@@ -236,13 +268,25 @@ int run(int argc, char **argv) {
             .value("leaps", stats.leaps).value("skipped", stats.skipped).value("terminated", stats.terminated)
             .end_object();
         j.value("output", o.output);
+        j.begin_array("outputs");
+        if (o.turntable)
+            for (uint32_t f = 0; f < o.turntable; ++f) j.value(nullptr, frame_path(o.output, f));
+        else if (!o.output.empty())
+            j.value(nullptr, o.output);
+        j.end_array();
         j.end_object();
         std::printf("%s\n", j.str().c_str());
     } else if (!o.quiet) {
-        std::printf("%s %ux%u %s: %.1f ms (median of %u), %llu samples%s%s\n", volume.name.c_str(), o.width,
-                    o.height, accel_name(o.accel), median(times), o.frames,
-                    static_cast<unsigned long long>(stats.samples), o.output.empty() ? "" : " -> ",
-                    o.output.c_str());
+        if (o.turntable)
+            std::printf("%s %ux%u %s: %u turntable frames, %.1f ms median -> %s .. %s\n", volume.name.c_str(),
+                        o.width, o.height, accel_name(o.accel), o.turntable, median(times),
+                        frame_path(o.output, 0).c_str(), frame_path(o.output, o.turntable - 1).c_str());
+        else
+            std::printf("%s %ux%u %s: %.1f ms (median of %u), %llu samples%s%s\n", volume.name.c_str(), o.width,
+                        o.height, accel_name(o.accel), median(times), o.frames,
+                        static_cast<unsigned long long>(stats.samples), o.output.empty() ? "" : " -> ",
+                        o.output.c_str());
+        for (const std::string &note : volume.notes) std::fprintf(stderr, "hso-render: note: %s\n", note.c_str());
     }
     return 0;
 }
