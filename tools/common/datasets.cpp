@@ -58,6 +58,21 @@ const std::vector<Preset> &presets() {
          "0 0 0 0 0\n28 0 0 0 0\n34 0.3 0.5 1 1\n255 1 0.9 0.8 1\n"},
         {"ramp", "generic uint8 ramp: transparent below 32, then grey to white",
          "0 0 0 0 0\n32 0 0 0 0\n255 1 1 1 0.3\n"},
+        // Modality presets. CT ones are in Hounsfield units (int16 CT: air -1000, fat about -100,
+        // water 0, soft tissue 20-80, contrast-filled vessels 150-400, bone 300 and up); cthead is
+        // raw 12-bit scanner units, about HU + 1024, so it has its own copies below.
+        {"ct-bone", "CT in HU: bone (above ~250 HU), ivory, soft tissue hidden",
+         "-1024 0 0 0 0\n200 0 0 0 0\n300 0.9 0.82 0.7 0.25\n700 1 0.95 0.88 0.8\n3071 1 1 1 0.95\n"},
+        {"ct-skin", "CT in HU: opaque skin surface at about -200 HU",
+         "-1024 0 0 0 0\n-300 0 0 0 0\n-200 0.95 0.75 0.65 1\n3071 0.95 0.8 0.7 1\n"},
+        {"ct-vessels", "CT angiography in HU: contrast vessels red (150-400 HU), bone faint",
+         "-1024 0 0 0 0\n120 0 0 0 0\n180 0.75 0.1 0.08 0.3\n350 1 0.35 0.25 0.8\n450 1 0.9 0.85 0.05\n3071 1 1 1 0.1\n"},
+        {"cthead-bone", "cthead (raw units, ~HU + 1024): bone, as ct-bone",
+         "0 0 0 0 0\n1224 0 0 0 0\n1324 0.9 0.82 0.7 0.25\n1724 1 0.95 0.88 0.8\n4095 1 1 1 0.95\n"},
+        {"cthead-skin", "cthead (raw units, ~HU + 1024): opaque skin, as ct-skin",
+         "0 0 0 0 0\n724 0 0 0 0\n824 0.95 0.75 0.65 1\n4095 0.95 0.8 0.7 1\n"},
+        {"mri", "8-bit MRI (T1-like): background below 25 hidden, tissue warm and translucent",
+         "0 0 0 0 0\n25 0 0 0 0\n60 0.55 0.35 0.3 0.01\n120 0.9 0.7 0.55 0.04\n200 1 0.95 0.85 0.12\n255 1 1 1 0.2\n"},
     };
     return list;
 }
