@@ -41,3 +41,31 @@ target_link_libraries(hso-info PRIVATE hso_tools_image)
 
 add_executable(hso-diff hso_diff.cpp)
 target_link_libraries(hso-diff PRIVATE hso_tools_image)
+
+# hso-bench: the paper's experiment, speed against error, scaling, and the oracle (an internal,
+# benchmark-only engine module: hence the private view of engine/src). Not run in CI.
+add_executable(hso-bench
+  hso_bench/analytic.cpp
+  hso_bench/datasets_bench.cpp
+  hso_bench/experiment_error.cpp
+  hso_bench/experiment_growth.cpp
+  hso_bench/experiment_paper.cpp
+  hso_bench/experiment_scaling.cpp
+  hso_bench/histogram.cpp
+  hso_bench/image_metrics.cpp
+  hso_bench/machine.cpp
+  hso_bench/main.cpp
+  hso_bench/methods.cpp
+  hso_bench/options.cpp
+  hso_bench/plot.cpp
+  hso_bench/report.cpp
+  hso_bench/resample.cpp
+  hso_bench/scene.cpp
+  hso_bench/targets.cpp)
+target_include_directories(hso-bench PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
+target_compile_definitions(hso-bench PRIVATE
+  HSO_BENCH_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
+  HSO_BENCH_TF_DIR="${CMAKE_CURRENT_SOURCE_DIR}/hso_bench/transfer_functions"
+  HSO_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  HSO_BENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+target_link_libraries(hso-bench PRIVATE hso_tools_image)

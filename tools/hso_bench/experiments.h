@@ -1,0 +1,42 @@
+// The benchmark's sections. Each runs its measurements, appends a report section and records
+// the figures the targets are judged on (Findings).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "datasets_bench.h"
+#include "options.h"
+#include "report.h"
+
+namespace hso_bench {
+
+// Per-scene speed ratios (time of the other method / time of half-skewed; NaN if not run).
+struct SceneRatios {
+    std::string dataset;
+    bool in_paper = false;
+    double octree_over_hs_template, octree_over_hs_exact;   // paper: 1.31
+    double dm_over_hs_template, dm_over_hs_exact;           // paper: 0.88
+    double hs_template_over_oracle, hs_exact_over_oracle;   // target: <= 1.5
+};
+
+struct Findings {
+    std::vector<SceneRatios> scenes;
+    std::vector<double> dm_over_structure_build;   // DM rebuild / (C + H build), per dataset x tf
+    std::vector<double> dm_over_h_build;           // DM rebuild / H build
+    std::vector<double> h_over_c_memory;           // bytes (hso_memory_requirements), per dataset
+    std::vector<double> h_over_c_nodes;            // node counts (the paper's 12.5%), per dataset
+    std::vector<double> two_over_one_worker;       // half-skewed render, per dataset
+    uint64_t images_compared = 0, images_identical = 0;   // against HSO_ACCEL_NONE, bit for bit
+};
+
+void run_paper_experiment(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings);
+void run_speed_error(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings);
+void run_analytic(const BenchOptions &o, Report &report, Findings &findings);
+void run_scaling(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings);
+void run_growth(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings);
+
+// The targets of issue 4 against the findings, as a report section.
+Section targets_section(const Findings &f);
+
+}  // namespace hso_bench

@@ -1,0 +1,100 @@
+// hso-bench: the paper's experiment, speed against error, the analytic case, scaling and cost
+// growth, with the oracle as the floor. See options.cpp for the command line and
+// docs/BENCHMARKS.md for what a full run shows.
+#include <cstdio>
+#include <filesystem>
+
+#include "common/progress.h"
+#include "common/tool_error.h"
+#include "experiments.h"
+#include "histogram.h"
+#include "machine.h"
+#include "options.h"
+
+using namespace hso_bench;
+
+namespace {
+
+std::string join(const std::vector<std::string> &v) {
+    std::string s;
+    for (const std::string &x : v) s += (s.empty() ? "" : ",") + x;
+    return s;
+}
+
+std::string settings_text(const BenchOptions &o) {
+    std::string steps;
+    for (double s : o.steps) steps += (steps.empty() ? "" : ",") + general_cell(s).text;
+    return std::string(o.quick ? "--quick; " : "") + "sections " + join(o.sections) + "; datasets " + join(o.datasets) +
+           "; methods " + join(o.methods) + "; leaps " + join(o.leaps) + "; " + std::to_string(o.size) + "x" +
+           std::to_string(o.size) + ", step " + general_cell(o.step).text + ", " + std::to_string(o.frames) +
+           " frames after " + std::to_string(o.warmup) + " warm-up, " + std::to_string(o.workers) +
+           " workers; error steps " + steps + "; build type " + HSO_BENCH_BUILD_TYPE + ", compiler " + __VERSION__;
+}
+
+// The PNG directory as seen from the document that will include the markdown.
+std::string plot_prefix_for(const std::string &doc, const std::string &out_dir) {
+    if (out_dir.empty()) return "";
+    namespace fs = std::filesystem;
+    const fs::path doc_dir = fs::absolute(doc).parent_path();
+    const fs::path rel = fs::absolute(out_dir).lexically_relative(doc_dir);
+    return rel.empty() ? "" : rel.generic_string() + "/";
+}
+
+int run(int argc, char **argv) {
+    const BenchOptions o = parse_options(argc, argv);
+    DatasetCache data(o.data_dir);
+    if (o.histogram) {
+        for (const std::string &name : o.datasets) std::printf("%s\n", histogram_summary(data.get(name)).c_str());
+        return 0;
+    }
+    if (!o.out_dir.empty()) std::filesystem::create_directories(o.out_dir);
+    if (!o.doc_path.empty() && !std::filesystem::exists(o.doc_path))
+        throw hso_tools::UsageError("--doc " + o.doc_path + ": no such file");
+
+    const MachineInfo machine = machine_info();
+    Report report;
+    report.command = o.command_line;
+    report.cpu = machine.cpu;
+    report.date = machine.date;
+    report.commit = machine.commit;
+    report.settings = settings_text(o);
+    const std::string load_at_start = load_average();
+    Findings findings;
+    const double start = hso_tools::seconds_now();
+    if (has(o.sections, "paper")) run_paper_experiment(o, data, report, findings);
+    if (has(o.sections, "error")) run_speed_error(o, data, report, findings);
+    if (has(o.sections, "analytic")) run_analytic(o, report, findings);
+    if (has(o.sections, "scaling")) run_scaling(o, data, report, findings);
+    if (has(o.sections, "growth")) run_growth(o, data, report, findings);
+    const double seconds = hso_tools::seconds_now() - start;
+    report.settings += "; ran in " + number_cell(seconds, 0).text + " s";
+    report.load = load_at_start + " / " + load_average();
+    report.sections.insert(report.sections.begin(), targets_section(findings));
+
+    if (!o.out_dir.empty()) report.write(o.out_dir);
+    if (!o.doc_path.empty()) splice_into_document(o.doc_path, report.markdown(plot_prefix_for(o.doc_path, o.out_dir)));
+    if (o.out_dir.empty()) {
+        std::fputs(report.markdown("").c_str(), stdout);
+    } else {
+        // The verdicts on the terminal; everything else is in the files.
+        Report summary = report;
+        summary.sections.resize(1);
+        std::fputs(summary.markdown("").c_str(), stdout);
+        std::printf("wrote %s/bench.md, bench.json, *.csv and plots (%.0f s)\n", o.out_dir.c_str(), seconds);
+    }
+    return findings.images_compared == findings.images_identical ? 0 : 3;
+}
+
+}  // namespace
+
+int main(int argc, char **argv) {
+    try {
+        return run(argc, argv);
+    } catch (const hso_tools::ToolError &e) {
+        std::fprintf(stderr, "hso-bench: %s\n", e.what());
+        return e.exit_code;
+    } catch (const std::exception &e) {
+        std::fprintf(stderr, "hso-bench: %s\n", e.what());
+        return 1;
+    }
+}

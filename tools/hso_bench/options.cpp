@@ -1,0 +1,183 @@
+#include "options.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+
+#include "common/cli.h"
+#include "datasets_bench.h"
+
+using hso_tools::ArgReader;
+using hso_tools::UsageError;
+
+namespace hso_bench {
+namespace {
+
+const char *kUsage = R"(usage: hso-bench [options]
+
+Redoes Lim & Shin's experiment on the shared datasets, measures speed against error, and compares
+every accelerator with the oracle (the best any empty-space skipper could do).
+
+sections    --sections paper,error,analytic,scaling,growth   (default: all)
+            --quick            a small subset of everything (under 2 minutes)
+            --histogram        print each dataset's histogram summary (how the transfer
+                               functions were chosen) and exit
+data        --data DIR         the datasets (default: ../shared/data beside the checkout)
+            --tf-dir DIR       the transfer functions (default: tools/hso_bench/transfer_functions)
+            --datasets LIST    engine,bonsai,aneurism,teapot,cthead,lobster,tooth,hydrogen (all)
+            --tfs LIST         translucent,opaque (both)
+            --projections LIST perspective,parallel (both)
+methods     --methods LIST     none,octree,half-skewed,distance-map,oracle (all; none is always
+                               rendered: it is the reference every image must equal)
+            --leaps LIST       template,exact (both; for octree and half-skewed)
+rendering   --size N (512)  --step S (0.5)  --frames N (5)  --warmup N (1)  --workers N (2)
+            --build-repeats N (3)  --tf-repeats N (3)
+error       --steps LIST (2,1,0.5,0.25)  --reference-step S (0.0625)
+            --convergence-step S (0.03125; 0 = skip)  --error-datasets LIST (all selected)
+            --error-tfs LIST (translucent)
+scaling     --scaling-datasets LIST (all selected)
+growth      --growth-datasets LIST (hydrogen)  --growth-factors LIST (1,2,4)
+output      --out DIR          writes bench.md, *.csv, bench.json and the plots there
+            --doc FILE         replaces the block between "<!-- hso-bench:begin -->" and
+                               "<!-- hso-bench:end -->" in FILE with the generated markdown
+
+Regenerate docs/BENCHMARKS.md (about 30 minutes on two cores):
+  hso-bench --out docs/bench --doc docs/BENCHMARKS.md
+)";
+
+std::vector<std::string> split(const std::string &text) {
+    std::vector<std::string> out;
+    size_t at = 0;
+    while (at <= text.size()) {
+        const size_t comma = text.find(',', at);
+        const std::string item = text.substr(at, comma == std::string::npos ? std::string::npos : comma - at);
+        if (!item.empty()) out.push_back(item);
+        if (comma == std::string::npos) break;
+        at = comma + 1;
+    }
+    return out;
+}
+
+std::vector<std::string> choices(const std::string &option, const std::string &text,
+                                 const std::vector<std::string> &allowed) {
+    std::vector<std::string> out = split(text);
+    if (out.empty()) throw UsageError(option + ": give at least one value");
+    for (const std::string &v : out)
+        if (!has(allowed, v)) {
+            std::string names;
+            for (const std::string &a : allowed) names += (names.empty() ? "" : ",") + a;
+            throw UsageError(option + ": '" + v + "' is not one of " + names);
+        }
+    return out;
+}
+
+std::vector<std::string> dataset_list(const std::string &option, const std::string &text) {
+    std::vector<std::string> out;
+    for (const std::string &name : split(text)) {
+        const BenchDataset *d = find_bench_dataset(name);
+        if (!d) throw UsageError(option + ": unknown dataset '" + name + "' (see --help)");
+        out.push_back(d->short_name);
+    }
+    if (out.empty()) throw UsageError(option + ": give at least one dataset");
+    return out;
+}
+
+std::vector<double> number_list(const std::string &option, const std::string &text, double lo, double hi) {
+    std::vector<double> out;
+    for (const std::string &v : split(text)) out.push_back(hso_tools::parse_number(v, option, lo, hi));
+    if (out.empty()) throw UsageError(option + ": give at least one number");
+    return out;
+}
+
+void apply_quick(BenchOptions &o, const std::vector<std::string> &given) {
+    // Each part small: two datasets for the paper's experiment, one for the rest, 256x256.
+    auto unless_given = [&](const char *option, auto &field, auto value) {
+        if (!has(given, option)) field = value;
+    };
+    unless_given("--datasets", o.datasets, std::vector<std::string>{"engine", "hydrogen"});
+    unless_given("--size", o.size, 256u);
+    unless_given("--frames", o.frames, 3u);
+    unless_given("--build-repeats", o.build_repeats, 1u);
+    unless_given("--tf-repeats", o.tf_repeats, 1u);
+    unless_given("--error-datasets", o.error_datasets, std::vector<std::string>{"hydrogen"});
+    unless_given("--scaling-datasets", o.scaling_datasets, std::vector<std::string>{"engine", "hydrogen"});
+    unless_given("--growth-factors", o.growth_factors, std::vector<uint32_t>{1, 2});
+}
+
+}  // namespace
+
+bool has(const std::vector<std::string> &list, const std::string &item) {
+    return std::find(list.begin(), list.end(), item) != list.end();
+}
+
+BenchOptions parse_options(int argc, char **argv) {
+    BenchOptions o;
+    o.data_dir = HSO_BENCH_DATA_DIR;
+    o.tf_dir = HSO_BENCH_TF_DIR;
+    o.sections = {"paper", "error", "analytic", "scaling", "growth"};
+    for (const BenchDataset &d : bench_datasets()) o.datasets.push_back(d.short_name);
+    o.methods = {"none", "octree", "half-skewed", "distance-map", "oracle"};
+    o.leaps = {"template", "exact"};
+    o.tfs = {"translucent", "opaque"};
+    o.projections = {"perspective", "parallel"};
+    o.error_tfs = {"translucent"};
+    o.growth_datasets = {"hydrogen"};
+    o.steps = {2, 1, 0.5, 0.25};
+    o.growth_factors = {1, 2, 4};
+    for (int i = 0; i < argc; ++i) o.command_line += (i ? " " : "") + std::string(argv[i]);
+
+    std::vector<std::string> given;
+    ArgReader r(argc, argv);
+    std::string a;
+    while (r.next(&a)) {
+        given.push_back(a);
+        if (a == "-h" || a == "--help") {
+            std::fputs(kUsage, stdout);
+            std::exit(0);
+        } else if (a == "--quick") o.quick = true;
+        else if (a == "--histogram") o.histogram = true;
+        else if (a == "--sections")
+            o.sections = choices(a, r.value(a), {"paper", "error", "analytic", "scaling", "growth"});
+        else if (a == "--data") o.data_dir = r.value(a);
+        else if (a == "--tf-dir") o.tf_dir = r.value(a);
+        else if (a == "--out") o.out_dir = r.value(a);
+        else if (a == "--doc") o.doc_path = r.value(a);
+        else if (a == "--datasets") o.datasets = dataset_list(a, r.value(a));
+        else if (a == "--error-datasets") o.error_datasets = dataset_list(a, r.value(a));
+        else if (a == "--scaling-datasets") o.scaling_datasets = dataset_list(a, r.value(a));
+        else if (a == "--growth-datasets") o.growth_datasets = dataset_list(a, r.value(a));
+        else if (a == "--methods")
+            o.methods = choices(a, r.value(a), {"none", "octree", "half-skewed", "distance-map", "oracle"});
+        else if (a == "--leaps") o.leaps = choices(a, r.value(a), {"template", "exact"});
+        else if (a == "--tfs") o.tfs = choices(a, r.value(a), {"translucent", "opaque"});
+        else if (a == "--error-tfs") o.error_tfs = choices(a, r.value(a), {"translucent", "opaque"});
+        else if (a == "--projections") o.projections = choices(a, r.value(a), {"perspective", "parallel"});
+        else if (a == "--steps") o.steps = number_list(a, r.value(a), 1.0 / 1024, 64);
+        else if (a == "--growth-factors") {
+            o.growth_factors.clear();
+            for (double f : number_list(a, r.value(a), 1, 8)) {
+                if (f != double(uint32_t(f))) throw UsageError("--growth-factors takes whole numbers");
+                o.growth_factors.push_back(uint32_t(f));
+            }
+        } else if (a == "--step") o.step = r.number(a, 1.0 / 1024, 64);
+        else if (a == "--reference-step") o.reference_step = r.number(a, 1.0 / 1024, 64);
+        else if (a == "--convergence-step") {
+            o.convergence_step = r.number(a, 0, 64);
+            if (o.convergence_step != 0 && o.convergence_step < 1.0 / 1024)
+                throw UsageError("--convergence-step: 0 or at least 1/1024");
+        } else if (a == "--size") o.size = r.integer(a, 16, 4096);
+        else if (a == "--frames") o.frames = r.integer(a, 1, 1000);
+        else if (a == "--warmup") o.warmup = r.integer(a, 0, 100);
+        else if (a == "--workers") o.workers = r.integer(a, 1, 8);
+        else if (a == "--build-repeats") o.build_repeats = r.integer(a, 1, 100);
+        else if (a == "--tf-repeats") o.tf_repeats = r.integer(a, 1, 100);
+        else throw UsageError("unknown argument '" + a + "' (see --help)");
+    }
+    if (o.quick) apply_quick(o, given);
+    if (!has(given, "--error-datasets") && !o.quick) o.error_datasets = o.datasets;
+    if (!has(given, "--scaling-datasets") && !o.quick) o.scaling_datasets = o.datasets;
+    if (!has(o.methods, "none")) o.methods.insert(o.methods.begin(), "none");
+    return o;
+}
+
+}  // namespace hso_bench

@@ -1,0 +1,46 @@
+// hso-bench's command line: which sections, datasets, methods and steps to run, and where the
+// report goes. --quick swaps in a small subset of everything (see options.cpp).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace hso_bench {
+
+struct BenchOptions {
+    std::string data_dir;          // the shared datasets
+    std::string tf_dir;            // the benchmark's transfer functions (NAME-translucent.tf ...)
+    std::string out_dir;           // empty: print the markdown only
+    std::string doc_path;          // a markdown file whose generated block is replaced
+    std::vector<std::string> sections;      // paper, error, analytic, scaling, growth
+    std::vector<std::string> datasets;      // short names: engine, bonsai, ..., hydrogen
+    std::vector<std::string> methods;       // none, octree, half-skewed, distance-map, oracle
+    std::vector<std::string> leaps;         // template, exact
+    std::vector<std::string> tfs;           // translucent, opaque
+    std::vector<std::string> projections;   // perspective, parallel
+    std::vector<std::string> error_datasets;
+    std::vector<std::string> error_tfs;
+    std::vector<std::string> scaling_datasets;
+    std::vector<std::string> growth_datasets;
+    std::vector<double> steps;              // speed against error
+    std::vector<uint32_t> growth_factors;
+    double step = 0.5;                      // the paper experiment's step
+    double reference_step = 1.0 / 16;
+    double convergence_step = 1.0 / 32;     // 0: no convergence check
+    uint32_t size = 512;                    // image width = height
+    uint32_t frames = 5, warmup = 1;
+    uint32_t workers = 2;
+    uint32_t build_repeats = 3;             // engine creations timed per dataset
+    uint32_t tf_repeats = 3;                // transfer-function updates timed per dataset and tf
+    bool quick = false;
+    bool histogram = false;                 // print histogram summaries and exit
+    std::string command_line;
+};
+
+// Throws hso_tools::UsageError on a bad command line; exits 0 after --help.
+BenchOptions parse_options(int argc, char **argv);
+
+bool has(const std::vector<std::string> &list, const std::string &item);
+
+}  // namespace hso_bench

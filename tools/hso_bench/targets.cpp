@@ -1,0 +1,68 @@
+// Issue 4's targets, judged on what this run measured. A target whose section did not run
+// shows "not measured"; a miss shows "MISSED" (the report must show misses, not hide them).
+#include <cmath>
+
+#include "experiments.h"
+#include "stats.h"
+
+namespace hso_bench {
+namespace {
+
+std::vector<double> scene_values(const Findings &f, double SceneRatios::*field, bool paper_only) {
+    std::vector<double> v;
+    for (const SceneRatios &s : f.scenes)
+        if ((!paper_only || s.in_paper) && std::isfinite(s.*field)) v.push_back(s.*field);
+    return v;
+}
+
+void add(Table &t, const std::string &target, const std::string &over, const std::vector<double> &values,
+         double threshold, bool at_least, bool percent = false, bool worst = false) {
+    if (values.empty()) {
+        t.add({text_cell(target), text_cell(over), text_cell("-"), text_cell("-"), text_cell("-"), text_cell("not measured")});
+        return;
+    }
+    // Most targets are judged on the typical scene (geometric mean); a limit every dataset must
+    // keep (memory) on the worst one.
+    const double g = worst ? (at_least ? min_of(values) : max_of(values)) : geomean_of(values);
+    const bool met = at_least ? g >= threshold : g <= threshold;
+    auto cell = [&](double v) { return percent ? percent_cell(v) : ratio_cell(v); };
+    t.add({text_cell(target), text_cell(over), cell(g), cell(min_of(values)), cell(max_of(values)),
+           bool_cell(met, "met", "MISSED")});
+}
+
+}  // namespace
+
+Section targets_section(const Findings &f) {
+    Section s;
+    s.title = "Targets";
+    s.paragraphs.push_back(
+        "Judged on the geometric mean over the scenes (or datasets) listed, the memory limit on the worst "
+        "dataset; min and max show the spread. "
+        "Speed ratios are time of the other method / time of half-skewed.");
+    Table t{"targets", {"target", "over", "measured", "min", "max", "verdict"}};
+    add(t, "half-skewed >= 1.31x faster than the octree (template leaps, the paper's)", "paper's datasets, all scenes",
+        scene_values(f, &SceneRatios::octree_over_hs_template, true), 1.31, true);
+    add(t, "half-skewed >= 1.31x faster than the octree (exact leaps)", "paper's datasets, all scenes",
+        scene_values(f, &SceneRatios::octree_over_hs_exact, true), 1.31, true);
+    add(t, "half-skewed at least as fast as the distance map (template leaps)", "all scenes",
+        scene_values(f, &SceneRatios::dm_over_hs_template, false), 1.0, true);
+    add(t, "half-skewed at least as fast as the distance map (exact leaps)", "all scenes",
+        scene_values(f, &SceneRatios::dm_over_hs_exact, false), 1.0, true);
+    add(t, "distance-map preprocessing >= 70x the half-skewed build (C + H)", "datasets x transfer functions",
+        f.dm_over_structure_build, 70.0, true);
+    add(t, "H memory <= 12.5% of C, in bytes (worst dataset)", "datasets", f.h_over_c_memory, 0.125, false, true, true);
+    add(t, "H nodes <= 12.5% of C nodes (worst dataset)", "datasets", f.h_over_c_nodes, 0.125, false, true, true);
+    add(t, "two workers >= 1.9x one worker (half-skewed render)", "datasets", f.two_over_one_worker, 1.9, true);
+    add(t, "half-skewed within 1.5x of the oracle (template leaps)", "all scenes",
+        scene_values(f, &SceneRatios::hs_template_over_oracle, false), 1.5, false);
+    add(t, "half-skewed within 1.5x of the oracle (exact leaps)", "all scenes",
+        scene_values(f, &SceneRatios::hs_exact_over_oracle, false), 1.5, false);
+    const bool all_identical = f.images_compared == f.images_identical;
+    t.add({text_cell("every image equals the unaccelerated one bit for bit"), text_cell("every comparison"),
+           text_cell(std::to_string(f.images_identical) + " of " + std::to_string(f.images_compared)), text_cell("-"),
+           text_cell("-"), f.images_compared ? bool_cell(all_identical, "met", "MISSED") : text_cell("not measured")});
+    s.tables.push_back(t);
+    return s;
+}
+
+}  // namespace hso_bench
