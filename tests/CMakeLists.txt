@@ -54,3 +54,18 @@ target_include_directories(hso_oracle_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine
 target_link_libraries(hso_oracle_tests PRIVATE hso_test_support doctest::doctest)
 add_test(NAME oracle COMMAND hso_oracle_tests)
 set_tests_properties(oracle PROPERTIES LABELS "threads")
+
+# Volume file formats (NRRD, MetaImage, NIfTI-1): well-formed and malformed headers.
+add_library(hso_format_fixtures STATIC formats/format_fixtures.cpp)
+target_include_directories(hso_format_fixtures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hso_format_fixtures PUBLIC ZLIB::ZLIB)
+add_executable(hso_formats_tests doctest_main.cpp formats_test.cpp)
+target_link_libraries(hso_formats_tests PRIVATE hso_tools_io hso_format_fixtures doctest::doctest)
+add_test(NAME formats COMMAND hso_formats_tests)
+
+if(TARGET hso_tools_image)
+  # Slice stacks go through OpenImageIO.
+  add_executable(hso_slice_stack_tests doctest_main.cpp slice_stack_test.cpp)
+  target_link_libraries(hso_slice_stack_tests PRIVATE hso_tools_image hso_format_fixtures doctest::doctest)
+  add_test(NAME slice_stacks COMMAND hso_slice_stack_tests)
+endif()

@@ -1,0 +1,89 @@
+// Slice stacks read through OpenImageIO: a directory of PNG slices in natural order, a printf
+// pattern, 16-bit TIFF, and slices that disagree or are not images.
+#include <OpenImageIO/imageio.h>
+#include <doctest/doctest.h>
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "common/formats/slice_stack_reader.h"
+#include "common/tool_error.h"
+#include "common/volume_file.h"
+#include "formats/format_fixtures.h"
+
+using namespace hso_test;
+using hso_tools::VolumeFile;
+
+namespace {
+
+void write_slice(const std::string &path, int w, int h, OIIO::TypeDesc type, const void *pixels) {
+    auto out = OIIO::ImageOutput::create(path);
+    REQUIRE(out);
+    OIIO::ImageSpec spec(w, h, 1, type);
+    REQUIRE(out->open(path, spec));
+    REQUIRE(out->write_image(type, pixels));
+    REQUIRE(out->close());
+}
+
+std::string load_error(const std::string &path) {
+    try {
+        hso_tools::load_volume(path, hso_tools::VolumeOverrides{});
+    } catch (const hso_tools::ToolError &e) {
+        return e.what();
+    }
+    return "";
+}
+
+}  // namespace
+
+TEST_CASE("A directory and a pattern of 8-bit PNG slices give the same volume") {
+    hso_tools::enable_slice_stacks();
+    TempDir t;
+    const Bytes ramp = ramp_u8(6, 5, 11);
+    for (int z = 0; z < 11; ++z)  // names sort wrongly as text (s10 < s2): natural order must win
+        write_slice(t.path("s" + std::to_string(z) + ".png"), 6, 5, OIIO::TypeDesc::UINT8, &ramp[size_t(z) * 30]);
+    write_text(t.path("notes.txt"), "not a slice");
+    for (const std::string &path : {t.dir(), t.path("s%d.png")}) {
+        INFO(path);
+        const VolumeFile v = hso_tools::load_volume(path, hso_tools::VolumeOverrides{});
+        CHECK(v.format == "slices");
+        CHECK(v.type == HSO_VOXEL_UINT8);
+        CHECK(v.dims[0] == 6);
+        CHECK(v.dims[1] == 5);
+        CHECK(v.dims[2] == 11);
+        const unsigned char *p = reinterpret_cast<const unsigned char *>(v.voxels());
+        CHECK(Bytes(p, p + ramp.size()) == ramp);
+    }
+}
+
+TEST_CASE("16-bit TIFF slices from a zero-padded pattern starting at 1") {
+    hso_tools::enable_slice_stacks();
+    TempDir t;
+    std::vector<uint16_t> values;
+    for (int i = 0; i < 4 * 3 * 2; ++i) values.push_back(uint16_t(1000 * i + 7));
+    for (int z = 0; z < 2; ++z) {
+        char name[32];
+        std::snprintf(name, sizeof name, "ct_%03d.tif", z + 1);
+        write_slice(t.path(name), 4, 3, OIIO::TypeDesc::UINT16, &values[size_t(z) * 12]);
+    }
+    const VolumeFile v = hso_tools::load_volume(t.path("ct_%03d.tif"), hso_tools::VolumeOverrides{});
+    CHECK(v.type == HSO_VOXEL_UINT16);
+    CHECK(v.dims[2] == 2);
+    CHECK(v.storage == values);
+}
+
+TEST_CASE("Inconsistent or unreadable slices give clear errors") {
+    hso_tools::enable_slice_stacks();
+    TempDir t;
+    const Bytes a = ramp_u8(6, 5, 1), b = ramp_u8(5, 5, 1);
+    write_slice(t.path("a1.png"), 6, 5, OIIO::TypeDesc::UINT8, a.data());
+    write_slice(t.path("a2.png"), 5, 5, OIIO::TypeDesc::UINT8, b.data());
+    CHECK(load_error(t.path("a%d.png")).find("slice is 5x5 uint8, but") != std::string::npos);
+    write_text(t.path("b0.png"), "this is not a PNG file");
+    CHECK(load_error(t.path("b%d.png")).find("cannot read the slice") != std::string::npos);
+    CHECK(load_error(t.path("c%d.png")).find("neither") != std::string::npos);
+    CHECK(load_error(t.path("c%s.png")).find("only %d") != std::string::npos);
+    mkdir(t.path("empty").c_str(), 0700);
+    CHECK(load_error(t.path("empty")).find("holds no .png") != std::string::npos);
+    rmdir(t.path("empty").c_str());
+}
