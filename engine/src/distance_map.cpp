@@ -56,7 +56,7 @@ void pass_x(void *raw, uint32_t z, uint32_t worker) {
     const VolumeView vol(e->config.volume);
     const int32_t nx = vol.dim[0], ny = vol.dim[1];
     const int32_t z1 = int32_t(z) + 1 < vol.dim[2] ? int32_t(z) + 1 : int32_t(z);
-    const uint32_t *bins = e->at<uint32_t>(e->layout.tf_bin_prefix);
+    const TransparencyBits empty{e->at<const uint64_t>(e->layout.tf_range_bits)};
     const Quantizer qz = e->quantizer;
     const EdtBuffers b = e->edt_buffers(worker);
     uint16_t *out = e->at<uint16_t>(e->layout.dm_scratch) + size_t(z) * nx * ny;
@@ -80,7 +80,7 @@ void pass_x(void *raw, uint32_t z, uint32_t worker) {
             }
             prev_lo = lo;
             prev_hi = hi;
-            b.f[x] = range_transparent(bins, RangeNode{qz.bin(cell_lo), qz.bin(cell_hi)}) ? kFar : 0;
+            b.f[x] = empty.empty(RangeNode{qz.bin(cell_lo), qz.bin(cell_hi)}) ? kFar : 0;
         }
         // Binary input: two sweeps give the distance to the nearest feature along the row.
         uint32_t run = kFar;

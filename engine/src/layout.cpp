@@ -82,6 +82,7 @@ hso_status plan_layout(const EngineConfig &cfg, Layout *out) {
     l.tf_baked = p.take(4 * size_t(HSO_MAX_TRANSFER_FUNCTION_ENTRIES), sizeof(float));
     l.tf_entry_prefix = p.take(HSO_MAX_TRANSFER_FUNCTION_ENTRIES + 1, sizeof(uint32_t));
     l.tf_bin_prefix = p.take(257, sizeof(uint32_t));
+    l.tf_range_bits = p.take(65536 / 64, sizeof(uint64_t));
     l.tf_bytes = p.end - mark;
 
     l.cells = uint64_t(d[0]) * d[1] * d[2];

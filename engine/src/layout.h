@@ -32,6 +32,7 @@ struct Layout {
     size_t tf_baked;         // float[4 * ...]: colour + step-corrected opacity, per render step
     size_t tf_entry_prefix;  // uint32[entries + 1]: count of entries with opacity > 0 below i
     size_t tf_bin_prefix;    // uint32[257]: count of non-transparent 8-bit bins below q
+    size_t tf_range_bits;    // uint64[1024]: bit (hi << 8 | lo) set when [lo, hi] is transparent
 
     uint64_t cells;          // dims[0] * dims[1] * dims[2]
     size_t dm_map;           // uint8[cells] safe distances, or 0 without a distance map

@@ -121,7 +121,7 @@ void fill_setup(const Engine &e, const RenderOptions &o, RenderSetup *rs) {
     const VolumeConfig &v = e.config.volume;
     rs->volume = VolumeView(v);
     rs->classifier = make_classifier(e);
-    rs->bin_prefix = e.at<const uint32_t>(e.layout.tf_bin_prefix);
+    rs->transparent = TransparencyBits{e.at<const uint64_t>(e.layout.tf_range_bits)};
     rs->step = o.step;
     rs->termination = o.termination;
     rs->resume = o.resume;

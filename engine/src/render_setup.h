@@ -19,7 +19,7 @@ struct OctreeLevel {
 struct RenderSetup {
     VolumeView volume;
     Classifier classifier;
-    const uint32_t *bin_prefix;
+    TransparencyBits transparent;
     float step;
     float termination;          // early ray termination opacity
     float gradient_scale[3];    // reference / spacing: turns index-space differences into world

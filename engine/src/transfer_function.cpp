@@ -60,6 +60,16 @@ void store_transfer_function(Engine *e, const hso_transfer_function_desc *tf) {
         const bool opaque = entry_prefix[e1 + 1] != entry_prefix[e0];
         bin_prefix[b + 1] = bin_prefix[b] + opaque;
     }
+    uint64_t *bits = e->at<uint64_t>(e->layout.tf_range_bits);
+    for (uint32_t word = 0; word < 1024; ++word) {
+        uint64_t w = 0;
+        for (uint32_t bit = 0; bit < 64; ++bit) {
+            const uint32_t key = word * 64 + bit, lo = key & 255, hi = key >> 8;
+            const bool empty = lo <= hi && range_transparent(bin_prefix, RangeNode{uint8_t(lo), uint8_t(hi)});
+            w |= uint64_t(empty) << bit;
+        }
+        bits[word] = w;
+    }
 }
 
 void bake_for_step(Engine *e, float step) {

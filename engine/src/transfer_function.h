@@ -27,6 +27,15 @@ inline bool range_transparent(const uint32_t *bin_prefix, RangeNode n) {
     return bin_prefix[n.hi + 1] == bin_prefix[n.lo];
 }
 
+// range_transparent() for every (lo, hi) pair, one bit each, 8 KiB: stays in L1.
+struct TransparencyBits {
+    const uint64_t *words;
+    HSO_INLINE bool empty(RangeNode n) const {
+        const uint32_t key = uint32_t(n.lo) | uint32_t(n.hi) << 8;
+        return (words[key >> 6] >> (key & 63)) & 1u;
+    }
+};
+
 // What classification of one sample needs; built per render from the baked table.
 struct Classifier {
     const float *rgba;   // baked, 4 floats per entry

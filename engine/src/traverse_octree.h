@@ -7,8 +7,9 @@
 //   case 3  C empty,     H empty       leap by the farther of the two
 //   case 4  neither empty              descend one level (at the leaf level: sample)
 // The leap length comes from the distance template (Exact = false) or from the ray's exit
-// distance out of the octant box (Exact = true). After a leap the ray resumes at the level the
-// render desc's hso_resume names.
+// distance out of the octant box (Exact = true). Both lengths depend only on geometry, so H's
+// node is read only when H's leap would be the longer one: the same choices as testing both,
+// with fewer memory reads. After a leap the ray resumes at the level hso_resume names.
 #pragma once
 
 #include <cmath>
@@ -19,38 +20,32 @@
 
 namespace hso {
 
-// The result of testing the octants that hold one cell at one level.
-struct Probe {
-    bool c_empty, h_empty;
-    int32_t c_first[3], h_first[3];   // first cell of each octant, per axis
-};
-
-template <bool Skewed>
-HSO_INLINE Probe probe(const RenderSetup &rs, const int32_t c[3], uint32_t level,
-                   WorkerCounters &counters) {
-    Probe pr;
-    const OctreeLevel &cl = rs.conventional[level];
+// Octant tests, each counted as one node visit.
+HSO_INLINE bool conventional_empty(const RenderSetup &rs, const int32_t c[3], uint32_t level,
+                                   WorkerCounters &counters) {
+    const OctreeLevel &l = rs.conventional[level];
     ++counters.node_visits;
-    pr.c_empty = range_transparent(
-        rs.bin_prefix,
-        cl.nodes[octant_linear(cl.n, uint32_t(c[0] >> level), uint32_t(c[1] >> level),
-                               uint32_t(c[2] >> level))]);
-    for (int a = 0; a < 3; ++a) pr.c_first[a] = (c[a] >> level) << level;
-    pr.h_empty = false;
-    if (Skewed && level >= 2) {
-        const int32_t i = skewed_index(c[0], level), j = skewed_index(c[1], level),
-                      k = skewed_index(c[2], level);
-        if ((i | j | k) >= 0) {  // cells in the first half-octant of an axis have no H octant
-            const OctreeLevel &hl = rs.skewed[level];
-            ++counters.node_visits;
-            pr.h_empty = range_transparent(
-                rs.bin_prefix, hl.nodes[octant_linear(hl.n, uint32_t(i), uint32_t(j), uint32_t(k))]);
-            pr.h_first[0] = skewed_first_cell(i, level);
-            pr.h_first[1] = skewed_first_cell(j, level);
-            pr.h_first[2] = skewed_first_cell(k, level);
-        }
+    return rs.transparent.empty(l.nodes[octant_linear(l.n, uint32_t(c[0] >> level),
+                                                      uint32_t(c[1] >> level), uint32_t(c[2] >> level))]);
+}
+
+// The H octant holding cell c at a level >= 2: false if there is none (cells in the first
+// half-octant of an axis); otherwise its index and first cells.
+HSO_INLINE bool skewed_octant(const int32_t c[3], uint32_t level, uint32_t index[3], int32_t first[3]) {
+    for (int a = 0; a < 3; ++a) {
+        const int32_t i = skewed_index(c[a], level);
+        if (i < 0) return false;
+        index[a] = uint32_t(i);
+        first[a] = skewed_first_cell(i, level);
     }
-    return pr;
+    return true;
+}
+
+HSO_INLINE bool skewed_empty(const RenderSetup &rs, const uint32_t index[3], uint32_t level,
+                             WorkerCounters &counters) {
+    const OctreeLevel &l = rs.skewed[level];
+    ++counters.node_visits;
+    return rs.transparent.empty(l.nodes[octant_linear(l.n, index[0], index[1], index[2])]);
 }
 
 // How far (reference voxels, margin deducted) the ray may travel from p, which lies in cell c,
@@ -101,8 +96,26 @@ void trace_octree(const RenderSetup &rs, const Ray &ray, RayAccum &acc, WorkerCo
         lattice_position(ray, k, rs.step, p);
         const int32_t c[3] = {cell_of(p[0], dim[0]), cell_of(p[1], dim[1]), cell_of(p[2], dim[2])};
         for (;;) {
-            Probe pr = probe<Skewed>(rs, c, level, counters);
-            if (!pr.c_empty && !pr.h_empty) {          // case 4
+            float reach = -1.0f;  // >= 0 once an empty octant to leap over is found
+            if (conventional_empty(rs, c, level, counters)) {
+                if (rs.resume == HSO_RESUME_CLIMB)
+                    while (level < top && conventional_empty(rs, c, level + 1, counters)) {
+                        ++level;
+                        ++counters.shifts_up;
+                    }
+                const int32_t first[3] = {(c[0] >> level) << level, (c[1] >> level) << level,
+                                          (c[2] >> level) << level};
+                reach = octant_reach<Exact>(rs, lr, rs.conventional[level], p, c, first, level);
+            }
+            uint32_t h_index[3];
+            int32_t h_first[3];
+            if (Skewed && level >= 2 && skewed_octant(c, level, h_index, h_first)) {
+                // Cases 1-3: take the farther leap. H's reach needs no memory, so its node is
+                // read only when H could beat what C already offers.
+                const float h_reach = octant_reach<Exact>(rs, lr, rs.skewed[level], p, c, h_first, level);
+                if (h_reach > reach && skewed_empty(rs, h_index, level, counters)) reach = h_reach;
+            }
+            if (reach < 0.0f) {                       // case 4: neither octant is empty
                 if (level > 1) {
                     --level;
                     ++counters.shifts_down;
@@ -110,43 +123,23 @@ void trace_octree(const RenderSetup &rs, const Ray &ray, RayAccum &acc, WorkerCo
                 }
                 // A visible leaf: sample every lattice point it holds, without probing each.
                 // (Stopping short of its far face is harmless: the next point is probed.)
-                const int32_t first[3] = {pr.c_first[0], pr.c_first[1], pr.c_first[2]};
-                const float reach = octant_reach<true>(rs, lr, rs.conventional[1], p, c, first, 1);
-                const int64_t end = k + leap_points(lr, reach, k, ray.count);
-                if (integrate_sample<T, Shade>(rs, ray, p, acc, counters)) {
-                    ++counters.terminated;
-                    counters.lattice_points += uint64_t(k + 1);
-                    return;
-                }
-                for (++k; k < end; ++k) {
-                    lattice_position(ray, k, rs.step, p);
+                const int32_t first[3] = {c[0] & ~1, c[1] & ~1, c[2] & ~1};
+                const float run = octant_reach<true>(rs, lr, rs.conventional[1], p, c, first, 1);
+                const int64_t end = k + leap_points(lr, run, k, ray.count);
+                for (;;) {
                     if (integrate_sample<T, Shade>(rs, ray, p, acc, counters)) {
                         ++counters.terminated;
                         counters.lattice_points += uint64_t(k + 1);
                         return;
                     }
+                    if (++k == end) break;
+                    lattice_position(ray, k, rs.step, p);
                 }
                 if (rs.resume == HSO_RESUME_TOP) {
                     counters.shifts_up += top - level;
                     level = top;
                 }
                 break;
-            }
-            if (rs.resume == HSO_RESUME_CLIMB) {
-                while (level < top) {
-                    const Probe up = probe<Skewed>(rs, c, level + 1, counters);
-                    if (!up.c_empty && !up.h_empty) break;
-                    pr = up;
-                    ++level;
-                    ++counters.shifts_up;
-                }
-            }
-            float reach = 0.0f;                        // cases 1 to 3
-            if (pr.c_empty)
-                reach = octant_reach<Exact>(rs, lr, rs.conventional[level], p, c, pr.c_first, level);
-            if (Skewed && pr.h_empty) {
-                const float h = octant_reach<Exact>(rs, lr, rs.skewed[level], p, c, pr.h_first, level);
-                reach = h > reach ? h : reach;
             }
             const int64_t n = leap_points(lr, reach, k, ray.count);
             k += n;
