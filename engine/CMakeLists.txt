@@ -23,3 +23,8 @@ target_link_libraries(hso PUBLIC Threads::Threads)
 # sample by an ulp and break the accelerated == unaccelerated identity.
 # No exceptions or RTTI cross the C boundary.
 target_compile_options(hso PRIVATE -ffp-contract=off -fno-exceptions -fno-rtti -fno-math-errno)
+
+# Optional libhso.so (HSO_BUILD_SHARED) and the install rules (header, libraries, CMake
+# package, pkg-config file); see engine/cmake/.
+include(cmake/hso_shared_library.cmake)
+include(cmake/hso_install.cmake)

@@ -69,3 +69,16 @@ if(TARGET hso_tools_image)
   target_link_libraries(hso_slice_stack_tests PRIVATE hso_tools_image hso_format_fixtures doctest::doctest)
   add_test(NAME slice_stacks COMMAND hso_slice_stack_tests)
 endif()
+
+# The Python binding (tools/python/hso, ctypes) against the C path, bit for bit. It needs
+# libhso.so (HSO_BUILD_SHARED) and a Python 3; sanitizer builds skip it, since an instrumented
+# library cannot be loaded into an uninstrumented interpreter.
+find_package(Python3 COMPONENTS Interpreter)
+if(TARGET hso_shared AND Python3_Interpreter_FOUND AND HSO_SANITIZE STREQUAL "")
+  add_executable(hso_python_reference python/python_reference.cpp)
+  target_link_libraries(hso_python_reference PRIVATE hso)
+  add_test(NAME python_binding
+    COMMAND ${CMAKE_COMMAND} -E env HSO_LIBRARY=$<TARGET_FILE:hso_shared>
+            ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_binding.py $<TARGET_FILE:hso_python_reference>)
+  set_tests_properties(python_binding PROPERTIES LABELS "python")
+endif()

@@ -1,0 +1,129 @@
+"""The ctypes binding against the C path: the same scene rendered through libhso.so from Python
+must equal, bit for bit, the render python_reference (a C++ program on libhso.a) wrote. Also:
+struct layouts, errors as HsoError with the library's status string, buffers of several kinds.
+
+usage: test_binding.py PYTHON_REFERENCE_EXECUTABLE   (HSO_LIBRARY names libhso.so)"""
+
+import array
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools", "python"))
+import hso  # noqa: E402
+from hso import _ffi  # noqa: E402
+
+REFERENCE = None
+DIMS = (23, 19, 17)
+WIDTH, HEIGHT = 40, 30
+RENDER = dict(camera=dict(projection="perspective", position=(40.0, -30.0, 35.0), target=(11.0, 11.25, 12.0),
+                          up=(0.0, 0.0, 1.0), fov_y_degrees=35.0),
+              step=0.375, termination=0.95, background=(0.0, 0.0, 0.25, 1.0), shading="phong",
+              accelerator="half-skewed")
+
+
+def setUpModule():
+    global REFERENCE
+    out = tempfile.mkdtemp(prefix="hso-python-")
+    subprocess.run([sys.argv[1], out], check=True)
+    REFERENCE = {}
+    for name in ("volume.bin", "tf.bin", "rgba32f.bin", "rgba8.bin", "struct_sizes.txt"):
+        with open(os.path.join(out, name), "rb") as f:
+            REFERENCE[name] = f.read()
+    for name in os.listdir(out):
+        os.remove(os.path.join(out, name))
+    os.rmdir(out)
+
+
+def engine(voxels=None, **kwargs):
+    e = hso.Engine(REFERENCE["volume.bin"] if voxels is None else voxels, DIMS, "int16",
+                   spacing=(1.0, 1.25, 1.5), workers=2, **kwargs)
+    e.set_transfer_function(REFERENCE["tf.bin"], window=(-100.0, 900.0))
+    return e
+
+
+def as_bytes(image):
+    return image.tobytes() if hasattr(image, "tobytes") and not isinstance(image, bytearray) else bytes(image)
+
+
+class Binding(unittest.TestCase):
+    def test_struct_sizes_match_the_compiler(self):
+        for line in REFERENCE["struct_sizes.txt"].decode().split("\n"):
+            if line:
+                name, size = line.split()
+                with self.subTest(struct=name):
+                    self.assertEqual(__import__("ctypes").sizeof(_ffi.STRUCTS[name]), int(size))
+
+    def test_rgba32f_equals_the_c_path_bit_for_bit(self):
+        with engine() as e:
+            image = e.render(WIDTH, HEIGHT, "rgba32f", output="bytearray", **RENDER)
+        self.assertIsInstance(image, bytearray)
+        self.assertEqual(len(image), WIDTH * HEIGHT * 16)
+        self.assertEqual(bytes(image), REFERENCE["rgba32f.bin"])
+        self.assertNotEqual(bytes(image), bytes(len(image)))  # something was drawn
+
+    def test_rgba8_and_every_accelerator_equal_the_c_path(self):
+        with engine(distance_map=True) as e:
+            for accelerator in ("none", "octree", "half-skewed", "distance-map"):
+                with self.subTest(accelerator=accelerator):
+                    settings = dict(RENDER, accelerator=accelerator)
+                    self.assertEqual(as_bytes(e.render(WIDTH, HEIGHT, "rgba8", output="bytearray", **settings)),
+                                     REFERENCE["rgba8.bin"])
+
+    def test_writable_and_array_buffers_are_used(self):
+        voxels = array.array("h")
+        voxels.frombytes(REFERENCE["volume.bin"])
+        with engine(voxels) as e:
+            self.assertEqual(bytes(e.render(WIDTH, HEIGHT, "rgba32f", output="bytearray", **RENDER)),
+                             REFERENCE["rgba32f.bin"])
+            info = e.info()
+        self.assertEqual(info["dims"], DIMS)
+        self.assertEqual(info["value_min"], -500.0)
+
+    def test_numpy_output_when_numpy_is_present(self):
+        try:
+            import numpy
+        except ImportError:
+            self.skipTest("NumPy is not installed")
+        voxels = numpy.frombuffer(REFERENCE["volume.bin"], dtype=numpy.int16).copy()
+        with engine(voxels) as e:
+            image = e.render(WIDTH, HEIGHT, "rgba32f", **RENDER)
+        self.assertEqual(image.shape, (HEIGHT, WIDTH, 4))
+        self.assertEqual(image.dtype, numpy.float32)
+        self.assertEqual(image.tobytes(), REFERENCE["rgba32f.bin"])
+
+    def test_errors_raise_hso_error_with_the_status_string(self):
+        with hso.Engine(REFERENCE["volume.bin"], DIMS, "int16") as e:
+            with self.assertRaises(hso.HsoError) as caught:
+                e.render(8, 8, output="bytearray")  # no transfer function yet
+            self.assertEqual(caught.exception.status, -11)
+            self.assertEqual(caught.exception.message, hso.status_string(-11))
+            self.assertIn(hso.status_string(-11), str(caught.exception))
+            e.set_transfer_function([0, 0, 0, 0, 1, 1, 1, 1], window=(0, 1))
+            with self.assertRaises(hso.HsoError) as caught:
+                e.render(0, 8, output="bytearray")
+            self.assertEqual(caught.exception.status, -13)  # HSO_ERROR_INVALID_IMAGE
+            with self.assertRaises(hso.HsoError) as caught:
+                e.set_transfer_function([0, 0, 0, 0, 1, 1, 1, 1], window=(1, 0))
+            self.assertEqual(caught.exception.status, -10)
+            with self.assertRaises(hso.HsoError) as caught:
+                e.render(8, 8, output="bytearray", accelerator="distance-map")
+            self.assertEqual(caught.exception.status, -14)  # HSO_ERROR_NOT_BUILT
+        with self.assertRaises(hso.HsoError) as caught:
+            hso.Engine(b"", (0, 4, 4), "uint8")
+        self.assertEqual(caught.exception.status, -4)  # HSO_ERROR_INVALID_DIMS
+        with self.assertRaises(ValueError):
+            hso.Engine(b"\0" * 10, (4, 4, 4), "uint8")  # wrong byte count, caught in Python
+        with self.assertRaises(ValueError):
+            hso.Engine(b"\0" * 64, (4, 4, 4), "float32")
+
+    def test_version_matches_the_header(self):
+        self.assertEqual(hso.version(), (0, 1, 0))
+
+
+if __name__ == "__main__":
+    if len(sys.argv) < 2:
+        sys.exit(__doc__)
+    unittest.main(argv=sys.argv[:1], verbosity=2)

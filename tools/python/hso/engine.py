@@ -1,0 +1,192 @@
+"""The Python face of hso: an Engine over a volume held in a Python buffer, rendering into
+buffers it allocates. Errors from the library raise HsoError carrying hso_status_string."""
+
+import ctypes
+
+from . import _ffi
+
+VOXEL_TYPES = {"uint8": (1, 1), "uint16": (2, 2), "int16": (3, 2)}  # name -> (enum, bytes)
+FORMATS = {"rgba8": (1, 4), "rgba32f": (2, 16)}                      # name -> (enum, bytes per pixel)
+SHADING = {"none": 1, "phong": 2}
+ACCELERATORS = {"none": 1, "octree": 2, "half-skewed": 3, "distance-map": 4}
+LEAPS = {"template": 1, "exact": 2}
+RESUMES = {"top": 1, "stay": 2, "up-one": 3, "climb": 4}
+PROJECTIONS = {"perspective": 1, "orthographic": 2}
+
+
+class HsoError(RuntimeError):
+    """A call into libhso failed. `status` is the hso_status code, `message` its string."""
+
+    def __init__(self, what, status):
+        self.status = status
+        self.message = _ffi.load_library().hso_status_string(status).decode()
+        super().__init__(f"{what}: {self.message} (status {status})")
+
+
+def _check(status, what):
+    if status != 0:
+        raise HsoError(what, status)
+
+
+def _pick(table, value, what):
+    if value not in table:
+        raise ValueError(f"{what} must be one of {', '.join(table)}, not {value!r}")
+    return table[value]
+
+
+def _numpy():
+    try:
+        import numpy
+        return numpy
+    except ImportError:
+        return None
+
+
+def version():
+    """The library's version as (major, minor, patch)."""
+    v = _ffi.load_library().hso_version()
+    return (v // 10000, v // 100 % 100, v % 100)
+
+
+def status_string(status):
+    return _ffi.load_library().hso_status_string(status).decode()
+
+
+class Engine:
+    """One hso engine. `voxels` is any buffer (bytes, bytearray, memoryview, array.array, NumPy
+    array) holding dims[0] * dims[1] * dims[2] voxels of `voxel_type`, x fastest, native byte
+    order. A writable, aligned buffer is used in place (it must then not change while the engine
+    lives); a read-only or misaligned one is copied once."""
+
+    def __init__(self, voxels, dims, voxel_type="uint8", spacing=(1.0, 1.0, 1.0), workers=2,
+                 octree_levels=0, distance_map=False, library=None):
+        self._lib = _ffi.load_library(library)
+        self._engine = None
+        type_enum, voxel_bytes = _pick(VOXEL_TYPES, voxel_type, "voxel_type")
+        dims = tuple(int(d) for d in dims)
+        if len(dims) != 3:
+            raise ValueError("dims must hold three numbers")
+        view = memoryview(voxels).cast("B") if memoryview(voxels).c_contiguous else None
+        if view is None:
+            raise ValueError("voxels must be a C-contiguous buffer")
+        expected = dims[0] * dims[1] * dims[2] * voxel_bytes
+        if min(dims) > 0 and view.nbytes != expected:
+            raise ValueError(f"voxels hold {view.nbytes} bytes, but {dims} {voxel_type} needs {expected}")
+        self._voxel_array = self._voxel_pointer(view, voxel_bytes)
+
+        desc = _ffi.EngineDesc()
+        desc.volume.voxels = ctypes.addressof(self._voxel_array)
+        desc.volume.type = type_enum
+        desc.volume.dims[:] = dims
+        desc.volume.spacing[:] = [float(s) for s in spacing]
+        desc.worker_count = workers
+        desc.octree_levels = octree_levels
+        desc.build_distance_map = 1 if distance_map else 0
+        req = _ffi.MemoryRequirements()
+        _check(self._lib.hso_engine_memory_requirements(ctypes.byref(desc), ctypes.byref(req)),
+               "hso_engine_memory_requirements")
+        self.requirements = {name: getattr(req, name) for name, _ in req._fields_}
+        # The engine lives in memory we own: over-allocate and align by hand.
+        self._block = (ctypes.c_char * (req.size + req.alignment))()
+        start = ctypes.addressof(self._block)
+        aligned = (start + req.alignment - 1) // req.alignment * req.alignment
+        handle = ctypes.c_void_p()
+        _check(self._lib.hso_engine_create(ctypes.byref(desc), ctypes.c_void_p(aligned), req.size,
+                                           ctypes.byref(handle)), "hso_engine_create")
+        self._engine = handle.value
+        self.dims, self.voxel_type = dims, voxel_type
+
+    @staticmethod
+    def _voxel_pointer(view, voxel_bytes):
+        n = max(view.nbytes, 1)
+        if not view.readonly:
+            array = (ctypes.c_char * n).from_buffer(view) if view.nbytes else (ctypes.c_char * 1)()
+            if ctypes.addressof(array) % voxel_bytes == 0:
+                return array
+        copy = (ctypes.c_char * n)()  # ctypes arrays are malloc-aligned
+        ctypes.memmove(copy, bytes(view), view.nbytes)
+        return copy
+
+    def close(self):
+        """Joins the worker thread and frees the engine's memory. Safe to call twice."""
+        if self._engine is not None:
+            self._lib.hso_engine_destroy(ctypes.c_void_p(self._engine))
+            self._engine = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def __del__(self):
+        try:
+            self.close()
+        except Exception:
+            pass
+
+    def _handle(self):
+        if self._engine is None:
+            raise ValueError("the engine is closed")
+        return ctypes.c_void_p(self._engine)
+
+    def set_transfer_function(self, rgba, window):
+        """rgba: a flat sequence (or float32 buffer) of entry_count * 4 values in [0, 1]
+        (colour not premultiplied, alpha per reference voxel); window: (lo, hi) in voxel units."""
+        values = list(memoryview(rgba).cast("B").cast("f")) if isinstance(rgba, (bytes, bytearray, memoryview)) \
+            else [float(v) for v in (rgba.ravel() if hasattr(rgba, "ravel") else rgba)]
+        if len(values) % 4:
+            raise ValueError("rgba must hold four values per entry")
+        table = (ctypes.c_float * max(len(values), 1))(*values)
+        tf = _ffi.TransferFunctionDesc(table, len(values) // 4, float(window[0]), float(window[1]))
+        _check(self._lib.hso_engine_set_transfer_function(self._handle(), ctypes.byref(tf)),
+               "hso_engine_set_transfer_function")
+
+    def render(self, width, height, pixel_format="rgba8", camera=None, step=0.0, termination=0.0,
+               background=(0.0, 0.0, 0.0, 0.0), shading="none", accelerator="half-skewed", leap="exact",
+               resume="up-one", output="auto", stats=None):
+        """Renders one image and returns it: a NumPy array of shape (height, width, 4) when
+        NumPy is importable and output is "auto" or "numpy", else a bytearray of premultiplied
+        RGBA (uint8, or float32 for "rgba32f"). camera: None for the default camera, or a dict
+        with position, target, up, fov_y_degrees, view_height, projection. stats: a dict to fill
+        with the render counters."""
+        format_enum, pixel_bytes = _pick(FORMATS, pixel_format, "pixel_format")
+        if output not in ("auto", "numpy", "bytearray"):
+            raise ValueError("output must be auto, numpy or bytearray")
+        np = _numpy() if output != "bytearray" else None
+        if output == "numpy" and np is None:
+            raise ImportError("output='numpy' needs NumPy")
+        if np is not None:
+            pixels = np.zeros((height, width, 4), dtype=np.uint8 if format_enum == 1 else np.float32)
+            address = pixels.ctypes.data
+        else:
+            pixels = bytearray(max(width * height * pixel_bytes, 1))
+            address = ctypes.addressof((ctypes.c_char * len(pixels)).from_buffer(pixels))
+        rd = _ffi.RenderDesc()
+        if camera:
+            rd.camera.projection = _pick(PROJECTIONS, camera.get("projection", "perspective"), "projection")
+            for key in ("position", "target", "up"):
+                getattr(rd.camera, key)[:] = [float(v) for v in camera.get(key, (0.0, 0.0, 0.0))]
+            rd.camera.fov_y_degrees = float(camera.get("fov_y_degrees", 0.0))
+            rd.camera.view_height = float(camera.get("view_height", 0.0))
+        rd.step, rd.termination_opacity = float(step), float(termination)
+        rd.background[:] = [float(v) for v in background]
+        rd.shading = _pick(SHADING, shading, "shading")
+        rd.accelerator = _pick(ACCELERATORS, accelerator, "accelerator")
+        rd.leap = _pick(LEAPS, leap, "leap")
+        rd.resume = _pick(RESUMES, resume, "resume")
+        image = _ffi.Image(address, width, height, 0, format_enum)
+        counters = _ffi.RenderStats()
+        _check(self._lib.hso_render(self._handle(), ctypes.byref(rd), ctypes.byref(image), ctypes.byref(counters)),
+               "hso_render")
+        if stats is not None:
+            stats.update({name: getattr(counters, name) for name, _ in counters._fields_})
+        return pixels
+
+    def info(self):
+        """hso_engine_get_info as a dict."""
+        out = _ffi.EngineInfo()
+        _check(self._lib.hso_engine_get_info(self._handle(), ctypes.byref(out)), "hso_engine_get_info")
+        result = {name: getattr(out, name) for name, _ in out._fields_}
+        result["dims"] = tuple(out.dims)
+        return result
