@@ -82,3 +82,19 @@ if(TARGET hso_shared AND Python3_Interpreter_FOUND AND HSO_SANITIZE STREQUAL "")
             ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_binding.py $<TARGET_FILE:hso_python_reference>)
   set_tests_properties(python_binding PROPERTIES LABELS "python")
 endif()
+
+# The static library's size budget. .text of libhso.a measured 201,993 bytes (g++ 12.2,
+# Release, -O3, December 2026); the budget adds 30% for the engine work in flight and rounds to
+# 256 KiB. Only Release builds without sanitizers are comparable with that figure.
+set(HSO_TEXT_BUDGET 262144 CACHE STRING "Largest allowed .text of libhso.a in bytes (Release builds)")
+find_program(HSO_SIZE_TOOL NAMES size)
+if(HSO_SIZE_TOOL AND HSO_SANITIZE STREQUAL "" AND CMAKE_BUILD_TYPE STREQUAL "Release")
+  add_test(NAME library_size
+    COMMAND ${CMAKE_COMMAND} -DSIZE=${HSO_SIZE_TOOL} -DLIBRARY=$<TARGET_FILE:hso> -DBUDGET=${HSO_TEXT_BUDGET}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/size_budget.cmake)
+endif()
+
+# The command-line tools: hso-info, hso-render --turntable, hso-diff, slice stacks.
+if(TARGET hso-render AND TARGET hso-info AND TARGET hso-diff AND Python3_Interpreter_FOUND)
+  add_test(NAME tools_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_test.sh $<TARGET_FILE_DIR:hso-render>)
+endif()

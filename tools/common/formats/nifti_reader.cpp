@@ -39,6 +39,7 @@ RawHeader read_header(const std::string &path) {
     PayloadRegion region;
     region.path = path;
     region.compression = compression_of(path);
+    regular_file_size(path);  // a missing file says so, rather than "not a NIfTI-1 file"
     RawHeader h;
     try {
         h.bytes = read_payload(region, kHeaderBytes);

@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# Command-line tests of hso-info, hso-render --turntable and hso-diff: exit codes, messages,
+# and that every output file appears whole or not at all.
+# usage: cli_test.sh TOOLS_DIR
+set -uo pipefail
+tools=$(cd "$1" && pwd)
+work=$(mktemp -d "${TMPDIR:-/tmp}/hso-cli-XXXXXX")
+trap 'rm -rf "$work"' EXIT
+cd "$work" || exit 1
+failures=0
+passes=0
+check() {  # check "what" command...: the command must succeed
+    local what=$1; shift
+    if "$@"; then passes=$((passes + 1)); else echo "FAIL: $what" >&2; failures=$((failures + 1)); fi
+}
+exits_with() {  # exits_with CODE "stderr fragment" command...
+    local code=$1 fragment=$2; shift 2
+    "$@" >out.txt 2>err.txt
+    local rc=$?
+    if [ "$rc" -eq "$code" ] && grep -qF -- "$fragment" err.txt; then passes=$((passes + 1)); else
+        echo "FAIL: '$*' exited $rc (wanted $code) with stderr: $(cat err.txt)" >&2; failures=$((failures + 1)); fi
+}
+
+# A 16^3 uint8 ball as an attached NRRD.
+{ printf 'NRRD0004\ntype: uchar\ndimension: 3\nsizes: 16 16 16\nspacings: 1 1 1.5\nencoding: raw\n\n'
+  python3 -c "import sys; sys.stdout.buffer.write(bytes(200 if (x-8)**2+(y-8)**2+(z-8)**2 < 30 else 0 for z in range(16) for y in range(16) for x in range(16)))"
+} > ball.nrrd
+
+"$tools/hso-info" ball.nrrd > info.txt
+check "hso-info exits 0" test $? -eq 0
+check "hso-info reports dims" grep -q "dims        16 x 16 x 16" info.txt
+check "hso-info reports spacing" grep -q "spacing     1 x 1 x 1.5" info.txt
+check "hso-info reports the distance-map memory" grep -q "accel distance-map" info.txt
+check "hso-info --json" bash -c "'$tools/hso-info' ball.nrrd --json | grep -q '\"format\": \"nrrd\"'"
+
+printf 'NRRD0004\ntype: uchar\ndimension: 3\nsizes: 16 16\nencoding: raw\n\n' > bad.nrrd
+exits_with 1 "hso-info: " "$tools/hso-info" bad.nrrd
+exits_with 1 "gives 2 numbers" "$tools/hso-render" bad.nrrd -o never.png
+check "no image for a bad volume" test ! -e never.png
+exits_with 2 "no volume given" "$tools/hso-info"
+exits_with 1 "cannot open" "$tools/hso-info" missing.nii.gz
+
+# Turntable: N numbered frames, whole, no temporary files left behind, no unnumbered file.
+"$tools/hso-render" ball.nrrd --tf ramp --turntable 3 --size 24x20 -o spin.png 2>bar.txt >/dev/null
+check "turntable exits 0" test $? -eq 0
+for f in spin_0000.png spin_0001.png spin_0002.png; do check "$f written" test -s "$f"; done
+check "no unnumbered frame" test ! -e spin.png
+check "no frame 3" test ! -e spin_0003.png
+check "no temporary files" bash -c '! ls -a | grep -q hso-tmp'
+check "progress bar on stderr" grep -q "turntable \[#*\] 3/3" bar.txt
+exits_with 2 "--turntable needs -o" "$tools/hso-render" ball.nrrd --turntable 3
+exits_with 2 "drop --frames" "$tools/hso-render" ball.nrrd --turntable 3 --frames 2 -o x.png
+exits_with 2 "outside" "$tools/hso-render" ball.nrrd --turntable 0 -o x.png
+exits_with 1 "cannot" "$tools/hso-render" ball.nrrd --tf ramp --turntable 2 --size 8x8 -o no/such/dir/f.png
+check "nothing written into a missing directory" test ! -e no
+
+# hso-diff: identical images, differing ones, a heat map, a threshold, mismatched sizes.
+"$tools/hso-diff" spin_0000.png spin_0000.png > same.txt
+check "identical images exit 0" test $? -eq 0
+check "identical images: RMSE 0" grep -q "RMSE 0, PSNR inf dB, max error 0" same.txt
+"$tools/hso-diff" spin_0000.png spin_0001.png --heatmap heat.png > diff.txt
+check "different images exit 0 without --max-error" test $? -eq 0
+check "heat map written" test -s heat.png
+check "pixels differ" grep -q "pixels differ" diff.txt
+"$tools/hso-diff" spin_0000.png spin_0001.png --max-error 0 >/dev/null
+check "--max-error 0 fails on different images" test $? -eq 1
+"$tools/hso-render" ball.nrrd --tf ramp --size 10x10 -o small.png --quiet
+exits_with 1 "but spin_0001.png is 24x20x4" "$tools/hso-diff" small.png spin_0001.png
+exits_with 1 "cannot read the image" "$tools/hso-diff" ball.nrrd small.png
+exits_with 2 "give two images" "$tools/hso-diff" small.png
+
+# The turntable frames as a slice stack (RGBA PNGs: the first channel is used).
+mkdir stack && cp spin_000*.png stack/
+"$tools/hso-info" stack > stack.txt
+check "slice directory read" grep -q "dims        24 x 20 x 3" stack.txt
+check "channel note" grep -q "slices have 4 channels" stack.txt
+check "slice pattern read" bash -c "'$tools/hso-info' 'stack/spin_%04d.png' | grep -q 'format      slices'"
+
+echo "cli: $passes passed, $failures failed"
+[ "$failures" -eq 0 ]
