@@ -1,8 +1,10 @@
 // The analytic case: a homogeneous volume, whose opacity along a ray of L reference voxels is
 // Beer-Lambert's 1 - (1 - a)^L exactly (as in tests/analytic_test.cpp). The rendered opacity
 // of the centre pixel of an orthographic view, per step, against that.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 
 #include "common/engine_session.h"
 #include "common/transfer_function_file.h"
@@ -66,8 +68,10 @@ void run_analytic(const BenchOptions &o, Report &report, Findings &findings) {
     };
     const double a = 0.05;
     std::vector<double> steps = o.steps;
-    for (double s : {o.reference_step, o.convergence_step})
+    for (double s : {o.reference_step, o.check_step})
         if (s > 0) steps.push_back(s);
+    std::sort(steps.begin(), steps.end(), std::greater<double>());
+    steps.erase(std::unique(steps.begin(), steps.end()), steps.end());
     Section sec;
     sec.title = "Analytic case: Beer-Lambert through a homogeneous volume";
     sec.paragraphs.push_back(

@@ -1,5 +1,5 @@
 // Speed against error: per dataset, a reference rendered unaccelerated at a very fine step
-// (with a finer step still to show it has converged), then each coarser step per method: render
+// (and a coarser check step, to show it has converged), then each step per method: render
 // time against RMSE, max abs error and PSNR versus the reference, one plot per dataset.
 #include <cmath>
 #include <cstdio>
@@ -28,13 +28,18 @@ void run_speed_error(const BenchOptions &o, DatasetCache &data, Report &report, 
     sec.title = "Speed against error";
     sec.paragraphs.push_back(
         "Reference: `none` at step " + step_text(o.reference_step) + " (perspective, " + std::to_string(o.size) + "x" +
-        std::to_string(o.size) + "); convergence: the same at step " +
-        (o.convergence_step > 0 ? step_text(o.convergence_step) : std::string("(not run)")) +
+        std::to_string(o.size) + "). Convergence: " +
+        (o.check_step > 0 ? "the same at step " + step_text(o.check_step) + " against it; sampling error is first "
+                            "order in the step, so the reference's own error is roughly " +
+                                general_cell(o.reference_step / (o.check_step - o.reference_step)).text +
+                                "x that difference"
+                          : std::string("not checked")) +
         ". Errors are over all four premultiplied RGBA32F channels of every pixel (PSNR with peak 1). "
         "Every accelerator gives the `none` image bit for bit, so at a step all methods share one error and "
-        "differ only in time; each plot shows time against RMSE, one curve per method, one point per step.");
-    Table convergence{"reference_convergence", {"dataset", "tf", "reference step", "finer step", "RMSE", "max abs",
-                                                "PSNR dB", "reference ms", "finer ms"}};
+        "differ only in time (the median of " + std::to_string(o.error_frames) + " frames per step); each plot shows "
+        "time against RMSE, one curve per method, one point per step.");
+    Table convergence{"reference_convergence", {"dataset", "tf", "reference step", "check step", "RMSE", "max abs",
+                                                "PSNR dB", "reference ms", "check ms"}};
     Table table{"speed_error", {"dataset", "tf", "step", "method", "median ms", "samples/ray", "RMSE", "max abs",
                                 "PSNR dB", "identical"}};
     for (const std::string &name : o.error_datasets) {
@@ -49,13 +54,13 @@ void run_speed_error(const BenchOptions &o, DatasetCache &data, Report &report, 
             const std::vector<Variant> reference_only{Variant{engine.get(), Method::None}};
             const std::vector<Measurement> ref =
                 measure(reference_only, scene_desc(v, false, shade_for(kind), o.reference_step), o.size, 0, 1);
-            if (o.convergence_step > 0) {
-                const std::vector<Measurement> finer =
-                    measure(reference_only, scene_desc(v, false, shade_for(kind), o.convergence_step), o.size, 0, 1);
-                const ImageError e = image_error(ref[0].image, finer[0].image);
+            if (o.check_step > 0) {
+                const std::vector<Measurement> check =
+                    measure(reference_only, scene_desc(v, false, shade_for(kind), o.check_step), o.size, 0, 1);
+                const ImageError e = image_error(check[0].image, ref[0].image);
                 convergence.add({text_cell(name), text_cell(kind), text_cell(step_text(o.reference_step)),
-                                 text_cell(step_text(o.convergence_step)), number_cell(e.rmse, 6), number_cell(e.max_abs, 5),
-                                 number_cell(e.psnr, 1), number_cell(ref[0].median_ms, 0), number_cell(finer[0].median_ms, 0)});
+                                 text_cell(step_text(o.check_step)), number_cell(e.rmse, 6), number_cell(e.max_abs, 5),
+                                 number_cell(e.psnr, 1), number_cell(ref[0].median_ms, 0), number_cell(check[0].median_ms, 0)});
             }
             std::vector<Series> series(methods.size());
             for (size_t i = 0; i < methods.size(); ++i) series[i].name = method_name(methods[i]);
@@ -63,7 +68,7 @@ void run_speed_error(const BenchOptions &o, DatasetCache &data, Report &report, 
                 std::vector<Variant> variants;
                 for (Method m : methods) variants.push_back(Variant{engine.get(), m});
                 const std::vector<Measurement> ms =
-                    measure(variants, scene_desc(v, false, shade_for(kind), step), o.size, o.warmup, o.frames);
+                    measure(variants, scene_desc(v, false, shade_for(kind), step), o.size, o.warmup, o.error_frames);
                 for (size_t i = 0; i < methods.size(); ++i) {
                     const ImageError e = image_error(ms[i].image, ref[0].image);
                     const bool identical = differing_floats(ms[i].image, ms[0].image) == 0;

@@ -27,7 +27,7 @@ std::string settings_text(const BenchOptions &o) {
     return std::string(o.quick ? "--quick; " : "") + "sections " + join(o.sections) + "; datasets " + join(o.datasets) +
            "; methods " + join(o.methods) + "; leaps " + join(o.leaps) + "; " + std::to_string(o.size) + "x" +
            std::to_string(o.size) + ", step " + general_cell(o.step).text + ", " + std::to_string(o.frames) +
-           " frames after " + std::to_string(o.warmup) + " warm-up, " + std::to_string(o.workers) +
+           " frames after " + std::to_string(o.warmup) + " warm-up (" + std::to_string(o.error_frames) + " per error step), " + std::to_string(o.workers) +
            " workers; error steps " + steps + "; build type " + HSO_BENCH_BUILD_TYPE + ", compiler " + __VERSION__;
 }
 
@@ -61,13 +61,22 @@ int run(int argc, char **argv) {
     const std::string load_at_start = load_average();
     Findings findings;
     const double start = hso_tools::seconds_now();
-    if (has(o.sections, "paper")) run_paper_experiment(o, data, report, findings);
-    if (has(o.sections, "error")) run_speed_error(o, data, report, findings);
-    if (has(o.sections, "analytic")) run_analytic(o, report, findings);
-    if (has(o.sections, "scaling")) run_scaling(o, data, report, findings);
-    if (has(o.sections, "growth")) run_growth(o, data, report, findings);
+    std::string section_times;
+    auto timed = [&](const char *section, auto &&run_section) {
+        if (!has(o.sections, section)) return;
+        const double t0 = hso_tools::seconds_now();
+        run_section();
+        const double s = hso_tools::seconds_now() - t0;
+        std::fprintf(stderr, "%s: %.0f s\n", section, s);
+        section_times += std::string(section_times.empty() ? "" : ", ") + section + " " + number_cell(s, 0).text + " s";
+    };
+    timed("paper", [&] { run_paper_experiment(o, data, report, findings); });
+    timed("error", [&] { run_speed_error(o, data, report, findings); });
+    timed("analytic", [&] { run_analytic(o, report, findings); });
+    timed("scaling", [&] { run_scaling(o, data, report, findings); });
+    timed("growth", [&] { run_growth(o, data, report, findings); });
     const double seconds = hso_tools::seconds_now() - start;
-    report.settings += "; ran in " + number_cell(seconds, 0).text + " s";
+    report.settings += "; ran in " + number_cell(seconds, 0).text + " s (" + section_times + ")";
     report.load = load_at_start + " / " + load_average();
     report.sections.insert(report.sections.begin(), targets_section(findings));
 

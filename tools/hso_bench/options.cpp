@@ -32,16 +32,20 @@ methods     --methods LIST     none,octree,half-skewed,distance-map,oracle (all;
             --leaps LIST       template,exact (both; for octree and half-skewed)
 rendering   --size N (512)  --step S (0.5)  --frames N (5)  --warmup N (1)  --workers N (2)
             --build-repeats N (3)  --tf-repeats N (3)
-error       --steps LIST (2,1,0.5,0.25)  --reference-step S (0.0625)
-            --convergence-step S (0.03125; 0 = skip)  --error-datasets LIST (all selected)
-            --error-tfs LIST (translucent)
+error       --steps LIST (2,1,0.5,0.25)  --reference-step S (0.03125)
+            --check-step S (0.0625; 0 = skip: the coarser render compared with the reference
+            to show it has converged)  --error-datasets LIST (all selected)
+            --error-tfs LIST (translucent)  --error-frames N (3)
 scaling     --scaling-datasets LIST (all selected)
 growth      --growth-datasets LIST (hydrogen)  --growth-factors LIST (1,2,4)
 output      --out DIR          writes bench.md, *.csv, bench.json and the plots there
             --doc FILE         replaces the block between "<!-- hso-bench:begin -->" and
                                "<!-- hso-bench:end -->" in FILE with the generated markdown
 
-Regenerate docs/BENCHMARKS.md (about 30 minutes on two cores):
+Exit status: 0, 2 for a bad command line, 1 for other errors, 3 if any image differs from the
+unaccelerated one (the tables say which).
+
+Regenerate docs/BENCHMARKS.md (20 to 30 minutes on two cores):
   hso-bench --out docs/bench --doc docs/BENCHMARKS.md
 )";
 
@@ -161,13 +165,14 @@ BenchOptions parse_options(int argc, char **argv) {
             }
         } else if (a == "--step") o.step = r.number(a, 1.0 / 1024, 64);
         else if (a == "--reference-step") o.reference_step = r.number(a, 1.0 / 1024, 64);
-        else if (a == "--convergence-step") {
-            o.convergence_step = r.number(a, 0, 64);
-            if (o.convergence_step != 0 && o.convergence_step < 1.0 / 1024)
-                throw UsageError("--convergence-step: 0 or at least 1/1024");
+        else if (a == "--check-step") {
+            o.check_step = r.number(a, 0, 64);
+            if (o.check_step != 0 && o.check_step < 1.0 / 1024)
+                throw UsageError("--check-step: 0 or at least 1/1024");
         } else if (a == "--size") o.size = r.integer(a, 16, 4096);
         else if (a == "--frames") o.frames = r.integer(a, 1, 1000);
         else if (a == "--warmup") o.warmup = r.integer(a, 0, 100);
+        else if (a == "--error-frames") o.error_frames = r.integer(a, 1, 1000);
         else if (a == "--workers") o.workers = r.integer(a, 1, 8);
         else if (a == "--build-repeats") o.build_repeats = r.integer(a, 1, 100);
         else if (a == "--tf-repeats") o.tf_repeats = r.integer(a, 1, 100);

@@ -26,10 +26,11 @@ struct BenchOptions {
     std::vector<double> steps;              // speed against error
     std::vector<uint32_t> growth_factors;
     double step = 0.5;                      // the paper experiment's step
-    double reference_step = 1.0 / 16;
-    double convergence_step = 1.0 / 32;     // 0: no convergence check
+    double reference_step = 1.0 / 32;       // the error reference (unaccelerated)
+    double check_step = 1.0 / 16;           // compared with the reference to show it has converged; 0: skip
     uint32_t size = 512;                    // image width = height
     uint32_t frames = 5, warmup = 1;
+    uint32_t error_frames = 3;              // per step in the speed-against-error section
     uint32_t workers = 2;
     uint32_t build_repeats = 3;             // engine creations timed per dataset
     uint32_t tf_repeats = 3;                // transfer-function updates timed per dataset and tf
