@@ -78,6 +78,10 @@ struct Engine {
     WorkerScratch *scratch(uint32_t worker) const {
         return at<WorkerScratch>(layout.workers + worker * layout.worker_stride);
     }
+    // A worker's scratch rows for the leaf builder (room for two int32 rows of dims[0]).
+    int32_t *build_rows(uint32_t worker) const {
+        return reinterpret_cast<int32_t *>(reinterpret_cast<unsigned char *>(scratch(worker)) + layout.build_line);
+    }
     // A worker's line buffers for the distance transform, layout.edt_line entries each.
     EdtBuffers edt_buffers(uint32_t worker) const {
         unsigned char *p = reinterpret_cast<unsigned char *>(scratch(worker) + 1);

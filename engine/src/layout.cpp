@@ -94,13 +94,15 @@ hso_status plan_layout(const EngineConfig &cfg, Layout *out) {
     l.dm_bytes = p.end - mark;
 
     // Worker scratch: counters, then (with a distance map) the line buffers of the
-    // Felzenszwalb-Huttenlocher transform, each long enough for the longest axis plus one.
+    // Felzenszwalb-Huttenlocher transform, each long enough for the longest axis plus one, then
+    // the leaf builder's two rows.
     mark = p.end;
     uint32_t longest = d[0] > d[1] ? d[0] : d[1];
     longest = longest > d[2] ? longest : d[2];
     l.edt_line = cfg.distance_map ? size_t(longest) + 1 : 0;
-    l.worker_stride = (sizeof(WorkerScratch) + l.edt_line * kEdtBytesPerEntry +
-                       kArenaAlignment - 1) & ~(kArenaAlignment - 1);
+    l.build_line = sizeof(WorkerScratch) + l.edt_line * kEdtBytesPerEntry;
+    l.worker_stride = (l.build_line + 2 * size_t(d[0]) * sizeof(int32_t) + kArenaAlignment - 1) &
+                      ~(kArenaAlignment - 1);
     l.workers = p.take(cfg.workers, l.worker_stride);
     l.scratch_bytes = p.end - mark + sizeof(JobSystem);
 

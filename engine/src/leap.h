@@ -17,9 +17,10 @@
 namespace hso {
 
 struct LeapRay {
-    float inv_abs_dir[3];   // 1 / |dir[a]|; unused where dir[a] == 0
-    bool zero[3];           // dir[a] == 0: the ray never moves along axis a
-    bool positive[3];       // dir[a] > 0: it leaves a box through the upper face
+    float inv_abs_dir[3];   // 1 / |dir[a]|; 0 where dir[a] == 0
+    float never[3];         // +inf where dir[a] == 0 (the ray never leaves along a), else 0
+    float sign[3];          // +1 if dir[a] > 0 (it leaves a box through the upper face), else -1
+    int32_t upper[3];       // 1 if dir[a] > 0, else 0
     float inv_max_abs;      // 1 / max |dir[a]|  (a cube of half-width D holds D / max|dir| of t)
     float inv_length;       // 1 / |dir|         (a ball of radius R holds R / |dir| of t)
     float inv_step;
@@ -30,10 +31,11 @@ inline LeapRay make_leap_ray(const Ray &r, float step) {
     float max_abs = 0.0f, len2 = 0.0f;
     for (int a = 0; a < 3; ++a) {
         const float d = r.dir[a];
-        l.zero[a] = d == 0.0f;
-        l.positive[a] = d > 0.0f;
         const float ad = std::fabs(d);
-        l.inv_abs_dir[a] = l.zero[a] ? 0.0f : 1.0f / ad;
+        l.inv_abs_dir[a] = d == 0.0f ? 0.0f : 1.0f / ad;
+        l.never[a] = d == 0.0f ? INFINITY : 0.0f;
+        l.sign[a] = d > 0.0f ? 1.0f : -1.0f;
+        l.upper[a] = d > 0.0f ? 1 : 0;
         max_abs = ad > max_abs ? ad : max_abs;
         len2 += d * d;
     }

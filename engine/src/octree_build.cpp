@@ -13,44 +13,52 @@ void scan_slice(void *raw, uint32_t z, uint32_t worker) {
     Engine *e = static_cast<Engine *>(raw);
     const VolumeView v(e->config.volume);
     WorkerScratch *s = e->scratch(worker);
-    int32_t lo = s->value_min, hi = s->value_max;
+    T lo = v.row_at<T>(0, int32_t(z))[0], hi = lo;  // in T, so the loop vectorises
     for (int32_t y = 0; y < v.dim[1]; ++y) {
         const T *row = v.row_at<T>(y, int32_t(z));
         for (int32_t x = 0; x < v.dim[0]; ++x) {
-            const int32_t value = int32_t(row[x]);
-            lo = value < lo ? value : lo;
-            hi = value > hi ? value : hi;
+            lo = row[x] < lo ? row[x] : lo;
+            hi = row[x] > hi ? row[x] : hi;
         }
     }
-    s->value_min = lo;
-    s->value_max = hi;
+    s->value_min = int32_t(lo) < s->value_min ? int32_t(lo) : s->value_min;
+    s->value_max = int32_t(hi) > s->value_max ? int32_t(hi) : s->value_max;
 }
 
-// Leaf octant (i, j, k) covers cells [2i, 2i + 2) and so voxels 2i .. 2i + 2 (clamped).
+// Leaf octant (i, j, k) covers cells [2i, 2i + 2) and so voxels 2i .. 2i + 2 (clamped). One
+// item is a row of leaves (j, k): take each voxel column's range over the row's (up to) 3 x 3
+// voxel rows first, then each leaf's range over 3 columns.
 template <class T>
-void build_leaf_slab(void *raw, uint32_t k, uint32_t) {
+void build_leaf_row(void *raw, uint32_t item, uint32_t worker) {
     Engine *e = static_cast<Engine *>(raw);
     const VolumeView v(e->config.volume);
     const LevelGrid &g = e->layout.conventional[1];
-    RangeNode *nodes = e->conventional(1);
-    const Quantizer q = e->quantizer;
+    const uint32_t j = item % g.n[1], k = item / g.n[1];
+    const int32_t nx = v.dim[0];
+    // Rows of T, not int32: SSE2 has byte and signed-16-bit min/max, so this vectorises.
+    T *lo = reinterpret_cast<T *>(e->build_rows(worker)), *hi = lo + nx;
+    const T *first_row = v.row_at<T>(int32_t(2 * j), int32_t(2 * k));
+    for (int32_t x = 0; x < nx; ++x) lo[x] = hi[x] = first_row[x];
+    const int32_t y0 = int32_t(2 * j), y1 = y0 + 2 < v.dim[1] ? y0 + 2 : v.dim[1] - 1;
     const int32_t z0 = int32_t(2 * k), z1 = z0 + 2 < v.dim[2] ? z0 + 2 : v.dim[2] - 1;
-    for (uint32_t j = 0; j < g.n[1]; ++j) {
-        const int32_t y0 = int32_t(2 * j), y1 = y0 + 2 < v.dim[1] ? y0 + 2 : v.dim[1] - 1;
-        for (uint32_t i = 0; i < g.n[0]; ++i) {
-            const int32_t x0 = int32_t(2 * i), x1 = x0 + 2 < v.dim[0] ? x0 + 2 : v.dim[0] - 1;
-            int32_t lo = INT32_MAX, hi = INT32_MIN;
-            for (int32_t z = z0; z <= z1; ++z)
-                for (int32_t y = y0; y <= y1; ++y) {
-                    const T *row = v.row_at<T>(y, z);
-                    for (int32_t x = x0; x <= x1; ++x) {
-                        const int32_t value = int32_t(row[x]);
-                        lo = value < lo ? value : lo;
-                        hi = value > hi ? value : hi;
-                    }
-                }
-            nodes[octant_linear(g.n, i, j, k)] = RangeNode{q.bin(lo), q.bin(hi)};
+    for (int32_t z = z0; z <= z1; ++z)
+        for (int32_t y = y0; y <= y1; ++y) {
+            const T *row = v.row_at<T>(y, z);
+            for (int32_t x = 0; x < nx; ++x) {
+                lo[x] = row[x] < lo[x] ? row[x] : lo[x];
+                hi[x] = row[x] > hi[x] ? row[x] : hi[x];
+            }
         }
+    RangeNode *out = e->conventional(1) + octant_linear(g.n, 0, j, k);
+    const Quantizer q = e->quantizer;
+    for (uint32_t i = 0; i < g.n[0]; ++i) {
+        const int32_t x0 = int32_t(2 * i), x1 = x0 + 2 < nx ? x0 + 2 : nx - 1;
+        int32_t l = int32_t(lo[x0]), h = int32_t(hi[x0]);
+        for (int32_t x = x0 + 1; x <= x1; ++x) {
+            l = int32_t(lo[x]) < l ? int32_t(lo[x]) : l;
+            h = int32_t(hi[x]) > h ? int32_t(hi[x]) : h;
+        }
+        out[i] = RangeNode{q.bin(l), q.bin(h)};
     }
 }
 
@@ -128,8 +136,9 @@ void scan_value_range(Engine *e) {
 }
 
 void build_conventional_octree(Engine *e) {
-    run_typed(e, build_leaf_slab<uint8_t>, build_leaf_slab<uint16_t>,
-                        build_leaf_slab<int16_t>, e->layout.conventional[1].n[2]);
+    const LevelGrid &leaves = e->layout.conventional[1];
+    run_typed(e, build_leaf_row<uint8_t>, build_leaf_row<uint16_t>, build_leaf_row<int16_t>,
+              leaves.n[1] * leaves.n[2]);
     for (uint32_t level = 2; level <= e->layout.levels; ++level)
         merge_level(e, e->conventional(level - 1), e->layout.conventional[level - 1],
                     e->conventional(level), e->layout.conventional[level], 0);

@@ -55,21 +55,18 @@ HSO_INLINE float octant_reach(const RenderSetup &rs, const LeapRay &lr, const Oc
                           const float p[3], const int32_t c[3], const int32_t first[3],
                           uint32_t level) {
     if (Exact) {
-        // The ray's exit from the octant box. A face on the volume's side is no boundary: every
-        // position beyond it still maps to this octant's cells (cell_of clamps).
+        // The ray's exit from the octant box, branch-free: the face it leaves through is the
+        // upper one where it moves up. A face on the volume's side is no boundary (every
+        // position beyond it still maps to this octant's cells: cell_of clamps), so it moves to
+        // "far". An axis the ray does not move along adds +inf.
         const int32_t w = int32_t(octant_width(level));
+        constexpr float kFar = 1e9f;
         float t = INFINITY;
         for (int a = 0; a < 3; ++a) {
-            if (lr.zero[a]) continue;
-            float gap;
-            if (lr.positive[a]) {
-                const int32_t end = first[a] + w;
-                gap = end >= rs.volume.dim[a] ? INFINITY : float(end) - p[a];
-            } else {
-                gap = first[a] <= 0 ? INFINITY : p[a] - float(first[a]);
-            }
-            gap -= rs.margin;
-            const float ta = (gap > 0.0f ? gap : 0.0f) * lr.inv_abs_dir[a];
+            const int32_t face = first[a] + w * lr.upper[a];
+            const float at = face <= 0 ? -kFar : (face >= rs.volume.dim[a] ? kFar : float(face));
+            const float gap = (at - p[a]) * lr.sign[a] - rs.margin;
+            const float ta = (gap > 0.0f ? gap : 0.0f) * lr.inv_abs_dir[a] + lr.never[a];
             t = ta < t ? ta : t;
         }
         return t;
