@@ -76,7 +76,9 @@ void replay_ray(const RenderSetup &rs, const Ray &ray, const OracleRun *runs, ui
                 RayAccum &acc, WorkerCounters &counters) {
     const uint64_t samples_before = counters.samples;
     int64_t points = ray.count;
-    for (uint64_t i = 0; i < n && points == ray.count; ++i) {
+    bool terminated = false;
+    for (uint64_t i = 0; i < n && !terminated; ++i) {
+        // Clipped to the lattice, so a recording that does not fit the ray cannot sample off it.
         const int64_t begin = runs[i].first > 0 ? runs[i].first : 0;
         const int64_t end = runs[i].first + runs[i].count < ray.count ? runs[i].first + runs[i].count : ray.count;
         for (int64_t k = begin; k < end; ++k) {
@@ -85,6 +87,7 @@ void replay_ray(const RenderSetup &rs, const Ray &ray, const OracleRun *runs, ui
             if (integrate_sample<T, Shade>(rs, ray, p, acc, counters)) {
                 ++counters.terminated;
                 points = k + 1;
+                terminated = true;
                 break;
             }
         }
