@@ -65,11 +65,10 @@ HSO_INLINE bool integrate_sample(const RenderSetup &rs, const Ray &ray, const fl
             c[i] = v < 1.0f ? v : 1.0f;
         }
     }
+    // Front to back: colour += w * c, opacity += w (as w * 1, the same bits).
     const float w = (1.0f - acc.rgba[3]) * alpha;
-    acc.rgba[0] += w * c[0];
-    acc.rgba[1] += w * c[1];
-    acc.rgba[2] += w * c[2];
-    acc.rgba[3] += w;
+    c[3] = 1.0f;
+    for (int i = 0; i < 4; ++i) acc.rgba[i] += w * c[i];
     return acc.rgba[3] >= rs.termination;
 }
 

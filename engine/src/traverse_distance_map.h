@@ -17,7 +17,8 @@ constexpr float kHalfCellDiagonal = 0.8660254f;
 
 template <class T, bool Shade>
 void trace_distance_map(const RenderSetup &rs, const Ray &ray, RayAccum &acc,
-                        WorkerCounters &counters) {
+                        WorkerCounters &totals) {
+    RayCounters counters(totals);
     const LeapRay lr = make_leap_ray(ray, rs.step);
     const int32_t *dim = rs.volume.dim;
     int64_t k = 0;

@@ -6,7 +6,8 @@
 namespace hso {
 
 template <class T, bool Shade>
-void trace_none(const RenderSetup &rs, const Ray &ray, RayAccum &acc, WorkerCounters &counters) {
+void trace_none(const RenderSetup &rs, const Ray &ray, RayAccum &acc, WorkerCounters &totals) {
+    RayCounters counters(totals);
     int64_t k = 0;
     for (; k < ray.count; ++k) {
         float p[3];

@@ -82,7 +82,8 @@ HSO_INLINE float octant_reach(const RenderSetup &rs, const LeapRay &lr, const Oc
 }
 
 template <class T, bool Shade, bool Skewed, bool Exact>
-void trace_octree(const RenderSetup &rs, const Ray &ray, RayAccum &acc, WorkerCounters &counters) {
+void trace_octree(const RenderSetup &rs, const Ray &ray, RayAccum &acc, WorkerCounters &totals) {
+    RayCounters counters(totals);
     const LeapRay lr = make_leap_ray(ray, rs.step);
     const uint32_t top = rs.top;
     const int32_t *dim = rs.volume.dim;

@@ -56,8 +56,11 @@ HSO_INLINE float sample_trilinear(const VolumeView &v, const float p[3]) {
     const FilterAxis x = filter_axis(p[0], v.dim[0]);
     const FilterAxis y = filter_axis(p[1], v.dim[1]);
     const FilterAxis z = filter_axis(p[2], v.dim[2]);
-    const T *r00 = v.row_at<T>(y.c0, z.c0), *r10 = v.row_at<T>(y.c1, z.c0);
-    const T *r01 = v.row_at<T>(y.c0, z.c1), *r11 = v.row_at<T>(y.c1, z.c1);
+    // One base offset and the (possibly zero) steps to the neighbours, instead of four rows.
+    const unsigned char *base = v.voxels + y.c0 * v.row + z.c0 * v.slice;
+    const ptrdiff_t dy = (y.c1 - y.c0) * v.row, dz = (z.c1 - z.c0) * v.slice;
+    const T *r00 = reinterpret_cast<const T *>(base), *r10 = reinterpret_cast<const T *>(base + dy);
+    const T *r01 = reinterpret_cast<const T *>(base + dz), *r11 = reinterpret_cast<const T *>(base + dy + dz);
     const float a = lerp(float(r00[x.c0]), float(r00[x.c1]), x.f);
     const float b = lerp(float(r10[x.c0]), float(r10[x.c1]), x.f);
     const float c = lerp(float(r01[x.c0]), float(r01[x.c1]), x.f);
