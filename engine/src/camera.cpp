@@ -139,14 +139,27 @@ void make_ray(const CameraFrame &cam, const RaySpace &space, uint32_t x, uint32_
     }
     out->count = 0;
     if (!(t0 <= t1)) return;
+    double e[3];
     for (int a = 0; a < 3; ++a) {
         out->dir[a] = float(d[a]);
         // Clamp the entry into the box: rounding must not put lattice point 0 outside it.
-        double e = o[a] + d[a] * t0;
-        e = e < space.lo[a] ? space.lo[a] : (e > space.hi[a] ? space.hi[a] : e);
-        out->entry[a] = float(e);
+        e[a] = o[a] + d[a] * t0;
+        e[a] = e[a] < space.lo[a] ? space.lo[a] : (e[a] > space.hi[a] ? space.hi[a] : e[a]);
+        out->entry[a] = float(e[a]);
     }
-    const double points = std::floor((t1 - t0) / step) + 1.0;
+    // The path length through the box, measured from the entry point rather than as t1 - t0:
+    // both of those are distances from the eye, and for an eye ~1e16 voxels away a double's ulp
+    // there is as large as the box, so t1 - t0 could exceed the box's diagonal several times
+    // over (lattice points far outside the box, sampling the clamped edge voxels). From the
+    // entry, which lies in the box, the exit is exact to a few ulps of the box's size.
+    double length = t1 - t0;
+    for (int a = 0; a < 3; ++a) {
+        if (d[a] == 0.0) continue;
+        const double exit = ((d[a] > 0.0 ? space.hi[a] : space.lo[a]) - e[a]) / d[a];
+        length = exit < length ? exit : length;
+    }
+    length = length > 0.0 ? length : 0.0;
+    const double points = std::floor(length / step) + 1.0;
     out->count = int64_t(points);
 }
 
