@@ -82,7 +82,7 @@ Cell percent_cell(double fraction) {
     return c;
 }
 
-Cell bool_cell(bool v, const char *yes, const char *no) { return Cell{v ? yes : no, v ? 1.0 : 0.0, true}; }
+Cell bool_cell(bool v, const char *yes, const char *no) { return Cell{v ? yes : no, v ? 1.0 : 0.0, false}; }
 
 std::string Report::markdown(const std::string &plot_prefix) const {
     std::ostringstream md;
