@@ -84,10 +84,9 @@ TEST_CASE("memory requirements: the parts match the structures' sizes") {
         c += n;
         if (l >= 2) h += n;
     }
-    CHECK(plain.octree_bytes >= 2 * c);
-    CHECK(plain.octree_bytes < 2 * c + 6 * 64);       // plus alignment of each level
-    CHECK(plain.half_skewed_bytes >= 2 * h);
-    CHECK(plain.half_skewed_bytes < 2 * h + 5 * 64);
+    CHECK(plain.octree_bytes == 2 * c);               // levels packed: 2 bytes a node
+    CHECK(plain.half_skewed_bytes == 2 * h);
+    CHECK(plain.half_skewed_bytes * 8 <= plain.octree_bytes);  // the paper's 12.5%
     CHECK(plain.distance_map_bytes == 0);
     CHECK(with_dm.distance_map_bytes >= 3ull * 256 * 256 * 128);
     CHECK(with_dm.size > plain.size + 3ull * 256 * 256 * 128);

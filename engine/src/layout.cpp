@@ -51,25 +51,28 @@ hso_status plan_layout(const EngineConfig &cfg, Layout *out) {
     const uint32_t *d = cfg.volume.dims;
     p.take(sizeof(Engine));
 
+    // Each octree's levels are packed back to back in one region (nodes are byte-aligned), so
+    // their bytes are exactly 2 per node.
     l.levels = cfg.levels;
-    size_t mark = p.end;
     for (uint32_t lv = 1; lv <= l.levels; ++lv) {
         l.conventional[lv] = grid(conventional_count(d[0], lv), conventional_count(d[1], lv),
                                   conventional_count(d[2], lv));
-        l.conventional[lv].offset = p.take(l.conventional[lv].count, sizeof(RangeNode));
+        l.conventional[lv].offset = size_t(l.conventional_nodes) * sizeof(RangeNode);
         l.conventional_nodes += l.conventional[lv].count;
     }
-    l.conventional_bytes = p.end - mark;
-    mark = p.end;
     for (uint32_t lv = 2; lv <= l.levels; ++lv) {
-        l.skewed[lv] =
-            grid(skewed_count(d[0], lv), skewed_count(d[1], lv), skewed_count(d[2], lv));
-        l.skewed[lv].offset = p.take(l.skewed[lv].count, sizeof(RangeNode));
+        l.skewed[lv] = grid(skewed_count(d[0], lv), skewed_count(d[1], lv), skewed_count(d[2], lv));
+        l.skewed[lv].offset = size_t(l.skewed_nodes) * sizeof(RangeNode);
         l.skewed_nodes += l.skewed[lv].count;
     }
-    l.skewed_bytes = p.end - mark;
+    const size_t c_base = p.take(size_t(l.conventional_nodes), sizeof(RangeNode));
+    const size_t h_base = p.take(size_t(l.skewed_nodes), sizeof(RangeNode));
+    for (uint32_t lv = 1; lv <= l.levels; ++lv) l.conventional[lv].offset += c_base;
+    for (uint32_t lv = 2; lv <= l.levels; ++lv) l.skewed[lv].offset += h_base;
+    l.conventional_bytes = size_t(l.conventional_nodes) * sizeof(RangeNode);
+    l.skewed_bytes = size_t(l.skewed_nodes) * sizeof(RangeNode);
 
-    mark = p.end;
+    size_t mark = p.end;
     for (uint32_t lv = 1; lv <= l.levels; ++lv) {
         // Padded to a whole number of 32-byte vectors of uint16.
         l.template_stride[lv] = (octant_width(lv) + 15) & ~size_t(15);
