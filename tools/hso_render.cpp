@@ -267,6 +267,9 @@ int run(int argc, char **argv) {
             .value("level_shifts_down", stats.level_shifts_down).value("level_shifts_up", stats.level_shifts_up)
             .value("leaps", stats.leaps).value("skipped", stats.skipped).value("terminated", stats.terminated)
             .end_object();
+        j.begin_array("notes");
+        for (const std::string &note : volume.notes) j.value(nullptr, note);
+        j.end_array();
         j.value("output", o.output);
         j.begin_array("outputs");
         if (o.turntable)
