@@ -7,10 +7,11 @@ from . import _ffi
 
 VOXEL_TYPES = {"uint8": (1, 1), "uint16": (2, 2), "int16": (3, 2)}  # name -> (enum, bytes)
 FORMATS = {"rgba8": (1, 4), "rgba32f": (2, 16)}                      # name -> (enum, bytes per pixel)
-SHADING = {"none": 1, "phong": 2}
-ACCELERATORS = {"none": 1, "octree": 2, "half-skewed": 3, "distance-map": 4}
-LEAPS = {"template": 1, "exact": 2}
-RESUMES = {"top": 1, "stay": 2, "up-one": 3, "climb": 4}
+# "default" is the header's 0: the engine picks (see hso.h), so the binding follows its choice.
+SHADING = {"default": 0, "none": 1, "phong": 2}
+ACCELERATORS = {"default": 0, "none": 1, "octree": 2, "half-skewed": 3, "distance-map": 4}
+LEAPS = {"default": 0, "template": 1, "exact": 2}
+RESUMES = {"default": 0, "top": 1, "stay": 2, "up-one": 3, "climb": 4}
 PROJECTIONS = {"perspective": 1, "orthographic": 2}
 
 
@@ -143,13 +144,14 @@ class Engine:
                "hso_engine_set_transfer_function")
 
     def render(self, width, height, pixel_format="rgba8", camera=None, step=0.0, termination=0.0,
-               background=(0.0, 0.0, 0.0, 0.0), shading="none", accelerator="half-skewed", leap="exact",
-               resume="up-one", output="auto", stats=None):
+               background=(0.0, 0.0, 0.0, 0.0), shading="default", accelerator="default", leap="default",
+               resume="default", output="auto", stats=None):
         """Renders one image and returns it: a NumPy array of shape (height, width, 4) when
         NumPy is importable and output is "auto" or "numpy", else a bytearray of premultiplied
         RGBA (uint8, or float32 for "rgba32f"). camera: None for the default camera, or a dict
-        with position, target, up, fov_y_degrees, view_height, projection. stats: a dict to fill
-        with the render counters."""
+        with position, target, up, fov_y_degrees, view_height, projection. step, termination,
+        shading, accelerator, leap and resume left at their defaults mean the header's 0 (the
+        engine's default). stats: a dict to fill with the render counters."""
         format_enum, pixel_bytes = _pick(FORMATS, pixel_format, "pixel_format")
         if output not in ("auto", "numpy", "bytearray"):
             raise ValueError("output must be auto, numpy or bytearray")
