@@ -83,9 +83,9 @@ if(TARGET hso_shared AND Python3_Interpreter_FOUND AND HSO_SANITIZE STREQUAL "")
   set_tests_properties(python_binding PROPERTIES LABELS "python")
 endif()
 
-# The static library's size budget. .text of libhso.a measured 201,993 bytes (g++ 12.2,
-# Release, -O3, December 2026); the budget adds 30% for the engine work in flight and rounds to
-# 256 KiB. Only Release builds without sanitizers are comparable with that figure.
+# The static library's size budget. .text of libhso.a measured 213,444 bytes (g++ 12.2,
+# Release, -O3, at commit 615fdf3); the budget adds about 23% for the engine work in flight,
+# rounded up to 256 KiB. Only Release builds without sanitizers are comparable with that figure.
 set(HSO_TEXT_BUDGET 262144 CACHE STRING "Largest allowed .text of libhso.a in bytes (Release builds)")
 find_program(HSO_SIZE_TOOL NAMES size)
 if(HSO_SIZE_TOOL AND HSO_SANITIZE STREQUAL "" AND CMAKE_BUILD_TYPE STREQUAL "Release")
