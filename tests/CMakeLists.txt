@@ -98,3 +98,10 @@ endif()
 if(TARGET hso-render AND TARGET hso-info AND TARGET hso-diff AND Python3_Interpreter_FOUND)
   add_test(NAME tools_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_test.sh $<TARGET_FILE_DIR:hso-render>)
 endif()
+
+# Hard cases for numerical stability (issue 5): every accelerator x leap x resume equals NONE
+# bit for bit, with bounded work, on degenerate directions, geometry, volumes, data, transfer
+# functions and steps. Public API only.
+add_executable(hso_hard_cases_tests doctest_main.cpp hard_cases_test.cpp)
+target_link_libraries(hso_hard_cases_tests PRIVATE hso_test_support doctest::doctest)
+add_test(NAME hard_cases COMMAND hso_hard_cases_tests)
