@@ -69,3 +69,11 @@ target_compile_definitions(hso-bench PRIVATE
   HSO_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   HSO_BENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 target_link_libraries(hso-bench PRIVATE hso_tools_image)
+
+# The policy study behind the defaults (docs/DESIGN.md); needs valgrind's callgrind.h.
+include(CheckIncludeFileCXX)
+check_include_file_cxx(valgrind/callgrind.h HSO_HAVE_CALLGRIND_H)
+if(HSO_HAVE_CALLGRIND_H)
+  add_executable(hso-policy-study policy_study/policy_study.cpp)
+  target_link_libraries(hso-policy-study PRIVATE hso_tools_io)
+endif()

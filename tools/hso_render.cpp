@@ -33,8 +33,9 @@ camera      --azimuth DEG (0)  --elevation DEG (20)  --distance D (1.5, in bound
 image       --size WxH (512x512)  -o OUT.png|.exr|.tif  (EXR/TIFF keep float RGBA32F)
             --background R,G,B,A (0,0,0,1)
 rendering   --step S (0.5 voxels)  --termination A (0.99; 1 disables)  --shade
-            --accel none|octree|half-skewed|distance-map (half-skewed)
-            --leap template|exact (exact)  --resume top|stay|up-one|climb (up-one)
+            --accel none|octree|half-skewed|distance-map (octree)
+            --leap template|exact (exact)  --resume top|stay|up-one|climb (the fastest
+            for the accelerator: up-one for octree, climb for half-skewed)
             --levels N (6)  --threads N (2)
 output      --frames N (1; reports the median)  --json  --quiet
             --turntable N  (N frames orbiting the volume from --azimuth, written to
@@ -48,9 +49,10 @@ struct Options {
     double azimuth = 0, elevation = 20, distance = 1.5, fov = 30;
     uint32_t width = 512, height = 512, frames = 1, levels = 0, threads = 2, turntable = 0;
     float step = 0.5f, termination = 0.99f, background[4] = {0, 0, 0, 1};
-    hso_accelerator accel = HSO_ACCEL_HALF_SKEWED;
+    // Octree with exact leaps: the fastest exact choice that needs no distance-map build.
+    hso_accelerator accel = HSO_ACCEL_OCTREE;
     hso_leap leap = HSO_LEAP_EXACT;
-    hso_resume resume = HSO_RESUME_UP_ONE;
+    hso_resume resume = HSO_RESUME_DEFAULT;  // the engine picks each accelerator's fastest
 };
 
 template <class E>
@@ -70,6 +72,16 @@ const char *accel_name(hso_accelerator a) {
         case HSO_ACCEL_OCTREE: return "octree";
         case HSO_ACCEL_DISTANCE_MAP: return "distance-map";
         default: return "half-skewed";
+    }
+}
+
+const char *resume_name(hso_resume r) {
+    switch (r) {
+        case HSO_RESUME_TOP: return "top";
+        case HSO_RESUME_STAY: return "stay";
+        case HSO_RESUME_UP_ONE: return "up-one";
+        case HSO_RESUME_CLIMB: return "climb";
+        default: return "default";
     }
 }
 
@@ -242,6 +254,7 @@ int run(int argc, char **argv) {
             .value("fov", o.fov).value("step", double(o.step)).value("termination", double(o.termination))
             .value("shade", o.shade).value("tf", tf_name).value("accel", accel_name(o.accel))
             .value("leap", o.leap == HSO_LEAP_TEMPLATE ? "template" : "exact")
+            .value("resume", resume_name(o.resume))
             .value("levels", info.octree_levels).value("threads", o.threads).value("frames", o.frames)
             .value("turntable", o.turntable)
             .end_object();

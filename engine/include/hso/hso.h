@@ -174,7 +174,10 @@ typedef enum hso_shading {
 
 /* Empty-space skipping. All of them give the same image as HSO_ACCEL_NONE, bit for bit. */
 typedef enum hso_accelerator {
-    HSO_ACCEL_DEFAULT = 0,        /* = HSO_ACCEL_HALF_SKEWED */
+    HSO_ACCEL_DEFAULT = 0,        /* the fastest the engine has: HSO_ACCEL_DISTANCE_MAP if it was
+                                     built with build_distance_map, else HSO_ACCEL_OCTREE (measured
+                                     in docs/DESIGN.md: with exact leaps the overlay costs more
+                                     octant tests than it saves) */
     HSO_ACCEL_NONE = 1,           /* sample every lattice point */
     HSO_ACCEL_OCTREE = 2,         /* conventional min/max octree C (the paper's method B) */
     HSO_ACCEL_HALF_SKEWED = 3,    /* C plus the half-skewed overlay H (the paper's method C) */
@@ -192,7 +195,8 @@ typedef enum hso_leap {
 
 /* At which octree level a ray resumes after a leap (the paper leaves this open). */
 typedef enum hso_resume {
-    HSO_RESUME_DEFAULT = 0,  /* = HSO_RESUME_UP_ONE */
+    HSO_RESUME_DEFAULT = 0,  /* each accelerator's fastest (docs/DESIGN.md): HSO_RESUME_UP_ONE
+                                for the octree, HSO_RESUME_CLIMB for the half-skewed octree */
     HSO_RESUME_TOP = 1,      /* restart at the top level after every leap and sample */
     HSO_RESUME_STAY = 2,     /* stay at the level of the leap (never climbs back up) */
     HSO_RESUME_UP_ONE = 3,   /* one level above the leap; stay at the leaf after a sample */
@@ -300,9 +304,9 @@ typedef struct hso_render_desc {
     float termination_opacity;   /* early ray termination; 0 = 0.99; (0, 1]; 1 = only when opaque */
     float background[4];         /* premultiplied RGBA composited behind the volume; default 0 */
     hso_shading shading;         /* 0 = none */
-    hso_accelerator accelerator; /* 0 = half-skewed octree */
+    hso_accelerator accelerator; /* 0 = the fastest structure built (see hso_accelerator) */
     hso_leap leap;               /* 0 = exact exit distance */
-    hso_resume resume;           /* 0 = one level up after a leap */
+    hso_resume resume;           /* 0 = the accelerator's fastest (see hso_resume) */
 } hso_render_desc;
 
 typedef struct hso_image {
