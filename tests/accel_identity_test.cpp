@@ -81,9 +81,12 @@ std::vector<Scene> camera_set(const Volume &v) {
 }
 
 void check_all_equal(const Engine &e, const Volume &v, const std::string &label, bool shade, float step) {
-    for (const Scene &scene : camera_set(v)) {
+    const std::vector<Scene> scenes = camera_set(v);
+    for (size_t i = 0; i < scenes.size(); ++i) {
+        const Scene &scene = scenes[i];
         hso_render_desc rd{};
         rd.camera = scene.camera;
+        rd.jitter = i % 2;  // every other scene starts its lattices off the entry faces
         rd.step = step;
         rd.shading = shade ? HSO_SHADING_PHONG : HSO_SHADING_NONE;
         rd.accelerator = HSO_ACCEL_NONE;

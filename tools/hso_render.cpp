@@ -33,6 +33,8 @@ camera      --azimuth DEG (0)  --elevation DEG (20)  --distance D (1.5, in bound
 image       --size WxH (512x512)  -o OUT.png|.exr|.tif  (EXR/TIFF keep float RGBA32F)
             --background R,G,B,A (0,0,0,1)
 rendering   --step S (0.5 voxels)  --termination A (0.99; 1 disables)  --shade
+            --no-jitter (lattices start exactly at the entry; by default each pixel's start
+            is offset by a fixed fraction of a step, turning wood-grain rings into noise)
             --accel none|octree|half-skewed|distance-map (octree)
             --leap template|exact (exact)  --resume top|stay|up-one|climb (the fastest
             for the accelerator: up-one for octree, climb for half-skewed)
@@ -45,7 +47,7 @@ output      --frames N (1; reports the median)  --json  --quiet
 struct Options {
     std::string volume_path, tf, output;
     VolumeOverrides overrides;
-    bool opaque = false, ortho = false, shade = false, json = false, quiet = false;
+    bool opaque = false, ortho = false, shade = false, json = false, quiet = false, jitter = true;
     double azimuth = 0, elevation = 20, distance = 1.5, fov = 30;
     uint32_t width = 512, height = 512, frames = 1, levels = 0, threads = 2, turntable = 0;
     float step = 0.5f, termination = 0.99f, background[4] = {0, 0, 0, 1};
@@ -124,6 +126,7 @@ Options parse(int argc, char **argv) {
         } else if (a == "--step") o.step = float(r.number(a, 1.0 / 1024, 64));
         else if (a == "--termination") o.termination = float(r.number(a, 1e-6, 1));
         else if (a == "--shade") o.shade = true;
+        else if (a == "--no-jitter") o.jitter = false;
         else if (a == "--accel")
             o.accel = pick<hso_accelerator>(a, r.value(a), {{"none", HSO_ACCEL_NONE}, {"octree", HSO_ACCEL_OCTREE},
                                                             {"half-skewed", HSO_ACCEL_HALF_SKEWED},
@@ -206,6 +209,7 @@ int run(int argc, char **argv) {
     rd.accelerator = o.accel;
     rd.leap = o.leap;
     rd.resume = o.resume;
+    rd.jitter = o.jitter ? 1 : 0;
 
     const bool is_float = !o.output.empty() && wants_float_pixels(o.output);
     hso_image image{};
@@ -255,6 +259,7 @@ int run(int argc, char **argv) {
             .value("shade", o.shade).value("tf", tf_name).value("accel", accel_name(o.accel))
             .value("leap", o.leap == HSO_LEAP_TEMPLATE ? "template" : "exact")
             .value("resume", resume_name(o.resume))
+            .value("jitter", o.jitter)
             .value("levels", info.octree_levels).value("threads", o.threads).value("frames", o.frames)
             .value("turntable", o.turntable)
             .end_object();

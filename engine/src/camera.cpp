@@ -101,8 +101,18 @@ hso_status resolve_camera(const hso_camera &c, const RaySpace &space, uint32_t w
     return HSO_OK;
 }
 
+double pixel_jitter(uint32_t x, uint32_t y) {
+    uint32_t h = x * 0x9E3779B1u ^ (y + 0x7F4A7C15u) * 0x85EBCA77u;
+    h ^= h >> 15;
+    h *= 0x2C1B3C6Du;
+    h ^= h >> 12;
+    h *= 0x297A2D39u;
+    h ^= h >> 15;
+    return double(h >> 8) * (1.0 / 16777216.0);
+}
+
 void make_ray(const CameraFrame &cam, const RaySpace &space, uint32_t x, uint32_t y, double step,
-              Ray *out) {
+              bool jitter, Ray *out) {
     const double sx = (2.0 * (x + 0.5) / cam.width - 1.0) * cam.half_width;
     const double sy = (1.0 - 2.0 * (y + 0.5) / cam.height) * cam.half_height;
     double origin[3], dir[3];
@@ -138,6 +148,7 @@ void make_ray(const CameraFrame &cam, const RaySpace &space, uint32_t x, uint32_
         t1 = tb < t1 ? tb : t1;
     }
     out->count = 0;
+    if (jitter) t0 += pixel_jitter(x, y) * step;
     if (!(t0 <= t1)) return;
     double e[3];
     for (int a = 0; a < 3; ++a) {

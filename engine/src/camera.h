@@ -32,8 +32,12 @@ RaySpace make_ray_space(const VolumeConfig &v);
 hso_status resolve_camera(const hso_camera &c, const RaySpace &space, uint32_t width,
                           uint32_t height, CameraFrame *out);
 
-// The ray through the centre of pixel (x, y), clipped to the box. count = 0 if it misses.
+// The ray through the centre of pixel (x, y), clipped to the box. count = 0 if it misses. With
+// jitter its lattice starts pixel_jitter(x, y) steps past the entry.
 void make_ray(const CameraFrame &cam, const RaySpace &space, uint32_t x, uint32_t y, double step,
-              Ray *out);
+              bool jitter, Ray *out);
+
+// A fixed fraction in [0, 1) per pixel (an integer hash: the same on every run and machine).
+double pixel_jitter(uint32_t x, uint32_t y);
 
 }  // namespace hso

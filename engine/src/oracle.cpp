@@ -110,7 +110,7 @@ void oracle_tile(void *raw, uint32_t tile, uint32_t worker) {
         for (uint32_t x = x0; x < x1; ++x) {
             const size_t r = size_t(y) * job.width + x;
             Ray ray;
-            make_ray(pr.camera, pr.space, x, y, rs.step, &ray);
+            make_ray(pr.camera, pr.space, x, y, rs.step, pr.options.jitter, &ray);
             if (P == Pass::Replay) {
                 RayAccum acc{{0.0f, 0.0f, 0.0f, 0.0f}};
                 if (ray.count > 0) {

@@ -66,6 +66,8 @@ hso_status resolve_options(const Engine &e, const hso_render_desc &d, RenderOpti
         o->resume = o->accel == HSO_ACCEL_HALF_SKEWED ? HSO_RESUME_CLIMB : HSO_RESUME_UP_ONE;
     else
         o->resume = hso_resume(resume);
+    if (d.jitter > 1) return HSO_ERROR_INVALID_ARGUMENT;
+    o->jitter = d.jitter == 1;
     if (o->accel == HSO_ACCEL_DISTANCE_MAP && !e.config.distance_map) return HSO_ERROR_NOT_BUILT;
     return HSO_OK;
 }
@@ -113,7 +115,7 @@ void render_tile(void *raw, uint32_t tile, uint32_t worker) {
         unsigned char *row = job.pixels + size_t(y) * pr.stride;
         for (uint32_t x = x0; x < x1; ++x) {
             Ray ray;
-            make_ray(pr.camera, pr.space, x, y, pr.setup.step, &ray);
+            make_ray(pr.camera, pr.space, x, y, pr.setup.step, pr.options.jitter, &ray);
             RayAccum acc{{0.0f, 0.0f, 0.0f, 0.0f}};
             if (ray.count > 0) {
                 ++counters.rays_hit;

@@ -17,6 +17,7 @@ struct RenderOptions {
     hso_accelerator accel;
     bool exact;
     hso_resume resume;
+    bool jitter;
 };
 
 // Everything one render needs, checked and resolved; shared with the benchmark's oracle.

@@ -78,7 +78,8 @@
  *
  * A ray starts at its camera (or image plane, for orthographic views) and samples the volume
  * at t_k = t_entry + k * step, k = 0, 1, 2, ..., where t_entry is where it enters the volume box
- * (0 if it starts inside) and t is measured in "reference voxels": the smallest of the three
+ * (0 if it starts inside; plus a per-pixel fraction of a step with hso_render_desc.jitter) and
+ * t is measured in "reference voxels": the smallest of the three
  * spacings. The transfer function's opacity is per reference voxel; each sample's opacity is
  * corrected for the step as 1 - (1 - alpha)^step. Every accelerator takes exactly the samples
  * of this lattice whose opacity can be non-zero, so every accelerator produces the same image,
@@ -307,6 +308,10 @@ typedef struct hso_render_desc {
     hso_accelerator accelerator; /* 0 = the fastest structure built (see hso_accelerator) */
     hso_leap leap;               /* 0 = exact exit distance */
     hso_resume resume;           /* 0 = the accelerator's fastest (see hso_resume) */
+    uint32_t jitter;             /* 0 = off; 1 = start each ray's lattice a per-pixel fraction of a
+                                    step past its entry (a fixed hash of the pixel), which turns
+                                    the rings a sharp transfer function shows into fine noise;
+                                    deterministic, so every accelerator still matches */
 } hso_render_desc;
 
 typedef struct hso_image {
