@@ -2,11 +2,14 @@
 // exact status it must return, and failures must leave outputs cleared and images untouched.
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <functional>
 #include <limits>
 #include <set>
+#include <thread>
 
 #include "support/test_support.h"
 
@@ -267,4 +270,308 @@ TEST_CASE("every status has its own string") {
     CHECK(seen.size() == size_t(1 - HSO_ERROR_THREAD));
     CHECK(std::string(hso_status_string(hso_status(-1000))) == "unknown status");
     CHECK(std::string(hso_status_string(hso_status(5))) == "unknown status");
+}
+
+// ------------------------------------------------------------------------------------------
+// More classes (issue 5): values at the edges of every field's range, handles that are not
+// engines, calls in the wrong order, and the same engine from two threads.
+// ------------------------------------------------------------------------------------------
+
+TEST_CASE("more bad engine descs: extreme values in every field") {
+    const Volume v = small_volume();
+    static const uint16_t wide[64 * 8 * 8] = {};
+    const std::vector<DescCase> cases = {
+        {"dim UINT32_MAX", [](hso_engine_desc &d) { d.volume.dims[0] = UINT32_MAX; }, HSO_ERROR_INVALID_DIMS},
+        {"all dims zero", [](hso_engine_desc &d) { d.volume.dims[0] = d.volume.dims[1] = d.volume.dims[2] = 0; },
+         HSO_ERROR_INVALID_DIMS},
+        {"voxel type -1", [](hso_engine_desc &d) { set_bits(d.volume.type, -1); }, HSO_ERROR_INVALID_ENUM},
+        {"voxel type FORCE_32", [](hso_engine_desc &d) { set_bits(d.volume.type, 0x7fffffff); }, HSO_ERROR_INVALID_ENUM},
+        {"spacing -0.0 is the default, but -1e-40 is negative",
+         [](hso_engine_desc &d) { d.volume.spacing[0] = -0.0f, d.volume.spacing[1] = -1e-40f; }, HSO_ERROR_INVALID_SPACING},
+        {"spacing -infinity", [](hso_engine_desc &d) { d.volume.spacing[2] = -kInf; }, HSO_ERROR_INVALID_SPACING},
+        {"spacing FLT_MAX next to 1", [](hso_engine_desc &d) { d.volume.spacing[0] = 3.4e38f; }, HSO_ERROR_INVALID_SPACING},
+        {"row stride SIZE_MAX", [](hso_engine_desc &d) { d.volume.row_stride = SIZE_MAX; }, HSO_ERROR_SIZE_OVERFLOW},
+        {"slice stride SIZE_MAX", [](hso_engine_desc &d) { d.volume.slice_stride = SIZE_MAX; }, HSO_ERROR_SIZE_OVERFLOW},
+        {"odd slice stride for int16",
+         [](hso_engine_desc &d) { d.volume.type = HSO_VOXEL_INT16, d.volume.voxels = wide, d.volume.slice_stride = 129; },
+         HSO_ERROR_INVALID_STRIDE},
+        {"slice stride one byte short of its rows",
+         [](hso_engine_desc &d) { d.volume.row_stride = 16, d.volume.slice_stride = 16 * 7 + 7; }, HSO_ERROR_INVALID_STRIDE},
+        {"worker count UINT32_MAX", [](hso_engine_desc &d) { d.worker_count = UINT32_MAX; }, HSO_ERROR_INVALID_ARGUMENT},
+        {"octree levels UINT32_MAX", [](hso_engine_desc &d) { d.octree_levels = UINT32_MAX; }, HSO_ERROR_INVALID_ARGUMENT},
+        {"distance map flag UINT32_MAX", [](hso_engine_desc &d) { d.build_distance_map = UINT32_MAX; },
+         HSO_ERROR_INVALID_ARGUMENT},
+    };
+    for (const DescCase &c : cases) {
+        CAPTURE(c.what);
+        hso_engine_desc d = engine_desc(v);
+        c.spoil(d);
+        hso_memory_requirements req;
+        std::memset(&req, 0x5A, sizeof req);
+        CHECK(hso_engine_memory_requirements(&d, &req) == c.expected);
+        CHECK(req.size == 0);
+        CHECK(req.alignment == 0);
+        alignas(64) static unsigned char block[1 << 16];
+        std::memset(block, 0x3C, sizeof block);
+        hso_engine *e = reinterpret_cast<hso_engine *>(block);
+        CHECK(hso_engine_create(&d, block, sizeof block, &e) == c.expected);
+        CHECK(e == nullptr);
+        bool untouched = true;
+        for (unsigned char b : block) untouched = untouched && b == 0x3C;
+        CHECK(untouched);
+    }
+    // The edges that are valid: denormal and huge (but within 1000x) spacings, 8 workers, 16 levels.
+    for (const float s : {1e-40f, 1e30f}) {
+        CAPTURE(s);
+        hso_engine_desc d = engine_desc(v, HSO_MAX_WORKERS, true, HSO_MAX_OCTREE_LEVELS);
+        d.volume.spacing[0] = d.volume.spacing[1] = d.volume.spacing[2] = s;
+        Engine e(d);
+        REQUIRE(e.status() == HSO_OK);
+        set_table(e, ramp_table(0, 255, 0.5f));
+        std::vector<float> px(8 * 8 * 4, -1.0f);
+        hso_image im{px.data(), 8, 8, 0, HSO_FORMAT_RGBA32F};
+        hso_render_desc rd{};  // the default camera frames the volume at any scale
+        CHECK(hso_render(e.get(), &rd, &im, nullptr) == HSO_OK);
+        bool finite = true;
+        for (float p : px) finite = finite && std::isfinite(p) && p >= 0.0f && p <= 1.0f;
+        CHECK(finite);
+    }
+}
+
+TEST_CASE("more bad transfer functions and render descs: extreme values") {
+    const Volume v = small_volume();
+    Engine e(engine_desc(v));
+    REQUIRE(e.status() == HSO_OK);
+    const Table good = ramp_table(0, 255, 0.5f);
+    std::vector<float> table = good.rgba;
+    hso_transfer_function_desc d = good.desc();
+    d.entry_count = UINT32_MAX;  // 4 * count overflows 32 bits: must be refused before any read
+    CHECK(hso_engine_set_transfer_function(e.get(), &d) == HSO_ERROR_INVALID_TRANSFER_FUNCTION);
+    d = good.desc();
+    d.window_lo = -kInf;
+    CHECK(hso_engine_set_transfer_function(e.get(), &d) == HSO_ERROR_INVALID_TRANSFER_FUNCTION);
+    d = good.desc();
+    table[2] = 1.0000001f;  // colour just above 1
+    d.rgba = table.data();
+    CHECK(hso_engine_set_transfer_function(e.get(), &d) == HSO_ERROR_INVALID_TRANSFER_FUNCTION);
+    table = good.rgba;
+    table[11] = -kInf;
+    d.rgba = table.data();
+    CHECK(hso_engine_set_transfer_function(e.get(), &d) == HSO_ERROR_INVALID_TRANSFER_FUNCTION);
+    // Valid edges: -0.0 opacities, a window spanning the whole float range, one entry.
+    table = good.rgba;
+    for (size_t i = 3; i < table.size(); i += 4) table[i] = -0.0f;
+    d = good.desc();
+    d.rgba = table.data();
+    CHECK(hso_engine_set_transfer_function(e.get(), &d) == HSO_OK);
+    d = good.desc();
+    d.window_lo = -3.4e38f;
+    d.window_hi = 3.4e38f;
+    CHECK(hso_engine_set_transfer_function(e.get(), &d) == HSO_OK);
+    set_table(e, good);
+
+    struct RenderCase {
+        const char *what;
+        std::function<void(hso_render_desc &, hso_image &)> spoil;
+        hso_status expected;
+    };
+    const std::vector<RenderCase> cases = {
+        {"infinite step", [](hso_render_desc &r, hso_image &) { r.step = kInf; }, HSO_ERROR_INVALID_ARGUMENT},
+        {"step just below 1/1024", [](hso_render_desc &r, hso_image &) { r.step = 0.00097656f; }, HSO_ERROR_INVALID_ARGUMENT},
+        {"step just above 64", [](hso_render_desc &r, hso_image &) { r.step = 64.00001f; }, HSO_ERROR_INVALID_ARGUMENT},
+        {"denormal step", [](hso_render_desc &r, hso_image &) { r.step = 1e-40f; }, HSO_ERROR_INVALID_ARGUMENT},
+        {"negative termination", [](hso_render_desc &r, hso_image &) { r.termination_opacity = -0.5f; }, HSO_ERROR_INVALID_ARGUMENT},
+        {"infinite termination", [](hso_render_desc &r, hso_image &) { r.termination_opacity = kInf; }, HSO_ERROR_INVALID_ARGUMENT},
+        {"negative background", [](hso_render_desc &r, hso_image &) { r.background[3] = -0.25f; }, HSO_ERROR_INVALID_ARGUMENT},
+        {"infinite background", [](hso_render_desc &r, hso_image &) { r.background[1] = kInf; }, HSO_ERROR_INVALID_ARGUMENT},
+        {"infinite field of view", [](hso_render_desc &r, hso_image &) { r.camera.position[2] = -10, r.camera.fov_y_degrees = kInf; },
+         HSO_ERROR_INVALID_ARGUMENT},
+        {"NaN field of view", [](hso_render_desc &r, hso_image &) { r.camera.position[2] = -10, r.camera.fov_y_degrees = kNaN; },
+         HSO_ERROR_INVALID_ARGUMENT},
+        {"field of view 179.0001", [](hso_render_desc &r, hso_image &) { r.camera.position[2] = -10, r.camera.fov_y_degrees = 179.0001f; },
+         HSO_ERROR_INVALID_ARGUMENT},
+        {"NaN view height", [](hso_render_desc &r, hso_image &) {
+             r.camera.position[2] = -10, r.camera.projection = HSO_PROJECTION_ORTHOGRAPHIC, r.camera.view_height = kNaN; },
+         HSO_ERROR_INVALID_ARGUMENT},
+        {"infinite view height", [](hso_render_desc &r, hso_image &) {
+             r.camera.position[2] = -10, r.camera.projection = HSO_PROJECTION_ORTHOGRAPHIC, r.camera.view_height = kInf; },
+         HSO_ERROR_INVALID_ARGUMENT},
+        {"orthographic position equals target", [](hso_render_desc &r, hso_image &) {
+             r.camera.projection = HSO_PROJECTION_ORTHOGRAPHIC, r.camera.position[0] = r.camera.target[0] = 1; },
+         HSO_ERROR_INVALID_CAMERA},
+        {"position and target one float ulp apart at 1e6", [](hso_render_desc &r, hso_image &) {
+             r.camera.position[0] = 1e6f, r.camera.target[0] = std::nextafter(1e6f, 2e6f); }, HSO_ERROR_INVALID_CAMERA},
+        {"up antiparallel to the view", [](hso_render_desc &r, hso_image &) {
+             r.camera.position[2] = -10, r.camera.up[2] = -3; }, HSO_ERROR_INVALID_CAMERA},
+        {"projection -1", [](hso_render_desc &r, hso_image &) { set_bits(r.camera.projection, -1); }, HSO_ERROR_INVALID_ENUM},
+        {"shading FORCE_32", [](hso_render_desc &r, hso_image &) { set_bits(r.shading, 0x7fffffff); }, HSO_ERROR_INVALID_ENUM},
+        {"resume -2", [](hso_render_desc &r, hso_image &) { set_bits(r.resume, -2); }, HSO_ERROR_INVALID_ENUM},
+        {"leap 3", [](hso_render_desc &r, hso_image &) { set_bits(r.leap, 3); }, HSO_ERROR_INVALID_ENUM},
+        {"width UINT32_MAX", [](hso_render_desc &, hso_image &i) { i.width = UINT32_MAX; }, HSO_ERROR_INVALID_IMAGE},
+        {"width above max", [](hso_render_desc &, hso_image &i) { i.width = HSO_MAX_IMAGE_DIM + 1; }, HSO_ERROR_INVALID_IMAGE},
+        {"zero height", [](hso_render_desc &, hso_image &i) { i.height = 0; }, HSO_ERROR_INVALID_IMAGE},
+        {"row stride SIZE_MAX", [](hso_render_desc &, hso_image &i) { i.row_stride = SIZE_MAX & ~size_t(3); },
+         HSO_ERROR_SIZE_OVERFLOW},
+        {"format -1", [](hso_render_desc &, hso_image &i) { set_bits(i.format, -1); }, HSO_ERROR_INVALID_ENUM},
+    };
+    for (const RenderCase &c : cases) {
+        CAPTURE(c.what);
+        std::vector<float> pixels(8 * 8 * 4 + 4, 7.0f);
+        hso_image image{pixels.data(), 8, 8, 0, HSO_FORMAT_RGBA32F};
+        hso_render_desc desc{};
+        c.spoil(desc, image);
+        hso_render_stats stats;
+        std::memset(&stats, 0x5A, sizeof stats);
+        CHECK(hso_render(e.get(), &desc, &image, &stats) == c.expected);
+        CHECK(stats.rays == 0);
+        CHECK(stats.samples == 0);
+        bool untouched = true;
+        for (float p : pixels) untouched = untouched && p == 7.0f;
+        CHECK(untouched);
+    }
+}
+
+TEST_CASE("handles that are not engines, and calls in the wrong order") {
+    const Volume v = small_volume();
+    const Table t = ramp_table(0, 255, 0.5f);
+    const hso_transfer_function_desc td = t.desc();
+    hso_render_desc rd{};
+    std::vector<float> px(4 * 4 * 4, 7.0f);
+    hso_image im{px.data(), 4, 4, 0, HSO_FORMAT_RGBA32F};
+    // A zeroed block and a block of noise, passed as engines: refused, nothing written.
+    alignas(64) static unsigned char fake[8192];
+    for (int pattern = 0; pattern < 2; ++pattern) {
+        CAPTURE(pattern);
+        for (size_t i = 0; i < sizeof fake; ++i) fake[i] = pattern ? (unsigned char)(i * 131 + 7) : 0;
+        unsigned char copy[sizeof fake];
+        std::memcpy(copy, fake, sizeof fake);
+        hso_engine *e = reinterpret_cast<hso_engine *>(fake);
+        CHECK(hso_engine_set_transfer_function(e, &td) == HSO_ERROR_INVALID_ARGUMENT);
+        hso_render_stats stats;
+        CHECK(hso_render(e, &rd, &im, &stats) == HSO_ERROR_INVALID_ARGUMENT);
+        CHECK(stats.rays == 0);
+        hso_engine_info info;
+        CHECK(hso_engine_get_info(e, &info) == HSO_ERROR_INVALID_ARGUMENT);
+        CHECK(info.memory_size == 0);
+        hso_engine_destroy(e);  // not an engine: a no-op
+        CHECK(std::memcmp(copy, fake, sizeof fake) == 0);
+    }
+    bool untouched = true;
+    for (float p : px) untouched = untouched && p == 7.0f;
+    CHECK(untouched);
+
+    // Wrong order on a real engine: render before any transfer function, a failed first
+    // transfer function (still none in force), then the right order; after destroy, the same
+    // block makes a new engine that renders the same image.
+    const hso_engine_desc d = engine_desc(v, 2, true);
+    hso_memory_requirements req;
+    REQUIRE(hso_engine_memory_requirements(&d, &req) == HSO_OK);
+    std::vector<unsigned char> raw(req.size + 64);
+    unsigned char *block = raw.data() + (64 - reinterpret_cast<uintptr_t>(raw.data()) % 64) % 64;
+    std::vector<float> first, second;
+    for (int round = 0; round < 2; ++round) {
+        CAPTURE(round);
+        hso_engine *e = nullptr;
+        REQUIRE(hso_engine_create(&d, block, req.size, &e) == HSO_OK);
+        rd.accelerator = HSO_ACCEL_DISTANCE_MAP;
+        CHECK(hso_render(e, &rd, &im, nullptr) == HSO_ERROR_NO_TRANSFER_FUNCTION);
+        hso_transfer_function_desc bad = td;
+        bad.window_hi = bad.window_lo;
+        CHECK(hso_engine_set_transfer_function(e, &bad) == HSO_ERROR_INVALID_TRANSFER_FUNCTION);
+        CHECK(hso_render(e, &rd, &im, nullptr) == HSO_ERROR_NO_TRANSFER_FUNCTION);
+        untouched = true;
+        for (float p : px) untouched = untouched && p == 7.0f;
+        CHECK(untouched);
+        REQUIRE(hso_engine_set_transfer_function(e, &td) == HSO_OK);
+        REQUIRE(hso_render(e, &rd, &im, nullptr) == HSO_OK);
+        (round == 0 ? first : second) = px;
+        std::fill(px.begin(), px.end(), 7.0f);
+        hso_engine_destroy(e);
+        CHECK(hso_render(e, &rd, &im, nullptr) == HSO_ERROR_INVALID_ARGUMENT);
+    }
+    CHECK(same_bits(first, second));
+}
+
+TEST_CASE("the same engine from two threads: an overlapping call gets HSO_ERROR_BUSY and changes nothing") {
+    const Volume v = make_volume(HSO_VOXEL_UINT8, 96, 96, 96, [](uint32_t x, uint32_t y, uint32_t z) {
+        return int32_t(((x * 7) ^ (y * 13) ^ (z * 3)) & 255);
+    });
+    Engine e(engine_desc(v, 1, true));
+    REQUIRE(e.status() == HSO_OK);
+    const Table a = ramp_table(0, 255, 0.05f), b = band_table(0, 255, 100, 200, 0.5f);
+    set_table(e, a);
+    hso_render_desc small_rd{};
+    small_rd.camera = orbit(v, 20, 30, 1.5, false);
+    const std::vector<float> with_a = render_f32(e, small_rd, 8, 8);
+    set_table(e, b);
+    const std::vector<float> with_b = render_f32(e, small_rd, 8, 8);
+    set_table(e, a);
+    REQUIRE(!same_bits(with_a, with_b));
+
+    SUBCASE("set_transfer_function while a render runs") {
+        hso_render_desc slow_rd{};
+        slow_rd.accelerator = HSO_ACCEL_NONE;
+        slow_rd.step = 0.1f;
+        slow_rd.termination_opacity = 1.0f;
+        std::vector<float> px(48 * 48 * 4);
+        hso_image im{px.data(), 48, 48, 0, HSO_FORMAT_RGBA32F};
+        std::atomic<bool> started{false}, done{false};
+        hso_status slow_status = HSO_OK;
+        std::thread slow([&] {
+            started = true;
+            do slow_status = hso_render(e.get(), &slow_rd, &im, nullptr);
+            while (slow_status == HSO_ERROR_BUSY);
+            done = true;
+        });
+        while (!started) std::this_thread::yield();
+        bool saw_busy = false;
+        const hso_transfer_function_desc bd = b.desc();
+        while (!done && !saw_busy) {
+            const hso_status s = hso_engine_set_transfer_function(e.get(), &bd);
+            saw_busy = s == HSO_ERROR_BUSY;
+            if (s == HSO_OK) set_table(e, a);  // it ran before the render: undo, try again
+        }
+        slow.join();
+        CHECK(slow_status == HSO_OK);
+        CHECK(saw_busy);
+        // The refused call changed nothing: table a is still in force.
+        CHECK(same_bits(render_f32(e, small_rd, 8, 8), with_a));
+    }
+    SUBCASE("render and get_info while set_transfer_function rebuilds the distance map") {
+        std::atomic<bool> started{false}, done{false};
+        hso_status tf_status = HSO_OK;
+        std::thread slow([&] {
+            started = true;
+            const hso_transfer_function_desc bd = b.desc();
+            for (int i = 0; i < 20 && !done; ++i) {  // each rebuilds the 96^3 distance map
+                do tf_status = hso_engine_set_transfer_function(e.get(), &bd);
+                while (tf_status == HSO_ERROR_BUSY);
+            }
+            done = true;
+        });
+        while (!started) std::this_thread::yield();
+        bool saw_busy = false;
+        std::vector<float> px(4 * 4 * 4, 7.0f);
+        hso_image im{px.data(), 4, 4, 0, HSO_FORMAT_RGBA32F};
+        while (!done && !saw_busy) {
+            hso_render_stats stats;
+            std::memset(&stats, 0x5A, sizeof stats);
+            const hso_status s = hso_render(e.get(), &small_rd, &im, &stats);
+            if (s == HSO_ERROR_BUSY) {
+                saw_busy = true;
+                CHECK(stats.rays == 0);  // cleared
+                bool untouched = true;
+                for (float p : px) untouched = untouched && p == 7.0f;
+                CHECK(untouched);
+            } else {
+                CHECK(s == HSO_OK);
+                std::fill(px.begin(), px.end(), 7.0f);
+            }
+        }
+        done = true;
+        slow.join();
+        CHECK(tf_status == HSO_OK);
+        CHECK(saw_busy);
+        CHECK(same_bits(render_f32(e, small_rd, 8, 8), with_b));
+    }
 }
