@@ -42,14 +42,16 @@ std::vector<Config> configs() {
 
 int main(int argc, char **argv) {
     if (argc < 2) {
-        std::fprintf(stderr, "usage: hso-policy-study VOLUME [SIZE]  (run it through tools/policy_study/run.sh)\n");
+        std::fprintf(stderr, "usage: hso-policy-study VOLUME [SIZE [LEVELS [CONFIG]]]  (run it through tools/policy_study/run.sh)\n");
         return 2;
     }
     try {
         const uint32_t size = argc > 2 ? uint32_t(std::stoul(argv[2])) : 128;
+        const uint32_t levels = argc > 3 ? uint32_t(std::stoul(argv[3])) : 0;  // 0: the default
+        const std::string only = argc > 4 ? argv[4] : "";                       // one config, or all
         const VolumeFile v = load_volume(argv[1], VolumeOverrides{});
         const DatasetInfo *known = find_dataset(v.name);
-        EngineSession engine(v, 1, 0, true);
+        EngineSession engine(v, 1, levels, true);
         std::vector<float> pixels(size_t(size) * size * 4);
         hso_image image{pixels.data(), size, size, 0, HSO_FORMAT_RGBA32F};
         for (int opaque = 0; opaque < 2; ++opaque) {
@@ -59,6 +61,7 @@ int main(int argc, char **argv) {
             check(hso_engine_set_transfer_function(engine.get(), &tf), "transfer function");
             for (int ortho = 0; ortho < 2; ++ortho)
                 for (const Config &c : configs()) {
+                    if (!only.empty() && c.name != only && c.name != "none") continue;
                     hso_render_desc rd{};
                     rd.camera = orbit_camera(v, 30, 20, 1.5, 30, ortho == 1, known ? known->up_sign : 1.0f);
                     rd.accelerator = c.accel;
