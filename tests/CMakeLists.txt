@@ -105,3 +105,11 @@ endif()
 add_executable(hso_hard_cases_tests doctest_main.cpp hard_cases_test.cpp)
 target_link_libraries(hso_hard_cases_tests PRIVATE hso_test_support doctest::doctest)
 add_test(NAME hard_cases COMMAND hso_hard_cases_tests)
+
+# Hostile input for hso-render (issue 5): corrupt, truncated and lying files, bad transfer
+# functions, absurd options; each must give a clear message, a non-zero exit and no output.
+# (tests/cli/hostile_input_test.py --known-failures runs the cases of bugs not fixed yet.)
+if(TARGET hso-render AND Python3_Interpreter_FOUND)
+  add_test(NAME cli_hostile_input
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_input_test.py $<TARGET_FILE:hso-render> -j 2)
+endif()

@@ -1,0 +1,342 @@
+#!/usr/bin/env python3
+"""Hostile input for hso-render: every case must end with a clear message on stderr
+("hso-render: ..." naming the problem), a non-zero exit code (1 for bad files, 2 for bad
+usage; never a signal, a sanitizer report or a bare "std::bad_alloc"), and no output or
+temporary file left behind.
+
+Inputs are generated into a fresh temporary directory: truncated, oversized and zero-length
+volumes, dims that do not match the size, file names that lie, gzip streams that are corrupt
+or end early, headers of the other formats that lie, transfer-function files with garbage,
+NaN, negative, out-of-range or out-of-order values, and absurd options. Each case runs in its
+own empty directory (its outputs go there), which must still be empty afterwards. A few valid
+renders are run the same way as controls: they must exit 0 and leave exactly their output.
+
+usage: hostile_input_test.py HSO_RENDER [--known-failures] [-j N] [--keep]
+
+--known-failures runs only the cases that document bugs not fixed yet (see docs/ROBUSTNESS.md);
+they are not part of the default run, which CTest registers.
+"""
+import argparse
+import concurrent.futures
+import gzip
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+SANITIZER_MARKS = ("AddressSanitizer", "LeakSanitizer", "UndefinedBehaviorSanitizer", "runtime error:",
+                   "ThreadSanitizer", "terminate called", "Segmentation fault", "core dumped")
+
+
+class Case:
+    def __init__(self, name, args, rc, message, prepare=None, known_failure=False, outputs=()):
+        self.name = name          # what the case is
+        self.args = args          # hso-render arguments; "{in}/" is the inputs directory
+        self.rc = rc              # expected exit code
+        self.message = message    # a fragment the stderr message must contain
+        self.prepare = prepare    # called with the case's directory before the run
+        self.known_failure = known_failure
+        self.outputs = outputs    # files a successful run must leave (and nothing else)
+
+
+def write(path, data):
+    with open(path, "wb") as f:
+        f.write(data)
+
+
+def ball(n):
+    """An n^3 uint8 ball: bytes, x fastest."""
+    c = (n - 1) / 2.0
+    return bytes(200 if (x - c) ** 2 + (y - c) ** 2 + (z - c) ** 2 < (n / 3.0) ** 2 else 0
+                 for z in range(n) for y in range(n) for x in range(n))
+
+
+def make_inputs(d):
+    vox = ball(8)                       # 512 bytes: an 8x8x8 uint8 volume
+    gz = gzip.compress(vox, mtime=0)
+    files = {
+        "good_8x8x8_uint8.raw": vox,
+        "good_8x8x8_uint8.raw.gz": gz,
+        "zero_8x8x8_uint8.raw": b"",
+        "zero_8x8x8_uint8.raw.gz": gzip.compress(b"", mtime=0),
+        "truncated_8x8x8_uint8.raw": vox[:511],
+        "halved_8x8x8_uint8.raw": vox[:256],
+        "oversized_8x8x8_uint8.raw": vox + b"\0",
+        "doubled_8x8x8_uint8.raw": vox + vox,
+        # names that lie: the type, the dims, zero and too-large dims, a non-number
+        "lying_type_8x8x8_uint16.raw": vox,
+        "lying_dims_9x8x8_uint8.raw": vox,
+        "lying_dims_4x4x4_uint8.raw": vox,
+        "dim_zero_0x8x8_uint8.raw": b"",
+        "dim_huge_70000x1x1_uint8.raw": vox,
+        "dim_big_999999x8x8_uint8.raw": vox,
+        "bad_type_8x8x8_float.raw": vox,
+        "no_dims_at_all.raw": vox,
+        "uint16_odd_8x8x8_uint16.raw": vox + vox[:511],   # 1023 bytes: half a voxel short
+        # gzip streams: cut short, cut at the header, bit flips in the data and in the CRC,
+        # a CRC-correct stream of the wrong length
+        "gz_cut_8x8x8_uint8.raw.gz": gz[: len(gz) // 2],
+        "gz_header_only_8x8x8_uint8.raw.gz": gz[:10],
+        "gz_flipped_8x8x8_uint8.raw.gz": gz[:20] + bytes([gz[20] ^ 0xFF]) + gz[21:],
+        "gz_bad_crc_8x8x8_uint8.raw.gz": gz[:-8] + bytes([gz[-8] ^ 0x01]) + gz[-7:],
+        "gz_short_8x8x8_uint8.raw.gz": gzip.compress(vox[:500], mtime=0),
+        "gz_long_8x8x8_uint8.raw.gz": gzip.compress(vox + b"\1" * 100, mtime=0),
+        "gz_trailing_garbage_8x8x8_uint8.raw.gz": gz + b"trailing garbage",
+        # a name claiming 65535^3 uint16 (562 TB) for 10 bytes
+        "lie_huge_65535x65535x65535_uint16.raw": b"0123456789",
+        # other formats whose headers lie or break
+        "not_really.nrrd": b"this is not a NRRD header\n",
+        "lying.nrrd": b"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4096 4096 256\nencoding: raw\n\n0123456789",
+        "lying_gzip.nrrd": b"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4096 4096 256\nencoding: gzip\n\n"
+                           + gzip.compress(b"0123456789", mtime=0),
+        "two_dims.nrrd": b"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 8 8\nencoding: raw\n\n" + vox,
+        "device.nhdr": b"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 8 8 8\nencoding: raw\ndata file: /dev/zero\n",
+        "short.mha": b"ObjectType = Image\nNDims = 3\nDimSize = 8 8 8\nElementType = MET_UCHAR\n"
+                     b"ElementDataFile = LOCAL\n" + vox[:100],
+        "missing_data.mhd": b"ObjectType = Image\nNDims = 3\nDimSize = 8 8 8\nElementType = MET_UCHAR\n"
+                            b"ElementDataFile = no_such_file.raw\n",
+        "not_nifti.nii": bytes(400),
+        "not_nifti.nii.gz": gzip.compress(bytes(range(256)) * 2, mtime=0),
+        # transfer functions
+        "good.tf": b"# scalar r g b a\n0 0 0 0 0\n100 1 0.5 0.2 0.1\n255 1 1 1 0.8\n",
+        "garbage.tf": b"this is not a transfer function\n",
+        "binary.tf": bytes(range(256)) * 4,
+        "nan.tf": b"0 0 0 0 0\n100 nan 1 1 1\n",
+        "inf.tf": b"0 0 0 0 0\ninf 1 1 1 1\n",
+        "negative.tf": b"0 0 0 0 0\n100 1 1 1 -0.5\n",
+        "above_one.tf": b"0 0 0 0 0\n100 1 1.5 1 1\n",
+        "out_of_order.tf": b"100 0 0 0 0\n50 1 1 1 1\n",
+        "four_fields.tf": b"0 0 0 0\n",
+        "six_fields.tf": b"0 0 0 0 0 0\n",
+        "empty.tf": b"",
+        "comments_only.tf": b"# nothing\n   # here either\n\n",
+        "trailing_text.tf": b"0 0 0 0 0\n255 1 1 1 1x\n",
+        "beyond_float.tf": b"0 0 0 0 0\n1e300 1 1 1 1\n",
+        "bom.tf": b"\xef\xbb\xbf0 0 0 0 0\n255 1 1 1 1\n",
+        "nul_byte.tf": b"0\x00junk 0 0 0 0\n255 1 1 1 1\n",
+    }
+    for name, data in files.items():
+        write(os.path.join(d, name), data)
+    os.mkdir(os.path.join(d, "empty_dir"))
+
+
+def cases():
+    good = "{in}/good_8x8x8_uint8.raw"
+    tiny = ["--size", "8x8"]
+    c = []
+
+    def file_case(name, volume, message, extra=(), rc=1, **kw):
+        c.append(Case(name, [volume, *tiny, *extra, "-o", "out.png"], rc, message, **kw))
+
+    def usage(name, extra, message, volume=good):
+        c.append(Case(name, ([volume] if volume else []) + [*tiny, *extra, "-o", "out.png"], 2, message))
+
+    # Controls: valid renders leave exactly their output.
+    c.append(Case("control: raw volume", [good, *tiny, "--quiet", "-o", "out.png"], 0, "", outputs=("out.png",)))
+    c.append(Case("control: gzip volume, float EXR", ["{in}/good_8x8x8_uint8.raw.gz", *tiny, "--quiet", "-o", "out.exr"],
+                  0, "", outputs=("out.exr",)))
+    c.append(Case("control: transfer-function file", [good, *tiny, "--quiet", "--tf", "{in}/good.tf", "-o", "out.tif"],
+                  0, "", outputs=("out.tif",)))
+    c.append(Case("control: --dims and --type override a bare name",
+                  ["{in}/no_dims_at_all.raw", "--dims", "8", "8", "8", "--type", "uint8", *tiny, "--quiet", "-o", "out.png"],
+                  0, "", outputs=("out.png",)))
+
+    # Volume files.
+    file_case("zero-length raw", "{in}/zero_8x8x8_uint8.raw", "holds 0 bytes of voxels but 8x8x8 uint8 needs 512")
+    file_case("zero-length gzip", "{in}/zero_8x8x8_uint8.raw.gz", "holds 0 bytes of voxels")
+    file_case("truncated by one byte", "{in}/truncated_8x8x8_uint8.raw", "holds 511 bytes of voxels but 8x8x8 uint8 needs 512")
+    file_case("truncated by half", "{in}/halved_8x8x8_uint8.raw", "holds 256 bytes")
+    file_case("oversized by one byte", "{in}/oversized_8x8x8_uint8.raw", "holds more than the 512 bytes")
+    file_case("oversized twice", "{in}/doubled_8x8x8_uint8.raw", "holds more than the 512 bytes")
+    file_case("name lies about the type", "{in}/lying_type_8x8x8_uint16.raw", "8x8x8 uint16 needs 1024")
+    file_case("name lies about the dims (too many)", "{in}/lying_dims_9x8x8_uint8.raw", "9x8x8 uint8 needs 576")
+    file_case("name lies about the dims (too few)", "{in}/lying_dims_4x4x4_uint8.raw", "holds more than the 64 bytes")
+    file_case("half a uint16 voxel short", "{in}/uint16_odd_8x8x8_uint16.raw", "holds 1023 bytes")
+    file_case("dim 0 in the name", "{in}/dim_zero_0x8x8_uint8.raw", "dimension 0 is outside 1..65535")
+    file_case("dim above 65535 in the name", "{in}/dim_huge_70000x1x1_uint8.raw", "dimension 70000 is outside 1..65535")
+    file_case("six-digit dim in the name", "{in}/dim_big_999999x8x8_uint8.raw", "dimension 999999 is outside")
+    file_case("unknown type in the name", "{in}/bad_type_8x8x8_float.raw", "pass --dims", rc=2)
+    file_case("no dims in the name", "{in}/no_dims_at_all.raw", "pass --dims X Y Z", rc=2)
+    file_case("--dims that do not match the size", good, "8x8x9 uint8 needs 576", extra=("--dims", "8", "8", "9"))
+    file_case("--type that does not match the size", good, "8x8x8 int16 needs 1024", extra=("--type", "int16"))
+    file_case("missing file", "{in}/no_such_8x8x8_uint8.raw", "cannot open (No such file or directory)")
+    file_case("a directory named like a volume", "{in}/empty_dir", "holds no .png, .tif or .tiff slices")
+    file_case("gzip cut in half", "{in}/gz_cut_8x8x8_uint8.raw.gz", "corrupt or truncated compressed data")
+    file_case("gzip header only", "{in}/gz_header_only_8x8x8_uint8.raw.gz", "corrupt or truncated compressed data")
+    file_case("gzip with a flipped data byte", "{in}/gz_flipped_8x8x8_uint8.raw.gz", "corrupt")
+    file_case("gzip with a bad CRC", "{in}/gz_bad_crc_8x8x8_uint8.raw.gz", "incorrect data check")
+    file_case("gzip of too few bytes", "{in}/gz_short_8x8x8_uint8.raw.gz", "holds 500 bytes")
+    file_case("gzip of too many bytes", "{in}/gz_long_8x8x8_uint8.raw.gz", "holds more than the 512 bytes")
+    file_case("NRRD without its magic", "{in}/not_really.nrrd", "not a NRRD file")
+    file_case("NRRD whose sizes lie (raw)", "{in}/lying.nrrd", "holds 10 bytes of voxel data")
+    file_case("NRRD whose sizes lie (gzip)", "{in}/lying_gzip.nrrd", "cannot hold that much")
+    file_case("NRRD with too few sizes", "{in}/two_dims.nrrd", "gives 2 numbers")
+    file_case("detached NRRD pointing at a device", "{in}/device.nhdr", "not a regular file")
+    file_case("MetaImage with a short payload", "{in}/short.mha", "holds 100 bytes")
+    file_case("MetaImage with a missing data file", "{in}/missing_data.mhd", "cannot open")
+    file_case("NIfTI that is not", "{in}/not_nifti.nii", "not a NIfTI-1 file")
+    file_case("gzipped NIfTI that is not", "{in}/not_nifti.nii.gz", "not a NIfTI-1 file")
+
+    # Transfer-function files.
+    tf = lambda name, f, message: file_case(name, good, message, extra=("--tf", "{in}/" + f))
+    tf("transfer function: garbage", "garbage.tf", "garbage.tf:1: expected 'scalar r g b a', got 6 fields")
+    tf("transfer function: binary", "binary.tf", "binary.tf:1:")
+    tf("transfer function: NaN", "nan.tf", "nan.tf:2: 'nan' is not a finite number")
+    tf("transfer function: infinity", "inf.tf", "inf.tf:2: 'inf' is not a finite number")
+    tf("transfer function: negative opacity", "negative.tf", "must lie in [0, 1], got -0.5")
+    tf("transfer function: colour above 1", "above_one.tf", "must lie in [0, 1], got 1.5")
+    tf("transfer function: scalars out of order", "out_of_order.tf", "scalar 50 is smaller than the previous point's")
+    tf("transfer function: four fields", "four_fields.tf", "got 4 fields")
+    tf("transfer function: six fields", "six_fields.tf", "got 6 fields")
+    tf("transfer function: empty file", "empty.tf", "no control points")
+    tf("transfer function: comments only", "comments_only.tf", "no control points")
+    tf("transfer function: text after a number", "trailing_text.tf", "'1x' is not a finite number")
+    tf("transfer function: scalar beyond float", "beyond_float.tf", "invalid transfer function")
+    tf("transfer function: byte-order mark", "bom.tf", "is not a finite number")
+    tf("transfer function: missing file", "no_such.tf", "neither a preset")
+
+    # Absurd options.
+    usage("--size 0x0", ["--size", "0x0"], "--size: 0 is outside")
+    usage("--size above 16384", ["--size", "100000x1"], "--size: 100000 is outside")
+    usage("--size not numbers", ["--size", "axb"], "'a' is not a number")
+    usage("--size three values", ["--size", "8x8x8"], "expected 2 values")
+    usage("--size fractional", ["--size", "8.5x8"], "whole numbers")
+    usage("--step 0", ["--step", "0"], "--step: 0 is outside")
+    usage("--step 1000", ["--step", "1000"], "--step: 1000 is outside")
+    usage("--step nan", ["--step", "nan"], "'nan' is not a number")
+    usage("--step underflowing", ["--step", "1e-400"], "is not a number")
+    usage("--fov 180", ["--fov", "180"], "--fov: 180 is outside")
+    usage("--fov negative", ["--fov", "-1"], "--fov: -1 is outside")
+    usage("--threads 0", ["--threads", "0"], "--threads: 0 is outside [1, 8]")
+    usage("--threads 2^66", ["--threads", "99999999999999999999"], "is outside [1, 8]")
+    usage("--threads negative", ["--threads", "-2"], "not a whole number")
+    usage("--levels 17", ["--levels", "17"], "--levels: 17 is outside [1, 16]")
+    usage("--frames 0", ["--frames", "0"], "--frames: 0 is outside")
+    usage("--azimuth inf", ["--azimuth", "inf"], "'inf' is not a number")
+    usage("--elevation 1e300", ["--elevation", "1e300"], "is outside")
+    usage("--distance 0", ["--distance", "0"], "--distance: 0 is outside")
+    usage("--background out of range", ["--background", "2,0,0,1"], "--background: 2 is outside")
+    usage("--background three values", ["--background", "1,1,1"], "expected 4 values")
+    usage("--background empty value", ["--background", "1,,1,1"], "'' is not a number")
+    usage("--termination 0", ["--termination", "0"], "--termination: 0 is outside")
+    usage("--accel unknown", ["--accel", "bogus"], "'bogus' is not one of none|octree|half-skewed|distance-map")
+    usage("--leap unknown", ["--leap", "x"], "'x' is not one of template|exact")
+    usage("--resume unknown", ["--resume", "x"], "'x' is not one of top|stay|up-one|climb")
+    usage("--dims 0", ["--dims", "0", "8", "8"], "--dims: 0 is outside [1, 65535]")
+    usage("--dims two values", ["--dims", "8", "8"], "is not a whole number")
+    usage("--type unknown", ["--type", "float"], "unknown voxel type 'float'")
+    usage("--spacing 0", ["--spacing", "0", "1", "1"], "--spacing: 0 is outside")
+    usage("--spacing nan", ["--spacing", "nan", "1", "1"], "'nan' is not a number")
+    usage("unknown option", ["--bogus"], "unknown option '--bogus'")
+    usage("two volumes", ["{in}/good_8x8x8_uint8.raw.gz"], "more than one volume given")
+    usage("no volume", [], "no volume given", volume=None)
+    usage("--turntable 0", ["--turntable", "0"], "--turntable: 0 is outside")
+    usage("--turntable with --frames", ["--turntable", "2", "--frames", "2"], "drop --frames")
+    c.append(Case("-o without a value", [good, *tiny, "-o"], 2, "-o needs a value"))
+    c.append(Case("--tf without a value", [good, *tiny, "--tf"], 2, "--tf needs a value"))
+    c.append(Case("--turntable without -o", [good, *tiny, "--turntable", "2"], 2, "--turntable needs -o"))
+    c.append(Case("output without an extension", [good, *tiny, "-o", "out"], 2, "give the output an extension"))
+    c.append(Case("output with an unknown extension", [good, *tiny, "-o", "out.xyz"], 2, "cannot write .xyz files"))
+    c.append(Case("output into a missing directory", [good, *tiny, "-o", "no/such/dir/out.png"], 1, "cannot write image"))
+    c.append(Case("output onto a directory", [good, *tiny, "-o", "out.png"], 1, "cannot move the finished image",
+                  prepare=lambda d: os.mkdir(os.path.join(d, "out.png")), outputs=("out.png",)))
+    c.append(Case("spacings more than 1000x apart", [good, *tiny, "--spacing", "1e-6", "1", "1", "-o", "out.png"], 1,
+                  "the spacings differ by more than 1000x"))
+
+    # Bugs not fixed yet (docs/ROBUSTNESS.md); run with --known-failures.
+    file_case("KNOWN: a name claiming 65535^3 uint16 for a 10-byte file", "{in}/lie_huge_65535x65535x65535_uint16.raw",
+              "holds 10 bytes of voxels", known_failure=True)
+    file_case("KNOWN: gzip followed by trailing garbage", "{in}/gz_trailing_garbage_8x8x8_uint8.raw.gz", "trailing",
+              known_failure=True)
+    tf("KNOWN: transfer function: a NUL byte inside a number", "nul_byte.tf", "nul_byte.tf:1:")
+    c[-1].known_failure = True
+    return c
+
+
+def run_case(case, hso_render, inputs, root, index):
+    d = os.path.join(root, "case%03d" % index)
+    os.mkdir(d)
+    if case.prepare:
+        case.prepare(d)
+    before = sorted(os.listdir(d))
+    argv = [hso_render] + [a.replace("{in}", inputs) for a in case.args]
+    try:
+        p = subprocess.run(argv, cwd=d, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                           timeout=120)
+    except subprocess.TimeoutExpired:
+        return ["timed out after 120 s (a hang?)"]
+    err = p.stderr.decode("utf-8", "replace")
+    problems = []
+    if p.returncode < 0:
+        problems.append("killed by signal %d" % -p.returncode)
+    elif p.returncode != case.rc:
+        problems.append("exit code %d, wanted %d" % (p.returncode, case.rc))
+    for mark in SANITIZER_MARKS:
+        if mark in err:
+            problems.append("stderr holds '%s'" % mark)
+    if case.rc != 0:
+        first = err.strip().splitlines()[-1] if err.strip() else ""
+        if not first.startswith("hso-render: "):
+            problems.append("the last stderr line does not start with 'hso-render: '")
+        if case.message not in err:
+            problems.append("stderr lacks '%s'" % case.message)
+        if "std::bad_alloc" in err or "basic_string" in err or "vector::" in err:
+            problems.append("an internal exception text instead of a message")
+    after = sorted(os.listdir(d))
+    wanted = sorted(set(before) | set(case.outputs))
+    if after != wanted:
+        problems.append("the directory holds %s, wanted %s" % (after, wanted))
+    for out in case.outputs:
+        path = os.path.join(d, out)
+        if case.rc == 0 and not (os.path.isfile(path) and os.path.getsize(path) > 0):
+            problems.append("%s is missing or empty" % out)
+    if problems:
+        problems.append("command: %s" % " ".join(argv))
+        problems.append("stderr: %s" % err.strip()[-600:])
+    return problems
+
+
+def listing(d):
+    return sorted((n, os.path.getsize(os.path.join(d, n)), os.path.getmtime(os.path.join(d, n))) for n in os.listdir(d))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("hso_render")
+    ap.add_argument("--known-failures", action="store_true", help="run only the cases of unfixed bugs")
+    ap.add_argument("-j", type=int, default=3, help="cases run at once")
+    ap.add_argument("--keep", action="store_true", help="keep the temporary directory")
+    args = ap.parse_args()
+    hso_render = os.path.abspath(args.hso_render)
+    root = tempfile.mkdtemp(prefix="hso-hostile-")
+    inputs = os.path.join(root, "inputs")
+    os.mkdir(inputs)
+    make_inputs(inputs)
+    inputs_before = listing(inputs)
+    selected = [c for c in cases() if c.known_failure == args.known_failures]
+    failed = 0
+    with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, args.j)) as pool:
+        futures = [pool.submit(run_case, c, hso_render, inputs, root, i) for i, c in enumerate(selected)]
+        for c, f in zip(selected, futures):
+            problems = f.result()
+            if problems:
+                failed += 1
+                print("FAIL: %s" % c.name)
+                for line in problems:
+                    print("    " + line)
+            else:
+                print("ok:   %s" % c.name)
+    if listing(inputs) != inputs_before:
+        print("FAIL: the input files changed")
+        failed += 1
+    print("%d of %d cases passed" % (len(selected) - failed, len(selected)))
+    if not args.keep:
+        shutil.rmtree(root, ignore_errors=True)
+    else:
+        print("kept %s" % root)
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
