@@ -66,6 +66,7 @@ class RenderDesc(ctypes.Structure):
         ("accelerator", c_enum),
         ("leap", c_enum),
         ("resume", c_enum),
+        ("jitter", ctypes.c_uint32),
     ]
 
 

@@ -145,13 +145,14 @@ class Engine:
 
     def render(self, width, height, pixel_format="rgba8", camera=None, step=0.0, termination=0.0,
                background=(0.0, 0.0, 0.0, 0.0), shading="default", accelerator="default", leap="default",
-               resume="default", output="auto", stats=None):
+               resume="default", jitter=False, output="auto", stats=None):
         """Renders one image and returns it: a NumPy array of shape (height, width, 4) when
         NumPy is importable and output is "auto" or "numpy", else a bytearray of premultiplied
         RGBA (uint8, or float32 for "rgba32f"). camera: None for the default camera, or a dict
         with position, target, up, fov_y_degrees, view_height, projection. step, termination,
         shading, accelerator, leap and resume left at their defaults mean the header's 0 (the
-        engine's default). stats: a dict to fill with the render counters."""
+        engine's default). jitter: offset each pixel's lattice start by a fixed fraction of a
+        step (hso_render_desc.jitter). stats: a dict to fill with the render counters."""
         format_enum, pixel_bytes = _pick(FORMATS, pixel_format, "pixel_format")
         if output not in ("auto", "numpy", "bytearray"):
             raise ValueError("output must be auto, numpy or bytearray")
@@ -177,6 +178,7 @@ class Engine:
         rd.accelerator = _pick(ACCELERATORS, accelerator, "accelerator")
         rd.leap = _pick(LEAPS, leap, "leap")
         rd.resume = _pick(RESUMES, resume, "resume")
+        rd.jitter = 1 if jitter else 0
         image = _ffi.Image(address, width, height, 0, format_enum)
         counters = _ffi.RenderStats()
         _check(self._lib.hso_render(self._handle(), ctypes.byref(rd), ctypes.byref(image), ctypes.byref(counters)),
