@@ -27,6 +27,20 @@ elseif(NOT HSO_SANITIZE STREQUAL "")
   message(FATAL_ERROR "HSO_SANITIZE must be '', 'address' or 'thread'")
 endif()
 
+# libFuzzer targets (tests/fuzz): clang only; everything is built with coverage for the fuzzer
+# and ASan+UBSan, so HSO_SANITIZE must stay empty.
+option(HSO_FUZZ "Build the libFuzzer targets (clang; implies ASan+UBSan)" OFF)
+if(HSO_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "HSO_FUZZ needs clang (CC=clang CXX=clang++)")
+  endif()
+  if(NOT HSO_SANITIZE STREQUAL "")
+    message(FATAL_ERROR "HSO_FUZZ brings its own sanitizers; leave HSO_SANITIZE empty")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(Threads REQUIRED)
 
 add_subdirectory(platform)
@@ -52,4 +66,7 @@ set(HSO_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Directory ho
 if(HSO_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(HSO_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

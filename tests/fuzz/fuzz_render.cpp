@@ -1,0 +1,242 @@
+// libFuzzer target: random volumes, transfer functions and render descs on small volumes, with
+// HSO_ACCEL_NONE as the oracle.
+//
+// The input builds (through FuzzedDataProvider) a volume of 1..20 voxels a side (uint8, uint16
+// or int16; noise, sparse points, a ball, a checkerboard, constant, or the input's own bytes),
+// spacings, octree levels, a transfer function (1..256 entries, opacities among 0, 1e-6, 1 and
+// arbitrary; windows possibly narrower than one value), and a render desc whose camera fields
+// are drawn from the values that break ray casters (+-0, denormals, 1e-12, 1e-7 off a face,
+// octant faces, the box's faces, 1e6 .. 3e38, NaN, infinities) or are raw float bits. Then:
+//   - every accelerator x leap x resume returns the same status as HSO_ACCEL_NONE;
+//   - on success: the same RGBA32F image bit for bit, every value finite in [0, 1], the same
+//     rays / hits / lattice points, samples + skipped = lattice points, and the work bounds of
+//     tests/hard_cases/hard_case_check.h (lattice points per ray <= box chord / step + 2, node
+//     visits <= 3 * levels * lattice points, 0 <= shifts down - up <= hits * (levels - 1));
+//   - on failure: the image untouched and the stats zeroed.
+// A violation prints what differed and aborts (libFuzzer saves the input).
+#include <fuzzer/FuzzedDataProvider.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "hso/hso.h"
+
+namespace {
+
+[[noreturn]] void finding(const std::string &what) {
+    std::fprintf(stderr, "fuzz_render: %s\n", what.c_str());
+    std::abort();
+}
+
+float special_or_raw(FuzzedDataProvider &in, float scale) {
+    static const float specials[] = {0.0f,   -0.0f,  1e-40f, -1e-40f, 1e-12f, -1e-12f, 1e-7f,  -1e-7f,
+                                     0.5f,   -0.5f,  1.0f,   2.0f,    4.0f,   8.0f,    16.0f,  32.0f,
+                                     -1.0f,  1e6f,   -1e6f,  1e12f,   1e20f,  -1e30f,  3e38f,  -3e38f,
+                                     std::numeric_limits<float>::quiet_NaN(), INFINITY, -INFINITY, 64.0f};
+    switch (in.ConsumeIntegralInRange<int>(0, 3)) {
+        case 0: return specials[in.ConsumeIntegralInRange<size_t>(0, sizeof specials / sizeof specials[0] - 1)];
+        case 1: {  // near a multiple of 1/4 (octant faces, voxel centres, the box's faces at -0.5)
+            const float q = float(in.ConsumeIntegralInRange<int>(-8, 96)) * 0.25f;
+            return q + (in.ConsumeBool() ? 0.0f : float(in.ConsumeIntegralInRange<int>(-3, 3)) * 1e-7f * scale);
+        }
+        case 2: return in.ConsumeFloatingPointInRange<float>(-2.0f * scale, 3.0f * scale);
+        default: {
+            const uint32_t bits = in.ConsumeIntegral<uint32_t>();
+            float f;
+            std::memcpy(&f, &bits, sizeof f);
+            return f;
+        }
+    }
+}
+
+std::string variant_name(hso_accelerator a, hso_leap l, hso_resume r) {
+    return "accelerator " + std::to_string(a) + " leap " + std::to_string(l) + " resume " + std::to_string(r);
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
+    FuzzedDataProvider in(data, size);
+
+    // ---- the volume
+    uint32_t dims[3];
+    for (uint32_t &d : dims) d = in.ConsumeIntegralInRange<uint32_t>(1, 20);
+    const hso_voxel_type types[3] = {HSO_VOXEL_UINT8, HSO_VOXEL_UINT16, HSO_VOXEL_INT16};
+    const hso_voxel_type type = types[in.ConsumeIntegralInRange<int>(0, 2)];
+    const int32_t lo = type == HSO_VOXEL_INT16 ? -32768 : 0, hi = type == HSO_VOXEL_UINT8 ? 255 : (type == HSO_VOXEL_UINT16 ? 65535 : 32767);
+    const size_t n = size_t(dims[0]) * dims[1] * dims[2];
+    std::vector<uint16_t> storage(n);
+    const int pattern = in.ConsumeIntegralInRange<int>(0, 5);
+    const int32_t a = in.ConsumeIntegralInRange<int32_t>(lo, hi), b = in.ConsumeIntegralInRange<int32_t>(lo, hi);
+    const uint32_t seed = in.ConsumeIntegral<uint32_t>();
+    for (uint32_t z = 0, i = 0; z < dims[2]; ++z)
+        for (uint32_t y = 0; y < dims[1]; ++y)
+            for (uint32_t x = 0; x < dims[0]; ++x, ++i) {
+                uint32_t h = (x * 73856093u) ^ (y * 19349663u) ^ (z * 83492791u) ^ seed;
+                h ^= h >> 13;
+                h *= 0x5bd1e995u;
+                h ^= h >> 15;
+                int32_t v = a;
+                switch (pattern) {
+                    case 0: v = (h & 7) == 0 ? b : a; break;                                  // sparse
+                    case 1: v = h % 64 == 0 ? b : a; break;                                   // salt
+                    case 2: v = ((x + y + z) & 1) ? b : a; break;                             // checkerboard
+                    case 3: {                                                                 // ball
+                        const float cx = 0.5f * (dims[0] - 1), cy = 0.5f * (dims[1] - 1), cz = 0.5f * (dims[2] - 1);
+                        const float r2 = (x - cx) * (x - cx) + (y - cy) * (y - cy) + (z - cz) * (z - cz);
+                        v = r2 < 0.2f * (cx * cx + cy * cy + cz * cz) + 0.3f ? b : a;
+                        break;
+                    }
+                    case 4: v = a; break;                                                     // constant
+                    default: v = lo + int32_t(in.ConsumeIntegral<uint16_t>() % uint32_t(hi - lo + 1)); break;
+                }
+                if (type == HSO_VOXEL_UINT8) reinterpret_cast<uint8_t *>(storage.data())[i] = uint8_t(v);
+                else if (type == HSO_VOXEL_INT16) reinterpret_cast<int16_t *>(storage.data())[i] = int16_t(v);
+                else storage[i] = uint16_t(v);
+            }
+    hso_engine_desc desc{};
+    desc.volume.voxels = storage.data();
+    desc.volume.type = type;
+    std::memcpy(desc.volume.dims, dims, sizeof dims);
+    static const float spacings[] = {1.0f, 1.0f, 0.1f, 2.5f, 10.0f, 0.5f, 1e-3f, 3.0f};
+    for (float &s : desc.volume.spacing) s = spacings[in.ConsumeIntegralInRange<size_t>(0, 7)];
+    desc.worker_count = 1;
+    desc.octree_levels = in.ConsumeIntegralInRange<uint32_t>(0, 16);
+    desc.build_distance_map = 1;
+    hso_memory_requirements req;
+    if (hso_engine_memory_requirements(&desc, &req) != HSO_OK) return 0;  // e.g. spacings 1000x apart
+    void *block = std::aligned_alloc(req.alignment, (req.size + req.alignment - 1) & ~(req.alignment - 1));
+    hso_engine *engine = nullptr;
+    if (hso_engine_create(&desc, block, req.size, &engine) != HSO_OK) finding("engine creation failed");
+    hso_engine_info info;
+    hso_engine_get_info(engine, &info);
+
+    // ---- the transfer function
+    const uint32_t entries = in.ConsumeBool() ? in.ConsumeIntegralInRange<uint32_t>(1, 8) : 256;
+    std::vector<float> rgba(size_t(entries) * 4);
+    for (uint32_t i = 0; i < entries; ++i) {
+        static const float alphas[] = {0.0f, 0.0f, 0.0f, 1e-6f, 1.0f, 0.5f, 0.05f};
+        const int pick = in.ConsumeIntegralInRange<int>(0, 7);
+        rgba[4 * i + 0] = float(in.ConsumeIntegral<uint8_t>()) / 255.0f;
+        rgba[4 * i + 1] = float(in.ConsumeIntegral<uint8_t>()) / 255.0f;
+        rgba[4 * i + 2] = float(in.ConsumeIntegral<uint8_t>()) / 255.0f;
+        rgba[4 * i + 3] = pick < 7 ? alphas[pick] : float(in.ConsumeIntegral<uint8_t>()) / 255.0f;
+    }
+    float window_lo, window_hi;
+    switch (in.ConsumeIntegralInRange<int>(0, 3)) {
+        case 0: window_lo = float(lo), window_hi = float(hi); break;
+        case 1: {  // narrower than one voxel value
+            window_lo = float(in.ConsumeIntegralInRange<int32_t>(lo, hi)) + 0.25f * float(in.ConsumeIntegralInRange<int>(0, 3));
+            window_hi = window_lo + 0.05f + 0.2f * float(in.ConsumeIntegralInRange<int>(0, 4));
+            break;
+        }
+        case 2:
+            window_lo = float(in.ConsumeIntegralInRange<int32_t>(lo, hi));
+            window_hi = float(in.ConsumeIntegralInRange<int32_t>(lo, hi));
+            break;
+        default: window_lo = special_or_raw(in, 100.0f), window_hi = special_or_raw(in, 100.0f); break;
+    }
+    const hso_transfer_function_desc tf{rgba.data(), entries, window_lo, window_hi};
+    if (hso_engine_set_transfer_function(engine, &tf) != HSO_OK) {
+        const hso_transfer_function_desc safe{rgba.data(), entries, float(lo), float(hi)};
+        if (hso_engine_set_transfer_function(engine, &safe) != HSO_OK) finding("a valid transfer function was refused");
+    }
+
+    // ---- the render desc
+    hso_render_desc rd{};
+    float scale = 1.0f;
+    for (uint32_t d : dims) scale = float(d) > scale ? float(d) : scale;
+    const int projection = in.ConsumeIntegralInRange<int>(0, 12);
+    uint32_t bits = projection <= 10 ? uint32_t(projection % 3) : (projection == 11 ? 3u : 0xffffffffu);
+    std::memcpy(&rd.camera.projection, &bits, sizeof bits);
+    if (in.ConsumeIntegralInRange<int>(0, 7) != 0) {  // mostly a camera; sometimes the default one
+        for (int i = 0; i < 3; ++i) rd.camera.position[i] = special_or_raw(in, scale);
+        for (int i = 0; i < 3; ++i) rd.camera.target[i] = in.ConsumeBool() ? 0.5f * float(dims[i] - 1) * desc.volume.spacing[i]
+                                                                          : special_or_raw(in, scale);
+        for (int i = 0; i < 3; ++i) rd.camera.up[i] = in.ConsumeBool() ? 0.0f : special_or_raw(in, 1.0f);
+        static const float fovs[] = {0.0f, 30.0f, 90.0f, 170.0f, 179.0f, 1e-3f, 1e-20f, 60.0f};
+        rd.camera.fov_y_degrees = in.ConsumeBool() ? fovs[in.ConsumeIntegralInRange<size_t>(0, 7)] : special_or_raw(in, 90.0f);
+        rd.camera.view_height = in.ConsumeBool() ? 0.0f : special_or_raw(in, scale);
+    }
+    static const float steps[] = {0.0f, 1.0f / 1024.0f, 0.01f, 0.1f, 0.25f, 0.5f, 1.0f, 3.0f, 8.0f, 64.0f, 0.37f};
+    rd.step = in.ConsumeIntegralInRange<int>(0, 9) ? steps[in.ConsumeIntegralInRange<size_t>(0, 10)] : special_or_raw(in, 1.0f);
+    static const float terminations[] = {0.0f, 1.0f, 0.5f, 1e-6f, 0.99f};
+    rd.termination_opacity = terminations[in.ConsumeIntegralInRange<size_t>(0, 4)];
+    if (in.ConsumeBool())
+        for (float &c : rd.background) c = float(in.ConsumeIntegral<uint8_t>()) / 255.0f;
+    rd.shading = in.ConsumeBool() ? HSO_SHADING_PHONG : HSO_SHADING_NONE;
+    const uint32_t width = in.ConsumeIntegralInRange<uint32_t>(1, 8), height = in.ConsumeIntegralInRange<uint32_t>(1, 8);
+
+    // Keep an input's work bounded: rays * (chord / step) lattice points at most ~2e5.
+    double reference = desc.volume.spacing[0], chord2 = 0;
+    for (int i = 0; i < 3; ++i) {
+        reference = desc.volume.spacing[i] < reference ? desc.volume.spacing[i] : reference;
+        chord2 += double(dims[i]) * desc.volume.spacing[i] * dims[i] * desc.volume.spacing[i];
+    }
+    const double chord = std::sqrt(chord2) / reference;
+    const float step = rd.step == 0.0f ? 0.5f : rd.step;
+    if (std::isfinite(step) && step > 0.0f && double(width) * height * (chord / step + 2.0) > 2e5)
+        rd.step = float(double(width) * height * (chord + 2.0) / 2e5) + 1.0f / 1024.0f;
+
+    // ---- the oracle and every variant
+    const size_t count = size_t(width) * height * 4;
+    std::vector<float> ref(count, -7.0f), img(count);
+    hso_image im{ref.data(), width, height, 0, HSO_FORMAT_RGBA32F};
+    rd.accelerator = HSO_ACCEL_NONE;
+    hso_render_stats rs;
+    const hso_status status = hso_render(engine, &rd, &im, &rs);
+    const float used_step = rd.step == 0.0f ? 0.5f : rd.step;
+    if (status == HSO_OK) {
+        for (float p : ref)
+            if (!(p >= 0.0f && p <= 1.0f + 1e-5f)) finding("a pixel of the unaccelerated image is " + std::to_string(p));
+        if (rs.rays != uint64_t(width) * height) finding("rays != width * height");
+        if (rs.samples != rs.lattice_points || rs.node_visits != 0 || rs.skipped != 0) finding("NONE counters");
+        if (double(rs.lattice_points) > double(rs.rays_hit) * (chord / used_step + 2.0))
+            finding("NONE: " + std::to_string(rs.lattice_points) + " lattice points for " + std::to_string(rs.rays_hit) +
+                    " rays, chord " + std::to_string(chord) + " step " + std::to_string(used_step));
+    } else {
+        for (float p : ref)
+            if (p != -7.0f) finding("a failed render wrote the image");
+        if (rs.rays != 0 || rs.lattice_points != 0) finding("a failed render left stats");
+    }
+    for (int av = 0; av < 17; ++av) {
+        hso_accelerator accel = av < 8 ? HSO_ACCEL_OCTREE : (av < 16 ? HSO_ACCEL_HALF_SKEWED : HSO_ACCEL_DISTANCE_MAP);
+        rd.accelerator = accel;
+        rd.leap = (av & 4) ? HSO_LEAP_EXACT : HSO_LEAP_TEMPLATE;
+        rd.resume = hso_resume(1 + (av & 3));
+        const std::string name = variant_name(accel, rd.leap, rd.resume);
+        std::fill(img.begin(), img.end(), -7.0f);
+        im.pixels = img.data();
+        hso_render_stats s;
+        const hso_status vs = hso_render(engine, &rd, &im, &s);
+        if (vs != status)
+            finding(name + ": status " + hso_status_string(vs) + ", unaccelerated " + hso_status_string(status));
+        if (status != HSO_OK) continue;
+        for (size_t i = 0; i < count; ++i)
+            if (std::memcmp(&img[i], &ref[i], sizeof(float)) != 0)
+                finding(name + ": pixel (" + std::to_string(i / 4 % width) + ", " + std::to_string(i / 4 / width) +
+                        ") channel " + std::to_string(i % 4) + " is " + std::to_string(img[i]) + ", unaccelerated " +
+                        std::to_string(ref[i]));
+        if (s.rays != rs.rays || s.rays_hit != rs.rays_hit || s.lattice_points != rs.lattice_points ||
+            s.terminated != rs.terminated)
+            finding(name + ": rays, hits, lattice points or terminations differ from NONE");
+        if (s.samples + s.skipped != s.lattice_points) finding(name + ": samples + skipped != lattice points");
+        if (s.samples > rs.samples || s.leaps > s.skipped) finding(name + ": more samples than NONE, or leaps > skipped");
+        if (accel == HSO_ACCEL_DISTANCE_MAP) {
+            if (s.node_visits > s.lattice_points) finding(name + ": more map lookups than lattice points");
+        } else {
+            const uint64_t top = info.octree_levels;
+            if (s.node_visits > 3 * top * s.lattice_points) finding(name + ": node visits above 3 * levels * points");
+            if (s.level_shifts_down < s.level_shifts_up || s.level_shifts_down - s.level_shifts_up > s.rays_hit * (top - 1))
+                finding(name + ": level shifts out of bounds");
+        }
+    }
+    hso_engine_destroy(engine);
+    std::free(block);
+    return 0;
+}
