@@ -6,7 +6,8 @@
 // spacings, octree levels, a transfer function (1..256 entries, opacities among 0, 1e-6, 1 and
 // arbitrary; windows possibly narrower than one value), and a render desc whose camera fields
 // are drawn from the values that break ray casters (+-0, denormals, 1e-12, 1e-7 off a face,
-// octant faces, the box's faces, 1e6 .. 3e38, NaN, infinities) or are raw float bits. Then:
+// octant faces, the box's faces, 1e6 .. 3e38, NaN, infinities) or are raw float bits, with or
+// without the per-pixel lattice jitter. Then:
 //   - every accelerator x leap x resume returns the same status as HSO_ACCEL_NONE;
 //   - on success: the same RGBA32F image bit for bit, every value finite in [0, 1], the same
 //     rays / hits / lattice points, samples + skipped = lattice points, and the work bounds of
@@ -170,6 +171,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     if (in.ConsumeBool())
         for (float &c : rd.background) c = float(in.ConsumeIntegral<uint8_t>()) / 255.0f;
     rd.shading = in.ConsumeBool() ? HSO_SHADING_PHONG : HSO_SHADING_NONE;
+    rd.jitter = in.ConsumeIntegralInRange<uint32_t>(0, 4) == 4 ? 2u : uint32_t(in.ConsumeBool());  // 2 is invalid
     const uint32_t width = in.ConsumeIntegralInRange<uint32_t>(1, 8), height = in.ConsumeIntegralInRange<uint32_t>(1, 8);
 
     // Keep an input's work bounded: rays * (chord / step) lattice points at most ~2e5.

@@ -9,7 +9,8 @@
 //     and tests at most two octants per level on the way down plus one per level climbed),
 //     0 <= level_shifts_down - level_shifts_up <= rays_hit * (levels - 1) (a ray's level stays
 //     in [1, top]), leaps <= skipped; no octant tests at all without an accelerator, and at
-//     most one distance-map lookup per lattice point.
+//     most one distance-map lookup per lattice point;
+// and every fourth scene again with the per-pixel lattice jitter on.
 #pragma once
 
 #include <doctest/doctest.h>
@@ -140,13 +141,10 @@ inline void check_work(const Rig &rig, const hso_render_stats &s, const hso_rend
     }
 }
 
-// The check. rd.step 0 means the default 0.5. Returns whether anything is visible (some pixel
-// of the unaccelerated image has alpha > 0).
-inline bool check_scene(const Rig &rig, const std::string &category, const std::string &what, hso_render_desc rd,
-                        uint32_t w, uint32_t h, const Expect &x = {}) {
+// One scene with the render desc as given (check_scene below adds the jittered lattice).
+inline bool check_one(const Rig &rig, const std::string &category, const std::string &label, hso_render_desc rd,
+                      uint32_t w, uint32_t h, const Expect &x) {
     Tally &t = tally();
-    ++t.scenes[category];
-    const std::string label = category + " | " + what;
     const float step = rd.step == 0.0f ? 0.5f : rd.step;
     rd.accelerator = HSO_ACCEL_NONE;
     hso_render_stats ref_stats;
@@ -185,6 +183,25 @@ inline bool check_scene(const Rig &rig, const std::string &category, const std::
         if (x.accel_samples_zero) CHECK_MESSAGE(stats.samples == 0, vlabel << ": " << stats.samples << " samples");
     }
     return any;
+}
+
+// The check. rd.step 0 means the default 0.5. Every fourth scene is checked a second time with
+// hso_render_desc.jitter = 1 (each ray's lattice starts a per-pixel fraction of a step past its
+// entry, so the samples leave the faces the scene put them on). Returns whether anything is
+// visible (some pixel of the unaccelerated image has alpha > 0).
+inline bool check_scene(const Rig &rig, const std::string &category, const std::string &what, hso_render_desc rd,
+                        uint32_t w, uint32_t h, const Expect &x = {}) {
+    static uint64_t scenes = 0;
+    ++tally().scenes[category];
+    const bool visible = check_one(rig, category, category + " | " + what, rd, w, h, x);
+    if (++scenes % 4 == 0 && rd.jitter == 0) {
+        rd.jitter = 1;
+        ++tally().scenes[category + " (jittered)"];
+        Expect jx = x;
+        jx.visible = false;  // jitter moves the samples: visibility may change
+        check_one(rig, category + " (jittered)", category + " | " + what + " | jitter", rd, w, h, jx);
+    }
+    return visible;
 }
 
 }  // namespace hso_hard
