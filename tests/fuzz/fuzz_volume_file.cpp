@@ -97,6 +97,7 @@ extern "C" int LLVMFuzzerInitialize(int *, char ***) {
         std::abort();
     }
     g_dir = pattern;
+    std::atexit([] { rmdir(g_dir.c_str()); });  // each input's file is removed after its run
     return 0;
 }
 
