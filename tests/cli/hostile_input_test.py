@@ -83,6 +83,7 @@ def make_inputs(d):
         "gz_short_8x8x8_uint8.raw.gz": gzip.compress(vox[:500], mtime=0),
         "gz_long_8x8x8_uint8.raw.gz": gzip.compress(vox + b"\1" * 100, mtime=0),
         "gz_trailing_garbage_8x8x8_uint8.raw.gz": gz + b"trailing garbage",
+        "gz_two_members_8x8x8_uint8.raw.gz": gzip.compress(vox[:200], mtime=0) + gzip.compress(vox[200:], mtime=0),
         # a name claiming 65535^3 uint16 (562 TB) for 10 bytes
         "lie_huge_65535x65535x65535_uint16.raw": b"0123456789",
         # other formats whose headers lie or break
@@ -134,6 +135,8 @@ def cases():
 
     # Controls: valid renders leave exactly their output.
     c.append(Case("control: raw volume", [good, *tiny, "--quiet", "-o", "out.png"], 0, "", outputs=("out.png",)))
+    c.append(Case("control: gzip file of two members (cat a.gz b.gz)",
+                  ["{in}/gz_two_members_8x8x8_uint8.raw.gz", *tiny, "--quiet", "-o", "out.png"], 0, "", outputs=("out.png",)))
     c.append(Case("control: gzip volume, float EXR", ["{in}/good_8x8x8_uint8.raw.gz", *tiny, "--quiet", "-o", "out.exr"],
                   0, "", outputs=("out.exr",)))
     c.append(Case("control: transfer-function file", [good, *tiny, "--quiet", "--tf", "{in}/good.tf", "-o", "out.tif"],
@@ -144,7 +147,7 @@ def cases():
 
     # Volume files.
     file_case("zero-length raw", "{in}/zero_8x8x8_uint8.raw", "holds 0 bytes of voxels but 8x8x8 uint8 needs 512")
-    file_case("zero-length gzip", "{in}/zero_8x8x8_uint8.raw.gz", "holds 0 bytes of voxels")
+    file_case("zero-length gzip", "{in}/zero_8x8x8_uint8.raw.gz", "decodes to 0 bytes, but 512 bytes are needed")
     file_case("truncated by one byte", "{in}/truncated_8x8x8_uint8.raw", "holds 511 bytes of voxels but 8x8x8 uint8 needs 512")
     file_case("truncated by half", "{in}/halved_8x8x8_uint8.raw", "holds 256 bytes")
     file_case("oversized by one byte", "{in}/oversized_8x8x8_uint8.raw", "holds more than the 512 bytes")
@@ -162,12 +165,12 @@ def cases():
     file_case("--type that does not match the size", good, "8x8x8 int16 needs 1024", extra=("--type", "int16"))
     file_case("missing file", "{in}/no_such_8x8x8_uint8.raw", "cannot open (No such file or directory)")
     file_case("a directory named like a volume", "{in}/empty_dir", "holds no .png, .tif or .tiff slices")
-    file_case("gzip cut in half", "{in}/gz_cut_8x8x8_uint8.raw.gz", "corrupt or truncated compressed data")
-    file_case("gzip header only", "{in}/gz_header_only_8x8x8_uint8.raw.gz", "corrupt or truncated compressed data")
+    file_case("gzip cut in half", "{in}/gz_cut_8x8x8_uint8.raw.gz", "(truncated, or wrong sizes/type)")
+    file_case("gzip header only", "{in}/gz_header_only_8x8x8_uint8.raw.gz", "decodes to 0 bytes, but 512 bytes are needed")
     file_case("gzip with a flipped data byte", "{in}/gz_flipped_8x8x8_uint8.raw.gz", "corrupt")
     file_case("gzip with a bad CRC", "{in}/gz_bad_crc_8x8x8_uint8.raw.gz", "incorrect data check")
-    file_case("gzip of too few bytes", "{in}/gz_short_8x8x8_uint8.raw.gz", "holds 500 bytes")
-    file_case("gzip of too many bytes", "{in}/gz_long_8x8x8_uint8.raw.gz", "holds more than the 512 bytes")
+    file_case("gzip of too few bytes", "{in}/gz_short_8x8x8_uint8.raw.gz", "decodes to 500 bytes, but 512 bytes are needed")
+    file_case("gzip of too many bytes", "{in}/gz_long_8x8x8_uint8.raw.gz", "holds more than the 512 bytes of voxel data")
     file_case("NRRD without its magic", "{in}/not_really.nrrd", "not a NRRD file")
     file_case("NRRD whose sizes lie (raw)", "{in}/lying.nrrd", "holds 10 bytes of voxel data")
     file_case("NRRD whose sizes lie (gzip)", "{in}/lying_gzip.nrrd", "cannot hold that much")
@@ -244,13 +247,11 @@ def cases():
     c.append(Case("spacings more than 1000x apart", [good, *tiny, "--spacing", "1e-6", "1", "1", "-o", "out.png"], 1,
                   "the spacings differ by more than 1000x"))
 
-    # Bugs not fixed yet (docs/ROBUSTNESS.md); run with --known-failures.
-    file_case("KNOWN: a name claiming 65535^3 uint16 for a 10-byte file", "{in}/lie_huge_65535x65535x65535_uint16.raw",
-              "holds 10 bytes of voxels", known_failure=True)
-    file_case("KNOWN: gzip followed by trailing garbage", "{in}/gz_trailing_garbage_8x8x8_uint8.raw.gz", "trailing",
-              known_failure=True)
-    tf("KNOWN: transfer function: a NUL byte inside a number", "nul_byte.tf", "nul_byte.tf:1:")
-    c[-1].known_failure = True
+    # Found by this suite and fixed (docs/ROBUSTNESS.md).
+    file_case("a name claiming 65535^3 uint16 for a 10-byte file", "{in}/lie_huge_65535x65535x65535_uint16.raw",
+              "holds 10 bytes of voxels")
+    file_case("gzip followed by trailing garbage", "{in}/gz_trailing_garbage_8x8x8_uint8.raw.gz", "trailing bytes")
+    tf("transfer function: a NUL byte inside a number", "nul_byte.tf", "nul_byte.tf:1:")
     return c
 
 

@@ -72,22 +72,6 @@ void check_volume(const hso_tools::VolumeFile &v) {
     std::free(block);
 }
 
-// KNOWN BUG (docs/ROBUSTNESS.md, not fixed yet): the raw reader in tools/common/volume_file.cpp
-// allocates the size its file name claims before reading a byte, so a 10-byte file named
-// x_4096x4096x256_uint8.raw takes 4 GiB (and libFuzzer's malloc limit reports it). Until that
-// is fixed, names claiming more than 16 MiB are skipped so the CI run stays about new findings.
-// Delete this guard when the reader checks the file (or grows its buffer as data arrives).
-bool raw_claim_too_large(const std::string &path, const hso_tools::VolumeOverrides &o) {
-    std::string name;
-    uint32_t dims[3];
-    hso_voxel_type type;
-    const bool named = hso_tools::parse_volume_name(path, &name, dims, &type);
-    if (o.has_dims) std::memcpy(dims, o.dims, sizeof dims);
-    else if (!named) return false;
-    const uint64_t bytes = uint64_t(dims[0]) * dims[1] * dims[2] * 2;
-    return bytes > (16u << 20);
-}
-
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int *, char ***) {
@@ -128,7 +112,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         for (int a = 0; a < 3; ++a) o.spacing[a] = float(data[at++] + 1) / 16.0f;
     }
     const std::string path = g_dir + "/" + name;
-    if (raw_claim_too_large(path, o)) return 0;
     FILE *f = std::fopen(path.c_str(), "wb");
     if (!f) return 0;
     if (size > at) std::fwrite(data + at, 1, size - at, f);

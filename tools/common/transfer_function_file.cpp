@@ -27,7 +27,8 @@ std::vector<ControlPoint> parse_transfer_function(const std::string &text, const
         for (int i = 0; i < 5; ++i) {
             char *end = nullptr;
             v[i] = std::strtod(words[i].c_str(), &end);
-            if (*end != '\0' || !std::isfinite(v[i]))
+            // The whole word must be the number (a NUL byte inside it must not end it early).
+            if (end != words[i].c_str() + words[i].size() || !std::isfinite(v[i]))
                 throw ToolError(where + ": '" + words[i] + "' is not a finite number");
         }
         for (int i = 1; i < 5; ++i)

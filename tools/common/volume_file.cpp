@@ -1,11 +1,10 @@
 #include "volume_file.h"
 
-#include <zlib.h>
-
 #include <cerrno>
 #include <cstring>
 
 #include "datasets.h"
+#include "formats/payload_reader.h"
 #include "formats/volume_formats.h"
 #include "tool_error.h"
 
@@ -87,41 +86,31 @@ VolumeFile load_volume(const std::string &path, const VolumeOverrides &o,
     for (int a = 0; a < 3; ++a)
         v.spacing[a] = o.has_spacing ? o.spacing[a] : (known ? known->spacing[a] : 1.0f);
 
+    // The claim of the name is checked against the file before anything is allocated (a
+    // 10-byte file named 65535x65535x65535 must not cost 512 GiB first): stored data by the
+    // file's size, gzip data by what deflate can hold, and then the buffer grows only as data
+    // arrives. Either way the voxels must be the whole file.
     const uint64_t expected = v.voxel_count() * v.voxel_bytes();
-    gzFile f = gzopen(path.c_str(), "rb");
-    if (!f) throw ToolError(path + ": cannot open (" + std::strerror(errno) + ")");
-    gzbuffer(f, 1 << 20);
-    v.storage.resize(size_t((expected + 1) / 2));
-    unsigned char *out = reinterpret_cast<unsigned char *>(v.storage.data());
-    uint64_t got = 0;
-    while (got < expected) {
-        const unsigned chunk = unsigned(expected - got < (1u << 24) ? expected - got : (1u << 24));
-        const int n = gzread(f, out + got, chunk);
-        if (n < 0) {
-            int code;
-            const std::string why = gzerror(f, &code);
-            gzclose(f);
-            throw ToolError(path + ": corrupt or unreadable data (" + why + ")");
-        }
-        if (n == 0) break;
-        got += uint64_t(n);
-        if (progress) progress(double(got) / double(expected), user);
+    const std::string needs = std::to_string(v.dims[0]) + "x" + std::to_string(v.dims[1]) + "x" +
+                              std::to_string(v.dims[2]) + " " + voxel_type_name(v.type) + " needs " +
+                              std::to_string(expected);
+    PayloadRegion region;
+    region.path = path;
+    region.exact = true;
+    if (starts_with_gzip_magic(path)) {
+        region.compression = Compression::Deflate;
+    } else {
+        const uint64_t size = regular_file_size(path);
+        if (size < expected)
+            throw ToolError(path + ": holds " + std::to_string(size) + " bytes of voxels but " + needs +
+                            " (truncated, or wrong dims/type)");
+        if (size > expected)
+            throw ToolError(path + ": holds more than the " + std::to_string(expected) +
+                            " bytes its dims and type need (wrong dims/type?)");
     }
-    unsigned char extra;
-    const int more = got == expected ? gzread(f, &extra, 1) : 0;
-    int code = Z_OK;
-    const std::string why = gzerror(f, &code);
-    gzclose(f);
-    if (code != Z_OK && code != Z_STREAM_END)
-        throw ToolError(path + ": corrupt or truncated compressed data (" + why + ")");
-    if (got < expected)
-        throw ToolError(path + ": holds " + std::to_string(got) + " bytes of voxels but " +
-                        std::to_string(v.dims[0]) + "x" + std::to_string(v.dims[1]) + "x" +
-                        std::to_string(v.dims[2]) + " " + voxel_type_name(v.type) + " needs " +
-                        std::to_string(expected) + " (truncated, or wrong dims/type)");
-    if (more > 0)
-        throw ToolError(path + ": holds more than the " + std::to_string(expected) +
-                        " bytes its dims and type need (wrong dims/type?)");
+    const std::vector<unsigned char> bytes = read_payload(region, expected, progress, user);
+    v.storage.resize(size_t((expected + 1) / 2));
+    std::memcpy(v.storage.data(), bytes.data(), bytes.size());
     return v;
 }
 

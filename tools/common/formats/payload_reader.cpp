@@ -44,6 +44,8 @@ std::vector<unsigned char> read_stored(const PayloadRegion &r, uint64_t bytes, v
         throw ToolError(r.path + ": holds " + count_text(size > need ? size - need : 0) +
                         " of voxel data after its header, but the header needs " + count_text(bytes) +
                         " (truncated file, or wrong sizes/type in the header)");
+    if (r.exact && size - need != bytes)
+        throw ToolError(r.path + ": holds more than the " + count_text(bytes) + " of voxel data its header needs");
     const uint64_t start = r.from_end ? size - bytes : need;
     File f = open_at(r.path, start);
     std::vector<unsigned char> out(static_cast<size_t>(bytes));
@@ -56,6 +58,45 @@ std::vector<unsigned char> read_stored(const PayloadRegion &r, uint64_t bytes, v
         if (progress) progress(double(got) / double(bytes), user);
     }
     return out;
+}
+
+// After a member's end: true (input positioned at it) if the next bytes start another gzip member.
+bool next_member(std::FILE *f, z_stream *z, std::vector<unsigned char> &in) {
+    if (z->avail_in < 2) {  // keep what is left and top the buffer up
+        std::memmove(in.data(), z->next_in, z->avail_in);
+        const size_t n = std::fread(in.data() + z->avail_in, 1, in.size() - z->avail_in, f);
+        z->next_in = in.data();
+        z->avail_in += uInt(n);
+    }
+    return z->avail_in >= 2 && z->next_in[0] == 0x1f && z->next_in[1] == 0x8b;
+}
+
+// The voxels are all the data: the stream must end right after them, with nothing behind it.
+void check_ends_here(const std::string &path, uint64_t bytes, std::FILE *f, z_stream *z,
+                     std::vector<unsigned char> &in, bool ended) {
+    unsigned char extra[64];
+    while (!ended) {
+        if (z->avail_in == 0) {
+            const size_t n = std::fread(in.data(), 1, in.size(), f);
+            if (n == 0) throw ToolError(path + ": the compressed data is truncated (its stream does not end)");
+            z->next_in = in.data();
+            z->avail_in = uInt(n);
+        }
+        z->next_out = extra;
+        z->avail_out = sizeof extra;
+        const int rc = inflate(z, Z_NO_FLUSH);
+        if (rc == Z_DATA_ERROR || rc == Z_NEED_DICT || rc == Z_MEM_ERROR)
+            throw ToolError(path + ": corrupt compressed data (" + (z->msg ? z->msg : "zlib error") + ")");
+        if (z->avail_out != sizeof extra)
+            throw ToolError(path + ": holds more than the " + count_text(bytes) +
+                            " of voxel data that are needed (wrong dims, type or sizes?)");
+        if (rc == Z_STREAM_END) {
+            if (!next_member(f, z, in)) ended = true;
+            else if (inflateReset(z) != Z_OK) throw ToolError(path + ": cannot restart zlib");
+        }
+    }
+    if (z->avail_in > 0 || std::fread(extra, 1, 1, f) > 0)
+        throw ToolError(path + ": has trailing bytes after the end of its compressed data (damaged or appended file)");
 }
 
 std::vector<unsigned char> read_deflated(const PayloadRegion &r, uint64_t bytes, void (*progress)(double, void *),
@@ -98,12 +139,18 @@ std::vector<unsigned char> read_deflated(const PayloadRegion &r, uint64_t bytes,
         const uInt produced = before - z.avail_out;
         if (skipped < r.skip) skipped += produced;
         else got += produced;
-        if (rc == Z_STREAM_END) ended = true;
+        if (rc == Z_STREAM_END) {
+            // A gzip file may hold several members back to back (cat a.gz b.gz): go on into the
+            // next one; anything else ends the data.
+            if (!next_member(f.get(), &z, in)) ended = true;
+            else if (inflateReset(&z) != Z_OK) throw ToolError(r.path + ": cannot restart zlib");
+        }
         if (progress && produced) progress(double(got) / double(bytes), user);
     }
     if (got < bytes)
         throw ToolError(r.path + ": the compressed data decodes to " + count_text(skipped + got) +
-                        ", but the header needs " + count_text(wanted) + " (truncated, or wrong sizes/type)");
+                        ", but " + count_text(wanted) + " are needed (truncated, or wrong sizes/type)");
+    if (r.exact) check_ends_here(r.path, bytes, f.get(), &z, in, ended);
     return out;
 }
 

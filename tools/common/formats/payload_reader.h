@@ -19,6 +19,7 @@ struct PayloadRegion {
     Compression compression = Compression::None;
     uint64_t skip = 0;          // decoded bytes to drop before the voxels (after decompression)
     bool from_end = false;      // uncompressed only: the voxels are the file's last bytes
+    bool exact = false;         // the voxels must be all the data: refuse more, or trailing bytes
 };
 
 // Deflate never compresses better than about 1032:1; a claim beyond that is a lie.
