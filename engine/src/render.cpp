@@ -57,10 +57,7 @@ hso_status resolve_options(const Engine &e, const hso_render_desc &d, RenderOpti
         return HSO_ERROR_INVALID_ENUM;
     o->shade = shading == HSO_SHADING_PHONG;
     // Defaults are the fastest exact choices measured (docs/DESIGN.md, "Choosing the defaults").
-    if (accel == HSO_ACCEL_DEFAULT)
-        o->accel = e.config.distance_map ? HSO_ACCEL_DISTANCE_MAP : HSO_ACCEL_OCTREE;
-    else
-        o->accel = hso_accelerator(accel);
+    o->accel = accel == HSO_ACCEL_DEFAULT ? HSO_ACCEL_OCTREE : hso_accelerator(accel);
     o->exact = leap != HSO_LEAP_TEMPLATE;
     if (resume == HSO_RESUME_DEFAULT)
         o->resume = o->accel == HSO_ACCEL_HALF_SKEWED ? HSO_RESUME_CLIMB : HSO_RESUME_UP_ONE;

@@ -175,10 +175,8 @@ typedef enum hso_shading {
 
 /* Empty-space skipping. All of them give the same image as HSO_ACCEL_NONE, bit for bit. */
 typedef enum hso_accelerator {
-    HSO_ACCEL_DEFAULT = 0,        /* the fastest the engine has: HSO_ACCEL_DISTANCE_MAP if it was
-                                     built with build_distance_map, else HSO_ACCEL_OCTREE (measured
-                                     in docs/DESIGN.md: with exact leaps the overlay costs more
-                                     octant tests than it saves) */
+    HSO_ACCEL_DEFAULT = 0,        /* = HSO_ACCEL_OCTREE with exact leaps: the fastest in most of
+                                     the scenes measured (docs/DESIGN.md, docs/BENCHMARKS.md) */
     HSO_ACCEL_NONE = 1,           /* sample every lattice point */
     HSO_ACCEL_OCTREE = 2,         /* conventional min/max octree C (the paper's method B) */
     HSO_ACCEL_HALF_SKEWED = 3,    /* C plus the half-skewed overlay H (the paper's method C) */
@@ -305,7 +303,7 @@ typedef struct hso_render_desc {
     float termination_opacity;   /* early ray termination; 0 = 0.99; (0, 1]; 1 = only when opaque */
     float background[4];         /* premultiplied RGBA composited behind the volume; default 0 */
     hso_shading shading;         /* 0 = none */
-    hso_accelerator accelerator; /* 0 = the fastest structure built (see hso_accelerator) */
+    hso_accelerator accelerator; /* 0 = the conventional octree (see hso_accelerator) */
     hso_leap leap;               /* 0 = exact exit distance */
     hso_resume resume;           /* 0 = the accelerator's fastest (see hso_resume) */
     uint32_t jitter;             /* 0 = off; 1 = start each ray's lattice a per-pixel fraction of a
