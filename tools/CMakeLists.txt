@@ -42,6 +42,10 @@ target_link_libraries(hso-info PRIVATE hso_tools_image)
 add_executable(hso-diff hso_diff.cpp)
 target_link_libraries(hso-diff PRIVATE hso_tools_image)
 
+if(NOT HSO_BUILD_BENCH)
+  return()
+endif()
+
 # hso-bench: the paper's experiment, speed against error, scaling, and the oracle (an internal,
 # benchmark-only engine module: hence the private view of engine/src). Not run in CI.
 add_executable(hso-bench
