@@ -211,7 +211,8 @@ typedef struct hso_volume_desc {
     const void *voxels;      /* required; x varies fastest; read only; must outlive the engine */
     hso_voxel_type type;     /* 0 = uint8 */
     uint32_t dims[3];        /* each 1 .. HSO_MAX_DIM */
-    float spacing[3];        /* world size of a voxel per axis; 0 = 1; otherwise finite and > 0 */
+    float spacing[3];        /* world size of a voxel per axis; 0 = 1; otherwise finite and > 0,
+                                the largest at most 1000x the smallest */
     size_t row_stride;       /* bytes from (x, y, z) to (x, y + 1, z); 0 = dims[0] * voxel size */
     size_t slice_stride;     /* bytes from (x, y, z) to (x, y, z + 1); 0 = dims[1] * row stride */
 } hso_volume_desc;
