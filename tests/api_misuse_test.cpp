@@ -524,18 +524,24 @@ TEST_CASE("the same engine from two threads: an overlapping call gets HSO_ERROR_
             done = true;
         });
         while (!started) std::this_thread::yield();
-        bool saw_busy = false;
-        const hso_transfer_function_desc bd = b.desc();
+        // Alternate b and a until one call is refused. Nothing here may throw while `slow`
+        // is joinable, and the render may start between any two calls: track which table
+        // the last accepted call put in force rather than assuming it.
+        bool saw_busy = false, b_in_force = false;
+        const hso_transfer_function_desc ad = a.desc(), bd = b.desc();
+        hso_status other = HSO_OK;
         while (!done && !saw_busy) {
-            const hso_status s = hso_engine_set_transfer_function(e.get(), &bd);
-            saw_busy = s == HSO_ERROR_BUSY;
-            if (s == HSO_OK) set_table(e, a);  // it ran before the render: undo, try again
+            const hso_status s = hso_engine_set_transfer_function(e.get(), b_in_force ? &ad : &bd);
+            if (s == HSO_OK) b_in_force = !b_in_force;
+            else if (s == HSO_ERROR_BUSY) saw_busy = true;
+            else other = s;
         }
         slow.join();
+        CHECK(other == HSO_OK);
         CHECK(slow_status == HSO_OK);
         CHECK(saw_busy);
-        // The refused call changed nothing: table a is still in force.
-        CHECK(same_bits(render_f32(e, small_rd, 8, 8), with_a));
+        // The refused call changed nothing: the last table accepted is still in force.
+        CHECK(same_bits(render_f32(e, small_rd, 8, 8), b_in_force ? with_b : with_a));
     }
     SUBCASE("render and get_info while set_transfer_function rebuilds the distance map") {
         std::atomic<bool> started{false}, done{false};
