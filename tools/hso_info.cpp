@@ -161,14 +161,4 @@ int run(int argc, char **argv) {
 
 }  // namespace
 
-int main(int argc, char **argv) {
-    try {
-        return run(argc, argv);
-    } catch (const ToolError &e) {
-        std::fprintf(stderr, "hso-info: %s\n", e.what());
-        return e.exit_code;
-    } catch (const std::exception &e) {
-        std::fprintf(stderr, "hso-info: %s\n", e.what());
-        return 1;
-    }
-}
+int main(int argc, char **argv) { return hso_tools::run_tool("hso-info", run, argc, argv); }

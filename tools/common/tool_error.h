@@ -2,6 +2,7 @@
 // (2 for bad usage, 1 for everything else).
 #pragma once
 
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -16,5 +17,19 @@ struct ToolError : std::runtime_error {
 struct UsageError : ToolError {
     explicit UsageError(const std::string &message) : ToolError(message, 2) {}
 };
+
+// A tool's main(): runs `run` and turns what it throws into "tool: message" on stderr and the
+// error's exit code, so every tool fails the same way.
+inline int run_tool(const char *tool, int (*run)(int, char **), int argc, char **argv) {
+    try {
+        return run(argc, argv);
+    } catch (const ToolError &e) {
+        std::fprintf(stderr, "%s: %s\n", tool, e.what());
+        return e.exit_code;
+    } catch (const std::exception &e) {
+        std::fprintf(stderr, "%s: %s\n", tool, e.what());
+        return 1;
+    }
+}
 
 }  // namespace hso_tools

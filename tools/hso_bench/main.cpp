@@ -96,14 +96,4 @@ int run(int argc, char **argv) {
 
 }  // namespace
 
-int main(int argc, char **argv) {
-    try {
-        return run(argc, argv);
-    } catch (const hso_tools::ToolError &e) {
-        std::fprintf(stderr, "hso-bench: %s\n", e.what());
-        return e.exit_code;
-    } catch (const std::exception &e) {
-        std::fprintf(stderr, "hso-bench: %s\n", e.what());
-        return 1;
-    }
-}
+int main(int argc, char **argv) { return hso_tools::run_tool("hso-bench", run, argc, argv); }
