@@ -15,28 +15,6 @@ using namespace hso_test;
 
 namespace {
 
-struct Variant {
-    hso_accelerator accel;
-    hso_leap leap;
-    hso_resume resume;
-    std::string name() const {
-        static const char *accels[] = {"", "none", "octree", "half-skewed", "distance-map"};
-        static const char *leaps[] = {"", "template", "exact"};
-        static const char *resumes[] = {"", "top", "stay", "up-one", "climb"};
-        return std::string(accels[accel]) + "/" + leaps[leap] + "/" + resumes[resume];
-    }
-};
-
-std::vector<Variant> all_variants() {
-    std::vector<Variant> v;
-    for (hso_accelerator a : {HSO_ACCEL_OCTREE, HSO_ACCEL_HALF_SKEWED})
-        for (hso_leap l : {HSO_LEAP_TEMPLATE, HSO_LEAP_EXACT})
-            for (hso_resume r : {HSO_RESUME_TOP, HSO_RESUME_STAY, HSO_RESUME_UP_ONE, HSO_RESUME_CLIMB})
-                v.push_back({a, l, r});
-    v.push_back({HSO_ACCEL_DISTANCE_MAP, HSO_LEAP_EXACT, HSO_RESUME_UP_ONE});
-    return v;
-}
-
 // An orthographic camera looking along +axis with one pixel per voxel whose pixel centres land
 // exactly on integer coordinates: voxel centres, cell faces, and so octant faces at every level.
 // shift -0.5 puts them on half-integers instead, which includes the volume's faces at -0.5.
@@ -92,7 +70,7 @@ void check_all_equal(const Engine &e, const Volume &v, const std::string &label,
         rd.accelerator = HSO_ACCEL_NONE;
         hso_render_stats ref_stats;
         const std::vector<float> ref = render_f32(e, rd, scene.width, scene.height, &ref_stats);
-        for (const Variant &var : all_variants()) {
+        for (const Variant &var : accelerated_variants()) {
             rd.accelerator = var.accel;
             rd.leap = var.leap;
             rd.resume = var.resume;

@@ -27,28 +27,6 @@ namespace hso_hard {
 
 using namespace hso_test;
 
-struct Variant {
-    hso_accelerator accel;
-    hso_leap leap;
-    hso_resume resume;
-    std::string name() const {
-        static const char *accels[] = {"", "none", "octree", "half-skewed", "distance-map"};
-        static const char *leaps[] = {"", "template", "exact"};
-        static const char *resumes[] = {"", "top", "stay", "up-one", "climb"};
-        return std::string(accels[accel]) + "/" + leaps[leap] + "/" + resumes[resume];
-    }
-};
-
-inline std::vector<Variant> variants(bool with_distance_map) {
-    std::vector<Variant> v;
-    for (hso_accelerator a : {HSO_ACCEL_OCTREE, HSO_ACCEL_HALF_SKEWED})
-        for (hso_leap l : {HSO_LEAP_TEMPLATE, HSO_LEAP_EXACT})
-            for (hso_resume r : {HSO_RESUME_TOP, HSO_RESUME_STAY, HSO_RESUME_UP_ONE, HSO_RESUME_CLIMB})
-                v.push_back({a, l, r});
-    if (with_distance_map) v.push_back({HSO_ACCEL_DISTANCE_MAP, HSO_LEAP_EXACT, HSO_RESUME_UP_ONE});
-    return v;
-}
-
 // How many scenes and renders each category ran (printed by the tally test case).
 struct Tally {
     std::map<std::string, uint64_t> scenes, renders;
@@ -166,7 +144,7 @@ inline bool check_one(const Rig &rig, const std::string &category, const std::st
         CHECK_MESSAGE(ref_stats.lattice_points == ref_stats.rays_hit, label);
         CHECK_MESSAGE(ref_stats.terminated == ref_stats.rays_hit, label);
     }
-    for (const Variant &var : variants(rig.distance_map)) {
+    for (const Variant &var : accelerated_variants(rig.distance_map)) {
         rd.accelerator = var.accel;
         rd.leap = var.leap;
         rd.resume = var.resume;

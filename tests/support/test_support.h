@@ -76,6 +76,16 @@ std::vector<float> render_f32(const Engine &e, const hso_render_desc &rd, uint32
 std::vector<uint8_t> render_u8(const Engine &e, const hso_render_desc &rd, uint32_t w, uint32_t h,
                                hso_render_stats *stats = nullptr);
 
+// One accelerated configuration to compare with HSO_ACCEL_NONE. accelerated_variants: both
+// octree methods with every leap mode and resume policy, then (optionally) the distance map.
+struct Variant {
+    hso_accelerator accel;
+    hso_leap leap;
+    hso_resume resume;
+    std::string name() const;  // "octree/exact/up-one"
+};
+std::vector<Variant> accelerated_variants(bool with_distance_map = true);
+
 // Bitwise image equality, and the first differing float (for messages).
 bool same_bits(const std::vector<float> &a, const std::vector<float> &b, size_t *first = nullptr);
 
