@@ -20,7 +20,7 @@ enum class Pass { Count, Record, Replay };
 struct OracleJob {
     Engine *engine;
     const PreparedRender *prepared;
-    uint32_t width, height, tiles_x;
+    TileGrid grid;
     uint64_t *counts;              // Count: runs per ray
     const uint64_t *ray_start;     // Record, Replay
     OracleRun *runs_out;           // Record
@@ -102,13 +102,12 @@ void oracle_tile(void *raw, uint32_t tile, uint32_t worker) {
     const PreparedRender &pr = *job.prepared;
     const RenderSetup &rs = pr.setup;
     WorkerCounters &counters = job.engine->scratch(worker)->counters;
-    const uint32_t x0 = (tile % job.tiles_x) * kTileSize, y0 = (tile / job.tiles_x) * kTileSize;
-    const uint32_t x1 = x0 + kTileSize < job.width ? x0 + kTileSize : job.width;
-    const uint32_t y1 = y0 + kTileSize < job.height ? y0 + kTileSize : job.height;
+    uint32_t x0, y0, x1, y1;
+    job.grid.bounds(tile, &x0, &y0, &x1, &y1);
     const size_t pixel = pr.float_pixels ? 16 : 4;
     for (uint32_t y = y0; y < y1; ++y) {
         for (uint32_t x = x0; x < x1; ++x) {
-            const size_t r = size_t(y) * job.width + x;
+            const size_t r = size_t(y) * job.grid.width + x;
             Ray ray;
             make_ray(pr.camera, pr.space, x, y, rs.step, pr.options.jitter, &ray);
             if (P == Pass::Replay) {
@@ -190,12 +189,9 @@ hso_status run_pass(hso_engine *handle, const hso_render_desc *desc, const hso_i
         return HSO_ERROR_NULL_POINTER;
     job->engine = e;
     job->prepared = &pr;
-    job->width = image->width;
-    job->height = image->height;
-    job->tiles_x = (image->width + kTileSize - 1) / kTileSize;
+    job->grid = TileGrid::of(image->width, image->height);
     job->pixels = static_cast<unsigned char *>(image->pixels);
-    const uint32_t tiles = job->tiles_x * ((image->height + kTileSize - 1) / kTileSize);
-    jobs_run(&e->jobs, pick_tile(e->config.volume.type, pr.options.shade, pass), job, tiles);
+    jobs_run(&e->jobs, pick_tile(e->config.volume.type, pr.options.shade, pass), job, job->grid.count);
     if (stats) {
         sum_counters(*e, rays, stats);
         stats->nanoseconds = platform::clock_ns() - start;

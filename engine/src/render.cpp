@@ -92,7 +92,7 @@ struct TileJob {
     const PreparedRender *prepared;
     TraceFunction trace;
     unsigned char *pixels;
-    uint32_t width, height, tiles_x;
+    TileGrid grid;
 };
 
 uint8_t to_unorm8(float v) {
@@ -104,9 +104,8 @@ void render_tile(void *raw, uint32_t tile, uint32_t worker) {
     const TileJob &job = *static_cast<const TileJob *>(raw);
     const PreparedRender &pr = *job.prepared;
     WorkerCounters &counters = job.engine->scratch(worker)->counters;
-    const uint32_t x0 = (tile % job.tiles_x) * kTileSize, y0 = (tile / job.tiles_x) * kTileSize;
-    const uint32_t x1 = x0 + kTileSize < job.width ? x0 + kTileSize : job.width;
-    const uint32_t y1 = y0 + kTileSize < job.height ? y0 + kTileSize : job.height;
+    uint32_t x0, y0, x1, y1;
+    job.grid.bounds(tile, &x0, &y0, &x1, &y1);
     const size_t pixel = pr.float_pixels ? 16 : 4;
     for (uint32_t y = y0; y < y1; ++y) {
         unsigned char *row = job.pixels + size_t(y) * pr.stride;
@@ -209,11 +208,8 @@ hso_status render_image(Engine *e, const hso_render_desc *desc, const hso_image 
     job.prepared = &pr;
     job.trace = pick_trace(e->config.volume.type, o.accel, o.exact, o.shade);
     job.pixels = static_cast<unsigned char *>(image->pixels);
-    job.width = image->width;
-    job.height = image->height;
-    job.tiles_x = (image->width + kTileSize - 1) / kTileSize;
-    const uint32_t tiles = job.tiles_x * ((image->height + kTileSize - 1) / kTileSize);
-    jobs_run(&e->jobs, render_tile, &job, tiles);
+    job.grid = TileGrid::of(image->width, image->height);
+    jobs_run(&e->jobs, render_tile, &job, job.grid.count);
     if (stats) {
         sum_counters(*e, uint64_t(image->width) * image->height, stats);
         stats->nanoseconds = platform::clock_ns() - start;

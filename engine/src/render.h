@@ -10,6 +10,23 @@ namespace hso {
 
 constexpr uint32_t kTileSize = 16;
 
+// The image cut into kTileSize squares numbered row by row, one job each; edge tiles are cut
+// short at the image's border.
+struct TileGrid {
+    uint32_t width, height, tiles_x, count;
+    static TileGrid of(uint32_t w, uint32_t h) {
+        const uint32_t tx = (w + kTileSize - 1) / kTileSize;
+        return {w, h, tx, tx * ((h + kTileSize - 1) / kTileSize)};
+    }
+    // Pixels [x0, x1) x [y0, y1) of one tile.
+    void bounds(uint32_t tile, uint32_t *x0, uint32_t *y0, uint32_t *x1, uint32_t *y1) const {
+        *x0 = (tile % tiles_x) * kTileSize;
+        *y0 = (tile / tiles_x) * kTileSize;
+        *x1 = *x0 + kTileSize < width ? *x0 + kTileSize : width;
+        *y1 = *y0 + kTileSize < height ? *y0 + kTileSize : height;
+    }
+};
+
 // The render desc with defaults applied.
 struct RenderOptions {
     float step, termination, background[4];
