@@ -378,6 +378,67 @@ TEST_CASE("Malformed NIfTI-1 headers give clear errors") {
     CHECK_LOAD_FAILS(t.path("tiny.nii"), "shorter than its 348-byte header");
 }
 
+// The engine draws in index order: a header orientation that rotates or flips the axes is
+// reported, one that only scales them is not.
+TEST_CASE("Header orientations that rotate or flip are reported as not applied") {
+    TempDir t;
+    const Bytes ramp = ramp_u8();
+    auto notes_of = [&](const std::string &name) {
+        const VolumeFile v = load(t.path(name));
+        CHECK(voxel_bytes(v) == ramp);  // drawn as stored either way
+        std::string all;
+        for (const std::string &n : v.notes) all += n + "\n";
+        return all;
+    };
+    auto nrrd = [&](const std::string &name, const std::string &directions) {
+        write_file(t.path(name), concat(text_bytes(nrrd_header("type: uchar\ndimension: 3\nsizes: 5 4 3\n"
+                                                               "space: RAS\nspace directions: " + directions +
+                                                               "\nencoding: raw\n\n")), ramp));
+        return notes_of(name);
+    };
+    CHECK(nrrd("scaled.nrrd", "(0.5,0,0) (0,2,0) (0,0,3)").empty());
+    CHECK(nrrd("none.nrrd", "(1,0,0) none (0,0,1)").empty());
+    CHECK(nrrd("flipped.nrrd", "(-1,0,0) (0,1,0) (0,0,1)").find("NRRD 'space directions' is a rotation or flip") !=
+          std::string::npos);
+    CHECK(nrrd("rotated.nrrd", "(0,1,0) (1,0,0) (0,0,1)").find("not applied") != std::string::npos);
+    CHECK(nrrd("oblique.nrrd", "(1,0.01,0) (0,1,0) (0,0,1)").find("not applied") != std::string::npos);
+
+    auto mha = [&](const std::string &name, const std::string &matrix) {
+        write_file(t.path(name), concat(text_bytes("NDims = 3\nDimSize = 5 4 3\nTransformMatrix = " + matrix +
+                                                   "\nElementType = MET_UCHAR\nElementDataFile = LOCAL\n"),
+                                        ramp));
+        return notes_of(name);
+    };
+    CHECK(mha("identity.mha", "1 0 0 0 1 0 0 0 1").empty());
+    CHECK(mha("swapped.mha", "0 1 0 1 0 0 0 0 1").find("MetaImage TransformMatrix is a rotation or flip") !=
+          std::string::npos);
+    CHECK(mha("garbage.mha", "RAI").find("TransformMatrix is not 9 numbers; ignored") != std::string::npos);
+
+    auto nii = [&](const std::string &name, const NiftiFields &f) {
+        write_file(t.path(name), concat(nifti_header(f), ramp));
+        return notes_of(name);
+    };
+    NiftiFields f;
+    CHECK(nii("plain.nii", f).empty());  // neither code: method 1, index order is the answer
+    f.sform_code = 1;
+    f.srow[0][0] = 0.7f;  // scaled, still axis-aligned
+    CHECK(nii("sform_scaled.nii", f).empty());
+    f.srow[0][0] = -0.7f;  // radiological (LAS) storage: x is flipped
+    CHECK(nii("sform_flipped.nii", f).find("NIfTI sform is a rotation or flip") != std::string::npos);
+    NiftiFields q;
+    q.qform_code = 1;
+    CHECK(nii("qform_identity.nii", q).empty());
+    q.qfac = -1;  // the third axis flipped
+    CHECK(nii("qform_qfac.nii", q).find("NIfTI qform is a rotation or flip") != std::string::npos);
+    q.qfac = 1;
+    q.quatern[2] = 0.70710678f;  // 90 degrees about z
+    CHECK(nii("qform_rotated.nii", q).find("NIfTI qform is a rotation or flip") != std::string::npos);
+    q.quatern[2] = 0;
+    q.sform_code = 1;  // the sform wins over the qform, as the standard says
+    q.srow[1][1] = -1;
+    CHECK(nii("both.nii", q).find("NIfTI sform") != std::string::npos);
+}
+
 TEST_CASE("Format detection, overrides and slice-stack names") {
     TempDir t;
     const Bytes ramp = ramp_u8();

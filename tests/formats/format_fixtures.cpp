@@ -96,11 +96,16 @@ Bytes nifti_header(const NiftiFields &f) {
     for (int i = 0; i < 8; ++i) put<int16_t>(h, 40 + 2 * size_t(i), dim[i], be);
     put<int16_t>(h, 70, f.datatype, be);
     put<int16_t>(h, 72, f.bitpix, be);
-    const float pixdim[8] = {1, f.pixdim[0], f.pixdim[1], f.pixdim[2], 1, 1, 1, 1};
+    const float pixdim[8] = {f.qfac, f.pixdim[0], f.pixdim[1], f.pixdim[2], 1, 1, 1, 1};
     for (int i = 0; i < 8; ++i) put<float>(h, 76 + 4 * size_t(i), pixdim[i], be);
     put<float>(h, 108, f.vox_offset, be);
     put<float>(h, 112, f.slope, be);
     put<float>(h, 116, f.intercept, be);
+    put<int16_t>(h, 252, f.qform_code, be);
+    put<int16_t>(h, 254, f.sform_code, be);
+    for (int i = 0; i < 3; ++i) put<float>(h, 256 + 4 * size_t(i), f.quatern[i], be);
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 4; ++c) put<float>(h, 280 + 16 * size_t(r) + 4 * size_t(c), f.srow[r][c], be);
     std::memcpy(&h[344], f.magic, std::strlen(f.magic) < 4 ? std::strlen(f.magic) + 1 : 4);
     return h;
 }

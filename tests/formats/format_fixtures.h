@@ -46,6 +46,10 @@ struct NiftiFields {
     float pixdim[3] = {1, 1, 1};
     float vox_offset = 352;
     float slope = 0, intercept = 0;
+    int16_t qform_code = 0, sform_code = 0;
+    float quatern[3] = {0, 0, 0};           // b, c, d
+    float qfac = 1;                         // pixdim[0]
+    float srow[3][4] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}};
     const char *magic = "n+1";
     int32_t sizeof_hdr = 348;
     bool big_endian = false;

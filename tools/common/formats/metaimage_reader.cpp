@@ -111,6 +111,18 @@ VolumeFile load_metaimage(const std::string &path, const VolumeOverrides &overri
             v.set_spacing(int(a), s);
         }
     }
+    for (const char *key : {"transformmatrix", "rotation", "orientation"}) {  // synonyms
+        if (!h.fields.count(key)) continue;
+        // It is never applied, so one that cannot be read is reported, not fatal.
+        const std::vector<std::string> words = split_words(h.fields.at(key));
+        double axes[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+        bool read = int64_t(words.size()) == ndims * ndims;
+        for (size_t i = 0; read && i < words.size(); ++i)
+            read = parse_finite(words[i], &axes[i / size_t(ndims)][i % size_t(ndims)]);
+        if (read) v.check_orientation(axes, "MetaImage TransformMatrix");
+        else v.notes.push_back("MetaImage TransformMatrix is not " + std::to_string(ndims * ndims) + " numbers; ignored");
+        break;
+    }
     v.big_endian = boolean(path, h, "binarydatabyteordermsb", "BinaryDataByteOrderMSB") ||
                    boolean(path, h, "elementbyteordermsb", "ElementByteOrderMSB");
     if (h.fields.count("binarydata") && !boolean(path, h, "binarydata", "BinaryData"))

@@ -15,7 +15,8 @@ namespace {
 constexpr uint64_t kHeaderBytes = 348;
 // Byte offsets of the fields used, from the NIfTI-1 header layout.
 constexpr size_t kDim = 40, kDatatype = 70, kBitpix = 72, kPixdim = 76, kVoxOffset = 108, kSclSlope = 112,
-                 kSclInter = 116, kMagic = 344;
+                 kSclInter = 116, kQformCode = 252, kSformCode = 254, kQuatern = 256, kSrow = 280,
+                 kMagic = 344;
 
 struct RawHeader {
     std::vector<unsigned char> bytes;
@@ -55,6 +56,30 @@ RawHeader read_header(const std::string &path) {
         }
     }
     return h;
+}
+
+// The index-to-world axes the header gives (sform first, as the standard prefers, then qform):
+// axes[a] is the world direction of index axis a. False when neither code is set.
+bool orientation_axes(const RawHeader &h, double axes[3][3], const char **source) {
+    if (h.get<int16_t>(kSformCode) > 0) {
+        for (int row = 0; row < 3; ++row)  // srow_x, srow_y, srow_z: one world coordinate each
+            for (int a = 0; a < 3; ++a) axes[a][row] = double(h.get<float>(kSrow + 16 * size_t(row) + 4 * size_t(a)));
+        *source = "NIfTI sform";
+        return true;
+    }
+    if (h.get<int16_t>(kQformCode) > 0) {
+        const double b = h.get<float>(kQuatern), c = h.get<float>(kQuatern + 4), d = h.get<float>(kQuatern + 8);
+        const double a = std::sqrt(1.0 - (b * b + c * c + d * d));  // NaN if the quaternion is invalid
+        const double qfac = h.get<float>(kPixdim) < 0.0f ? -1.0 : 1.0;
+        const double r[3][3] = {{a * a + b * b - c * c - d * d, 2 * (b * c - a * d), 2 * (b * d + a * c)},
+                                {2 * (b * c + a * d), a * a + c * c - b * b - d * d, 2 * (c * d - a * b)},
+                                {2 * (b * d - a * c), 2 * (c * d + a * b), a * a + d * d - c * c - b * b}};
+        for (int axis = 0; axis < 3; ++axis)  // a column of r; qfac -1 flips the third
+            for (int row = 0; row < 3; ++row) axes[axis][row] = r[row][axis] * (axis == 2 ? qfac : 1.0);
+        *source = "NIfTI qform";
+        return true;
+    }
+    return false;
 }
 
 SampleType datatype(const std::string &path, int16_t code, int16_t bitpix) {
@@ -111,6 +136,10 @@ VolumeFile load_nifti(const std::string &path, const VolumeOverrides &overrides,
     }
     v.sample = datatype(path, h.get<int16_t>(kDatatype), h.get<int16_t>(kBitpix));
     for (int a = 0; a < 3 && a < rank; ++a) v.set_spacing(a, double(h.get<float>(kPixdim + 4 * size_t(a + 1))));
+
+    double axes[3][3];
+    const char *source;
+    if (orientation_axes(h, axes, &source)) v.check_orientation(axes, source);
 
     const float slope = h.get<float>(kSclSlope), inter = h.get<float>(kSclInter);
     // The standard: a slope of 0 (or a non-finite one) means "no scaling".

@@ -85,17 +85,14 @@ const std::string &required(const std::string &path, const NrrdHeader &h, const 
     return it->second;
 }
 
-// "(1,0,0) (0,1,0) (0,0,2.5)" -> the length of each vector; "none" -> NaN.
-std::vector<double> direction_lengths(const std::string &path, const std::string &value) {
-    std::vector<double> lengths;
+// "(1,0,0) (0,1,0) (0,0,2.5)" -> the vectors; "none" -> an empty one.
+std::vector<std::vector<double>> direction_vectors(const std::string &path, const std::string &value) {
+    std::vector<std::vector<double>> vectors;
     for (const std::string &word : split_words(value)) {
-        if (word == "none") {
-            lengths.push_back(NAN);
-            continue;
-        }
+        vectors.emplace_back();
+        if (word == "none") continue;
         if (word.size() < 2 || word.front() != '(' || word.back() != ')')
             throw ToolError(path + ": 'space directions' entry '" + word + "' is not a vector like (1,0,0)");
-        double sum = 0.0;
         size_t start = 1;
         for (;;) {
             const size_t comma = word.find(',', start);
@@ -103,13 +100,12 @@ std::vector<double> direction_lengths(const std::string &path, const std::string
             double c;
             if (!parse_finite(word.substr(start, end - start), &c))
                 throw ToolError(path + ": 'space directions' entry '" + word + "' holds a non-number");
-            sum += c * c;
+            vectors.back().push_back(c);
             if (comma == std::string::npos) break;
             start = comma + 1;
         }
-        lengths.push_back(std::sqrt(sum));
     }
-    return lengths;
+    return vectors;
 }
 
 }  // namespace
@@ -144,8 +140,19 @@ VolumeFile load_nrrd(const std::string &path, const VolumeOverrides &overrides,
         if (a < sizes.size() && !parse_int64(sizes[a], &n)) throw ToolError(path + ": NRRD size '" + sizes[a] + "' is not a whole number");
         v.dims[a] = checked_dim(n, path + ": NRRD size");
     }
-    if (const auto it = h.fields.find("spacings"); it != h.fields.end()) {
-        const std::vector<std::string> words = split_words(it->second);
+    const auto spacings = h.fields.find("spacings"), directions = h.fields.find("space directions");
+    std::vector<std::vector<double>> axes;
+    if (directions != h.fields.end()) {
+        axes = direction_vectors(path, directions->second);
+        if (axes.size() != sizes.size()) throw ToolError(path + ": NRRD 'space directions' needs one entry per axis");
+        double matrix[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};  // "none" axes stay as they are
+        for (size_t a = 0; a < axes.size(); ++a)
+            if (!axes[a].empty())
+                for (size_t b = 0; b < 3; ++b) matrix[a][b] = b < axes[a].size() ? axes[a][b] : 0.0;
+        v.check_orientation(matrix, "NRRD 'space directions'");
+    }
+    if (spacings != h.fields.end()) {
+        const std::vector<std::string> words = split_words(spacings->second);
         if (words.size() != sizes.size()) throw ToolError(path + ": NRRD 'spacings' needs one value per axis");
         for (size_t a = 0; a < words.size(); ++a) {
             double s;
@@ -153,11 +160,12 @@ VolumeFile load_nrrd(const std::string &path, const VolumeOverrides &overrides,
             if (!parse_finite(words[a], &s)) throw ToolError(path + ": NRRD spacing '" + words[a] + "' is not a number");
             v.set_spacing(int(a), s);
         }
-    } else if (const auto dir = h.fields.find("space directions"); dir != h.fields.end()) {
-        const std::vector<double> lengths = direction_lengths(path, dir->second);
-        if (lengths.size() != sizes.size()) throw ToolError(path + ": NRRD 'space directions' needs one entry per axis");
-        for (size_t a = 0; a < lengths.size(); ++a)
-            if (std::isfinite(lengths[a])) v.set_spacing(int(a), lengths[a]);
+    } else {
+        for (size_t a = 0; a < axes.size(); ++a) {
+            double sum = 0.0;
+            for (double c : axes[a]) sum += c * c;
+            if (!axes[a].empty()) v.set_spacing(int(a), std::sqrt(sum));
+        }
     }
 
     const std::string encoding = lower(required(path, h, "encoding"));

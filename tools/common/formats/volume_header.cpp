@@ -19,6 +19,20 @@ void VolumeHeader::set_spacing(int axis, double value) {
     notes.push_back(buf);
 }
 
+void VolumeHeader::check_orientation(const double axes[3][3], const char *source) {
+    for (int a = 0; a < 3; ++a) {
+        const double own = axes[a][a];
+        bool along = own > 0.0;
+        for (int b = 0; b < 3; ++b)
+            if (b != a) along = along && std::fabs(axes[a][b]) <= 1e-6 * own;
+        if (!along) {
+            notes.push_back(std::string(source) +
+                            " is a rotation or flip; it is not applied (the volume is drawn in index order)");
+            return;
+        }
+    }
+}
+
 void VolumeHeader::check_overrides(const std::string &path, const VolumeOverrides &o) const {
     if (o.has_dims || o.has_type)
         throw UsageError(path + ": --dims and --type are for headerless raw files; this " + format +
