@@ -27,6 +27,7 @@ set_tests_properties(api PROPERTIES LABELS "threads")
 add_executable(hso_internal_tests
   doctest_main.cpp
   distance_map_test.cpp
+  leap_margin_test.cpp
   octree_structure_test.cpp
   traversal_counting_test.cpp)
 target_include_directories(hso_internal_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/platform/include)

@@ -46,6 +46,11 @@ inline LeapRay make_leap_ray(const Ray &r, float step) {
     return l;
 }
 
+// The margin for a volume whose longest axis is `longest` voxels: |error of lattice_position|
+// <= (|entry| + |dir * t|) * 2^-22 per axis, both terms below longest + 1, and two positions
+// differ from their exact difference by at most twice that. leap_margin_test checks it.
+inline float leap_margin(uint32_t longest) { return float(longest + 2) * std::ldexp(1.0f, -19); }
+
 // Lattice points to advance, given the distance `t` (in reference voxels, already shortened by
 // the margin, possibly +inf) that the ray may travel from point k without leaving the region.
 // Always >= 1 and never past the end of the lattice.

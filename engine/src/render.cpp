@@ -143,9 +143,7 @@ void fill_setup(const Engine &e, const RenderOptions &o, RenderSetup *rs) {
     rs->distance_map = e.config.distance_map ? e.at<const uint8_t>(e.layout.dm_map) : nullptr;
     uint32_t longest = v.dims[0] > v.dims[1] ? v.dims[0] : v.dims[1];
     longest = longest > v.dims[2] ? longest : v.dims[2];
-    // |error of lattice_position| <= (|entry| + |dir * t|) * 2^-22 per axis, both terms below
-    // longest + 1; two positions differ from their exact difference by at most twice that.
-    rs->margin = float(longest + 2) * std::ldexp(1.0f, -19);
+    rs->margin = leap_margin(longest);
 }
 
 }  // namespace
