@@ -15,6 +15,22 @@ namespace hso {
 // (positions are clamped into [0, dim - 1] first, see below).
 constexpr float kHalfCellDiagonal = 0.8660254f;
 
+// How far (index units, margin deducted) a ray may travel from p, which lies in cell c whose
+// map value is d > 0, while every point it reaches maps to a transparent cell. Clamping
+// positions into [0, dim - 1] never lengthens a path and does not change their cells, so it
+// measures from the clamped position: every point within the reach of it maps to a cell whose
+// centre is closer to c's than d, hence transparent. May be <= 0 (no leap).
+HSO_INLINE float ball_reach(const RenderSetup &rs, const float p[3], const int32_t c[3], uint8_t d) {
+    float off2 = 0.0f;
+    for (int a = 0; a < 3; ++a) {
+        float q = p[a] < 0.0f ? 0.0f : p[a];
+        q = q > float(rs.volume.dim[a] - 1) ? float(rs.volume.dim[a] - 1) : q;
+        const float o = q - (float(c[a]) + 0.5f);
+        off2 += o * o;
+    }
+    return float(d) - std::sqrt(off2) - kHalfCellDiagonal - rs.margin;
+}
+
 template <class T, bool Shade>
 void trace_distance_map(const RenderSetup &rs, const Ray &ray, RayAccum &acc,
                         WorkerCounters &totals) {
@@ -29,17 +45,7 @@ void trace_distance_map(const RenderSetup &rs, const Ray &ray, RayAccum &acc,
         ++counters.node_visits;
         const uint8_t d = rs.distance_map[c[0] + int64_t(dim[0]) * (c[1] + int64_t(dim[1]) * c[2])];
         if (d != 0) {
-            // Clamping positions into [0, dim - 1] never lengthens a path and does not change
-            // their cells, so measure from the clamped position: every point within `reach` of
-            // it maps to a cell whose centre is closer than d, hence transparent.
-            float off2 = 0.0f;
-            for (int a = 0; a < 3; ++a) {
-                float q = p[a] < 0.0f ? 0.0f : p[a];
-                q = q > float(dim[a] - 1) ? float(dim[a] - 1) : q;
-                const float o = q - (float(c[a]) + 0.5f);
-                off2 += o * o;
-            }
-            const float reach = float(d) - std::sqrt(off2) - kHalfCellDiagonal - rs.margin;
+            const float reach = ball_reach(rs, p, c, d);
             if (reach > 0.0f) {
                 const int64_t n = leap_points(lr, reach * lr.inv_length, k, ray.count);
                 k += n;
