@@ -439,6 +439,45 @@ TEST_CASE("Header orientations that rotate or flip are reported as not applied")
     CHECK(nii("both.nii", q).find("NIfTI sform") != std::string::npos);
 }
 
+// Header formats allow data after the voxels, but it usually means wrong sizes or type in the
+// header: the voxels load and a note says what was ignored.
+TEST_CASE("Data after the voxels a header describes is reported") {
+    TempDir t;
+    const Bytes ramp = ramp_u8();
+    const Bytes junk = text_bytes("1234567");
+    auto notes_of = [&](const std::string &name) {
+        const VolumeFile v = load(t.path(name));
+        CHECK(voxel_bytes(v) == ramp);
+        std::string all;
+        for (const std::string &n : v.notes) all += n + "\n";
+        return all;
+    };
+    const std::string raw_head = nrrd_header(kNrrdRamp + "encoding: raw\n\n");
+    const std::string gz_head = nrrd_header(kNrrdRamp + "encoding: gzip\n\n");
+    write_file(t.path("exact.nrrd"), concat(text_bytes(raw_head), ramp));
+    CHECK(notes_of("exact.nrrd").empty());
+    write_file(t.path("raw.nrrd"), concat(text_bytes(raw_head), concat(ramp, junk)));
+    CHECK(notes_of("raw.nrrd").find("holds 7 bytes after the voxels the header describes; ignored") !=
+          std::string::npos);
+    write_file(t.path("gz_exact.nrrd"), concat(text_bytes(gz_head), gzip_bytes(ramp)));
+    CHECK(notes_of("gz_exact.nrrd").empty());
+    write_file(t.path("gz_longer.nrrd"), concat(text_bytes(gz_head), gzip_bytes(concat(ramp, junk))));
+    CHECK(notes_of("gz_longer.nrrd").find("holds more data after the voxels") != std::string::npos);
+    write_file(t.path("gz_appended.nrrd"), concat(text_bytes(gz_head), concat(gzip_bytes(ramp), junk)));
+    CHECK(notes_of("gz_appended.nrrd").find("holds more data after the voxels") != std::string::npos);
+    write_file(t.path("gz_two.nrrd"), concat(text_bytes(gz_head), concat(gzip_bytes(ramp), gzip_bytes(junk))));
+    CHECK(notes_of("gz_two.nrrd").find("holds more data after the voxels") != std::string::npos);
+
+    write_file(t.path("v.mha"), concat(text_bytes("NDims = 3\nDimSize = 5 4 3\nElementType = MET_UCHAR\n"
+                                                  "ElementDataFile = LOCAL\n"),
+                                       concat(ramp, junk)));
+    CHECK(notes_of("v.mha").find("7 bytes after the voxels") != std::string::npos);
+    write_file(t.path("v.nii"), concat(nifti_header(NiftiFields{}), concat(ramp, junk)));
+    CHECK(notes_of("v.nii").find("7 bytes after the voxels") != std::string::npos);
+    write_file(t.path("z.nii.gz"), gzip_bytes(concat(nifti_header(NiftiFields{}), concat(ramp, junk))));
+    CHECK(notes_of("z.nii.gz").find("more data after the voxels") != std::string::npos);
+}
+
 TEST_CASE("Format detection, overrides and slice-stack names") {
     TempDir t;
     const Bytes ramp = ramp_u8();

@@ -151,7 +151,7 @@ VolumeFile load_metaimage(const std::string &path, const VolumeOverrides &overri
         }
     }
     v.check_overrides(path, overrides);
-    return v.finish(path, read_payload(region, v.payload_bytes(), progress, user), overrides);
+    return v.load(path, region, overrides, progress, user);
 }
 
 }  // namespace hso_tools

@@ -167,7 +167,7 @@ VolumeFile load_nifti(const std::string &path, const VolumeOverrides &overrides,
     if (region.compression == Compression::Deflate) region.skip = uint64_t(offset);
     else region.offset = uint64_t(offset);
     v.check_overrides(path, overrides);
-    return v.finish(path, read_payload(region, v.payload_bytes(), progress, user), overrides);
+    return v.load(path, region, overrides, progress, user);
 }
 
 }  // namespace hso_tools

@@ -214,7 +214,7 @@ VolumeFile load_nrrd(const std::string &path, const VolumeOverrides &overrides,
         v.big_endian = host_is_big_endian();  // the text reader encodes in host order
         return v.finish(path, read_text_samples(region, v.voxel_count(), v.sample), overrides);
     }
-    return v.finish(path, read_payload(region, v.payload_bytes(), progress, user), overrides);
+    return v.load(path, region, overrides, progress, user);
 }
 
 }  // namespace hso_tools

@@ -37,7 +37,7 @@ void grow(std::vector<unsigned char> *out, uint64_t target) {
 }
 
 std::vector<unsigned char> read_stored(const PayloadRegion &r, uint64_t bytes, void (*progress)(double, void *),
-                                       void *user) {
+                                       void *user, PayloadTail *tail) {
     const uint64_t size = regular_file_size(r.path);
     const uint64_t need = r.offset + r.skip;
     if (need > size || size - need < bytes)
@@ -46,6 +46,7 @@ std::vector<unsigned char> read_stored(const PayloadRegion &r, uint64_t bytes, v
                         " (truncated file, or wrong sizes/type in the header)");
     if (r.exact && size - need != bytes)
         throw ToolError(r.path + ": holds more than the " + count_text(bytes) + " of voxel data its header needs");
+    if (!r.from_end && size - need > bytes) *tail = PayloadTail{true, size - need - bytes};
     const uint64_t start = r.from_end ? size - bytes : need;
     File f = open_at(r.path, start);
     std::vector<unsigned char> out(static_cast<size_t>(bytes));
@@ -99,8 +100,28 @@ void check_ends_here(const std::string &path, uint64_t bytes, std::FILE *f, z_st
         throw ToolError(path + ": has trailing bytes after the end of its compressed data (damaged or appended file)");
 }
 
+// After the voxels of a stream that is not required to end there: whether anything follows
+// (more decoded data, or bytes after the stream's end).
+bool more_follows(std::FILE *f, z_stream *z, std::vector<unsigned char> &in, bool ended) {
+    unsigned char extra[64];
+    while (!ended) {
+        if (z->avail_in == 0) {
+            const size_t n = std::fread(in.data(), 1, in.size(), f);
+            if (n == 0) return false;  // the stream stops short of its end marker: nothing more
+            z->next_in = in.data();
+            z->avail_in = uInt(n);
+        }
+        z->next_out = extra;
+        z->avail_out = sizeof extra;
+        const int rc = inflate(z, Z_NO_FLUSH);
+        if (z->avail_out != sizeof extra) return true;
+        if (rc != Z_OK) ended = true;  // the end, or damage past the voxels: either way no more voxels
+    }
+    return z->avail_in > 0 || std::fread(extra, 1, 1, f) > 0;
+}
+
 std::vector<unsigned char> read_deflated(const PayloadRegion &r, uint64_t bytes, void (*progress)(double, void *),
-                                         void *user) {
+                                         void *user, PayloadTail *tail) {
     const uint64_t size = regular_file_size(r.path);
     if (r.offset > size) throw ToolError(r.path + ": the compressed data would start past the end of the file");
     const uint64_t compressed = size - r.offset;
@@ -151,6 +172,7 @@ std::vector<unsigned char> read_deflated(const PayloadRegion &r, uint64_t bytes,
         throw ToolError(r.path + ": the compressed data decodes to " + count_text(skipped + got) +
                         ", but " + count_text(wanted) + " are needed (truncated, or wrong sizes/type)");
     if (r.exact) check_ends_here(r.path, bytes, f.get(), &z, in, ended);
+    else tail->more = more_follows(f.get(), &z, in, ended);
     return out;
 }
 
@@ -173,10 +195,13 @@ bool starts_with_gzip_magic(const std::string &path) {
 }
 
 std::vector<unsigned char> read_payload(const PayloadRegion &region, uint64_t bytes,
-                                        void (*progress)(double, void *), void *user) {
-    if (region.compression == Compression::None) return read_stored(region, bytes, progress, user);
+                                        void (*progress)(double, void *), void *user, PayloadTail *tail) {
+    PayloadTail ignored;
+    if (!tail) tail = &ignored;
+    *tail = PayloadTail{};
+    if (region.compression == Compression::None) return read_stored(region, bytes, progress, user, tail);
     if (region.from_end) throw ToolError(region.path + ": compressed data cannot be located from the end of the file");
-    return read_deflated(region, bytes, progress, user);
+    return read_deflated(region, bytes, progress, user, tail);
 }
 
 }  // namespace hso_tools

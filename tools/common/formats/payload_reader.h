@@ -25,11 +25,18 @@ struct PayloadRegion {
 // Deflate never compresses better than about 1032:1; a claim beyond that is a lie.
 constexpr uint64_t kMaxDeflateRatio = 1032;
 
+// What follows the voxels of a region that is not `exact`: header formats allow it, but it
+// usually means the header's sizes or type are wrong, so the readers report it.
+struct PayloadTail {
+    bool more = false;     // the file holds data after the voxels
+    uint64_t bytes = 0;    // how much, for a stored payload (a compressed one is not decoded further)
+};
+
 // Exactly `bytes` payload bytes. Throws ToolError naming the file for a missing, unreadable,
-// short, corrupt or implausible payload. `progress` may be null.
+// short, corrupt or implausible payload. `progress` and `tail` may be null.
 std::vector<unsigned char> read_payload(const PayloadRegion &region, uint64_t bytes,
                                         void (*progress)(double, void *) = nullptr,
-                                        void *user = nullptr);
+                                        void *user = nullptr, PayloadTail *tail = nullptr);
 
 // The size of a regular file in bytes (throws ToolError if it is missing or not a file).
 uint64_t regular_file_size(const std::string &path);

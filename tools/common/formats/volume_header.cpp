@@ -67,6 +67,17 @@ VolumeFile VolumeHeader::finish(const std::string &path, const std::vector<unsig
     return v;
 }
 
+VolumeFile VolumeHeader::load(const std::string &path, const PayloadRegion &region, const VolumeOverrides &o,
+                              void (*progress)(double, void *), void *user) const {
+    PayloadTail tail;
+    VolumeFile v = finish(path, read_payload(region, payload_bytes(), progress, user, &tail), o);
+    if (tail.more)
+        v.notes.push_back(region.path + " holds " +
+                          (tail.bytes ? std::to_string(tail.bytes) + " bytes" : std::string("more data")) +
+                          " after the voxels the header describes; ignored (are its sizes and type right?)");
+    return v;
+}
+
 std::string volume_stem(const std::string &path) {
     std::string name = file_name_of(path);
     for (const char *ext : {".nii.gz", ".nrrd", ".nhdr", ".mha", ".mhd", ".nii", ".hdr", ".img.gz", ".img"})

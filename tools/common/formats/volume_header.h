@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "../volume_file.h"
+#include "payload_reader.h"
 #include "sample_type.h"
 
 namespace hso_tools {
@@ -37,6 +38,9 @@ struct VolumeHeader {
     // the values cannot be held exactly.
     VolumeFile finish(const std::string &path, const std::vector<unsigned char> &payload,
                       const VolumeOverrides &overrides) const;
+    // Reads the payload from `region` and finishes; data after the voxels gets a note.
+    VolumeFile load(const std::string &path, const PayloadRegion &region, const VolumeOverrides &overrides,
+                    void (*progress)(double, void *), void *user) const;
 };
 
 // The file name without its directory and without a volume extension (.nrrd, .nii.gz, ...).
