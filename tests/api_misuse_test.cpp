@@ -36,6 +36,27 @@ struct DescCase {
     hso_status expected;
 };
 
+// The desc spoiled by `c` is refused by both calls with c.expected: the requirements are
+// cleared, no engine is returned and the caller's block is not written.
+void check_refused(const Volume &v, const DescCase &c) {
+    CAPTURE(c.what);
+    hso_engine_desc d = engine_desc(v);
+    c.spoil(d);
+    hso_memory_requirements req;
+    std::memset(&req, 0x5A, sizeof req);
+    CHECK(hso_engine_memory_requirements(&d, &req) == c.expected);
+    CHECK(req.size == 0);
+    CHECK(req.alignment == 0);
+    alignas(64) static unsigned char block[1 << 16];
+    std::memset(block, 0x3C, sizeof block);
+    hso_engine *e = reinterpret_cast<hso_engine *>(block);
+    CHECK(hso_engine_create(&d, block, sizeof block, &e) == c.expected);
+    CHECK(e == nullptr);
+    bool untouched = true;
+    for (unsigned char b : block) untouched = untouched && b == 0x3C;
+    CHECK(untouched);
+}
+
 }  // namespace
 
 TEST_CASE("hso_engine_memory_requirements and hso_engine_create reject bad engine descs") {
@@ -69,19 +90,7 @@ TEST_CASE("hso_engine_memory_requirements and hso_engine_create reject bad engin
          HSO_ERROR_INVALID_ARGUMENT},
         {"distance map flag 2", [](hso_engine_desc &d) { d.build_distance_map = 2; }, HSO_ERROR_INVALID_ARGUMENT},
     };
-    for (const DescCase &c : cases) {
-        CAPTURE(c.what);
-        hso_engine_desc d = engine_desc(v);
-        c.spoil(d);
-        hso_memory_requirements req;
-        std::memset(&req, 0x5A, sizeof req);
-        CHECK(hso_engine_memory_requirements(&d, &req) == c.expected);
-        CHECK(req.size == 0);  // cleared on failure
-        alignas(64) static unsigned char block[1 << 16];
-        hso_engine *e = reinterpret_cast<hso_engine *>(block);
-        CHECK(hso_engine_create(&d, block, sizeof block, &e) == c.expected);
-        CHECK(e == nullptr);
-    }
+    for (const DescCase &c : cases) check_refused(v, c);
     hso_memory_requirements req;
     CHECK(hso_engine_memory_requirements(nullptr, &req) == HSO_ERROR_NULL_POINTER);
     const hso_engine_desc good = engine_desc(v);
@@ -302,24 +311,7 @@ TEST_CASE("more bad engine descs: extreme values in every field") {
         {"distance map flag UINT32_MAX", [](hso_engine_desc &d) { d.build_distance_map = UINT32_MAX; },
          HSO_ERROR_INVALID_ARGUMENT},
     };
-    for (const DescCase &c : cases) {
-        CAPTURE(c.what);
-        hso_engine_desc d = engine_desc(v);
-        c.spoil(d);
-        hso_memory_requirements req;
-        std::memset(&req, 0x5A, sizeof req);
-        CHECK(hso_engine_memory_requirements(&d, &req) == c.expected);
-        CHECK(req.size == 0);
-        CHECK(req.alignment == 0);
-        alignas(64) static unsigned char block[1 << 16];
-        std::memset(block, 0x3C, sizeof block);
-        hso_engine *e = reinterpret_cast<hso_engine *>(block);
-        CHECK(hso_engine_create(&d, block, sizeof block, &e) == c.expected);
-        CHECK(e == nullptr);
-        bool untouched = true;
-        for (unsigned char b : block) untouched = untouched && b == 0x3C;
-        CHECK(untouched);
-    }
+    for (const DescCase &c : cases) check_refused(v, c);
     // The edges that are valid: denormal and huge (but within 1000x) spacings, 8 workers, 16 levels.
     for (const float s : {1e-40f, 1e30f}) {
         CAPTURE(s);
