@@ -48,11 +48,10 @@ if(HSO_SANITIZE STREQUAL "")
   add_test(NAME no_allocation COMMAND hso_no_allocation_test)
 endif()
 
-# The benchmark's oracle, an internal engine module (engine/src/oracle.h): this suite sees
-# engine/src, the others only the public header.
+# The benchmark's oracle (the hso_oracle library, engine/oracle/): this suite sees its header,
+# the others only the public one.
 add_executable(hso_oracle_tests doctest_main.cpp oracle_test.cpp)
-target_include_directories(hso_oracle_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
-target_link_libraries(hso_oracle_tests PRIVATE hso_test_support doctest::doctest)
+target_link_libraries(hso_oracle_tests PRIVATE hso_test_support hso_oracle doctest::doctest)
 add_test(NAME oracle COMMAND hso_oracle_tests)
 set_tests_properties(oracle PROPERTIES LABELS "threads")
 

@@ -43,8 +43,8 @@ OracleImage render_oracle(const Engine &e, const hso_render_desc &rd, uint32_t w
     REQUIRE(hso::oracle_record(e.get(), &rd, &f, rec) == HSO_OK);
     bool runs_valid = true;
     for (const hso::OracleRun &r : runs) {
-        runs_valid = runs_valid && r.count >= 1;
-        out.recorded_points += uint64_t(r.count);
+        runs_valid = runs_valid && r.end > r.begin;
+        out.recorded_points += uint64_t(r.end - r.begin);
     }
     CHECK(runs_valid);
     REQUIRE(hso::oracle_render(e.get(), &rd, &f, rec, &out.stats) == HSO_OK);

@@ -46,8 +46,8 @@ if(NOT HSO_BUILD_BENCH)
   return()
 endif()
 
-# hso-bench: the paper's experiment, speed against error, scaling, and the oracle (an internal,
-# benchmark-only engine module: hence the private view of engine/src). Not run in CI.
+# hso-bench: the paper's experiment, speed against error, scaling, and the oracle (the
+# benchmark-only hso_oracle library, on the engine's internals). Not run in CI.
 add_executable(hso-bench
   hso_bench/analytic.cpp
   hso_bench/datasets_bench.cpp
@@ -66,13 +66,12 @@ add_executable(hso-bench
   hso_bench/resample.cpp
   hso_bench/scene.cpp
   hso_bench/targets.cpp)
-target_include_directories(hso-bench PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
 target_compile_definitions(hso-bench PRIVATE
   HSO_BENCH_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
   HSO_BENCH_TF_DIR="${CMAKE_CURRENT_SOURCE_DIR}/hso_bench/transfer_functions"
   HSO_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   HSO_BENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
-target_link_libraries(hso-bench PRIVATE hso_tools_image)
+target_link_libraries(hso-bench PRIVATE hso_tools_image hso_oracle)
 
 # The policy study behind the defaults (docs/DESIGN.md); needs valgrind's callgrind.h.
 include(CheckIncludeFileCXX)

@@ -39,6 +39,8 @@ rendering   --step S (0.5 voxels)  --termination A (0.99; 1 disables)  --shade
             --leap template|exact (exact)  --resume top|stay|up-one|climb (the fastest
             for the accelerator: up-one for octree, climb for half-skewed)
             --levels N (6)  --threads N (2)
+            --simd auto|scalar|avx2|avx512 (auto: the widest this CPU has; every level gives
+            the same image, bit for bit)
 output      --frames N (1; reports the median)  --json  --quiet
             --turntable N  (N frames orbiting the volume from --azimuth, written to
                            OUT_0000.png, OUT_0001.png, ...; a progress bar on stderr)
@@ -55,6 +57,7 @@ struct Options {
     hso_accelerator accel = HSO_ACCEL_OCTREE;
     hso_leap leap = HSO_LEAP_EXACT;
     hso_resume resume = HSO_RESUME_DEFAULT;  // the engine picks each accelerator's fastest
+    hso_simd simd = HSO_SIMD_AUTO;
 };
 
 template <class E>
@@ -138,6 +141,7 @@ Options parse(int argc, char **argv) {
                                                         {"up-one", HSO_RESUME_UP_ONE}, {"climb", HSO_RESUME_CLIMB}});
         else if (a == "--levels") o.levels = r.integer(a, 1, HSO_MAX_OCTREE_LEVELS);
         else if (a == "--threads") o.threads = r.integer(a, 1, HSO_MAX_WORKERS);
+        else if (a == "--simd") o.simd = parse_simd(a, r.value(a));
         else if (a == "--frames") o.frames = r.integer(a, 1, 10000);
         else if (a == "--turntable") o.turntable = r.integer(a, 1, 10000);
         else if (a == "--json") o.json = true;
@@ -188,7 +192,7 @@ int run(int argc, char **argv) {
     std::unique_ptr<EngineSession> session;
     {
         SlowPhaseNote note("building octrees");
-        session = std::make_unique<EngineSession>(volume, o.threads, o.levels, use_dm);
+        session = std::make_unique<EngineSession>(volume, o.threads, o.levels, use_dm, o.simd);
     }
     const double create_ms = (seconds_now() - t_create) * 1e3;
     const hso_transfer_function_desc tfd = table.desc();
@@ -260,7 +264,9 @@ int run(int argc, char **argv) {
             .value("leap", o.leap == HSO_LEAP_TEMPLATE ? "template" : "exact")
             .value("resume", resume_name(o.resume))
             .value("jitter", o.jitter)
-            .value("levels", info.octree_levels).value("threads", o.threads).value("frames", o.frames)
+            .value("levels", info.octree_levels).value("threads", o.threads)
+            .value("simd_requested", simd_name(o.simd)).value("simd", simd_name(info.simd))
+            .value("simd_lanes", info.simd_lanes).value("frames", o.frames)
             .value("turntable", o.turntable)
             .end_object();
         j.begin_object("memory_bytes")
@@ -283,7 +289,8 @@ int run(int argc, char **argv) {
             .value("samples", stats.samples).value("node_visits", stats.node_visits)
             .value("level_shifts", stats.level_shifts_down + stats.level_shifts_up)
             .value("level_shifts_down", stats.level_shifts_down).value("level_shifts_up", stats.level_shifts_up)
-            .value("leaps", stats.leaps).value("skipped", stats.skipped).value("terminated", stats.terminated)
+            .value("leaps", stats.leaps).value("skipped", stats.skipped).value("runs", stats.runs)
+            .value("terminated", stats.terminated)
             .end_object();
         j.begin_array("notes");
         for (const std::string &note : volume.notes) j.value(nullptr, note);

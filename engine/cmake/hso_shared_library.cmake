@@ -9,6 +9,7 @@ if(HSO_BUILD_SHARED)
   get_target_property(_hso_sources hso SOURCES)
   get_target_property(_hso_includes hso INCLUDE_DIRECTORIES)
   get_target_property(_hso_options hso COMPILE_OPTIONS)
+  get_target_property(_hso_definitions hso COMPILE_DEFINITIONS)
   add_library(hso_shared SHARED ${_hso_sources})
   add_library(hso::hso_shared ALIAS hso_shared)
   set_target_properties(hso_shared PROPERTIES
@@ -19,6 +20,7 @@ if(HSO_BUILD_SHARED)
   target_include_directories(hso_shared PRIVATE ${_hso_includes})
   target_include_directories(hso_shared PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
   target_compile_options(hso_shared PRIVATE ${_hso_options})
+  target_compile_definitions(hso_shared PRIVATE ${_hso_definitions})
   target_link_libraries(hso_shared PRIVATE Threads::Threads m)
   target_link_options(hso_shared PRIVATE
     "LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/cmake/hso_exports.map"

@@ -8,6 +8,7 @@
 #include "distance_map.h"
 #include "engine.h"
 #include "hso_platform/clock.h"
+#include "kernel.h"
 #include "layout.h"
 #include "octree_build.h"
 #include "render.h"
@@ -75,6 +76,7 @@ const char *hso_status_string(hso_status status) {
         case HSO_ERROR_NOT_BUILT: return "the engine was created without the structure this accelerator needs";
         case HSO_ERROR_BUSY: return "another call is running on this engine";
         case HSO_ERROR_THREAD: return "the worker thread could not be started";
+        case HSO_ERROR_SIMD_UNSUPPORTED: return "this CPU (or build) lacks the SIMD level the engine desc asks for";
         default: return "unknown status";
     }
 }
@@ -108,6 +110,7 @@ hso_status hso_engine_create(const hso_engine_desc *desc, void *memory, size_t m
     e->config = cfg;
     e->layout = layout;
     e->base = static_cast<unsigned char *>(memory);
+    e->kernel = kernel_for(cfg.simd);  // resolve_engine_desc checked that it exists
     if (!jobs_start(&e->jobs, cfg.workers)) return HSO_ERROR_THREAD;
     uint64_t t0 = platform::clock_ns();
     scan_value_range(e);
@@ -173,6 +176,8 @@ hso_status hso_engine_get_info(const hso_engine *engine, hso_engine_info *out) {
     out->half_skewed_build_ns = e->skewed_build_ns;
     out->transfer_function_ns = e->tf_ns;
     out->distance_map_ns = e->dm_ns;
+    out->simd = e->config.simd;
+    out->simd_lanes = e->kernel->lanes;
     return HSO_OK;
 }
 

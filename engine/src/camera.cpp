@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "defaults.h"
+
 namespace hso {
 namespace {
 
@@ -51,7 +53,7 @@ hso_status resolve_camera(const hso_camera &c, const RaySpace &space, uint32_t w
         return HSO_ERROR_INVALID_ARGUMENT;
     const uint32_t projection = enum_bits(c.projection);
     if (projection > HSO_PROJECTION_ORTHOGRAPHIC) return HSO_ERROR_INVALID_ENUM;
-    const double fov = c.fov_y_degrees == 0.0f ? 30.0 : c.fov_y_degrees;
+    const double fov = c.fov_y_degrees == 0.0f ? kDefaultFovDegrees : c.fov_y_degrees;
     if (!(fov > 0.0 && fov <= 179.0) || c.view_height < 0.0f) return HSO_ERROR_INVALID_ARGUMENT;
 
     // World-space bounding box of the volume, for the defaults.
@@ -66,7 +68,7 @@ hso_status resolve_camera(const hso_camera &c, const RaySpace &space, uint32_t w
 
     V3 eye = v3(c.position), target = v3(c.target), up = v3(c.up);
     if (zero3(c.position) && zero3(c.target) && zero3(c.up)) {
-        eye = sub(centre, V3{0.0, 0.0, 1.5 * diagonal});
+        eye = sub(centre, V3{0.0, 0.0, kDefaultCameraDistance * diagonal});
         target = centre;
     }
     V3 forward = sub(target, eye);

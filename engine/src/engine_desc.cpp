@@ -2,7 +2,9 @@
 #include <cmath>
 
 #include "config.h"
+#include "defaults.h"
 #include "octree_index.h"
+#include "simd_level.h"
 
 namespace hso {
 namespace {
@@ -57,13 +59,14 @@ hso_status resolve_engine_desc(const hso_engine_desc *desc, EngineConfig *out) {
     if (!desc) return HSO_ERROR_NULL_POINTER;
     EngineConfig c{};
     if (hso_status s = resolve_volume(desc->volume, &c.volume); s != HSO_OK) return s;
-    c.workers = desc->worker_count ? desc->worker_count : 2u;
+    c.workers = desc->worker_count ? desc->worker_count : kDefaultWorkers;
     if (c.workers > HSO_MAX_WORKERS) return HSO_ERROR_INVALID_ARGUMENT;
     const uint32_t levels = desc->octree_levels ? desc->octree_levels : HSO_DEFAULT_OCTREE_LEVELS;
     if (levels > HSO_MAX_OCTREE_LEVELS) return HSO_ERROR_INVALID_ARGUMENT;
     c.levels = useful_levels(c.volume.dims, levels);
     if (desc->build_distance_map > 1) return HSO_ERROR_INVALID_ARGUMENT;
     c.distance_map = desc->build_distance_map == 1;
+    if (hso_status s = resolve_simd(enum_bits(desc->simd), &c.simd); s != HSO_OK) return s;
     *out = c;
     return HSO_OK;
 }

@@ -1,27 +1,33 @@
-// What happens at a lattice point that is sampled: trilinear interpolation, post-interpolative
-// classification, optional Blinn-Phong headlight shading, front-to-back compositing and early
-// ray termination. Every traversal calls this one function, so they composite identically.
+// What happens to the lattice points a traversal hands over (run.h): trilinear interpolation,
+// post-interpolative classification, optional Blinn-Phong headlight shading, front-to-back
+// compositing and early ray termination. integrate_run() is the one integrator every traversal
+// and the oracle use; it takes L::W points at a time and composites them in ray order.
+//
+// L::W == 1 is the scalar reference: integrate_sample() below, one point at a time. The SIMD
+// levels (L::W = 8, 16) do the same operations on W lanes (sample_lanes.h and below) and then
+// composite the lanes one after the other, so every level produces the reference's bits and
+// counts exactly its samples: a lane past the terminating point is computed but never counted.
 #pragma once
 
-#include <cmath>
 #include <cstdint>
 
-#include "engine.h"
+#include "classify.h"
+#include "counters.h"
 #include "ray.h"
 #include "render_setup.h"
+#include "run.h"
+#include "sample_lanes.h"
+#include "volume.h"
 
 namespace hso {
 
-struct RayAccum {
-    float rgba[4];   // premultiplied
-};
-
 // Headlight Blinn-Phong: the light sits at the eye, so the half vector is the view vector.
 constexpr float kAmbient = 0.25f, kDiffuse = 0.75f, kSpecular = 0.3f;  // shininess 32
+constexpr float kFlatGradient2 = 1e-12f;   // |gradient|^2 at or below this has no normal
 
 template <class T>
 HSO_INLINE float shade_factor_and_specular(const RenderSetup &rs, const Ray &ray, const float p[3],
-                                       float *specular) {
+                                           float *specular) {
     float g[3];
     for (int a = 0; a < 3; ++a) {
         float q0[3] = {p[0], p[1], p[2]}, q1[3] = {p[0], p[1], p[2]};
@@ -31,11 +37,11 @@ HSO_INLINE float shade_factor_and_specular(const RenderSetup &rs, const Ray &ray
                rs.gradient_scale[a];
     }
     const float len2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
-    if (!(len2 > 1e-12f)) {  // flat field: no normal, light it as if it faced the eye
+    if (!(len2 > kFlatGradient2)) {  // flat field: no normal, light it as if it faced the eye
         *specular = 0.0f;
         return kAmbient + kDiffuse;
     }
-    float ndotv = (g[0] * ray.view[0] + g[1] * ray.view[1] + g[2] * ray.view[2]) / std::sqrt(len2);
+    float ndotv = (g[0] * ray.view[0] + g[1] * ray.view[1] + g[2] * ray.view[2]) / __builtin_sqrtf(len2);
     ndotv = ndotv < 0.0f ? -ndotv : ndotv;  // two-sided
     ndotv = ndotv > 1.0f ? 1.0f : ndotv;
     float s = ndotv * ndotv;                // ^2
@@ -47,11 +53,22 @@ HSO_INLINE float shade_factor_and_specular(const RenderSetup &rs, const Ray &ray
     return kAmbient + kDiffuse * ndotv;
 }
 
-// Samples lattice point k at position p and composites it. Returns true when the ray is
+// Front to back: colour += w * c, opacity += w (as w * 1, the same bits). True when the ray is
 // terminated (its opacity reached rs.termination).
+HSO_INLINE bool composite(const RenderSetup &rs, const float c[3], float alpha, RayAccum &acc) {
+    const float w = (1.0f - acc.rgba[3]) * alpha;
+    acc.rgba[0] += w * c[0];
+    acc.rgba[1] += w * c[1];
+    acc.rgba[2] += w * c[2];
+    acc.rgba[3] += w;
+    return acc.rgba[3] >= rs.termination;
+}
+
+// The scalar reference: samples the point p and composites it. Returns true when the ray is
+// terminated.
 template <class T, bool Shade>
 HSO_INLINE bool integrate_sample(const RenderSetup &rs, const Ray &ray, const float p[3],
-                             RayAccum &acc, WorkerCounters &counters) {
+                                 RayAccum &acc, WorkerCounters &counters) {
     ++counters.samples;
     float c[4];
     rs.classifier.classify(sample_trilinear<T>(rs.volume, p), c);
@@ -65,11 +82,122 @@ HSO_INLINE bool integrate_sample(const RenderSetup &rs, const Ray &ray, const fl
             c[i] = v < 1.0f ? v : 1.0f;
         }
     }
-    // Front to back: colour += w * c, opacity += w (as w * 1, the same bits).
-    const float w = (1.0f - acc.rgba[3]) * alpha;
-    c[3] = 1.0f;
-    for (int i = 0; i < 4; ++i) acc.rgba[i] += w * c[i];
-    return acc.rgba[3] >= rs.termination;
+    return composite(rs, c, alpha, acc);
+}
+
+// Classification of W lanes: colour and opacity, each lane as Classifier::classify.
+template <class L>
+struct ClassifiedLanes {
+    typename L::F rgb[3], alpha;
+};
+
+template <class L>
+HSO_INLINE ClassifiedLanes<L> classify_lanes(const Classifier &cl, typename L::F s) {
+    using F = typename L::F;
+    F u = (s - L::set(cl.lo)) * L::set(cl.scale);
+    u = max(u, L::set(0.0f));
+    u = min(u, L::set(cl.last_f));
+    const typename L::I i = truncate(u);
+    const F f = u - to_float(i);
+    alignas(64) int32_t index[L::W];
+    L::storei(index, i);
+    F row[kTableRowFloats];
+    L::load_rows(cl.rows, index, row);
+    ClassifiedLanes<L> out;
+    for (int c = 0; c < 3; ++c) out.rgb[c] = row[c] + f * row[4 + c];
+    out.alpha = row[3] + f * row[7];
+    return out;
+}
+
+// shade_factor_and_specular for W lanes: every lane computes both branches and keeps the one
+// its scalar twin takes.
+template <class L, class T>
+HSO_INLINE void shade_lanes(const RenderSetup &rs, const Ray &ray, const typename L::F p[3],
+                            typename L::F rgb[3]) {
+    using F = typename L::F;
+    F g[3];
+    for (int a = 0; a < 3; ++a) {
+        F q0[3] = {p[0], p[1], p[2]}, q1[3] = {p[0], p[1], p[2]};
+        q0[a] = q0[a] - L::set(1.0f);
+        q1[a] = q1[a] + L::set(1.0f);
+        g[a] = (sample_lanes<L, T>(rs.volume, rs.fetch, q1[0], q1[1], q1[2]) -
+                sample_lanes<L, T>(rs.volume, rs.fetch, q0[0], q0[1], q0[2])) *
+               L::set(rs.gradient_scale[a]);
+    }
+    const F len2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
+    const typename L::M shaped = len2 > L::set(kFlatGradient2);
+    F ndotv = (g[0] * L::set(ray.view[0]) + g[1] * L::set(ray.view[1]) + g[2] * L::set(ray.view[2])) / sqrt(len2);
+    ndotv = select(ndotv < L::set(0.0f), negate(ndotv), ndotv);
+    ndotv = select(ndotv > L::set(1.0f), L::set(1.0f), ndotv);
+    F s = ndotv * ndotv;
+    s = s * s;
+    s = s * s;
+    s = s * s;
+    s = s * s;
+    const F specular = select(shaped, L::set(kSpecular) * s, L::set(0.0f));
+    const F k = select(shaped, L::set(kAmbient) + L::set(kDiffuse) * ndotv, L::set(kAmbient + kDiffuse));
+    for (int i = 0; i < 3; ++i) {
+        const F v = rgb[i] * k + specular;
+        rgb[i] = select(v < L::set(1.0f), v, L::set(1.0f));
+    }
+}
+
+// Lattice indices of one run must fit the lanes' int32 arithmetic; longer rays (possible only
+// with extreme anisotropy and tiny steps) take the scalar reference for that run.
+constexpr int64_t kMaxLaneIndex = int64_t(1) << 30;
+
+// Samples and composites the points of `run` in order. Returns true when the ray is terminated,
+// with *stop = the terminating point. Called through the kernel table (kernel.h), once per run.
+template <class L, class T, bool Shade>
+bool integrate_run(const RenderSetup &rs, const Ray &ray, Run run, RayAccum &acc, WorkerCounters &counters,
+                   int64_t *stop) {
+    if (L::W == 1 || run.end > kMaxLaneIndex) {
+        for (int64_t k = run.begin; k < run.end; ++k) {
+            float p[3];
+            lattice_position(ray, k, rs.step, p);
+            if (integrate_sample<T, Shade>(rs, ray, p, acc, counters)) {
+                *stop = k;
+                return true;
+            }
+        }
+        return false;
+    }
+    if constexpr (L::W > 1) {
+        using F = typename L::F;
+        constexpr int W = L::W;
+        const F step = L::set(rs.step);
+        for (int64_t k = run.begin; k < run.end; k += W) {
+            const int lanes = run.end - k < W ? int(run.end - k) : W;
+            // lattice_position(): t = float(k) * step, p = entry + dir * t.
+            const F t = to_float(L::seti(int32_t(k)) + L::iota()) * step;
+            F p[3];
+            for (int a = 0; a < 3; ++a) p[a] = L::set(ray.entry[a]) + L::set(ray.dir[a]) * t;
+            ClassifiedLanes<L> cl = classify_lanes<L>(rs.classifier, sample_lanes<L, T>(rs.volume, rs.fetch, p[0], p[1], p[2]));
+            uint32_t live = bits(cl.alpha != L::set(0.0f)) & ((uint32_t(2) << (lanes - 1)) - 1);
+            if (live == 0) {  // all zero opacity: nothing to composite
+                counters.samples += uint64_t(lanes);
+                continue;
+            }
+            if (Shade) shade_lanes<L, T>(rs, ray, p, cl.rgb);
+            alignas(64) float r[W], g[W], b[W], alpha[W];
+            L::store(r, cl.rgb[0]);
+            L::store(g, cl.rgb[1]);
+            L::store(b, cl.rgb[2]);
+            L::store(alpha, cl.alpha);
+            do {
+                const int j = __builtin_ctz(live);
+                live &= live - 1;
+                const float c[3] = {r[j], g[j], b[j]};
+                if (composite(rs, c, alpha[j], acc)) {
+                    counters.samples += uint64_t(j + 1);
+                    *stop = k + j;
+                    return true;
+                }
+            } while (live);
+            counters.samples += uint64_t(lanes);
+        }
+    }
+    return false;
 }
 
 }  // namespace hso

@@ -1,6 +1,7 @@
 // plan_layout(): the arena map. Every byte the engine touches is placed here.
 #include "layout.h"
 
+#include "classify.h"
 #include "engine.h"
 #include "octree_index.h"
 
@@ -82,7 +83,7 @@ hso_status plan_layout(const EngineConfig &cfg, Layout *out) {
 
     mark = p.end;
     l.tf_source = p.take(4 * size_t(HSO_MAX_TRANSFER_FUNCTION_ENTRIES), sizeof(float));
-    l.tf_baked = p.take(4 * size_t(HSO_MAX_TRANSFER_FUNCTION_ENTRIES), sizeof(float));
+    l.tf_baked = p.take(kTableRowFloats * size_t(HSO_MAX_TRANSFER_FUNCTION_ENTRIES), sizeof(float));
     l.tf_entry_prefix = p.take(HSO_MAX_TRANSFER_FUNCTION_ENTRIES + 1, sizeof(uint32_t));
     l.tf_bin_prefix = p.take(257, sizeof(uint32_t));
     l.tf_range_bits = p.take(65536 / 64, sizeof(uint64_t));

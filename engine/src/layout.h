@@ -29,7 +29,8 @@ struct Layout {
     size_t template_stride[HSO_MAX_OCTREE_LEVELS + 1]; // entries, padded for vector loads
 
     size_t tf_source;        // float[4 * HSO_MAX_TRANSFER_FUNCTION_ENTRIES]: the caller's table
-    size_t tf_baked;         // float[4 * ...]: colour + step-corrected opacity, per render step
+    size_t tf_baked;         // float[8 * ...]: rows of colour + step-corrected opacity and their
+                             // differences to the next row, per render step (classify.h)
     size_t tf_entry_prefix;  // uint32[entries + 1]: count of entries with opacity > 0 below i
     size_t tf_bin_prefix;    // uint32[257]: count of non-transparent 8-bit bins below q
     size_t tf_range_bits;    // uint64[1024]: bit (hi << 8 | lo) set when [lo, hi] is transparent

@@ -8,7 +8,6 @@
 // one point (k itself is in the empty region), so every loop ends.
 #pragma once
 
-#include <cmath>
 #include <cstdint>
 
 #include "octree_index.h"
@@ -26,14 +25,14 @@ struct LeapRay {
     float inv_step;
 };
 
-inline LeapRay make_leap_ray(const Ray &r, float step) {
+HSO_INLINE LeapRay make_leap_ray(const Ray &r, float step) {
     LeapRay l;
     float max_abs = 0.0f, len2 = 0.0f;
     for (int a = 0; a < 3; ++a) {
         const float d = r.dir[a];
-        const float ad = std::fabs(d);
+        const float ad = __builtin_fabsf(d);
         l.inv_abs_dir[a] = d == 0.0f ? 0.0f : 1.0f / ad;
-        l.never[a] = d == 0.0f ? INFINITY : 0.0f;
+        l.never[a] = d == 0.0f ? __builtin_inff() : 0.0f;
         l.sign[a] = d > 0.0f ? 1.0f : -1.0f;
         l.upper[a] = d > 0.0f ? 1 : 0;
         max_abs = ad > max_abs ? ad : max_abs;
@@ -41,7 +40,7 @@ inline LeapRay make_leap_ray(const Ray &r, float step) {
     }
     // A ray that reaches a traversal has a non-zero direction (camera validation).
     l.inv_max_abs = 1.0f / max_abs;
-    l.inv_length = 1.0f / std::sqrt(len2);
+    l.inv_length = 1.0f / __builtin_sqrtf(len2);
     l.inv_step = 1.0f / step;
     return l;
 }
@@ -49,7 +48,7 @@ inline LeapRay make_leap_ray(const Ray &r, float step) {
 // The margin for a volume whose longest axis is `longest` voxels: |error of lattice_position|
 // <= (|entry| + |dir * t|) * 2^-22 per axis, both terms below longest + 1, and two positions
 // differ from their exact difference by at most twice that. leap_margin_test checks it.
-inline float leap_margin(uint32_t longest) { return float(longest + 2) * std::ldexp(1.0f, -19); }
+HSO_INLINE float leap_margin(uint32_t longest) { return float(longest + 2) * 0x1p-19f; }
 
 // Lattice points to advance, given the distance `t` (in reference voxels, already shortened by
 // the margin, possibly +inf) that the ray may travel from point k without leaving the region.

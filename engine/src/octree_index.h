@@ -16,10 +16,9 @@
 
 #include <cstdint>
 
-namespace hso {
+#include "compiler.h"
 
-// Hot helpers are forced inline: as calls they cost more than they compute.
-#define HSO_INLINE inline __attribute__((always_inline))
+namespace hso {
 
 // The cell of a coordinate, clamped into the grid; the one definition both the sampler and
 // the traversals use, so they can never disagree about where a sample lies. Truncation equals
@@ -31,35 +30,35 @@ HSO_INLINE int32_t cell_of(float p, int32_t dim) {
     return c > dim - 1 ? dim - 1 : c;
 }
 
-inline uint32_t octant_width(uint32_t level) { return 1u << level; }
+HSO_INLINE uint32_t octant_width(uint32_t level) { return 1u << level; }
 
 // Octants of C per axis at a level.
-inline uint32_t conventional_count(uint32_t dim, uint32_t level) {
+HSO_INLINE uint32_t conventional_count(uint32_t dim, uint32_t level) {
     const uint32_t w = octant_width(level);
     return (dim + w - 1) / w;
 }
 
 // Octants of H per axis at a level (0 for levels below 2 or axes too short to hold one).
-inline uint32_t skewed_count(uint32_t dim, uint32_t level) {
+HSO_INLINE uint32_t skewed_count(uint32_t dim, uint32_t level) {
     if (level < 2) return 0;
     const uint32_t w = octant_width(level), half = w / 2;
     return dim > half ? (dim - half + w - 1) / w : 0;
 }
 
 // Index along one axis of the H octant holding cell c at a level, or -1 if none does.
-inline int32_t skewed_index(int32_t c, uint32_t level) {
+HSO_INLINE int32_t skewed_index(int32_t c, uint32_t level) {
     const int32_t half = int32_t(1) << (level - 1);
     return c < half ? -1 : (c - half) >> level;
 }
 
 // First cell (per axis) of H^level(i).
-inline int32_t skewed_first_cell(int32_t i, uint32_t level) {
+HSO_INLINE int32_t skewed_first_cell(int32_t i, uint32_t level) {
     return (i << level) + (int32_t(1) << (level - 1));
 }
 
 // Levels worth building: the requested count, but no higher than the first level whose single
 // octant covers the longest axis.
-inline uint32_t useful_levels(const uint32_t dims[3], uint32_t requested) {
+HSO_INLINE uint32_t useful_levels(const uint32_t dims[3], uint32_t requested) {
     uint32_t longest = dims[0] > dims[1] ? dims[0] : dims[1];
     longest = longest > dims[2] ? longest : dims[2];
     uint32_t top = 1;
@@ -68,7 +67,7 @@ inline uint32_t useful_levels(const uint32_t dims[3], uint32_t requested) {
 }
 
 // Dense x-fastest index of an octant in a level of n[0] x n[1] x n[2] octants.
-inline uint64_t octant_linear(const uint32_t n[3], uint32_t i, uint32_t j, uint32_t k) {
+HSO_INLINE uint64_t octant_linear(const uint32_t n[3], uint32_t i, uint32_t j, uint32_t k) {
     return uint64_t(i) + uint64_t(n[0]) * (uint64_t(j) + uint64_t(n[1]) * k);
 }
 

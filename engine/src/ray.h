@@ -15,6 +15,11 @@ struct Ray {
     int64_t count;    // lattice points inside the box; 0 for a ray that misses it
 };
 
+// What a ray has gathered so far: premultiplied colour and opacity, front to back.
+struct RayAccum {
+    float rgba[4];
+};
+
 // Position of lattice point k: t_k - t_entry = k * step, measured from the entry point so
 // that coordinates stay small (a camera 10^6 voxels away loses no precision).
 HSO_INLINE void lattice_position(const Ray &r, int64_t k, float step, float p[3]) {

@@ -1,12 +1,17 @@
-// Rendering: see render.h. The traversal is chosen once per render (voxel type x accelerator x
-// leap mode x shading are template parameters), then every ray of a tile runs through it.
+// Rendering: see render.h. The traversal and the kernel's integrator are chosen once per render
+// (traversal; voxel type x shading), then every tile of the image runs through them on the job
+// system.
 #include "render.h"
 
-#include <cmath>
 #include <cstring>
 
 #include "camera.h"
+#include "defaults.h"
 #include "hso_platform/clock.h"
+#include "leap.h"
+#include "pixel.h"
+#include "trace.h"
+#include "transfer_function.h"
 #include "traverse_distance_map.h"
 #include "traverse_none.h"
 #include "traverse_octree.h"
@@ -14,37 +19,10 @@
 namespace hso {
 namespace {
 
-using TraceFunction = void (*)(const RenderSetup &, const Ray &, RayAccum &, WorkerCounters &);
-
-template <class T, bool Shade>
-TraceFunction pick_for_type(hso_accelerator accel, bool exact) {
-    switch (accel) {
-        case HSO_ACCEL_NONE: return trace_none<T, Shade>;
-        case HSO_ACCEL_OCTREE:
-            return exact ? trace_octree<T, Shade, false, true> : trace_octree<T, Shade, false, false>;
-        case HSO_ACCEL_DISTANCE_MAP: return trace_distance_map<T, Shade>;
-        default:
-            return exact ? trace_octree<T, Shade, true, true> : trace_octree<T, Shade, true, false>;
-    }
-}
-
-template <class T>
-TraceFunction pick_for_shading(hso_accelerator accel, bool exact, bool shade) {
-    return shade ? pick_for_type<T, true>(accel, exact) : pick_for_type<T, false>(accel, exact);
-}
-
-TraceFunction pick_trace(hso_voxel_type type, hso_accelerator accel, bool exact, bool shade) {
-    switch (type) {
-        case HSO_VOXEL_UINT16: return pick_for_shading<uint16_t>(accel, exact, shade);
-        case HSO_VOXEL_INT16: return pick_for_shading<int16_t>(accel, exact, shade);
-        default: return pick_for_shading<uint8_t>(accel, exact, shade);
-    }
-}
-
 hso_status resolve_options(const Engine &e, const hso_render_desc &d, RenderOptions *o) {
-    o->step = d.step == 0.0f ? 0.5f : d.step;
+    o->step = d.step == 0.0f ? kDefaultStep : d.step;
     if (!(o->step >= 1.0f / 1024.0f && o->step <= 64.0f)) return HSO_ERROR_INVALID_ARGUMENT;
-    o->termination = d.termination_opacity == 0.0f ? 0.99f : d.termination_opacity;
+    o->termination = d.termination_opacity == 0.0f ? kDefaultTermination : d.termination_opacity;
     if (!(o->termination > 0.0f && o->termination <= 1.0f)) return HSO_ERROR_INVALID_ARGUMENT;
     for (int i = 0; i < 4; ++i) {
         if (!(d.background[i] >= 0.0f && d.background[i] <= 1.0f)) return HSO_ERROR_INVALID_ARGUMENT;
@@ -69,6 +47,50 @@ hso_status resolve_options(const Engine &e, const hso_render_desc &d, RenderOpti
     return HSO_OK;
 }
 
+struct TileJob;
+using TileFunction = void (*)(const TileJob &job, PixelRect rect, WorkerCounters &counters);
+
+struct TileJob {
+    const PreparedRender *prepared;
+    TileFunction function;
+    IntegrateRun integrate;
+    unsigned char *pixels;
+    TileGrid grid;
+    Engine *engine;
+};
+
+// Every ray of a rectangle of pixels: set-up, traversal, the level's integrator, pixel store.
+template <class Source>
+void render_rect(const TileJob &job, PixelRect rect, WorkerCounters &totals) {
+    const PreparedRender &pr = *job.prepared;
+    const RenderSetup &rs = pr.setup;
+    const size_t pixel = pr.float_pixels ? 16 : 4;
+    for (uint32_t y = rect.y0; y < rect.y1; ++y) {
+        unsigned char *row = job.pixels + size_t(y) * pr.stride;
+        for (uint32_t x = rect.x0; x < rect.x1; ++x) {
+            Ray ray;
+            make_ray(pr.camera, pr.space, x, y, rs.step, pr.options.jitter, &ray);
+            RayAccum acc{{0.0f, 0.0f, 0.0f, 0.0f}};
+            if (ray.count > 0) {
+                RayCounters counters(totals);
+                ++counters.rays_hit;
+                Source source(rs, ray);
+                trace_ray(rs, ray, source, job.integrate, acc, counters);
+            }
+            store_pixel(acc.rgba, pr.options.background, pr.float_pixels, row + x * pixel);
+        }
+    }
+}
+
+TileFunction tile_function(const RenderOptions &o) {
+    switch (o.accel) {
+        case HSO_ACCEL_NONE: return render_rect<NoneRuns>;
+        case HSO_ACCEL_OCTREE: return o.exact ? render_rect<OctreeRuns<false, true>> : render_rect<OctreeRuns<false, false>>;
+        case HSO_ACCEL_DISTANCE_MAP: return render_rect<DistanceMapRuns>;
+        default: return o.exact ? render_rect<OctreeRuns<true, true>> : render_rect<OctreeRuns<true, false>>;
+    }
+}
+
 uint32_t pixel_bytes(hso_pixel_format f) { return f == HSO_FORMAT_RGBA32F ? 16u : 4u; }
 
 hso_status check_image(const hso_image &im, size_t *stride) {
@@ -87,44 +109,15 @@ hso_status check_image(const hso_image &im, size_t *stride) {
     return HSO_OK;
 }
 
-struct TileJob {
-    Engine *engine;
-    const PreparedRender *prepared;
-    TraceFunction trace;
-    unsigned char *pixels;
-    TileGrid grid;
-};
-
-uint8_t to_unorm8(float v) {
-    v = v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f;
-    return uint8_t(v * 255.0f + 0.5f);
-}
-
 void render_tile(void *raw, uint32_t tile, uint32_t worker) {
     const TileJob &job = *static_cast<const TileJob *>(raw);
-    const PreparedRender &pr = *job.prepared;
-    WorkerCounters &counters = job.engine->scratch(worker)->counters;
-    uint32_t x0, y0, x1, y1;
-    job.grid.bounds(tile, &x0, &y0, &x1, &y1);
-    const size_t pixel = pr.float_pixels ? 16 : 4;
-    for (uint32_t y = y0; y < y1; ++y) {
-        unsigned char *row = job.pixels + size_t(y) * pr.stride;
-        for (uint32_t x = x0; x < x1; ++x) {
-            Ray ray;
-            make_ray(pr.camera, pr.space, x, y, pr.setup.step, pr.options.jitter, &ray);
-            RayAccum acc{{0.0f, 0.0f, 0.0f, 0.0f}};
-            if (ray.count > 0) {
-                ++counters.rays_hit;
-                job.trace(pr.setup, ray, acc, counters);
-            }
-            store_pixel(acc.rgba, pr.options.background, pr.float_pixels, row + x * pixel);
-        }
-    }
+    job.function(job, job.grid.rect(tile), job.engine->scratch(worker)->counters);
 }
 
 void fill_setup(const Engine &e, const RenderOptions &o, RenderSetup *rs) {
     const VolumeConfig &v = e.config.volume;
     rs->volume = VolumeView(v);
+    rs->fetch = voxel_fetch(v);
     rs->classifier = make_classifier(e);
     rs->transparent = TransparencyBits{e.at<const uint64_t>(e.layout.tf_range_bits)};
     rs->step = o.step;
@@ -148,15 +141,11 @@ void fill_setup(const Engine &e, const RenderOptions &o, RenderSetup *rs) {
 
 }  // namespace
 
-void store_pixel(const float rgba[4], const float background[4], bool float_pixels, unsigned char *px) {
-    const float behind = 1.0f - rgba[3];
-    float out[4];
-    for (int c = 0; c < 4; ++c) out[c] = rgba[c] + behind * background[c];
-    if (float_pixels) {
-        std::memcpy(px, out, sizeof out);
-    } else {
-        for (int c = 0; c < 4; ++c) px[c] = to_unorm8(out[c]);
-    }
+IntegrateRun integrator(const Engine &e, bool shade) {
+    VoxelKind kind = VoxelKind::Uint8;
+    if (e.config.volume.type == HSO_VOXEL_UINT16) kind = VoxelKind::Uint16;
+    if (e.config.volume.type == HSO_VOXEL_INT16) kind = VoxelKind::Int16;
+    return e.kernel->integrate[uint32_t(kind)][shade];
 }
 
 hso_status prepare_render(Engine *e, const hso_render_desc *desc, const hso_image *image,
@@ -178,20 +167,20 @@ hso_status prepare_render(Engine *e, const hso_render_desc *desc, const hso_imag
 }
 
 void sum_counters(const Engine &e, uint64_t rays, hso_render_stats *stats) {
+    WorkerCounters c{};
+    for (uint32_t w = 0; w < e.config.workers; ++w) c += e.scratch(w)->counters;
     hso_render_stats s{};
     s.rays = rays;
-    for (uint32_t w = 0; w < e.config.workers; ++w) {
-        const WorkerCounters &c = e.scratch(w)->counters;
-        s.rays_hit += c.rays_hit;
-        s.lattice_points += c.lattice_points;
-        s.samples += c.samples;
-        s.node_visits += c.node_visits;
-        s.level_shifts_down += c.shifts_down;
-        s.level_shifts_up += c.shifts_up;
-        s.leaps += c.leaps;
-        s.skipped += c.skipped;
-        s.terminated += c.terminated;
-    }
+    s.rays_hit = c.rays_hit;
+    s.lattice_points = c.lattice_points;
+    s.samples = c.samples;
+    s.node_visits = c.node_visits;
+    s.level_shifts_down = c.shifts_down;
+    s.level_shifts_up = c.shifts_up;
+    s.leaps = c.leaps;
+    s.skipped = c.skipped;
+    s.runs = c.runs;
+    s.terminated = c.terminated;
     *stats = s;
 }
 
@@ -204,7 +193,8 @@ hso_status render_image(Engine *e, const hso_render_desc *desc, const hso_image 
     TileJob job{};
     job.engine = e;
     job.prepared = &pr;
-    job.trace = pick_trace(e->config.volume.type, o.accel, o.exact, o.shade);
+    job.function = tile_function(o);
+    job.integrate = integrator(*e, o.shade);
     job.pixels = static_cast<unsigned char *>(image->pixels);
     job.grid = TileGrid::of(image->width, image->height);
     jobs_run(&e->jobs, render_tile, &job, job.grid.count);

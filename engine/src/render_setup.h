@@ -1,23 +1,21 @@
-// Everything a traversal reads during one render, gathered once per hso_render call: views of
-// the volume, the octree levels, templates, transfer-function tables and the distance map.
+// Everything the ray kernels read during one render, gathered once per hso_render call: views of
+// the volume, the octree levels, templates, the classifier, the distance map, the camera and
+// the image. Plain data; the kernels see nothing of the engine object or the job system.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
-#include "engine.h"
-#include "transfer_function.h"
+#include "camera.h"
+#include "classify.h"
+#include "octree.h"
 #include "volume.h"
 
 namespace hso {
 
-struct OctreeLevel {
-    const RangeNode *nodes;
-    uint32_t n[3];
-    const uint16_t *distance_template;   // chamfer units, indexed by cell within the octant
-};
-
 struct RenderSetup {
     VolumeView volume;
+    VoxelFetch fetch;           // how the SIMD kernels may read the voxels (volume.h)
     Classifier classifier;
     TransparencyBits transparent;
     float step;
@@ -34,6 +32,26 @@ struct RenderSetup {
     // later lattice positions can never carry a skipped sample across it. Bounded by the
     // rounding of entry + dir * (k * step) at the volume's size (see leap.h).
     float margin;
+};
+
+// The render desc with defaults applied.
+struct RenderOptions {
+    float step, termination, background[4];
+    bool shade;
+    hso_accelerator accel;
+    bool exact;
+    hso_resume resume;
+    bool jitter;
+};
+
+// Everything one render needs, checked and resolved; shared with the benchmark's oracle.
+struct PreparedRender {
+    RenderOptions options;
+    RenderSetup setup;
+    CameraFrame camera;
+    RaySpace space;
+    size_t stride;           // image row stride in bytes
+    bool float_pixels;
 };
 
 }  // namespace hso

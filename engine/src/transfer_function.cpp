@@ -75,10 +75,10 @@ void store_transfer_function(Engine *e, const hso_transfer_function_desc *tf) {
 void bake_for_step(Engine *e, float step) {
     if (e->tf.baked_step == step) return;
     const float *source = e->at<float>(e->layout.tf_source);
-    float *baked = e->at<float>(e->layout.tf_baked);
+    float *rows = e->at<float>(e->layout.tf_baked);
     for (uint32_t i = 0; i < e->tf.entries; ++i) {
         const float *s = source + 4 * i;
-        float *b = baked + 4 * i;
+        float *b = rows + kTableRowFloats * i;
         b[0] = s[0];
         b[1] = s[1];
         b[2] = s[2];
@@ -86,13 +86,20 @@ void bake_for_step(Engine *e, float step) {
         // keep tiny opacities from rounding away.
         b[3] = s[3] >= 1.0f ? 1.0f : float(-std::expm1(double(step) * std::log1p(-double(s[3]))));
     }
+    // Each row's difference to the next row (0 after the last): classify.h.
+    for (uint32_t i = 0; i < e->tf.entries; ++i) {
+        float *b = rows + kTableRowFloats * i;
+        const float *next = i + 1 < e->tf.entries ? b + kTableRowFloats : b;
+        for (int c = 0; c < 4; ++c) b[4 + c] = next[c] - b[c];
+    }
     e->tf.baked_step = step;
 }
 
 Classifier make_classifier(const Engine &e) {
     Classifier c;
-    c.rgba = e.at<const float>(e.layout.tf_baked);
+    c.rows = e.at<const float>(e.layout.tf_baked);
     c.last = int32_t(e.tf.entries) - 1;
+    c.last_f = float(c.last);
     c.lo = e.tf.lo;
     c.scale = float(double(e.tf.entries - 1) / (double(e.tf.hi) - double(e.tf.lo)));
     return c;

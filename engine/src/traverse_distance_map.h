@@ -1,13 +1,14 @@
-// HSO_ACCEL_DISTANCE_MAP, the paper's comparison method A: every cell stores (a lower bound of)
-// the Euclidean distance from its centre to the centre of the nearest non-transparent cell; 0
-// marks a cell that must be sampled. A ray leaps by what that distance guarantees.
+// HSO_ACCEL_DISTANCE_MAP, the paper's comparison method A, as a source of runs (run.h): every
+// cell stores (a lower bound of) the Euclidean distance from its centre to the centre of the
+// nearest non-transparent cell; 0 marks a cell that must be sampled. A ray leaps by what that
+// distance guarantees; points where it cannot leap join the run being built.
 #pragma once
 
-#include <cmath>
-
-#include "integrate.h"
+#include "counters.h"
 #include "leap.h"
 #include "octree_index.h"
+#include "render_setup.h"
+#include "run.h"
 
 namespace hso {
 
@@ -28,40 +29,58 @@ HSO_INLINE float ball_reach(const RenderSetup &rs, const float p[3], const int32
         const float o = q - (float(c[a]) + 0.5f);
         off2 += o * o;
     }
-    return float(d) - std::sqrt(off2) - kHalfCellDiagonal - rs.margin;
+    return float(d) - __builtin_sqrtf(off2) - kHalfCellDiagonal - rs.margin;
 }
 
-template <class T, bool Shade>
-void trace_distance_map(const RenderSetup &rs, const Ray &ray, RayAccum &acc,
-                        WorkerCounters &totals) {
-    RayCounters counters(totals);
-    const LeapRay lr = make_leap_ray(ray, rs.step);
-    const int32_t *dim = rs.volume.dim;
+struct DistanceMapRuns {
+    const RenderSetup &rs;
+    const Ray &ray;
+    const LeapRay lr;
     int64_t k = 0;
-    while (k < ray.count) {
-        float p[3];
-        lattice_position(ray, k, rs.step, p);
-        const int32_t c[3] = {cell_of(p[0], dim[0]), cell_of(p[1], dim[1]), cell_of(p[2], dim[2])};
-        ++counters.node_visits;
-        const uint8_t d = rs.distance_map[c[0] + int64_t(dim[0]) * (c[1] + int64_t(dim[1]) * c[2])];
-        if (d != 0) {
-            const float reach = ball_reach(rs, p, c, d);
+    float pending_reach = -1.0f;  // > 0: a leap found after the last run, not yet taken
+
+    HSO_INLINE DistanceMapRuns(const RenderSetup &setup, const Ray &r)
+        : rs(setup), ray(r), lr(make_leap_ray(r, setup.step)) {}
+
+    HSO_INLINE bool next(Run &run, WorkerCounters &counters) {
+        if (pending_reach > 0.0f) {
+            leap(pending_reach, counters);
+            pending_reach = -1.0f;
+        }
+        const int32_t *dim = rs.volume.dim;
+        int64_t begin = -1;
+        while (k < ray.count) {
+            float p[3];
+            lattice_position(ray, k, rs.step, p);
+            const int32_t c[3] = {cell_of(p[0], dim[0]), cell_of(p[1], dim[1]), cell_of(p[2], dim[2])};
+            ++counters.node_visits;
+            const uint8_t d = rs.distance_map[c[0] + int64_t(dim[0]) * (c[1] + int64_t(dim[1]) * c[2])];
+            const float reach = d != 0 ? ball_reach(rs, p, c, d) : 0.0f;
             if (reach > 0.0f) {
-                const int64_t n = leap_points(lr, reach * lr.inv_length, k, ray.count);
-                k += n;
-                ++counters.leaps;
-                counters.skipped += uint64_t(n);
+                if (begin >= 0) {  // the run ends here; leap once it has been sampled
+                    pending_reach = reach;
+                    run = Run{begin, k};
+                    return true;
+                }
+                leap(reach, counters);
                 continue;
             }
+            if (begin < 0) begin = k;
+            ++k;
+            if (k - begin >= kRunPoints) break;
         }
-        if (integrate_sample<T, Shade>(rs, ray, p, acc, counters)) {
-            ++counters.terminated;
-            counters.lattice_points += uint64_t(k + 1);
-            return;
-        }
-        ++k;
+        if (begin < 0) return false;
+        run = Run{begin, k};
+        return true;
     }
-    counters.lattice_points += uint64_t(ray.count);
-}
+
+   private:
+    HSO_INLINE void leap(float reach, WorkerCounters &counters) {
+        const int64_t n = leap_points(lr, reach * lr.inv_length, k, ray.count);
+        k += n;
+        ++counters.leaps;
+        counters.skipped += uint64_t(n);
+    }
+};
 
 }  // namespace hso

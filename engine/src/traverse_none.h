@@ -1,24 +1,22 @@
-// HSO_ACCEL_NONE: every lattice point is sampled. The reference all accelerators must equal.
+// HSO_ACCEL_NONE: the whole lattice is one run. The reference all accelerators must equal.
 #pragma once
 
-#include "integrate.h"
+#include "counters.h"
+#include "ray.h"
+#include "render_setup.h"
+#include "run.h"
 
 namespace hso {
 
-template <class T, bool Shade>
-void trace_none(const RenderSetup &rs, const Ray &ray, RayAccum &acc, WorkerCounters &totals) {
-    RayCounters counters(totals);
-    int64_t k = 0;
-    for (; k < ray.count; ++k) {
-        float p[3];
-        lattice_position(ray, k, rs.step, p);
-        if (integrate_sample<T, Shade>(rs, ray, p, acc, counters)) {
-            ++counters.terminated;
-            ++k;
-            break;
-        }
+struct NoneRuns {
+    int64_t count;
+    HSO_INLINE NoneRuns(const RenderSetup &, const Ray &ray) : count(ray.count) {}
+    HSO_INLINE bool next(Run &run, WorkerCounters &) {
+        if (count == 0) return false;
+        run = Run{0, count};
+        count = 0;
+        return true;
     }
-    counters.lattice_points += uint64_t(k);
-}
+};
 
 }  // namespace hso

@@ -1,22 +1,27 @@
-// HSO_ACCEL_OCTREE and HSO_ACCEL_HALF_SKEWED: the paper's ray traversal (its Table 1, Fig. 3).
+// HSO_ACCEL_OCTREE and HSO_ACCEL_HALF_SKEWED: the paper's ray traversal (its Table 1, Fig. 3),
+// as a source of runs (run.h).
 //
 // At a lattice point, at the current level, test the conventional octant C and (with Skewed)
 // the half-skewed octant H that hold the point:
 //   case 1  C empty,     H not empty   leap to C's boundary
 //   case 2  C not empty, H empty       leap to H's boundary
 //   case 3  C empty,     H empty       leap by the farther of the two
-//   case 4  neither empty              descend one level (at the leaf level: sample)
+//   case 4  neither empty              descend one level (at the leaf level: a visible leaf)
 // The leap length comes from the distance template (Exact = false) or from the ray's exit
 // distance out of the octant box (Exact = true). Both lengths depend only on geometry, so H's
 // node is read only when H's leap would be the longer one: the same choices as testing both,
 // with fewer memory reads. After a leap the ray resumes at the level hso_resume names.
+//
+// A visible leaf's lattice points join the run being built; the run is handed to the sampler
+// when the next octant is empty (that leap waits until the run has been sampled, so a ray that
+// terminates inside the run never leaps past its end) or when it holds kRunPoints points.
 #pragma once
 
-#include <cmath>
-
-#include "integrate.h"
+#include "counters.h"
 #include "leap.h"
 #include "octree_index.h"
+#include "render_setup.h"
+#include "run.h"
 
 namespace hso {
 
@@ -52,8 +57,8 @@ HSO_INLINE bool skewed_empty(const RenderSetup &rs, const uint32_t index[3], uin
 // before it could leave the octant whose cells start at `first` at this level.
 template <bool Exact>
 HSO_INLINE float octant_reach(const RenderSetup &rs, const LeapRay &lr, const OctreeLevel &lv,
-                          const float p[3], const int32_t c[3], const int32_t first[3],
-                          uint32_t level) {
+                              const float p[3], const int32_t c[3], const int32_t first[3],
+                              uint32_t level) {
     if (Exact) {
         // The ray's exit from the octant box, branch-free: the face it leaves through is the
         // upper one where it moves up. A face on the volume's side is no boundary (every
@@ -61,7 +66,7 @@ HSO_INLINE float octant_reach(const RenderSetup &rs, const LeapRay &lr, const Oc
         // "far". An axis the ray does not move along adds +inf.
         const int32_t w = int32_t(octant_width(level));
         constexpr float kFar = 1e9f;
-        float t = INFINITY;
+        float t = __builtin_inff();
         for (int a = 0; a < 3; ++a) {
             const int32_t face = first[a] + w * lr.upper[a];
             const float at = face <= 0 ? -kFar : (face >= rs.volume.dim[a] ? kFar : float(face));
@@ -81,79 +86,95 @@ HSO_INLINE float octant_reach(const RenderSetup &rs, const LeapRay &lr, const Oc
     return reach > 0.0f ? reach * lr.inv_max_abs : 0.0f;
 }
 
-template <class T, bool Shade, bool Skewed, bool Exact>
-void trace_octree(const RenderSetup &rs, const Ray &ray, RayAccum &acc, WorkerCounters &totals) {
-    RayCounters counters(totals);
-    const LeapRay lr = make_leap_ray(ray, rs.step);
-    const uint32_t top = rs.top;
-    const int32_t *dim = rs.volume.dim;
-    uint32_t level = top;
+template <bool Skewed, bool Exact>
+struct OctreeRuns {
+    const RenderSetup &rs;
+    const Ray &ray;
+    const LeapRay lr;
+    uint32_t level;
     int64_t k = 0;
-    while (k < ray.count) {
-        float p[3];
-        lattice_position(ray, k, rs.step, p);
-        const int32_t c[3] = {cell_of(p[0], dim[0]), cell_of(p[1], dim[1]), cell_of(p[2], dim[2])};
-        for (;;) {
-            float reach = -1.0f;  // >= 0 once an empty octant to leap over is found
-            if (conventional_empty(rs, c, level, counters)) {
-                if (rs.resume == HSO_RESUME_CLIMB)
-                    while (level < top && conventional_empty(rs, c, level + 1, counters)) {
-                        ++level;
-                        ++counters.shifts_up;
-                    }
-                const int32_t first[3] = {(c[0] >> level) << level, (c[1] >> level) << level,
-                                          (c[2] >> level) << level};
-                reach = octant_reach<Exact>(rs, lr, rs.conventional[level], p, c, first, level);
-            }
-            uint32_t h_index[3];
-            int32_t h_first[3];
-            if (Skewed && level >= 2 && skewed_octant(c, level, h_index, h_first)) {
-                // Cases 1-3: take the farther leap. H's reach needs no memory, so its node is
-                // read only when H could beat what C already offers.
-                const float h_reach = octant_reach<Exact>(rs, lr, rs.skewed[level], p, c, h_first, level);
-                if (h_reach > reach && skewed_empty(rs, h_index, level, counters)) reach = h_reach;
-            }
-            if (reach < 0.0f) {                       // case 4: neither octant is empty
-                if (level > 1) {
-                    --level;
-                    ++counters.shifts_down;
-                    continue;
+    float pending_reach = -1.0f;  // >= 0: an empty octant found after the last run, not yet leapt
+
+    HSO_INLINE OctreeRuns(const RenderSetup &setup, const Ray &r)
+        : rs(setup), ray(r), lr(make_leap_ray(r, setup.step)), level(setup.top) {}
+
+    HSO_INLINE bool next(Run &run, WorkerCounters &counters) {
+        if (pending_reach >= 0.0f) {
+            leap(pending_reach, counters);
+            pending_reach = -1.0f;
+        }
+        const uint32_t top = rs.top;
+        const int32_t *dim = rs.volume.dim;
+        int64_t begin = -1;
+        while (k < ray.count) {
+            float p[3];
+            lattice_position(ray, k, rs.step, p);
+            const int32_t c[3] = {cell_of(p[0], dim[0]), cell_of(p[1], dim[1]), cell_of(p[2], dim[2])};
+            float reach;
+            for (;;) {
+                reach = -1.0f;  // >= 0 once an empty octant to leap over is found
+                if (conventional_empty(rs, c, level, counters)) {
+                    if (rs.resume == HSO_RESUME_CLIMB)
+                        while (level < top && conventional_empty(rs, c, level + 1, counters)) {
+                            ++level;
+                            ++counters.shifts_up;
+                        }
+                    const int32_t first[3] = {(c[0] >> level) << level, (c[1] >> level) << level,
+                                              (c[2] >> level) << level};
+                    reach = octant_reach<Exact>(rs, lr, rs.conventional[level], p, c, first, level);
                 }
-                // A visible leaf: sample every lattice point it holds, without probing each.
-                // (Stopping short of its far face is harmless: the next point is probed.)
-                const int32_t first[3] = {c[0] & ~1, c[1] & ~1, c[2] & ~1};
-                const float run = octant_reach<true>(rs, lr, rs.conventional[1], p, c, first, 1);
-                const int64_t end = k + leap_points(lr, run, k, ray.count);
-                for (;;) {
-                    if (integrate_sample<T, Shade>(rs, ray, p, acc, counters)) {
-                        ++counters.terminated;
-                        counters.lattice_points += uint64_t(k + 1);
-                        return;
-                    }
-                    if (++k == end) break;
-                    lattice_position(ray, k, rs.step, p);
+                uint32_t h_index[3];
+                int32_t h_first[3];
+                if (Skewed && level >= 2 && skewed_octant(c, level, h_index, h_first)) {
+                    // Cases 1-3: take the farther leap. H's reach needs no memory, so its node is
+                    // read only when H could beat what C already offers.
+                    const float h_reach = octant_reach<Exact>(rs, lr, rs.skewed[level], p, c, h_first, level);
+                    if (h_reach > reach && skewed_empty(rs, h_index, level, counters)) reach = h_reach;
                 }
-                if (rs.resume == HSO_RESUME_TOP) {
-                    counters.shifts_up += top - level;
-                    level = top;
-                }
-                break;
+                if (reach >= 0.0f || level == 1) break;
+                --level;  // case 4 above the leaves: descend
+                ++counters.shifts_down;
             }
-            const int64_t n = leap_points(lr, reach, k, ray.count);
-            k += n;
-            ++counters.leaps;
-            counters.skipped += uint64_t(n);
+            if (reach >= 0.0f) {
+                if (begin >= 0) {  // the run ends here; leap once it has been sampled
+                    pending_reach = reach;
+                    run = Run{begin, k};
+                    return true;
+                }
+                leap(reach, counters);
+                continue;
+            }
+            // A visible leaf: every lattice point it holds joins the run, without probing each.
+            // (Stopping short of its far face is harmless: the next point is probed.)
+            const int32_t first[3] = {c[0] & ~1, c[1] & ~1, c[2] & ~1};
+            const float leaf = octant_reach<true>(rs, lr, rs.conventional[1], p, c, first, 1);
+            if (begin < 0) begin = k;
+            k += leap_points(lr, leaf, k, ray.count);
             if (rs.resume == HSO_RESUME_TOP) {
                 counters.shifts_up += top - level;
                 level = top;
-            } else if (rs.resume == HSO_RESUME_UP_ONE && level < top) {
-                ++level;
-                ++counters.shifts_up;
             }
-            break;
+            if (k - begin >= kRunPoints) break;
+        }
+        if (begin < 0) return false;
+        run = Run{begin, k};
+        return true;
+    }
+
+   private:
+    HSO_INLINE void leap(float reach, WorkerCounters &counters) {
+        const int64_t n = leap_points(lr, reach, k, ray.count);
+        k += n;
+        ++counters.leaps;
+        counters.skipped += uint64_t(n);
+        if (rs.resume == HSO_RESUME_TOP) {
+            counters.shifts_up += rs.top - level;
+            level = rs.top;
+        } else if (rs.resume == HSO_RESUME_UP_ONE && level < rs.top) {
+            ++level;
+            ++counters.shifts_up;
         }
     }
-    counters.lattice_points += uint64_t(ray.count);
-}
+};
 
 }  // namespace hso

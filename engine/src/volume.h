@@ -31,6 +31,22 @@ struct VolumeView {
     }
 };
 
+// How the SIMD kernels read voxels. Pair mode loads the x-adjacent voxels a sample blends as
+// one value, with 32-bit byte offsets from `voxels`; it needs rows at least 2 voxels long and a
+// volume that spans less than 2 GiB. Otherwise the kernels read one voxel at a time with 64-bit
+// addresses. Both read exactly the voxels sample_trilinear reads, so the values, and hence the
+// bits, are the same; no read ever leaves [voxels, voxels + span).
+struct VoxelFetch {
+    bool pairs;
+    size_t span;      // bytes from the first voxel to the end of the last
+};
+
+HSO_INLINE VoxelFetch voxel_fetch(const VolumeConfig &v) {
+    const size_t span = size_t(v.dims[0] - 1) * v.voxel_bytes + size_t(v.dims[1] - 1) * v.row_stride +
+                        size_t(v.dims[2] - 1) * v.slice_stride + v.voxel_bytes;
+    return VoxelFetch{v.dims[0] >= 2 && span < (size_t(1) << 31), span};
+}
+
 // One axis of the filter: the cell a coordinate lies in, the neighbour it blends with, and the
 // weight. Outside [0, dim - 1] the weight is 0 or the neighbour is the voxel itself, which
 // clamps the field to the edge voxels.

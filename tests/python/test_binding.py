@@ -72,6 +72,21 @@ class Binding(unittest.TestCase):
                     self.assertEqual(as_bytes(e.render(WIDTH, HEIGHT, "rgba8", output="bytearray", **settings)),
                                      REFERENCE["rgba8.bin"])
 
+    def test_every_simd_level_equals_the_c_path(self):
+        for level in hso.engine.SIMD_LEVELS:
+            with self.subTest(simd=level):
+                try:
+                    e = engine(simd=level)
+                except hso.HsoError as error:
+                    self.assertEqual(error.status, -17)  # HSO_ERROR_SIMD_UNSUPPORTED: this CPU lacks it
+                    continue
+                with e:
+                    self.assertEqual(bytes(e.render(WIDTH, HEIGHT, "rgba32f", output="bytearray", **RENDER)),
+                                     REFERENCE["rgba32f.bin"])
+                    self.assertEqual(e.info()["simd_lanes"], {"scalar": 1, "avx2": 8, "avx512": 16}.get(level, e.info()["simd_lanes"]))
+        with self.assertRaises(ValueError):
+            engine(simd="sse9")
+
     def test_writable_and_array_buffers_are_used(self):
         voxels = array.array("h")
         voxels.frombytes(REFERENCE["volume.bin"])
@@ -120,7 +135,7 @@ class Binding(unittest.TestCase):
             hso.Engine(b"\0" * 64, (4, 4, 4), "float32")
 
     def test_version_matches_the_header(self):
-        self.assertEqual(hso.version(), (0, 1, 0))
+        self.assertEqual(hso.version(), (0, 2, 0))
 
 
 if __name__ == "__main__":

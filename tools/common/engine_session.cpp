@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <initializer_list>
 
 #include "tool_error.h"
 
@@ -12,7 +13,7 @@ void check(hso_status s, const std::string &what) {
 }
 
 EngineSession::EngineSession(const VolumeFile &volume, uint32_t workers, uint32_t levels,
-                             bool distance_map) {
+                             bool distance_map, hso_simd simd) {
     hso_engine_desc desc{};
     desc.volume.voxels = volume.voxels();
     desc.volume.type = volume.type;
@@ -23,6 +24,7 @@ EngineSession::EngineSession(const VolumeFile &volume, uint32_t workers, uint32_
     desc.worker_count = workers;
     desc.octree_levels = levels;
     desc.build_distance_map = distance_map ? 1 : 0;
+    desc.simd = simd;
     check(hso_engine_memory_requirements(&desc, &requirements_), "engine memory query");
     const size_t size = (requirements_.size + requirements_.alignment - 1) & ~(requirements_.alignment - 1);
     memory_ = std::aligned_alloc(requirements_.alignment, size);
@@ -44,6 +46,21 @@ hso_engine_info EngineSession::info() const {
     hso_engine_info i{};
     check(hso_engine_get_info(engine_, &i), "engine info");
     return i;
+}
+
+const char *simd_name(hso_simd level) {
+    switch (level) {
+        case HSO_SIMD_SCALAR: return "scalar";
+        case HSO_SIMD_AVX2: return "avx2";
+        case HSO_SIMD_AVX512: return "avx512";
+        default: return "auto";
+    }
+}
+
+hso_simd parse_simd(const std::string &option, const std::string &value) {
+    for (hso_simd s : {HSO_SIMD_AUTO, HSO_SIMD_SCALAR, HSO_SIMD_AVX2, HSO_SIMD_AVX512})
+        if (value == simd_name(s)) return s;
+    throw UsageError(option + ": '" + value + "' is not one of auto|scalar|avx2|avx512");
 }
 
 hso_camera orbit_camera(const VolumeFile &v, double azimuth_deg, double elevation_deg,

@@ -15,7 +15,8 @@ void check(hso_status s, const std::string &what);
 
 class EngineSession {
    public:
-    EngineSession(const VolumeFile &volume, uint32_t workers, uint32_t levels, bool distance_map);
+    EngineSession(const VolumeFile &volume, uint32_t workers, uint32_t levels, bool distance_map,
+                  hso_simd simd = HSO_SIMD_AUTO);
     ~EngineSession();
     EngineSession(const EngineSession &) = delete;
     EngineSession &operator=(const EngineSession &) = delete;
@@ -29,6 +30,11 @@ class EngineSession {
     hso_engine *engine_ = nullptr;
     hso_memory_requirements requirements_{};
 };
+
+// "auto", "scalar", "avx2", "avx512": the names --simd takes and --json reports.
+const char *simd_name(hso_simd level);
+// The level a --simd value names; throws UsageError for anything else.
+hso_simd parse_simd(const std::string &option, const std::string &value);
 
 // Orbit around the volume centre: azimuth about the volume's z axis, elevation above its x-y
 // plane (any values; the poles work because "up" follows the orbit), distance in bounding-box

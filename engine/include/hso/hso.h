@@ -96,7 +96,7 @@ extern "C" {
 #endif
 
 #define HSO_VERSION_MAJOR 0
-#define HSO_VERSION_MINOR 1
+#define HSO_VERSION_MINOR 2
 #define HSO_VERSION_PATCH 0
 /* One number that grows with every release: major * 10000 + minor * 100 + patch. */
 #define HSO_VERSION (HSO_VERSION_MAJOR * 10000 + HSO_VERSION_MINOR * 100 + HSO_VERSION_PATCH)
@@ -108,6 +108,10 @@ extern "C" {
 #define HSO_MAX_WORKERS 8u
 #define HSO_MAX_OCTREE_LEVELS 16u
 #define HSO_DEFAULT_OCTREE_LEVELS 6u       /* the paper's maximum level */
+/* A traversal hands the sampler runs of consecutive lattice points, merging visible leaves
+   until a run holds at least this many points. So it may look up to this many points past the
+   point where a ray terminates (see hso_render_stats.node_visits). */
+#define HSO_RUN_POINTS 16u
 
 /* ------------------------------------------------------------------------------------------ */
 /* Status codes                                                                               */
@@ -131,6 +135,7 @@ typedef enum hso_status {
     HSO_ERROR_NOT_BUILT = -14,            /* the accelerator asks for a structure the desc left out */
     HSO_ERROR_BUSY = -15,                 /* another call is running on this engine */
     HSO_ERROR_THREAD = -16,               /* the operating system refused to start the worker */
+    HSO_ERROR_SIMD_UNSUPPORTED = -17,     /* the desc forces a SIMD level this CPU (or build) lacks */
     HSO_STATUS_FORCE_32 = 0x7fffffff
 } hso_status;
 
@@ -184,6 +189,17 @@ typedef enum hso_accelerator {
     HSO_ACCEL_FORCE_32 = 0x7fffffff
 } hso_accelerator;
 
+/* The instruction set the sampling core runs on. Every level gives the same image, bit for bit,
+   and the same counters (hso_render_stats); only the speed differs. The level is fixed when
+   the engine is created. */
+typedef enum hso_simd {
+    HSO_SIMD_AUTO = 0,       /* the widest level this CPU has */
+    HSO_SIMD_SCALAR = 1,     /* one lattice point at a time: the reference, on every CPU */
+    HSO_SIMD_AVX2 = 2,       /* 8 lattice points along a ray at a time (x86-64 with AVX2) */
+    HSO_SIMD_AVX512 = 3,     /* 16 at a time (AVX-512 F, BW, VL and DQ) */
+    HSO_SIMD_FORCE_32 = 0x7fffffff
+} hso_simd;
+
 /* How far a ray leaps over a transparent octant (octree accelerators only). */
 typedef enum hso_leap {
     HSO_LEAP_DEFAULT = 0,    /* = HSO_LEAP_EXACT */
@@ -226,6 +242,8 @@ typedef struct hso_engine_desc {
                                     Levels above the one that covers the volume are not built. */
     uint32_t build_distance_map; /* 0 = no; 1 = also build the Euclidean distance map (about
                                     3 bytes per voxel; rebuilt by every transfer-function change) */
+    hso_simd simd;               /* 0 = the widest level the CPU has; a level the CPU lacks gives
+                                    HSO_ERROR_SIMD_UNSUPPORTED (from the memory query too) */
 } hso_engine_desc;
 
 typedef struct hso_memory_requirements {
@@ -320,17 +338,29 @@ typedef struct hso_image {
     hso_pixel_format format;     /* 0 = RGBA8 */
 } hso_image;
 
-/* Deterministic counters of one render; identical for any worker count and schedule. */
+/* Deterministic counters of one render: identical for any worker count, schedule and SIMD
+   level. Every traversal hands the sampler runs of consecutive lattice points; the sampler takes
+   them W points at a time but counts only what the one-point-at-a-time reference does. */
 typedef struct hso_render_stats {
     uint64_t rays;               /* width * height */
     uint64_t rays_hit;           /* rays that cross the volume box */
-    uint64_t lattice_points;     /* lattice points inside the box up to termination */
-    uint64_t samples;            /* trilinear samples taken (and classified) */
-    uint64_t node_visits;        /* octant transparency tests (C and H each count; DM lookups too) */
+    uint64_t lattice_points;     /* lattice points inside the box, up to and including the one
+                                    that terminated the ray */
+    uint64_t samples;            /* lattice points sampled, classified and composited in ray
+                                    order, up to and including the terminating one (points of zero
+                                    opacity included: they composite to nothing). Lanes a SIMD
+                                    level computes past the terminating point are not counted */
+    uint64_t node_visits;        /* octant transparency tests (C and H each count; DM lookups
+                                    too). A run is sampled once the traversal has found where it
+                                    ends, so a terminated ray may count tests at up to
+                                    HSO_RUN_POINTS positions past its terminating point */
     uint64_t level_shifts_down;  /* descents to a child level */
     uint64_t level_shifts_up;    /* climbs to a parent level */
-    uint64_t leaps;              /* leaps over transparent space */
-    uint64_t skipped;            /* lattice points leapt over without sampling */
+    uint64_t leaps;              /* leaps over transparent space, before termination */
+    uint64_t skipped;            /* lattice points leapt over without sampling, before
+                                    termination: samples + skipped == lattice_points */
+    uint64_t runs;               /* runs of consecutive lattice points the traversals handed the
+                                    sampler (consecutive visible leaves merge into one run) */
     uint64_t terminated;         /* rays stopped by early ray termination */
     uint64_t nanoseconds;        /* wall time of the render (the only non-deterministic field) */
 } hso_render_stats;
@@ -359,6 +389,8 @@ typedef struct hso_engine_info {
     uint64_t half_skewed_build_ns;   /* wall time to build H at creation */
     uint64_t transfer_function_ns;   /* last transfer-function bake (tables only) */
     uint64_t distance_map_ns;        /* last distance-map rebuild; 0 without one */
+    hso_simd simd;                   /* the level the engine runs (never HSO_SIMD_AUTO) */
+    uint32_t simd_lanes;             /* lattice points it samples at a time: 1, 8 or 16 */
 } hso_engine_info;
 
 /* Fills *out. Thread safe against nothing else running on the engine. */

@@ -27,6 +27,7 @@ class EngineDesc(ctypes.Structure):
         ("worker_count", ctypes.c_uint32),
         ("octree_levels", ctypes.c_uint32),
         ("build_distance_map", ctypes.c_uint32),
+        ("simd", c_enum),
     ]
 
 
@@ -83,7 +84,7 @@ class Image(ctypes.Structure):
 class RenderStats(ctypes.Structure):
     _fields_ = [(name, ctypes.c_uint64) for name in (
         "rays", "rays_hit", "lattice_points", "samples", "node_visits", "level_shifts_down",
-        "level_shifts_up", "leaps", "skipped", "terminated", "nanoseconds")]
+        "level_shifts_up", "leaps", "skipped", "runs", "terminated", "nanoseconds")]
 
 
 class EngineInfo(ctypes.Structure):
@@ -100,6 +101,8 @@ class EngineInfo(ctypes.Structure):
         ("half_skewed_build_ns", ctypes.c_uint64),
         ("transfer_function_ns", ctypes.c_uint64),
         ("distance_map_ns", ctypes.c_uint64),
+        ("simd", c_enum),
+        ("simd_lanes", ctypes.c_uint32),
     ]
 
 

@@ -13,6 +13,7 @@ ACCELERATORS = {"default": 0, "none": 1, "octree": 2, "half-skewed": 3, "distanc
 LEAPS = {"default": 0, "template": 1, "exact": 2}
 RESUMES = {"default": 0, "top": 1, "stay": 2, "up-one": 3, "climb": 4}
 PROJECTIONS = {"perspective": 1, "orthographic": 2}
+SIMD_LEVELS = {"auto": 0, "scalar": 1, "avx2": 2, "avx512": 3}
 
 
 class HsoError(RuntimeError):
@@ -60,7 +61,7 @@ class Engine:
     lives); a read-only or misaligned one is copied once."""
 
     def __init__(self, voxels, dims, voxel_type="uint8", spacing=(1.0, 1.0, 1.0), workers=2,
-                 octree_levels=0, distance_map=False, library=None):
+                 octree_levels=0, distance_map=False, simd="auto", library=None):
         self._lib = _ffi.load_library(library)
         self._engine = None
         type_enum, voxel_bytes = _pick(VOXEL_TYPES, voxel_type, "voxel_type")
@@ -83,6 +84,7 @@ class Engine:
         desc.worker_count = workers
         desc.octree_levels = octree_levels
         desc.build_distance_map = 1 if distance_map else 0
+        desc.simd = _pick(SIMD_LEVELS, simd, "simd")
         req = _ffi.MemoryRequirements()
         _check(self._lib.hso_engine_memory_requirements(ctypes.byref(desc), ctypes.byref(req)),
                "hso_engine_memory_requirements")

@@ -1,6 +1,6 @@
-// BENCHMARK-ONLY oracle: see oracle.h. Tiles, rays and samples go through the same functions
-// as render.cpp (prepare_render, make_ray, lattice_position, integrate_sample, store_pixel,
-// sum_counters), so the only thing the oracle leaves out is deciding where to sample.
+// BENCHMARK-ONLY oracle: see oracle.h. Tiles and rays go through the same functions as the
+// renderer (prepare_render, make_ray, store_pixel, sum_counters) and replay through the engine's
+// kernel, so the only thing the oracle leaves out is deciding where to sample.
 #include "oracle.h"
 
 #include <atomic>
@@ -10,7 +10,10 @@
 #include "engine.h"
 #include "hso_platform/clock.h"
 #include "integrate.h"
+#include "kernel.h"
+#include "pixel.h"
 #include "render.h"
+#include "trace.h"
 
 namespace hso {
 namespace {
@@ -21,6 +24,7 @@ struct OracleJob {
     Engine *engine;
     const PreparedRender *prepared;
     TileGrid grid;
+    IntegrateRun integrate;        // Replay: the engine's kernel
     uint64_t *counts;              // Count: runs per ray
     const uint64_t *ray_start;     // Record, Replay
     OracleRun *runs_out;           // Record
@@ -34,27 +38,27 @@ struct OracleJob {
 struct RunSink {
     OracleRun *out = nullptr;
     uint64_t capacity = 0, n = 0;
-    int64_t first = 0, count = 0;
+    Run open{0, 0};
 
     void add(int64_t k) {
-        if (count > 0 && first + count == k) {
-            ++count;
+        if (open.end > open.begin && open.end == k) {
+            ++open.end;
             return;
         }
         flush();
-        first = k;
-        count = 1;
+        open = Run{k, k + 1};
     }
     void flush() {
-        if (count == 0) return;
-        if (out && n < capacity) out[n] = OracleRun{first, count};
+        if (open.end == open.begin) return;
+        if (out && n < capacity) out[n] = open;
         ++n;
-        count = 0;
+        open = Run{0, 0};
     }
 };
 
-// The dense walk of HSO_ACCEL_NONE (trace_none), noting every point whose sample changed the
-// accumulator and the point that terminated the ray.
+// The dense walk of HSO_ACCEL_NONE with the scalar reference, noting every point whose sample
+// changed the accumulator and the point that terminated the ray. (Every SIMD level composites
+// exactly these bits, so one recording serves them all.)
 template <class T, bool Shade>
 void dense_walk(const RenderSetup &rs, const Ray &ray, WorkerCounters &counters, RunSink &sink) {
     RayAccum acc{{0.0f, 0.0f, 0.0f, 0.0f}};
@@ -69,53 +73,27 @@ void dense_walk(const RenderSetup &rs, const Ray &ray, WorkerCounters &counters,
     sink.flush();
 }
 
-// Samples exactly the recorded points. Counts lattice points as trace_none does (up to and
-// including the terminating point, else all of them).
-template <class T, bool Shade>
-void replay_ray(const RenderSetup &rs, const Ray &ray, const OracleRun *runs, uint64_t n,
-                RayAccum &acc, WorkerCounters &counters) {
-    const uint64_t samples_before = counters.samples;
-    int64_t points = ray.count;
-    bool terminated = false;
-    for (uint64_t i = 0; i < n && !terminated; ++i) {
-        // Clipped to the lattice, so a recording that does not fit the ray cannot sample off it.
-        const int64_t begin = runs[i].first > 0 ? runs[i].first : 0;
-        const int64_t end = runs[i].first + runs[i].count < ray.count ? runs[i].first + runs[i].count : ray.count;
-        for (int64_t k = begin; k < end; ++k) {
-            float p[3];
-            lattice_position(ray, k, rs.step, p);
-            if (integrate_sample<T, Shade>(rs, ray, p, acc, counters)) {
-                ++counters.terminated;
-                points = k + 1;
-                terminated = true;
-                break;
-            }
-        }
-    }
-    counters.lattice_points += uint64_t(points);
-    counters.skipped += uint64_t(points) - (counters.samples - samples_before);
-}
-
 template <class T, bool Shade, Pass P>
 void oracle_tile(void *raw, uint32_t tile, uint32_t worker) {
     OracleJob &job = *static_cast<OracleJob *>(raw);
     const PreparedRender &pr = *job.prepared;
     const RenderSetup &rs = pr.setup;
     WorkerCounters &counters = job.engine->scratch(worker)->counters;
-    uint32_t x0, y0, x1, y1;
-    job.grid.bounds(tile, &x0, &y0, &x1, &y1);
+    const PixelRect rect = job.grid.rect(tile);
     const size_t pixel = pr.float_pixels ? 16 : 4;
-    for (uint32_t y = y0; y < y1; ++y) {
-        for (uint32_t x = x0; x < x1; ++x) {
+    for (uint32_t y = rect.y0; y < rect.y1; ++y) {
+        for (uint32_t x = rect.x0; x < rect.x1; ++x) {
             const size_t r = size_t(y) * job.grid.width + x;
             Ray ray;
             make_ray(pr.camera, pr.space, x, y, rs.step, pr.options.jitter, &ray);
             if (P == Pass::Replay) {
                 RayAccum acc{{0.0f, 0.0f, 0.0f, 0.0f}};
                 if (ray.count > 0) {
-                    ++counters.rays_hit;
-                    replay_ray<T, Shade>(rs, ray, job.runs_in + job.ray_start[r],
-                                         job.ray_start[r + 1] - job.ray_start[r], acc, counters);
+                    RayCounters ray_counters(counters);
+                    ++ray_counters.rays_hit;
+                    GivenRuns source{job.runs_in + job.ray_start[r], job.ray_start[r + 1] - job.ray_start[r], ray.count};
+                    trace_ray(rs, ray, source, job.integrate, acc, ray_counters);
+                    ray_counters.skipped += ray_counters.lattice_points - ray_counters.samples;
                 }
                 store_pixel(acc.rgba, pr.options.background, pr.float_pixels,
                             job.pixels + size_t(y) * pr.stride + x * pixel);
@@ -191,6 +169,7 @@ hso_status run_pass(hso_engine *handle, const hso_render_desc *desc, const hso_i
     job->prepared = &pr;
     job->grid = TileGrid::of(image->width, image->height);
     job->pixels = static_cast<unsigned char *>(image->pixels);
+    job->integrate = integrator(*e, pr.options.shade);
     jobs_run(&e->jobs, pick_tile(e->config.volume.type, pr.options.shade, pass), job, job->grid.count);
     if (stats) {
         sum_counters(*e, rays, stats);

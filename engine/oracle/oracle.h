@@ -1,6 +1,6 @@
 // BENCHMARK-ONLY. The oracle: the floor no empty-space skipper can beat. It is not part of the
-// public API (hso.h), no application should call it, and only hso-bench and tests/oracle_test.cpp
-// include it (through a private include path).
+// public API (hso.h) nor of libhso.a: it is its own library (hso_oracle, engine/oracle/), built
+// on the engine's internals, and only hso-bench and tests/oracle_test.cpp link it.
 //
 // The oracle renders in three passes over the same render desc and image size:
 //   1. oracle_count: a dense pass (every lattice point sampled, as HSO_ACCEL_NONE does) that
@@ -15,10 +15,11 @@
 // opacity leaves it unchanged (integrate_sample's early-out), so the runs are the lattice points
 // with non-zero opacity up to early ray termination; the only non-zero-opacity samples left out
 // are ones whose weight (1 - A) * alpha rounds to zero, which change nothing either. The test is
-// made on the result of integrate_sample itself, so it stays exact whatever the sampling code
-// does inside. Replay calls make_ray, lattice_position and integrate_sample like every
-// traversal, on the same lattice, so the oracle image equals the HSO_ACCEL_NONE image bit for
-// bit (hso-bench checks it on every scene; tests/oracle_test.cpp pins it).
+// made on the result of the scalar reference integrate_sample itself, so it stays exact whatever
+// the sampling code does inside. Replay hands the recorded runs to the engine's own kernel (the
+// same make_ray and integrate_run as every traversal, at the engine's SIMD level), so the oracle
+// image equals the HSO_ACCEL_NONE image bit for bit (hso-bench checks it on every scene;
+// tests/oracle_test.cpp pins it).
 //
 // The three calls must get the same engine state (transfer function), render desc and image
 // size; oracle_record refuses run counts that disagree with the buffer, and replay never reads
@@ -29,14 +30,12 @@
 #include <cstdint>
 
 #include "hso/hso.h"
+#include "run.h"
 
 namespace hso {
 
-// Lattice points first .. first + count - 1 of one ray, all contributing.
-struct OracleRun {
-    int64_t first;
-    int64_t count;   // >= 1
-};
+// Lattice points [begin, end) of one ray, all contributing.
+using OracleRun = Run;
 
 // The caller's recording. Ray r (pixel x, y is r = y * width + x) owns
 // runs[ray_start[r] .. ray_start[r + 1]).

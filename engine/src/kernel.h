@@ -1,0 +1,36 @@
+// The sampling kernels: one table per SIMD level. kernel_scalar.cpp, kernel_avx2.cpp and
+// kernel_avx512.cpp each compile kernel_body.h for their instruction set (per-file compiler
+// flags; the rest of the library stays baseline x86-64), and the engine picks one table when it
+// is created (simd_level.cpp). The traversals do not depend on the level: they are compiled once
+// (trace.h, render.cpp) and hand each run to the table's integrator. A kernel reads only a
+// RenderSetup: no kernel sees the engine object or the job system.
+#pragma once
+
+#include <cstdint>
+
+#include "counters.h"
+#include "hso/hso.h"
+#include "ray.h"
+#include "render_setup.h"
+#include "run.h"
+
+namespace hso {
+
+// Voxel types in table order.
+enum class VoxelKind : uint32_t { Uint8, Uint16, Int16, Count };
+
+// integrate_run() (integrate.h) of one level, voxel type and shading: samples and composites the
+// points of `run` in order; true when the ray terminated, with *stop = the terminating point.
+using IntegrateRun = bool (*)(const RenderSetup &rs, const Ray &ray, Run run, RayAccum &acc,
+                              WorkerCounters &counters, int64_t *stop);
+
+struct Kernel {
+    hso_simd level;
+    uint32_t lanes;
+    IntegrateRun integrate[uint32_t(VoxelKind::Count)][2];  // [type][shade]
+};
+
+// The kernel of a level, or nullptr if this build has none (the SIMD levels exist on x86-64).
+const Kernel *kernel_for(hso_simd level);
+
+}  // namespace hso

@@ -1,0 +1,28 @@
+// The body of every kernel (kernel.h): integrate_run() over the lane type L, for each voxel type
+// and shading, compiled once per instruction set by kernel_<level>.cpp. Every function it calls
+// is either a template on L (so each instruction set gets its own symbol) or forced inline; see
+// compiler.h.
+#pragma once
+
+#include <cstdint>
+
+#include "integrate.h"
+#include "kernel.h"
+
+namespace hso {
+
+template <class L>
+constexpr Kernel make_kernel(hso_simd level) {
+    Kernel k{};
+    k.level = level;
+    k.lanes = uint32_t(L::W);
+    k.integrate[uint32_t(VoxelKind::Uint8)][0] = integrate_run<L, uint8_t, false>;
+    k.integrate[uint32_t(VoxelKind::Uint8)][1] = integrate_run<L, uint8_t, true>;
+    k.integrate[uint32_t(VoxelKind::Uint16)][0] = integrate_run<L, uint16_t, false>;
+    k.integrate[uint32_t(VoxelKind::Uint16)][1] = integrate_run<L, uint16_t, true>;
+    k.integrate[uint32_t(VoxelKind::Int16)][0] = integrate_run<L, int16_t, false>;
+    k.integrate[uint32_t(VoxelKind::Int16)][1] = integrate_run<L, int16_t, true>;
+    return k;
+}
+
+}  // namespace hso

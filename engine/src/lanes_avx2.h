@@ -1,0 +1,85 @@
+// 8 float / int32 lanes on AVX2. Included only by kernel_avx2.cpp, which is compiled for that
+// instruction set. Every operation is the IEEE operation the scalar reference performs, in the
+// same order (no fused multiply-add: -ffp-contract=off, and no approximate reciprocal or square
+// root), so each lane computes the scalar bits.
+#pragma once
+
+#include <immintrin.h>
+
+#include <cstdint>
+
+#include "compiler.h"
+
+namespace hso::avx2 {
+
+struct vf { __m256 v; };
+struct vi { __m256i v; };
+struct vm { __m256 m; };   // all-ones lanes where true (compare results)
+
+struct Lanes {
+    static constexpr int W = 8;
+    using F = vf;
+    using I = vi;
+    using M = vm;
+    static HSO_INLINE vf set(float x) { return {_mm256_set1_ps(x)}; }
+    static HSO_INLINE vi seti(int32_t x) { return {_mm256_set1_epi32(x)}; }
+    static HSO_INLINE vi iota() { return {_mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)}; }
+    static HSO_INLINE vi loadi(const int32_t *p) { return {_mm256_load_si256(reinterpret_cast<const __m256i *>(p))}; }
+    static HSO_INLINE void store(float *p, vf a) { _mm256_store_ps(p, a.v); }
+    static HSO_INLINE void storei(int32_t *p, vi a) { _mm256_store_si256(reinterpret_cast<__m256i *>(p), a.v); }
+
+    // The 8-float table rows of 8 lanes (row j at rows + 8 * index[j], 32-byte aligned),
+    // transposed: out[c][j] = row_j[c]. The classic 8x8 transpose.
+    static HSO_INLINE void load_rows(const float *rows, const int32_t index[8], vf out[8]) {
+        __m256 r[8], t[8], u[8];
+        for (int j = 0; j < 8; ++j) r[j] = _mm256_load_ps(rows + 8 * index[j]);
+        for (int i = 0; i < 8; i += 4) {
+            t[i + 0] = _mm256_unpacklo_ps(r[i + 0], r[i + 1]);
+            t[i + 1] = _mm256_unpackhi_ps(r[i + 0], r[i + 1]);
+            t[i + 2] = _mm256_unpacklo_ps(r[i + 2], r[i + 3]);
+            t[i + 3] = _mm256_unpackhi_ps(r[i + 2], r[i + 3]);
+            u[i + 0] = _mm256_shuffle_ps(t[i + 0], t[i + 2], 0x44);
+            u[i + 1] = _mm256_shuffle_ps(t[i + 0], t[i + 2], 0xEE);
+            u[i + 2] = _mm256_shuffle_ps(t[i + 1], t[i + 3], 0x44);
+            u[i + 3] = _mm256_shuffle_ps(t[i + 1], t[i + 3], 0xEE);
+        }
+        for (int c = 0; c < 4; ++c) {
+            out[c].v = _mm256_permute2f128_ps(u[c], u[c + 4], 0x20);
+            out[c + 4].v = _mm256_permute2f128_ps(u[c], u[c + 4], 0x31);
+        }
+    }
+};
+
+HSO_INLINE vf operator+(vf a, vf b) { return {_mm256_add_ps(a.v, b.v)}; }
+HSO_INLINE vf operator-(vf a, vf b) { return {_mm256_sub_ps(a.v, b.v)}; }
+HSO_INLINE vf operator*(vf a, vf b) { return {_mm256_mul_ps(a.v, b.v)}; }
+HSO_INLINE vf operator/(vf a, vf b) { return {_mm256_div_ps(a.v, b.v)}; }
+HSO_INLINE vf sqrt(vf a) { return {_mm256_sqrt_ps(a.v)}; }
+HSO_INLINE vf negate(vf a) { return {_mm256_xor_ps(a.v, _mm256_set1_ps(-0.0f))}; }
+// min: a < b ? a : b; max: a > b ? a : b (what MINPS and MAXPS compute, NaN and zeros included).
+HSO_INLINE vf min(vf a, vf b) { return {_mm256_min_ps(a.v, b.v)}; }
+HSO_INLINE vf max(vf a, vf b) { return {_mm256_max_ps(a.v, b.v)}; }
+HSO_INLINE vm operator<(vf a, vf b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_LT_OQ)}; }
+HSO_INLINE vm operator>(vf a, vf b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_GT_OQ)}; }
+HSO_INLINE vm operator!=(vf a, vf b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_NEQ_UQ)}; }
+HSO_INLINE vm operator!(vm a) { return {_mm256_xor_ps(a.m, _mm256_castsi256_ps(_mm256_set1_epi32(-1)))}; }
+HSO_INLINE vf select(vm m, vf a, vf b) { return {_mm256_blendv_ps(b.v, a.v, m.m)}; }
+HSO_INLINE vi select(vm m, vi a, vi b) {
+    return {_mm256_castps_si256(_mm256_blendv_ps(_mm256_castsi256_ps(b.v), _mm256_castsi256_ps(a.v), m.m))};
+}
+HSO_INLINE uint32_t bits(vm m) { return uint32_t(_mm256_movemask_ps(m.m)); }
+HSO_INLINE vf to_float(vi a) { return {_mm256_cvtepi32_ps(a.v)}; }
+HSO_INLINE vi truncate(vf a) { return {_mm256_cvttps_epi32(a.v)}; }
+
+HSO_INLINE vi operator+(vi a, vi b) { return {_mm256_add_epi32(a.v, b.v)}; }
+HSO_INLINE vi operator-(vi a, vi b) { return {_mm256_sub_epi32(a.v, b.v)}; }
+HSO_INLINE vi operator*(vi a, vi b) { return {_mm256_mullo_epi32(a.v, b.v)}; }
+HSO_INLINE vi operator&(vi a, vi b) { return {_mm256_and_si256(a.v, b.v)}; }
+HSO_INLINE vi min(vi a, vi b) { return {_mm256_min_epi32(a.v, b.v)}; }
+HSO_INLINE vi max(vi a, vi b) { return {_mm256_max_epi32(a.v, b.v)}; }
+HSO_INLINE vm operator==(vi a, vi b) { return {_mm256_castsi256_ps(_mm256_cmpeq_epi32(a.v, b.v))}; }
+HSO_INLINE vi shift_right_logical(vi a, int n) { return {_mm256_srli_epi32(a.v, n)}; }
+HSO_INLINE vi shift_right_arithmetic(vi a, int n) { return {_mm256_srai_epi32(a.v, n)}; }
+HSO_INLINE vi shift_left(vi a, int n) { return {_mm256_slli_epi32(a.v, n)}; }
+
+}  // namespace hso::avx2

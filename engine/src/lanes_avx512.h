@@ -1,0 +1,98 @@
+// 16 float / int32 lanes on AVX-512 (F, BW, VL, DQ). Included only by kernel_avx512.cpp, which
+// is compiled for that instruction set. Every operation is the IEEE operation the scalar
+// reference performs, in the same order (no fused multiply-add: -ffp-contract=off, and no
+// approximate reciprocal or square root), so each lane computes the scalar bits.
+#pragma once
+
+// GCC 12's AVX-512 headers build some values from _mm512_undefined_*(), which its
+// -Wmaybe-uninitialized reports as uninitialised (GCC bug 105593); silenced for them alone.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <immintrin.h>
+#pragma GCC diagnostic pop
+
+#include <cstdint>
+
+#include "compiler.h"
+
+namespace hso::avx512 {
+
+struct vf { __m512 v; };
+struct vi { __m512i v; };
+struct vm { __mmask16 m; };
+
+struct Lanes {
+    static constexpr int W = 16;
+    using F = vf;
+    using I = vi;
+    using M = vm;
+    static HSO_INLINE vf set(float x) { return {_mm512_set1_ps(x)}; }
+    static HSO_INLINE vi seti(int32_t x) { return {_mm512_set1_epi32(x)}; }
+    static HSO_INLINE vi iota() { return {_mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15)}; }
+    static HSO_INLINE vi loadi(const int32_t *p) { return {_mm512_load_si512(p)}; }
+    static HSO_INLINE void store(float *p, vf a) { _mm512_store_ps(p, a.v); }
+    static HSO_INLINE void storei(int32_t *p, vi a) { _mm512_store_si512(p, a.v); }
+
+    // The 8-float table rows of 16 lanes (row j at rows + 8 * index[j], 32-byte aligned),
+    // transposed: out[c][j] = row_j[c].
+    static HSO_INLINE void load_rows(const float *rows, const int32_t index[16], vf out[8]) {
+        __m256 r[16];
+        for (int j = 0; j < 16; ++j) r[j] = _mm256_load_ps(rows + 8 * index[j]);
+        // z holds two rows, one per 256-bit half, in the order that makes the last shuffle
+        // produce the lanes in order: z0..3 = rows (0|4)..(3|7), z4..7 = rows (8|12)..(11|15).
+        __m512 z[8];
+        for (int i = 0; i < 4; ++i) {
+            z[i] = _mm512_insertf32x8(_mm512_castps256_ps512(r[i]), r[i + 4], 1);
+            z[i + 4] = _mm512_insertf32x8(_mm512_castps256_ps512(r[i + 8]), r[i + 12], 1);
+        }
+        // The classic 8x8 transpose inside each 128-bit lane...
+        __m512 t[8], u[8];
+        for (int i = 0; i < 8; i += 4) {
+            t[i + 0] = _mm512_unpacklo_ps(z[i + 0], z[i + 1]);
+            t[i + 1] = _mm512_unpackhi_ps(z[i + 0], z[i + 1]);
+            t[i + 2] = _mm512_unpacklo_ps(z[i + 2], z[i + 3]);
+            t[i + 3] = _mm512_unpackhi_ps(z[i + 2], z[i + 3]);
+            u[i + 0] = _mm512_shuffle_ps(t[i + 0], t[i + 2], 0x44);
+            u[i + 1] = _mm512_shuffle_ps(t[i + 0], t[i + 2], 0xEE);
+            u[i + 2] = _mm512_shuffle_ps(t[i + 1], t[i + 3], 0x44);
+            u[i + 3] = _mm512_shuffle_ps(t[i + 1], t[i + 3], 0xEE);
+        }
+        // ...then 128-bit blocks gathered across the two halves.
+        for (int c = 0; c < 4; ++c) {
+            out[c].v = _mm512_shuffle_f32x4(u[c], u[c + 4], 0x88);
+            out[c + 4].v = _mm512_shuffle_f32x4(u[c], u[c + 4], 0xDD);
+        }
+    }
+};
+
+HSO_INLINE vf operator+(vf a, vf b) { return {_mm512_add_ps(a.v, b.v)}; }
+HSO_INLINE vf operator-(vf a, vf b) { return {_mm512_sub_ps(a.v, b.v)}; }
+HSO_INLINE vf operator*(vf a, vf b) { return {_mm512_mul_ps(a.v, b.v)}; }
+HSO_INLINE vf operator/(vf a, vf b) { return {_mm512_div_ps(a.v, b.v)}; }
+HSO_INLINE vf sqrt(vf a) { return {_mm512_sqrt_ps(a.v)}; }
+HSO_INLINE vf negate(vf a) { return {_mm512_castsi512_ps(_mm512_xor_si512(_mm512_castps_si512(a.v), _mm512_set1_epi32(int32_t(0x80000000u))))}; }
+// min: a < b ? a : b; max: a > b ? a : b (what MINPS and MAXPS compute, NaN and zeros included).
+HSO_INLINE vf min(vf a, vf b) { return {_mm512_min_ps(a.v, b.v)}; }
+HSO_INLINE vf max(vf a, vf b) { return {_mm512_max_ps(a.v, b.v)}; }
+HSO_INLINE vm operator<(vf a, vf b) { return {_mm512_cmp_ps_mask(a.v, b.v, _CMP_LT_OQ)}; }
+HSO_INLINE vm operator>(vf a, vf b) { return {_mm512_cmp_ps_mask(a.v, b.v, _CMP_GT_OQ)}; }
+HSO_INLINE vm operator!=(vf a, vf b) { return {_mm512_cmp_ps_mask(a.v, b.v, _CMP_NEQ_UQ)}; }
+HSO_INLINE vm operator!(vm a) { return {_knot_mask16(a.m)}; }
+HSO_INLINE vf select(vm m, vf a, vf b) { return {_mm512_mask_blend_ps(m.m, b.v, a.v)}; }
+HSO_INLINE vi select(vm m, vi a, vi b) { return {_mm512_mask_blend_epi32(m.m, b.v, a.v)}; }
+HSO_INLINE uint32_t bits(vm m) { return uint32_t(m.m); }
+HSO_INLINE vf to_float(vi a) { return {_mm512_cvtepi32_ps(a.v)}; }
+HSO_INLINE vi truncate(vf a) { return {_mm512_cvttps_epi32(a.v)}; }
+
+HSO_INLINE vi operator+(vi a, vi b) { return {_mm512_add_epi32(a.v, b.v)}; }
+HSO_INLINE vi operator-(vi a, vi b) { return {_mm512_sub_epi32(a.v, b.v)}; }
+HSO_INLINE vi operator*(vi a, vi b) { return {_mm512_mullo_epi32(a.v, b.v)}; }
+HSO_INLINE vi operator&(vi a, vi b) { return {_mm512_and_si512(a.v, b.v)}; }
+HSO_INLINE vi min(vi a, vi b) { return {_mm512_min_epi32(a.v, b.v)}; }
+HSO_INLINE vi max(vi a, vi b) { return {_mm512_max_epi32(a.v, b.v)}; }
+HSO_INLINE vm operator==(vi a, vi b) { return {_mm512_cmpeq_epi32_mask(a.v, b.v)}; }
+HSO_INLINE vi shift_right_logical(vi a, int n) { return {_mm512_srli_epi32(a.v, n)}; }
+HSO_INLINE vi shift_right_arithmetic(vi a, int n) { return {_mm512_srai_epi32(a.v, n)}; }
+HSO_INLINE vi shift_left(vi a, int n) { return {_mm512_slli_epi32(a.v, n)}; }
+
+}  // namespace hso::avx512

@@ -1,0 +1,130 @@
+// The trilinear filter of volume.h, W lattice points at a time (the SIMD kernels only; the
+// scalar kernel calls sample_trilinear). Each lane does what sample_trilinear does, operation
+// for operation, so it gets the same bits.
+//
+// The voxels a sample blends on the x axis, c0 and c1 = min(c0 + 1, dim - 1), are adjacent in
+// memory, so one load fetches the pair: four loads a sample instead of eight. In the last column
+// (c1 == c0) the pair starting one voxel earlier is loaded and its second voxel used twice, so no
+// load ever reaches past the row. The loads are plain scalar loads through a small buffer:
+// on the CPUs this was measured on they beat vector gathers (docs/DESIGN.md, "SIMD sampling").
+#pragma once
+
+#include <cstdint>
+#include <cstring>
+
+#include "volume.h"
+
+namespace hso {
+
+// One axis of the filter for W lanes: first cell, whether the second voxel is clamped onto the
+// first (the last cell), and the blend weight.
+template <class L>
+struct AxisLanes {
+    typename L::I c0, step_up;   // step_up: 1 where c1 = c0 + 1, else 0
+    typename L::F f;
+};
+
+template <class L>
+HSO_INLINE AxisLanes<L> axis_lanes(typename L::F p, int32_t dim) {
+    using I = typename L::I;
+    AxisLanes<L> a;
+    // cell_of(): truncation, clamped into [0, dim - 1].
+    a.c0 = min(max(truncate(p), L::seti(0)), L::seti(dim - 1));
+    const I c1 = min(a.c0 + L::seti(1), L::seti(dim - 1));
+    a.step_up = c1 - a.c0;
+    a.f = max(p - to_float(a.c0), L::set(0.0f));   // f > 0 ? f : 0
+    return a;
+}
+
+template <class T>
+HSO_INLINE uint32_t load_pair(const unsigned char *p) {
+    if (sizeof(T) == 1) {
+        uint16_t v;
+        std::memcpy(&v, p, 2);
+        return v;
+    }
+    uint32_t v;
+    std::memcpy(&v, p, 4);
+    return v;
+}
+
+// The pair's two voxels as int32, from the packed pair (first voxel in the low bits).
+template <class L, class T>
+HSO_INLINE void unpack_pair(typename L::I pair, typename L::I *first, typename L::I *second) {
+    if (sizeof(T) == 1) {
+        *first = pair & L::seti(0xff);
+        *second = shift_right_logical(pair, 8);
+    } else if (T(-1) > T(0)) {  // uint16
+        *first = pair & L::seti(0xffff);
+        *second = shift_right_logical(pair, 16);
+    } else {                    // int16: sign-extend both halves
+        *first = shift_right_arithmetic(shift_left(pair, 16), 16);
+        *second = shift_right_arithmetic(pair, 16);
+    }
+}
+
+template <class L>
+HSO_INLINE typename L::F lerp_lanes(typename L::F a, typename L::F b, typename L::F t) {
+    return a + t * (b - a);
+}
+
+// The trilinear sample at W index-space positions.
+template <class L, class T>
+HSO_INLINE typename L::F sample_lanes(const VolumeView &v, const VoxelFetch &fetch, typename L::F px,
+                                      typename L::F py, typename L::F pz) {
+    using F = typename L::F;
+    using I = typename L::I;
+    constexpr int W = L::W;
+    const AxisLanes<L> x = axis_lanes<L>(px, v.dim[0]);
+    const AxisLanes<L> y = axis_lanes<L>(py, v.dim[1]);
+    const AxisLanes<L> z = axis_lanes<L>(pz, v.dim[2]);
+    alignas(64) int32_t value[8][W];   // corner (dx, dy, dz) at [dx + 2 dy + 4 dz]
+    if (fetch.pairs) {
+        // Byte offsets of the four pairs; they fit in int32 (VoxelFetch). In the last column the
+        // pair starts one voxel earlier.
+        const int32_t vb = int32_t(sizeof(T));
+        const I last = L::seti(1) - x.step_up;
+        const I base = (x.c0 - last) * L::seti(vb) + y.c0 * L::seti(int32_t(v.row)) + z.c0 * L::seti(int32_t(v.slice));
+        const I dy = y.step_up * L::seti(int32_t(v.row)), dz = z.step_up * L::seti(int32_t(v.slice));
+        alignas(64) int32_t offset[4][W];
+        L::storei(offset[0], base);
+        L::storei(offset[1], base + dy);
+        L::storei(offset[2], base + dz);
+        L::storei(offset[3], base + dy + dz);
+        alignas(64) int32_t pair[4][W];
+        for (int r = 0; r < 4; ++r)
+            for (int j = 0; j < W; ++j) pair[r][j] = int32_t(load_pair<T>(v.voxels + offset[r][j]));
+        const typename L::M in_last = last == L::seti(1);
+        for (int r = 0; r < 4; ++r) {
+            I first, second;
+            unpack_pair<L, T>(L::loadi(pair[r]), &first, &second);
+            L::storei(value[2 * r], select(in_last, second, first));
+            L::storei(value[2 * r + 1], second);
+        }
+    } else {
+        // One voxel at a time with 64-bit addresses: rows of one voxel, or volumes of 2 GiB and
+        // more.
+        alignas(64) int32_t cx[W], cy[W], cz[W], ux[W], uy[W], uz[W];
+        L::storei(cx, x.c0);
+        L::storei(cy, y.c0);
+        L::storei(cz, z.c0);
+        L::storei(ux, x.step_up);
+        L::storei(uy, y.step_up);
+        L::storei(uz, z.step_up);
+        for (int j = 0; j < W; ++j)
+            for (int corner = 0; corner < 8; ++corner) {
+                const int32_t xi = cx[j] + (corner & 1 ? ux[j] : 0);
+                const int32_t yi = cy[j] + (corner & 2 ? uy[j] : 0);
+                const int32_t zi = cz[j] + (corner & 4 ? uz[j] : 0);
+                value[corner][j] = v.voxel<T>(xi, yi, zi);
+            }
+    }
+    const auto corner = [&](int i) { return to_float(L::loadi(value[i])); };
+    const F a = lerp_lanes<L>(corner(0), corner(1), x.f);
+    const F b = lerp_lanes<L>(corner(2), corner(3), x.f);
+    const F c = lerp_lanes<L>(corner(4), corner(5), x.f);
+    const F d = lerp_lanes<L>(corner(6), corner(7), x.f);
+    return lerp_lanes<L>(lerp_lanes<L>(a, b, y.f), lerp_lanes<L>(c, d, y.f), z.f);
+}
+
+}  // namespace hso

@@ -1,0 +1,55 @@
+// resolve_simd() and kernel_for(): see simd_level.h and kernel.h.
+#include "simd_level.h"
+
+#include "hso_platform/cpu.h"
+#include "kernel.h"
+
+namespace hso {
+
+extern const Kernel kScalarKernel;
+#if HSO_X86_KERNELS
+extern const Kernel kAvx2Kernel, kAvx512Kernel;
+#endif
+
+const Kernel *kernel_for(hso_simd level) {
+    switch (level) {
+        case HSO_SIMD_SCALAR: return &kScalarKernel;
+#if HSO_X86_KERNELS
+        case HSO_SIMD_AVX2: return &kAvx2Kernel;
+        case HSO_SIMD_AVX512: return &kAvx512Kernel;
+#endif
+        default: return nullptr;
+    }
+}
+
+namespace {
+
+bool available(hso_simd level, const platform::CpuFeatures &cpu) {
+    if (!kernel_for(level)) return false;
+    switch (level) {
+        case HSO_SIMD_SCALAR: return true;
+        case HSO_SIMD_AVX2: return cpu.avx2;
+        case HSO_SIMD_AVX512: return cpu.avx512;
+        default: return false;
+    }
+}
+
+}  // namespace
+
+hso_status resolve_simd(uint32_t requested, hso_simd *out) {
+    *out = HSO_SIMD_SCALAR;
+    if (requested > HSO_SIMD_AVX512) return HSO_ERROR_INVALID_ENUM;
+    const platform::CpuFeatures cpu = platform::cpu_features();
+    if (requested == HSO_SIMD_AUTO) {
+        if (available(HSO_SIMD_AVX512, cpu))
+            *out = HSO_SIMD_AVX512;
+        else if (available(HSO_SIMD_AVX2, cpu))
+            *out = HSO_SIMD_AVX2;
+        return HSO_OK;
+    }
+    if (!available(hso_simd(requested), cpu)) return HSO_ERROR_SIMD_UNSUPPORTED;
+    *out = hso_simd(requested);
+    return HSO_OK;
+}
+
+}  // namespace hso

@@ -1,0 +1,48 @@
+// One ray from start to end: a traversal (a source of runs, run.h) feeds the level's integrator
+// (kernel.h) until the ray ends or terminates. Compiled once, for every SIMD level.
+#pragma once
+
+#include <cstdint>
+
+#include "counters.h"
+#include "kernel.h"
+#include "ray.h"
+#include "render_setup.h"
+#include "run.h"
+
+namespace hso {
+
+template <class Source>
+HSO_INLINE void trace_ray(const RenderSetup &rs, const Ray &ray, Source &source, IntegrateRun integrate,
+                          RayAccum &acc, WorkerCounters &counters) {
+    Run run;
+    while (source.next(run, counters)) {
+        ++counters.runs;
+        int64_t stop;
+        if (integrate(rs, ray, run, acc, counters, &stop)) {
+            ++counters.terminated;
+            counters.lattice_points += uint64_t(stop + 1);
+            return;
+        }
+    }
+    counters.lattice_points += uint64_t(ray.count);
+}
+
+// A ray's given runs (the benchmark oracle's recording), clipped to its lattice.
+struct GivenRuns {
+    const Run *runs;
+    uint64_t count;
+    int64_t points;
+    HSO_INLINE bool next(Run &run, WorkerCounters &) {
+        while (count > 0) {
+            run = *runs++;
+            --count;
+            run.begin = run.begin > 0 ? run.begin : 0;
+            run.end = run.end < points ? run.end : points;
+            if (run.begin < run.end) return true;
+        }
+        return false;
+    }
+};
+
+}  // namespace hso
