@@ -146,55 +146,63 @@ HSO_INLINE void shade_lanes(const RenderSetup &rs, const Ray &ray, const typenam
 // with extreme anisotropy and tiny steps) take the scalar reference for that run.
 constexpr int64_t kMaxLaneIndex = int64_t(1) << 30;
 
+// W points at a time: sample and classify all lanes, then composite the visible ones in ray
+// order. (Classifying a 64-point chunk before compositing any of it, to keep data-dependent
+// branches away from the loads, measured 15% slower here.)
+template <class L, class T, bool Shade>
+HSO_INLINE bool integrate_lanes(const RenderSetup &rs, const Ray &ray, Run run, RayAccum &acc,
+                                WorkerCounters &counters, int64_t *stop) {
+    using F = typename L::F;
+    constexpr int W = L::W;
+    const F step = L::set(rs.step);
+    for (int64_t k = run.begin; k < run.end; k += W) {
+        const int lanes = run.end - k < W ? int(run.end - k) : W;
+        // lattice_position(): t = float(k) * step, p = entry + dir * t.
+        const F t = to_float(L::seti(int32_t(k)) + L::iota()) * step;
+        F p[3];
+        for (int a = 0; a < 3; ++a) p[a] = L::set(ray.entry[a]) + L::set(ray.dir[a]) * t;
+        ClassifiedLanes<L> cl =
+            classify_lanes<L>(rs.classifier, sample_lanes<L, T>(rs.volume, rs.fetch, p[0], p[1], p[2]));
+        uint32_t live = bits(cl.alpha != L::set(0.0f)) & ((uint32_t(2) << (lanes - 1)) - 1);
+        if (live == 0) {  // all zero opacity: nothing to composite
+            counters.samples += uint64_t(lanes);
+            continue;
+        }
+        if (Shade) shade_lanes<L, T>(rs, ray, p, cl.rgb);
+        alignas(64) float r[W], g[W], b[W], alpha[W];
+        L::store(r, cl.rgb[0]);
+        L::store(g, cl.rgb[1]);
+        L::store(b, cl.rgb[2]);
+        L::store(alpha, cl.alpha);
+        do {
+            const int j = __builtin_ctz(live);
+            live &= live - 1;
+            const float c[3] = {r[j], g[j], b[j]};
+            if (composite(rs, c, alpha[j], acc)) {
+                counters.samples += uint64_t(j + 1);
+                *stop = k + j;
+                return true;
+            }
+        } while (live);
+        counters.samples += uint64_t(lanes);
+    }
+    return false;
+}
+
 // Samples and composites the points of `run` in order. Returns true when the ray is terminated,
 // with *stop = the terminating point. Called through the kernel table (kernel.h), once per run.
 template <class L, class T, bool Shade>
 bool integrate_run(const RenderSetup &rs, const Ray &ray, Run run, RayAccum &acc, WorkerCounters &counters,
                    int64_t *stop) {
-    if (L::W == 1 || run.end > kMaxLaneIndex) {
-        for (int64_t k = run.begin; k < run.end; ++k) {
-            float p[3];
-            lattice_position(ray, k, rs.step, p);
-            if (integrate_sample<T, Shade>(rs, ray, p, acc, counters)) {
-                *stop = k;
-                return true;
-            }
-        }
-        return false;
-    }
     if constexpr (L::W > 1) {
-        using F = typename L::F;
-        constexpr int W = L::W;
-        const F step = L::set(rs.step);
-        for (int64_t k = run.begin; k < run.end; k += W) {
-            const int lanes = run.end - k < W ? int(run.end - k) : W;
-            // lattice_position(): t = float(k) * step, p = entry + dir * t.
-            const F t = to_float(L::seti(int32_t(k)) + L::iota()) * step;
-            F p[3];
-            for (int a = 0; a < 3; ++a) p[a] = L::set(ray.entry[a]) + L::set(ray.dir[a]) * t;
-            ClassifiedLanes<L> cl = classify_lanes<L>(rs.classifier, sample_lanes<L, T>(rs.volume, rs.fetch, p[0], p[1], p[2]));
-            uint32_t live = bits(cl.alpha != L::set(0.0f)) & ((uint32_t(2) << (lanes - 1)) - 1);
-            if (live == 0) {  // all zero opacity: nothing to composite
-                counters.samples += uint64_t(lanes);
-                continue;
-            }
-            if (Shade) shade_lanes<L, T>(rs, ray, p, cl.rgb);
-            alignas(64) float r[W], g[W], b[W], alpha[W];
-            L::store(r, cl.rgb[0]);
-            L::store(g, cl.rgb[1]);
-            L::store(b, cl.rgb[2]);
-            L::store(alpha, cl.alpha);
-            do {
-                const int j = __builtin_ctz(live);
-                live &= live - 1;
-                const float c[3] = {r[j], g[j], b[j]};
-                if (composite(rs, c, alpha[j], acc)) {
-                    counters.samples += uint64_t(j + 1);
-                    *stop = k + j;
-                    return true;
-                }
-            } while (live);
-            counters.samples += uint64_t(lanes);
+        if (run.end <= kMaxLaneIndex) return integrate_lanes<L, T, Shade>(rs, ray, run, acc, counters, stop);
+    }
+    for (int64_t k = run.begin; k < run.end; ++k) {
+        float p[3];
+        lattice_position(ray, k, rs.step, p);
+        if (integrate_sample<T, Shade>(rs, ray, p, acc, counters)) {
+            *stop = k;
+            return true;
         }
     }
     return false;

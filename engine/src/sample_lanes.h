@@ -5,12 +5,12 @@
 // The voxels a sample blends on the x axis, c0 and c1 = min(c0 + 1, dim - 1), are adjacent in
 // memory, so one load fetches the pair: four loads a sample instead of eight. In the last column
 // (c1 == c0) the pair starting one voxel earlier is loaded and its second voxel used twice, so no
-// load ever reaches past the row. The loads are plain scalar loads through a small buffer:
-// on the CPUs this was measured on they beat vector gathers (docs/DESIGN.md, "SIMD sampling").
+// load reaches past the row's last voxel. The loads are plain scalar loads through a small
+// buffer, not vector gathers: with both workers running, gathers were 13% slower here (the two
+// hardware threads share the gather unit; docs/DESIGN.md, "SIMD sampling").
 #pragma once
 
 #include <cstdint>
-#include <cstring>
 
 #include "volume.h"
 
@@ -36,18 +36,6 @@ HSO_INLINE AxisLanes<L> axis_lanes(typename L::F p, int32_t dim) {
     return a;
 }
 
-template <class T>
-HSO_INLINE uint32_t load_pair(const unsigned char *p) {
-    if (sizeof(T) == 1) {
-        uint16_t v;
-        std::memcpy(&v, p, 2);
-        return v;
-    }
-    uint32_t v;
-    std::memcpy(&v, p, 4);
-    return v;
-}
-
 // The pair's two voxels as int32, from the packed pair (first voxel in the low bits).
 template <class L, class T>
 HSO_INLINE void unpack_pair(typename L::I pair, typename L::I *first, typename L::I *second) {
@@ -61,6 +49,20 @@ HSO_INLINE void unpack_pair(typename L::I pair, typename L::I *first, typename L
         *first = shift_right_arithmetic(shift_left(pair, 16), 16);
         *second = shift_right_arithmetic(pair, 16);
     }
+}
+
+// The pair of voxels at p: 16 bits for uint8 (loading 32 could read past the volume's end),
+// 32 for 16-bit types.
+template <class T>
+HSO_INLINE uint32_t load_pair(const unsigned char *p) {
+    if (sizeof(T) == 1) {
+        uint16_t v;
+        __builtin_memcpy(&v, p, 2);
+        return v;
+    }
+    uint32_t v;
+    __builtin_memcpy(&v, p, 4);
+    return v;
 }
 
 template <class L>
@@ -86,18 +88,17 @@ HSO_INLINE typename L::F sample_lanes(const VolumeView &v, const VoxelFetch &fet
         const I last = L::seti(1) - x.step_up;
         const I base = (x.c0 - last) * L::seti(vb) + y.c0 * L::seti(int32_t(v.row)) + z.c0 * L::seti(int32_t(v.slice));
         const I dy = y.step_up * L::seti(int32_t(v.row)), dz = z.step_up * L::seti(int32_t(v.slice));
-        alignas(64) int32_t offset[4][W];
-        L::storei(offset[0], base);
-        L::storei(offset[1], base + dy);
-        L::storei(offset[2], base + dz);
-        L::storei(offset[3], base + dy + dz);
-        alignas(64) int32_t pair[4][W];
+        const I offsets[4] = {base, base + dy, base + dz, base + dy + dz};
+        alignas(64) int32_t offset[4][W], pair[4][W];
+        for (int r = 0; r < 4; ++r) L::storei(offset[r], offsets[r]);
         for (int r = 0; r < 4; ++r)
             for (int j = 0; j < W; ++j) pair[r][j] = int32_t(load_pair<T>(v.voxels + offset[r][j]));
+        I pairs[4];
+        for (int r = 0; r < 4; ++r) pairs[r] = L::loadi(pair[r]);
         const typename L::M in_last = last == L::seti(1);
         for (int r = 0; r < 4; ++r) {
             I first, second;
-            unpack_pair<L, T>(L::loadi(pair[r]), &first, &second);
+            unpack_pair<L, T>(pairs[r], &first, &second);
             L::storei(value[2 * r], select(in_last, second, first));
             L::storei(value[2 * r + 1], second);
         }

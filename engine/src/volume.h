@@ -31,9 +31,9 @@ struct VolumeView {
     }
 };
 
-// How the SIMD kernels read voxels. Pair mode loads the x-adjacent voxels a sample blends as
-// one value, with 32-bit byte offsets from `voxels`; it needs rows at least 2 voxels long and a
-// volume that spans less than 2 GiB. Otherwise the kernels read one voxel at a time with 64-bit
+// How the SIMD kernels read voxels. Pair mode loads the x-adjacent voxels a sample blends as one
+// value, with 32-bit byte offsets from `voxels`; it needs rows at least 2 voxels long and a volume
+// that spans less than 2 GiB. Otherwise the kernels read one voxel at a time with 64-bit
 // addresses. Both read exactly the voxels sample_trilinear reads, so the values, and hence the
 // bits, are the same; no read ever leaves [voxels, voxels + span).
 struct VoxelFetch {
