@@ -15,11 +15,12 @@
 
 namespace hso {
 
-struct LeapRay {
-    float inv_abs_dir[3];   // 1 / |dir[a]|; 0 where dir[a] == 0
-    float never[3];         // +inf where dir[a] == 0 (the ray never leaves along a), else 0
-    float sign[3];          // +1 if dir[a] > 0 (it leaves a box through the upper face), else -1
-    int32_t upper[3];       // 1 if dir[a] > 0, else 0
+// Per axis, padded to 4 lanes for SSE (the fourth lane never limits a leap: never[3] = +inf).
+struct alignas(16) LeapRay {
+    float inv_abs_dir[4];   // 1 / |dir[a]|; 0 where dir[a] == 0
+    float never[4];         // +inf where dir[a] == 0 (the ray never leaves along a), else 0
+    float sign[4];          // +1 if dir[a] > 0 (it leaves a box through the upper face), else -1
+    int32_t upper[4];       // 1 if dir[a] > 0, else 0
     float inv_max_abs;      // 1 / max |dir[a]|  (a cube of half-width D holds D / max|dir| of t)
     float inv_length;       // 1 / |dir|         (a ball of radius R holds R / |dir| of t)
     float inv_step;
@@ -38,6 +39,10 @@ HSO_INLINE LeapRay make_leap_ray(const Ray &r, float step) {
         max_abs = ad > max_abs ? ad : max_abs;
         len2 += d * d;
     }
+    l.inv_abs_dir[3] = 0.0f;
+    l.never[3] = __builtin_inff();
+    l.sign[3] = 1.0f;
+    l.upper[3] = 0;
     // A ray that reaches a traversal has a non-zero direction (camera validation).
     l.inv_max_abs = 1.0f / max_abs;
     l.inv_length = 1.0f / __builtin_sqrtf(len2);

@@ -17,6 +17,10 @@
 // terminates inside the run never leaps past its end) or when it holds kRunPoints points.
 #pragma once
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "counters.h"
 #include "leap.h"
 #include "octree_index.h"
@@ -63,9 +67,31 @@ HSO_INLINE float octant_reach(const RenderSetup &rs, const LeapRay &lr, const Oc
         // The ray's exit from the octant box, branch-free: the face it leaves through is the
         // upper one where it moves up. A face on the volume's side is no boundary (every
         // position beyond it still maps to this octant's cells: cell_of clamps), so it moves to
-        // "far". An axis the ray does not move along adds +inf.
+        // "far". An axis the ray does not move along adds +inf. Per axis:
+        //   face = first + w * upper
+        //   at   = face <= 0 ? -far : (face >= dim ? far : float(face))
+        //   gap  = (at - p) * sign - margin
+        //   t_a  = max(gap, 0) * inv_abs_dir + never,   reach = min over the axes.
+        // The three axes go through the SSE lanes with the same float operations (the minimum
+        // of values that are never NaN or -0 does not depend on the order).
         const int32_t w = int32_t(octant_width(level));
         constexpr float kFar = 1e9f;
+#if defined(__SSE2__)
+        const __m128i upper = _mm_load_si128(reinterpret_cast<const __m128i *>(lr.upper));
+        const __m128i face = _mm_add_epi32(_mm_setr_epi32(first[0], first[1], first[2], 0),
+                                           _mm_and_si128(_mm_sub_epi32(_mm_setzero_si128(), upper), _mm_set1_epi32(w)));
+        const __m128i low = _mm_cmplt_epi32(face, _mm_set1_epi32(1));             // face <= 0
+        const __m128i high = _mm_cmpgt_epi32(face, _mm_load_si128(reinterpret_cast<const __m128i *>(rs.volume.dim_minus_one)));  // face >= dim
+        __m128 at = _mm_cvtepi32_ps(face);
+        at = _mm_or_ps(_mm_andnot_ps(_mm_castsi128_ps(high), at), _mm_and_ps(_mm_castsi128_ps(high), _mm_set1_ps(kFar)));
+        at = _mm_or_ps(_mm_andnot_ps(_mm_castsi128_ps(low), at), _mm_and_ps(_mm_castsi128_ps(low), _mm_set1_ps(-kFar)));
+        const __m128 gap = _mm_sub_ps(_mm_mul_ps(_mm_sub_ps(at, _mm_setr_ps(p[0], p[1], p[2], 0.0f)), _mm_load_ps(lr.sign)),
+                                      _mm_set1_ps(rs.margin));
+        const __m128 ta = _mm_add_ps(_mm_mul_ps(_mm_max_ps(gap, _mm_setzero_ps()), _mm_load_ps(lr.inv_abs_dir)),
+                                     _mm_load_ps(lr.never));
+        const __m128 m = _mm_min_ps(ta, _mm_shuffle_ps(ta, ta, _MM_SHUFFLE(1, 0, 3, 2)));
+        return _mm_cvtss_f32(_mm_min_ss(m, _mm_shuffle_ps(m, m, _MM_SHUFFLE(2, 3, 0, 1))));
+#else
         float t = __builtin_inff();
         for (int a = 0; a < 3; ++a) {
             const int32_t face = first[a] + w * lr.upper[a];
@@ -75,6 +101,7 @@ HSO_INLINE float octant_reach(const RenderSetup &rs, const LeapRay &lr, const Oc
             t = ta < t ? ta : t;
         }
         return t;
+#endif
     }
     // The paper's template: chamfer distance from the cell to the octant's boundary, in tenths
     // of a cell. A cube of that half-width around p lies in the octant.
@@ -110,9 +137,9 @@ struct OctreeRuns {
             float p[3];
             lattice_position(ray, k, rs.step, p);
             const int32_t c[3] = {cell_of(p[0], dim[0]), cell_of(p[1], dim[1]), cell_of(p[2], dim[2])};
-            float reach;
+            float reach = -1.0f;  // >= 0 once an empty octant to leap over is found
             for (;;) {
-                reach = -1.0f;  // >= 0 once an empty octant to leap over is found
+                reach = -1.0f;
                 if (conventional_empty(rs, c, level, counters)) {
                     if (rs.resume == HSO_RESUME_CLIMB)
                         while (level < top && conventional_empty(rs, c, level + 1, counters)) {
