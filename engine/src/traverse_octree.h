@@ -81,7 +81,8 @@ HSO_INLINE float octant_reach(const RenderSetup &rs, const LeapRay &lr, const Oc
         const __m128i face = _mm_add_epi32(_mm_setr_epi32(first[0], first[1], first[2], 0),
                                            _mm_and_si128(_mm_sub_epi32(_mm_setzero_si128(), upper), _mm_set1_epi32(w)));
         const __m128i low = _mm_cmplt_epi32(face, _mm_set1_epi32(1));             // face <= 0
-        const __m128i high = _mm_cmpgt_epi32(face, _mm_load_si128(reinterpret_cast<const __m128i *>(rs.volume.dim_minus_one)));  // face >= dim
+        const __m128i dim = _mm_load_si128(reinterpret_cast<const __m128i *>(rs.volume.dim));
+        const __m128i high = _mm_cmpgt_epi32(face, _mm_sub_epi32(dim, _mm_set1_epi32(1)));  // face >= dim
         __m128 at = _mm_cvtepi32_ps(face);
         at = _mm_or_ps(_mm_andnot_ps(_mm_castsi128_ps(high), at), _mm_and_ps(_mm_castsi128_ps(high), _mm_set1_ps(kFar)));
         at = _mm_or_ps(_mm_andnot_ps(_mm_castsi128_ps(low), at), _mm_and_ps(_mm_castsi128_ps(low), _mm_set1_ps(-kFar)));

@@ -10,18 +10,16 @@
 namespace hso {
 
 struct VolumeView {
+    alignas(16) int32_t dim[4] = {0, 0, 0, 0};  // [3] pads it for 4-lane loads; never used
     const unsigned char *voxels = nullptr;
-    int32_t dim[3] = {0, 0, 0};
     ptrdiff_t row = 0, slice = 0;  // bytes
-    alignas(16) int32_t dim_minus_one[4] = {0, 0, 0, 0};  // for 4-lane comparisons; [3] = 0
 
     VolumeView() = default;
     explicit VolumeView(const VolumeConfig &v)
-        : voxels(v.voxels),
-          dim{int32_t(v.dims[0]), int32_t(v.dims[1]), int32_t(v.dims[2])},
+        : dim{int32_t(v.dims[0]), int32_t(v.dims[1]), int32_t(v.dims[2]), 0},
+          voxels(v.voxels),
           row(ptrdiff_t(v.row_stride)),
-          slice(ptrdiff_t(v.slice_stride)),
-          dim_minus_one{int32_t(v.dims[0]) - 1, int32_t(v.dims[1]) - 1, int32_t(v.dims[2]) - 1, 0} {}
+          slice(ptrdiff_t(v.slice_stride)) {}
 
     template <class T>
     const T *row_at(int32_t y, int32_t z) const {
