@@ -24,10 +24,21 @@ enum class VoxelKind : uint32_t { Uint8, Uint16, Int16, Count };
 using IntegrateRun = bool (*)(const RenderSetup &rs, const Ray &ray, Run run, RayAccum &acc,
                               WorkerCounters &counters, int64_t *stop);
 
+// Pixels [x0, x1) x [y0, y1) of the image.
+struct PixelRect {
+    uint32_t x0, y0, x1, y1;
+};
+
+// A tile of pixels through a traversal that runs many rays at once, one per lane
+// (traverse_octree_lanes.h); `pixels` is the image's first row.
+using LaneTile = void (*)(const PreparedRender &pr, PixelRect rect, unsigned char *pixels, IntegrateRun integrate,
+                          WorkerCounters &counters);
+
 struct Kernel {
     hso_simd level;
     uint32_t lanes;
     IntegrateRun integrate[uint32_t(VoxelKind::Count)][2];  // [type][shade]
+    LaneTile octree[2][2];   // [half-skewed][exact leaps]; nullptr: the scalar traversal
 };
 
 // The kernel of a level, or nullptr if this build has none (the SIMD levels exist on x86-64).

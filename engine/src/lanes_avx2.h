@@ -27,6 +27,20 @@ struct Lanes {
     static HSO_INLINE vi loadi(const int32_t *p) { return {_mm256_load_si256(reinterpret_cast<const __m256i *>(p))}; }
     static HSO_INLINE void store(float *p, vf a) { _mm256_store_ps(p, a.v); }
     static HSO_INLINE void storei(int32_t *p, vi a) { _mm256_store_si256(reinterpret_cast<__m256i *>(p), a.v); }
+    static HSO_INLINE vf load(const float *p) { return {_mm256_load_ps(p)}; }
+    static HSO_INLINE vm lanes_below(int n) {
+        return {_mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_set1_epi32(n), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)))};
+    }
+    // 32-bit loads at base + offset[j] bytes (every offset must be valid, in every lane).
+    static HSO_INLINE vi gather(const void *base, vi offset) {
+        return {_mm256_i32gather_epi32(static_cast<const int *>(base), offset.v, 1)};
+    }
+    // table[index[j]] for a table of 16 int32 (index 0..15): two 8-entry permutes.
+    static HSO_INLINE vi lookup16(const int32_t table[16], vi index) {
+        const __m256i lo = _mm256_permutevar8x32_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i *>(table)), index.v);
+        const __m256i hi = _mm256_permutevar8x32_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i *>(table + 8)), index.v);
+        return {_mm256_blendv_epi8(lo, hi, _mm256_cmpgt_epi32(index.v, _mm256_set1_epi32(7)))};
+    }
 
     // The 8-float table rows of 8 lanes (row j at rows + 8 * index[j], 32-byte aligned),
     // transposed: out[c][j] = row_j[c]. The classic 8x8 transpose.
@@ -62,6 +76,9 @@ HSO_INLINE vf max(vf a, vf b) { return {_mm256_max_ps(a.v, b.v)}; }
 HSO_INLINE vm operator<(vf a, vf b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_LT_OQ)}; }
 HSO_INLINE vm operator>(vf a, vf b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_GT_OQ)}; }
 HSO_INLINE vm operator!=(vf a, vf b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_NEQ_UQ)}; }
+HSO_INLINE vm operator>=(vf a, vf b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_GE_OQ)}; }
+HSO_INLINE vm operator&(vm a, vm b) { return {_mm256_and_ps(a.m, b.m)}; }
+HSO_INLINE vm operator|(vm a, vm b) { return {_mm256_or_ps(a.m, b.m)}; }
 HSO_INLINE vm operator!(vm a) { return {_mm256_xor_ps(a.m, _mm256_castsi256_ps(_mm256_set1_epi32(-1)))}; }
 HSO_INLINE vf select(vm m, vf a, vf b) { return {_mm256_blendv_ps(b.v, a.v, m.m)}; }
 HSO_INLINE vi select(vm m, vi a, vi b) {
@@ -77,7 +94,13 @@ HSO_INLINE vi operator*(vi a, vi b) { return {_mm256_mullo_epi32(a.v, b.v)}; }
 HSO_INLINE vi operator&(vi a, vi b) { return {_mm256_and_si256(a.v, b.v)}; }
 HSO_INLINE vi min(vi a, vi b) { return {_mm256_min_epi32(a.v, b.v)}; }
 HSO_INLINE vi max(vi a, vi b) { return {_mm256_max_epi32(a.v, b.v)}; }
+HSO_INLINE vi operator|(vi a, vi b) { return {_mm256_or_si256(a.v, b.v)}; }
 HSO_INLINE vm operator==(vi a, vi b) { return {_mm256_castsi256_ps(_mm256_cmpeq_epi32(a.v, b.v))}; }
+HSO_INLINE vm operator>(vi a, vi b) { return {_mm256_castsi256_ps(_mm256_cmpgt_epi32(a.v, b.v))}; }
+HSO_INLINE vm operator<(vi a, vi b) { return {_mm256_castsi256_ps(_mm256_cmpgt_epi32(b.v, a.v))}; }
+HSO_INLINE vi shift_right_logical(vi a, vi n) { return {_mm256_srlv_epi32(a.v, n.v)}; }
+HSO_INLINE vi shift_right_arithmetic(vi a, vi n) { return {_mm256_srav_epi32(a.v, n.v)}; }
+HSO_INLINE vi shift_left(vi a, vi n) { return {_mm256_sllv_epi32(a.v, n.v)}; }
 HSO_INLINE vi shift_right_logical(vi a, int n) { return {_mm256_srli_epi32(a.v, n)}; }
 HSO_INLINE vi shift_right_arithmetic(vi a, int n) { return {_mm256_srai_epi32(a.v, n)}; }
 HSO_INLINE vi shift_left(vi a, int n) { return {_mm256_slli_epi32(a.v, n)}; }

@@ -32,6 +32,14 @@ struct Lanes {
     static HSO_INLINE vi loadi(const int32_t *p) { return {_mm512_load_si512(p)}; }
     static HSO_INLINE void store(float *p, vf a) { _mm512_store_ps(p, a.v); }
     static HSO_INLINE void storei(int32_t *p, vi a) { _mm512_store_si512(p, a.v); }
+    static HSO_INLINE vf load(const float *p) { return {_mm512_load_ps(p)}; }
+    static HSO_INLINE vm lanes_below(int n) { return {__mmask16((uint32_t(1) << n) - 1)}; }
+    // 32-bit loads at base + offset[j] bytes (every offset must be valid, in every lane).
+    static HSO_INLINE vi gather(const void *base, vi offset) { return {_mm512_i32gather_epi32(offset.v, base, 1)}; }
+    // table[index[j]] for a table of 16 int32 (index 0..15).
+    static HSO_INLINE vi lookup16(const int32_t table[16], vi index) {
+        return {_mm512_permutexvar_epi32(index.v, _mm512_loadu_si512(table))};
+    }
 
     // The 8-float table rows of 16 lanes (row j at rows + 8 * index[j], 32-byte aligned),
     // transposed: out[c][j] = row_j[c].
@@ -77,7 +85,10 @@ HSO_INLINE vf max(vf a, vf b) { return {_mm512_max_ps(a.v, b.v)}; }
 HSO_INLINE vm operator<(vf a, vf b) { return {_mm512_cmp_ps_mask(a.v, b.v, _CMP_LT_OQ)}; }
 HSO_INLINE vm operator>(vf a, vf b) { return {_mm512_cmp_ps_mask(a.v, b.v, _CMP_GT_OQ)}; }
 HSO_INLINE vm operator!=(vf a, vf b) { return {_mm512_cmp_ps_mask(a.v, b.v, _CMP_NEQ_UQ)}; }
+HSO_INLINE vm operator>=(vf a, vf b) { return {_mm512_cmp_ps_mask(a.v, b.v, _CMP_GE_OQ)}; }
 HSO_INLINE vm operator!(vm a) { return {_knot_mask16(a.m)}; }
+HSO_INLINE vm operator&(vm a, vm b) { return {_kand_mask16(a.m, b.m)}; }
+HSO_INLINE vm operator|(vm a, vm b) { return {_kor_mask16(a.m, b.m)}; }
 HSO_INLINE vf select(vm m, vf a, vf b) { return {_mm512_mask_blend_ps(m.m, b.v, a.v)}; }
 HSO_INLINE vi select(vm m, vi a, vi b) { return {_mm512_mask_blend_epi32(m.m, b.v, a.v)}; }
 HSO_INLINE uint32_t bits(vm m) { return uint32_t(m.m); }
@@ -90,7 +101,13 @@ HSO_INLINE vi operator*(vi a, vi b) { return {_mm512_mullo_epi32(a.v, b.v)}; }
 HSO_INLINE vi operator&(vi a, vi b) { return {_mm512_and_si512(a.v, b.v)}; }
 HSO_INLINE vi min(vi a, vi b) { return {_mm512_min_epi32(a.v, b.v)}; }
 HSO_INLINE vi max(vi a, vi b) { return {_mm512_max_epi32(a.v, b.v)}; }
+HSO_INLINE vi operator|(vi a, vi b) { return {_mm512_or_si512(a.v, b.v)}; }
 HSO_INLINE vm operator==(vi a, vi b) { return {_mm512_cmpeq_epi32_mask(a.v, b.v)}; }
+HSO_INLINE vm operator>(vi a, vi b) { return {_mm512_cmpgt_epi32_mask(a.v, b.v)}; }
+HSO_INLINE vm operator<(vi a, vi b) { return {_mm512_cmplt_epi32_mask(a.v, b.v)}; }
+HSO_INLINE vi shift_right_logical(vi a, vi n) { return {_mm512_srlv_epi32(a.v, n.v)}; }
+HSO_INLINE vi shift_right_arithmetic(vi a, vi n) { return {_mm512_srav_epi32(a.v, n.v)}; }
+HSO_INLINE vi shift_left(vi a, vi n) { return {_mm512_sllv_epi32(a.v, n.v)}; }
 HSO_INLINE vi shift_right_logical(vi a, int n) { return {_mm512_srli_epi32(a.v, n)}; }
 HSO_INLINE vi shift_right_arithmetic(vi a, int n) { return {_mm512_srai_epi32(a.v, n)}; }
 HSO_INLINE vi shift_left(vi a, int n) { return {_mm512_slli_epi32(a.v, n)}; }

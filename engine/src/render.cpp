@@ -53,6 +53,7 @@ using TileFunction = void (*)(const TileJob &job, PixelRect rect, WorkerCounters
 struct TileJob {
     const PreparedRender *prepared;
     TileFunction function;
+    LaneTile lanes;                // the kernel's traversal across rays, or nullptr
     IntegrateRun integrate;
     unsigned char *pixels;
     TileGrid grid;
@@ -111,7 +112,19 @@ hso_status check_image(const hso_image &im, size_t *stride) {
 
 void render_tile(void *raw, uint32_t tile, uint32_t worker) {
     const TileJob &job = *static_cast<const TileJob *>(raw);
-    job.function(job, job.grid.rect(tile), job.engine->scratch(worker)->counters);
+    WorkerCounters &counters = job.engine->scratch(worker)->counters;
+    if (job.lanes)
+        job.lanes(*job.prepared, job.grid.rect(tile), job.pixels, job.integrate, counters);
+    else
+        job.function(job, job.grid.rect(tile), counters);
+}
+
+// The kernel's traversal of many rays at once, where it has one for these options and the
+// octree fits its 32-bit lanes.
+LaneTile lane_tile(const Engine &e, const PreparedRender &pr) {
+    const RenderOptions &o = pr.options;
+    if (!pr.lane_octree.usable || (o.accel != HSO_ACCEL_OCTREE && o.accel != HSO_ACCEL_HALF_SKEWED)) return nullptr;
+    return e.kernel->octree[o.accel == HSO_ACCEL_HALF_SKEWED][o.exact];
 }
 
 void fill_setup(const Engine &e, const RenderOptions &o, RenderSetup *rs) {
@@ -141,6 +154,37 @@ void fill_setup(const Engine &e, const RenderOptions &o, RenderSetup *rs) {
 
 }  // namespace
 
+LaneOctree lane_octree(const RenderSetup &rs) {
+    LaneOctree t{};
+    for (int i = 0; i < 16; ++i)
+        t.c_n0[i] = t.c_n1[i] = t.c_offset[i] = t.h_n0[i] = t.h_n1[i] = t.h_offset[i] = t.template_offset[i] = 0;
+    if (rs.top < 1 || rs.top > 16) return t;
+    t.nodes = reinterpret_cast<const unsigned char *>(rs.conventional[1].nodes);
+    t.templates = reinterpret_cast<const unsigned char *>(rs.conventional[1].distance_template);
+    for (uint32_t l = 1; l <= rs.top; ++l) {
+        const OctreeLevel &c = rs.conventional[l], &h = rs.skewed[l];
+        const int64_t co = reinterpret_cast<const unsigned char *>(c.nodes) - t.nodes;
+        const int64_t end = co + 2 * int64_t(c.n[0]) * c.n[1] * c.n[2];
+        if (co < 0 || end >= (int64_t(1) << 31)) return t;
+        t.c_n0[l - 1] = int32_t(c.n[0]);
+        t.c_n1[l - 1] = int32_t(c.n[1]);
+        t.c_offset[l - 1] = int32_t(co);
+        if (l >= 2 && h.nodes) {
+            const int64_t ho = reinterpret_cast<const unsigned char *>(h.nodes) - t.nodes;
+            const int64_t hend = ho + 2 * int64_t(h.n[0]) * h.n[1] * h.n[2];
+            if (ho < 0 || hend >= (int64_t(1) << 31)) return t;
+            t.h_n0[l - 1] = int32_t(h.n[0]);
+            t.h_n1[l - 1] = int32_t(h.n[1]);
+            t.h_offset[l - 1] = int32_t(ho);
+        }
+        const int64_t to = reinterpret_cast<const unsigned char *>(c.distance_template) - t.templates;
+        if (to < 0 || to >= (int64_t(1) << 30)) return t;
+        t.template_offset[l - 1] = int32_t(to);
+    }
+    t.usable = true;
+    return t;
+}
+
 IntegrateRun integrator(const Engine &e, bool shade) {
     VoxelKind kind = VoxelKind::Uint8;
     if (e.config.volume.type == HSO_VOXEL_UINT16) kind = VoxelKind::Uint16;
@@ -162,6 +206,7 @@ hso_status prepare_render(Engine *e, const hso_render_desc *desc, const hso_imag
     bake_for_step(e, out->options.step);
     out->setup = RenderSetup{};
     fill_setup(*e, out->options, &out->setup);
+    out->lane_octree = lane_octree(out->setup);
     for (uint32_t w = 0; w < e->config.workers; ++w) e->scratch(w)->counters = WorkerCounters{};
     return HSO_OK;
 }
@@ -194,6 +239,7 @@ hso_status render_image(Engine *e, const hso_render_desc *desc, const hso_image 
     job.engine = e;
     job.prepared = &pr;
     job.function = tile_function(o);
+    job.lanes = lane_tile(*e, pr);
     job.integrate = integrator(*e, o.shade);
     job.pixels = static_cast<unsigned char *>(image->pixels);
     job.grid = TileGrid::of(image->width, image->height);

@@ -13,10 +13,6 @@ namespace hso {
 
 constexpr uint32_t kTileSize = 16;
 
-// Pixels [x0, x1) x [y0, y1) of the image.
-struct PixelRect {
-    uint32_t x0, y0, x1, y1;
-};
 
 // The image cut into kTileSize squares numbered row by row, one job each; edge tiles are cut
 // short at the image's border.

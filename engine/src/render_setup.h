@@ -9,6 +9,7 @@
 #include "camera.h"
 #include "classify.h"
 #include "octree.h"
+#include "octree_lanes.h"
 #include "volume.h"
 
 namespace hso {
@@ -52,6 +53,7 @@ struct PreparedRender {
     RaySpace space;
     size_t stride;           // image row stride in bytes
     bool float_pixels;
+    LaneOctree lane_octree;  // for the SIMD kernels' traversal across rays
 };
 
 }  // namespace hso
