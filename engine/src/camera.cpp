@@ -26,11 +26,6 @@ void store(double out[3], V3 a) {
     out[2] = a.z;
 }
 
-// Below this a direction component is treated as exactly zero: over the longest possible ray it
-// would move the position by far less than one float ulp, and zero keeps 0 * inf out of the
-// slab test and the leaps.
-constexpr double kTinyDirection = 1e-20;
-
 }  // namespace
 
 RaySpace make_ray_space(const VolumeConfig &v) {

@@ -32,6 +32,11 @@ RaySpace make_ray_space(const VolumeConfig &v);
 hso_status resolve_camera(const hso_camera &c, const RaySpace &space, uint32_t width,
                           uint32_t height, CameraFrame *out);
 
+// Below this a direction component is treated as exactly zero: over the longest possible ray it
+// would move the position by far less than one float ulp, and zero keeps 0 * inf out of the
+// slab test and the leaps.
+constexpr double kTinyDirection = 1e-20;
+
 // The ray through the centre of pixel (x, y), clipped to the box. count = 0 if it misses. With
 // jitter its lattice starts pixel_jitter(x, y) steps past the entry.
 void make_ray(const CameraFrame &cam, const RaySpace &space, uint32_t x, uint32_t y, double step,

@@ -24,10 +24,16 @@ enum class VoxelKind : uint32_t { Uint8, Uint16, Int16, Count };
 using IntegrateRun = bool (*)(const RenderSetup &rs, const Ray &ray, Run run, RayAccum &acc,
                               WorkerCounters &counters, int64_t *stop);
 
+constexpr uint32_t kTileSize = 16;   // pixels per side of the square tiles the workers take
+
 // Pixels [x0, x1) x [y0, y1) of the image.
 struct PixelRect {
     uint32_t x0, y0, x1, y1;
 };
+
+// make_ray() for pixels (x0 + i, y), i = 0 .. n - 1, into out[i] (n <= kTileSize); the SIMD
+// levels compute several at once (ray_lanes.h), bit for bit as make_ray does.
+using RowRays = void (*)(const PreparedRender &pr, uint32_t x0, uint32_t n, uint32_t y, Ray *out);
 
 // A tile of pixels through a traversal that runs many rays at once, one per lane
 // (traverse_octree_lanes.h); `pixels` is the image's first row.
@@ -39,6 +45,7 @@ struct Kernel {
     uint32_t lanes;
     IntegrateRun integrate[uint32_t(VoxelKind::Count)][2];  // [type][shade]
     LaneTile octree[2][2];   // [half-skewed][exact leaps]; nullptr: the scalar traversal
+    RowRays rays;
 };
 
 // The kernel of a level, or nullptr if this build has none (the SIMD levels exist on x86-64).

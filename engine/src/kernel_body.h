@@ -23,6 +23,7 @@ constexpr Kernel make_kernel(hso_simd level) {
     k.integrate[uint32_t(VoxelKind::Uint16)][1] = integrate_run<L, uint16_t, true>;
     k.integrate[uint32_t(VoxelKind::Int16)][0] = integrate_run<L, int16_t, false>;
     k.integrate[uint32_t(VoxelKind::Int16)][1] = integrate_run<L, int16_t, true>;
+    k.rays = row_rays<L>;
     if constexpr (L::W > 1) {
         k.octree[0][0] = render_rect_lanes<L, false, false>;
         k.octree[0][1] = render_rect_lanes<L, false, true>;

@@ -16,7 +16,10 @@ struct vf { __m256 v; };
 struct vi { __m256i v; };
 struct vm { __m256 m; };   // all-ones lanes where true (compare results)
 
+struct DLanes;
+
 struct Lanes {
+    using DLanes = hso::avx2::DLanes;
     static constexpr int W = 8;
     using F = vf;
     using I = vi;
@@ -104,5 +107,40 @@ HSO_INLINE vi shift_left(vi a, vi n) { return {_mm256_sllv_epi32(a.v, n.v)}; }
 HSO_INLINE vi shift_right_logical(vi a, int n) { return {_mm256_srli_epi32(a.v, n)}; }
 HSO_INLINE vi shift_right_arithmetic(vi a, int n) { return {_mm256_srai_epi32(a.v, n)}; }
 HSO_INLINE vi shift_left(vi a, int n) { return {_mm256_slli_epi32(a.v, n)}; }
+
+// 4 double lanes (ray set-up, ray_lanes.h).
+struct vd { __m256d v; };
+struct vmd { __m256d m; };
+
+struct DLanes {
+    static constexpr int W = 4;
+    using D = vd;
+    using M = vmd;
+    static HSO_INLINE vd set(double x) { return {_mm256_set1_pd(x)}; }
+    static HSO_INLINE vd index(uint32_t first) {  // first, first + 1, ..., exactly
+        return {_mm256_add_pd(_mm256_set1_pd(double(first)), _mm256_setr_pd(0, 1, 2, 3))};
+    }
+    static HSO_INLINE vd load(const double *p) { return {_mm256_load_pd(p)}; }
+    static HSO_INLINE void store(double *p, vd a) { _mm256_store_pd(p, a.v); }
+};
+
+HSO_INLINE vd operator+(vd a, vd b) { return {_mm256_add_pd(a.v, b.v)}; }
+HSO_INLINE vd operator-(vd a, vd b) { return {_mm256_sub_pd(a.v, b.v)}; }
+HSO_INLINE vd operator*(vd a, vd b) { return {_mm256_mul_pd(a.v, b.v)}; }
+HSO_INLINE vd operator/(vd a, vd b) { return {_mm256_div_pd(a.v, b.v)}; }
+HSO_INLINE vd sqrt(vd a) { return {_mm256_sqrt_pd(a.v)}; }
+HSO_INLINE vd abs(vd a) { return {_mm256_andnot_pd(_mm256_set1_pd(-0.0), a.v)}; }
+HSO_INLINE vd floor(vd a) { return {_mm256_round_pd(a.v, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC)}; }
+HSO_INLINE vd min(vd a, vd b) { return {_mm256_min_pd(a.v, b.v)}; }   // a < b ? a : b
+HSO_INLINE vd max(vd a, vd b) { return {_mm256_max_pd(a.v, b.v)}; }   // a > b ? a : b
+HSO_INLINE vmd operator<(vd a, vd b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_LT_OQ)}; }
+HSO_INLINE vmd operator>(vd a, vd b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_GT_OQ)}; }
+HSO_INLINE vmd operator<=(vd a, vd b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_LE_OQ)}; }
+HSO_INLINE vmd operator==(vd a, vd b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_EQ_OQ)}; }
+HSO_INLINE vmd operator!(vmd a) { return {_mm256_xor_pd(a.m, _mm256_castsi256_pd(_mm256_set1_epi32(-1)))}; }
+HSO_INLINE vmd operator&(vmd a, vmd b) { return {_mm256_and_pd(a.m, b.m)}; }
+HSO_INLINE vmd operator|(vmd a, vmd b) { return {_mm256_or_pd(a.m, b.m)}; }
+HSO_INLINE vd select(vmd m, vd a, vd b) { return {_mm256_blendv_pd(b.v, a.v, m.m)}; }
+HSO_INLINE uint32_t bits(vmd m) { return uint32_t(_mm256_movemask_pd(m.m)); }
 
 }  // namespace hso::avx2

@@ -21,7 +21,10 @@ struct vf { __m512 v; };
 struct vi { __m512i v; };
 struct vm { __mmask16 m; };
 
+struct DLanes;
+
 struct Lanes {
+    using DLanes = hso::avx512::DLanes;
     static constexpr int W = 16;
     using F = vf;
     using I = vi;
@@ -111,5 +114,40 @@ HSO_INLINE vi shift_left(vi a, vi n) { return {_mm512_sllv_epi32(a.v, n.v)}; }
 HSO_INLINE vi shift_right_logical(vi a, int n) { return {_mm512_srli_epi32(a.v, n)}; }
 HSO_INLINE vi shift_right_arithmetic(vi a, int n) { return {_mm512_srai_epi32(a.v, n)}; }
 HSO_INLINE vi shift_left(vi a, int n) { return {_mm512_slli_epi32(a.v, n)}; }
+
+// 8 double lanes (ray set-up, ray_lanes.h).
+struct vd { __m512d v; };
+struct vmd { __mmask8 m; };
+
+struct DLanes {
+    static constexpr int W = 8;
+    using D = vd;
+    using M = vmd;
+    static HSO_INLINE vd set(double x) { return {_mm512_set1_pd(x)}; }
+    static HSO_INLINE vd index(uint32_t first) {  // first, first + 1, ..., exactly
+        return {_mm512_add_pd(_mm512_set1_pd(double(first)), _mm512_setr_pd(0, 1, 2, 3, 4, 5, 6, 7))};
+    }
+    static HSO_INLINE vd load(const double *p) { return {_mm512_load_pd(p)}; }
+    static HSO_INLINE void store(double *p, vd a) { _mm512_store_pd(p, a.v); }
+};
+
+HSO_INLINE vd operator+(vd a, vd b) { return {_mm512_add_pd(a.v, b.v)}; }
+HSO_INLINE vd operator-(vd a, vd b) { return {_mm512_sub_pd(a.v, b.v)}; }
+HSO_INLINE vd operator*(vd a, vd b) { return {_mm512_mul_pd(a.v, b.v)}; }
+HSO_INLINE vd operator/(vd a, vd b) { return {_mm512_div_pd(a.v, b.v)}; }
+HSO_INLINE vd sqrt(vd a) { return {_mm512_sqrt_pd(a.v)}; }
+HSO_INLINE vd abs(vd a) { return {_mm512_abs_pd(a.v)}; }
+HSO_INLINE vd floor(vd a) { return {_mm512_roundscale_pd(a.v, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC)}; }
+HSO_INLINE vd min(vd a, vd b) { return {_mm512_min_pd(a.v, b.v)}; }   // a < b ? a : b
+HSO_INLINE vd max(vd a, vd b) { return {_mm512_max_pd(a.v, b.v)}; }   // a > b ? a : b
+HSO_INLINE vmd operator<(vd a, vd b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_LT_OQ)}; }
+HSO_INLINE vmd operator>(vd a, vd b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_GT_OQ)}; }
+HSO_INLINE vmd operator<=(vd a, vd b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_LE_OQ)}; }
+HSO_INLINE vmd operator==(vd a, vd b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_EQ_OQ)}; }
+HSO_INLINE vmd operator!(vmd a) { return {_knot_mask8(a.m)}; }
+HSO_INLINE vmd operator&(vmd a, vmd b) { return {_kand_mask8(a.m, b.m)}; }
+HSO_INLINE vmd operator|(vmd a, vmd b) { return {_kor_mask8(a.m, b.m)}; }
+HSO_INLINE vd select(vmd m, vd a, vd b) { return {_mm512_mask_blend_pd(m.m, b.v, a.v)}; }
+HSO_INLINE uint32_t bits(vmd m) { return uint32_t(m.m); }
 
 }  // namespace hso::avx512

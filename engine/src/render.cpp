@@ -54,6 +54,7 @@ struct TileJob {
     const PreparedRender *prepared;
     TileFunction function;
     LaneTile lanes;                // the kernel's traversal across rays, or nullptr
+    RowRays rays;
     IntegrateRun integrate;
     unsigned char *pixels;
     TileGrid grid;
@@ -66,11 +67,12 @@ void render_rect(const TileJob &job, PixelRect rect, WorkerCounters &totals) {
     const PreparedRender &pr = *job.prepared;
     const RenderSetup &rs = pr.setup;
     const size_t pixel = pr.float_pixels ? 16 : 4;
+    Ray rays[kTileSize];
     for (uint32_t y = rect.y0; y < rect.y1; ++y) {
         unsigned char *row = job.pixels + size_t(y) * pr.stride;
+        job.rays(pr, rect.x0, rect.x1 - rect.x0, y, rays);
         for (uint32_t x = rect.x0; x < rect.x1; ++x) {
-            Ray ray;
-            make_ray(pr.camera, pr.space, x, y, rs.step, pr.options.jitter, &ray);
+            const Ray &ray = rays[x - rect.x0];
             RayAccum acc{{0.0f, 0.0f, 0.0f, 0.0f}};
             if (ray.count > 0) {
                 RayCounters counters(totals);
@@ -240,6 +242,7 @@ hso_status render_image(Engine *e, const hso_render_desc *desc, const hso_image 
     job.prepared = &pr;
     job.function = tile_function(o);
     job.lanes = lane_tile(*e, pr);
+    job.rays = e->kernel->rays;
     job.integrate = integrator(*e, o.shade);
     job.pixels = static_cast<unsigned char *>(image->pixels);
     job.grid = TileGrid::of(image->width, image->height);

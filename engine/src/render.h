@@ -11,8 +11,6 @@
 
 namespace hso {
 
-constexpr uint32_t kTileSize = 16;
-
 
 // The image cut into kTileSize squares numbered row by row, one job each; edge tiles are cut
 // short at the image's border.

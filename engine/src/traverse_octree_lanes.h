@@ -16,6 +16,7 @@
 
 #include "camera.h"
 #include "counters.h"
+#include "ray_lanes.h"
 #include "kernel.h"
 #include "leap.h"
 #include "octree_index.h"
@@ -51,6 +52,7 @@ struct OctreeLanes {
     WorkerCounters &totals;
     PixelRect rect;
     uint32_t next_x, next_y;   // the tile's next pixel
+    Ray rays[kTileSize][kTileSize];   // the tile's rays, [y - y0][x - x0]
 
     // Lane state, one entry per lane (structure of arrays; loaded and stored around each step).
     alignas(64) int32_t k[W], count[W], level[W], begin[W], alive[W];
@@ -67,6 +69,7 @@ struct OctreeLanes {
         : pr(p), rs(p.setup), tree(t), integrate(f), pixels(px), totals(c), rect(r), next_x(r.x0), next_y(r.y0) {}
 
     HSO_INLINE void run_tile() {
+        for (uint32_t y = rect.y0; y < rect.y1; ++y) row_rays<L>(pr, rect.x0, rect.x1 - rect.x0, y, rays[y - rect.y0]);
         for (int j = 0; j < W; ++j) refill(j);
         uint32_t runs, ended;
         while (step(&runs, &ended)) serve(runs, ended);
@@ -84,7 +87,7 @@ struct OctreeLanes {
                 ++next_y;
             }
             LaneRay &lr = lane[j];
-            make_ray(pr.camera, pr.space, x, y, rs.step, pr.options.jitter, &lr.ray);
+            lr.ray = rays[y - rect.y0][x - rect.x0];
             lr.acc = RayAccum{{0.0f, 0.0f, 0.0f, 0.0f}};
             lr.x = x;
             lr.y = y;

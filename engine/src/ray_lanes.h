@@ -1,0 +1,108 @@
+// make_ray() (camera.cpp) for DL::W pixels of one image row at once, in double lanes (the SIMD
+// kernels only). Every lane performs make_ray's double operations in make_ray's order, and its
+// branches as selects that keep the value make_ray would keep, so each ray is make_ray's, bit
+// for bit: the same entry, direction, view and lattice count.
+#pragma once
+
+#include <cstdint>
+
+#include "camera.h"
+#include "compiler.h"
+#include "ray.h"
+#include "render_setup.h"
+
+namespace hso {
+
+// Rays of pixels (x0 + i, y), i = 0 .. n - 1 (n <= DL::W), into out[i].
+template <class DL>
+HSO_INLINE void make_rays(const CameraFrame &cam, const RaySpace &space, uint32_t x0, uint32_t n, uint32_t y,
+                          double step, bool jitter, Ray *out) {
+    using D = typename DL::D;
+    using M = typename DL::M;
+    constexpr int W = DL::W;
+    const D sx = ((DL::set(2.0) * (DL::index(x0) + DL::set(0.5)) / DL::set(double(cam.width))) - DL::set(1.0)) *
+                 DL::set(cam.half_width);
+    const double sy = (1.0 - 2.0 * (y + 0.5) / cam.height) * cam.half_height;
+    D origin[3], dir[3];
+    for (int a = 0; a < 3; ++a) {
+        if (cam.orthographic) {
+            origin[a] = DL::set(cam.eye[a]) + sx * DL::set(cam.right[a]) + DL::set(sy * cam.up[a]);
+            dir[a] = DL::set(cam.forward[a]);
+        } else {
+            origin[a] = DL::set(cam.eye[a]);
+            dir[a] = DL::set(cam.forward[a]) + sx * DL::set(cam.right[a]) + DL::set(sy * cam.up[a]);
+        }
+    }
+    const D len = sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+    D t0 = DL::set(0.0), t1 = DL::set(__builtin_inf());
+    D o[3], d[3];
+    M moving[3];
+    alignas(64) double view[3][W];
+    for (int a = 0; a < 3; ++a) {
+        DL::store(view[a], dir[a] / len);
+        o[a] = origin[a] / DL::set(space.spacing[a]);
+        d[a] = dir[a] / len * DL::set(space.reference) / DL::set(space.spacing[a]);
+        d[a] = select(abs(d[a]) < DL::set(kTinyDirection), DL::set(0.0), d[a]);  // also -0 to +0
+        moving[a] = !(d[a] == DL::set(0.0));
+        const M outside = (o[a] < DL::set(space.lo[a])) | (o[a] > DL::set(space.hi[a]));
+        t1 = select((!moving[a]) & outside, DL::set(-1.0), t1);
+        D ta = (DL::set(space.lo[a]) - o[a]) / d[a], tb = (DL::set(space.hi[a]) - o[a]) / d[a];
+        const M swap = ta > tb;
+        const D lo = select(swap, tb, ta), hi = select(swap, ta, tb);
+        t0 = select(moving[a], max(lo, t0), t0);  // ta > t0 ? ta : t0
+        t1 = select(moving[a], min(hi, t1), t1);  // tb < t1 ? tb : t1
+    }
+    if (jitter) {
+        alignas(64) double offset[W];
+        for (int i = 0; i < W; ++i) offset[i] = pixel_jitter(x0 + uint32_t(i), y) * step;
+        t0 = t0 + DL::load(offset);
+    }
+    const M hit = t0 <= t1;
+    D e[3];
+    for (int a = 0; a < 3; ++a) {
+        // Clamp the entry into the box: rounding must not put lattice point 0 outside it.
+        e[a] = o[a] + d[a] * t0;
+        e[a] = select(e[a] < DL::set(space.lo[a]), DL::set(space.lo[a]),
+                      select(e[a] > DL::set(space.hi[a]), DL::set(space.hi[a]), e[a]));
+    }
+    // The path length through the box, measured from the entry point (see make_ray).
+    D length = t1 - t0;
+    for (int a = 0; a < 3; ++a) {
+        const D face = select(d[a] > DL::set(0.0), DL::set(space.hi[a]), DL::set(space.lo[a]));
+        length = select(moving[a], min((face - e[a]) / d[a], length), length);  // exit < length ? exit : length
+    }
+    length = max(length, DL::set(0.0));
+    const D points = floor(length / DL::set(step)) + DL::set(1.0);
+    alignas(64) double dd[3][W], ee[3][W], count[W];
+    for (int a = 0; a < 3; ++a) {
+        DL::store(dd[a], d[a]);
+        DL::store(ee[a], e[a]);
+    }
+    DL::store(count, points);
+    const uint32_t hits = bits(hit);
+    for (uint32_t i = 0; i < n; ++i) {
+        Ray &r = out[i];
+        for (int a = 0; a < 3; ++a) {
+            r.view[a] = float(view[a][i]);
+            r.dir[a] = float(dd[a][i]);
+            r.entry[a] = float(ee[a][i]);
+        }
+        r.count = (hits >> i) & 1 ? int64_t(count[i]) : 0;
+    }
+}
+
+// The kernel's RowRays (kernel.h): make_rays over a row of up to a tile's pixels.
+template <class L>
+void row_rays(const PreparedRender &pr, uint32_t x0, uint32_t n, uint32_t y, Ray *out) {
+    if constexpr (L::W > 1) {
+        using DL = typename L::DLanes;
+        for (uint32_t i = 0; i < n; i += DL::W) {
+            const uint32_t m = n - i < uint32_t(DL::W) ? n - i : uint32_t(DL::W);
+            make_rays<DL>(pr.camera, pr.space, x0 + i, m, y, pr.setup.step, pr.options.jitter, out + i);
+        }
+    } else {
+        for (uint32_t i = 0; i < n; ++i) make_ray(pr.camera, pr.space, x0 + i, y, pr.setup.step, pr.options.jitter, out + i);
+    }
+}
+
+}  // namespace hso
