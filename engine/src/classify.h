@@ -20,6 +20,15 @@ struct Classifier {
     int32_t last;        // entries - 1
     float last_f;        // float(last)
     float lo, scale;     // table position = (s - lo) * scale
+    // Entries with opacity > 0 below entry i (i = 0 .. last + 1). Rows i .. j blend entries
+    // i .. j + 1 only, so if those all have opacity 0, so does every sample in those rows (their
+    // baked opacity is exactly +-0, and a + f * (b - a) of zeros is zero).
+    const uint32_t *opaque_prefix;
+
+    HSO_INLINE bool rows_transparent(int32_t first, int32_t last_row) const {
+        const int32_t end = last_row + 2 < last + 1 ? last_row + 2 : last + 1;
+        return opaque_prefix[end] == opaque_prefix[first];
+    }
 
     // The table row a scalar falls in and the blend weight within it.
     HSO_INLINE int32_t position(float s, float *f) const {

@@ -99,11 +99,15 @@ HSO_INLINE ClassifiedLanes<L> classify_lanes(const Classifier &cl, typename L::F
     u = min(u, L::set(cl.last_f));
     const typename L::I i = truncate(u);
     const F f = u - to_float(i);
+    ClassifiedLanes<L> out;
+    if (cl.rows_transparent(reduce_min(i), reduce_max(i))) {  // every lane's opacity is zero
+        out.alpha = L::set(0.0f);
+        return out;
+    }
     alignas(64) int32_t index[L::W];
     L::storei(index, i);
     F row[kTableRowFloats];
     L::load_rows(cl.rows, index, row);
-    ClassifiedLanes<L> out;
     for (int c = 0; c < 3; ++c) out.rgb[c] = row[c] + f * row[4 + c];
     out.alpha = row[3] + f * row[7];
     return out;

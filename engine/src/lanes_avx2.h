@@ -91,6 +91,16 @@ HSO_INLINE uint32_t bits(vm m) { return uint32_t(_mm256_movemask_ps(m.m)); }
 HSO_INLINE vf to_float(vi a) { return {_mm256_cvtepi32_ps(a.v)}; }
 HSO_INLINE vi truncate(vf a) { return {_mm256_cvttps_epi32(a.v)}; }
 
+HSO_INLINE int32_t reduce_min(vi a) {
+    __m128i m = _mm_min_epi32(_mm256_castsi256_si128(a.v), _mm256_extracti128_si256(a.v, 1));
+    m = _mm_min_epi32(m, _mm_shuffle_epi32(m, _MM_SHUFFLE(1, 0, 3, 2)));
+    return _mm_cvtsi128_si32(_mm_min_epi32(m, _mm_shuffle_epi32(m, _MM_SHUFFLE(2, 3, 0, 1))));
+}
+HSO_INLINE int32_t reduce_max(vi a) {
+    __m128i m = _mm_max_epi32(_mm256_castsi256_si128(a.v), _mm256_extracti128_si256(a.v, 1));
+    m = _mm_max_epi32(m, _mm_shuffle_epi32(m, _MM_SHUFFLE(1, 0, 3, 2)));
+    return _mm_cvtsi128_si32(_mm_max_epi32(m, _mm_shuffle_epi32(m, _MM_SHUFFLE(2, 3, 0, 1))));
+}
 HSO_INLINE vi operator+(vi a, vi b) { return {_mm256_add_epi32(a.v, b.v)}; }
 HSO_INLINE vi operator-(vi a, vi b) { return {_mm256_sub_epi32(a.v, b.v)}; }
 HSO_INLINE vi operator*(vi a, vi b) { return {_mm256_mullo_epi32(a.v, b.v)}; }

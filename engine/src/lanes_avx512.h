@@ -98,6 +98,8 @@ HSO_INLINE uint32_t bits(vm m) { return uint32_t(m.m); }
 HSO_INLINE vf to_float(vi a) { return {_mm512_cvtepi32_ps(a.v)}; }
 HSO_INLINE vi truncate(vf a) { return {_mm512_cvttps_epi32(a.v)}; }
 
+HSO_INLINE int32_t reduce_min(vi a) { return _mm512_reduce_min_epi32(a.v); }
+HSO_INLINE int32_t reduce_max(vi a) { return _mm512_reduce_max_epi32(a.v); }
 HSO_INLINE vi operator+(vi a, vi b) { return {_mm512_add_epi32(a.v, b.v)}; }
 HSO_INLINE vi operator-(vi a, vi b) { return {_mm512_sub_epi32(a.v, b.v)}; }
 HSO_INLINE vi operator*(vi a, vi b) { return {_mm512_mullo_epi32(a.v, b.v)}; }

@@ -1,6 +1,29 @@
 // The one private layout function: where every part of the engine lives inside the caller's
 // block. hso_engine_memory_requirements() reports its total and hso_engine_create() carves the
 // block by it, so the two can never disagree (the miniaudio "heap layout" pattern).
+//
+// The caller's block, in order (every region starts on a 64-byte boundary):
+//
+//   +------------------------------+  0
+//   | Engine                       |  config, layout, job system, kernel, busy flag, timings
+//   +------------------------------+  conventional[1].offset
+//   | C: level 1 | 2 | ... | top   |  2-byte (lo, hi) nodes, dense, x fastest, levels packed
+//   +------------------------------+  skewed[2].offset
+//   | H: level 2 | ... | top       |  the half-skewed overlay (about 1/8 of C)
+//   +------------------------------+  templates[1]
+//   | templates, one per level     |  uint16 chamfer distances, padded to 16 entries
+//   +------------------------------+  tf_source
+//   | transfer function            |  source table, baked rows (8 floats each), entry and bin
+//   |                              |  prefix counts, the 64 Kbit (lo, hi) transparency table
+//   +------------------------------+  dm_map (only with build_distance_map)
+//   | distance map | 16-bit scratch|  one byte per cell; squared distances between passes
+//   +------------------------------+  workers
+//   | WorkerScratch x workers      |  counters, distance-transform lines, octree-build rows
+//   +------------------------------+  total
+//
+// The voxels are never in the block: they stay in the caller's array, read in place. The SIMD
+// traversal reads each node with a 4-byte gather, two bytes past the node; every node region is
+// followed by another region of the block, so that read never leaves it.
 #pragma once
 
 #include <cstddef>

@@ -100,6 +100,7 @@ Classifier make_classifier(const Engine &e) {
     c.rows = e.at<const float>(e.layout.tf_baked);
     c.last = int32_t(e.tf.entries) - 1;
     c.last_f = float(c.last);
+    c.opaque_prefix = e.at<const uint32_t>(e.layout.tf_entry_prefix);
     c.lo = e.tf.lo;
     c.scale = float(double(e.tf.entries - 1) / (double(e.tf.hi) - double(e.tf.lo)));
     return c;
