@@ -50,22 +50,29 @@ endif()
 # benchmark-only hso_oracle library, on the engine's internals). Not run in CI.
 add_executable(hso-bench
   hso_bench/analytic.cpp
+  hso_bench/child_process.cpp
   hso_bench/datasets_bench.cpp
+  hso_bench/experiment_baseline.cpp
   hso_bench/experiment_error.cpp
   hso_bench/experiment_growth.cpp
+  hso_bench/experiment_levels.cpp
   hso_bench/experiment_paper.cpp
   hso_bench/experiment_scaling.cpp
   hso_bench/histogram.cpp
   hso_bench/image_metrics.cpp
+  hso_bench/image_read.cpp
   hso_bench/machine.cpp
   hso_bench/main.cpp
   hso_bench/methods.cpp
   hso_bench/options.cpp
   hso_bench/plot.cpp
+  hso_bench/render_process.cpp
   hso_bench/report.cpp
   hso_bench/resample.cpp
   hso_bench/scene.cpp
-  hso_bench/targets.cpp)
+  hso_bench/simd_support.cpp
+  hso_bench/targets.cpp
+  hso_bench/traversal_timing.cpp)
 target_compile_definitions(hso-bench PRIVATE
   HSO_BENCH_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
   HSO_BENCH_TF_DIR="${CMAKE_CURRENT_SOURCE_DIR}/hso_bench/transfer_functions"

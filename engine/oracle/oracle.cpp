@@ -1,6 +1,7 @@
 // BENCHMARK-ONLY oracle: see oracle.h. Tiles and rays go through the same functions as the
 // renderer (prepare_render, make_ray, store_pixel, sum_counters) and replay through the engine's
-// kernel, so the only thing the oracle leaves out is deciding where to sample.
+// kernel, so the only thing the oracle leaves out is deciding where to sample. The traversal
+// passes run the renderer's own run sources with the sampling left out instead.
 #include "oracle.h"
 
 #include <atomic>
@@ -14,6 +15,9 @@
 #include "pixel.h"
 #include "render.h"
 #include "trace.h"
+#include "traverse_distance_map.h"
+#include "traverse_none.h"
+#include "traverse_octree.h"
 
 namespace hso {
 namespace {
@@ -150,9 +154,12 @@ class BusyFlag {
     bool held_;
 };
 
-// Checks the engine, prepares the render like hso_render and runs pass P over all tiles.
-hso_status run_pass(hso_engine *handle, const hso_render_desc *desc, const hso_image *image, Pass pass,
-                    OracleJob *job, hso_render_stats *stats) {
+// The checks and preparation hso_render makes, for any of the oracle's passes: a valid engine,
+// its busy flag held for the call, the desc and image resolved (prepare_render). Then body(e, pr)
+// runs the pass; stats (may be NULL) get the summed counters and the wall time of the call.
+template <class Body>
+hso_status prepared_call(hso_engine *handle, const hso_render_desc *desc, const hso_image *image,
+                         hso_render_stats *stats, Body &&body) {
     const uint64_t start = platform::clock_ns();
     if (stats) *stats = hso_render_stats{};
     if (!handle) return HSO_ERROR_NULL_POINTER;
@@ -162,20 +169,144 @@ hso_status run_pass(hso_engine *handle, const hso_render_desc *desc, const hso_i
     if (!busy.held()) return HSO_ERROR_BUSY;
     PreparedRender pr;
     if (hso_status s = prepare_render(e, desc, image, &pr); s != HSO_OK) return s;
-    const uint64_t rays = uint64_t(image->width) * image->height;
-    if (pass != Pass::Count && job->ray_start[rays] > 0 && !(pass == Pass::Record ? job->runs_out : job->runs_in))
-        return HSO_ERROR_NULL_POINTER;
-    job->engine = e;
-    job->prepared = &pr;
-    job->grid = TileGrid::of(image->width, image->height);
-    job->pixels = static_cast<unsigned char *>(image->pixels);
-    job->integrate = integrator(*e, pr.options.shade);
-    jobs_run(&e->jobs, pick_tile(e->config.volume.type, pr.options.shade, pass), job, job->grid.count);
+    if (hso_status s = body(e, pr); s != HSO_OK) return s;
     if (stats) {
-        sum_counters(*e, rays, stats);
+        sum_counters(*e, uint64_t(image->width) * image->height, stats);
         stats->nanoseconds = platform::clock_ns() - start;
     }
     return HSO_OK;
+}
+
+// Runs pass P of the oracle over all tiles.
+hso_status run_pass(hso_engine *handle, const hso_render_desc *desc, const hso_image *image, Pass pass,
+                    OracleJob *job, hso_render_stats *stats) {
+    return prepared_call(handle, desc, image, stats, [&](Engine *e, const PreparedRender &pr) {
+        const uint64_t rays = uint64_t(image->width) * image->height;
+        if (pass != Pass::Count && job->ray_start[rays] > 0 && !(pass == Pass::Record ? job->runs_out : job->runs_in))
+            return HSO_ERROR_NULL_POINTER;
+        job->engine = e;
+        job->prepared = &pr;
+        job->grid = TileGrid::of(image->width, image->height);
+        job->pixels = static_cast<unsigned char *>(image->pixels);
+        job->integrate = integrator(*e, pr.options.shade);
+        jobs_run(&e->jobs, pick_tile(e->config.volume.type, pr.options.shade, pass), job, job->grid.count);
+        return HSO_OK;
+    });
+}
+
+// ---- Traversal alone (oracle.h) ----
+
+struct TraversalJob {
+    Engine *engine;
+    const PreparedRender *prepared;
+    TileGrid grid;
+    IntegrateRun integrate;   // stops: the engine's kernel
+    int64_t *stops_out;       // stops
+    const int64_t *stops_in;  // Traverse
+};
+
+// The stops pass: trace_ray's loop over NoneRuns with the engine's integrator, keeping only
+// where the ray terminated.
+void stops_tile(void *raw, uint32_t tile, uint32_t worker) {
+    TraversalJob &job = *static_cast<TraversalJob *>(raw);
+    const PreparedRender &pr = *job.prepared;
+    const RenderSetup &rs = pr.setup;
+    WorkerCounters &counters = job.engine->scratch(worker)->counters;
+    const PixelRect rect = job.grid.rect(tile);
+    for (uint32_t y = rect.y0; y < rect.y1; ++y)
+        for (uint32_t x = rect.x0; x < rect.x1; ++x) {
+            Ray ray;
+            make_ray(pr.camera, pr.space, x, y, rs.step, pr.options.jitter, &ray);
+            int64_t stop = -1;
+            if (ray.count > 0) {
+                RayAccum acc{{0.0f, 0.0f, 0.0f, 0.0f}};
+                NoneRuns source(rs, ray);
+                Run run;
+                while (source.next(run, counters))
+                    if (job.integrate(rs, ray, run, acc, counters, &stop)) break;
+            }
+            job.stops_out[size_t(y) * job.grid.width + x] = stop;
+        }
+}
+
+// The set-up pass: make_ray alone. Counting the hit rays and their lattice points keeps the
+// rays alive (and gives a check: the same rays_hit as a render).
+void setup_tile(void *raw, uint32_t tile, uint32_t worker) {
+    TraversalJob &job = *static_cast<TraversalJob *>(raw);
+    const PreparedRender &pr = *job.prepared;
+    WorkerCounters &counters = job.engine->scratch(worker)->counters;
+    const PixelRect rect = job.grid.rect(tile);
+    for (uint32_t y = rect.y0; y < rect.y1; ++y)
+        for (uint32_t x = rect.x0; x < rect.x1; ++x) {
+            Ray ray;
+            make_ray(pr.camera, pr.space, x, y, pr.setup.step, pr.options.jitter, &ray);
+            if (ray.count > 0) {
+                ++counters.rays_hit;
+                counters.lattice_points += uint64_t(ray.count);
+            }
+        }
+}
+
+// trace_ray (trace.h) with the integrator replaced by the recorded stop: the same runs, the
+// same counters, no sampling.
+template <class Source>
+HSO_INLINE void trace_to_stop(const Ray &ray, Source &source, int64_t stop, WorkerCounters &counters) {
+    Run run;
+    while (source.next(run, counters)) {
+        ++counters.runs;
+        if (stop >= run.begin && stop < run.end) {
+            counters.samples += uint64_t(stop + 1 - run.begin);
+            ++counters.terminated;
+            counters.lattice_points += uint64_t(stop + 1);
+            return;
+        }
+        counters.samples += uint64_t(run.end - run.begin);
+    }
+    counters.lattice_points += uint64_t(ray.count);
+}
+
+// The traversal pass: render_rect (render.cpp) with trace_to_stop in place of trace_ray and no
+// pixel store.
+template <class Source>
+void traverse_tile(void *raw, uint32_t tile, uint32_t worker) {
+    TraversalJob &job = *static_cast<TraversalJob *>(raw);
+    const PreparedRender &pr = *job.prepared;
+    const RenderSetup &rs = pr.setup;
+    WorkerCounters &totals = job.engine->scratch(worker)->counters;
+    const PixelRect rect = job.grid.rect(tile);
+    for (uint32_t y = rect.y0; y < rect.y1; ++y)
+        for (uint32_t x = rect.x0; x < rect.x1; ++x) {
+            Ray ray;
+            make_ray(pr.camera, pr.space, x, y, rs.step, pr.options.jitter, &ray);
+            if (ray.count > 0) {
+                RayCounters counters(totals);
+                ++counters.rays_hit;
+                Source source(rs, ray);
+                trace_to_stop(ray, source, job.stops_in[size_t(y) * job.grid.width + x], counters);
+            }
+        }
+}
+
+// The run source hso_render picks for the resolved options (render.cpp, tile_function).
+JobFunction traversal_for(const RenderOptions &o) {
+    switch (o.accel) {
+        case HSO_ACCEL_NONE: return traverse_tile<NoneRuns>;
+        case HSO_ACCEL_OCTREE: return o.exact ? traverse_tile<OctreeRuns<false, true>> : traverse_tile<OctreeRuns<false, false>>;
+        case HSO_ACCEL_DISTANCE_MAP: return traverse_tile<DistanceMapRuns>;
+        default: return o.exact ? traverse_tile<OctreeRuns<true, true>> : traverse_tile<OctreeRuns<true, false>>;
+    }
+}
+
+hso_status run_traversal(hso_engine *handle, const hso_render_desc *desc, const hso_image *image,
+                         JobFunction fixed, TraversalJob *job, hso_render_stats *stats) {
+    return prepared_call(handle, desc, image, stats, [&](Engine *e, const PreparedRender &pr) {
+        job->engine = e;
+        job->prepared = &pr;
+        job->grid = TileGrid::of(image->width, image->height);
+        job->integrate = integrator(*e, pr.options.shade);
+        jobs_run(&e->jobs, fixed ? fixed : traversal_for(pr.options), job, job->grid.count);
+        return HSO_OK;
+    });
 }
 
 }  // namespace
@@ -216,6 +347,23 @@ hso_status oracle_render(hso_engine *engine, const hso_render_desc *desc, const 
     job.ray_start = recording.ray_start;
     job.runs_in = recording.runs;
     return run_pass(engine, desc, image, Pass::Replay, &job, stats);
+}
+
+hso_status traversal_stops(hso_engine *engine, const hso_render_desc *desc, const hso_image *image,
+                           int64_t *stops) {
+    if (!stops) return HSO_ERROR_NULL_POINTER;
+    TraversalJob job{};
+    job.stops_out = stops;
+    return run_traversal(engine, desc, image, stops_tile, &job, nullptr);
+}
+
+hso_status traversal_render(hso_engine *engine, const hso_render_desc *desc, const hso_image *image,
+                            const int64_t *stops, TraversalPass pass, hso_render_stats *stats) {
+    if (stats) *stats = hso_render_stats{};
+    if (pass == TraversalPass::Traverse && !stops) return HSO_ERROR_NULL_POINTER;
+    TraversalJob job{};
+    job.stops_in = stops;
+    return run_traversal(engine, desc, image, pass == TraversalPass::SetUp ? setup_tile : nullptr, &job, stats);
 }
 
 }  // namespace hso

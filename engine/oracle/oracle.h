@@ -25,6 +25,30 @@
 // size; oracle_record refuses run counts that disagree with the buffer, and replay never reads
 // outside a ray's runs. All three run on the engine's workers in 16x16 tiles and must not
 // overlap another call on the engine (they get HSO_ERROR_BUSY).
+//
+// TRAVERSAL ALONE. The same library measures what an accelerator's traversal costs by itself,
+// without sampling, so a render's time can be split into ray set-up, traversal and sampling:
+//   1. traversal_stops: a real render (HSO_ACCEL_NONE through the engine's integrator, at the
+//      engine's SIMD level) that records, per ray, the lattice index at which early ray
+//      termination stopped it, or -1 if the ray ran to its end (or missed the volume).
+//   2. traversal_render(SetUp): make_ray for every pixel and nothing else (the tile loop, the
+//      camera and the clipping to the volume box).
+//   3. traversal_render(Traverse): make_ray for every pixel, then the accelerator's own source of
+//      runs (the NoneRuns, OctreeRuns or DistanceMapRuns that hso_render would pick for the
+//      desc's accelerator, leap and resume) driven exactly as trace_ray drives it; in place of
+//      the integrator a stand-in that only asks whether the run holds the recorded point, and
+//      if so ends the ray there. Nothing is sampled, no pixel is written.
+// Why the traversal pass does the real render's work and no other: a traversal never looks at a
+// sample (it reads only the octrees or the map and the ray's geometry), and the only thing the
+// integrator tells it is where the ray terminated, which step 1 recorded from a real render.
+// Every accelerator terminates a ray at the same lattice point as HSO_ACCEL_NONE (they skip only
+// points of zero opacity, which leave the accumulator unchanged), so one recording serves all
+// of them. The stand-in counts samples as integrate_run does (a run's points up to and including
+// the terminating one), so the pass's counters equal the real render's, every field but the
+// clock: hso-bench checks that on every scene it measures, which shows the pass stopped every
+// ray where the render did. Its time minus the set-up pass's is the traversal's cost: its cost in
+// isolation, since in a render the sampler's loads compete with it for caches and branch
+// predictors, so the traversal's share of a render can be somewhat larger than this suggests.
 #pragma once
 
 #include <cstdint>
@@ -61,5 +85,25 @@ hso_status oracle_record(hso_engine *engine, const hso_render_desc *desc, const 
 // leaps and level shifts are zero; skipped = lattice points not sampled; nanoseconds = wall time.
 hso_status oracle_render(hso_engine *engine, const hso_render_desc *desc, const hso_image *image,
                          const OracleRecording &recording, hso_render_stats *stats);
+
+// Traversal alone, step 1. Writes stops[y * width + x] (width * height entries, caller's memory):
+// the lattice index at which the ray of pixel (x, y) terminated in an HSO_ACCEL_NONE render with
+// this desc (its accelerator is ignored), or -1. Writes nothing to the image.
+hso_status traversal_stops(hso_engine *engine, const hso_render_desc *desc, const hso_image *image,
+                           int64_t *stops);
+
+enum class TraversalPass {
+    SetUp,     // make_ray for every pixel
+    Traverse   // make_ray, then the desc's accelerator's runs up to the recorded stops
+};
+
+// Traversal alone, steps 2 and 3, for the desc's accelerator, leap and resume. Traverse needs
+// the stops traversal_stops wrote for the same engine state (transfer function), camera, step,
+// jitter and image size; SetUp ignores them (NULL is fine). stats (may be NULL): Traverse counts
+// exactly what hso_render with that accelerator counts; SetUp counts rays_hit and the hit rays'
+// lattice points; nanoseconds = wall time of the whole call, its set-up (prepare_render)
+// included as in hso_render. Writes nothing to the image.
+hso_status traversal_render(hso_engine *engine, const hso_render_desc *desc, const hso_image *image,
+                            const int64_t *stops, TraversalPass pass, hso_render_stats *stats);
 
 }  // namespace hso

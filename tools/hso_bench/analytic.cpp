@@ -83,7 +83,7 @@ void run_analytic(const BenchOptions &o, Report &report, Findings &findings) {
     Table t{"analytic", {"case", "path L", "exact A", "step", "rendered A", "abs error", "bound", "within bound", "identical"}};
     for (const SlabCase &c : cases) {
         const hso_tools::VolumeFile v = constant_volume(c);
-        hso_tools::EngineSession engine(v, o.workers, 0, false);
+        hso_tools::EngineSession engine(v, o.workers, 0, false, o.simd);
         hso_tools::TransferTable tf;
         tf.rgba = {1.0f, 1.0f, 1.0f, float(a)};
         tf.lo = 0;

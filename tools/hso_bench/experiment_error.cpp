@@ -45,7 +45,7 @@ void run_speed_error(const BenchOptions &o, DatasetCache &data, Report &report, 
     for (const std::string &name : o.error_datasets) {
         const BenchDataset &bd = *find_bench_dataset(name);
         const hso_tools::VolumeFile &v = data.get(name);
-        hso_tools::EngineSession engine(v, o.workers, 0, true);
+        hso_tools::EngineSession engine(v, o.workers, 0, true, o.simd);
         for (const std::string &kind : o.error_tfs) {
             std::fprintf(stderr, "error: %s %s\n", name.c_str(), kind.c_str());
             const hso_tools::TransferTable tf = load_table(transfer_function_path(o.tf_dir, bd, kind));

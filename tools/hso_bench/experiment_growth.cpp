@@ -38,7 +38,7 @@ void run_growth(const BenchOptions &o, DatasetCache &data, Report &report, Findi
         for (uint32_t factor : o.growth_factors) {
             std::fprintf(stderr, "growth: %s %ux\n", name.c_str(), factor);
             const hso_tools::VolumeFile v = upsample(original, factor);
-            hso_tools::EngineSession engine(v, o.workers, 0, true);
+            hso_tools::EngineSession engine(v, o.workers, 0, true, o.simd);
             hso_tools::check(hso_engine_set_transfer_function(engine.get(), &tfd), "transfer function");
             const hso_engine_info info = engine.info();
             const hso_memory_requirements &req = engine.requirements();

@@ -32,10 +32,11 @@ struct BuildTimes {
 
 // Median C and H build times over `repeats` engine creations (the first is the engine the
 // scenes render with; the others are created only to be timed).
-BuildTimes time_builds(const hso_tools::VolumeFile &v, const hso_engine_info &first, uint32_t workers, uint32_t repeats) {
+BuildTimes time_builds(const hso_tools::VolumeFile &v, const hso_engine_info &first, uint32_t workers, uint32_t repeats,
+                       hso_simd simd) {
     std::vector<double> c{double(first.octree_build_ns) * 1e-6}, h{double(first.half_skewed_build_ns) * 1e-6};
     for (uint32_t i = 1; i < repeats; ++i) {
-        hso_tools::EngineSession s(v, workers, 0, false);
+        hso_tools::EngineSession s(v, workers, 0, false, simd);
         const hso_engine_info info = s.info();
         c.push_back(double(info.octree_build_ns) * 1e-6);
         h.push_back(double(info.half_skewed_build_ns) * 1e-6);
@@ -76,10 +77,10 @@ void run_paper_experiment(const BenchOptions &o, DatasetCache &data, Report &rep
         const BenchDataset &bd = *find_bench_dataset(name);
         const hso_tools::VolumeFile &v = data.get(name);
         std::fprintf(stderr, "paper: %s\n", name.c_str());
-        hso_tools::EngineSession engine(v, o.workers, 0, true);
+        hso_tools::EngineSession engine(v, o.workers, 0, true, o.simd);
         const hso_memory_requirements &req = engine.requirements();
         const hso_engine_info info = engine.info();
-        const BuildTimes builds = time_builds(v, info, o.workers, o.build_repeats);
+        const BuildTimes builds = time_builds(v, info, o.workers, o.build_repeats, o.simd);
         hso_memory_requirements plain{};
         {
             hso_engine_desc d{};
@@ -87,6 +88,7 @@ void run_paper_experiment(const BenchOptions &o, DatasetCache &data, Report &rep
             d.volume.type = v.type;
             for (int a = 0; a < 3; ++a) d.volume.dims[a] = v.dims[a], d.volume.spacing[a] = v.spacing[a];
             d.worker_count = o.workers;
+            d.simd = o.simd;
             hso_tools::check(hso_engine_memory_requirements(&d, &plain), "memory requirements");
         }
         const double h_over_c = double(req.half_skewed_bytes) / double(req.octree_bytes);

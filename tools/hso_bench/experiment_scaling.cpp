@@ -30,7 +30,7 @@ void run_scaling(const BenchOptions &o, DatasetCache &data, Report &report, Find
         std::fprintf(stderr, "scaling: %s\n", name.c_str());
         const BenchDataset &bd = *find_bench_dataset(name);
         const hso_tools::VolumeFile &v = data.get(name);
-        hso_tools::EngineSession one(v, 1, 0, true), two(v, o.workers, 0, true);
+        hso_tools::EngineSession one(v, 1, 0, true, o.simd), two(v, o.workers, 0, true, o.simd);
         const hso_tools::TransferTable tf = load_table(transfer_function_path(o.tf_dir, bd, "translucent"));
         const hso_transfer_function_desc tfd = tf.desc();
         std::vector<double> dm1, dm2;

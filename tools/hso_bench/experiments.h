@@ -28,15 +28,34 @@ struct Findings {
     std::vector<double> h_over_c_nodes;            // node counts (the paper's 12.5%), per dataset
     std::vector<double> two_over_one_worker;       // half-skewed render, per dataset
     uint64_t images_compared = 0, images_identical = 0;   // against HSO_ACCEL_NONE, bit for bit
+    // levels: per dataset, `none` time at the scalar level / at the widest level the CPU has.
+    std::vector<double> none_scalar_over_widest;
+    std::string widest_level;                              // "avx512"; empty if only scalar ran
+    // Traversal-only passes whose counters equal their real render's (every field but the clock).
+    uint64_t traversals_checked = 0, traversals_matching = 0;
+    // baseline: per scene, the older engine's render time / this build's (default accelerator),
+    // and its images against this build's, bit for bit.
+    std::string baseline_label;                            // "e27184b"
+    std::vector<double> baseline_over_new;
+    uint64_t baseline_compared = 0, baseline_identical = 0;
+
+    // Everything the exit status depends on: images, baseline images and traversal counters.
+    bool all_exact() const {
+        return images_compared == images_identical && baseline_compared == baseline_identical &&
+               traversals_checked == traversals_matching;
+    }
 };
 
 void run_paper_experiment(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings);
+void run_levels(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings);
+void run_baseline(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings);
 void run_speed_error(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings);
 void run_analytic(const BenchOptions &o, Report &report, Findings &findings);
 void run_scaling(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings);
 void run_growth(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings);
 
-// The targets of issue 4 against the findings, as a report section.
+// The targets (issue 4's, the SIMD core's and the older engine's) against the findings, as a
+// report section.
 Section targets_section(const Findings &f);
 
 }  // namespace hso_bench

@@ -1,15 +1,17 @@
-// hso-bench: the paper's experiment, speed against error, the analytic case, scaling and cost
-// growth, with the oracle as the floor. See options.cpp for the command line and
-// docs/BENCHMARKS.md for what a full run shows.
+// hso-bench: the paper's experiment, the SIMD levels, an older engine side by side, speed
+// against error, the analytic case, scaling and cost growth, with the oracle as the floor. See
+// options.cpp for the command line and docs/BENCHMARKS.md for what a full run shows.
 #include <cstdio>
 #include <filesystem>
 
+#include "common/engine_session.h"
 #include "common/progress.h"
 #include "common/tool_error.h"
 #include "experiments.h"
 #include "histogram.h"
 #include "machine.h"
 #include "options.h"
+#include "simd_support.h"
 
 using namespace hso_bench;
 
@@ -21,14 +23,21 @@ std::string join(const std::vector<std::string> &v) {
     return s;
 }
 
-std::string settings_text(const BenchOptions &o) {
+std::string settings_text(const BenchOptions &o, const SimdSupport &simd) {
     std::string steps;
     for (double s : o.steps) steps += (steps.empty() ? "" : ",") + general_cell(s).text;
     return std::string(o.quick ? "--quick; " : "") + "sections " + join(o.sections) + "; datasets " + join(o.datasets) +
            "; methods " + join(o.methods) + "; leaps " + join(o.leaps) + "; " + std::to_string(o.size) + "x" +
            std::to_string(o.size) + ", step " + general_cell(o.step).text + ", " + std::to_string(o.frames) +
            " frames after " + std::to_string(o.warmup) + " warm-up (" + std::to_string(o.error_frames) + " per error step), " + std::to_string(o.workers) +
-           " workers; error steps " + steps + "; build type " + HSO_BENCH_BUILD_TYPE + ", compiler " + __VERSION__;
+           " workers; SIMD " + hso_tools::simd_name(o.simd) +
+           (o.simd == HSO_SIMD_AUTO ? std::string(" = ") + hso_tools::simd_name(simd.automatic) : std::string()) +
+           " (the levels section runs every level); error steps " + steps +
+           (has(o.sections, "baseline") && !o.baseline_render.empty()
+                ? "; baseline " + o.baseline_label + " (" + o.baseline_render + "), " + std::to_string(o.baseline_rounds) +
+                      " rounds"
+                : std::string()) +
+           "; build type " + HSO_BENCH_BUILD_TYPE + ", compiler " + __VERSION__;
 }
 
 // The PNG directory as seen from the document that will include the markdown.
@@ -51,15 +60,23 @@ int run(int argc, char **argv) {
     if (!o.doc_path.empty() && !std::filesystem::exists(o.doc_path))
         throw hso_tools::UsageError("--doc " + o.doc_path + ": no such file");
 
+    const SimdSupport simd = simd_support();
+    bool simd_available = o.simd == HSO_SIMD_AUTO;
+    for (hso_simd l : simd.levels) simd_available = simd_available || l == o.simd;
+    if (!simd_available)
+        throw hso_tools::UsageError(std::string("--simd ") + hso_tools::simd_name(o.simd) +
+                                    ": this CPU (or build) lacks it; it has " + simd_support_text(simd));
     const MachineInfo machine = machine_info();
     Report report;
     report.command = o.command_line;
     report.cpu = machine.cpu;
+    report.simd = simd_support_text(simd);
     report.date = machine.date;
     report.commit = machine.commit;
-    report.settings = settings_text(o);
+    report.settings = settings_text(o, simd);
     const std::string load_at_start = load_average();
     Findings findings;
+    findings.baseline_label = o.baseline_label;
     const double start = hso_tools::seconds_now();
     std::string section_times;
     auto timed = [&](const char *section, auto &&run_section) {
@@ -71,6 +88,8 @@ int run(int argc, char **argv) {
         section_times += std::string(section_times.empty() ? "" : ", ") + section + " " + number_cell(s, 0).text + " s";
     };
     timed("paper", [&] { run_paper_experiment(o, data, report, findings); });
+    timed("levels", [&] { run_levels(o, data, report, findings); });
+    timed("baseline", [&] { run_baseline(o, data, report, findings); });
     timed("error", [&] { run_speed_error(o, data, report, findings); });
     timed("analytic", [&] { run_analytic(o, report, findings); });
     timed("scaling", [&] { run_scaling(o, data, report, findings); });
@@ -91,7 +110,7 @@ int run(int argc, char **argv) {
         std::fputs(summary.markdown("").c_str(), stdout);
         std::printf("wrote %s/bench.md, bench.json, *.csv and plots (%.0f s)\n", o.out_dir.c_str(), seconds);
     }
-    return findings.images_compared == findings.images_identical ? 0 : 3;
+    return findings.all_exact() ? 0 : 3;
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <cstdlib>
 
 #include "common/cli.h"
+#include "common/engine_session.h"
 #include "datasets_bench.h"
 
 using hso_tools::ArgReader;
@@ -15,10 +16,12 @@ namespace {
 
 const char *kUsage = R"(usage: hso-bench [options]
 
-Redoes Lim & Shin's experiment on the shared datasets, measures speed against error, and compares
-every accelerator with the oracle (the best any empty-space skipper could do).
+Redoes Lim & Shin's experiment on the shared datasets, measures every SIMD level (sampling and
+traversal apart), an older build side by side and speed against error, and compares every
+accelerator with the oracle (the best any empty-space skipper could do).
 
-sections    --sections paper,error,analytic,scaling,growth   (default: all)
+sections    --sections paper,levels,baseline,error,analytic,scaling,growth   (default: all;
+                               baseline needs --baseline-render and is skipped without it)
             --quick            a small subset of everything (under 2 minutes)
             --histogram        print each dataset's histogram summary (how the transfer
                                functions were chosen) and exit
@@ -32,6 +35,14 @@ methods     --methods LIST     none,octree,half-skewed,distance-map,oracle (all;
             --leaps LIST       template,exact (both; for octree and half-skewed)
 rendering   --size N (512)  --step S (0.5)  --frames N (5)  --warmup N (1)  --workers N (2)
             --build-repeats N (3)  --tf-repeats N (3)
+            --simd auto|scalar|avx2|avx512 (auto: the widest this CPU has) for every engine;
+                               the levels section runs every level the CPU has regardless
+baseline    --baseline-render PATH   an older build's hso-render (e.g. one built from commit
+                               e27184b); each scene is rendered by it and by this build's
+                               hso-render with the same arguments, processes alternating
+            --baseline-label NAME (e27184b)  what the report calls that build
+            --render PATH      this build's hso-render (default: the one beside hso-bench)
+            --baseline-rounds N (3)  processes of each per scene (--frames frames each)
 error       --steps LIST (2,1,0.5,0.25)  --reference-step S (0.03125)
             --check-step S (0.0625; 0 = skip: the coarser render compared with the reference
             to show it has converged)  --error-datasets LIST (all selected)
@@ -43,10 +54,11 @@ output      --out DIR          writes bench.md, *.csv, bench.json and the plots 
                                "<!-- hso-bench:end -->" in FILE with the generated markdown
 
 Exit status: 0, 2 for a bad command line, 1 for other errors, 3 if any image differs from the
-unaccelerated one (the tables say which).
+unaccelerated one, the baseline's image from this build's, or a traversal-only pass's counters
+from its render's (the tables say which).
 
 Regenerate docs/BENCHMARKS.md (20 to 30 minutes on two cores):
-  hso-bench --out docs/bench --doc docs/BENCHMARKS.md
+  hso-bench --out docs/bench --doc docs/BENCHMARKS.md --baseline-render PATH
 )";
 
 std::vector<std::string> split(const std::string &text) {
@@ -106,9 +118,16 @@ void apply_quick(BenchOptions &o, const std::vector<std::string> &given) {
     unless_given("--error-datasets", o.error_datasets, std::vector<std::string>{"hydrogen"});
     unless_given("--scaling-datasets", o.scaling_datasets, std::vector<std::string>{"engine", "hydrogen"});
     unless_given("--growth-factors", o.growth_factors, std::vector<uint32_t>{1, 2});
+    unless_given("--baseline-rounds", o.baseline_rounds, 2u);
 }
 
 }  // namespace
+
+const std::vector<std::string> &all_sections() {
+    // Report order: the paper's experiment, then what the SIMD core and the older engine add.
+    static const std::vector<std::string> names = {"paper", "levels", "baseline", "error", "analytic", "scaling", "growth"};
+    return names;
+}
 
 bool has(const std::vector<std::string> &list, const std::string &item) {
     return std::find(list.begin(), list.end(), item) != list.end();
@@ -118,7 +137,7 @@ BenchOptions parse_options(int argc, char **argv) {
     BenchOptions o;
     o.data_dir = HSO_BENCH_DATA_DIR;
     o.tf_dir = HSO_BENCH_TF_DIR;
-    o.sections = {"paper", "error", "analytic", "scaling", "growth"};
+    o.sections = all_sections();
     for (const BenchDataset &d : bench_datasets()) o.datasets.push_back(d.short_name);
     o.methods = {"none", "octree", "half-skewed", "distance-map", "oracle"};
     o.leaps = {"template", "exact"};
@@ -141,7 +160,7 @@ BenchOptions parse_options(int argc, char **argv) {
         } else if (a == "--quick") o.quick = true;
         else if (a == "--histogram") o.histogram = true;
         else if (a == "--sections")
-            o.sections = choices(a, r.value(a), {"paper", "error", "analytic", "scaling", "growth"});
+            o.sections = choices(a, r.value(a), all_sections());
         else if (a == "--data") o.data_dir = r.value(a);
         else if (a == "--tf-dir") o.tf_dir = r.value(a);
         else if (a == "--out") o.out_dir = r.value(a);
@@ -176,6 +195,11 @@ BenchOptions parse_options(int argc, char **argv) {
         else if (a == "--workers") o.workers = r.integer(a, 1, 8);
         else if (a == "--build-repeats") o.build_repeats = r.integer(a, 1, 100);
         else if (a == "--tf-repeats") o.tf_repeats = r.integer(a, 1, 100);
+        else if (a == "--simd") o.simd = hso_tools::parse_simd(a, r.value(a));
+        else if (a == "--baseline-render") o.baseline_render = r.value(a);
+        else if (a == "--baseline-label") o.baseline_label = r.value(a);
+        else if (a == "--render") o.render = r.value(a);
+        else if (a == "--baseline-rounds") o.baseline_rounds = r.integer(a, 1, 100);
         else throw UsageError("unknown argument '" + a + "' (see --help)");
     }
     if (o.quick) apply_quick(o, given);

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "hso/hso.h"
+
 namespace hso_bench {
 
 struct BenchOptions {
@@ -13,7 +15,7 @@ struct BenchOptions {
     std::string tf_dir;            // the benchmark's transfer functions (NAME-translucent.tf ...)
     std::string out_dir;           // empty: print the markdown only
     std::string doc_path;          // a markdown file whose generated block is replaced
-    std::vector<std::string> sections;      // paper, error, analytic, scaling, growth
+    std::vector<std::string> sections;      // paper, levels, baseline, error, analytic, scaling, growth
     std::vector<std::string> datasets;      // short names: engine, bonsai, ..., hydrogen
     std::vector<std::string> methods;       // none, octree, half-skewed, distance-map, oracle
     std::vector<std::string> leaps;         // template, exact
@@ -34,6 +36,11 @@ struct BenchOptions {
     uint32_t workers = 2;
     uint32_t build_repeats = 3;             // engine creations timed per dataset
     uint32_t tf_repeats = 3;                // transfer-function updates timed per dataset and tf
+    hso_simd simd = HSO_SIMD_AUTO;          // every engine but the levels section's (it runs them all)
+    std::string baseline_render;            // an older build's hso-render; empty: baseline is skipped
+    std::string baseline_label = "e27184b"; // what the report calls it
+    std::string render;                     // this build's hso-render; empty: the one beside hso-bench
+    uint32_t baseline_rounds = 3;           // old and new processes per scene, alternating
     bool quick = false;
     bool histogram = false;                 // print histogram summaries and exit
     std::string command_line;
@@ -43,5 +50,8 @@ struct BenchOptions {
 BenchOptions parse_options(int argc, char **argv);
 
 bool has(const std::vector<std::string> &list, const std::string &item);
+
+// Every section, in the order they run and appear in the report.
+const std::vector<std::string> &all_sections();
 
 }  // namespace hso_bench

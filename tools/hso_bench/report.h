@@ -48,6 +48,7 @@ struct Section {
 
 struct Report {
     std::string command, cpu, date, commit, settings, load;
+    std::string simd;   // the SIMD levels the engine offers here (simd_support_text)
     std::vector<Section> sections;
 
     // The markdown; plot links get `plot_prefix` (the directory of the PNGs relative to the

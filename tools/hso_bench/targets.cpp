@@ -1,5 +1,6 @@
-// Issue 4's targets, judged on what this run measured. A target whose section did not run
-// shows "not measured"; a miss shows "MISSED" (the report must show misses, not hide them).
+// Issue 4's targets, the SIMD core's and the older engine's, judged on what this run measured.
+// A target whose section did not run shows "not measured"; a miss shows "MISSED" (the report
+// must show misses, not hide them).
 #include <cmath>
 
 #include "experiments.h"
@@ -38,7 +39,8 @@ Section targets_section(const Findings &f) {
     s.paragraphs.push_back(
         "Judged on the geometric mean over the scenes (or datasets) listed, the memory limit on the worst "
         "dataset; min and max show the spread. "
-        "Speed ratios are time of the other method / time of half-skewed.");
+        "Speed ratios are time of the other method / time of half-skewed, except for the SIMD target (time at "
+        "the scalar level / time at the widest) and the older engine's (its time / this build's).");
     Table t{"targets", {"target", "over", "measured", "min", "max", "verdict"}};
     add(t, "half-skewed >= 1.31x faster than the octree (template leaps, the paper's)", "paper's datasets, all scenes",
         scene_values(f, &SceneRatios::octree_over_hs_template, true), 1.31, true);
@@ -57,6 +59,18 @@ Section targets_section(const Findings &f) {
         scene_values(f, &SceneRatios::hs_template_over_oracle, false), 1.5, false);
     add(t, "half-skewed within 1.5x of the oracle (exact leaps)", "all scenes",
         scene_values(f, &SceneRatios::hs_exact_over_oracle, false), 1.5, false);
+    add(t, "`none` at the widest SIMD level" + (f.widest_level.empty() ? std::string() : " (" + f.widest_level + ")") +
+               " >= 5x the scalar level",
+        "datasets (translucent, perspective)", f.none_scalar_over_widest, 5.0, true);
+    add(t, "default accelerator >= 4x " + f.baseline_label, "scenes, side by side", f.baseline_over_new, 4.0, true);
+    auto count_row = [&](const std::string &what, uint64_t compared, uint64_t matching) {
+        t.add({text_cell(what), text_cell("every comparison"),
+               text_cell(std::to_string(matching) + " of " + std::to_string(compared)), text_cell("-"), text_cell("-"),
+               compared ? bool_cell(compared == matching, "met", "MISSED") : text_cell("not measured")});
+    };
+    count_row("images equal " + f.baseline_label + "'s bit for bit", f.baseline_compared, f.baseline_identical);
+    count_row("traversal-only passes count exactly what their renders count", f.traversals_checked,
+              f.traversals_matching);
     const bool all_identical = f.images_compared == f.images_identical;
     t.add({text_cell("every image equals the unaccelerated one bit for bit"), text_cell("every comparison"),
            text_cell(std::to_string(f.images_identical) + " of " + std::to_string(f.images_compared)), text_cell("-"),
