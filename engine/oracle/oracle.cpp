@@ -201,6 +201,8 @@ struct TraversalJob {
     const PreparedRender *prepared;
     TileGrid grid;
     IntegrateRun integrate;   // stops: the engine's kernel
+    LaneTile lanes;           // Traverse: the kernel's traversal across rays, if it has one
+    unsigned char *pixels;    // Traverse with lanes: they store (unsampled) pixels
     int64_t *stops_out;       // stops
     const int64_t *stops_in;  // Traverse
 };
@@ -231,20 +233,42 @@ void stops_tile(void *raw, uint32_t tile, uint32_t worker) {
 
 // The set-up pass: make_ray alone. Counting the hit rays and their lattice points keeps the
 // rays alive (and gives a check: the same rays_hit as a render).
+// The rays come from the engine's kernel, a row of a tile at a time, as renders make them.
 void setup_tile(void *raw, uint32_t tile, uint32_t worker) {
     TraversalJob &job = *static_cast<TraversalJob *>(raw);
     const PreparedRender &pr = *job.prepared;
     WorkerCounters &counters = job.engine->scratch(worker)->counters;
     const PixelRect rect = job.grid.rect(tile);
-    for (uint32_t y = rect.y0; y < rect.y1; ++y)
+    Ray rays[kTileSize];
+    for (uint32_t y = rect.y0; y < rect.y1; ++y) {
+        job.engine->kernel->rays(pr, rect.x0, rect.x1 - rect.x0, y, rays);
         for (uint32_t x = rect.x0; x < rect.x1; ++x) {
-            Ray ray;
-            make_ray(pr.camera, pr.space, x, y, pr.setup.step, pr.options.jitter, &ray);
+            const Ray &ray = rays[x - rect.x0];
             if (ray.count > 0) {
                 ++counters.rays_hit;
                 counters.lattice_points += uint64_t(ray.count);
             }
         }
+    }
+}
+
+// The integrator's stand-in for the kernel's traversal across rays: ends the ray at its
+// recorded stop and counts samples as integrate_run does, without sampling.
+bool stop_at_recorded(const RenderSetup &rs, const Ray &ray, Run run, RayAccum &, WorkerCounters &counters,
+                      int64_t *stop) {
+    const int64_t s = rs.recorded_stops[ray.pixel];
+    if (s >= run.begin && s < run.end) {
+        counters.samples += uint64_t(s + 1 - run.begin);
+        *stop = s;
+        return true;
+    }
+    counters.samples += uint64_t(run.end - run.begin);
+    return false;
+}
+
+void traverse_lanes_tile(void *raw, uint32_t tile, uint32_t worker) {
+    TraversalJob &job = *static_cast<TraversalJob *>(raw);
+    job.lanes(*job.prepared, job.grid.rect(tile), job.pixels, stop_at_recorded, job.engine->scratch(worker)->counters);
 }
 
 // trace_ray (trace.h) with the integrator replaced by the recorded stop: the same runs, the
@@ -299,12 +323,17 @@ JobFunction traversal_for(const RenderOptions &o) {
 
 hso_status run_traversal(hso_engine *handle, const hso_render_desc *desc, const hso_image *image,
                          JobFunction fixed, TraversalJob *job, hso_render_stats *stats) {
-    return prepared_call(handle, desc, image, stats, [&](Engine *e, const PreparedRender &pr) {
+    return prepared_call(handle, desc, image, stats, [&](Engine *e, const PreparedRender &prepared) {
+        PreparedRender pr = prepared;
+        pr.setup.recorded_stops = job->stops_in;
         job->engine = e;
         job->prepared = &pr;
         job->grid = TileGrid::of(image->width, image->height);
         job->integrate = integrator(*e, pr.options.shade);
-        jobs_run(&e->jobs, fixed ? fixed : traversal_for(pr.options), job, job->grid.count);
+        job->lanes = lane_tile(*e, pr);
+        job->pixels = static_cast<unsigned char *>(image->pixels);
+        JobFunction tile = fixed ? fixed : (job->lanes ? traverse_lanes_tile : traversal_for(pr.options));
+        jobs_run(&e->jobs, tile, job, job->grid.count);
         return HSO_OK;
     });
 }

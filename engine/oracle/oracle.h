@@ -31,13 +31,15 @@
 //   1. traversal_stops: a real render (HSO_ACCEL_NONE through the engine's integrator, at the
 //      engine's SIMD level) that records, per ray, the lattice index at which early ray
 //      termination stopped it, or -1 if the ray ran to its end (or missed the volume).
-//   2. traversal_render(SetUp): make_ray for every pixel and nothing else (the tile loop, the
-//      camera and the clipping to the volume box).
-//   3. traversal_render(Traverse): make_ray for every pixel, then the accelerator's own source of
-//      runs (the NoneRuns, OctreeRuns or DistanceMapRuns that hso_render would pick for the
-//      desc's accelerator, leap and resume) driven exactly as trace_ray drives it; in place of
-//      the integrator a stand-in that only asks whether the run holds the recorded point, and
-//      if so ends the ray there. Nothing is sampled, no pixel is written.
+//   2. traversal_render(SetUp): the rays of every pixel as the engine's kernel makes them (a
+//      row of a tile at a time; several at once at the SIMD levels) and nothing else.
+//   3. traversal_render(Traverse): the rays, then the traversal hso_render would use for the
+//      desc's accelerator, leap and resume: the kernel's traversal across rays where the
+//      engine's level has one (octree and half-skewed at the SIMD levels), else the scalar
+//      source of runs (NoneRuns, OctreeRuns or DistanceMapRuns) driven exactly as trace_ray
+//      drives it. In place of the integrator a stand-in that only asks whether the run holds
+//      the recorded point, and if so ends the ray there. Nothing is sampled; the traversal
+//      across rays stores its (unsampled) pixels into the image, the scalar path writes none.
 // Why the traversal pass does the real render's work and no other: a traversal never looks at a
 // sample (it reads only the octrees or the map and the ray's geometry), and the only thing the
 // integrator tells it is where the ray terminated, which step 1 recorded from a real render.

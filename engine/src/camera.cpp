@@ -145,6 +145,7 @@ void make_ray(const CameraFrame &cam, const RaySpace &space, uint32_t x, uint32_
         t1 = tb < t1 ? tb : t1;
     }
     out->count = 0;
+    out->pixel = y * cam.width + x;
     if (jitter) t0 += pixel_jitter(x, y) * step;
     if (!(t0 <= t1)) return;
     double e[3];

@@ -121,13 +121,7 @@ void render_tile(void *raw, uint32_t tile, uint32_t worker) {
         job.function(job, job.grid.rect(tile), counters);
 }
 
-// The kernel's traversal of many rays at once, where it has one for these options and the
-// octree fits its 32-bit lanes.
-LaneTile lane_tile(const Engine &e, const PreparedRender &pr) {
-    const RenderOptions &o = pr.options;
-    if (!pr.lane_octree.usable || (o.accel != HSO_ACCEL_OCTREE && o.accel != HSO_ACCEL_HALF_SKEWED)) return nullptr;
-    return e.kernel->octree[o.accel == HSO_ACCEL_HALF_SKEWED][o.exact];
-}
+
 
 void fill_setup(const Engine &e, const RenderOptions &o, RenderSetup *rs) {
     const VolumeConfig &v = e.config.volume;
@@ -185,6 +179,12 @@ LaneOctree lane_octree(const RenderSetup &rs) {
     }
     t.usable = true;
     return t;
+}
+
+LaneTile lane_tile(const Engine &e, const PreparedRender &pr) {
+    const RenderOptions &o = pr.options;
+    if (!pr.lane_octree.usable || (o.accel != HSO_ACCEL_OCTREE && o.accel != HSO_ACCEL_HALF_SKEWED)) return nullptr;
+    return e.kernel->octree[o.accel == HSO_ACCEL_HALF_SKEWED][o.exact];
 }
 
 IntegrateRun integrator(const Engine &e, bool shade) {

@@ -38,6 +38,10 @@ hso_status prepare_render(Engine *e, const hso_render_desc *desc, const hso_imag
 // The engine's integrator (its SIMD level, its voxel type) with or without shading.
 IntegrateRun integrator(const Engine &e, bool shade);
 
+// The kernel's traversal of many rays at once (one per lane), where the engine's level has one
+// for the render's accelerator and the octree fits its 32-bit lanes; else nullptr.
+LaneTile lane_tile(const Engine &e, const PreparedRender &pr);
+
 // Sums the workers' counters into stats (nanoseconds left to the caller).
 void sum_counters(const Engine &e, uint64_t rays, hso_render_stats *stats);
 

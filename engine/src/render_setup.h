@@ -33,6 +33,11 @@ struct RenderSetup {
     // later lattice positions can never carry a skipped sample across it. Bounded by the
     // rounding of entry + dir * (k * step) at the volume's size (see leap.h).
     float margin;
+
+    // BENCHMARK-ONLY (engine/oracle/, traversal_render): per pixel, the lattice point where a
+    // real render terminated the ray, for the stand-in integrator that times traversal alone.
+    // Null in every render.
+    const int64_t *recorded_stops;
 };
 
 // The render desc with defaults applied.
