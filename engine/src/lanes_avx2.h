@@ -91,6 +91,11 @@ HSO_INLINE uint32_t bits(vm m) { return uint32_t(_mm256_movemask_ps(m.m)); }
 HSO_INLINE vf to_float(vi a) { return {_mm256_cvtepi32_ps(a.v)}; }
 HSO_INLINE vi truncate(vf a) { return {_mm256_cvttps_epi32(a.v)}; }
 
+// a + b where m is set, a elsewhere; a + 1 where m is set (a mask lane is -1 or 0).
+HSO_INLINE vi add_where(vm m, vi a, vi b) { return {_mm256_add_epi32(a.v, _mm256_and_si256(_mm256_castps_si256(m.m), b.v))}; }
+HSO_INLINE vi increment_where(vm m, vi a) { return {_mm256_sub_epi32(a.v, _mm256_castps_si256(m.m))}; }
+HSO_INLINE vi decrement_where(vm m, vi a) { return {_mm256_add_epi32(a.v, _mm256_castps_si256(m.m))}; }
+HSO_INLINE vi zero_outside(vm m, vi a) { return {_mm256_and_si256(_mm256_castps_si256(m.m), a.v)}; }  // m ? a : 0
 HSO_INLINE int32_t reduce_min(vi a) {
     __m128i m = _mm_min_epi32(_mm256_castsi256_si128(a.v), _mm256_extracti128_si256(a.v, 1));
     m = _mm_min_epi32(m, _mm_shuffle_epi32(m, _MM_SHUFFLE(1, 0, 3, 2)));

@@ -98,6 +98,11 @@ HSO_INLINE uint32_t bits(vm m) { return uint32_t(m.m); }
 HSO_INLINE vf to_float(vi a) { return {_mm512_cvtepi32_ps(a.v)}; }
 HSO_INLINE vi truncate(vf a) { return {_mm512_cvttps_epi32(a.v)}; }
 
+// a + b where m is set, a elsewhere; a + 1 where m is set.
+HSO_INLINE vi add_where(vm m, vi a, vi b) { return {_mm512_mask_add_epi32(a.v, m.m, a.v, b.v)}; }
+HSO_INLINE vi increment_where(vm m, vi a) { return add_where(m, a, vi{_mm512_set1_epi32(1)}); }
+HSO_INLINE vi decrement_where(vm m, vi a) { return {_mm512_mask_sub_epi32(a.v, m.m, a.v, _mm512_set1_epi32(1))}; }
+HSO_INLINE vi zero_outside(vm m, vi a) { return {_mm512_maskz_mov_epi32(m.m, a.v)}; }   // m ? a : 0
 HSO_INLINE int32_t reduce_min(vi a) { return _mm512_reduce_min_epi32(a.v); }
 HSO_INLINE int32_t reduce_max(vi a) { return _mm512_reduce_max_epi32(a.v); }
 HSO_INLINE vi operator+(vi a, vi b) { return {_mm512_add_epi32(a.v, b.v)}; }

@@ -186,7 +186,7 @@ struct OctreeLanes {
                             I kk, const uint64_t *bits) const {
         const I idx = lv - L::seti(1);
         const I linear = i + L::lookup16(n0, idx) * (jj + L::lookup16(n1, idx) * kk);
-        const I byte = select(active, L::lookup16(offset, idx) + linear + linear, L::seti(0));
+        const I byte = zero_outside(active, L::lookup16(offset, idx) + linear + linear);
         const I key = L::gather(tree.nodes, byte) & L::seti(0xffff);   // lo | hi << 8
         const I word = L::gather(bits, shift_right_logical(key, 5) * L::seti(4));
         const M empty = (shift_right_logical(word, key & L::seti(31)) & L::seti(1)) == L::seti(1);
@@ -210,11 +210,11 @@ struct OctreeLanes {
 
     // octant_reach<false>(): the paper's template.
     HSO_INLINE F template_reach(M active, const I c[3], const I first[3], I lv) const {
-        const I base = select(active, L::lookup16(tree.template_offset, lv - L::seti(1)), L::seti(0));
+        const I base = zero_outside(active, L::lookup16(tree.template_offset, lv - L::seti(1)));
         I d;
         for (int a = 0; a < 3; ++a) {
             const I off = base + (c[a] - first[a]) * L::seti(2);
-            const I da = L::gather(tree.templates, select(active, off, L::seti(0))) & L::seti(0xffff);
+            const I da = L::gather(tree.templates, zero_outside(active, off)) & L::seti(0xffff);
             d = a == 0 ? da : min(da, d);
         }
         const F reach = to_float(d) * L::set(0.1f) - L::set(rs.margin);
@@ -262,7 +262,7 @@ struct OctreeLanes {
         const uint64_t *bits64 = rs.transparent.words;
         M c_empty = node_empty(testing, tree.c_n0, tree.c_n1, tree.c_offset, lv, shift_right_arithmetic(c[0], lv),
                                shift_right_arithmetic(c[1], lv), shift_right_arithmetic(c[2], lv), bits64);
-        vis = vis + select(testing, one, L::seti(0));
+        vis = increment_where(testing, vis);
         if (rs.resume == HSO_RESUME_CLIMB) {
             M climbing = c_empty & (lv < top);
             while (bits(climbing)) {
@@ -270,9 +270,9 @@ struct OctreeLanes {
                 const M parent_empty = node_empty(climbing, tree.c_n0, tree.c_n1, tree.c_offset, up,
                                                   shift_right_arithmetic(c[0], up), shift_right_arithmetic(c[1], up),
                                                   shift_right_arithmetic(c[2], up), bits64);
-                vis = vis + select(climbing, one, L::seti(0));
-                lv = select(parent_empty, up, lv);
-                sup = sup + select(parent_empty, one, L::seti(0));
+                vis = increment_where(climbing, vis);
+                lv = increment_where(parent_empty, lv);
+                sup = increment_where(parent_empty, sup);
                 climbing = parent_empty & (lv < top);
             }
         }
@@ -294,7 +294,7 @@ struct OctreeLanes {
                 const M read = has & (h_reach > reach);
                 if (bits(read)) {
                     const M h_empty = node_empty(read, tree.h_n0, tree.h_n1, tree.h_offset, lv, hi[0], hi[1], hi[2], bits64);
-                    vis = vis + select(read, one, L::seti(0));
+                    vis = increment_where(read, vis);
                     reach = select(h_empty, h_reach, reach);
                 }
             }
@@ -310,22 +310,22 @@ struct OctreeLanes {
         if (bits(leap_now)) {
             const F leap_reach = select(leaping, pend, reach);
             const I n = leap_points_lanes(leap_reach, kk, cnt);
-            kk = kk + select(leap_now, n, L::seti(0));
-            lps = lps + select(leap_now, one, L::seti(0));
+            kk = add_where(leap_now, kk, n);
+            lps = increment_where(leap_now, lps);
             if (rs.resume == HSO_RESUME_TOP) {
-                sup = sup + select(leap_now, top - lv, L::seti(0));
+                sup = add_where(leap_now, sup, top - lv);
                 lv = select(leap_now, top, lv);
             } else if (rs.resume == HSO_RESUME_UP_ONE) {
                 const M up = leap_now & (lv < top);
-                lv = lv + select(up, one, L::seti(0));
-                sup = sup + select(up, one, L::seti(0));
+                lv = increment_where(up, lv);
+                sup = increment_where(up, sup);
             }
         }
         pend = select(leaping, L::set(-1.0f), select(run_waits, reach, pend));
 
         // Descents.
-        lv = lv - select(descend, one, L::seti(0));
-        sdown = sdown + select(descend, one, L::seti(0));
+        lv = decrement_where(descend, lv);
+        sdown = increment_where(descend, sdown);
 
         // Visible leaves: every lattice point of the leaf joins the run.
         const I run_stop = kk;                 // where a waiting run ends
@@ -335,9 +335,9 @@ struct OctreeLanes {
             for (int a = 0; a < 3; ++a) leaf_first[a] = c[a] & L::seti(~1);
             const I leaf_n = leap_points_lanes(exact_reach(p, leaf_first, L::seti(2)), kk, cnt);
             bg = select(leaf & (bg < L::seti(0)), kk, bg);
-            kk = kk + select(leaf, leaf_n, L::seti(0));
+            kk = add_where(leaf, kk, leaf_n);
             if (rs.resume == HSO_RESUME_TOP) {
-                sup = sup + select(leaf, top - lv, L::seti(0));
+                sup = add_where(leaf, sup, top - lv);
                 lv = select(leaf, top, lv);
             }
             full = leaf & !(kk - bg < L::seti(int32_t(kRunPoints)));

@@ -1,5 +1,6 @@
 // hso-policy-study: the instructions hso_render executes for every accelerator x leap mode x
-// resume policy, per dataset, transfer function (translucent / opaque preset) and projection.
+// resume policy, per dataset, transfer function (translucent / opaque preset) and projection,
+// at one SIMD level (default scalar; valgrind runs AVX2 but not AVX-512).
 // Run under `valgrind --tool=callgrind --collect-atstart=no` (see run.sh): the client requests
 // below measure each render alone, deterministically, whatever else the machine is doing. This
 // is how the defaults in docs/DESIGN.md were chosen; wall-clock times live in hso-bench.
@@ -42,16 +43,17 @@ std::vector<Config> configs() {
 
 int main(int argc, char **argv) {
     if (argc < 2) {
-        std::fprintf(stderr, "usage: hso-policy-study VOLUME [SIZE [LEVELS [CONFIG]]]  (run it through tools/policy_study/run.sh)\n");
+        std::fprintf(stderr, "usage: hso-policy-study VOLUME [SIZE [LEVELS [CONFIG [SIMD]]]]  (run it through tools/policy_study/run.sh)\n");
         return 2;
     }
     try {
         const uint32_t size = argc > 2 ? uint32_t(std::stoul(argv[2])) : 128;
         const uint32_t levels = argc > 3 ? uint32_t(std::stoul(argv[3])) : 0;  // 0: the default
         const std::string only = argc > 4 ? argv[4] : "";                       // one config, or all
+        const hso_simd simd = argc > 5 ? parse_simd("SIMD", argv[5]) : HSO_SIMD_SCALAR;
         const VolumeFile v = load_volume(argv[1], VolumeOverrides{});
         const DatasetInfo *known = find_dataset(v.name);
-        EngineSession engine(v, 1, levels, true);
+        EngineSession engine(v, 1, levels, true, simd);
         std::vector<float> pixels(size_t(size) * size * 4);
         hso_image image{pixels.data(), size, size, 0, HSO_FORMAT_RGBA32F};
         for (int opaque = 0; opaque < 2; ++opaque) {
