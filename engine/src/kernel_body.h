@@ -8,6 +8,7 @@
 
 #include "integrate.h"
 #include "kernel.h"
+#include "traverse_distance_map_lanes.h"
 #include "traverse_octree_lanes.h"
 
 namespace hso {
@@ -29,6 +30,7 @@ constexpr Kernel make_kernel(hso_simd level) {
         k.octree[0][1] = render_rect_lanes<L, false, true>;
         k.octree[1][0] = render_rect_lanes<L, true, false>;
         k.octree[1][1] = render_rect_lanes<L, true, true>;
+        k.distance_map = render_rect_distance_map_lanes<L>;
     }
     return k;
 }

@@ -157,22 +157,20 @@ LaneOctree lane_octree(const RenderSetup &rs) {
     if (rs.top < 1 || rs.top > 16) return t;
     t.nodes = reinterpret_cast<const unsigned char *>(rs.conventional[1].nodes);
     t.templates = reinterpret_cast<const unsigned char *>(rs.conventional[1].distance_template);
+    // One level of C or H into the tables; false if its nodes lie beyond a 31-bit offset.
+    const auto place = [&](const OctreeLevel &lv, uint32_t i, int32_t *n0, int32_t *n1, int32_t *offset) {
+        const int64_t first = reinterpret_cast<const unsigned char *>(lv.nodes) - t.nodes;
+        const int64_t end = first + 2 * int64_t(lv.n[0]) * lv.n[1] * lv.n[2];
+        if (first < 0 || end >= (int64_t(1) << 31)) return false;
+        n0[i] = int32_t(lv.n[0]);
+        n1[i] = int32_t(lv.n[1]);
+        offset[i] = int32_t(first);
+        return true;
+    };
     for (uint32_t l = 1; l <= rs.top; ++l) {
         const OctreeLevel &c = rs.conventional[l], &h = rs.skewed[l];
-        const int64_t co = reinterpret_cast<const unsigned char *>(c.nodes) - t.nodes;
-        const int64_t end = co + 2 * int64_t(c.n[0]) * c.n[1] * c.n[2];
-        if (co < 0 || end >= (int64_t(1) << 31)) return t;
-        t.c_n0[l - 1] = int32_t(c.n[0]);
-        t.c_n1[l - 1] = int32_t(c.n[1]);
-        t.c_offset[l - 1] = int32_t(co);
-        if (l >= 2 && h.nodes) {
-            const int64_t ho = reinterpret_cast<const unsigned char *>(h.nodes) - t.nodes;
-            const int64_t hend = ho + 2 * int64_t(h.n[0]) * h.n[1] * h.n[2];
-            if (ho < 0 || hend >= (int64_t(1) << 31)) return t;
-            t.h_n0[l - 1] = int32_t(h.n[0]);
-            t.h_n1[l - 1] = int32_t(h.n[1]);
-            t.h_offset[l - 1] = int32_t(ho);
-        }
+        if (!place(c, l - 1, t.c_n0, t.c_n1, t.c_offset)) return t;
+        if (l >= 2 && h.nodes && !place(h, l - 1, t.h_n0, t.h_n1, t.h_offset)) return t;
         const int64_t to = reinterpret_cast<const unsigned char *>(c.distance_template) - t.templates;
         if (to < 0 || to >= (int64_t(1) << 30)) return t;
         t.template_offset[l - 1] = int32_t(to);
@@ -183,7 +181,11 @@ LaneOctree lane_octree(const RenderSetup &rs) {
 
 LaneTile lane_tile(const Engine &e, const PreparedRender &pr) {
     const RenderOptions &o = pr.options;
-    if (!pr.lane_octree.usable || (o.accel != HSO_ACCEL_OCTREE && o.accel != HSO_ACCEL_HALF_SKEWED)) return nullptr;
+    if (o.accel == HSO_ACCEL_DISTANCE_MAP) {  // its map is indexed with 32-bit lanes
+        const int32_t *d = pr.setup.volume.dim;
+        return uint64_t(d[0]) * uint64_t(d[1]) * uint64_t(d[2]) < (uint64_t(1) << 31) ? e.kernel->distance_map : nullptr;
+    }
+    if (!pr.lane_octree.usable || o.accel == HSO_ACCEL_NONE) return nullptr;
     return e.kernel->octree[o.accel == HSO_ACCEL_HALF_SKEWED][o.exact];
 }
 

@@ -39,7 +39,8 @@ hso_status prepare_render(Engine *e, const hso_render_desc *desc, const hso_imag
 IntegrateRun integrator(const Engine &e, bool shade);
 
 // The kernel's traversal of many rays at once (one per lane), where the engine's level has one
-// for the render's accelerator and the octree fits its 32-bit lanes; else nullptr.
+// for the render's accelerator (octree, half-skewed, distance map) and its structure fits 32-bit
+// lanes; else nullptr.
 LaneTile lane_tile(const Engine &e, const PreparedRender &pr);
 
 // Sums the workers' counters into stats (nanoseconds left to the caller).

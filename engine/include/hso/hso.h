@@ -60,6 +60,18 @@
  * independent (there is no global state), so two engines may render at once on two threads.
  *
  * ============================================================================================
+ * SIMD
+ * ============================================================================================
+ * Sampling (trilinear filter, classification, shading), the octree traversals and ray set-up
+ * run on 16 lanes with AVX-512, 8 with AVX2, or one at a time: the scalar reference, and the only
+ * level on CPUs without AVX2 (hso_engine_desc.simd; the default is the widest level the CPU and
+ * the operating system support). Every level computes, lane by lane, the scalar level's float
+ * operations in its order, so every level gives the same image bit for bit and the same
+ * counters. The library is built for baseline x86-64; only its kernels are compiled for AVX2
+ * and AVX-512, and they run only where CPUID says so. No level reads a byte outside the voxel
+ * array (from the first voxel to the last voxel's last byte), whatever its shape and strides.
+ *
+ * ============================================================================================
  * ERRORS
  * ============================================================================================
  * Every fallible call returns an hso_status: HSO_OK (0) or a negative error code;

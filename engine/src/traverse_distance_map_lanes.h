@@ -1,0 +1,112 @@
+// The distance-map traversal of traverse_distance_map.h for W rays at once, one ray per lane
+// (the SIMD kernels only; the shared machinery is lane_rays.h). A step advances every live lane
+// by one map lookup (a gather of the byte of its lattice point's cell), by the leap its last run
+// made wait, or notes that its lattice has ended. Each lane performs DistanceMapRuns::next()'s
+// operations in its order, so leaps, runs and counters are the scalar traversal's.
+// The map is indexed with 32-bit lanes: volumes of 2^31 cells or more use the scalar traversal
+// (render.cpp, lane_tile).
+#pragma once
+
+#include <cstdint>
+
+#include "lane_rays.h"
+#include "trace.h"
+#include "traverse_distance_map.h"
+
+namespace hso {
+
+template <class L>
+struct DistanceMapLanes : LaneRays<L, DistanceMapLanes<L>> {
+    using F = typename L::F;
+    using I = typename L::I;
+    using M = typename L::M;
+    static constexpr int W = L::W;
+    using B = LaneRays<L, DistanceMapLanes<L>>;
+
+    alignas(64) float inv_length[W];
+
+    HSO_INLINE DistanceMapLanes(const PreparedRender &p, IntegrateRun f, unsigned char *px, WorkerCounters &c,
+                                PixelRect r)
+        : B(p, f, px, c, r) {}
+
+    HSO_INLINE void start(int j, const LeapRay &leap) { inv_length[j] = leap.inv_length; }
+
+    HSO_INLINE void trace_scalar(LaneRay &lr, WorkerCounters &counters) {
+        DistanceMapRuns source(this->rs, lr.ray);
+        trace_ray(this->rs, lr.ray, source, this->integrate, lr.acc, counters);
+    }
+
+    HSO_INLINE void add_counters(int) {}
+
+    // ball_reach(): how far every lane may travel from p (cell c, map value d).
+    HSO_INLINE F ball_reach_lanes(const F p[3], const I c[3], I d) const {
+        F off2 = L::set(0.0f);
+        for (int a = 0; a < 3; ++a) {
+            const F edge = L::set(float(this->rs.volume.dim[a] - 1));
+            F q = select(p[a] < L::set(0.0f), L::set(0.0f), p[a]);
+            q = select(q > edge, edge, q);
+            const F o = q - (to_float(c[a]) + L::set(0.5f));
+            off2 = off2 + o * o;
+        }
+        return to_float(d) - sqrt(off2) - L::set(kHalfCellDiagonal) - L::set(this->rs.margin);
+    }
+
+    // One step of every live lane (see OctreeLanes::step). Returns false when no lane has a ray.
+    HSO_INLINE bool step(uint32_t *runs, uint32_t *ended_lanes) {
+        const M alive_m = L::loadi(B::alive) == L::seti(1);
+        if (bits(alive_m) == 0) return false;
+        I kk = L::loadi(B::k), bg = L::loadi(B::begin), vis = L::loadi(B::visits), lps = L::loadi(B::leaps);
+        const I cnt = L::loadi(B::count);
+        F pend = L::load(B::pending);
+
+        const M leaping = alive_m & (pend >= L::set(0.0f));
+        const M ended = alive_m & !leaping & !(kk < cnt);
+        const M testing = alive_m & !leaping & (kk < cnt);
+
+        F p[3];
+        I c[3];
+        this->point(kk, p, c);
+        const int32_t *dim = this->rs.volume.dim;
+        const I cell = c[0] + L::seti(dim[0]) * (c[1] + L::seti(dim[1]) * c[2]);
+        const I d = L::gather(this->rs.distance_map, zero_outside(testing, cell)) & L::seti(0xff);
+        vis = increment_where(testing, vis);
+        const F reach = select(d == L::seti(0), L::set(0.0f), ball_reach_lanes(p, c, d));
+
+        const M found = testing & (reach > L::set(0.0f));
+        const M run_waits = found & !(bg < L::seti(0));    // the run ends here; leap after it
+        const M leap_now = (found & (bg < L::seti(0))) | leaping;
+        if (bits(leap_now)) {
+            const F t = select(leaping, pend, reach) * L::load(inv_length);
+            kk = add_where(leap_now, kk, this->leap_points_lanes(t, kk, cnt));
+            lps = increment_where(leap_now, lps);
+        }
+        pend = select(leaping, L::set(-1.0f), select(run_waits, reach, pend));
+
+        // A point the map cannot leap over joins the run.
+        const M visible = testing & !found;
+        const I run_stop = kk;
+        bg = select(visible & (bg < L::seti(0)), kk, bg);
+        kk = increment_where(visible, kk);
+        const M full = visible & !(kk - bg < L::seti(int32_t(kRunPoints)));
+
+        L::storei(B::k, kk);
+        L::storei(B::begin, bg);
+        L::storei(B::visits, vis);
+        L::storei(B::leaps, lps);
+        L::store(B::pending, pend);
+        L::storei(B::run_end, select(run_waits, run_stop, kk));
+        *runs = bits(run_waits | full);
+        *ended_lanes = bits(ended);
+        return true;
+    }
+};
+
+// The kernel entry (kernel.h, LaneTile): a tile of pixels through DistanceMapLanes.
+template <class L>
+void render_rect_distance_map_lanes(const PreparedRender &pr, PixelRect rect, unsigned char *pixels,
+                                    IntegrateRun integrate, WorkerCounters &counters) {
+    DistanceMapLanes<L> lanes(pr, integrate, pixels, counters, rect);
+    lanes.run_tile();
+}
+
+}  // namespace hso
