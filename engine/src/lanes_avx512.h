@@ -5,11 +5,16 @@
 #pragma once
 
 // GCC 12's AVX-512 headers build some values from _mm512_undefined_*(), which its
-// -Wmaybe-uninitialized reports as uninitialised (GCC bug 105593); silenced for them alone.
+// -Wmaybe-uninitialized reports as uninitialised (GCC bug 105593); silenced for them alone
+// (clang has no such warning).
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <immintrin.h>
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop
+#endif
 
 #include <cstdint>
 
