@@ -11,21 +11,51 @@ target_include_directories(hso_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hso_test_support PUBLIC hso hso_tools_io)
 target_compile_definitions(hso_test_support PRIVATE HSO_DATA_DIR="${HSO_DATA_DIR}")
 
-# Suites that see only the public API.
+# Suites that create engines through test_support use support/simd_level_main.cpp: it reads
+# HSO_TEST_SIMD (auto|scalar|avx2|avx512) and exits 77 ("skipped") when the CPU lacks the level.
+# Every test of such a binary gets SKIP_RETURN_CODE 77.
+set(HSO_SIMD_MAIN ${CMAKE_CURRENT_SOURCE_DIR}/support/simd_level_main.cpp)
+set(HSO_TEST_SIMD_LEVELS scalar avx2 avx512)
+
+# Registers NAME.LEVEL for every level, each running TARGET with HSO_TEST_SIMD=LEVEL, so the
+# suite runs once per SIMD level (api.scalar, api.avx2, api.avx512). LABELS go on each.
+function(hso_add_test_per_simd_level name target)
+  cmake_parse_arguments(arg "" "" "LABELS" ${ARGN})
+  foreach(level IN LISTS HSO_TEST_SIMD_LEVELS)
+    add_test(NAME ${name}.${level} COMMAND ${target})
+    set_tests_properties(${name}.${level} PROPERTIES ENVIRONMENT "HSO_TEST_SIMD=${level}" SKIP_RETURN_CODE 77)
+    if(arg_LABELS)
+      set_tests_properties(${name}.${level} PROPERTIES LABELS "${arg_LABELS}")
+    endif()
+  endforeach()
+endfunction()
+
+# Suites that see only the public API: identity, determinism, misuse, memory, analytic.
 add_executable(hso_api_tests
-  doctest_main.cpp
+  ${HSO_SIMD_MAIN}
   accel_identity_test.cpp
   analytic_test.cpp
   api_misuse_test.cpp
   determinism_test.cpp
   engine_memory_test.cpp)
 target_link_libraries(hso_api_tests PRIVATE hso_test_support doctest::doctest)
-add_test(NAME api COMMAND hso_api_tests)
-set_tests_properties(api PROPERTIES LABELS "threads")
+hso_add_test_per_simd_level(api hso_api_tests LABELS threads)
+
+# Every SIMD level against the scalar one, bit for bit and counter for counter (it loops over
+# the levels itself, so it runs once), and no level reading outside the voxel array (guard
+# pages). Public API only.
+add_executable(hso_simd_levels_tests ${HSO_SIMD_MAIN} simd_levels_test.cpp)
+target_link_libraries(hso_simd_levels_tests PRIVATE hso_test_support doctest::doctest)
+add_test(NAME simd_levels COMMAND hso_simd_levels_tests)
+set_tests_properties(simd_levels PROPERTIES SKIP_RETURN_CODE 77)
+add_executable(hso_voxel_bounds_tests ${HSO_SIMD_MAIN} voxel_bounds_test.cpp)
+target_link_libraries(hso_voxel_bounds_tests PRIVATE hso_test_support doctest::doctest)
+add_test(NAME voxel_bounds COMMAND hso_voxel_bounds_tests)
+set_tests_properties(voxel_bounds PROPERTIES SKIP_RETURN_CODE 77)
 
 # Suites that check the engine's internal structures against brute force.
 add_executable(hso_internal_tests
-  doctest_main.cpp
+  ${HSO_SIMD_MAIN}
   distance_map_test.cpp
   leap_margin_test.cpp
   octree_structure_test.cpp
@@ -33,6 +63,7 @@ add_executable(hso_internal_tests
 target_include_directories(hso_internal_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/platform/include)
 target_link_libraries(hso_internal_tests PRIVATE hso_test_support doctest::doctest)
 add_test(NAME internal COMMAND hso_internal_tests)
+set_tests_properties(internal PROPERTIES SKIP_RETURN_CODE 77)
 
 # The C99 compile-and-run test of hso.h.
 add_executable(hso_c_api_test c_api_test.c)
@@ -43,17 +74,17 @@ add_test(NAME c_api COMMAND hso_c_api_test)
 
 # The allocation counter replaces malloc, which sanitizers must own.
 if(HSO_SANITIZE STREQUAL "")
-  add_executable(hso_no_allocation_test doctest_main.cpp no_allocation_test.cpp)
+  add_executable(hso_no_allocation_test ${HSO_SIMD_MAIN} no_allocation_test.cpp)
   target_link_libraries(hso_no_allocation_test PRIVATE hso_test_support doctest::doctest)
   add_test(NAME no_allocation COMMAND hso_no_allocation_test)
+  set_tests_properties(no_allocation PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
 # The benchmark's oracle (the hso_oracle library, engine/oracle/): this suite sees its header,
 # the others only the public one.
-add_executable(hso_oracle_tests doctest_main.cpp oracle_test.cpp)
+add_executable(hso_oracle_tests ${HSO_SIMD_MAIN} oracle_test.cpp)
 target_link_libraries(hso_oracle_tests PRIVATE hso_test_support hso_oracle doctest::doctest)
-add_test(NAME oracle COMMAND hso_oracle_tests)
-set_tests_properties(oracle PROPERTIES LABELS "threads")
+hso_add_test_per_simd_level(oracle hso_oracle_tests LABELS threads)
 
 # Volume file formats (NRRD, MetaImage, NIfTI-1): well-formed and malformed headers.
 add_library(hso_format_fixtures STATIC formats/format_fixtures.cpp)
@@ -83,15 +114,46 @@ if(TARGET hso_shared AND Python3_Interpreter_FOUND AND HSO_SANITIZE STREQUAL "")
   set_tests_properties(python_binding PROPERTIES LABELS "python")
 endif()
 
-# The static library's size budget. .text of libhso.a measured 213,444 bytes (g++ 12.2,
-# Release, -O3, at commit 615fdf3); the budget adds about 23% for the engine work in flight,
-# rounded up to 256 KiB. Only Release builds without sanitizers are comparable with that figure.
-set(HSO_TEXT_BUDGET 262144 CACHE STRING "Largest allowed .text of libhso.a in bytes (Release builds)")
+# The static library's size budget. .text of libhso.a measured 402,250 bytes (g++ 12.2,
+# Release, -O3, issue 9's SIMD kernels: kernel_avx512.o 172,324, kernel_avx2.o 157,654, the rest
+# 72,272); the budget adds about 6%, rounded up to 416 KiB, so unintended growth fails. Only
+# Release builds without sanitizers are comparable with that figure.
+set(HSO_TEXT_BUDGET 425984 CACHE STRING "Largest allowed .text of libhso.a in bytes (Release builds)")
 find_program(HSO_SIZE_TOOL NAMES size)
 if(HSO_SIZE_TOOL AND HSO_SANITIZE STREQUAL "" AND CMAKE_BUILD_TYPE STREQUAL "Release")
   add_test(NAME library_size
     COMMAND ${CMAKE_COMMAND} -DSIZE=${HSO_SIZE_TOOL} -DLIBRARY=$<TARGET_FILE:hso> -DBUDGET=${HSO_TEXT_BUDGET}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/size_budget.cmake)
+endif()
+
+# The AVX code of libhso.a stays in its two kernel objects: no AVX instruction elsewhere, no
+# kernel function defined under a name another object defines (tests/kernel_isolation.py). Like
+# library_size, only Release builds without sanitizers (instrumented code adds its own
+# symbols), and only where the x86 kernels are built.
+if(Python3_Interpreter_FOUND AND CMAKE_OBJDUMP AND CMAKE_NM AND HSO_SANITIZE STREQUAL ""
+   AND CMAKE_BUILD_TYPE STREQUAL "Release" AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  add_test(NAME kernel_isolation
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/kernel_isolation.py ${CMAKE_OBJDUMP} ${CMAKE_NM}
+            $<TARGET_FILE:hso>)
+endif()
+
+# The speed-constrained test (issue item 7): instruction counts of one small render under
+# callgrind, per composited sample (none) and per ray (octree), at the scalar and AVX2 levels,
+# against tests/cost/budgets.txt. hso-cost-probe needs valgrind's callgrind.h; the test needs
+# valgrind itself and skips (77) without it or without the dataset. Release builds without
+# sanitizers only: the budgets were measured on one.
+include(CheckIncludeFileCXX)
+check_include_file_cxx(valgrind/callgrind.h HSO_HAVE_CALLGRIND_H)
+if(HSO_HAVE_CALLGRIND_H)
+  add_executable(hso-cost-probe cost/cost_probe.cpp)
+  target_link_libraries(hso-cost-probe PRIVATE hso_tools_io)
+  if(Python3_Interpreter_FOUND AND HSO_SANITIZE STREQUAL "" AND CMAKE_BUILD_TYPE STREQUAL "Release")
+    add_test(NAME instruction_budget
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cost/instruction_budget.py
+              --probe $<TARGET_FILE:hso-cost-probe> --data-dir ${HSO_DATA_DIR}
+              --budgets ${CMAKE_CURRENT_SOURCE_DIR}/cost/budgets.txt)
+    set_tests_properties(instruction_budget PROPERTIES SKIP_RETURN_CODE 77 LABELS "cost")
+  endif()
 endif()
 
 # The command-line tools: hso-info, hso-render --turntable, hso-diff, slice stacks.
@@ -102,9 +164,11 @@ endif()
 # Hard cases for numerical stability (issue 5): every accelerator x leap x resume equals NONE
 # bit for bit, with bounded work, on degenerate directions, geometry, volumes, data, transfer
 # functions and steps. Public API only.
-add_executable(hso_hard_cases_tests doctest_main.cpp hard_cases_test.cpp)
+# Run once per SIMD level; at a level other than scalar each scene's unaccelerated image is also
+# compared with a scalar engine's.
+add_executable(hso_hard_cases_tests ${HSO_SIMD_MAIN} hard_cases_test.cpp)
 target_link_libraries(hso_hard_cases_tests PRIVATE hso_test_support doctest::doctest)
-add_test(NAME hard_cases COMMAND hso_hard_cases_tests)
+hso_add_test_per_simd_level(hard_cases hso_hard_cases_tests)
 
 # Hostile input for hso-render (issue 5): corrupt, truncated and lying files, bad transfer
 # functions, absurd options; each must give a clear message, a non-zero exit and no output.

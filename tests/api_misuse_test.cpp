@@ -89,6 +89,9 @@ TEST_CASE("hso_engine_memory_requirements and hso_engine_create reject bad engin
         {"too many levels", [](hso_engine_desc &d) { d.octree_levels = HSO_MAX_OCTREE_LEVELS + 1; },
          HSO_ERROR_INVALID_ARGUMENT},
         {"distance map flag 2", [](hso_engine_desc &d) { d.build_distance_map = 2; }, HSO_ERROR_INVALID_ARGUMENT},
+        {"simd level 4", [](hso_engine_desc &d) { set_bits(d.simd, 4); }, HSO_ERROR_INVALID_ENUM},
+        {"simd level FORCE_32", [](hso_engine_desc &d) { set_bits(d.simd, 0x7fffffff); }, HSO_ERROR_INVALID_ENUM},
+        {"simd level -1", [](hso_engine_desc &d) { set_bits(d.simd, -1); }, HSO_ERROR_INVALID_ENUM},
     };
     for (const DescCase &c : cases) check_refused(v, c);
     hso_memory_requirements req;
@@ -101,6 +104,35 @@ TEST_CASE("hso_engine_memory_requirements and hso_engine_create reject bad engin
     alignas(64) static unsigned char block[64];
     CHECK(hso_engine_create(&good, block, sizeof block, nullptr) == HSO_ERROR_NULL_POINTER);
     CHECK(hso_engine_create(&good, block, sizeof block, &e) == HSO_ERROR_OUT_OF_MEMORY);
+}
+
+TEST_CASE("SIMD levels: each available one is the engine's level, AUTO the widest, a missing one is refused") {
+    const Volume v = small_volume();
+    const hso_simd widest = simd_level_available(HSO_SIMD_AVX512) ? HSO_SIMD_AVX512
+                            : simd_level_available(HSO_SIMD_AVX2) ? HSO_SIMD_AVX2
+                                                                  : HSO_SIMD_SCALAR;
+    CHECK(simd_level_available(HSO_SIMD_SCALAR));  // the reference runs on every CPU
+    for (hso_simd level : {HSO_SIMD_AUTO, HSO_SIMD_SCALAR, HSO_SIMD_AVX2, HSO_SIMD_AVX512}) {
+        const std::string name = simd_level_name(level);
+        CAPTURE(name);
+        hso_engine_desc d = engine_desc(v);
+        d.simd = level;
+        if (!simd_level_available(level)) {
+            // Refused by the memory query and by create alike, nothing written.
+            check_refused(v, {"a level this CPU lacks", [level](hso_engine_desc &x) { x.simd = level; },
+                              HSO_ERROR_SIMD_UNSUPPORTED});
+            continue;
+        }
+        Engine e(d);
+        REQUIRE(e.status() == HSO_OK);
+        hso_engine_info info;
+        REQUIRE(hso_engine_get_info(e.get(), &info) == HSO_OK);
+        const hso_simd expected = level == HSO_SIMD_AUTO ? widest : level;
+        CHECK(info.simd == expected);
+        CHECK(info.simd != HSO_SIMD_AUTO);
+        const uint32_t lanes = expected == HSO_SIMD_AVX512 ? 16u : (expected == HSO_SIMD_AVX2 ? 8u : 1u);
+        CHECK(info.simd_lanes == lanes);
+    }
 }
 
 TEST_CASE("the largest volume the API accepts can be queried (and is too large to overflow)") {
@@ -271,12 +303,13 @@ TEST_CASE("calls on a destroyed engine are refused, destroy(NULL) is a no-op") {
 
 TEST_CASE("every status has its own string") {
     std::set<std::string> seen;
-    for (int s = HSO_OK; s >= HSO_ERROR_THREAD; --s) {
+    for (int s = HSO_OK; s >= HSO_ERROR_SIMD_UNSUPPORTED; --s) {
         const std::string text = hso_status_string(hso_status(s));
         CHECK(text != "unknown status");
         seen.insert(text);
     }
-    CHECK(seen.size() == size_t(1 - HSO_ERROR_THREAD));
+    CHECK(seen.size() == size_t(1 - HSO_ERROR_SIMD_UNSUPPORTED));
+    CHECK(std::string(hso_status_string(HSO_ERROR_SIMD_UNSUPPORTED)).find("SIMD") != std::string::npos);
     CHECK(std::string(hso_status_string(hso_status(-1000))) == "unknown status");
     CHECK(std::string(hso_status_string(hso_status(5))) == "unknown status");
 }

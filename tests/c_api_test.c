@@ -1,5 +1,6 @@
 /* The public header from plain C99 (compiled -std=c99 -pedantic -Werror): query, create in
-   caller memory, set a transfer function, render a procedural sphere, check pixels, destroy. */
+   caller memory (at the widest SIMD level, read back from the engine info), set a transfer
+   function, render a procedural sphere, check pixels, destroy. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -27,6 +28,7 @@ int main(void) {
     hso_render_desc rd;
     hso_image image;
     hso_render_stats stats;
+    hso_engine_info info;
     hso_engine *engine = NULL;
     void *block;
     int x, y, z;
@@ -41,11 +43,16 @@ int main(void) {
     EXPECT(hso_version() == HSO_VERSION);
     EXPECT(strcmp(hso_status_string(HSO_OK), "ok") == 0);
     EXPECT(hso_status_string((hso_status)12345) != NULL);
+    EXPECT(strcmp(hso_status_string(HSO_ERROR_SIMD_UNSUPPORTED), "unknown status") != 0);
+    printf("HSO_ERROR_SIMD_UNSUPPORTED: %s\n", hso_status_string(HSO_ERROR_SIMD_UNSUPPORTED));
 
     memset(&desc, 0, sizeof desc);
     desc.volume.voxels = voxels;
     desc.volume.type = HSO_VOXEL_UINT8;
     desc.volume.dims[0] = desc.volume.dims[1] = desc.volume.dims[2] = N;
+    desc.simd = HSO_SIMD_SCALAR; /* the scalar level exists on every CPU */
+    EXPECT(hso_engine_memory_requirements(&desc, &req) == HSO_OK);
+    desc.simd = HSO_SIMD_AUTO;   /* the widest level this CPU has */
     EXPECT(hso_engine_memory_requirements(&desc, &req) == HSO_OK);
     EXPECT(req.size > 0 && req.alignment == 64);
 
@@ -60,6 +67,10 @@ int main(void) {
         EXPECT(hso_engine_create(&desc, aligned, req.size, &engine) == HSO_OK);
     }
     EXPECT(engine != NULL);
+    EXPECT(hso_engine_get_info(engine, &info) == HSO_OK);
+    EXPECT(info.simd == HSO_SIMD_SCALAR || info.simd == HSO_SIMD_AVX2 || info.simd == HSO_SIMD_AVX512);
+    EXPECT(info.simd_lanes == (info.simd == HSO_SIMD_AVX512 ? 16u : info.simd == HSO_SIMD_AVX2 ? 8u : 1u));
+    printf("engine simd level %d, %u lanes\n", (int)info.simd, (unsigned)info.simd_lanes);
 
     memset(&tf, 0, sizeof tf);
     tf.rgba = rgba;

@@ -13,7 +13,10 @@
 //     (levels - 1) (a ray's level stays in [1, top]), leaps <= skipped; no octant tests at all
 //     without an accelerator, and at most one distance-map lookup per lattice point plus
 //     HSO_RUN_POINTS - 1 per terminated ray (the rest of a run past its terminating point);
-// and every fourth scene again with the per-pixel lattice jitter on.
+// and every fourth scene again with the per-pixel lattice jitter on. When the suite runs at a
+// SIMD level other than scalar (HSO_TEST_SIMD, test_support.h), each scene's HSO_ACCEL_NONE
+// image is also rendered on a scalar engine built from the same desc, and must match the
+// level's bit for bit, with every counter equal (the levels' contract in hso.h).
 #pragma once
 
 #include <doctest/doctest.h>
@@ -43,15 +46,25 @@ inline Tally &tally() {
 struct Rig {
     Volume volume;
     std::unique_ptr<Engine> engine;
+    std::unique_ptr<Engine> scalar;  // the same desc at HSO_SIMD_SCALAR, when `engine` is not
+    hso_simd simd = HSO_SIMD_SCALAR;  // the level `engine` runs
     bool distance_map = false;
     uint32_t levels = 0;     // built, top included
     double chord = 0;        // the box diagonal in reference voxels: no ray is longer
     Rig(Volume v, bool dm = true, uint32_t requested_levels = 0) : volume(std::move(v)), distance_map(dm) {
-        engine = std::make_unique<Engine>(engine_desc(volume, 2, dm, requested_levels));
+        const hso_engine_desc desc = engine_desc(volume, 2, dm, requested_levels);
+        engine = std::make_unique<Engine>(desc);
         REQUIRE(engine->status() == HSO_OK);
         hso_engine_info info;
         REQUIRE(hso_engine_get_info(engine->get(), &info) == HSO_OK);
         levels = info.octree_levels;
+        simd = info.simd;
+        if (simd != HSO_SIMD_SCALAR) {
+            hso_engine_desc scalar_desc = desc;
+            scalar_desc.simd = HSO_SIMD_SCALAR;
+            scalar = std::make_unique<Engine>(scalar_desc);
+            REQUIRE(scalar->status() == HSO_OK);
+        }
         double reference = volume.spacing[0], d2 = 0;
         for (int a = 0; a < 3; ++a) {
             reference = volume.spacing[a] < reference ? volume.spacing[a] : reference;
@@ -60,7 +73,10 @@ struct Rig {
         }
         chord = std::sqrt(d2) / reference;
     }
-    void table(const Table &t) const { set_table(*engine, t); }
+    void table(const Table &t) const {
+        set_table(*engine, t);
+        if (scalar) set_table(*scalar, t);
+    }
 };
 
 // What a scene must also show, beyond identity (checked on the unaccelerated image).
@@ -137,6 +153,21 @@ inline bool check_one(const Rig &rig, const std::string &category, const std::st
     CHECK_MESSAGE(image_sane(ref, w, &why), label << " | none: " << why);
     check_work(rig, ref_stats, ref_stats, step, HSO_ACCEL_NONE, label + " | none");
     CHECK(ref_stats.rays == uint64_t(w) * h);
+    if (rig.scalar) {
+        // The level against the scalar reference: the same image and the same counters.
+        hso_render_stats scalar_stats;
+        const std::vector<float> scalar_ref = render_f32(*rig.scalar, rd, w, h, &scalar_stats);
+        ++t.renders[category];
+        const std::string slabel = label + " | none, " + simd_level_name(rig.simd) + " vs scalar";
+        size_t first = 0;
+        if (!same_bits(ref, scalar_ref, &first))
+            FAIL_CHECK(slabel << ": " << pixel_name(first, w) << " is " << ref[first] << ", scalar "
+                              << scalar_ref[first]);
+        std::string differs;
+        CHECK_MESSAGE(same_counters(ref_stats, scalar_stats, &differs),
+                      slabel << ": " << differs << " | " << simd_level_name(rig.simd) << ": "
+                             << counters_text(ref_stats) << " | scalar: " << counters_text(scalar_stats));
+    }
     bool any = false;
     for (size_t i = 3; i < ref.size(); i += 4) any = any || ref[i] > 0.0f;
     if (x.visible) CHECK_MESSAGE(any, label << ": nothing is visible");

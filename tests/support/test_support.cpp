@@ -1,6 +1,8 @@
 #include "test_support.h"
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 #include <sys/stat.h>
@@ -65,8 +67,50 @@ Volume load_dataset(const std::string &file) {
     return v;
 }
 
+static hso_simd parse_test_simd() {
+    const char *value = std::getenv("HSO_TEST_SIMD");
+    if (!value || !*value) return HSO_SIMD_AUTO;
+    for (hso_simd level : {HSO_SIMD_AUTO, HSO_SIMD_SCALAR, HSO_SIMD_AVX2, HSO_SIMD_AVX512})
+        if (std::strcmp(value, simd_level_name(level)) == 0) return level;
+    std::fprintf(stderr, "HSO_TEST_SIMD=%s: expected auto, scalar, avx2 or avx512\n", value);
+    std::exit(2);
+}
+
+hso_simd test_simd_level() {
+    static const hso_simd level = parse_test_simd();
+    return level;
+}
+
+const char *simd_level_name(hso_simd level) {
+    switch (level) {
+        case HSO_SIMD_AUTO: return "auto";
+        case HSO_SIMD_SCALAR: return "scalar";
+        case HSO_SIMD_AVX2: return "avx2";
+        case HSO_SIMD_AVX512: return "avx512";
+        default: return "unknown";
+    }
+}
+
+bool simd_level_available(hso_simd level) {
+    static const uint8_t voxel = 0;
+    hso_engine_desc d{};
+    d.volume.voxels = &voxel;
+    d.volume.dims[0] = d.volume.dims[1] = d.volume.dims[2] = 1;
+    d.simd = level;
+    hso_memory_requirements req;
+    return hso_engine_memory_requirements(&d, &req) != HSO_ERROR_SIMD_UNSUPPORTED;
+}
+
+std::vector<hso_simd> available_simd_levels() {
+    std::vector<hso_simd> levels;
+    for (hso_simd level : {HSO_SIMD_SCALAR, HSO_SIMD_AVX2, HSO_SIMD_AVX512})
+        if (simd_level_available(level)) levels.push_back(level);
+    return levels;
+}
+
 hso_engine_desc engine_desc(const Volume &v, uint32_t workers, bool distance_map, uint32_t levels) {
     hso_engine_desc d{};
+    d.simd = test_simd_level();
     d.volume.voxels = v.data();
     d.volume.type = v.type;
     for (int a = 0; a < 3; ++a) {
@@ -195,6 +239,48 @@ bool same_bits(const std::vector<float> &a, const std::vector<float> &b, size_t 
             return false;
         }
     return true;
+}
+
+namespace {
+
+struct Counter {
+    const char *name;
+    uint64_t hso_render_stats::*field;
+};
+
+// Every field of hso_render_stats but nanoseconds (the one that is not deterministic).
+const Counter kCounters[] = {
+    {"rays", &hso_render_stats::rays},
+    {"rays_hit", &hso_render_stats::rays_hit},
+    {"lattice_points", &hso_render_stats::lattice_points},
+    {"samples", &hso_render_stats::samples},
+    {"node_visits", &hso_render_stats::node_visits},
+    {"level_shifts_down", &hso_render_stats::level_shifts_down},
+    {"level_shifts_up", &hso_render_stats::level_shifts_up},
+    {"leaps", &hso_render_stats::leaps},
+    {"skipped", &hso_render_stats::skipped},
+    {"runs", &hso_render_stats::runs},
+    {"terminated", &hso_render_stats::terminated},
+};
+// A field added to hso_render_stats must be added above (12 fields of 8 bytes today).
+static_assert(sizeof(hso_render_stats) == (sizeof kCounters / sizeof kCounters[0] + 1) * sizeof(uint64_t),
+              "hso_render_stats changed: update kCounters");
+
+}  // namespace
+
+bool same_counters(const hso_render_stats &a, const hso_render_stats &b, std::string *why) {
+    for (const Counter &c : kCounters)
+        if (a.*c.field != b.*c.field) {
+            if (why) *why = std::string(c.name) + " " + std::to_string(a.*c.field) + " vs " + std::to_string(b.*c.field);
+            return false;
+        }
+    return true;
+}
+
+std::string counters_text(const hso_render_stats &s) {
+    std::string text;
+    for (const Counter &c : kCounters) text += (text.empty() ? "" : " ") + std::string(c.name) + " " + std::to_string(s.*c.field);
+    return text;
 }
 
 uint64_t fnv1a(const void *data, size_t bytes) {

@@ -34,6 +34,19 @@ Volume make_volume(hso_voxel_type type, uint32_t nx, uint32_t ny, uint32_t nz,
 bool have_dataset(const std::string &file);
 Volume load_dataset(const std::string &file);
 
+// The SIMD level the suites run at, from the environment variable HSO_TEST_SIMD (auto, scalar,
+// avx2 or avx512; unset or empty = auto), so ctest can run one binary once per level. Any other
+// value is a fatal error (a message on stderr, exit status 2): a typo must not silently test
+// the default level.
+hso_simd test_simd_level();
+const char *simd_level_name(hso_simd level);  // "auto", "scalar", "avx2", "avx512"
+// Whether this CPU (and build) has the level: the memory query of a tiny desc does not answer
+// HSO_ERROR_SIMD_UNSUPPORTED. HSO_SIMD_AUTO is always available.
+bool simd_level_available(hso_simd level);
+// The explicit levels this CPU has, scalar first.
+std::vector<hso_simd> available_simd_levels();
+
+// A desc for the volume at test_simd_level().
 hso_engine_desc engine_desc(const Volume &v, uint32_t workers = 2, bool distance_map = false,
                             uint32_t levels = 0);
 
@@ -88,6 +101,12 @@ std::vector<Variant> accelerated_variants(bool with_distance_map = true);
 
 // Bitwise image equality, and the first differing float (for messages).
 bool same_bits(const std::vector<float> &a, const std::vector<float> &b, size_t *first = nullptr);
+
+// Every deterministic counter of hso_render_stats (all but nanoseconds) is equal; otherwise
+// *why names the first that differs with both values ("samples 812 vs 809").
+bool same_counters(const hso_render_stats &a, const hso_render_stats &b, std::string *why = nullptr);
+// All deterministic counters on one line, for failure messages.
+std::string counters_text(const hso_render_stats &s);
 
 uint64_t fnv1a(const void *data, size_t bytes);
 
