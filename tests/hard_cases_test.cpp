@@ -58,14 +58,6 @@ Volume face_volume(hso_voxel_type type = HSO_VOXEL_UINT8, int32_t high = 200) {
     });
 }
 
-uint32_t hash3(uint32_t x, uint32_t y, uint32_t z, uint32_t seed) {
-    uint32_t h = (x * 73856093u) ^ (y * 19349663u) ^ (z * 83492791u) ^ (seed * 2654435761u);
-    h ^= h >> 13;
-    h *= 0x5bd1e995u;
-    h ^= h >> 15;
-    return h;
-}
-
 // Smooth ball plus sparse noise, scaled to [0, high] (or [low, high] for signed data).
 Volume mixed_volume(hso_voxel_type type, uint32_t nx, uint32_t ny, uint32_t nz, int32_t low, int32_t high,
                     uint32_t seed = 1) {
@@ -107,22 +99,6 @@ hso_camera axis_view(const Volume &v, int axis, int sign, double cu, double cw, 
     c.target[w] = c.position[w] = float(cw * v.spacing[w]);
     c.up[w] = 1.0f;
     c.view_height = float(n * pitch * v.spacing[w]);
-    return c;
-}
-
-// A camera from two points and an up vector.
-hso_camera look(bool ortho, const double eye[3], const double target[3], const double up[3], double fov_or_height) {
-    hso_camera c{};
-    c.projection = ortho ? HSO_PROJECTION_ORTHOGRAPHIC : HSO_PROJECTION_PERSPECTIVE;
-    for (int a = 0; a < 3; ++a) {
-        c.position[a] = float(eye[a]);
-        c.target[a] = float(target[a]);
-        c.up[a] = float(up[a]);
-    }
-    if (ortho)
-        c.view_height = float(fov_or_height);
-    else
-        c.fov_y_degrees = float(fov_or_height);
     return c;
 }
 

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "common/volume_file.h"
 #include "simd/level_compare.h"
 
 using namespace hso_levels;
@@ -24,28 +25,6 @@ namespace {
 // ------------------------------------------------------------------------------------------
 // Volumes and transfer functions
 // ------------------------------------------------------------------------------------------
-
-struct Range {
-    int32_t lo, hi;
-};
-
-Range type_range(hso_voxel_type type) {
-    if (type == HSO_VOXEL_UINT16) return {0, 65535};
-    if (type == HSO_VOXEL_INT16) return {-32768, 32767};
-    return {0, 255};
-}
-
-const char *type_name(hso_voxel_type type) {
-    return type == HSO_VOXEL_UINT16 ? "uint16" : (type == HSO_VOXEL_INT16 ? "int16" : "uint8");
-}
-
-uint32_t hash3(uint32_t x, uint32_t y, uint32_t z, uint32_t seed) {
-    uint32_t h = (x * 73856093u) ^ (y * 19349663u) ^ (z * 83492791u) ^ (seed * 2654435761u);
-    h ^= h >> 13;
-    h *= 0x5bd1e995u;
-    h ^= h >> 15;
-    return h;
-}
 
 // A smooth ball from the type's minimum (outside) to its maximum (centre), with one voxel in
 // five replaced by noise over the whole range: neighbouring voxels (the pairs the SIMD kernels
@@ -88,21 +67,6 @@ struct Shot {
 
 void centre_of(const Volume &v, double c[3]) {
     for (int a = 0; a < 3; ++a) c[a] = 0.5 * (v.dims[a] - 1) * v.spacing[a];
-}
-
-hso_camera look(bool ortho, const double eye[3], const double target[3], const double up[3], double fov_or_height) {
-    hso_camera c{};
-    c.projection = ortho ? HSO_PROJECTION_ORTHOGRAPHIC : HSO_PROJECTION_PERSPECTIVE;
-    for (int a = 0; a < 3; ++a) {
-        c.position[a] = float(eye[a]);
-        c.target[a] = float(target[a]);
-        c.up[a] = float(up[a]);
-    }
-    if (ortho)
-        c.view_height = float(fov_or_height);
-    else
-        c.fov_y_degrees = float(fov_or_height);
-    return c;
 }
 
 // Orthographic along +axis, 32 x 32 rays one voxel apart (in the up axis's spacing), centred
@@ -235,7 +199,7 @@ TEST_CASE("every accelerator x leap x resume x shading x jitter x format, uint8 
                 for (int shade = 0; shade < 2; ++shade)
                     for (int jitter = 0; jitter < 2; ++jitter)
                         for (hso_pixel_format format : kFormats) {
-                            const std::string label = std::string(type_name(type)) + (tf ? " band" : " ramp") + " | " +
+                            const std::string label = std::string(hso_tools::voxel_type_name(type)) + (tf ? " band" : " ramp") + " | " +
                                                       shot.what + " | " + variant_label(var) + " | " +
                                                       flags(shade, jitter);
                             visible = compare(set, label, with_variant(desc_for(shot.camera, shade, jitter), var),
@@ -243,7 +207,7 @@ TEST_CASE("every accelerator x leap x resume x shading x jitter x format, uint8 
                                       visible;
                         }
         }
-        CHECK_MESSAGE(visible, type_name(type) << ": nothing was visible");
+        CHECK_MESSAGE(visible, hso_tools::voxel_type_name(type) << ": nothing was visible");
     }
 }
 
@@ -309,14 +273,14 @@ TEST_CASE("row and slice strides: padding full of garbage changes nothing at any
                 for (size_t i = 0; i < variants.size(); ++i) {
                     const bool shade = (i + s) % 2 == 1, jitter = (i / 2 + tf) % 2 == 1;
                     visible = compare(set,
-                                      std::string(type_name(type)) + (tf ? " band" : " ramp") + " | " + shots[s].what +
+                                      std::string(hso_tools::voxel_type_name(type)) + (tf ? " band" : " ramp") + " | " + shots[s].what +
                                           " | " + variant_label(variants[i]) + " | " + flags(shade, jitter),
                                       with_variant(desc_for(shots[s].camera, shade, jitter), variants[i]), shots[s].w,
                                       shots[s].h, kFormats[(i + tf) % 2]) ||
                               visible;
                 }
         }
-        CHECK_MESSAGE(visible, type_name(type) << ": nothing was visible");
+        CHECK_MESSAGE(visible, hso_tools::voxel_type_name(type) << ": nothing was visible");
     }
 }
 
@@ -359,7 +323,7 @@ TEST_CASE("shapes: 1x1x1, 2x2x2, 1xNx1, Nx1x1, 1x1xN, odd and prime dims, anisot
                     // Each camera sees every variant; shading, jitter and format take turns.
                     const bool shade = (i + s + tf) % 2 == 0, jitter = (i / 2 + s) % 2 == 0;
                     visible = compare(set,
-                                      std::string(sh.what) + " " + type_name(sh.type) + (tf ? " band" : " ramp") +
+                                      std::string(sh.what) + " " + hso_tools::voxel_type_name(sh.type) + (tf ? " band" : " ramp") +
                                           " | " + shots[s].what + " | " + variant_label(variants[i]) + " | " +
                                           flags(shade, jitter),
                                       with_variant(desc_for(shots[s].camera, shade, jitter), variants[i]), shots[s].w,

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "common/volume_file.h"
 #include "simd/level_compare.h"
 
 using namespace hso_levels;
@@ -100,28 +101,6 @@ class GuardedBytes {
     size_t mapped_ = 0, span_ = 0, data_bytes_ = 0;
 };
 
-uint32_t hash3(uint32_t x, uint32_t y, uint32_t z, uint32_t seed) {
-    uint32_t h = (x * 73856093u) ^ (y * 19349663u) ^ (z * 83492791u) ^ (seed * 2654435761u);
-    h ^= h >> 13;
-    h *= 0x5bd1e995u;
-    h ^= h >> 15;
-    return h;
-}
-
-struct Range {
-    int32_t lo, hi;
-};
-
-Range type_range(hso_voxel_type type) {
-    if (type == HSO_VOXEL_UINT16) return {0, 65535};
-    if (type == HSO_VOXEL_INT16) return {-32768, 32767};
-    return {0, 255};
-}
-
-const char *type_name(hso_voxel_type type) {
-    return type == HSO_VOXEL_UINT16 ? "uint16" : (type == HSO_VOXEL_INT16 ? "int16" : "uint8");
-}
-
 // A volume written into guarded memory: values over the type's whole range (the corners
 // included, so the voxels next to the guard page are visible), padding left as garbage.
 struct GuardedVolume {
@@ -176,29 +155,12 @@ struct Shot {
     hso_camera camera;
 };
 
-hso_camera look(bool ortho, const double eye[3], const double target[3], double fov_or_height) {
-    hso_camera c{};
-    c.projection = ortho ? HSO_PROJECTION_ORTHOGRAPHIC : HSO_PROJECTION_PERSPECTIVE;
-    for (int a = 0; a < 3; ++a) {
-        c.position[a] = float(eye[a]);
-        c.target[a] = float(target[a]);
-    }
-    // An up vector off every axis and diagonal, never parallel to a corner-to-corner view.
-    c.up[0] = 0.1f;
-    c.up[1] = 0.3f;
-    c.up[2] = 1.0f;
-    if (ortho)
-        c.view_height = float(fov_or_height);
-    else
-        c.fov_y_degrees = float(fov_or_height);
-    return c;
-}
-
 // From outside each of the 8 corners, aimed at the corner voxel's centre (the last voxel is
 // corner 7), alternately orthographic and perspective; then from inside: at the centre, and at
 // the last voxel's centre looking back at the first.
 std::vector<Shot> corner_shots(const uint32_t dims[3]) {
     std::vector<Shot> shots;
+    const double up[3] = {0.1, 0.3, 1.0};  // off every axis and diagonal: never parallel to a view
     double diag = 0;
     for (int a = 0; a < 3; ++a) diag += double(dims[a]) * dims[a];
     diag = std::sqrt(diag) + 1.0;
@@ -212,7 +174,7 @@ std::vector<Shot> corner_shots(const uint32_t dims[3]) {
         }
         const bool ortho = corner % 2 == 0;
         shots.push_back({"corner " + std::to_string(corner) + (ortho ? " ortho" : " perspective"),
-                         look(ortho, eye, target, ortho ? 2.5 : 8.0)});
+                         look(ortho, eye, target, up, ortho ? 2.5 : 8.0)});
     }
     double centre[3], last[3], first[3] = {0, 0, 0};
     for (int a = 0; a < 3; ++a) {
@@ -220,12 +182,12 @@ std::vector<Shot> corner_shots(const uint32_t dims[3]) {
         last[a] = dims[a] - 1.0;
     }
     double ahead[3] = {centre[0] + 1.0, centre[1] + 0.7, centre[2] + 0.4};
-    shots.push_back({"inside at the centre", look(false, centre, ahead, 120.0)});
+    shots.push_back({"inside at the centre", look(false, centre, ahead, up, 120.0)});
     if (dims[0] * dims[1] * dims[2] > 1) {
-        shots.push_back({"inside at the last voxel, looking at the first", look(false, last, first, 100.0)});
+        shots.push_back({"inside at the last voxel, looking at the first", look(false, last, first, up, 100.0)});
     } else {
         const double away[3] = {-1.0, -0.6, -0.3};
-        shots.push_back({"inside the only voxel, looking out", look(false, last, away, 100.0)});
+        shots.push_back({"inside the only voxel, looking out", look(false, last, away, up, 100.0)});
     }
     return shots;
 }
@@ -255,7 +217,7 @@ TEST_CASE("no level reads a byte outside the voxel array (guard pages after and 
         for (hso_voxel_type type : {HSO_VOXEL_UINT8, HSO_VOXEL_UINT16, HSO_VOXEL_INT16})
             for (bool strided : {false, true})
                 for (Guard guard : {Guard::after_last_voxel, Guard::before_first_voxel}) {
-                    const std::string volume = std::string(shape.what) + " " + type_name(type) +
+                    const std::string volume = std::string(shape.what) + " " + hso_tools::voxel_type_name(type) +
                                                (strided ? ", strided" : ", packed") +
                                                (guard == Guard::after_last_voxel ? ", guard page after the last voxel"
                                                                                  : ", guard page before the first voxel");

@@ -7,7 +7,7 @@
 // (c1 == c0) the pair starting one voxel earlier is loaded and its second voxel used twice, so no
 // load reaches past the row's last voxel. The loads are plain scalar loads through a small
 // buffer, not vector gathers: with both workers running, gathers were 13% slower here (the two
-// hardware threads share the gather unit; docs/DESIGN.md, "SIMD sampling").
+// hardware threads share the gather unit; docs/DESIGN.md, "Tried and not kept").
 #pragma once
 
 #include <cstdint>

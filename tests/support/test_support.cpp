@@ -307,4 +307,33 @@ std::vector<Variant> accelerated_variants(bool with_distance_map) {
     return v;
 }
 
+hso_camera look(bool ortho, const double eye[3], const double target[3], const double up[3], double fov_or_height) {
+    hso_camera c{};
+    c.projection = ortho ? HSO_PROJECTION_ORTHOGRAPHIC : HSO_PROJECTION_PERSPECTIVE;
+    for (int a = 0; a < 3; ++a) {
+        c.position[a] = float(eye[a]);
+        c.target[a] = float(target[a]);
+        c.up[a] = float(up[a]);
+    }
+    if (ortho)
+        c.view_height = float(fov_or_height);
+    else
+        c.fov_y_degrees = float(fov_or_height);
+    return c;
+}
+
+uint32_t hash3(uint32_t x, uint32_t y, uint32_t z, uint32_t seed) {
+    uint32_t h = (x * 73856093u) ^ (y * 19349663u) ^ (z * 83492791u) ^ (seed * 2654435761u);
+    h ^= h >> 13;
+    h *= 0x5bd1e995u;
+    h ^= h >> 15;
+    return h;
+}
+
+Range type_range(hso_voxel_type type) {
+    if (type == HSO_VOXEL_UINT16) return {0, 65535};
+    if (type == HSO_VOXEL_INT16) return {-32768, 32767};
+    return {0, 255};
+}
+
 }  // namespace hso_test

@@ -80,6 +80,10 @@ Table band_table(float window_lo, float window_hi, float lo, float hi, float alp
 Table constant_table(float r, float g, float b, float alpha);
 void set_table(const Engine &e, const Table &t);
 
+// A camera from two points and an up vector: fov_or_height is the vertical field of view in
+// degrees (perspective) or the view height (orthographic).
+hso_camera look(bool ortho, const double eye[3], const double target[3], const double up[3], double fov_or_height);
+
 // Orbit camera about the volume centre (index space x spacing), as hso-render builds it.
 hso_camera orbit(const Volume &v, double azimuth, double elevation, double distance, bool ortho,
                  double fov = 30.0);
@@ -109,5 +113,14 @@ bool same_counters(const hso_render_stats &a, const hso_render_stats &b, std::st
 std::string counters_text(const hso_render_stats &s);
 
 uint64_t fnv1a(const void *data, size_t bytes);
+
+// A well-mixed hash of a voxel position and a seed (noise in procedural volumes).
+uint32_t hash3(uint32_t x, uint32_t y, uint32_t z, uint32_t seed);
+
+// The value range of a voxel type.
+struct Range {
+    int32_t lo, hi;
+};
+Range type_range(hso_voxel_type type);
 
 }  // namespace hso_test
