@@ -36,8 +36,8 @@ rendering   --step S (0.5 voxels)  --termination A (0.99; 1 disables)  --shade
             --no-jitter (lattices start exactly at the entry; by default each pixel's start
             is offset by a fixed fraction of a step, turning wood-grain rings into noise)
             --accel none|octree|half-skewed|distance-map (octree)
-            --leap template|exact (exact)  --resume top|stay|up-one|climb (the fastest
-            for the accelerator: up-one for octree, climb for half-skewed)
+            --leap template|exact (exact)  --resume top|stay|up-one|climb (up-one, the
+            fastest for both octrees)
             --levels N (6)  --threads N (2)
             --simd auto|scalar|avx2|avx512 (auto: the widest this CPU has; every level gives
             the same image, bit for bit)
@@ -56,7 +56,7 @@ struct Options {
     // Octree with exact leaps: the fastest exact choice that needs no distance-map build.
     hso_accelerator accel = HSO_ACCEL_OCTREE;
     hso_leap leap = HSO_LEAP_EXACT;
-    hso_resume resume = HSO_RESUME_DEFAULT;  // the engine picks each accelerator's fastest
+    hso_resume resume = HSO_RESUME_DEFAULT;  // the engine picks the fastest (up-one)
     hso_simd simd = HSO_SIMD_AUTO;
 };
 

@@ -37,10 +37,7 @@ hso_status resolve_options(const Engine &e, const hso_render_desc &d, RenderOpti
     // Defaults are the fastest exact choices measured (docs/DESIGN.md, "Choosing the defaults").
     o->accel = accel == HSO_ACCEL_DEFAULT ? HSO_ACCEL_OCTREE : hso_accelerator(accel);
     o->exact = leap != HSO_LEAP_TEMPLATE;
-    if (resume == HSO_RESUME_DEFAULT)
-        o->resume = o->accel == HSO_ACCEL_HALF_SKEWED ? HSO_RESUME_CLIMB : HSO_RESUME_UP_ONE;
-    else
-        o->resume = hso_resume(resume);
+    o->resume = resume == HSO_RESUME_DEFAULT ? HSO_RESUME_UP_ONE : hso_resume(resume);
     if (d.jitter > 1) return HSO_ERROR_INVALID_ARGUMENT;
     o->jitter = d.jitter == 1;
     if (o->accel == HSO_ACCEL_DISTANCE_MAP && !e.config.distance_map) return HSO_ERROR_NOT_BUILT;

@@ -222,8 +222,8 @@ typedef enum hso_leap {
 
 /* At which octree level a ray resumes after a leap (the paper leaves this open). */
 typedef enum hso_resume {
-    HSO_RESUME_DEFAULT = 0,  /* each accelerator's fastest (docs/DESIGN.md): HSO_RESUME_UP_ONE
-                                for the octree, HSO_RESUME_CLIMB for the half-skewed octree */
+    HSO_RESUME_DEFAULT = 0,  /* = HSO_RESUME_UP_ONE, the fastest for both octrees at the SIMD
+                                levels (wall time, docs/DESIGN.md "Choosing the defaults") */
     HSO_RESUME_TOP = 1,      /* restart at the top level after every leap and sample */
     HSO_RESUME_STAY = 2,     /* stay at the level of the leap (never climbs back up) */
     HSO_RESUME_UP_ONE = 3,   /* one level above the leap; stay at the leaf after a sample */
