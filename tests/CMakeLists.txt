@@ -114,9 +114,9 @@ if(TARGET hso_shared AND Python3_Interpreter_FOUND AND HSO_SANITIZE STREQUAL "")
   set_tests_properties(python_binding PROPERTIES LABELS "python")
 endif()
 
-# The static library's size budget. .text of libhso.a measured 402,250 bytes (g++ 12.2,
+# The static library's size budget. .text of libhso.a measured 402,138 bytes (g++ 12.2,
 # Release, -O3, issue 9's SIMD kernels: kernel_avx512.o 172,324, kernel_avx2.o 157,654, the rest
-# 72,272); the budget adds about 6%, rounded up to 416 KiB, so unintended growth fails. Only
+# 72,160); the budget adds about 6%, rounded up to 416 KiB, so unintended growth fails. Only
 # Release builds without sanitizers are comparable with that figure.
 set(HSO_TEXT_BUDGET 425984 CACHE STRING "Largest allowed .text of libhso.a in bytes (Release builds)")
 find_program(HSO_SIZE_TOOL NAMES size)
