@@ -72,6 +72,15 @@ target_compile_options(hso_c_api_test PRIVATE -std=c99 -pedantic -Wall -Wextra -
 target_link_libraries(hso_c_api_test PRIVATE hso)
 add_test(NAME c_api COMMAND hso_c_api_test)
 
+# The README's C quick start, compiled as written by the C compiler (-std=c99 -pedantic -Werror)
+# with the README's link line, and run. Not under sanitizers: libhso.a is then instrumented and
+# a plain cc link line cannot link it.
+if(HSO_SANITIZE STREQUAL "")
+  add_test(NAME readme_quick_start
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_quick_start.sh ${CMAKE_C_COMPILER} ${PROJECT_SOURCE_DIR}/README.md
+            ${PROJECT_SOURCE_DIR}/engine/include $<TARGET_FILE:hso> ${CMAKE_CURRENT_BINARY_DIR}/readme_quick_start)
+endif()
+
 # The allocation counter replaces malloc, which sanitizers must own.
 if(HSO_SANITIZE STREQUAL "")
   add_executable(hso_no_allocation_test ${HSO_SIMD_MAIN} no_allocation_test.cpp)
