@@ -63,6 +63,17 @@ struct RunSink {
 // The dense walk of HSO_ACCEL_NONE with the scalar reference, noting every point whose sample
 // changed the accumulator and the point that terminated the ray. (Every SIMD level composites
 // exactly these bits, so one recording serves them all.)
+// body(x, y, ray) for every pixel of a tile, with the ray hso_render's scalar path makes for it.
+template <class Body>
+HSO_INLINE void for_each_ray(const PreparedRender &pr, const PixelRect &rect, Body &&body) {
+    for (uint32_t y = rect.y0; y < rect.y1; ++y)
+        for (uint32_t x = rect.x0; x < rect.x1; ++x) {
+            Ray ray;
+            make_ray(pr.camera, pr.space, x, y, pr.setup.step, pr.options.jitter, &ray);
+            body(x, y, ray);
+        }
+}
+
 template <class T, bool Shade>
 void dense_walk(const RenderSetup &rs, const Ray &ray, WorkerCounters &counters, RunSink &sink) {
     RayAccum acc{{0.0f, 0.0f, 0.0f, 0.0f}};
@@ -83,36 +94,31 @@ void oracle_tile(void *raw, uint32_t tile, uint32_t worker) {
     const PreparedRender &pr = *job.prepared;
     const RenderSetup &rs = pr.setup;
     WorkerCounters &counters = job.engine->scratch(worker)->counters;
-    const PixelRect rect = job.grid.rect(tile);
     const size_t pixel = pr.float_pixels ? 16 : 4;
-    for (uint32_t y = rect.y0; y < rect.y1; ++y) {
-        for (uint32_t x = rect.x0; x < rect.x1; ++x) {
-            const size_t r = size_t(y) * job.grid.width + x;
-            Ray ray;
-            make_ray(pr.camera, pr.space, x, y, rs.step, pr.options.jitter, &ray);
-            if (P == Pass::Replay) {
-                RayAccum acc{{0.0f, 0.0f, 0.0f, 0.0f}};
-                if (ray.count > 0) {
-                    RayCounters ray_counters(counters);
-                    ++ray_counters.rays_hit;
-                    GivenRuns source{job.runs_in + job.ray_start[r], job.ray_start[r + 1] - job.ray_start[r], ray.count};
-                    trace_ray(rs, ray, source, job.integrate, acc, ray_counters);
-                    ray_counters.skipped += ray_counters.lattice_points - ray_counters.samples;
-                }
-                store_pixel(acc.rgba, pr.options.background, pr.float_pixels,
-                            job.pixels + size_t(y) * pr.stride + x * pixel);
-                continue;
+    for_each_ray(pr, job.grid.rect(tile), [&](uint32_t x, uint32_t y, const Ray &ray) {
+        const size_t r = size_t(y) * job.grid.width + x;
+        if (P == Pass::Replay) {
+            RayAccum acc{{0.0f, 0.0f, 0.0f, 0.0f}};
+            if (ray.count > 0) {
+                RayCounters ray_counters(counters);
+                ++ray_counters.rays_hit;
+                GivenRuns source{job.runs_in + job.ray_start[r], job.ray_start[r + 1] - job.ray_start[r], ray.count};
+                trace_ray(rs, ray, source, job.integrate, acc, ray_counters);
+                ray_counters.skipped += ray_counters.lattice_points - ray_counters.samples;
             }
-            RunSink sink;
-            if (P == Pass::Record) {
-                sink.out = job.runs_out + job.ray_start[r];
-                sink.capacity = job.ray_start[r + 1] - job.ray_start[r];
-            }
-            if (ray.count > 0) dense_walk<T, Shade>(rs, ray, counters, sink);
-            if (P == Pass::Count) job.counts[r] = sink.n;
-            if (P == Pass::Record && sink.n != sink.capacity) job.mismatch.store(true, std::memory_order_relaxed);
+            store_pixel(acc.rgba, pr.options.background, pr.float_pixels,
+                        job.pixels + size_t(y) * pr.stride + x * pixel);
+            return;
         }
-    }
+        RunSink sink;
+        if (P == Pass::Record) {
+            sink.out = job.runs_out + job.ray_start[r];
+            sink.capacity = job.ray_start[r + 1] - job.ray_start[r];
+        }
+        if (ray.count > 0) dense_walk<T, Shade>(rs, ray, counters, sink);
+        if (P == Pass::Count) job.counts[r] = sink.n;
+        if (P == Pass::Record && sink.n != sink.capacity) job.mismatch.store(true, std::memory_order_relaxed);
+    });
 }
 
 template <class T, bool Shade>
@@ -214,26 +220,22 @@ void stops_tile(void *raw, uint32_t tile, uint32_t worker) {
     const PreparedRender &pr = *job.prepared;
     const RenderSetup &rs = pr.setup;
     WorkerCounters &counters = job.engine->scratch(worker)->counters;
-    const PixelRect rect = job.grid.rect(tile);
-    for (uint32_t y = rect.y0; y < rect.y1; ++y)
-        for (uint32_t x = rect.x0; x < rect.x1; ++x) {
-            Ray ray;
-            make_ray(pr.camera, pr.space, x, y, rs.step, pr.options.jitter, &ray);
-            int64_t stop = -1;
-            if (ray.count > 0) {
-                RayAccum acc{{0.0f, 0.0f, 0.0f, 0.0f}};
-                NoneRuns source(rs, ray);
-                Run run;
-                while (source.next(run, counters))
-                    if (job.integrate(rs, ray, run, acc, counters, &stop)) break;
-            }
-            job.stops_out[size_t(y) * job.grid.width + x] = stop;
+    for_each_ray(pr, job.grid.rect(tile), [&](uint32_t x, uint32_t y, const Ray &ray) {
+        int64_t stop = -1;
+        if (ray.count > 0) {
+            RayAccum acc{{0.0f, 0.0f, 0.0f, 0.0f}};
+            NoneRuns source(rs, ray);
+            Run run;
+            while (source.next(run, counters))
+                if (job.integrate(rs, ray, run, acc, counters, &stop)) break;
         }
+        job.stops_out[size_t(y) * job.grid.width + x] = stop;
+    });
 }
 
-// The set-up pass: make_ray alone. Counting the hit rays and their lattice points keeps the
-// rays alive (and gives a check: the same rays_hit as a render).
-// The rays come from the engine's kernel, a row of a tile at a time, as renders make them.
+// The set-up pass: the rays alone, from the engine's kernel a row of a tile at a time, as renders
+// make them. Counting the hit rays and their lattice points keeps the rays alive (and gives a
+// check: the same rays_hit as a render).
 void setup_tile(void *raw, uint32_t tile, uint32_t worker) {
     TraversalJob &job = *static_cast<TraversalJob *>(raw);
     const PreparedRender &pr = *job.prepared;
@@ -297,18 +299,13 @@ void traverse_tile(void *raw, uint32_t tile, uint32_t worker) {
     const PreparedRender &pr = *job.prepared;
     const RenderSetup &rs = pr.setup;
     WorkerCounters &totals = job.engine->scratch(worker)->counters;
-    const PixelRect rect = job.grid.rect(tile);
-    for (uint32_t y = rect.y0; y < rect.y1; ++y)
-        for (uint32_t x = rect.x0; x < rect.x1; ++x) {
-            Ray ray;
-            make_ray(pr.camera, pr.space, x, y, rs.step, pr.options.jitter, &ray);
-            if (ray.count > 0) {
-                RayCounters counters(totals);
-                ++counters.rays_hit;
-                Source source(rs, ray);
-                trace_to_stop(ray, source, job.stops_in[size_t(y) * job.grid.width + x], counters);
-            }
-        }
+    for_each_ray(pr, job.grid.rect(tile), [&](uint32_t x, uint32_t y, const Ray &ray) {
+        if (ray.count == 0) return;
+        RayCounters counters(totals);
+        ++counters.rays_hit;
+        Source source(rs, ray);
+        trace_to_stop(ray, source, job.stops_in[size_t(y) * job.grid.width + x], counters);
+    });
 }
 
 // The run source hso_render picks for the resolved options (render.cpp, tile_function).

@@ -61,6 +61,16 @@ struct LaneRays {
     alignas(64) int32_t run_end[W];                    // where a run a step completed ends
     LaneRay lane[W];
 
+    // Where each live lane's ray stands at the start of a step: a leap waiting for the run it
+    // ended (leaping), its lattice exhausted (ended), or a lattice point to test (testing).
+    struct Phases {
+        M leaping, ended, testing;
+    };
+    HSO_INLINE static Phases phases(M alive, I kk, I cnt, F pending_reach) {
+        const M leaping = alive & (pending_reach >= L::set(0.0f));
+        return Phases{leaping, alive & !leaping & !(kk < cnt), alive & !leaping & (kk < cnt)};
+    }
+
     HSO_INLINE LaneRays(const PreparedRender &p, IntegrateRun f, unsigned char *px, WorkerCounters &c, PixelRect r)
         : pr(p), rs(p.setup), integrate(f), pixels(px), totals(c), rect(r), next_x(r.x0), next_y(r.y0) {}
 

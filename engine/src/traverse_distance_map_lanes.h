@@ -59,9 +59,7 @@ struct DistanceMapLanes : LaneRays<L, DistanceMapLanes<L>> {
         const I cnt = L::loadi(B::count);
         F pend = L::load(B::pending);
 
-        const M leaping = alive_m & (pend >= L::set(0.0f));
-        const M ended = alive_m & !leaping & !(kk < cnt);
-        const M testing = alive_m & !leaping & (kk < cnt);
+        const auto [leaping, ended, testing] = B::phases(alive_m, kk, cnt, pend);
 
         F p[3];
         I c[3];

@@ -116,9 +116,7 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
         F pend = L::load(pending);
         const I top = L::seti(int32_t(this->rs.top)), one = L::seti(1);
 
-        const M leaping = alive_m & (pend >= L::set(0.0f));
-        const M ended = alive_m & !leaping & !(kk < cnt);
-        const M testing = alive_m & !leaping & (kk < cnt);
+        const auto [leaping, ended, testing] = B::phases(alive_m, kk, cnt, pend);
 
         F p[3];
         I c[3];
