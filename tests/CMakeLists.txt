@@ -36,8 +36,10 @@ add_executable(hso_api_tests
   accel_identity_test.cpp
   analytic_test.cpp
   api_misuse_test.cpp
+  buffer_overlap_test.cpp
   determinism_test.cpp
-  engine_memory_test.cpp)
+  engine_memory_test.cpp
+  render_stop_test.cpp)
 target_link_libraries(hso_api_tests PRIVATE hso_test_support doctest::doctest)
 hso_add_test_per_simd_level(api hso_api_tests LABELS threads)
 

@@ -4,6 +4,7 @@
 #include <new>
 #include <type_traits>
 
+#include "byte_spans.h"
 #include "config.h"
 #include "distance_map.h"
 #include "engine.h"
@@ -77,6 +78,10 @@ const char *hso_status_string(hso_status status) {
         case HSO_ERROR_BUSY: return "another call is running on this engine";
         case HSO_ERROR_THREAD: return "the worker thread could not be started";
         case HSO_ERROR_SIMD_UNSUPPORTED: return "this CPU (or build) lacks the SIMD level the engine desc asks for";
+        case HSO_ERROR_OVERLAP: return "two buffers overlap (engine block, voxels, image or transfer-function table)";
+        case HSO_ERROR_BLOCK_IN_USE: return "the memory block holds a live engine (destroy it first)";
+        case HSO_ERROR_CANCELLED: return "the render was cancelled";
+        case HSO_ERROR_WORK_LIMIT: return "the render needs more samples than max_samples allows";
         default: return "unknown status";
     }
 }
@@ -105,6 +110,12 @@ hso_status hso_engine_create(const hso_engine_desc *desc, void *memory, size_t m
     if (!memory) return HSO_ERROR_NULL_POINTER;
     if (memory_size < layout.total) return HSO_ERROR_OUT_OF_MEMORY;
     if (reinterpret_cast<uintptr_t>(memory) % kArenaAlignment != 0) return HSO_ERROR_MISALIGNED;
+    if (ByteSpan::of(memory, layout.total).overlaps(voxel_span(cfg.volume))) return HSO_ERROR_OVERLAP;
+    // Placing a new engine over a live one would reset the job system its worker is blocked
+    // in. The magic sits at the block's start; destroy clears it.
+    uint64_t magic;
+    std::memcpy(&magic, memory, sizeof magic);
+    if (magic == kEngineMagic) return HSO_ERROR_BLOCK_IN_USE;
 
     Engine *e = new (memory) Engine{};
     e->config = cfg;
@@ -137,6 +148,10 @@ hso_status hso_engine_set_transfer_function(hso_engine *engine, const hso_transf
     if (!e) return engine ? HSO_ERROR_INVALID_ARGUMENT : HSO_ERROR_NULL_POINTER;
     BusyGuard guard(e);
     if (!guard.acquired()) return HSO_ERROR_BUSY;
+    // Before the values are read: a table inside the block is the engine's memory, not a table.
+    if (tf && tf->rgba && tf->entry_count <= HSO_MAX_TRANSFER_FUNCTION_ENTRIES &&
+        ByteSpan::of(tf->rgba, 4 * sizeof(float) * tf->entry_count).overlaps(ByteSpan::of(e->base, e->layout.total)))
+        return HSO_ERROR_OVERLAP;
     if (hso_status s = validate_transfer_function(tf); s != HSO_OK) return s;
     const uint64_t t0 = platform::clock_ns();
     store_transfer_function(e, tf);

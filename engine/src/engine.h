@@ -39,7 +39,7 @@ struct TransferFunctionState {
 };
 
 struct Engine {
-    uint64_t magic;
+    uint64_t magic;            // first: hso_engine_create looks for a live engine at a block's start
     EngineConfig config;
     Layout layout;
     unsigned char *base;       // start of the caller's block (the engine itself sits there)

@@ -52,6 +52,7 @@ struct LaneRays {
     PixelRect rect;
     uint32_t next_x, next_y;          // the tile's next pixel
     Ray rays[kTileSize][kTileSize];   // the tile's rays, [y - y0][x - x0]
+    RayGate gate;                     // asked before each ray whether the render goes on
 
     // Lane state every traversal has (structure of arrays, loaded and stored around each step).
     alignas(64) int32_t k[W], count[W], begin[W], alive[W];
@@ -72,13 +73,15 @@ struct LaneRays {
     }
 
     HSO_INLINE LaneRays(const PreparedRender &p, IntegrateRun f, unsigned char *px, WorkerCounters &c, PixelRect r)
-        : pr(p), rs(p.setup), integrate(f), pixels(px), totals(c), rect(r), next_x(r.x0), next_y(r.y0) {}
+        : pr(p), rs(p.setup), integrate(f), pixels(px), totals(c), rect(r), next_x(r.x0), next_y(r.y0),
+          gate(p.control, c.samples) {}
 
     HSO_INLINE void run_tile() {
         for (uint32_t y = rect.y0; y < rect.y1; ++y) row_rays<L>(pr, rect.x0, rect.x1 - rect.x0, y, rays[y - rect.y0]);
         for (int j = 0; j < W; ++j) refill(j);
         uint32_t runs, ended;
         while (self().step(&runs, &ended)) serve(runs, ended);
+        gate.flush(totals.samples);
     }
 
    protected:
@@ -107,6 +110,10 @@ struct LaneRays {
     HSO_INLINE void refill(int j) {
         alive[j] = 0;
         while (next_y < rect.y1) {
+            if (!gate.open(totals.samples)) {  // no more rays (render_image overwrites the image)
+                next_y = rect.y1;
+                return;
+            }
             const uint32_t x = next_x, y = next_y;
             if (++next_x == rect.x1) {
                 next_x = rect.x0;

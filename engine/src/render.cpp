@@ -5,6 +5,7 @@
 
 #include <cstring>
 
+#include "byte_spans.h"
 #include "camera.h"
 #include "defaults.h"
 #include "hso_platform/clock.h"
@@ -65,10 +66,12 @@ void render_rect(const TileJob &job, PixelRect rect, WorkerCounters &totals) {
     const RenderSetup &rs = pr.setup;
     const size_t pixel = pr.float_pixels ? 16 : 4;
     Ray rays[kTileSize];
+    RayGate gate(pr.control, totals.samples);
     for (uint32_t y = rect.y0; y < rect.y1; ++y) {
         unsigned char *row = job.pixels + size_t(y) * pr.stride;
         job.rays(pr, rect.x0, rect.x1 - rect.x0, y, rays);
         for (uint32_t x = rect.x0; x < rect.x1; ++x) {
+            if (!gate.open(totals.samples)) return;  // the image is overwritten (render_image)
             const Ray &ray = rays[x - rect.x0];
             RayAccum acc{{0.0f, 0.0f, 0.0f, 0.0f}};
             if (ray.count > 0) {
@@ -80,6 +83,7 @@ void render_rect(const TileJob &job, PixelRect rect, WorkerCounters &totals) {
             store_pixel(acc.rgba, pr.options.background, pr.float_pixels, row + x * pixel);
         }
     }
+    gate.flush(totals.samples);
 }
 
 TileFunction tile_function(const RenderOptions &o) {
@@ -111,6 +115,7 @@ hso_status check_image(const hso_image &im, size_t *stride) {
 
 void render_tile(void *raw, uint32_t tile, uint32_t worker) {
     const TileJob &job = *static_cast<const TileJob *>(raw);
+    if (job.prepared->control->stop.load(std::memory_order_relaxed) != 0) return;
     WorkerCounters &counters = job.engine->scratch(worker)->counters;
     if (job.lanes)
         job.lanes(*job.prepared, job.grid.rect(tile), job.pixels, job.integrate, counters);
@@ -198,6 +203,10 @@ hso_status prepare_render(Engine *e, const hso_render_desc *desc, const hso_imag
     if (!desc || !image) return HSO_ERROR_NULL_POINTER;
     if (hso_status s = resolve_options(*e, *desc, &out->options); s != HSO_OK) return s;
     if (hso_status s = check_image(*image, &out->stride); s != HSO_OK) return s;
+    const ByteSpan pixels = image_span(image->pixels, out->stride, image->width, image->height,
+                                       pixel_bytes(hso_pixel_format(enum_bits(image->format))));
+    if (pixels.overlaps(ByteSpan::of(e->base, e->layout.total)) || pixels.overlaps(voxel_span(e->config.volume)))
+        return HSO_ERROR_OVERLAP;
     out->space = make_ray_space(e->config.volume);
     if (hso_status s = resolve_camera(desc->camera, out->space, image->width, image->height, &out->camera);
         s != HSO_OK)
@@ -230,6 +239,29 @@ void sum_counters(const Engine &e, uint64_t rays, hso_render_stats *stats) {
     *stats = s;
 }
 
+// After the workers are done: whether the render stopped early (a stopped render's image is
+// the background everywhere, so what it holds never depends on how far the workers got).
+hso_status stopped(const Engine &e, const PreparedRender &pr, const RenderControl &control, const hso_image *image,
+                   hso_render_stats *stats) {
+    const uint32_t stop = control.stop.load(std::memory_order_relaxed);
+    hso_status s = HSO_OK;
+    if (control.max_samples) {  // decided on the exact total: the same for every schedule
+        WorkerCounters c{};
+        for (uint32_t w = 0; w < e.config.workers; ++w) c += e.scratch(w)->counters;
+        if ((stop & kStopOverBudget) || c.samples > control.max_samples) s = HSO_ERROR_WORK_LIMIT;
+    }
+    if (s == HSO_OK && (stop & kStopCancelled)) s = HSO_ERROR_CANCELLED;
+    if (s == HSO_OK) return s;
+    const float empty[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+    const size_t pixel = pr.float_pixels ? 16 : 4;
+    for (uint32_t y = 0; y < image->height; ++y) {
+        unsigned char *row = static_cast<unsigned char *>(image->pixels) + size_t(y) * pr.stride;
+        for (uint32_t x = 0; x < image->width; ++x) store_pixel(empty, pr.options.background, pr.float_pixels, row + x * pixel);
+    }
+    if (stats) *stats = hso_render_stats{};
+    return s;
+}
+
 hso_status render_image(Engine *e, const hso_render_desc *desc, const hso_image *image,
                         hso_render_stats *stats) {
     const uint64_t start = platform::clock_ns();
@@ -245,7 +277,11 @@ hso_status render_image(Engine *e, const hso_render_desc *desc, const hso_image 
     job.integrate = integrator(*e, o.shade);
     job.pixels = static_cast<unsigned char *>(image->pixels);
     job.grid = TileGrid::of(image->width, image->height);
+    RenderControl control{desc->cancel, desc->max_samples, {0}, {0}};
+    pr.control = &control;
+    if (control.cancel && __atomic_load_n(control.cancel, __ATOMIC_RELAXED) != 0) control.stop = kStopCancelled;
     jobs_run(&e->jobs, render_tile, &job, job.grid.count);
+    if (hso_status s = stopped(*e, pr, control, image, stats); s != HSO_OK) return s;
     if (stats) {
         sum_counters(*e, uint64_t(image->width) * image->height, stats);
         stats->nanoseconds = platform::clock_ns() - start;

@@ -10,6 +10,7 @@
 #include "classify.h"
 #include "octree.h"
 #include "octree_lanes.h"
+#include "render_control.h"
 #include "volume.h"
 
 namespace hso {
@@ -59,6 +60,7 @@ struct PreparedRender {
     size_t stride;           // image row stride in bytes
     bool float_pixels;
     LaneOctree lane_octree;  // for the SIMD kernels' traversal across rays
+    RenderControl *control = nullptr;  // cancel flag and sample budget; null: never stop
 };
 
 }  // namespace hso

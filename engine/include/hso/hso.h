@@ -108,7 +108,7 @@ extern "C" {
 #endif
 
 #define HSO_VERSION_MAJOR 0
-#define HSO_VERSION_MINOR 2
+#define HSO_VERSION_MINOR 3
 #define HSO_VERSION_PATCH 0
 /* One number that grows with every release: major * 10000 + minor * 100 + patch. */
 #define HSO_VERSION (HSO_VERSION_MAJOR * 10000 + HSO_VERSION_MINOR * 100 + HSO_VERSION_PATCH)
@@ -148,6 +148,11 @@ typedef enum hso_status {
     HSO_ERROR_BUSY = -15,                 /* another call is running on this engine */
     HSO_ERROR_THREAD = -16,               /* the operating system refused to start the worker */
     HSO_ERROR_SIMD_UNSUPPORTED = -17,     /* the desc forces a SIMD level this CPU (or build) lacks */
+    HSO_ERROR_OVERLAP = -18,              /* two buffers overlap: block and voxels, image and block,
+                                             image and voxels, transfer-function table and block */
+    HSO_ERROR_BLOCK_IN_USE = -19,         /* create on a block that holds a live engine */
+    HSO_ERROR_CANCELLED = -20,            /* the caller's cancel flag stopped the render */
+    HSO_ERROR_WORK_LIMIT = -21,           /* the render needed more than max_samples samples */
     HSO_STATUS_FORCE_32 = 0x7fffffff
 } hso_status;
 
@@ -281,7 +286,11 @@ hso_status hso_engine_memory_requirements(const hso_engine_desc *desc,
 /* Builds an engine inside memory[0 .. required size): validates desc, checks size and alignment
    (nothing is written if they fall short), starts the worker thread(s) and builds the octrees
    (and their min/max range) from the voxels on all workers. *out_engine is NULL on failure.
-   The engine has no transfer function yet: set one before rendering. */
+   The engine has no transfer function yet: set one before rendering. A block whose required
+   bytes overlap the voxels (from the first voxel to the last voxel's last byte) gives
+   HSO_ERROR_OVERLAP, and a block that starts with a live engine (created and not destroyed)
+   HSO_ERROR_BLOCK_IN_USE; nothing is written then. (A live engine elsewhere inside the block
+   cannot be seen: the library keeps no global list of engines.) */
 hso_status hso_engine_create(const hso_engine_desc *desc, void *memory, size_t memory_size,
                              hso_engine **out_engine);
 
@@ -305,8 +314,9 @@ typedef struct hso_transfer_function_desc {
 
 /* Copies the table into the engine and bakes what depends on it: the "is this value range fully
    transparent" table the octrees consult (O(table), no octree is rebuilt) and, when the engine
-   has one, the Euclidean distance map (rebuilt on all workers). Allocates nothing. On failure the
-   previous transfer function stays in force. */
+   has one, the Euclidean distance map (rebuilt on all workers). Allocates nothing. A table inside
+   the engine's block gives HSO_ERROR_OVERLAP. On failure the previous transfer function stays in
+   force. */
 hso_status hso_engine_set_transfer_function(hso_engine *engine,
                                             const hso_transfer_function_desc *tf);
 
@@ -341,7 +351,23 @@ typedef struct hso_render_desc {
                                     step past its entry (a fixed hash of the pixel), which turns
                                     the rings a sharp transfer function shows into fine noise;
                                     deterministic, so every accelerator still matches */
+    const uint32_t *cancel;      /* NULL = none; else a flag the caller may set to non-zero from
+                                    any thread, with an atomic store (C11 atomic_store on an
+                                    atomic_uint, or __atomic_store_n), to stop the render: see
+                                    STOPPING EARLY below */
+    uint64_t max_samples;        /* 0 = no limit; else the render stops once it has taken more
+                                    than this many samples (hso_render_stats.samples) */
 } hso_render_desc;
+/* STOPPING EARLY. Workers look at the cancel flag and the sample count before each ray, so a
+   render stops within one ray per worker of the flag being set (a ray takes at most its box
+   chord / step samples). A stopped render returns HSO_ERROR_CANCELLED or HSO_ERROR_WORK_LIMIT,
+   zeroes *stats and leaves every pixel of the image holding the background (what a render of an
+   empty volume gives), whatever had been traced: what it writes never depends on timing.
+   HSO_ERROR_WORK_LIMIT is itself deterministic: it is returned exactly when the whole render
+   would take more than max_samples samples, for any worker count and schedule. A flag already
+   set when hso_render is called stops it before any ray; a flag set while the last rays finish
+   may be seen too late, and the render then completes and returns HSO_OK. The flag is only
+   read, never cleared: clear it before the next render. Stopping allocates nothing. */
 
 typedef struct hso_image {
     void *pixels;                /* required; written only in width x height pixels */
@@ -380,8 +406,9 @@ typedef struct hso_render_stats {
 /* Renders one image. stats may be NULL. Requires a transfer function. Allocates nothing and
    creates no thread; runs on the engine's workers, the calling thread included. Returns
    HSO_ERROR_INVALID_CAMERA for a degenerate camera, HSO_ERROR_INVALID_IMAGE for a bad image,
-   HSO_ERROR_NOT_BUILT for the distance map on an engine without one. On failure nothing is
-   written to the image and *stats is zeroed. */
+   HSO_ERROR_NOT_BUILT for the distance map on an engine without one, HSO_ERROR_OVERLAP for an
+   image whose bytes overlap the engine's block or the voxels. On failure nothing is written to
+   the image and *stats is zeroed (except for a render stopped early: see STOPPING EARLY). */
 hso_status hso_render(hso_engine *engine, const hso_render_desc *desc, const hso_image *image,
                       hso_render_stats *stats);
 
