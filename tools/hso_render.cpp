@@ -1,5 +1,6 @@
 // hso-render: render a volume file to an image.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <vector>
@@ -41,10 +42,17 @@ rendering   --step S (0.5 voxels)  --termination A (0.99; 1 disables)  --shade
             --levels N (6)  --threads N (2)
             --simd auto|scalar|avx2|avx512 (auto: the widest this CPU has; every level gives
             the same image, bit for bit)
+            --max-samples N (1e11, about 5 minutes on two cores; 0 = no limit): a frame that
+            needs more samples stops with an error instead of running for hours
 output      --frames N (1; reports the median)  --json  --quiet
             --turntable N  (N frames orbiting the volume from --azimuth, written to
                            OUT_0000.png, OUT_0001.png, ...; a progress bar on stderr)
 )";
+
+// Bounds the work of one frame. A legitimate render takes far less (a 4096^2 image at step
+// 0.25 through a 1024^3 volume, unterminated: ~7e10), while a needle volume seen end on at step
+// 1/1024 takes 1e13 and more.
+constexpr uint64_t kDefaultMaxSamples = 100000000000ull;
 
 struct Options {
     std::string volume_path, tf, output;
@@ -58,6 +66,7 @@ struct Options {
     hso_leap leap = HSO_LEAP_EXACT;
     hso_resume resume = HSO_RESUME_DEFAULT;  // the engine picks the fastest (up-one)
     hso_simd simd = HSO_SIMD_AUTO;
+    uint64_t max_samples = kDefaultMaxSamples;
 };
 
 template <class E>
@@ -142,6 +151,11 @@ Options parse(int argc, char **argv) {
         else if (a == "--levels") o.levels = r.integer(a, 1, HSO_MAX_OCTREE_LEVELS);
         else if (a == "--threads") o.threads = r.integer(a, 1, HSO_MAX_WORKERS);
         else if (a == "--simd") o.simd = parse_simd(a, r.value(a));
+        else if (a == "--max-samples") {
+            const double n = r.number(a, 0, 1e18);
+            if (n != std::floor(n)) throw UsageError("--max-samples takes a whole number");
+            o.max_samples = uint64_t(n);
+        }
         else if (a == "--frames") o.frames = r.integer(a, 1, 10000);
         else if (a == "--turntable") o.turntable = r.integer(a, 1, 10000);
         else if (a == "--json") o.json = true;
@@ -173,6 +187,13 @@ std::string frame_path(const std::string &output, uint32_t frame) {
     char number[16];
     std::snprintf(number, sizeof number, "_%04u", frame);
     return output.substr(0, dot) + number + output.substr(dot);
+}
+
+void check_render(hso_status s, uint64_t max_samples) {
+    if (s == HSO_ERROR_WORK_LIMIT)
+        throw ToolError("render: the frame needs more than " + std::to_string(max_samples) +
+                        " samples (--max-samples N raises the limit; 0 removes it)");
+    check(s, "render");
 }
 
 int run(int argc, char **argv) {
@@ -214,6 +235,7 @@ int run(int argc, char **argv) {
     rd.leap = o.leap;
     rd.resume = o.resume;
     rd.jitter = o.jitter ? 1 : 0;
+    rd.max_samples = o.max_samples;
 
     const bool is_float = !o.output.empty() && wants_float_pixels(o.output);
     hso_image image{};
@@ -232,14 +254,14 @@ int run(int argc, char **argv) {
         for (uint32_t f = 0; f < o.turntable; ++f) {
             rd.camera = orbit_camera(volume, o.azimuth + 360.0 * f / o.turntable, o.elevation, o.distance, o.fov,
                                      o.ortho, known ? known->up_sign : 1.0f);
-            check(hso_render(session->get(), &rd, &image, &stats), "render");
+            check_render(hso_render(session->get(), &rd, &image, &stats), o.max_samples);
             times.push_back(double(stats.nanoseconds) * 1e-6);
             write_image(frame_path(o.output, f), o.width, o.height, pixels.data(), is_float);
             bar.update(f + 1);
         }
     } else {
         for (uint32_t f = 0; f < o.frames; ++f) {
-            check(hso_render(session->get(), &rd, &image, &stats), "render");
+            check_render(hso_render(session->get(), &rd, &image, &stats), o.max_samples);
             times.push_back(double(stats.nanoseconds) * 1e-6);
         }
         if (!o.output.empty()) write_image(o.output, o.width, o.height, pixels.data(), is_float);
@@ -263,7 +285,7 @@ int run(int argc, char **argv) {
             .value("shade", o.shade).value("tf", tf_name).value("accel", accel_name(o.accel))
             .value("leap", o.leap == HSO_LEAP_TEMPLATE ? "template" : "exact")
             .value("resume", resume_name(o.resume))
-            .value("jitter", o.jitter)
+            .value("jitter", o.jitter).value("max_samples", o.max_samples)
             .value("levels", info.octree_levels).value("threads", o.threads)
             .value("simd_requested", simd_name(o.simd)).value("simd", simd_name(info.simd))
             .value("simd_lanes", info.simd_lanes).value("frames", o.frames)

@@ -69,6 +69,22 @@ exits_with 1 "but spin_0001.png is 24x20x4" "$tools/hso-diff" small.png spin_000
 exits_with 1 "cannot read the image" "$tools/hso-diff" ball.nrrd small.png
 exits_with 2 "give two images" "$tools/hso-diff" small.png
 
+# Work bound: --max-samples stops a frame that needs more (exit 1, a message, no output); a
+# needle seen end on at step 1/1024 would take ~1.7e13 samples at 512x512 (hours) and must stop
+# at the default bound or the one given. The exact sample count of a render is its own limit.
+python3 -c "import sys; sys.stdout.buffer.write(bytes(100 + i % 100 for i in range(2048)))" > needle_2048x1x1_uint8.raw
+needle=(needle_2048x1x1_uint8.raw --step 0.0009765625 --azimuth 0 --elevation 0 --fov 0.01 --termination 1 --accel none)
+exits_with 1 "needs more than 100000000 samples" "$tools/hso-render" "${needle[@]}" --size 128x128 --max-samples 1e8 -o needle.png
+check "no image for a stopped render" test ! -e needle.png
+exits_with 1 "needs more than 3 samples" "$tools/hso-render" ball.nrrd --tf ramp --size 10x10 --max-samples 3 --turntable 2 -o t.png
+check "no frame of a stopped turntable" bash -c '! ls | grep -q "^t_"'
+samples=$("$tools/hso-render" ball.nrrd --tf ramp --size 10x10 --json | sed -n 's/.*"samples": \([0-9]*\).*/\1/p')
+check "the ball render takes samples" test "${samples:-0}" -gt 0
+check "a limit of exactly its samples renders" "$tools/hso-render" ball.nrrd --tf ramp --size 10x10 --max-samples "$samples" --quiet
+exits_with 1 "needs more than $((samples - 1)) samples" "$tools/hso-render" ball.nrrd --tf ramp --size 10x10 --max-samples $((samples - 1))
+exits_with 2 "whole number" "$tools/hso-render" ball.nrrd --max-samples 2.5
+exits_with 2 "--max-samples" "$tools/hso-render" ball.nrrd --max-samples -1
+
 # The turntable frames as a slice stack (RGBA PNGs: the first channel is used).
 mkdir stack && cp spin_000*.png stack/
 "$tools/hso-info" stack > stack.txt
