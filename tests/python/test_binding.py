@@ -8,7 +8,9 @@ import array
 import os
 import subprocess
 import sys
+import random
 import tempfile
+import threading
 import unittest
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools", "python"))
@@ -134,8 +136,109 @@ class Binding(unittest.TestCase):
         with self.assertRaises(ValueError):
             hso.Engine(b"\0" * 64, (4, 4, 4), "float32")
 
+    # Threads (issue 14): calls on one engine are serialised, close() from another thread cancels
+    # a render in progress and waits for it, and a long render can be stopped.
+
+    NEEDLE = bytes(100 + i % 100 for i in range(2048))  # 2048 x 1 x 1 uint8
+    # End on, orthographic, the finest step, no termination: 2,097,152 samples a ray, ~8.6e9 for
+    # 64 x 64 pixels (minutes): a render that only stops if cancelled.
+    NEEDLE_RENDER = dict(camera=dict(projection="orthographic", position=(-10.0, 0.0, 0.0), target=(0.0, 0.0, 0.0),
+                                     up=(0.0, 1.0, 0.0), view_height=0.9),
+                         step=1.0 / 1024, termination=1.0, accelerator="none", output="bytearray")
+
+    def needle(self):
+        e = hso.Engine(self.NEEDLE, (2048, 1, 1), "uint8", workers=2)
+        e.set_transfer_function([0, 0, 0, 0, 1, 1, 1, 0.01], window=(100, 255))
+        return e
+
+    def run_in_thread(self, call):
+        result = {}
+
+        def body():
+            try:
+                result["value"] = call()
+            except Exception as error:  # noqa: BLE001 - the test inspects what was raised
+                result["error"] = error
+        t = threading.Thread(target=body)
+        t.start()
+        return t, result
+
+    def test_close_during_a_long_render_cancels_it_and_returns(self):
+        rng = random.Random(14)
+        for i in range(20):
+            e = self.needle()
+            t, result = self.run_in_thread(lambda: e.render(64, 64, **self.NEEDLE_RENDER))
+            threading.Event().wait(rng.random() * 0.02)
+            e.close()
+            t.join(timeout=120)
+            self.assertFalse(t.is_alive(), "the render did not stop")
+            error = result.get("error")
+            # Cancelled in flight, or closed before it began: never a finished render.
+            if isinstance(error, hso.HsoError):
+                self.assertEqual(error.status, -20)  # HSO_ERROR_CANCELLED
+            else:
+                self.assertIsInstance(error, ValueError, f"iteration {i}: {result}")
+            with self.assertRaises(ValueError):
+                e.render(4, 4, output="bytearray")
+
+    def test_close_racing_a_short_render_leaves_a_whole_image_or_an_error(self):
+        with engine() as e:
+            expected = as_bytes(e.render(WIDTH, HEIGHT, "rgba8", output="bytearray", **RENDER))
+        rng = random.Random(7)
+        outcomes = set()
+        for _ in range(40):
+            e = engine()
+            t, result = self.run_in_thread(lambda: e.render(WIDTH, HEIGHT, "rgba8", output="bytearray", **RENDER))
+            threading.Event().wait(rng.random() * 0.004)
+            e.close()
+            t.join(timeout=60)
+            self.assertFalse(t.is_alive())
+            if "value" in result:
+                self.assertEqual(as_bytes(result["value"]), expected)
+                outcomes.add("rendered")
+            elif isinstance(result["error"], hso.HsoError):
+                self.assertEqual(result["error"].status, -20)
+                outcomes.add("cancelled")
+            else:
+                self.assertIsInstance(result["error"], ValueError)
+                outcomes.add("closed first")
+        self.assertTrue(outcomes)
+
+    def test_renders_from_two_threads_are_serialised(self):
+        with engine() as e:
+            expected = as_bytes(e.render(WIDTH, HEIGHT, "rgba32f", output="bytearray", **RENDER))
+            for _ in range(10):
+                runs = [self.run_in_thread(lambda: e.render(WIDTH, HEIGHT, "rgba32f", output="bytearray", **RENDER))
+                        for _ in range(3)]
+                for t, result in runs:
+                    t.join(timeout=60)
+                    self.assertNotIn("error", result)  # not HSO_ERROR_BUSY
+                    self.assertEqual(as_bytes(result["value"]), expected)
+
+    def test_cancel_and_max_samples_stop_a_render(self):
+        with self.needle() as e:
+            stats = {}
+            e.render(1, 1, stats=stats, **self.NEEDLE_RENDER)
+            with self.assertRaises(hso.HsoError) as caught:
+                e.render(64, 64, max_samples=4 * stats["samples"], **self.NEEDLE_RENDER)
+            self.assertEqual(caught.exception.status, -21)  # HSO_ERROR_WORK_LIMIT
+            t, result = self.run_in_thread(lambda: e.render(64, 64, **self.NEEDLE_RENDER))
+            # A cancel() before the render has begun is cleared by it: cancel until it stops (a
+            # render of minutes cannot finish on its own in the meantime).
+            for _ in range(2400):
+                e.cancel()
+                t.join(timeout=0.05)
+                if not t.is_alive():
+                    break
+            self.assertFalse(t.is_alive(), "cancel() did not stop the render")
+            self.assertEqual(result["error"].status, -20)
+            # The next render is not cancelled.
+            self.assertEqual(len(e.render(1, 1, **self.NEEDLE_RENDER)), 4)
+        with self.assertRaises(ValueError):
+            engine().render(4, 4, max_samples=-1)
+
     def test_version_matches_the_header(self):
-        self.assertEqual(hso.version(), (0, 2, 0))
+        self.assertEqual(hso.version(), (0, 3, 0))
 
 
 if __name__ == "__main__":

@@ -68,6 +68,8 @@ class RenderDesc(ctypes.Structure):
         ("leap", c_enum),
         ("resume", c_enum),
         ("jitter", ctypes.c_uint32),
+        ("cancel", ctypes.POINTER(ctypes.c_uint32)),
+        ("max_samples", ctypes.c_uint64),
     ]
 
 
@@ -151,7 +153,7 @@ def load_library(path=None):
     candidates = [path] if path else []
     if not path and os.environ.get("HSO_LIBRARY"):
         candidates.append(os.environ["HSO_LIBRARY"])
-    candidates += ["libhso.so", "libhso.so.0.1"]
+    candidates += ["libhso.so", "libhso.so.0.3"]
     errors = []
     for candidate in candidates:
         try:

@@ -2,6 +2,7 @@
 buffers it allocates. Errors from the library raise HsoError carrying hso_status_string."""
 
 import ctypes
+import threading
 
 from . import _ffi
 
@@ -58,12 +59,21 @@ class Engine:
     """One hso engine. `voxels` is any buffer (bytes, bytearray, memoryview, array.array, NumPy
     array) holding dims[0] * dims[1] * dims[2] voxels of `voxel_type`, x fastest, native byte
     order. A writable, aligned buffer is used in place (it must then not change while the engine
-    lives); a read-only or misaligned one is copied once."""
+    lives); a read-only or misaligned one is copied once.
+
+    Threads: an engine may be shared between threads. Its calls are serialised (a call waits for
+    the one running on the same engine; the library itself would refuse the overlap with
+    HSO_ERROR_BUSY). cancel() stops the render in progress from any thread; close() cancels it
+    too, waits for it to return and only then frees the engine's memory, so it never hangs
+    behind a long render and never frees memory a render is using."""
 
     def __init__(self, voxels, dims, voxel_type="uint8", spacing=(1.0, 1.0, 1.0), workers=2,
                  octree_levels=0, distance_map=False, simd="auto", library=None):
         self._lib = _ffi.load_library(library)
         self._engine = None
+        self._lock = threading.Lock()      # held for every call into the library
+        self._cancel = ctypes.c_uint32(0)  # hso_render_desc.cancel of every render
+        self._closing = False
         type_enum, voxel_bytes = _pick(VOXEL_TYPES, voxel_type, "voxel_type")
         dims = tuple(int(d) for d in dims)
         if len(dims) != 3:
@@ -110,11 +120,25 @@ class Engine:
         ctypes.memmove(copy, bytes(view), view.nbytes)
         return copy
 
+    def cancel(self):
+        """Stops the render in progress on another thread, if any: it raises HsoError with
+        status -20 (HSO_ERROR_CANCELLED). Renders started afterwards run normally."""
+        self._set_cancel(1)
+
+    def _set_cancel(self, value):
+        # The engine reads the flag with an atomic load; a 4-byte aligned store is atomic on
+        # every platform the library supports.
+        self._cancel.value = value
+
     def close(self):
-        """Joins the worker thread and frees the engine's memory. Safe to call twice."""
-        if self._engine is not None:
-            self._lib.hso_engine_destroy(ctypes.c_void_p(self._engine))
-            self._engine = None
+        """Cancels a render in progress, waits for it to return, joins the worker thread and
+        frees the engine's memory. Safe to call twice, and from any thread."""
+        self._closing = True
+        self._set_cancel(1)
+        with self._lock:
+            if self._engine is not None:
+                self._lib.hso_engine_destroy(ctypes.c_void_p(self._engine))
+                self._engine = None
 
     def __enter__(self):
         return self
@@ -142,19 +166,22 @@ class Engine:
             raise ValueError("rgba must hold four values per entry")
         table = (ctypes.c_float * max(len(values), 1))(*values)
         tf = _ffi.TransferFunctionDesc(table, len(values) // 4, float(window[0]), float(window[1]))
-        _check(self._lib.hso_engine_set_transfer_function(self._handle(), ctypes.byref(tf)),
-               "hso_engine_set_transfer_function")
+        with self._lock:
+            _check(self._lib.hso_engine_set_transfer_function(self._handle(), ctypes.byref(tf)),
+                   "hso_engine_set_transfer_function")
 
     def render(self, width, height, pixel_format="rgba8", camera=None, step=0.0, termination=0.0,
                background=(0.0, 0.0, 0.0, 0.0), shading="default", accelerator="default", leap="default",
-               resume="default", jitter=False, output="auto", stats=None):
+               resume="default", jitter=False, output="auto", stats=None, max_samples=0):
         """Renders one image and returns it: a NumPy array of shape (height, width, 4) when
         NumPy is importable and output is "auto" or "numpy", else a bytearray of premultiplied
         RGBA (uint8, or float32 for "rgba32f"). camera: None for the default camera, or a dict
         with position, target, up, fov_y_degrees, view_height, projection. step, termination,
         shading, accelerator, leap and resume left at their defaults mean the header's 0 (the
         engine's default). jitter: offset each pixel's lattice start by a fixed fraction of a
-        step (hso_render_desc.jitter). stats: a dict to fill with the render counters."""
+        step (hso_render_desc.jitter). stats: a dict to fill with the render counters.
+        max_samples: 0 for no limit, else a render that needs more samples raises HsoError with
+        status -21 (HSO_ERROR_WORK_LIMIT)."""
         format_enum, pixel_bytes = _pick(FORMATS, pixel_format, "pixel_format")
         if output not in ("auto", "numpy", "bytearray"):
             raise ValueError("output must be auto, numpy or bytearray")
@@ -181,10 +208,21 @@ class Engine:
         rd.leap = _pick(LEAPS, leap, "leap")
         rd.resume = _pick(RESUMES, resume, "resume")
         rd.jitter = 1 if jitter else 0
+        if not 0 <= int(max_samples) < 2 ** 64:
+            raise ValueError("max_samples must be in [0, 2**64)")
+        rd.max_samples = int(max_samples)
+        rd.cancel = ctypes.pointer(self._cancel)
         image = _ffi.Image(address, width, height, 0, format_enum)
         counters = _ffi.RenderStats()
-        _check(self._lib.hso_render(self._handle(), ctypes.byref(rd), ctypes.byref(image), ctypes.byref(counters)),
-               "hso_render")
+        with self._lock:
+            handle = self._handle()
+            # Clear an earlier cancel, then look again: a close() that set the flag before the
+            # clear has set _closing first, so it is never lost.
+            self._set_cancel(0)
+            if self._closing:
+                raise ValueError("the engine is closed")
+            status = self._lib.hso_render(handle, ctypes.byref(rd), ctypes.byref(image), ctypes.byref(counters))
+        _check(status, "hso_render")
         if stats is not None:
             stats.update({name: getattr(counters, name) for name, _ in counters._fields_})
         return pixels
@@ -192,7 +230,8 @@ class Engine:
     def info(self):
         """hso_engine_get_info as a dict."""
         out = _ffi.EngineInfo()
-        _check(self._lib.hso_engine_get_info(self._handle(), ctypes.byref(out)), "hso_engine_get_info")
+        with self._lock:
+            _check(self._lib.hso_engine_get_info(self._handle(), ctypes.byref(out)), "hso_engine_get_info")
         result = {name: getattr(out, name) for name, _ in out._fields_}
         result["dims"] = tuple(out.dims)
         return result
