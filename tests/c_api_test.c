@@ -1,6 +1,8 @@
 /* The public header from plain C99 (compiled -std=c99 -pedantic -Werror): query, create in
    caller memory (at the widest SIMD level, read back from the engine info), set a transfer
-   function, render a procedural sphere, check pixels, destroy. */
+   function, render a procedural sphere, check pixels; then the aliasing a C caller can get
+   wrong (an image inside the engine's block, a second create over the live engine, voxels
+   inside a block) and stopping a render with the cancel flag and the sample budget; destroy. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -95,7 +97,58 @@ int main(void) {
     EXPECT(hso_render(engine, &rd, &image, &stats) == HSO_ERROR_INVALID_IMAGE);
     EXPECT(stats.rays == 0);
 
+    /* Aliasing: each is refused and writes nothing. */
+    image.width = 64;
+    {
+        hso_engine *second = engine;
+        unsigned char *inside = (unsigned char *)engine + 64;
+        unsigned char saved[16 * 4];
+        memcpy(saved, inside, 16 * 4);
+        image.pixels = inside;
+        image.width = 4;
+        image.height = 4;
+        EXPECT(hso_render(engine, &rd, &image, &stats) == HSO_ERROR_OVERLAP);
+        EXPECT(memcmp(saved, inside, 16 * 4) == 0);
+        EXPECT(hso_engine_create(&desc, engine, req.size, &second) == HSO_ERROR_BLOCK_IN_USE);
+        EXPECT(second == NULL);
+        image.pixels = voxels + 100;
+        EXPECT(hso_render(engine, &rd, &image, &stats) == HSO_ERROR_OVERLAP);
+        image.pixels = pixels;
+        image.width = 64;
+        image.height = 48;
+    }
+    /* Stopping: a set flag cancels before any ray, a budget of one sample is exceeded; either
+       way every pixel is the background (0 here). */
+    {
+        uint32_t cancel = 1;
+        int i, background = 1;
+        rd.cancel = &cancel;
+        EXPECT(hso_render(engine, &rd, &image, &stats) == HSO_ERROR_CANCELLED);
+        for (i = 0; i < 64 * 48 * 4; ++i) background = background && pixels[i] == 0;
+        EXPECT(background);
+        cancel = 0;
+        EXPECT(hso_render(engine, &rd, &image, &stats) == HSO_OK);
+        EXPECT(pixels[(24 * 64 + 32) * 4 + 3] > 200);
+        rd.max_samples = 1;
+        EXPECT(hso_render(engine, &rd, &image, &stats) == HSO_ERROR_WORK_LIMIT);
+        EXPECT(pixels[(24 * 64 + 32) * 4 + 3] == 0);
+        EXPECT(stats.samples == 0);
+        printf("HSO_ERROR_WORK_LIMIT: %s\n", hso_status_string(HSO_ERROR_WORK_LIMIT));
+    }
+
     hso_engine_destroy(engine);
+    /* The voxels inside an engine block: refused, the voxels untouched. */
+    {
+        unsigned char *p = (unsigned char *)block;
+        size_t misalign = (size_t)((uintptr_t)p % req.alignment);
+        unsigned char *aligned = p + (misalign ? req.alignment - misalign : 0);
+        memset(aligned, 7, 64);
+        desc.volume.voxels = aligned;
+        desc.volume.dims[0] = desc.volume.dims[1] = desc.volume.dims[2] = 4;
+        EXPECT(hso_engine_create(&desc, aligned, req.size, &engine) == HSO_ERROR_OVERLAP);
+        EXPECT(engine == NULL);
+        EXPECT(aligned[0] == 7 && aligned[63] == 7);
+    }
     free(block);
     if (failures) fprintf(stderr, "%d failure(s)\n", failures);
     return failures ? 1 : 0;
