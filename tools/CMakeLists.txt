@@ -8,6 +8,7 @@ add_library(hso_tools_io STATIC
   common/json_writer.cpp
   common/progress.cpp
   common/progress_bar.cpp
+  common/replace_file.cpp
   common/transfer_function_file.cpp
   common/volume_file.cpp
   common/volume_statistics.cpp
@@ -29,8 +30,12 @@ if(NOT OIIO_FOUND)
   return()
 endif()
 
-# Image output through OpenImageIO.
-add_library(hso_tools_image STATIC common/image_file.cpp common/formats/slice_stack_reader.cpp)
+# Image files through OpenImageIO: writes all or nothing, reads with their claimed sizes checked,
+# slice stacks.
+add_library(hso_tools_image STATIC
+  common/image_encode.cpp
+  common/image_file.cpp
+  common/formats/slice_stack_reader.cpp)
 target_link_libraries(hso_tools_image PUBLIC hso_tools_io PkgConfig::OIIO)
 
 add_executable(hso-render hso_render.cpp)

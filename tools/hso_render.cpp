@@ -90,6 +90,16 @@ const char *resume_name(hso_resume r) {
     }
 }
 
+std::string frame_path(const std::string &output, uint32_t frame);
+
+// The files a run writes: OUT, or the turntable's frames.
+std::vector<std::string> output_paths(const Options &o) {
+    if (!o.turntable) return {o.output};
+    std::vector<std::string> paths;
+    for (uint32_t f = 0; f < o.turntable; ++f) paths.push_back(frame_path(o.output, f));
+    return paths;
+}
+
 Options parse(int argc, char **argv) {
     Options o;
     ArgReader r(argc, argv);
@@ -154,6 +164,9 @@ Options parse(int argc, char **argv) {
     if (!o.output.empty()) check_image_path(o.output);
     if (o.turntable && o.output.empty()) throw UsageError("--turntable needs -o OUT.png to name the frames");
     if (o.turntable && o.frames > 1) throw UsageError("--turntable renders each frame once; drop --frames");
+    // Every output's path and format (with the real size) are checked before the volume is even
+    // read, so a bad output fails at once instead of after the render.
+    if (!o.output.empty()) check_image_outputs(output_paths(o), o.width, o.height, wants_float_pixels(o.output));
     return o;
 }
 

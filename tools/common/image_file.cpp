@@ -1,57 +1,50 @@
 #include "image_file.h"
 
-#include <OpenImageIO/imageio.h>
-#include <unistd.h>
+#include <cctype>
+#include <set>
 
-#include <cstdio>
-
-#include "tool_error.h"
+#include "image_encode.h"
+#include "replace_file.h"
 
 namespace hso_tools {
 
-static std::string extension(const std::string &path) {
-    const size_t dot = path.find_last_of('.');
+namespace {
+
+std::string directory_of(const std::string &path) {
     const size_t slash = path.find_last_of('/');
-    if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
-    std::string e = path.substr(dot + 1);
-    for (char &c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
-    return e;
+    return slash == std::string::npos ? "" : path.substr(0, slash + 1);
 }
 
+}  // namespace
+
 bool wants_float_pixels(const std::string &path) {
-    const std::string e = extension(path);
+    const std::string e = image_extension(path);
     return e == "exr" || e == "tif" || e == "tiff";
 }
 
 void check_image_path(const std::string &path) {
-    const std::string e = extension(path);
-    if (e.empty()) throw UsageError(path + ": give the output an extension (.png, .exr, .tif)");
-    auto out = OIIO::ImageOutput::create(path);
-    if (!out) throw UsageError(path + ": OpenImageIO cannot write ." + e + " files");
+    check_image_format(path);
+    check_replaceable(path, "image");
 }
 
-void write_image(const std::string &path, uint32_t width, uint32_t height, const void *pixels,
-                 bool is_float) {
-    // Same directory (so rename is atomic), same extension (OpenImageIO picks the format by it).
-    const size_t slash = path.find_last_of('/');
-    const std::string dir = slash == std::string::npos ? "" : path.substr(0, slash + 1);
-    const std::string temp = dir + ".hso-tmp-" + std::to_string(getpid()) + "." + extension(path);
-    auto out = OIIO::ImageOutput::create(temp);
-    if (!out) throw ToolError(path + ": OpenImageIO cannot write this format");
-    OIIO::ImageSpec spec(int(width), int(height), 4, is_float ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
-    spec.alpha_channel = 3;
-    bool ok = out->open(temp, spec);
-    ok = ok && out->write_image(is_float ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8, pixels);
-    ok = out->close() && ok;
-    if (!ok) {
-        const std::string why = out->geterror();
-        std::remove(temp.c_str());
-        throw ToolError(path + ": cannot write image (" + why + ")");
+void check_image_outputs(const std::vector<std::string> &paths, uint32_t width, uint32_t height, bool is_float,
+                         int channels) {
+    std::set<std::string> formats, directories;
+    for (const std::string &path : paths) {
+        check_image_format(path);
+        if (formats.insert(image_extension(path)).second)
+            check_image_encodable(path, ImageLayout{width, height, channels, is_float});
+        // One probe temporary per directory; the rest only need "not a directory in the way".
+        if (directories.insert(directory_of(path)).second) check_replaceable(path, "image");
+        else check_not_directory(path, "image");
     }
-    if (std::rename(temp.c_str(), path.c_str()) != 0) {
-        std::remove(temp.c_str());
-        throw ToolError(path + ": cannot move the finished image into place");
-    }
+}
+
+void write_image(const std::string &path, uint32_t width, uint32_t height, const void *pixels, bool is_float,
+                 int channels) {
+    const std::vector<unsigned char> bytes =
+        encode_image(path, ImageLayout{width, height, channels, is_float}, pixels);
+    replace_file(path, bytes.data(), bytes.size(), "image");
 }
 
 }  // namespace hso_tools

@@ -5,6 +5,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <vector>
+
+#include "common/image_file.h"
+#include "common/tool_error.h"
 
 namespace hso_bench {
 namespace {
@@ -159,7 +163,14 @@ std::string write_plot(const std::string &path, const PlotSpec &spec, const std:
                     text(int(ax.map(series[s].x[i])) + 6, int(ay.map(series[s].y[i])) - 8, series[s].labels[i], 13,
                          TA::Left, ink);
     }
-    if (!image.write(path, OIIO::TypeDesc::UINT8)) return path + ": " + image.geterror();
+    // Through image_file, like every image the tools write: all or nothing.
+    std::vector<unsigned char> rgb(size_t(kWidth) * kHeight * 3);
+    if (!image.get_pixels(OIIO::ROI::All(), OIIO::TypeDesc::UINT8, rgb.data())) return path + ": " + image.geterror();
+    try {
+        hso_tools::write_image(path, uint32_t(kWidth), uint32_t(kHeight), rgb.data(), false, 3);
+    } catch (const hso_tools::ToolError &e) {
+        return e.what();
+    }
     return text_ok ? "" : path + ": written without text (OpenImageIO has no usable font)";
 }
 
