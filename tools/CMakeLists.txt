@@ -33,6 +33,7 @@ endif()
 # Image files through OpenImageIO: writes all or nothing, reads with their claimed sizes checked,
 # slice stacks.
 add_library(hso_tools_image STATIC
+  common/image_claim.cpp
   common/image_encode.cpp
   common/image_file.cpp
   common/formats/slice_stack_reader.cpp)

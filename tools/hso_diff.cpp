@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/cli.h"
+#include "common/image_claim.h"
 #include "common/image_file.h"
 #include "common/json_writer.h"
 #include "common/tool_error.h"
@@ -33,17 +34,13 @@ struct Image {
 };
 
 Image read_image(const std::string &path) {
-    auto in = OIIO::ImageInput::open(path);
-    if (!in) throw ToolError(path + ": cannot read the image (" + OIIO::geterror() + ")");
+    // The claimed size is checked against the file and kMaxImageValues before the allocation.
+    auto in = open_image_checked(path);
     const OIIO::ImageSpec &spec = in->spec();
     Image im;
     im.width = spec.width;
     im.height = spec.height;
     im.channels = spec.nchannels;
-    if (im.width < 1 || im.height < 1 || im.channels < 1 || spec.depth > 1 ||
-        uint64_t(im.width) * uint64_t(im.height) * uint64_t(im.channels) > (uint64_t(1) << 31))
-        throw ToolError(path + ": unsupported image size " + std::to_string(im.width) + "x" + std::to_string(im.height) +
-                        "x" + std::to_string(im.channels));
     im.pixels.resize(size_t(im.width) * size_t(im.height) * size_t(im.channels));
     if (!in->read_image(0, 0, 0, im.channels, OIIO::TypeDesc::FLOAT, im.pixels.data()))
         throw ToolError(path + ": cannot decode the image (" + in->geterror() + ")");
@@ -88,6 +85,8 @@ int run(int argc, char **argv) {
         throw ToolError(a_path + " is " + std::to_string(a.width) + "x" + std::to_string(a.height) + "x" +
                         std::to_string(a.channels) + " but " + b_path + " is " + std::to_string(b.width) + "x" +
                         std::to_string(b.height) + "x" + std::to_string(b.channels));
+    // The heat map's format, now that its size is known, before any work on the pixels.
+    if (!heatmap.empty()) check_image_outputs({heatmap}, uint32_t(a.width), uint32_t(a.height), false);
     const size_t pixels = size_t(a.width) * size_t(a.height), c = size_t(a.channels);
     std::vector<float> worst(pixels, 0.0f);
     double sum2 = 0, largest = 0;

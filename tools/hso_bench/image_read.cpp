@@ -2,13 +2,14 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include "common/image_claim.h"
 #include "common/tool_error.h"
 
 namespace hso_bench {
 
 std::vector<float> read_rgba32f(const std::string &path, uint32_t *width, uint32_t *height) {
-    auto in = OIIO::ImageInput::open(path);
-    if (!in) throw hso_tools::ToolError("cannot read " + path + ": " + OIIO::geterror());
+    // The claimed size is checked against the file and a memory cap before the allocation.
+    auto in = hso_tools::open_image_checked(path);
     const OIIO::ImageSpec &spec = in->spec();
     if (spec.nchannels != 4 || spec.width <= 0 || spec.height <= 0)
         throw hso_tools::ToolError(path + ": expected an RGBA image");
