@@ -5,18 +5,66 @@
 
 namespace hso_tools {
 
+namespace {
+
+// The bytes at s[i]: how many make one well-formed UTF-8 sequence (Unicode's Table 3-7: no
+// overlong forms, no surrogates, nothing above U+10FFFF), or, if they do not, how many form its
+// longest valid-looking start ("maximal subpart"; at least 1).
+struct Utf8Step {
+    size_t length;
+    bool valid;
+};
+
+Utf8Step utf8_step(const std::string &s, size_t i) {
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    if (c < 0x80) return {1, true};
+    size_t n = 0;
+    unsigned char lo = 0x80, hi = 0xBF;  // the range of the second byte
+    if (c >= 0xC2 && c <= 0xDF) n = 2;
+    else if (c >= 0xE0 && c <= 0xEF) {
+        n = 3;
+        if (c == 0xE0) lo = 0xA0;  // overlong below
+        if (c == 0xED) hi = 0x9F;  // surrogates above
+    } else if (c >= 0xF0 && c <= 0xF4) {
+        n = 4;
+        if (c == 0xF0) lo = 0x90;  // overlong below
+        if (c == 0xF4) hi = 0x8F;  // beyond U+10FFFF above
+    } else
+        return {1, false};
+    for (size_t k = 1; k < n; ++k) {
+        if (i + k >= s.size()) return {k, false};
+        const unsigned char b = static_cast<unsigned char>(s[i + k]);
+        if (b < (k == 1 ? lo : 0x80) || b > (k == 1 ? hi : 0xBF)) return {k, false};
+    }
+    return {n, true};
+}
+
+}  // namespace
+
 std::string json_escape(const std::string &s) {
     std::string o = "\"";
-    for (unsigned char c : s) {
+    for (size_t i = 0; i < s.size();) {
+        const unsigned char c = static_cast<unsigned char>(s[i]);
         if (c == '"' || c == '\\') {
             o += '\\';
             o += char(c);
+            ++i;
         } else if (c < 0x20) {
             char buf[8];
             std::snprintf(buf, sizeof buf, "\\u%04x", c);
             o += buf;
+            ++i;
         } else {
-            o += char(c);
+            // Strings here are often file names, which on Linux are bytes, not always UTF-8,
+            // while JSON text must be UTF-8. Valid UTF-8 passes unchanged; each ill-formed
+            // subpart becomes U+FFFD, the replacement character (as Python's and browsers'
+            // decoders do), so the output is always valid JSON. Lossy, on purpose: \u00XX per
+            // byte would name a different, valid file (U+00FF is not the byte 0xFF), and
+            // \udcXX (Python's surrogateescape) is a lone surrogate that strict parsers refuse.
+            const Utf8Step step = utf8_step(s, i);
+            if (step.valid) o.append(s, i, step.length);
+            else o += "\\ufffd";
+            i += step.length;
         }
     }
     return o + "\"";

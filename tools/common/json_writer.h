@@ -28,6 +28,7 @@ class JsonWriter {
     std::vector<bool> first_;
 };
 
+// A JSON string literal of s; ill-formed UTF-8 becomes U+FFFD, so the result is always valid.
 std::string json_escape(const std::string &s);
 
 }  // namespace hso_tools
