@@ -186,3 +186,12 @@ if(TARGET hso-render AND Python3_Interpreter_FOUND)
   add_test(NAME cli_hostile_input
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_input_test.py $<TARGET_FILE:hso-render> -j 2)
 endif()
+
+# Write safety (issue 14): failed writes (ulimit -f) keep the old file and leave no temporary,
+# planted symlinks are never written through, bad outputs fail before the render, hso-diff
+# refuses lying image headers before allocating, --json stays valid JSON for any file name.
+if(TARGET hso-render AND TARGET hso-diff AND Python3_Interpreter_FOUND)
+  add_test(NAME cli_write_safety
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/write_safety_test.py $<TARGET_FILE:hso-render>
+                   $<TARGET_FILE:hso-diff> -j 2)
+endif()
