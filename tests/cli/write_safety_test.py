@@ -75,6 +75,9 @@ def read(path):
 # links, and exec keeps its PID ($$) for the tool. (Not preexec_fn: the cases run in threads,
 # and Python code between fork and exec in a threaded process can deadlock.)
 NO_FILE_BYTES = "ulimit -f 0"           # RLIMIT_FSIZE 0: the first byte written fails
+# The same with SIGXFSZ ignored, as a parent that ignores it hands down: no signal at all, only
+# EFBIG from write(), like a full disk's ENOSPC (the old code renamed the truncated file in place).
+NO_FILE_BYTES_NO_SIGNAL = "trap '' XFSZ && ulimit -f 0"
 ONE_GIB = "ulimit -v 1048576"           # RLIMIT_AS 1 GiB: an 8 GB allocation fails
 
 
@@ -142,13 +145,16 @@ def cases(address_limit):
         out = "out." + ext
         c.append(Case("control: %s replaces the old file" % out, "render", [good, *TINY, "-o", out], 0,
                       prepare=with_old(out), check=replaced(out)))
-        c.append(Case("%s write fails (ulimit -f): old file kept, no temporary" % out, "render",
-                      [good, *TINY, "-o", out], 1, "%s: cannot write image (File too large)" % out,
-                      prepare=with_old(out), setup=NO_FILE_BYTES, check=unchanged(out)))
-    c.append(Case("turntable frame write fails (ulimit -f): stops, old frames kept", "render",
-                  [good, *TINY, "--turntable", "3", "-o", "spin.png"], 1, "spin_0000.png: cannot write image (File too large)",
-                  prepare=with_old("spin_0000.png", "spin_0001.png"), setup=NO_FILE_BYTES,
-                  check=unchanged("spin_0000.png", "spin_0001.png")))
+        for setup, how in ((NO_FILE_BYTES, "ulimit -f"), (NO_FILE_BYTES_NO_SIGNAL, "ulimit -f, SIGXFSZ ignored")):
+            c.append(Case("%s write fails (%s): old file kept, no temporary" % (out, how), "render",
+                          [good, *TINY, "-o", out], 1, "%s: cannot write image (File too large)" % out,
+                          prepare=with_old(out), setup=setup, check=unchanged(out)))
+    for setup, how in ((NO_FILE_BYTES, "ulimit -f"), (NO_FILE_BYTES_NO_SIGNAL, "ulimit -f, SIGXFSZ ignored")):
+        c.append(Case("turntable frame write fails (%s): stops, old frames kept" % how, "render",
+                      [good, *TINY, "--turntable", "3", "-o", "spin.png"], 1,
+                      "spin_0000.png: cannot write image (File too large)",
+                      prepare=with_old("spin_0000.png", "spin_0001.png"), setup=setup,
+                      check=unchanged("spin_0000.png", "spin_0001.png")))
     c.append(Case("control: turntable replaces old frames", "render", [good, *TINY, "--turntable", "2", "-o", "spin.exr"],
                   0, prepare=with_old("spin_0000.exr"), check=replaced("spin_0000.exr", "spin_0001.exr")))
 
