@@ -57,7 +57,8 @@ std::unique_ptr<OIIO::ImageOutput> open_encoder(const std::string &path, const I
 // fd 2 pointed at /dev/null for as long as this lives. check_image_encodable closes an image
 // it wrote no rows of, on purpose, and libpng then prints "libpng error: No IDATs written into
 // file" to stderr itself (an error about that empty image, not about the output). The check
-// runs on the calling thread before any work starts, so nothing else is silenced with it.
+// runs before the tools' work (hso-render: before the volume is read; hso-diff: before the
+// diff), when no other thread of theirs prints, so nothing else is silenced with it.
 class StderrSilenced {
    public:
     StderrSilenced() {
