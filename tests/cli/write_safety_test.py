@@ -148,13 +148,13 @@ def cases(address_limit):
         for setup, how in ((NO_FILE_BYTES, "ulimit -f"), (NO_FILE_BYTES_NO_SIGNAL, "ulimit -f, SIGXFSZ ignored")):
             c.append(Case("%s write fails (%s): old file kept, no temporary" % (out, how), "render",
                           [good, *TINY, "-o", out], 1, "%s: cannot write image (File too large)" % out,
-                          prepare=with_old(out), setup=setup, check=unchanged(out)))
+                          prepare=with_old(out), setup=setup, check=unchanged(out), absent=(".hso",)))
     for setup, how in ((NO_FILE_BYTES, "ulimit -f"), (NO_FILE_BYTES_NO_SIGNAL, "ulimit -f, SIGXFSZ ignored")):
         c.append(Case("turntable frame write fails (%s): stops, old frames kept" % how, "render",
                       [good, *TINY, "--turntable", "3", "-o", "spin.png"], 1,
                       "spin_0000.png: cannot write image (File too large)",
                       prepare=with_old("spin_0000.png", "spin_0001.png"), setup=setup,
-                      check=unchanged("spin_0000.png", "spin_0001.png")))
+                      check=unchanged("spin_0000.png", "spin_0001.png"), absent=(".hso",)))
     c.append(Case("control: turntable replaces old frames", "render", [good, *TINY, "--turntable", "2", "-o", "spin.exr"],
                   0, prepare=with_old("spin_0000.exr"), check=replaced("spin_0000.exr", "spin_0001.exr")))
 
