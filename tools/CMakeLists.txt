@@ -8,6 +8,7 @@ add_library(hso_tools_io STATIC
   common/json_writer.cpp
   common/progress.cpp
   common/progress_bar.cpp
+  common/regular_file.cpp
   common/transfer_function_file.cpp
   common/volume_file.cpp
   common/volume_statistics.cpp

@@ -4,8 +4,10 @@
 #include <cstring>
 
 #include "datasets.h"
+#include "formats/header_text.h"
 #include "formats/payload_reader.h"
 #include "formats/volume_formats.h"
+#include "regular_file.h"
 #include "tool_error.h"
 
 namespace hso_tools {
@@ -94,21 +96,28 @@ VolumeFile load_volume(const std::string &path, const VolumeOverrides &o,
     const std::string needs = std::to_string(v.dims[0]) + "x" + std::to_string(v.dims[1]) + "x" +
                               std::to_string(v.dims[2]) + " " + voxel_type_name(v.type) + " needs " +
                               std::to_string(expected);
+    // The name alone says whether the data are compressed (.gz): raw voxels may begin with any
+    // bytes, the gzip magic 1f 8b included, so sniffing would misread some valid volumes.
     PayloadRegion region;
     region.path = path;
     region.exact = true;
-    if (starts_with_gzip_magic(path)) {
+    std::vector<unsigned char> bytes;
+    if (ends_with_ci(path, ".gz")) {
         region.compression = Compression::Deflate;
+        bytes = read_payload(region, expected, progress, user);
     } else {
-        const uint64_t size = regular_file_size(path);
+        // A mismatch is reported before the voxels are read (the read checks the size again, on
+        // its own descriptor).
+        const uint64_t size = open_regular_file(path).size;
+        const char *hint = starts_with_gzip_magic(path) ? "; it starts like gzip data: name it .gz to read it so" : "";
         if (size < expected)
             throw ToolError(path + ": holds " + std::to_string(size) + " bytes of voxels but " + needs +
-                            " (truncated, or wrong dims/type)");
+                            " (truncated, or wrong dims/type" + hint + ")");
         if (size > expected)
             throw ToolError(path + ": holds more than the " + std::to_string(expected) +
-                            " bytes its dims and type need (wrong dims/type?)");
+                            " bytes its dims and type need (wrong dims/type?" + hint + ")");
+        bytes = read_payload(region, expected, progress, user);
     }
-    const std::vector<unsigned char> bytes = read_payload(region, expected, progress, user);
     v.storage.resize(size_t((expected + 1) / 2));
     std::memcpy(v.storage.data(), bytes.data(), bytes.size());
     return v;

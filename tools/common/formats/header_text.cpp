@@ -5,9 +5,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 
 #include "hso/hso.h"
+#include "../regular_file.h"
 #include "../tool_error.h"
 
 namespace hso_tools {
@@ -76,14 +76,12 @@ std::string file_name_of(const std::string &path) {
     return slash == std::string::npos ? path : path.substr(slash + 1);
 }
 
-std::string read_file_prefix(const std::string &path, size_t max_bytes) {
-    std::FILE *f = std::fopen(path.c_str(), "rb");
-    if (!f) throw ToolError(path + ": cannot open (" + std::strerror(errno) + ")");
-    std::string text(max_bytes, '\0');
-    const size_t n = std::fread(&text[0], 1, max_bytes, f);
-    const bool failed = std::ferror(f) != 0;
-    std::fclose(f);
-    if (failed) throw ToolError(path + ": read error");
+std::string read_file_prefix(const std::string &path, size_t max_bytes, uint64_t *file_size) {
+    const RegularFile in = open_regular_file(path);
+    if (file_size) *file_size = in.size;
+    std::string text(size_t(in.size < max_bytes ? in.size : max_bytes), '\0');
+    const size_t n = text.empty() ? 0 : std::fread(&text[0], 1, text.size(), in.file.get());
+    if (std::ferror(in.file.get())) throw ToolError(path + ": read error");
     text.resize(n);
     return text;
 }

@@ -24,8 +24,9 @@ std::string path_relative_to(const std::string &directory, const std::string &fi
 // The file name without its directory.
 std::string file_name_of(const std::string &path);
 
-// Up to max_bytes from the start of a file (throws ToolError if it cannot be opened).
-std::string read_file_prefix(const std::string &path, size_t max_bytes);
+// Up to max_bytes from the start of a regular file (throws ToolError if it cannot be opened or
+// is not a regular file); `file_size`, if given, gets the size of the file that was read.
+std::string read_file_prefix(const std::string &path, size_t max_bytes, uint64_t *file_size = nullptr);
 
 // A header size or count bounded by the engine's axis limit, with a message naming `what`.
 uint32_t checked_dim(int64_t value, const std::string &what);

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "../regular_file.h"
 #include "../tool_error.h"
 #include "header_text.h"
 #include "payload_reader.h"
@@ -32,15 +33,21 @@ struct RawHeader {
     }
 };
 
+// The name decides when it says something (.gz compressed; .nii, .hdr, .img not): sniffing never
+// overrides it. Only a file sniffed as NIfTI, whose name says nothing, is tested for gzip.
 Compression compression_of(const std::string &path) {
+    if (ends_with_ci(path, ".gz")) return Compression::Deflate;
+    for (const char *ext : {".nii", ".hdr", ".img"})
+        if (ends_with_ci(path, ext)) return Compression::None;
     return starts_with_gzip_magic(path) ? Compression::Deflate : Compression::None;
 }
+
 
 RawHeader read_header(const std::string &path) {
     PayloadRegion region;
     region.path = path;
     region.compression = compression_of(path);
-    regular_file_size(path);  // a missing file says so, rather than "not a NIfTI-1 file"
+    open_regular_file(path);  // a missing file (or a FIFO) says so, rather than "not a NIfTI-1 file"
     RawHeader h;
     try {
         h.bytes = read_payload(region, kHeaderBytes);

@@ -120,8 +120,9 @@ bool has_nrrd_magic(const std::string &path) {
 
 VolumeFile load_nrrd(const std::string &path, const VolumeOverrides &overrides,
                      void (*progress)(double, void *), void *user) {
-    const std::string text = read_file_prefix(path, kMaxHeaderBytes);
-    const bool whole_file = regular_file_size(path) <= text.size();
+    uint64_t file_size = 0;
+    const std::string text = read_file_prefix(path, kMaxHeaderBytes, &file_size);
+    const bool whole_file = file_size <= text.size();
     const NrrdHeader h = parse_header(path, text, whole_file);
 
     VolumeHeader v;

@@ -1,13 +1,12 @@
 #include "payload_reader.h"
 
-#include <sys/stat.h>
 #include <zlib.h>
 
-#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <memory>
 
+#include "../regular_file.h"
 #include "../tool_error.h"
 
 namespace hso_tools {
@@ -17,16 +16,9 @@ namespace {
 // Decoded data is appended in pieces of this size, so a lying header costs at most one piece.
 constexpr uint64_t kGrowBytes = uint64_t(32) << 20;
 
-struct FileCloser {
-    void operator()(std::FILE *f) const { std::fclose(f); }
-};
-using File = std::unique_ptr<std::FILE, FileCloser>;
-
-File open_at(const std::string &path, uint64_t offset) {
-    File f(std::fopen(path.c_str(), "rb"));
-    if (!f) throw ToolError(path + ": cannot open (" + std::strerror(errno) + ")");
-    if (fseeko(f.get(), off_t(offset), SEEK_SET) != 0) throw ToolError(path + ": cannot seek to byte " + std::to_string(offset));
-    return f;
+void seek_to(const RegularFile &f, const std::string &path, uint64_t offset) {
+    if (fseeko(f.file.get(), off_t(offset), SEEK_SET) != 0)
+        throw ToolError(path + ": cannot seek to byte " + std::to_string(offset));
 }
 
 std::string count_text(uint64_t n) { return std::to_string(n) + (n == 1 ? " byte" : " bytes"); }
@@ -38,7 +30,8 @@ void grow(std::vector<unsigned char> *out, uint64_t target) {
 
 std::vector<unsigned char> read_stored(const PayloadRegion &r, uint64_t bytes, void (*progress)(double, void *),
                                        void *user, PayloadTail *tail) {
-    const uint64_t size = regular_file_size(r.path);
+    const RegularFile in = open_regular_file(r.path);
+    const uint64_t size = in.size;
     const uint64_t need = r.offset + r.skip;
     if (need > size || size - need < bytes)
         throw ToolError(r.path + ": holds " + count_text(size > need ? size - need : 0) +
@@ -46,14 +39,16 @@ std::vector<unsigned char> read_stored(const PayloadRegion &r, uint64_t bytes, v
                         " (truncated file, or wrong sizes/type in the header)");
     if (r.exact && size - need != bytes)
         throw ToolError(r.path + ": holds more than the " + count_text(bytes) + " of voxel data its header needs");
+    check_volume_bytes(r.path, bytes);  // a file that does hold that much: a sparse one, say
     if (!r.from_end && size - need > bytes) *tail = PayloadTail{true, size - need - bytes};
     const uint64_t start = r.from_end ? size - bytes : need;
-    File f = open_at(r.path, start);
+    seek_to(in, r.path, start);
+    std::FILE *f = in.file.get();
     std::vector<unsigned char> out(static_cast<size_t>(bytes));
     uint64_t got = 0;
     while (got < bytes) {
         const size_t chunk = size_t(bytes - got < kGrowBytes ? bytes - got : kGrowBytes);
-        const size_t n = std::fread(out.data() + got, 1, chunk, f.get());
+        const size_t n = std::fread(out.data() + got, 1, chunk, f);
         if (n == 0) throw ToolError(r.path + ": read error after " + count_text(got) + " of voxel data");
         got += n;
         if (progress) progress(double(got) / double(bytes), user);
@@ -122,14 +117,17 @@ bool more_follows(std::FILE *f, z_stream *z, std::vector<unsigned char> &in, boo
 
 std::vector<unsigned char> read_deflated(const PayloadRegion &r, uint64_t bytes, void (*progress)(double, void *),
                                          void *user, PayloadTail *tail) {
-    const uint64_t size = regular_file_size(r.path);
+    const RegularFile file = open_regular_file(r.path);
+    const uint64_t size = file.size;
     if (r.offset > size) throw ToolError(r.path + ": the compressed data would start past the end of the file");
     const uint64_t compressed = size - r.offset;
     const uint64_t wanted = bytes + r.skip;
     if (wanted < bytes || wanted / kMaxDeflateRatio > compressed)
         throw ToolError(r.path + ": the header claims " + count_text(wanted) + " of voxel data, but " +
                         count_text(compressed) + " of compressed data cannot hold that much (wrong sizes in the header?)");
-    File f = open_at(r.path, r.offset);
+    check_volume_bytes(r.path, bytes);
+    seek_to(file, r.path, r.offset);
+    std::FILE *f = file.file.get();
     z_stream z{};
     if (inflateInit2(&z, 15 + 32) != Z_OK) throw ToolError(r.path + ": cannot start zlib");  // 32: gzip or zlib header
     std::unique_ptr<z_stream, int (*)(z_stream *)> guard(&z, inflateEnd);
@@ -139,7 +137,7 @@ std::vector<unsigned char> read_deflated(const PayloadRegion &r, uint64_t bytes,
     bool ended = false;
     while (got < bytes && !ended) {
         if (z.avail_in == 0) {
-            const size_t n = std::fread(in.data(), 1, in.size(), f.get());
+            const size_t n = std::fread(in.data(), 1, in.size(), f);
             if (n == 0) break;  // input exhausted before the stream ended: truncated
             z.next_in = in.data();
             z.avail_in = uInt(n);
@@ -163,7 +161,7 @@ std::vector<unsigned char> read_deflated(const PayloadRegion &r, uint64_t bytes,
         if (rc == Z_STREAM_END) {
             // A gzip file may hold several members back to back (cat a.gz b.gz): go on into the
             // next one; anything else ends the data.
-            if (!next_member(f.get(), &z, in)) ended = true;
+            if (!next_member(f, &z, in)) ended = true;
             else if (inflateReset(&z) != Z_OK) throw ToolError(r.path + ": cannot restart zlib");
         }
         if (progress && produced) progress(double(got) / double(bytes), user);
@@ -171,27 +169,21 @@ std::vector<unsigned char> read_deflated(const PayloadRegion &r, uint64_t bytes,
     if (got < bytes)
         throw ToolError(r.path + ": the compressed data decodes to " + count_text(skipped + got) +
                         ", but " + count_text(wanted) + " are needed (truncated, or wrong sizes/type)");
-    if (r.exact) check_ends_here(r.path, bytes, f.get(), &z, in, ended);
-    else tail->more = more_follows(f.get(), &z, in, ended);
+    if (r.exact) check_ends_here(r.path, bytes, f, &z, in, ended);
+    else tail->more = more_follows(f, &z, in, ended);
     return out;
 }
 
 }  // namespace
 
-uint64_t regular_file_size(const std::string &path) {
-    struct stat st;
-    if (stat(path.c_str(), &st) != 0) throw ToolError(path + ": cannot open (" + std::strerror(errno) + ")");
-    if (!S_ISREG(st.st_mode)) throw ToolError(path + ": not a regular file");
-    return uint64_t(st.st_size);
-}
-
 bool starts_with_gzip_magic(const std::string &path) {
-    std::FILE *f = std::fopen(path.c_str(), "rb");
-    if (!f) return false;
-    unsigned char b[2] = {0, 0};
-    const size_t n = std::fread(b, 1, 2, f);
-    std::fclose(f);
-    return n == 2 && b[0] == 0x1f && b[1] == 0x8b;
+    try {
+        const RegularFile in = open_regular_file(path);
+        unsigned char b[2] = {0, 0};
+        return std::fread(b, 1, 2, in.file.get()) == 2 && b[0] == 0x1f && b[1] == 0x8b;
+    } catch (const ToolError &) {
+        return false;  // the reader that opens it next says why
+    }
 }
 
 std::vector<unsigned char> read_payload(const PayloadRegion &region, uint64_t bytes,

@@ -33,15 +33,14 @@ struct PayloadTail {
 };
 
 // Exactly `bytes` payload bytes. Throws ToolError naming the file for a missing, unreadable,
-// short, corrupt or implausible payload. `progress` and `tail` may be null.
+// short, corrupt or implausible payload, for a path that is not a regular file, and for more
+// bytes than a volume may take (check_volume_bytes, regular_file.h). `progress` and `tail` may be null.
 std::vector<unsigned char> read_payload(const PayloadRegion &region, uint64_t bytes,
                                         void (*progress)(double, void *) = nullptr,
                                         void *user = nullptr, PayloadTail *tail = nullptr);
 
-// The size of a regular file in bytes (throws ToolError if it is missing or not a file).
-uint64_t regular_file_size(const std::string &path);
-
-// True if the file's first two bytes are the gzip magic number.
+// True if the file's first two bytes are the gzip magic number (false if it cannot be read).
+// Only for names that say nothing: an explicit name (.raw, .gz, .nii) is never overridden.
 bool starts_with_gzip_magic(const std::string &path);
 
 }  // namespace hso_tools

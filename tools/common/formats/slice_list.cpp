@@ -5,9 +5,11 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cstring>
 
 #include "hso/hso.h"
+#include "../regular_file.h"
 #include "../tool_error.h"
 #include "header_text.h"
 
@@ -20,9 +22,11 @@ bool is_directory(const std::string &path) {
     return stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
 }
 
-bool is_file(const std::string &path) {
+// Anything at all: a pattern's numbers run while the names exist, so a FIFO or a directory in
+// the middle of a stack is reported (by check_regular_file) instead of ending it quietly.
+bool exists(const std::string &path) {
     struct stat st;
-    return stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+    return stat(path.c_str(), &st) == 0;
 }
 
 // Where the one conversion sits: [begin, end) of "%0Nd"; false if the pattern has none.
@@ -100,7 +104,10 @@ bool natural_less(const std::string &a, const std::string &b) {
 bool is_slice_stack_path(const std::string &path) {
     // Any '%' in a name that is not a file means a pattern; expand_slice_pattern explains a
     // malformed one.
-    return is_directory(path) || (path.find('%') != std::string::npos && !is_file(path));
+    // A trailing '/' says "directory" as plainly as an extension says "file"; list_slices
+    // refuses it if it is not one.
+    return is_directory(path) || (!path.empty() && path.back() == '/') ||
+           (path.find('%') != std::string::npos && !exists(path));
 }
 
 std::string expand_slice_pattern(const std::string &pattern, long index) {
@@ -116,9 +123,17 @@ std::string expand_slice_pattern(const std::string &pattern, long index) {
 
 std::vector<std::string> list_slices(const std::string &path) {
     std::vector<std::string> files;
+    if (!path.empty() && path.back() == '/' && !is_directory(path)) {
+        // stat("file/") only says ENOTDIR; the name without its slashes says what it is.
+        std::string bare = path;
+        while (bare.size() > 1 && bare.back() == '/') bare.pop_back();
+        struct stat st;
+        if (stat(bare.c_str(), &st) != 0) throw ToolError(path + ": cannot open (" + std::strerror(errno) + ")");
+        throw ToolError(path + ": not a directory (" + file_kind(st.st_mode) + ")");
+    }
     if (is_directory(path)) {
         DIR *dir = opendir(path.c_str());
-        if (!dir) throw ToolError(path + ": cannot list the directory");
+        if (!dir) throw ToolError(path + ": cannot list the directory (" + std::strerror(errno) + ")");
         std::vector<std::string> names;
         while (const dirent *entry = readdir(dir))
             if (entry->d_name[0] != '.' && is_slice_image(entry->d_name)) names.push_back(entry->d_name);
@@ -129,8 +144,8 @@ std::vector<std::string> list_slices(const std::string &path) {
         if (files.empty()) throw ToolError(path + ": the directory holds no .png, .tif or .tiff slices");
     } else {
         long first = 0;
-        if (!is_file(expand_slice_pattern(path, 0))) first = 1;
-        for (long i = first; is_file(expand_slice_pattern(path, i)); ++i) {
+        if (!exists(expand_slice_pattern(path, 0))) first = 1;
+        for (long i = first; exists(expand_slice_pattern(path, i)); ++i) {
             if (files.size() > HSO_MAX_DIM) break;  // reported below
             files.push_back(expand_slice_pattern(path, i));
         }
@@ -140,6 +155,9 @@ std::vector<std::string> list_slices(const std::string &path) {
     }
     if (files.size() > HSO_MAX_DIM)
         throw ToolError(path + ": " + std::to_string(files.size()) + " slices, more than " + std::to_string(HSO_MAX_DIM));
+    // Every slice must be a regular file: a FIFO or a device would hang the image reader, and
+    // skipping it would lose a slice without a word.
+    for (const std::string &f : files) check_regular_file(f);
     return files;
 }
 

@@ -8,14 +8,15 @@
 
 namespace hso_tools {
 
-// True if path is a directory or holds exactly one %d-style conversion (%d, %3d, %03d).
+// True if path is a directory, ends in '/', or holds a '%' and names nothing (a %d pattern).
 bool is_slice_stack_path(const std::string &path);
 
 // The pattern with `index` filled in. Throws ToolError for a pattern with no conversion, more
 // than one, or another conversion than d ("%%" stands for a literal %).
 std::string expand_slice_pattern(const std::string &pattern, long index);
 
-// The slice files in order (throws ToolError if there are none, or more than HSO_MAX_DIM).
+// The slice files in order (throws ToolError if there are none, more than HSO_MAX_DIM, or one
+// that is not a regular file, and for a path ending in '/' that is not a directory).
 std::vector<std::string> list_slices(const std::string &path);
 
 }  // namespace hso_tools

@@ -4,6 +4,7 @@
 
 #include <cstring>
 
+#include "../regular_file.h"
 #include "../tool_error.h"
 #include "header_text.h"
 #include "payload_reader.h"
@@ -27,6 +28,9 @@ OIIO::TypeDesc pixel_type(hso_voxel_type t) {
 }
 
 std::unique_ptr<OIIO::ImageInput> open_slice(const std::string &file, SliceShape *shape) {
+    // OpenImageIO opens the file by name, so the check can only come just before it: a FIFO
+    // would block its open, a device (/dev/zero) would never end.
+    const uint64_t file_size = check_regular_file(file);
     auto in = OIIO::ImageInput::open(file);
     if (!in) throw ToolError(file + ": cannot read the slice (" + OIIO::geterror() + ")");
     const OIIO::ImageSpec &spec = in->spec();
@@ -44,7 +48,7 @@ std::unique_ptr<OIIO::ImageInput> open_slice(const std::string &file, SliceShape
     // Image compression (deflate in PNG, LZW or deflate in TIFF) stays below deflate's ratio; a
     // header that claims more pixels than that is lying, so it is refused before any allocation.
     const uint64_t bytes = uint64_t(spec.width) * uint64_t(spec.height) * (shape->type == HSO_VOXEL_UINT8 ? 1 : 2);
-    if (bytes / kMaxDeflateRatio > regular_file_size(file) + 1024)
+    if (bytes / kMaxDeflateRatio > file_size + 1024)
         throw ToolError(file + ": the header claims " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
                         " pixels, more than the file can hold");
     return in;
@@ -82,6 +86,7 @@ VolumeFile load_slice_stack(const std::string &path, const VolumeOverrides &o,
     if (first.channels > 1)
         v.notes.push_back("slices have " + std::to_string(first.channels) + " channels; the first one is used");
     const size_t slice_bytes = size_t(first.width) * first.height * v.voxel_bytes();
+    check_volume_bytes(path, uint64_t(slice_bytes) * files.size());
     v.storage.assign((slice_bytes * files.size() + 1) / 2, 0);
     unsigned char *out = reinterpret_cast<unsigned char *>(v.storage.data());
     for (size_t k = 0; k < files.size(); ++k) {

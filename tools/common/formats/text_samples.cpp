@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstring>
 
+#include "../regular_file.h"
 #include "../tool_error.h"
 #include "header_text.h"
 
@@ -39,16 +40,17 @@ bool encode(double value, SampleType type, unsigned char *out) {
 }  // namespace
 
 std::vector<unsigned char> read_text_samples(const PayloadRegion &region, uint64_t count, SampleType type) {
-    const uint64_t size = regular_file_size(region.path);
+    const RegularFile in = open_regular_file(region.path);
+    const uint64_t size = in.size;
     const uint64_t start = region.offset + region.skip;
     // Every number takes at least two characters (a digit and a separator), bar the last.
     if (start > size || (size - start + 1) / 2 < count)
         throw ToolError(region.path + ": too little text for " + std::to_string(count) + " voxel values");
-    std::FILE *f = std::fopen(region.path.c_str(), "rb");
-    if (!f) throw ToolError(region.path + ": cannot open");
+    // The text is held whole while it is parsed, so it counts against the volume cap.
+    check_volume_bytes(region.path, size - start);
     std::string text(size_t(size - start), '\0');
+    std::FILE *f = in.file.get();
     const bool ok = fseeko(f, off_t(start), SEEK_SET) == 0 && std::fread(&text[0], 1, text.size(), f) == text.size();
-    std::fclose(f);
     if (!ok) throw ToolError(region.path + ": read error");
     std::vector<unsigned char> out(static_cast<size_t>(count * sample_bytes(type)));
     size_t pos = 0;
@@ -68,14 +70,13 @@ std::vector<unsigned char> read_text_samples(const PayloadRegion &region, uint64
 }
 
 uint64_t skip_lines(const std::string &path, uint64_t offset, uint64_t lines) {
-    std::FILE *f = std::fopen(path.c_str(), "rb");
-    if (!f) throw ToolError(path + ": cannot open");
+    const RegularFile in = open_regular_file(path);
+    std::FILE *f = in.file.get();
     uint64_t at = offset, seen = 0;
     if (fseeko(f, off_t(offset), SEEK_SET) == 0) {
         for (int c; seen < lines && (c = std::fgetc(f)) != EOF; ++at)
             if (c == '\n') ++seen;
     }
-    std::fclose(f);
     if (seen < lines) throw ToolError(path + ": the file ends before the " + std::to_string(lines) + " lines to skip");
     return at;
 }

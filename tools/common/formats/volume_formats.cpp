@@ -22,11 +22,9 @@ std::string detect_volume_format(const std::string &path) {
     if (ends_with_ci(path, ".nii") || ends_with_ci(path, ".nii.gz") || ends_with_ci(path, ".hdr") ||
         ends_with_ci(path, ".hdr.gz"))
         return "nifti";
-    // The raw naming convention wins over sniffing: raw voxels may begin with any bytes.
-    std::string name;
-    uint32_t dims[3];
-    hso_voxel_type type;
-    if (parse_volume_name(path, &name, dims, &type)) return "";
+    // An explicit raw name (.raw, .raw.gz, and so the NAME_XxYxZ_TYPE convention) wins over
+    // sniffing: raw voxels may begin with any bytes, "NRRD0004" or a NIfTI header size included.
+    if (ends_with_ci(path, ".raw") || ends_with_ci(path, ".raw.gz")) return "";
     if (has_nrrd_magic(path)) return "nrrd";
     if (has_nifti_header(path)) return "nifti";
     return "";
