@@ -1,6 +1,7 @@
 #include "nifti_reader.h"
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 #include "../regular_file.h"
@@ -42,6 +43,11 @@ Compression compression_of(const std::string &path) {
     return starts_with_gzip_magic(path) ? Compression::Deflate : Compression::None;
 }
 
+std::string number(float v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", double(v));
+    return buf;
+}
 
 RawHeader read_header(const std::string &path) {
     PayloadRegion region;
@@ -149,10 +155,20 @@ VolumeFile load_nifti(const std::string &path, const VolumeOverrides &overrides,
     if (orientation_axes(h, axes, &source)) v.check_orientation(axes, source);
 
     const float slope = h.get<float>(kSclSlope), inter = h.get<float>(kSclInter);
-    // The standard: a slope of 0 (or a non-finite one) means "no scaling".
-    if (std::isfinite(slope) && slope != 0.0f && std::isfinite(inter)) {
+    // The standard: a slope of 0 means "no scaling"; NaN is what nibabel writes for the same. An
+    // infinite slope, or a usable slope whose intercept is not finite, is damage: refused (as
+    // nibabel does) rather than guessed at, since either guess gives other values. An intercept
+    // left beside a slope that means "none" is reported, as it is not applied.
+    if (std::isinf(slope)) throw ToolError(path + ": NIfTI scl_slope is " + number(slope) + "; the values cannot be scaled");
+    if (std::isfinite(slope) && slope != 0.0f) {
+        if (!std::isfinite(inter))
+            throw ToolError(path + ": NIfTI scl_slope " + number(slope) + " comes with scl_inter " + number(inter) +
+                            ": the value scaling is incomplete (damaged header?)");
         v.map.slope = double(slope);
         v.map.intercept = double(inter);
+    } else if (inter != 0.0f && !std::isnan(inter)) {
+        v.notes.push_back("NIfTI scl_inter " + number(inter) + " is ignored: scl_slope " + number(slope) +
+                          " means no scaling");
     }
 
     const float offset = h.get<float>(kVoxOffset);
