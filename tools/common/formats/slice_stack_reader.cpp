@@ -19,7 +19,16 @@ struct SliceShape {
     uint32_t width = 0, height = 0;
     hso_voxel_type type = HSO_VOXEL_UINT8;
     int channels = 1;
+    bool grey_alpha = false;  // two channels, the second one alpha
 };
+
+// The reader a slice's name asks for ("" when the name says nothing): OpenImageIO would fall
+// back to sniffing the content, and sniffing never overrides an explicit name.
+const char *format_of_name(const std::string &file) {
+    if (ends_with_ci(file, ".png")) return "png";
+    if (ends_with_ci(file, ".tif") || ends_with_ci(file, ".tiff")) return "tiff";
+    return "";
+}
 
 OIIO::TypeDesc pixel_type(hso_voxel_type t) {
     if (t == HSO_VOXEL_UINT16) return OIIO::TypeDesc::UINT16;
@@ -31,8 +40,21 @@ std::unique_ptr<OIIO::ImageInput> open_slice(const std::string &file, SliceShape
     // OpenImageIO opens the file by name, so the check can only come just before it: a FIFO
     // would block its open, a device (/dev/zero) would never end.
     const uint64_t file_size = check_regular_file(file);
-    auto in = OIIO::ImageInput::open(file);
+    // Grey+alpha slices are read as stored: by default OpenImageIO multiplies the grey values
+    // by the alpha, which would change the voxels.
+    OIIO::ImageSpec config;
+    config.attribute("oiio:UnassociatedAlpha", 1);
+    auto in = OIIO::ImageInput::open(file, &config);
     if (!in) throw ToolError(file + ": cannot read the slice (" + OIIO::geterror() + ")");
+    const std::string wanted = format_of_name(file);
+    if (!wanted.empty() && wanted != in->format_name())
+        throw ToolError(file + ": holds " + in->format_name() + " data, but its name says " + wanted);
+    // A multi-page TIFF is a stack of its own; reading its first page as one slice would drop
+    // the rest without a word, and its pages cannot be ordered among the other files' slices.
+    if (in->seek_subimage(1, 0))
+        throw ToolError(file + ": holds more than one page (image); a slice must be a single image (split the file "
+                        "into one file per page, e.g. with tiffsplit)");
+    if (!in->seek_subimage(0, 0)) throw ToolError(file + ": cannot read the slice (" + in->geterror() + ")");
     const OIIO::ImageSpec &spec = in->spec();
     if (spec.width < 1 || spec.height < 1 || uint64_t(spec.width) > HSO_MAX_DIM || uint64_t(spec.height) > HSO_MAX_DIM)
         throw ToolError(file + ": slice size " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
@@ -41,6 +63,7 @@ std::unique_ptr<OIIO::ImageInput> open_slice(const std::string &file, SliceShape
     shape->width = uint32_t(spec.width);
     shape->height = uint32_t(spec.height);
     shape->channels = spec.nchannels;
+    shape->grey_alpha = spec.nchannels == 2 && spec.alpha_channel == 1;
     if (spec.format == OIIO::TypeDesc::UINT8) shape->type = HSO_VOXEL_UINT8;
     else if (spec.format == OIIO::TypeDesc::UINT16) shape->type = HSO_VOXEL_UINT16;
     else if (spec.format == OIIO::TypeDesc::INT16) shape->type = HSO_VOXEL_INT16;
@@ -83,7 +106,9 @@ VolumeFile load_slice_stack(const std::string &path, const VolumeOverrides &o,
     v.dims[1] = first.height;
     v.dims[2] = uint32_t(files.size());
     for (int a = 0; a < 3; ++a) v.spacing[a] = o.has_spacing ? o.spacing[a] : 1.0f;
-    if (first.channels > 1)
+    if (first.grey_alpha)
+        v.notes.push_back("slices are grey with alpha; the grey values are used as stored, the alpha is ignored");
+    else if (first.channels > 1)
         v.notes.push_back("slices have " + std::to_string(first.channels) + " channels; the first one is used");
     const size_t slice_bytes = size_t(first.width) * first.height * v.voxel_bytes();
     check_volume_bytes(path, uint64_t(slice_bytes) * files.size());
