@@ -1,10 +1,11 @@
 #include "transfer_function_file.h"
 
 #include <cmath>
-#include <fstream>
+#include <cstdio>
 #include <sstream>
 
 #include "datasets.h"
+#include "regular_file.h"
 #include "tool_error.h"
 
 namespace hso_tools {
@@ -45,11 +46,25 @@ std::vector<ControlPoint> parse_transfer_function(const std::string &text, const
 std::vector<ControlPoint> load_transfer_function(const std::string &preset_or_path) {
     if (const Preset *p = find_preset(preset_or_path))
         return parse_transfer_function(p->points, std::string("preset ") + p->name);
-    std::ifstream f(preset_or_path, std::ios::binary);
-    if (!f) throw ToolError("'" + preset_or_path + "' is neither a preset (see --list-presets) nor a readable file");
-    std::ostringstream text;
-    text << f.rdbuf();
-    return parse_transfer_function(text.str(), preset_or_path);
+    RegularFile in;
+    try {
+        in = open_regular_file(preset_or_path);
+    } catch (const ToolError &e) {
+        throw ToolError("'" + preset_or_path + "' is neither a preset (see --list-presets) nor a readable file: " + e.what());
+    }
+    // Bounded by the size fstat gave and by the cap: a file that grows while it is read (or
+    // lies about its size) is cut at the cap and refused, never read until memory runs out.
+    if (in.size > kMaxTransferFunctionBytes)
+        throw ToolError(preset_or_path + ": " + std::to_string(in.size) + " bytes, more than the " +
+                        std::to_string(kMaxTransferFunctionBytes) + " a transfer-function file may have");
+    std::string text(size_t(kMaxTransferFunctionBytes) + 1, '\0');
+    const size_t n = std::fread(&text[0], 1, text.size(), in.file.get());
+    if (std::ferror(in.file.get())) throw ToolError(preset_or_path + ": read error");
+    if (n > kMaxTransferFunctionBytes)
+        throw ToolError(preset_or_path + ": more than the " + std::to_string(kMaxTransferFunctionBytes) +
+                        " bytes a transfer-function file may have");
+    text.resize(n);
+    return parse_transfer_function(text, preset_or_path);
 }
 
 TransferTable bake_transfer_function(const std::vector<ControlPoint> &points, uint32_t entries) {

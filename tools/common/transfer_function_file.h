@@ -21,7 +21,11 @@ struct ControlPoint {
 // out-of-order values, or a text without points.
 std::vector<ControlPoint> parse_transfer_function(const std::string &text, const std::string &source);
 
-// A preset name or a file path.
+// The most a transfer-function file may hold (docs/FORMATS.md, "Limits"): a function is a few
+// lines, and the cap keeps an endless or huge file from being read into memory.
+constexpr uint64_t kMaxTransferFunctionBytes = uint64_t(1) << 20;
+
+// A preset name or the path of a regular file of at most kMaxTransferFunctionBytes.
 std::vector<ControlPoint> load_transfer_function(const std::string &preset_or_path);
 
 // The piecewise-linear function sampled into an engine table over [first, last scalar].
