@@ -14,6 +14,7 @@
 #include "common/progress_bar.h"
 #include "common/transfer_function_file.h"
 #include "common/volume_file.h"
+#include "common/volume_statistics.h"
 
 using namespace hso_tools;
 
@@ -185,7 +186,11 @@ int run(int argc, char **argv) {
     const DatasetInfo *known = find_dataset(volume.name);
     std::string tf_name = o.tf;
     if (tf_name.empty()) tf_name = known ? (o.opaque ? known->opaque : known->translucent) : "ramp";
-    const TransferTable table = bake_transfer_function(load_transfer_function(tf_name));
+    // Fitted to the voxels' values, so a far control point does not smear the table (its notes
+    // are printed with the volume's).
+    const ValueRange values = value_range(volume);
+    const TransferTable table =
+        fit_transfer_function(load_transfer_function(tf_name), values.lo, values.hi, tf_name, &volume.notes);
 
     const bool use_dm = o.accel == HSO_ACCEL_DISTANCE_MAP;
     const double t_create = seconds_now();

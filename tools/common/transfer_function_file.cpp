@@ -67,11 +67,13 @@ std::vector<ControlPoint> load_transfer_function(const std::string &preset_or_pa
     return parse_transfer_function(text, preset_or_path);
 }
 
-TransferTable bake_transfer_function(const std::vector<ControlPoint> &points, uint32_t entries) {
+namespace {
+
+// The function sampled at `entries` evenly spaced scalars from lo to hi.
+TransferTable bake_window(const std::vector<ControlPoint> &points, float lo, float hi, uint32_t entries) {
     TransferTable t;
-    t.lo = float(points.front().scalar);
-    t.hi = float(points.back().scalar);
-    if (!(t.hi > t.lo)) t.hi = t.lo + 1.0f;
+    t.lo = lo;
+    t.hi = hi;
     t.rgba.resize(size_t(entries) * 4);
     size_t seg = 0;
     for (uint32_t i = 0; i < entries; ++i) {
@@ -86,6 +88,83 @@ TransferTable bake_transfer_function(const std::vector<ControlPoint> &points, ui
             t.rgba[size_t(i) * 4 + c] = float(v < 0.0 ? 0.0 : (v > 1.0 ? 1.0 : v));
         }
     }
+    return t;
+}
+
+// The narrowest change of the function (consecutive points of different colour or opacity) that
+// reaches into [lo, hi]: its width (0 for a step), and where it is. False if there is none.
+bool narrowest_change(const std::vector<ControlPoint> &points, double lo, double hi, double *width,
+                      double *at) {
+    bool found = false;
+    for (size_t i = 0; i + 1 < points.size(); ++i) {
+        const ControlPoint &a = points[i], &b = points[i + 1];
+        if (b.scalar < lo || a.scalar > hi) continue;
+        bool changes = false;
+        for (int c = 0; c < 4; ++c) changes = changes || a.rgba[c] != b.rgba[c];
+        if (!changes) continue;
+        if (!found || b.scalar - a.scalar < *width) {
+            *width = b.scalar - a.scalar;
+            *at = a.scalar;
+        }
+        found = true;
+    }
+    return found;
+}
+
+// The scalar distance between entries, and whether it is too coarse for the function over the
+// values [lo, hi] (see fit_transfer_function).
+bool too_coarse(const std::vector<ControlPoint> &points, const TransferTable &t, double lo, double hi,
+                double *step, double *width, double *at) {
+    *step = (double(t.hi) - double(t.lo)) / double(t.rgba.size() / 4 > 1 ? t.rgba.size() / 4 - 1 : 1);
+    return *step > 1.0 && narrowest_change(points, lo, hi, width, at) && *width < 2.0 * *step;
+}
+
+std::string number(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return buf;
+}
+
+}  // namespace
+
+TransferTable bake_transfer_function(const std::vector<ControlPoint> &points, uint32_t entries) {
+    const float lo = float(points.front().scalar);
+    float hi = float(points.back().scalar);
+    if (!(hi > lo)) hi = lo + 1.0f;
+    return bake_window(points, lo, hi, entries);
+}
+
+TransferTable fit_transfer_function(const std::vector<ControlPoint> &points, double value_lo, double value_hi,
+                                    const std::string &source, std::vector<std::string> *notes,
+                                    uint32_t entries) {
+    TransferTable t = bake_transfer_function(points, entries);
+    // A window that is not a float range is left for the engine to refuse, as it always was.
+    if (!std::isfinite(t.lo) || !std::isfinite(t.hi) || entries < 2) return t;
+    double step, width = 0.0, at = 0.0;
+    if (!too_coarse(points, t, value_lo, value_hi, &step, &width, &at)) return t;
+    // The part of the points' range the values reach, at least one value wide (and inside the
+    // points' range, which is wider than that here since its entries are more than one apart).
+    const double first = points.front().scalar, last = points.back().scalar;
+    double lo = value_lo > first ? value_lo : first, hi = value_hi < last ? value_hi : last;
+    if (!(hi - lo >= 1.0)) {
+        const double centre = 0.5 * (lo + hi);
+        lo = centre - 0.5 < first ? first : (centre + 0.5 > last ? last - 1.0 : centre - 0.5);
+        hi = lo + 1.0;
+    }
+    std::vector<std::string> ignored;
+    if (!notes) notes = &ignored;
+    if (hi - lo < double(t.hi) - double(t.lo)) {
+        notes->push_back("transfer function " + source + ": its points span " + number(first) + ".." + number(last) +
+                         ", so its " + std::to_string(entries) + " table entries would lie " + number(step) +
+                         " values apart; sampled over the volume's values " + number(lo) + ".." + number(hi) +
+                         " instead");
+        t = bake_window(points, float(lo), float(hi), entries);
+    }
+    if (too_coarse(points, t, value_lo, value_hi, &step, &width, &at))
+        notes->push_back("transfer function " + source + ": its table entries lie " + number(step) +
+                         " values apart, so its change at " + number(at) + " (" + number(width) +
+                         " wide) is smoothed over about " + number(2.0 * step) +
+                         " values (the engine's table holds at most " + std::to_string(entries) + " entries)");
     return t;
 }
 

@@ -36,4 +36,17 @@ struct TransferTable {
 };
 TransferTable bake_transfer_function(const std::vector<ControlPoint> &points, uint32_t entries = 4096);
 
+// The table for a volume whose values lie in [value_lo, value_hi], as hso-render bakes it. It is
+// bake_transfer_function()'s table unless that one is too coarse where the volume's values
+// are: entries more than one value apart, and a change (ramp or step) there narrower than two
+// entries, which linear interpolation between entries would smear (a control point at 1e6 for
+// a uint8 volume leaves 0..255 to about one entry). Then the function is sampled over the
+// volume's values only, which changes nothing else: outside its points the function is
+// constant, and no sample lies outside the voxels' range. Either change, and a table that is
+// still too coarse (a 16-bit volume using its whole range with a step of one value), gets a
+// line in `notes` naming `source`.
+TransferTable fit_transfer_function(const std::vector<ControlPoint> &points, double value_lo, double value_hi,
+                                    const std::string &source, std::vector<std::string> *notes,
+                                    uint32_t entries = 4096);
+
 }  // namespace hso_tools
