@@ -3,6 +3,7 @@
 // which must give a clear ToolError naming the problem, never a crash or a huge allocation.
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <cstring>
 #include <string>
 
@@ -326,6 +327,36 @@ TEST_CASE("NIfTI scl_slope/scl_inter: applied when exact, reported when not") {
     CHECK(third.storage[1] == 60);  // the stored value, unscaled
     REQUIRE(!third.notes.empty());
     CHECK(third.notes[0].find("NOT applied") != std::string::npos);
+}
+
+TEST_CASE("NIfTI scl_slope/scl_inter that are not numbers: no scaling, a refusal or a note") {
+    TempDir t;
+    const Bytes ramp = ramp_u8();
+    NiftiFields f;
+    auto nii = [&](const std::string &name, float slope, float inter) {
+        f.slope = slope;
+        f.intercept = inter;
+        write_file(t.path(name), concat(nifti_header(f), ramp));
+        return t.path(name);
+    };
+    const float nan = std::nanf(""), inf = HUGE_VALF;
+    // NaN in both (what nibabel writes for unscaled data) and 0 in both: no scaling, no note.
+    for (const std::string &path : {nii("nan.nii", nan, nan), nii("zero.nii", 0, 0), nii("zero_nan.nii", 0, nan)}) {
+        INFO(path);
+        const VolumeFile v = load(path);
+        CHECK(voxel_bytes(v) == ramp);
+        CHECK(v.notes.empty());
+    }
+    // A usable slope whose intercept is not a number: incomplete, refused rather than guessed.
+    CHECK_LOAD_FAILS(nii("nan_inter.nii", 2, nan), "scl_slope 2 comes with scl_inter nan");
+    CHECK_LOAD_FAILS(nii("inf_inter.nii", 2, inf), "scl_slope 2 comes with scl_inter inf");
+    CHECK_LOAD_FAILS(nii("inf_slope.nii", inf, 0), "scl_slope is inf");
+    CHECK_LOAD_FAILS(nii("minus_inf_slope.nii", -inf, 0), "scl_slope is -inf");
+    // An intercept beside a slope that means "none" is not applied, and the note says so.
+    const VolumeFile ignored = load(nii("nan_slope.nii", nan, -1024));
+    CHECK(voxel_bytes(ignored) == ramp);
+    REQUIRE(ignored.notes.size() == 1);
+    CHECK(ignored.notes[0].find("scl_inter -1024 is ignored: scl_slope nan means no scaling") != std::string::npos);
 }
 
 TEST_CASE("Malformed NIfTI-1 headers give clear errors") {

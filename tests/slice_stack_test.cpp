@@ -6,6 +6,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cstdio>
+#include <vector>
+
 #include "common/formats/slice_stack_reader.h"
 #include "common/tool_error.h"
 #include "common/volume_file.h"
@@ -16,12 +19,31 @@ using hso_tools::VolumeFile;
 
 namespace {
 
+// name with its one %d filled in by z.
+std::string slice_name(const std::string &pattern, int z) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, pattern.c_str(), z);
+    return buf;
+}
+
 void write_slice(const std::string &path, int w, int h, OIIO::TypeDesc type, const void *pixels) {
     auto out = OIIO::ImageOutput::create(path);
     REQUIRE(out);
     OIIO::ImageSpec spec(w, h, 1, type);
     REQUIRE(out->open(path, spec));
     REQUIRE(out->write_image(type, pixels));
+    REQUIRE(out->close());
+}
+
+// A two-channel slice, grey and alpha, written as the values are (not divided by the alpha).
+void write_grey_alpha(const std::string &path, int w, int h, const unsigned char *pixels) {
+    auto out = OIIO::ImageOutput::create(path);
+    REQUIRE(out);
+    OIIO::ImageSpec spec(w, h, 2, OIIO::TypeDesc::UINT8);
+    spec.alpha_channel = 1;
+    spec.attribute("oiio:UnassociatedAlpha", 1);
+    REQUIRE(out->open(path, spec));
+    REQUIRE(out->write_image(OIIO::TypeDesc::UINT8, pixels));
     REQUIRE(out->close());
 }
 
@@ -86,4 +108,70 @@ TEST_CASE("Inconsistent or unreadable slices give clear errors") {
     mkdir(t.path("empty").c_str(), 0700);
     CHECK(load_error(t.path("empty")).find("holds no .png") != std::string::npos);
     rmdir(t.path("empty").c_str());
+}
+
+TEST_CASE("Grey+alpha slices give their grey values as stored, not multiplied by the alpha") {
+    hso_tools::enable_slice_stacks();
+    TempDir t;
+    std::vector<unsigned char> pixels;
+    for (int i = 0; i < 4 * 3; ++i) {
+        pixels.push_back(static_cast<unsigned char>(200 - i));  // grey
+        pixels.push_back(static_cast<unsigned char>(i * 20));   // alpha, 0 included
+    }
+    for (const char *ext : {"png", "tif"}) {
+        INFO(ext);
+        const std::string name = std::string("ga_%d.") + ext;
+        for (int z = 0; z < 2; ++z) write_grey_alpha(t.path(slice_name(name, z)), 4, 3, pixels.data());
+        const VolumeFile v = hso_tools::load_volume(t.path(name), hso_tools::VolumeOverrides{});
+        REQUIRE(v.dims[2] == 2);
+        const unsigned char *p = reinterpret_cast<const unsigned char *>(v.voxels());
+        for (int i = 0; i < 4 * 3; ++i) CHECK(int(p[i]) == 200 - i);
+        REQUIRE(v.notes.size() == 1);
+        CHECK(v.notes[0].find("grey with alpha; the grey values are used as stored") != std::string::npos);
+    }
+}
+
+TEST_CASE("A multi-page TIFF slice, or a slice whose content denies its name, is refused") {
+    hso_tools::enable_slice_stacks();
+    TempDir t;
+    const Bytes a = ramp_u8(4, 3, 2);
+    {
+        const std::string path = t.path("pages_0.tif");
+        auto out = OIIO::ImageOutput::create(path);
+        REQUIRE(out);
+        REQUIRE(out->supports("multiimage"));
+        OIIO::ImageSpec spec(4, 3, 1, OIIO::TypeDesc::UINT8);
+        const OIIO::ImageSpec specs[2] = {spec, spec};
+        REQUIRE(out->open(path, 2, specs));
+        REQUIRE(out->write_image(OIIO::TypeDesc::UINT8, a.data()));
+        REQUIRE(out->open(path, spec, OIIO::ImageOutput::AppendSubimage));
+        REQUIRE(out->write_image(OIIO::TypeDesc::UINT8, a.data() + 12));
+        REQUIRE(out->close());
+    }
+    CHECK(load_error(t.path("pages_%d.tif")).find("pages_0.tif: holds more than one page") != std::string::npos);
+    write_slice(t.path("tiff.tif"), 4, 3, OIIO::TypeDesc::UINT8, a.data());
+    REQUIRE(rename(t.path("tiff.tif").c_str(), t.path("misnamed_0.png").c_str()) == 0);
+    CHECK(load_error(t.path("misnamed_%d.png")).find("holds tiff data, but its name says png") != std::string::npos);
+}
+
+TEST_CASE("A FIFO, /dev/zero or a directory among the slices is refused, never handed to the image reader") {
+    hso_tools::enable_slice_stacks();
+    TempDir t;
+    const Bytes a = ramp_u8(4, 3, 1);
+    // A pattern: s_1 is a FIFO between two good slices (it must not end the stack quietly).
+    write_slice(t.path("s_0.png"), 4, 3, OIIO::TypeDesc::UINT8, a.data());
+    REQUIRE(mkfifo(t.path("s_1.png").c_str(), 0600) == 0);
+    write_slice(t.path("s_2.png"), 4, 3, OIIO::TypeDesc::UINT8, a.data());
+    CHECK(load_error(t.path("s_%d.png")).find("s_1.png: not a regular file (a FIFO)") != std::string::npos);
+    // The same files as a directory.
+    CHECK(load_error(t.dir()).find("s_1.png: not a regular file (a FIFO)") != std::string::npos);
+    REQUIRE(std::remove(t.path("s_1.png").c_str()) == 0);
+    REQUIRE(symlink("/dev/zero", t.path("s_1.png").c_str()) == 0);
+    CHECK(load_error(t.dir()).find("s_1.png: not a regular file (a character device)") != std::string::npos);
+    CHECK(load_error(t.path("s_%d.png")).find("s_1.png: not a regular file (a character device)") != std::string::npos);
+    REQUIRE(std::remove(t.path("s_1.png").c_str()) == 0);
+    REQUIRE(mkdir(t.path("s_1.png").c_str(), 0700) == 0);
+    CHECK(load_error(t.dir()).find("s_1.png: not a regular file (a directory)") != std::string::npos);
+    // A path that says "directory" (a trailing slash) and is a file.
+    CHECK(load_error(t.path("s_0.png") + "/").find("not a directory (a regular file)") != std::string::npos);
 }

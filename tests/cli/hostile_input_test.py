@@ -20,10 +20,13 @@ import argparse
 import concurrent.futures
 import gzip
 import os
+import math
 import shutil
+import struct
 import subprocess
 import sys
 import tempfile
+import zlib
 
 SANITIZER_MARKS = ("AddressSanitizer", "LeakSanitizer", "UndefinedBehaviorSanitizer", "runtime error:",
                    "ThreadSanitizer", "terminate called", "Segmentation fault", "core dumped")
@@ -50,6 +53,96 @@ def ball(n):
     c = (n - 1) / 2.0
     return bytes(200 if (x - c) ** 2 + (y - c) ** 2 + (z - c) ** 2 < (n / 3.0) ** 2 else 0
                  for z in range(n) for y in range(n) for x in range(n))
+
+
+def png(width, height, rows, channels=1):
+    """An 8-bit PNG: grey (channels 1) or grey+alpha (2); rows are bytes, one per image row."""
+    def chunk(kind, data):
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF)
+    header = struct.pack(">IIBBBBB", width, height, 8, {1: 0, 2: 4}[channels], 0, 0, 0)
+    pixels = zlib.compress(b"".join(b"\0" + r for r in rows))
+    return b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", header) + chunk(b"IDAT", pixels) + chunk(b"IEND", b"")
+
+
+def grey_png(n, value):
+    return png(n, n, [bytes([value]) * n] * n)
+
+
+def tiff(width, height, pages):
+    """A little-endian TIFF of 8-bit grey pages (bytes, width * height each), one strip per page."""
+    out = bytearray(b"II*\0" + struct.pack("<I", 8))
+    for k, page in enumerate(pages):
+        ifd = len(out)
+        data = ifd + 2 + 9 * 12 + 4
+        following = data + len(page) + (len(page) & 1)
+        tags = [(256, 4, width), (257, 4, height), (258, 3, 8), (259, 3, 1), (262, 3, 1), (273, 4, data),
+                (277, 3, 1), (278, 4, height), (279, 4, len(page))]
+        out += struct.pack("<H", len(tags))
+        for tag, kind, value in tags:
+            out += struct.pack("<HHI", tag, kind, 1) + (struct.pack("<HH", value, 0) if kind == 3 else struct.pack("<I", value))
+        out += struct.pack("<I", following if k + 1 < len(pages) else 0)
+        out += page + b"\0" * (len(page) & 1)
+    return bytes(out)
+
+
+def nifti(dims, slope=0.0, inter=0.0, magic=b"n+1\0", vox_offset=352.0):
+    """A NIfTI-1 uint8 header (348 bytes); n+1 files add 4 extension bytes before the voxels."""
+    h = bytearray(348)
+    struct.pack_into("<i", h, 0, 348)
+    struct.pack_into("<8h", h, 40, 3, *dims, 1, 1, 1, 1)
+    struct.pack_into("<hh", h, 70, 2, 8)
+    struct.pack_into("<8f", h, 76, 1, 1, 1, 1, 0, 0, 0, 0)
+    struct.pack_into("<3f", h, 108, vox_offset, slope, inter)
+    h[344:348] = magic
+    return bytes(h) + (b"\0" * 4 if magic == b"n+1\0" else b"")
+
+
+def make_reader_inputs(d, vox):
+    """Issue 14's inputs: FIFOs, devices, directories and huge files where files are read."""
+    os.mkfifo(os.path.join(d, "fifo_8x8x8_uint8.raw"))
+    os.mkfifo(os.path.join(d, "fifo.nrrd"))
+    os.mkfifo(os.path.join(d, "fifo.tf"))
+    os.mkfifo(os.path.join(d, "fifo_pair.img"))
+    write(os.path.join(d, "fifo_data.nhdr"),
+          b"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 8 8 8\nencoding: raw\ndata file: fifo_8x8x8_uint8.raw\n")
+    write(os.path.join(d, "fifo_skip.nhdr"), b"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 8 8 8\nencoding: raw\n"
+          b"line skip: 1\ndata file: fifo_8x8x8_uint8.raw\n")
+    write(os.path.join(d, "fifo_data.mhd"), b"ObjectType = Image\nNDims = 3\nDimSize = 8 8 8\nElementType = MET_UCHAR\n"
+          b"ElementDataFile = fifo_8x8x8_uint8.raw\n")
+    write(os.path.join(d, "fifo_pair.hdr"), nifti((8, 8, 8), magic=b"ni1\0", vox_offset=0.0))
+    write(os.path.join(d, "nan_inter.nii"), nifti((8, 8, 8), slope=2.0, inter=math.nan) + vox)
+    write(os.path.join(d, "nan_slope.nii"), nifti((8, 8, 8), slope=math.nan, inter=-1024.0) + vox)
+    # slice stacks with a FIFO, /dev/zero or a directory among their slices
+    for stack, odd in (("fifo_slices", os.mkfifo), ("zero_slices", lambda p: os.symlink("/dev/zero", p)),
+                       ("dir_slices", os.mkdir)):
+        os.mkdir(os.path.join(d, stack))
+        write(os.path.join(d, stack, "s0.png"), grey_png(8, 200))
+        odd(os.path.join(d, stack, "s1.png"))
+        write(os.path.join(d, stack, "s2.png"), grey_png(8, 200))
+    write(os.path.join(d, "pattern_0.png"), grey_png(8, 200))
+    os.mkfifo(os.path.join(d, "pattern_1.png"))
+    write(os.path.join(d, "pattern_2.png"), grey_png(8, 200))
+    os.mkdir(os.path.join(d, "grey_alpha"))
+    for z in range(2):
+        write(os.path.join(d, "grey_alpha", "s%d.png" % z), png(8, 8, [bytes([200, 100]) * 8] * 8, channels=2))
+    os.mkdir(os.path.join(d, "pages"))
+    write(os.path.join(d, "pages", "s0.tif"), tiff(8, 8, [bytes([200]) * 64] * 3))
+    os.mkdir(os.path.join(d, "misnamed"))
+    write(os.path.join(d, "misnamed", "s0.png"), tiff(8, 8, [bytes([200]) * 64]))
+    # explicit names against sniffing: raw voxels that begin like gzip or like a NRRD header,
+    # and a .raw.gz that is not gzip
+    write(os.path.join(d, "gzip_magic_8x8x8_uint8.raw"), b"\x1f\x8b" + vox[2:])
+    write(os.path.join(d, "nrrd_magic.raw"), b"NRRD0004\n" + vox[9:])
+    write(os.path.join(d, "not_gzip_8x8x8_uint8.raw.gz"), vox)
+    # transfer functions: a point far beyond uint8, a one-value step over the whole uint16 range
+    write(os.path.join(d, "far_point.tf"), b"0 0 0 0 0\n100 0 0 0 0\n110 1 1 1 1\n1e6 1 1 1 1\n")
+    write(os.path.join(d, "step_uint16.tf"), b"0 0 0 0 0\n1000 0 0 0 0\n1001 1 1 1 1\n65535 1 1 1 1\n")
+    write(os.path.join(d, "wide_8x8x8_uint16.raw"), struct.pack("<512H", *([0] * 256 + [65535] * 256)))
+    # sparse: cheap to make, huge to read
+    with open(os.path.join(d, "huge.tf"), "wb") as f:
+        f.truncate(4 << 30)
+    with open(os.path.join(d, "huge_65535x65535x16_uint16.raw"), "wb") as f:
+        f.truncate(65535 * 65535 * 16 * 2)
 
 
 def make_inputs(d):
@@ -120,6 +213,7 @@ def make_inputs(d):
     for name, data in files.items():
         write(os.path.join(d, name), data)
     os.mkdir(os.path.join(d, "empty_dir"))
+    make_reader_inputs(d, vox)
 
 
 def cases():
@@ -252,6 +346,49 @@ def cases():
               "holds 10 bytes of voxels")
     file_case("gzip followed by trailing garbage", "{in}/gz_trailing_garbage_8x8x8_uint8.raw.gz", "trailing bytes")
     tf("transfer function: a NUL byte inside a number", "nul_byte.tf", "nul_byte.tf:1:")
+
+    # Readers (issue 14): nothing read blocks, reads without end, or reads what its name denies.
+    fifo = "not a regular file (a FIFO)"
+    file_case("a FIFO as a raw volume", "{in}/fifo_8x8x8_uint8.raw", fifo)
+    file_case("a FIFO as a NRRD header", "{in}/fifo.nrrd", fifo)
+    file_case("a FIFO as a detached NRRD data file", "{in}/fifo_data.nhdr", fifo)
+    file_case("a FIFO as a detached NRRD data file with a line skip", "{in}/fifo_skip.nhdr", fifo)
+    file_case("a FIFO as a MetaImage data file", "{in}/fifo_data.mhd", fifo)
+    file_case("a FIFO as the .img of a NIfTI pair", "{in}/fifo_pair.hdr", fifo)
+    file_case("a FIFO among the slices of a directory", "{in}/fifo_slices", "s1.png: " + fifo)
+    file_case("a FIFO among the slices of a pattern", "{in}/pattern_%d.png", "pattern_1.png: " + fifo)
+    file_case("/dev/zero among the slices of a directory", "{in}/zero_slices",
+              "s1.png: not a regular file (a character device)")
+    file_case("a directory among the slices of a directory", "{in}/dir_slices", "s1.png: not a regular file (a directory)")
+    file_case("/dev/zero as a volume", "/dev/zero", "not a regular file (a character device)",
+              extra=("--dims", "8", "8", "8", "--type", "uint8"))
+    file_case("a file where a directory is expected", "{in}/good_8x8x8_uint8.raw/", "not a directory (a regular file)")
+    file_case("a volume larger than the memory cap (sparse)", "{in}/huge_65535x65535x16_uint16.raw",
+              "a volume may take")
+    file_case("a .raw.gz that is not gzip", "{in}/not_gzip_8x8x8_uint8.raw.gz", "corrupt compressed data")
+    file_case("NIfTI scl_slope with a NaN scl_inter", "{in}/nan_inter.nii", "scl_inter nan")
+    file_case("a multi-page TIFF slice", "{in}/pages", "holds more than one page")
+    file_case("a slice whose content denies its name", "{in}/misnamed", "holds tiff data, but its name says png")
+    tf("transfer function: a FIFO", "fifo.tf", fifo)
+    file_case("transfer function: /dev/zero", good, "not a regular file (a character device)", extra=("--tf", "/dev/zero"))
+    tf("transfer function: a directory", "empty_dir", "not a regular file (a directory)")
+    tf("transfer function: 4 GiB (sparse)", "huge.tf", "more than the 1048576 a transfer-function file may have")
+    c.append(Case("control: a .raw volume that begins with the gzip magic",
+                  ["{in}/gzip_magic_8x8x8_uint8.raw", *tiny, "--quiet", "-o", "out.png"], 0, "", outputs=("out.png",)))
+    c.append(Case("control: a .raw volume that begins like a NRRD header",
+                  ["{in}/nrrd_magic.raw", "--dims", "8", "8", "8", "--type", "uint8", *tiny, "--quiet", "-o", "out.png"],
+                  0, "", outputs=("out.png",)))
+    # Notes (exit 0, the note on stderr): what the reader did that the output does not show.
+    c.append(Case("note: a transfer-function point far beyond the values",
+                  [good, *tiny, "--tf", "{in}/far_point.tf", "-o", "out.png"], 0,
+                  "sampled over the volume's values 0..200 instead", outputs=("out.png",)))
+    c.append(Case("note: a one-value step over the whole uint16 range",
+                  ["{in}/wide_8x8x8_uint16.raw", *tiny, "--tf", "{in}/step_uint16.tf", "-o", "out.png"], 0,
+                  "is smoothed over about", outputs=("out.png",)))
+    c.append(Case("note: grey+alpha slices are read unassociated", ["{in}/grey_alpha", *tiny, "-o", "out.png"], 0,
+                  "grey with alpha; the grey values are used as stored", outputs=("out.png",)))
+    c.append(Case("note: NIfTI scl_inter beside a NaN scl_slope", ["{in}/nan_slope.nii", *tiny, "-o", "out.png"], 0,
+                  "scl_inter -1024 is ignored", outputs=("out.png",)))
     return c
 
 
@@ -284,6 +421,8 @@ def run_case(case, hso_render, inputs, root, index):
             problems.append("stderr lacks '%s'" % case.message)
         if "std::bad_alloc" in err or "basic_string" in err or "vector::" in err:
             problems.append("an internal exception text instead of a message")
+    elif case.message and case.message not in err:
+        problems.append("stderr lacks the note '%s'" % case.message)
     after = sorted(os.listdir(d))
     wanted = sorted(set(before) | set(case.outputs))
     if after != wanted:
