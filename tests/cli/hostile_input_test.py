@@ -7,9 +7,12 @@ temporary file left behind.
 Inputs are generated into a fresh temporary directory: truncated, oversized and zero-length
 volumes, dims that do not match the size, file names that lie, gzip streams that are corrupt
 or end early, headers of the other formats that lie, transfer-function files with garbage,
-NaN, negative, out-of-range or out-of-order values, and absurd options. Each case runs in its
-own empty directory (its outputs go there), which must still be empty afterwards. A few valid
-renders are run the same way as controls: they must exit 0 and leave exactly their output.
+NaN, negative, out-of-range or out-of-order values, absurd options, and (issue 14) FIFOs,
+/dev/zero, directories and sparse huge files where a file is read. Each case runs in its own
+empty directory (its outputs go there), which must still be empty afterwards. A few valid
+renders are run the same way as controls: they must exit 0 and leave exactly their output; a
+successful case that names a message must also print it (a note). A case that runs longer
+than the subprocess timeout (a reader blocked on a FIFO) fails.
 
 usage: hostile_input_test.py HSO_RENDER [--known-failures] [-j N] [--keep]
 
