@@ -15,7 +15,6 @@
 #include "common/progress_bar.h"
 #include "common/transfer_function_file.h"
 #include "common/volume_file.h"
-#include "common/volume_statistics.h"
 
 using namespace hso_tools;
 
@@ -220,11 +219,7 @@ int run(int argc, char **argv) {
     const DatasetInfo *known = find_dataset(volume.name);
     std::string tf_name = o.tf;
     if (tf_name.empty()) tf_name = known ? (o.opaque ? known->opaque : known->translucent) : "ramp";
-    // Fitted to the voxels' values, so a far control point does not smear the table (its notes
-    // are printed with the volume's).
-    const ValueRange values = value_range(volume);
-    const TransferTable table =
-        fit_transfer_function(load_transfer_function(tf_name), values.lo, values.hi, tf_name, &volume.notes);
+    const auto points = load_transfer_function(tf_name);  // read (and refused) before the build
 
     const bool use_dm = o.accel == HSO_ACCEL_DISTANCE_MAP;
     const double t_create = seconds_now();
@@ -234,6 +229,10 @@ int run(int argc, char **argv) {
         session = std::make_unique<EngineSession>(volume, o.threads, o.levels, use_dm, o.simd);
     }
     const double create_ms = (seconds_now() - t_create) * 1e3;
+    // Fitted to the voxels' values (the engine found their range while building), so a far
+    // control point does not smear the table; its notes are printed with the volume's.
+    const hso_engine_info built = session->info();
+    const TransferTable table = fit_transfer_function(points, built.value_min, built.value_max, tf_name, &volume.notes);
     const hso_transfer_function_desc tfd = table.desc();
     const double t_tf = seconds_now();
     {

@@ -45,22 +45,4 @@ VolumeStatistics volume_statistics(const VolumeFile &v, uint32_t bin_count) {
     return s;
 }
 
-ValueRange value_range(const VolumeFile &v) {
-    const uint64_t n = v.voxel_count();
-    if (n == 0) return ValueRange{};
-    const unsigned char *bytes = reinterpret_cast<const unsigned char *>(v.voxels());
-    auto value = [&](uint64_t i) -> int32_t {
-        if (v.type == HSO_VOXEL_UINT8) return bytes[i];
-        if (v.type == HSO_VOXEL_UINT16) return v.storage[i];
-        return int16_t(v.storage[i]);
-    };
-    ValueRange r{value(0), value(0)};
-    for (uint64_t i = 1; i < n; ++i) {
-        const int32_t x = value(i);
-        r.lo = x < r.lo ? x : r.lo;
-        r.hi = x > r.hi ? x : r.hi;
-    }
-    return r;
-}
-
 }  // namespace hso_tools

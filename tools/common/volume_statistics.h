@@ -25,11 +25,4 @@ struct VolumeStatistics {
 
 VolumeStatistics volume_statistics(const VolumeFile &v, uint32_t bin_count = 16);
 
-// The smallest and largest voxel value: one pass, nothing allocated (hso-render fits the
-// transfer-function table to them).
-struct ValueRange {
-    int32_t lo = 0, hi = 0;
-};
-ValueRange value_range(const VolumeFile &v);
-
 }  // namespace hso_tools
