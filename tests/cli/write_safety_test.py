@@ -255,7 +255,7 @@ def cases(address_limit):
                   prepare=two_pngs, setup=address_limit,
                   check=lambda d, out, err: [] if b"256 of 256 pixels differ" in out else ["stdout: %r" % out]))
     c.append(Case("hso-diff of a FIFO: refused, not hung", "diff", ["fifo.png", "a.png"], 1,
-                  "fifo.png: cannot read the image (not a regular file)",
+                  "fifo.png: not a regular file (a FIFO)",
                   prepare=lambda d: (two_pngs(d), os.mkfifo(os.path.join(d, "fifo.png")))))
     c.append(Case("hso-diff --heatmap x.hdr: refused before the diff, nothing written", "diff",
                   ["a.png", "b.png", "--heatmap", "heat.hdr"], 2, "heat.hdr: the .hdr format cannot hold",

@@ -1,10 +1,6 @@
 #include "image_claim.h"
 
-#include <sys/stat.h>
-
-#include <cerrno>
-#include <cstring>
-
+#include "regular_file.h"
 #include "tool_error.h"
 
 namespace hso_tools {
@@ -15,10 +11,7 @@ uint64_t max_claimable_bytes(const std::string &format_name, uint64_t file_bytes
 }
 
 std::unique_ptr<OIIO::ImageInput> open_image_checked(const std::string &path) {
-    struct stat st {};
-    if (::stat(path.c_str(), &st) != 0)
-        throw ToolError(path + ": cannot read the image (" + std::strerror(errno) + ")");
-    if (!S_ISREG(st.st_mode)) throw ToolError(path + ": cannot read the image (not a regular file)");
+    const uint64_t file_bytes = check_regular_file(path);  // OpenImageIO opens by name
     auto in = OIIO::ImageInput::open(path);
     if (!in) throw ToolError(path + ": cannot read the image (" + OIIO::geterror() + ")");
     const OIIO::ImageSpec &spec = in->spec();
@@ -36,7 +29,6 @@ std::unique_ptr<OIIO::ImageInput> open_image_checked(const std::string &path) {
                         std::to_string(kMaxImageValues) + " sample values (16384x16384 RGBA) this tool reads");
     // At the file's own sample types (channels may differ): what the decoder itself holds.
     const uint64_t native = pixels * uint64_t(spec.pixel_bytes(true));
-    const uint64_t file_bytes = uint64_t(st.st_size);
     if (native > max_claimable_bytes(in->format_name(), file_bytes))
         throw ToolError(path + ": its header claims a " + claim + " (" + std::to_string(native) +
                         " bytes of samples), more than a " + std::to_string(file_bytes) + "-byte " +
