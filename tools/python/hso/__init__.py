@@ -1,12 +1,15 @@
 """hso for Python: the volume ray caster through ctypes, no compiled extension.
 
-    import hso
-    with hso.Engine(voxel_bytes, dims=(64, 64, 64), voxel_type="uint8") as engine:
+    import numpy as np, hso
+    voxels = np.zeros((64, 64, 64), np.uint8)   # indexed [z, y, x]; dims are the shape reversed
+    voxels[16:48, 16:48, 16:48] = 200
+    with hso.Engine(voxels, spacing=(1.0, 1.0, 1.0)) as engine:
         engine.set_transfer_function([0, 0, 0, 0,  1, 1, 1, 0.05], window=(20, 255))
-        rgba = engine.render(256, 256)          # NumPy array if NumPy is there, else bytearray
+        rgba = engine.render(256, 256)          # (256, 256, 4) uint8; a bytearray without NumPy
 
-The library is libhso.so (configure with -DHSO_BUILD_SHARED=ON); point HSO_LIBRARY at it or put
-it on the loader's path."""
+Without NumPy, pass a buffer with dims=(x, y, z) and voxel_type. The library is libhso.so:
+`pip install ./tools/python` puts it inside this package; otherwise point HSO_LIBRARY at one
+built with -DHSO_BUILD_SHARED=ON, or put it on the loader's path."""
 
 from ._ffi import load_library
 from .engine import Engine, HsoError, status_string, version

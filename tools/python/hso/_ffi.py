@@ -146,13 +146,19 @@ def _declare(lib):
 
 
 def load_library(path=None):
-    """Loads libhso.so once: from `path`, else $HSO_LIBRARY, else the loader's search path."""
+    """Loads libhso.so once: from `path`, else the copy inside this package (what
+    `pip install ./tools/python` puts there), else $HSO_LIBRARY (a build tree), else the
+    loader's search path (an installed library)."""
     global _library
     if _library is not None and path is None:
         return _library
     candidates = [path] if path else []
-    if not path and os.environ.get("HSO_LIBRARY"):
-        candidates.append(os.environ["HSO_LIBRARY"])
+    if not path:
+        bundled = os.path.join(os.path.dirname(os.path.abspath(__file__)), "libhso.so")
+        if os.path.exists(bundled):
+            candidates.append(bundled)
+        if os.environ.get("HSO_LIBRARY"):
+            candidates.append(os.environ["HSO_LIBRARY"])
     candidates += ["libhso.so", "libhso.so.0.3"]
     errors = []
     for candidate in candidates:
@@ -161,5 +167,5 @@ def load_library(path=None):
             return _library
         except OSError as error:
             errors.append(f"{candidate}: {error}")
-    raise OSError("cannot load libhso.so (build with -DHSO_BUILD_SHARED=ON and set HSO_LIBRARY): "
-                  + "; ".join(errors))
+    raise OSError("cannot load libhso.so (pip install ./tools/python, or build with -DHSO_BUILD_SHARED=ON"
+                  " and set HSO_LIBRARY): " + "; ".join(errors))

@@ -1,12 +1,12 @@
-"""The Python face of hso: an Engine over a volume held in a Python buffer, rendering into
-buffers it allocates. Errors from the library raise HsoError carrying hso_status_string."""
+"""The Python face of hso: an Engine over a volume held in a NumPy array or a Python buffer,
+rendering into arrays it allocates. Errors from the library raise HsoError carrying hso_status_string."""
 
 import ctypes
 import threading
 
-from . import _ffi
+from . import _ffi, _volume
 
-VOXEL_TYPES = {"uint8": (1, 1), "uint16": (2, 2), "int16": (3, 2)}  # name -> (enum, bytes)
+VOXEL_TYPES = _volume.VOXEL_TYPES                                   # name -> (enum, bytes)
 FORMATS = {"rgba8": (1, 4), "rgba32f": (2, 16)}                      # name -> (enum, bytes per pixel)
 # "default" is the header's 0: the engine picks (see hso.h), so the binding follows its choice.
 SHADING = {"default": 0, "none": 1, "phong": 2}
@@ -56,10 +56,24 @@ def status_string(status):
 
 
 class Engine:
-    """One hso engine. `voxels` is any buffer (bytes, bytearray, memoryview, array.array, NumPy
-    array) holding dims[0] * dims[1] * dims[2] voxels of `voxel_type`, x fastest, native byte
-    order. A writable, aligned buffer is used in place (it must then not change while the engine
-    lives); a read-only or misaligned one is copied once.
+    """One hso engine over a volume the library reads in place (it must not change while the
+    engine lives; the engine keeps a reference to it).
+
+    NumPy first: `voxels` is a 3-D array indexed [z, y, x] (x fastest in C order), so dims are
+    its shape reversed: Engine(np.zeros((128, 256, 256), np.uint8)) is 256 x 256 x 128. The
+    voxel type is the dtype: uint8, uint16 or int16, in native byte order (big-endian, float,
+    bool, object and other dtypes raise TypeError; a voxel_type that disagrees with the dtype
+    too). Its strides become the library's row and slice strides, so a padded or sliced view
+    is read in place; an array whose x axis is not contiguous (a transposed view, a Fortran-
+    order array), reversed axes (negative strides) or misaligned data is copied once to C
+    order. A flat 1-D array with dims is taken as the buffer path takes it.
+
+    Without NumPy: any C-contiguous buffer (bytes, bytearray, memoryview, array.array) with
+    dims (x, y, z) and voxel_type (default uint8), x fastest, native byte order. A writable,
+    aligned buffer is used in place; a read-only or misaligned one is copied once.
+
+    Integers are checked against their C types (dims uint32, workers and octree_levels
+    uint32): TypeError, ValueError or OverflowError naming the parameter, never truncation.
 
     Threads: an engine may be shared between threads. Its calls are serialised (a call waits for
     the one running on the same engine; the library itself would refuse the overlap with
@@ -67,32 +81,27 @@ class Engine:
     too, waits for it to return and only then frees the engine's memory, so it never hangs
     behind a long render and never frees memory a render is using."""
 
-    def __init__(self, voxels, dims, voxel_type="uint8", spacing=(1.0, 1.0, 1.0), workers=2,
+    def __init__(self, voxels, dims=None, voxel_type=None, spacing=(1.0, 1.0, 1.0), workers=2,
                  octree_levels=0, distance_map=False, simd="auto", library=None):
         self._lib = _ffi.load_library(library)
         self._engine = None
         self._lock = threading.Lock()      # held for every call into the library
         self._cancel = ctypes.c_uint32(0)  # hso_render_desc.cancel of every render
         self._closing = False
-        type_enum, voxel_bytes = _pick(VOXEL_TYPES, voxel_type, "voxel_type")
-        dims = tuple(int(d) for d in dims)
-        if len(dims) != 3:
-            raise ValueError("dims must hold three numbers")
-        view = memoryview(voxels).cast("B") if memoryview(voxels).c_contiguous else None
-        if view is None:
-            raise ValueError("voxels must be a C-contiguous buffer")
-        expected = dims[0] * dims[1] * dims[2] * voxel_bytes
-        if min(dims) > 0 and view.nbytes != expected:
-            raise ValueError(f"voxels hold {view.nbytes} bytes, but {dims} {voxel_type} needs {expected}")
-        self._voxel_array = self._voxel_pointer(view, voxel_bytes)
+        volume = _volume.volume(voxels, dims, voxel_type)
+        self._voxels = volume.keep         # the library reads it in place until close()
 
         desc = _ffi.EngineDesc()
-        desc.volume.voxels = ctypes.addressof(self._voxel_array)
-        desc.volume.type = type_enum
-        desc.volume.dims[:] = dims
-        desc.volume.spacing[:] = [float(s) for s in spacing]
-        desc.worker_count = workers
-        desc.octree_levels = octree_levels
+        desc.volume.voxels = volume.address
+        desc.volume.type = volume.type_enum
+        desc.volume.dims[:] = volume.dims
+        spacing = [float(s) for s in spacing]  # the library refuses what is not finite and > 0
+        if len(spacing) != 3:
+            raise ValueError("spacing must hold three numbers")
+        desc.volume.spacing[:] = spacing
+        desc.volume.row_stride, desc.volume.slice_stride = volume.row_stride, volume.slice_stride
+        desc.worker_count = _volume.c_uint(workers, 32, "workers")
+        desc.octree_levels = _volume.c_uint(octree_levels, 32, "octree_levels")
         desc.build_distance_map = 1 if distance_map else 0
         desc.simd = _pick(SIMD_LEVELS, simd, "simd")
         req = _ffi.MemoryRequirements()
@@ -107,18 +116,7 @@ class Engine:
         _check(self._lib.hso_engine_create(ctypes.byref(desc), ctypes.c_void_p(aligned), req.size,
                                            ctypes.byref(handle)), "hso_engine_create")
         self._engine = handle.value
-        self.dims, self.voxel_type = dims, voxel_type
-
-    @staticmethod
-    def _voxel_pointer(view, voxel_bytes):
-        n = max(view.nbytes, 1)
-        if not view.readonly:
-            array = (ctypes.c_char * n).from_buffer(view) if view.nbytes else (ctypes.c_char * 1)()
-            if ctypes.addressof(array) % voxel_bytes == 0:
-                return array
-        copy = (ctypes.c_char * n)()  # ctypes arrays are malloc-aligned
-        ctypes.memmove(copy, bytes(view), view.nbytes)
-        return copy
+        self.dims, self.voxel_type = volume.dims, volume.voxel_type
 
     def cancel(self):
         """Stops the render in progress on another thread, if any: it raises HsoError with
@@ -183,6 +181,11 @@ class Engine:
         max_samples: 0 for no limit, else a render that needs more samples raises HsoError with
         status -21 (HSO_ERROR_WORK_LIMIT)."""
         format_enum, pixel_bytes = _pick(FORMATS, pixel_format, "pixel_format")
+        # Checked before anything is allocated: ctypes would truncate 2**32 + 8 to 8 after
+        # NumPy had allocated (2**32 + 8) x 1 pixels. 0 passes: the library refuses it.
+        width = _volume.c_uint(width, 32, "width", _volume.MAX_IMAGE_DIM)
+        height = _volume.c_uint(height, 32, "height", _volume.MAX_IMAGE_DIM)
+        max_samples = _volume.c_uint(max_samples, 64, "max_samples")
         if output not in ("auto", "numpy", "bytearray"):
             raise ValueError("output must be auto, numpy or bytearray")
         np = _numpy() if output != "bytearray" else None
@@ -208,9 +211,7 @@ class Engine:
         rd.leap = _pick(LEAPS, leap, "leap")
         rd.resume = _pick(RESUMES, resume, "resume")
         rd.jitter = 1 if jitter else 0
-        if not 0 <= int(max_samples) < 2 ** 64:
-            raise ValueError("max_samples must be in [0, 2**64)")
-        rd.max_samples = int(max_samples)
+        rd.max_samples = max_samples
         rd.cancel = ctypes.pointer(self._cancel)
         image = _ffi.Image(address, width, height, 0, format_enum)
         counters = _ffi.RenderStats()
