@@ -122,7 +122,11 @@ if(TARGET hso_shared AND Python3_Interpreter_FOUND AND HSO_SANITIZE STREQUAL "")
   add_test(NAME python_binding
     COMMAND ${CMAKE_COMMAND} -E env HSO_LIBRARY=$<TARGET_FILE:hso_shared>
             ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_binding.py $<TARGET_FILE:hso_python_reference>)
-  set_tests_properties(python_binding PROPERTIES LABELS "python")
+  # NumPy first (issue 12): dims, dtype and strides from the array, refusals; skips without NumPy.
+  add_test(NAME python_numpy
+    COMMAND ${CMAKE_COMMAND} -E env HSO_LIBRARY=$<TARGET_FILE:hso_shared>
+            ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_numpy.py $<TARGET_FILE:hso_python_reference>)
+  set_tests_properties(python_binding python_numpy PROPERTIES LABELS "python")
 endif()
 
 # The static library's size budget. .text of libhso.a measured 402,138 bytes (g++ 12.2,

@@ -2,7 +2,9 @@
 must equal, bit for bit, the render python_reference (a C++ program on libhso.a) wrote. Also:
 struct layouts, errors as HsoError with the library's status string, buffers of several kinds.
 
-usage: test_binding.py PYTHON_REFERENCE_EXECUTABLE   (HSO_LIBRARY names libhso.so)"""
+usage: test_binding.py PYTHON_REFERENCE_EXECUTABLE   (HSO_LIBRARY names libhso.so)
+With HSO_TEST_INSTALLED=1 the installed hso package is tested (the one `pip install
+./tools/python` made, libhso.so inside it), not tools/python of this checkout."""
 
 import array
 import os
@@ -13,7 +15,8 @@ import tempfile
 import threading
 import unittest
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools", "python"))
+if os.environ.get("HSO_TEST_INSTALLED") != "1":
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools", "python"))
 import hso  # noqa: E402
 from hso import _ffi  # noqa: E402
 

@@ -95,8 +95,9 @@ def _from_numpy(np, array, dims, voxel_type):
     strides = _strides(array, d)
     if strides is None:
         # Not expressible as x-contiguous rows and slices with non-negative strides (a transposed
-        # view, reversed axes, a broadcast axis, a misaligned buffer): one C-order copy.
-        array = np.ascontiguousarray(array)
+        # view, reversed axes, a broadcast axis, a misaligned buffer): one C-order copy, which
+        # NumPy aligns (ascontiguousarray would return a misaligned C-order array as it is).
+        array = np.array(array, order="C")
         strides = _strides(array, d)
     return Volume(array, array.ctypes.data, name, d, *strides)
 
