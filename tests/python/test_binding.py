@@ -240,6 +240,13 @@ class Binding(unittest.TestCase):
         with self.assertRaises(ValueError):
             engine().render(4, 4, max_samples=-1)
 
+    @unittest.skipUnless(os.environ.get("HSO_TEST_INSTALLED") == "1", "tests the source tree")
+    def test_the_installed_package_and_its_library_are_used(self):
+        source = os.path.realpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
+        package = os.path.dirname(os.path.realpath(hso.__file__))
+        self.assertFalse(package.startswith(source + os.sep), f"hso imported from the checkout: {package}")
+        self.assertEqual(os.path.realpath(_ffi.load_library()._name), os.path.join(package, "libhso.so"))
+
     def test_version_matches_the_header(self):
         self.assertEqual(hso.version(), (0, 3, 0))
 

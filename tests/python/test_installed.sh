@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# The Python package as users get it (issue 12, item 1): build the wheel from tools/python
+# (setuptools driving CMake, offline: --no-build-isolation), install it into a fresh venv and run
+# the Python tests with that venv's python against the installed package (HSO_TEST_INSTALLED=1:
+# the tests do not add tools/python to sys.path, and HSO_LIBRARY is unset, so libhso.so must come
+# from inside the package), from a directory outside the source tree.
+#   test_installed.sh PYTHON_REFERENCE_EXECUTABLE [WORK_DIR]   (WORK_DIR: default a fresh mktemp -d)
+# HSO_PYTHON picks the interpreter (default /usr/bin/python3, Debian's, which has NumPy: the venv
+# sees it through --system-site-packages). HSO_CMAKE_ARGS passes on to setup.py.
+set -euo pipefail
+if [ $# -lt 1 ]; then sed -n '2,10p' "$0" >&2; exit 2; fi
+src=$(cd "$(dirname "$0")/../.." && pwd)
+reference=$(realpath "$1")
+python=${HSO_PYTHON:-/usr/bin/python3}
+work=${2:-$(mktemp -d /tmp/hso-installed.XXXXXX)}
+work=$(mkdir -p "$work" && cd "$work" && pwd)
+case "$work/" in "$src"/*) echo "test_installed.sh: WORK_DIR must lie outside $src" >&2; exit 2 ;; esac
+rm -rf "$work/wheel" "$work/venv" "$work/cmake"
+
+# A fresh CMake build (nothing reused), only the shared libraries, Release, no tests.
+HSO_CMAKE_BUILD_DIR="$work/cmake" "$python" -m pip wheel --no-build-isolation --no-deps -q -w "$work/wheel" "$src/tools/python"
+wheel=$(ls "$work"/wheel/hso-*.whl)
+echo "test_installed.sh: built $(basename "$wheel")"
+case "$wheel" in *-none-any.whl) echo "test_installed.sh: the wheel is tagged pure, it holds libhso.so" >&2; exit 1 ;; esac
+"$python" -m zipfile -l "$wheel" | grep -q ' *hso/libhso\.so ' || { echo "test_installed.sh: no hso/libhso.so in the wheel" >&2; exit 1; }
+
+"$python" -m venv --system-site-packages "$work/venv"
+"$work/venv/bin/python" -m pip install -q --no-index --no-deps "$wheel"
+
+cd "$work"  # nothing of the checkout is importable from here
+export HSO_TEST_INSTALLED=1
+unset HSO_LIBRARY PYTHONPATH
+"$work/venv/bin/python" - "$work/venv" <<'PY'
+import os, sys
+import hso
+venv = os.path.realpath(sys.argv[1])
+where = os.path.realpath(hso.__file__)
+assert where.startswith(venv + os.sep), f"hso imported from {where}, not from the venv {venv}"
+library = os.path.realpath(hso.load_library()._name)
+assert library == os.path.join(os.path.dirname(where), "libhso.so"), f"libhso.so loaded from {library}"
+print(f"test_installed.sh: hso {'.'.join(map(str, hso.version()))} from {where}, library {library}")
+PY
+"$work/venv/bin/python" "$src/tests/python/test_binding.py" "$reference"
+"$work/venv/bin/python" "$src/tests/python/test_numpy.py" "$reference"
+if [ $# -lt 2 ]; then rm -rf "$work"; fi
+echo "test_installed.sh: passed"

@@ -1,0 +1,92 @@
+"""Builds the hso wheel: runs CMake on the repository root (../..), builds libhso.so (target
+hso_shared) and, when the tree has it, libhso_io.so (hso_io_shared), and puts them inside the
+hso package next to the .py files, where hso._ffi.load_library looks first. The wheel is
+platform-specific (py3-none-<platform>): no CPython extension, so any Python 3 on that
+platform can load it, but it carries native code. Why setuptools: see pyproject.toml.
+
+Environment: HSO_CMAKE_BUILD_DIR (default tools/python/build/cmake, kept between builds),
+HSO_CMAKE_ARGS (more -D options, e.g. -DHSO_WERROR=ON), CMAKE_BUILD_PARALLEL_LEVEL (jobs).
+The build needs the whole checkout: a source distribution of tools/python alone cannot build."""
+
+import os
+import re
+import shlex
+import shutil
+import subprocess
+
+from setuptools import setup
+from setuptools.command.build_py import build_py
+from setuptools.dist import Distribution
+from wheel.bdist_wheel import bdist_wheel
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
+# CMake target -> the file in the package. hso_io_shared is optional (not every tree has it).
+LIBRARIES = {"hso_shared": "libhso.so", "hso_io_shared": "libhso_io.so"}
+
+
+def project_version():
+    cmake_lists = os.path.join(ROOT, "CMakeLists.txt")
+    if not os.path.exists(os.path.join(ROOT, "engine", "include", "hso", "hso.h")):
+        raise SystemExit(f"setup.py: {ROOT} is not an hso checkout; build from tools/python inside one")
+    with open(cmake_lists, encoding="utf-8") as f:
+        match = re.search(r"project\(hso VERSION ([0-9.]+)", f.read())
+    if not match:
+        raise SystemExit(f"setup.py: no project(hso VERSION ...) in {cmake_lists}")
+    return match.group(1)
+
+
+def run(command):
+    print("setup.py: " + " ".join(shlex.quote(c) for c in command), flush=True)
+    subprocess.run(command, check=True)
+
+
+class BuildWithCMake(build_py):
+    """build_py, then the native libraries into build_lib/hso."""
+
+    def run(self):
+        # Start from an empty package directory: a module deleted from hso/ must not linger.
+        shutil.rmtree(os.path.join(self.build_lib, "hso"), ignore_errors=True)
+        super().run()
+        build_dir = os.path.abspath(os.environ.get("HSO_CMAKE_BUILD_DIR") or os.path.join(HERE, "build", "cmake"))
+        lib_dir = os.path.join(build_dir, "wheel-lib")
+        configure = ["cmake", "-S", ROOT, "-B", build_dir, "-DCMAKE_BUILD_TYPE=Release",
+                     "-DHSO_BUILD_SHARED=ON", "-DHSO_BUILD_TESTS=OFF", "-DHSO_BUILD_BENCH=OFF",
+                     # Every .so in one known place, and no RUNPATH into this build tree: the
+                     # wheel's libraries must not find their way back here (libhso_io.so gets
+                     # its $ORIGIN, so it finds libhso.so beside it in the package).
+                     f"-DCMAKE_LIBRARY_OUTPUT_DIRECTORY={lib_dir}", "-DCMAKE_BUILD_WITH_INSTALL_RPATH=ON"]
+        if shutil.which("ninja") and not os.path.exists(os.path.join(build_dir, "CMakeCache.txt")):
+            configure += ["-G", "Ninja"]  # the generator can only be chosen at the first configure
+        run(configure + shlex.split(os.environ.get("HSO_CMAKE_ARGS", "")))
+        targets = ["hso_shared"]
+        listing = subprocess.run(["cmake", "--build", build_dir, "--target", "help"], check=True,
+                                 capture_output=True, text=True).stdout
+        if re.search(r"\bhso_io_shared\b", listing):
+            targets.append("hso_io_shared")
+        jobs = os.environ.get("CMAKE_BUILD_PARALLEL_LEVEL") or str(os.cpu_count() or 1)
+        run(["cmake", "--build", build_dir, "-j", jobs, "--target"] + targets)
+        for target in targets:
+            name = LIBRARIES[target]
+            # lib_dir/libhso.so is the symlink chain's front; copyfile follows it to the file.
+            shutil.copyfile(os.path.join(lib_dir, name), os.path.join(self.build_lib, "hso", name))
+            print(f"setup.py: {name} -> {os.path.join(self.build_lib, 'hso')}", flush=True)
+
+
+class NativeDistribution(Distribution):
+    """Holds native code: installed into platlib, and the wheel is not pure (py3-none-any)."""
+
+    def has_ext_modules(self):
+        return True
+
+
+class PlatformWheel(bdist_wheel):
+    """Tags the wheel py3-none-<platform>: native code, but no CPython extension, so any
+    Python 3 on the platform can load it (not cp311-cp311)."""
+
+    def get_tag(self):
+        return ("py3", "none", super().get_tag()[2])
+
+
+setup(version=project_version(), distclass=NativeDistribution,
+      cmdclass={"build_py": BuildWithCMake, "bdist_wheel": PlatformWheel})
