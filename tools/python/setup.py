@@ -88,5 +88,5 @@ class PlatformWheel(bdist_wheel):
         return ("py3", "none", super().get_tag()[2])
 
 
-setup(version=project_version(), distclass=NativeDistribution,
+setup(version=project_version(), packages=["hso"], distclass=NativeDistribution,
       cmdclass={"build_py": BuildWithCMake, "bdist_wheel": PlatformWheel})
