@@ -38,6 +38,11 @@ where = os.path.realpath(hso.__file__)
 assert where.startswith(venv + os.sep), f"hso imported from {where}, not from the venv {venv}"
 library = os.path.realpath(hso.load_library()._name)
 assert library == os.path.join(os.path.dirname(where), "libhso.so"), f"libhso.so loaded from {library}"
+io = hso._ffi.package_library("libhso_io.so")  # in the wheel when the tree has hso_io_shared
+if io:
+    import ctypes
+    ctypes.CDLL(io)  # after load_library(): its libhso.so.0.3 is the package's libhso.so
+    print(f"test_installed.sh: {io} loads")
 print(f"test_installed.sh: hso {'.'.join(map(str, hso.version()))} from {where}, library {library}")
 PY
 "$work/venv/bin/python" "$src/tests/python/test_binding.py" "$reference"

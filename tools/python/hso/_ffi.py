@@ -145,6 +145,17 @@ def _declare(lib):
     return lib
 
 
+def package_library(name):
+    """The path of `name` (e.g. "libhso_io.so") inside this package, or None if it is not there.
+
+    A bundled library that links libhso.so (DT_NEEDED libhso.so.0.3, RUNPATH $ORIGIN) must be
+    loaded after load_library(): the package holds libhso.so under that name only (a wheel
+    cannot hold the symlink), and the loader then matches libhso.so.0.3 against the SONAME of
+    the copy already loaded, so both use the same one."""
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), name)
+    return path if os.path.exists(path) else None
+
+
 def load_library(path=None):
     """Loads libhso.so once: from `path`, else the copy inside this package (what
     `pip install ./tools/python` puts there), else $HSO_LIBRARY (a build tree), else the
@@ -154,9 +165,8 @@ def load_library(path=None):
         return _library
     candidates = [path] if path else []
     if not path:
-        bundled = os.path.join(os.path.dirname(os.path.abspath(__file__)), "libhso.so")
-        if os.path.exists(bundled):
-            candidates.append(bundled)
+        if package_library("libhso.so"):
+            candidates.append(package_library("libhso.so"))
         if os.environ.get("HSO_LIBRARY"):
             candidates.append(os.environ["HSO_LIBRARY"])
     candidates += ["libhso.so", "libhso.so.0.3"]
