@@ -72,8 +72,11 @@ class Engine:
     dims (x, y, z) and voxel_type (default uint8), x fastest, native byte order. A writable,
     aligned buffer is used in place; a read-only or misaligned one is copied once.
 
-    Integers are checked against their C types (dims uint32, workers and octree_levels
-    uint32): TypeError, ValueError or OverflowError naming the parameter, never truncation.
+    Integers are checked against their C types before ctypes sees them (dims, workers,
+    octree_levels, render's width and height: uint32_t, the image sizes also at most
+    HSO_MAX_IMAGE_DIM; max_samples: uint64_t): TypeError, ValueError or OverflowError naming the
+    parameter, never truncation. Floats the library needs finite (spacing, step, camera, ...)
+    it checks itself: NaN or a value beyond float's range raises HsoError.
 
     Threads: an engine may be shared between threads. Its calls are serialised (a call waits for
     the one running on the same engine; the library itself would refuse the overlap with
