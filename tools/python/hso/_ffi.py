@@ -145,14 +145,30 @@ def _declare(lib):
     return lib
 
 
+def package_library(name):
+    """The path of `name` (e.g. "libhso_io.so") inside this package, or None if it is not there.
+
+    A bundled library that links libhso.so (DT_NEEDED libhso.so.0.3, RUNPATH $ORIGIN) must be
+    loaded after load_library(): the package holds libhso.so under that name only (a wheel
+    cannot hold the symlink), and the loader then matches libhso.so.0.3 against the SONAME of
+    the copy already loaded, so both use the same one."""
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), name)
+    return path if os.path.exists(path) else None
+
+
 def load_library(path=None):
-    """Loads libhso.so once: from `path`, else $HSO_LIBRARY, else the loader's search path."""
+    """Loads libhso.so once: from `path`, else the copy inside this package (what
+    `pip install ./tools/python` puts there), else $HSO_LIBRARY (a build tree), else the
+    loader's search path (an installed library)."""
     global _library
     if _library is not None and path is None:
         return _library
     candidates = [path] if path else []
-    if not path and os.environ.get("HSO_LIBRARY"):
-        candidates.append(os.environ["HSO_LIBRARY"])
+    if not path:
+        if package_library("libhso.so"):
+            candidates.append(package_library("libhso.so"))
+        if os.environ.get("HSO_LIBRARY"):
+            candidates.append(os.environ["HSO_LIBRARY"])
     candidates += ["libhso.so", "libhso.so.0.3"]
     errors = []
     for candidate in candidates:
@@ -161,5 +177,5 @@ def load_library(path=None):
             return _library
         except OSError as error:
             errors.append(f"{candidate}: {error}")
-    raise OSError("cannot load libhso.so (build with -DHSO_BUILD_SHARED=ON and set HSO_LIBRARY): "
-                  + "; ".join(errors))
+    raise OSError("cannot load libhso.so (pip install ./tools/python, or build with -DHSO_BUILD_SHARED=ON"
+                  " and set HSO_LIBRARY): " + "; ".join(errors))
