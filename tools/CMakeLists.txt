@@ -25,6 +25,11 @@ add_library(hso_tools_io STATIC
   common/formats/volume_header.cpp)
 target_include_directories(hso_tools_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hso_tools_io PUBLIC hso ZLIB::ZLIB Threads::Threads)
+# libhso_io.so is made of these objects (io/CMakeLists.txt), so they are built position
+# independent when it is built.
+if(HSO_BUILD_SHARED)
+  set_target_properties(hso_tools_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()
 
 if(NOT OIIO_FOUND)
   message(STATUS "hso: OpenImageIO not found; the command-line tools are not built")
@@ -39,6 +44,9 @@ add_library(hso_tools_image STATIC
   common/image_file.cpp
   common/formats/slice_stack_reader.cpp)
 target_link_libraries(hso_tools_image PUBLIC hso_tools_io PkgConfig::OIIO)
+if(HSO_BUILD_SHARED)
+  set_target_properties(hso_tools_image PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()
 
 add_executable(hso-render hso_render.cpp)
 target_link_libraries(hso-render PRIVATE hso_tools_image)
@@ -48,6 +56,10 @@ target_link_libraries(hso-info PRIVATE hso_tools_image)
 
 add_executable(hso-diff hso_diff.cpp)
 target_link_libraries(hso-diff PRIVATE hso_tools_image)
+
+# libhso_io (tools/include/hso/hso_io.h): the readers, presets and camera above for C programs,
+# and libhso_io.so for Python; see io/CMakeLists.txt.
+add_subdirectory(io)
 
 if(NOT HSO_BUILD_BENCH)
   return()

@@ -1,0 +1,176 @@
+/*
+ * hso_io.h — the C convenience layer beside hso.h: the command-line tools' volume readers,
+ * transfer-function presets and files, and orbit camera, for C programs that would rather not
+ * parse files themselves. C99; link libhso_io.a, then libhso.a, zlib and OpenImageIO
+ * (pkg-config hso_io, or find_package(hso) and hso::hso_io).
+ *
+ * This is the tools' layer, not the engine's: unlike libhso.a it allocates (volumes, tables)
+ * and depends on zlib and OpenImageIO. Every object it hands out is the caller's until passed
+ * to its free function. Every fallible call returns an hso_io_status and, on failure, writes
+ * the tools' message (what hso-render prints after "hso-render: ") into an error buffer the
+ * caller owns: `error` may be NULL or `error_size` 0 to ignore it; otherwise the message is
+ * cut to fit and always NUL-terminated (HSO_IO_ERROR_SIZE bytes hold every message but file
+ * names longer than about 900 bytes). Out-pointers are set to NULL / zero on failure. No C++
+ * exception crosses this interface.
+ *
+ *     char error[HSO_IO_ERROR_SIZE];
+ *     hso_io_volume *volume = NULL;
+ *     if (hso_io_read_volume("engine_256x256x128_uint8.raw.gz", NULL, &volume, error, sizeof error))
+ *         { fprintf(stderr, "%s\n", error); return 1; }
+ *     hso_engine_desc desc = {0};
+ *     hso_io_volume_describe(volume, &desc.volume);   // voxels, type, dims, spacing
+ *     ... hso_engine_create, then hso_engine_get_info(engine, &info) ...
+ *     hso_io_transfer_table *table = NULL;
+ *     hso_io_transfer_function(hso_io_default_transfer_function(volume, 0), info.value_min,
+ *                              info.value_max, &table, error, sizeof error);
+ *     hso_engine_set_transfer_function(engine, &table->desc);
+ *     hso_render_desc rd = {0};
+ *     hso_io_orbit_camera(volume->dims, volume->spacing, volume->name, 0, 20, 1.5, 30, 0,
+ *                         &rd.camera, error, sizeof error);
+ *     hso_render(...);
+ *     hso_io_transfer_table_free(table);  // after set_transfer_function: the engine copied it
+ *     ... hso_engine_destroy ...
+ *     hso_io_volume_free(volume);         // after hso_engine_destroy: the engine reads it in place
+ *
+ * GLOBAL STATE. None the caller can see. Presets are constant tables. Reading a slice stack
+ * switches on the tools' slice-stack reader (a process-wide function pointer set to the same
+ * value every time); otherwise every call is independent and thread safe, as OpenImageIO and
+ * zlib are.
+ */
+#ifndef HSO_HSO_IO_H
+#define HSO_HSO_IO_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include <hso/hso.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* An error buffer of this many bytes holds the messages (see above). */
+#define HSO_IO_ERROR_SIZE 1024u
+
+typedef enum hso_io_status {
+    HSO_IO_OK = 0,
+    HSO_IO_ERROR_NULL_POINTER = -1,     /* a required pointer argument is NULL */
+    HSO_IO_ERROR_INVALID_ARGUMENT = -2, /* what the tools call bad usage (they exit 2): an unknown
+                                           preset-less name, a raw file without dims, a value out
+                                           of the range hso-render's option takes */
+    HSO_IO_ERROR_INPUT = -3,            /* a missing, unreadable, malformed, truncated or
+                                           oversized file (the tools exit 1) */
+    HSO_IO_ERROR_OUT_OF_MEMORY = -4,    /* an allocation failed */
+    HSO_IO_STATUS_FORCE_32 = 0x7fffffff
+} hso_io_status;
+
+/* A static English string for any value ("unknown status" for unknown ones). Never NULL. */
+const char *hso_io_status_string(hso_io_status status);
+
+/* HSO_VERSION of the compiled library (the same number as hso_version()). */
+uint32_t hso_io_version(void);
+
+/* ------------------------------------------------------------------------------------------ */
+/* Volumes                                                                                    */
+/* ------------------------------------------------------------------------------------------ */
+
+/* What hso-render's --dims, --type and --spacing say; zero fields leave the file's value.
+   Headerless raw files need dims and type here unless their name is NAME_XxYxZ_TYPE.raw[.gz]. */
+typedef struct hso_io_read_options {
+    uint32_t dims[3];     /* all three 0 = from the file; else each 1 .. HSO_MAX_DIM */
+    hso_voxel_type type;  /* 0 = from the file (uint8 for a raw file whose name says nothing) */
+    float spacing[3];     /* all three 0 = from the file; else each in [1e-6, 1e6] */
+} hso_io_read_options;
+
+/* A volume in memory the library allocated. Every field is read-only; free it with
+   hso_io_volume_free() (after destroying any engine built on its voxels). */
+typedef struct hso_io_volume {
+    const char *path;          /* the path it was read from */
+    const char *name;          /* dataset name: "engine" for engine_256x256x128_uint8.raw.gz, the
+                                  file name for other files (it picks presets and the up sign) */
+    const char *format;        /* the reader: "raw", "nrrd", "metaimage", "nifti" or "slices" */
+    hso_voxel_type type;       /* HSO_VOXEL_UINT8, HSO_VOXEL_UINT16 or HSO_VOXEL_INT16 */
+    uint32_t dims[3];
+    float spacing[3];
+    const void *voxels;        /* dims[0] * dims[1] * dims[2] voxels, x fastest, native byte
+                                  order, aligned to the voxel size: ready for hso_volume_desc */
+    size_t voxel_bytes;        /* bytes at voxels: the voxel count times 1 or 2 */
+    uint32_t note_count;       /* what the reader changed or ignored (scaling, spacing, ...),
+                                  one English sentence each, as hso-render prints them */
+    const char *const *notes;
+    void *internal;            /* the library's; do not touch */
+} hso_io_volume;
+
+/* Reads the volume at path as the tools do: NRRD (.nrrd/.nhdr), MetaImage (.mha/.mhd), NIfTI-1
+   (.nii/.nii.gz/.hdr), a slice stack (a directory or printf pattern of TIFF/PNG slices), else
+   headerless raw voxels, plain or gzip-compressed; format by extension, then by content, with
+   the same checks (regular files only, size caps, sizes that match). options may be NULL.
+   On success *out is a new volume; on failure NULL, with the tools' message in error. */
+hso_io_status hso_io_read_volume(const char *path, const hso_io_read_options *options, hso_io_volume **out,
+                                 char *error, size_t error_size);
+
+/* Frees a volume and everything it points at. NULL is a no-op. */
+void hso_io_volume_free(hso_io_volume *volume);
+
+/* Fills *out (an hso_engine_desc's volume) with the volume's voxels, type, dims and spacing,
+   strides 0. Returns HSO_IO_ERROR_NULL_POINTER for a NULL argument. */
+hso_io_status hso_io_volume_describe(const hso_io_volume *volume, hso_volume_desc *out);
+
+/* ------------------------------------------------------------------------------------------ */
+/* Transfer functions                                                                         */
+/* ------------------------------------------------------------------------------------------ */
+
+/* The presets of hso-render --list-presets: index 0 .. count - 1, each a static string; NULL
+   past the end. */
+uint32_t hso_io_preset_count(void);
+const char *hso_io_preset_name(uint32_t index);
+const char *hso_io_preset_description(uint32_t index);
+
+/* The preset hso-render uses for this volume when --tf is not given: the dataset's translucent
+   (or, with opaque non-zero, its isosurface-like) preset for the datasets of ../shared/data,
+   else "ramp". A static string; never NULL (NULL volume: "ramp"). */
+const char *hso_io_default_transfer_function(const hso_io_volume *volume, int opaque);
+
+/* A transfer-function table the library allocated: desc is ready for
+   hso_engine_set_transfer_function (which copies it), and lives until
+   hso_io_transfer_table_free(). */
+typedef struct hso_io_transfer_table {
+    hso_transfer_function_desc desc;  /* rgba points into the table's own memory */
+    uint32_t note_count;              /* what fitting changed (see below), as hso-render notes it */
+    const char *const *notes;
+    void *internal;                   /* the library's; do not touch */
+} hso_io_transfer_table;
+
+/* Bakes a preset name or a transfer-function file ("scalar r g b a" per line) into a table, as
+   hso-render does: with value_lo <= value_hi (pass hso_engine_info's value_min and value_max:
+   the range the engine found in the voxels) the table is fitted to those values, so a control
+   point far beyond them does not leave the voxels' values one coarse entry (the tools'
+   fit_transfer_function); with NaN for either (no range known) it spans the control points.
+   4096 entries. On failure *out is NULL and error names the file and line. */
+hso_io_status hso_io_transfer_function(const char *preset_or_path, double value_lo, double value_hi,
+                                       hso_io_transfer_table **out, char *error, size_t error_size);
+
+/* Frees a table. NULL is a no-op. */
+void hso_io_transfer_table_free(hso_io_transfer_table *table);
+
+/* ------------------------------------------------------------------------------------------ */
+/* Camera                                                                                     */
+/* ------------------------------------------------------------------------------------------ */
+
+/* hso-render's camera: an orbit around the volume centre, azimuth (degrees) about the volume's
+   z axis, elevation (degrees) above its x-y plane, distance in bounding-box diagonals, fov_deg
+   the perspective's vertical field of view, orthographic non-zero for --ortho (the image is
+   then one diagonal high). dataset_name (may be NULL) is hso_io_volume.name: a dataset of
+   ../shared/data stored head-down (cthead) gets its up vector flipped, as in hso-render. The
+   ranges are hso-render's options': azimuth and elevation within +-1e6, distance in
+   [1e-3, 1e4], fov_deg in [0.01, 179]; dims each 1 .. HSO_MAX_DIM, spacing finite and > 0.
+   On failure *out is zeroed. */
+hso_io_status hso_io_orbit_camera(const uint32_t dims[3], const float spacing[3], const char *dataset_name,
+                                  double azimuth_deg, double elevation_deg, double distance, double fov_deg,
+                                  int orthographic, hso_camera *out, char *error, size_t error_size);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* HSO_HSO_IO_H */

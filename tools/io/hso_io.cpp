@@ -1,0 +1,244 @@
+// libhso_io: the C face of the tools' readers, presets and camera (tools/include/hso/hso_io.h).
+// Every entry point calls the same hso_tools function the command-line tools call, so the two
+// cannot drift apart, and catches what it throws: no exception crosses the C boundary.
+#include "hso/hso_io.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <exception>
+#include <memory>
+#include <new>
+#include <string>
+#include <vector>
+
+#include "common/datasets.h"
+#include "common/engine_session.h"
+#include "common/formats/slice_stack_reader.h"
+#include "common/tool_error.h"
+#include "common/transfer_function_file.h"
+#include "common/volume_file.h"
+
+using namespace hso_tools;
+
+namespace {
+
+// What a public struct's `internal` points at: the C++ objects its pointers refer to.
+struct VolumeHolder {
+    VolumeFile file;
+    std::vector<const char *> notes;
+};
+
+struct TableHolder {
+    TransferTable table;
+    std::vector<std::string> notes;
+    std::vector<const char *> note_pointers;
+};
+
+void set_error(char *error, size_t error_size, const char *message) {
+    if (!error || error_size == 0) return;
+    const size_t n = std::min(std::strlen(message), error_size - 1);
+    std::memcpy(error, message, n);
+    error[n] = '\0';
+}
+
+// Runs body, turning what the tools throw into a status and the message they would print.
+template <class Body>
+hso_io_status guarded(char *error, size_t error_size, Body body) {
+    set_error(error, error_size, "");
+    try {
+        body();
+        return HSO_IO_OK;
+    } catch (const ToolError &e) {
+        set_error(error, error_size, e.what());
+        return e.exit_code == 2 ? HSO_IO_ERROR_INVALID_ARGUMENT : HSO_IO_ERROR_INPUT;
+    } catch (const std::bad_alloc &) {
+        set_error(error, error_size, "out of memory");
+        return HSO_IO_ERROR_OUT_OF_MEMORY;
+    } catch (const std::exception &e) {
+        set_error(error, error_size, e.what());
+        return HSO_IO_ERROR_INPUT;
+    } catch (...) {
+        set_error(error, error_size, "unknown error");
+        return HSO_IO_ERROR_INPUT;
+    }
+}
+
+hso_io_status null_pointer(char *error, size_t error_size, const char *what) {
+    set_error(error, error_size, (std::string(what) + " is NULL").c_str());
+    return HSO_IO_ERROR_NULL_POINTER;
+}
+
+bool is_voxel_type(hso_voxel_type t) {
+    return t == HSO_VOXEL_UINT8 || t == HSO_VOXEL_UINT16 || t == HSO_VOXEL_INT16;
+}
+
+// The C options as the tools' overrides, with the ranges hso-render's --dims and --spacing take.
+VolumeOverrides overrides_from(const hso_io_read_options *o) {
+    VolumeOverrides v;
+    if (!o) return v;
+    if (o->dims[0] || o->dims[1] || o->dims[2]) {
+        for (int a = 0; a < 3; ++a) {
+            if (o->dims[a] < 1 || o->dims[a] > HSO_MAX_DIM)
+                throw UsageError("options.dims: each must be in [1, " + std::to_string(HSO_MAX_DIM) + "]");
+            v.dims[a] = o->dims[a];
+        }
+        v.has_dims = true;
+    }
+    if (o->type != HSO_VOXEL_DEFAULT) {
+        if (!is_voxel_type(o->type)) throw UsageError("options.type: not a voxel type (uint8, uint16 or int16)");
+        v.type = o->type;
+        v.has_type = true;
+    }
+    if (o->spacing[0] != 0 || o->spacing[1] != 0 || o->spacing[2] != 0) {
+        for (int a = 0; a < 3; ++a) {
+            if (!(o->spacing[a] >= 1e-6f && o->spacing[a] <= 1e6f))
+                throw UsageError("options.spacing: each must be in [1e-06, 1e+06]");
+            v.spacing[a] = o->spacing[a];
+        }
+        v.has_spacing = true;
+    }
+    return v;
+}
+
+void check_range(double value, double lo, double hi, const char *what) {
+    if (!(value >= lo && value <= hi))
+        throw UsageError(std::string(what) + ": " + std::to_string(value) + " is outside [" + std::to_string(lo) +
+                         ", " + std::to_string(hi) + "]");
+}
+
+}  // namespace
+
+extern "C" {
+
+const char *hso_io_status_string(hso_io_status status) {
+    switch (status) {
+        case HSO_IO_OK: return "ok";
+        case HSO_IO_ERROR_NULL_POINTER: return "null pointer";
+        case HSO_IO_ERROR_INVALID_ARGUMENT: return "invalid argument";
+        case HSO_IO_ERROR_INPUT: return "bad input file";
+        case HSO_IO_ERROR_OUT_OF_MEMORY: return "out of memory";
+        default: return "unknown status";
+    }
+}
+
+uint32_t hso_io_version(void) { return HSO_VERSION; }
+
+hso_io_status hso_io_read_volume(const char *path, const hso_io_read_options *options, hso_io_volume **out,
+                                 char *error, size_t error_size) {
+    if (out) *out = nullptr;
+    if (!path) return null_pointer(error, error_size, "path");
+    if (!out) return null_pointer(error, error_size, "out");
+    return guarded(error, error_size, [&] {
+        // The slice-stack reader lives with the OpenImageIO code; the tools switch it on the same way.
+        enable_slice_stacks();
+        const VolumeOverrides overrides = overrides_from(options);
+        auto holder = std::make_unique<VolumeHolder>();
+        holder->file = load_volume(path, overrides);
+        auto volume = std::make_unique<hso_io_volume>();
+        const VolumeFile &f = holder->file;
+        for (const std::string &note : f.notes) holder->notes.push_back(note.c_str());
+        volume->path = f.path.c_str();
+        volume->name = f.name.c_str();
+        volume->format = f.format.c_str();
+        volume->type = f.type;
+        std::memcpy(volume->dims, f.dims, sizeof volume->dims);
+        std::memcpy(volume->spacing, f.spacing, sizeof volume->spacing);
+        volume->voxels = f.voxels();
+        volume->voxel_bytes = size_t(f.voxel_count()) * f.voxel_bytes();
+        volume->note_count = uint32_t(holder->notes.size());
+        volume->notes = holder->notes.data();
+        volume->internal = holder.release();
+        *out = volume.release();
+    });
+}
+
+void hso_io_volume_free(hso_io_volume *volume) {
+    if (!volume) return;
+    delete static_cast<VolumeHolder *>(volume->internal);
+    delete volume;
+}
+
+hso_io_status hso_io_volume_describe(const hso_io_volume *volume, hso_volume_desc *out) {
+    if (out) std::memset(out, 0, sizeof *out);
+    if (!volume || !out) return HSO_IO_ERROR_NULL_POINTER;
+    out->voxels = volume->voxels;
+    out->type = volume->type;
+    std::memcpy(out->dims, volume->dims, sizeof out->dims);
+    std::memcpy(out->spacing, volume->spacing, sizeof out->spacing);
+    return HSO_IO_OK;
+}
+
+uint32_t hso_io_preset_count(void) { return uint32_t(presets().size()); }
+
+const char *hso_io_preset_name(uint32_t index) {
+    return index < presets().size() ? presets()[index].name : nullptr;
+}
+
+const char *hso_io_preset_description(uint32_t index) {
+    return index < presets().size() ? presets()[index].description : nullptr;
+}
+
+const char *hso_io_default_transfer_function(const hso_io_volume *volume, int opaque) {
+    // hso-render's choice when --tf is not given.
+    const DatasetInfo *known = volume ? find_dataset(volume->name) : nullptr;
+    if (!known) return "ramp";
+    return opaque ? known->opaque : known->translucent;
+}
+
+hso_io_status hso_io_transfer_function(const char *preset_or_path, double value_lo, double value_hi,
+                                       hso_io_transfer_table **out, char *error, size_t error_size) {
+    if (out) *out = nullptr;
+    if (!preset_or_path) return null_pointer(error, error_size, "preset_or_path");
+    if (!out) return null_pointer(error, error_size, "out");
+    return guarded(error, error_size, [&] {
+        const std::vector<ControlPoint> points = load_transfer_function(preset_or_path);
+        auto holder = std::make_unique<TableHolder>();
+        // NaN compares false: no range known, so the table spans the control points.
+        holder->table = value_lo <= value_hi
+                            ? fit_transfer_function(points, value_lo, value_hi, preset_or_path, &holder->notes)
+                            : bake_transfer_function(points);
+        for (const std::string &note : holder->notes) holder->note_pointers.push_back(note.c_str());
+        auto table = std::make_unique<hso_io_transfer_table>();
+        table->desc = holder->table.desc();
+        table->note_count = uint32_t(holder->note_pointers.size());
+        table->notes = holder->note_pointers.data();
+        table->internal = holder.release();
+        *out = table.release();
+    });
+}
+
+void hso_io_transfer_table_free(hso_io_transfer_table *table) {
+    if (!table) return;
+    delete static_cast<TableHolder *>(table->internal);
+    delete table;
+}
+
+hso_io_status hso_io_orbit_camera(const uint32_t dims[3], const float spacing[3], const char *dataset_name,
+                                  double azimuth_deg, double elevation_deg, double distance, double fov_deg,
+                                  int orthographic, hso_camera *out, char *error, size_t error_size) {
+    if (out) std::memset(out, 0, sizeof *out);
+    if (!dims) return null_pointer(error, error_size, "dims");
+    if (!spacing) return null_pointer(error, error_size, "spacing");
+    if (!out) return null_pointer(error, error_size, "out");
+    return guarded(error, error_size, [&] {
+        VolumeFile shape;  // orbit_camera reads only dims and spacing
+        for (int a = 0; a < 3; ++a) {
+            if (dims[a] < 1 || dims[a] > HSO_MAX_DIM)
+                throw UsageError("dims: each must be in [1, " + std::to_string(HSO_MAX_DIM) + "]");
+            if (!(std::isfinite(spacing[a]) && spacing[a] > 0)) throw UsageError("spacing: each must be finite and > 0");
+            shape.dims[a] = dims[a];
+            shape.spacing[a] = spacing[a];
+        }
+        // hso-render's option ranges.
+        check_range(azimuth_deg, -1e6, 1e6, "azimuth");
+        check_range(elevation_deg, -1e6, 1e6, "elevation");
+        check_range(distance, 1e-3, 1e4, "distance");
+        check_range(fov_deg, 0.01, 179, "fov");
+        const DatasetInfo *known = dataset_name ? find_dataset(dataset_name) : nullptr;
+        *out = orbit_camera(shape, azimuth_deg, elevation_deg, distance, fov_deg, orthographic != 0,
+                            known ? known->up_sign : 1.0f);
+    });
+}
+
+}  // extern "C"
