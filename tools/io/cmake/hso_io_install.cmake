@@ -7,6 +7,11 @@ include(GNUInstallDirs)
 install(TARGETS hso-render hso-info hso-diff RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 target_include_directories(hso_io PUBLIC $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# libhso_io.a is C++ inside. A C++ link pulls in its runtime; a C consumer's link (cc) does not,
+# so the installed target names it, as hso names libm. (GCC's and, by default, clang's runtime.)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_link_libraries(hso_io INTERFACE $<INSTALL_INTERFACE:stdc++>)
+endif()
 set(_hso_io_install_targets hso_io)
 if(TARGET hso_io_shared)
   target_include_directories(hso_io_shared PUBLIC $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
