@@ -112,6 +112,14 @@ if(TARGET hso_tools_image)
   add_test(NAME slice_stacks COMMAND hso_slice_stack_tests)
 endif()
 
+# libhso_io (tools/include/hso/hso_io.h) against the tools it wraps: readers, messages, presets,
+# transfer-function tables, the orbit camera, and a render equal to hso-render's PNG.
+if(TARGET hso_io AND TARGET hso-render)
+  add_executable(hso_io_tests doctest_main.cpp io/hso_io_test.cpp)
+  target_link_libraries(hso_io_tests PRIVATE hso_io hso_tools_image hso_format_fixtures doctest::doctest)
+  add_test(NAME io_library COMMAND ${CMAKE_COMMAND} -E env HSO_RENDER=$<TARGET_FILE:hso-render> $<TARGET_FILE:hso_io_tests>)
+endif()
+
 # The Python binding (tools/python/hso, ctypes) against the C path, bit for bit. It needs
 # libhso.so (HSO_BUILD_SHARED) and a Python 3; sanitizer builds skip it, since an instrumented
 # library cannot be loaded into an uninstrumented interpreter.
