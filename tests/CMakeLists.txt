@@ -132,6 +132,17 @@ if(TARGET hso_shared AND Python3_Interpreter_FOUND AND HSO_SANITIZE STREQUAL "")
             ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_binding.py $<TARGET_FILE:hso_python_reference>)
   set_tests_properties(python_binding PROPERTIES LABELS "python")
 endif()
+# hso.io (libhso_io.so) against io_reference, a C99 program on libhso_io.a and libhso.a.
+if(TARGET hso_shared AND TARGET hso_io_shared AND Python3_Interpreter_FOUND AND HSO_SANITIZE STREQUAL "")
+  add_executable(hso_io_reference python/io_reference.c)
+  set_target_properties(hso_io_reference PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  target_compile_options(hso_io_reference PRIVATE -std=c99 -pedantic)
+  target_link_libraries(hso_io_reference PRIVATE hso_io)
+  add_test(NAME python_io
+    COMMAND ${CMAKE_COMMAND} -E env HSO_LIBRARY=$<TARGET_FILE:hso_shared> HSO_IO_LIBRARY=$<TARGET_FILE:hso_io_shared>
+            ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_io.py $<TARGET_FILE:hso_io_reference> ${HSO_DATA_DIR})
+  set_tests_properties(python_io PROPERTIES LABELS "python")
+endif()
 
 # The static library's size budget. .text of libhso.a measured 402,138 bytes (g++ 12.2,
 # Release, -O3, issue 9's SIMD kernels: kernel_avx512.o 172,324, kernel_avx2.o 157,654, the rest

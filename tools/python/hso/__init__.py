@@ -10,5 +10,9 @@ it on the loader's path."""
 
 from ._ffi import load_library
 from .engine import Engine, HsoError, status_string, version
+# The tools' readers, presets and camera (libhso_io.so; see hso.io). Loaded on first use only.
+from .io import IoError, Volume, default_transfer_function, orbit_camera, presets, read_volume, transfer_function
 
 __all__ = ["Engine", "HsoError", "load_library", "status_string", "version"]
+__all__ += ["IoError", "Volume", "default_transfer_function", "orbit_camera", "presets", "read_volume",
+            "transfer_function"]

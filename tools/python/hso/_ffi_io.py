@@ -1,0 +1,138 @@
+"""ctypes mirror of tools/include/hso/hso_io.h and the loading of libhso_io.so.
+
+Kept apart from _ffi.py (the engine's mirror) so each library's declarations live with its
+loader; the structs of hso.h that hso_io.h embeds are copied here for the same reason. The
+tests compare every struct's size with the C compiler's (tests/python/io_reference.c), so a
+header change not made here fails loudly instead of corrupting memory."""
+
+import ctypes
+import glob
+import os
+
+c_enum = ctypes.c_int32
+ERROR_SIZE = 1024  # HSO_IO_ERROR_SIZE
+
+
+class ReadOptions(ctypes.Structure):
+    _fields_ = [
+        ("dims", ctypes.c_uint32 * 3),
+        ("type", c_enum),
+        ("spacing", ctypes.c_float * 3),
+    ]
+
+
+class Volume(ctypes.Structure):
+    _fields_ = [
+        ("path", ctypes.c_char_p),
+        ("name", ctypes.c_char_p),
+        ("format", ctypes.c_char_p),
+        ("type", c_enum),
+        ("dims", ctypes.c_uint32 * 3),
+        ("spacing", ctypes.c_float * 3),
+        ("voxels", ctypes.c_void_p),
+        ("voxel_bytes", ctypes.c_size_t),
+        ("note_count", ctypes.c_uint32),
+        ("notes", ctypes.POINTER(ctypes.c_char_p)),
+        ("internal", ctypes.c_void_p),
+    ]
+
+
+class TransferFunctionDesc(ctypes.Structure):  # hso.h's hso_transfer_function_desc
+    _fields_ = [
+        ("rgba", ctypes.POINTER(ctypes.c_float)),
+        ("entry_count", ctypes.c_uint32),
+        ("window_lo", ctypes.c_float),
+        ("window_hi", ctypes.c_float),
+    ]
+
+
+class TransferTable(ctypes.Structure):
+    _fields_ = [
+        ("desc", TransferFunctionDesc),
+        ("note_count", ctypes.c_uint32),
+        ("notes", ctypes.POINTER(ctypes.c_char_p)),
+        ("internal", ctypes.c_void_p),
+    ]
+
+
+class Camera(ctypes.Structure):  # hso.h's hso_camera
+    _fields_ = [
+        ("projection", c_enum),
+        ("position", ctypes.c_float * 3),
+        ("target", ctypes.c_float * 3),
+        ("up", ctypes.c_float * 3),
+        ("fov_y_degrees", ctypes.c_float),
+        ("view_height", ctypes.c_float),
+    ]
+
+
+# The struct names of hso_io.h (and the hso.h ones copied here), for the size check.
+STRUCTS = {
+    "hso_io_read_options": ReadOptions,
+    "hso_io_volume": Volume,
+    "hso_io_transfer_table": TransferTable,
+    "hso_transfer_function_desc": TransferFunctionDesc,
+    "hso_camera": Camera,
+}
+
+_library = None
+
+
+def _declare(lib):
+    P = ctypes.POINTER
+    lib.hso_io_status_string.argtypes = [c_enum]
+    lib.hso_io_status_string.restype = ctypes.c_char_p
+    lib.hso_io_version.argtypes = []
+    lib.hso_io_version.restype = ctypes.c_uint32
+    lib.hso_io_read_volume.argtypes = [ctypes.c_char_p, P(ReadOptions), P(P(Volume)), ctypes.c_char_p,
+                                       ctypes.c_size_t]
+    lib.hso_io_read_volume.restype = c_enum
+    lib.hso_io_volume_free.argtypes = [P(Volume)]
+    lib.hso_io_volume_free.restype = None
+    lib.hso_io_preset_count.argtypes = []
+    lib.hso_io_preset_count.restype = ctypes.c_uint32
+    lib.hso_io_preset_name.argtypes = [ctypes.c_uint32]
+    lib.hso_io_preset_name.restype = ctypes.c_char_p
+    lib.hso_io_preset_description.argtypes = [ctypes.c_uint32]
+    lib.hso_io_preset_description.restype = ctypes.c_char_p
+    lib.hso_io_default_transfer_function.argtypes = [P(Volume), ctypes.c_int]
+    lib.hso_io_default_transfer_function.restype = ctypes.c_char_p
+    lib.hso_io_transfer_function.argtypes = [ctypes.c_char_p, ctypes.c_double, ctypes.c_double,
+                                             P(P(TransferTable)), ctypes.c_char_p, ctypes.c_size_t]
+    lib.hso_io_transfer_function.restype = c_enum
+    lib.hso_io_transfer_table_free.argtypes = [P(TransferTable)]
+    lib.hso_io_transfer_table_free.restype = None
+    lib.hso_io_orbit_camera.argtypes = [P(ctypes.c_uint32), P(ctypes.c_float), ctypes.c_char_p, ctypes.c_double,
+                                        ctypes.c_double, ctypes.c_double, ctypes.c_double, ctypes.c_int, P(Camera),
+                                        ctypes.c_char_p, ctypes.c_size_t]
+    lib.hso_io_orbit_camera.restype = c_enum
+    return lib
+
+
+def _package_candidates():
+    # A wheel puts libhso_io.so (and the libhso.so it needs) beside these files.
+    here = os.path.dirname(os.path.abspath(__file__))
+    return sorted(glob.glob(os.path.join(here, "libhso_io.so*")), key=len)
+
+
+def load_library(path=None):
+    """Loads libhso_io.so once: from `path`, else the package directory, else $HSO_IO_LIBRARY,
+    else the loader's search path."""
+    global _library
+    if _library is not None and path is None:
+        return _library
+    candidates = [path] if path else []
+    if not path:
+        candidates += _package_candidates()
+        if os.environ.get("HSO_IO_LIBRARY"):
+            candidates.append(os.environ["HSO_IO_LIBRARY"])
+        candidates += ["libhso_io.so", "libhso_io.so.0.3"]
+    errors = []
+    for candidate in candidates:
+        try:
+            _library = _declare(ctypes.CDLL(candidate))
+            return _library
+        except OSError as error:
+            errors.append(f"{candidate}: {error}")
+    raise OSError("cannot load libhso_io.so (build target hso_io_shared with -DHSO_BUILD_SHARED=ON and set "
+                  "HSO_IO_LIBRARY): " + "; ".join(errors))

@@ -1,0 +1,175 @@
+"""The tools' side of hso for Python, through libhso_io.so (tools/include/hso/hso_io.h): the
+volume readers of hso-render (raw, gzip, NRRD, MetaImage, NIfTI-1, slice stacks), its
+transfer-function presets and files, and its orbit camera.
+
+    import hso
+    volume = hso.read_volume("../shared/data/engine_256x256x128_uint8.raw.gz")
+    with hso.Engine(volume.voxels, volume.dims, volume.voxel_type, volume.spacing) as engine:
+        info = engine.info()
+        rgba, window = hso.transfer_function("engine", (info["value_min"], info["value_max"]))
+        engine.set_transfer_function(rgba, window)
+        image = engine.render(256, 256, camera=hso.orbit_camera(volume, azimuth=30))
+
+Failures raise IoError with the message hso-render would print."""
+
+import ctypes
+import os
+
+from . import _ffi_io
+
+VOXEL_TYPES = {1: "uint8", 2: "uint16", 3: "int16"}  # hso_voxel_type -> name
+VOXEL_ENUMS = {name: value for value, name in VOXEL_TYPES.items()}
+
+
+class IoError(RuntimeError):
+    """A call into libhso_io failed. `status` is the hso_io_status code, `message` the tools'
+    message (what hso-render prints after "hso-render: ")."""
+
+    def __init__(self, status, message):
+        self.status = status
+        self.message = message
+        super().__init__(message)
+
+
+def _numpy():
+    try:
+        import numpy
+        return numpy
+    except ImportError:
+        return None
+
+
+def _check(lib, status, error):
+    if status != 0:
+        message = error.value.decode(errors="replace") or lib.hso_io_status_string(status).decode()
+        raise IoError(status, message)
+
+
+def _path_bytes(path):
+    return os.fsencode(path)
+
+
+def _strings(pointer, count):
+    return [pointer[i].decode(errors="replace") for i in range(count)]
+
+
+class Volume:
+    """A volume as hso-render reads it. voxels: a NumPy array shaped (z, y, x) of the voxel type
+    when NumPy is importable, else a bytearray (x fastest, native byte order); both are writable
+    and aligned, so Engine(volume.voxels, ...) uses them in place. dims: (x, y, z); spacing:
+    (x, y, z); voxel_type: "uint8", "uint16" or "int16"; notes: what the reader changed or
+    ignored; name: the dataset name (it picks presets and the camera's up); format: the reader;
+    path: the file."""
+
+    def __init__(self, voxels, dims, spacing, voxel_type, notes, name, format, path):
+        self.voxels, self.dims, self.spacing, self.voxel_type = voxels, dims, spacing, voxel_type
+        self.notes, self.name, self.format, self.path = notes, name, format, path
+
+    def __repr__(self):
+        return (f"Volume(name={self.name!r}, format={self.format!r}, dims={self.dims}, spacing={self.spacing}, "
+                f"voxel_type={self.voxel_type!r}, notes={len(self.notes)})")
+
+
+def read_volume(path, dims=None, voxel_type=None, spacing=None, library=None):
+    """Reads the volume at path with hso-render's readers and checks. dims, voxel_type and
+    spacing are hso-render's --dims, --type and --spacing (for raw files whose name does not
+    give NAME_XxYxZ_TYPE, or to override the file). The voxels are copied once into memory
+    Python owns; the library's copy is freed before returning."""
+    lib = _ffi_io.load_library(library)
+    options = _ffi_io.ReadOptions()
+    if dims is not None:
+        options.dims[:] = [int(d) for d in dims]
+    if voxel_type is not None:
+        if voxel_type not in VOXEL_ENUMS:
+            raise ValueError(f"voxel_type must be one of {', '.join(VOXEL_ENUMS)}, not {voxel_type!r}")
+        options.type = VOXEL_ENUMS[voxel_type]
+    if spacing is not None:
+        options.spacing[:] = [float(s) for s in spacing]
+    error = ctypes.create_string_buffer(_ffi_io.ERROR_SIZE)
+    handle = ctypes.POINTER(_ffi_io.Volume)()
+    _check(lib, lib.hso_io_read_volume(_path_bytes(path), ctypes.byref(options), ctypes.byref(handle), error,
+                                       len(error)), error)
+    try:
+        v = handle.contents
+        voxel_type_name = VOXEL_TYPES[v.type]
+        dims = tuple(v.dims)
+        np = _numpy()
+        if np is not None:
+            voxels = np.empty((dims[2], dims[1], dims[0]), dtype=np.dtype(voxel_type_name))
+            ctypes.memmove(voxels.ctypes.data, v.voxels, v.voxel_bytes)
+        else:
+            voxels = bytearray(v.voxel_bytes)
+            if v.voxel_bytes:
+                ctypes.memmove((ctypes.c_char * len(voxels)).from_buffer(voxels), v.voxels, v.voxel_bytes)
+        return Volume(voxels, dims, tuple(float(s) for s in v.spacing), voxel_type_name,
+                      _strings(v.notes, v.note_count), v.name.decode(errors="replace"),
+                      v.format.decode(), v.path.decode(errors="replace"))
+    finally:
+        lib.hso_io_volume_free(handle)
+
+
+def presets(library=None):
+    """hso-render --list-presets: a list of (name, description)."""
+    lib = _ffi_io.load_library(library)
+    return [(lib.hso_io_preset_name(i).decode(), lib.hso_io_preset_description(i).decode())
+            for i in range(lib.hso_io_preset_count())]
+
+
+def default_transfer_function(volume, opaque=False):
+    """The preset hso-render picks for this volume without --tf: the dataset's translucent (or,
+    with opaque, isosurface-like) preset for the datasets of ../shared/data, else "ramp"."""
+    lib = _ffi_io.load_library()
+    # Only the name decides; a Volume struct carrying it is enough.
+    v = _ffi_io.Volume()
+    v.name = str(getattr(volume, "name", "")).encode()
+    return lib.hso_io_default_transfer_function(ctypes.byref(v), 1 if opaque else 0).decode()
+
+
+def transfer_function(name_or_path, value_range=None, notes=None, library=None):
+    """Bakes a preset or a transfer-function file as hso-render does and returns (rgba, window)
+    for Engine.set_transfer_function(rgba, window). value_range: (lo, hi), the voxels' values
+    (Engine.info()'s value_min and value_max), to which the table is fitted; None spans the
+    control points. rgba is a float32 NumPy array of 4 values per entry when NumPy is
+    importable, else a list of floats. notes: a list to extend with what fitting changed."""
+    lib = _ffi_io.load_library(library)
+    lo, hi = (float("nan"), float("nan")) if value_range is None else (float(value_range[0]), float(value_range[1]))
+    error = ctypes.create_string_buffer(_ffi_io.ERROR_SIZE)
+    handle = ctypes.POINTER(_ffi_io.TransferTable)()
+    _check(lib, lib.hso_io_transfer_function(_path_bytes(name_or_path), lo, hi, ctypes.byref(handle), error,
+                                             len(error)), error)
+    try:
+        t = handle.contents
+        count = t.desc.entry_count * 4
+        np = _numpy()
+        if np is not None:
+            rgba = np.ctypeslib.as_array(t.desc.rgba, shape=(count,)).copy()
+        else:
+            rgba = t.desc.rgba[:count]
+        if notes is not None:
+            notes.extend(_strings(t.notes, t.note_count))
+        return rgba, (float(t.desc.window_lo), float(t.desc.window_hi))
+    finally:
+        lib.hso_io_transfer_table_free(handle)
+
+
+def orbit_camera(volume, azimuth=0.0, elevation=20.0, distance=1.5, fov=30.0, ortho=False, library=None):
+    """hso-render's camera (--azimuth, --elevation, --distance in bounding-box diagonals, --fov,
+    --ortho) for volume (anything with dims, spacing and, for the datasets stored head-down,
+    name), as the camera dict Engine.render(camera=...) takes."""
+    lib = _ffi_io.load_library(library)
+    dims = (ctypes.c_uint32 * 3)(*[int(d) for d in volume.dims])
+    spacing = (ctypes.c_float * 3)(*[float(s) for s in getattr(volume, "spacing", (1.0, 1.0, 1.0))])
+    name = getattr(volume, "name", None)
+    camera = _ffi_io.Camera()
+    error = ctypes.create_string_buffer(_ffi_io.ERROR_SIZE)
+    _check(lib, lib.hso_io_orbit_camera(dims, spacing, name.encode() if name else None, float(azimuth),
+                                        float(elevation), float(distance), float(fov), 1 if ortho else 0,
+                                        ctypes.byref(camera), error, len(error)), error)
+    return {
+        "projection": "orthographic" if camera.projection == 2 else "perspective",
+        "position": tuple(camera.position),
+        "target": tuple(camera.target),
+        "up": tuple(camera.up),
+        "fov_y_degrees": camera.fov_y_degrees,
+        "view_height": camera.view_height,
+    }
