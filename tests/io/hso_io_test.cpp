@@ -2,9 +2,10 @@
 // bad file the message hso-render prints, the presets hso-render lists, the camera
 // orbit_camera builds bit for bit, and a render through the C layer hso-render's very PNG.
 // usage: hso_io_tests (HSO_RENDER names the hso-render to compare with)
+#include "hso/hso_io.h"
+
 #include <OpenImageIO/imageio.h>
 #include <doctest/doctest.h>
-
 #include <sys/stat.h>
 
 #include <cmath>
@@ -24,7 +25,6 @@
 #include "common/transfer_function_file.h"
 #include "common/volume_file.h"
 #include "formats/format_fixtures.h"
-#include "hso/hso_io.h"
 
 using namespace hso_test;
 using hso_tools::VolumeFile;
@@ -35,7 +35,8 @@ const Bytes kRamp = ramp_u8();  // 5x4x3
 
 // The NRRD header of the 5x4x3 ramp, with spacing (1, 2, 3).
 std::string nrrd_ramp(const std::string &encoding) {
-    return "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 5 4 3\nspacings: 1 2 3\nencoding: " + encoding + "\n\n";
+    return "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 5 4 3\nspacings: 1 2 3\nencoding: " +
+           encoding + "\n\n";
 }
 
 // A 20x16x12 uint8 ball (value 200 inside, rising towards the centre) as an attached NRRD.
@@ -44,12 +45,14 @@ std::string write_ball(const TempDir &t, const std::string &name) {
     for (int z = 0; z < 12; ++z)
         for (int y = 0; y < 16; ++y)
             for (int x = 0; x < 20; ++x) {
-                const double r2 = (x - 10.0) * (x - 10.0) + (y - 8.0) * (y - 8.0) + (z - 6.0) * (z - 6.0);
+                const double r2 =
+                    (x - 10.0) * (x - 10.0) + (y - 8.0) * (y - 8.0) + (z - 6.0) * (z - 6.0);
                 voxels.push_back(r2 < 30 ? static_cast<unsigned char>(200 + (30 - r2)) : 0);
             }
-    write_file(t.path(name), concat(text_bytes("NRRD0004\ntype: uchar\ndimension: 3\nsizes: 20 16 12\n"
-                                               "spacings: 1 1 1.25\nencoding: raw\n\n"),
-                                    voxels));
+    write_file(t.path(name),
+               concat(text_bytes("NRRD0004\ntype: uchar\ndimension: 3\nsizes: 20 16 12\n"
+                                 "spacings: 1 1 1.25\nencoding: raw\n\n"),
+                      voxels));
     return t.path(name);
 }
 
@@ -59,7 +62,9 @@ std::string hso_render_path() {
     return p;
 }
 
-std::string quoted(const std::string &s) { return "'" + s + "'"; }
+std::string quoted(const std::string &s) {
+    return "'" + s + "'";
+}
 
 // Runs a shell command and returns its stdout (stderr when `errors`), and its exit status.
 std::string run(const std::string &command, int *status, bool errors = false) {
@@ -94,7 +99,8 @@ void check_same_volume(const std::string &path, const hso_io_read_options *optio
     const VolumeFile want = hso_tools::load_volume(path, overrides);
     char error[HSO_IO_ERROR_SIZE];
     hso_io_volume *got = nullptr;
-    REQUIRE_MESSAGE(hso_io_read_volume(path.c_str(), options, &got, error, sizeof error) == HSO_IO_OK, error);
+    REQUIRE_MESSAGE(
+        hso_io_read_volume(path.c_str(), options, &got, error, sizeof error) == HSO_IO_OK, error);
     CHECK(std::string(got->path) == want.path);
     CHECK(std::string(got->name) == want.name);
     CHECK(std::string(got->format) == want.format);
@@ -105,7 +111,8 @@ void check_same_volume(const std::string &path, const hso_io_read_options *optio
     CHECK(std::memcmp(got->voxels, want.voxels(), got->voxel_bytes) == 0);
     CHECK(reinterpret_cast<uintptr_t>(got->voxels) % want.voxel_bytes() == 0);
     REQUIRE(got->note_count == want.notes.size());
-    for (uint32_t i = 0; i < got->note_count; ++i) CHECK(std::string(got->notes[i]) == want.notes[i]);
+    for (uint32_t i = 0; i < got->note_count; ++i)
+        CHECK(std::string(got->notes[i]) == want.notes[i]);
     hso_volume_desc desc;
     REQUIRE(hso_io_volume_describe(got, &desc) == HSO_IO_OK);
     CHECK(desc.voxels == got->voxels);
@@ -131,9 +138,12 @@ TEST_CASE("every reader: the C layer's volume is load_volume's, notes included")
     TempDir t;
     write_file(t.path("raw.nrrd"), concat(text_bytes(nrrd_ramp("raw")), kRamp));
     write_file(t.path("gz.nrrd"), concat(text_bytes(nrrd_ramp("gzip")), gzip_bytes(kRamp)));
-    write_file(t.path("v.mha"), concat(text_bytes("ObjectType = Image\nNDims = 3\nDimSize = 5 4 3\nElementSpacing = 1 2 3\n"
-                                                  "CompressedData = True\nElementType = MET_UCHAR\nElementDataFile = LOCAL\n"),
-                                       zlib_bytes(kRamp)));
+    write_file(
+        t.path("v.mha"),
+        concat(
+            text_bytes("ObjectType = Image\nNDims = 3\nDimSize = 5 4 3\nElementSpacing = 1 2 3\n"
+                       "CompressedData = True\nElementType = MET_UCHAR\nElementDataFile = LOCAL\n"),
+            zlib_bytes(kRamp)));
     // NIfTI with an intercept: int16 Hounsfield units and a note saying it was applied.
     NiftiFields f;
     f.datatype = 512;
@@ -143,11 +153,13 @@ TEST_CASE("every reader: the C layer's volume is load_volume's, notes included")
     f.pixdim[2] = 2.5f;
     std::vector<uint16_t> stored;
     for (int i = 0; i < 60; ++i) stored.push_back(uint16_t(i * 60));
-    write_file(t.path("ct.nii.gz"), gzip_bytes(concat(nifti_header(f), u16_samples(stored, false))));
+    write_file(t.path("ct.nii.gz"),
+               gzip_bytes(concat(nifti_header(f), u16_samples(stored, false))));
     write_file(t.path("ramp_5x4x3_uint8.raw"), kRamp);
     write_file(t.path("ramp_5x4x3_uint8.raw.gz"), gzip_bytes(kRamp));
     mkdir(t.path("slices").c_str(), 0700);
-    for (int z = 0; z < 3; ++z) write_png_slice(t.path("slices/s" + std::to_string(z) + ".png"), 5, 4, &kRamp[z * 20]);
+    for (int z = 0; z < 3; ++z)
+        write_png_slice(t.path("slices/s" + std::to_string(z) + ".png"), 5, 4, &kRamp[z * 20]);
 
     for (const char *name : {"raw.nrrd", "gz.nrrd", "v.mha", "ct.nii.gz", "ramp_5x4x3_uint8.raw",
                              "ramp_5x4x3_uint8.raw.gz", "slices"})
@@ -177,8 +189,10 @@ TEST_CASE("every reader: the C layer's volume is load_volume's, notes included")
 
 TEST_CASE("a bad volume: the status and the message hso-render prints") {
     TempDir t;
-    write_text(t.path("bad.nrrd"), "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 16 16\nencoding: raw\n\n");
-    write_file(t.path("short.nrrd"), concat(text_bytes(nrrd_ramp("raw")), Bytes(kRamp.begin(), kRamp.begin() + 50)));
+    write_text(t.path("bad.nrrd"),
+               "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 16 16\nencoding: raw\n\n");
+    write_file(t.path("short.nrrd"),
+               concat(text_bytes(nrrd_ramp("raw")), Bytes(kRamp.begin(), kRamp.begin() + 50)));
     for (const char *name : {"bad.nrrd", "short.nrrd", "missing.nii.gz", "anonymous.bin"}) {
         CAPTURE(name);
         if (std::string(name) == "anonymous.bin") write_file(t.path(name), kRamp);
@@ -186,7 +200,8 @@ TEST_CASE("a bad volume: the status and the message hso-render prints") {
         const std::string message = read_error(t.path(name), &status);
         int exit_status;
         const std::string printed =
-            run(quoted(hso_render_path()) + " " + quoted(t.path(name)) + " --quiet", &exit_status, true);
+            run(quoted(hso_render_path()) + " " + quoted(t.path(name)) + " --quiet", &exit_status,
+                true);
         CHECK(printed == "hso-render: " + message + "\n");
         // hso-render exits 2 for usage errors (a raw file without dims), 1 for bad files.
         const int exit_code = WIFEXITED(exit_status) ? WEXITSTATUS(exit_status) : -1;
@@ -196,12 +211,14 @@ TEST_CASE("a bad volume: the status and the message hso-render prints") {
     // The message is cut to the buffer and stays terminated.
     char tiny[8];
     hso_io_volume *v = nullptr;
-    CHECK(hso_io_read_volume(t.path("bad.nrrd").c_str(), nullptr, &v, tiny, sizeof tiny) == HSO_IO_ERROR_INPUT);
+    CHECK(hso_io_read_volume(t.path("bad.nrrd").c_str(), nullptr, &v, tiny, sizeof tiny) ==
+          HSO_IO_ERROR_INPUT);
     CHECK(std::strlen(tiny) == 7);
     CHECK(hso_io_read_volume(nullptr, nullptr, &v, nullptr, 0) == HSO_IO_ERROR_NULL_POINTER);
     hso_io_read_options o{};
     o.dims[0] = 5;  // only one of three
-    CHECK(hso_io_read_volume(t.path("anonymous.bin").c_str(), &o, &v, nullptr, 0) == HSO_IO_ERROR_INVALID_ARGUMENT);
+    CHECK(hso_io_read_volume(t.path("anonymous.bin").c_str(), &o, &v, nullptr, 0) ==
+          HSO_IO_ERROR_INVALID_ARGUMENT);
     CHECK(v == nullptr);
     hso_io_volume_free(nullptr);
     hso_io_transfer_table_free(nullptr);
@@ -215,7 +232,8 @@ TEST_CASE("presets: hso-render --list-presets, in order") {
         CHECK(std::string(hso_io_preset_name(i)) == want[i].name);
         CHECK(std::string(hso_io_preset_description(i)) == want[i].description);
         char line[512];
-        std::snprintf(line, sizeof line, "%-14s %s\n", hso_io_preset_name(i), hso_io_preset_description(i));
+        std::snprintf(line, sizeof line, "%-14s %s\n", hso_io_preset_name(i),
+                      hso_io_preset_description(i));
         listed += line;
     }
     CHECK(hso_io_preset_name(hso_io_preset_count()) == nullptr);
@@ -229,7 +247,8 @@ TEST_CASE("transfer functions: the tools' fitted table, and file errors") {
     hso_io_transfer_table *table = nullptr;
     REQUIRE(hso_io_transfer_function("ramp", 0, 200, &table, nullptr, 0) == HSO_IO_OK);
     std::vector<std::string> notes;
-    const hso_tools::TransferTable want = hso_tools::fit_transfer_function(points, 0, 200, "ramp", &notes);
+    const hso_tools::TransferTable want =
+        hso_tools::fit_transfer_function(points, 0, 200, "ramp", &notes);
     REQUIRE(table->desc.entry_count == want.rgba.size() / 4);
     CHECK(table->desc.window_lo == want.lo);
     CHECK(table->desc.window_hi == want.hi);
@@ -243,10 +262,11 @@ TEST_CASE("transfer functions: the tools' fitted table, and file errors") {
     const std::string far = t.path("far.tf");
     REQUIRE(hso_io_transfer_function(far.c_str(), 0, 255, &table, nullptr, 0) == HSO_IO_OK);
     notes.clear();
-    const hso_tools::TransferTable fitted =
-        hso_tools::fit_transfer_function(hso_tools::load_transfer_function(far), 0, 255, far, &notes);
+    const hso_tools::TransferTable fitted = hso_tools::fit_transfer_function(
+        hso_tools::load_transfer_function(far), 0, 255, far, &notes);
     CHECK(table->desc.window_hi == fitted.hi);
-    CHECK(std::memcmp(table->desc.rgba, fitted.rgba.data(), fitted.rgba.size() * sizeof(float)) == 0);
+    CHECK(std::memcmp(table->desc.rgba, fitted.rgba.data(), fitted.rgba.size() * sizeof(float)) ==
+          0);
     REQUIRE(table->note_count == notes.size());
     REQUIRE(!notes.empty());
     CHECK(std::string(table->notes[0]) == notes[0]);
@@ -281,33 +301,36 @@ TEST_CASE("the orbit camera is orbit_camera's, bit for bit, with the dataset's u
         double az, el, dist, fov;
         int ortho;
     };
-    for (const View &v : {View{"cthead", 0, 20, 1.5, 30, 0}, View{"cthead", 123.4, -89.9, 0.7, 12, 1},
-                          View{"engine", -720, 90, 3, 60, 0}, View{"unknown", 10, 45, 1e4, 0.01, 1},
-                          View{nullptr, 0, 0, 1e-3, 179, 0}}) {
+    for (const View &v :
+         {View{"cthead", 0, 20, 1.5, 30, 0}, View{"cthead", 123.4, -89.9, 0.7, 12, 1},
+          View{"engine", -720, 90, 3, 60, 0}, View{"unknown", 10, 45, 1e4, 0.01, 1},
+          View{nullptr, 0, 0, 1e-3, 179, 0}}) {
         CAPTURE(v.az);
         const hso_tools::DatasetInfo *known = v.name ? hso_tools::find_dataset(v.name) : nullptr;
-        const hso_camera want = hso_tools::orbit_camera(shape, v.az, v.el, v.dist, v.fov, v.ortho != 0,
-                                                        known ? known->up_sign : 1.0f);
+        const hso_camera want = hso_tools::orbit_camera(
+            shape, v.az, v.el, v.dist, v.fov, v.ortho != 0, known ? known->up_sign : 1.0f);
         hso_camera got;
-        REQUIRE(hso_io_orbit_camera(shape.dims, shape.spacing, v.name, v.az, v.el, v.dist, v.fov, v.ortho, &got,
-                                    nullptr, 0) == HSO_IO_OK);
+        REQUIRE(hso_io_orbit_camera(shape.dims, shape.spacing, v.name, v.az, v.el, v.dist, v.fov,
+                                    v.ortho, &got, nullptr, 0) == HSO_IO_OK);
         CHECK(std::memcmp(&got, &want, sizeof got) == 0);
     }
     // cthead is stored head-down: its up is flipped.
     hso_camera a, b;
-    REQUIRE(hso_io_orbit_camera(shape.dims, shape.spacing, "cthead", 0, 20, 1.5, 30, 0, &a, nullptr, 0) == HSO_IO_OK);
-    REQUIRE(hso_io_orbit_camera(shape.dims, shape.spacing, "engine", 0, 20, 1.5, 30, 0, &b, nullptr, 0) == HSO_IO_OK);
+    REQUIRE(hso_io_orbit_camera(shape.dims, shape.spacing, "cthead", 0, 20, 1.5, 30, 0, &a, nullptr,
+                                0) == HSO_IO_OK);
+    REQUIRE(hso_io_orbit_camera(shape.dims, shape.spacing, "engine", 0, 20, 1.5, 30, 0, &b, nullptr,
+                                0) == HSO_IO_OK);
     CHECK(a.up[2] == -b.up[2]);
     // hso-render's option ranges.
     char error[HSO_IO_ERROR_SIZE];
-    CHECK(hso_io_orbit_camera(shape.dims, shape.spacing, nullptr, 0, 20, 0, 30, 0, &a, error, sizeof error) ==
-          HSO_IO_ERROR_INVALID_ARGUMENT);
+    CHECK(hso_io_orbit_camera(shape.dims, shape.spacing, nullptr, 0, 20, 0, 30, 0, &a, error,
+                              sizeof error) == HSO_IO_ERROR_INVALID_ARGUMENT);
     CHECK(std::string(error).find("distance") != std::string::npos);
     CHECK(a.fov_y_degrees == 0);  // zeroed
-    CHECK(hso_io_orbit_camera(shape.dims, shape.spacing, nullptr, 0, 20, 1.5, 180, 0, &a, nullptr, 0) ==
-          HSO_IO_ERROR_INVALID_ARGUMENT);
-    CHECK(hso_io_orbit_camera(shape.dims, shape.spacing, nullptr, NAN, 20, 1.5, 30, 0, &a, nullptr, 0) ==
-          HSO_IO_ERROR_INVALID_ARGUMENT);
+    CHECK(hso_io_orbit_camera(shape.dims, shape.spacing, nullptr, 0, 20, 1.5, 180, 0, &a, nullptr,
+                              0) == HSO_IO_ERROR_INVALID_ARGUMENT);
+    CHECK(hso_io_orbit_camera(shape.dims, shape.spacing, nullptr, NAN, 20, 1.5, 30, 0, &a, nullptr,
+                              0) == HSO_IO_ERROR_INVALID_ARGUMENT);
     const uint32_t flat[3] = {4, 0, 4};
     CHECK(hso_io_orbit_camera(flat, shape.spacing, nullptr, 0, 20, 1.5, 30, 0, &a, nullptr, 0) ==
           HSO_IO_ERROR_INVALID_ARGUMENT);
@@ -343,7 +366,8 @@ TEST_CASE("a render through the C layer's volume, table and camera is hso-render
     hso_memory_requirements req;
     REQUIRE(hso_engine_memory_requirements(&desc, &req) == HSO_OK);
     std::vector<unsigned char> block(req.size + req.alignment);
-    void *aligned = block.data() + (req.alignment - reinterpret_cast<uintptr_t>(block.data()) % req.alignment);
+    void *aligned =
+        block.data() + (req.alignment - reinterpret_cast<uintptr_t>(block.data()) % req.alignment);
     hso_engine *engine = nullptr;
     REQUIRE(hso_engine_create(&desc, aligned, req.size, &engine) == HSO_OK);
     hso_engine_info info;
@@ -356,16 +380,17 @@ TEST_CASE("a render through the C layer's volume, table and camera is hso-render
         const char *extra;  // hso-render options for the same scene
     };
     for (const Scene &s : {Scene{"ramp", 30, 20, 0, "--tf ramp --azimuth 30"},
-                           Scene{"engine-iso", -60, 45, 1, "--tf engine-iso --azimuth -60 --elevation 45 --ortho"}}) {
+                           Scene{"engine-iso", -60, 45, 1,
+                                 "--tf engine-iso --azimuth -60 --elevation 45 --ortho"}}) {
         CAPTURE(s.extra);
         hso_io_transfer_table *table = nullptr;
-        REQUIRE(hso_io_transfer_function(s.tf, info.value_min, info.value_max, &table, error, sizeof error) ==
-                HSO_IO_OK);
+        REQUIRE(hso_io_transfer_function(s.tf, info.value_min, info.value_max, &table, error,
+                                         sizeof error) == HSO_IO_OK);
         REQUIRE(hso_engine_set_transfer_function(engine, &table->desc) == HSO_OK);
         hso_io_transfer_table_free(table);
         hso_render_desc rd = hso_render_defaults();
-        REQUIRE(hso_io_orbit_camera(volume->dims, volume->spacing, volume->name, s.az, s.el, 1.5, 30, s.ortho,
-                                    &rd.camera, error, sizeof error) == HSO_IO_OK);
+        REQUIRE(hso_io_orbit_camera(volume->dims, volume->spacing, volume->name, s.az, s.el, 1.5,
+                                    30, s.ortho, &rd.camera, error, sizeof error) == HSO_IO_OK);
         const uint32_t w = 48, h = 40;
         std::vector<unsigned char> pixels(w * h * 4);
         const hso_image image = {pixels.data(), w, h, 0, HSO_FORMAT_RGBA8};
@@ -373,11 +398,12 @@ TEST_CASE("a render through the C layer's volume, table and camera is hso-render
         hso_tools::write_image(t.path("mine.png"), w, h, pixels.data(), false);
 
         int status;
-        run(quoted(hso_render_path()) + " " + quoted(ball) + " --size 48x40 --quiet " + s.extra + " -o " +
-                quoted(t.path("theirs.png")),
+        run(quoted(hso_render_path()) + " " + quoted(ball) + " --size 48x40 --quiet " + s.extra +
+                " -o " + quoted(t.path("theirs.png")),
             &status);
         REQUIRE(status == 0);
-        const Bytes mine = read_bytes(t.path("mine.png")), theirs = read_bytes(t.path("theirs.png"));
+        const Bytes mine = read_bytes(t.path("mine.png")),
+                    theirs = read_bytes(t.path("theirs.png"));
         CHECK(!mine.empty());
         CHECK(mine == theirs);
         size_t drawn = 0;

@@ -39,7 +39,8 @@ int main(int argc, char **argv) {
     /* A bad file must fail with the tools' message, not crash. */
     {
         hso_io_volume *missing = NULL;
-        if (hso_io_read_volume("no-such-volume.nrrd", NULL, &missing, error, sizeof error) != HSO_IO_ERROR_INPUT ||
+        if (hso_io_read_volume("no-such-volume.nrrd", NULL, &missing, error, sizeof error) !=
+                HSO_IO_ERROR_INPUT ||
             missing != NULL || error[0] == '\0') {
             fprintf(stderr, "io consumer: a missing file was not refused\n");
             return 1;
@@ -47,7 +48,8 @@ int main(int argc, char **argv) {
     }
     hso_io_volume_describe(volume, &desc.volume);
     if (hso_engine_memory_requirements(&desc, &req) != HSO_OK) return 1;
-    if (posix_memalign(&block, req.alignment < sizeof(void *) ? sizeof(void *) : req.alignment, req.size) != 0)
+    if (posix_memalign(&block, req.alignment < sizeof(void *) ? sizeof(void *) : req.alignment,
+                       req.size) != 0)
         return 1;
     status = hso_engine_create(&desc, block, req.size, &engine);
     if (status == HSO_OK) status = hso_engine_get_info(engine, &info);
@@ -55,10 +57,10 @@ int main(int argc, char **argv) {
         fprintf(stderr, "io consumer: %s\n", hso_status_string((hso_status)status));
         return 1;
     }
-    if (hso_io_transfer_function(hso_io_default_transfer_function(volume, 0), info.value_min, info.value_max, &table,
-                                 error, sizeof error) != HSO_IO_OK ||
-        hso_io_orbit_camera(volume->dims, volume->spacing, volume->name, 0, 20, 1.5, 30, 0, &rd.camera, error,
-                            sizeof error) != HSO_IO_OK) {
+    if (hso_io_transfer_function(hso_io_default_transfer_function(volume, 0), info.value_min,
+                                 info.value_max, &table, error, sizeof error) != HSO_IO_OK ||
+        hso_io_orbit_camera(volume->dims, volume->spacing, volume->name, 0, 20, 1.5, 30, 0,
+                            &rd.camera, error, sizeof error) != HSO_IO_OK) {
         fprintf(stderr, "io consumer: %s\n", error);
         return 1;
     }
@@ -80,8 +82,8 @@ int main(int argc, char **argv) {
                 pixels[((H / 2) * W + W / 2) * 4 + 3], pixels[3]);
         return 1;
     }
-    printf("io consumer: read %s (%s, %ux%ux%u) and rendered it\n", volume->name, volume->format, volume->dims[0],
-           volume->dims[1], volume->dims[2]);
+    printf("io consumer: read %s (%s, %ux%ux%u) and rendered it\n", volume->name, volume->format,
+           volume->dims[0], volume->dims[1], volume->dims[2]);
     hso_io_volume_free(volume);
     return 0;
 }

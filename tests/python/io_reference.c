@@ -22,7 +22,8 @@ static int write_file(const char *dir, const char *name, const void *bytes, size
     FILE *f;
     snprintf(path, sizeof path, "%s/%s", dir, name);
     f = fopen(path, "wb");
-    if (!f || fwrite(bytes, 1, size, f) != size || fclose(f) != 0) return fail("cannot write", path);
+    if (!f || fwrite(bytes, 1, size, f) != size || fclose(f) != 0)
+        return fail("cannot write", path);
     return 0;
 }
 
@@ -42,30 +43,37 @@ int main(int argc, char **argv) {
     int status, n;
 
     if (argc != 11) {
-        fprintf(stderr, "usage: io_reference OUT_DIR VOLUME PRESET AZIMUTH ELEVATION DISTANCE FOV ORTHO WIDTH HEIGHT\n");
+        fprintf(stderr,
+                "usage: io_reference OUT_DIR VOLUME PRESET AZIMUTH ELEVATION DISTANCE FOV ORTHO "
+                "WIDTH HEIGHT\n");
         return 2;
     }
     n = snprintf(sizes, sizeof sizes,
                  "hso_io_read_options %u\nhso_io_volume %u\nhso_io_transfer_table %u\n"
                  "hso_transfer_function_desc %u\nhso_camera %u\n",
                  (unsigned)sizeof(hso_io_read_options), (unsigned)sizeof(hso_io_volume),
-                 (unsigned)sizeof(hso_io_transfer_table), (unsigned)sizeof(hso_transfer_function_desc),
-                 (unsigned)sizeof(hso_camera));
+                 (unsigned)sizeof(hso_io_transfer_table),
+                 (unsigned)sizeof(hso_transfer_function_desc), (unsigned)sizeof(hso_camera));
     if (write_file(argv[1], "struct_sizes.txt", sizes, (size_t)n)) return 1;
 
-    if (hso_io_read_volume(argv[2], NULL, &volume, error, sizeof error) != HSO_IO_OK) return fail(argv[2], error);
+    if (hso_io_read_volume(argv[2], NULL, &volume, error, sizeof error) != HSO_IO_OK)
+        return fail(argv[2], error);
     hso_io_volume_describe(volume, &desc.volume);
     desc.worker_count = 2;
-    if (hso_engine_memory_requirements(&desc, &req) != HSO_OK) return fail("engine", "memory query");
-    if (posix_memalign(&block, req.alignment < sizeof(void *) ? sizeof(void *) : req.alignment, req.size) != 0)
+    if (hso_engine_memory_requirements(&desc, &req) != HSO_OK)
+        return fail("engine", "memory query");
+    if (posix_memalign(&block, req.alignment < sizeof(void *) ? sizeof(void *) : req.alignment,
+                       req.size) != 0)
         return fail("engine", "out of memory");
     status = hso_engine_create(&desc, block, req.size, &engine);
     if (status == HSO_OK) status = hso_engine_get_info(engine, &info);
     if (status != HSO_OK) return fail("engine", hso_status_string((hso_status)status));
-    if (hso_io_transfer_function(argv[3], info.value_min, info.value_max, &table, error, sizeof error) != HSO_IO_OK)
+    if (hso_io_transfer_function(argv[3], info.value_min, info.value_max, &table, error,
+                                 sizeof error) != HSO_IO_OK)
         return fail(argv[3], error);
-    if (hso_io_orbit_camera(volume->dims, volume->spacing, volume->name, atof(argv[4]), atof(argv[5]), atof(argv[6]),
-                            atof(argv[7]), atoi(argv[8]), &rd.camera, error, sizeof error) != HSO_IO_OK)
+    if (hso_io_orbit_camera(volume->dims, volume->spacing, volume->name, atof(argv[4]),
+                            atof(argv[5]), atof(argv[6]), atof(argv[7]), atoi(argv[8]), &rd.camera,
+                            error, sizeof error) != HSO_IO_OK)
         return fail("camera", error);
     /* hso-render's defaults (tools/hso_render.cpp). */
     rd.step = 0.5f;

@@ -5,9 +5,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <exception>
 #include <memory>
+#include <mutex>
 #include <new>
 #include <string>
 #include <vector>
@@ -80,13 +82,15 @@ VolumeOverrides overrides_from(const hso_io_read_options *o) {
     if (o->dims[0] || o->dims[1] || o->dims[2]) {
         for (int a = 0; a < 3; ++a) {
             if (o->dims[a] < 1 || o->dims[a] > HSO_MAX_DIM)
-                throw UsageError("options.dims: each must be in [1, " + std::to_string(HSO_MAX_DIM) + "]");
+                throw UsageError("options.dims: each must be in [1, " +
+                                 std::to_string(HSO_MAX_DIM) + "]");
             v.dims[a] = o->dims[a];
         }
         v.has_dims = true;
     }
     if (o->type != HSO_VOXEL_DEFAULT) {
-        if (!is_voxel_type(o->type)) throw UsageError("options.type: not a voxel type (uint8, uint16 or int16)");
+        if (!is_voxel_type(o->type))
+            throw UsageError("options.type: not a voxel type (uint8, uint16 or int16)");
         v.type = o->type;
         v.has_type = true;
     }
@@ -101,10 +105,12 @@ VolumeOverrides overrides_from(const hso_io_read_options *o) {
     return v;
 }
 
+// Throws UsageError "what: VALUE is outside [LO, HI]" (NaN included), numbers as %g prints them.
 void check_range(double value, double lo, double hi, const char *what) {
-    if (!(value >= lo && value <= hi))
-        throw UsageError(std::string(what) + ": " + std::to_string(value) + " is outside [" + std::to_string(lo) +
-                         ", " + std::to_string(hi) + "]");
+    if (value >= lo && value <= hi) return;
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%s: %g is outside [%g, %g]", what, value, lo, hi);
+    throw UsageError(buf);
 }
 
 }  // namespace
@@ -113,25 +119,36 @@ extern "C" {
 
 const char *hso_io_status_string(hso_io_status status) {
     switch (status) {
-        case HSO_IO_OK: return "ok";
-        case HSO_IO_ERROR_NULL_POINTER: return "null pointer";
-        case HSO_IO_ERROR_INVALID_ARGUMENT: return "invalid argument";
-        case HSO_IO_ERROR_INPUT: return "bad input file";
-        case HSO_IO_ERROR_OUT_OF_MEMORY: return "out of memory";
-        default: return "unknown status";
+        case HSO_IO_OK:
+            return "ok";
+        case HSO_IO_ERROR_NULL_POINTER:
+            return "null pointer";
+        case HSO_IO_ERROR_INVALID_ARGUMENT:
+            return "invalid argument";
+        case HSO_IO_ERROR_INPUT:
+            return "bad input file";
+        case HSO_IO_ERROR_OUT_OF_MEMORY:
+            return "out of memory";
+        default:
+            return "unknown status";
     }
 }
 
-uint32_t hso_io_version(void) { return HSO_VERSION; }
+uint32_t hso_io_version(void) {
+    return HSO_VERSION;
+}
 
-hso_io_status hso_io_read_volume(const char *path, const hso_io_read_options *options, hso_io_volume **out,
-                                 char *error, size_t error_size) {
+hso_io_status hso_io_read_volume(const char *path, const hso_io_read_options *options,
+                                 hso_io_volume **out, char *error, size_t error_size) {
     if (out) *out = nullptr;
     if (!path) return null_pointer(error, error_size, "path");
     if (!out) return null_pointer(error, error_size, "out");
     return guarded(error, error_size, [&] {
-        // The slice-stack reader lives with the OpenImageIO code; the tools switch it on the same way.
-        enable_slice_stacks();
+        // The slice-stack reader lives with the OpenImageIO code and is switched on through a
+        // plain global pointer, as the tools do at start-up; once, so that threads reading
+        // volumes at the same time do not race on it.
+        static std::once_flag slices_enabled;
+        std::call_once(slices_enabled, enable_slice_stacks);
         const VolumeOverrides overrides = overrides_from(options);
         auto holder = std::make_unique<VolumeHolder>();
         holder->file = load_volume(path, overrides);
@@ -169,7 +186,9 @@ hso_io_status hso_io_volume_describe(const hso_io_volume *volume, hso_volume_des
     return HSO_IO_OK;
 }
 
-uint32_t hso_io_preset_count(void) { return uint32_t(presets().size()); }
+uint32_t hso_io_preset_count(void) {
+    return uint32_t(presets().size());
+}
 
 const char *hso_io_preset_name(uint32_t index) {
     return index < presets().size() ? presets()[index].name : nullptr;
@@ -187,7 +206,8 @@ const char *hso_io_default_transfer_function(const hso_io_volume *volume, int op
 }
 
 hso_io_status hso_io_transfer_function(const char *preset_or_path, double value_lo, double value_hi,
-                                       hso_io_transfer_table **out, char *error, size_t error_size) {
+                                       hso_io_transfer_table **out, char *error,
+                                       size_t error_size) {
     if (out) *out = nullptr;
     if (!preset_or_path) return null_pointer(error, error_size, "preset_or_path");
     if (!out) return null_pointer(error, error_size, "out");
@@ -195,9 +215,9 @@ hso_io_status hso_io_transfer_function(const char *preset_or_path, double value_
         const std::vector<ControlPoint> points = load_transfer_function(preset_or_path);
         auto holder = std::make_unique<TableHolder>();
         // NaN compares false: no range known, so the table spans the control points.
-        holder->table = value_lo <= value_hi
-                            ? fit_transfer_function(points, value_lo, value_hi, preset_or_path, &holder->notes)
-                            : bake_transfer_function(points);
+        holder->table = value_lo <= value_hi ? fit_transfer_function(points, value_lo, value_hi,
+                                                                     preset_or_path, &holder->notes)
+                                             : bake_transfer_function(points);
         for (const std::string &note : holder->notes) holder->note_pointers.push_back(note.c_str());
         auto table = std::make_unique<hso_io_transfer_table>();
         table->desc = holder->table.desc();
@@ -214,9 +234,11 @@ void hso_io_transfer_table_free(hso_io_transfer_table *table) {
     delete table;
 }
 
-hso_io_status hso_io_orbit_camera(const uint32_t dims[3], const float spacing[3], const char *dataset_name,
-                                  double azimuth_deg, double elevation_deg, double distance, double fov_deg,
-                                  int orthographic, hso_camera *out, char *error, size_t error_size) {
+hso_io_status hso_io_orbit_camera(const uint32_t dims[3], const float spacing[3],
+                                  const char *dataset_name, double azimuth_deg,
+                                  double elevation_deg, double distance, double fov_deg,
+                                  int orthographic, hso_camera *out, char *error,
+                                  size_t error_size) {
     if (out) std::memset(out, 0, sizeof *out);
     if (!dims) return null_pointer(error, error_size, "dims");
     if (!spacing) return null_pointer(error, error_size, "spacing");
@@ -226,7 +248,8 @@ hso_io_status hso_io_orbit_camera(const uint32_t dims[3], const float spacing[3]
         for (int a = 0; a < 3; ++a) {
             if (dims[a] < 1 || dims[a] > HSO_MAX_DIM)
                 throw UsageError("dims: each must be in [1, " + std::to_string(HSO_MAX_DIM) + "]");
-            if (!(std::isfinite(spacing[a]) && spacing[a] > 0)) throw UsageError("spacing: each must be finite and > 0");
+            if (!(std::isfinite(spacing[a]) && spacing[a] > 0))
+                throw UsageError("spacing: each must be finite and > 0");
             shape.dims[a] = dims[a];
             shape.spacing[a] = spacing[a];
         }

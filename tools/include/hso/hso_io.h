@@ -32,10 +32,10 @@
  *     ... hso_engine_destroy ...
  *     hso_io_volume_free(volume);         // after hso_engine_destroy: the engine reads it in place
  *
- * GLOBAL STATE. None the caller can see. Presets are constant tables. Reading a slice stack
- * switches on the tools' slice-stack reader (a process-wide function pointer set to the same
- * value every time); otherwise every call is independent and thread safe, as OpenImageIO and
- * zlib are.
+ * GLOBAL STATE. None the caller can see. Presets are constant tables. The first
+ * hso_io_read_volume() switches on the tools' slice-stack reader (a process-wide function
+ * pointer, set once under std::call_once); otherwise every call is independent, and calls may
+ * run on several threads at once, on different objects.
  */
 #ifndef HSO_HSO_IO_H
 #define HSO_HSO_IO_H
@@ -106,8 +106,8 @@ typedef struct hso_io_volume {
    headerless raw voxels, plain or gzip-compressed; format by extension, then by content, with
    the same checks (regular files only, size caps, sizes that match). options may be NULL.
    On success *out is a new volume; on failure NULL, with the tools' message in error. */
-hso_io_status hso_io_read_volume(const char *path, const hso_io_read_options *options, hso_io_volume **out,
-                                 char *error, size_t error_size);
+hso_io_status hso_io_read_volume(const char *path, const hso_io_read_options *options,
+                                 hso_io_volume **out, char *error, size_t error_size);
 
 /* Frees a volume and everything it points at. NULL is a no-op. */
 void hso_io_volume_free(hso_io_volume *volume);
@@ -165,9 +165,11 @@ void hso_io_transfer_table_free(hso_io_transfer_table *table);
    ranges are hso-render's options': azimuth and elevation within +-1e6, distance in
    [1e-3, 1e4], fov_deg in [0.01, 179]; dims each 1 .. HSO_MAX_DIM, spacing finite and > 0.
    On failure *out is zeroed. */
-hso_io_status hso_io_orbit_camera(const uint32_t dims[3], const float spacing[3], const char *dataset_name,
-                                  double azimuth_deg, double elevation_deg, double distance, double fov_deg,
-                                  int orthographic, hso_camera *out, char *error, size_t error_size);
+hso_io_status hso_io_orbit_camera(const uint32_t dims[3], const float spacing[3],
+                                  const char *dataset_name, double azimuth_deg,
+                                  double elevation_deg, double distance, double fov_deg,
+                                  int orthographic, hso_camera *out, char *error,
+                                  size_t error_size);
 
 #ifdef __cplusplus
 }
