@@ -107,8 +107,8 @@ void check_same_volume(const std::string &path, const hso_io_read_options *optio
     CHECK(got->type == want.type);
     CHECK(std::memcmp(got->dims, want.dims, sizeof want.dims) == 0);
     CHECK(std::memcmp(got->spacing, want.spacing, sizeof want.spacing) == 0);
-    REQUIRE(got->voxel_bytes == want.voxel_count() * want.voxel_bytes());
-    CHECK(std::memcmp(got->voxels, want.voxels(), got->voxel_bytes) == 0);
+    REQUIRE(got->size_bytes == want.voxel_count() * want.voxel_bytes());
+    CHECK(std::memcmp(got->voxels, want.voxels(), got->size_bytes) == 0);
     CHECK(reinterpret_cast<uintptr_t>(got->voxels) % want.voxel_bytes() == 0);
     REQUIRE(got->note_count == want.notes.size());
     for (uint32_t i = 0; i < got->note_count; ++i)

@@ -162,7 +162,7 @@ hso_io_status hso_io_read_volume(const char *path, const hso_io_read_options *op
         std::memcpy(volume->dims, f.dims, sizeof volume->dims);
         std::memcpy(volume->spacing, f.spacing, sizeof volume->spacing);
         volume->voxels = f.voxels();
-        volume->voxel_bytes = size_t(f.voxel_count()) * f.voxel_bytes();
+        volume->size_bytes = size_t(f.voxel_count()) * f.voxel_bytes();
         volume->note_count = uint32_t(holder->notes.size());
         volume->notes = holder->notes.data();
         volume->internal = holder.release();

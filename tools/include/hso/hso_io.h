@@ -2,16 +2,16 @@
  * hso_io.h — the C convenience layer beside hso.h: the command-line tools' volume readers,
  * transfer-function presets and files, and orbit camera, for C programs that would rather not
  * parse files themselves. C99; link libhso_io.a, then libhso.a, zlib and OpenImageIO
- * (pkg-config hso_io, or find_package(hso) and hso::hso_io).
+ * (pkg-config hso_io, or find_package(hso COMPONENTS io) and hso::hso_io).
  *
  * This is the tools' layer, not the engine's: unlike libhso.a it allocates (volumes, tables)
  * and depends on zlib and OpenImageIO. Every object it hands out is the caller's until passed
  * to its free function. Every fallible call returns an hso_io_status and, on failure, writes
  * the tools' message (what hso-render prints after "hso-render: ") into an error buffer the
  * caller owns: `error` may be NULL or `error_size` 0 to ignore it; otherwise the message is
- * cut to fit and always NUL-terminated (HSO_IO_ERROR_SIZE bytes hold every message but file
- * names longer than about 900 bytes). Out-pointers are set to NULL / zero on failure. No C++
- * exception crosses this interface.
+ * cut to fit and always NUL-terminated (HSO_IO_ERROR_SIZE bytes hold the messages about
+ * ordinary paths; a message naming a very long path is cut). Out-pointers are set to NULL /
+ * zero on failure. No C++ exception crosses this interface.
  *
  *     char error[HSO_IO_ERROR_SIZE];
  *     hso_io_volume *volume = NULL;
@@ -55,11 +55,12 @@ extern "C" {
 typedef enum hso_io_status {
     HSO_IO_OK = 0,
     HSO_IO_ERROR_NULL_POINTER = -1,     /* a required pointer argument is NULL */
-    HSO_IO_ERROR_INVALID_ARGUMENT = -2, /* what the tools call bad usage (they exit 2): an unknown
-                                           preset-less name, a raw file without dims, a value out
-                                           of the range hso-render's option takes */
+    HSO_IO_ERROR_INVALID_ARGUMENT = -2, /* what the tools call bad usage (they exit 2): a raw
+                                           file whose name gives no dims, options or camera
+                                           values outside the ranges hso-render's options take */
     HSO_IO_ERROR_INPUT = -3,            /* a missing, unreadable, malformed, truncated or
-                                           oversized file (the tools exit 1) */
+                                           oversized file, or a transfer function that is no
+                                           preset and no readable file (the tools exit 1) */
     HSO_IO_ERROR_OUT_OF_MEMORY = -4,    /* an allocation failed */
     HSO_IO_STATUS_FORCE_32 = 0x7fffffff
 } hso_io_status;
@@ -94,7 +95,7 @@ typedef struct hso_io_volume {
     float spacing[3];
     const void *voxels;        /* dims[0] * dims[1] * dims[2] voxels, x fastest, native byte
                                   order, aligned to the voxel size: ready for hso_volume_desc */
-    size_t voxel_bytes;        /* bytes at voxels: the voxel count times 1 or 2 */
+    size_t size_bytes;         /* bytes at voxels: the voxel count times 1 or 2 */
     uint32_t note_count;       /* what the reader changed or ignored (scaling, spacing, ...),
                                   one English sentence each, as hso-render prints them */
     const char *const *notes;

@@ -30,7 +30,7 @@ class Volume(ctypes.Structure):
         ("dims", ctypes.c_uint32 * 3),
         ("spacing", ctypes.c_float * 3),
         ("voxels", ctypes.c_void_p),
-        ("voxel_bytes", ctypes.c_size_t),
+        ("size_bytes", ctypes.c_size_t),
         ("note_count", ctypes.c_uint32),
         ("notes", ctypes.POINTER(ctypes.c_char_p)),
         ("internal", ctypes.c_void_p),

@@ -96,11 +96,11 @@ def read_volume(path, dims=None, voxel_type=None, spacing=None, library=None):
         np = _numpy()
         if np is not None:
             voxels = np.empty((dims[2], dims[1], dims[0]), dtype=np.dtype(voxel_type_name))
-            ctypes.memmove(voxels.ctypes.data, v.voxels, v.voxel_bytes)
+            ctypes.memmove(voxels.ctypes.data, v.voxels, v.size_bytes)
         else:
-            voxels = bytearray(v.voxel_bytes)
-            if v.voxel_bytes:
-                ctypes.memmove((ctypes.c_char * len(voxels)).from_buffer(voxels), v.voxels, v.voxel_bytes)
+            voxels = bytearray(v.size_bytes)
+            if v.size_bytes:
+                ctypes.memmove((ctypes.c_char * len(voxels)).from_buffer(voxels), v.voxels, v.size_bytes)
         return Volume(voxels, dims, tuple(float(s) for s in v.spacing), voxel_type_name,
                       _strings(v.notes, v.note_count), v.name.decode(errors="replace"),
                       v.format.decode(), v.path.decode(errors="replace"))
