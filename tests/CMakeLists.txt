@@ -112,6 +112,14 @@ if(TARGET hso_tools_image)
   add_test(NAME slice_stacks COMMAND hso_slice_stack_tests)
 endif()
 
+# libhso_io (tools/include/hso/hso_io.h) against the tools it wraps: readers, messages, presets,
+# transfer-function tables, the orbit camera, and a render equal to hso-render's PNG.
+if(TARGET hso_io AND TARGET hso-render)
+  add_executable(hso_io_tests doctest_main.cpp io/hso_io_test.cpp)
+  target_link_libraries(hso_io_tests PRIVATE hso_io hso_tools_image hso_format_fixtures doctest::doctest)
+  add_test(NAME io_library COMMAND ${CMAKE_COMMAND} -E env HSO_RENDER=$<TARGET_FILE:hso-render> $<TARGET_FILE:hso_io_tests>)
+endif()
+
 # The Python binding (tools/python/hso, ctypes) against the C path, bit for bit. It needs
 # libhso.so (HSO_BUILD_SHARED) and a Python 3; sanitizer builds skip it, since an instrumented
 # library cannot be loaded into an uninstrumented interpreter.
@@ -127,6 +135,17 @@ if(TARGET hso_shared AND Python3_Interpreter_FOUND AND HSO_SANITIZE STREQUAL "")
     COMMAND ${CMAKE_COMMAND} -E env HSO_LIBRARY=$<TARGET_FILE:hso_shared>
             ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_numpy.py $<TARGET_FILE:hso_python_reference>)
   set_tests_properties(python_binding python_numpy PROPERTIES LABELS "python")
+endif()
+# hso.io (libhso_io.so) against io_reference, a C99 program on libhso_io.a and libhso.a.
+if(TARGET hso_shared AND TARGET hso_io_shared AND Python3_Interpreter_FOUND AND HSO_SANITIZE STREQUAL "")
+  add_executable(hso_io_reference python/io_reference.c)
+  set_target_properties(hso_io_reference PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  target_compile_options(hso_io_reference PRIVATE -std=c99 -pedantic)
+  target_link_libraries(hso_io_reference PRIVATE hso_io)
+  add_test(NAME python_io
+    COMMAND ${CMAKE_COMMAND} -E env HSO_LIBRARY=$<TARGET_FILE:hso_shared> HSO_IO_LIBRARY=$<TARGET_FILE:hso_io_shared>
+            ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_io.py $<TARGET_FILE:hso_io_reference> ${HSO_DATA_DIR})
+  set_tests_properties(python_io PROPERTIES LABELS "python")
 endif()
 
 # The static library's size budget. .text of libhso.a measured 402,138 bytes (g++ 12.2,
