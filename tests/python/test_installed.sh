@@ -47,5 +47,10 @@ print(f"test_installed.sh: hso {'.'.join(map(str, hso.version()))} from {where},
 PY
 "$work/venv/bin/python" "$src/tests/python/test_binding.py" "$reference"
 "$work/venv/bin/python" "$src/tests/python/test_numpy.py" "$reference"
+# hso.io, when the wheel has libhso_io.so and its C reference program was built beside this one.
+io_reference=$(dirname "$reference")/hso_io_reference
+if "$python" -m zipfile -l "$wheel" | grep -q ' *hso/libhso_io\.so ' && [ -x "$io_reference" ]; then
+  "$work/venv/bin/python" "$src/tests/python/test_io.py" "$io_reference" "$src/../shared/data"
+fi
 if [ $# -lt 2 ]; then rm -rf "$work"; fi
 echo "test_installed.sh: passed"

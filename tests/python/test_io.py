@@ -16,7 +16,8 @@ import sys
 import tempfile
 import unittest
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools", "python"))
+if os.environ.get("HSO_TEST_INSTALLED") != "1":  # else the installed package (test_installed.sh)
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools", "python"))
 import hso  # noqa: E402
 from hso import _ffi_io  # noqa: E402
 

@@ -127,6 +127,14 @@ def load_library(path=None):
         if os.environ.get("HSO_IO_LIBRARY"):
             candidates.append(os.environ["HSO_IO_LIBRARY"])
         candidates += ["libhso_io.so", "libhso_io.so.0.3"]
+    # libhso_io.so needs libhso.so (DT_NEEDED libhso.so.0.3): load the engine's library first, so
+    # the loader matches that name against the copy already loaded (a wheel holds it as
+    # libhso.so only; see _ffi.package_library). Without it, RUNPATH and the search path decide.
+    try:
+        from . import _ffi
+        _ffi.load_library()
+    except OSError:
+        pass
     errors = []
     for candidate in candidates:
         try:
