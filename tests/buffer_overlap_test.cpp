@@ -36,12 +36,17 @@ struct Arena {
         REQUIRE(hso_engine_memory_requirements(&d, &req) == HSO_OK);
         return req;
     }
-    hso_engine_desc desc_with_voxels_at(size_t offset) {
+    // One worker by default: a second worker thread waits in the job system's condition
+    // variable, which lives in the block, so the block's bytes may change at any moment while
+    // such an engine lives (not by the calls under test), and "nothing written" could not be
+    // checked byte for byte.
+    hso_engine_desc desc_with_voxels_at(size_t offset, uint32_t workers = 1) {
         unsigned char *voxels = base + offset;
         for (size_t i = 0; i < size_t(kN) * kN * kN; ++i) voxels[i] = uint8_t(i * 7);
         hso_engine_desc d{};
         d.volume.voxels = voxels;
         d.volume.dims[0] = d.volume.dims[1] = d.volume.dims[2] = kN;
+        d.worker_count = workers;
         d.simd = test_simd_level();
         return d;
     }
@@ -140,25 +145,32 @@ TEST_CASE("an image over the engine's block or over the voxels is refused and no
 }
 
 TEST_CASE("create on a block that holds a live engine is refused; after destroy the block is free") {
-    Arena a(4096 + size_t(kN) * kN * kN);
-    hso_engine_desc d = a.desc_with_voxels_at(a.required + 64);
-    hso_engine *first = nullptr;
-    REQUIRE(hso_engine_create(&d, a.base, a.required, &first) == HSO_OK);
-    const Table t = ramp_table(0, 255, 0.2f);
-    const hso_transfer_function_desc td = t.desc();
-    REQUIRE(hso_engine_set_transfer_function(first, &td) == HSO_OK);
-    std::vector<float> before(8 * 8 * 4), after(8 * 8 * 4);
-    REQUIRE(render_into(first, before.data(), 8, 8, HSO_FORMAT_RGBA32F) == HSO_OK);
+    // With one worker the block must be left byte for byte; with two (the case that hung: the
+    // new engine's job system laid over the one the first engine's worker waits in) the worker's
+    // condition variable may change the block by itself, so there the first engine must simply
+    // go on working and destroy cleanly.
+    for (uint32_t workers : {1u, 2u}) {
+        CAPTURE(workers);
+        Arena a(4096 + size_t(kN) * kN * kN);
+        hso_engine_desc d = a.desc_with_voxels_at(a.required + 64, workers);
+        hso_engine *first = nullptr;
+        REQUIRE(hso_engine_create(&d, a.base, a.required, &first) == HSO_OK);
+        const Table t = ramp_table(0, 255, 0.2f);
+        const hso_transfer_function_desc td = t.desc();
+        REQUIRE(hso_engine_set_transfer_function(first, &td) == HSO_OK);
+        std::vector<float> before(8 * 8 * 4), after(8 * 8 * 4);
+        REQUIRE(render_into(first, before.data(), 8, 8, HSO_FORMAT_RGBA32F) == HSO_OK);
 
-    const std::vector<unsigned char> block(a.base, a.base + a.required);
-    hso_engine *second = first;
-    CHECK(hso_engine_create(&d, a.base, a.required, &second) == HSO_ERROR_BLOCK_IN_USE);
-    CHECK(second == nullptr);
-    CHECK(std::equal(block.begin(), block.end(), a.base));
-    // The first engine is untouched and still works.
-    REQUIRE(render_into(first, after.data(), 8, 8, HSO_FORMAT_RGBA32F) == HSO_OK);
-    CHECK(same_bits(before, after));
-    hso_engine_destroy(first);
-    REQUIRE(hso_engine_create(&d, a.base, a.required, &second) == HSO_OK);
-    hso_engine_destroy(second);
+        const std::vector<unsigned char> block(a.base, a.base + a.required);
+        hso_engine *second = first;
+        CHECK(hso_engine_create(&d, a.base, a.required, &second) == HSO_ERROR_BLOCK_IN_USE);
+        CHECK(second == nullptr);
+        if (workers == 1) CHECK(std::equal(block.begin(), block.end(), a.base));
+        // The first engine is untouched and still works.
+        REQUIRE(render_into(first, after.data(), 8, 8, HSO_FORMAT_RGBA32F) == HSO_OK);
+        CHECK(same_bits(before, after));
+        hso_engine_destroy(first);
+        REQUIRE(hso_engine_create(&d, a.base, a.required, &second) == HSO_OK);
+        hso_engine_destroy(second);
+    }
 }
