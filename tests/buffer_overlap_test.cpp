@@ -16,39 +16,36 @@ namespace {
 
 constexpr uint32_t kN = 12;
 
-// One arena holding an engine block and, at a chosen offset, the voxels (kN^3 uint8).
+// One arena holding an engine block and, at a chosen offset, the voxels (kN^3 uint8). One
+// worker by default: a second worker thread waits in the job system's condition variable, which
+// lives in the block, so the block's bytes may change at any moment while such an engine lives
+// (not by the calls under test), and "nothing written" could not be checked byte for byte.
 struct Arena {
+    uint32_t workers;
     std::vector<unsigned char> raw;
     unsigned char *base;
-    size_t required;
+    size_t required;  // for this worker count
 
-    explicit Arena(size_t extra) {
-        required = requirements().size;
+    explicit Arena(size_t extra, uint32_t worker_count = 1) : workers(worker_count) {
+        hso_engine_desc d = desc(&d);  // the query does not read the voxels
+        hso_memory_requirements req;
+        REQUIRE(hso_engine_memory_requirements(&d, &req) == HSO_OK);
+        required = req.size;
         raw.assign(128 + required + extra + 64, 0x3C);  // 128 bytes before the block: images there
         base = raw.data() + 128 + (64 - reinterpret_cast<uintptr_t>(raw.data()) % 64) % 64;
     }
-    static hso_memory_requirements requirements() {
-        hso_engine_desc d{};
-        d.volume.dims[0] = d.volume.dims[1] = d.volume.dims[2] = kN;
-        d.volume.voxels = &d;  // not read by the query
-        d.simd = test_simd_level();
-        hso_memory_requirements req;
-        REQUIRE(hso_engine_memory_requirements(&d, &req) == HSO_OK);
-        return req;
-    }
-    // One worker by default: a second worker thread waits in the job system's condition
-    // variable, which lives in the block, so the block's bytes may change at any moment while
-    // such an engine lives (not by the calls under test), and "nothing written" could not be
-    // checked byte for byte.
-    hso_engine_desc desc_with_voxels_at(size_t offset, uint32_t workers = 1) {
-        unsigned char *voxels = base + offset;
-        for (size_t i = 0; i < size_t(kN) * kN * kN; ++i) voxels[i] = uint8_t(i * 7);
+    hso_engine_desc desc(const void *voxels) const {
         hso_engine_desc d{};
         d.volume.voxels = voxels;
         d.volume.dims[0] = d.volume.dims[1] = d.volume.dims[2] = kN;
         d.worker_count = workers;
         d.simd = test_simd_level();
         return d;
+    }
+    hso_engine_desc desc_with_voxels_at(size_t offset) {
+        unsigned char *voxels = base + offset;
+        for (size_t i = 0; i < size_t(kN) * kN * kN; ++i) voxels[i] = uint8_t(i * 7);
+        return desc(voxels);
     }
 };
 
@@ -151,8 +148,8 @@ TEST_CASE("create on a block that holds a live engine is refused; after destroy 
     // go on working and destroy cleanly.
     for (uint32_t workers : {1u, 2u}) {
         CAPTURE(workers);
-        Arena a(4096 + size_t(kN) * kN * kN);
-        hso_engine_desc d = a.desc_with_voxels_at(a.required + 64, workers);
+        Arena a(4096 + size_t(kN) * kN * kN, workers);
+        hso_engine_desc d = a.desc_with_voxels_at(a.required + 64);
         hso_engine *first = nullptr;
         REQUIRE(hso_engine_create(&d, a.base, a.required, &first) == HSO_OK);
         const Table t = ramp_table(0, 255, 0.2f);
