@@ -85,21 +85,22 @@ TEST_CASE("an engine block over the voxels is refused and nothing is written") {
         hso_engine_destroy(e);
     }
     {   // a strided volume: the padding between rows belongs to the caller's array too
-        std::vector<unsigned char> raw(size_t(kN) * 32 * kN + 64 + a.required + 64, 0);
-        unsigned char *voxels = raw.data() + (64 - reinterpret_cast<uintptr_t>(raw.data()) % 64) % 64;
         hso_engine_desc d{};
-        d.volume.voxels = voxels;
         d.volume.dims[0] = d.volume.dims[1] = d.volume.dims[2] = kN;
         d.volume.row_stride = 32;
+        d.volume.voxels = &d;  // not read by the query
         d.simd = test_simd_level();
         hso_memory_requirements req;
         REQUIRE(hso_engine_memory_requirements(&d, &req) == HSO_OK);
+        const size_t end = size_t(kN - 1) * 32 * kN + size_t(kN - 1) * 32 + kN;  // one past the last voxel
+        const size_t after = (end + 63) / 64 * 64;
+        std::vector<unsigned char> raw(64 + after + req.size, 0);  // room for a block after the voxels
+        unsigned char *voxels = raw.data() + (64 - reinterpret_cast<uintptr_t>(raw.data()) % 64) % 64;
+        d.volume.voxels = voxels;
         hso_engine *e = nullptr;
         // 64 bytes in: inside the first slice's padding, before the last voxel.
         CHECK(hso_engine_create(&d, voxels + 64, req.size, &e) == HSO_ERROR_OVERLAP);
-        const size_t end = size_t(kN - 1) * 32 * kN + size_t(kN - 1) * 32 + kN;  // one past the last voxel
-        unsigned char *after = voxels + (end + 63) / 64 * 64;
-        REQUIRE(hso_engine_create(&d, after, req.size, &e) == HSO_OK);
+        REQUIRE(hso_engine_create(&d, voxels + after, req.size, &e) == HSO_OK);
         hso_engine_destroy(e);
     }
 }
