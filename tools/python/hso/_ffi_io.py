@@ -1,13 +1,15 @@
 """ctypes mirror of tools/include/hso/hso_io.h and the loading of libhso_io.so.
 
 Kept apart from _ffi.py (the engine's mirror) so each library's declarations live with its
-loader; the structs of hso.h that hso_io.h embeds are copied here for the same reason. The
+loader; the structs of hso.h that hso_io.h embeds come from _ffi.py. The
 tests compare every struct's size with the C compiler's (tests/python/io_reference.c), so a
 header change not made here fails loudly instead of corrupting memory."""
 
 import ctypes
 import glob
 import os
+
+from ._ffi import Camera, TransferFunctionDesc  # the hso.h structs hso_io.h embeds
 
 c_enum = ctypes.c_int32
 ERROR_SIZE = 1024  # HSO_IO_ERROR_SIZE
@@ -37,15 +39,6 @@ class Volume(ctypes.Structure):
     ]
 
 
-class TransferFunctionDesc(ctypes.Structure):  # hso.h's hso_transfer_function_desc
-    _fields_ = [
-        ("rgba", ctypes.POINTER(ctypes.c_float)),
-        ("entry_count", ctypes.c_uint32),
-        ("window_lo", ctypes.c_float),
-        ("window_hi", ctypes.c_float),
-    ]
-
-
 class TransferTable(ctypes.Structure):
     _fields_ = [
         ("desc", TransferFunctionDesc),
@@ -55,18 +48,7 @@ class TransferTable(ctypes.Structure):
     ]
 
 
-class Camera(ctypes.Structure):  # hso.h's hso_camera
-    _fields_ = [
-        ("projection", c_enum),
-        ("position", ctypes.c_float * 3),
-        ("target", ctypes.c_float * 3),
-        ("up", ctypes.c_float * 3),
-        ("fov_y_degrees", ctypes.c_float),
-        ("view_height", ctypes.c_float),
-    ]
-
-
-# The struct names of hso_io.h (and the hso.h ones copied here), for the size check.
+# The struct names of hso_io.h (and the hso.h ones it embeds), for the size check.
 STRUCTS = {
     "hso_io_read_options": ReadOptions,
     "hso_io_volume": Volume,
