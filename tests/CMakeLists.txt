@@ -220,3 +220,19 @@ if(TARGET hso-render AND TARGET hso-diff AND Python3_Interpreter_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/write_safety_test.py $<TARGET_FILE:hso-render>
                    $<TARGET_FILE:hso-diff> -j 2)
 endif()
+
+# hso-view (issue 13): its HTTP side (token, assets, frames equal to hso-render's files, bad
+# requests, a newer frame cancelling the one in flight, shutdown), then the page in headless
+# chromium through Selenium (skips without chromium, chromedriver or python3-selenium). Debian's
+# python3 is the one python3-selenium installs into.
+if(TARGET hso-view AND TARGET hso-render AND Python3_Interpreter_FOUND)
+  set(view_python ${Python3_EXECUTABLE})
+  if(EXISTS /usr/bin/python3)
+    set(view_python /usr/bin/python3)
+  endif()
+  add_test(NAME view_api COMMAND ${view_python} ${CMAKE_CURRENT_SOURCE_DIR}/view/view_api_test.py
+                                 $<TARGET_FILE:hso-view> $<TARGET_FILE:hso-render> ${HSO_DATA_DIR})
+  add_test(NAME view_browser COMMAND ${view_python} ${CMAKE_CURRENT_SOURCE_DIR}/view/view_browser_test.py
+                                     $<TARGET_FILE:hso-view> $<TARGET_FILE:hso-render> ${HSO_DATA_DIR})
+  set_tests_properties(view_api view_browser PROPERTIES SKIP_RETURN_CODE 77 LABELS "view")
+endif()

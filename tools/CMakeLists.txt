@@ -57,6 +57,14 @@ target_link_libraries(hso-info PRIVATE hso_tools_image)
 add_executable(hso-diff hso_diff.cpp)
 target_link_libraries(hso-diff PRIVATE hso_tools_image)
 
+# hso-view: the volume in a browser; needs cpp-httplib (Debian libcpp-httplib-dev).
+pkg_check_modules(HTTPLIB IMPORTED_TARGET cpp-httplib)
+if(HTTPLIB_FOUND)
+  add_subdirectory(hso_view)
+else()
+  message(STATUS "hso: cpp-httplib not found; hso-view is not built")
+endif()
+
 # libhso_io (tools/include/hso/hso_io.h): the readers, presets and camera above for C programs,
 # and libhso_io.so for Python; see io/CMakeLists.txt.
 add_subdirectory(io)

@@ -31,6 +31,7 @@ transfer    --tf FILE|PRESET   (default: the dataset's preset)   --list-presets
             --opaque           (use the dataset's isosurface-like preset)
 camera      --azimuth DEG (0)  --elevation DEG (20)  --distance D (1.5, in bounding-box
             diagonals; below ~0.5 the camera is inside)  --fov DEG (30) | --ortho
+            --pan X Y (0 0: moves the camera right by X and up by Y image heights)
 image       --size WxH (512x512)  -o OUT.png|.exr|.tif  (EXR/TIFF keep float RGBA32F)
             --background R,G,B,A (0,0,0,1)
 rendering   --step S (0.5 voxels)  --termination A (0.99; 1 disables)  --shade
@@ -58,7 +59,7 @@ struct Options {
     std::string volume_path, tf, output;
     VolumeOverrides overrides;
     bool opaque = false, ortho = false, shade = false, json = false, quiet = false, jitter = true;
-    double azimuth = 0, elevation = 20, distance = 1.5, fov = 30;
+    double azimuth = 0, elevation = 20, distance = 1.5, fov = 30, pan[2] = {0, 0};
     uint32_t width = 512, height = 512, frames = 1, levels = 0, threads = 2, turntable = 0;
     float step = 0.5f, termination = 0.99f, background[4] = {0, 0, 0, 1};
     // Octree with exact leaps: the fastest exact choice that needs no distance-map build.
@@ -136,6 +137,10 @@ Options parse(int argc, char **argv) {
         else if (a == "--distance") o.distance = r.number(a, 1e-3, 1e4);
         else if (a == "--fov") o.fov = r.number(a, 0.01, 179);
         else if (a == "--ortho") o.ortho = true;
+        else if (a == "--pan") {
+            o.pan[0] = r.number(a, -1e3, 1e3);
+            o.pan[1] = r.number(a, -1e3, 1e3);
+        }
         else if (a == "--size") {
             const auto wh = parse_list(r.value(a), 'x', 2, a, 1, HSO_MAX_IMAGE_DIM);
             o.width = uint32_t(wh[0]);
@@ -241,9 +246,14 @@ int run(int argc, char **argv) {
     }
     const double tf_ms = (seconds_now() - t_tf) * 1e3;
 
+    auto camera_at = [&](double azimuth) {
+        hso_camera c = orbit_camera(volume, azimuth, o.elevation, o.distance, o.fov, o.ortho,
+                                    known ? known->up_sign : 1.0f);
+        pan_camera(&c, volume, o.pan[0], o.pan[1]);
+        return c;
+    };
     hso_render_desc rd{};
-    rd.camera = orbit_camera(volume, o.azimuth, o.elevation, o.distance, o.fov, o.ortho,
-                             known ? known->up_sign : 1.0f);
+    rd.camera = camera_at(o.azimuth);
     rd.step = o.step;
     rd.termination_opacity = o.termination;
     std::memcpy(rd.background, o.background, sizeof rd.background);
@@ -269,8 +279,7 @@ int run(int argc, char **argv) {
         ProgressBar bar("turntable", o.turntable, !o.quiet);
         bar.update(0);
         for (uint32_t f = 0; f < o.turntable; ++f) {
-            rd.camera = orbit_camera(volume, o.azimuth + 360.0 * f / o.turntable, o.elevation, o.distance, o.fov,
-                                     o.ortho, known ? known->up_sign : 1.0f);
+            rd.camera = camera_at(o.azimuth + 360.0 * f / o.turntable);
             check_render(hso_render(session->get(), &rd, &image, &stats), o.max_samples);
             times.push_back(double(stats.nanoseconds) * 1e-6);
             write_image(frame_path(o.output, f), o.width, o.height, pixels.data(), is_float);
@@ -298,7 +307,8 @@ int run(int argc, char **argv) {
             .value("width", o.width).value("height", o.height)
             .value("projection", o.ortho ? "orthographic" : "perspective")
             .value("azimuth", o.azimuth).value("elevation", o.elevation).value("distance", o.distance)
-            .value("fov", o.fov).value("step", double(o.step)).value("termination", double(o.termination))
+            .value("fov", o.fov).value("pan_x", o.pan[0]).value("pan_y", o.pan[1])
+            .value("step", double(o.step)).value("termination", double(o.termination))
             .value("shade", o.shade).value("tf", tf_name).value("accel", accel_name(o.accel))
             .value("leap", o.leap == HSO_LEAP_TEMPLATE ? "template" : "exact")
             .value("resume", resume_name(o.resume))
@@ -354,6 +364,9 @@ int run(int argc, char **argv) {
                         static_cast<unsigned long long>(stats.samples), o.output.empty() ? "" : " -> ",
                         o.output.c_str());
         for (const std::string &note : volume.notes) std::fprintf(stderr, "hso-render: note: %s\n", note.c_str());
+        if (o.output.empty())
+            std::fprintf(stderr, "hso-render: note: no -o given, so the image was not written (-o OUT.png keeps it; "
+                                 "hso-view shows a volume interactively)\n");
     }
     return 0;
 }

@@ -90,4 +90,40 @@ hso_camera orbit_camera(const VolumeFile &v, double azimuth_deg, double elevatio
     return c;
 }
 
+void pan_camera(hso_camera *c, const VolumeFile &v, double pan_x, double pan_y) {
+    if (pan_x == 0.0 && pan_y == 0.0) return;
+    double forward[3], up[3], right[3];
+    for (int a = 0; a < 3; ++a) {
+        forward[a] = double(c->target[a]) - double(c->position[a]);
+        up[a] = c->up[a];
+    }
+    const double distance = std::sqrt(forward[0] * forward[0] + forward[1] * forward[1] + forward[2] * forward[2]);
+    if (!(distance > 0.0)) return;  // not a camera hso_render accepts; leave it to refuse
+    for (double &f : forward) f /= distance;
+    // The engine's frame (camera.cpp): right = forward x up, up re-made perpendicular.
+    right[0] = forward[1] * up[2] - forward[2] * up[1];
+    right[1] = forward[2] * up[0] - forward[0] * up[2];
+    right[2] = forward[0] * up[1] - forward[1] * up[0];
+    const double rl = std::sqrt(right[0] * right[0] + right[1] * right[1] + right[2] * right[2]);
+    if (!(rl > 0.0)) return;
+    for (double &r : right) r /= rl;
+    up[0] = right[1] * forward[2] - right[2] * forward[1];
+    up[1] = right[2] * forward[0] - right[0] * forward[2];
+    up[2] = right[0] * forward[1] - right[1] * forward[0];
+    double height = c->view_height;
+    if (c->projection == HSO_PROJECTION_PERSPECTIVE) {
+        const double fov = c->fov_y_degrees == 0.0f ? 30.0 : double(c->fov_y_degrees);
+        height = 2.0 * distance * std::tan(0.5 * fov * 3.14159265358979323846 / 180.0);
+    } else if (height == 0.0) {
+        double diag2 = 0.0;
+        for (int a = 0; a < 3; ++a) diag2 += double(v.dims[a]) * v.spacing[a] * double(v.dims[a]) * v.spacing[a];
+        height = std::sqrt(diag2);
+    }
+    for (int a = 0; a < 3; ++a) {
+        const double shift = height * (pan_x * right[a] + pan_y * up[a]);
+        c->position[a] = float(double(c->position[a]) + shift);
+        c->target[a] = float(double(c->target[a]) + shift);
+    }
+}
+
 }  // namespace hso_tools

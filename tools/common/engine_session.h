@@ -42,4 +42,10 @@ hso_simd parse_simd(const std::string &option, const std::string &value);
 hso_camera orbit_camera(const VolumeFile &volume, double azimuth_deg, double elevation_deg,
                         double distance, double fov_deg, bool orthographic, float up_sign);
 
+// Moves the camera (position and target together) across the view: right by pan_x and up by
+// pan_y image heights, the height measured at the target (perspective) or the orthographic view
+// height, so the volume moves the other way on screen. hso-render's --pan and hso-view's
+// shift-drag; pan 0 0 leaves the camera unchanged, bit for bit.
+void pan_camera(hso_camera *camera, const VolumeFile &volume, double pan_x, double pan_y);
+
 }  // namespace hso_tools

@@ -1,0 +1,244 @@
+// hso-view: look at a volume in the browser. Reads the volume as hso-render does, builds one
+// engine, and serves a page (page/) that orbits, zooms and pans the view and edits the transfer
+// function over the volume's histogram, with frames rendered here and streamed as PNG/JPEG.
+// See frame_renderer.h for how newer frames cancel older ones, view_server.h for the HTTP side.
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <charconv>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <thread>
+
+#include "common/cli.h"
+#include "common/datasets.h"
+#include "common/formats/slice_stack_reader.h"
+#include "common/json_writer.h"
+#include "common/progress.h"
+#include "common/tool_error.h"
+#include "common/transfer_function_file.h"
+#include "common/volume_file.h"
+#include "common/volume_statistics.h"
+#include "frame_renderer.h"
+#include "view_server.h"
+
+extern char **environ;
+
+using namespace hso_tools;
+using namespace hso_view;
+
+namespace {
+
+const char *kUsage = R"(usage: hso-view VOLUME [options]
+
+Shows VOLUME (any volume hso-render reads) in a web browser: drag to orbit, wheel to zoom,
+shift-drag to pan, and edit the transfer function over the volume's histogram. Frames render
+here and stream to the page; the page shows the hso-render command of the frame in view.
+
+volume      --dims X Y Z  --type uint8|uint16|int16  --spacing X Y Z  (as hso-render)
+            --tf FILE|PRESET  (the function the page starts with; default: the dataset's preset)
+server      --port N (8080; 0 = any free port)  --bind ADDR (127.0.0.1)
+            --no-browser  (print the URL only; otherwise xdg-open opens it)
+rendering   --threads N (2)
+)";
+
+struct Options {
+    std::string volume_path, tf, bind = "127.0.0.1";
+    VolumeOverrides overrides;
+    std::vector<std::string> volume_args;  // the path and overrides, for the page's commands
+    int port = 8080;
+    uint32_t threads = 2;
+    bool browser = true;
+};
+
+Options parse(int argc, char **argv) {
+    Options o;
+    ArgReader r(argc, argv);
+    std::string a;
+    while (r.next(&a)) {
+        if (a == "-h" || a == "--help") {
+            std::fputs(kUsage, stdout);
+            std::exit(0);
+        } else if (a == "--dims") {
+            o.volume_args.push_back(a);
+            for (uint32_t &d : o.overrides.dims) {
+                d = r.integer(a, 1, HSO_MAX_DIM);
+                o.volume_args.push_back(std::to_string(d));
+            }
+            o.overrides.has_dims = true;
+        } else if (a == "--type") {
+            const std::string v = r.value(a);
+            o.overrides.type = parse_voxel_type(v);
+            o.overrides.has_type = true;
+            o.volume_args.insert(o.volume_args.end(), {a, v});
+        } else if (a == "--spacing") {
+            o.volume_args.push_back(a);
+            for (float &s : o.overrides.spacing) {
+                const std::string v = r.value(a);
+                s = float(parse_number(v, a, 1e-6, 1e6));
+                o.volume_args.push_back(v);
+            }
+            o.overrides.has_spacing = true;
+        } else if (a == "--tf") o.tf = r.value(a);
+        else if (a == "--port") o.port = int(r.integer(a, 0, 65535));
+        else if (a == "--bind") o.bind = r.value(a);
+        else if (a == "--no-browser") o.browser = false;
+        else if (a == "--threads") o.threads = r.integer(a, 1, HSO_MAX_WORKERS);
+        else if (!a.empty() && a[0] == '-') throw UsageError("unknown option '" + a + "' (see --help)");
+        else if (o.volume_path.empty()) o.volume_path = a;
+        else throw UsageError("more than one volume given: '" + o.volume_path + "' and '" + a + "'");
+    }
+    if (o.volume_path.empty()) throw UsageError("no volume given (see --help)");
+    // Absolute, so the page's commands work from any directory.
+    o.volume_args.insert(o.volume_args.begin(), std::filesystem::absolute(o.volume_path).lexically_normal().string());
+    return o;
+}
+
+// The double nearest the float's shortest text (0.9f as 0.9, not 0.899999976): the page shows
+// and sends back the numbers the preset was written with, which read back as the same floats.
+double tidy(float v) {
+    char text[32];
+    const auto r = std::to_chars(text, text + sizeof text - 1, v);
+    *r.ptr = '\0';
+    return std::strtod(text, nullptr);
+}
+
+void write_points(JsonWriter &j, const std::vector<ControlPoint> &points) {
+    j.begin_array("points");
+    for (const ControlPoint &p : points) {
+        j.begin_array();
+        j.value(nullptr, p.scalar);
+        for (float c : p.rgba) j.value(nullptr, tidy(c));
+        j.end_array();
+    }
+    j.end_array();
+}
+
+// GET /api/info: what the page needs to draw its controls.
+std::string info_json(const VolumeFile &v, const hso_engine_info &built, const std::string &tf_name,
+                      const std::vector<ControlPoint> &tf_points, const DatasetInfo *known, uint32_t threads) {
+    const VolumeStatistics stats = volume_statistics(v, 256);
+    JsonWriter j;
+    j.begin_object();
+    j.value("name", v.name).value("path", v.path).value("format", v.format).value("type", voxel_type_name(v.type));
+    j.begin_array("dims");
+    for (uint32_t d : v.dims) j.value(nullptr, d);
+    j.end_array().begin_array("spacing");
+    for (float s : v.spacing) j.value(nullptr, double(s));
+    j.end_array();
+    j.value("value_min", double(built.value_min)).value("value_max", double(built.value_max));
+    j.value("threads", threads).value("max_side", kMaxFrameSide);
+    j.begin_array("histogram");  // [lo, hi, count] per bin, values inclusive
+    for (const HistogramBin &b : stats.bins) {
+        j.begin_array();
+        j.value(nullptr, b.lo).value(nullptr, b.hi).value(nullptr, b.count);
+        j.end_array();
+    }
+    j.end_array();
+    j.begin_object("initial").value("name", tf_name);
+    write_points(j, tf_points);
+    j.end_object();
+    j.begin_array("presets");
+    for (const Preset &p : presets()) {
+        j.begin_object().value("name", p.name).value("description", p.description);
+        write_points(j, load_transfer_function(p.name));
+        j.end_object();
+    }
+    j.end_array();
+    if (known) j.value("translucent_preset", known->translucent).value("opaque_preset", known->opaque);
+    j.begin_array("notes");
+    for (const std::string &n : v.notes) j.value(nullptr, n);
+    j.end_array();
+    j.end_object();
+    return j.str();
+}
+
+// xdg-open in the background; a machine without a desktop just keeps the printed URL.
+void open_browser(const std::string &url) {
+    if (!std::getenv("DISPLAY") && !std::getenv("WAYLAND_DISPLAY")) {
+        std::fprintf(stderr, "hso-view: no display here, so no browser was started: open the URL above "
+                             "(from another machine: ssh -L PORT:127.0.0.1:PORT this-host)\n");
+        return;
+    }
+    const char *args[] = {"xdg-open", url.c_str(), nullptr};
+    pid_t pid = 0;
+    if (posix_spawnp(&pid, "xdg-open", nullptr, nullptr, const_cast<char *const *>(args), environ) != 0) {
+        std::fprintf(stderr, "hso-view: could not run xdg-open; open the URL above in a browser\n");
+        return;
+    }
+    std::thread([pid] { waitpid(pid, nullptr, 0); }).detach();  // reap it, whenever it exits
+}
+
+int run(int argc, char **argv) {
+    enable_slice_stacks();
+    const Options o = parse(argc, argv);
+    // SIGINT and SIGTERM are taken by one thread with sigwait (below), so the server stops
+    // cleanly, outside any signal handler; every thread started from here inherits the mask.
+    sigset_t stop_signals;
+    sigemptyset(&stop_signals);
+    sigaddset(&stop_signals, SIGINT);
+    sigaddset(&stop_signals, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+
+    VolumeFile volume = [&] {
+        SlowPhaseNote note("loading " + o.volume_path);
+        return load_volume(o.volume_path, o.overrides);
+    }();
+    for (const std::string &note : volume.notes) std::fprintf(stderr, "hso-view: note: %s\n", note.c_str());
+    const DatasetInfo *known = find_dataset(volume.name);
+    const std::string tf_name = !o.tf.empty() ? o.tf : known ? known->translucent : "ramp";
+    const std::vector<ControlPoint> tf_points = load_transfer_function(tf_name);
+
+    std::unique_ptr<FrameRenderer> renderer;
+    {
+        SlowPhaseNote note("building octrees");
+        renderer = std::make_unique<FrameRenderer>(volume, o.threads, known ? known->up_sign : 1.0f);
+    }
+    ServerSettings settings;
+    settings.bind = o.bind;
+    settings.port = o.port;
+    settings.token = random_token();
+    settings.info_json = info_json(volume, renderer->info(), tf_name, tf_points, known, o.threads);
+    settings.source = VolumeSource{o.volume_args, o.threads};
+    ViewServer server(*renderer, settings);
+    const int port = server.bind();
+
+    const bool loopback = o.bind == "127.0.0.1" || o.bind == "localhost" || o.bind == "::1";
+    if (!loopback)
+        std::fprintf(stderr, "hso-view: warning: listening on %s, not only this machine: anyone who can reach it "
+                             "and has the URL (with its token) can view the volume and use this machine's CPU\n",
+                     o.bind.c_str());
+    std::string host = loopback ? (o.bind == "::1" ? "[::1]" : "127.0.0.1") : o.bind;
+    if (o.bind == "0.0.0.0" || o.bind == "::") {  // every address: name the machine instead
+        char name[256] = {};
+        host = gethostname(name, sizeof name - 1) == 0 && name[0] ? name : "THIS-HOST";
+    } else if (host.find(':') != std::string::npos && host[0] != '[') {
+        host = "[" + host + "]";  // an IPv6 address in a URL
+    }
+    const std::string url = "http://" + host + ":" + std::to_string(port) + "/?token=" + settings.token;
+    std::printf("hso-view: %s (%ux%ux%u %s) at %s\n", volume.name.c_str(), volume.dims[0], volume.dims[1],
+                volume.dims[2], voxel_type_name(volume.type), url.c_str());
+    std::printf("hso-view: Ctrl-C stops it\n");
+    std::fflush(stdout);
+    if (o.browser) open_browser(url);
+
+    std::thread stopper([&] {
+        int sig = 0;
+        sigwait(&stop_signals, &sig);
+        if (sig != 0) server.stop();
+    });
+    const bool ok = server.run();
+    // run() also returns when the server fails; wake the stopper so it can be joined.
+    pthread_kill(stopper.native_handle(), SIGTERM);
+    stopper.join();
+    if (!ok) throw ToolError("the HTTP server stopped with an error");
+    std::printf("hso-view: stopped\n");
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char **argv) { return hso_tools::run_tool("hso-view", run, argc, argv); }
