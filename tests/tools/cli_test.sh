@@ -85,6 +85,18 @@ exits_with 1 "needs more than $((samples - 1)) samples" "$tools/hso-render" ball
 exits_with 2 "whole number" "$tools/hso-render" ball.nrrd --max-samples 2.5
 exits_with 2 "--max-samples" "$tools/hso-render" ball.nrrd --max-samples -1
 
+# --pan: 0 0 is the plain view bit for bit; a pan moves the picture; bad values are refused.
+# Without -o the frame is rendered and a note says nothing was written.
+"$tools/hso-render" ball.nrrd --tf ramp --size 24x24 -o plain.png --quiet
+"$tools/hso-render" ball.nrrd --tf ramp --size 24x24 --pan 0 0 -o pan0.png --quiet
+"$tools/hso-render" ball.nrrd --tf ramp --size 24x24 --pan 0.2 -0.1 -o pan.png --quiet
+check "--pan 0 0 is the plain view" cmp -s plain.png pan0.png
+"$tools/hso-diff" plain.png pan.png --max-error 0 >/dev/null
+check "--pan moves the picture" test $? -eq 1
+exits_with 2 "--pan" "$tools/hso-render" ball.nrrd --pan 0.1
+exits_with 2 "is outside" "$tools/hso-render" ball.nrrd --pan 0 5000
+exits_with 0 "no -o given, so the image was not written" "$tools/hso-render" ball.nrrd --tf ramp --size 8x8
+
 # The turntable frames as a slice stack (RGBA PNGs: the first channel is used).
 mkdir stack && cp spin_000*.png stack/
 "$tools/hso-info" stack > stack.txt

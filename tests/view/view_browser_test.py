@@ -34,7 +34,7 @@ def browser():
     options.binary_location = CHROMIUM
     # --no-sandbox: CI runs as root in a container, where chromium's sandbox cannot start.
     for arg in ["--headless=new", "--no-sandbox", "--disable-dev-shm-usage", "--disable-gpu",
-                "--window-size=1000,760", "--force-device-scale-factor=1"]:
+                "--window-size=1000,900", "--force-device-scale-factor=1"]:
         options.add_argument(arg)
     return webdriver.Chrome(service=Service(CHROMEDRIVER), options=options)
 

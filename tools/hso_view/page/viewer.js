@@ -218,7 +218,11 @@ function setupTransferFunction(info) {
   editor.onSelect = showSelected;
   const preset = $('preset');
   preset.add(new Option('(edited)', ''));
-  for (const p of info.presets) preset.add(new Option(`${p.name} — ${p.description}`, p.name));
+  for (const p of info.presets) {
+    const option = new Option(p.name, p.name);
+    option.title = p.description;
+    preset.add(option);
+  }
   preset.addEventListener('change', () => {
     const p = info.presets.find((q) => q.name === preset.value);
     if (!p) return;
