@@ -4,13 +4,14 @@ to hso-render's files byte for byte, bad requests refused with a message, a newe
 cancelling the one in flight, clean shutdown with a frame in flight, a port in use.
 
 usage: view_api_test.py HSO_VIEW HSO_RENDER DATA_DIR"""
+import json
 import os
 import re
 import sys
+import subprocess
 import tempfile
 import threading
 import time
-import urllib.parse
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from view_server import View, render_with_hso_render  # noqa: E402
@@ -64,7 +65,7 @@ def main():
         check("an unknown path is 404", v.request("/nothing.js", token=False)[0] == 404)
 
         status, _, body = v.request("/api/info")
-        info = __import__("json").loads(body)
+        info = json.loads(body)
         check("/api/info describes the volume", status == 200 and info["dims"] == [103, 94, 161]
               and info["type"] == "uint8" and sum(b[2] for b in info["histogram"]) == 103 * 94 * 161,
               str(info.get("dims")))
@@ -112,7 +113,7 @@ def main():
         worker = threading.Thread(target=lambda: slow.update(
             r=v.request("/api/frame?" + SLOW_FRAME, body=SLOW_TF, timeout=600)))
         worker.start()
-        rendering = wait_until(lambda: __import__("json").loads(v.request("/api/status")[2])["rendering"], 60)
+        rendering = wait_until(lambda: json.loads(v.request("/api/status")[2])["rendering"], 60)
         check("the slow frame is rendering", rendering)
         t0 = time.monotonic()
         status, _, _ = v.request("/api/frame?w=64&h=64", body=TF)
@@ -122,7 +123,7 @@ def main():
         check("the frame in flight was superseded", not worker.is_alive() and slow["r"][0] == 204
               and slow["r"][1].get("X-HSO-Superseded") == "1",
               str(slow.get("r", ("still running",))[0]))
-        stat = __import__("json").loads(v.request("/api/status")[2])
+        stat = json.loads(v.request("/api/status")[2])
         check("the status counts it", stat["superseded"] >= 1 and not stat["rendering"], str(stat))
         print(f"     (the newer frame came back {took:.2f} s after it was sent)")
 
@@ -130,7 +131,7 @@ def main():
         worker = threading.Thread(target=lambda: slow.update(
             r=v.request("/api/frame?" + SLOW_FRAME, body=SLOW_TF, timeout=600)))
         worker.start()
-        wait_until(lambda: __import__("json").loads(v.request("/api/status")[2])["rendering"], 60)
+        wait_until(lambda: json.loads(v.request("/api/status")[2])["rendering"], 60)
         code, seconds, out, err = v.stop(timeout=60)
         worker.join(60)
         check("SIGTERM during a frame stops hso-view cleanly", code == 0 and "stopped" in out and err == "",
@@ -138,7 +139,6 @@ def main():
 
     # A port in use, a second instance: a message, exit 1.
     with View(hso_view, volume) as first:
-        import subprocess
         r = subprocess.run([hso_view, volume, "--no-browser", "--port", str(first.port)],
                            capture_output=True, text=True, timeout=60)
         check("a port in use is refused with a message", r.returncode == 1
@@ -147,7 +147,6 @@ def main():
         status, _, _ = wide.request("/api/status")
         code, _, out, err = wide.stop()
         check("--bind 0.0.0.0 warns", status == 200 and "warning: listening on 0.0.0.0" in err, err)
-    import subprocess
     for args, fragment in [([os.path.join(data, "missing_8x8x8_uint8.raw")], "cannot open"),
                            ([volume, "--port", "70000"], "--port"),
                            ([volume, "--tf", "no-such-preset"], "no-such-preset"),

@@ -26,7 +26,7 @@ def main():
             del args[i:i + 2]
     hso_view, data, datasets = os.path.abspath(args[0]), args[1], args[2:] or ["engine_256x256x128_uint8.raw.gz"]
     frames, size, step = int(opts["--frames"]), int(opts["--size"]), float(opts["--step"])
-    print(f"| dataset | frame | size | step | format | render ms (median) | round trip ms (median) |")
+    print("| dataset | frame | size | step | format | render ms (median) | round trip ms (median) |")
     print("|---|---|---|---|---|---|---|")
     for name in datasets:
         with View(hso_view, os.path.join(data, name)) as v:
