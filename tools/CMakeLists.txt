@@ -84,6 +84,8 @@ add_executable(hso-bench
   hso_bench/main.cpp
   hso_bench/methods.cpp
   hso_bench/options.cpp
+  hso_bench/peer_scene.cpp
+  hso_bench/experiment_peers.cpp
   hso_bench/plot.cpp
   hso_bench/render_process.cpp
   hso_bench/report.cpp
@@ -91,11 +93,13 @@ add_executable(hso-bench
   hso_bench/scene.cpp
   hso_bench/simd_support.cpp
   hso_bench/targets.cpp
-  hso_bench/traversal_timing.cpp)
+  hso_bench/traversal_timing.cpp
+  hso_bench/vtk_driver.cpp)
 target_compile_definitions(hso-bench PRIVATE
   HSO_BENCH_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
   HSO_BENCH_TF_DIR="${CMAKE_CURRENT_SOURCE_DIR}/hso_bench/transfer_functions"
   HSO_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  HSO_BENCH_VTK_PEER_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/hso_bench/vtk_peer.py"
   HSO_BENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 target_link_libraries(hso-bench PRIVATE hso_tools_image hso_oracle)
 

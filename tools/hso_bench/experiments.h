@@ -38,6 +38,10 @@ struct Findings {
     std::string baseline_label;                            // "e27184b"
     std::vector<double> baseline_over_new;
     uint64_t baseline_compared = 0, baseline_identical = 0;
+    // peers: per scene, VTK fixed-point's time at step 1 / hso's time at the coarsest step
+    // reaching VTK's step-1 error (mapper events; whole Render() call). peers_note: why not run.
+    std::vector<double> vtk_over_hso_raycast, vtk_over_hso_frame;
+    std::string peers_note;
 
     // Everything the exit status depends on: images, baseline images and traversal counters.
     bool all_exact() const {
@@ -50,6 +54,7 @@ void run_paper_experiment(const BenchOptions &o, DatasetCache &data, Report &rep
 void run_levels(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings);
 void run_baseline(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings);
 void run_speed_error(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings);
+void run_peers(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings);
 void run_analytic(const BenchOptions &o, Report &report, Findings &findings);
 void run_scaling(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings);
 void run_growth(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings);

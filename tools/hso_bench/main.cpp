@@ -12,6 +12,7 @@
 #include "machine.h"
 #include "options.h"
 #include "simd_support.h"
+#include "vtk_driver.h"
 
 using namespace hso_bench;
 
@@ -36,6 +37,11 @@ std::string settings_text(const BenchOptions &o, const SimdSupport &simd) {
            (has(o.sections, "baseline") && !o.baseline_render.empty()
                 ? "; baseline " + o.baseline_label + " (" + o.baseline_render + "), " + std::to_string(o.baseline_rounds) +
                       " rounds"
+                : std::string()) +
+           (has(o.sections, "peers")
+                ? "; peers " + join(o.peers) + " (" + join(o.peer_mappers) + ") on " + join(o.peer_datasets) +
+                      ", reference step " + general_cell(o.peer_reference_step).text + ", " +
+                      std::to_string(o.peer_rounds) + " rounds"
                 : std::string()) +
            "; build type " + HSO_BENCH_BUILD_TYPE + ", compiler " + __VERSION__;
 }
@@ -66,6 +72,12 @@ int run(int argc, char **argv) {
     if (!simd_available)
         throw hso_tools::UsageError(std::string("--simd ") + hso_tools::simd_name(o.simd) +
                                     ": this CPU (or build) lacks it; it has " + simd_support_text(simd));
+    // Asked for by name, a missing VTK is an error before any work; in a default run the peers
+    // section only notes it (run_peers).
+    if (o.peers_asked && has(o.sections, "peers")) {
+        const std::string missing = vtk_unavailable_reason();
+        if (!missing.empty()) throw hso_tools::ToolError("--peers vtk: " + missing);
+    }
     const MachineInfo machine = machine_info();
     Report report;
     report.command = o.command_line;
@@ -91,6 +103,7 @@ int run(int argc, char **argv) {
     timed("levels", [&] { run_levels(o, data, report, findings); });
     timed("baseline", [&] { run_baseline(o, data, report, findings); });
     timed("error", [&] { run_speed_error(o, data, report, findings); });
+    timed("peers", [&] { run_peers(o, data, report, findings); });
     timed("analytic", [&] { run_analytic(o, report, findings); });
     timed("scaling", [&] { run_scaling(o, data, report, findings); });
     timed("growth", [&] { run_growth(o, data, report, findings); });

@@ -20,8 +20,9 @@ Redoes Lim & Shin's experiment on the shared datasets, measures every SIMD level
 traversal apart), an older build side by side and speed against error, and compares every
 accelerator with the oracle (the best any empty-space skipper could do).
 
-sections    --sections paper,levels,baseline,error,analytic,scaling,growth   (default: all;
-                               baseline needs --baseline-render and is skipped without it)
+sections    --sections paper,levels,baseline,error,peers,analytic,scaling,growth   (default:
+                               all; baseline needs --baseline-render and is skipped without
+                               it; peers needs VTK and is skipped, with a note, without it)
             --quick            a small subset of everything (under 2 minutes)
             --histogram        print each dataset's histogram summary (how the transfer
                                functions were chosen) and exit
@@ -47,6 +48,11 @@ error       --steps LIST (2,1,0.5,0.25)  --reference-step S (0.03125)
             --check-step S (0.0625; 0 = skip: the coarser render compared with the reference
             to show it has converged)  --error-datasets LIST (all selected)
             --error-tfs LIST (translucent)  --error-frames N (3)
+peers       --peers vtk (vtk)   VTK 9 side by side (apt-get install python3-vtk9 xvfb);
+                               asking for it where VTK is missing is an error
+            --peer-datasets LIST (all selected)  --peer-mappers fixed-point,gpu (both)
+            --peer-reference-step S (0.125)  --peer-rounds N (2)  --peer-timeout SECONDS (900)
+                               (uses --steps, --tfs, --size, --workers, --warmup, --error-frames)
 scaling     --scaling-datasets LIST (all selected)
 growth      --growth-datasets LIST (hydrogen)  --growth-factors LIST (1,2,4)
 output      --out DIR          writes bench.md, *.csv, bench.json and the plots there
@@ -116,6 +122,8 @@ void apply_quick(BenchOptions &o, const std::vector<std::string> &given) {
     unless_given("--build-repeats", o.build_repeats, 1u);
     unless_given("--tf-repeats", o.tf_repeats, 1u);
     unless_given("--error-datasets", o.error_datasets, std::vector<std::string>{"hydrogen"});
+    unless_given("--peer-datasets", o.peer_datasets, std::vector<std::string>{"hydrogen", "engine"});
+    unless_given("--peer-rounds", o.peer_rounds, 1u);
     unless_given("--scaling-datasets", o.scaling_datasets, std::vector<std::string>{"engine", "hydrogen"});
     unless_given("--growth-factors", o.growth_factors, std::vector<uint32_t>{1, 2});
     unless_given("--baseline-rounds", o.baseline_rounds, 2u);
@@ -125,7 +133,7 @@ void apply_quick(BenchOptions &o, const std::vector<std::string> &given) {
 
 const std::vector<std::string> &all_sections() {
     // Report order: the paper's experiment, then what the SIMD core and the older engine add.
-    static const std::vector<std::string> names = {"paper", "levels", "baseline", "error", "analytic", "scaling", "growth"};
+    static const std::vector<std::string> names = {"paper", "levels", "baseline", "error", "peers", "analytic", "scaling", "growth"};
     return names;
 }
 
@@ -145,6 +153,8 @@ BenchOptions parse_options(int argc, char **argv) {
     o.projections = {"perspective", "parallel"};
     o.error_tfs = {"translucent"};
     o.growth_datasets = {"hydrogen"};
+    o.peers = {"vtk"};
+    o.peer_mappers = {"fixed-point", "gpu"};
     o.steps = {2, 1, 0.5, 0.25};
     o.growth_factors = {1, 2, 4};
     for (int i = 0; i < argc; ++i) o.command_line += (i ? " " : "") + std::string(argv[i]);
@@ -159,8 +169,17 @@ BenchOptions parse_options(int argc, char **argv) {
             std::exit(0);
         } else if (a == "--quick") o.quick = true;
         else if (a == "--histogram") o.histogram = true;
-        else if (a == "--sections")
+        else if (a == "--sections") {
             o.sections = choices(a, r.value(a), all_sections());
+            o.peers_asked = o.peers_asked || has(o.sections, "peers");
+        } else if (a == "--peers") {
+            o.peers = choices(a, r.value(a), {"vtk"});
+            o.peers_asked = true;
+        } else if (a == "--peer-datasets") o.peer_datasets = dataset_list(a, r.value(a));
+        else if (a == "--peer-mappers") o.peer_mappers = choices(a, r.value(a), {"fixed-point", "gpu"});
+        else if (a == "--peer-reference-step") o.peer_reference_step = r.number(a, 1.0 / 1024, 64);
+        else if (a == "--peer-rounds") o.peer_rounds = r.integer(a, 1, 100);
+        else if (a == "--peer-timeout") o.peer_timeout = r.integer(a, 10, 86400);
         else if (a == "--data") o.data_dir = r.value(a);
         else if (a == "--tf-dir") o.tf_dir = r.value(a);
         else if (a == "--out") o.out_dir = r.value(a);
@@ -205,6 +224,7 @@ BenchOptions parse_options(int argc, char **argv) {
     if (o.quick) apply_quick(o, given);
     if (!has(given, "--error-datasets") && !o.quick) o.error_datasets = o.datasets;
     if (!has(given, "--scaling-datasets") && !o.quick) o.scaling_datasets = o.datasets;
+    if (!has(given, "--peer-datasets") && !o.quick) o.peer_datasets = o.datasets;
     if (!has(o.methods, "none")) o.methods.insert(o.methods.begin(), "none");
     return o;
 }

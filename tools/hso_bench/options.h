@@ -15,7 +15,7 @@ struct BenchOptions {
     std::string tf_dir;            // the benchmark's transfer functions (NAME-translucent.tf ...)
     std::string out_dir;           // empty: print the markdown only
     std::string doc_path;          // a markdown file whose generated block is replaced
-    std::vector<std::string> sections;      // paper, levels, baseline, error, analytic, scaling, growth
+    std::vector<std::string> sections;      // paper, levels, baseline, error, peers, analytic, scaling, growth
     std::vector<std::string> datasets;      // short names: engine, bonsai, ..., hydrogen
     std::vector<std::string> methods;       // none, octree, half-skewed, distance-map, oracle
     std::vector<std::string> leaps;         // template, exact
@@ -25,6 +25,10 @@ struct BenchOptions {
     std::vector<std::string> error_tfs;
     std::vector<std::string> scaling_datasets;
     std::vector<std::string> growth_datasets;
+    std::vector<std::string> peers;         // vtk
+    std::vector<std::string> peer_datasets;
+    std::vector<std::string> peer_mappers;  // fixed-point, gpu (the GPU mapper on Mesa: reference only)
+    bool peers_asked = false;               // --peers or --sections peers given: VTK missing is an error
     std::vector<double> steps;              // speed against error
     std::vector<uint32_t> growth_factors;
     double step = 0.5;                      // the paper experiment's step
@@ -41,6 +45,9 @@ struct BenchOptions {
     std::string baseline_label = "e27184b"; // what the report calls it
     std::string render;                     // this build's hso-render; empty: the one beside hso-bench
     uint32_t baseline_rounds = 3;           // old and new processes per scene, alternating
+    double peer_reference_step = 0.125;     // each renderer's converged image
+    uint32_t peer_rounds = 2;               // hso and VTK rounds per scene, alternating
+    uint32_t peer_timeout = 900;            // seconds one VTK process may take
     bool quick = false;
     bool histogram = false;                 // print histogram summaries and exit
     std::string command_line;

@@ -40,7 +40,8 @@ Section targets_section(const Findings &f) {
         "Judged on the geometric mean over the scenes (or datasets) listed, the memory limit on the worst "
         "dataset; min and max show the spread. "
         "Speed ratios are time of the other method / time of half-skewed, except for the SIMD target (time at "
-        "the scalar level / time at the widest) and the older engine's (its time / this build's).");
+        "the scalar level / time at the widest), the older engine's (its time / this build's) and VTK's (VTK's time "
+        "at step 1 / hso's at the coarsest step reaching VTK's error there).");
     Table t{"targets", {"target", "over", "measured", "min", "max", "verdict"}};
     add(t, "half-skewed >= 1.31x faster than the octree (template leaps, the paper's)", "paper's datasets, all scenes",
         scene_values(f, &SceneRatios::octree_over_hs_template, true), 1.31, true);
@@ -63,6 +64,13 @@ Section targets_section(const Findings &f) {
                " >= 5x the scalar level",
         "datasets (translucent, perspective)", f.none_scalar_over_widest, 5.0, true);
     add(t, "default accelerator >= 4x " + f.baseline_label, "scenes, side by side", f.baseline_over_new, 4.0, true);
+    // Issue 10: hso's time to VTK's step-1 error; the ray cast ratio is the one judged (VTK's
+    // mapper alone against hso's render), the frame ratio is shown beside it.
+    const std::string peer_over = f.peers_note.empty() ? "scenes (datasets x tfs), measured" : "peers " + f.peers_note;
+    add(t, "hso reaches VTK fixed-point's step-1 error >= 10x faster (VTK ray cast time)", peer_over,
+        f.vtk_over_hso_raycast, 10.0, true);
+    add(t, "hso reaches VTK fixed-point's step-1 error >= 10x faster (VTK whole frame)", peer_over,
+        f.vtk_over_hso_frame, 10.0, true);
     auto count_row = [&](const std::string &what, uint64_t compared, uint64_t matching) {
         t.add({text_cell(what), text_cell("every comparison"),
                text_cell(std::to_string(matching) + " of " + std::to_string(compared)), text_cell("-"), text_cell("-"),
