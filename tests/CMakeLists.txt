@@ -220,3 +220,11 @@ if(TARGET hso-render AND TARGET hso-diff AND Python3_Interpreter_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/write_safety_test.py $<TARGET_FILE:hso-render>
                    $<TARGET_FILE:hso-diff> -j 2)
 endif()
+
+# hso-bench's VTK peer: the scene its driver is told (camera, spacing, control points) is
+# hso-render's. Pure translation, no VTK and no timing, so it runs everywhere.
+add_executable(hso_peer_scene_tests doctest_main.cpp peer_scene_test.cpp
+  ${PROJECT_SOURCE_DIR}/tools/hso_bench/peer_scene.cpp ${PROJECT_SOURCE_DIR}/tools/hso_bench/scene.cpp)
+target_include_directories(hso_peer_scene_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+target_link_libraries(hso_peer_scene_tests PRIVATE hso_tools_io doctest::doctest)
+add_test(NAME peer_scene COMMAND hso_peer_scene_tests)
