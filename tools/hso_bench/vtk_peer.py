@@ -157,6 +157,9 @@ def main():
     light = vtk.vtkLight()
     light.SetLightTypeToHeadlight()
     light.SetIntensity(1.0)
+    # hso adds ambient 0.25 of a white light; the fixed-point mapper scales its ambient term by
+    # the light's ambient colour (VTK's default black: 25% darker surfaces), the GPU mapper ignores it.
+    light.SetAmbientColor(1.0, 1.0, 1.0)
     renderer.AddLight(light)
     renderer.SetTwoSidedLighting(1)  # hso lights |n.v| (two-sided)
     window = vtk.vtkRenderWindow()
