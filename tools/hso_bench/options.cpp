@@ -50,7 +50,8 @@ error       --steps LIST (2,1,0.5,0.25)  --reference-step S (0.03125)
             --error-tfs LIST (translucent)  --error-frames N (3)
 peers       --peers vtk (vtk)   VTK 9 side by side (apt-get install python3-vtk9 xvfb);
                                asking for it where VTK is missing is an error
-            --peer-datasets LIST (all selected)  --peer-mappers fixed-point,gpu (both)
+            --peer-datasets LIST (all selected)  --peer-mappers fixed-point,gpu (fixed-point;
+                               --quick: both; the GPU mapper on llvmpipe is slow)
             --peer-reference-step S (0.125)  --peer-rounds N (2)  --peer-timeout SECONDS (900)
                                (uses --steps, --tfs, --size, --workers, --warmup, --error-frames)
 scaling     --scaling-datasets LIST (all selected)
@@ -124,6 +125,7 @@ void apply_quick(BenchOptions &o, const std::vector<std::string> &given) {
     unless_given("--error-datasets", o.error_datasets, std::vector<std::string>{"hydrogen"});
     unless_given("--peer-datasets", o.peer_datasets, std::vector<std::string>{"hydrogen", "engine"});
     unless_given("--peer-rounds", o.peer_rounds, 1u);
+    unless_given("--peer-mappers", o.peer_mappers, std::vector<std::string>{"fixed-point", "gpu"});
     unless_given("--scaling-datasets", o.scaling_datasets, std::vector<std::string>{"engine", "hydrogen"});
     unless_given("--growth-factors", o.growth_factors, std::vector<uint32_t>{1, 2});
     unless_given("--baseline-rounds", o.baseline_rounds, 2u);
@@ -154,7 +156,9 @@ BenchOptions parse_options(int argc, char **argv) {
     o.error_tfs = {"translucent"};
     o.growth_datasets = {"hydrogen"};
     o.peers = {"vtk"};
-    o.peer_mappers = {"fixed-point", "gpu"};
+    // The GPU mapper on llvmpipe takes minutes per scene at 512x512 (over an hour for the eight
+    // datasets), so a full run has only the fixed-point peer unless asked; --quick has both.
+    o.peer_mappers = {"fixed-point"};
     o.steps = {2, 1, 0.5, 0.25};
     o.growth_factors = {1, 2, 4};
     for (int i = 0; i < argc; ++i) o.command_line += (i ? " " : "") + std::string(argv[i]);
