@@ -236,3 +236,11 @@ if(TARGET hso-view AND TARGET hso-render AND Python3_Interpreter_FOUND)
                                      $<TARGET_FILE:hso-view> $<TARGET_FILE:hso-render> ${HSO_DATA_DIR})
   set_tests_properties(view_api view_browser PROPERTIES SKIP_RETURN_CODE 77 LABELS "view")
 endif()
+
+# hso-bench's VTK peer: the scene its driver is told (camera, spacing, control points) is
+# hso-render's. Pure translation, no VTK and no timing, so it runs everywhere.
+add_executable(hso_peer_scene_tests doctest_main.cpp peer_scene_test.cpp
+  ${PROJECT_SOURCE_DIR}/tools/hso_bench/peer_scene.cpp ${PROJECT_SOURCE_DIR}/tools/hso_bench/scene.cpp)
+target_include_directories(hso_peer_scene_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+target_link_libraries(hso_peer_scene_tests PRIVATE hso_tools_io doctest::doctest)
+add_test(NAME peer_scene COMMAND hso_peer_scene_tests)
