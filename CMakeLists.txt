@@ -55,6 +55,12 @@ if(PkgConfig_FOUND)
   pkg_check_modules(OIIO QUIET IMPORTED_TARGET OpenImageIO)
 endif()
 find_package(ZLIB QUIET)
+# GDCM (Debian libgdcm-dev) reads DICOM series; optional: without it DICOM input is refused
+# with a message saying so. HSO_WITH_DICOM=OFF leaves it out even when installed.
+option(HSO_WITH_DICOM "Build the DICOM reader when GDCM is found" ON)
+if(HSO_WITH_DICOM)
+  find_package(GDCM CONFIG QUIET)
+endif()
 if(ZLIB_FOUND)
   add_subdirectory(tools)
 else()

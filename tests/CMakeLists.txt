@@ -112,6 +112,15 @@ if(TARGET hso_tools_image)
   add_test(NAME slice_stacks COMMAND hso_slice_stack_tests)
 endif()
 
+# DICOM series (GDCM): fixtures written by the test with GDCM, then read back voxel for voxel;
+# the last case runs hso-info and hso-render on them.
+if(TARGET hso_tools_dicom AND TARGET hso-render)
+  add_executable(hso_dicom_tests doctest_main.cpp dicom_test.cpp)
+  target_link_libraries(hso_dicom_tests PRIVATE hso_tools_dicom hso_tools_image hso_format_fixtures gdcmMSFF doctest::doctest)
+  add_test(NAME dicom COMMAND ${CMAKE_COMMAND} -E env HSO_INFO=$<TARGET_FILE:hso-info> HSO_RENDER=$<TARGET_FILE:hso-render>
+           $<TARGET_FILE:hso_dicom_tests>)
+endif()
+
 # libhso_io (tools/include/hso/hso_io.h) against the tools it wraps: readers, messages, presets,
 # transfer-function tables, the orbit camera, and a render equal to hso-render's PNG.
 if(TARGET hso_io AND TARGET hso-render)

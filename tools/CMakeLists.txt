@@ -48,11 +48,25 @@ if(HSO_BUILD_SHARED)
   set_target_properties(hso_tools_image PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endif()
 
+# DICOM series through GDCM (optional). The tools that link it define HSO_HAVE_DICOM and call
+# enable_dicom(); libhso_io does not carry it (its installed package would need GDCM).
+if(GDCM_FOUND AND TARGET gdcmMSFF)
+  message(STATUS "hso: GDCM ${GDCM_VERSION} found; the DICOM reader is built")
+  add_library(hso_tools_dicom STATIC common/formats/dicom_reader.cpp)
+  # GDCM's headers are not -Werror clean: the imported target's include directory is SYSTEM.
+  target_link_libraries(hso_tools_dicom PUBLIC hso_tools_io PRIVATE gdcmMSFF)
+  target_compile_definitions(hso_tools_dicom INTERFACE HSO_HAVE_DICOM=1)
+  set(HSO_DICOM_LIB hso_tools_dicom)
+else()
+  message(STATUS "hso: GDCM not found; DICOM input is refused (install libgdcm-dev)")
+  set(HSO_DICOM_LIB "")
+endif()
+
 add_executable(hso-render hso_render.cpp)
-target_link_libraries(hso-render PRIVATE hso_tools_image)
+target_link_libraries(hso-render PRIVATE hso_tools_image ${HSO_DICOM_LIB})
 
 add_executable(hso-info hso_info.cpp)
-target_link_libraries(hso-info PRIVATE hso_tools_image)
+target_link_libraries(hso-info PRIVATE hso_tools_image ${HSO_DICOM_LIB})
 
 add_executable(hso-diff hso_diff.cpp)
 target_link_libraries(hso-diff PRIVATE hso_tools_image)

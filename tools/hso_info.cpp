@@ -5,6 +5,9 @@
 #include "common/cli.h"
 #include "common/engine_session.h"
 #include "common/formats/slice_stack_reader.h"
+#ifdef HSO_HAVE_DICOM
+#include "common/formats/dicom_reader.h"
+#endif
 #include "common/json_writer.h"
 #include "common/volume_file.h"
 #include "common/volume_statistics.h"
@@ -16,10 +19,12 @@ namespace {
 const char *kUsage = R"(usage: hso-info VOLUME [options]
 
 VOLUME is a raw file named NAME_XxYxZ_TYPE.raw[.gz] (or give --dims and --type), a NRRD
-(.nrrd/.nhdr), MetaImage (.mha/.mhd) or NIfTI-1 (.nii/.nii.gz) file, or a directory or
-printf pattern (slice_%03d.png) of 2D TIFF/PNG slices.
+(.nrrd/.nhdr), MetaImage (.mha/.mhd) or NIfTI-1 (.nii/.nii.gz) file, a DICOM series (its
+directory, or one .dcm file), or a directory or printf pattern (slice_%03d.png) of 2D TIFF/PNG
+slices.
 
   --dims X Y Z  --type uint8|uint16|int16  --spacing X Y Z   (as for hso-render)
+  --series N|UID  which DICOM series of a directory holding several (they are listed)
   --levels N    octree levels for the memory estimate (6)
   --threads N   workers for the memory estimate (2)
   --json        print JSON instead of text
@@ -49,6 +54,8 @@ Options parse(int argc, char **argv) {
         } else if (a == "--spacing") {
             for (float &s : o.overrides.spacing) s = float(r.number(a, 1e-6, 1e6));
             o.overrides.has_spacing = true;
+        } else if (a == "--series") {
+            o.overrides.series = r.value(a);
         } else if (a == "--levels") o.levels = r.integer(a, 1, HSO_MAX_OCTREE_LEVELS);
         else if (a == "--threads") o.threads = r.integer(a, 1, HSO_MAX_WORKERS);
         else if (a == "--json") o.json = true;
@@ -150,6 +157,9 @@ void print_json(const VolumeFile &v, const VolumeStatistics &s, const hso_memory
 
 int run(int argc, char **argv) {
     enable_slice_stacks();
+#ifdef HSO_HAVE_DICOM
+    enable_dicom();
+#endif
     const Options o = parse(argc, argv);
     const VolumeFile v = load_volume(o.path, o.overrides);
     const VolumeStatistics s = volume_statistics(v);

@@ -9,6 +9,9 @@
 #include "common/datasets.h"
 #include "common/engine_session.h"
 #include "common/formats/slice_stack_reader.h"
+#ifdef HSO_HAVE_DICOM
+#include "common/formats/dicom_reader.h"
+#endif
 #include "common/image_file.h"
 #include "common/json_writer.h"
 #include "common/progress.h"
@@ -24,9 +27,11 @@ const char *kUsage = R"(usage: hso-render VOLUME [options]
 
 VOLUME is a raw voxel file, gzip-compressed or not, named NAME_XxYxZ_TYPE.raw[.gz]
 (or give --dims and --type), a NRRD (.nrrd/.nhdr), MetaImage (.mha/.mhd) or NIfTI-1
-(.nii/.nii.gz) file, or a directory or printf pattern (slice_%03d.png) of TIFF/PNG slices.
+(.nii/.nii.gz) file, a DICOM series (its directory, or one .dcm file), or a directory or
+printf pattern (slice_%03d.png) of TIFF/PNG slices.
 
 volume      --dims X Y Z  --type uint8|uint16|int16  --spacing X Y Z
+            --series N|UID (which DICOM series of a directory holding several)
 transfer    --tf FILE|PRESET   (default: the dataset's preset)   --list-presets
             --opaque           (use the dataset's isosurface-like preset)
 camera      --azimuth DEG (0)  --elevation DEG (20)  --distance D (1.5, in bounding-box
@@ -130,6 +135,8 @@ Options parse(int argc, char **argv) {
         } else if (a == "--spacing") {
             for (float &s : o.overrides.spacing) s = float(r.number("--spacing", 1e-6, 1e6));
             o.overrides.has_spacing = true;
+        } else if (a == "--series") {
+            o.overrides.series = r.value(a);
         } else if (a == "--tf") o.tf = r.value(a);
         else if (a == "--opaque") o.opaque = true;
         else if (a == "--azimuth") o.azimuth = r.number(a, -1e6, 1e6);
@@ -216,6 +223,9 @@ void check_render(hso_status s, uint64_t max_samples) {
 
 int run(int argc, char **argv) {
     enable_slice_stacks();
+#ifdef HSO_HAVE_DICOM
+    enable_dicom();
+#endif
     const Options o = parse(argc, argv);
     VolumeFile volume = [&] {
         SlowPhaseNote note("loading " + o.volume_path);

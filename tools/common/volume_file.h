@@ -17,7 +17,7 @@ struct VolumeFile {
     uint32_t dims[3] = {0, 0, 0};
     float spacing[3] = {1, 1, 1};
     std::vector<uint16_t> storage; // voxels (uint16 storage keeps 16-bit data aligned)
-    std::string format = "raw";    // which reader: raw, nrrd, metaimage, nifti, slices
+    std::string format = "raw";    // which reader: raw, nrrd, metaimage, nifti, slices, dicom
     std::vector<std::string> notes; // what the reader changed or ignored (scaling, spacing...)
 
     const void *voxels() const { return storage.data(); }
@@ -31,6 +31,7 @@ struct VolumeOverrides {
     uint32_t dims[3] = {0, 0, 0};
     hso_voxel_type type = HSO_VOXEL_UINT8;
     float spacing[3] = {1, 1, 1};
+    std::string series;  // DICOM: which series (its SeriesInstanceUID or 1-based number), "" = the only one
 };
 
 // Parses "uint8" / "uint16" / "int16" (throws UsageError otherwise).

@@ -36,16 +36,31 @@ OIIO::TypeDesc pixel_type(hso_voxel_type t) {
     return OIIO::TypeDesc::UINT8;
 }
 
+// OpenImageIO reads a DICOM slice as its stored values, without rescale (no HU), spacing or
+// position: a silently wrong volume. DICOM goes to the DICOM reader or is refused.
+[[noreturn]] void refuse_dicom_slice(const std::string &file) {
+    std::string msg = file + ": a DICOM file; DICOM slices are not read as images (their stored values are not "
+                             "HU, their spacing and order are in the headers): ";
+    if (have_dicom_loader())
+        msg += "give the directory holding the series (or the file itself) instead of a slice pattern";
+    else
+        msg += kNoDicomReader;
+    throw ToolError(msg);
+}
+
 std::unique_ptr<OIIO::ImageInput> open_slice(const std::string &file, SliceShape *shape) {
     // OpenImageIO opens the file by name, so the check can only come just before it: a FIFO
     // would block its open, a device (/dev/zero) would never end.
     const uint64_t file_size = check_regular_file(file);
+    if (has_dicom_magic(file)) refuse_dicom_slice(file);
     // Grey+alpha slices are read as stored: by default OpenImageIO multiplies the grey values
     // by the alpha, which would change the voxels.
     OIIO::ImageSpec config;
     config.attribute("oiio:UnassociatedAlpha", 1);
     auto in = OIIO::ImageInput::open(file, &config);
     if (!in) throw ToolError(file + ": cannot read the slice (" + OIIO::geterror() + ")");
+    // DICOM without the Part 10 preamble still reaches OpenImageIO's DICOM plugin.
+    if (std::strcmp(in->format_name(), "dicom") == 0) refuse_dicom_slice(file);
     const std::string wanted = format_of_name(file);
     if (!wanted.empty() && wanted != in->format_name())
         throw ToolError(file + ": holds " + in->format_name() + " data, but its name says " + wanted);

@@ -1,5 +1,11 @@
 #include "volume_formats.h"
 
+#include <dirent.h>
+#include <sys/stat.h>
+
+#include <cstdio>
+#include <cstring>
+
 #include "../tool_error.h"
 #include "header_text.h"
 #include "metaimage_reader.h"
@@ -11,12 +17,61 @@ namespace hso_tools {
 
 namespace {
 SliceStackLoader g_slice_stack_loader = nullptr;
+SliceStackLoader g_dicom_loader = nullptr;
+
+bool is_regular(const std::string &path) {
+    struct stat st;
+    return stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
 }
 
+bool is_dir(const std::string &path) {
+    struct stat st;
+    return stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
+}
+}  // namespace
+
+const char *const kNoDicomReader =
+    "this build has no DICOM reader: install libgdcm-dev and rebuild (cmake finds GDCM by itself)";
+
 void set_slice_stack_loader(SliceStackLoader loader) { g_slice_stack_loader = loader; }
+void set_dicom_loader(SliceStackLoader loader) { g_dicom_loader = loader; }
+bool have_dicom_loader() { return g_dicom_loader != nullptr; }
+
+bool has_dicom_magic(const std::string &path) {
+    // Only regular files are opened: reading a FIFO would block.
+    if (!is_regular(path)) return false;
+    FILE *f = std::fopen(path.c_str(), "rb");
+    if (!f) return false;
+    char head[132];
+    const size_t n = std::fread(head, 1, sizeof head, f);
+    std::fclose(f);
+    return n == sizeof head && std::memcmp(head + 128, "DICM", 4) == 0;
+}
+
+bool directory_has_dicom(const std::string &path) {
+    DIR *dir = opendir(path.c_str());
+    if (!dir) return false;
+    const std::string prefix = path.back() == '/' ? path : path + "/";
+    bool found = false;
+    while (const dirent *entry = readdir(dir)) {
+        const std::string name = entry->d_name;
+        if (name[0] == '.') continue;
+        // PNG/TIFF slices are not opened here (a big stack would cost a read each); the slice
+        // reader checks each one for the DICOM magic itself.
+        if (ends_with_ci(name, ".png") || ends_with_ci(name, ".tif") || ends_with_ci(name, ".tiff")) continue;
+        if ((ends_with_ci(name, ".dcm") && is_regular(prefix + name)) || has_dicom_magic(prefix + name)) {
+            found = true;
+            break;
+        }
+    }
+    closedir(dir);
+    return found;
+}
 
 std::string detect_volume_format(const std::string &path) {
+    if (is_dir(path) && directory_has_dicom(path)) return "dicom";
     if (is_slice_stack_path(path)) return "slices";
+    if (ends_with_ci(path, ".dcm")) return "dicom";
     if (ends_with_ci(path, ".nrrd") || ends_with_ci(path, ".nhdr")) return "nrrd";
     if (ends_with_ci(path, ".mha") || ends_with_ci(path, ".mhd")) return "metaimage";
     if (ends_with_ci(path, ".nii") || ends_with_ci(path, ".nii.gz") || ends_with_ci(path, ".hdr") ||
@@ -26,6 +81,7 @@ std::string detect_volume_format(const std::string &path) {
     // sniffing: raw voxels may begin with any bytes, "NRRD0004" or a NIfTI header size included.
     if (ends_with_ci(path, ".raw") || ends_with_ci(path, ".raw.gz")) return "";
     if (has_nrrd_magic(path)) return "nrrd";
+    if (has_dicom_magic(path)) return "dicom";
     if (has_nifti_header(path)) return "nifti";
     return "";
 }
@@ -34,7 +90,10 @@ bool load_formatted_volume(const std::string &path, const VolumeOverrides &overr
                            void (*progress)(double, void *), void *user, VolumeFile *out) {
     const std::string format = detect_volume_format(path);
     if (format.empty()) return false;
-    if (format == "slices") {
+    if (format == "dicom") {
+        if (!g_dicom_loader) throw ToolError(path + ": DICOM data, but " + kNoDicomReader);
+        *out = g_dicom_loader(path, overrides, progress, user);
+    } else if (format == "slices") {
         if (!g_slice_stack_loader)
             throw ToolError(path + ": a slice stack, but this program was built without the OpenImageIO slice reader");
         *out = g_slice_stack_loader(path, overrides, progress, user);

@@ -15,8 +15,20 @@ using SliceStackLoader = VolumeFile (*)(const std::string &path, const VolumeOve
 // Registered by enable_slice_stacks() (the OpenImageIO side); null turns stacks off again.
 void set_slice_stack_loader(SliceStackLoader loader);
 
-// The format name that would read path ("nrrd", "metaimage", "nifti", "slices"), or "" for
-// headerless raw.
+// Registered by enable_dicom() (the GDCM side, dicom_reader.h); null when the build has none.
+void set_dicom_loader(SliceStackLoader loader);
+bool have_dicom_loader();
+// What DICOM input is told when there is no DICOM reader.
+extern const char *const kNoDicomReader;
+
+// True if the file is a regular file with "DICM" at offset 128 (the DICOM Part 10 preamble).
+bool has_dicom_magic(const std::string &path);
+// True if path is a directory holding a .dcm file or a file with the DICOM magic.
+bool directory_has_dicom(const std::string &path);
+
+// The format name that would read path ("nrrd", "metaimage", "nifti", "dicom", "slices"), or ""
+// for headerless raw. A directory with DICOM files in it, a .dcm file or a file with the DICOM
+// magic is "dicom".
 std::string detect_volume_format(const std::string &path);
 
 // Loads path if some format claims it; returns false for headerless raw files. Throws

@@ -1,0 +1,575 @@
+// The DICOM reader (tools/common/formats/dicom_reader.h) on series this test writes itself with
+// GDCM's data-set writer, tag by tag, so every header field is exactly what the case needs:
+// CT in HU, sorting by position (not names or InstanceNumber), PixelSpacing order, 12-bit MR,
+// multi-frame, compressed copies, several series, and each refusal with its message. The CLI
+// part runs hso-info and hso-render ($HSO_INFO, $HSO_RENDER) on such a directory.
+#include <doctest/doctest.h>
+#include <gdcmImageChangeTransferSyntax.h>
+#include <gdcmImageReader.h>
+#include <gdcmImageWriter.h>
+#include <gdcmSequenceOfItems.h>
+#include <gdcmTrace.h>
+#include <gdcmWriter.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "common/formats/dicom_reader.h"
+#include "common/formats/slice_stack_reader.h"
+#include "common/formats/volume_formats.h"
+#include "common/tool_error.h"
+#include "common/volume_file.h"
+#include "formats/format_fixtures.h"
+
+using namespace hso_test;
+using hso_tools::VolumeFile;
+
+namespace {
+
+constexpr int kCols = 16, kRows = 8;  // x, y
+
+// One DICOM file's fields; empty strings are left out of the file.
+struct Spec {
+    std::string sop_class = "1.2.840.10008.5.1.4.1.1.2";  // CT Image Storage
+    std::string sop_instance = "1.2.826.0.1.3680043.9.7777.1";
+    std::string modality = "CT", description = "test series";
+    std::string series_uid = "1.2.826.0.1.3680043.9.7777.100", series_number = "1";
+    std::string instance = "1";
+    std::string position = "0\\0\\0", orientation = "1\\0\\0\\0\\1\\0";
+    std::string pixel_spacing = "0.5\\0.25";
+    std::string slope = "1", intercept = "-1024";
+    std::string photometric = "MONOCHROME2", frames;
+    bool image = true;
+    uint16_t rows = kRows, cols = kCols, samples = 1;
+    uint16_t bits_allocated = 16, bits_stored = 16, pixel_representation = 1;
+    std::vector<unsigned char> pixels;  // little-endian samples
+    // Enhanced multi-frame: per-frame positions, shared orientation, spacing and rescale.
+    std::vector<std::string> frame_positions;
+};
+
+void put(gdcm::DataSet &ds, uint16_t g, uint16_t e, gdcm::VR vr, std::string value) {
+    if (value.empty()) return;
+    if (value.size() % 2) value += vr == gdcm::VR::UI ? '\0' : ' ';
+    gdcm::DataElement de(gdcm::Tag(g, e));
+    de.SetVR(vr);
+    de.SetByteValue(value.data(), uint32_t(value.size()));
+    ds.Replace(de);
+}
+
+void put_us(gdcm::DataSet &ds, uint16_t g, uint16_t e, uint16_t v) {
+    const char b[2] = {char(v & 0xff), char(v >> 8)};
+    gdcm::DataElement de(gdcm::Tag(g, e));
+    de.SetVR(gdcm::VR::US);
+    de.SetByteValue(b, 2);
+    ds.Replace(de);
+}
+
+// A sequence with one item per data set.
+void put_sq(gdcm::DataSet &ds, uint16_t g, uint16_t e, const std::vector<gdcm::DataSet> &items) {
+    gdcm::SmartPointer<gdcm::SequenceOfItems> sq = new gdcm::SequenceOfItems();
+    sq->SetLengthToUndefined();
+    for (const gdcm::DataSet &nested : items) {
+        gdcm::Item it;
+        it.SetVLToUndefined();
+        it.SetNestedDataSet(nested);
+        sq->AddItem(it);
+    }
+    gdcm::DataElement de(gdcm::Tag(g, e));
+    de.SetVR(gdcm::VR::SQ);
+    de.SetValue(*sq);
+    de.SetVLToUndefined();
+    ds.Replace(de);
+}
+
+gdcm::DataSet one(uint16_t g, uint16_t e, const std::string &value) {
+    gdcm::DataSet ds;
+    put(ds, g, e, gdcm::VR::DS, value);
+    return ds;
+}
+
+void write_dicom(const std::string &path, const Spec &s) {
+    gdcm::Writer w;
+    gdcm::DataSet &ds = w.GetFile().GetDataSet();
+    put(ds, 0x0008, 0x0016, gdcm::VR::UI, s.sop_class);
+    put(ds, 0x0008, 0x0018, gdcm::VR::UI, s.sop_instance);
+    put(ds, 0x0008, 0x0060, gdcm::VR::CS, s.modality);
+    put(ds, 0x0008, 0x103e, gdcm::VR::LO, s.description);
+    put(ds, 0x0020, 0x000d, gdcm::VR::UI, "1.2.826.0.1.3680043.9.7777.9");
+    put(ds, 0x0020, 0x000e, gdcm::VR::UI, s.series_uid);
+    put(ds, 0x0020, 0x0011, gdcm::VR::IS, s.series_number);
+    put(ds, 0x0020, 0x0013, gdcm::VR::IS, s.instance);
+    if (s.image) {
+        put_us(ds, 0x0028, 0x0002, s.samples);
+        put(ds, 0x0028, 0x0004, gdcm::VR::CS, s.photometric);
+        put(ds, 0x0028, 0x0008, gdcm::VR::IS, s.frames);
+        put_us(ds, 0x0028, 0x0010, s.rows);
+        put_us(ds, 0x0028, 0x0011, s.cols);
+        put_us(ds, 0x0028, 0x0100, s.bits_allocated);
+        put_us(ds, 0x0028, 0x0101, s.bits_stored);
+        put_us(ds, 0x0028, 0x0102, uint16_t(s.bits_stored - 1));
+        put_us(ds, 0x0028, 0x0103, s.pixel_representation);
+        if (s.frame_positions.empty()) {
+            put(ds, 0x0020, 0x0032, gdcm::VR::DS, s.position);
+            put(ds, 0x0020, 0x0037, gdcm::VR::DS, s.orientation);
+            put(ds, 0x0028, 0x0030, gdcm::VR::DS, s.pixel_spacing);
+            put(ds, 0x0028, 0x1052, gdcm::VR::DS, s.intercept);
+            put(ds, 0x0028, 0x1053, gdcm::VR::DS, s.slope);
+        } else {
+            gdcm::DataSet shared, rescale;
+            put_sq(shared, 0x0020, 0x9116, {one(0x0020, 0x0037, s.orientation)});
+            put_sq(shared, 0x0028, 0x9110, {one(0x0028, 0x0030, s.pixel_spacing)});
+            put(rescale, 0x0028, 0x1052, gdcm::VR::DS, s.intercept);
+            put(rescale, 0x0028, 0x1053, gdcm::VR::DS, s.slope);
+            put_sq(shared, 0x0028, 0x9145, {rescale});
+            std::vector<gdcm::DataSet> per_frame;
+            for (const std::string &p : s.frame_positions) {
+                gdcm::DataSet f;
+                put_sq(f, 0x0020, 0x9113, {one(0x0020, 0x0032, p)});
+                per_frame.push_back(f);
+            }
+            put_sq(ds, 0x5200, 0x9229, {shared});
+            put_sq(ds, 0x5200, 0x9230, per_frame);
+        }
+        gdcm::DataElement px(gdcm::Tag(0x7fe0, 0x0010));
+        px.SetVR(s.bits_allocated == 8 ? gdcm::VR::OB : gdcm::VR::OW);
+        px.SetByteValue(reinterpret_cast<const char *>(s.pixels.data()), uint32_t(s.pixels.size()));
+        ds.Replace(px);
+    }
+    w.GetFile().GetHeader().SetDataSetTransferSyntax(gdcm::TransferSyntax::ExplicitVRLittleEndian);
+    w.SetFileName(path.c_str());
+    REQUIRE_MESSAGE(w.Write(), "cannot write " << path);
+}
+
+// The stored CT value of voxel (x, y, z): distinct, negative and positive, int16.
+int16_t ct_stored(int x, int y, int z) { return int16_t(x * 37 - y * 101 + z * 523 - 700); }
+
+std::vector<unsigned char> samples16(const std::vector<int> &values) {
+    std::vector<unsigned char> b;
+    for (int v : values) {
+        b.push_back(uint8_t(unsigned(v) & 0xff));
+        b.push_back(uint8_t((unsigned(v) >> 8) & 0xff));
+    }
+    return b;
+}
+
+std::vector<unsigned char> ct_plane(int z, int rows = kRows, int cols = kCols) {
+    std::vector<int> v;
+    for (int y = 0; y < rows; ++y)
+        for (int x = 0; x < cols; ++x) v.push_back(ct_stored(x, y, z));
+    return samples16(v);
+}
+
+constexpr int kSlices = 6;
+constexpr double kGap = 2.5;
+
+// Slice z of the CT series: coronal (rows run towards -z, so the normal is +y), positions
+// 2.5 mm apart along y starting at y = -40.
+Spec ct_slice(int z) {
+    Spec s;
+    s.orientation = "1\\0\\0\\0\\0\\-1";
+    char pos[64];
+    std::snprintf(pos, sizeof pos, "-12.5\\%g\\30", -40 + kGap * z);
+    s.position = pos;
+    s.sop_instance = "1.2.826.0.1.3680043.9.7777.1." + std::to_string(z);
+    s.pixels = ct_plane(z);
+    return s;
+}
+
+// The CT series written in shuffled order: file names and InstanceNumbers both disagree with
+// the positions, so only sorting by position gives z.
+void write_ct_series(const TempDir &dir, const std::string &sub = "", void (*edit)(int z, Spec *) = nullptr) {
+    const int order[kSlices] = {3, 0, 5, 1, 4, 2};
+    const std::string base = sub.empty() ? dir.dir() : dir.path(sub);
+    ::mkdir(base.c_str(), 0755);
+    for (int i = 0; i < kSlices; ++i) {
+        const int z = order[i];
+        Spec s = ct_slice(z);
+        s.instance = std::to_string(kSlices - i);
+        if (edit) edit(z, &s);
+        write_dicom(base + "/IM" + std::to_string(i) + ".dcm", s);
+    }
+}
+
+void check_ct(const VolumeFile &v) {
+    CHECK(v.format == "dicom");
+    REQUIRE(v.type == HSO_VOXEL_INT16);
+    REQUIRE(v.dims[0] == kCols);
+    REQUIRE(v.dims[1] == kRows);
+    REQUIRE(v.dims[2] == kSlices);
+    // PixelSpacing 0.5\0.25 is [between rows, between columns]: y 0.5, x 0.25.
+    CHECK(v.spacing[0] == doctest::Approx(0.25));
+    CHECK(v.spacing[1] == doctest::Approx(0.5));
+    CHECK(v.spacing[2] == doctest::Approx(kGap));
+    const int16_t *vox = reinterpret_cast<const int16_t *>(v.voxels());
+    int wrong = 0;
+    for (int z = 0; z < kSlices; ++z)
+        for (int y = 0; y < kRows; ++y)
+            for (int x = 0; x < kCols; ++x)
+                if (vox[(size_t(z) * kRows + y) * kCols + x] != ct_stored(x, y, z) - 1024) ++wrong;
+    CHECK(wrong == 0);
+}
+
+std::string joined(const std::vector<std::string> &notes) {
+    std::string s;
+    for (const std::string &n : notes) s += n + "\n";
+    return s;
+}
+
+VolumeFile load(const std::string &path, const std::string &series = "") {
+    hso_tools::enable_dicom();
+    hso_tools::enable_slice_stacks();
+    hso_tools::VolumeOverrides o;
+    o.series = series;
+    return hso_tools::load_volume(path, o);
+}
+
+std::string load_error(const std::string &path, const std::string &series = "") {
+    try {
+        load(path, series);
+    } catch (const hso_tools::ToolError &e) {
+        return e.what();
+    }
+    return "(no error)";
+}
+
+// A four-slice axial series with one field changed by `edit` (slice z).
+std::string refusal(void (*edit)(int z, Spec *)) {
+    TempDir dir;
+    for (int z = 0; z < 4; ++z) {
+        Spec s;
+        s.position = "0\\0\\" + std::to_string(2 * z);
+        s.sop_instance = "1.2.826.0.1.3680043.9.7777.2." + std::to_string(z);
+        s.pixels = ct_plane(z);
+        edit(z, &s);
+        write_dicom(dir.path("s" + std::to_string(z) + ".dcm"), s);
+    }
+    return load_error(dir.dir());
+}
+
+bool contains(const std::string &haystack, const std::string &needle) {
+    return haystack.find(needle) != std::string::npos;
+}
+
+}  // namespace
+
+TEST_CASE("a CT series becomes int16 HU, sorted by position, with PixelSpacing as [y, x]") {
+    gdcm::Trace::SetWarning(false);
+    TempDir dir;
+    write_ct_series(dir);
+    write_text(dir.path("README.txt"), "not DICOM\n");
+    CHECK(hso_tools::detect_volume_format(dir.dir()) == "dicom");
+    const VolumeFile v = load(dir.dir());
+    check_ct(v);
+    const std::string notes = joined(v.notes);
+    CHECK(contains(notes, "1 file that are not DICOM ignored, e.g. README.txt"));
+    CHECK(contains(notes, "RescaleIntercept -1024 applied (Hounsfield units)"));
+    // Origin is the first slice along the normal (+y): y = -40.
+    CHECK(contains(notes, "origin (-12.5, -40, 30)"));
+    CHECK(contains(notes, "z (slices) along (0, 1, 0)"));
+}
+
+TEST_CASE("one slice file and one file with the DICM magic but no .dcm name") {
+    TempDir dir;
+    Spec s = ct_slice(0);
+    write_dicom(dir.path("IMAGE0001"), s);
+    CHECK(hso_tools::detect_volume_format(dir.path("IMAGE0001")) == "dicom");
+    const VolumeFile v = load(dir.path("IMAGE0001"));
+    CHECK(v.dims[2] == 1);
+    CHECK(reinterpret_cast<const int16_t *>(v.voxels())[5] == ct_stored(5, 0, 0) - 1024);
+}
+
+TEST_CASE("unsigned 16-bit MR with BitsStored 12: the bits above are masked off, uint16") {
+    TempDir dir;
+    for (int z = 0; z < 3; ++z) {
+        Spec s;
+        s.sop_class = "1.2.840.10008.5.1.4.1.1.4";
+        s.modality = "MR";
+        s.slope = "";
+        s.intercept = "";
+        s.pixel_representation = 0;
+        s.bits_stored = 12;
+        s.position = "0\\0\\" + std::to_string(3 * z);
+        s.sop_instance = "1.2.826.0.1.3680043.9.7777.3." + std::to_string(z);
+        std::vector<int> vals;
+        // 0xf000 set above the 12 stored bits: an overlay plane, not part of the value.
+        for (int i = 0; i < kCols * kRows; ++i) vals.push_back(0xf000 | ((i * 29 + z * 1000) & 0xfff));
+        s.pixels = samples16(vals);
+        write_dicom(dir.path("mr" + std::to_string(z) + ".dcm"), s);
+    }
+    const VolumeFile v = load(dir.dir());
+    REQUIRE(v.type == HSO_VOXEL_UINT16);
+    CHECK(v.spacing[2] == doctest::Approx(3));
+    const uint16_t *vox = reinterpret_cast<const uint16_t *>(v.voxels());
+    int wrong = 0;
+    for (int z = 0; z < 3; ++z)
+        for (int i = 0; i < kCols * kRows; ++i)
+            if (vox[z * kCols * kRows + i] != ((i * 29 + z * 1000) & 0xfff)) ++wrong;
+    CHECK(wrong == 0);
+}
+
+TEST_CASE("8-bit unsigned samples without rescale stay uint8") {
+    TempDir dir;
+    for (int z = 0; z < 2; ++z) {
+        Spec s;
+        s.slope = s.intercept = "";
+        s.bits_allocated = s.bits_stored = 8;
+        s.pixel_representation = 0;
+        s.position = "0\\0\\" + std::to_string(z);
+        s.sop_instance = "1.2.826.0.1.3680043.9.7777.4." + std::to_string(z);
+        for (int i = 0; i < kCols * kRows; ++i) s.pixels.push_back(uint8_t(i + 100 * z));
+        write_dicom(dir.path("u8_" + std::to_string(z) + ".dcm"), s);
+    }
+    const VolumeFile v = load(dir.dir());
+    REQUIRE(v.type == HSO_VOXEL_UINT8);
+    const uint8_t *vox = reinterpret_cast<const uint8_t *>(v.voxels());
+    CHECK(vox[3] == 3);
+    CHECK(vox[kCols * kRows + 7] == uint8_t(107));
+}
+
+TEST_CASE("a multi-frame file: frames placed by their per-frame positions") {
+    TempDir dir;
+    Spec s;
+    s.sop_class = "1.2.840.10008.5.1.4.1.1.2.1";  // Enhanced CT
+    s.frames = "4";
+    // Stored in reverse order along z: frame 0 is the top slice.
+    std::vector<unsigned char> pixels;
+    for (int f = 0; f < 4; ++f) {
+        const int z = 3 - f;
+        s.frame_positions.push_back("0\\0\\" + std::to_string(1.25 * z));
+        const std::vector<unsigned char> p = ct_plane(z);
+        pixels.insert(pixels.end(), p.begin(), p.end());
+    }
+    s.pixels = pixels;
+    write_dicom(dir.path("enhanced.dcm"), s);
+    const VolumeFile v = load(dir.path("enhanced.dcm"));
+    REQUIRE(v.type == HSO_VOXEL_INT16);
+    REQUIRE(v.dims[2] == 4);
+    CHECK(v.spacing[2] == doctest::Approx(1.25));
+    CHECK(v.spacing[0] == doctest::Approx(0.25));
+    const int16_t *vox = reinterpret_cast<const int16_t *>(v.voxels());
+    int wrong = 0;
+    for (int z = 0; z < 4; ++z)
+        for (int y = 0; y < kRows; ++y)
+            for (int x = 0; x < kCols; ++x)
+                if (vox[(size_t(z) * kRows + y) * kCols + x] != ct_stored(x, y, z) - 1024) ++wrong;
+    CHECK(wrong == 0);
+
+    // Several frames but one position for all of them: nothing says where each goes.
+    Spec flat = s;
+    flat.frame_positions.clear();
+    write_dicom(dir.path("flat.dcm"), flat);
+    CHECK(contains(load_error(dir.path("flat.dcm")), "4 frames but no per-frame positions"));
+}
+
+TEST_CASE("compressed copies (JPEG-LS, RLE, JPEG 2000 lossless) give the same voxels") {
+    TempDir dir;
+    write_ct_series(dir, "plain");
+    const struct {
+        const char *name;
+        gdcm::TransferSyntax::TSType ts;
+    } syntaxes[] = {{"jpegls", gdcm::TransferSyntax::JPEGLSLossless},
+                    {"rle", gdcm::TransferSyntax::RLELossless},
+                    {"jpeg2000", gdcm::TransferSyntax::JPEG2000Lossless},
+                    {"jpeg", gdcm::TransferSyntax::JPEGLosslessProcess14_1}};
+    for (const auto &syntax : syntaxes) {
+        CAPTURE(syntax.name);
+        ::mkdir(dir.path(syntax.name).c_str(), 0755);
+        for (int i = 0; i < kSlices; ++i) {
+            const std::string name = "/IM" + std::to_string(i) + ".dcm";
+            gdcm::ImageReader r;
+            r.SetFileName((dir.path("plain") + name).c_str());
+            REQUIRE(r.Read());
+            gdcm::ImageChangeTransferSyntax change;
+            change.SetTransferSyntax(syntax.ts);
+            change.SetInput(r.GetImage());
+            REQUIRE(change.Change());
+            gdcm::ImageWriter w;
+            w.SetFile(r.GetFile());
+            w.SetImage(change.GetOutput());
+            w.SetFileName((dir.path(syntax.name) + name).c_str());
+            REQUIRE(w.Write());
+        }
+        const VolumeFile v = load(dir.path(syntax.name));
+        check_ct(v);
+    }
+}
+
+TEST_CASE("two series in one directory: listed and refused, picked with --series N or UID") {
+    TempDir dir;
+    write_ct_series(dir);
+    for (int z = 0; z < 2; ++z) {
+        Spec s;
+        s.series_uid = "1.2.826.0.1.3680043.9.7777.200";
+        s.series_number = "2";
+        s.description = "scout";
+        s.position = "0\\0\\" + std::to_string(z);
+        s.sop_instance = "1.2.826.0.1.3680043.9.7777.5." + std::to_string(z);
+        s.pixels = ct_plane(z);
+        write_dicom(dir.path("other" + std::to_string(z) + ".dcm"), s);
+    }
+    const std::string e = load_error(dir.dir());
+    CHECK(contains(e, "2 DICOM series; pick one with --series"));
+    CHECK(contains(e, "1: 1.2.826.0.1.3680043.9.7777.100  CT  'test series'  6 slices  16x8"));
+    CHECK(contains(e, "2: 1.2.826.0.1.3680043.9.7777.200  CT  'scout'  2 slices  16x8"));
+    check_ct(load(dir.dir(), "1"));
+    CHECK(load(dir.dir(), "2").dims[2] == 2);
+    CHECK(load(dir.dir(), "1.2.826.0.1.3680043.9.7777.200").dims[2] == 2);
+    check_ct(load(dir.dir(), "1.2.826.0.1.3680043.9.7777.100"));
+    CHECK(contains(load_error(dir.dir(), "3"), "no series '3'"));
+}
+
+TEST_CASE("refused: mixed sizes, orientations, missing or duplicate slices, uneven spacing, tilt") {
+    CHECK(contains(refusal([](int z, Spec *s) {
+                       if (z == 2) s->cols = kCols / 2, s->pixels = ct_plane(z, kRows, kCols / 2);
+                   }),
+                   "mixed image sizes"));
+    CHECK(contains(refusal([](int z, Spec *s) {
+                       if (z == 1) s->orientation = "0\\1\\0\\1\\0\\0";
+                   }),
+                   "mixed orientations"));
+    CHECK(contains(refusal([](int z, Spec *s) {
+                       if (z == 3) s->position = "0\\0\\8";  // 0, 2, 4, 8: slice at 6 missing
+                   }),
+                   "missing slices: a gap of 4 mm"));
+    CHECK(contains(refusal([](int z, Spec *s) {
+                       if (z == 3) s->position = "0\\0\\6.2";  // a 2.2 mm gap among 2 mm ones
+                   }),
+                   "uneven slice spacing: 2.2 mm"));
+    CHECK(contains(refusal([](int z, Spec *s) {
+                       if (z == 3) s->position = "0\\0\\4";
+                   }),
+                   "two slices at the same position"));
+    // Tilted gantry: each slice moves 0.5 mm in y as it moves 2 mm in z.
+    CHECK(contains(refusal([](int z, Spec *s) { s->position = "0\\" + std::to_string(0.5 * z) + "\\" + std::to_string(2 * z); }),
+                   "gantry tilt"));
+    CHECK(contains(refusal([](int z, Spec *s) {
+                       if (z == 2) s->pixel_spacing = "0.5\\0.5";
+                   }),
+                   "mixed PixelSpacing"));
+}
+
+TEST_CASE("refused: colour, MONOCHROME1, non-integral rescale, values beyond 16 bits, no position") {
+    CHECK(contains(refusal([](int, Spec *s) {
+                       s->photometric = "RGB";
+                       s->samples = 3;
+                       s->bits_allocated = s->bits_stored = 8;
+                       s->pixel_representation = 0;
+                       s->pixels.assign(kCols * kRows * 3, 7);
+                   }),
+                   "only greyscale (MONOCHROME2)"));
+    CHECK(contains(refusal([](int, Spec *s) { s->photometric = "MONOCHROME1"; }), "MONOCHROME1 (inverted greyscale)"));
+    CHECK(contains(refusal([](int, Spec *s) { s->slope = "0.5"; }), "no float voxels yet"));
+    CHECK(contains(refusal([](int, Spec *s) { s->intercept = "-1024.5"; }), "no float voxels yet"));
+    CHECK(contains(refusal([](int, Spec *s) { s->slope = "100"; }), "fit neither int16 nor uint16"));
+    CHECK(contains(refusal([](int, Spec *s) { s->position = ""; }), "has no ImagePositionPatient"));
+    CHECK(contains(refusal([](int, Spec *s) { s->position = "1\\2"; }), "is not three numbers"));
+}
+
+TEST_CASE("non-image objects only, a non-DICOM .dcm and a corrupt DICM file") {
+    TempDir dir;
+    Spec sr;
+    sr.sop_class = "1.2.840.10008.5.1.4.1.1.88.33";
+    sr.modality = "SR";
+    sr.image = false;
+    write_dicom(dir.path("report.dcm"), sr);
+    CHECK(contains(load_error(dir.dir()), "only DICOM objects without an image (SR"));
+
+    TempDir bad;
+    write_text(bad.path("junk.dcm"), "this is no DICOM file at all");
+    CHECK(contains(load_error(bad.path("junk.dcm")), "not a DICOM Part 10 file"));
+    Bytes head(132, 0);
+    head[128] = 'D', head[129] = 'I', head[130] = 'C', head[131] = 'M';
+    write_file(bad.path("cut"), concat(head, text_bytes("\x02\x00\x10")));
+    CHECK(contains(load_error(bad.path("cut")), "no file meta information after the DICM magic"));
+
+}
+
+TEST_CASE("DICOM slices through the OpenImageIO slice pattern are refused, with or without the reader") {
+    TempDir dir;
+    for (int z = 0; z < 2; ++z) {
+        Spec s = ct_slice(z);
+        write_dicom(dir.path("IM" + std::to_string(z) + ".dcm"), s);
+    }
+    const std::string pattern = dir.path("IM%d.dcm");
+    CHECK(hso_tools::detect_volume_format(pattern) == "slices");
+    CHECK(contains(load_error(pattern), "a DICOM file; DICOM slices are not read as images"));
+    CHECK(contains(load_error(pattern), "give the directory"));
+    // A build without GDCM: the directory and the pattern both say how to get the reader.
+    hso_tools::enable_slice_stacks();
+    hso_tools::set_dicom_loader(nullptr);
+    hso_tools::VolumeOverrides o;
+    for (const std::string &p : {pattern, dir.dir(), dir.path("IM0.dcm")}) {
+        CAPTURE(p);
+        std::string e;
+        try {
+            hso_tools::load_volume(p, o);
+        } catch (const hso_tools::ToolError &err) {
+            e = err.what();
+        }
+        CHECK(contains(e, "this build has no DICOM reader: install libgdcm-dev and rebuild"));
+    }
+    hso_tools::enable_dicom();
+}
+
+namespace {
+
+// Runs a command line; returns its exit status and puts stdout+stderr into *out.
+int run(const std::string &command, std::string *out) {
+    const std::string log = std::string(std::getenv("TMPDIR") ? std::getenv("TMPDIR") : "/tmp") + "/hso_dicom_cli_" +
+                            std::to_string(::getpid()) + ".log";
+    const int status = std::system((command + " > " + log + " 2>&1").c_str());
+    std::ifstream in(log);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    *out = ss.str();
+    std::remove(log.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+}  // namespace
+
+TEST_CASE("hso-info lists and picks series, hso-render renders a DICOM directory") {
+    const char *info = std::getenv("HSO_INFO");
+    const char *render = std::getenv("HSO_RENDER");
+    if (!info || !render) {
+        MESSAGE("HSO_INFO / HSO_RENDER not set; the command-line part is skipped");
+        return;
+    }
+    TempDir dir;
+    write_ct_series(dir, "ct");
+    std::string out;
+    REQUIRE(run(std::string(info) + " " + dir.path("ct"), &out) == 0);
+    CHECK(contains(out, "16 x 8 x 6"));
+    CHECK(contains(out, "int16"));
+    CHECK(contains(out, "orientation (LPS mm"));
+    REQUIRE(run(std::string(render) + " " + dir.path("ct") + " --size 32x32 -o " + dir.path("ct.png"), &out) == 0);
+    struct stat st;
+    CHECK(::stat(dir.path("ct.png").c_str(), &st) == 0);
+    CHECK(st.st_size > 0);
+
+    for (int z = 0; z < 2; ++z) {
+        Spec s;
+        s.series_uid = "1.2.826.0.1.3680043.9.7777.200";
+        s.series_number = "2";
+        s.position = "0\\0\\" + std::to_string(z);
+        s.sop_instance = "1.2.826.0.1.3680043.9.7777.6." + std::to_string(z);
+        s.pixels = ct_plane(z);
+        write_dicom(dir.path("ct/other" + std::to_string(z) + ".dcm"), s);
+    }
+    CHECK(run(std::string(info) + " " + dir.path("ct"), &out) != 0);
+    CHECK(contains(out, "2 DICOM series"));
+    REQUIRE(run(std::string(info) + " " + dir.path("ct") + " --series 2", &out) == 0);
+    CHECK(contains(out, "16 x 8 x 2"));
+    REQUIRE(run(std::string(render) + " " + dir.path("ct") + " --series 1.2.826.0.1.3680043.9.7777.100 --size 32x32 -o " +
+                    dir.path("ct1.png"),
+                &out) == 0);
+    CHECK(run(std::string(render) + " " + dir.path("ct/IM%d.dcm") + " --size 32x32 -o " + dir.path("p.png"), &out) != 0);
+    CHECK(contains(out, "DICOM slices are not read as images"));
+}
