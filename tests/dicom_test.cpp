@@ -379,7 +379,8 @@ TEST_CASE("compressed copies (JPEG-LS, RLE, JPEG 2000 lossless) give the same vo
                     {"jpeg2000", gdcm::TransferSyntax::JPEG2000Lossless},
                     {"jpeg", gdcm::TransferSyntax::JPEGLosslessProcess14_1}};
     for (const auto &syntax : syntaxes) {
-        CAPTURE(syntax.name);
+        const std::string name = syntax.name;
+        CAPTURE(name);
         ::mkdir(dir.path(syntax.name).c_str(), 0755);
         for (int i = 0; i < kSlices; ++i) {
             const std::string name = "/IM" + std::to_string(i) + ".dcm";
@@ -398,6 +399,13 @@ TEST_CASE("compressed copies (JPEG-LS, RLE, JPEG 2000 lossless) give the same vo
         }
         const VolumeFile v = load(dir.path(syntax.name));
         check_ct(v);
+        // Cut short inside the compressed data: refused, not decoded into made-up samples.
+        const std::string last = dir.path(syntax.name) + "/IM0.dcm";
+        std::ifstream in(last, std::ios::binary);
+        const Bytes whole((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        in.close();
+        write_file(last, Bytes(whole.begin(), whole.end() - 40));
+        CHECK(load_error(dir.path(syntax.name)) != "(no error)");
     }
 }
 
@@ -489,6 +497,35 @@ TEST_CASE("non-image objects only, a non-DICOM .dcm and a corrupt DICM file") {
     write_file(bad.path("cut"), concat(head, text_bytes("\x02\x00\x10")));
     CHECK(contains(load_error(bad.path("cut")), "no file meta information after the DICM magic"));
 
+    // A good file cut at many lengths and with bytes overwritten: a message each time, never a
+    // crash (Debian's GDCM aborts on some damaged files; the reader runs it in a child process).
+    Spec s = ct_slice(0);
+    write_dicom(bad.path("good.dcm"), s);
+    std::ifstream in(bad.path("good.dcm"), std::ios::binary);
+    const Bytes good((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    REQUIRE(good.size() > 400);
+    int refused = 0, read = 0, crashed = 0;
+    auto probe = [&](const Bytes &b) {
+        write_file(bad.path("t.dcm"), b);
+        const std::string e = load_error(bad.path("t.dcm"));
+        if (e == "(no error)") ++read;
+        else ++refused;
+        if (contains(e, "GDCM crashed")) ++crashed;
+        CHECK(!e.empty());
+    };
+    // Cut short, a file is never read: its pixels would be partly made up.
+    for (size_t len = 0; len < good.size(); len += 23) {
+        const int before = read;
+        probe(Bytes(good.begin(), good.begin() + long(len)));
+        CHECK_MESSAGE(read == before, "a file cut to " << len << " of " << good.size() << " bytes was read");
+    }
+    for (size_t at = 128; at < 520 && at < good.size(); at += 5) {
+        Bytes b = good;
+        b[at] ^= 0xff;
+        probe(b);
+    }
+    CHECK(refused > 0);
+    MESSAGE(refused << " damaged files refused (" << crashed << " of them by crashing GDCM), " << read << " read");
 }
 
 TEST_CASE("DICOM slices through the OpenImageIO slice pattern are refused, with or without the reader") {

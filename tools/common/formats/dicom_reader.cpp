@@ -5,13 +5,18 @@
 #include <gdcmImage.h>
 #include <gdcmImageReader.h>
 #include <gdcmReader.h>
+#include <gdcmSequenceOfFragments.h>
 #include <gdcmSequenceOfItems.h>
 #include <gdcmTrace.h>
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <map>
@@ -36,6 +41,33 @@ constexpr double kTiltTolerance = 0.01;     // sideways drift up to 1% of the di
 
 const gdcm::Tag kPixelData(0x7fe0, 0x0010);
 
+// The isolation of GDCM (see load_dicom): the reading child tells its parent over this pipe
+// which file GDCM is about to parse, its progress, and the volume or the error at the end.
+int g_report_fd = -1;
+
+void write_all(int fd, const void *data, size_t n) {
+    const char *p = static_cast<const char *>(data);
+    while (n > 0) {
+        const ssize_t w = ::write(fd, p, n);
+        if (w < 0 && errno == EINTR) continue;
+        if (w <= 0) ::_exit(3);  // the parent is gone
+        p += w;
+        n -= size_t(w);
+    }
+}
+
+void send(char kind, const void *data, uint64_t n) {
+    write_all(g_report_fd, &kind, 1);
+    write_all(g_report_fd, &n, sizeof n);
+    if (n) write_all(g_report_fd, data, size_t(n));
+}
+
+void send_text(char kind, const std::string &s) { send(kind, s.data(), s.size()); }
+
+void report_file(const std::string &file) {
+    if (g_report_fd >= 0) send_text('F', file);
+}
+
 // One slice: a single-frame file, or one frame of a multi-frame file.
 struct Slice {
     size_t object = 0;  // index into the series' objects
@@ -55,6 +87,8 @@ struct Object {
     uint32_t rows = 0, columns = 0, frames = 1;
     unsigned bits_allocated = 0, bits_stored = 0, high_bit = 0, pixel_representation = 0, samples = 1;
     double pixel_spacing[2] = {0, 0};  // [row spacing (y), column spacing (x)], 0 when absent
+    uint64_t pixel_offset = 0;         // where the pixel data's value begins (0: unknown)
+    bool encapsulated = false;         // compressed pixel data (fragments), else native samples
     std::vector<Slice> slices;
 };
 
@@ -223,11 +257,16 @@ std::string check_meta_group(const std::string &file) {
 bool read_header(const std::string &file, Object *o) {
     const std::string meta = check_meta_group(file);
     if (!meta.empty()) throw ToolError(file + ": not a readable DICOM file (" + meta + ")");
+    report_file(file);
     gdcm::Reader reader;
     reader.SetFileName(file.c_str());
     std::set<gdcm::Tag> skip;
     skip.insert(kPixelData);
     if (!reader.ReadUpToTag(kPixelData, skip)) return false;
+    // Where the pixel data's value begins (the reader stops just after its tag and length).
+    const size_t at = reader.GetStreamCurrentPosition();
+    o->pixel_offset = at == size_t(-1) ? 0 : uint64_t(at);
+    o->encapsulated = reader.GetFile().GetHeader().GetDataSetTransferSyntax().IsEncapsulated();
     const gdcm::DataSet &ds = reader.GetFile().GetDataSet();
     o->file = file;
     o->transfer_syntax = reader.GetFile().GetHeader().GetDataSetTransferSyntax().GetString()
@@ -381,12 +420,31 @@ void check_pixels(const Object &o) {
         throw ToolError(o.file + ": PixelRepresentation " + std::to_string(o.pixel_representation) + " is neither 0 nor 1");
 }
 
+// JPEG baseline/extended/lossless (1.2.840.10008.1.2.4.50-70), JPEG-LS (.80/.81), JPEG 2000
+// (.90-.93) and HTJ2K (.201-.203): codestreams that end with FF D9. Not MPEG (.100-.108), not RLE.
+bool jpeg_family(const std::string &uid) {
+    const std::string prefix = "1.2.840.10008.1.2.4.";
+    if (uid.compare(0, prefix.size(), prefix) != 0) return false;
+    const long n = std::atol(uid.c_str() + prefix.size());
+    return (n >= 50 && n < 100) || (n >= 201 && n <= 203);
+}
+
+// FF D9 at the end, allowing the one zero byte that pads a fragment to even length.
+bool ends_with_eoi(const char *p, uint32_t n) {
+    const unsigned char *b = reinterpret_cast<const unsigned char *>(p);
+    if (!b) return false;
+    while (n > 0 && b[n - 1] == 0 && n > 2) --n;
+    return n >= 2 && b[n - 2] == 0xff && b[n - 1] == 0xd9;
+}
+
 bool integral(double v) { return std::fabs(v - std::round(v)) <= 1e-6 * std::max(1.0, std::fabs(v)); }
 
 }  // namespace
 
-VolumeFile load_dicom(const std::string &path, const VolumeOverrides &ov, void (*progress)(double, void *),
-                      void *user) {
+namespace {
+
+VolumeFile load_in_process(const std::string &path, const VolumeOverrides &ov, void (*progress)(double, void *),
+                           void *user) {
     if (ov.has_dims || ov.has_type)
         throw UsageError(path + ": --dims and --type are for headerless raw files; DICOM headers give them");
     VolumeFile v;
@@ -596,11 +654,44 @@ VolumeFile load_dicom(const std::string &path, const VolumeOverrides &ov, void (
     size_t done = 0;
     for (size_t oi : series.objects) {
         const Object &o = objects[oi];
+        report_file(o.file);
         gdcm::ImageReader ir;
         ir.SetFileName(o.file.c_str());
         if (!ir.Read())
             throw ToolError(o.file + ": GDCM cannot read the image (transfer syntax " + o.transfer_syntax + ")");
         const gdcm::Image &img = ir.GetImage();
+        // GDCM reads a file cut short inside native pixel data without a word (the missing
+        // samples would be made up), so the stored length is checked here.
+        const gdcm::DataSet &pds = ir.GetFile().GetDataSet();
+        if (!pds.FindDataElement(kPixelData))
+            throw ToolError(o.file + ": no pixel data (the file ends before it, or it is not an image)");
+        const gdcm::DataElement &pde = pds.GetDataElement(kPixelData);
+        if (const gdcm::ByteValue *bv = pde.GetByteValue()) {
+            const uint64_t stored = uint64_t(plane) * o.frames * (first.bits_allocated / 8);
+            if (bv->GetLength() < stored || pde.GetVL() < stored)
+                throw ToolError(o.file + ": the pixel data holds " + std::to_string(bv->GetLength()) +
+                                " bytes, " + std::to_string(stored) + " are needed (the file is cut short)");
+        }
+        // The JPEG family (lossless, JPEG-LS, JPEG 2000) ends each codestream with the EOI
+        // marker FF D9; libjpeg decodes a cut-short stream without failing, inventing the rest.
+        if (o.encapsulated && jpeg_family(o.transfer_syntax)) {
+            const gdcm::SequenceOfFragments *frags = pde.GetSequenceOfFragments();
+            const gdcm::ByteValue *last = frags && frags->GetNumberOfFragments()
+                                              ? frags->GetFragment(frags->GetNumberOfFragments() - 1).GetByteValue()
+                                              : nullptr;
+            if (!last || !ends_with_eoi(last->GetPointer(), last->GetLength()))
+                throw ToolError(o.file + ": the compressed pixel data does not end with the JPEG end-of-image marker "
+                                "(the file is cut short or damaged)");
+        }
+        // GDCM fills what is missing with zeros, so the file's own size is the witness.
+        if (!o.encapsulated) {
+            const uint64_t size = check_regular_file(o.file);
+            const uint64_t stored = uint64_t(plane) * o.frames * (first.bits_allocated / 8);
+            if (o.pixel_offset == 0 || o.pixel_offset > size || size - o.pixel_offset < stored)
+                throw ToolError(o.file + ": the file is cut short: its pixel data needs " + std::to_string(stored) +
+                                " bytes, the file holds " +
+                                std::to_string(o.pixel_offset && o.pixel_offset <= size ? size - o.pixel_offset : 0));
+        }
         const uint64_t want = uint64_t(plane) * o.frames * bytes;
         if (img.GetPixelFormat().GetBitsAllocated() != first.bits_allocated || img.GetBufferLength() != want)
             throw ToolError(o.file + ": the pixel data does not hold " + std::to_string(o.frames) + " frame(s) of " +
@@ -660,6 +751,118 @@ VolumeFile load_dicom(const std::string &path, const VolumeOverrides &ov, void (
                       ", x (columns) along " + vec_text(cos0, 3) + ", y (rows) along " + vec_text(cos0 + 3, 3) +
                       ", z (slices) along " + vec_text(normal, 3));
     return v;
+}
+
+void child_progress(double fraction, void *) {
+    if (g_report_fd >= 0) send('P', &fraction, sizeof fraction);
+}
+
+// The volume as the child sends it: fixed fields, then name, notes and voxels.
+void send_volume(const VolumeFile &v) {
+    struct {
+        int32_t type;
+        uint32_t dims[3];
+        float spacing[3];
+    } head{int32_t(v.type), {v.dims[0], v.dims[1], v.dims[2]}, {v.spacing[0], v.spacing[1], v.spacing[2]}};
+    send('H', &head, sizeof head);
+    send_text('N', v.name);
+    for (const std::string &n : v.notes) send_text('T', n);
+    send('V', v.storage.data(), uint64_t(v.storage.size()) * 2);
+}
+
+bool read_all(int fd, void *data, size_t n) {
+    char *p = static_cast<char *>(data);
+    while (n > 0) {
+        const ssize_t r = ::read(fd, p, n);
+        if (r < 0 && errno == EINTR) continue;
+        if (r <= 0) return false;
+        p += r;
+        n -= size_t(r);
+    }
+    return true;
+}
+
+}  // namespace
+
+VolumeFile load_dicom(const std::string &path, const VolumeOverrides &ov, void (*progress)(double, void *),
+                      void *user) {
+    // Debian's GDCM is built with assertions on, and it asserts (aborts the whole program) on
+    // many damaged files instead of reporting them. So GDCM runs in a child process: a damaged
+    // file kills the child, and the parent turns that into a message naming the file.
+    int fds[2];
+    if (::pipe(fds) != 0) throw ToolError(path + ": cannot create a pipe (" + std::strerror(errno) + ")");
+    std::fflush(nullptr);
+    const pid_t pid = ::fork();
+    if (pid < 0) {
+        ::close(fds[0]);
+        ::close(fds[1]);
+        throw ToolError(path + ": cannot fork the DICOM reader (" + std::strerror(errno) + ")");
+    }
+    if (pid == 0) {
+        ::close(fds[0]);
+        g_report_fd = fds[1];
+        // A crash must end the child, not run the parent's handlers (a test framework's, say).
+        for (int sig : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL}) std::signal(sig, SIG_DFL);
+        // GDCM's assertion text would only confuse; the parent says what happened.
+        const int null = ::open("/dev/null", O_WRONLY);
+        if (null >= 0) ::dup2(null, 2);
+        try {
+            send_volume(load_in_process(path, ov, progress ? child_progress : nullptr, nullptr));
+        } catch (const UsageError &e) {
+            send_text('U', e.what());
+        } catch (const std::exception &e) {
+            send_text('E', e.what());
+        }
+        ::close(fds[1]);
+        ::_exit(0);  // no atexit handlers, no destructors of the parent's objects
+    }
+    ::close(fds[1]);
+    VolumeFile v;
+    v.path = path;
+    v.format = "dicom";
+    std::string last_file, error;
+    char error_kind = 0;
+    bool complete = false;
+    for (;;) {
+        char kind;
+        uint64_t n;
+        if (!read_all(fds[0], &kind, 1) || !read_all(fds[0], &n, sizeof n)) break;
+        if (kind == 'V') {
+            if (n % 2 || n / 2 > v.voxel_count() + 1) break;
+            v.storage.resize(size_t(n / 2));
+            if (!read_all(fds[0], v.storage.data(), size_t(n))) break;
+            complete = true;
+            continue;
+        }
+        if (n > (1u << 20)) break;
+        std::string payload(size_t(n), '\0');
+        if (n && !read_all(fds[0], &payload[0], size_t(n))) break;
+        if (kind == 'F') last_file = payload;
+        else if (kind == 'P' && n == sizeof(double) && progress) {
+            double fraction;
+            std::memcpy(&fraction, payload.data(), sizeof fraction);
+            progress(fraction, user);
+        } else if (kind == 'H' && n == sizeof(int32_t) + 3 * sizeof(uint32_t) + 3 * sizeof(float)) {
+            int32_t type;
+            std::memcpy(&type, payload.data(), 4);
+            std::memcpy(v.dims, payload.data() + 4, 12);
+            std::memcpy(v.spacing, payload.data() + 16, 12);
+            v.type = hso_voxel_type(type);
+        } else if (kind == 'N') v.name = payload;
+        else if (kind == 'T') v.notes.push_back(payload);
+        else if (kind == 'U' || kind == 'E') error_kind = kind, error = payload;
+    }
+    ::close(fds[0]);
+    int status = 0;
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    if (error_kind == 'U') throw UsageError(error);
+    if (error_kind == 'E') throw ToolError(error);
+    if (complete && WIFEXITED(status) && WEXITSTATUS(status) == 0) return v;
+    const std::string how = WIFSIGNALED(status) ? "crashed (signal " + std::to_string(WTERMSIG(status)) + ")"
+                                                : "failed (exit status " + std::to_string(WEXITSTATUS(status)) + ")";
+    throw ToolError((last_file.empty() ? path : last_file) + ": GDCM " + how +
+                    " while reading this file: it is damaged, or uses something GDCM cannot parse");
 }
 
 void enable_dicom() {
