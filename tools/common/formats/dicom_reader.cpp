@@ -89,6 +89,7 @@ struct Object {
     double pixel_spacing[2] = {0, 0};  // [row spacing (y), column spacing (x)], 0 when absent
     uint64_t pixel_offset = 0;         // where the pixel data's value begins (0: unknown)
     bool encapsulated = false;         // compressed pixel data (fragments), else native samples
+    bool deflated = false;             // the whole data set deflated (no file offsets)
     std::vector<Slice> slices;
 };
 
@@ -266,7 +267,11 @@ bool read_header(const std::string &file, Object *o) {
     // Where the pixel data's value begins (the reader stops just after its tag and length).
     const size_t at = reader.GetStreamCurrentPosition();
     o->pixel_offset = at == size_t(-1) ? 0 : uint64_t(at);
-    o->encapsulated = reader.GetFile().GetHeader().GetDataSetTransferSyntax().IsEncapsulated();
+    const gdcm::TransferSyntax &ts = reader.GetFile().GetHeader().GetDataSetTransferSyntax();
+    o->encapsulated = ts.IsEncapsulated();
+    // Deflated data sets: the position is in the inflated stream, not the file (zlib itself
+    // reports a cut-short stream).
+    if (ts == gdcm::TransferSyntax::DeflatedExplicitVRLittleEndian) o->pixel_offset = 0, o->deflated = true;
     const gdcm::DataSet &ds = reader.GetFile().GetDataSet();
     o->file = file;
     o->transfer_syntax = reader.GetFile().GetHeader().GetDataSetTransferSyntax().GetString()
@@ -684,7 +689,7 @@ VolumeFile load_in_process(const std::string &path, const VolumeOverrides &ov, v
                                 "(the file is cut short or damaged)");
         }
         // GDCM fills what is missing with zeros, so the file's own size is the witness.
-        if (!o.encapsulated) {
+        if (!o.encapsulated && !o.deflated) {
             const uint64_t size = check_regular_file(o.file);
             const uint64_t stored = uint64_t(plane) * o.frames * (first.bits_allocated / 8);
             if (o.pixel_offset == 0 || o.pixel_offset > size || size - o.pixel_offset < stored)
