@@ -431,6 +431,8 @@ TEST_CASE("two series in one directory: listed and refused, picked with --series
     CHECK(load(dir.dir(), "1.2.826.0.1.3680043.9.7777.200").dims[2] == 2);
     check_ct(load(dir.dir(), "1.2.826.0.1.3680043.9.7777.100"));
     CHECK(contains(load_error(dir.dir(), "3"), "no series '3'"));
+    write_text(dir.path("x.nrrd"), "NRRD0004\n");
+    CHECK(contains(load_error(dir.path("x.nrrd"), "1"), "--series is for DICOM series"));
 }
 
 TEST_CASE("refused: mixed sizes, orientations, missing or duplicate slices, uneven spacing, tilt") {

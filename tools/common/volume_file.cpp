@@ -67,6 +67,9 @@ bool parse_volume_name(const std::string &path, std::string *name, uint32_t dims
 VolumeFile load_volume(const std::string &path, const VolumeOverrides &o,
                        void (*progress)(double, void *), void *user) {
     VolumeFile v;
+    // --series picks among DICOM series; anywhere else it would be ignored without a word.
+    if (!o.series.empty() && detect_volume_format(path) != "dicom")
+        throw UsageError(path + ": --series is for DICOM series, and this is not DICOM");
     if (load_formatted_volume(path, o, progress, user, &v)) return v;
     v.path = path;
     std::string name;

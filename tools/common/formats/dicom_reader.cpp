@@ -846,7 +846,16 @@ VolumeFile load_dicom(const std::string &path, const VolumeOverrides &ov, void (
         else if (kind == 'P' && n == sizeof(double) && progress) {
             double fraction;
             std::memcpy(&fraction, payload.data(), sizeof fraction);
-            progress(fraction, user);
+            try {
+                progress(fraction, user);
+            } catch (...) {
+                // The child would block on a full pipe forever: end it before passing this on.
+                ::close(fds[0]);
+                ::kill(pid, SIGKILL);
+                while (::waitpid(pid, nullptr, 0) < 0 && errno == EINTR) {
+                }
+                throw;
+            }
         } else if (kind == 'H' && n == sizeof(int32_t) + 3 * sizeof(uint32_t) + 3 * sizeof(float)) {
             int32_t type;
             std::memcpy(&type, payload.data(), 4);
