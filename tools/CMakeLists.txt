@@ -52,7 +52,8 @@ endif()
 # enable_dicom(); libhso_io does not carry it (its installed package would need GDCM).
 if(GDCM_FOUND AND TARGET gdcmMSFF)
   message(STATUS "hso: GDCM ${GDCM_VERSION} found; the DICOM reader is built")
-  add_library(hso_tools_dicom STATIC common/formats/dicom_reader.cpp common/formats/dicom_child.cpp)
+  add_library(hso_tools_dicom STATIC common/formats/dicom_reader.cpp
+    common/formats/dicom_header.cpp common/formats/dicom_child.cpp)
   # GDCM's headers are not -Werror clean: the imported target's include directory is SYSTEM.
   target_link_libraries(hso_tools_dicom PUBLIC hso_tools_io PRIVATE gdcmMSFF)
   target_compile_definitions(hso_tools_dicom INTERFACE HSO_HAVE_DICOM=1)
