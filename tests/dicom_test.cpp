@@ -513,6 +513,7 @@ TEST_CASE("non-image objects only, a non-DICOM .dcm and a corrupt DICM file") {
         if (e == "(no error)") ++read;
         else ++refused;
         if (contains(e, "GDCM crashed")) ++crashed;
+        CHECK_MESSAGE(!contains(e, "outside GDCM"), e);
         CHECK(!e.empty());
     };
     // Cut short, a file is never read: its pixels would be partly made up.

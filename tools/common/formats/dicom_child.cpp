@@ -69,8 +69,12 @@ bool read_all(int fd, void *data, size_t n) {
 
 }  // namespace
 
-void report_file(const std::string &file) {
+GdcmSection::GdcmSection(const std::string &file) {
     if (g_report_fd >= 0) send_text('F', file);
+}
+
+GdcmSection::~GdcmSection() {
+    if (g_report_fd >= 0) send('D', nullptr, 0);
 }
 
 VolumeFile load_in_child(IsolatedLoader loader, const std::string &path, const VolumeOverrides &ov,
@@ -110,6 +114,7 @@ VolumeFile load_in_child(IsolatedLoader loader, const std::string &path, const V
     v.path = path;
     v.format = "dicom";
     std::string last_file, error;
+    bool in_gdcm = false;
     char error_kind = 0;
     bool complete = false;
     for (;;) {
@@ -126,7 +131,8 @@ VolumeFile load_in_child(IsolatedLoader loader, const std::string &path, const V
         if (n > (1u << 20)) break;
         std::string payload(size_t(n), '\0');
         if (n && !read_all(fds[0], &payload[0], size_t(n))) break;
-        if (kind == 'F') last_file = payload;
+        if (kind == 'F') last_file = payload, in_gdcm = true;
+        else if (kind == 'D') in_gdcm = false;
         else if (kind == 'P' && n == sizeof(double) && progress) {
             double fraction;
             std::memcpy(&fraction, payload.data(), sizeof fraction);
@@ -159,6 +165,10 @@ VolumeFile load_in_child(IsolatedLoader loader, const std::string &path, const V
     if (complete && WIFEXITED(status) && WEXITSTATUS(status) == 0) return v;
     const std::string how = WIFSIGNALED(status) ? "crashed (signal " + std::to_string(WTERMSIG(status)) + ")"
                                                 : "failed (exit status " + std::to_string(WEXITSTATUS(status)) + ")";
+    if (!in_gdcm)
+        throw ToolError(path + ": the DICOM reader " + how + " outside GDCM" +
+                        (last_file.empty() ? "" : " (after reading " + last_file + ")") +
+                        ": a bug in hso, please report it");
     throw ToolError((last_file.empty() ? path : last_file) + ": GDCM " + how +
                     " while reading this file: it is damaged, or uses something GDCM cannot parse");
 }

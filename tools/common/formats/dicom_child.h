@@ -18,7 +18,14 @@ using IsolatedLoader = VolumeFile (*)(const std::string &path, const VolumeOverr
 VolumeFile load_in_child(IsolatedLoader loader, const std::string &path, const VolumeOverrides &overrides,
                          void (*progress)(double, void *), void *user);
 
-// In the child: GDCM is about to parse `file` (named if it crashes). A no-op elsewhere.
-void report_file(const std::string &file);
+// In the child, around every use of GDCM: GDCM is parsing `file` from construction to
+// destruction (named if it crashes). A death outside such a section is the reader's own bug and
+// is reported as one. A no-op outside the child.
+struct GdcmSection {
+    explicit GdcmSection(const std::string &file);
+    ~GdcmSection();
+    GdcmSection(const GdcmSection &) = delete;
+    GdcmSection &operator=(const GdcmSection &) = delete;
+};
 
 }  // namespace hso_tools

@@ -195,7 +195,7 @@ std::string check_meta_group(const std::string &file) {
 bool read_header(const std::string &file, Object *o) {
     const std::string meta = check_meta_group(file);
     if (!meta.empty()) throw ToolError(file + ": not a readable DICOM file (" + meta + ")");
-    report_file(file);
+    const GdcmSection gdcm_section(file);
     gdcm::Reader reader;
     reader.SetFileName(file.c_str());
     std::set<gdcm::Tag> skip;

@@ -368,23 +368,26 @@ VolumeFile load_in_process(const std::string &path, const VolumeOverrides &ov, v
     size_t done = 0;
     for (size_t oi : series.objects) {
         const Object &o = objects[oi];
-        report_file(o.file);
-        gdcm::ImageReader ir;
-        ir.SetFileName(o.file.c_str());
-        if (!ir.Read())
-            throw ToolError(o.file + ": GDCM cannot read the image (transfer syntax " + o.transfer_syntax + ")");
-        const gdcm::Image &img = ir.GetImage();
-        // GDCM reads a file cut short inside native pixel data without a word (the missing
-        // samples would be made up), so the stored length is checked here.
-        const gdcm::DataSet &pds = ir.GetFile().GetDataSet();
-        if (!pds.FindDataElement(kPixelData))
-            throw ToolError(o.file + ": no pixel data (the file ends before it, or it is not an image)");
-        const gdcm::DataElement &pde = pds.GetDataElement(kPixelData);
-        if (const gdcm::ByteValue *bv = pde.GetByteValue()) {
-            const uint64_t stored = uint64_t(plane) * o.frames * (first.bits_allocated / 8);
-            if (bv->GetLength() < stored || pde.GetVL() < stored)
-                throw ToolError(o.file + ": the pixel data holds " + std::to_string(bv->GetLength()) +
-                                " bytes, " + std::to_string(stored) + " are needed (the file is cut short)");
+        const uint64_t want = uint64_t(plane) * o.frames * bytes;
+        std::vector<char> buf(want);
+        {  // GDCM at work: a crash in here is GDCM's (see dicom_child.h)
+            const GdcmSection gdcm_section(o.file);
+            gdcm::ImageReader ir;
+            ir.SetFileName(o.file.c_str());
+            if (!ir.Read())
+                throw ToolError(o.file + ": GDCM cannot read the image (transfer syntax " + o.transfer_syntax + ")");
+            const gdcm::Image &img = ir.GetImage();
+            // GDCM reads a file cut short inside native pixel data without a word (the missing
+            // samples would be made up), so the stored length is checked here.
+            const gdcm::DataSet &pds = ir.GetFile().GetDataSet();
+            if (!pds.FindDataElement(kPixelData))
+                throw ToolError(o.file + ": no pixel data (the file ends before it, or it is not an image)");
+            const gdcm::DataElement &pde = pds.GetDataElement(kPixelData);
+            if (const gdcm::ByteValue *bv = pde.GetByteValue()) {
+                const uint64_t stored = uint64_t(plane) * o.frames * (first.bits_allocated / 8);
+                if (bv->GetLength() < stored || pde.GetVL() < stored)
+                    throw ToolError(o.file + ": the pixel data holds " + std::to_string(bv->GetLength()) +
+                                    " bytes, " + std::to_string(stored) + " are needed (the file is cut short)");
         }
         // The JPEG family (lossless, JPEG-LS, JPEG 2000) ends each codestream with the EOI
         // marker FF D9; libjpeg decodes a cut-short stream without failing, inventing the rest.
@@ -406,13 +409,12 @@ VolumeFile load_in_process(const std::string &path, const VolumeOverrides &ov, v
                                 " bytes, the file holds " +
                                 std::to_string(o.pixel_offset && o.pixel_offset <= size ? size - o.pixel_offset : 0));
         }
-        const uint64_t want = uint64_t(plane) * o.frames * bytes;
         if (img.GetPixelFormat().GetBitsAllocated() != first.bits_allocated || img.GetBufferLength() != want)
             throw ToolError(o.file + ": the pixel data does not hold " + std::to_string(o.frames) + " frame(s) of " +
                             describe(o));
-        std::vector<char> buf(want);
         if (!img.GetBuffer(buf.data()))
             throw ToolError(o.file + ": GDCM cannot decode the pixel data (transfer syntax " + o.transfer_syntax + ")");
+        }
         for (uint32_t f = 0; f < o.frames; ++f) {
             const size_t z = z_of.at({oi, f});
             const Slice &s = *by_z[z];
