@@ -19,6 +19,6 @@ add_executable(hso-view
 # Beside hso-render (build/tools/), where the README and the tests look for the tools.
 set_target_properties(hso-view PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/..)
 target_include_directories(hso-view PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hso-view PRIVATE hso_tools_image PkgConfig::HTTPLIB Threads::Threads)
+target_link_libraries(hso-view PRIVATE hso_tools_image ${HSO_DICOM_LIB} PkgConfig::HTTPLIB Threads::Threads)
 include(GNUInstallDirs)
 install(TARGETS hso-view RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -15,6 +15,9 @@
 
 #include "common/cli.h"
 #include "common/datasets.h"
+#ifdef HSO_HAVE_DICOM
+#include "common/formats/dicom_reader.h"
+#endif
 #include "common/formats/slice_stack_reader.h"
 #include "common/json_writer.h"
 #include "common/progress.h"
@@ -38,7 +41,7 @@ Shows VOLUME (any volume hso-render reads) in a web browser: drag to orbit, whee
 shift-drag to pan, and edit the transfer function over the volume's histogram. Frames render
 here and stream to the page; the page shows the hso-render command of the frame in view.
 
-volume      --dims X Y Z  --type uint8|uint16|int16  --spacing X Y Z  (as hso-render)
+volume      --dims X Y Z  --type uint8|uint16|int16  --spacing X Y Z  --series N|UID  (as hso-render)
             --tf FILE|PRESET  (the function the page starts with; default: the dataset's preset)
 server      --port N (8080; 0 = any free port)  --bind ADDR (127.0.0.1)
             --no-browser  (print the URL only; otherwise xdg-open opens it)
@@ -82,6 +85,9 @@ Options parse(int argc, char **argv) {
                 o.volume_args.push_back(v);
             }
             o.overrides.has_spacing = true;
+        } else if (a == "--series") {
+            o.overrides.series = r.value(a);
+            o.volume_args.insert(o.volume_args.end(), {a, o.overrides.series});
         } else if (a == "--tf") o.tf = r.value(a);
         else if (a == "--port") o.port = int(r.integer(a, 0, 65535));
         else if (a == "--bind") o.bind = r.value(a);
@@ -174,6 +180,9 @@ void open_browser(const std::string &url) {
 
 int run(int argc, char **argv) {
     enable_slice_stacks();
+#ifdef HSO_HAVE_DICOM
+    enable_dicom();
+#endif
     const Options o = parse(argc, argv);
     // SIGINT and SIGTERM are taken by one thread with sigwait (below), so the server stops
     // cleanly, outside any signal handler; every thread started from here inherits the mask.
