@@ -45,17 +45,7 @@ Options parse(int argc, char **argv) {
         if (a == "-h" || a == "--help") {
             std::fputs(kUsage, stdout);
             std::exit(0);
-        } else if (a == "--dims") {
-            for (uint32_t &d : o.overrides.dims) d = r.integer(a, 1, HSO_MAX_DIM);
-            o.overrides.has_dims = true;
-        } else if (a == "--type") {
-            o.overrides.type = parse_voxel_type(r.value(a));
-            o.overrides.has_type = true;
-        } else if (a == "--spacing") {
-            for (float &s : o.overrides.spacing) s = float(r.number(a, 1e-6, 1e6));
-            o.overrides.has_spacing = true;
-        } else if (a == "--series") {
-            o.overrides.series = r.value(a);
+        } else if (read_volume_option(r, a, &o.overrides)) {
         } else if (a == "--levels") o.levels = r.integer(a, 1, HSO_MAX_OCTREE_LEVELS);
         else if (a == "--threads") o.threads = r.integer(a, 1, HSO_MAX_WORKERS);
         else if (a == "--json") o.json = true;

@@ -126,17 +126,7 @@ Options parse(int argc, char **argv) {
         } else if (a == "--list-presets") {
             for (const Preset &p : presets()) std::printf("%-14s %s\n", p.name, p.description);
             std::exit(0);
-        } else if (a == "--dims") {
-            for (uint32_t &d : o.overrides.dims) d = r.integer("--dims", 1, HSO_MAX_DIM);
-            o.overrides.has_dims = true;
-        } else if (a == "--type") {
-            o.overrides.type = parse_voxel_type(r.value(a));
-            o.overrides.has_type = true;
-        } else if (a == "--spacing") {
-            for (float &s : o.overrides.spacing) s = float(r.number("--spacing", 1e-6, 1e6));
-            o.overrides.has_spacing = true;
-        } else if (a == "--series") {
-            o.overrides.series = r.value(a);
+        } else if (read_volume_option(r, a, &o.overrides)) {
         } else if (a == "--tf") o.tf = r.value(a);
         else if (a == "--opaque") o.opaque = true;
         else if (a == "--azimuth") o.azimuth = r.number(a, -1e6, 1e6);

@@ -27,6 +27,34 @@ uint32_t ArgReader::integer(const std::string &option, uint32_t lo, uint32_t hi)
     return parse_integer(value(option), option, lo, hi);
 }
 
+bool read_volume_option(ArgReader &r, const std::string &option, VolumeOverrides *o,
+                        std::vector<std::string> *given) {
+    std::vector<std::string> values;
+    auto next = [&] {
+        values.push_back(r.value(option));
+        return values.back();
+    };
+    if (option == "--dims") {
+        for (uint32_t &d : o->dims) d = parse_integer(next(), option, 1, HSO_MAX_DIM);
+        o->has_dims = true;
+    } else if (option == "--type") {
+        o->type = parse_voxel_type(next());
+        o->has_type = true;
+    } else if (option == "--spacing") {
+        for (float &s : o->spacing) s = float(parse_number(next(), option, 1e-6, 1e6));
+        o->has_spacing = true;
+    } else if (option == "--series") {
+        o->series = next();
+    } else {
+        return false;
+    }
+    if (given) {
+        given->push_back(option);
+        given->insert(given->end(), values.begin(), values.end());
+    }
+    return true;
+}
+
 double parse_number(const std::string &text, const std::string &what, double lo, double hi) {
     const char *begin = text.c_str();
     char *end = nullptr;

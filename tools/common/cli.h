@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "tool_error.h"
+#include "volume_file.h"
 
 namespace hso_tools {
 
@@ -24,6 +25,13 @@ class ArgReader {
     std::vector<std::string> args_;
     size_t at_ = 0;
 };
+
+// The options that say how to read a volume, shared by the tools: --dims X Y Z, --type T,
+// --spacing X Y Z, --series N|UID. False if `option` is none of them; else its values are read
+// from r into *overrides and, when `given` is not null, the option and its values are appended
+// to it as typed (hso-view repeats them in the hso-render commands it shows).
+bool read_volume_option(ArgReader &r, const std::string &option, VolumeOverrides *overrides,
+                        std::vector<std::string> *given = nullptr);
 
 // Parses text as a finite number in [lo, hi]; `what` names it in the error.
 double parse_number(const std::string &text, const std::string &what, double lo, double hi);

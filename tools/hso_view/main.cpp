@@ -65,29 +65,7 @@ Options parse(int argc, char **argv) {
         if (a == "-h" || a == "--help") {
             std::fputs(kUsage, stdout);
             std::exit(0);
-        } else if (a == "--dims") {
-            o.volume_args.push_back(a);
-            for (uint32_t &d : o.overrides.dims) {
-                d = r.integer(a, 1, HSO_MAX_DIM);
-                o.volume_args.push_back(std::to_string(d));
-            }
-            o.overrides.has_dims = true;
-        } else if (a == "--type") {
-            const std::string v = r.value(a);
-            o.overrides.type = parse_voxel_type(v);
-            o.overrides.has_type = true;
-            o.volume_args.insert(o.volume_args.end(), {a, v});
-        } else if (a == "--spacing") {
-            o.volume_args.push_back(a);
-            for (float &s : o.overrides.spacing) {
-                const std::string v = r.value(a);
-                s = float(parse_number(v, a, 1e-6, 1e6));
-                o.volume_args.push_back(v);
-            }
-            o.overrides.has_spacing = true;
-        } else if (a == "--series") {
-            o.overrides.series = r.value(a);
-            o.volume_args.insert(o.volume_args.end(), {a, o.overrides.series});
+        } else if (read_volume_option(r, a, &o.overrides, &o.volume_args)) {
         } else if (a == "--tf") o.tf = r.value(a);
         else if (a == "--port") o.port = int(r.integer(a, 0, 65535));
         else if (a == "--bind") o.bind = r.value(a);
