@@ -1,7 +1,7 @@
 # libhso.a: the engine. Files in src/ follow the pipeline: volume -> octree_build (C, H,
-# templates) -> transfer_function -> distance_map -> camera/ray -> traverse_* (sources of runs)
-# -> integrate (the W-lane integrator) -> kernel_<level> (one per SIMD level) -> render (tiles on
-# the job_system) -> api.
+# templates) -> transfer_function (and segment_table, for pre-integration) -> distance_map ->
+# camera/ray -> traverse_* (sources of runs) -> integrate, integrate_segments (the W-lane
+# integrators) -> kernel_<level> (one per SIMD level) -> render (tiles on the job_system) -> api.
 add_library(hso STATIC
   src/api.cpp
   src/camera.cpp
@@ -12,6 +12,7 @@ add_library(hso STATIC
   src/layout.cpp
   src/octree_build.cpp
   src/render.cpp
+  src/segment_table.cpp
   src/simd_level.cpp
   src/transfer_function.cpp
   $<TARGET_OBJECTS:hso_platform>)

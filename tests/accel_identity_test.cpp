@@ -3,7 +3,8 @@
 // features on octant faces, lone voxels at node corners, noise), on the small real datasets,
 // for cameras that put rays exactly on octant faces, at 45 degrees, grazing the volume's faces,
 // close up in perspective and inside the volume, with translucent and isosurface-like transfer
-// functions, and after a transfer-function change.
+// functions, and after a transfer-function change; and all of that again with pre-integrated
+// classification, whose skipping has its own rules (segment_table.h).
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -58,7 +59,8 @@ std::vector<Scene> camera_set(const Volume &v) {
     return s;
 }
 
-void check_all_equal(const Engine &e, const Volume &v, const std::string &label, bool shade, float step) {
+void check_all_equal(const Engine &e, const Volume &v, const std::string &label, bool shade, float step,
+                     bool preintegrate = false) {
     const std::vector<Scene> scenes = camera_set(v);
     for (size_t i = 0; i < scenes.size(); ++i) {
         const Scene &scene = scenes[i];
@@ -68,6 +70,7 @@ void check_all_equal(const Engine &e, const Volume &v, const std::string &label,
         rd.step = step;
         rd.shading = shade ? HSO_SHADING_PHONG : HSO_SHADING_NONE;
         rd.accelerator = HSO_ACCEL_NONE;
+        rd.preintegrate = preintegrate ? 1 : 0;
         hso_render_stats ref_stats;
         const std::vector<float> ref = render_f32(e, rd, scene.width, scene.height, &ref_stats);
         for (const Variant &var : accelerated_variants()) {
@@ -80,7 +83,7 @@ void check_all_equal(const Engine &e, const Volume &v, const std::string &label,
             const bool same = same_bits(img, ref, &first);
             if (!same) {
                 const size_t px = first / 4;
-                FAIL_CHECK(label << " | " << scene.what << " | " << var.name() << ": pixel ("
+                FAIL_CHECK(label << std::string(preintegrate ? " (pre-integrated)" : "") << " | " << scene.what << " | " << var.name() << ": pixel ("
                                  << px % scene.width << ", " << px / scene.width << ") channel " << first % 4
                                  << " is " << img[first] << ", unaccelerated " << ref[first]);
             }
@@ -161,5 +164,98 @@ TEST_CASE("accelerated == unaccelerated on the small real datasets") {
         check_all_equal(e, v, "translucent", false, 0.5f);
         set_table(e, band_table(0, 255, c.iso_lo, 255, 1.0f));
         check_all_equal(e, v, "iso after a change", true, 0.5f);
+    }
+}
+
+// Pre-integration skips only what lies in one transparent interval of values (the one holding the
+// most octants) and composites the segments that reach into and out of every run. Functions
+// with two or three transparent intervals are the hard case: a skip from one interval to another
+// would drop the visible band between them.
+Engine preintegrating_engine(const Volume &v, uint32_t levels = 0) {
+    hso_engine_desc d = engine_desc(v, 2, true, levels);
+    d.preintegration = 1;
+    return Engine(d);
+}
+
+TEST_CASE("pre-integrated: accelerated == unaccelerated on procedural volumes (uint8, uint16, int16)") {
+    struct Case {
+        hso_voxel_type type;
+        int32_t high, window_lo, window_hi;
+    };
+    for (const Case &c : {Case{HSO_VOXEL_UINT8, 250, 0, 255}, Case{HSO_VOXEL_UINT16, 60000, 0, 65535},
+                          Case{HSO_VOXEL_INT16, 3000, -1024, 3071}}) {
+        CAPTURE(c.type);
+        const Volume v = tricky_volume(c.type, 64, 48, 37, c.high);
+        Engine e = preintegrating_engine(v);
+        REQUIRE(e.status() == HSO_OK);
+        const float lo = float(c.window_lo), hi = float(c.window_hi), span = hi - lo;
+        set_table(e, ramp_table(lo, hi, 0.6f));
+        check_all_equal(e, v, "translucent ramp", false, 0.5f, true);
+        // Transparent below and above the band: two intervals.
+        set_table(e, band_table(lo, hi, lo + 0.45f * span, lo + 0.55f * span, 1.0f));
+        check_all_equal(e, v, "iso band after a change", true, 0.5f, true);
+        check_all_equal(e, v, "iso band, step 2", false, 2.0f, true);
+        // The volume's background (0) visible, two transparent intervals above it.
+        Table t = band_table(lo, hi, lo + 0.2f * span, lo + 0.3f * span, 0.7f, 300);
+        for (uint32_t i = 0; i < 3; ++i) t.rgba[4 * i + 3] = 0.05f;
+        set_table(e, t);
+        check_all_equal(e, v, "visible background, a resampled 300-entry table", false, 1.5f, true);
+    }
+}
+
+// The case single-interval skipping exists for: a step edge from 0 to `high` with the visible
+// band's values only in the two voxels across the edge. At steps above 2 a ray can jump from a
+// point at 0 to a point at `high`, both in transparent octants, over the visible ones; the
+// segment between them crosses the band, so `none` composites it and an accelerator that
+// skipped both points would not (skipping every transparent octant fails here).
+TEST_CASE("pre-integrated: accelerated == unaccelerated across a step edge between two transparent intervals") {
+    for (hso_voxel_type type : {HSO_VOXEL_UINT8, HSO_VOXEL_INT16}) {
+        CAPTURE(type);
+        const int32_t high = type == HSO_VOXEL_UINT8 ? 250 : 3000, low = type == HSO_VOXEL_UINT8 ? 0 : -1000;
+        const Volume v = make_volume(type, 64, 40, 40, [=](uint32_t x, uint32_t, uint32_t) { return x < 32 ? low : high; });
+        Engine e = preintegrating_engine(v);
+        REQUIRE(e.status() == HSO_OK);
+        const float span = float(high - low);
+        set_table(e, band_table(float(low), float(high), float(low) + 0.4f * span, float(low) + 0.6f * span, 0.9f));
+        for (float step : {2.5f, 3.0f, 5.0f}) {
+            CAPTURE(step);
+            check_all_equal(e, v, "step edge", false, step, true);
+        }
+    }
+}
+
+TEST_CASE("pre-integrated: accelerated == unaccelerated with other octree heights and steps") {
+    const Volume v = tricky_volume(HSO_VOXEL_UINT8, 64, 64, 64, 255);
+    for (uint32_t levels : {1u, 3u, 6u}) {
+        CAPTURE(levels);
+        Engine e = preintegrating_engine(v, levels);
+        REQUIRE(e.status() == HSO_OK);
+        set_table(e, band_table(0, 255, 100, 140, 0.8f, 4096));
+        for (float step : {0.3f, 1.0f, 3.0f}) {
+            CAPTURE(step);
+            check_all_equal(e, v, "levels/steps", step > 0.5f, step, true);
+        }
+    }
+}
+
+TEST_CASE("pre-integrated: accelerated == unaccelerated on the small real datasets") {
+    struct Case {
+        const char *file;
+        float translucent_lo, translucent_hi, iso_lo;
+    };
+    for (const Case &c : {Case{"tooth_103x94x161_uint8.raw.gz", 100, 255, 130},
+                          Case{"hydrogen_atom_128x128x128_uint8.raw.gz", 8, 80, 30}}) {
+        CAPTURE(c.file);
+        if (!have_dataset(c.file)) {
+            MESSAGE("dataset missing, skipped: " << c.file);
+            continue;
+        }
+        const Volume v = load_dataset(c.file);
+        Engine e = preintegrating_engine(v);
+        REQUIRE(e.status() == HSO_OK);
+        set_table(e, ramp_table(c.translucent_lo, c.translucent_hi, 0.3f));
+        check_all_equal(e, v, "translucent", false, 2.0f, true);
+        set_table(e, band_table(0, 255, c.iso_lo, c.iso_lo + 6, 1.0f, 4096));  // a thin shell
+        check_all_equal(e, v, "thin shell after a change", true, 2.0f, true);
     }
 }

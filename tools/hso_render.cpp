@@ -42,6 +42,8 @@ image       --size WxH (512x512)  -o OUT.png|.exr|.tif  (EXR/TIFF keep float RGB
 rendering   --step S (0.5 voxels)  --termination A (0.99; 1 disables)  --shade
             --no-jitter (lattices start exactly at the entry; by default each pixel's start
             is offset by a fixed fraction of a step, turning wood-grain rings into noise)
+            --preintegrate (classify the segment between samples from both its ends: a
+            sharp transfer function keeps its thin features at a coarse step)
             --accel none|octree|half-skewed|distance-map (octree)
             --leap template|exact (exact)  --resume top|stay|up-one|climb (up-one, the
             fastest for both octrees)
@@ -63,7 +65,8 @@ constexpr uint64_t kDefaultMaxSamples = 100000000000ull;
 struct Options {
     std::string volume_path, tf, output;
     VolumeOverrides overrides;
-    bool opaque = false, ortho = false, shade = false, json = false, quiet = false, jitter = true;
+    bool opaque = false, ortho = false, shade = false, json = false, quiet = false, jitter = true,
+         preintegrate = false;
     double azimuth = 0, elevation = 20, distance = 1.5, fov = 30, pan[2] = {0, 0};
     uint32_t width = 512, height = 512, frames = 1, levels = 0, threads = 2, turntable = 0;
     float step = 0.5f, termination = 0.99f, background[4] = {0, 0, 0, 1};
@@ -151,6 +154,7 @@ Options parse(int argc, char **argv) {
         else if (a == "--termination") o.termination = float(r.number(a, 1e-6, 1));
         else if (a == "--shade") o.shade = true;
         else if (a == "--no-jitter") o.jitter = false;
+        else if (a == "--preintegrate") o.preintegrate = true;
         else if (a == "--accel")
             o.accel = pick<hso_accelerator>(a, r.value(a), {{"none", HSO_ACCEL_NONE}, {"octree", HSO_ACCEL_OCTREE},
                                                             {"half-skewed", HSO_ACCEL_HALF_SKEWED},
@@ -231,7 +235,7 @@ int run(int argc, char **argv) {
     std::unique_ptr<EngineSession> session;
     {
         SlowPhaseNote note("building octrees");
-        session = std::make_unique<EngineSession>(volume, o.threads, o.levels, use_dm, o.simd);
+        session = std::make_unique<EngineSession>(volume, o.threads, o.levels, use_dm, o.simd, o.preintegrate);
     }
     const double create_ms = (seconds_now() - t_create) * 1e3;
     // Fitted to the voxels' values (the engine found their range while building), so a far
@@ -262,6 +266,7 @@ int run(int argc, char **argv) {
     rd.leap = o.leap;
     rd.resume = o.resume;
     rd.jitter = o.jitter ? 1 : 0;
+    rd.preintegrate = o.preintegrate ? 1 : 0;
     rd.max_samples = o.max_samples;
 
     const bool is_float = !o.output.empty() && wants_float_pixels(o.output);
@@ -312,7 +317,7 @@ int run(int argc, char **argv) {
             .value("shade", o.shade).value("tf", tf_name).value("accel", accel_name(o.accel))
             .value("leap", o.leap == HSO_LEAP_TEMPLATE ? "template" : "exact")
             .value("resume", resume_name(o.resume))
-            .value("jitter", o.jitter).value("max_samples", o.max_samples)
+            .value("jitter", o.jitter).value("preintegrate", o.preintegrate).value("max_samples", o.max_samples)
             .value("levels", info.octree_levels).value("threads", o.threads)
             .value("simd_requested", simd_name(o.simd)).value("simd", simd_name(info.simd))
             .value("simd_lanes", info.simd_lanes).value("frames", o.frames)

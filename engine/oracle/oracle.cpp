@@ -76,7 +76,7 @@ HSO_INLINE void for_each_ray(const PreparedRender &pr, const PixelRect &rect, Bo
 
 template <class T, bool Shade>
 void dense_walk(const RenderSetup &rs, const Ray &ray, WorkerCounters &counters, RunSink &sink) {
-    RayAccum acc{{0.0f, 0.0f, 0.0f, 0.0f}};
+    RayAccum acc{};
     for (int64_t k = 0; k < ray.count; ++k) {
         float p[3];
         lattice_position(ray, k, rs.step, p);
@@ -98,7 +98,7 @@ void oracle_tile(void *raw, uint32_t tile, uint32_t worker) {
     for_each_ray(pr, job.grid.rect(tile), [&](uint32_t x, uint32_t y, const Ray &ray) {
         const size_t r = size_t(y) * job.grid.width + x;
         if (P == Pass::Replay) {
-            RayAccum acc{{0.0f, 0.0f, 0.0f, 0.0f}};
+            RayAccum acc{};
             if (ray.count > 0) {
                 RayCounters ray_counters(counters);
                 ++ray_counters.rays_hit;
@@ -194,7 +194,7 @@ hso_status run_pass(hso_engine *handle, const hso_render_desc *desc, const hso_i
         job->prepared = &pr;
         job->grid = TileGrid::of(image->width, image->height);
         job->pixels = static_cast<unsigned char *>(image->pixels);
-        job->integrate = integrator(*e, pr.options.shade);
+        job->integrate = integrator(*e, pr.options.shade, pr.options.preintegrate);
         jobs_run(&e->jobs, pick_tile(e->config.volume.type, pr.options.shade, pass), job, job->grid.count);
         return HSO_OK;
     });
@@ -223,7 +223,7 @@ void stops_tile(void *raw, uint32_t tile, uint32_t worker) {
     for_each_ray(pr, job.grid.rect(tile), [&](uint32_t x, uint32_t y, const Ray &ray) {
         int64_t stop = -1;
         if (ray.count > 0) {
-            RayAccum acc{{0.0f, 0.0f, 0.0f, 0.0f}};
+            RayAccum acc{};
             NoneRuns source(rs, ray);
             Run run;
             while (source.next(run, counters))
@@ -326,7 +326,7 @@ hso_status run_traversal(hso_engine *handle, const hso_render_desc *desc, const 
         job->engine = e;
         job->prepared = &pr;
         job->grid = TileGrid::of(image->width, image->height);
-        job->integrate = integrator(*e, pr.options.shade);
+        job->integrate = integrator(*e, pr.options.shade, pr.options.preintegrate);
         job->lanes = lane_tile(*e, pr);
         job->pixels = static_cast<unsigned char *>(image->pixels);
         JobFunction tile = fixed ? fixed : (job->lanes ? traverse_lanes_tile : traversal_for(pr.options));

@@ -158,7 +158,7 @@ hso_status hso_engine_set_transfer_function(hso_engine *engine, const hso_transf
     const uint64_t t1 = platform::clock_ns();
     e->tf_ns = t1 - t0;
     if (e->config.distance_map) {
-        build_distance_map(e);
+        build_distance_map(e, false);
         e->dm_ns = platform::clock_ns() - t1;
     }
     return HSO_OK;

@@ -25,6 +25,7 @@ struct EngineConfig {
     uint32_t workers;         // 1 .. HSO_MAX_WORKERS
     uint32_t levels;          // octree levels to build (already capped by useful_levels)
     bool distance_map;
+    bool preintegration;      // keep the pre-integration table (segment_table.h)
     hso_simd simd;            // never HSO_SIMD_AUTO
 };
 

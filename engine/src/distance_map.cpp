@@ -56,7 +56,8 @@ void pass_x(void *raw, uint32_t z, uint32_t worker) {
     const VolumeView vol(e->config.volume);
     const int32_t nx = vol.dim[0], ny = vol.dim[1];
     const int32_t z1 = int32_t(z) + 1 < vol.dim[2] ? int32_t(z) + 1 : int32_t(z);
-    const TransparencyBits empty{e->at<const uint64_t>(e->layout.tf_range_bits)};
+    const TransparencyBits empty{
+        e->at<const uint64_t>(e->dm_segments ? e->layout.seg_range_bits : e->layout.tf_range_bits)};
     const Quantizer qz = e->quantizer;
     const EdtBuffers b = e->edt_buffers(worker);
     uint16_t *out = e->at<uint16_t>(e->layout.dm_scratch) + size_t(z) * nx * ny;
@@ -137,7 +138,8 @@ void pass_z(void *raw, uint32_t y, uint32_t worker) {
 
 }  // namespace
 
-void build_distance_map(Engine *e) {
+void build_distance_map(Engine *e, bool segments) {
+    e->dm_segments = segments;
     const uint32_t *dims = e->config.volume.dims;
     switch (e->config.volume.type) {
         case HSO_VOXEL_UINT16: jobs_run(&e->jobs, pass_x<uint16_t>, e, dims[2]); break;

@@ -9,6 +9,7 @@
 
 namespace hso {
 
-void build_distance_map(Engine *e);
+// For what a render with (segments) or without pre-integration may skip (segment_table.h).
+void build_distance_map(Engine *e, bool segments);
 
 }  // namespace hso

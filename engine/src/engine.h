@@ -36,6 +36,8 @@ struct TransferFunctionState {
     uint32_t entries;
     float lo, hi;
     float baked_step;   // step the baked table was corrected for; 0 = stale
+    uint32_t segment_nodes;  // pre-integration grid nodes (segment_table.h); 0 without it
+    float segment_step;      // step the segment rows were built for; 0 = stale
 };
 
 struct Engine {
@@ -50,6 +52,7 @@ struct Engine {
     int32_t value_min, value_max;
     Quantizer quantizer;
     TransferFunctionState tf;
+    bool dm_segments;          // the distance map was built for what pre-integration skips
 
     uint64_t octree_build_ns, skewed_build_ns, tf_ns, dm_ns;
 

@@ -66,6 +66,8 @@ hso_status resolve_engine_desc(const hso_engine_desc *desc, EngineConfig *out) {
     c.levels = useful_levels(c.volume.dims, levels);
     if (desc->build_distance_map > 1) return HSO_ERROR_INVALID_ARGUMENT;
     c.distance_map = desc->build_distance_map == 1;
+    if (desc->preintegration > 1) return HSO_ERROR_INVALID_ARGUMENT;
+    c.preintegration = desc->preintegration == 1;
     if (hso_status s = resolve_simd(enum_bits(desc->simd), &c.simd); s != HSO_OK) return s;
     *out = c;
     return HSO_OK;

@@ -44,6 +44,7 @@ struct Kernel {
     hso_simd level;
     uint32_t lanes;
     IntegrateRun integrate[uint32_t(VoxelKind::Count)][2];  // [type][shade]
+    IntegrateRun integrate_segments[uint32_t(VoxelKind::Count)][2];  // pre-integrated, [type][shade]
     LaneTile octree[2][2];   // [half-skewed][exact leaps]; nullptr: the scalar traversal
     LaneTile distance_map;   // nullptr: the scalar traversal
     RowRays rays;

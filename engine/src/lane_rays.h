@@ -121,7 +121,7 @@ struct LaneRays {
             }
             LaneRay &lr = lane[j];
             lr.ray = rays[y - rect.y0][x - rect.x0];
-            lr.acc = RayAccum{{0.0f, 0.0f, 0.0f, 0.0f}};
+            lr.acc = RayAccum{};
             lr.x = x;
             lr.y = y;
             if (lr.ray.count == 0) {

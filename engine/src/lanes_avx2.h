@@ -31,6 +31,7 @@ struct Lanes {
     static HSO_INLINE void store(float *p, vf a) { _mm256_store_ps(p, a.v); }
     static HSO_INLINE void storei(int32_t *p, vi a) { _mm256_store_si256(reinterpret_cast<__m256i *>(p), a.v); }
     static HSO_INLINE vf load(const float *p) { return {_mm256_load_ps(p)}; }
+    static HSO_INLINE vf loadu(const float *p) { return {_mm256_loadu_ps(p)}; }
     static HSO_INLINE vm lanes_below(int n) {
         return {_mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_set1_epi32(n), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)))};
     }

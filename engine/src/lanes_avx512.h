@@ -41,6 +41,7 @@ struct Lanes {
     static HSO_INLINE void store(float *p, vf a) { _mm512_store_ps(p, a.v); }
     static HSO_INLINE void storei(int32_t *p, vi a) { _mm512_store_si512(p, a.v); }
     static HSO_INLINE vf load(const float *p) { return {_mm512_load_ps(p)}; }
+    static HSO_INLINE vf loadu(const float *p) { return {_mm512_loadu_ps(p)}; }
     static HSO_INLINE vm lanes_below(int n) { return {__mmask16((uint32_t(1) << n) - 1)}; }
     // 32-bit loads at base + offset[j] bytes (every offset must be valid, in every lane).
     static HSO_INLINE vi gather(const void *base, vi offset) { return {_mm512_i32gather_epi32(offset.v, base, 1)}; }

@@ -1,7 +1,7 @@
 // plan_layout(): the arena map. Every byte the engine touches is placed here.
 #include "layout.h"
 
-#include "classify.h"
+#include "classify_segment.h"
 #include "engine.h"
 #include "octree_index.h"
 
@@ -87,6 +87,12 @@ hso_status plan_layout(const EngineConfig &cfg, Layout *out) {
     l.tf_entry_prefix = p.take(HSO_MAX_TRANSFER_FUNCTION_ENTRIES + 1, sizeof(uint32_t));
     l.tf_bin_prefix = p.take(257, sizeof(uint32_t));
     l.tf_range_bits = p.take(65536 / 64, sizeof(uint64_t));
+    if (cfg.preintegration) {
+        l.seg_nodes = p.take(4 * size_t(kSegmentNodes), sizeof(float));
+        l.seg_rows = p.take(kTableRowFloats * size_t(kSegmentNodes) * kSegmentNodes, sizeof(float));
+        l.seg_node_prefix = p.take(kSegmentNodes + 1, sizeof(uint32_t));
+        l.seg_range_bits = p.take(65536 / 64, sizeof(uint64_t));
+    }
     l.tf_bytes = p.end - mark;
 
     l.cells = uint64_t(d[0]) * d[1] * d[2];

@@ -14,7 +14,8 @@
 //   | templates, one per level     |  uint16 chamfer distances, padded to 16 entries
 //   +------------------------------+  tf_source
 //   | transfer function            |  source table, baked rows (8 floats each), entry and bin
-//   |                              |  prefix counts, the 64 Kbit (lo, hi) transparency table
+//   |                              |  prefix counts, the 64 Kbit (lo, hi) transparency table;
+//   |                              |  with preintegration the segment table and its own bits
 //   +------------------------------+  dm_map (only with build_distance_map)
 //   | distance map | 16-bit scratch|  one byte per cell; squared distances between passes
 //   +------------------------------+  workers
@@ -57,6 +58,11 @@ struct Layout {
     size_t tf_entry_prefix;  // uint32[entries + 1]: count of entries with opacity > 0 below i
     size_t tf_bin_prefix;    // uint32[257]: count of non-transparent 8-bit bins below q
     size_t tf_range_bits;    // uint64[1024]: bit (hi << 8 | lo) set when [lo, hi] is transparent
+    // Pre-integration (segment_table.h), only with cfg.preintegration (else all 0):
+    size_t seg_nodes;        // float[4 * kSegmentNodes]: the grid's colour and extinction
+    size_t seg_rows;         // float[8 * kSegmentNodes^2]: segment (front i, back j) at i * n + j
+    size_t seg_node_prefix;  // uint32[kSegmentNodes + 1]: nodes with extinction > 0 below m
+    size_t seg_range_bits;   // uint64[1024]: as tf_range_bits, for what pre-integration may skip
 
     uint64_t cells;          // dims[0] * dims[1] * dims[2]
     size_t dm_map;           // uint8[cells] safe distances, or 0 without a distance map

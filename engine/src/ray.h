@@ -19,6 +19,11 @@ struct Ray {
 // What a ray has gathered so far: premultiplied colour and opacity, front to back.
 struct RayAccum {
     float rgba[4];
+    // Pre-integration only (integrate_segments.h): segments 0 .. next_segment - 1 are done, and
+    // when has_back is set, `back` is the scalar at lattice point next_segment.
+    float back;
+    uint32_t has_back;
+    int64_t next_segment;
 };
 
 // Position of lattice point k: t_k - t_entry = k * step, measured from the entry point so

@@ -7,10 +7,12 @@
 
 #include "byte_spans.h"
 #include "camera.h"
+#include "distance_map.h"
 #include "defaults.h"
 #include "hso_platform/clock.h"
 #include "leap.h"
 #include "pixel.h"
+#include "segment_table.h"
 #include "trace.h"
 #include "transfer_function.h"
 #include "traverse_distance_map.h"
@@ -42,6 +44,9 @@ hso_status resolve_options(const Engine &e, const hso_render_desc &d, RenderOpti
     if (d.jitter > 1) return HSO_ERROR_INVALID_ARGUMENT;
     o->jitter = d.jitter == 1;
     if (o->accel == HSO_ACCEL_DISTANCE_MAP && !e.config.distance_map) return HSO_ERROR_NOT_BUILT;
+    if (d.preintegrate > 1) return HSO_ERROR_INVALID_ARGUMENT;
+    o->preintegrate = d.preintegrate == 1;
+    if (o->preintegrate && !e.config.preintegration) return HSO_ERROR_NOT_BUILT;
     return HSO_OK;
 }
 
@@ -73,7 +78,7 @@ void render_rect(const TileJob &job, PixelRect rect, WorkerCounters &totals) {
         for (uint32_t x = rect.x0; x < rect.x1; ++x) {
             if (!gate.open(totals.samples)) return;  // the image is overwritten (render_image)
             const Ray &ray = rays[x - rect.x0];
-            RayAccum acc{{0.0f, 0.0f, 0.0f, 0.0f}};
+            RayAccum acc{};
             if (ray.count > 0) {
                 RayCounters counters(totals);
                 ++counters.rays_hit;
@@ -130,7 +135,9 @@ void fill_setup(const Engine &e, const RenderOptions &o, RenderSetup *rs) {
     rs->volume = VolumeView(v);
     rs->fetch = voxel_fetch(v);
     rs->classifier = make_classifier(e);
-    rs->transparent = TransparencyBits{e.at<const uint64_t>(e.layout.tf_range_bits)};
+    if (o.preintegrate) rs->segments = make_segment_classifier(e);
+    rs->transparent =
+        TransparencyBits{e.at<const uint64_t>(o.preintegrate ? e.layout.seg_range_bits : e.layout.tf_range_bits)};
     rs->step = o.step;
     rs->termination = o.termination;
     rs->resume = o.resume;
@@ -191,11 +198,11 @@ LaneTile lane_tile(const Engine &e, const PreparedRender &pr) {
     return e.kernel->octree[o.accel == HSO_ACCEL_HALF_SKEWED][o.exact];
 }
 
-IntegrateRun integrator(const Engine &e, bool shade) {
+IntegrateRun integrator(const Engine &e, bool shade, bool segments) {
     VoxelKind kind = VoxelKind::Uint8;
     if (e.config.volume.type == HSO_VOXEL_UINT16) kind = VoxelKind::Uint16;
     if (e.config.volume.type == HSO_VOXEL_INT16) kind = VoxelKind::Int16;
-    return e.kernel->integrate[uint32_t(kind)][shade];
+    return segments ? e.kernel->integrate_segments[uint32_t(kind)][shade] : e.kernel->integrate[uint32_t(kind)][shade];
 }
 
 hso_status prepare_render(Engine *e, const hso_render_desc *desc, const hso_image *image,
@@ -214,6 +221,10 @@ hso_status prepare_render(Engine *e, const hso_render_desc *desc, const hso_imag
     if (!e->tf.set) return HSO_ERROR_NO_TRANSFER_FUNCTION;
     out->float_pixels = enum_bits(image->format) == HSO_FORMAT_RGBA32F;
     bake_for_step(e, out->options.step);
+    if (out->options.preintegrate) bake_segments_for_step(e, out->options.step);
+    // The distance map holds what one classification may skip: rebuilt when the other asks.
+    if (out->options.accel == HSO_ACCEL_DISTANCE_MAP && e->dm_segments != out->options.preintegrate)
+        build_distance_map(e, out->options.preintegrate);
     out->setup = RenderSetup{};
     fill_setup(*e, out->options, &out->setup);
     out->lane_octree = lane_octree(out->setup);
@@ -274,7 +285,7 @@ hso_status render_image(Engine *e, const hso_render_desc *desc, const hso_image 
     job.function = tile_function(o);
     job.lanes = lane_tile(*e, pr);
     job.rays = e->kernel->rays;
-    job.integrate = integrator(*e, o.shade);
+    job.integrate = integrator(*e, o.shade, o.preintegrate);
     job.pixels = static_cast<unsigned char *>(image->pixels);
     job.grid = TileGrid::of(image->width, image->height);
     RenderControl control{desc->cancel, desc->max_samples, {0}, {0}};

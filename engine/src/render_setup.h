@@ -8,6 +8,7 @@
 
 #include "camera.h"
 #include "classify.h"
+#include "classify_segment.h"
 #include "octree.h"
 #include "octree_lanes.h"
 #include "render_control.h"
@@ -19,7 +20,8 @@ struct RenderSetup {
     VolumeView volume;
     VoxelFetch fetch;           // how the SIMD kernels may read the voxels (volume.h)
     Classifier classifier;
-    TransparencyBits transparent;
+    SegmentClassifier segments; // pre-integrated renders only
+    TransparencyBits transparent;  // what the traversals may skip (the render's classification)
     float step;
     float termination;          // early ray termination opacity
     float gradient_scale[3];    // reference / spacing: turns index-space differences into world
@@ -49,6 +51,7 @@ struct RenderOptions {
     bool exact;
     hso_resume resume;
     bool jitter;
+    bool preintegrate;
 };
 
 // Everything one render needs, checked and resolved; shared with the benchmark's oracle.

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "segment_table.h"
+
 namespace hso {
 
 hso_status validate_transfer_function(const hso_transfer_function_desc *tf) {
@@ -37,30 +39,39 @@ void store_transfer_function(Engine *e, const hso_transfer_function_desc *tf) {
     entry_prefix[0] = 0;
     for (uint32_t i = 0; i < n; ++i) entry_prefix[i + 1] = entry_prefix[i] + (source[4 * i + 3] > 0.0f);
 
-    // Bin q spans voxel values [edge(q), edge(q + 1)). A float trilinear sample of values in
+    uint32_t first[256], last[256];
+    bin_node_ranges(e->quantizer, tf->window_lo, tf->window_hi, n, first, last);
+    uint32_t *bin_prefix = e->at<uint32_t>(e->layout.tf_bin_prefix);
+    bin_prefix[0] = 0;
+    for (uint32_t b = 0; b < 256; ++b)
+        bin_prefix[b + 1] = bin_prefix[b] + (entry_prefix[last[b] + 1] != entry_prefix[first[b]]);
+    fill_range_bits(bin_prefix, e->at<uint64_t>(e->layout.tf_range_bits));
+    if (e->config.preintegration) store_segment_grid(e);
+}
+
+void bin_node_ranges(const Quantizer &q, float window_lo, float window_hi, uint32_t n, uint32_t first[256],
+                     uint32_t last[256]) {
+    // Bin b spans voxel values [edge(b), edge(b + 1)). A float trilinear sample of values in
     // [min, max] can stray a few ulps outside; widen by delta to cover that, and by a little
     // in table positions to cover the rounding of (s - lo) * scale.
-    const Quantizer &q = e->quantizer;
     const double magnitude = std::fabs(q.edge(0)) > std::fabs(q.edge(256)) ? std::fabs(q.edge(0))
                                                                            : std::fabs(q.edge(256));
     const double delta = magnitude * std::ldexp(1.0, -20) + 1e-6;
-    const double lo = tf->window_lo, scale = double(n - 1) / (double(tf->window_hi) - lo);
-    const double last = double(n - 1);
+    const double lo = window_lo, scale = double(n - 1) / (double(window_hi) - lo);
+    const double top = double(n - 1);
     auto position = [&](double s) {
         const double u = (s - lo) * scale;
-        return u < 0.0 ? 0.0 : (u > last ? last : u);
+        return u < 0.0 ? 0.0 : (u > top ? top : u);
     };
-    uint32_t *bin_prefix = e->at<uint32_t>(e->layout.tf_bin_prefix);
-    bin_prefix[0] = 0;
     for (uint32_t b = 0; b < 256; ++b) {
         const double u0 = position(q.edge(b) - delta), u1 = position(q.edge(b + 1) + delta);
-        const double first = std::floor(u0 - 1e-3), end = std::ceil(u1 + 1e-3);
-        const uint32_t e0 = first < 0.0 ? 0u : uint32_t(first);
-        const uint32_t e1 = end > last ? n - 1 : uint32_t(end);
-        const bool opaque = entry_prefix[e1 + 1] != entry_prefix[e0];
-        bin_prefix[b + 1] = bin_prefix[b] + opaque;
+        const double f = std::floor(u0 - 1e-3), end = std::ceil(u1 + 1e-3);
+        first[b] = f < 0.0 ? 0u : uint32_t(f);
+        last[b] = end > top ? n - 1 : uint32_t(end);
     }
-    uint64_t *bits = e->at<uint64_t>(e->layout.tf_range_bits);
+}
+
+void fill_range_bits(const uint32_t *bin_prefix, uint64_t *bits) {
     for (uint32_t word = 0; word < 1024; ++word) {
         uint64_t w = 0;
         for (uint32_t bit = 0; bit < 64; ++bit) {

@@ -13,7 +13,7 @@ void check(hso_status s, const std::string &what) {
 }
 
 EngineSession::EngineSession(const VolumeFile &volume, uint32_t workers, uint32_t levels,
-                             bool distance_map, hso_simd simd) {
+                             bool distance_map, hso_simd simd, bool preintegration) {
     hso_engine_desc desc{};
     desc.volume.voxels = volume.voxels();
     desc.volume.type = volume.type;
@@ -25,6 +25,7 @@ EngineSession::EngineSession(const VolumeFile &volume, uint32_t workers, uint32_
     desc.octree_levels = levels;
     desc.build_distance_map = distance_map ? 1 : 0;
     desc.simd = simd;
+    desc.preintegration = preintegration ? 1 : 0;
     check(hso_engine_memory_requirements(&desc, &requirements_), "engine memory query");
     const size_t size = (requirements_.size + requirements_.alignment - 1) & ~(requirements_.alignment - 1);
     memory_ = std::aligned_alloc(requirements_.alignment, size);

@@ -16,7 +16,7 @@ void check(hso_status s, const std::string &what);
 class EngineSession {
    public:
     EngineSession(const VolumeFile &volume, uint32_t workers, uint32_t levels, bool distance_map,
-                  hso_simd simd = HSO_SIMD_AUTO);
+                  hso_simd simd = HSO_SIMD_AUTO, bool preintegration = false);
     ~EngineSession();
     EngineSession(const EngineSession &) = delete;
     EngineSession &operator=(const EngineSession &) = delete;

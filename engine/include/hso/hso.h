@@ -108,7 +108,7 @@ extern "C" {
 #endif
 
 #define HSO_VERSION_MAJOR 0
-#define HSO_VERSION_MINOR 3
+#define HSO_VERSION_MINOR 4
 #define HSO_VERSION_PATCH 0
 /* One number that grows with every release: major * 10000 + minor * 100 + patch. */
 #define HSO_VERSION (HSO_VERSION_MAJOR * 10000 + HSO_VERSION_MINOR * 100 + HSO_VERSION_PATCH)
@@ -261,6 +261,9 @@ typedef struct hso_engine_desc {
                                     3 bytes per voxel; rebuilt by every transfer-function change) */
     hso_simd simd;               /* 0 = the widest level the CPU has; a level the CPU lacks gives
                                     HSO_ERROR_SIMD_UNSUPPORTED (from the memory query too) */
+    uint32_t preintegration;     /* 0 = no; 1 = also keep the pre-integration table (2 MiB, in
+                                    transfer_function_bytes) so renders may ask for
+                                    hso_render_desc.preintegrate: see PRE-INTEGRATION below */
 } hso_engine_desc;
 
 typedef struct hso_memory_requirements {
@@ -357,6 +360,10 @@ typedef struct hso_render_desc {
                                     STOPPING EARLY below */
     uint64_t max_samples;        /* 0 = no limit; else the render stops once it has taken more
                                     than this many samples (hso_render_stats.samples) */
+    uint32_t preintegrate;       /* 0 = classify each sample (post-interpolative); 1 = classify
+                                    each segment between consecutive samples (pre-integrated,
+                                    see PRE-INTEGRATION); needs hso_engine_desc.preintegration,
+                                    else HSO_ERROR_NOT_BUILT */
 } hso_render_desc;
 /* STOPPING EARLY. Workers look at the cancel flag and the sample count before each ray, so a
    render stops within one ray per worker of the flag being set (a ray takes at most its box
@@ -368,6 +375,24 @@ typedef struct hso_render_desc {
    set when hso_render is called stops it before any ray; a flag set while the last rays finish
    may be seen too late, and the render then completes and returns HSO_OK. The flag is only
    read, never cleared: clear it before the next render. Stopping allocates nothing. */
+/* PRE-INTEGRATION (Engel, Kraus & Ertl 2001). The segment between lattice points k and k + 1 is
+   classified from the pair of their scalars (s_k, s_k+1), assuming the scalar runs linearly
+   between them: its colour and opacity are the emission-absorption integral of the transfer
+   function along that linear run over one step, so a thin feature of the transfer function that
+   falls between two samples still counts, and a sharp function shows no wood-grain rings at a
+   coarse step. The integrals come from a 2D table over a grid of at most 256 scalars spanning
+   the transfer function's window (its own entries when it has 256 or fewer, else the table
+   resampled to 256 with its optical depth kept), interpolated bilinearly; it is rebuilt when
+   the transfer function or the step changes (tens of milliseconds, on the calling thread).
+   With shading, a segment is lit by the gradient at its back point. A ray with n lattice points
+   has n - 1 segments; the lattice, the accelerators, jitter and early termination are as
+   without pre-integration (termination happens after a segment; the segment's front point is
+   the one hso_render_stats counts as terminating the ray).
+   Every accelerator still equals HSO_ACCEL_NONE bit for bit: a segment is zero exactly when the
+   transfer function is transparent over the whole scalar range between its two ends, so the
+   accelerators skip only space whose values lie in one transparent interval of scalars (the
+   one that covers most of the volume, when the function has several), and composite the one
+   segment at each end of what they sample. */
 
 typedef struct hso_image {
     void *pixels;                /* required; written only in width x height pixels */

@@ -28,6 +28,7 @@ class EngineDesc(ctypes.Structure):
         ("octree_levels", ctypes.c_uint32),
         ("build_distance_map", ctypes.c_uint32),
         ("simd", c_enum),
+        ("preintegration", ctypes.c_uint32),
     ]
 
 
@@ -70,6 +71,7 @@ class RenderDesc(ctypes.Structure):
         ("jitter", ctypes.c_uint32),
         ("cancel", ctypes.POINTER(ctypes.c_uint32)),
         ("max_samples", ctypes.c_uint64),
+        ("preintegrate", ctypes.c_uint32),
     ]
 
 

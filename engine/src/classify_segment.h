@@ -1,0 +1,62 @@
+// Pre-integrated classification (hso_render_desc.preintegrate): the segment between two
+// consecutive lattice points, from the pair of their scalars, through the segment table that
+// segment_table.cpp builds per transfer function and step.
+//
+// The table is over a grid of n <= kSegmentNodes scalars spanning the transfer function's
+// window. Row (i, j), at i * n + j, holds the colour (not premultiplied) and opacity of a
+// segment whose scalar runs linearly from node i to node j over one step, and its difference to
+// row (i, j + 1) (0 for j = n - 1), as classify.h's rows do. A segment (front, back) is the
+// bilinear blend of rows (i, j), (i, j + 1), (i + 1, j), (i + 1, j + 1): two rows read, like two
+// samples of the plain table.
+//
+// Zeros are exact: a row is exactly 0 when every node from i to j has zero extinction, and a
+// blend of such rows is exactly 0, which is what lets the accelerators skip (segment_table.h).
+#pragma once
+
+#include <cstdint>
+
+#include "classify.h"
+#include "compiler.h"
+
+namespace hso {
+
+constexpr uint32_t kSegmentNodes = 256;
+
+struct SegmentClassifier {
+    const float *rows;    // kTableRowFloats per row, n * n rows, 32-byte aligned
+    int32_t n;            // grid nodes, 2 .. kSegmentNodes
+    float last_f;         // float(n - 1)
+    float lo, scale;      // grid position = (s - lo) * scale
+    // Nodes with extinction > 0 below node m (m = 0 .. n). Rows between nodes first .. last are
+    // all zero when none of those nodes has extinction.
+    const uint32_t *node_prefix;
+
+    HSO_INLINE bool nodes_transparent(int32_t first, int32_t last) const {
+        return node_prefix[last + 1] == node_prefix[first];
+    }
+
+    // The grid cell a scalar falls in (0 .. n - 2) and the blend weight in it (0 .. 1).
+    HSO_INLINE int32_t position(float s, float *f) const {
+        float u = (s - lo) * scale;
+        u = u > 0.0f ? u : 0.0f;
+        u = u < last_f ? u : last_f;
+        int32_t i = int32_t(u);
+        i = i < n - 2 ? i : n - 2;
+        *f = u - float(i);
+        return i;
+    }
+
+    // Colour (not premultiplied) and opacity of the segment from scalar `front` to `back`.
+    HSO_INLINE void classify(float front, float back, float out[4]) const {
+        float ff, fb;
+        const int32_t i = position(front, &ff), j = position(back, &fb);
+        const float *r0 = rows + kTableRowFloats * (uint32_t(i) * uint32_t(n) + uint32_t(j));
+        const float *r1 = r0 + kTableRowFloats * uint32_t(n);
+        for (int c = 0; c < 4; ++c) {
+            const float a = r0[c] + fb * r0[4 + c], b = r1[c] + fb * r1[4 + c];
+            out[c] = a + ff * (b - a);
+        }
+    }
+};
+
+}  // namespace hso

@@ -1,0 +1,176 @@
+// The pre-integrated integrator (hso_render_desc.preintegrate): what integrate.h does for
+// points, for the segments between them. Segment k joins lattice points k and k + 1; it is
+// classified from their two scalars (classify_segment.h), lit by the gradient at point k + 1,
+// and composited front to back; a ray of n points has segments 0 .. n - 2.
+//
+// A run [begin, end) of points the traversal found visible touches segments begin - 1 .. end - 1:
+// the one reaching into it from the skipped point before it, its own, and the one leaving it to
+// the point after it. Every other segment has both ends at skipped points, whose scalars lie in
+// the one transparent interval pre-integration skips (segment_table.h), so it is exactly zero.
+// The integrator composites each touched segment once (RayAccum::next_segment remembers where
+// the ray's last run stopped, so runs that meet do not count their shared segment twice) and
+// keeps the scalar at the last point it read, so the next run need not read it again.
+//
+// Counters are the point integrator's: `samples` counts the run's points, never the skipped
+// neighbours read for the end segments; a ray terminated by segment k stops at point k (its
+// front), so samples + skipped == lattice_points as without pre-integration.
+#pragma once
+
+#include <cstdint>
+
+#include "classify_segment.h"
+#include "integrate.h"
+#include "kernel.h"
+
+namespace hso {
+
+// The segments [first, last) to composite for `run`, after those already done.
+HSO_INLINE bool segment_span(const Ray &ray, Run run, const RayAccum &acc, int64_t *first, int64_t *last) {
+    const int64_t before = run.begin - 1;
+    *first = before > acc.next_segment ? before : acc.next_segment;
+    *last = run.end < ray.count - 1 ? run.end : ray.count - 1;
+    return *first < *last;
+}
+
+// The scalar at lattice point k, or the one the last run kept there.
+template <class T>
+HSO_INLINE float front_scalar(const RenderSetup &rs, const Ray &ray, const RayAccum &acc, int64_t k) {
+    if (acc.has_back && acc.next_segment == k) return acc.back;
+    float p[3];
+    lattice_position(ray, k, rs.step, p);
+    return sample_trilinear<T>(rs.volume, p);
+}
+
+// Ray is terminated by segment k of `run`: the points of the run up to k are its samples.
+HSO_INLINE bool segment_terminates(Run run, int64_t k, WorkerCounters &counters, int64_t *stop) {
+    counters.samples += uint64_t(k >= run.begin ? k - run.begin + 1 : 0);
+    *stop = k;
+    return true;
+}
+
+// The scalar reference: one segment at a time.
+template <class T, bool Shade>
+HSO_INLINE bool integrate_segments_scalar(const RenderSetup &rs, const Ray &ray, Run run, RayAccum &acc,
+                                          WorkerCounters &counters, int64_t *stop) {
+    int64_t first, last;
+    if (!segment_span(ray, run, acc, &first, &last)) {
+        counters.samples += uint64_t(run.end - run.begin);
+        return false;
+    }
+    float front = front_scalar<T>(rs, ray, acc, first);
+    for (int64_t k = first; k < last; ++k) {
+        float p[3];
+        lattice_position(ray, k + 1, rs.step, p);
+        const float back = sample_trilinear<T>(rs.volume, p);
+        float c[4];
+        rs.segments.classify(front, back, c);
+        front = back;
+        if (c[3] == 0.0f) continue;  // contributes exactly nothing
+        if (Shade) {
+            float specular;
+            const float f = shade_factor_and_specular<T>(rs, ray, p, &specular);
+            for (int i = 0; i < 3; ++i) {
+                const float v = c[i] * f + specular;
+                c[i] = v < 1.0f ? v : 1.0f;
+            }
+        }
+        if (composite(rs, c, c[3], acc)) return segment_terminates(run, k, counters, stop);
+    }
+    acc.back = front;
+    acc.has_back = 1;
+    acc.next_segment = last;
+    counters.samples += uint64_t(run.end - run.begin);
+    return false;
+}
+
+// W segments at a time: the back points of W segments are sampled on the lanes; each lane's
+// front is the lane before it (lane 0's, the last back of the previous W, or front_scalar).
+template <class L, class T, bool Shade>
+HSO_INLINE bool integrate_segments_lanes(const RenderSetup &rs, const Ray &ray, Run run, RayAccum &acc,
+                                         WorkerCounters &counters, int64_t *stop) {
+    using F = typename L::F;
+    using I = typename L::I;
+    constexpr int W = L::W;
+    int64_t first, last;
+    if (!segment_span(ray, run, acc, &first, &last)) {
+        counters.samples += uint64_t(run.end - run.begin);
+        return false;
+    }
+    const SegmentClassifier &sc = rs.segments;
+    const F step = L::set(rs.step);
+    // [W - 1]: the front of lane 0; [W + j]: lane j's back, which is lane j + 1's front.
+    alignas(64) float scalars[2 * W];
+    scalars[W - 1] = front_scalar<T>(rs, ray, acc, first);
+    for (int64_t k = first; k < last; k += W) {
+        const int lanes = last - k < W ? int(last - k) : W;
+        const F t = to_float(L::seti(int32_t(k + 1)) + L::iota()) * step;  // the back points
+        F p[3];
+        for (int a = 0; a < 3; ++a) p[a] = L::set(ray.entry[a]) + L::set(ray.dir[a]) * t;
+        const F back = sample_lanes<L, T>(rs.volume, rs.fetch, p[0], p[1], p[2]);
+        L::store(scalars + W, back);
+        const F front = L::loadu(scalars + W - 1);
+        // SegmentClassifier::position() of both ends, lane by lane.
+        F u[2] = {(front - L::set(sc.lo)) * L::set(sc.scale), (back - L::set(sc.lo)) * L::set(sc.scale)};
+        I cell[2];
+        F w[2];
+        for (int e = 0; e < 2; ++e) {
+            u[e] = min(max(u[e], L::set(0.0f)), L::set(sc.last_f));
+            cell[e] = min(truncate(u[e]), L::seti(sc.n - 2));
+            w[e] = u[e] - to_float(cell[e]);
+        }
+        scalars[W - 1] = scalars[W - 1 + lanes];
+        const I lo = min(cell[0], cell[1]), hi = max(cell[0], cell[1]);
+        if (sc.nodes_transparent(reduce_min(lo), reduce_max(hi) + 1)) continue;  // every lane is 0
+        alignas(64) int32_t index0[W], index1[W];
+        const I row = cell[0] * L::seti(sc.n) + cell[1];
+        L::storei(index0, row);
+        L::storei(index1, row + L::seti(sc.n));
+        F r0[kTableRowFloats], r1[kTableRowFloats];
+        L::load_rows(sc.rows, index0, r0);
+        L::load_rows(sc.rows, index1, r1);
+        F rgba[4];
+        for (int c = 0; c < 4; ++c) {
+            const F a = r0[c] + w[1] * r0[4 + c], b = r1[c] + w[1] * r1[4 + c];
+            rgba[c] = a + w[0] * (b - a);
+        }
+        uint32_t live = bits(rgba[3] != L::set(0.0f)) & ((uint32_t(2) << (lanes - 1)) - 1);
+        if (live == 0) continue;
+        if (Shade) shade_lanes<L, T>(rs, ray, p, rgba);
+        alignas(64) float r[W], g[W], b[W], alpha[W];
+        L::store(r, rgba[0]);
+        L::store(g, rgba[1]);
+        L::store(b, rgba[2]);
+        L::store(alpha, rgba[3]);
+        do {
+            const int j = __builtin_ctz(live);
+            live &= live - 1;
+            const float c[3] = {r[j], g[j], b[j]};
+            if (composite(rs, c, alpha[j], acc)) return segment_terminates(run, k + j, counters, stop);
+        } while (live);
+    }
+    acc.back = scalars[W - 1];
+    acc.has_back = 1;
+    acc.next_segment = last;
+    counters.samples += uint64_t(run.end - run.begin);
+    return false;
+}
+
+// integrate_run() for segments: composites the segments `run` touches (see above). Called
+// through the kernel table (kernel.h), once per run.
+template <class L, class T, bool Shade>
+bool integrate_segments(const RenderSetup &rs, const Ray &ray, Run run, RayAccum &acc, WorkerCounters &counters,
+                        int64_t *stop) {
+    if constexpr (L::W > 1) {
+        if (run.end <= kMaxLaneIndex) return integrate_segments_lanes<L, T, Shade>(rs, ray, run, acc, counters, stop);
+        // Longer rays are rare enough to borrow the scalar kernel's copy (the same bits) rather
+        // than carry one more in every SIMD kernel.
+        constexpr VoxelKind kind = sizeof(T) == 1 ? VoxelKind::Uint8
+                                   : T(-1) < T(0) ? VoxelKind::Int16
+                                                  : VoxelKind::Uint16;
+        return kernel_for(HSO_SIMD_SCALAR)->integrate_segments[uint32_t(kind)][Shade](rs, ray, run, acc, counters, stop);
+    } else {
+        return integrate_segments_scalar<T, Shade>(rs, ray, run, acc, counters, stop);
+    }
+}
+
+}  // namespace hso

@@ -1,0 +1,35 @@
+// The pre-integration tables (hso_render_desc.preintegrate; classify_segment.h reads them).
+//
+// store_segment_grid(), when the transfer function changes: the grid of at most kSegmentNodes
+// scalars over the function's window, each node's extinction tau = -ln(1 - alpha) and colour
+// (the function's own entries when it has kSegmentNodes or fewer; else each node averages the
+// entries in its footprint, extinction-weighted, so a feature narrower than a node keeps its
+// optical depth), and what pre-integration lets the octrees skip.
+//
+// What may be skipped: a segment's row is zero exactly when every grid node between its two
+// scalars has zero extinction. The accelerators test octants at lattice points only, so two
+// consecutive skipped points may lie in different transparent octants with a visible one
+// between them; their segment is zero only if no visible value lies between their scalars. So
+// pre-integration skips only octants whose values lie in ONE interval of transparent 8-bit bins
+// (any two values in it have only transparent values between them): of the intervals the
+// function has, the one that holds the most level-2 octants of this volume. Every other
+// octant is sampled, and the integrator composites the segment reaching into each run and the
+// one leaving it (integrate_segments.h), so every accelerator still equals `none` bit for bit.
+//
+// bake_segments_for_step(), per render step (cached): the rows. Row (i, j) is the
+// emission-absorption integral over one step of a scalar running linearly from node i to node
+// j: the cells between the nodes, each with the mean extinction of its two nodes over its
+// share of the step, composited front to back in double (O(n^3 / 3), about 20 ms at n = 256).
+// Row (i, i) is node i with opacity 1 - exp(-tau * step), the plain table's value there.
+#pragma once
+
+#include "classify_segment.h"
+#include "engine.h"
+
+namespace hso {
+
+void store_segment_grid(Engine *e);
+void bake_segments_for_step(Engine *e, float step);
+SegmentClassifier make_segment_classifier(const Engine &e);
+
+}  // namespace hso

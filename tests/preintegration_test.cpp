@@ -1,0 +1,169 @@
+// Pre-integrated classification (hso_render_desc.preintegrate) against the closed form of the
+// emission-absorption integral, and its place in the API: the engine-desc flag, its memory,
+// its errors, and the counters that stay as without it. Accelerator identity with
+// pre-integration is in accel_identity_test.cpp.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "support/test_support.h"
+
+using namespace hso_test;
+
+namespace {
+
+// x-ramp volume: voxel (x, y, z) = 4 x, so along +x the trilinear field runs exactly linearly,
+// four values per voxel, through the interior.
+constexpr double kSlope = 4.0;
+Volume ramp_volume() {
+    return make_volume(HSO_VOXEL_UINT8, 64, 8, 8, [](uint32_t x, uint32_t, uint32_t) { return int32_t(4 * x); });
+}
+
+// 256 entries over [0, 255] (entry = value), constant colour: opacity `alpha` on
+// [120, 120 + plateau], rising linearly over `ramp` values before it and falling over `ramp`
+// after it, zero elsewhere. With plateau 4 and ramp 4 the band is 3 voxels of the ramp volume
+// wide: thin against steps of 2 and 3, while the table still resolves it.
+Table thin_band(float alpha, uint32_t plateau, uint32_t ramp) {
+    Table t;
+    t.lo = 0.0f;
+    t.hi = 255.0f;
+    t.rgba.assign(4 * 256, 0.0f);
+    for (uint32_t i = 0; i < 256; ++i) {
+        t.rgba[4 * i + 0] = 1.0f;
+        t.rgba[4 * i + 1] = 0.5f;
+        t.rgba[4 * i + 2] = 0.25f;
+        const double below = 120.0 - double(i), above = double(i) - 120.0 - plateau;
+        const double edge = below > 0.0 ? below : (above > 0.0 ? above : 0.0);
+        t.rgba[4 * i + 3] = edge >= ramp ? 0.0f : float(alpha * (1.0 - edge / ramp));
+    }
+    return t;
+}
+
+// The exact opacity of a ray crossing the whole band along the ramp volume: optical depth =
+// (plateau * tau + 2 * ramp * integral of -ln(1 - alpha s) over s in [0, 1]) / slope, since the
+// table's opacity is linear across each ramp and the scalar climbs `slope` values per voxel.
+double band_opacity(double alpha, uint32_t plateau, uint32_t ramp) {
+    const double tau = -std::log1p(-alpha);
+    const double rising = 1.0 + (1.0 - alpha) * std::log1p(-alpha) / alpha;
+    return -std::expm1(-(plateau * tau + 2.0 * ramp * rising) / kSlope);
+}
+
+// An orthographic view along +x, 16 x 16 pixels over the y-z face; jitter gives every pixel
+// its own lattice phase, so a pixel mean is the error over phases.
+hso_render_desc along_x(float step, bool preintegrate) {
+    hso_render_desc rd{};
+    const double eye[3] = {-50.0, 3.5, 3.5}, target[3] = {32.0, 3.5, 3.5}, up[3] = {0.0, 0.0, 1.0};
+    rd.camera = look(true, eye, target, up, 6.0);
+    rd.step = step;
+    rd.jitter = 1;
+    rd.termination_opacity = 1.0f;
+    rd.preintegrate = preintegrate ? 1 : 0;
+    return rd;
+}
+
+// RMS difference of every pixel's opacity and colour from the closed form.
+double rms_error(const std::vector<float> &img, double alpha) {
+    const double expect[4] = {alpha, 0.5 * alpha, 0.25 * alpha, alpha};
+    double sum = 0.0;
+    for (size_t i = 0; i < img.size(); ++i) {
+        const double d = double(img[i]) - expect[i % 4];
+        sum += d * d;
+    }
+    return std::sqrt(sum / double(img.size()));
+}
+
+}  // namespace
+
+TEST_CASE("pre-integration: a ramp through a thin band matches the closed form, plain sampling does not") {
+    const Volume v = ramp_volume();
+    hso_engine_desc d = engine_desc(v);
+    d.preintegration = 1;
+    Engine e(d);
+    REQUIRE(e.status() == HSO_OK);
+    for (uint32_t plateau : {0u, 4u}) {
+        for (float alpha : {0.1f, 0.5f}) {
+            CAPTURE(plateau);
+            CAPTURE(alpha);
+            set_table(e, thin_band(alpha, plateau, 4));
+            const double exact = band_opacity(alpha, plateau, 4);
+            for (float step : {1.0f, 2.0f, 3.0f}) {
+                CAPTURE(step);
+                const double pre = rms_error(render_f32(e, along_x(step, true), 16, 16), exact);
+                const double plain = rms_error(render_f32(e, along_x(step, false), 16, 16), exact);
+                MESSAGE("plateau " << plateau << " alpha " << alpha << " step " << step << ": exact opacity "
+                                   << exact << ", RMS error pre-integrated " << pre << ", plain " << plain);
+                // What the table approximates here: each cell's extinction by the mean of its
+                // nodes, and the bilinear blend between rows; the scalar runs exactly linearly.
+                CHECK(pre < 0.01 * exact);
+                if (step >= 2.0f) CHECK(plain > 2.0 * pre);  // the band is thinner than the step
+            }
+        }
+    }
+}
+
+TEST_CASE("pre-integration: at a fine step both classifications converge to the same image") {
+    const Volume v = ramp_volume();
+    hso_engine_desc d = engine_desc(v);
+    d.preintegration = 1;
+    Engine e(d);
+    REQUIRE(e.status() == HSO_OK);
+    set_table(e, ramp_table(60.0f, 200.0f, 0.05f));
+    const std::vector<float> pre = render_f32(e, along_x(0.0625f, true), 16, 16);
+    const std::vector<float> plain = render_f32(e, along_x(0.0625f, false), 16, 16);
+    double worst = 0.0;
+    for (size_t i = 0; i < pre.size(); ++i) worst = std::fmax(worst, std::fabs(double(pre[i]) - plain[i]));
+    MESSAGE("largest difference at step 1/16: " << worst);
+    CHECK(worst < 2e-3);
+}
+
+TEST_CASE("pre-integration: needs the engine flag, costs the table, keeps the counters' laws") {
+    const Volume v = ramp_volume();
+    hso_engine_desc plain_desc = engine_desc(v), pre_desc = plain_desc;
+    pre_desc.preintegration = 1;
+    hso_memory_requirements plain_req{}, pre_req{};
+    REQUIRE(hso_engine_memory_requirements(&plain_desc, &plain_req) == HSO_OK);
+    REQUIRE(hso_engine_memory_requirements(&pre_desc, &pre_req) == HSO_OK);
+    // 256 x 256 rows of 8 floats, the 256 nodes, their prefix counts and the 8 KiB skip table.
+    const size_t table = 256 * 256 * 32 + 256 * 16 + 257 * 4 + 8192;
+    CHECK(pre_req.size >= plain_req.size + table);
+    CHECK(pre_req.size < plain_req.size + table + 4 * 64);  // each of 4 regions 64-byte aligned
+    CHECK(pre_req.transfer_function_bytes - plain_req.transfer_function_bytes == pre_req.size - plain_req.size);
+    pre_desc.preintegration = 2;
+    CHECK(hso_engine_memory_requirements(&pre_desc, &pre_req) == HSO_ERROR_INVALID_ARGUMENT);
+
+    Engine without(plain_desc);
+    REQUIRE(without.status() == HSO_OK);
+    set_table(without, ramp_table(0.0f, 255.0f, 0.5f));
+    std::vector<float> pixels(4 * 8 * 8, -1.0f);
+    hso_image image{};
+    image.pixels = pixels.data();
+    image.width = image.height = 8;
+    image.format = HSO_FORMAT_RGBA32F;
+    hso_render_desc rd = along_x(1.0f, true);
+    CHECK(hso_render(without.get(), &rd, &image, nullptr) == HSO_ERROR_NOT_BUILT);
+    rd.preintegrate = 2;
+    CHECK(hso_render(without.get(), &rd, &image, nullptr) == HSO_ERROR_INVALID_ARGUMENT);
+    for (float p : pixels) CHECK(p == -1.0f);  // nothing written on failure
+
+    // A render that terminates: the segment's front point ends the ray, and every lattice
+    // point up to it is sampled or skipped.
+    pre_desc.preintegration = 1;
+    Engine with(pre_desc);
+    REQUIRE(with.status() == HSO_OK);
+    set_table(with, thin_band(1.0f, 20, 4));
+    for (hso_accelerator accel : {HSO_ACCEL_NONE, HSO_ACCEL_OCTREE, HSO_ACCEL_HALF_SKEWED}) {
+        CAPTURE(accel);
+        hso_render_desc t = along_x(0.5f, true);
+        t.termination_opacity = 0.99f;
+        t.jitter = 0;
+        t.accelerator = accel;
+        hso_render_stats stats{};
+        const std::vector<float> img = render_f32(with, t, 8, 8, &stats);
+        CHECK(stats.terminated == 64);
+        CHECK(stats.samples + stats.skipped == stats.lattice_points);
+        if (accel == HSO_ACCEL_NONE) CHECK(stats.samples == stats.lattice_points);
+        else CHECK(stats.samples < stats.lattice_points / 4);
+        CHECK(img[3] >= 0.99f);
+    }
+}
