@@ -57,7 +57,7 @@ void pass_x(void *raw, uint32_t z, uint32_t worker) {
     const int32_t nx = vol.dim[0], ny = vol.dim[1];
     const int32_t z1 = int32_t(z) + 1 < vol.dim[2] ? int32_t(z) + 1 : int32_t(z);
     const TransparencyBits empty{
-        e->at<const uint64_t>(e->dm_segments ? e->layout.seg_range_bits : e->layout.tf_range_bits)};
+        e->at<const uint64_t>(e->dm_segments ? e->layout.seg_dm_bits : e->layout.tf_range_bits)};
     const Quantizer qz = e->quantizer;
     const EdtBuffers b = e->edt_buffers(worker);
     uint16_t *out = e->at<uint16_t>(e->layout.dm_scratch) + size_t(z) * nx * ny;

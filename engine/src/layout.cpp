@@ -92,6 +92,8 @@ hso_status plan_layout(const EngineConfig &cfg, Layout *out) {
         l.seg_rows = p.take(kTableRowFloats * size_t(kSegmentNodes) * kSegmentNodes, sizeof(float));
         l.seg_node_prefix = p.take(kSegmentNodes + 1, sizeof(uint32_t));
         l.seg_range_bits = p.take(65536 / 64, sizeof(uint64_t));
+        l.seg_interval = p.take(256, sizeof(int32_t));
+        l.seg_dm_bits = p.take(65536 / 64, sizeof(uint64_t));
     }
     l.tf_bytes = p.end - mark;
 

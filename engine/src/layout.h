@@ -62,7 +62,9 @@ struct Layout {
     size_t seg_nodes;        // float[4 * kSegmentNodes]: the grid's colour and extinction
     size_t seg_rows;         // float[8 * kSegmentNodes^2]: segment (front i, back j) at i * n + j
     size_t seg_node_prefix;  // uint32[kSegmentNodes + 1]: nodes with extinction > 0 below m
-    size_t seg_range_bits;   // uint64[1024]: as tf_range_bits, for what pre-integration may skip
+    size_t seg_range_bits;   // uint64[1024]: as tf_range_bits, over the segment grid's nodes
+    size_t seg_interval;     // int32[256]: the transparent interval each such bin lies in
+    size_t seg_dm_bits;      // uint64[1024]: only the interval the distance map may skip
 
     uint64_t cells;          // dims[0] * dims[1] * dims[2]
     size_t dm_map;           // uint8[cells] safe distances, or 0 without a distance map

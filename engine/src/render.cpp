@@ -135,7 +135,10 @@ void fill_setup(const Engine &e, const RenderOptions &o, RenderSetup *rs) {
     rs->volume = VolumeView(v);
     rs->fetch = voxel_fetch(v);
     rs->classifier = make_classifier(e);
-    if (o.preintegrate) rs->segments = make_segment_classifier(e);
+    if (o.preintegrate) {
+        rs->segments = make_segment_classifier(e);
+        rs->interval_of_bin = e.at<const int32_t>(e.layout.seg_interval);
+    }
     rs->transparent =
         TransparencyBits{e.at<const uint64_t>(o.preintegrate ? e.layout.seg_range_bits : e.layout.tf_range_bits)};
     rs->step = o.step;

@@ -22,6 +22,10 @@ struct RenderSetup {
     Classifier classifier;
     SegmentClassifier segments; // pre-integrated renders only
     TransparencyBits transparent;  // what the traversals may skip (the render's classification)
+    // Pre-integration only (else null): the transparent interval of values each 8-bit bin lies
+    // in. The octree traversals sample a point whose octant is transparent in another interval
+    // than the point skipped before it (segment_table.h).
+    const int32_t *interval_of_bin;
     float step;
     float termination;          // early ray termination opacity
     float gradient_scale[3];    // reference / spacing: turns index-space differences into world

@@ -64,7 +64,7 @@ void store_segment_grid(Engine *e) {
     // Bins whose every readable node is transparent, in intervals [start, end].
     uint32_t first[256], last[256];
     bin_node_ranges(e->quantizer, e->tf.lo, e->tf.hi, n, first, last);
-    int32_t interval_of[256];
+    int32_t *interval_of = e->at<int32_t>(e->layout.seg_interval);
     uint32_t interval_end[256], intervals = 0;
     for (uint32_t b = 0; b < 256; ++b) {
         const bool clear = prefix[last[b] + 1] == prefix[first[b]];
@@ -74,7 +74,8 @@ void store_segment_grid(Engine *e) {
         interval_of[b] = int32_t(intervals - 1);
         interval_end[intervals - 1] = b;
     }
-    // The interval holding the most level-2 octants (the leaf level if that is all there is).
+    // For the distance map, which cannot tell intervals apart: the interval holding the most
+    // level-2 octants (the leaf level if that is all there is).
     uint64_t held[256] = {};
     const uint32_t level = e->layout.levels < 2 ? e->layout.levels : 2;
     const RangeNode *octants = e->conventional(level);
@@ -88,8 +89,10 @@ void store_segment_grid(Engine *e) {
 
     uint32_t bin_prefix[257];
     bin_prefix[0] = 0;
-    for (uint32_t b = 0; b < 256; ++b) bin_prefix[b + 1] = bin_prefix[b] + (chosen < 0 || interval_of[b] != chosen);
+    for (uint32_t b = 0; b < 256; ++b) bin_prefix[b + 1] = bin_prefix[b] + (interval_of[b] < 0);
     fill_range_bits(bin_prefix, e->at<uint64_t>(e->layout.seg_range_bits));
+    for (uint32_t b = 0; b < 256; ++b) bin_prefix[b + 1] = bin_prefix[b] + (chosen < 0 || interval_of[b] != chosen);
+    fill_range_bits(bin_prefix, e->at<uint64_t>(e->layout.seg_dm_bits));
 }
 
 void bake_segments_for_step(Engine *e, float step) {

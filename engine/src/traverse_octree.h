@@ -15,6 +15,13 @@
 // A visible leaf's lattice points join the run being built; the run is handed to the sampler
 // when the next octant is empty (that leap waits until the run has been sampled, so a ray that
 // terminates inside the run never leaps past its end) or when it holds kRunPoints points.
+//
+// With pre-integration (rs.interval_of_bin), a point whose empty octant lies in another
+// transparent interval of values than the point skipped just before it is not leapt over but
+// joins the run as a point of its own: the two points' segment may cross visible values
+// (segment_table.h), so the integrator must composite it. Transparent octants that touch share
+// voxels, so they are always in the same interval: this happens only where the ray passed a
+// visible octant without a lattice point in it.
 #pragma once
 
 #if defined(__SSE2__)
@@ -29,13 +36,15 @@
 
 namespace hso {
 
-// Octant tests, each counted as one node visit.
+// Octant tests, each counted as one node visit; *node (if given) receives the node read.
 HSO_INLINE bool conventional_empty(const RenderSetup &rs, const int32_t c[3], uint32_t level,
-                                   WorkerCounters &counters) {
+                                   WorkerCounters &counters, RangeNode *node = nullptr) {
     const OctreeLevel &l = rs.conventional[level];
     ++counters.node_visits;
-    return rs.transparent.empty(l.nodes[octant_linear(l.n, uint32_t(c[0] >> level),
-                                                      uint32_t(c[1] >> level), uint32_t(c[2] >> level))]);
+    const RangeNode n =
+        l.nodes[octant_linear(l.n, uint32_t(c[0] >> level), uint32_t(c[1] >> level), uint32_t(c[2] >> level))];
+    if (node) *node = n;
+    return rs.transparent.empty(n);
 }
 
 // The H octant holding cell c at a level >= 2: false if there is none (cells in the first
@@ -51,10 +60,11 @@ HSO_INLINE bool skewed_octant(const int32_t c[3], uint32_t level, uint32_t index
 }
 
 HSO_INLINE bool skewed_empty(const RenderSetup &rs, const uint32_t index[3], uint32_t level,
-                             WorkerCounters &counters) {
+                             WorkerCounters &counters, RangeNode *node) {
     const OctreeLevel &l = rs.skewed[level];
     ++counters.node_visits;
-    return rs.transparent.empty(l.nodes[octant_linear(l.n, index[0], index[1], index[2])]);
+    *node = l.nodes[octant_linear(l.n, index[0], index[1], index[2])];
+    return rs.transparent.empty(*node);
 }
 
 // How far (reference voxels, margin deducted) the ray may travel from p, which lies in cell c,
@@ -122,6 +132,7 @@ struct OctreeRuns {
     uint32_t level;
     int64_t k = 0;
     float pending_reach = -1.0f;  // >= 0: an empty octant found after the last run, not yet leapt
+    int32_t skipped_interval = -1;  // pre-integration: the interval of the point before k, if skipped
 
     HSO_INLINE OctreeRuns(const RenderSetup &setup, const Ray &r)
         : rs(setup), ray(r), lr(make_leap_ray(r, setup.step)), level(setup.top) {}
@@ -139,9 +150,10 @@ struct OctreeRuns {
             lattice_position(ray, k, rs.step, p);
             const int32_t c[3] = {cell_of(p[0], dim[0]), cell_of(p[1], dim[1]), cell_of(p[2], dim[2])};
             float reach = -1.0f;  // >= 0 once an empty octant to leap over is found
+            RangeNode empty_node{0, 0};
             for (;;) {
                 reach = -1.0f;
-                if (conventional_empty(rs, c, level, counters)) {
+                if (conventional_empty(rs, c, level, counters, &empty_node)) {
                     if (rs.resume == HSO_RESUME_CLIMB)
                         while (level < top && conventional_empty(rs, c, level + 1, counters)) {
                             ++level;
@@ -157,11 +169,26 @@ struct OctreeRuns {
                     // Cases 1-3: take the farther leap. H's reach needs no memory, so its node is
                     // read only when H could beat what C already offers.
                     const float h_reach = octant_reach<Exact>(rs, lr, rs.skewed[level], p, c, h_first, level);
-                    if (h_reach > reach && skewed_empty(rs, h_index, level, counters)) reach = h_reach;
+                    RangeNode h_node;
+                    if (h_reach > reach && skewed_empty(rs, h_index, level, counters, &h_node)) {
+                        reach = h_reach;
+                        empty_node = h_node;
+                    }
                 }
                 if (reach >= 0.0f || level == 1) break;
                 --level;  // case 4 above the leaves: descend
                 ++counters.shifts_down;
+            }
+            if (reach >= 0.0f && rs.interval_of_bin) {
+                const int32_t interval = rs.interval_of_bin[empty_node.lo];
+                if (skipped_interval >= 0 && interval != skipped_interval) {  // sample this point
+                    if (begin < 0) begin = k;
+                    ++k;
+                    skipped_interval = -1;
+                    if (k - begin >= kRunPoints) break;
+                    continue;
+                }
+                skipped_interval = interval;
             }
             if (reach >= 0.0f) {
                 if (begin >= 0) {  // the run ends here; leap once it has been sampled
@@ -176,6 +203,7 @@ struct OctreeRuns {
             // (Stopping short of its far face is harmless: the next point is probed.)
             const int32_t first[3] = {c[0] & ~1, c[1] & ~1, c[2] & ~1};
             const float leaf = octant_reach<true>(rs, lr, rs.conventional[1], p, c, first, 1);
+            skipped_interval = -1;
             if (begin < 0) begin = k;
             k += leap_points(lr, leaf, k, ray.count);
             if (rs.resume == HSO_RESUME_TOP) {

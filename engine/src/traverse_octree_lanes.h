@@ -31,6 +31,7 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
     alignas(64) int32_t level[W], shifts_down[W], shifts_up[W];
     alignas(64) float inv_abs_dir[3][W], never[3][W], sign[3][W], inv_max_abs[W];
     alignas(64) int32_t upper[3][W];
+    alignas(64) int32_t skipped_interval[W];   // OctreeRuns::skipped_interval
 
     HSO_INLINE OctreeLanes(const PreparedRender &p, IntegrateRun f, unsigned char *px, WorkerCounters &c, PixelRect r)
         : LaneRays<L, OctreeLanes>(p, f, px, c, r), tree(p.lane_octree) {}
@@ -45,6 +46,7 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
         inv_max_abs[j] = leap.inv_max_abs;
         level[j] = int32_t(this->rs.top);
         shifts_down[j] = shifts_up[j] = 0;
+        skipped_interval[j] = -1;
     }
 
     HSO_INLINE void trace_scalar(LaneRay &lr, WorkerCounters &counters) {
@@ -58,12 +60,14 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
     }
 
     // The C (or H) node of the octant at `lv` whose index per axis is (i, j, kk): true if empty.
+    // *node_key (if given) receives the node as lo | hi << 8.
     HSO_INLINE M node_empty(M active, const int32_t *n0, const int32_t *n1, const int32_t *offset, I lv, I i, I jj,
-                            I kk, const uint64_t *bits) const {
+                            I kk, const uint64_t *bits, I *node_key = nullptr) const {
         const I idx = lv - L::seti(1);
         const I linear = i + L::lookup16(n0, idx) * (jj + L::lookup16(n1, idx) * kk);
         const I byte = zero_outside(active, L::lookup16(offset, idx) + linear + linear);
         const I key = L::gather(tree.nodes, byte) & L::seti(0xffff);   // lo | hi << 8
+        if (node_key) *node_key = key;
         const I word = L::gather(bits, shift_right_logical(key, 5) * L::seti(4));
         const M empty = (shift_right_logical(word, key & L::seti(31)) & L::seti(1)) == L::seti(1);
         return active & empty;
@@ -124,8 +128,9 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
 
         // Octant tests at the lane's level (cases 1-4 of the paper's Table 1).
         const uint64_t *bits64 = this->rs.transparent.words;
+        I empty_key;  // the empty octant's node, where one is found
         M c_empty = node_empty(testing, tree.c_n0, tree.c_n1, tree.c_offset, lv, shift_right_arithmetic(c[0], lv),
-                               shift_right_arithmetic(c[1], lv), shift_right_arithmetic(c[2], lv), bits64);
+                               shift_right_arithmetic(c[1], lv), shift_right_arithmetic(c[2], lv), bits64, &empty_key);
         vis = increment_where(testing, vis);
         if (this->rs.resume == HSO_RESUME_CLIMB) {
             M climbing = c_empty & (lv < top);
@@ -157,18 +162,30 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
                 const F h_reach = reach_of<Exact>(has, p, c, hf, lv);
                 const M read = has & (h_reach > reach);
                 if (bits(read)) {
-                    const M h_empty = node_empty(read, tree.h_n0, tree.h_n1, tree.h_offset, lv, hi[0], hi[1], hi[2], bits64);
+                    I h_key;
+                    const M h_empty = node_empty(read, tree.h_n0, tree.h_n1, tree.h_offset, lv, hi[0], hi[1], hi[2], bits64, &h_key);
                     vis = increment_where(read, vis);
                     reach = select(h_empty, h_reach, reach);
+                    empty_key = select(h_empty, h_key, empty_key);
                 }
             }
         }
 
-        const M found = testing & (reach >= L::set(0.0f));
+        M found = testing & (reach >= L::set(0.0f));
+        // Pre-integration: a point in another transparent interval than the skipped one before
+        // it joins the run (OctreeRuns::next).
+        M forced = found & !found;
+        I si = L::loadi(skipped_interval);
+        if (this->rs.interval_of_bin && bits(found)) {
+            const I interval = L::gather(this->rs.interval_of_bin, zero_outside(found, (empty_key & L::seti(0xff)) * L::seti(4)));
+            forced = found & !(si < L::seti(0)) & !(interval == si);
+            found = found & !forced;
+            si = select(found, interval, select(forced, L::seti(-1), si));
+        }
         const M run_waits = found & !(bg < L::seti(0));    // the run ends here; leap after it
         const M leap_now = (found & (bg < L::seti(0))) | leaping;
-        const M descend = testing & !found & (lv > one);
-        const M leaf = testing & !found & !(lv > one);
+        const M descend = testing & !found & !forced & (lv > one);
+        const M leaf = testing & !found & !forced & !(lv > one);
 
         // Leaps: now, or the one that waited for its run.
         if (bits(leap_now)) {
@@ -194,7 +211,12 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
         // Visible leaves: every lattice point of the leaf joins the run.
         const I run_stop = kk;                 // where a waiting run ends
         M full = leaf;
+        if (bits(forced)) {  // one point joins the run
+            bg = select(forced & (bg < L::seti(0)), kk, bg);
+            kk = increment_where(forced, kk);
+        }
         if (bits(leaf)) {
+            si = select(leaf, L::seti(-1), si);
             I leaf_first[3];
             for (int a = 0; a < 3; ++a) leaf_first[a] = c[a] & L::seti(~1);
             const I leaf_n = this->leap_points_lanes(exact_reach(p, leaf_first, L::seti(2)), kk, cnt);
@@ -206,6 +228,7 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
             }
             full = leaf & !(kk - bg < L::seti(int32_t(kRunPoints)));
         }
+        full = full | (forced & !(kk - bg < L::seti(int32_t(kRunPoints))));
 
         L::storei(k, kk);
         L::storei(level, lv);
@@ -214,6 +237,7 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
         L::storei(shifts_down, sdown);
         L::storei(shifts_up, sup);
         L::storei(leaps, lps);
+        L::storei(skipped_interval, si);
         L::store(pending, pend);
         L::storei(run_end, select(run_waits, run_stop, kk));
         *runs = bits(run_waits | full);
