@@ -4,17 +4,19 @@
 // scalars over the function's window, each node's extinction tau = -ln(1 - alpha) and colour
 // (the function's own entries when it has kSegmentNodes or fewer; else each node averages the
 // entries in its footprint, extinction-weighted, so a feature narrower than a node keeps its
-// optical depth), and what pre-integration lets the octrees skip.
+// optical depth), and what pre-integration lets the accelerators skip.
 //
 // What may be skipped: a segment's row is zero exactly when every grid node between its two
 // scalars has zero extinction. The accelerators test octants at lattice points only, so two
 // consecutive skipped points may lie in different transparent octants with a visible one
-// between them; their segment is zero only if no visible value lies between their scalars. So
-// pre-integration skips only octants whose values lie in ONE interval of transparent 8-bit bins
-// (any two values in it have only transparent values between them): of the intervals the
-// function has, the one that holds the most level-2 octants of this volume. Every other
-// octant is sampled, and the integrator composites the segment reaching into each run and the
-// one leaving it (integrate_segments.h), so every accelerator still equals `none` bit for bit.
+// between them; their segment is zero only if no visible value lies between their scalars,
+// which holds when both lie in ONE interval of transparent 8-bit bins. So the bins' intervals
+// are numbered (seg_interval): the octree traversals skip any transparent octant but sample a
+// point whose octant lies in another interval than the skipped point before it
+// (traverse_octree.h); the distance map, which cannot tell intervals apart, skips only the
+// interval holding the most level-2 octants of this volume (seg_dm_bits). The integrator
+// composites the segment reaching into each run and the one leaving it (integrate_segments.h),
+// so every accelerator still equals `none` bit for bit.
 //
 // bake_segments_for_step(), per render step (cached): the rows. Row (i, j) is the
 // emission-absorption integral over one step of a scalar running linearly from node i to node

@@ -389,10 +389,11 @@ typedef struct hso_render_desc {
    without pre-integration (termination happens after a segment; the segment's front point is
    the one hso_render_stats counts as terminating the ray).
    Every accelerator still equals HSO_ACCEL_NONE bit for bit: a segment is zero exactly when the
-   transfer function is transparent over the whole scalar range between its two ends, so the
-   accelerators skip only space whose values lie in one transparent interval of scalars (the
-   one that covers most of the volume, when the function has several), and composite the one
-   segment at each end of what they sample. */
+   transfer function is transparent over the whole scalar range between its two ends. The
+   accelerators composite the segment at each end of what they sample; the octrees also sample
+   a skipped point whose values lie in another transparent interval of scalars than the
+   skipped point before it, and the distance map skips only the one interval that covers most
+   of the volume (when the function has several). */
 
 typedef struct hso_image {
     void *pixels;                /* required; written only in width x height pixels */
