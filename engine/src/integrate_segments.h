@@ -83,8 +83,10 @@ HSO_INLINE bool integrate_segments_scalar(const RenderSetup &rs, const Ray &ray,
     return false;
 }
 
-// W segments at a time: the back points of W segments are sampled on the lanes; each lane's
-// front is the lane before it (lane 0's, the last back of the previous W, or front_scalar).
+// W lattice points at a time: lane j samples point q + j, the back of segment q + j - 1, whose
+// front is the lane before it (lane 0's, the last point of the previous W, or the scalar the
+// last run kept). Without a kept scalar the first W points start at the run's first front, so
+// its lane 0 only supplies lane 1's front.
 template <class L, class T, bool Shade>
 HSO_INLINE bool integrate_segments_lanes(const RenderSetup &rs, const Ray &ray, Run run, RayAccum &acc,
                                          WorkerCounters &counters, int64_t *stop) {
@@ -98,17 +100,20 @@ HSO_INLINE bool integrate_segments_lanes(const RenderSetup &rs, const Ray &ray, 
     }
     const SegmentClassifier &sc = rs.segments;
     const F step = L::set(rs.step);
-    // [W - 1]: the front of lane 0; [W + j]: lane j's back, which is lane j + 1's front.
+    // [W - 1]: the front of lane 0; [W + j]: lane j's point, which is lane j + 1's front.
     alignas(64) float scalars[2 * W];
-    scalars[W - 1] = front_scalar<T>(rs, ray, acc, first);
-    for (int64_t k = first; k < last; k += W) {
-        const int lanes = last - k < W ? int(last - k) : W;
-        const F t = to_float(L::seti(int32_t(k + 1)) + L::iota()) * step;  // the back points
+    scalars[W - 1] = acc.back;
+    int64_t q = acc.has_back && acc.next_segment == first ? first + 1 : first;
+    for (; q <= last; q += W) {
+        const F t = to_float(L::seti(int32_t(q)) + L::iota()) * step;
         F p[3];
         for (int a = 0; a < 3; ++a) p[a] = L::set(ray.entry[a]) + L::set(ray.dir[a]) * t;
         const F back = sample_lanes<L, T>(rs.volume, rs.fetch, p[0], p[1], p[2]);
         L::store(scalars + W, back);
         const F front = L::loadu(scalars + W - 1);
+        // Lanes whose segment q + j - 1 lies in [first, last).
+        const int lane_lo = q > first ? 0 : 1;
+        const int lane_end = last - q + 1 < W ? int(last - q + 1) : W;
         // SegmentClassifier::position() of both ends, lane by lane.
         F u[2] = {(front - L::set(sc.lo)) * L::set(sc.scale), (back - L::set(sc.lo)) * L::set(sc.scale)};
         I cell[2];
@@ -118,37 +123,69 @@ HSO_INLINE bool integrate_segments_lanes(const RenderSetup &rs, const Ray &ray, 
             cell[e] = min(truncate(u[e]), L::seti(sc.n - 2));
             w[e] = u[e] - to_float(cell[e]);
         }
-        scalars[W - 1] = scalars[W - 1 + lanes];
+        const float last_front = scalars[2 * W - 1];
         const I lo = min(cell[0], cell[1]), hi = max(cell[0], cell[1]);
-        if (sc.nodes_transparent(reduce_min(lo), reduce_max(hi) + 1)) continue;  // every lane is 0
-        alignas(64) int32_t index0[W], index1[W];
-        const I row = cell[0] * L::seti(sc.n) + cell[1];
-        L::storei(index0, row);
-        L::storei(index1, row + L::seti(sc.n));
-        F r0[kTableRowFloats], r1[kTableRowFloats];
-        L::load_rows(sc.rows, index0, r0);
-        L::load_rows(sc.rows, index1, r1);
-        F rgba[4];
-        for (int c = 0; c < 4; ++c) {
-            const F a = r0[c] + w[1] * r0[4 + c], b = r1[c] + w[1] * r1[4 + c];
-            rgba[c] = a + w[0] * (b - a);
+        if (sc.nodes_transparent(reduce_min(lo), reduce_max(hi) + 1)) {  // every lane is 0
+            scalars[W - 1] = last_front;
+            continue;
         }
-        uint32_t live = bits(rgba[3] != L::set(0.0f)) & ((uint32_t(2) << (lanes - 1)) - 1);
-        if (live == 0) continue;
-        if (Shade) shade_lanes<L, T>(rs, ray, p, rgba);
+        const uint32_t valid = ((uint32_t(2) << (lane_end - 1)) - 1) & ~((uint32_t(1) << lane_lo) - 1);
         alignas(64) float r[W], g[W], b[W], alpha[W];
-        L::store(r, rgba[0]);
-        L::store(g, rgba[1]);
-        L::store(b, rgba[2]);
-        L::store(alpha, rgba[3]);
+        uint32_t live;
+        if (__builtin_popcount(valid) <= W / 4) {
+            // A short run (the usual case at a thin feature): classify its few lanes one at a
+            // time, the same float operations, instead of gathering 2 W rows.
+            live = 0;
+            for (int j = 0; j < W; ++j) {
+                float c[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+                if ((valid >> j) & 1u) sc.classify(scalars[W - 1 + j], scalars[W + j], c);
+                r[j] = c[0];
+                g[j] = c[1];
+                b[j] = c[2];
+                alpha[j] = c[3];
+                live |= uint32_t(c[3] != 0.0f) << j;
+            }
+            scalars[W - 1] = last_front;
+            if (live == 0) continue;
+            if (Shade) {
+                F rgb[3] = {L::load(r), L::load(g), L::load(b)};
+                shade_lanes<L, T>(rs, ray, p, rgb);
+                L::store(r, rgb[0]);
+                L::store(g, rgb[1]);
+                L::store(b, rgb[2]);
+            }
+        } else {
+            scalars[W - 1] = last_front;
+            alignas(64) int32_t index0[W], index1[W];
+            const I row = cell[0] * L::seti(sc.n) + cell[1];
+            L::storei(index0, row);
+            L::storei(index1, row + L::seti(sc.n));
+            F r0[kTableRowFloats], r1[kTableRowFloats];
+            L::load_rows(sc.rows, index0, r0);
+            L::load_rows(sc.rows, index1, r1);
+            F rgba[4];
+            for (int c = 0; c < 4; ++c) {
+                const F a = r0[c] + w[1] * r0[4 + c], bb = r1[c] + w[1] * r1[4 + c];
+                rgba[c] = a + w[0] * (bb - a);
+            }
+            live = bits(rgba[3] != L::set(0.0f)) & valid;
+            if (live == 0) continue;
+            if (Shade) shade_lanes<L, T>(rs, ray, p, rgba);
+            L::store(r, rgba[0]);
+            L::store(g, rgba[1]);
+            L::store(b, rgba[2]);
+            L::store(alpha, rgba[3]);
+        }
         do {
             const int j = __builtin_ctz(live);
             live &= live - 1;
             const float c[3] = {r[j], g[j], b[j]};
-            if (composite(rs, c, alpha[j], acc)) return segment_terminates(run, k + j, counters, stop);
+            if (composite(rs, c, alpha[j], acc)) return segment_terminates(run, q + j - 1, counters, stop);
         } while (live);
     }
-    acc.back = scalars[W - 1];
+    // The loop ran past `last` by W - 1 - (last - q_final) points; the scalar at `last` is
+    // lane last - q_final of the final W.
+    acc.back = scalars[W + int((last - (q - W)))];
     acc.has_back = 1;
     acc.next_segment = last;
     counters.samples += uint64_t(run.end - run.begin);

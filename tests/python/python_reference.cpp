@@ -1,7 +1,8 @@
 // The C side of the Python binding test: renders one fixed scene through libhso (linked
 // statically, the C path) and writes what Python must reproduce bit for bit, plus the sizes of
 // the public structs so the ctypes mirror can be checked against the compiler's layout.
-//   python_reference OUT_DIR  ->  volume.bin, tf.bin, rgba32f.bin, rgba8.bin, struct_sizes.txt
+//   python_reference OUT_DIR  ->  volume.bin, tf.bin, rgba32f.bin, rgba8.bin,
+//                                 rgba32f_preintegrated.bin, struct_sizes.txt
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -36,6 +37,7 @@ int main(int argc, char **argv) {
     const std::vector<float> tf = reference_scene::transfer_function();
 
     hso_engine_desc desc = reference_scene::engine_desc(voxels.data());
+    desc.preintegration = 1;  // for the third image; the plain renders do not depend on it
     hso_memory_requirements req;
     hso_status s = hso_engine_memory_requirements(&desc, &req);
     if (s != HSO_OK) return fail("memory requirements", s);
@@ -47,8 +49,8 @@ int main(int argc, char **argv) {
     s = hso_engine_set_transfer_function(engine, &tfd);
     if (s != HSO_OK) return fail("transfer function", s);
 
-    const hso_render_desc rd = reference_scene::render_desc();
-    std::vector<float> f32(size_t(reference_scene::kWidth) * reference_scene::kHeight * 4);
+    hso_render_desc rd = reference_scene::render_desc();
+    std::vector<float> f32(size_t(reference_scene::kWidth) * reference_scene::kHeight * 4), pre(f32.size());
     std::vector<uint8_t> u8(f32.size());
     hso_image image{};
     image.width = reference_scene::kWidth;
@@ -59,6 +61,12 @@ int main(int argc, char **argv) {
     if (s == HSO_OK) {
         image.pixels = u8.data();
         image.format = HSO_FORMAT_RGBA8;
+        s = hso_render(engine, &rd, &image, nullptr);
+    }
+    if (s == HSO_OK) {
+        rd.preintegrate = 1;
+        image.pixels = pre.data();
+        image.format = HSO_FORMAT_RGBA32F;
         s = hso_render(engine, &rd, &image, nullptr);
     }
     hso_engine_destroy(engine);
@@ -77,6 +85,7 @@ int main(int argc, char **argv) {
                     write(dir + "/tf.bin", tf.data(), tf.size() * 4) &&
                     write(dir + "/rgba32f.bin", f32.data(), f32.size() * 4) &&
                     write(dir + "/rgba8.bin", u8.data(), u8.size()) &&
+                    write(dir + "/rgba32f_preintegrated.bin", pre.data(), pre.size() * 4) &&
                     write(dir + "/struct_sizes.txt", sizes, std::string(sizes).size());
     if (!ok) {
         std::fprintf(stderr, "python_reference: cannot write to %s\n", dir.c_str());

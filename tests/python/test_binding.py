@@ -34,7 +34,7 @@ def setUpModule():
     out = tempfile.mkdtemp(prefix="hso-python-")
     subprocess.run([sys.argv[1], out], check=True)
     REFERENCE = {}
-    for name in ("volume.bin", "tf.bin", "rgba32f.bin", "rgba8.bin", "struct_sizes.txt"):
+    for name in ("volume.bin", "tf.bin", "rgba32f.bin", "rgba8.bin", "rgba32f_preintegrated.bin", "struct_sizes.txt"):
         with open(os.path.join(out, name), "rb") as f:
             REFERENCE[name] = f.read()
     for name in os.listdir(out):
@@ -76,6 +76,18 @@ class Binding(unittest.TestCase):
                     settings = dict(RENDER, accelerator=accelerator)
                     self.assertEqual(as_bytes(e.render(WIDTH, HEIGHT, "rgba8", output="bytearray", **settings)),
                                      REFERENCE["rgba8.bin"])
+
+    def test_preintegrated_renders_equal_the_c_path_with_every_accelerator(self):
+        with engine(distance_map=True, preintegration=True) as e:
+            for accelerator in ("none", "octree", "half-skewed", "distance-map"):
+                with self.subTest(accelerator=accelerator):
+                    settings = dict(RENDER, accelerator=accelerator)
+                    image = e.render(WIDTH, HEIGHT, "rgba32f", output="bytearray", preintegrate=True, **settings)
+                    self.assertEqual(bytes(image), REFERENCE["rgba32f_preintegrated.bin"])
+        self.assertNotEqual(REFERENCE["rgba32f_preintegrated.bin"], REFERENCE["rgba32f.bin"])
+        with engine() as e, self.assertRaises(hso.HsoError) as raised:
+            e.render(WIDTH, HEIGHT, "rgba32f", preintegrate=True)
+        self.assertEqual(raised.exception.status, -14)  # HSO_ERROR_NOT_BUILT: made without the table
 
     def test_every_simd_level_equals_the_c_path(self):
         for level in hso.engine.SIMD_LEVELS:

@@ -85,7 +85,7 @@ class Engine:
     behind a long render and never frees memory a render is using."""
 
     def __init__(self, voxels, dims=None, voxel_type=None, spacing=(1.0, 1.0, 1.0), workers=2,
-                 octree_levels=0, distance_map=False, simd="auto", library=None):
+                 octree_levels=0, distance_map=False, simd="auto", preintegration=False, library=None):
         self._lib = _ffi.load_library(library)
         self._engine = None
         self._lock = threading.Lock()      # held for every call into the library
@@ -107,6 +107,7 @@ class Engine:
         desc.octree_levels = _volume.c_uint(octree_levels, 32, "octree_levels")
         desc.build_distance_map = 1 if distance_map else 0
         desc.simd = _pick(SIMD_LEVELS, simd, "simd")
+        desc.preintegration = 1 if preintegration else 0
         req = _ffi.MemoryRequirements()
         _check(self._lib.hso_engine_memory_requirements(ctypes.byref(desc), ctypes.byref(req)),
                "hso_engine_memory_requirements")
@@ -173,7 +174,8 @@ class Engine:
 
     def render(self, width, height, pixel_format="rgba8", camera=None, step=0.0, termination=0.0,
                background=(0.0, 0.0, 0.0, 0.0), shading="default", accelerator="default", leap="default",
-               resume="default", jitter=False, output="auto", stats=None, max_samples=0):
+               resume="default", jitter=False, output="auto", stats=None, max_samples=0,
+               preintegrate=False):
         """Renders one image and returns it: a NumPy array of shape (height, width, 4) when
         NumPy is importable and output is "auto" or "numpy", else a bytearray of premultiplied
         RGBA (uint8, or float32 for "rgba32f"). camera: None for the default camera, or a dict
@@ -182,7 +184,8 @@ class Engine:
         engine's default). jitter: offset each pixel's lattice start by a fixed fraction of a
         step (hso_render_desc.jitter). stats: a dict to fill with the render counters.
         max_samples: 0 for no limit, else a render that needs more samples raises HsoError with
-        status -21 (HSO_ERROR_WORK_LIMIT)."""
+        status -21 (HSO_ERROR_WORK_LIMIT). preintegrate: classify the segments between samples
+        (hso_render_desc.preintegrate; the engine must be made with preintegration=True)."""
         format_enum, pixel_bytes = _pick(FORMATS, pixel_format, "pixel_format")
         # Checked before anything is allocated: ctypes would truncate 2**32 + 8 to 8 after
         # NumPy had allocated (2**32 + 8) x 1 pixels. 0 passes: the library refuses it.
@@ -214,6 +217,7 @@ class Engine:
         rd.leap = _pick(LEAPS, leap, "leap")
         rd.resume = _pick(RESUMES, resume, "resume")
         rd.jitter = 1 if jitter else 0
+        rd.preintegrate = 1 if preintegrate else 0
         rd.max_samples = max_samples
         rd.cancel = ctypes.pointer(self._cancel)
         image = _ffi.Image(address, width, height, 0, format_enum)
