@@ -34,3 +34,13 @@ common=(--size 256x256 --quiet)
 for name in engine_256x256x128 bonsai_256x256x256 aneurism_256x256x256 boston_teapot_256x256x178 lobster_301x324x56 hydrogen_atom_128x128x128 tooth_103x94x161; do
   "$render" "$data/${name}_uint8.raw.gz" --tf ramp --azimuth 30 "${common[@]}" -o "$here/ramp-${name%%_[0-9]*}.png"
 done
+
+# Pre-integration against wood-grain rings (docs/BENCHMARKS.md, "Pre-integration"): a thin
+# shell of the tooth at step 2, plain without and with jitter, pre-integrated, and a step-1/16
+# plain reference.
+shell=(--tf "$here/../../tools/hso_bench/transfer_functions/thin-shell-100.tf" --azimuth 30 "${common[@]}")
+tooth="$data/tooth_103x94x161_uint8.raw.gz"
+"$render" "$tooth" "${shell[@]}" --step 2 --no-jitter -o "$here/shell-step2-plain.png"
+"$render" "$tooth" "${shell[@]}" --step 2 -o "$here/shell-step2-jitter.png"
+"$render" "$tooth" "${shell[@]}" --step 2 --no-jitter --preintegrate -o "$here/shell-step2-preintegrated.png"
+"$render" "$tooth" "${shell[@]}" --step 0.0625 --no-jitter -o "$here/shell-reference.png"
