@@ -114,11 +114,20 @@ endif()
 
 # DICOM series (GDCM): fixtures written by the test with GDCM, then read back voxel for voxel;
 # the last case runs hso-info and hso-render on them.
-if(TARGET hso_tools_dicom AND TARGET hso-render)
+# The reader runs GDCM in hso-dicom-reader (tools/common/formats/dicom_child.h), which a program
+# finds next to itself; the test executable lives in tests/, not tools/, so it is told the
+# helper's path in HSO_DICOM_READER (the generator expression names the file this build made,
+# whatever the build directory or generator; a compile definition would also be baked into a
+# binary that outlives the build tree). hso-info and hso-render find theirs beside them.
+# The test starts a helper per load (about a hundred): TIMEOUT makes a hang fail the test
+# instead of using up the CI job (a Release run takes seconds, an ASan run well under a minute).
+if(TARGET hso_tools_dicom AND TARGET hso-render AND TARGET hso-dicom-reader)
   add_executable(hso_dicom_tests doctest_main.cpp dicom_test.cpp)
   target_link_libraries(hso_dicom_tests PRIVATE hso_tools_dicom hso_tools_image hso_format_fixtures gdcmMSFF doctest::doctest)
+  add_dependencies(hso_dicom_tests hso-dicom-reader)
   add_test(NAME dicom COMMAND ${CMAKE_COMMAND} -E env HSO_INFO=$<TARGET_FILE:hso-info> HSO_RENDER=$<TARGET_FILE:hso-render>
-           $<TARGET_FILE:hso_dicom_tests>)
+           HSO_DICOM_READER=$<TARGET_FILE:hso-dicom-reader> $<TARGET_FILE:hso_dicom_tests>)
+  set_tests_properties(dicom PROPERTIES TIMEOUT 600)
 endif()
 
 # libhso_io (tools/include/hso/hso_io.h) against the tools it wraps: readers, messages, presets,

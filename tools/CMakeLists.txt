@@ -58,6 +58,17 @@ if(GDCM_FOUND AND TARGET gdcmMSFF)
   target_link_libraries(hso_tools_dicom PUBLIC hso_tools_io PRIVATE gdcmMSFF)
   target_compile_definitions(hso_tools_dicom INTERFACE HSO_HAVE_DICOM=1)
   set(HSO_DICOM_LIB hso_tools_dicom)
+  # GDCM runs in hso-dicom-reader, a process of its own started with posix_spawn for each load
+  # (common/formats/dicom_child.h): GDCM aborts on some damaged files, and a forked copy of a
+  # multithreaded tool must not run the reader. The tools look for it next to themselves (it is
+  # built into and installed in the same directory), then at $HSO_DICOM_READER (set by CTest
+  # for the test executables in tests/), then in the configured install bin directory.
+  include(GNUInstallDirs)
+  set_property(SOURCE common/formats/dicom_child.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+               HSO_DICOM_READER_INSTALL_DIR="${CMAKE_INSTALL_FULL_BINDIR}")
+  add_executable(hso-dicom-reader hso_dicom_reader.cpp)
+  target_link_libraries(hso-dicom-reader PRIVATE hso_tools_dicom)
+  install(TARGETS hso-dicom-reader RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 else()
   message(STATUS "hso: GDCM not found; DICOM input is refused (install libgdcm-dev)")
   set(HSO_DICOM_LIB "")
@@ -68,6 +79,12 @@ target_link_libraries(hso-render PRIVATE hso_tools_image ${HSO_DICOM_LIB})
 
 add_executable(hso-info hso_info.cpp)
 target_link_libraries(hso-info PRIVATE hso_tools_image ${HSO_DICOM_LIB})
+
+# Building a tool that reads DICOM builds the helper it runs (--target hso-render is enough).
+if(TARGET hso-dicom-reader)
+  add_dependencies(hso-render hso-dicom-reader)
+  add_dependencies(hso-info hso-dicom-reader)
+endif()
 
 add_executable(hso-diff hso_diff.cpp)
 target_link_libraries(hso-diff PRIVATE hso_tools_image)

@@ -155,9 +155,7 @@ bool integral(double v) { return std::fabs(v - std::round(v)) <= 1e-6 * std::max
 
 }  // namespace
 
-namespace {
-
-VolumeFile load_in_process(const std::string &path, const VolumeOverrides &ov, void (*progress)(double, void *),
+VolumeFile load_dicom_in_process(const std::string &path, const VolumeOverrides &ov, void (*progress)(double, void *),
                            void *user) {
     if (ov.has_dims || ov.has_type)
         throw UsageError(path + ": --dims and --type are for headerless raw files; DICOM headers give them");
@@ -469,12 +467,9 @@ VolumeFile load_in_process(const std::string &path, const VolumeOverrides &ov, v
     return v;
 }
 
-
-}  // namespace
-
 VolumeFile load_dicom(const std::string &path, const VolumeOverrides &ov, void (*progress)(double, void *),
                       void *user) {
-    return load_in_child(load_in_process, path, ov, progress, user);
+    return load_in_child(path, ov, progress, user);
 }
 
 
