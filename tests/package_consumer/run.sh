@@ -2,7 +2,8 @@
 # Installs hso from BUILD_DIR into a scratch prefix, then, as a user's project would: builds and
 # runs the consumers (libhso alone, and libhso_io reading a small NRRD) once with CMake's
 # find_package(hso) and once with pkg-config, and runs the installed hso-render, hso-info and
-# hso-diff from the prefix's bin/ on the same NRRD.
+# hso-diff from the prefix's bin/ on the same NRRD (and checks hso-dicom-reader is installed with
+# them when built).
 # usage: tests/package_consumer/run.sh BUILD_DIR SCRATCH_DIR
 set -euo pipefail
 build=$1
@@ -38,6 +39,8 @@ cc -std=c99 -Wall -Wextra -Werror -o "$scratch/pkg-config-io-consumer" "$here/io
 
 # The installed tools, from the prefix alone.
 for tool in hso-render hso-info hso-diff; do test -x "$prefix/bin/$tool"; done
+# The DICOM reader's helper process goes beside them when the build has it (GDCM found).
+if [ -e "$build/tools/hso-dicom-reader" ]; then test -x "$prefix/bin/hso-dicom-reader"; fi
 "$prefix/bin/hso-render" "$ball" --size 32x24 --quiet -o "$scratch/ball.png"
 test -s "$scratch/ball.png"
 "$prefix/bin/hso-info" "$ball" | grep -q "dims        16 x 16 x 16"
