@@ -10,14 +10,17 @@
 #include <gdcmSequenceOfItems.h>
 #include <gdcmTrace.h>
 #include <gdcmWriter.h>
+#include <dirent.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -529,6 +532,82 @@ TEST_CASE("non-image objects only, a non-DICOM .dcm and a corrupt DICM file") {
     }
     CHECK(refused > 0);
     MESSAGE(refused << " damaged files refused (" << crashed << " of them by crashing GDCM), " << read << " read");
+}
+
+namespace {
+
+// Descriptors open in this process (the listing's own included, the same each time).
+size_t open_fds() {
+    size_t n = 0;
+    if (DIR *d = opendir("/proc/self/fd")) {
+        while (readdir(d)) ++n;
+        closedir(d);
+    }
+    return n;
+}
+
+struct StopReading : std::runtime_error {
+    StopReading() : std::runtime_error("stop") {}
+};
+
+}  // namespace
+
+// GDCM runs in hso-dicom-reader (tools/common/formats/dicom_child.h), started per load: the
+// options reach it, progress comes back, an exception from the progress callback kills and
+// reaps it, nothing is left behind, and without the helper the message says what is missing.
+TEST_CASE("the reader's helper process: options, progress, no zombie or descriptor left, found or named") {
+    TempDir dir;
+    write_ct_series(dir);
+    hso_tools::enable_dicom();
+    const size_t fds_before = open_fds();
+
+    hso_tools::VolumeOverrides o;
+    o.has_spacing = true;
+    o.spacing[0] = 0.1f, o.spacing[1] = 3.3f, o.spacing[2] = 7.77f;
+    const VolumeFile v = hso_tools::load_volume(dir.dir(), o);
+    CHECK(v.spacing[0] == 0.1f);  // exactly: the overrides are passed as hexadecimal floats
+    CHECK(v.spacing[1] == 3.3f);
+    CHECK(v.spacing[2] == 7.77f);
+    o.has_dims = true;
+    o.dims[0] = o.dims[1] = o.dims[2] = 4;
+    bool usage = false;
+    try {
+        hso_tools::load_volume(dir.dir(), o);
+    } catch (const hso_tools::UsageError &e) {
+        usage = contains(e.what(), "--dims and --type are for headerless raw files");
+    }
+    CHECK(usage);
+
+    std::vector<double> seen;
+    hso_tools::load_volume(
+        dir.dir(), hso_tools::VolumeOverrides{},
+        [](double f, void *user) { static_cast<std::vector<double> *>(user)->push_back(f); }, &seen);
+    REQUIRE(!seen.empty());
+    CHECK(seen.back() == doctest::Approx(1.0));
+    CHECK_THROWS_AS(hso_tools::load_volume(dir.dir(), hso_tools::VolumeOverrides{},
+                                           [](double, void *) { throw StopReading(); }, nullptr),
+                    StopReading);
+
+    // Every helper was reaped (this process has no child left) and no descriptor leaked.
+    errno = 0;
+    const pid_t left = ::waitpid(-1, nullptr, WNOHANG);
+    const int wait_errno = errno;  // before a CHECK's reporting changes it
+    CHECK(left == -1);
+    CHECK(wait_errno == ECHILD);
+    CHECK(open_fds() == fds_before);
+
+    const char *env = std::getenv("HSO_DICOM_READER");
+    const std::string saved = env ? env : "";
+    ::setenv("HSO_DICOM_READER", "/nonexistent/hso-dicom-reader", 1);
+    CHECK(contains(load_error(dir.dir()), "HSO_DICOM_READER=/nonexistent/hso-dicom-reader is not an executable file"));
+    ::unsetenv("HSO_DICOM_READER");
+    // Not beside this test executable (tests/), so only an installed one is found.
+    const std::string e = load_error(dir.dir());
+    if (env) ::setenv("HSO_DICOM_READER", saved.c_str(), 1);
+    if (e != "(no error)") {
+        CHECK(contains(e, "cannot find hso-dicom-reader (the DICOM reader's helper) next to "));
+        CHECK(contains(e, "; reinstall hso"));
+    }
 }
 
 TEST_CASE("DICOM slices through the OpenImageIO slice pattern are refused, with or without the reader") {
