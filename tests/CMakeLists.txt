@@ -255,6 +255,16 @@ if(TARGET hso-view AND TARGET hso-render AND Python3_Interpreter_FOUND)
   set_tests_properties(view_api view_browser PROPERTIES SKIP_RETURN_CODE 77 LABELS "view")
 endif()
 
+# The other tests that start tool processes (hso-render, hso-info, hso-view, some reading DICOM
+# through hso-dicom-reader): a hang in a child fails the test instead of using up the CI job.
+# 1500 s is CTest's own default when include(CTest) sets one (enable_testing() alone sets
+# none), far above their Release times (seconds) and, it is assumed, their ASan times.
+foreach(spawning_test io_library tools_cli cli_hostile_input cli_write_safety view_api view_browser)
+  if(TEST ${spawning_test})
+    set_tests_properties(${spawning_test} PROPERTIES TIMEOUT 1500)
+  endif()
+endforeach()
+
 # hso-bench's VTK peer: the scene its driver is told (camera, spacing, control points) is
 # hso-render's. Pure translation, no VTK and no timing, so it runs everywhere.
 add_executable(hso_peer_scene_tests doctest_main.cpp peer_scene_test.cpp
