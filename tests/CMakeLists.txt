@@ -120,7 +120,7 @@ endif()
 # whatever the build directory or generator; a compile definition would also be baked into a
 # binary that outlives the build tree). hso-info and hso-render find theirs beside them.
 # The test starts a helper per load (about a hundred): TIMEOUT makes a hang fail the test
-# instead of using up the CI job (a Release run takes seconds, an ASan run well under a minute).
+# instead of using up the CI job (10-15 s Release, 16-43 s ASan, on two cores).
 if(TARGET hso_tools_dicom AND TARGET hso-render AND TARGET hso-dicom-reader)
   add_executable(hso_dicom_tests doctest_main.cpp dicom_test.cpp)
   target_link_libraries(hso_dicom_tests PRIVATE hso_tools_dicom hso_tools_image hso_format_fixtures gdcmMSFF doctest::doctest)
@@ -258,7 +258,8 @@ endif()
 # The other tests that start tool processes (hso-render, hso-info, hso-view, some reading DICOM
 # through hso-dicom-reader): a hang in a child fails the test instead of using up the CI job.
 # 1500 s is CTest's own default when include(CTest) sets one (enable_testing() alone sets
-# none), far above their Release times (seconds) and, it is assumed, their ASan times.
+# none): about ten times the slowest of them, cli_hostile_input (70 s Release, 140 s ASan, with
+# ctest -j2 on two cores).
 foreach(spawning_test io_library tools_cli cli_hostile_input cli_write_safety view_api view_browser)
   if(TEST ${spawning_test})
     set_tests_properties(${spawning_test} PROPERTIES TIMEOUT 1500)

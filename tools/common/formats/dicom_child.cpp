@@ -98,9 +98,11 @@ std::string find_reader(const std::string &volume) {
     }
     if (const char *env = std::getenv("HSO_DICOM_READER")) {
         if (*env && executable(env)) return env;
-        if (*env)
-            throw ToolError(volume + ": HSO_DICOM_READER=" + env + " is not an executable file (" +
-                            std::strerror(errno) + "); it should name hso-dicom-reader");
+        if (*env) {
+            const std::string why = std::strerror(errno);
+            throw ToolError(volume + ": HSO_DICOM_READER=" + env + " is not an executable file (" + why +
+                            "); it should name hso-dicom-reader");
+        }
     }
     std::string where = "next to " + self;
 #ifdef HSO_DICOM_READER_INSTALL_DIR
