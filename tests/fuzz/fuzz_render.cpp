@@ -7,7 +7,7 @@
 // arbitrary; windows possibly narrower than one value), and a render desc whose camera fields
 // are drawn from the values that break ray casters (+-0, denormals, 1e-12, 1e-7 off a face,
 // octant faces, the box's faces, 1e6 .. 3e38, NaN, infinities) or are raw float bits, with or
-// without the per-pixel lattice jitter. Then:
+// without the per-pixel lattice jitter, pre-integrated or not. Then:
 //   - every accelerator x leap x resume returns the same status as HSO_ACCEL_NONE;
 //   - on success: the same RGBA32F image bit for bit, every value finite in [0, 1], the same
 //     rays / hits / lattice points, samples + skipped = lattice points, and the work bounds of
@@ -113,6 +113,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     desc.worker_count = 1;
     desc.octree_levels = in.ConsumeIntegralInRange<uint32_t>(0, 16);
     desc.build_distance_map = 1;
+    // A quarter of the inputs render pre-integrated (the table costs ~20 ms per render at 256
+    // entries, so not every input).
+    const bool preintegrate = in.ConsumeIntegralInRange<int>(0, 3) == 0;
+    desc.preintegration = preintegrate ? 1 : 0;
     hso_memory_requirements req;
     if (hso_engine_memory_requirements(&desc, &req) != HSO_OK) return 0;  // e.g. spacings 1000x apart
     void *block = std::aligned_alloc(req.alignment, (req.size + req.alignment - 1) & ~(req.alignment - 1));
@@ -176,6 +180,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         for (float &c : rd.background) c = float(in.ConsumeIntegral<uint8_t>()) / 255.0f;
     rd.shading = in.ConsumeBool() ? HSO_SHADING_PHONG : HSO_SHADING_NONE;
     rd.jitter = in.ConsumeIntegralInRange<uint32_t>(0, 4) == 4 ? 2u : uint32_t(in.ConsumeBool());  // 2 is invalid
+    rd.preintegrate = preintegrate ? 1 : 0;
     const uint32_t width = in.ConsumeIntegralInRange<uint32_t>(1, 8), height = in.ConsumeIntegralInRange<uint32_t>(1, 8);
 
     // Keep an input's work bounded: rays * (chord / step) lattice points at most ~2e5.
