@@ -124,9 +124,9 @@ TEST_CASE("pre-integration: needs the engine flag, costs the table, keeps the co
     hso_memory_requirements plain_req{}, pre_req{};
     REQUIRE(hso_engine_memory_requirements(&plain_desc, &plain_req) == HSO_OK);
     REQUIRE(hso_engine_memory_requirements(&pre_desc, &pre_req) == HSO_OK);
-    // 256 x 256 rows of 8 floats, the 256 nodes, their prefix counts, two 8 KiB skip tables
+    // 256 x 256 entries of 4 floats, the 256 nodes, their prefix counts, two 8 KiB skip tables
     // (octrees, distance map) and the bins' intervals.
-    const size_t table = 256 * 256 * 32 + 256 * 16 + 257 * 4 + 2 * 8192 + 256 * 4;
+    const size_t table = 256 * 256 * 16 + 256 * 16 + 257 * 4 + 2 * 8192 + 256 * 4;
     CHECK(pre_req.size >= plain_req.size + table);
     CHECK(pre_req.size < plain_req.size + table + 6 * 64);  // each of 6 regions 64-byte aligned
     CHECK(pre_req.transfer_function_bytes - plain_req.transfer_function_bytes == pre_req.size - plain_req.size);

@@ -3,14 +3,16 @@
 // segment_table.cpp builds per transfer function and step.
 //
 // The table is over a grid of n <= kSegmentNodes scalars spanning the transfer function's
-// window. Row (i, j), at i * n + j, holds the colour (not premultiplied) and opacity of a
-// segment whose scalar runs linearly from node i to node j over one step, and its difference to
-// row (i, j + 1) (0 for j = n - 1), as classify.h's rows do. A segment (front, back) is the
-// bilinear blend of rows (i, j), (i, j + 1), (i + 1, j), (i + 1, j + 1): two rows read, like two
-// samples of the plain table.
+// window. Entry (i, j), 4 floats at i * n + j, is the colour (not premultiplied) and opacity of
+// a segment whose scalar runs linearly from node i to node j over one step. A segment (front,
+// back) is the bilinear blend of entries (i, j), (i, j + 1), (i + 1, j), (i + 1, j + 1): two
+// reads of 8 consecutive floats, entries (i, j) and (i, j + 1) and the same one row of the
+// grid on, like two samples of the plain table (whose rows hold the difference to the next
+// entry instead; b - a is the same float subtraction either way). 16 bytes an entry keep the
+// table at 1 MiB, inside this CPU's L2.
 //
-// Zeros are exact: a row is exactly 0 when every node from i to j has zero extinction, and a
-// blend of such rows is exactly 0, which is what lets the accelerators skip (segment_table.h).
+// Zeros are exact: an entry is exactly 0 when every node from i to j has zero extinction, and a
+// blend of such entries is exactly 0, which is what lets the accelerators skip (segment_table.h).
 #pragma once
 
 #include <cstdint>
@@ -21,9 +23,10 @@
 namespace hso {
 
 constexpr uint32_t kSegmentNodes = 256;
+constexpr uint32_t kSegmentEntryFloats = 4;
 
 struct SegmentClassifier {
-    const float *rows;    // kTableRowFloats per row, n * n rows, 32-byte aligned
+    const float *rows;    // kSegmentEntryFloats per entry, n * n entries
     int32_t n;            // grid nodes, 2 .. kSegmentNodes
     float last_f;         // float(n - 1)
     float lo, scale;      // grid position = (s - lo) * scale
@@ -50,10 +53,10 @@ struct SegmentClassifier {
     HSO_INLINE void classify(float front, float back, float out[4]) const {
         float ff, fb;
         const int32_t i = position(front, &ff), j = position(back, &fb);
-        const float *r0 = rows + kTableRowFloats * (uint32_t(i) * uint32_t(n) + uint32_t(j));
-        const float *r1 = r0 + kTableRowFloats * uint32_t(n);
+        const float *r0 = rows + kSegmentEntryFloats * (uint32_t(i) * uint32_t(n) + uint32_t(j));
+        const float *r1 = r0 + kSegmentEntryFloats * uint32_t(n);
         for (int c = 0; c < 4; ++c) {
-            const float a = r0[c] + fb * r0[4 + c], b = r1[c] + fb * r1[4 + c];
+            const float a = r0[c] + fb * (r0[4 + c] - r0[c]), b = r1[c] + fb * (r1[4 + c] - r1[c]);
             out[c] = a + ff * (b - a);
         }
     }

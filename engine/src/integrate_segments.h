@@ -160,12 +160,12 @@ HSO_INLINE bool integrate_segments_lanes(const RenderSetup &rs, const Ray &ray, 
             const I row = cell[0] * L::seti(sc.n) + cell[1];
             L::storei(index0, row);
             L::storei(index1, row + L::seti(sc.n));
-            F r0[kTableRowFloats], r1[kTableRowFloats];
-            L::load_rows(sc.rows, index0, r0);
-            L::load_rows(sc.rows, index1, r1);
+            F r0[2 * kSegmentEntryFloats], r1[2 * kSegmentEntryFloats];  // entries (i, j), (i, j + 1)
+            L::template load_rows<kSegmentEntryFloats>(sc.rows, index0, r0);
+            L::template load_rows<kSegmentEntryFloats>(sc.rows, index1, r1);
             F rgba[4];
             for (int c = 0; c < 4; ++c) {
-                const F a = r0[c] + w[1] * r0[4 + c], bb = r1[c] + w[1] * r1[4 + c];
+                const F a = r0[c] + w[1] * (r0[4 + c] - r0[c]), bb = r1[c] + w[1] * (r1[4 + c] - r1[c]);
                 rgba[c] = a + w[0] * (bb - a);
             }
             live = bits(rgba[3] != L::set(0.0f)) & valid;

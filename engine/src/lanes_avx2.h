@@ -46,11 +46,13 @@ struct Lanes {
         return {_mm256_blendv_epi8(lo, hi, _mm256_cmpgt_epi32(index.v, _mm256_set1_epi32(7)))};
     }
 
-    // The 8-float table rows of 8 lanes (row j at rows + 8 * index[j], 32-byte aligned),
-    // transposed: out[c][j] = row_j[c]. The classic 8x8 transpose.
+    // The 8-float table rows of 8 lanes (row j at rows + Stride * index[j], 32-byte aligned
+    // when Stride is 8), transposed: out[c][j] = row_j[c]. The classic 8x8 transpose.
+    template <int Stride = 8>
     static HSO_INLINE void load_rows(const float *rows, const int32_t index[8], vf out[8]) {
         __m256 r[8], t[8], u[8];
-        for (int j = 0; j < 8; ++j) r[j] = _mm256_load_ps(rows + 8 * index[j]);
+        for (int j = 0; j < 8; ++j)
+            r[j] = Stride % 8 == 0 ? _mm256_load_ps(rows + Stride * index[j]) : _mm256_loadu_ps(rows + Stride * index[j]);
         for (int i = 0; i < 8; i += 4) {
             t[i + 0] = _mm256_unpacklo_ps(r[i + 0], r[i + 1]);
             t[i + 1] = _mm256_unpackhi_ps(r[i + 0], r[i + 1]);

@@ -50,11 +50,13 @@ struct Lanes {
         return {_mm512_permutexvar_epi32(index.v, _mm512_loadu_si512(table))};
     }
 
-    // The 8-float table rows of 16 lanes (row j at rows + 8 * index[j], 32-byte aligned),
-    // transposed: out[c][j] = row_j[c].
+    // The 8-float table rows of 16 lanes (row j at rows + Stride * index[j], 32-byte aligned
+    // when Stride is 8), transposed: out[c][j] = row_j[c].
+    template <int Stride = 8>
     static HSO_INLINE void load_rows(const float *rows, const int32_t index[16], vf out[8]) {
         __m256 r[16];
-        for (int j = 0; j < 16; ++j) r[j] = _mm256_load_ps(rows + 8 * index[j]);
+        for (int j = 0; j < 16; ++j)
+            r[j] = Stride % 8 == 0 ? _mm256_load_ps(rows + Stride * index[j]) : _mm256_loadu_ps(rows + Stride * index[j]);
         // z holds two rows, one per 256-bit half, in the order that makes the last shuffle
         // produce the lanes in order: z0..3 = rows (0|4)..(3|7), z4..7 = rows (8|12)..(11|15).
         __m512 z[8];

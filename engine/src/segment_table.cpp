@@ -100,7 +100,7 @@ void bake_segments_for_step(Engine *e, float step) {
     const uint32_t n = e->tf.segment_nodes;
     const float *nodes = e->at<const float>(e->layout.seg_nodes);
     float *rows = e->at<float>(e->layout.seg_rows);
-    auto row = [&](uint32_t i, uint32_t j) { return rows + kTableRowFloats * (size_t(i) * n + j); };
+    auto row = [&](uint32_t i, uint32_t j) { return rows + kSegmentEntryFloats * (size_t(i) * n + j); };
     // Stores a premultiplied colour as the plain table's kind: not premultiplied.
     auto put = [&](uint32_t i, uint32_t j, const double colour[3], double alpha) {
         float *r = row(i, j);
@@ -141,12 +141,6 @@ void bake_segments_for_step(Engine *e, float step) {
             put(i + d, i, down, down[3]);
         }
     }
-    for (uint32_t i = 0; i < n; ++i)
-        for (uint32_t j = 0; j < n; ++j) {
-            float *r = row(i, j);
-            const float *next = j + 1 < n ? row(i, j + 1) : r;
-            for (int c = 0; c < 4; ++c) r[4 + c] = next[c] - r[c];
-        }
     e->tf.segment_step = step;
 }
 

@@ -18,11 +18,11 @@
 // composites the segment reaching into each run and the one leaving it (integrate_segments.h),
 // so every accelerator still equals `none` bit for bit.
 //
-// bake_segments_for_step(), per render step (cached): the rows. Row (i, j) is the
+// bake_segments_for_step(), per render step (cached): the entries. Entry (i, j) is the
 // emission-absorption integral over one step of a scalar running linearly from node i to node
 // j: the cells between the nodes, each with the mean extinction of its two nodes over its
 // share of the step, composited front to back in double (O(n^3 / 3), about 20 ms at n = 256).
-// Row (i, i) is node i with opacity 1 - exp(-tau * step), the plain table's value there.
+// Entry (i, i) is node i with opacity 1 - exp(-tau * step), the plain table's value there.
 #pragma once
 
 #include "classify_segment.h"

@@ -261,7 +261,7 @@ typedef struct hso_engine_desc {
                                     3 bytes per voxel; rebuilt by every transfer-function change) */
     hso_simd simd;               /* 0 = the widest level the CPU has; a level the CPU lacks gives
                                     HSO_ERROR_SIMD_UNSUPPORTED (from the memory query too) */
-    uint32_t preintegration;     /* 0 = no; 1 = also keep the pre-integration table (2 MiB, in
+    uint32_t preintegration;     /* 0 = no; 1 = also keep the pre-integration table (1 MiB, in
                                     transfer_function_bytes) so renders may ask for
                                     hso_render_desc.preintegrate: see PRE-INTEGRATION below */
 } hso_engine_desc;
