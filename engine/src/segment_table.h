@@ -21,7 +21,8 @@
 // bake_segments_for_step(), per render step (cached): the entries. Entry (i, j) is the
 // emission-absorption integral over one step of a scalar running linearly from node i to node
 // j: the cells between the nodes, each with the mean extinction of its two nodes over its
-// share of the step, composited front to back in double (O(n^3 / 3), about 20 ms at n = 256).
+// share of the step, composited front to back in double (O(n^3 / 3); 14 ms at n = 256 here, measured as the
+// first pre-integrated frame of hso-render minus the next).
 // Entry (i, i) is node i with opacity 1 - exp(-tau * step), the plain table's value there.
 #pragma once
 

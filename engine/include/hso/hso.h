@@ -383,7 +383,7 @@ typedef struct hso_render_desc {
    coarse step. The integrals come from a 2D table over a grid of at most 256 scalars spanning
    the transfer function's window (its own entries when it has 256 or fewer, else the table
    resampled to 256 with its optical depth kept), interpolated bilinearly; it is rebuilt when
-   the transfer function or the step changes (tens of milliseconds, on the calling thread).
+   the transfer function or the step changes (about 15 ms, on the calling thread).
    With shading, a segment is lit by the gradient at its back point. A ray with n lattice points
    has n - 1 segments; the lattice, the accelerators, jitter and early termination are as
    without pre-integration (termination happens after a segment; the segment's front point is
