@@ -4,6 +4,7 @@
 
 #include "common/engine_session.h"
 #include "common/progress.h"
+#include "common/tool_error.h"
 #include "oracle.h"
 #include "stats.h"
 
@@ -94,6 +95,12 @@ uint64_t structure_bytes(Method m, const hso_memory_requirements &req) {
 
 std::vector<Measurement> measure(const std::vector<Variant> &variants, const hso_render_desc &scene,
                                  uint32_t size, uint32_t warmup, uint32_t frames) {
+    return measure(variants, std::vector<hso_render_desc>(variants.size(), scene), size, warmup, frames);
+}
+
+std::vector<Measurement> measure(const std::vector<Variant> &variants, const std::vector<hso_render_desc> &scenes,
+                                 uint32_t size, uint32_t warmup, uint32_t frames) {
+    if (scenes.size() != variants.size()) throw hso_tools::ToolError("measure: one scene per variant");
     const size_t n = variants.size();
     std::vector<Measurement> out(n);
     std::vector<std::unique_ptr<OracleRecord>> records(n);
@@ -106,14 +113,14 @@ std::vector<Measurement> measure(const std::vector<Variant> &variants, const hso
         im.width = im.height = size;
         im.format = HSO_FORMAT_RGBA32F;
         if (variants[v].method == Method::Oracle) {
-            records[v] = record_oracle(variants[v].engine, scene, im, &out[v].oracle_record_ms);
+            records[v] = record_oracle(variants[v].engine, scenes[v], im, &out[v].oracle_record_ms);
             out[v].oracle_bytes = records[v]->ray_start.size() * sizeof(uint64_t) +
                                   records[v]->runs.size() * sizeof(hso::OracleRun);
         }
     }
     for (uint32_t round = 0; round < warmup + frames; ++round) {
         for (size_t v = 0; v < n; ++v) {
-            const hso_render_desc rd = with_method(scene, variants[v].method);
+            const hso_render_desc rd = with_method(scenes[v], variants[v].method);
             hso_render_stats stats{};
             if (variants[v].method == Method::Oracle)
                 hso_tools::check(hso::oracle_render(variants[v].engine, &rd, &images[v], records[v]->view(), &stats),

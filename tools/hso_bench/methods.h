@@ -45,5 +45,8 @@ struct Measurement {
 // Renders every variant warmup + frames times at size x size, round-robin. Throws ToolError.
 std::vector<Measurement> measure(const std::vector<Variant> &variants, const hso_render_desc &scene,
                                  uint32_t size, uint32_t warmup, uint32_t frames);
+// The same with a scene per variant (scenes[v] for variants[v], e.g. other steps or knobs).
+std::vector<Measurement> measure(const std::vector<Variant> &variants, const std::vector<hso_render_desc> &scenes,
+                                 uint32_t size, uint32_t warmup, uint32_t frames);
 
 }  // namespace hso_bench

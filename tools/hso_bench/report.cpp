@@ -96,7 +96,11 @@ std::string Report::markdown(const std::string &plot_prefix) const {
     for (const Section &s : sections) {
         md << "### " << s.title << "\n\n";
         for (const std::string &p : s.paragraphs) md << p << "\n\n";
-        for (const Table &t : s.tables) md << markdown_table(t) << "\n";
+        for (const Table &t : s.tables) {
+            if (!t.caption.empty()) md << t.caption << "\n\n";
+            md << markdown_table(t) << "\n";
+            for (const std::string &n : t.notes) md << n << "\n\n";
+        }
         for (const Plot &p : s.plots) md << "![" << p.caption << "](" << plot_prefix << p.file << ")\n\n";
     }
     return md.str();

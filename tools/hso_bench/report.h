@@ -31,6 +31,8 @@ struct Table {
     std::string id;                      // file name of its CSV
     std::vector<std::string> columns;
     std::vector<std::vector<Cell>> rows;
+    std::string caption;                 // markdown shown just before the table (may be empty)
+    std::vector<std::string> notes;      // markdown paragraphs shown just after it
     void add(std::vector<Cell> row) { rows.push_back(std::move(row)); }
 };
 
