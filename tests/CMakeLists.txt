@@ -254,3 +254,10 @@ add_executable(hso_peer_scene_tests doctest_main.cpp peer_scene_test.cpp
 target_include_directories(hso_peer_scene_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools)
 target_link_libraries(hso_peer_scene_tests PRIVATE hso_tools_io doctest::doctest)
 add_test(NAME peer_scene COMMAND hso_peer_scene_tests)
+
+# hso-bench's knobs section: the log-linear interpolation of a plain step front (no timing).
+add_executable(hso_knob_front_tests doctest_main.cpp knob_front_test.cpp
+  ${PROJECT_SOURCE_DIR}/tools/hso_bench/knob_front.cpp)
+target_include_directories(hso_knob_front_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+target_link_libraries(hso_knob_front_tests PRIVATE doctest::doctest)
+add_test(NAME knob_front COMMAND hso_knob_front_tests)
