@@ -97,12 +97,14 @@ add_executable(hso-bench
   hso_bench/experiment_baseline.cpp
   hso_bench/experiment_error.cpp
   hso_bench/experiment_growth.cpp
+  hso_bench/experiment_knobs.cpp
   hso_bench/experiment_levels.cpp
   hso_bench/experiment_paper.cpp
   hso_bench/experiment_scaling.cpp
   hso_bench/histogram.cpp
   hso_bench/image_metrics.cpp
   hso_bench/image_read.cpp
+  hso_bench/knob_front.cpp
   hso_bench/machine.cpp
   hso_bench/main.cpp
   hso_bench/methods.cpp

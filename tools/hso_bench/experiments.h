@@ -58,6 +58,7 @@ void run_peers(const BenchOptions &o, DatasetCache &data, Report &report, Findin
 void run_analytic(const BenchOptions &o, Report &report, Findings &findings);
 void run_scaling(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings);
 void run_growth(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings);
+void run_knobs(const BenchOptions &o, DatasetCache &data, Report &report);
 
 // The targets (issue 4's, the SIMD core's and the older engine's) against the findings, as a
 // report section.

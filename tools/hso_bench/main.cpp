@@ -43,6 +43,9 @@ std::string settings_text(const BenchOptions &o, const SimdSupport &simd) {
                       ", reference step " + general_cell(o.peer_reference_step).text + ", " +
                       std::to_string(o.peer_rounds) + " rounds"
                 : std::string()) +
+           (has(o.sections, "knobs")
+                ? "; knobs on " + join(o.knob_datasets) + ", " + std::to_string(o.knob_rounds) + " rounds"
+                : std::string()) +
            "; build type " + HSO_BENCH_BUILD_TYPE + ", compiler " + __VERSION__;
 }
 
@@ -103,6 +106,7 @@ int run(int argc, char **argv) {
     timed("levels", [&] { run_levels(o, data, report, findings); });
     timed("baseline", [&] { run_baseline(o, data, report, findings); });
     timed("error", [&] { run_speed_error(o, data, report, findings); });
+    timed("knobs", [&] { run_knobs(o, data, report); });
     timed("peers", [&] { run_peers(o, data, report, findings); });
     timed("analytic", [&] { run_analytic(o, report, findings); });
     timed("scaling", [&] { run_scaling(o, data, report, findings); });

@@ -20,7 +20,8 @@ Redoes Lim & Shin's experiment on the shared datasets, measures every SIMD level
 traversal apart), an older build side by side and speed against error, and compares every
 accelerator with the oracle (the best any empty-space skipper could do).
 
-sections    --sections paper,levels,baseline,error,peers,analytic,scaling,growth   (default:
+sections    --sections paper,levels,baseline,error,knobs,peers,analytic,scaling,growth
+                               (default:
                                all; baseline needs --baseline-render and is skipped without
                                it; peers needs VTK and is skipped, with a note, without it)
             --quick            a small subset of everything (under 2 minutes)
@@ -48,6 +49,11 @@ error       --steps LIST (2,1,0.5,0.25)  --reference-step S (0.03125)
             --check-step S (0.0625; 0 = skip: the coarser render compared with the reference
             to show it has converged)  --error-datasets LIST (all selected)
             --error-tfs LIST (translucent)  --error-frames N (3)
+knobs       --knob-datasets LIST (all selected; --quick: hydrogen,tooth)  --knob-rounds N (3;
+                               --quick: 2)   step, termination, jitter and pre-integration
+                               fronts (time against RMSE vs plain step 1/16) on each dataset's
+                               translucent, opaque and thin-shell scenes; every configuration
+                               --error-frames frames per round, rounds alternating
 peers       --peers vtk (vtk)   VTK 9 side by side (apt-get install python3-vtk9 xvfb);
                                asking for it where VTK is missing is an error
             --peer-datasets LIST (all selected)  --peer-mappers fixed-point,gpu (fixed-point;
@@ -126,6 +132,8 @@ void apply_quick(BenchOptions &o, const std::vector<std::string> &given) {
     unless_given("--peer-datasets", o.peer_datasets, std::vector<std::string>{"hydrogen", "engine"});
     unless_given("--peer-rounds", o.peer_rounds, 1u);
     unless_given("--peer-mappers", o.peer_mappers, std::vector<std::string>{"fixed-point", "gpu"});
+    unless_given("--knob-datasets", o.knob_datasets, std::vector<std::string>{"hydrogen", "tooth"});
+    unless_given("--knob-rounds", o.knob_rounds, 2u);
     unless_given("--scaling-datasets", o.scaling_datasets, std::vector<std::string>{"engine", "hydrogen"});
     unless_given("--growth-factors", o.growth_factors, std::vector<uint32_t>{1, 2});
     unless_given("--baseline-rounds", o.baseline_rounds, 2u);
@@ -135,7 +143,7 @@ void apply_quick(BenchOptions &o, const std::vector<std::string> &given) {
 
 const std::vector<std::string> &all_sections() {
     // Report order: the paper's experiment, then what the SIMD core and the older engine add.
-    static const std::vector<std::string> names = {"paper", "levels", "baseline", "error", "peers", "analytic", "scaling", "growth"};
+    static const std::vector<std::string> names = {"paper", "levels", "baseline", "error", "knobs", "peers", "analytic", "scaling", "growth"};
     return names;
 }
 
@@ -190,6 +198,8 @@ BenchOptions parse_options(int argc, char **argv) {
         else if (a == "--doc") o.doc_path = r.value(a);
         else if (a == "--datasets") o.datasets = dataset_list(a, r.value(a));
         else if (a == "--error-datasets") o.error_datasets = dataset_list(a, r.value(a));
+        else if (a == "--knob-datasets") o.knob_datasets = dataset_list(a, r.value(a));
+        else if (a == "--knob-rounds") o.knob_rounds = r.integer(a, 1, 100);
         else if (a == "--scaling-datasets") o.scaling_datasets = dataset_list(a, r.value(a));
         else if (a == "--growth-datasets") o.growth_datasets = dataset_list(a, r.value(a));
         else if (a == "--methods")
@@ -228,6 +238,7 @@ BenchOptions parse_options(int argc, char **argv) {
     if (o.quick) apply_quick(o, given);
     if (!has(given, "--error-datasets") && !o.quick) o.error_datasets = o.datasets;
     if (!has(given, "--scaling-datasets") && !o.quick) o.scaling_datasets = o.datasets;
+    if (!has(given, "--knob-datasets") && !o.quick) o.knob_datasets = o.datasets;
     if (!has(given, "--peer-datasets") && !o.quick) o.peer_datasets = o.datasets;
     if (!has(o.methods, "none")) o.methods.insert(o.methods.begin(), "none");
     return o;

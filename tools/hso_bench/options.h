@@ -15,7 +15,7 @@ struct BenchOptions {
     std::string tf_dir;            // the benchmark's transfer functions (NAME-translucent.tf ...)
     std::string out_dir;           // empty: print the markdown only
     std::string doc_path;          // a markdown file whose generated block is replaced
-    std::vector<std::string> sections;      // paper, levels, baseline, error, peers, analytic, scaling, growth
+    std::vector<std::string> sections;      // paper, levels, baseline, error, knobs, peers, analytic, scaling, growth
     std::vector<std::string> datasets;      // short names: engine, bonsai, ..., hydrogen
     std::vector<std::string> methods;       // none, octree, half-skewed, distance-map, oracle
     std::vector<std::string> leaps;         // template, exact
@@ -25,6 +25,7 @@ struct BenchOptions {
     std::vector<std::string> error_tfs;
     std::vector<std::string> scaling_datasets;
     std::vector<std::string> growth_datasets;
+    std::vector<std::string> knob_datasets;
     std::vector<std::string> peers;         // vtk
     std::vector<std::string> peer_datasets;
     std::vector<std::string> peer_mappers;  // fixed-point, gpu (the GPU mapper on Mesa: reference only)
@@ -48,6 +49,7 @@ struct BenchOptions {
     double peer_reference_step = 0.125;     // each renderer's converged image
     uint32_t peer_rounds = 2;               // hso and VTK rounds per scene, alternating
     uint32_t peer_timeout = 900;            // seconds one VTK process may take
+    uint32_t knob_rounds = 3;               // knobs: rounds of every configuration, alternating
     bool quick = false;
     bool histogram = false;                 // print histogram summaries and exit
     std::string command_line;
