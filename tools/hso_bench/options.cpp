@@ -21,9 +21,9 @@ traversal apart), an older build side by side and speed against error, and compa
 accelerator with the oracle (the best any empty-space skipper could do).
 
 sections    --sections paper,levels,baseline,error,knobs,peers,analytic,scaling,growth
-                               (default:
-                               all; baseline needs --baseline-render and is skipped without
-                               it; peers needs VTK and is skipped, with a note, without it)
+                               (default: all; baseline needs --baseline-render and is
+                               skipped without it; peers needs VTK and is skipped, with a
+                               note, without it)
             --quick            a small subset of everything (under 2 minutes)
             --histogram        print each dataset's histogram summary (how the transfer
                                functions were chosen) and exit
@@ -49,11 +49,11 @@ error       --steps LIST (2,1,0.5,0.25)  --reference-step S (0.03125)
             --check-step S (0.0625; 0 = skip: the coarser render compared with the reference
             to show it has converged)  --error-datasets LIST (all selected)
             --error-tfs LIST (translucent)  --error-frames N (3)
-knobs       --knob-datasets LIST (all selected; --quick: hydrogen,tooth)  --knob-rounds N (3;
-                               --quick: 2)   step, termination, jitter and pre-integration
+knobs       --knob-datasets LIST (all selected; --quick: hydrogen,tooth)
+            --knob-rounds N (3; --quick: 2)  step, termination, jitter and pre-integration
                                fronts (time against RMSE vs plain step 1/16) on each dataset's
                                translucent, opaque and thin-shell scenes; every configuration
-                               --error-frames frames per round, rounds alternating
+                               renders --error-frames frames per round, in turn
 peers       --peers vtk (vtk)   VTK 9 side by side (apt-get install python3-vtk9 xvfb);
                                asking for it where VTK is missing is an error
             --peer-datasets LIST (all selected)  --peer-mappers fixed-point,gpu (fixed-point;
