@@ -123,59 +123,30 @@ HSO_INLINE bool integrate_segments_lanes(const RenderSetup &rs, const Ray &ray, 
             cell[e] = min(truncate(u[e]), L::seti(sc.n - 2));
             w[e] = u[e] - to_float(cell[e]);
         }
-        const float last_front = scalars[2 * W - 1];
+        scalars[W - 1] = scalars[2 * W - 1];  // the next W points' first front
         const I lo = min(cell[0], cell[1]), hi = max(cell[0], cell[1]);
-        if (sc.nodes_transparent(reduce_min(lo), reduce_max(hi) + 1)) {  // every lane is 0
-            scalars[W - 1] = last_front;
-            continue;
-        }
+        if (sc.nodes_transparent(reduce_min(lo), reduce_max(hi) + 1)) continue;  // every lane is 0
         const uint32_t valid = ((uint32_t(2) << (lane_end - 1)) - 1) & ~((uint32_t(1) << lane_lo) - 1);
-        alignas(64) float r[W], g[W], b[W], alpha[W];
-        uint32_t live;
-        if (__builtin_popcount(valid) <= W / 4) {
-            // A short run (the usual case at a thin feature): classify its few lanes one at a
-            // time, the same float operations, instead of gathering 2 W rows.
-            live = 0;
-            for (int j = 0; j < W; ++j) {
-                float c[4] = {0.0f, 0.0f, 0.0f, 0.0f};
-                if ((valid >> j) & 1u) sc.classify(scalars[W - 1 + j], scalars[W + j], c);
-                r[j] = c[0];
-                g[j] = c[1];
-                b[j] = c[2];
-                alpha[j] = c[3];
-                live |= uint32_t(c[3] != 0.0f) << j;
-            }
-            scalars[W - 1] = last_front;
-            if (live == 0) continue;
-            if (Shade) {
-                F rgb[3] = {L::load(r), L::load(g), L::load(b)};
-                shade_lanes<L, T>(rs, ray, p, rgb);
-                L::store(r, rgb[0]);
-                L::store(g, rgb[1]);
-                L::store(b, rgb[2]);
-            }
-        } else {
-            scalars[W - 1] = last_front;
-            alignas(64) int32_t index0[W], index1[W];
-            const I row = cell[0] * L::seti(sc.n) + cell[1];
-            L::storei(index0, row);
-            L::storei(index1, row + L::seti(sc.n));
-            F r0[2 * kSegmentEntryFloats], r1[2 * kSegmentEntryFloats];  // entries (i, j), (i, j + 1)
-            L::template load_rows<kSegmentEntryFloats>(sc.rows, index0, r0);
-            L::template load_rows<kSegmentEntryFloats>(sc.rows, index1, r1);
-            F rgba[4];
-            for (int c = 0; c < 4; ++c) {
-                const F a = r0[c] + w[1] * (r0[4 + c] - r0[c]), bb = r1[c] + w[1] * (r1[4 + c] - r1[c]);
-                rgba[c] = a + w[0] * (bb - a);
-            }
-            live = bits(rgba[3] != L::set(0.0f)) & valid;
-            if (live == 0) continue;
-            if (Shade) shade_lanes<L, T>(rs, ray, p, rgba);
-            L::store(r, rgba[0]);
-            L::store(g, rgba[1]);
-            L::store(b, rgba[2]);
-            L::store(alpha, rgba[3]);
+        alignas(64) int32_t index0[W], index1[W];
+        const I row = cell[0] * L::seti(sc.n) + cell[1];
+        L::storei(index0, row);
+        L::storei(index1, row + L::seti(sc.n));
+        F r0[2 * kSegmentEntryFloats], r1[2 * kSegmentEntryFloats];  // entries (i, j), (i, j + 1)
+        L::template load_rows<kSegmentEntryFloats>(sc.rows, index0, r0);
+        L::template load_rows<kSegmentEntryFloats>(sc.rows, index1, r1);
+        F rgba[4];
+        for (int c = 0; c < 4; ++c) {
+            const F a = r0[c] + w[1] * (r0[4 + c] - r0[c]), bb = r1[c] + w[1] * (r1[4 + c] - r1[c]);
+            rgba[c] = a + w[0] * (bb - a);
         }
+        uint32_t live = bits(rgba[3] != L::set(0.0f)) & valid;
+        if (live == 0) continue;
+        if (Shade) shade_lanes<L, T>(rs, ray, p, rgba);
+        alignas(64) float r[W], g[W], b[W], alpha[W];
+        L::store(r, rgba[0]);
+        L::store(g, rgba[1]);
+        L::store(b, rgba[2]);
+        L::store(alpha, rgba[3]);
         do {
             const int j = __builtin_ctz(live);
             live &= live - 1;
