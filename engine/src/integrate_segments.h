@@ -5,8 +5,9 @@
 //
 // A run [begin, end) of points the traversal found visible touches segments begin - 1 .. end - 1:
 // the one reaching into it from the skipped point before it, its own, and the one leaving it to
-// the point after it. Every other segment has both ends at skipped points, whose scalars lie in
-// the one transparent interval pre-integration skips (segment_table.h), so it is exactly zero.
+// the point after it. Every other segment has both ends at consecutive skipped points, which
+// the traversals keep in one transparent interval of values (segment_table.h), so it is
+// exactly zero.
 // The integrator composites each touched segment once (RayAccum::next_segment remembers where
 // the ray's last run stopped, so runs that meet do not count their shared segment twice) and
 // keeps the scalar at the last point it read, so the next run need not read it again.
