@@ -11,6 +11,7 @@ import os
 import subprocess
 import sys
 import random
+import re
 import tempfile
 import threading
 import unittest
@@ -260,7 +261,13 @@ class Binding(unittest.TestCase):
         self.assertEqual(os.path.realpath(_ffi.load_library()._name), os.path.join(package, "libhso.so"))
 
     def test_version_matches_the_header(self):
-        self.assertEqual(hso.version(), (0, 3, 0))
+        header = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "engine", "include", "hso", "hso.h")
+        with open(header) as f:
+            text = f.read()
+        expected = tuple(int(re.search(r"#define HSO_VERSION_%s (\d+)" % part, text).group(1))
+                         for part in ("MAJOR", "MINOR", "PATCH"))
+        self.assertEqual(hso.version(), expected)
+        self.assertEqual(expected, (0, 4, 0))  # 0.4.0: hso_engine_desc and hso_render_desc grew a field
 
 
 if __name__ == "__main__":
