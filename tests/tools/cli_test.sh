@@ -97,6 +97,18 @@ exits_with 2 "--pan" "$tools/hso-render" ball.nrrd --pan 0.1
 exits_with 2 "is outside" "$tools/hso-render" ball.nrrd --pan 0 5000
 exits_with 0 "no -o given, so the image was not written" "$tools/hso-render" ball.nrrd --tf ramp --size 8x8
 
+# --preintegrate: a different picture from plain classification at a coarse step, the same one
+# with every accelerator, and reported in --json.
+"$tools/hso-render" ball.nrrd --tf ramp --size 24x24 --step 2 --no-jitter -o coarse.png --quiet
+for accel in none octree half-skewed distance-map; do
+  "$tools/hso-render" ball.nrrd --tf ramp --size 24x24 --step 2 --no-jitter --preintegrate --accel $accel \
+      -o "pre-$accel.png" --quiet
+  check "--preintegrate --accel $accel is --accel none's image" cmp -s pre-none.png "pre-$accel.png"
+done
+"$tools/hso-diff" coarse.png pre-none.png --max-error 0 >/dev/null
+check "--preintegrate changes a step-2 picture" test $? -eq 1
+check "--json reports preintegrate" bash -c "'$tools/hso-render' ball.nrrd --tf ramp --size 8x8 --preintegrate --json | grep -q '\"preintegrate\": true'"
+
 # The turntable frames as a slice stack (RGBA PNGs: the first channel is used).
 mkdir stack && cp spin_000*.png stack/
 "$tools/hso-info" stack > stack.txt
