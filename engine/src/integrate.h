@@ -146,6 +146,26 @@ HSO_INLINE void shade_lanes(const RenderSetup &rs, const Ray &ray, const typenam
     }
 }
 
+// Composites the lanes set in `live` one after the other, in lane order. Returns the lane whose
+// composite terminated the ray, or -1.
+template <class L>
+HSO_INLINE int composite_lanes(const RenderSetup &rs, const typename L::F rgb[3], typename L::F opacity,
+                               uint32_t live, RayAccum &acc) {
+    constexpr int W = L::W;
+    alignas(64) float r[W], g[W], b[W], alpha[W];
+    L::store(r, rgb[0]);
+    L::store(g, rgb[1]);
+    L::store(b, rgb[2]);
+    L::store(alpha, opacity);
+    do {
+        const int j = __builtin_ctz(live);
+        live &= live - 1;
+        const float c[3] = {r[j], g[j], b[j]};
+        if (composite(rs, c, alpha[j], acc)) return j;
+    } while (live);
+    return -1;
+}
+
 // Lattice indices of one run must fit the lanes' int32 arithmetic; longer rays (possible only
 // with extreme anisotropy and tiny steps) take the scalar reference for that run.
 constexpr int64_t kMaxLaneIndex = int64_t(1) << 30;
@@ -173,21 +193,12 @@ HSO_INLINE bool integrate_lanes(const RenderSetup &rs, const Ray &ray, Run run, 
             continue;
         }
         if (Shade) shade_lanes<L, T>(rs, ray, p, cl.rgb);
-        alignas(64) float r[W], g[W], b[W], alpha[W];
-        L::store(r, cl.rgb[0]);
-        L::store(g, cl.rgb[1]);
-        L::store(b, cl.rgb[2]);
-        L::store(alpha, cl.alpha);
-        do {
-            const int j = __builtin_ctz(live);
-            live &= live - 1;
-            const float c[3] = {r[j], g[j], b[j]};
-            if (composite(rs, c, alpha[j], acc)) {
-                counters.samples += uint64_t(j + 1);
-                *stop = k + j;
-                return true;
-            }
-        } while (live);
+        const int j = composite_lanes<L>(rs, cl.rgb, cl.alpha, live, acc);
+        if (j >= 0) {
+            counters.samples += uint64_t(j + 1);
+            *stop = k + j;
+            return true;
+        }
         counters.samples += uint64_t(lanes);
     }
     return false;

@@ -143,17 +143,8 @@ HSO_INLINE bool integrate_segments_lanes(const RenderSetup &rs, const Ray &ray, 
         uint32_t live = bits(rgba[3] != L::set(0.0f)) & valid;
         if (live == 0) continue;
         if (Shade) shade_lanes<L, T>(rs, ray, p, rgba);
-        alignas(64) float r[W], g[W], b[W], alpha[W];
-        L::store(r, rgba[0]);
-        L::store(g, rgba[1]);
-        L::store(b, rgba[2]);
-        L::store(alpha, rgba[3]);
-        do {
-            const int j = __builtin_ctz(live);
-            live &= live - 1;
-            const float c[3] = {r[j], g[j], b[j]};
-            if (composite(rs, c, alpha[j], acc)) return segment_terminates(run, q + j - 1, counters, stop);
-        } while (live);
+        const int j = composite_lanes<L>(rs, rgba, rgba[3], live, acc);
+        if (j >= 0) return segment_terminates(run, q + j - 1, counters, stop);
     }
     // The loop ran past `last` by W - 1 - (last - q_final) points; the scalar at `last` is
     // lane last - q_final of the final W.
