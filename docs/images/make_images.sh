@@ -38,7 +38,7 @@ done
 # Pre-integration against wood-grain rings (docs/BENCHMARKS.md, "Pre-integration"): a thin
 # shell of the tooth at step 2, plain without and with jitter, pre-integrated, and a step-1/16
 # plain reference.
-shell=(--tf "$here/../../tools/hso_bench/transfer_functions/thin-shell-100.tf" --azimuth 30 "${common[@]}")
+shell=(--tf "$here/../../tools/hso_bench/transfer_functions/tooth-thin-shell.tf" --azimuth 30 "${common[@]}")
 tooth="$data/tooth_103x94x161_uint8.raw.gz"
 "$render" "$tooth" "${shell[@]}" --step 2 --no-jitter -o "$here/shell-step2-plain.png"
 "$render" "$tooth" "${shell[@]}" --step 2 -o "$here/shell-step2-jitter.png"

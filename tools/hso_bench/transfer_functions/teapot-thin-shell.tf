@@ -2,7 +2,7 @@
 # Histogram (hso-bench --histogram --datasets teapot): boston_teapot (uint8): background peak near 2 (91% of voxels < 16), valley near 38, the pot's
 # wall peak near 46, the lobster inside at 112..127.
 # Thin shell (the knobs section; pre-integration's case): opaque-ish only for 45..49 (ramps 43..45 and
-# 49..51), as thin-shell-100.tf. Shell value 45: on the pot's wall peak (46) just above the valley (38),
+# 49..51), as thin-shell-60.tf. Shell value 45: on the pot's wall peak (46) just above the valley (38),
 # where the opaque preset puts its surface (5.8% of voxels >= 40); background is near 2.
 0 1 1 1 0
 43 1 1 1 0
