@@ -144,33 +144,48 @@ TEST_CASE("accelerated == unaccelerated with other octree heights and steps") {
     }
 }
 
-TEST_CASE("accelerated == unaccelerated on the small real datasets") {
-    struct Case {
-        const char *file;
-        float translucent_lo, translucent_hi, iso_lo;
-    };
-    // Backgrounds from MANIFEST.md: tooth sits at 74-79, hydrogen near 0.
-    for (const Case &c : {Case{"tooth_103x94x161_uint8.raw.gz", 100, 255, 130},
-                          Case{"hydrogen_atom_128x128x128_uint8.raw.gz", 8, 80, 30}}) {
+namespace {
+
+// The small real datasets and their transfer-function values. Backgrounds from MANIFEST.md:
+// tooth sits at 74-79, hydrogen near 0.
+struct DatasetCase {
+    const char *file;
+    float translucent_lo, translucent_hi, iso_lo;
+};
+const DatasetCase kSmallDatasets[] = {{"tooth_103x94x161_uint8.raw.gz", 100, 255, 130},
+                                      {"hydrogen_atom_128x128x128_uint8.raw.gz", 8, 80, 30}};
+
+// f(case, volume) for each small dataset on this machine; a missing one is reported and skipped.
+template <class F>
+void for_each_small_dataset(F f) {
+    for (const DatasetCase &c : kSmallDatasets) {
         CAPTURE(c.file);
         if (!have_dataset(c.file)) {
             MESSAGE("dataset missing, skipped: " << c.file);
             continue;
         }
-        const Volume v = load_dataset(c.file);
+        f(c, load_dataset(c.file));
+    }
+}
+
+}  // namespace
+
+TEST_CASE("accelerated == unaccelerated on the small real datasets") {
+    for_each_small_dataset([](const DatasetCase &c, const Volume &v) {
         Engine e(engine_desc(v, 2, true));
         REQUIRE(e.status() == HSO_OK);
         set_table(e, ramp_table(c.translucent_lo, c.translucent_hi, 0.3f));
         check_all_equal(e, v, "translucent", false, 0.5f);
         set_table(e, band_table(0, 255, c.iso_lo, 255, 1.0f));
         check_all_equal(e, v, "iso after a change", true, 0.5f);
-    }
+    });
 }
 
-// Pre-integration skips only what lies in one transparent interval of values (the one holding the
-// most octants) and composites the segments that reach into and out of every run. Functions
-// with two or three transparent intervals are the hard case: a skip from one interval to another
-// would drop the visible band between them.
+// Pre-integration composites the segments that reach into and out of every run, and the
+// octrees sample a skipped point whose values lie in another transparent interval than the
+// skipped point before it (the distance map skips one interval only). Functions with two or
+// three transparent intervals are the hard case: a skip from one interval to another would
+// drop the visible band between them.
 Engine preintegrating_engine(const Volume &v, uint32_t levels = 0) {
     hso_engine_desc d = engine_desc(v, 2, true, levels);
     d.preintegration = 1;
@@ -239,23 +254,12 @@ TEST_CASE("pre-integrated: accelerated == unaccelerated with other octree height
 }
 
 TEST_CASE("pre-integrated: accelerated == unaccelerated on the small real datasets") {
-    struct Case {
-        const char *file;
-        float translucent_lo, translucent_hi, iso_lo;
-    };
-    for (const Case &c : {Case{"tooth_103x94x161_uint8.raw.gz", 100, 255, 130},
-                          Case{"hydrogen_atom_128x128x128_uint8.raw.gz", 8, 80, 30}}) {
-        CAPTURE(c.file);
-        if (!have_dataset(c.file)) {
-            MESSAGE("dataset missing, skipped: " << c.file);
-            continue;
-        }
-        const Volume v = load_dataset(c.file);
+    for_each_small_dataset([](const DatasetCase &c, const Volume &v) {
         Engine e = preintegrating_engine(v);
         REQUIRE(e.status() == HSO_OK);
         set_table(e, ramp_table(c.translucent_lo, c.translucent_hi, 0.3f));
         check_all_equal(e, v, "translucent", false, 2.0f, true);
         set_table(e, band_table(0, 255, c.iso_lo, c.iso_lo + 6, 1.0f, 4096));  // a thin shell
         check_all_equal(e, v, "thin shell after a change", true, 2.0f, true);
-    }
+    });
 }
