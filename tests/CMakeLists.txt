@@ -40,6 +40,8 @@ add_executable(hso_api_tests
   determinism_test.cpp
   engine_memory_test.cpp
   preintegration_test.cpp
+  projections_test.cpp
+  clipping_test.cpp
   render_stop_test.cpp)
 target_link_libraries(hso_api_tests PRIVATE hso_test_support doctest::doctest)
 hso_add_test_per_simd_level(api hso_api_tests LABELS threads)

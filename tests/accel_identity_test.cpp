@@ -4,7 +4,9 @@
 // for cameras that put rays exactly on octant faces, at 45 degrees, grazing the volume's faces,
 // close up in perspective and inside the volume, with translucent and isosurface-like transfer
 // functions, and after a transfer-function change; and all of that again with pre-integrated
-// classification, whose skipping has its own rules (segment_table.h).
+// classification, whose skipping has its own rules (segment_table.h), with maximum and minimum
+// intensity projections (skipping what cannot beat a ray's extreme, projection.h), and with
+// clip planes and a crop box.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -59,8 +61,12 @@ std::vector<Scene> camera_set(const Volume &v) {
     return s;
 }
 
+// What a case sets in the render desc besides the camera, step and accelerator: the mode,
+// clipping (nullptr: nothing).
+using Tweak = void (*)(hso_render_desc &rd, const Volume &v);
+
 void check_all_equal(const Engine &e, const Volume &v, const std::string &label, bool shade, float step,
-                     bool preintegrate = false) {
+                     bool preintegrate = false, Tweak tweak = nullptr) {
     const std::vector<Scene> scenes = camera_set(v);
     for (size_t i = 0; i < scenes.size(); ++i) {
         const Scene &scene = scenes[i];
@@ -71,6 +77,7 @@ void check_all_equal(const Engine &e, const Volume &v, const std::string &label,
         rd.shading = shade ? HSO_SHADING_PHONG : HSO_SHADING_NONE;
         rd.accelerator = HSO_ACCEL_NONE;
         rd.preintegrate = preintegrate ? 1 : 0;
+        if (tweak) tweak(rd, v);
         hso_render_stats ref_stats;
         const std::vector<float> ref = render_f32(e, rd, scene.width, scene.height, &ref_stats);
         for (const Variant &var : accelerated_variants()) {
@@ -261,5 +268,94 @@ TEST_CASE("pre-integrated: accelerated == unaccelerated on the small real datase
         check_all_equal(e, v, "translucent", false, 2.0f, true);
         set_table(e, band_table(0, 255, c.iso_lo, c.iso_lo + 6, 1.0f, 4096));  // a thin shell
         check_all_equal(e, v, "thin shell after a change", true, 2.0f, true);
+    });
+}
+
+namespace {
+
+// Two oblique planes through the volume (world space) and a crop box that trims every axis.
+void clip_obliquely(hso_render_desc &rd, const Volume &v) {
+    const float size[3] = {v.dims[0] * v.spacing[0], v.dims[1] * v.spacing[1], v.dims[2] * v.spacing[2]};
+    rd.clip_plane_count = 2;
+    const float planes[2][4] = {{1.0f, 0.3f, -0.2f, -0.35f * size[0]}, {-0.2f, -1.0f, 0.45f, 0.8f * size[1]}};
+    for (int i = 0; i < 2; ++i)
+        for (int c = 0; c < 4; ++c) rd.clip_planes[i][c] = planes[i][c];
+    rd.crop = 1;
+    const uint32_t box[6] = {3, v.dims[0] - 5, 1, v.dims[1] - 1, 0, v.dims[2] - 7};
+    for (int i = 0; i < 6; ++i) rd.crop_box[i] = box[i];
+}
+void mip(hso_render_desc &rd, const Volume &) { rd.mode = HSO_MODE_MIP; }
+void minip(hso_render_desc &rd, const Volume &) { rd.mode = HSO_MODE_MINIP; }
+void mip_clipped(hso_render_desc &rd, const Volume &v) {
+    clip_obliquely(rd, v);
+    rd.mode = HSO_MODE_MIP;
+}
+
+}  // namespace
+
+// Projections: the octrees skip octants that cannot beat a ray's extreme so far, and a ray
+// stops at the end of its clamp range. The tricky volume is mostly 0 with bright features, so
+// MIP skips a lot once a ray has met one; MinIP with a window above 0 stops at the first 0.
+TEST_CASE("projections: accelerated == unaccelerated on procedural volumes (uint8, uint16, int16)") {
+    struct Case {
+        hso_voxel_type type;
+        int32_t high, window_lo, window_hi;
+    };
+    for (const Case &c : {Case{HSO_VOXEL_UINT8, 250, 0, 255}, Case{HSO_VOXEL_UINT16, 60000, 0, 65535},
+                          Case{HSO_VOXEL_INT16, 3000, -1024, 3071}}) {
+        CAPTURE(c.type);
+        const Volume v = tricky_volume(c.type, 64, 48, 37, c.high);
+        Engine e(engine_desc(v, 2, true));
+        REQUIRE(e.status() == HSO_OK);
+        const float lo = float(c.window_lo), hi = float(c.window_hi), span = hi - lo;
+        set_table(e, ramp_table(lo, hi, 0.6f));
+        check_all_equal(e, v, "MIP", false, 0.5f, false, mip);
+        check_all_equal(e, v, "MinIP", false, 0.5f, false, minip);
+        check_all_equal(e, v, "MIP, clipped", false, 1.5f, false, mip_clipped);
+        // A window that starts above the background: rays begin at the window's low end, so
+        // the octrees skip the zeros from the first point on.
+        set_table(e, ramp_table(lo + 0.3f * span, hi, 1.0f));
+        check_all_equal(e, v, "MIP, window above the background", false, 0.7f, false, mip);
+        check_all_equal(e, v, "MinIP, window above the background", false, 0.7f, false, minip);
+    }
+}
+
+TEST_CASE("projections: accelerated == unaccelerated with other octree heights and steps") {
+    const Volume v = make_volume(HSO_VOXEL_UINT8, 64, 64, 64, [](uint32_t x, uint32_t y, uint32_t z) {
+        return int32_t(hash3(x / 3, y / 5, z / 2, 7) % 200);  // blocky noise: every range of values
+    });
+    for (uint32_t levels : {1u, 3u, 6u}) {
+        CAPTURE(levels);
+        Engine e(engine_desc(v, 2, true, levels));
+        REQUIRE(e.status() == HSO_OK);
+        set_table(e, ramp_table(20, 230, 1.0f));
+        for (float step : {0.3f, 1.0f, 3.0f}) {
+            CAPTURE(step);
+            check_all_equal(e, v, "MIP levels/steps", false, step, false, mip);
+            check_all_equal(e, v, "MinIP levels/steps", false, step, false, minip);
+        }
+    }
+}
+
+TEST_CASE("clipping: accelerated == unaccelerated on procedural volumes and the small real datasets") {
+    const Volume v = tricky_volume(HSO_VOXEL_INT16, 64, 48, 37, 3000);
+    Engine e(engine_desc(v, 2, true));
+    REQUIRE(e.status() == HSO_OK);
+    set_table(e, ramp_table(-1024, 3071, 0.6f));
+    check_all_equal(e, v, "clipped ramp", false, 0.5f, false, clip_obliquely);
+    set_table(e, band_table(-1024, 3071, 1000, 2000, 1.0f));
+    check_all_equal(e, v, "clipped iso band, shaded", true, 0.5f, false, clip_obliquely);
+    for_each_small_dataset([](const DatasetCase &c, const Volume &dv) {
+        hso_engine_desc d = engine_desc(dv, 2, true);
+        d.preintegration = 1;
+        Engine de(d);
+        REQUIRE(de.status() == HSO_OK);
+        set_table(de, band_table(0, 255, c.iso_lo, 255, 1.0f));
+        check_all_equal(de, dv, "clipped iso", true, 0.5f, false, clip_obliquely);
+        check_all_equal(de, dv, "clipped iso, pre-integrated", false, 2.0f, true, clip_obliquely);
+        set_table(de, ramp_table(c.translucent_lo, c.translucent_hi, 0.3f));
+        check_all_equal(de, dv, "MIP", false, 0.5f, false, mip);
+        check_all_equal(de, dv, "MinIP", false, 0.5f, false, minip);
+        check_all_equal(de, dv, "MIP, clipped", false, 1.0f, false, mip_clipped);
     });
 }

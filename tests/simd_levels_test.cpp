@@ -435,3 +435,36 @@ TEST_CASE("tally of the level comparisons") {
                           << " reference images show something)");
     if (available_simd_levels().size() > 1) CHECK(t.comparisons > 0);
 }
+
+TEST_CASE("projections and clipping: every accelerator x leap x resume x jitter, uint8 / uint16 / int16") {
+    for (hso_voxel_type type : {HSO_VOXEL_UINT8, HSO_VOXEL_UINT16, HSO_VOXEL_INT16}) {
+        const Volume v = full_range_volume(type, 29, 23, 19, 9);
+        const EngineSet set = level_set(engine_desc(v, 2, true));
+        set.table(ramp_for(type));
+        const std::vector<Variant> variants = every_variant();
+        const std::vector<Shot> shots = camera_set(v, 20);
+        bool visible = false;
+        for (int mode = 0; mode < 4; ++mode)  // MIP, MinIP, composite clipped, MIP clipped
+            for (size_t i = 0; i < variants.size(); ++i) {
+                const Shot &shot = shots[(i + size_t(mode)) % shots.size()];
+                const bool jitter = i % 2 == 1;
+                hso_render_desc rd = with_variant(desc_for(shot.camera, mode == 2 && i % 3 == 0, jitter, 0.7f), variants[i]);
+                rd.mode = mode == 1 ? HSO_MODE_MINIP : (mode == 2 ? HSO_MODE_COMPOSITE : HSO_MODE_MIP);
+                if (mode >= 2) {
+                    rd.clip_plane_count = 1;
+                    const float plane[4] = {0.6f, -0.5f, 0.62f, -0.4f * float(v.dims[0])};
+                    for (int c = 0; c < 4; ++c) rd.clip_planes[0][c] = plane[c];
+                    rd.crop = 1;
+                    const uint32_t box[6] = {2, v.dims[0] - 1, 0, v.dims[1] - 4, 3, v.dims[2] - 2};
+                    for (int c = 0; c < 6; ++c) rd.crop_box[c] = box[c];
+                }
+                const char *names[] = {"MIP", "MinIP", "composite, clipped", "MIP, clipped"};
+                visible = compare(set,
+                                  std::string(hso_tools::voxel_type_name(type)) + " | " + names[mode] + " | " + shot.what +
+                                      " | " + variant_label(variants[i]) + " | " + flags(false, jitter),
+                                  rd, shot.w, shot.h, kFormats[i % 2]) ||
+                          visible;
+            }
+        CHECK_MESSAGE(visible, hso_tools::voxel_type_name(type) << ": nothing was visible");
+    }
+}

@@ -175,6 +175,8 @@ hso_status prepared_call(hso_engine *handle, const hso_render_desc *desc, const 
     if (!busy.held()) return HSO_ERROR_BUSY;
     PreparedRender pr;
     if (hso_status s = prepare_render(e, desc, image, &pr); s != HSO_OK) return s;
+    // The dense passes record what compositing changes: projections have no oracle.
+    if (pr.options.projection != Projection::Composite) return HSO_ERROR_INVALID_ARGUMENT;
     if (hso_status s = body(e, pr); s != HSO_OK) return s;
     if (stats) {
         sum_counters(*e, uint64_t(image->width) * image->height, stats);
@@ -194,7 +196,7 @@ hso_status run_pass(hso_engine *handle, const hso_render_desc *desc, const hso_i
         job->prepared = &pr;
         job->grid = TileGrid::of(image->width, image->height);
         job->pixels = static_cast<unsigned char *>(image->pixels);
-        job->integrate = integrator(*e, pr.options.shade, pr.options.preintegrate);
+        job->integrate = integrator(*e, pr.options);
         jobs_run(&e->jobs, pick_tile(e->config.volume.type, pr.options.shade, pass), job, job->grid.count);
         return HSO_OK;
     });
@@ -224,7 +226,7 @@ void stops_tile(void *raw, uint32_t tile, uint32_t worker) {
         int64_t stop = -1;
         if (ray.count > 0) {
             RayAccum acc{};
-            NoneRuns source(rs, ray);
+            NoneRuns source(rs, ray, acc);
             Run run;
             while (source.next(run, counters))
                 if (job.integrate(rs, ray, run, acc, counters, &stop)) break;
@@ -303,7 +305,8 @@ void traverse_tile(void *raw, uint32_t tile, uint32_t worker) {
         if (ray.count == 0) return;
         RayCounters counters(totals);
         ++counters.rays_hit;
-        Source source(rs, ray);
+        const RayAccum acc{};  // composite only (prepared_call): no bound to follow
+        Source source(rs, ray, acc);
         trace_to_stop(ray, source, job.stops_in[size_t(y) * job.grid.width + x], counters);
     });
 }
@@ -326,7 +329,7 @@ hso_status run_traversal(hso_engine *handle, const hso_render_desc *desc, const 
         job->engine = e;
         job->prepared = &pr;
         job->grid = TileGrid::of(image->width, image->height);
-        job->integrate = integrator(*e, pr.options.shade, pr.options.preintegrate);
+        job->integrate = integrator(*e, pr.options);
         job->lanes = lane_tile(*e, pr);
         job->pixels = static_cast<unsigned char *>(image->pixels);
         JobFunction tile = fixed ? fixed : (job->lanes ? traverse_lanes_tile : traversal_for(pr.options));

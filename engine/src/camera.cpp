@@ -40,6 +40,67 @@ RaySpace make_ray_space(const VolumeConfig &v) {
     return s;
 }
 
+hso_status resolve_clipping(const hso_render_desc &d, const VolumeConfig &v, RaySpace *space) {
+    RayClip &c = space->clip;
+    c = RayClip{};
+    if (d.clip_plane_count > HSO_MAX_CLIP_PLANES || d.crop > 1) return HSO_ERROR_INVALID_ARGUMENT;
+    for (uint32_t i = 0; i < d.clip_plane_count; ++i) {
+        const float *p = d.clip_planes[i];
+        if (!finite3(p) || !std::isfinite(p[3]) || zero3(p)) return HSO_ERROR_INVALID_ARGUMENT;
+        // World p = index * spacing, so n . (index * spacing) + d = (n * spacing) . index + d.
+        for (int a = 0; a < 3; ++a) c.plane[i][a] = double(p[a]) * space->spacing[a];
+        c.plane[i][3] = p[3];
+    }
+    c.planes = d.clip_plane_count;
+    for (int a = 0; a < 3; ++a) {
+        c.lo[a] = space->lo[a];
+        c.hi[a] = space->hi[a];
+        if (!d.crop) continue;
+        const uint32_t first = d.crop_box[2 * a], last = d.crop_box[2 * a + 1];
+        if (first > last || last >= v.dims[a]) return HSO_ERROR_INVALID_ARGUMENT;
+        c.lo[a] = double(first) - 0.5;
+        c.hi[a] = double(last) + 0.5;
+    }
+    c.active = d.crop || c.planes > 0;
+    return HSO_OK;
+}
+
+bool clip_ray(const RayClip &clip, const double e[3], const double d[3], double step, double *first,
+              double *length) {
+    double u0 = 0.0, u1 = *length;
+    for (int a = 0; a < 3; ++a) {  // the crop box's slabs, as the volume box's in make_ray
+        if (d[a] == 0.0) {
+            if (e[a] < clip.lo[a] || e[a] > clip.hi[a]) u1 = -1.0;
+            continue;
+        }
+        double ta = (clip.lo[a] - e[a]) / d[a], tb = (clip.hi[a] - e[a]) / d[a];
+        if (ta > tb) {
+            const double swap = ta;
+            ta = tb;
+            tb = swap;
+        }
+        u0 = ta > u0 ? ta : u0;
+        u1 = tb < u1 ? tb : u1;
+    }
+    for (uint32_t i = 0; i < clip.planes; ++i) {
+        const double *m = clip.plane[i];
+        const double f0 = m[0] * e[0] + m[1] * e[1] + m[2] * e[2] + m[3];
+        const double fd = m[0] * d[0] + m[1] * d[1] + m[2] * d[2];
+        if (fd == 0.0) {
+            if (f0 < 0.0) u1 = -1.0;  // parallel and outside
+            continue;
+        }
+        const double u = (0.0 - f0) / fd;  // where the ray crosses the plane
+        if (fd > 0.0) u0 = u > u0 ? u : u0;
+        if (fd < 0.0) u1 = u < u1 ? u : u1;
+    }
+    // The first lattice point at or after u0: the lattice does not move (hso.h, CLIPPING).
+    const double k = 0.0 - std::floor((0.0 - u0) / step);
+    *first = k * step;
+    *length = u1 - *first;
+    return u0 <= u1 && *first <= u1;
+}
+
 hso_status resolve_camera(const hso_camera &c, const RaySpace &space, uint32_t width,
                           uint32_t height, CameraFrame *out) {
     *out = CameraFrame{};
@@ -154,7 +215,6 @@ void make_ray(const CameraFrame &cam, const RaySpace &space, uint32_t x, uint32_
         // Clamp the entry into the box: rounding must not put lattice point 0 outside it.
         e[a] = o[a] + d[a] * t0;
         e[a] = e[a] < space.lo[a] ? space.lo[a] : (e[a] > space.hi[a] ? space.hi[a] : e[a]);
-        out->entry[a] = float(e[a]);
     }
     // The path length through the box, measured from the entry point rather than as t1 - t0:
     // both of those are distances from the eye, and for an eye ~1e16 voxels away a double's ulp
@@ -168,6 +228,15 @@ void make_ray(const CameraFrame &cam, const RaySpace &space, uint32_t x, uint32_
         length = exit < length ? exit : length;
     }
     length = length > 0.0 ? length : 0.0;
+    if (space.clip.active) {  // the entry moves to the first kept lattice point
+        double first;
+        if (!clip_ray(space.clip, e, d, step, &first, &length)) return;
+        for (int a = 0; a < 3; ++a) {
+            e[a] = e[a] + d[a] * first;
+            e[a] = e[a] < space.lo[a] ? space.lo[a] : (e[a] > space.hi[a] ? space.hi[a] : e[a]);
+        }
+    }
+    for (int a = 0; a < 3; ++a) out->entry[a] = float(e[a]);
     const double points = std::floor(length / step) + 1.0;
     out->count = int64_t(points);
 }

@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "config.h"
+#include "hso/hso.h"
 #include "ray.h"
 
 namespace hso {
@@ -18,14 +19,34 @@ struct CameraFrame {
     uint32_t width, height;
 };
 
+// Clipping (hso.h, CLIPPING) in index space: the crop box, and the planes m . p + d >= 0.
+struct RayClip {
+    bool active;
+    double lo[3], hi[3];                   // crop box (the volume box when not cropping)
+    uint32_t planes;
+    double plane[HSO_MAX_CLIP_PLANES][4];  // m (the world normal times the spacing), d
+};
+
 // The volume box in index space and the map between world and index space.
 struct RaySpace {
     double lo[3], hi[3];        // box: [-0.5, dim - 0.5]
     double spacing[3];
     double reference;           // smallest spacing: the unit of t and of the step
+    RayClip clip;
 };
 
 RaySpace make_ray_space(const VolumeConfig &v);
+
+// Checks the render desc's clip planes and crop box and puts them into space->clip.
+// HSO_ERROR_INVALID_ARGUMENT for anything hso.h's CLIPPING refuses.
+hso_status resolve_clipping(const hso_render_desc &d, const VolumeConfig &v, RaySpace *space);
+
+// Clips a ray at index-space point e (in the box), moving by d per reference voxel, whose
+// lattice runs `length` reference voxels from e. False if no lattice point is kept; else
+// *first: where the first kept point lies (a whole number of steps from e) and *length: how
+// far the kept points run from it.
+bool clip_ray(const RayClip &clip, const double e[3], const double d[3], double step, double *first,
+              double *length);
 
 // Resolves defaults and checks the camera. HSO_ERROR_INVALID_ARGUMENT for NaN/Inf or an
 // out-of-range field of view or view height, HSO_ERROR_INVALID_CAMERA for a degenerate frame.

@@ -45,6 +45,7 @@ struct Kernel {
     uint32_t lanes;
     IntegrateRun integrate[uint32_t(VoxelKind::Count)][2];  // [type][shade]
     IntegrateRun integrate_segments[uint32_t(VoxelKind::Count)][2];  // pre-integrated, [type][shade]
+    IntegrateRun integrate_extreme[uint32_t(VoxelKind::Count)][2];   // projections, [type][MinIP]
     LaneTile octree[2][2];   // [half-skewed][exact leaps]; nullptr: the scalar traversal
     LaneTile distance_map;   // nullptr: the scalar traversal
     RowRays rays;

@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "integrate.h"
+#include "integrate_extreme.h"
 #include "integrate_segments.h"
 #include "kernel.h"
 #include "traverse_distance_map_lanes.h"
@@ -31,6 +32,12 @@ constexpr Kernel make_kernel(hso_simd level) {
     k.integrate_segments[uint32_t(VoxelKind::Uint16)][1] = integrate_segments<L, uint16_t, true>;
     k.integrate_segments[uint32_t(VoxelKind::Int16)][0] = integrate_segments<L, int16_t, false>;
     k.integrate_segments[uint32_t(VoxelKind::Int16)][1] = integrate_segments<L, int16_t, true>;
+    k.integrate_extreme[uint32_t(VoxelKind::Uint8)][0] = integrate_extreme<L, uint8_t, true>;
+    k.integrate_extreme[uint32_t(VoxelKind::Uint8)][1] = integrate_extreme<L, uint8_t, false>;
+    k.integrate_extreme[uint32_t(VoxelKind::Uint16)][0] = integrate_extreme<L, uint16_t, true>;
+    k.integrate_extreme[uint32_t(VoxelKind::Uint16)][1] = integrate_extreme<L, uint16_t, false>;
+    k.integrate_extreme[uint32_t(VoxelKind::Int16)][0] = integrate_extreme<L, int16_t, true>;
+    k.integrate_extreme[uint32_t(VoxelKind::Int16)][1] = integrate_extreme<L, int16_t, false>;
     k.rays = row_rays<L>;
     if constexpr (L::W > 1) {
         k.octree[0][0] = render_rect_lanes<L, false, false>;

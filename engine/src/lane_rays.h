@@ -23,6 +23,7 @@
 #include "leap.h"
 #include "octree_lanes.h"
 #include "pixel.h"
+#include "trace.h"
 #include "ray_lanes.h"
 #include "render_setup.h"
 #include "run.h"
@@ -60,6 +61,7 @@ struct LaneRays {
     alignas(64) float entry[3][W], dir[3][W];
     alignas(64) int32_t visits[W], leaps[W];
     alignas(64) int32_t run_end[W];                    // where a run a step completed ends
+    alignas(64) int32_t bound[W];                      // projections: RayAccum::bound
     LaneRay lane[W];
 
     // Where each live lane's ray stands at the start of a step: a leap waiting for the run it
@@ -128,6 +130,7 @@ struct LaneRays {
                 store(lr);
                 continue;
             }
+            start_ray(rs, lr.acc);
             if (lr.ray.count > kMaxLaneRay) {
                 RayCounters counters(totals);
                 ++counters.rays_hit;
@@ -144,6 +147,7 @@ struct LaneRays {
             begin[j] = -1;
             pending[j] = -1.0f;
             visits[j] = leaps[j] = 0;
+            bound[j] = lr.acc.bound;
             lr.counters = WorkerCounters{};
             self().start(j, make_leap_ray(lr.ray, rs.step));
             ++totals.rays_hit;
@@ -187,6 +191,7 @@ struct LaneRays {
             return false;
         }
         begin[j] = -1;
+        bound[j] = lr.acc.bound;
         return true;
     }
 

@@ -79,6 +79,8 @@ HSO_INLINE vf negate(vf a) { return {_mm256_xor_ps(a.v, _mm256_set1_ps(-0.0f))};
 // min: a < b ? a : b; max: a > b ? a : b (what MINPS and MAXPS compute, NaN and zeros included).
 HSO_INLINE vf min(vf a, vf b) { return {_mm256_min_ps(a.v, b.v)}; }
 HSO_INLINE vf max(vf a, vf b) { return {_mm256_max_ps(a.v, b.v)}; }
+HSO_INLINE vf floor(vf a) { return {_mm256_round_ps(a.v, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC)}; }
+HSO_INLINE vf ceil(vf a) { return {_mm256_round_ps(a.v, _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC)}; }
 HSO_INLINE vm operator<(vf a, vf b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_LT_OQ)}; }
 HSO_INLINE vm operator>(vf a, vf b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_GT_OQ)}; }
 HSO_INLINE vm operator!=(vf a, vf b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_NEQ_UQ)}; }

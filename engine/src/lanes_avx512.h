@@ -93,6 +93,8 @@ HSO_INLINE vf negate(vf a) { return {_mm512_castsi512_ps(_mm512_xor_si512(_mm512
 // min: a < b ? a : b; max: a > b ? a : b (what MINPS and MAXPS compute, NaN and zeros included).
 HSO_INLINE vf min(vf a, vf b) { return {_mm512_min_ps(a.v, b.v)}; }
 HSO_INLINE vf max(vf a, vf b) { return {_mm512_max_ps(a.v, b.v)}; }
+HSO_INLINE vf floor(vf a) { return {_mm512_roundscale_ps(a.v, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC)}; }
+HSO_INLINE vf ceil(vf a) { return {_mm512_roundscale_ps(a.v, _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC)}; }
 HSO_INLINE vm operator<(vf a, vf b) { return {_mm512_cmp_ps_mask(a.v, b.v, _CMP_LT_OQ)}; }
 HSO_INLINE vm operator>(vf a, vf b) { return {_mm512_cmp_ps_mask(a.v, b.v, _CMP_GT_OQ)}; }
 HSO_INLINE vm operator!=(vf a, vf b) { return {_mm512_cmp_ps_mask(a.v, b.v, _CMP_NEQ_UQ)}; }

@@ -4,6 +4,7 @@
 // octree_index.h.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 
 #include "octree_index.h"
@@ -27,6 +28,10 @@ struct Quantizer {
     uint8_t bin(int32_t v) const { return uint8_t((uint32_t(v - base) * 256u) / span); }
     // Lower edge of bin q in voxel units (q = 256 gives the upper edge of the last bin).
     double edge(uint32_t q) const { return double(base) + double(q) * double(span) / 256.0; }
+    // The smallest and largest voxel value bin q can hold (voxel values are integers; an empty
+    // bin has highest < lowest). Both grow with q.
+    double lowest(uint32_t q) const { return std::ceil(edge(q)); }
+    double highest(uint32_t q) const { return std::ceil(edge(q + 1)) - 1.0; }
 };
 
 // One level of C or H: n[0] x n[1] x n[2] nodes, x fastest, and the level's distance template.

@@ -24,6 +24,10 @@ struct RayAccum {
     float back;
     uint32_t has_back;
     int64_t next_segment;
+    // Projections only (projection.h): the ray's largest (MIP) or smallest (MinIP) sample so
+    // far, and the octree bin bound that follows from it.
+    float extreme;
+    int32_t bound;
 };
 
 // Position of lattice point k: t_k - t_entry = k * step, measured from the entry point so

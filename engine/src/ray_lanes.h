@@ -13,6 +13,43 @@
 
 namespace hso {
 
+// clip_ray() (camera.cpp) on DL::W rays, and the entry's move to the first kept point.
+template <class DL>
+HSO_INLINE void clip_rays(const RaySpace &space, const typename DL::M moving[3], const typename DL::D d[3],
+                          typename DL::D step, typename DL::D e[3], typename DL::D *length, typename DL::M *hit) {
+    using D = typename DL::D;
+    using M = typename DL::M;
+    const RayClip &clip = space.clip;
+    D u0 = DL::set(0.0), u1 = *length;
+    for (int a = 0; a < 3; ++a) {
+        const M outside = (e[a] < DL::set(clip.lo[a])) | (e[a] > DL::set(clip.hi[a]));
+        u1 = select((!moving[a]) & outside, DL::set(-1.0), u1);
+        D ta = (DL::set(clip.lo[a]) - e[a]) / d[a], tb = (DL::set(clip.hi[a]) - e[a]) / d[a];
+        const M swap = ta > tb;
+        const D lo = select(swap, tb, ta), hi = select(swap, ta, tb);
+        u0 = select(moving[a], max(lo, u0), u0);
+        u1 = select(moving[a], min(hi, u1), u1);
+    }
+    for (uint32_t i = 0; i < clip.planes; ++i) {
+        const double *m = clip.plane[i];
+        const D f0 = DL::set(m[0]) * e[0] + DL::set(m[1]) * e[1] + DL::set(m[2]) * e[2] + DL::set(m[3]);
+        const D fd = DL::set(m[0]) * d[0] + DL::set(m[1]) * d[1] + DL::set(m[2]) * d[2];
+        const M parallel = (!(fd > DL::set(0.0))) & (!(fd < DL::set(0.0)));
+        u1 = select(parallel & (f0 < DL::set(0.0)), DL::set(-1.0), u1);
+        const D u = (DL::set(0.0) - f0) / fd;
+        u0 = select(fd > DL::set(0.0), max(u, u0), u0);
+        u1 = select(fd < DL::set(0.0), min(u, u1), u1);
+    }
+    const D first = (DL::set(0.0) - floor((DL::set(0.0) - u0) / step)) * step;
+    *length = u1 - first;
+    *hit = *hit & (u0 <= u1) & (first <= u1);
+    for (int a = 0; a < 3; ++a) {
+        e[a] = e[a] + d[a] * first;
+        e[a] = select(e[a] < DL::set(space.lo[a]), DL::set(space.lo[a]),
+                      select(e[a] > DL::set(space.hi[a]), DL::set(space.hi[a]), e[a]));
+    }
+}
+
 // Rays of pixels (x0 + i, y), i = 0 .. n - 1 (n <= DL::W), into out[i].
 template <class DL>
 HSO_INLINE void make_rays(const CameraFrame &cam, const RaySpace &space, uint32_t x0, uint32_t n, uint32_t y,
@@ -57,7 +94,7 @@ HSO_INLINE void make_rays(const CameraFrame &cam, const RaySpace &space, uint32_
         for (int i = 0; i < W; ++i) offset[i] = pixel_jitter(x0 + uint32_t(i), y) * step;
         t0 = t0 + DL::load(offset);
     }
-    const M hit = t0 <= t1;
+    M hit = t0 <= t1;
     D e[3];
     for (int a = 0; a < 3; ++a) {
         // Clamp the entry into the box: rounding must not put lattice point 0 outside it.
@@ -72,6 +109,7 @@ HSO_INLINE void make_rays(const CameraFrame &cam, const RaySpace &space, uint32_
         length = select(moving[a], min((face - e[a]) / d[a], length), length);  // exit < length ? exit : length
     }
     length = max(length, DL::set(0.0));
+    if (space.clip.active) clip_rays<DL>(space, moving, d, DL::set(step), e, &length, &hit);
     const D points = floor(length / DL::set(step)) + DL::set(1.0);
     alignas(64) double dd[3][W], ee[3][W], count[W];
     for (int a = 0; a < 3; ++a) {

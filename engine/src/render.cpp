@@ -3,6 +3,7 @@
 // system.
 #include "render.h"
 
+#include <cmath>
 #include <cstring>
 
 #include "byte_spans.h"
@@ -21,6 +22,7 @@
 
 namespace hso {
 namespace {
+
 
 hso_status resolve_options(const Engine &e, const hso_render_desc &d, RenderOptions *o) {
     o->step = d.step == 0.0f ? kDefaultStep : d.step;
@@ -47,6 +49,12 @@ hso_status resolve_options(const Engine &e, const hso_render_desc &d, RenderOpti
     if (d.preintegrate > 1) return HSO_ERROR_INVALID_ARGUMENT;
     o->preintegrate = d.preintegrate == 1;
     if (o->preintegrate && !e.config.preintegration) return HSO_ERROR_NOT_BUILT;
+    const uint32_t mode = enum_bits(d.mode);
+    if (mode > HSO_MODE_MINIP) return HSO_ERROR_INVALID_ENUM;
+    o->projection = mode == HSO_MODE_MIP     ? Projection::Maximum
+                    : mode == HSO_MODE_MINIP ? Projection::Minimum
+                                             : Projection::Composite;
+    if (o->projection != Projection::Composite && (o->shade || o->preintegrate)) return HSO_ERROR_INVALID_ARGUMENT;
     return HSO_OK;
 }
 
@@ -82,7 +90,8 @@ void render_rect(const TileJob &job, PixelRect rect, WorkerCounters &totals) {
             if (ray.count > 0) {
                 RayCounters counters(totals);
                 ++counters.rays_hit;
-                Source source(rs, ray);
+                start_ray(rs, acc);
+                Source source(rs, ray, acc);
                 trace_ray(rs, ray, source, job.integrate, acc, counters);
             }
             store_pixel(acc.rgba, pr.options.background, pr.float_pixels, row + x * pixel);
@@ -92,6 +101,8 @@ void render_rect(const TileJob &job, PixelRect rect, WorkerCounters &totals) {
 }
 
 TileFunction tile_function(const RenderOptions &o) {
+    // The distance map holds the transfer function's transparency, which projections ignore.
+    if (o.accel == HSO_ACCEL_DISTANCE_MAP && o.projection != Projection::Composite) return render_rect<NoneRuns>;
     switch (o.accel) {
         case HSO_ACCEL_NONE: return render_rect<NoneRuns>;
         case HSO_ACCEL_OCTREE: return o.exact ? render_rect<OctreeRuns<false, true>> : render_rect<OctreeRuns<false, false>>;
@@ -130,6 +141,43 @@ void render_tile(void *raw, uint32_t tile, uint32_t worker) {
 
 
 
+// A projection's clamp range, grid and bin bounds (projection.h, hso.h PROJECTIONS).
+void fill_extreme(const Engine &e, bool maximum, ExtremeSetup *x) {
+    // The window, cut to just beyond the voxels' range (samples outside it cannot occur, so
+    // the cut changes nothing but keeps the grid arithmetic below in range). A window wholly
+    // beside the data collapses to the one end every sample clamps to.
+    const float vmin = float(e.value_min), vmax = float(e.value_max);
+    if (maximum) {
+        x->hi = e.tf.hi < vmax ? e.tf.hi : vmax;
+        x->lo = e.tf.lo > vmin - 1.0f ? e.tf.lo : vmin - 1.0f;
+        x->lo = x->lo < x->hi ? x->lo : x->hi;
+    } else {
+        x->lo = e.tf.lo > vmin ? e.tf.lo : vmin;
+        x->hi = e.tf.hi < vmax + 1.0f ? e.tf.hi : vmax + 1.0f;
+        x->hi = x->hi > x->lo ? x->hi : x->lo;
+    }
+    // The worst rounding of a float trilinear sample at the voxels' magnitude (the bound
+    // bin_node_ranges uses), and the grid: the smallest power of two above twice that.
+    const Quantizer &q = e.quantizer;
+    const double magnitude = std::fabs(q.edge(0)) > std::fabs(q.edge(256)) ? std::fabs(q.edge(0)) : std::fabs(q.edge(256));
+    const double rounding = magnitude * std::ldexp(1.0, -20) + std::ldexp(1.0, -40);
+    int exponent;
+    std::frexp(2.0 * rounding, &exponent);  // 2 * rounding < 2^exponent
+    x->grid = float(std::ldexp(1.0, exponent));
+    x->inv_grid = float(std::ldexp(1.0, -exponent));
+    const double g = x->grid;
+    const auto down = [g](double v) { return float(std::floor(v / g) * g); };
+    const auto up = [g](double v) { return float(std::ceil(v / g) * g); };
+    x->start = maximum ? down(x->lo) : up(x->hi);
+    x->end = maximum ? down(x->hi) : up(x->lo);
+    for (uint32_t b = 0; b < 256; ++b) {
+        x->below[b] = down(q.highest(b) + rounding);
+        x->above[b] = up(q.lowest(b) - rounding);
+    }
+    x->entries = e.at<const float>(e.layout.tf_source);
+    x->last = int32_t(e.tf.entries) - 1;
+}
+
 void fill_setup(const Engine &e, const RenderOptions &o, RenderSetup *rs) {
     const VolumeConfig &v = e.config.volume;
     rs->volume = VolumeView(v);
@@ -141,6 +189,8 @@ void fill_setup(const Engine &e, const RenderOptions &o, RenderSetup *rs) {
     }
     rs->transparent =
         TransparencyBits{e.at<const uint64_t>(o.preintegrate ? e.layout.seg_range_bits : e.layout.tf_range_bits)};
+    rs->projection = o.projection;
+    if (o.projection != Projection::Composite) fill_extreme(e, o.projection == Projection::Maximum, &rs->extreme);
     rs->step = o.step;
     rs->termination = o.termination;
     rs->resume = o.resume;
@@ -193,6 +243,7 @@ LaneOctree lane_octree(const RenderSetup &rs) {
 
 LaneTile lane_tile(const Engine &e, const PreparedRender &pr) {
     const RenderOptions &o = pr.options;
+    if (o.accel == HSO_ACCEL_DISTANCE_MAP && o.projection != Projection::Composite) return nullptr;  // tile_function
     if (o.accel == HSO_ACCEL_DISTANCE_MAP) {  // its map is indexed with 32-bit lanes
         const int32_t *d = pr.setup.volume.dim;
         return uint64_t(d[0]) * uint64_t(d[1]) * uint64_t(d[2]) < (uint64_t(1) << 31) ? e.kernel->distance_map : nullptr;
@@ -201,11 +252,14 @@ LaneTile lane_tile(const Engine &e, const PreparedRender &pr) {
     return e.kernel->octree[o.accel == HSO_ACCEL_HALF_SKEWED][o.exact];
 }
 
-IntegrateRun integrator(const Engine &e, bool shade, bool segments) {
+IntegrateRun integrator(const Engine &e, const RenderOptions &o) {
     VoxelKind kind = VoxelKind::Uint8;
     if (e.config.volume.type == HSO_VOXEL_UINT16) kind = VoxelKind::Uint16;
     if (e.config.volume.type == HSO_VOXEL_INT16) kind = VoxelKind::Int16;
-    return segments ? e.kernel->integrate_segments[uint32_t(kind)][shade] : e.kernel->integrate[uint32_t(kind)][shade];
+    if (o.projection != Projection::Composite)
+        return e.kernel->integrate_extreme[uint32_t(kind)][o.projection == Projection::Minimum];
+    return o.preintegrate ? e.kernel->integrate_segments[uint32_t(kind)][o.shade]
+                          : e.kernel->integrate[uint32_t(kind)][o.shade];
 }
 
 hso_status prepare_render(Engine *e, const hso_render_desc *desc, const hso_image *image,
@@ -218,6 +272,7 @@ hso_status prepare_render(Engine *e, const hso_render_desc *desc, const hso_imag
     if (pixels.overlaps(ByteSpan::of(e->base, e->layout.total)) || pixels.overlaps(voxel_span(e->config.volume)))
         return HSO_ERROR_OVERLAP;
     out->space = make_ray_space(e->config.volume);
+    if (hso_status s = resolve_clipping(*desc, e->config.volume, &out->space); s != HSO_OK) return s;
     if (hso_status s = resolve_camera(desc->camera, out->space, image->width, image->height, &out->camera);
         s != HSO_OK)
         return s;
@@ -288,7 +343,7 @@ hso_status render_image(Engine *e, const hso_render_desc *desc, const hso_image 
     job.function = tile_function(o);
     job.lanes = lane_tile(*e, pr);
     job.rays = e->kernel->rays;
-    job.integrate = integrator(*e, o.shade, o.preintegrate);
+    job.integrate = integrator(*e, o);
     job.pixels = static_cast<unsigned char *>(image->pixels);
     job.grid = TileGrid::of(image->width, image->height);
     RenderControl control{desc->cancel, desc->max_samples, {0}, {0}};

@@ -35,8 +35,9 @@ struct TileGrid {
 hso_status prepare_render(Engine *e, const hso_render_desc *desc, const hso_image *image,
                           PreparedRender *out);
 
-// The engine's integrator (its SIMD level, its voxel type) with or without shading.
-IntegrateRun integrator(const Engine &e, bool shade, bool segments);
+// The engine's integrator (its SIMD level, its voxel type) for the render's mode: compositing
+// points or segments, with or without shading, or a projection.
+IntegrateRun integrator(const Engine &e, const RenderOptions &o);
 
 // The kernel's traversal of many rays at once (one per lane), where the engine's level has one
 // for the render's accelerator (octree, half-skewed, distance map) and its structure fits 32-bit

@@ -11,6 +11,7 @@
 #include "classify_segment.h"
 #include "octree.h"
 #include "octree_lanes.h"
+#include "projection.h"
 #include "render_control.h"
 #include "volume.h"
 
@@ -26,6 +27,8 @@ struct RenderSetup {
     // in. The octree traversals sample a point whose octant is transparent in another interval
     // than the point skipped before it (segment_table.h).
     const int32_t *interval_of_bin;
+    Projection projection;      // what rays make of their samples
+    ExtremeSetup extreme;       // projections only
     float step;
     float termination;          // early ray termination opacity
     float gradient_scale[3];    // reference / spacing: turns index-space differences into world
@@ -56,6 +59,7 @@ struct RenderOptions {
     hso_resume resume;
     bool jitter;
     bool preintegrate;
+    Projection projection;
 };
 
 // Everything one render needs, checked and resolved; shared with the benchmark's oracle.

@@ -12,6 +12,13 @@
 
 namespace hso {
 
+// A ray that crosses the volume, before its first run: a projection's extreme starts (the
+// accumulator is otherwise zero).
+HSO_INLINE void start_ray(const RenderSetup &rs, RayAccum &acc) {
+    if (rs.projection != Projection::Composite)
+        start_extreme(rs.extreme, rs.classifier, rs.projection == Projection::Maximum, acc);
+}
+
 template <class Source>
 HSO_INLINE void trace_ray(const RenderSetup &rs, const Ray &ray, Source &source, IntegrateRun integrate,
                           RayAccum &acc, WorkerCounters &counters) {

@@ -39,7 +39,7 @@ struct DistanceMapRuns {
     int64_t k = 0;
     float pending_reach = -1.0f;  // > 0: a leap found after the last run, not yet taken
 
-    HSO_INLINE DistanceMapRuns(const RenderSetup &setup, const Ray &r)
+    HSO_INLINE DistanceMapRuns(const RenderSetup &setup, const Ray &r, const RayAccum &)
         : rs(setup), ray(r), lr(make_leap_ray(r, setup.step)) {}
 
     HSO_INLINE bool next(Run &run, WorkerCounters &counters) {

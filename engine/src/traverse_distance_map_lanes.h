@@ -32,7 +32,7 @@ struct DistanceMapLanes : LaneRays<L, DistanceMapLanes<L>> {
     HSO_INLINE void start(int j, const LeapRay &leap) { inv_length[j] = leap.inv_length; }
 
     HSO_INLINE void trace_scalar(LaneRay &lr, WorkerCounters &counters) {
-        DistanceMapRuns source(this->rs, lr.ray);
+        DistanceMapRuns source(this->rs, lr.ray, lr.acc);
         trace_ray(this->rs, lr.ray, source, this->integrate, lr.acc, counters);
     }
 

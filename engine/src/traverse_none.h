@@ -10,7 +10,7 @@ namespace hso {
 
 struct NoneRuns {
     int64_t count;
-    HSO_INLINE NoneRuns(const RenderSetup &, const Ray &ray) : count(ray.count) {}
+    HSO_INLINE NoneRuns(const RenderSetup &, const Ray &ray, const RayAccum &) : count(ray.count) {}
     HSO_INLINE bool next(Run &run, WorkerCounters &) {
         if (count == 0) return false;
         run = Run{0, count};

@@ -36,15 +36,22 @@
 
 namespace hso {
 
+// Whether the traversal may skip node n: transparent under the transfer function (composite),
+// or unable to beat the ray's extreme, whose bin bound is `bound` (projections, projection.h).
+HSO_INLINE bool skippable(const RenderSetup &rs, RangeNode n, int32_t bound) {
+    if (rs.projection == Projection::Composite) return rs.transparent.empty(n);
+    return rs.projection == Projection::Maximum ? int32_t(n.hi) <= bound : int32_t(n.lo) >= bound;
+}
+
 // Octant tests, each counted as one node visit; *node (if given) receives the node read.
-HSO_INLINE bool conventional_empty(const RenderSetup &rs, const int32_t c[3], uint32_t level,
+HSO_INLINE bool conventional_empty(const RenderSetup &rs, const int32_t c[3], uint32_t level, int32_t bound,
                                    WorkerCounters &counters, RangeNode *node = nullptr) {
     const OctreeLevel &l = rs.conventional[level];
     ++counters.node_visits;
     const RangeNode n =
         l.nodes[octant_linear(l.n, uint32_t(c[0] >> level), uint32_t(c[1] >> level), uint32_t(c[2] >> level))];
     if (node) *node = n;
-    return rs.transparent.empty(n);
+    return skippable(rs, n, bound);
 }
 
 // The H octant holding cell c at a level >= 2: false if there is none (cells in the first
@@ -59,12 +66,12 @@ HSO_INLINE bool skewed_octant(const int32_t c[3], uint32_t level, uint32_t index
     return true;
 }
 
-HSO_INLINE bool skewed_empty(const RenderSetup &rs, const uint32_t index[3], uint32_t level,
+HSO_INLINE bool skewed_empty(const RenderSetup &rs, const uint32_t index[3], uint32_t level, int32_t bound,
                              WorkerCounters &counters, RangeNode *node) {
     const OctreeLevel &l = rs.skewed[level];
     ++counters.node_visits;
     *node = l.nodes[octant_linear(l.n, index[0], index[1], index[2])];
-    return rs.transparent.empty(*node);
+    return skippable(rs, *node, bound);
 }
 
 // How far (reference voxels, margin deducted) the ray may travel from p, which lies in cell c,
@@ -128,14 +135,15 @@ template <bool Skewed, bool Exact>
 struct OctreeRuns {
     const RenderSetup &rs;
     const Ray &ray;
+    const RayAccum &acc;  // projections: the skip bound follows the ray's extreme
     const LeapRay lr;
     uint32_t level;
     int64_t k = 0;
     float pending_reach = -1.0f;  // >= 0: an empty octant found after the last run, not yet leapt
     int32_t skipped_interval = -1;  // pre-integration: the interval of the point before k, if skipped
 
-    HSO_INLINE OctreeRuns(const RenderSetup &setup, const Ray &r)
-        : rs(setup), ray(r), lr(make_leap_ray(r, setup.step)), level(setup.top) {}
+    HSO_INLINE OctreeRuns(const RenderSetup &setup, const Ray &r, const RayAccum &a)
+        : rs(setup), ray(r), acc(a), lr(make_leap_ray(r, setup.step)), level(setup.top) {}
 
     HSO_INLINE bool next(Run &run, WorkerCounters &counters) {
         if (pending_reach >= 0.0f) {
@@ -151,11 +159,12 @@ struct OctreeRuns {
             const int32_t c[3] = {cell_of(p[0], dim[0]), cell_of(p[1], dim[1]), cell_of(p[2], dim[2])};
             float reach = -1.0f;  // >= 0 once an empty octant to leap over is found
             RangeNode empty_node{0, 0};
+            const int32_t bound = acc.bound;
             for (;;) {
                 reach = -1.0f;
-                if (conventional_empty(rs, c, level, counters, &empty_node)) {
+                if (conventional_empty(rs, c, level, bound, counters, &empty_node)) {
                     if (rs.resume == HSO_RESUME_CLIMB)
-                        while (level < top && conventional_empty(rs, c, level + 1, counters)) {
+                        while (level < top && conventional_empty(rs, c, level + 1, bound, counters)) {
                             ++level;
                             ++counters.shifts_up;
                         }
@@ -170,7 +179,7 @@ struct OctreeRuns {
                     // read only when H could beat what C already offers.
                     const float h_reach = octant_reach<Exact>(rs, lr, rs.skewed[level], p, c, h_first, level);
                     RangeNode h_node;
-                    if (h_reach > reach && skewed_empty(rs, h_index, level, counters, &h_node)) {
+                    if (h_reach > reach && skewed_empty(rs, h_index, level, bound, counters, &h_node)) {
                         reach = h_reach;
                         empty_node = h_node;
                     }

@@ -50,7 +50,7 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
     }
 
     HSO_INLINE void trace_scalar(LaneRay &lr, WorkerCounters &counters) {
-        OctreeRuns<Skewed, Exact> source(this->rs, lr.ray);
+        OctreeRuns<Skewed, Exact> source(this->rs, lr.ray, lr.acc);
         trace_ray(this->rs, lr.ray, source, this->integrate, lr.acc, counters);
     }
 
@@ -59,17 +59,25 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
         this->totals.shifts_up += uint64_t(shifts_up[j]);
     }
 
-    // The C (or H) node of the octant at `lv` whose index per axis is (i, j, kk): true if empty.
-    // *node_key (if given) receives the node as lo | hi << 8.
+    // The C (or H) node of the octant at `lv` whose index per axis is (i, j, kk): true if the
+    // traversal may skip it (skippable(): transparent, or, for projections, unable to beat the
+    // lane's bound). *node_key (if given) receives the node as lo | hi << 8.
     HSO_INLINE M node_empty(M active, const int32_t *n0, const int32_t *n1, const int32_t *offset, I lv, I i, I jj,
-                            I kk, const uint64_t *bits, I *node_key = nullptr) const {
+                            I kk, const uint64_t *bits, I bound, I *node_key = nullptr) const {
         const I idx = lv - L::seti(1);
         const I linear = i + L::lookup16(n0, idx) * (jj + L::lookup16(n1, idx) * kk);
         const I byte = zero_outside(active, L::lookup16(offset, idx) + linear + linear);
         const I key = L::gather(tree.nodes, byte) & L::seti(0xffff);   // lo | hi << 8
         if (node_key) *node_key = key;
-        const I word = L::gather(bits, shift_right_logical(key, 5) * L::seti(4));
-        const M empty = (shift_right_logical(word, key & L::seti(31)) & L::seti(1)) == L::seti(1);
+        M empty;
+        if (this->rs.projection == Projection::Composite) {
+            const I word = L::gather(bits, shift_right_logical(key, 5) * L::seti(4));
+            empty = (shift_right_logical(word, key & L::seti(31)) & L::seti(1)) == L::seti(1);
+        } else if (this->rs.projection == Projection::Maximum) {
+            empty = !(shift_right_logical(key, 8) > bound);
+        } else {
+            empty = !((key & L::seti(0xff)) < bound);
+        }
         return active & empty;
     }
 
@@ -119,6 +127,7 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
         const I cnt = L::loadi(count);
         F pend = L::load(pending);
         const I top = L::seti(int32_t(this->rs.top)), one = L::seti(1);
+        const I bnd = L::loadi(B::bound);
 
         const auto [leaping, ended, testing] = B::phases(alive_m, kk, cnt, pend);
 
@@ -130,7 +139,7 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
         const uint64_t *bits64 = this->rs.transparent.words;
         I empty_key;  // the empty octant's node, where one is found
         M c_empty = node_empty(testing, tree.c_n0, tree.c_n1, tree.c_offset, lv, shift_right_arithmetic(c[0], lv),
-                               shift_right_arithmetic(c[1], lv), shift_right_arithmetic(c[2], lv), bits64, &empty_key);
+                               shift_right_arithmetic(c[1], lv), shift_right_arithmetic(c[2], lv), bits64, bnd, &empty_key);
         vis = increment_where(testing, vis);
         if (this->rs.resume == HSO_RESUME_CLIMB) {
             M climbing = c_empty & (lv < top);
@@ -138,7 +147,7 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
                 const I up = lv + one;
                 const M parent_empty = node_empty(climbing, tree.c_n0, tree.c_n1, tree.c_offset, up,
                                                   shift_right_arithmetic(c[0], up), shift_right_arithmetic(c[1], up),
-                                                  shift_right_arithmetic(c[2], up), bits64);
+                                                  shift_right_arithmetic(c[2], up), bits64, bnd);
                 vis = increment_where(climbing, vis);
                 lv = increment_where(parent_empty, lv);
                 sup = increment_where(parent_empty, sup);
@@ -163,7 +172,7 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
                 const M read = has & (h_reach > reach);
                 if (bits(read)) {
                     I h_key;
-                    const M h_empty = node_empty(read, tree.h_n0, tree.h_n1, tree.h_offset, lv, hi[0], hi[1], hi[2], bits64, &h_key);
+                    const M h_empty = node_empty(read, tree.h_n0, tree.h_n1, tree.h_offset, lv, hi[0], hi[1], hi[2], bits64, bnd, &h_key);
                     vis = increment_where(read, vis);
                     reach = select(h_empty, h_reach, reach);
                     empty_key = select(h_empty, h_key, empty_key);

@@ -108,7 +108,7 @@ extern "C" {
 #endif
 
 #define HSO_VERSION_MAJOR 0
-#define HSO_VERSION_MINOR 4
+#define HSO_VERSION_MINOR 5
 #define HSO_VERSION_PATCH 0
 /* One number that grows with every release: major * 10000 + minor * 100 + patch. */
 #define HSO_VERSION (HSO_VERSION_MAJOR * 10000 + HSO_VERSION_MINOR * 100 + HSO_VERSION_PATCH)
@@ -124,6 +124,7 @@ extern "C" {
    until a run holds at least this many points. So it may look up to this many points past the
    point where a ray terminates (see hso_render_stats.node_visits). */
 #define HSO_RUN_POINTS 16u
+#define HSO_MAX_CLIP_PLANES 6u          /* hso_render_desc.clip_planes */
 
 /* ------------------------------------------------------------------------------------------ */
 /* Status codes                                                                               */
@@ -216,6 +217,16 @@ typedef enum hso_simd {
     HSO_SIMD_AVX512 = 3,     /* 16 at a time (AVX-512 F, BW, VL and DQ) */
     HSO_SIMD_FORCE_32 = 0x7fffffff
 } hso_simd;
+
+/* What a ray makes of its samples. */
+typedef enum hso_mode {
+    HSO_MODE_DEFAULT = 0,    /* = HSO_MODE_COMPOSITE */
+    HSO_MODE_COMPOSITE = 1,  /* emission-absorption, front to back (the transfer function's
+                                colour and step-corrected opacity per sample) */
+    HSO_MODE_MIP = 2,        /* maximum intensity projection: see PROJECTIONS below */
+    HSO_MODE_MINIP = 3,      /* minimum intensity projection */
+    HSO_MODE_FORCE_32 = 0x7fffffff
+} hso_mode;
 
 /* How far a ray leaps over a transparent octant (octree accelerators only). */
 typedef enum hso_leap {
@@ -364,7 +375,43 @@ typedef struct hso_render_desc {
                                     each segment between consecutive samples (pre-integrated,
                                     see PRE-INTEGRATION); needs hso_engine_desc.preintegration,
                                     else HSO_ERROR_NOT_BUILT */
+    hso_mode mode;               /* 0 = composite; MIP and MinIP: see PROJECTIONS */
+    uint32_t clip_plane_count;   /* 0 .. HSO_MAX_CLIP_PLANES: see CLIPPING */
+    float clip_planes[HSO_MAX_CLIP_PLANES][4];  /* (nx, ny, nz, d): keeps world points p with
+                                    nx * p.x + ny * p.y + nz * p.z + d >= 0 */
+    uint32_t crop;               /* 0 = no; 1 = keep only the voxels in crop_box */
+    uint32_t crop_box[6];        /* first and last voxel kept per axis, inclusive:
+                                    x0, x1, y0, y1, z0, z1 with x0 <= x1 < dims[0] ... */
 } hso_render_desc;
+/* PROJECTIONS. HSO_MODE_MIP keeps the largest sample of a ray's lattice, HSO_MODE_MINIP the
+   smallest, each sample first clamped to the transfer function's window [window_lo, window_hi]
+   (values outside it classify as the end entries anyway) and, for MIP, to at most the voxels'
+   largest value (for MinIP at least their smallest), then rounded down (MIP; up for MinIP) to a
+   grid of g voxel units: g is the smallest power of two above twice the float rounding a
+   trilinear sample can carry at the voxels' magnitude (1/2048 for uint8 data, 1/128 for int16
+   CT values, 1/8 for the full uint16 range), so that an octant whose voxels tie with the extreme
+   can be skipped exactly. The pixel is the transfer function at that
+   value: its colour premultiplied by its opacity as given (per reference voxel, not corrected for
+   the step), composited over the background. A ray that crosses the volume starts from the
+   window's low end (MIP) or high end (MinIP), so a ray whose samples all lie below (above) the
+   window shows the first (last) entry. Early termination: a ray stops at the first sample that
+   reaches the end of its clamp range (nothing after it could change the pixel);
+   termination_opacity is not used. The octrees skip an octant whose values cannot exceed (MIP) or
+   undercut (MinIP) the ray's extreme so far, by a margin that covers float rounding, so every
+   octree accelerator and leap equals HSO_ACCEL_NONE bit for bit. HSO_ACCEL_DISTANCE_MAP (built
+   from the transfer function's transparency, which a projection ignores) samples every point,
+   like HSO_ACCEL_NONE. Projections take no shading and no pre-integration: HSO_SHADING_PHONG or
+   preintegrate = 1 with a projection gives HSO_ERROR_INVALID_ARGUMENT. */
+/* CLIPPING. The clip planes (world space, see COORDINATES) and the crop box (the cubes of the
+   voxels it keeps: [x0 - 0.5, x1 + 0.5] x ... in index space) cut each ray to the part of its
+   lattice that lies in every kept region; nothing outside is sampled or counted (it is not part
+   of hso_render_stats.lattice_points). The lattice itself does not move: a clipped ray samples
+   the points of the unclipped ray's lattice t_k = t_entry + k * step that fall inside, so moving
+   a plane changes nothing where the volume is still in view. Gradients for shading still read
+   the voxels beyond a cut, so a cut face is lit by the data behind it. Every accelerator equals
+   HSO_ACCEL_NONE with the same clipping, bit for bit. A plane with a zero or non-finite normal
+   or a non-finite d, more than HSO_MAX_CLIP_PLANES planes, crop not 0 or 1, or a crop box beyond
+   the volume or with a first voxel after the last give HSO_ERROR_INVALID_ARGUMENT. */
 /* STOPPING EARLY. Workers look at the cancel flag and the sample count before each ray, so a
    render stops within one ray per worker of the flag being set (a ray takes at most its box
    chord / step samples). A stopped render returns HSO_ERROR_CANCELLED or HSO_ERROR_WORK_LIMIT,
