@@ -11,6 +11,7 @@ add_library(hso STATIC
   src/kernel_scalar.cpp
   src/layout.cpp
   src/octree_build.cpp
+  src/projection.cpp
   src/render.cpp
   src/segment_table.cpp
   src/simd_level.cpp

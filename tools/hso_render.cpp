@@ -1,5 +1,6 @@
 // hso-render: render a volume file to an image.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -44,6 +45,11 @@ rendering   --step S (0.5 voxels)  --termination A (0.99; 1 disables)  --shade
             is offset by a fixed fraction of a step, turning wood-grain rings into noise)
             --preintegrate (classify the segment between samples from both its ends: a
             sharp transfer function keeps its thin features at a coarse step)
+            --mode composite|mip|minip (composite; mip/minip: the largest/smallest value
+            along each ray through the transfer function, no shading)
+            --clip NX NY NZ D (keep world points with NX*x + NY*y + NZ*z + D >= 0, where
+            voxel (i,j,k) sits at (i,j,k) * spacing; up to 6)
+            --crop X0 X1 Y0 Y1 Z0 Z1 (keep voxels X0..X1, Y0..Y1, Z0..Z1, inclusive)
             --accel none|octree|half-skewed|distance-map (octree)
             --leap template|exact (exact)  --resume top|stay|up-one|climb (up-one, the
             fastest for both octrees)
@@ -67,6 +73,10 @@ struct Options {
     VolumeOverrides overrides;
     bool opaque = false, ortho = false, shade = false, json = false, quiet = false, jitter = true,
          preintegrate = false;
+    hso_mode mode = HSO_MODE_COMPOSITE;
+    std::vector<std::array<float, 4>> clip_planes;
+    bool crop = false;
+    uint32_t crop_box[6] = {0, 0, 0, 0, 0, 0};
     double azimuth = 0, elevation = 20, distance = 1.5, fov = 30, pan[2] = {0, 0};
     uint32_t width = 512, height = 512, frames = 1, levels = 0, threads = 2, turntable = 0;
     float step = 0.5f, termination = 0.99f, background[4] = {0, 0, 0, 1};
@@ -155,6 +165,25 @@ Options parse(int argc, char **argv) {
         else if (a == "--shade") o.shade = true;
         else if (a == "--no-jitter") o.jitter = false;
         else if (a == "--preintegrate") o.preintegrate = true;
+        else if (a == "--mode")
+            o.mode = pick<hso_mode>(a, r.value(a), {{"composite", HSO_MODE_COMPOSITE}, {"mip", HSO_MODE_MIP},
+                                                    {"minip", HSO_MODE_MINIP}});
+        else if (a == "--clip") {
+            if (o.clip_planes.size() == HSO_MAX_CLIP_PLANES)
+                throw UsageError("--clip: at most " + std::to_string(HSO_MAX_CLIP_PLANES) + " planes");
+            std::array<float, 4> p{};
+            for (float &x : p) x = float(r.number(a, -1e30, 1e30));
+            if (p[0] == 0.0f && p[1] == 0.0f && p[2] == 0.0f) throw UsageError("--clip: the normal NX NY NZ is zero");
+            o.clip_planes.push_back(p);
+        } else if (a == "--crop") {
+            o.crop = true;
+            for (uint32_t &x : o.crop_box) x = r.integer(a, 0, HSO_MAX_DIM - 1);
+            for (int axis = 0; axis < 3; ++axis)
+                if (o.crop_box[2 * axis] > o.crop_box[2 * axis + 1])
+                    throw UsageError(std::string("--crop: the first ") + "xyz"[axis] + " voxel " +
+                                     std::to_string(o.crop_box[2 * axis]) + " is after the last " +
+                                     std::to_string(o.crop_box[2 * axis + 1]));
+        }
         else if (a == "--accel")
             o.accel = pick<hso_accelerator>(a, r.value(a), {{"none", HSO_ACCEL_NONE}, {"octree", HSO_ACCEL_OCTREE},
                                                             {"half-skewed", HSO_ACCEL_HALF_SKEWED},
@@ -181,6 +210,9 @@ Options parse(int argc, char **argv) {
         else throw UsageError("more than one volume given: '" + o.volume_path + "' and '" + a + "'");
     }
     if (o.volume_path.empty()) throw UsageError("no volume given (see --help)");
+    if (o.mode != HSO_MODE_COMPOSITE && (o.shade || o.preintegrate))
+        throw UsageError(std::string("--mode ") + (o.mode == HSO_MODE_MIP ? "mip" : "minip") + " takes neither " +
+                         (o.shade ? "--shade" : "--preintegrate") + " (a projection has no lighting and no segments)");
     if (!o.output.empty()) check_image_path(o.output);
     if (o.turntable && o.output.empty()) throw UsageError("--turntable needs -o OUT.png to name the frames");
     if (o.turntable && o.frames > 1) throw UsageError("--turntable renders each frame once; drop --frames");
@@ -225,6 +257,11 @@ int run(int argc, char **argv) {
         SlowPhaseNote note("loading " + o.volume_path);
         return load_volume(o.volume_path, o.overrides, report_load, nullptr);
     }();
+    for (int axis = 0; o.crop && axis < 3; ++axis)
+        if (o.crop_box[2 * axis + 1] >= volume.dims[axis])
+            throw UsageError(std::string("--crop: the last ") + "xyz"[axis] + " voxel " +
+                             std::to_string(o.crop_box[2 * axis + 1]) + " is outside the volume (" +
+                             std::to_string(volume.dims[axis]) + " voxels along " + "xyz"[axis] + ")");
     const DatasetInfo *known = find_dataset(volume.name);
     std::string tf_name = o.tf;
     if (tf_name.empty()) tf_name = known ? (o.opaque ? known->opaque : known->translucent) : "ramp";
@@ -268,6 +305,11 @@ int run(int argc, char **argv) {
     rd.jitter = o.jitter ? 1 : 0;
     rd.preintegrate = o.preintegrate ? 1 : 0;
     rd.max_samples = o.max_samples;
+    rd.mode = o.mode;
+    rd.clip_plane_count = uint32_t(o.clip_planes.size());
+    for (size_t i = 0; i < o.clip_planes.size(); ++i) std::memcpy(rd.clip_planes[i], o.clip_planes[i].data(), sizeof rd.clip_planes[i]);
+    rd.crop = o.crop ? 1 : 0;
+    std::memcpy(rd.crop_box, o.crop_box, sizeof rd.crop_box);
 
     const bool is_float = !o.output.empty() && wants_float_pixels(o.output);
     hso_image image{};
@@ -318,11 +360,24 @@ int run(int argc, char **argv) {
             .value("leap", o.leap == HSO_LEAP_TEMPLATE ? "template" : "exact")
             .value("resume", resume_name(o.resume))
             .value("jitter", o.jitter).value("preintegrate", o.preintegrate).value("max_samples", o.max_samples)
+            .value("mode", o.mode == HSO_MODE_MIP ? "mip" : (o.mode == HSO_MODE_MINIP ? "minip" : "composite"))
             .value("levels", info.octree_levels).value("threads", o.threads)
             .value("simd_requested", simd_name(o.simd)).value("simd", simd_name(info.simd))
             .value("simd_lanes", info.simd_lanes).value("frames", o.frames)
-            .value("turntable", o.turntable)
-            .end_object();
+            .value("turntable", o.turntable);
+        j.begin_array("clip_planes");
+        for (const auto &p : o.clip_planes) {
+            j.begin_array();
+            for (float x : p) j.value(nullptr, double(x));
+            j.end_array();
+        }
+        j.end_array();
+        if (o.crop) {
+            j.begin_array("crop");
+            for (uint32_t c : o.crop_box) j.value(nullptr, c);
+            j.end_array();
+        }
+        j.end_object();
         j.begin_object("memory_bytes")
             .value("total", uint64_t(req.size)).value("octree", uint64_t(req.octree_bytes))
             .value("half_skewed", uint64_t(req.half_skewed_bytes)).value("templates", uint64_t(req.template_bytes))

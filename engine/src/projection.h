@@ -38,34 +38,12 @@ struct ExtremeSetup {
     int32_t last;           // entries - 1
 };
 
-// The bound for an extreme: MIP, the last bin q with below[q] <= value (-1 if none); MinIP, the
-// first bin q with above[q] >= value (256 if none). Both tables grow with q: binary search.
-HSO_INLINE int32_t extreme_bound(const ExtremeSetup &x, bool maximum, float value) {
-    int32_t lo = 0, hi = 256;
-    while (lo < hi) {
-        const int32_t mid = (lo + hi) >> 1;
-        if (maximum ? x.below[mid] <= value : !(x.above[mid] >= value))
-            lo = mid + 1;
-        else
-            hi = mid;
-    }
-    return maximum ? lo - 1 : lo;
-}
-
-// After the extreme changed: the new bound, and the pixel the extreme gives (the transfer
-// function interpolated as given, premultiplied by its opacity).
-HSO_INLINE void settle_extreme(const ExtremeSetup &x, const Classifier &cl, bool maximum, RayAccum &acc) {
-    acc.bound = extreme_bound(x, maximum, acc.extreme);
-    float f;
-    const int32_t i = cl.position(acc.extreme, &f);
-    const float *a = x.entries + 4 * i, *b = i < x.last ? a + 4 : a;
-    float c[4];
-    for (int k = 0; k < 4; ++k) c[k] = a[k] + f * (b[k] - a[k]);
-    acc.rgba[0] = c[0] * c[3];
-    acc.rgba[1] = c[1] * c[3];
-    acc.rgba[2] = c[2] * c[3];
-    acc.rgba[3] = c[3];
-}
+// After the extreme changed: the bound that follows from it (MIP, the last bin q with
+// below[q] <= extreme; MinIP, the first bin q with above[q] >= extreme), and the pixel it gives
+// (the transfer function interpolated as given, premultiplied by its opacity). Out of line
+// (projection.cpp): it runs once per run that changed the extreme, so one copy serves every
+// kernel.
+void settle_extreme(const ExtremeSetup &x, const Classifier &cl, bool maximum, RayAccum &acc);
 
 // A ray that crosses the volume, before its first sample.
 HSO_INLINE void start_extreme(const ExtremeSetup &x, const Classifier &cl, bool maximum, RayAccum &acc) {

@@ -61,9 +61,10 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
 
     // The C (or H) node of the octant at `lv` whose index per axis is (i, j, kk): true if the
     // traversal may skip it (skippable(): transparent, or, for projections, unable to beat the
-    // lane's bound). *node_key (if given) receives the node as lo | hi << 8.
+    // lane's extreme: `limit` as projection_limit() gives it). *node_key (if given) receives
+    // the node as lo | hi << 8.
     HSO_INLINE M node_empty(M active, const int32_t *n0, const int32_t *n1, const int32_t *offset, I lv, I i, I jj,
-                            I kk, const uint64_t *bits, I bound, I *node_key = nullptr) const {
+                            I kk, const uint64_t *bits, I limit, I *node_key = nullptr) const {
         const I idx = lv - L::seti(1);
         const I linear = i + L::lookup16(n0, idx) * (jj + L::lookup16(n1, idx) * kk);
         const I byte = zero_outside(active, L::lookup16(offset, idx) + linear + linear);
@@ -73,12 +74,18 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
         if (this->rs.projection == Projection::Composite) {
             const I word = L::gather(bits, shift_right_logical(key, 5) * L::seti(4));
             empty = (shift_right_logical(word, key & L::seti(31)) & L::seti(1)) == L::seti(1);
-        } else if (this->rs.projection == Projection::Maximum) {
-            empty = !(shift_right_logical(key, 8) > bound);
-        } else {
-            empty = !((key & L::seti(0xff)) < bound);
+        } else {  // MIP: hi <= bound; MinIP: lo >= bound, as 255 - lo <= 255 - bound
+            const bool maximum = this->rs.projection == Projection::Maximum;
+            const I bin = maximum ? shift_right_logical(key, 8) : L::seti(255) - (key & L::seti(0xff));
+            empty = !(bin > limit);
         }
         return active & empty;
+    }
+
+    // The lanes' bounds (RayAccum::bound) as node_empty() compares them.
+    HSO_INLINE I projection_limit() const {
+        const I bound = L::loadi(this->bound);
+        return this->rs.projection == Projection::Minimum ? L::seti(255) - bound : bound;
     }
 
     // octant_reach<true>(): the ray's exit from the octant whose first cells are `first`.
@@ -127,7 +134,7 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
         const I cnt = L::loadi(count);
         F pend = L::load(pending);
         const I top = L::seti(int32_t(this->rs.top)), one = L::seti(1);
-        const I bnd = L::loadi(B::bound);
+        const I bnd = projection_limit();
 
         const auto [leaping, ended, testing] = B::phases(alive_m, kk, cnt, pend);
 

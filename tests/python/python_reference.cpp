@@ -2,7 +2,8 @@
 // statically, the C path) and writes what Python must reproduce bit for bit, plus the sizes of
 // the public structs so the ctypes mirror can be checked against the compiler's layout.
 //   python_reference OUT_DIR  ->  volume.bin, tf.bin, rgba32f.bin, rgba8.bin,
-//                                 rgba32f_preintegrated.bin, struct_sizes.txt
+//                                 rgba32f_preintegrated.bin, rgba32f_mip_clipped.bin,
+//                                 struct_sizes.txt
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -50,7 +51,8 @@ int main(int argc, char **argv) {
     if (s != HSO_OK) return fail("transfer function", s);
 
     hso_render_desc rd = reference_scene::render_desc();
-    std::vector<float> f32(size_t(reference_scene::kWidth) * reference_scene::kHeight * 4), pre(f32.size());
+    std::vector<float> f32(size_t(reference_scene::kWidth) * reference_scene::kHeight * 4), pre(f32.size()),
+        mip(f32.size());
     std::vector<uint8_t> u8(f32.size());
     hso_image image{};
     image.width = reference_scene::kWidth;
@@ -67,6 +69,19 @@ int main(int argc, char **argv) {
         rd.preintegrate = 1;
         image.pixels = pre.data();
         image.format = HSO_FORMAT_RGBA32F;
+        s = hso_render(engine, &rd, &image, nullptr);
+    }
+    if (s == HSO_OK) {  // the fourth: MIP, clipped (test_binding.py spells out the same settings)
+        rd.preintegrate = 0;
+        rd.mode = HSO_MODE_MIP;
+        rd.shading = HSO_SHADING_NONE;  // a projection takes no shading
+        rd.clip_plane_count = 1;
+        const float plane[4] = {1.0f, 0.5f, 0.0f, -9.0f};
+        for (int c = 0; c < 4; ++c) rd.clip_planes[0][c] = plane[c];
+        rd.crop = 1;
+        const uint32_t box[6] = {0, 20, 2, 18, 1, 15};
+        for (int c = 0; c < 6; ++c) rd.crop_box[c] = box[c];
+        image.pixels = mip.data();
         s = hso_render(engine, &rd, &image, nullptr);
     }
     hso_engine_destroy(engine);
@@ -86,6 +101,7 @@ int main(int argc, char **argv) {
                     write(dir + "/rgba32f.bin", f32.data(), f32.size() * 4) &&
                     write(dir + "/rgba8.bin", u8.data(), u8.size()) &&
                     write(dir + "/rgba32f_preintegrated.bin", pre.data(), pre.size() * 4) &&
+                    write(dir + "/rgba32f_mip_clipped.bin", mip.data(), mip.size() * 4) &&
                     write(dir + "/struct_sizes.txt", sizes, std::string(sizes).size());
     if (!ok) {
         std::fprintf(stderr, "python_reference: cannot write to %s\n", dir.c_str());

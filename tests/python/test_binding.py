@@ -35,7 +35,8 @@ def setUpModule():
     out = tempfile.mkdtemp(prefix="hso-python-")
     subprocess.run([sys.argv[1], out], check=True)
     REFERENCE = {}
-    for name in ("volume.bin", "tf.bin", "rgba32f.bin", "rgba8.bin", "rgba32f_preintegrated.bin", "struct_sizes.txt"):
+    for name in ("volume.bin", "tf.bin", "rgba32f.bin", "rgba8.bin", "rgba32f_preintegrated.bin", "rgba32f_mip_clipped.bin",
+                 "struct_sizes.txt"):
         with open(os.path.join(out, name), "rb") as f:
             REFERENCE[name] = f.read()
     for name in os.listdir(out):
@@ -89,6 +90,24 @@ class Binding(unittest.TestCase):
         with engine() as e, self.assertRaises(hso.HsoError) as raised:
             e.render(WIDTH, HEIGHT, "rgba32f", preintegrate=True)
         self.assertEqual(raised.exception.status, -14)  # HSO_ERROR_NOT_BUILT: made without the table
+
+    def test_mip_with_clipping_equals_the_c_path_with_every_accelerator(self):
+        with engine(distance_map=True) as e:
+            for accelerator in ("none", "octree", "half-skewed", "distance-map"):
+                with self.subTest(accelerator=accelerator):
+                    image = e.render(WIDTH, HEIGHT, "rgba32f", output="bytearray", mode="mip",
+                                     clip_planes=[(1.0, 0.5, 0.0, -9.0)], crop=(0, 20, 2, 18, 1, 15),
+                                     **dict(RENDER, accelerator=accelerator, shading="none"))
+                    self.assertEqual(bytes(image), REFERENCE["rgba32f_mip_clipped.bin"])
+        self.assertNotEqual(REFERENCE["rgba32f_mip_clipped.bin"], REFERENCE["rgba32f.bin"])
+        with engine() as e:
+            for bad in (dict(mode="max"), dict(clip_planes=[(1, 2, 3)]), dict(clip_planes=[(1, 0, 0, 0)] * 7),
+                        dict(crop=(0, 1, 2)), dict(crop=(0, 1, 2, 3, 4, -5))):
+                with self.subTest(bad=bad), self.assertRaises((ValueError, TypeError)):
+                    e.render(WIDTH, HEIGHT, **bad)
+            with self.assertRaises(hso.HsoError) as raised:  # the engine's own check: past the volume
+                e.render(WIDTH, HEIGHT, crop=(0, 99, 0, 1, 0, 1))
+            self.assertEqual(raised.exception.status, -2)
 
     def test_every_simd_level_equals_the_c_path(self):
         for level in hso.engine.SIMD_LEVELS:
@@ -267,7 +286,7 @@ class Binding(unittest.TestCase):
         expected = tuple(int(re.search(r"#define HSO_VERSION_%s (\d+)" % part, text).group(1))
                          for part in ("MAJOR", "MINOR", "PATCH"))
         self.assertEqual(hso.version(), expected)
-        self.assertEqual(expected, (0, 4, 0))  # 0.4.0: hso_engine_desc and hso_render_desc grew a field
+        self.assertEqual(expected, (0, 5, 0))  # 0.5.0: hso_render_desc grew mode, clip planes and crop
 
 
 if __name__ == "__main__":

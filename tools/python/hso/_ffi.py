@@ -72,6 +72,11 @@ class RenderDesc(ctypes.Structure):
         ("cancel", ctypes.POINTER(ctypes.c_uint32)),
         ("max_samples", ctypes.c_uint64),
         ("preintegrate", ctypes.c_uint32),
+        ("mode", c_enum),
+        ("clip_plane_count", ctypes.c_uint32),
+        ("clip_planes", (ctypes.c_float * 4) * 6),
+        ("crop", ctypes.c_uint32),
+        ("crop_box", ctypes.c_uint32 * 6),
     ]
 
 

@@ -14,6 +14,8 @@ ACCELERATORS = {"default": 0, "none": 1, "octree": 2, "half-skewed": 3, "distanc
 LEAPS = {"default": 0, "template": 1, "exact": 2}
 RESUMES = {"default": 0, "top": 1, "stay": 2, "up-one": 3, "climb": 4}
 PROJECTIONS = {"perspective": 1, "orthographic": 2}
+MODES = {"default": 0, "composite": 1, "mip": 2, "minip": 3}
+MAX_CLIP_PLANES = 6
 SIMD_LEVELS = {"auto": 0, "scalar": 1, "avx2": 2, "avx512": 3}
 
 
@@ -175,7 +177,7 @@ class Engine:
     def render(self, width, height, pixel_format="rgba8", camera=None, step=0.0, termination=0.0,
                background=(0.0, 0.0, 0.0, 0.0), shading="default", accelerator="default", leap="default",
                resume="default", jitter=False, output="auto", stats=None, max_samples=0,
-               preintegrate=False):
+               preintegrate=False, mode="default", clip_planes=(), crop=None):
         """Renders one image and returns it: a NumPy array of shape (height, width, 4) when
         NumPy is importable and output is "auto" or "numpy", else a bytearray of premultiplied
         RGBA (uint8, or float32 for "rgba32f"). camera: None for the default camera, or a dict
@@ -185,7 +187,10 @@ class Engine:
         step (hso_render_desc.jitter). stats: a dict to fill with the render counters.
         max_samples: 0 for no limit, else a render that needs more samples raises HsoError with
         status -21 (HSO_ERROR_WORK_LIMIT). preintegrate: classify the segments between samples
-        (hso_render_desc.preintegrate; the engine must be made with preintegration=True)."""
+        (hso_render_desc.preintegrate; the engine must be made with preintegration=True).
+        mode: "composite", "mip" or "minip" (hso_render_desc.mode). clip_planes: up to six
+        (nx, ny, nz, d), each keeping world points with nx*x + ny*y + nz*z + d >= 0. crop: None,
+        or (x0, x1, y0, y1, z0, z1), the first and last voxel kept per axis."""
         format_enum, pixel_bytes = _pick(FORMATS, pixel_format, "pixel_format")
         # Checked before anything is allocated: ctypes would truncate 2**32 + 8 to 8 after
         # NumPy had allocated (2**32 + 8) x 1 pixels. 0 passes: the library refuses it.
@@ -218,6 +223,19 @@ class Engine:
         rd.resume = _pick(RESUMES, resume, "resume")
         rd.jitter = 1 if jitter else 0
         rd.preintegrate = 1 if preintegrate else 0
+        rd.mode = _pick(MODES, mode, "mode")
+        planes = [tuple(float(v) for v in p) for p in clip_planes]
+        if len(planes) > MAX_CLIP_PLANES or any(len(p) != 4 for p in planes):
+            raise ValueError(f"clip_planes must be at most {MAX_CLIP_PLANES} (nx, ny, nz, d) tuples")
+        rd.clip_plane_count = len(planes)
+        for i, p in enumerate(planes):
+            rd.clip_planes[i][:] = p
+        if crop is not None:
+            box = [_volume.c_uint(v, 32, "crop") for v in crop]
+            if len(box) != 6:
+                raise ValueError("crop must be (x0, x1, y0, y1, z0, z1)")
+            rd.crop = 1
+            rd.crop_box[:] = box
         rd.max_samples = max_samples
         rd.cancel = ctypes.pointer(self._cancel)
         image = _ffi.Image(address, width, height, 0, format_enum)
