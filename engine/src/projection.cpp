@@ -15,6 +15,10 @@ void settle_extreme(const ExtremeSetup &x, const Classifier &cl, bool maximum, R
             hi = mid;
     }
     acc.bound = maximum ? lo - 1 : lo;
+    // An extreme at the end of the range before any sample (a range of one value): nothing may
+    // be skipped, so the first sample ends the ray as it does without skipping. (Once a ray is
+    // below the end, everything it skips lies below its extreme, so below the end too.)
+    if (acc.extreme == x.end) acc.bound = maximum ? -1 : 256;
     float f;
     const int32_t i = cl.position(acc.extreme, &f);
     const float *a = x.entries + 4 * i, *b = i < x.last ? a + 4 : a;

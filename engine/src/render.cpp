@@ -102,7 +102,14 @@ void render_rect(const TileJob &job, PixelRect rect, WorkerCounters &totals) {
 
 TileFunction tile_function(const RenderOptions &o) {
     // The distance map holds the transfer function's transparency, which projections ignore.
-    if (o.accel == HSO_ACCEL_DISTANCE_MAP && o.projection != Projection::Composite) return render_rect<NoneRuns>;
+    if (o.projection != Projection::Composite) {
+        switch (o.accel) {
+            case HSO_ACCEL_NONE:
+            case HSO_ACCEL_DISTANCE_MAP: return render_rect<NoneRuns>;
+            case HSO_ACCEL_OCTREE: return o.exact ? render_rect<OctreeRuns<false, true, true>> : render_rect<OctreeRuns<false, false, true>>;
+            default: return o.exact ? render_rect<OctreeRuns<true, true, true>> : render_rect<OctreeRuns<true, false, true>>;
+        }
+    }
     switch (o.accel) {
         case HSO_ACCEL_NONE: return render_rect<NoneRuns>;
         case HSO_ACCEL_OCTREE: return o.exact ? render_rect<OctreeRuns<false, true>> : render_rect<OctreeRuns<false, false>>;

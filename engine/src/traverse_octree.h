@@ -28,6 +28,8 @@
 #include <emmintrin.h>
 #endif
 
+#include <climits>
+
 #include "counters.h"
 #include "leap.h"
 #include "octree_index.h"
@@ -38,8 +40,10 @@ namespace hso {
 
 // Whether the traversal may skip node n: transparent under the transfer function (composite),
 // or unable to beat the ray's extreme, whose bin bound is `bound` (projections, projection.h).
+// A bound of kNoBound marks compositing, so one compare picks the test.
+constexpr int32_t kNoBound = INT32_MIN;
 HSO_INLINE bool skippable(const RenderSetup &rs, RangeNode n, int32_t bound) {
-    if (rs.projection == Projection::Composite) return rs.transparent.empty(n);
+    if (bound == kNoBound) return rs.transparent.empty(n);
     return rs.projection == Projection::Maximum ? int32_t(n.hi) <= bound : int32_t(n.lo) >= bound;
 }
 
@@ -131,11 +135,15 @@ HSO_INLINE float octant_reach(const RenderSetup &rs, const LeapRay &lr, const Oc
     return reach > 0.0f ? reach * lr.inv_max_abs : 0.0f;
 }
 
-template <bool Skewed, bool Exact>
+// Projections = false: compositing only, the bound a constant kNoBound, so the loop is exactly
+// the compositing one (a runtime choice in it cost the scalar traversal 5% more instructions,
+// tests/cost); true: any mode, the bound read from the ray's accumulator.
+template <bool Skewed, bool Exact, bool Projections = false>
 struct OctreeRuns {
     const RenderSetup &rs;
     const Ray &ray;
     const RayAccum &acc;  // projections: the skip bound follows the ray's extreme
+    const bool composite;
     const LeapRay lr;
     uint32_t level;
     int64_t k = 0;
@@ -143,7 +151,8 @@ struct OctreeRuns {
     int32_t skipped_interval = -1;  // pre-integration: the interval of the point before k, if skipped
 
     HSO_INLINE OctreeRuns(const RenderSetup &setup, const Ray &r, const RayAccum &a)
-        : rs(setup), ray(r), acc(a), lr(make_leap_ray(r, setup.step)), level(setup.top) {}
+        : rs(setup), ray(r), acc(a), composite(setup.projection == Projection::Composite),
+          lr(make_leap_ray(r, setup.step)), level(setup.top) {}
 
     HSO_INLINE bool next(Run &run, WorkerCounters &counters) {
         if (pending_reach >= 0.0f) {
@@ -159,7 +168,7 @@ struct OctreeRuns {
             const int32_t c[3] = {cell_of(p[0], dim[0]), cell_of(p[1], dim[1]), cell_of(p[2], dim[2])};
             float reach = -1.0f;  // >= 0 once an empty octant to leap over is found
             RangeNode empty_node{0, 0};
-            const int32_t bound = acc.bound;
+            const int32_t bound = Projections && !composite ? acc.bound : kNoBound;
             for (;;) {
                 reach = -1.0f;
                 if (conventional_empty(rs, c, level, bound, counters, &empty_node)) {

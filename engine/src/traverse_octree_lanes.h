@@ -50,7 +50,7 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
     }
 
     HSO_INLINE void trace_scalar(LaneRay &lr, WorkerCounters &counters) {
-        OctreeRuns<Skewed, Exact> source(this->rs, lr.ray, lr.acc);
+        OctreeRuns<Skewed, Exact, true> source(this->rs, lr.ray, lr.acc);  // rare: one copy for any mode
         trace_ray(this->rs, lr.ray, source, this->integrate, lr.acc, counters);
     }
 

@@ -181,6 +181,26 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     rd.shading = in.ConsumeBool() ? HSO_SHADING_PHONG : HSO_SHADING_NONE;
     rd.jitter = in.ConsumeIntegralInRange<uint32_t>(0, 4) == 4 ? 2u : uint32_t(in.ConsumeBool());  // 2 is invalid
     rd.preintegrate = preintegrate ? 1 : 0;
+    // A projection for a third of the inputs (without shading and pre-integration: a projection
+    // refuses them, which the unit tests check), clip planes and a crop box for a quarter.
+    const uint32_t mode = in.ConsumeIntegralInRange<uint32_t>(0, 5);
+    if (mode >= 4) {
+        rd.mode = mode == 4 ? HSO_MODE_MIP : HSO_MODE_MINIP;
+        rd.shading = HSO_SHADING_NONE;
+        rd.preintegrate = 0;
+    }
+    if (in.ConsumeIntegralInRange<int>(0, 3) == 0) {
+        rd.clip_plane_count = in.ConsumeIntegralInRange<uint32_t>(0, 3);
+        for (uint32_t i = 0; i < rd.clip_plane_count; ++i) {
+            for (int c = 0; c < 3; ++c) rd.clip_planes[i][c] = special_or_raw(in, 1.0f);
+            rd.clip_planes[i][3] = special_or_raw(in, scale);
+        }
+        rd.crop = in.ConsumeBool() ? 1 : 0;
+        for (int a = 0; a < 3; ++a) {  // mostly inside the volume; now and then past it
+            rd.crop_box[2 * a] = in.ConsumeIntegralInRange<uint32_t>(0, dims[a]);
+            rd.crop_box[2 * a + 1] = in.ConsumeIntegralInRange<uint32_t>(rd.crop_box[2 * a], dims[a]);
+        }
+    }
     const uint32_t width = in.ConsumeIntegralInRange<uint32_t>(1, 8), height = in.ConsumeIntegralInRange<uint32_t>(1, 8);
 
     // Keep an input's work bounded: rays * (chord / step) lattice points at most ~2e5.

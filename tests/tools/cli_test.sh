@@ -109,6 +109,33 @@ done
 check "--preintegrate changes a step-2 picture" test $? -eq 1
 check "--json reports preintegrate" bash -c "'$tools/hso-render' ball.nrrd --tf ramp --size 8x8 --preintegrate --json | grep -q '\"preintegrate\": true'"
 
+# --mode mip|minip, --clip and --crop: the same picture with every accelerator, different from
+# composite and from each other, reported in --json; bad values refused with a message.
+for mode in mip minip; do
+  for accel in none octree half-skewed distance-map; do
+    "$tools/hso-render" ball.nrrd --tf ramp --size 24x24 --mode $mode --clip 1 0.3 0 -4 --crop 1 13 0 15 2 12 \
+        --accel $accel -o "$mode-$accel.png" --quiet
+    check "--mode $mode --clip --crop --accel $accel is --accel none's image" cmp -s "$mode-none.png" "$mode-$accel.png"
+  done
+done
+"$tools/hso-render" ball.nrrd --tf ramp --size 24x24 --clip 1 0.3 0 -4 --crop 1 13 0 15 2 12 -o composite-clipped.png --quiet
+"$tools/hso-diff" mip-none.png minip-none.png --max-error 0 >/dev/null
+check "--mode mip and minip differ" test $? -eq 1
+"$tools/hso-diff" mip-none.png composite-clipped.png --max-error 0 >/dev/null
+check "--mode mip differs from composite" test $? -eq 1
+"$tools/hso-render" ball.nrrd --tf ramp --size 24x24 -o whole.png --quiet
+"$tools/hso-diff" whole.png composite-clipped.png --max-error 0 >/dev/null
+check "--clip and --crop change the picture" test $? -eq 1
+check "--json reports the mode, planes and crop" bash -c "'$tools/hso-render' ball.nrrd --tf ramp --size 8x8 --mode minip --clip 0 1 0 -2 --crop 0 3 0 4 0 5 --json | tr -d ' \n' | grep -q '\"mode\":\"minip\".*\"clip_planes\":\[\[0,1,0,-2\]\],\"crop\":\[0,3,0,4,0,5\]'"
+exits_with 2 "is not one of composite|mip|minip" "$tools/hso-render" ball.nrrd --mode max
+exits_with 2 "takes neither --shade" "$tools/hso-render" ball.nrrd --mode mip --shade
+exits_with 2 "takes neither --preintegrate" "$tools/hso-render" ball.nrrd --mode minip --preintegrate
+exits_with 2 "the normal NX NY NZ is zero" "$tools/hso-render" ball.nrrd --clip 0 0 0 1
+exits_with 2 "at most 6 planes" "$tools/hso-render" ball.nrrd --clip 1 0 0 0 --clip 1 0 0 0 --clip 1 0 0 0 --clip 1 0 0 0 --clip 1 0 0 0 --clip 1 0 0 0 --clip 1 0 0 0
+exits_with 2 "is after the last" "$tools/hso-render" ball.nrrd --crop 5 4 0 1 0 1
+exits_with 2 "is outside the volume" "$tools/hso-render" ball.nrrd --crop 0 1 0 1 0 999
+exits_with 2 "--clip" "$tools/hso-render" ball.nrrd --clip 1 0 0
+
 # The turntable frames as a slice stack (RGBA PNGs: the first channel is used).
 mkdir stack && cp spin_000*.png stack/
 "$tools/hso-info" stack > stack.txt
