@@ -71,6 +71,12 @@ const std::vector<Preset> &presets() {
          "0 0 0 0 0\n1224 0 0 0 0\n1324 0.9 0.82 0.7 0.25\n1724 1 0.95 0.88 0.8\n4095 1 1 1 0.95\n"},
         {"cthead-skin", "cthead (raw units, ~HU + 1024): opaque skin, as ct-skin",
          "0 0 0 0 0\n724 0 0 0 0\n824 0.95 0.75 0.65 1\n4095 0.95 0.8 0.7 1\n"},
+        // For --mode mip|minip: a projection shows the transfer function at one value per pixel,
+        // as given (no step correction), so these are opaque grey scales over a window.
+        {"mip", "uint8, for --mode mip|minip: black at 0 to white at 255, opaque",
+         "0 0 0 0 1\n255 1 1 1 1\n"},
+        {"ct-mip", "CT in HU, for --mode mip: black at 0 HU (soft tissue and below) to white at 1500",
+         "-1024 0 0 0 1\n0 0 0 0 1\n1500 1 1 1 1\n3071 1 1 1 1\n"},
         {"mri", "8-bit MRI (T1-like): background below 25 hidden, tissue warm and translucent",
          "0 0 0 0 0\n25 0 0 0 0\n60 0.55 0.35 0.3 0.01\n120 0.9 0.7 0.55 0.04\n200 1 0.95 0.85 0.12\n255 1 1 1 0.2\n"},
     };
