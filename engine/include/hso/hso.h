@@ -93,9 +93,10 @@
  * (0 if it starts inside; plus a per-pixel fraction of a step with hso_render_desc.jitter) and
  * t is measured in "reference voxels": the smallest of the three
  * spacings. The transfer function's opacity is per reference voxel; each sample's opacity is
- * corrected for the step as 1 - (1 - alpha)^step. Every accelerator takes exactly the samples
- * of this lattice whose opacity can be non-zero, so every accelerator produces the same image,
- * bit for bit, as HSO_ACCEL_NONE.
+ * corrected for the step as 1 - (1 - alpha)^step. Clip planes and the crop box keep the points
+ * of this lattice inside them (CLIPPING). Every accelerator takes exactly the samples of this
+ * lattice whose opacity can be non-zero (for MIP and MinIP: that can beat the ray's extreme, see
+ * PROJECTIONS), so every accelerator produces the same image, bit for bit, as HSO_ACCEL_NONE.
  */
 #ifndef HSO_HSO_H
 #define HSO_HSO_H
@@ -454,9 +455,10 @@ typedef struct hso_image {
    them W points at a time but counts only what the one-point-at-a-time reference does. */
 typedef struct hso_render_stats {
     uint64_t rays;               /* width * height */
-    uint64_t rays_hit;           /* rays that cross the volume box */
-    uint64_t lattice_points;     /* lattice points inside the box, up to and including the one
-                                    that terminated the ray */
+    uint64_t rays_hit;           /* rays that cross the volume box (and keep a lattice point
+                                    after clipping) */
+    uint64_t lattice_points;     /* lattice points inside the box (and the clip region), up to
+                                    and including the one that terminated the ray */
     uint64_t samples;            /* lattice points sampled, classified and composited in ray
                                     order, up to and including the terminating one (points of zero
                                     opacity included: they composite to nothing). Lanes a SIMD
