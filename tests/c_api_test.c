@@ -135,6 +135,23 @@ int main(void) {
         EXPECT(stats.samples == 0);
         printf("HSO_ERROR_WORK_LIMIT: %s\n", hso_status_string(HSO_ERROR_WORK_LIMIT));
     }
+    /* A MIP with a clip plane that keeps world x >= 16 and a crop box of the whole volume. The
+       default camera looks along +z, so world +x is the image's left: left of the centre the
+       sphere shows at the table's opacity for 200 (0.5, so 128), right of it nothing. */
+    {
+        memset(&rd, 0, sizeof rd);
+        rd.mode = HSO_MODE_MIP;
+        rd.clip_plane_count = 1;
+        rd.clip_planes[0][0] = 1.0f;
+        rd.clip_planes[0][3] = -16.0f;
+        rd.crop = 1;
+        rd.crop_box[1] = rd.crop_box[3] = rd.crop_box[5] = N - 1;
+        EXPECT(hso_render(engine, &rd, &image, &stats) == HSO_OK);
+        EXPECT(pixels[(24 * 64 + 26) * 4 + 3] == 128);
+        EXPECT(pixels[(24 * 64 + 38) * 4 + 3] == 0);
+        rd.crop_box[1] = N; /* past the volume */
+        EXPECT(hso_render(engine, &rd, &image, &stats) == HSO_ERROR_INVALID_ARGUMENT);
+    }
 
     hso_engine_destroy(engine);
     /* The voxels inside an engine block: refused, the voxels untouched. */
