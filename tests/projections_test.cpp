@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 #include "support/test_support.h"
@@ -175,19 +176,20 @@ TEST_CASE("projections: errors leave the image untouched") {
     image.format = HSO_FORMAT_RGBA32F;
     struct Bad {
         const char *what;
-        hso_mode mode;
+        int32_t mode;  // the field's bits (a value outside the enum may not be held as one)
         hso_shading shading;
         uint32_t preintegrate;
         hso_status expected;
     };
-    for (const Bad &b : {Bad{"mode 4", hso_mode(4), HSO_SHADING_DEFAULT, 0, HSO_ERROR_INVALID_ENUM},
-                         Bad{"mode -1", hso_mode(-1), HSO_SHADING_DEFAULT, 0, HSO_ERROR_INVALID_ENUM},
+    for (const Bad &b : {Bad{"mode 4", 4, HSO_SHADING_DEFAULT, 0, HSO_ERROR_INVALID_ENUM},
+                         Bad{"mode -1", -1, HSO_SHADING_DEFAULT, 0, HSO_ERROR_INVALID_ENUM},
+                         Bad{"mode FORCE_32", 0x7fffffff, HSO_SHADING_DEFAULT, 0, HSO_ERROR_INVALID_ENUM},
                          Bad{"MIP with Phong", HSO_MODE_MIP, HSO_SHADING_PHONG, 0, HSO_ERROR_INVALID_ARGUMENT},
                          Bad{"MinIP with Phong", HSO_MODE_MINIP, HSO_SHADING_PHONG, 0, HSO_ERROR_INVALID_ARGUMENT},
                          Bad{"MIP pre-integrated", HSO_MODE_MIP, HSO_SHADING_NONE, 1, HSO_ERROR_INVALID_ARGUMENT}}) {
         CAPTURE(b.what);
         hso_render_desc rd{};
-        rd.mode = b.mode;
+        std::memcpy(&rd.mode, &b.mode, sizeof rd.mode);
         rd.shading = b.shading;
         rd.preintegrate = b.preintegrate;
         hso_render_stats stats;
