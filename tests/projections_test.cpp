@@ -142,6 +142,41 @@ TEST_CASE("MIP and MinIP: the octrees skip what cannot beat a ray's extreme, and
     CHECK(octree.samples * 10 < none.samples);
 }
 
+TEST_CASE("the default accelerator for a projection: the octree for sparse data, none for dense") {
+    // Sparse: a ball in zeros, window from 0 (every ray skips the zeros from its first point).
+    const Volume sparse = make_volume(HSO_VOXEL_UINT8, 64, 64, 64, [](uint32_t x, uint32_t y, uint32_t z) {
+        const int dx = int(x) - 32, dy = int(y) - 30, dz = int(z) - 34;
+        return dx * dx + dy * dy + dz * dz < 100 ? 220 : 0;
+    });
+    Engine s(engine_desc(sparse));
+    REQUIRE(s.status() == HSO_OK);
+    set_table(s, grey(0.0f, 255.0f));
+    hso_render_desc rd{};
+    rd.mode = HSO_MODE_MIP;
+    hso_render_stats by_default, octree;
+    const std::vector<float> a = render_f32(s, rd, 32, 32, &by_default);
+    rd.accelerator = HSO_ACCEL_OCTREE;
+    CHECK(same_bits(render_f32(s, rd, 32, 32, &octree), a));
+    CHECK(by_default.node_visits == octree.node_visits);
+    CHECK(by_default.node_visits > 0);
+    // Dense: noise everywhere above the window's low end; the octree could skip nothing at first.
+    const Volume dense = noise_volume();
+    Engine d(engine_desc(dense));
+    REQUIRE(d.status() == HSO_OK);
+    set_table(d, grey(5000.0f, 45000.0f));
+    for (hso_mode mode : {HSO_MODE_MIP, HSO_MODE_MINIP}) {
+        CAPTURE(mode);
+        hso_render_desc dd{};
+        dd.mode = mode;
+        hso_render_stats stats;
+        const std::vector<float> img = render_f32(d, dd, 32, 32, &stats);
+        CHECK(stats.node_visits == 0);
+        CHECK(stats.samples == stats.lattice_points);
+        dd.accelerator = HSO_ACCEL_NONE;
+        CHECK(same_bits(render_f32(d, dd, 32, 32), img));
+    }
+}
+
 TEST_CASE("MIP stops a ray at the voxels' largest value") {
     // The largest value fills the front slab the camera looks into: every ray ends at once.
     const Volume v = make_volume(HSO_VOXEL_INT16, 24, 24, 24, [](uint32_t x, uint32_t, uint32_t z) {

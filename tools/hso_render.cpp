@@ -50,7 +50,8 @@ rendering   --step S (0.5 voxels)  --termination A (0.99; 1 disables)  --shade
             --clip NX NY NZ D (keep world points with NX*x + NY*y + NZ*z + D >= 0, where
             voxel (i,j,k) sits at (i,j,k) * spacing; up to 6)
             --crop X0 X1 Y0 Y1 Z0 Z1 (keep voxels X0..X1, Y0..Y1, Z0..Z1, inclusive)
-            --accel none|octree|half-skewed|distance-map (octree)
+            --accel none|octree|half-skewed|distance-map (the engine's default: octree, or
+            none for a MIP/MinIP of dense data, where the octree costs more than it skips)
             --leap template|exact (exact)  --resume top|stay|up-one|climb (up-one, the
             fastest for both octrees)
             --levels N (6)  --threads N (2)
@@ -80,8 +81,9 @@ struct Options {
     double azimuth = 0, elevation = 20, distance = 1.5, fov = 30, pan[2] = {0, 0};
     uint32_t width = 512, height = 512, frames = 1, levels = 0, threads = 2, turntable = 0;
     float step = 0.5f, termination = 0.99f, background[4] = {0, 0, 0, 1};
-    // Octree with exact leaps: the fastest exact choice that needs no distance-map build.
-    hso_accelerator accel = HSO_ACCEL_OCTREE;
+    // The engine's default: the octree with exact leaps (the fastest exact choice that needs no
+    // distance-map build), or none for a projection of dense data (hso.h, hso_accelerator).
+    hso_accelerator accel = HSO_ACCEL_DEFAULT;
     hso_leap leap = HSO_LEAP_EXACT;
     hso_resume resume = HSO_RESUME_DEFAULT;  // the engine picks the fastest (up-one)
     hso_simd simd = HSO_SIMD_AUTO;
@@ -104,7 +106,8 @@ const char *accel_name(hso_accelerator a) {
         case HSO_ACCEL_NONE: return "none";
         case HSO_ACCEL_OCTREE: return "octree";
         case HSO_ACCEL_DISTANCE_MAP: return "distance-map";
-        default: return "half-skewed";
+        case HSO_ACCEL_HALF_SKEWED: return "half-skewed";
+        default: return "default";
     }
 }
 

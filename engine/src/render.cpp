@@ -217,6 +217,25 @@ void fill_setup(const Engine &e, const RenderOptions &o, RenderSetup *rs) {
     rs->margin = leap_margin(longest);
 }
 
+// The default accelerator for a projection: the octree pays only where rays can skip from their
+// first point on, i.e. where much of the volume lies on the far side of the window's end (the
+// background of an angiogram below a MIP's window); in dense data its traversal costs more than
+// the dense sampler, which does no classification (docs/DESIGN.md, "Projections"). Counts the
+// level-3 octants a ray's starting bound already skips: a third or more, and the octree was the
+// faster on each of the nine shared datasets measured, less, and none was.
+bool projection_pays(const RenderSetup &rs) {
+    RayAccum start{};
+    const bool maximum = rs.projection == Projection::Maximum;
+    start_extreme(rs.extreme, rs.classifier, maximum, start);
+    const uint32_t level = rs.top < 3 ? rs.top : 3;
+    const OctreeLevel &l = rs.conventional[level];
+    const uint64_t nodes = uint64_t(l.n[0]) * l.n[1] * l.n[2];
+    uint64_t skippable = 0;
+    for (uint64_t i = 0; i < nodes; ++i)
+        skippable += maximum ? int32_t(l.nodes[i].hi) <= start.bound : int32_t(l.nodes[i].lo) >= start.bound;
+    return 3 * skippable >= nodes;
+}
+
 }  // namespace
 
 LaneOctree lane_octree(const RenderSetup &rs) {
@@ -292,6 +311,9 @@ hso_status prepare_render(Engine *e, const hso_render_desc *desc, const hso_imag
         build_distance_map(e, out->options.preintegrate);
     out->setup = RenderSetup{};
     fill_setup(*e, out->options, &out->setup);
+    if (desc->accelerator == HSO_ACCEL_DEFAULT && out->options.projection != Projection::Composite &&
+        !projection_pays(out->setup))
+        out->options.accel = HSO_ACCEL_NONE;
     out->lane_octree = lane_octree(out->setup);
     for (uint32_t w = 0; w < e->config.workers; ++w) e->scratch(w)->counters = WorkerCounters{};
     return HSO_OK;

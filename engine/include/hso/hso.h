@@ -200,7 +200,12 @@ typedef enum hso_shading {
 /* Empty-space skipping. All of them give the same image as HSO_ACCEL_NONE, bit for bit. */
 typedef enum hso_accelerator {
     HSO_ACCEL_DEFAULT = 0,        /* = HSO_ACCEL_OCTREE with exact leaps: the fastest in most of
-                                     the scenes measured (docs/DESIGN.md, docs/BENCHMARKS.md) */
+                                     the scenes measured (docs/DESIGN.md, docs/BENCHMARKS.md).
+                                     For MIP and MinIP: the octree when a third or more of the
+                                     volume's level-3 octants lie wholly beyond the window's low
+                                     (MIP) or high (MinIP) end, which rays skip from their first
+                                     point; else HSO_ACCEL_NONE, as in dense data the traversal
+                                     costs more than it saves (see PROJECTIONS) */
     HSO_ACCEL_NONE = 1,           /* sample every lattice point */
     HSO_ACCEL_OCTREE = 2,         /* conventional min/max octree C (the paper's method B) */
     HSO_ACCEL_HALF_SKEWED = 3,    /* C plus the half-skewed overlay H (the paper's method C) */
