@@ -167,11 +167,13 @@ if(TARGET hso_shared AND TARGET hso_io_shared AND Python3_Interpreter_FOUND AND 
   set_tests_properties(python_io PROPERTIES LABELS "python")
 endif()
 
-# The static library's size budget. .text of libhso.a measured 402,138 bytes (g++ 12.2,
-# Release, -O3, issue 9's SIMD kernels: kernel_avx512.o 172,324, kernel_avx2.o 157,654, the rest
-# 72,160); the budget adds about 6%, rounded up to 416 KiB, so unintended growth fails. Only
-# Release builds without sanitizers are comparable with that figure.
-set(HSO_TEXT_BUDGET 581632 CACHE STRING "Largest allowed .text of libhso.a in bytes (Release builds)")
+# The static library's size budget. .text of libhso.a measured 599,891 bytes (g++ 12.2,
+# Release, -O3, with float32 voxels: kernel_avx512.o 261,513, kernel_avx2.o 225,491, scalar
+# 39,071, the rest 73,816; 402,138 at issue 9's SIMD kernels, 547,124 with pre-integration); the
+# budget adds about 6%, rounded up to 622 KiB, so unintended growth fails. Only Release builds
+# without sanitizers are comparable with that figure. (A build directory keeps its cached value:
+# reconfigure with -UHSO_TEXT_BUDGET after a change here.)
+set(HSO_TEXT_BUDGET 636928 CACHE STRING "Largest allowed .text of libhso.a in bytes (Release builds)")
 find_program(HSO_SIZE_TOOL NAMES size)
 if(HSO_SIZE_TOOL AND HSO_SANITIZE STREQUAL "" AND CMAKE_BUILD_TYPE STREQUAL "Release")
   add_test(NAME library_size

@@ -263,3 +263,177 @@ TEST_CASE("pre-integrated: accelerated == unaccelerated on the small real datase
         check_all_equal(e, v, "thin shell after a change", true, 2.0f, true);
     });
 }
+
+// ------------------------------------------------------------------------------------------
+// float32 voxels (hso.h, FLOAT VOXELS): the same identities on float volumes, with negative and
+// fractional values, tiny and huge ranges, and NaN and +-inf voxels, whose samples classify at
+// the transfer function's ends; the octrees must hold those ends in the octants that have them.
+// ------------------------------------------------------------------------------------------
+
+namespace {
+
+// tricky_volume's shapes in float: background `low`, features `high`, and (by `extras`) NaN
+// holes, +inf and -inf voxels on octant corners and faces, and a noise slab of values across the
+// whole [low, high] range.
+enum FloatExtras : uint32_t { kNone = 0, kNaN = 1, kPosInf = 2, kNegInf = 4, kNoise = 8 };
+
+Volume tricky_float_volume(float low, float high, uint32_t extras, uint32_t nx = 64, uint32_t ny = 48, uint32_t nz = 37) {
+    return make_float_volume(nx, ny, nz, [=](uint32_t x, uint32_t y, uint32_t z) -> float {
+        if ((extras & kNaN) && x >= 16 && x < 24 && y >= 16 && y < 40 && z >= 8 && z < 12) return NAN;  // a hole
+        if ((extras & kNaN) && x == 32 && y == 24 && z == 16) return NAN;             // on a level-5 face
+        if ((extras & kPosInf) && ((x == 16 && y == 16 && z == 16) || (x == 5 && y == 40 && z == 30))) return INFINITY;
+        if ((extras & kNegInf) && ((x == 48 && y == 8 && z == 24) || (x == 0 && y == 0 && z == 0))) return -INFINITY;
+        if ((extras & kNoise) && z >= 30 && z < 33) {
+            const double f = double(hash3(x, y, z, 5) % 1000) / 999.0;
+            return float(double(low) + f * (double(high) - double(low)));
+        }
+        if (x == 32 && y >= 8 && y < 40 && z >= 4 && z < 30) return high;
+        if (y == 16 && x >= 40 && z < 20) return float(0.5 * double(low) + 0.5 * double(high));
+        if ((x == 8 && y == 8 && z == 8) || (x == 63 && y == 0 && z == 31)) return high;
+        const int dx = int(x) - 50, dy = int(y) - 40, dz = int(z) - 22;
+        if (dx * dx + dy * dy + dz * dz <= 16) return high;
+        return low;
+    });
+}
+
+struct FloatCase {
+    const char *what;
+    float low, high;
+    uint32_t extras;
+};
+
+const FloatCase kFloatCases[] = {
+    {"negative to positive, fractional", -1.75f, 2.5f, kNoise},
+    {"NaN holes", 0.0f, 1.0f, kNaN | kNoise},
+    {"+inf and -inf voxels", -3.0f, 7.0f, kPosInf | kNegInf},
+    {"NaN and inf together", 100.0f, 101.0f, kNaN | kPosInf | kNegInf | kNoise},
+    {"tiny range", 1e-30f, 3e-30f, kNoise},
+    {"tiny range near one", 1.0f, 1.0f + 8 * 1.1920929e-7f, kNoise},
+    {"huge range, +-3e38 (the blend overflows)", -3e38f, 3e38f, kNoise},
+    {"huge positive values", 1e38f, 3.2e38f, kNoise | kNaN},
+};
+
+// Windows over the case's range: a ramp with entry 0 transparent, a band, and one whose first
+// entry is visible (NaN and -inf samples show then).
+void check_float_case(const Engine &e, const Volume &v, const FloatCase &c, bool preintegrate) {
+    const float lo = c.low, hi = c.high;
+    const float span = float(double(hi) - double(lo));
+    // A window wider than FLT_MAX is refused (its scale would not be finite in float).
+    const float wlo = std::isfinite(span) ? lo : -1.5e38f, whi = std::isfinite(span) ? hi : 1.5e38f;
+    set_table(e, ramp_table(wlo, whi, 0.6f));
+    check_all_equal(e, v, std::string(c.what) + ", ramp", false, 0.5f, preintegrate);
+    set_table(e, band_table(wlo, whi, float(wlo + 0.45 * (double(whi) - wlo)), float(wlo + 0.55 * (double(whi) - wlo)), 1.0f));
+    check_all_equal(e, v, std::string(c.what) + ", band", true, 0.5f, preintegrate);
+    Table t = band_table(wlo, whi, float(wlo + 0.7 * (double(whi) - wlo)), whi, 0.5f);
+    t.rgba[0] = 1.0f;
+    t.rgba[3] = 0.3f;  // entry 0 visible: NaN and -inf samples show
+    set_table(e, t);
+    check_all_equal(e, v, std::string(c.what) + ", visible low end", false, preintegrate ? 1.5f : 0.5f, preintegrate);
+}
+
+}  // namespace
+
+TEST_CASE("float32: accelerated == unaccelerated with negative, tiny, huge, NaN and inf voxels") {
+    for (const FloatCase &c : kFloatCases) {
+        CAPTURE(c.what);
+        const Volume v = tricky_float_volume(c.low, c.high, c.extras);
+        Engine e(engine_desc(v, 2, true));
+        REQUIRE(e.status() == HSO_OK);
+        check_float_case(e, v, c, false);
+    }
+}
+
+TEST_CASE("float32 pre-integrated: accelerated == unaccelerated with negative, tiny, huge, NaN and inf voxels") {
+    for (const FloatCase &c : kFloatCases) {
+        CAPTURE(c.what);
+        const Volume v = tricky_float_volume(c.low, c.high, c.extras);
+        Engine e = preintegrating_engine(v);
+        REQUIRE(e.status() == HSO_OK);
+        check_float_case(e, v, c, true);
+    }
+}
+
+TEST_CASE("float32: degenerate volumes (all equal, all NaN, all +inf, one voxel) render the same with every accelerator") {
+    struct Degenerate {
+        const char *what;
+        float value;
+    };
+    for (const Degenerate &d : {Degenerate{"all 0.25", 0.25f}, Degenerate{"all NaN", NAN}, Degenerate{"all +inf", INFINITY},
+                                Degenerate{"all -inf", -INFINITY}, Degenerate{"all -3e38", -3e38f}}) {
+        CAPTURE(d.what);
+        for (uint32_t n : {1u, 2u, 17u}) {
+            CAPTURE(n);
+            const Volume v = make_float_volume(n, n, n, [=](uint32_t, uint32_t, uint32_t) { return d.value; });
+            Engine e(engine_desc(v, 2, true));
+            REQUIRE(e.status() == HSO_OK);
+            for (int visible_low = 0; visible_low < 2; ++visible_low) {
+                Table t = ramp_table(0.0f, 1.0f, 0.7f);
+                if (visible_low) t.rgba[3] = 0.4f;
+                set_table(e, t);
+                check_all_equal(e, v, d.what, visible_low == 1, 0.5f);
+            }
+        }
+    }
+}
+
+// NaN and inf voxels inside octants whose finite values are all transparent: only the octree's
+// rule for them (float_range.h) keeps those octants from being skipped. One function shows only
+// the first entry (NaN and -inf samples), one only the last (+inf samples); both must show
+// something, and every accelerator must show exactly what `none` does.
+TEST_CASE("float32: NaN and inf voxels among transparent values are never skipped when visible") {
+    const Volume v = make_float_volume(40, 36, 33, [](uint32_t x, uint32_t y, uint32_t z) -> float {
+        if (x >= 10 && x < 14 && y >= 10 && y < 30 && z >= 12 && z < 15) return NAN;
+        if (x == 25 && y == 20 && z == 16) return INFINITY;
+        if (x == 30 && y == 9 && z == 20) return -INFINITY;
+        if (x == 31 && y == 27 && z == 7) return INFINITY;
+        return 0.5f;
+    });
+    Engine e(engine_desc(v, 2, true));
+    REQUIRE(e.status() == HSO_OK);
+    hso_engine_info info;
+    REQUIRE(hso_engine_get_info(e.get(), &info) == HSO_OK);
+    CHECK(info.value_min == 0.5f);  // finite voxels only
+    CHECK(info.value_max == 0.5f);
+    for (int end = 0; end < 2; ++end) {
+        CAPTURE(end);
+        Table t = constant_table(0.2f, 0.9f, 0.4f, 0.0f);
+        t.rgba.resize(4 * 64, 0.0f);
+        for (uint32_t i = 0; i < 64; ++i) t.rgba[4 * i] = 0.8f;
+        t.rgba[end ? 4 * 63 + 3 : 3] = 0.9f;
+        t.lo = 0.0f;
+        t.hi = 1.0f;
+        set_table(e, t);
+        check_all_equal(e, v, end ? "last entry visible" : "first entry visible", end == 1, 0.5f);
+        hso_render_desc rd{};
+        rd.camera = orbit(v, 30, 20, 1.5, false);
+        rd.accelerator = HSO_ACCEL_OCTREE;
+        hso_render_stats stats;
+        const std::vector<float> img = render_f32(e, rd, 48, 48, &stats);
+        double sum = 0;
+        for (float x : img) sum += x;
+        CHECK_MESSAGE(sum > 0.0, "nothing visible: the non-finite voxels were skipped or never classified");
+        CHECK(stats.skipped > 0);  // and the transparent octants were skipped
+    }
+}
+
+TEST_CASE("float32: the octree skips transparent space on float volumes") {
+    const Volume v = tricky_float_volume(-2.0f, 5.0f, kNaN);
+    Engine e(engine_desc(v, 2, true));
+    REQUIRE(e.status() == HSO_OK);
+    hso_engine_info info;
+    REQUIRE(hso_engine_get_info(e.get(), &info) == HSO_OK);
+    CHECK(info.value_min == -2.0f);
+    CHECK(info.value_max == 5.0f);
+    set_table(e, band_table(-2.0f, 5.0f, 1.0f, 5.0f, 0.8f));
+    for (const Variant &var : accelerated_variants()) {
+        CAPTURE(var.name());
+        hso_render_desc rd{};
+        rd.camera = orbit(v, 30, 20, 1.5, false);
+        rd.accelerator = var.accel;
+        rd.leap = var.leap;
+        rd.resume = var.resume;
+        hso_render_stats stats;
+        render_f32(e, rd, 40, 40, &stats);
+        CHECK(stats.skipped > stats.samples);  // mostly empty space
+    }
+}

@@ -61,7 +61,7 @@ void check_refused(const Volume &v, const DescCase &c) {
 
 TEST_CASE("hso_engine_memory_requirements and hso_engine_create reject bad engine descs") {
     const Volume v = small_volume();
-    static const uint16_t wide[64 * 8 * 8] = {};
+    alignas(8) static const uint16_t wide[64 * 8 * 8] = {};  // 8-aligned: float32 needs 4
     const std::vector<DescCase> cases = {
         {"null voxels", [](hso_engine_desc &d) { d.volume.voxels = nullptr; }, HSO_ERROR_NULL_POINTER},
         {"zero dim", [](hso_engine_desc &d) { d.volume.dims[1] = 0; }, HSO_ERROR_INVALID_DIMS},
@@ -81,6 +81,21 @@ TEST_CASE("hso_engine_memory_requirements and hso_engine_create reject bad engin
          [](hso_engine_desc &d) {
              d.volume.type = HSO_VOXEL_INT16;
              d.volume.voxels = reinterpret_cast<const unsigned char *>(wide) + 1;
+         },
+         HSO_ERROR_INVALID_STRIDE},
+        {"float32 row stride not a multiple of 4",
+         [](hso_engine_desc &d) { d.volume.type = HSO_VOXEL_FLOAT32, d.volume.voxels = wide, d.volume.row_stride = 34; },
+         HSO_ERROR_INVALID_STRIDE},
+        {"float32 row stride below a row (8 voxels, 28 bytes)",
+         [](hso_engine_desc &d) { d.volume.type = HSO_VOXEL_FLOAT32, d.volume.voxels = wide, d.volume.row_stride = 28; },
+         HSO_ERROR_INVALID_STRIDE},
+        {"float32 slice stride not a multiple of 4",
+         [](hso_engine_desc &d) { d.volume.type = HSO_VOXEL_FLOAT32, d.volume.voxels = wide, d.volume.slice_stride = 258; },
+         HSO_ERROR_INVALID_STRIDE},
+        {"float32 voxels 2 bytes off 4-byte alignment",
+         [](hso_engine_desc &d) {
+             d.volume.type = HSO_VOXEL_FLOAT32;
+             d.volume.voxels = wide + 1;
          },
          HSO_ERROR_INVALID_STRIDE},
         {"overflowing slice size",

@@ -539,8 +539,8 @@ TEST_CASE("volumes: 65535 voxels long (16 octree levels), rays along the long ax
 }
 
 TEST_CASE("volumes: the largest dims the API accepts (memory query only)") {
-    static const uint16_t voxel = 0;
-    for (hso_voxel_type type : {HSO_VOXEL_UINT8, HSO_VOXEL_UINT16, HSO_VOXEL_INT16})
+    alignas(4) static const uint16_t voxel = 0;  // 4-byte aligned: float32 asks for it
+    for (hso_voxel_type type : {HSO_VOXEL_UINT8, HSO_VOXEL_UINT16, HSO_VOXEL_INT16, HSO_VOXEL_FLOAT32})
         for (uint32_t dm = 0; dm < 2; ++dm)
             for (uint32_t levels : {0u, 16u}) {
                 const uint32_t shapes[][3] = {{HSO_MAX_DIM, HSO_MAX_DIM, HSO_MAX_DIM},
@@ -617,6 +617,40 @@ TEST_CASE("data: all zero and all maximum (uint8 255, uint16 65535, int16 32767)
         Expect blank;  // (the octrees may still sample: the bins next to a non-zero entry count)
         blank.blank = true;
         run_scenes(rig, "data: constant volumes", std::string(c.what) + " invisible",
+                   standard_scenes(rig.volume, 0.5f, 16), blank);
+    }
+}
+
+// float32 constants (hso.h, FLOAT VOXELS): a NaN volume classifies as the first entry, and so do
+// +inf and -inf volumes (every blend of two infinities is inf - inf = NaN); finite constants
+// at the float range's ends. Visible under a function that shows that entry, blank under one
+// that is zero exactly there, in every method.
+TEST_CASE("data: float32 constant volumes: NaN, +inf, -inf, -3e38, 3e38, a subnormal") {
+    struct Case {
+        const char *what;
+        float value;
+        bool low_end;  // classified at the first entry (else the last)
+        float lo, hi;
+    };
+    const Case cases[] = {
+        {"float32 all NaN", NAN, true, 0, 1},
+        {"float32 all +inf", INFINITY, true, 0, 1},
+        {"float32 all -inf", -INFINITY, true, 0, 1},
+        {"float32 all -3e38", -3e38f, true, -1, 1},
+        {"float32 all 3e38", 3e38f, false, -1, 1},
+        {"float32 all subnormal 1e-40", 1e-40f, true, 1e-30f, 2e-30f},
+    };
+    for (const Case &c : cases) {
+        const std::string case_name = c.what;
+        CAPTURE(case_name);
+        Rig rig(make_float_volume(29, 24, 19, [&](uint32_t, uint32_t, uint32_t) { return c.value; }));
+        rig.table(table_from(c.lo, c.hi, c.low_end ? std::vector<float>{0.05f, 0, 0} : std::vector<float>{0, 0, 0.05f}));
+        run_scenes(rig, "data: float32 constant volumes", std::string(c.what) + " visible",
+                   standard_scenes(rig.volume, 0.5f, 16), Expect{true});
+        rig.table(table_from(c.lo, c.hi, c.low_end ? std::vector<float>{0, 0.5f, 0.5f} : std::vector<float>{0.5f, 0.5f, 0}));
+        Expect blank;
+        blank.blank = true;
+        run_scenes(rig, "data: float32 constant volumes", std::string(c.what) + " invisible",
                    standard_scenes(rig.volume, 0.5f, 16), blank);
     }
 }

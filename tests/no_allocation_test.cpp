@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstdlib>
 #include <new>
 
@@ -85,6 +86,45 @@ TEST_CASE("zero allocations during hso_render of a real volume, for every accele
     }
     // Transfer-function changes (tables and the distance-map rebuild) allocate nothing either.
     const Table t = ramp_table(20, 120, 0.5f);
+    const hso_transfer_function_desc td = t.desc();
+    const uint64_t before = g_allocations.load();
+    REQUIRE(hso_engine_set_transfer_function(e.get(), &td) == HSO_OK);
+    CHECK(g_allocations.load() - before == 0);
+}
+
+TEST_CASE("zero allocations during hso_render and a transfer-function change, float32 with NaN and inf") {
+    const Volume v = make_float_volume(64, 60, 56, [](uint32_t x, uint32_t y, uint32_t z) -> float {
+        const uint32_t h = hash3(x, y, z, 3);
+        if (h % 97 == 0) return NAN;
+        if (h % 89 == 0) return h & 1 ? INFINITY : -INFINITY;
+        return float(std::sin(0.2 * x) * std::cos(0.15 * y) * 40.0 - 0.5 * double(z));
+    });
+    hso_engine_desc d = engine_desc(v, 2, true);
+    d.preintegration = 1;
+    Engine e(d);
+    REQUIRE(e.status() == HSO_OK);
+    set_table(e, ramp_table(-20, 40, 0.2f));
+    std::vector<float> px(96 * 80 * 4);
+    hso_image im{px.data(), 96, 80, 0, HSO_FORMAT_RGBA32F};
+    for (hso_accelerator a : {HSO_ACCEL_NONE, HSO_ACCEL_OCTREE, HSO_ACCEL_HALF_SKEWED, HSO_ACCEL_DISTANCE_MAP}) {
+        for (uint32_t pre = 0; pre < 2; ++pre) {
+            CAPTURE(a);
+            CAPTURE(pre);
+            hso_render_desc rd{};
+            rd.camera = orbit(v, 40, 30, 1.4, false);
+            rd.accelerator = a;
+            rd.shading = HSO_SHADING_PHONG;
+            rd.preintegrate = pre;
+            hso_render_stats stats;
+            const uint64_t before = g_allocations.load();
+            const hso_status status = hso_render(e.get(), &rd, &im, &stats);
+            const uint64_t after = g_allocations.load();
+            REQUIRE(status == HSO_OK);
+            CHECK(stats.samples > 0);
+            CHECK(after - before == 0);
+        }
+    }
+    const Table t = ramp_table(0, 30, 0.5f);
     const hso_transfer_function_desc td = t.desc();
     const uint64_t before = g_allocations.load();
     REQUIRE(hso_engine_set_transfer_function(e.get(), &td) == HSO_OK);

@@ -429,6 +429,54 @@ TEST_CASE("the small shared datasets: tooth and hydrogen atom") {
     }
 }
 
+// float32 voxels: read one at a time at every level (no pairs), blended in IEEE arithmetic, NaN
+// and +-inf classified at the table's ends (hso.h, FLOAT VOXELS). Smooth negative-to-positive
+// data with one voxel in five replaced by noise, NaN, +inf or -inf, and values whose blend
+// overflows (+-3e38): every level must give the scalar level's bits and counters, pre-integrated
+// too.
+TEST_CASE("float32 with NaN, +-inf, negative and huge values: every accelerator x shading x jitter x format") {
+    for (int huge = 0; huge < 2; ++huge) {
+        CAPTURE(huge);
+        const float scale = huge ? 3e38f : 2.5f;
+        const Volume v = make_float_volume(29, 23, 19, [=](uint32_t x, uint32_t y, uint32_t z) -> float {
+            const uint32_t h = hash3(x, y, z, 9);
+            if (h % 5 == 0) {
+                switch ((h >> 8) % 6) {
+                    case 0: return NAN;
+                    case 1: return INFINITY;
+                    case 2: return -INFINITY;
+                    default: return float(scale * (double((h >> 12) % 2001) / 1000.0 - 1.0));
+                }
+            }
+            const double d = std::sqrt((x - 14.0) * (x - 14.0) + (y - 11.0) * (y - 11.0) + (z - 9.0) * (z - 9.0)) / 11.0;
+            return float(scale * (1.0 - 2.0 * (d < 1.0 ? d : 1.0)));
+        });
+        hso_engine_desc d = engine_desc(v, 2, true);
+        d.preintegration = 1;
+        const EngineSet set = level_set(d);
+        note_levels(set);
+        const float wlo = huge ? -1.5e38f : -2.5f, whi = huge ? 1.5e38f : 2.5f;
+        bool visible = false;
+        for (int tf = 0; tf < 3; ++tf) {
+            Table t = tf == 0 ? ramp_table(wlo, whi, 0.6f) : band_table(wlo, whi, 0.0f, whi, 0.9f);
+            if (tf == 2) t.rgba[3] = 0.5f;  // the first entry visible: NaN and -inf samples show
+            set.table(t);
+            const Shot shot = tf == 1 ? inside_centre(v) : Shot{"oblique perspective", orbit(v, 33, 21, 1.4, false), 24, 24};
+            for (const Variant &var : every_variant())
+                for (int shade = 0; shade < 2; ++shade)
+                    for (int jitter = 0; jitter < 2; ++jitter)
+                        for (int pre = 0; pre < 2; ++pre) {
+                            hso_render_desc rd = with_variant(desc_for(shot.camera, shade, jitter), var);
+                            rd.preintegrate = uint32_t(pre);
+                            const std::string label = std::string("float32 tf ") + std::to_string(tf) + " | " + shot.what + " | " +
+                                                      variant_label(var) + " | " + flags(shade, jitter) + (pre ? ", pre-integrated" : "");
+                            visible = compare(set, label, rd, shot.w, shot.h, kFormats[(shade + jitter + pre) % 2]) || visible;
+                        }
+        }
+        CHECK_MESSAGE(visible, "float32: nothing was visible");
+    }
+}
+
 TEST_CASE("tally of the level comparisons") {
     const Tally &t = tally();
     MESSAGE(t.comparisons << " renders compared with a scalar render (" << t.renders << " renders, " << t.visible

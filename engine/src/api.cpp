@@ -182,8 +182,9 @@ hso_status hso_engine_get_info(const hso_engine *engine, hso_engine_info *out) {
     for (int a = 0; a < 3; ++a) out->dims[a] = e->config.volume.dims[a];
     out->worker_count = e->config.workers;
     out->octree_levels = e->layout.levels;
-    out->value_min = float(e->value_min);
-    out->value_max = float(e->value_max);
+    const bool is_float = e->config.volume.type == HSO_VOXEL_FLOAT32;
+    out->value_min = is_float ? e->float_min : float(e->value_min);
+    out->value_max = is_float ? e->float_max : float(e->value_max);
     out->octree_nodes = e->layout.conventional_nodes;
     out->half_skewed_nodes = e->layout.skewed_nodes;
     out->memory_size = e->layout.total;

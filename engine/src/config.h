@@ -13,7 +13,7 @@ namespace hso {
 struct VolumeConfig {
     const unsigned char *voxels;
     hso_voxel_type type;      // never DEFAULT
-    uint32_t voxel_bytes;     // 1 or 2
+    uint32_t voxel_bytes;     // 1, 2 or 4 (float32)
     uint32_t dims[3];
     float spacing[3];         // all > 0
     size_t row_stride;        // bytes

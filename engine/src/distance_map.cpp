@@ -8,6 +8,7 @@
 
 #include <cmath>
 
+#include "float_range.h"
 #include "job_system.h"
 #include "transfer_function.h"
 #include "volume.h"
@@ -48,6 +49,21 @@ void transform_line(const EdtBuffers &b, uint32_t n) {
     }
 }
 
+// Binary input: two sweeps give the distance to the nearest feature along the row.
+void row_distances(const EdtBuffers &b, int32_t nx, uint16_t *row) {
+    uint32_t run = kFar;
+    for (int32_t x = 0; x < nx; ++x) {
+        run = b.f[x] == 0 ? 0 : (run == kFar ? kFar : run + 1);
+        b.d[x] = run;
+    }
+    run = kFar;
+    for (int32_t x = nx - 1; x >= 0; --x) {
+        run = b.f[x] == 0 ? 0 : (run == kFar ? kFar : run + 1);
+        const uint32_t dist = run < b.d[x] ? run : b.d[x];
+        row[x] = uint16_t(dist == kFar ? kFar : clamp_far(uint64_t(dist) * dist));
+    }
+}
+
 // Pass 1, one z slice per item: classify cells (a cell reads voxels c .. c + 1 on each axis)
 // and take the squared distance along x to the nearest non-transparent cell of the row.
 template <class T>
@@ -83,19 +99,36 @@ void pass_x(void *raw, uint32_t z, uint32_t worker) {
             prev_hi = hi;
             b.f[x] = empty.empty(RangeNode{qz.bin(cell_lo), qz.bin(cell_hi)}) ? kFar : 0;
         }
-        // Binary input: two sweeps give the distance to the nearest feature along the row.
-        uint32_t run = kFar;
+        row_distances(b, nx, out + size_t(y) * nx);
+    }
+}
+
+// Pass 1 for float32 voxels: each cell's 8 voxels through float_node (float_range.h), the rule
+// the octree leaves follow, so NaN and inf cells are classified as the octrees classify them.
+void pass_x_float(void *raw, uint32_t z, uint32_t worker) {
+    Engine *e = static_cast<Engine *>(raw);
+    const VolumeView vol(e->config.volume);
+    const int32_t nx = vol.dim[0], ny = vol.dim[1];
+    const int32_t z1 = int32_t(z) + 1 < vol.dim[2] ? int32_t(z) + 1 : int32_t(z);
+    const TransparencyBits empty{
+        e->at<const uint64_t>(e->dm_segments ? e->layout.seg_dm_bits : e->layout.tf_range_bits)};
+    const Quantizer qz = e->quantizer;
+    const EdtBuffers b = e->edt_buffers(worker);
+    uint16_t *out = e->at<uint16_t>(e->layout.dm_scratch) + size_t(z) * nx * ny;
+    for (int32_t y = 0; y < ny; ++y) {
+        const int32_t y1 = y + 1 < ny ? y + 1 : y;
+        const float *r[4] = {vol.row_at<float>(y, int32_t(z)), vol.row_at<float>(y1, int32_t(z)),
+                             vol.row_at<float>(y, z1), vol.row_at<float>(y1, z1)};
         for (int32_t x = 0; x < nx; ++x) {
-            run = b.f[x] == 0 ? 0 : (run == kFar ? kFar : run + 1);
-            b.d[x] = run;
+            const int32_t x1 = x + 1 < nx ? x + 1 : x;
+            FloatRange range;
+            for (int i = 0; i < 4; ++i) {
+                range.add(r[i][x]);
+                range.add(r[i][x1]);
+            }
+            b.f[x] = empty.empty(float_node(qz, range)) ? kFar : 0;
         }
-        run = kFar;
-        uint16_t *row = out + size_t(y) * nx;
-        for (int32_t x = nx - 1; x >= 0; --x) {
-            run = b.f[x] == 0 ? 0 : (run == kFar ? kFar : run + 1);
-            const uint32_t dist = run < b.d[x] ? run : b.d[x];
-            row[x] = uint16_t(dist == kFar ? kFar : clamp_far(uint64_t(dist) * dist));
-        }
+        row_distances(b, nx, out + size_t(y) * nx);
     }
 }
 
@@ -144,6 +177,7 @@ void build_distance_map(Engine *e, bool segments) {
     switch (e->config.volume.type) {
         case HSO_VOXEL_UINT16: jobs_run(&e->jobs, pass_x<uint16_t>, e, dims[2]); break;
         case HSO_VOXEL_INT16: jobs_run(&e->jobs, pass_x<int16_t>, e, dims[2]); break;
+        case HSO_VOXEL_FLOAT32: jobs_run(&e->jobs, pass_x_float, e, dims[2]); break;
         default: jobs_run(&e->jobs, pass_x<uint8_t>, e, dims[2]); break;
     }
     jobs_run(&e->jobs, pass_y, e, dims[2]);

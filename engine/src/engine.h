@@ -20,6 +20,7 @@ struct Kernel;
 struct alignas(64) WorkerScratch {
     WorkerCounters counters;
     int32_t value_min, value_max;  // partial results of the value-range scan
+    float float_min, float_max;    // the same for float32 voxels (finite ones; min > max: none)
 };
 
 // Line buffers of the Felzenszwalb-Huttenlocher transform (one set per worker).
@@ -49,7 +50,8 @@ struct Engine {
     const Kernel *kernel;        // the SIMD level's ray kernels (simd_level.cpp)
     std::atomic<uint32_t> busy;  // 1 while a call runs; overlapping calls get HSO_ERROR_BUSY
 
-    int32_t value_min, value_max;
+    int32_t value_min, value_max;  // integer voxel types
+    float float_min, float_max;    // float32: the finite voxels' range (0, 0 if none)
     Quantizer quantizer;
     TransferFunctionState tf;
     bool dm_segments;          // the distance map was built for what pre-integration skips

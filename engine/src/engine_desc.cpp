@@ -16,6 +16,7 @@ hso_status resolve_volume(const hso_volume_desc &v, VolumeConfig *out) {
         case HSO_VOXEL_UINT8: out->type = HSO_VOXEL_UINT8; out->voxel_bytes = 1; break;
         case HSO_VOXEL_UINT16: out->type = HSO_VOXEL_UINT16; out->voxel_bytes = 2; break;
         case HSO_VOXEL_INT16: out->type = HSO_VOXEL_INT16; out->voxel_bytes = 2; break;
+        case HSO_VOXEL_FLOAT32: out->type = HSO_VOXEL_FLOAT32; out->voxel_bytes = 4; break;
         default: return HSO_ERROR_INVALID_ENUM;
     }
     for (int a = 0; a < 3; ++a) {

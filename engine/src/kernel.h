@@ -17,7 +17,7 @@
 namespace hso {
 
 // Voxel types in table order.
-enum class VoxelKind : uint32_t { Uint8, Uint16, Int16, Count };
+enum class VoxelKind : uint32_t { Uint8, Uint16, Int16, Float32, Count };
 
 // integrate_run() (integrate.h) of one level, voxel type and shading: samples and composites the
 // points of `run` in order; true when the ray terminated, with *stop = the terminating point.

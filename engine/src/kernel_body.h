@@ -31,6 +31,10 @@ constexpr Kernel make_kernel(hso_simd level) {
     k.integrate_segments[uint32_t(VoxelKind::Uint16)][1] = integrate_segments<L, uint16_t, true>;
     k.integrate_segments[uint32_t(VoxelKind::Int16)][0] = integrate_segments<L, int16_t, false>;
     k.integrate_segments[uint32_t(VoxelKind::Int16)][1] = integrate_segments<L, int16_t, true>;
+    k.integrate[uint32_t(VoxelKind::Float32)][0] = integrate_run<L, float, false>;
+    k.integrate[uint32_t(VoxelKind::Float32)][1] = integrate_run<L, float, true>;
+    k.integrate_segments[uint32_t(VoxelKind::Float32)][0] = integrate_segments<L, float, false>;
+    k.integrate_segments[uint32_t(VoxelKind::Float32)][1] = integrate_segments<L, float, true>;
     k.rays = row_rays<L>;
     if constexpr (L::W > 1) {
         k.octree[0][0] = render_rect_lanes<L, false, false>;

@@ -21,12 +21,29 @@ static_assert(sizeof(RangeNode) == 2 && alignof(RangeNode) == 1, "RangeNode must
 // A node stores bin(min) and bin(max), so its bins always cover every value it holds (min
 // rounded down, max rounded to the bin containing it). uint8 data uses base 0, span 256: bins
 // are the values themselves.
+//
+// float32 data (is_float): bins 1 .. 254 split [fbase, fbase + fspan] (the finite voxels' range;
+// a span of 0 counts as 1) evenly in double arithmetic; bin 0 stands for the samples classified
+// at the table's first entry whatever the window (NaN, -inf) and bin 255 for those at its last
+// (+inf), so a node of finite values never shares a bin with them. float_range.h says which
+// bins a node of float voxels holds.
 struct Quantizer {
-    int32_t base;
-    uint32_t span;  // >= 1
+    int32_t base = 0;
+    uint32_t span = 256;  // >= 1
+    bool is_float = false;
+    double fbase = 0.0, fspan = 1.0, fscale = 254.0;  // fscale = 254 / fspan
     uint8_t bin(int32_t v) const { return uint8_t((uint32_t(v - base) * 256u) / span); }
-    // Lower edge of bin q in voxel units (q = 256 gives the upper edge of the last bin).
-    double edge(uint32_t q) const { return double(base) + double(q) * double(span) / 256.0; }
+    // A finite float voxel's bin, 1 .. 254.
+    uint8_t bin_float(float v) const {
+        const double u = (double(v) - fbase) * fscale;
+        return u <= 0.0 ? uint8_t(1) : (u >= 253.0 ? uint8_t(254) : uint8_t(1 + uint32_t(u)));
+    }
+    // Lower edge of bin q in voxel units (q = 256 gives the upper edge of the last bin; float:
+    // q = 1 .. 255, the edges of bins 1 .. 254).
+    double edge(uint32_t q) const {
+        if (is_float) return fbase + double(q - 1) * fspan / 254.0;
+        return double(base) + double(q) * double(span) / 256.0;
+    }
 };
 
 // One level of C or H: n[0] x n[1] x n[2] nodes, x fastest, and the level's distance template.

@@ -1,6 +1,7 @@
 // Builders for the value range, C and the distance templates (see octree_build.h).
 #include "octree_build.h"
 
+#include "float_range.h"
 #include "job_system.h"
 #include "octree_index.h"
 #include "volume.h"
@@ -23,6 +24,22 @@ void scan_slice(void *raw, uint32_t z, uint32_t worker) {
     }
     s->value_min = int32_t(lo) < s->value_min ? int32_t(lo) : s->value_min;
     s->value_max = int32_t(hi) > s->value_max ? int32_t(hi) : s->value_max;
+}
+
+// float32: the finite voxels' range only (NaN and inf have no place on the bins' scale).
+void scan_slice_float(void *raw, uint32_t z, uint32_t worker) {
+    Engine *e = static_cast<Engine *>(raw);
+    const VolumeView v(e->config.volume);
+    WorkerScratch *s = e->scratch(worker);
+    FloatRange r;
+    r.lo = s->float_min;
+    r.hi = s->float_max;
+    for (int32_t y = 0; y < v.dim[1]; ++y) {
+        const float *row = v.row_at<float>(y, int32_t(z));
+        for (int32_t x = 0; x < v.dim[0]; ++x) r.add(row[x]);
+    }
+    s->float_min = r.lo;
+    s->float_max = r.hi;
 }
 
 // Leaf octant (i, j, k) covers cells [2i, 2i + 2) and so voxels 2i .. 2i + 2 (clamped). One
@@ -62,11 +79,35 @@ void build_leaf_row(void *raw, uint32_t item, uint32_t worker) {
     }
 }
 
+// The same for float32 voxels, one leaf at a time over its (up to) 3 x 3 x 3 voxels: the column
+// trick above compares with <, which a NaN would silently fool. float_range.h has the rule.
+void build_leaf_row_float(void *raw, uint32_t item, uint32_t) {
+    Engine *e = static_cast<Engine *>(raw);
+    const VolumeView v(e->config.volume);
+    const LevelGrid &g = e->layout.conventional[1];
+    const uint32_t j = item % g.n[1], k = item / g.n[1];
+    const int32_t y0 = int32_t(2 * j), y1 = y0 + 2 < v.dim[1] ? y0 + 2 : v.dim[1] - 1;
+    const int32_t z0 = int32_t(2 * k), z1 = z0 + 2 < v.dim[2] ? z0 + 2 : v.dim[2] - 1;
+    RangeNode *out = e->conventional(1) + octant_linear(g.n, 0, j, k);
+    const Quantizer q = e->quantizer;
+    for (uint32_t i = 0; i < g.n[0]; ++i) {
+        const int32_t x0 = int32_t(2 * i), x1 = x0 + 2 < v.dim[0] ? x0 + 2 : v.dim[0] - 1;
+        FloatRange r;
+        for (int32_t z = z0; z <= z1; ++z)
+            for (int32_t y = y0; y <= y1; ++y) {
+                const float *row = v.row_at<float>(y, z);
+                for (int32_t x = x0; x <= x1; ++x) r.add(row[x]);
+            }
+        out[i] = float_node(q, r);
+    }
+}
+
 // Runs the job instantiated for the engine's voxel type.
-void run_typed(Engine *e, JobFunction u8, JobFunction u16, JobFunction s16, uint32_t items) {
+void run_typed(Engine *e, JobFunction u8, JobFunction u16, JobFunction s16, JobFunction f32, uint32_t items) {
     switch (e->config.volume.type) {
         case HSO_VOXEL_UINT16: jobs_run(&e->jobs, u16, e, items); break;
         case HSO_VOXEL_INT16: jobs_run(&e->jobs, s16, e, items); break;
+        case HSO_VOXEL_FLOAT32: jobs_run(&e->jobs, f32, e, items); break;
         default: jobs_run(&e->jobs, u8, e, items); break;
     }
 }
@@ -119,9 +160,30 @@ void scan_value_range(Engine *e) {
     for (uint32_t w = 0; w < e->config.workers; ++w) {
         e->scratch(w)->value_min = INT32_MAX;
         e->scratch(w)->value_max = INT32_MIN;
+        e->scratch(w)->float_min = FLT_MAX;
+        e->scratch(w)->float_max = -FLT_MAX;
     }
-    run_typed(e, scan_slice<uint8_t>, scan_slice<uint16_t>, scan_slice<int16_t>,
-                        e->config.volume.dims[2]);
+    run_typed(e, scan_slice<uint8_t>, scan_slice<uint16_t>, scan_slice<int16_t>, scan_slice_float,
+              e->config.volume.dims[2]);
+    if (e->config.volume.type == HSO_VOXEL_FLOAT32) {
+        float lo = FLT_MAX, hi = -FLT_MAX;
+        for (uint32_t w = 0; w < e->config.workers; ++w) {
+            lo = e->scratch(w)->float_min < lo ? e->scratch(w)->float_min : lo;
+            hi = e->scratch(w)->float_max > hi ? e->scratch(w)->float_max : hi;
+        }
+        if (lo > hi) lo = hi = 0.0f;  // no finite voxel at all
+        e->value_min = e->value_max = 0;
+        e->float_min = lo;
+        e->float_max = hi;
+        Quantizer q;
+        q.is_float = true;
+        q.fbase = double(lo);
+        const double span = double(hi) - double(lo);  // <= 2 FLT_MAX: no overflow in double
+        q.fspan = span > 0.0 ? span : 1.0;
+        q.fscale = 256.0 / q.fspan;
+        e->quantizer = q;
+        return;
+    }
     int32_t lo = INT32_MAX, hi = INT32_MIN;
     for (uint32_t w = 0; w < e->config.workers; ++w) {
         lo = e->scratch(w)->value_min < lo ? e->scratch(w)->value_min : lo;
@@ -137,7 +199,7 @@ void scan_value_range(Engine *e) {
 
 void build_conventional_octree(Engine *e) {
     const LevelGrid &leaves = e->layout.conventional[1];
-    run_typed(e, build_leaf_row<uint8_t>, build_leaf_row<uint16_t>, build_leaf_row<int16_t>,
+    run_typed(e, build_leaf_row<uint8_t>, build_leaf_row<uint16_t>, build_leaf_row<int16_t>, build_leaf_row_float,
               leaves.n[1] * leaves.n[2]);
     for (uint32_t level = 2; level <= e->layout.levels; ++level)
         merge_level(e, e->conventional(level - 1), e->layout.conventional[level - 1],

@@ -205,6 +205,7 @@ IntegrateRun integrator(const Engine &e, bool shade, bool segments) {
     VoxelKind kind = VoxelKind::Uint8;
     if (e.config.volume.type == HSO_VOXEL_UINT16) kind = VoxelKind::Uint16;
     if (e.config.volume.type == HSO_VOXEL_INT16) kind = VoxelKind::Int16;
+    if (e.config.volume.type == HSO_VOXEL_FLOAT32) kind = VoxelKind::Float32;
     return segments ? e.kernel->integrate_segments[uint32_t(kind)][shade] : e.kernel->integrate[uint32_t(kind)][shade];
 }
 

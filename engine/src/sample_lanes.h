@@ -81,7 +81,26 @@ HSO_INLINE typename L::F sample_lanes(const VolumeView &v, const VoxelFetch &fet
     const AxisLanes<L> y = axis_lanes<L>(py, v.dim[1]);
     const AxisLanes<L> z = axis_lanes<L>(pz, v.dim[2]);
     alignas(64) int32_t value[8][W];   // corner (dx, dy, dz) at [dx + 2 dy + 4 dz]
-    if (fetch.pairs) {
+    alignas(64) float fvalue[8][W];    // the same for float voxels, taken as they are
+    constexpr bool kFloat = __is_same(T, float);
+    if constexpr (kFloat) {
+        // Float voxels: one at a time (voxel_fetch never pairs them), the value itself, NaN and
+        // inf included (converting those to int32 would be undefined).
+        alignas(64) int32_t cx[W], cy[W], cz[W], ux[W], uy[W], uz[W];
+        L::storei(cx, x.c0);
+        L::storei(cy, y.c0);
+        L::storei(cz, z.c0);
+        L::storei(ux, x.step_up);
+        L::storei(uy, y.step_up);
+        L::storei(uz, z.step_up);
+        for (int j = 0; j < W; ++j)
+            for (int corner = 0; corner < 8; ++corner) {
+                const int32_t xi = cx[j] + (corner & 1 ? ux[j] : 0);
+                const int32_t yi = cy[j] + (corner & 2 ? uy[j] : 0);
+                const int32_t zi = cz[j] + (corner & 4 ? uz[j] : 0);
+                fvalue[corner][j] = v.row_at<float>(yi, zi)[xi];
+            }
+    } else if (fetch.pairs) {
         // Byte offsets of the four pairs; they fit in int32 (VoxelFetch). In the last column the
         // pair starts one voxel earlier.
         const int32_t vb = int32_t(sizeof(T));
@@ -120,7 +139,10 @@ HSO_INLINE typename L::F sample_lanes(const VolumeView &v, const VoxelFetch &fet
                 value[corner][j] = v.voxel<T>(xi, yi, zi);
             }
     }
-    const auto corner = [&](int i) { return to_float(L::loadi(value[i])); };
+    const auto corner = [&](int i) {
+        if constexpr (kFloat) return L::load(fvalue[i]);
+        else return to_float(L::loadi(value[i]));
+    };
     const F a = lerp_lanes<L>(corner(0), corner(1), x.f);
     const F b = lerp_lanes<L>(corner(2), corner(3), x.f);
     const F c = lerp_lanes<L>(corner(4), corner(5), x.f);

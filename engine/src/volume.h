@@ -33,7 +33,8 @@ struct VolumeView {
 
 // How the SIMD kernels read voxels. Pair mode loads the x-adjacent voxels a sample blends as one
 // value, with 32-bit byte offsets from `voxels`; it needs rows at least 2 voxels long and a volume
-// that spans less than 2 GiB. Otherwise the kernels read one voxel at a time with 64-bit
+// that spans less than 2 GiB, and 8- or 16-bit voxels (float samples are read one voxel at a
+// time: a pair of them is 8 bytes and would need its own unpacking). Otherwise the kernels read one voxel at a time with 64-bit
 // addresses. Both read exactly the voxels sample_trilinear reads, so the values, and hence the
 // bits, are the same; no read ever leaves [voxels, voxels + span).
 struct VoxelFetch {
@@ -44,7 +45,7 @@ struct VoxelFetch {
 HSO_INLINE VoxelFetch voxel_fetch(const VolumeConfig &v) {
     const size_t span = size_t(v.dims[0] - 1) * v.voxel_bytes + size_t(v.dims[1] - 1) * v.row_stride +
                         size_t(v.dims[2] - 1) * v.slice_stride + v.voxel_bytes;
-    return VoxelFetch{v.dims[0] >= 2 && span < (size_t(1) << 31), span};
+    return VoxelFetch{v.voxel_bytes <= 2 && v.dims[0] >= 2 && span < (size_t(1) << 31), span};
 }
 
 // One axis of the filter: the cell a coordinate lies in, the neighbour it blends with, and the

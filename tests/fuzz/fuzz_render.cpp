@@ -71,11 +71,19 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     // ---- the volume
     uint32_t dims[3];
     for (uint32_t &d : dims) d = in.ConsumeIntegralInRange<uint32_t>(1, 20);
-    const hso_voxel_type types[3] = {HSO_VOXEL_UINT8, HSO_VOXEL_UINT16, HSO_VOXEL_INT16};
-    const hso_voxel_type type = types[in.ConsumeIntegralInRange<int>(0, 2)];
-    const int32_t lo = type == HSO_VOXEL_INT16 ? -32768 : 0, hi = type == HSO_VOXEL_UINT8 ? 255 : (type == HSO_VOXEL_UINT16 ? 65535 : 32767);
+    const hso_voxel_type types[4] = {HSO_VOXEL_UINT8, HSO_VOXEL_UINT16, HSO_VOXEL_INT16, HSO_VOXEL_FLOAT32};
+    const hso_voxel_type type = types[in.ConsumeIntegralInRange<int>(0, 3)];
+    const bool is_float = type == HSO_VOXEL_FLOAT32;
+    const int32_t lo = type == HSO_VOXEL_INT16 || is_float ? -32768 : 0,
+                  hi = type == HSO_VOXEL_UINT8 ? 255 : (type == HSO_VOXEL_UINT16 ? 65535 : 32767);
+    // float32: the int16 pattern values times a scale (tiny to near FLT_MAX), and the pattern's
+    // second value replaced by NaN, +inf or -inf in some inputs (hso.h, FLOAT VOXELS).
+    static const float float_scales[] = {1.0f, 0.001f, 1e-30f, 1e34f, 1e-42f};
+    const float value_scale = is_float ? float_scales[in.ConsumeIntegralInRange<int>(0, 4)] : 1.0f;
+    static const float float_specials[] = {0.0f, NAN, INFINITY, -INFINITY};
+    const int special = is_float ? in.ConsumeIntegralInRange<int>(0, 3) : 0;
     const size_t n = size_t(dims[0]) * dims[1] * dims[2];
-    std::vector<uint16_t> storage(n);
+    std::vector<uint16_t> storage(is_float ? 2 * n : n);
     const int pattern = in.ConsumeIntegralInRange<int>(0, 5);
     const int32_t a = in.ConsumeIntegralInRange<int32_t>(lo, hi), b = in.ConsumeIntegralInRange<int32_t>(lo, hi);
     const uint32_t seed = in.ConsumeIntegral<uint32_t>();
@@ -100,7 +108,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
                     case 4: v = a; break;                                                     // constant
                     default: v = lo + int32_t(in.ConsumeIntegral<uint16_t>() % uint32_t(hi - lo + 1)); break;
                 }
-                if (type == HSO_VOXEL_UINT8) reinterpret_cast<uint8_t *>(storage.data())[i] = uint8_t(v);
+                if (is_float) {
+                    const float f = special && v == b ? float_specials[special] : float(v) * value_scale;
+                    std::memcpy(reinterpret_cast<unsigned char *>(storage.data()) + 4 * size_t(i), &f, 4);
+                } else if (type == HSO_VOXEL_UINT8) reinterpret_cast<uint8_t *>(storage.data())[i] = uint8_t(v);
                 else if (type == HSO_VOXEL_INT16) reinterpret_cast<int16_t *>(storage.data())[i] = int16_t(v);
                 else storage[i] = uint16_t(v);
             }
@@ -150,9 +161,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
             break;
         default: window_lo = special_or_raw(in, 100.0f), window_hi = special_or_raw(in, 100.0f); break;
     }
+    window_lo *= value_scale;
+    window_hi *= value_scale;
     const hso_transfer_function_desc tf{rgba.data(), entries, window_lo, window_hi};
     if (hso_engine_set_transfer_function(engine, &tf) != HSO_OK) {
-        const hso_transfer_function_desc safe{rgba.data(), entries, float(lo), float(hi)};
+        // (for float at scale 1e-42 the window's scale is not finite: then the int16 range)
+        const float safe_scale = is_float && value_scale < 1e-38f ? 1.0f : value_scale;
+        const hso_transfer_function_desc safe{rgba.data(), entries, float(lo) * safe_scale, float(hi) * safe_scale};
         if (hso_engine_set_transfer_function(engine, &safe) != HSO_OK) finding("a valid transfer function was refused");
     }
 

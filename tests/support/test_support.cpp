@@ -22,6 +22,30 @@ int32_t Volume::get(uint32_t x, uint32_t y, uint32_t z) const {
     return storage[i];
 }
 
+float Volume::get_float(uint32_t x, uint32_t y, uint32_t z) const {
+    float v;
+    std::memcpy(&v, reinterpret_cast<const unsigned char *>(storage.data()) +
+                        4 * (x + size_t(dims[0]) * (y + size_t(dims[1]) * z)), 4);
+    return v;
+}
+
+Volume make_float_volume(uint32_t nx, uint32_t ny, uint32_t nz, const std::function<float(uint32_t, uint32_t, uint32_t)> &f) {
+    Volume v;
+    v.type = HSO_VOXEL_FLOAT32;
+    v.dims[0] = nx;
+    v.dims[1] = ny;
+    v.dims[2] = nz;
+    v.storage.resize(v.bytes() / 2);  // vector storage is 16-byte aligned: fine for float
+    unsigned char *out = reinterpret_cast<unsigned char *>(v.storage.data());
+    for (uint32_t z = 0; z < nz; ++z)
+        for (uint32_t y = 0; y < ny; ++y)
+            for (uint32_t x = 0; x < nx; ++x) {
+                const float value = f(x, y, z);
+                std::memcpy(out + 4 * (x + size_t(nx) * (y + size_t(ny) * z)), &value, 4);
+            }
+    return v;
+}
+
 Volume make_volume(hso_voxel_type type, uint32_t nx, uint32_t ny, uint32_t nz,
                    const std::function<int32_t(uint32_t, uint32_t, uint32_t)> &f) {
     Volume v;

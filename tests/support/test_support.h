@@ -20,14 +20,18 @@ struct Volume {
     std::string name;
 
     const void *data() const { return storage.data(); }
-    size_t voxel_bytes() const { return type == HSO_VOXEL_UINT8 ? 1 : 2; }
+    size_t voxel_bytes() const { return type == HSO_VOXEL_UINT8 ? 1 : (type == HSO_VOXEL_FLOAT32 ? 4 : 2); }
     size_t bytes() const { return size_t(dims[0]) * dims[1] * dims[2] * voxel_bytes(); }
-    int32_t get(uint32_t x, uint32_t y, uint32_t z) const;
+    int32_t get(uint32_t x, uint32_t y, uint32_t z) const;  // integer types
+    float get_float(uint32_t x, uint32_t y, uint32_t z) const;  // HSO_VOXEL_FLOAT32
 };
 
 // A volume whose voxel (x, y, z) holds f(x, y, z) (clamped to the type's range).
 Volume make_volume(hso_voxel_type type, uint32_t nx, uint32_t ny, uint32_t nz,
                    const std::function<int32_t(uint32_t, uint32_t, uint32_t)> &f);
+
+// A float32 volume whose voxel (x, y, z) holds f(x, y, z) exactly (NaN and inf included).
+Volume make_float_volume(uint32_t nx, uint32_t ny, uint32_t nz, const std::function<float(uint32_t, uint32_t, uint32_t)> &f);
 
 // Datasets from HSO_DATA_DIR. have_dataset() is false when the directory is missing (a machine
 // without ../shared/data): tests that need one report that and skip.

@@ -96,6 +96,34 @@
  * corrected for the step as 1 - (1 - alpha)^step. Every accelerator takes exactly the samples
  * of this lattice whose opacity can be non-zero, so every accelerator produces the same image,
  * bit for bit, as HSO_ACCEL_NONE.
+ *
+ * ============================================================================================
+ * FLOAT VOXELS (HSO_VOXEL_FLOAT32)
+ * ============================================================================================
+ * A sample is the trilinear blend above in IEEE float arithmetic, a + t * (b - a) per axis,
+ * with every voxel taken as it is (no clamping, no substitution), so it is the same at every
+ * SIMD level and with every accelerator. Non-finite values then follow IEEE rules and are
+ * classified without traps or undefined behaviour:
+ *   - a NaN sample classifies as the transfer function's first entry, like any scalar at or
+ *     below window_lo (table position (NaN - lo) * scale clamps to 0). A blend that reads a NaN
+ *     voxel is NaN, whatever its weight (a + 0 * (NaN - a) is NaN); so is an infinite voxel at
+ *     weight 0 (0 * inf) and any blend of two infinite voxels (inf - inf), so a region of inf
+ *     voxels renders like NaN. Give entry 0 zero opacity (the usual choice) and NaN voxels are
+ *     holes: no colour, and the accelerators skip them;
+ *   - a +inf sample classifies as the last entry, a -inf sample as the first: like scalars
+ *     beyond the window's ends;
+ *   - finite voxels whose blend overflows (a range wider than FLT_MAX, e.g. -3e38 next to 3e38)
+ *     give +-inf or NaN samples by the same rules.
+ * hso_engine_info.value_min / value_max are the least and greatest finite voxels (0 and 0 when
+ * there is none). The octrees quantise finite values onto 254 bins spanning [value_min,
+ * value_max] (a span of 0 counts as 1), in double arithmetic; one more bin stands for the
+ * samples classified as the first entry (NaN, -inf) and one for the last (+inf). An octant's
+ * bins hold every value a sample inside it can take: its finite voxels' bins widened by the
+ * float rounding of the blend, the first-entry bin when it holds a NaN or -inf voxel, both end
+ * bins when it holds +inf or finite values of magnitude or spread 2^126 and beyond (where the
+ * blend may overflow). So skipping stays exact: every accelerator still equals HSO_ACCEL_NONE
+ * bit for bit, with the same counters. With pre-integration a segment is classified from its
+ * two scalars by the same clamping (a NaN end counts as window_lo).
  */
 #ifndef HSO_HSO_H
 #define HSO_HSO_H
@@ -171,6 +199,8 @@ typedef enum hso_voxel_type {
     HSO_VOXEL_UINT8 = 1,
     HSO_VOXEL_UINT16 = 2,   /* native byte order */
     HSO_VOXEL_INT16 = 3,    /* native byte order, e.g. CT in Hounsfield units */
+    HSO_VOXEL_FLOAT32 = 4,  /* IEEE 754 binary32, native byte order; voxels, row and slice
+                               strides 4-byte aligned. NaN and +-inf allowed: see FLOAT VOXELS */
     HSO_VOXEL_FORCE_32 = 0x7fffffff
 } hso_voxel_type;
 
