@@ -114,22 +114,25 @@ TEST_CASE("NRRD sample types are converted exactly or refused") {
     CHECK(s[1] == -1);
     CHECK(s[4] == 127);
 
-    // Whole-numbered floats are held exactly (as uint16 when none is negative).
+    // Floats stay float32, whole-numbered or not (before float32 voxels, whole-numbered ones were
+    // held as uint16 and fractions refused), bit for bit.
     const float whole[4] = {0.0f, 7.0f, 40000.0f, 3.0f};
     Bytes fb(16);
     std::memcpy(fb.data(), whole, 16);
     write_file(t.path("f.nrrd"), concat(text_bytes(nrrd_header("type: float\ndimension: 2\nsizes: 2 2\n"
                                                                "endian: little\nencoding: raw\n\n")), fb));
     const VolumeFile f = load(t.path("f.nrrd"));
-    CHECK(f.type == HSO_VOXEL_UINT16);
+    CHECK(f.type == HSO_VOXEL_FLOAT32);
     CHECK(f.dims[2] == 1);
-    CHECK(f.storage[2] == 40000);
+    CHECK(std::memcmp(f.voxels(), whole, 16) == 0);
 
     const float fraction[4] = {0.0f, 0.5f, 1.0f, 2.0f};
     std::memcpy(fb.data(), fraction, 16);
     write_file(t.path("frac.nrrd"), concat(text_bytes(nrrd_header("type: float\ndimension: 2\nsizes: 2 2\n"
                                                                   "endian: little\nencoding: raw\n\n")), fb));
-    CHECK_LOAD_FAILS(t.path("frac.nrrd"), "not a whole number");
+    const VolumeFile frac = load(t.path("frac.nrrd"));
+    CHECK(frac.type == HSO_VOXEL_FLOAT32);
+    CHECK(std::memcmp(frac.voxels(), fraction, 16) == 0);
     const int32_t wide[4] = {0, 1, 70000, 2};
     std::memcpy(fb.data(), wide, 16);
     write_file(t.path("wide.nrrd"), concat(text_bytes(nrrd_header("type: int\ndimension: 2\nsizes: 2 2\n"
@@ -557,4 +560,86 @@ TEST_CASE("Volume statistics are exact") {
     CHECK(total == 10);
     CHECK(s.bins.front().lo == -20);
     CHECK(s.bins.back().hi == 70);
+}
+
+// float32 voxels pass through every reader as float32, bit for bit (NaN, inf, negative zero
+// and subnormals included), in either byte order; float64 is rounded to the nearest float32 and
+// says so; a finite float64 beyond the float32 range is refused; a NIfTI slope applies in double.
+TEST_CASE("float32 and float64 volumes: NIfTI, NRRD, MetaImage and raw keep float32 values") {
+    TempDir t;
+    const uint32_t n = 5 * 4 * 3;
+    std::vector<float> values(n);
+    for (uint32_t i = 0; i < n; ++i) values[i] = float(i) * 0.37f - 9.5f;
+    values[3] = NAN;
+    values[7] = INFINITY;
+    values[11] = -INFINITY;
+    values[13] = -0.0f;
+    values[17] = 1e-41f;
+    values[19] = -3.4e38f;
+    Bytes little(4 * n), big(4 * n);
+    std::memcpy(little.data(), values.data(), 4 * n);
+    for (uint32_t i = 0; i < n; ++i)
+        for (int b = 0; b < 4; ++b) big[4 * i + b] = little[4 * i + 3 - b];
+    const auto same_floats = [&](const VolumeFile &v) {
+        REQUIRE(v.type == HSO_VOXEL_FLOAT32);
+        CHECK(v.voxel_count() == n);
+        CHECK(voxel_bytes(v) == little);  // bits, so NaN compares too
+    };
+
+    NiftiFields f;
+    f.datatype = 16;  // float32
+    f.bitpix = 32;
+    write_file(t.path("f.nii"), concat(nifti_header(f), little));
+    same_floats(load(t.path("f.nii")));
+    write_file(t.path("f.nii.gz"), gzip_bytes(concat(nifti_header(f), little)));
+    same_floats(load(t.path("f.nii.gz")));
+
+    write_file(t.path("f.nrrd"), concat(text_bytes(nrrd_header("type: float\ndimension: 3\nsizes: 5 4 3\n"
+                                                               "endian: big\nencoding: raw\n\n")), big));
+    same_floats(load(t.path("f.nrrd")));
+    const std::string head = "ObjectType = Image\nNDims = 3\nDimSize = 5 4 3\n";
+    write_file(t.path("f.mha"), concat(text_bytes(head + "ElementType = MET_FLOAT\nElementDataFile = LOCAL\n"), little));
+    same_floats(load(t.path("f.mha")));
+    write_file(t.path("vol_5x4x3_float32.raw"), little);
+    same_floats(load(t.path("vol_5x4x3_float32.raw")));
+
+    // float64: rounded to the nearest float32, with a note.
+    std::vector<double> wide(n);
+    for (uint32_t i = 0; i < n; ++i) wide[i] = double(i) * 0.1 - 2.0;
+    wide[5] = std::nan("");
+    Bytes d(8 * n);
+    std::memcpy(d.data(), wide.data(), 8 * n);
+    write_file(t.path("d.mha"), concat(text_bytes(head + "ElementType = MET_DOUBLE\nElementDataFile = LOCAL\n"), d));
+    const VolumeFile dv = load(t.path("d.mha"));
+    REQUIRE(dv.type == HSO_VOXEL_FLOAT32);
+    const float *dp = reinterpret_cast<const float *>(dv.voxels());
+    CHECK(dp[0] == float(wide[0]));
+    CHECK(dp[59] == float(wide[59]));
+    CHECK(std::isnan(dp[5]));
+    bool noted = false;
+    for (const std::string &note : dv.notes) noted = noted || note.find("rounded to the nearest float32") != std::string::npos;
+    CHECK(noted);
+    wide[9] = 1e300;
+    std::memcpy(d.data(), wide.data(), 8 * n);
+    write_file(t.path("huge.mha"), concat(text_bytes(head + "ElementType = MET_DOUBLE\nElementDataFile = LOCAL\n"), d));
+    CHECK_LOAD_FAILS(t.path("huge.mha"), "beyond the float32 range");
+
+    // A NIfTI slope and intercept on float data: applied in double, then rounded; not applied
+    // (a note says so) when a scaled value leaves the float32 range (2 * -3.4e38 here).
+    f.slope = 2.0f;
+    f.intercept = 1.0f;
+    write_file(t.path("overflow.nii"), concat(nifti_header(f), little));
+    const VolumeFile ov = load(t.path("overflow.nii"));
+    same_floats(ov);
+    REQUIRE(!ov.notes.empty());
+    CHECK(ov.notes[0].find("NOT applied") != std::string::npos);
+    values[19] = 1.0f;
+    std::memcpy(little.data(), values.data(), 4 * n);
+    write_file(t.path("scaled.nii"), concat(nifti_header(f), little));
+    const VolumeFile sv = load(t.path("scaled.nii"));
+    REQUIRE(sv.type == HSO_VOXEL_FLOAT32);
+    const float *sp = reinterpret_cast<const float *>(sv.voxels());
+    CHECK(sp[0] == float(2.0 * double(values[0]) + 1.0));
+    CHECK(std::isnan(sp[3]));
+    CHECK(sp[7] == INFINITY);
 }

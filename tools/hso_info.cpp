@@ -23,7 +23,7 @@ VOLUME is a raw file named NAME_XxYxZ_TYPE.raw[.gz] (or give --dims and --type),
 directory, or one .dcm file), or a directory or printf pattern (slice_%03d.png) of 2D TIFF/PNG
 slices.
 
-  --dims X Y Z  --type uint8|uint16|int16  --spacing X Y Z   (as for hso-render)
+  --dims X Y Z  --type uint8|uint16|int16|float32  --spacing X Y Z   (as for hso-render)
   --series N|UID  which DICOM series of a directory holding several (they are listed)
   --levels N    octree levels for the memory estimate (6)
   --threads N   workers for the memory estimate (2)
@@ -88,10 +88,17 @@ void print_text(const VolumeFile &v, const VolumeStatistics &s, const hso_memory
                 static_cast<unsigned long long>(n));
     std::printf("type        %s (%s of voxels)\n", voxel_type_name(v.type), mib(n * v.voxel_bytes()).c_str());
     std::printf("spacing     %g x %g x %g\n", double(v.spacing[0]), double(v.spacing[1]), double(v.spacing[2]));
-    std::printf("values      %d .. %d, mean %.2f, %.2f%% exactly 0\n", s.min, s.max, s.mean,
-                n ? 100.0 * double(s.zero) / double(n) : 0.0);
-    std::printf("percentiles p1 %d, p10 %d, p50 %d, p90 %d, p99 %d\n", s.p1, s.p10, s.p50, s.p90, s.p99);
-    std::printf("histogram\n");
+    if (s.is_float) {
+        std::printf("values      %g .. %g (finite), mean %g, %.2f%% exactly 0\n", s.float_min, s.float_max, s.mean,
+                    n ? 100.0 * double(s.zero) / double(n) : 0.0);
+        std::printf("non-finite  %llu NaN, %llu infinite (hso.h, FLOAT VOXELS: classified at the table's ends)\n",
+                    static_cast<unsigned long long>(s.nan), static_cast<unsigned long long>(s.infinite));
+    } else {
+        std::printf("values      %d .. %d, mean %.2f, %.2f%% exactly 0\n", s.min, s.max, s.mean,
+                    n ? 100.0 * double(s.zero) / double(n) : 0.0);
+        std::printf("percentiles p1 %d, p10 %d, p50 %d, p90 %d, p99 %d\n", s.p1, s.p10, s.p50, s.p90, s.p99);
+        std::printf("histogram\n");
+    }
     uint64_t most = 1;
     for (const HistogramBin &b : s.bins) most = b.count > most ? b.count : most;
     for (const HistogramBin &b : s.bins) {
@@ -125,6 +132,12 @@ void print_json(const VolumeFile &v, const VolumeStatistics &s, const hso_memory
     j.begin_array("spacing");
     for (float sp : v.spacing) j.value(nullptr, double(sp));
     j.end_array();
+    if (s.is_float) {
+        j.begin_object("values")
+            .value("min", s.float_min).value("max", s.float_max).value("mean", s.mean).value("zero", s.zero)
+            .value("nan", s.nan).value("infinite", s.infinite)
+            .end_object();
+    } else
     j.begin_object("values")
         .value("min", double(s.min)).value("max", double(s.max)).value("mean", s.mean).value("zero", s.zero)
         .value("p1", double(s.p1)).value("p10", double(s.p10)).value("p50", double(s.p50))

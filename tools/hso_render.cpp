@@ -30,7 +30,7 @@ VOLUME is a raw voxel file, gzip-compressed or not, named NAME_XxYxZ_TYPE.raw[.g
 (.nii/.nii.gz) file, a DICOM series (its directory, or one .dcm file), or a directory or
 printf pattern (slice_%03d.png) of TIFF/PNG slices.
 
-volume      --dims X Y Z  --type uint8|uint16|int16  --spacing X Y Z
+volume      --dims X Y Z  --type uint8|uint16|int16|float32  --spacing X Y Z
             --series N|UID (which DICOM series of a directory holding several)
 transfer    --tf FILE|PRESET   (default: the dataset's preset)   --list-presets
             --opaque           (use the dataset's isosurface-like preset)

@@ -109,6 +109,30 @@ done
 check "--preintegrate changes a step-2 picture" test $? -eq 1
 check "--json reports preintegrate" bash -c "'$tools/hso-render' ball.nrrd --tf ramp --size 8x8 --preintegrate --json | grep -q '\"preintegrate\": true'"
 
+# float32 (hso.h, FLOAT VOXELS): a raw float ball named NAME_XxYxZ_float32.raw with a NaN corner
+# and an inf voxel; hso-info reports the finite range and the non-finite counts, every
+# accelerator renders --accel none's PNG, and --type float32 reads the same file renamed.
+python3 -c "
+import math, struct, sys
+v = []
+for z in range(16):
+    for y in range(16):
+        for x in range(16):
+            v.append(float('nan') if x < 4 and y < 4 else (float('inf') if (x, y, z) == (12, 12, 12) else 1.0 - math.sqrt((x - 7.5) ** 2 + (y - 7.5) ** 2 + (z - 7.5) ** 2) / 8.0))
+sys.stdout.buffer.write(struct.pack('<%df' % len(v), *v))" > fball_16x16x16_float32.raw
+printf '%s\n' '-1 1 1 1 0' '0.2 1 1 1 0' '0.6 1 0.6 0.3 0.4' '1 1 1 0.8 0.9' > fball.tf
+"$tools/hso-info" fball_16x16x16_float32.raw > finfo.txt
+check "hso-info: float32 type" grep -q "type        float32" finfo.txt
+check "hso-info: float32 non-finite counts" grep -q "non-finite  256 NaN, 1 infinite" finfo.txt
+for accel in none octree half-skewed distance-map; do
+    "$tools/hso-render" fball_16x16x16_float32.raw --tf fball.tf --size 24x24 --accel "$accel" -o "f-$accel.png" >/dev/null 2>&1
+    check "float32 --accel $accel renders" test -s "f-$accel.png"
+    check "float32 --accel $accel is --accel none's image" cmp -s f-none.png "f-$accel.png"
+done
+cp fball_16x16x16_float32.raw fball.bin
+"$tools/hso-render" fball.bin --dims 16 16 16 --type float32 --tf fball.tf --size 24x24 -o f-typed.png >/dev/null 2>&1
+check "--type float32 reads the raw file" cmp -s f-none.png f-typed.png
+
 # The turntable frames as a slice stack (RGBA PNGs: the first channel is used).
 mkdir stack && cp spin_000*.png stack/
 "$tools/hso-info" stack > stack.txt

@@ -16,13 +16,15 @@ hso_voxel_type parse_voxel_type(const std::string &text) {
     if (text == "uint8") return HSO_VOXEL_UINT8;
     if (text == "uint16") return HSO_VOXEL_UINT16;
     if (text == "int16") return HSO_VOXEL_INT16;
-    throw UsageError("unknown voxel type '" + text + "' (uint8, uint16 or int16)");
+    if (text == "float32") return HSO_VOXEL_FLOAT32;
+    throw UsageError("unknown voxel type '" + text + "' (uint8, uint16, int16 or float32)");
 }
 
 const char *voxel_type_name(hso_voxel_type type) {
     switch (type) {
         case HSO_VOXEL_UINT16: return "uint16";
         case HSO_VOXEL_INT16: return "int16";
+        case HSO_VOXEL_FLOAT32: return "float32";
         default: return "uint8";
     }
 }
@@ -50,7 +52,7 @@ bool parse_volume_name(const std::string &path, std::string *name, uint32_t dims
     const size_t type_cut = file.rfind('_');
     if (type_cut == std::string::npos) return false;
     const std::string type_text = file.substr(type_cut + 1);
-    if (type_text != "uint8" && type_text != "uint16" && type_text != "int16") return false;
+    if (type_text != "uint8" && type_text != "uint16" && type_text != "int16" && type_text != "float32") return false;
     const size_t dims_cut = file.rfind('_', type_cut - 1);
     if (dims_cut == std::string::npos || dims_cut == 0 || type_cut == 0) return false;
     const std::string dims_text = file.substr(dims_cut + 1, type_cut - dims_cut - 1);

@@ -16,12 +16,12 @@ struct VolumeFile {
     hso_voxel_type type = HSO_VOXEL_UINT8;
     uint32_t dims[3] = {0, 0, 0};
     float spacing[3] = {1, 1, 1};
-    std::vector<uint16_t> storage; // voxels (uint16 storage keeps 16-bit data aligned)
+    std::vector<uint16_t> storage; // voxels (vector storage is 16-byte aligned: fine for float32)
     std::string format = "raw";    // which reader: raw, nrrd, metaimage, nifti, slices, dicom
     std::vector<std::string> notes; // what the reader changed or ignored (scaling, spacing...)
 
     const void *voxels() const { return storage.data(); }
-    size_t voxel_bytes() const { return type == HSO_VOXEL_UINT8 ? 1 : 2; }
+    size_t voxel_bytes() const { return type == HSO_VOXEL_UINT8 ? 1 : (type == HSO_VOXEL_FLOAT32 ? 4 : 2); }
     uint64_t voxel_count() const { return uint64_t(dims[0]) * dims[1] * dims[2]; }
 };
 
@@ -34,7 +34,7 @@ struct VolumeOverrides {
     std::string series;  // DICOM: which series (its SeriesInstanceUID or 1-based number), "" = the only one
 };
 
-// Parses "uint8" / "uint16" / "int16" (throws UsageError otherwise).
+// Parses "uint8" / "uint16" / "int16" / "float32" (throws UsageError otherwise).
 hso_voxel_type parse_voxel_type(const std::string &text);
 const char *voxel_type_name(hso_voxel_type type);
 

@@ -1,8 +1,34 @@
 #include "volume_statistics.h"
 
+#include <cmath>
+#include <cstring>
+
 namespace hso_tools {
 
+static VolumeStatistics float_statistics(const VolumeFile &v) {
+    VolumeStatistics s;
+    s.is_float = true;
+    const uint64_t n = v.voxel_count();
+    const unsigned char *bytes = reinterpret_cast<const unsigned char *>(v.voxels());
+    double sum = 0.0;
+    uint64_t finite = 0;
+    for (uint64_t i = 0; i < n; ++i) {
+        float x;
+        std::memcpy(&x, bytes + 4 * i, 4);
+        if (std::isnan(x)) { ++s.nan; continue; }
+        if (std::isinf(x)) { ++s.infinite; continue; }
+        if (finite == 0 || x < s.float_min) s.float_min = x;
+        if (finite == 0 || x > s.float_max) s.float_max = x;
+        ++finite;
+        sum += double(x);
+        s.zero += x == 0.0f;
+    }
+    s.mean = finite ? sum / double(finite) : 0.0;
+    return s;
+}
+
 VolumeStatistics volume_statistics(const VolumeFile &v, uint32_t bin_count) {
+    if (v.type == HSO_VOXEL_FLOAT32) return float_statistics(v);
     // counts[value - base] for every value the type can hold.
     const int32_t base = v.type == HSO_VOXEL_INT16 ? -32768 : 0;
     std::vector<uint64_t> counts(v.type == HSO_VOXEL_UINT8 ? 256 : 65536, 0);

@@ -41,7 +41,7 @@ Shows VOLUME (any volume hso-render reads) in a web browser: drag to orbit, whee
 shift-drag to pan, and edit the transfer function over the volume's histogram. Frames render
 here and stream to the page; the page shows the hso-render command of the frame in view.
 
-volume      --dims X Y Z  --type uint8|uint16|int16  --spacing X Y Z  --series N|UID  (as hso-render)
+volume      --dims X Y Z  --type uint8|uint16|int16|float32  --spacing X Y Z  --series N|UID  (as hso-render)
             --tf FILE|PRESET  (the function the page starts with; default: the dataset's preset)
 server      --port N (8080; 0 = any free port)  --bind ADDR (127.0.0.1)
             --no-browser  (print the URL only; otherwise xdg-open opens it)

@@ -72,7 +72,7 @@ hso_io_status null_pointer(char *error, size_t error_size, const char *what) {
 }
 
 bool is_voxel_type(hso_voxel_type t) {
-    return t == HSO_VOXEL_UINT8 || t == HSO_VOXEL_UINT16 || t == HSO_VOXEL_INT16;
+    return t == HSO_VOXEL_UINT8 || t == HSO_VOXEL_UINT16 || t == HSO_VOXEL_INT16 || t == HSO_VOXEL_FLOAT32;
 }
 
 // The C options as the tools' overrides, with the ranges hso-render's --dims and --spacing take.
@@ -90,7 +90,7 @@ VolumeOverrides overrides_from(const hso_io_read_options *o) {
     }
     if (o->type != HSO_VOXEL_DEFAULT) {
         if (!is_voxel_type(o->type))
-            throw UsageError("options.type: not a voxel type (uint8, uint16 or int16)");
+            throw UsageError("options.type: not a voxel type (uint8, uint16, int16 or float32)");
         v.type = o->type;
         v.has_type = true;
     }

@@ -1,7 +1,10 @@
 #include "sample_type.h"
 
+#include <cfloat>
 #include <cmath>
 #include <cstring>
+#include <utility>
+#include <vector>
 
 namespace hso_tools {
 
@@ -58,10 +61,35 @@ static double decode(const unsigned char *p, SampleType type, bool swap) {
     return 0.0;
 }
 
+// Float data stays float: float32 samples are held as they are (NaN and inf included; the
+// engine defines them), float64 ones rounded to the nearest float32. A finite value beyond the
+// float32 range is refused rather than turned into an infinity.
+static bool store_float_samples(const unsigned char *bytes, uint64_t count, SampleType type, bool swap,
+                                const LinearMap &map, VolumeFile *v, std::string *why) {
+    const size_t step = sample_bytes(type);
+    std::vector<uint16_t> storage(size_t(count * 2), 0);
+    unsigned char *out = reinterpret_cast<unsigned char *>(storage.data());
+    for (uint64_t i = 0; i < count; ++i) {
+        const double stored = decode(bytes + i * step, type, swap);
+        const double x = map.identity() ? stored : map.slope * stored + map.intercept;
+        if (std::isfinite(x) && std::fabs(x) > double(FLT_MAX)) {
+            *why = "value " + std::to_string(x) + " at voxel " + std::to_string(i) + " is beyond the float32 range";
+            return false;
+        }
+        const float f = float(x);
+        std::memcpy(out + 4 * i, &f, 4);
+    }
+    v->type = HSO_VOXEL_FLOAT32;
+    v->storage = std::move(storage);
+    return true;
+}
+
 bool store_samples(const unsigned char *bytes, uint64_t count, SampleType type, bool big_endian,
                    const LinearMap &map, VolumeFile *v, std::string *why) {
     const bool swap = sample_bytes(type) > 1 && big_endian != host_is_big_endian();
     const size_t step = sample_bytes(type);
+    if (type == SampleType::Float32 || type == SampleType::Float64)
+        return store_float_samples(bytes, count, type, swap, map, v, why);
     // First pass: every value must be a whole number; find the range to pick the engine type.
     double lo = 0.0, hi = 0.0;
     for (uint64_t i = 0; i < count; ++i) {
@@ -82,7 +110,7 @@ bool store_samples(const unsigned char *bytes, uint64_t count, SampleType type, 
     else if (lo >= -32768 && hi <= 32767) target = HSO_VOXEL_INT16;
     else {
         *why = "values span " + std::to_string(lo) + " .. " + std::to_string(hi) +
-               ", beyond what 16 bits hold (the engine renders uint8, uint16 and int16)";
+               ", beyond what 16 bits hold (integer data is held as uint8, uint16 or int16)";
         return false;
     }
     v->type = target;

@@ -61,7 +61,9 @@ VolumeFile VolumeHeader::finish(const std::string &path, const std::vector<unsig
     }
     if (!stored && !store_samples(payload.data(), voxel_count(), sample, big_endian, LinearMap{}, &v, &why))
         throw ToolError(path + ": " + sample_type_name(sample) + " voxels cannot be rendered: " + why);
-    if (sample_bytes(sample) != v.voxel_bytes() || (sample == SampleType::Int8))
+    if (sample == SampleType::Float64)
+        v.notes.push_back("stored as float64, held as float32 (each value rounded to the nearest float32)");
+    else if (sample_bytes(sample) != v.voxel_bytes() || (sample == SampleType::Int8))
         v.notes.push_back(std::string("stored as ") + sample_type_name(sample) + ", held exactly as " +
                           voxel_type_name(v.type));
     return v;

@@ -90,7 +90,7 @@ typedef struct hso_io_volume {
     const char *name;          /* dataset name: "engine" for engine_256x256x128_uint8.raw.gz, the
                                   file name for other files (it picks presets and the up sign) */
     const char *format;        /* the reader: "raw", "nrrd", "metaimage", "nifti" or "slices" */
-    hso_voxel_type type;       /* HSO_VOXEL_UINT8, HSO_VOXEL_UINT16 or HSO_VOXEL_INT16 */
+    hso_voxel_type type;       /* HSO_VOXEL_UINT8, _UINT16, _INT16 or _FLOAT32 (float files) */
     uint32_t dims[3];
     float spacing[3];
     const void *voxels;        /* dims[0] * dims[1] * dims[2] voxels, x fastest, native byte
