@@ -125,10 +125,42 @@ class Layouts(unittest.TestCase):
             self.assertEqual(e.render(np.int64(2), np.uint16(9), "rgba32f").shape, (9, 2, 4))
 
 
+class Float32(unittest.TestCase):
+    """float32 arrays (hso.h, FLOAT VOXELS): read in place, the same image as the buffer path,
+    NaN voxels classified as the first entry, so a transparent first entry hides them."""
+
+    def volume(self):
+        z, y, x = np.mgrid[0:12, 0:10, 0:9].astype(np.float32)
+        vol = (np.sqrt((x - 4) ** 2 + (y - 4.5) ** 2 + (z - 5.5) ** 2) * np.float32(-0.25) + np.float32(1.5))
+        vol[2:5, 2:5, 2:5] = np.nan
+        vol[8, 8, 7] = np.inf
+        return vol.astype(np.float32)
+
+    def render(self, engine):
+        engine.set_transfer_function([0, 0, 0, 0, 1, 0.8, 0.6, 0.5, 1, 1, 1, 0.9], window=(-0.5, 1.5))
+        return engine.render(24, 20, "rgba32f")
+
+    def test_array_and_buffer_give_the_same_bits(self):
+        vol = self.volume()
+        with hso.Engine(vol) as a, hso.Engine(vol.tobytes(), (9, 10, 12), "float32") as b:
+            self.assertEqual(a.voxel_type, "float32")
+            first, second = self.render(a), self.render(b)
+            self.assertEqual(first.tobytes(), second.tobytes())
+            self.assertGreater(float(first[..., 3].max()), 0.0)
+
+    def test_nan_voxels_show_as_the_first_entry(self):
+        nan = np.full((6, 6, 6), np.nan, np.float32)
+        with hso.Engine(nan) as e:
+            e.set_transfer_function([0, 0, 0, 0, 1, 1, 1, 1], window=(0, 1))
+            self.assertEqual(float(e.render(8, 8, "rgba32f")[..., 3].max()), 0.0)
+            e.set_transfer_function([1, 0, 0, 0.5, 1, 1, 1, 0], window=(0, 1))
+            self.assertGreater(float(e.render(8, 8, "rgba32f")[..., 3].max()), 0.0)
+
+
 class Refusals(unittest.TestCase):
     def test_refused_dtypes_raise_type_error_naming_the_dtype(self):
         shape = (3, 4, 5)
-        for dtype in ("float32", "float64", "float16", "bool", "object", "int8", "int32", "uint32",
+        for dtype in ("float64", "float16", "bool", "object", "int8", "int32", "uint32",
                       "int64", "uint64", "complex64", ">u2", ">i2", "S2", [("a", "<u2")]):
             with self.subTest(dtype=dtype):
                 array = np.zeros(shape, dtype=dtype)
@@ -136,18 +168,20 @@ class Refusals(unittest.TestCase):
                     hso.Engine(array)
                 self.assertTrue(str(array.dtype) in str(caught.exception) or array.dtype.str in str(caught.exception),
                                 str(caught.exception))
-        with self.assertRaisesRegex(TypeError, "no float voxels"):
-            hso.Engine(np.zeros(shape, np.float32))
+        with self.assertRaisesRegex(TypeError, "float32"):  # float64 names the dtype it takes
+            hso.Engine(np.zeros(shape, np.float64))
+        with self.assertRaisesRegex(TypeError, "byte order"):
+            hso.Engine(np.zeros(shape, ">f4"))
 
     def test_voxel_type_disagreeing_with_the_dtype(self):
         vol = reference_volume()
-        for voxel_type in ("uint16", "uint8"):
+        for voxel_type in ("uint16", "uint8", "float32"):
             with self.subTest(voxel_type=voxel_type), self.assertRaises(TypeError):
                 hso.Engine(vol, voxel_type=voxel_type)
         with self.assertRaises(TypeError):  # the report's case: 40000 read as -25536
             hso.Engine(np.full((2, 2, 2), 40000, np.uint16), voxel_type="int16")
-        with self.assertRaises(ValueError):
-            hso.Engine(vol, voxel_type="float32")
+        with self.assertRaises(ValueError):  # not a voxel type at all (float32 is one now)
+            hso.Engine(vol, voxel_type="float64")
         hso.Engine(vol, voxel_type="int16").close()  # agreeing is fine
 
     def test_shapes_that_do_not_fit(self):

@@ -6,7 +6,7 @@ import ctypes
 import operator
 import sys
 
-VOXEL_TYPES = {"uint8": (1, 1), "uint16": (2, 2), "int16": (3, 2)}  # name -> (enum, bytes)
+VOXEL_TYPES = {"uint8": (1, 1), "uint16": (2, 2), "int16": (3, 2), "float32": (4, 4)}  # name -> (enum, bytes)
 MAX_DIM = 65535          # HSO_MAX_DIM
 MAX_IMAGE_DIM = 16384    # HSO_MAX_IMAGE_DIM
 
@@ -38,14 +38,18 @@ def _voxel_type(name):
 
 def _dtype_voxel_type(dtype):
     """The hso voxel type of a NumPy dtype, or TypeError naming the dtype."""
+    name = None
     if dtype.fields is None and dtype.kind in "ui" and dtype.itemsize in (1, 2):
         name = f"{'uint' if dtype.kind == 'u' else 'int'}{8 * dtype.itemsize}"
+    elif dtype.fields is None and dtype.kind == "f" and dtype.itemsize == 4:
+        name = "float32"
+    if name is not None:
         if name in VOXEL_TYPES:
             if not dtype.isnative:
                 raise TypeError(f"voxels of dtype {dtype.str} are not in this machine's byte order;"
                                 f" pass array.astype('{dtype.newbyteorder('=').str}')")
             return name
-    why = " (the engine has no float voxels yet)" if dtype.kind == "f" else ""
+    why = " (float voxels are float32: pass array.astype(numpy.float32))" if dtype.kind == "f" else ""
     raise TypeError(f"voxels of dtype {dtype} ({dtype.str}) cannot be rendered{why};"
                     f" the engine takes {', '.join(VOXEL_TYPES)}")
 

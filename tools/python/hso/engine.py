@@ -61,9 +61,9 @@ class Engine:
 
     NumPy first: `voxels` is a 3-D array indexed [z, y, x] (x fastest in C order), so dims are
     its shape reversed: Engine(np.zeros((128, 256, 256), np.uint8)) is 256 x 256 x 128. The
-    voxel type is the dtype: uint8, uint16 or int16, in native byte order (big-endian, float,
-    bool, object and other dtypes raise TypeError; a voxel_type that disagrees with the dtype
-    too). Its strides become the library's row and slice strides, so a padded or sliced view
+    voxel type is the dtype: uint8, uint16, int16 or float32, in native byte order (big-endian,
+    float64, float16, bool, object and other dtypes raise TypeError; a voxel_type that disagrees
+    with the dtype too). float32 may hold NaN and infinities (hso.h, FLOAT VOXELS). Its strides become the library's row and slice strides, so a padded or sliced view
     is read in place; an array whose x axis is not contiguous (a transposed view, a Fortran-
     order array), reversed axes (negative strides) or misaligned data is copied once to C
     order. A flat 1-D array with dims is taken as the buffer path takes it.

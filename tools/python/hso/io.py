@@ -17,7 +17,7 @@ import os
 
 from . import _ffi_io
 
-VOXEL_TYPES = {1: "uint8", 2: "uint16", 3: "int16"}  # hso_voxel_type -> name
+VOXEL_TYPES = {1: "uint8", 2: "uint16", 3: "int16", 4: "float32"}  # hso_voxel_type -> name
 VOXEL_ENUMS = {name: value for value, name in VOXEL_TYPES.items()}
 
 
@@ -57,7 +57,7 @@ class Volume:
     """A volume as hso-render reads it. voxels: a NumPy array shaped (z, y, x) of the voxel type
     when NumPy is importable, else a bytearray (x fastest, native byte order); both are writable
     and aligned, so Engine(volume.voxels, ...) uses them in place. dims: (x, y, z); spacing:
-    (x, y, z); voxel_type: "uint8", "uint16" or "int16"; notes: what the reader changed or
+    (x, y, z); voxel_type: "uint8", "uint16", "int16" or "float32"; notes: what the reader changed or
     ignored; name: the dataset name (it picks presets and the camera's up); format: the reader;
     path: the file."""
 
