@@ -476,7 +476,8 @@ typedef struct hso_engine_info {
     uint32_t dims[3];
     uint32_t worker_count;
     uint32_t octree_levels;          /* levels actually built (top level included) */
-    float value_min, value_max;      /* the voxels' range, in voxel units */
+    float value_min, value_max;      /* the voxels' range, in voxel units (float32: the finite
+                                        voxels' range, 0 and 0 if none: FLOAT VOXELS) */
     uint64_t octree_nodes;           /* C, all levels */
     uint64_t half_skewed_nodes;      /* H, all levels (levels 2 .. top) */
     size_t memory_size;              /* the required size the engine lives in */
