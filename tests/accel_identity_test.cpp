@@ -437,3 +437,24 @@ TEST_CASE("float32: the octree skips transparent space on float volumes") {
         CHECK(stats.skipped > stats.samples);  // mostly empty space
     }
 }
+
+// Pre-integration across a NaN or -inf region inside transparent values far from the window's
+// low end (found by fuzz_render): a segment from a NaN sample (table position 0) to the
+// background runs over the whole table, visible band included, although both ends are in
+// transparent bins. The NaN bin and the finite bins are separate intervals then, and an octant
+// holding both is not skipped.
+TEST_CASE("float32 pre-integrated: NaN and -inf regions next to transparent values high in the window") {
+    for (float hole : {NAN, -INFINITY, INFINITY}) {
+        CAPTURE(hole);
+        const Volume v = make_float_volume(24, 20, 18, [=](uint32_t x, uint32_t y, uint32_t z) -> float {
+            const int dx = int(x) - 12, dy = int(y) - 10, dz = int(z) - 9;
+            return dx * dx + dy * dy + dz * dz < 30 ? hole : 0.9f;
+        });
+        Engine e = preintegrating_engine(v);
+        REQUIRE(e.status() == HSO_OK);
+        Table t = band_table(0.0f, 1.0f, 0.4f, 0.6f, 0.8f);  // both ends transparent
+        set_table(e, t);
+        check_all_equal(e, v, "band between a hole and the background", false, 1.0f, true);
+        check_all_equal(e, v, "band between a hole and the background, step 2", true, 2.0f, true);
+    }
+}

@@ -61,7 +61,10 @@ void store_segment_grid(Engine *e) {
     prefix[0] = 0;
     for (uint32_t m = 0; m < n; ++m) prefix[m + 1] = prefix[m] + (nodes[4 * m + 3] > 0.0f);
 
-    // Bins whose every readable node is transparent, in intervals [start, end].
+    // Bins whose every readable node is transparent, in intervals [start, end]. A clear bin
+    // continues the previous bin's interval only if their node ranges overlap, so an interval's
+    // nodes are contiguous. (Always so for integer voxels, whose bins are adjacent in value;
+    // float32's bins 0 and 255 stand for the table's ends, wherever the finite bins fall.)
     uint32_t first[256], last[256];
     bin_node_ranges(e->quantizer, e->tf.lo, e->tf.hi, n, first, last);
     int32_t *interval_of = e->at<int32_t>(e->layout.seg_interval);
@@ -70,7 +73,7 @@ void store_segment_grid(Engine *e) {
         const bool clear = prefix[last[b] + 1] == prefix[first[b]];
         interval_of[b] = -1;
         if (!clear) continue;
-        if (b == 0 || interval_of[b - 1] < 0) interval_end[intervals++] = b;
+        if (b == 0 || interval_of[b - 1] < 0 || first[b] > last[b - 1]) interval_end[intervals++] = b;
         interval_of[b] = int32_t(intervals - 1);
         interval_end[intervals - 1] = b;
     }
@@ -89,8 +92,17 @@ void store_segment_grid(Engine *e) {
 
     uint32_t bin_prefix[257];
     bin_prefix[0] = 0;
-    for (uint32_t b = 0; b < 256; ++b) bin_prefix[b + 1] = bin_prefix[b] + (interval_of[b] < 0);
-    fill_range_bits(bin_prefix, e->at<uint64_t>(e->layout.seg_range_bits));
+    // A range is skippable when it lies in one interval (not merely in clear bins: two adjacent
+    // clear bins may be different intervals, see above).
+    uint64_t *range_bits = e->at<uint64_t>(e->layout.seg_range_bits);
+    for (uint32_t word = 0; word < 1024; ++word) {
+        uint64_t w = 0;
+        for (uint32_t bit = 0; bit < 64; ++bit) {
+            const uint32_t key = word * 64 + bit, lo = key & 255, hi = key >> 8;
+            w |= uint64_t(lo <= hi && interval_of[lo] >= 0 && interval_of[lo] == interval_of[hi]) << bit;
+        }
+        range_bits[word] = w;
+    }
     for (uint32_t b = 0; b < 256; ++b) bin_prefix[b + 1] = bin_prefix[b] + (chosen < 0 || interval_of[b] != chosen);
     fill_range_bits(bin_prefix, e->at<uint64_t>(e->layout.seg_dm_bits));
 }

@@ -10,7 +10,9 @@
 // scalars has zero extinction. The accelerators test octants at lattice points only, so two
 // consecutive skipped points may lie in different transparent octants with a visible one
 // between them; their segment is zero only if no visible value lies between their scalars,
-// which holds when both lie in ONE interval of transparent 8-bit bins. So the bins' intervals
+// which holds when both lie in ONE interval of transparent 8-bit bins (consecutive clear bins
+// whose node ranges overlap: float32's end bins, which stand for NaN and inf samples, join the
+// finite bins next to them only when the table's end is next to those). So the bins' intervals
 // are numbered (seg_interval): the octree traversals skip any transparent octant but sample a
 // point whose octant lies in another interval than the skipped point before it
 // (traverse_octree.h); the distance map, which cannot tell intervals apart, skips only the
