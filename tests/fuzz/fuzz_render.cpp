@@ -254,7 +254,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         if (s.samples + s.skipped != s.lattice_points) finding(name + ": samples + skipped != lattice points");
         if (s.samples > rs.samples || s.leaps > s.skipped) finding(name + ": more samples than NONE, or leaps > skipped");
         if (accel == HSO_ACCEL_DISTANCE_MAP) {
-            if (s.node_visits > s.lattice_points + (HSO_RUN_POINTS - 1) * s.terminated)
+            // A terminated ray looks up at most the rest of its run past the terminating point.
+            // Pre-integrated, the terminating point may be the skipped point just before a run
+            // (the segment reaching into the run terminated it), so the whole run lies past it:
+            // HSO_RUN_POINTS, as hso.h states (found by this fuzzer with float32 voxels).
+            const uint64_t look_ahead = HSO_RUN_POINTS - (preintegrate ? 0 : 1);
+            if (s.node_visits > s.lattice_points + look_ahead * s.terminated)
                 finding(name + ": more map lookups than lattice points plus a run's look-ahead per terminated ray");
         } else {
             const uint64_t top = info.octree_levels;
