@@ -167,9 +167,9 @@ if(TARGET hso_shared AND TARGET hso_io_shared AND Python3_Interpreter_FOUND AND 
   set_tests_properties(python_io PROPERTIES LABELS "python")
 endif()
 
-# The static library's size budget. .text of libhso.a measured 599,891 bytes (g++ 12.2,
+# The static library's size budget. .text of libhso.a measured 599,939 bytes (g++ 12.2,
 # Release, -O3, with float32 voxels: kernel_avx512.o 261,513, kernel_avx2.o 225,491, scalar
-# 39,071, the rest 73,816; 402,138 at issue 9's SIMD kernels, 547,124 with pre-integration); the
+# 39,071, the rest 73,864; 402,138 at issue 9's SIMD kernels, 547,124 with pre-integration); the
 # budget adds about 6%, rounded up to 622 KiB, so unintended growth fails. Only Release builds
 # without sanitizers are comparable with that figure. (A build directory keeps its cached value:
 # reconfigure with -UHSO_TEXT_BUDGET after a change here.)
