@@ -169,11 +169,13 @@ if(TARGET hso_shared AND TARGET hso_io_shared AND Python3_Interpreter_FOUND AND 
   set_tests_properties(python_io PROPERTIES LABELS "python")
 endif()
 
-# The static library's size budget. .text of libhso.a measured 402,138 bytes (g++ 12.2,
-# Release, -O3, issue 9's SIMD kernels: kernel_avx512.o 172,324, kernel_avx2.o 157,654, the rest
-# 72,160); the budget adds about 6%, rounded up to 416 KiB, so unintended growth fails. Only
-# Release builds without sanitizers are comparable with that figure.
-set(HSO_TEXT_BUDGET 688128 CACHE STRING "Largest allowed .text of libhso.a in bytes (Release builds)")
+# The static library's size budget. .text of libhso.a measured 720,329 bytes (g++ 12.2,
+# Release, -O3, at 0.5.0 with float32 voxels, MIP/MinIP and clipping: kernel_avx512.o 305,942,
+# kernel_avx2.o 262,263, scalar 48,811, the rest 103,313; 402,138 at issue 9's SIMD kernels,
+# 547,124 with pre-integration); the budget adds about 5%, rounded up to 740 KiB, so unintended
+# growth fails. Only Release builds without sanitizers are comparable with that figure. (A build
+# directory keeps its cached value: reconfigure with -UHSO_TEXT_BUDGET after a change here.)
+set(HSO_TEXT_BUDGET 757760 CACHE STRING "Largest allowed .text of libhso.a in bytes (Release builds)")
 find_program(HSO_SIZE_TOOL NAMES size)
 if(HSO_SIZE_TOOL AND HSO_SANITIZE STREQUAL "" AND CMAKE_BUILD_TYPE STREQUAL "Release")
   add_test(NAME library_size

@@ -3,6 +3,7 @@
 // system.
 #include "render.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -150,11 +151,16 @@ void render_tile(void *raw, uint32_t tile, uint32_t worker) {
 
 // A projection's clamp range, grid and bin bounds (projection.h, hso.h PROJECTIONS).
 void fill_extreme(const Engine &e, bool maximum, ExtremeSetup *x) {
-    // The window, cut to just beyond the voxels' range (samples outside it cannot occur, so
-    // the cut changes nothing but keeps the grid arithmetic below in range). A window wholly
-    // beside the data collapses to the one end every sample clamps to.
+    // Integer voxels: the window, cut to just beyond the voxels' range (samples outside it cannot
+    // occur, so the cut changes nothing but lets a ray stop at the largest value). A window
+    // wholly beside the data collapses to the one end every sample clamps to. Float voxels keep
+    // the window: an infinite voxel's samples lie beyond any finite range and classify as the
+    // window's end entries.
     const float vmin = float(e.value_min), vmax = float(e.value_max);
-    if (maximum) {
+    if (e.quantizer.is_float) {
+        x->lo = e.tf.lo;
+        x->hi = e.tf.hi;
+    } else if (maximum) {
         x->hi = e.tf.hi < vmax ? e.tf.hi : vmax;
         x->lo = e.tf.lo > vmin - 1.0f ? e.tf.lo : vmin - 1.0f;
         x->lo = x->lo < x->hi ? x->lo : x->hi;
@@ -164,12 +170,14 @@ void fill_extreme(const Engine &e, bool maximum, ExtremeSetup *x) {
         x->hi = x->hi > x->lo ? x->hi : x->lo;
     }
     // The worst rounding of a float trilinear sample at the voxels' magnitude (the bound
-    // bin_node_ranges uses), and the grid: the smallest power of two above twice that.
+    // bin_node_ranges uses), and the grid: the smallest power of two above twice that, and
+    // coarse enough that the window's ends divided by it stay far inside float range.
     const Quantizer &q = e.quantizer;
-    const double magnitude = std::fabs(q.edge(0)) > std::fabs(q.edge(256)) ? std::fabs(q.edge(0)) : std::fabs(q.edge(256));
-    const double rounding = magnitude * std::ldexp(1.0, -20) + std::ldexp(1.0, -40);
+    const double rounding = q.magnitude() * std::ldexp(1.0, -20) + std::ldexp(1.0, q.is_float ? -120 : -40);
     int exponent;
     std::frexp(2.0 * rounding, &exponent);  // 2 * rounding < 2^exponent
+    const double window = std::fabs(x->lo) > std::fabs(x->hi) ? std::fabs(x->lo) : std::fabs(x->hi);
+    if (window > 0.0) exponent = std::max(exponent, std::ilogb(window) - 100);
     x->grid = float(std::ldexp(1.0, exponent));
     x->inv_grid = float(std::ldexp(1.0, -exponent));
     const double g = x->grid;
@@ -282,6 +290,7 @@ IntegrateRun integrator(const Engine &e, const RenderOptions &o) {
     VoxelKind kind = VoxelKind::Uint8;
     if (e.config.volume.type == HSO_VOXEL_UINT16) kind = VoxelKind::Uint16;
     if (e.config.volume.type == HSO_VOXEL_INT16) kind = VoxelKind::Int16;
+    if (e.config.volume.type == HSO_VOXEL_FLOAT32) kind = VoxelKind::Float32;
     if (o.projection != Projection::Composite)
         return e.kernel->integrate_extreme[uint32_t(kind)][o.projection == Projection::Minimum];
     return o.preintegrate ? e.kernel->integrate_segments[uint32_t(kind)][o.shade]
