@@ -24,7 +24,6 @@
 namespace hso {
 namespace {
 
-
 hso_status resolve_options(const Engine &e, const hso_render_desc &d, RenderOptions *o) {
     o->step = d.step == 0.0f ? kDefaultStep : d.step;
     if (!(o->step >= 1.0f / 1024.0f && o->step <= 64.0f)) return HSO_ERROR_INVALID_ARGUMENT;
@@ -229,15 +228,21 @@ void fill_setup(const Engine &e, const RenderOptions &o, RenderSetup *rs) {
 // first point on, i.e. where much of the volume lies on the far side of the window's end (the
 // background of an angiogram below a MIP's window); in dense data its traversal costs more than
 // the dense sampler, which does no classification (docs/DESIGN.md, "Projections"). Counts the
-// level-3 octants a ray's starting bound already skips: a third or more, and the octree was the
-// faster on each of the nine shared datasets measured, less, and none was.
+// level-3 octants (a coarser level when that has more than 2^18) a ray's starting bound already
+// skips: where a third or more were, the octree was the faster on each of the nine shared
+// datasets measured; where fewer were, none was.
 bool projection_pays(const RenderSetup &rs) {
     RayAccum start{};
     const bool maximum = rs.projection == Projection::Maximum;
     start_extreme(rs.extreme, rs.classifier, maximum, start);
-    const uint32_t level = rs.top < 3 ? rs.top : 3;
+    uint32_t level = rs.top < 3 ? rs.top : 3;
+    const auto count = [&rs](uint32_t lv) {
+        const OctreeLevel &l = rs.conventional[lv];
+        return uint64_t(l.n[0]) * l.n[1] * l.n[2];
+    };
+    while (level < rs.top && count(level) > (uint64_t(1) << 18)) ++level;
     const OctreeLevel &l = rs.conventional[level];
-    const uint64_t nodes = uint64_t(l.n[0]) * l.n[1] * l.n[2];
+    const uint64_t nodes = count(level);
     uint64_t skippable = 0;
     for (uint64_t i = 0; i < nodes; ++i)
         skippable += maximum ? int32_t(l.nodes[i].hi) <= start.bound : int32_t(l.nodes[i].lo) >= start.bound;
