@@ -41,7 +41,8 @@ void check_volume(const hso_tools::VolumeFile &v) {
         if (v.dims[a] < 1 || v.dims[a] > HSO_MAX_DIM) finding("accepted dims outside 1..65535");
         if (!std::isfinite(v.spacing[a]) || !(v.spacing[a] > 0.0f)) finding("accepted a spacing that is not finite and > 0");
     }
-    if (v.type != HSO_VOXEL_UINT8 && v.type != HSO_VOXEL_UINT16 && v.type != HSO_VOXEL_INT16)
+    if (v.type != HSO_VOXEL_UINT8 && v.type != HSO_VOXEL_UINT16 && v.type != HSO_VOXEL_INT16 &&
+        v.type != HSO_VOXEL_FLOAT32)
         finding("accepted an unknown voxel type");
     if (uint64_t(v.storage.size()) * 2 < v.voxel_count() * v.voxel_bytes()) finding("storage shorter than the voxels");
     hso_engine_desc d{};
@@ -104,8 +105,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     }
     if ((flags & 2) && at < size) {
         o.has_type = true;
-        const hso_voxel_type types[3] = {HSO_VOXEL_UINT8, HSO_VOXEL_UINT16, HSO_VOXEL_INT16};
-        o.type = types[data[at++] % 3];
+        const hso_voxel_type types[4] = {HSO_VOXEL_UINT8, HSO_VOXEL_UINT16, HSO_VOXEL_INT16, HSO_VOXEL_FLOAT32};
+        o.type = types[data[at++] % 4];
     }
     if ((flags & 4) && at + 3 <= size) {
         o.has_spacing = true;
