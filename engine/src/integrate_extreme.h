@@ -103,10 +103,8 @@ bool integrate_extreme(const RenderSetup &rs, const Ray &ray, Run run, RayAccum 
     if constexpr (L::W > 1) {
         if (run.end <= kMaxLaneIndex) return integrate_extreme_lanes<L, T, Maximum>(rs, ray, run, acc, counters, stop);
         // Longer rays borrow the scalar kernel's copy (the same bits), as integrate_segments does.
-        constexpr VoxelKind kind = sizeof(T) == 1 ? VoxelKind::Uint8
-                                   : T(-1) < T(0) ? VoxelKind::Int16
-                                                  : VoxelKind::Uint16;
-        return kernel_for(HSO_SIMD_SCALAR)->integrate_extreme[uint32_t(kind)][!Maximum](rs, ray, run, acc, counters, stop);
+        return kernel_for(HSO_SIMD_SCALAR)->integrate_extreme[uint32_t(voxel_kind_of<T>())][!Maximum](rs, ray, run, acc,
+                                                                                                  counters, stop);
     } else {
         return integrate_extreme_scalar<T, Maximum>(rs, ray, run, acc, counters, stop);
     }

@@ -164,11 +164,8 @@ bool integrate_segments(const RenderSetup &rs, const Ray &ray, Run run, RayAccum
         if (run.end <= kMaxLaneIndex) return integrate_segments_lanes<L, T, Shade>(rs, ray, run, acc, counters, stop);
         // Longer rays are rare enough to borrow the scalar kernel's copy (the same bits) rather
         // than carry one more in every SIMD kernel.
-        constexpr VoxelKind kind = __is_same(T, float) ? VoxelKind::Float32
-                                   : sizeof(T) == 1    ? VoxelKind::Uint8
-                                   : T(-1) < T(0)      ? VoxelKind::Int16
-                                                       : VoxelKind::Uint16;
-        return kernel_for(HSO_SIMD_SCALAR)->integrate_segments[uint32_t(kind)][Shade](rs, ray, run, acc, counters, stop);
+        return kernel_for(HSO_SIMD_SCALAR)->integrate_segments[uint32_t(voxel_kind_of<T>())][Shade](rs, ray, run, acc,
+                                                                                                   counters, stop);
     } else {
         return integrate_segments_scalar<T, Shade>(rs, ray, run, acc, counters, stop);
     }

@@ -19,6 +19,15 @@ namespace hso {
 // Voxel types in table order.
 enum class VoxelKind : uint32_t { Uint8, Uint16, Int16, Float32, Count };
 
+// The table row of voxel type T (for kernels that borrow another level's copy of a function).
+template <class T>
+constexpr VoxelKind voxel_kind_of() {
+    return __is_same(T, float) ? VoxelKind::Float32
+           : sizeof(T) == 1    ? VoxelKind::Uint8
+           : T(-1) < T(0)      ? VoxelKind::Int16
+                               : VoxelKind::Uint16;
+}
+
 // integrate_run() (integrate.h) of one level, voxel type and shading: samples and composites the
 // points of `run` in order; true when the ray terminated, with *stop = the terminating point.
 using IntegrateRun = bool (*)(const RenderSetup &rs, const Ray &ray, Run run, RayAccum &acc,

@@ -23,10 +23,10 @@
 #include "leap.h"
 #include "octree_lanes.h"
 #include "pixel.h"
-#include "trace.h"
 #include "ray_lanes.h"
 #include "render_setup.h"
 #include "run.h"
+#include "trace.h"
 
 namespace hso {
 
