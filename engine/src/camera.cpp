@@ -20,6 +20,22 @@ V3 cross(V3 a, V3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x
 double length(V3 a) { return std::sqrt(dot(a, a)); }
 bool finite3(const float a[3]) { return std::isfinite(a[0]) && std::isfinite(a[1]) && std::isfinite(a[2]); }
 bool zero3(const float a[3]) { return a[0] == 0.0f && a[1] == 0.0f && a[2] == 0.0f; }
+// One axis of a slab test: narrows [t0, t1] to where o + d t lies in [lo, hi]; a ray parallel
+// to the slab (d == 0) and outside it gets t1 = -1. ray_lanes.h does the same in lanes.
+void clip_to_slab(double lo, double hi, double o, double d, double *t0, double *t1) {
+    if (d == 0.0) {
+        if (o < lo || o > hi) *t1 = -1.0;
+        return;
+    }
+    double ta = (lo - o) / d, tb = (hi - o) / d;
+    if (ta > tb) {
+        const double swap = ta;
+        ta = tb;
+        tb = swap;
+    }
+    *t0 = ta > *t0 ? ta : *t0;
+    *t1 = tb < *t1 ? tb : *t1;
+}
 void store(double out[3], V3 a) {
     out[0] = a.x;
     out[1] = a.y;
@@ -68,20 +84,7 @@ hso_status resolve_clipping(const hso_render_desc &d, const VolumeConfig &v, Ray
 bool clip_ray(const RayClip &clip, const double e[3], const double d[3], double step, double *first,
               double *length) {
     double u0 = 0.0, u1 = *length;
-    for (int a = 0; a < 3; ++a) {  // the crop box's slabs, as the volume box's in make_ray
-        if (d[a] == 0.0) {
-            if (e[a] < clip.lo[a] || e[a] > clip.hi[a]) u1 = -1.0;
-            continue;
-        }
-        double ta = (clip.lo[a] - e[a]) / d[a], tb = (clip.hi[a] - e[a]) / d[a];
-        if (ta > tb) {
-            const double swap = ta;
-            ta = tb;
-            tb = swap;
-        }
-        u0 = ta > u0 ? ta : u0;
-        u1 = tb < u1 ? tb : u1;
-    }
+    for (int a = 0; a < 3; ++a) clip_to_slab(clip.lo[a], clip.hi[a], e[a], d[a], &u0, &u1);  // the crop box
     for (uint32_t i = 0; i < clip.planes; ++i) {
         const double *m = clip.plane[i];
         const double f0 = m[0] * e[0] + m[1] * e[1] + m[2] * e[2] + m[3];
@@ -192,18 +195,7 @@ void make_ray(const CameraFrame &cam, const RaySpace &space, uint32_t x, uint32_
         o[a] = origin[a] / space.spacing[a];
         d[a] = dir[a] / len * space.reference / space.spacing[a];
         if (std::fabs(d[a]) < kTinyDirection) d[a] = 0.0;  // also turns -0 into +0
-        if (d[a] == 0.0) {
-            if (o[a] < space.lo[a] || o[a] > space.hi[a]) t1 = -1.0;  // parallel and outside
-            continue;
-        }
-        double ta = (space.lo[a] - o[a]) / d[a], tb = (space.hi[a] - o[a]) / d[a];
-        if (ta > tb) {
-            const double swap = ta;
-            ta = tb;
-            tb = swap;
-        }
-        t0 = ta > t0 ? ta : t0;
-        t1 = tb < t1 ? tb : t1;
+        clip_to_slab(space.lo[a], space.hi[a], o[a], d[a], &t0, &t1);
     }
     out->count = 0;
     out->pixel = y * cam.width + x;

@@ -65,7 +65,9 @@ void row_distances(const EdtBuffers &b, int32_t nx, uint16_t *row) {
 }
 
 // Pass 1, one z slice per item: classify cells (a cell reads voxels c .. c + 1 on each axis)
-// and take the squared distance along x to the nearest non-transparent cell of the row.
+// and take the squared distance along x to the nearest non-transparent cell of the row. Float
+// voxels go through float_node (float_range.h), the rule the octree leaves follow, so NaN and
+// inf cells are classified as the octrees classify them.
 template <class T>
 void pass_x(void *raw, uint32_t z, uint32_t worker) {
     Engine *e = static_cast<Engine *>(raw);
@@ -81,52 +83,35 @@ void pass_x(void *raw, uint32_t z, uint32_t worker) {
         const int32_t y1 = y + 1 < ny ? y + 1 : y;
         const T *r[4] = {vol.row_at<T>(y, int32_t(z)), vol.row_at<T>(y1, int32_t(z)),
                          vol.row_at<T>(y, z1), vol.row_at<T>(y1, z1)};
-        // Column (x) ranges over the cell's four rows, then cells = adjacent column pairs.
-        int32_t prev_lo = 0, prev_hi = 0;
-        for (int32_t x = nx - 1; x >= 0; --x) {
-            int32_t lo = int32_t(r[0][x]), hi = lo;
-            for (int i = 1; i < 4; ++i) {
-                const int32_t v = int32_t(r[i][x]);
-                lo = v < lo ? v : lo;
-                hi = v > hi ? v : hi;
+        if constexpr (__is_same(T, float)) {
+            for (int32_t x = 0; x < nx; ++x) {
+                const int32_t x1 = x + 1 < nx ? x + 1 : x;
+                FloatRange range;
+                for (int i = 0; i < 4; ++i) {
+                    range.add(r[i][x]);
+                    range.add(r[i][x1]);
+                }
+                b.f[x] = empty.empty(float_node(qz, range)) ? kFar : 0;
             }
-            int32_t cell_lo = lo, cell_hi = hi;
-            if (x + 1 < nx) {
-                cell_lo = prev_lo < lo ? prev_lo : lo;
-                cell_hi = prev_hi > hi ? prev_hi : hi;
+        } else {
+            // Column (x) ranges over the cell's four rows, then cells = adjacent column pairs.
+            int32_t prev_lo = 0, prev_hi = 0;
+            for (int32_t x = nx - 1; x >= 0; --x) {
+                int32_t lo = int32_t(r[0][x]), hi = lo;
+                for (int i = 1; i < 4; ++i) {
+                    const int32_t v = int32_t(r[i][x]);
+                    lo = v < lo ? v : lo;
+                    hi = v > hi ? v : hi;
+                }
+                int32_t cell_lo = lo, cell_hi = hi;
+                if (x + 1 < nx) {
+                    cell_lo = prev_lo < lo ? prev_lo : lo;
+                    cell_hi = prev_hi > hi ? prev_hi : hi;
+                }
+                prev_lo = lo;
+                prev_hi = hi;
+                b.f[x] = empty.empty(RangeNode{qz.bin(cell_lo), qz.bin(cell_hi)}) ? kFar : 0;
             }
-            prev_lo = lo;
-            prev_hi = hi;
-            b.f[x] = empty.empty(RangeNode{qz.bin(cell_lo), qz.bin(cell_hi)}) ? kFar : 0;
-        }
-        row_distances(b, nx, out + size_t(y) * nx);
-    }
-}
-
-// Pass 1 for float32 voxels: each cell's 8 voxels through float_node (float_range.h), the rule
-// the octree leaves follow, so NaN and inf cells are classified as the octrees classify them.
-void pass_x_float(void *raw, uint32_t z, uint32_t worker) {
-    Engine *e = static_cast<Engine *>(raw);
-    const VolumeView vol(e->config.volume);
-    const int32_t nx = vol.dim[0], ny = vol.dim[1];
-    const int32_t z1 = int32_t(z) + 1 < vol.dim[2] ? int32_t(z) + 1 : int32_t(z);
-    const TransparencyBits empty{
-        e->at<const uint64_t>(e->dm_segments ? e->layout.seg_dm_bits : e->layout.tf_range_bits)};
-    const Quantizer qz = e->quantizer;
-    const EdtBuffers b = e->edt_buffers(worker);
-    uint16_t *out = e->at<uint16_t>(e->layout.dm_scratch) + size_t(z) * nx * ny;
-    for (int32_t y = 0; y < ny; ++y) {
-        const int32_t y1 = y + 1 < ny ? y + 1 : y;
-        const float *r[4] = {vol.row_at<float>(y, int32_t(z)), vol.row_at<float>(y1, int32_t(z)),
-                             vol.row_at<float>(y, z1), vol.row_at<float>(y1, z1)};
-        for (int32_t x = 0; x < nx; ++x) {
-            const int32_t x1 = x + 1 < nx ? x + 1 : x;
-            FloatRange range;
-            for (int i = 0; i < 4; ++i) {
-                range.add(r[i][x]);
-                range.add(r[i][x1]);
-            }
-            b.f[x] = empty.empty(float_node(qz, range)) ? kFar : 0;
         }
         row_distances(b, nx, out + size_t(y) * nx);
     }
@@ -177,7 +162,7 @@ void build_distance_map(Engine *e, bool segments) {
     switch (e->config.volume.type) {
         case HSO_VOXEL_UINT16: jobs_run(&e->jobs, pass_x<uint16_t>, e, dims[2]); break;
         case HSO_VOXEL_INT16: jobs_run(&e->jobs, pass_x<int16_t>, e, dims[2]); break;
-        case HSO_VOXEL_FLOAT32: jobs_run(&e->jobs, pass_x_float, e, dims[2]); break;
+        case HSO_VOXEL_FLOAT32: jobs_run(&e->jobs, pass_x<float>, e, dims[2]); break;
         default: jobs_run(&e->jobs, pass_x<uint8_t>, e, dims[2]); break;
     }
     jobs_run(&e->jobs, pass_y, e, dims[2]);

@@ -70,6 +70,29 @@ HSO_INLINE typename L::F lerp_lanes(typename L::F a, typename L::F b, typename L
     return a + t * (b - a);
 }
 
+// The 8 corner voxels of W samples one voxel at a time (64-bit addresses), into out[corner][lane]
+// with corner (dx, dy, dz) at dx + 2 dy + 4 dz, each as a Value (int32, or float for float
+// voxels).
+template <class L, class T, class Value>
+HSO_INLINE void load_corners(const VolumeView &v, const AxisLanes<L> &x, const AxisLanes<L> &y, const AxisLanes<L> &z,
+                             Value (*out)[L::W]) {
+    constexpr int W = L::W;
+    alignas(64) int32_t cx[W], cy[W], cz[W], ux[W], uy[W], uz[W];
+    L::storei(cx, x.c0);
+    L::storei(cy, y.c0);
+    L::storei(cz, z.c0);
+    L::storei(ux, x.step_up);
+    L::storei(uy, y.step_up);
+    L::storei(uz, z.step_up);
+    for (int j = 0; j < W; ++j)
+        for (int corner = 0; corner < 8; ++corner) {
+            const int32_t xi = cx[j] + (corner & 1 ? ux[j] : 0);
+            const int32_t yi = cy[j] + (corner & 2 ? uy[j] : 0);
+            const int32_t zi = cz[j] + (corner & 4 ? uz[j] : 0);
+            out[corner][j] = Value(v.row_at<T>(yi, zi)[xi]);
+        }
+}
+
 // The trilinear sample at W index-space positions.
 template <class L, class T>
 HSO_INLINE typename L::F sample_lanes(const VolumeView &v, const VoxelFetch &fetch, typename L::F px,
@@ -86,20 +109,7 @@ HSO_INLINE typename L::F sample_lanes(const VolumeView &v, const VoxelFetch &fet
     if constexpr (kFloat) {
         // Float voxels: one at a time (voxel_fetch never pairs them), the value itself, NaN and
         // inf included (converting those to int32 would be undefined).
-        alignas(64) int32_t cx[W], cy[W], cz[W], ux[W], uy[W], uz[W];
-        L::storei(cx, x.c0);
-        L::storei(cy, y.c0);
-        L::storei(cz, z.c0);
-        L::storei(ux, x.step_up);
-        L::storei(uy, y.step_up);
-        L::storei(uz, z.step_up);
-        for (int j = 0; j < W; ++j)
-            for (int corner = 0; corner < 8; ++corner) {
-                const int32_t xi = cx[j] + (corner & 1 ? ux[j] : 0);
-                const int32_t yi = cy[j] + (corner & 2 ? uy[j] : 0);
-                const int32_t zi = cz[j] + (corner & 4 ? uz[j] : 0);
-                fvalue[corner][j] = v.row_at<float>(yi, zi)[xi];
-            }
+        load_corners<L, T>(v, x, y, z, fvalue);
     } else if (fetch.pairs) {
         // Byte offsets of the four pairs; they fit in int32 (VoxelFetch). In the last column the
         // pair starts one voxel earlier.
@@ -124,20 +134,7 @@ HSO_INLINE typename L::F sample_lanes(const VolumeView &v, const VoxelFetch &fet
     } else {
         // One voxel at a time with 64-bit addresses: rows of one voxel, or volumes of 2 GiB and
         // more.
-        alignas(64) int32_t cx[W], cy[W], cz[W], ux[W], uy[W], uz[W];
-        L::storei(cx, x.c0);
-        L::storei(cy, y.c0);
-        L::storei(cz, z.c0);
-        L::storei(ux, x.step_up);
-        L::storei(uy, y.step_up);
-        L::storei(uz, z.step_up);
-        for (int j = 0; j < W; ++j)
-            for (int corner = 0; corner < 8; ++corner) {
-                const int32_t xi = cx[j] + (corner & 1 ? ux[j] : 0);
-                const int32_t yi = cy[j] + (corner & 2 ? uy[j] : 0);
-                const int32_t zi = cz[j] + (corner & 4 ? uz[j] : 0);
-                value[corner][j] = v.voxel<T>(xi, yi, zi);
-            }
+        load_corners<L, T>(v, x, y, z, value);
     }
     const auto corner = [&](int i) {
         if constexpr (kFloat) return L::load(fvalue[i]);
