@@ -116,15 +116,19 @@ Volume tricky_volume(hso_voxel_type type, uint32_t nx, uint32_t ny, uint32_t nz,
     });
 }
 
+// The tricky volume in each integer type: its features' value and a window over the type's values.
+struct ProceduralCase {
+    hso_voxel_type type;
+    int32_t high, window_lo, window_hi;
+};
+const ProceduralCase kProceduralCases[] = {{HSO_VOXEL_UINT8, 250, 0, 255},
+                                           {HSO_VOXEL_UINT16, 60000, 0, 65535},
+                                           {HSO_VOXEL_INT16, 3000, -1024, 3071}};
+
 }  // namespace
 
 TEST_CASE("accelerated == unaccelerated on procedural volumes (uint8, uint16, int16)") {
-    struct Case {
-        hso_voxel_type type;
-        int32_t high, window_lo, window_hi;
-    };
-    for (const Case &c : {Case{HSO_VOXEL_UINT8, 250, 0, 255}, Case{HSO_VOXEL_UINT16, 60000, 0, 65535},
-                          Case{HSO_VOXEL_INT16, 3000, -1024, 3071}}) {
+    for (const ProceduralCase &c : kProceduralCases) {
         CAPTURE(c.type);
         const Volume v = tricky_volume(c.type, 64, 48, 37, c.high);
         Engine e(engine_desc(v, 2, true));
@@ -200,12 +204,7 @@ Engine preintegrating_engine(const Volume &v, uint32_t levels = 0) {
 }
 
 TEST_CASE("pre-integrated: accelerated == unaccelerated on procedural volumes (uint8, uint16, int16)") {
-    struct Case {
-        hso_voxel_type type;
-        int32_t high, window_lo, window_hi;
-    };
-    for (const Case &c : {Case{HSO_VOXEL_UINT8, 250, 0, 255}, Case{HSO_VOXEL_UINT16, 60000, 0, 65535},
-                          Case{HSO_VOXEL_INT16, 3000, -1024, 3071}}) {
+    for (const ProceduralCase &c : kProceduralCases) {
         CAPTURE(c.type);
         const Volume v = tricky_volume(c.type, 64, 48, 37, c.high);
         Engine e = preintegrating_engine(v);
@@ -492,12 +491,7 @@ void mip_clipped(hso_render_desc &rd, const Volume &v) {
 // stops at the end of its clamp range. The tricky volume is mostly 0 with bright features, so
 // MIP skips a lot once a ray has met one; MinIP with a window above 0 stops at the first 0.
 TEST_CASE("projections: accelerated == unaccelerated on procedural volumes (uint8, uint16, int16)") {
-    struct Case {
-        hso_voxel_type type;
-        int32_t high, window_lo, window_hi;
-    };
-    for (const Case &c : {Case{HSO_VOXEL_UINT8, 250, 0, 255}, Case{HSO_VOXEL_UINT16, 60000, 0, 65535},
-                          Case{HSO_VOXEL_INT16, 3000, -1024, 3071}}) {
+    for (const ProceduralCase &c : kProceduralCases) {
         CAPTURE(c.type);
         const Volume v = tricky_volume(c.type, 64, 48, 37, c.high);
         Engine e(engine_desc(v, 2, true));
