@@ -36,6 +36,18 @@ void clip_to_slab(double lo, double hi, double o, double d, double *t0, double *
     *t0 = ta > *t0 ? ta : *t0;
     *t1 = tb < *t1 ? tb : *t1;
 }
+// World and volume frame (hso.h, ORIENTATION): the direction matrix D and its transpose.
+V3 volume_vector(const RaySpace &s, V3 w) {
+    const double(*d)[3] = s.direction;
+    return {d[0][0] * w.x + d[1][0] * w.y + d[2][0] * w.z, d[0][1] * w.x + d[1][1] * w.y + d[2][1] * w.z,
+            d[0][2] * w.x + d[1][2] * w.y + d[2][2] * w.z};
+}
+V3 world_point(const RaySpace &s, V3 v) {
+    const double(*d)[3] = s.direction;
+    return {s.origin[0] + d[0][0] * v.x + d[0][1] * v.y + d[0][2] * v.z,
+            s.origin[1] + d[1][0] * v.x + d[1][1] * v.y + d[1][2] * v.z,
+            s.origin[2] + d[2][0] * v.x + d[2][1] * v.y + d[2][2] * v.z};
+}
 void store(double out[3], V3 a) {
     out[0] = a.x;
     out[1] = a.y;
@@ -52,7 +64,10 @@ RaySpace make_ray_space(const VolumeConfig &v) {
         s.hi[a] = double(v.dims[a]) - 0.5;
         s.spacing[a] = v.spacing[a];
         s.reference = v.spacing[a] < s.reference ? v.spacing[a] : s.reference;
+        s.origin[a] = v.origin[a];
+        for (int b = 0; b < 3; ++b) s.direction[a][b] = v.direction[a][b];
     }
+    s.oriented = v.oriented;
     return s;
 }
 
@@ -63,9 +78,17 @@ hso_status resolve_clipping(const hso_render_desc &d, const VolumeConfig &v, Ray
     for (uint32_t i = 0; i < d.clip_plane_count; ++i) {
         const float *p = d.clip_planes[i];
         if (!finite3(p) || !std::isfinite(p[3]) || zero3(p)) return HSO_ERROR_INVALID_ARGUMENT;
-        // World p = index * spacing, so n . (index * spacing) + d = (n * spacing) . index + d.
-        for (int a = 0; a < 3; ++a) c.plane[i][a] = double(p[a]) * space->spacing[a];
-        c.plane[i][3] = p[3];
+        // World w = origin + D v, so n . w + d = (D^T n) . v + (n . origin + d); and the volume
+        // frame v = index * spacing, so (D^T n) . v = (D^T n * spacing) . index.
+        V3 n = v3(p);
+        double offset = p[3];
+        if (space->oriented) {
+            offset += dot(n, V3{space->origin[0], space->origin[1], space->origin[2]});
+            n = volume_vector(*space, n);
+        }
+        const double *m = &n.x;
+        for (int a = 0; a < 3; ++a) c.plane[i][a] = m[a] * space->spacing[a];
+        c.plane[i][3] = offset;
     }
     c.planes = d.clip_plane_count;
     for (int a = 0; a < 3; ++a) {
@@ -115,14 +138,14 @@ hso_status resolve_camera(const hso_camera &c, const RaySpace &space, uint32_t w
     const double fov = c.fov_y_degrees == 0.0f ? kDefaultFovDegrees : c.fov_y_degrees;
     if (!(fov > 0.0 && fov <= 179.0) || c.view_height < 0.0f) return HSO_ERROR_INVALID_ARGUMENT;
 
-    // World-space bounding box of the volume, for the defaults.
+    // The volume's box in its own frame, for the defaults (its centre taken to the world).
     V3 lo{}, hi{};
     double *l = &lo.x, *h = &hi.x;
     for (int a = 0; a < 3; ++a) {
         l[a] = space.lo[a] * space.spacing[a];
         h[a] = space.hi[a] * space.spacing[a];
     }
-    const V3 centre = scale(add(lo, hi), 0.5);
+    const V3 centre = space.oriented ? world_point(space, scale(add(lo, hi), 0.5)) : scale(add(lo, hi), 0.5);
     const double diagonal = length(sub(hi, lo));
 
     V3 eye = v3(c.position), target = v3(c.target), up = v3(c.up);
@@ -142,6 +165,13 @@ hso_status resolve_camera(const hso_camera &c, const RaySpace &space, uint32_t w
     if (!(rl > 1e-6 * length(up))) return HSO_ERROR_INVALID_CAMERA;
     right = scale(right, 1.0 / rl);
     up = cross(right, forward);
+    if (space.oriented) {  // the frame, built in the world, seen from the volume frame
+        const V3 o{space.origin[0], space.origin[1], space.origin[2]};
+        eye = volume_vector(space, sub(eye, o));
+        forward = volume_vector(space, forward);
+        right = volume_vector(space, right);
+        up = volume_vector(space, up);
+    }
 
     out->orthographic = projection == HSO_PROJECTION_ORTHOGRAPHIC;
     store(out->eye, eye);

@@ -27,11 +27,13 @@ struct RayClip {
     double plane[HSO_MAX_CLIP_PLANES][4];  // m (the world normal times the spacing), d
 };
 
-// The volume box in index space and the map between world and index space.
+// The volume box in index space and the maps between world, volume frame and index space.
 struct RaySpace {
     double lo[3], hi[3];        // box: [-0.5, dim - 0.5]
-    double spacing[3];
+    double spacing[3];          // volume frame = index * spacing
     double reference;           // smallest spacing: the unit of t and of the step
+    bool oriented;              // world = origin + direction * volume frame (hso.h, ORIENTATION)
+    double direction[3][3], origin[3];
     RayClip clip;
 };
 

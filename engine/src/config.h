@@ -18,6 +18,10 @@ struct VolumeConfig {
     float spacing[3];         // all > 0
     size_t row_stride;        // bytes
     size_t slice_stride;      // bytes
+    // ORIENTATION (hso.h): world = origin + direction * (index * spacing), direction row-major.
+    bool oriented;            // false: direction is the identity and origin 0 (world = volume frame)
+    double direction[3][3];
+    double origin[3];
 };
 
 struct EngineConfig {

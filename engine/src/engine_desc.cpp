@@ -9,6 +9,36 @@
 namespace hso {
 namespace {
 
+// ORIENTATION in hso.h: the tolerance admits the 6-7 digits files store direction cosines with.
+constexpr double kOrthonormalTolerance = 1e-3;
+
+hso_status resolve_orientation(const hso_volume_desc &v, VolumeConfig *out) {
+    bool zero = true, finite = true;
+    for (float d : v.direction) {
+        zero = zero && d == 0.0f;
+        finite = finite && std::isfinite(d);
+    }
+    for (float o : v.origin) finite = finite && std::isfinite(o);
+    if (!finite) return HSO_ERROR_INVALID_ORIENTATION;
+    bool identity = true;
+    for (int r = 0; r < 3; ++r) {
+        out->origin[r] = v.origin[r];
+        identity = identity && v.origin[r] == 0.0f;
+        for (int c = 0; c < 3; ++c) {
+            out->direction[r][c] = zero ? double(r == c) : double(v.direction[3 * r + c]);
+            identity = identity && out->direction[r][c] == double(r == c);
+        }
+    }
+    for (int a = 0; a < 3; ++a)
+        for (int b = a; b < 3; ++b) {
+            double dot = 0.0;
+            for (int r = 0; r < 3; ++r) dot += out->direction[r][a] * out->direction[r][b];
+            if (std::fabs(dot - double(a == b)) > kOrthonormalTolerance) return HSO_ERROR_INVALID_ORIENTATION;
+        }
+    out->oriented = !identity;
+    return HSO_OK;
+}
+
 hso_status resolve_volume(const hso_volume_desc &v, VolumeConfig *out) {
     if (!v.voxels) return HSO_ERROR_NULL_POINTER;
     switch (enum_bits(v.type)) {
@@ -50,7 +80,7 @@ hso_status resolve_volume(const hso_volume_desc &v, VolumeConfig *out) {
     out->row_stride = row;
     out->slice_stride = slice;
     out->voxels = static_cast<const unsigned char *>(v.voxels);
-    return HSO_OK;
+    return resolve_orientation(v, out);
 }
 
 }  // namespace

@@ -81,11 +81,12 @@
  * ============================================================================================
  * COORDINATES
  * ============================================================================================
- * Voxel (i, j, k) sits at world position (i * spacing[0], j * spacing[1], k * spacing[2]) and
- * stands for the cube of side spacing centred there, so the volume occupies the world box
+ * Voxel (i, j, k) sits at (i * spacing[0], j * spacing[1], k * spacing[2]) in the volume's
+ * frame and stands for the cube of side spacing centred there, so the volume occupies the box
  * [-0.5 * spacing, (dims - 0.5) * spacing] on each axis. Inside that box the scalar field is
  * the trilinear interpolation of the voxel values, clamped to the edge voxels near the faces.
- * Cameras are given in the same world units. Image row 0 is the top of the image; the camera's
+ * The volume frame sits in the world as the volume desc's direction and origin say (by default
+ * they coincide: see ORIENTATION); cameras and clip planes are given in world units. Image row 0 is the top of the image; the camera's
  * up vector points up in the image and the camera's right (forward x up) points right.
  *
  * A ray starts at its camera (or image plane, for orthographic views) and samples the volume
@@ -185,6 +186,8 @@ typedef enum hso_status {
     HSO_ERROR_BLOCK_IN_USE = -19,         /* create on a block that holds a live engine */
     HSO_ERROR_CANCELLED = -20,            /* the caller's cancel flag stopped the render */
     HSO_ERROR_WORK_LIMIT = -21,           /* the render needed more than max_samples samples */
+    HSO_ERROR_INVALID_ORIENTATION = -22,  /* a volume direction matrix that is not orthonormal,
+                                             or a non-finite direction or origin */
     HSO_STATUS_FORCE_32 = 0x7fffffff
 } hso_status;
 
@@ -297,8 +300,26 @@ typedef struct hso_volume_desc {
                                 the largest at most 1000x the smallest */
     size_t row_stride;       /* bytes from (x, y, z) to (x, y + 1, z); 0 = dims[0] * voxel size */
     size_t slice_stride;     /* bytes from (x, y, z) to (x, y, z + 1); 0 = dims[1] * row stride */
+    float direction[9];      /* index-to-world directions, row-major 3 x 3 as in ITK and VTK:
+                                column a (direction[a], direction[3 + a], direction[6 + a]) is
+                                the world direction of index axis a. All 0 = identity. Else
+                                finite, unit columns at right angles (a rotation or a
+                                reflection) to within 1e-3: see ORIENTATION */
+    float origin[3];         /* world position of voxel (0, 0, 0); 0 = the world origin */
 } hso_volume_desc;
 /* Strides must be multiples of the voxel size, and voxels aligned to the voxel size. */
+/* ORIENTATION. Voxel (i, j, k) sits at world position origin + D * (i * spacing[0], j *
+   spacing[1], k * spacing[2]), D the direction matrix (identity by default): the index-to-world
+   matrix of NIfTI, NRRD, MetaImage and DICOM files, split into direction cosines, spacing and
+   origin. Cameras and clip planes are given in that world. The engine renders in the volume's
+   own frame (COORDINATES) and maps the camera there with D's transpose (D taken as orthonormal),
+   so a volume stored flipped or with its axes permuted, given the matching direction and origin,
+   renders the same picture (up to the float rounding of the trilinear blend, which runs in the
+   other order). The world is whatever the caller's is; hso's tools use patient LPS (DICOM's:
+   +x left, +y posterior, +z superior). With D the identity and origin 0 (the default) world and
+   volume frame are one, bit for bit. A direction matrix with a non-finite entry, a column whose
+   length differs from 1 by more than 1e-3 or two columns whose dot product exceeds 1e-3 in
+   magnitude, or a non-finite origin, gives HSO_ERROR_INVALID_ORIENTATION. */
 
 typedef struct hso_engine_desc {
     hso_volume_desc volume;
