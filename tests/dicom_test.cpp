@@ -273,9 +273,16 @@ TEST_CASE("a CT series becomes int16 HU, sorted by position, with PixelSpacing a
     const std::string notes = joined(v.notes);
     CHECK(contains(notes, "1 file that are not DICOM ignored, e.g. README.txt"));
     CHECK(contains(notes, "RescaleIntercept -1024 applied (Hounsfield units)"));
-    // Origin is the first slice along the normal (+y): y = -40.
-    CHECK(contains(notes, "origin (-12.5, -40, 30)"));
-    CHECK(contains(notes, "z (slices) along (0, 1, 0)"));
+    // Origin is the first slice along the normal (+y): y = -40. The orientation is applied: the
+    // direction's columns are the row and column cosines and the normal the slices are sorted by.
+    CHECK(contains(notes, "voxel 0 at (-12.5, -40, 30)"));
+    INFO(notes);
+    CHECK(contains(notes, "z along (0, 1, 0)"));
+    REQUIRE(v.orientation.given);
+    CHECK(v.orientation.origin[0] == -12.5);
+    CHECK(v.orientation.origin[1] == -40.0);
+    CHECK(v.orientation.origin[2] == 30.0);
+    for (int r = 0; r < 3; ++r) CHECK(v.orientation.direction[r][2] == (r == 1 ? 1.0 : 0.0));
 }
 
 TEST_CASE("one slice file and one file with the DICM magic but no .dcm name") {
@@ -667,7 +674,7 @@ TEST_CASE("hso-info lists and picks series, hso-render renders a DICOM directory
     REQUIRE(run(std::string(info) + " " + dir.path("ct"), &out) == 0);
     CHECK(contains(out, "16 x 8 x 6"));
     CHECK(contains(out, "int16"));
-    CHECK(contains(out, "orientation (LPS mm"));
+    CHECK(contains(out, "orientation from the DICOM ImageOrientationPatient and ImagePositionPatient (patient LPS)"));
     REQUIRE(run(std::string(render) + " " + dir.path("ct") + " --size 32x32 -o " + dir.path("ct.png"), &out) == 0);
     struct stat st;
     CHECK(::stat(dir.path("ct.png").c_str(), &st) == 0);

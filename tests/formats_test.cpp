@@ -412,65 +412,112 @@ TEST_CASE("Malformed NIfTI-1 headers give clear errors") {
     CHECK_LOAD_FAILS(t.path("tiny.nii"), "shorter than its 348-byte header");
 }
 
-// The engine draws in index order: a header orientation that rotates or flips the axes is
-// reported, one that only scales them is not.
-TEST_CASE("Header orientations that rotate or flip are reported as not applied") {
+// Each header's index-to-world map becomes the volume's orientation in patient LPS (NIfTI and
+// NRRD RAS change the sign of x and y): direction columns of unit length, the origin, the axis
+// codes; the voxels stay as stored. A sheared grid is made square with a note.
+TEST_CASE("Header orientations become the volume's direction and origin in patient LPS") {
     TempDir t;
     const Bytes ramp = ramp_u8();
-    auto notes_of = [&](const std::string &name) {
+    struct Seen {
+        std::string codes, notes;
+        double origin[3];
+        bool given;
+        float spacing[3];
+    };
+    auto seen = [&](const std::string &name) {
         const VolumeFile v = load(t.path(name));
-        CHECK(voxel_bytes(v) == ramp);  // drawn as stored either way
-        std::string all;
-        for (const std::string &n : v.notes) all += n + "\n";
-        return all;
+        CHECK(voxel_bytes(v) == ramp);  // stored order either way
+        Seen s{axis_codes(v.orientation), "", {0, 0, 0}, v.orientation.given, {v.spacing[0], v.spacing[1], v.spacing[2]}};
+        for (const std::string &n : v.notes) s.notes += n + "\n";
+        for (int a = 0; a < 3; ++a) {
+            s.origin[a] = v.orientation.origin[a];
+            double length = 0.0;
+            for (int r = 0; r < 3; ++r) length += v.orientation.direction[r][a] * v.orientation.direction[r][a];
+            CHECK(std::fabs(length - 1.0) < 1e-12);
+        }
+        return s;
     };
-    auto nrrd = [&](const std::string &name, const std::string &directions) {
-        write_file(t.path(name), concat(text_bytes(nrrd_header("type: uchar\ndimension: 3\nsizes: 5 4 3\n"
-                                                               "space: RAS\nspace directions: " + directions +
+    auto nrrd = [&](const std::string &name, const std::string &directions, const std::string &extra = "space: RAS\n") {
+        write_file(t.path(name), concat(text_bytes(nrrd_header("type: uchar\ndimension: 3\nsizes: 5 4 3\n" + extra +
+                                                               "space directions: " + directions +
                                                                "\nencoding: raw\n\n")), ramp));
-        return notes_of(name);
+        return seen(name);
     };
-    CHECK(nrrd("scaled.nrrd", "(0.5,0,0) (0,2,0) (0,0,3)").empty());
-    CHECK(nrrd("none.nrrd", "(1,0,0) none (0,0,1)").empty());
-    CHECK(nrrd("flipped.nrrd", "(-1,0,0) (0,1,0) (0,0,1)").find("NRRD 'space directions' is a rotation or flip") !=
-          std::string::npos);
-    CHECK(nrrd("rotated.nrrd", "(0,1,0) (1,0,0) (0,0,1)").find("not applied") != std::string::npos);
-    CHECK(nrrd("oblique.nrrd", "(1,0.01,0) (0,1,0) (0,0,1)").find("not applied") != std::string::npos);
+    Seen s = nrrd("scaled.nrrd", "(0.5,0,0) (0,2,0) (0,0,3)");
+    CHECK(s.codes == "RAS");
+    CHECK((s.spacing[0] == 0.5f && s.spacing[1] == 2.0f && s.spacing[2] == 3.0f));
+    CHECK(s.notes.find("index axes point RAS") != std::string::npos);
+    CHECK(nrrd("none.nrrd", "(1,0,0) none (0,0,1)").codes == "RAS");
+    CHECK(nrrd("flipped.nrrd", "(-1,0,0) (0,1,0) (0,0,1)").codes == "LAS");
+    CHECK(nrrd("rotated.nrrd", "(0,1,0) (1,0,0) (0,0,1)").codes == "ARS");
+    CHECK(nrrd("lps.nrrd", "(0,1,0) (1,0,0) (0,0,1)", "space: left-posterior-superior\n").codes == "PLS");
+    s = nrrd("origin.nrrd", "(1,0,0) (0,1,0) (0,0,1)", "space: RAS\nspace origin: (10,-20.5,30)\n");
+    CHECK((s.origin[0] == -10.0 && s.origin[1] == 20.5 && s.origin[2] == 30.0));
+    s = nrrd("scanner.nrrd", "(0,1,0) (1,0,0) (0,0,1)", "space: scanner-xyz\n");
+    CHECK(s.codes == "PLS");
+    CHECK(s.notes.find("names no patient directions") != std::string::npos);
+    s = nrrd("oblique.nrrd", "(1,0.01,0) (0,1,0) (0,0,1)");
+    CHECK(s.given);
+    CHECK(s.notes.find("0.573 degrees off a right angle (a sheared grid); drawn unsheared") != std::string::npos);
+    s = nrrd("parallel.nrrd", "(1,0,0) (2,0,0) (0,0,1)");
+    CHECK(!s.given);
+    CHECK(s.notes.find("has parallel axes") != std::string::npos);
+    write_file(t.path("bad_origin.nrrd"),
+               concat(text_bytes(nrrd_header("type: uchar\ndimension: 3\nsizes: 5 4 3\nspace: RAS\nspace directions: "
+                                             "(1,0,0) (0,1,0) (0,0,1)\nspace origin: (1,2)\nencoding: raw\n\n")),
+                      ramp));
+    CHECK_LOAD_FAILS(t.path("bad_origin.nrrd"), "'space origin' is not one vector");
 
-    auto mha = [&](const std::string &name, const std::string &matrix) {
-        write_file(t.path(name), concat(text_bytes("NDims = 3\nDimSize = 5 4 3\nTransformMatrix = " + matrix +
-                                                   "\nElementType = MET_UCHAR\nElementDataFile = LOCAL\n"),
+    auto mha = [&](const std::string &name, const std::string &fields) {
+        write_file(t.path(name), concat(text_bytes("NDims = 3\nDimSize = 5 4 3\n" + fields +
+                                                   "ElementType = MET_UCHAR\nElementDataFile = LOCAL\n"),
                                         ramp));
-        return notes_of(name);
+        return seen(name);
     };
-    CHECK(mha("identity.mha", "1 0 0 0 1 0 0 0 1").empty());
-    CHECK(mha("swapped.mha", "0 1 0 1 0 0 0 0 1").find("MetaImage TransformMatrix is a rotation or flip") !=
-          std::string::npos);
-    CHECK(mha("garbage.mha", "RAI").find("TransformMatrix is not 9 numbers; ignored") != std::string::npos);
+    s = mha("identity.mha", "TransformMatrix = 1 0 0 0 1 0 0 0 1\n");
+    CHECK((s.given && s.codes == "LPS"));
+    s = mha("swapped.mha", "TransformMatrix = 0 1 0 1 0 0 0 0 1\nOffset = 1 2 3\n");
+    CHECK(s.codes == "PLS");  // row a of the matrix is where axis a points, as ITK reads it
+    CHECK((s.origin[0] == 1.0 && s.origin[1] == 2.0 && s.origin[2] == 3.0));
+    s = mha("garbage.mha", "TransformMatrix = RAI\n");
+    CHECK((!s.given && s.codes == "LPS"));
+    CHECK(s.notes.find("TransformMatrix is not 9 numbers; ignored") != std::string::npos);
+    CHECK(!mha("plain.mha", "").given);
 
     auto nii = [&](const std::string &name, const NiftiFields &f) {
         write_file(t.path(name), concat(nifti_header(f), ramp));
-        return notes_of(name);
+        return seen(name);
     };
     NiftiFields f;
-    CHECK(nii("plain.nii", f).empty());  // neither code: method 1, index order is the answer
+    s = nii("plain.nii", f);  // neither code: method 1, index order is the answer
+    CHECK((!s.given && s.notes.empty()));
     f.sform_code = 1;
-    f.srow[0][0] = 0.7f;  // scaled, still axis-aligned
-    CHECK(nii("sform_scaled.nii", f).empty());
+    f.srow[0][0] = 0.7f;  // scaled, still axis-aligned: RAS
+    f.srow[0][3] = 5.0f;
+    f.srow[2][3] = -7.5f;
+    s = nii("sform_scaled.nii", f);
+    CHECK(s.codes == "RAS");
+    CHECK((s.origin[0] == -5.0 && s.origin[1] == 0.0 && s.origin[2] == -7.5));
     f.srow[0][0] = -0.7f;  // radiological (LAS) storage: x is flipped
-    CHECK(nii("sform_flipped.nii", f).find("NIfTI sform is a rotation or flip") != std::string::npos);
+    CHECK(nii("sform_flipped.nii", f).codes == "LAS");
     NiftiFields q;
     q.qform_code = 1;
-    CHECK(nii("qform_identity.nii", q).empty());
+    q.qoffset[0] = 3.0f;
+    q.qoffset[1] = 4.0f;
+    s = nii("qform_identity.nii", q);
+    CHECK(s.codes == "RAS");
+    CHECK((s.origin[0] == -3.0 && s.origin[1] == -4.0 && s.origin[2] == 0.0));
     q.qfac = -1;  // the third axis flipped
-    CHECK(nii("qform_qfac.nii", q).find("NIfTI qform is a rotation or flip") != std::string::npos);
+    CHECK(nii("qform_qfac.nii", q).codes == "RAI");
     q.qfac = 1;
-    q.quatern[2] = 0.70710678f;  // 90 degrees about z
-    CHECK(nii("qform_rotated.nii", q).find("NIfTI qform is a rotation or flip") != std::string::npos);
+    q.quatern[2] = 0.70710678f;  // 90 degrees about z: x points anterior, y to the left
+    CHECK(nii("qform_rotated.nii", q).codes == "ALS");
     q.quatern[2] = 0;
     q.sform_code = 1;  // the sform wins over the qform, as the standard says
     q.srow[1][1] = -1;
-    CHECK(nii("both.nii", q).find("NIfTI sform") != std::string::npos);
+    s = nii("both.nii", q);
+    CHECK(s.codes == "RPS");
+    CHECK(s.notes.find("from the NIfTI sform") != std::string::npos);
 }
 
 // Header formats allow data after the voxels, but it usually means wrong sizes or type in the

@@ -6,6 +6,7 @@ add_library(hso_tools_io STATIC
   common/datasets.cpp
   common/engine_session.cpp
   common/json_writer.cpp
+  common/orientation.cpp
   common/progress.cpp
   common/progress_bar.cpp
   common/regular_file.cpp

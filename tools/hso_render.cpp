@@ -38,6 +38,13 @@ transfer    --tf FILE|PRESET   (default: the dataset's preset)   --list-presets
 camera      --azimuth DEG (0)  --elevation DEG (20)  --distance D (1.5, in bounding-box
             diagonals; below ~0.5 the camera is inside)  --fov DEG (30) | --ortho
             --pan X Y (0 0: moves the camera right by X and up by Y image heights)
+            --view anterior|posterior|left|right|superior|inferior (the eye on that side of
+            the patient, in the file's patient coordinates, LPS; head up, or anterior up from
+            above and below; --elevation then defaults to 0, and --azimuth and --turntable
+            turn about the view's up)  --up X Y Z (the image's up, world LPS)
+            The volume sits in the world as its file says (NIfTI sform/qform, NRRD space
+            directions, MetaImage TransformMatrix, DICOM orientation); raw files and slice
+            stacks: voxel (i,j,k) at (i,j,k) * spacing
 image       --size WxH (512x512)  -o OUT.png|.exr|.tif  (EXR/TIFF keep float RGBA32F)
             --background R,G,B,A (0,0,0,1)
 rendering   --step S (0.5 voxels)  --termination A (0.99; 1 disables)  --shade
@@ -47,8 +54,7 @@ rendering   --step S (0.5 voxels)  --termination A (0.99; 1 disables)  --shade
             sharp transfer function keeps its thin features at a coarse step)
             --mode composite|mip|minip (composite; mip/minip: the largest/smallest value
             along each ray through the transfer function, no shading)
-            --clip NX NY NZ D (keep world points with NX*x + NY*y + NZ*z + D >= 0, where
-            voxel (i,j,k) sits at (i,j,k) * spacing; up to 6)
+            --clip NX NY NZ D (keep world points with NX*x + NY*y + NZ*z + D >= 0; up to 6)
             --crop X0 X1 Y0 Y1 Z0 Z1 (keep voxels X0..X1, Y0..Y1, Z0..Z1, inclusive)
             --accel none|octree|half-skewed|distance-map (the engine's default: octree, or
             none for a MIP/MinIP of dense data, where the octree costs more than it skips)
@@ -79,6 +85,9 @@ struct Options {
     bool crop = false;
     uint32_t crop_box[6] = {0, 0, 0, 0, 0, 0};
     double azimuth = 0, elevation = 20, distance = 1.5, fov = 30, pan[2] = {0, 0};
+    bool has_elevation = false, has_up = false;
+    std::string view;  // --view: "" = the orbit's default base
+    double up[3] = {0, 0, 0};
     uint32_t width = 512, height = 512, frames = 1, levels = 0, threads = 2, turntable = 0;
     float step = 0.5f, termination = 0.99f, background[4] = {0, 0, 0, 1};
     // The engine's default: the octree with exact leaps (the fastest exact choice that needs no
@@ -146,7 +155,16 @@ Options parse(int argc, char **argv) {
         } else if (a == "--tf") o.tf = r.value(a);
         else if (a == "--opaque") o.opaque = true;
         else if (a == "--azimuth") o.azimuth = r.number(a, -1e6, 1e6);
-        else if (a == "--elevation") o.elevation = r.number(a, -1e6, 1e6);
+        else if (a == "--elevation") {
+            o.elevation = r.number(a, -1e6, 1e6);
+            o.has_elevation = true;
+        } else if (a == "--view") {
+            o.view = r.value(a);
+            orbit_base(o.view, nullptr);  // refused here, before the volume is read
+        } else if (a == "--up") {
+            for (double &x : o.up) x = r.number(a, -1e6, 1e6);
+            o.has_up = true;
+        }
         else if (a == "--distance") o.distance = r.number(a, 1e-3, 1e4);
         else if (a == "--fov") o.fov = r.number(a, 0.01, 179);
         else if (a == "--ortho") o.ortho = true;
@@ -213,6 +231,8 @@ Options parse(int argc, char **argv) {
         else throw UsageError("more than one volume given: '" + o.volume_path + "' and '" + a + "'");
     }
     if (o.volume_path.empty()) throw UsageError("no volume given (see --help)");
+    if (!o.view.empty() && !o.has_elevation) o.elevation = 0.0;  // the view itself, not 20 degrees above it
+    if (o.has_up) orbit_base(o.view, o.up);  // an up along the view is refused before the volume is read
     if (o.mode != HSO_MODE_COMPOSITE && (o.shade || o.preintegrate))
         throw UsageError(std::string("--mode ") + (o.mode == HSO_MODE_MIP ? "mip" : "minip") + " takes neither " +
                          (o.shade ? "--shade" : "--preintegrate") + " (a projection has no lighting and no segments)");
@@ -290,9 +310,13 @@ int run(int argc, char **argv) {
     }
     const double tf_ms = (seconds_now() - t_tf) * 1e3;
 
+    // An anatomical view or an explicit up says where up is; else a dataset stored head-down
+    // (cthead) is turned upright.
+    const bool own_up = !o.view.empty() || o.has_up;
+    const OrbitBase base = orbit_base(o.view, o.has_up ? o.up : nullptr);
     auto camera_at = [&](double azimuth) {
         hso_camera c = orbit_camera(volume, azimuth, o.elevation, o.distance, o.fov, o.ortho,
-                                    known ? known->up_sign : 1.0f);
+                                    known && !own_up ? known->up_sign : 1.0f, base);
         pan_camera(&c, volume, o.pan[0], o.pan[1]);
         return c;
     };
@@ -353,12 +377,24 @@ int run(int argc, char **argv) {
         for (uint32_t d : volume.dims) j.value(nullptr, d);
         j.end_array();
         j.value("type", voxel_type_name(volume.type));
+        j.begin_object("orientation").value("from_file", volume.orientation.given)
+            .value("source", volume.orientation.source).value("axes", axis_codes(volume.orientation));
+        j.begin_array("direction");  // row-major, as hso_volume_desc.direction
+        for (const auto &row : volume.orientation.direction)
+            for (double x : row) j.value(nullptr, x);
+        j.end_array().begin_array("origin");
+        for (double x : volume.orientation.origin) j.value(nullptr, x);
+        j.end_array().end_object();
         j.begin_object("settings")
             .value("width", o.width).value("height", o.height)
             .value("projection", o.ortho ? "orthographic" : "perspective")
             .value("azimuth", o.azimuth).value("elevation", o.elevation).value("distance", o.distance)
-            .value("fov", o.fov).value("pan_x", o.pan[0]).value("pan_y", o.pan[1])
-            .value("step", double(o.step)).value("termination", double(o.termination))
+            .value("fov", o.fov).value("pan_x", o.pan[0]).value("pan_y", o.pan[1]).value("view", o.view);
+        j.begin_array("orbit_up");  // what --azimuth turns about (before cthead's flip)
+        for (double x : base.up) j.value(nullptr, x);
+        j.end_array();
+        j.value("step", double(o.step))
+            .value("termination", double(o.termination))
             .value("shade", o.shade).value("tf", tf_name).value("accel", accel_name(o.accel))
             .value("leap", o.leap == HSO_LEAP_TEMPLATE ? "template" : "exact")
             .value("resume", resume_name(o.resume))

@@ -104,6 +104,7 @@ Bytes nifti_header(const NiftiFields &f) {
     put<int16_t>(h, 252, f.qform_code, be);
     put<int16_t>(h, 254, f.sform_code, be);
     for (int i = 0; i < 3; ++i) put<float>(h, 256 + 4 * size_t(i), f.quatern[i], be);
+    for (int i = 0; i < 3; ++i) put<float>(h, 268 + 4 * size_t(i), f.qoffset[i], be);
     for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 4; ++c) put<float>(h, 280 + 16 * size_t(r) + 4 * size_t(c), f.srow[r][c], be);
     std::memcpy(&h[344], f.magic, std::strlen(f.magic) < 4 ? std::strlen(f.magic) + 1 : 4);

@@ -49,6 +49,7 @@ struct NiftiFields {
     int16_t qform_code = 0, sform_code = 0;
     float quatern[3] = {0, 0, 0};           // b, c, d
     float qfac = 1;                         // pixdim[0]
+    float qoffset[3] = {0, 0, 0};
     float srow[3][4] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}};
     const char *magic = "n+1";
     int32_t sizeof_hdr = 348;

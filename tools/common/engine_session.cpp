@@ -20,6 +20,8 @@ EngineSession::EngineSession(const VolumeFile &volume, uint32_t workers, uint32_
     for (int a = 0; a < 3; ++a) {
         desc.volume.dims[a] = volume.dims[a];
         desc.volume.spacing[a] = volume.spacing[a];
+        desc.volume.origin[a] = float(volume.orientation.origin[a]);
+        for (int b = 0; b < 3; ++b) desc.volume.direction[3 * a + b] = float(volume.orientation.direction[a][b]);
     }
     desc.worker_count = workers;
     desc.octree_levels = levels;
@@ -65,20 +67,22 @@ hso_simd parse_simd(const std::string &option, const std::string &value) {
 }
 
 hso_camera orbit_camera(const VolumeFile &v, double azimuth_deg, double elevation_deg,
-                        double distance, double fov_deg, bool orthographic, float up_sign) {
+                        double distance, double fov_deg, bool orthographic, float up_sign, const OrbitBase &base) {
     const double pi = 3.14159265358979323846;
     const double az = azimuth_deg * pi / 180.0, el = elevation_deg * pi / 180.0;
-    double centre[3], diag2 = 0.0;
-    for (int a = 0; a < 3; ++a) {
-        const double lo = -0.5 * v.spacing[a], hi = (v.dims[a] - 0.5) * v.spacing[a];
-        centre[a] = 0.5 * (lo + hi);
-        diag2 += (hi - lo) * (hi - lo);
-    }
-    const double diag = std::sqrt(diag2);
+    double centre[3], diag;
+    world_centre(v, centre, &diag);
     // Direction from the centre to the eye, and "up" as the derivative of that direction with
     // respect to elevation: always perpendicular to the view, continuous through the poles.
-    const double dir[3] = {std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)};
-    const double up[3] = {-std::sin(el) * std::cos(az), -std::sin(el) * std::sin(az), std::cos(el)};
+    // side = up x eye completes the base (the world y axis for the default one).
+    const double *e = base.eye, *u = base.up;
+    const double side[3] = {u[1] * e[2] - u[2] * e[1], u[2] * e[0] - u[0] * e[2], u[0] * e[1] - u[1] * e[0]};
+    double dir[3], up[3];
+    for (int a = 0; a < 3; ++a) {
+        const double around = std::cos(az) * e[a] + std::sin(az) * side[a];
+        dir[a] = std::cos(el) * around + std::sin(el) * u[a];
+        up[a] = -std::sin(el) * around + std::cos(el) * u[a];
+    }
     hso_camera c{};
     c.projection = orthographic ? HSO_PROJECTION_ORTHOGRAPHIC : HSO_PROJECTION_PERSPECTIVE;
     for (int a = 0; a < 3; ++a) {
@@ -89,6 +93,23 @@ hso_camera orbit_camera(const VolumeFile &v, double azimuth_deg, double elevatio
     c.fov_y_degrees = float(fov_deg);
     c.view_height = orthographic ? float(diag) : 0.0f;
     return c;
+}
+
+OrbitBase orbit_base(const std::string &view, const double *up) {
+    OrbitBase b;
+    if (!view.empty() && !anatomical_view(view, b.eye, b.up))
+        throw UsageError("--view: '" + view + "' is not one of anterior|posterior|left|right|superior|inferior");
+    if (!up) return b;
+    const double n = std::sqrt(up[0] * up[0] + up[1] * up[1] + up[2] * up[2]);
+    if (!(n > 0.0) || !std::isfinite(n)) throw UsageError("--up: the vector is zero");
+    for (int a = 0; a < 3; ++a) b.up[a] = up[a] / n;
+    // The eye direction made perpendicular to the new up.
+    const double d = b.eye[0] * b.up[0] + b.eye[1] * b.up[1] + b.eye[2] * b.up[2];
+    for (int a = 0; a < 3; ++a) b.eye[a] -= d * b.up[a];
+    const double m = std::sqrt(b.eye[0] * b.eye[0] + b.eye[1] * b.eye[1] + b.eye[2] * b.eye[2]);
+    if (!(m > 1e-6)) throw UsageError("--up: the vector points along the view direction");
+    for (double &x : b.eye) x /= m;
+    return b;
 }
 
 void pan_camera(hso_camera *c, const VolumeFile &v, double pan_x, double pan_y) {

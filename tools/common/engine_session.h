@@ -36,11 +36,26 @@ const char *simd_name(hso_simd level);
 // The level a --simd value names; throws UsageError for anything else.
 hso_simd parse_simd(const std::string &option, const std::string &value);
 
-// Orbit around the volume centre: azimuth about the volume's z axis, elevation above its x-y
-// plane (any values; the poles work because "up" follows the orbit), distance in bounding-box
-// diagonals. up_sign -1 turns the image upside down (for volumes stored head-down).
+// What an orbit turns about: at azimuth and elevation 0 the eye lies along `eye` from the
+// centre and the image's up is `up` (unit, at right angles). The default is the world x axis
+// and z up; hso-render --view and --up pick others (anatomical_view).
+struct OrbitBase {
+    double eye[3] = {1, 0, 0};
+    double up[3] = {0, 0, 1};
+};
+
+// Orbit around the volume's centre in the world (its box centre through the volume's
+// orientation): azimuth about base.up, elevation towards it (any values; the poles work because
+// "up" follows the orbit), distance in bounding-box diagonals. up_sign -1 turns the image upside
+// down (for volumes stored head-down). With the default base, the orbit of every earlier
+// version, bit for bit.
 hso_camera orbit_camera(const VolumeFile &volume, double azimuth_deg, double elevation_deg,
-                        double distance, double fov_deg, bool orthographic, float up_sign);
+                        double distance, double fov_deg, bool orthographic, float up_sign,
+                        const OrbitBase &base = OrbitBase{});
+
+// The base of --view NAME (an anatomical_view name, "" = the default) and --up X Y Z (null =
+// the view's up): throws UsageError for an unknown view or an up along the view direction.
+OrbitBase orbit_base(const std::string &view, const double *up);
 
 // Moves the camera (position and target together) across the view: right by pan_x and up by
 // pan_y image heights, the height measured at the target (perspective) or the orthographic view

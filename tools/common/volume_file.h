@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "hso/hso.h"
+#include "orientation.h"
 
 namespace hso_tools {
 
@@ -19,6 +20,7 @@ struct VolumeFile {
     std::vector<uint16_t> storage; // voxels (vector storage is 16-byte aligned: fine for float32)
     std::string format = "raw";    // which reader: raw, nrrd, metaimage, nifti, slices, dicom
     std::vector<std::string> notes; // what the reader changed or ignored (scaling, spacing...)
+    Orientation orientation;       // where the file puts the volume in patient LPS (identity if nowhere)
 
     const void *voxels() const { return storage.data(); }
     size_t voxel_bytes() const { return type == HSO_VOXEL_UINT8 ? 1 : (type == HSO_VOXEL_FLOAT32 ? 4 : 2); }

@@ -29,6 +29,7 @@ const char kReaderName[] = "hso-dicom-reader";
 //   F file   GDCM starts parsing it      D        GDCM is done with it
 //   P double progress fraction           H        type, dims, spacing
 //   N name   T note                      V        the voxels (the last message of a volume)
+//   O 12 doubles: direction, origin      S        the orientation's source (after O)
 //   U text   a UsageError                E text   a ToolError (or another exception)
 int g_report_fd = -1;
 
@@ -63,6 +64,15 @@ void send_volume(const VolumeFile &v) {
         float spacing[3];
     } head{int32_t(v.type), {v.dims[0], v.dims[1], v.dims[2]}, {v.spacing[0], v.spacing[1], v.spacing[2]}};
     send('H', &head, sizeof head);
+    if (v.orientation.given) {
+        double o[12];
+        for (int r = 0; r < 3; ++r) {
+            for (int c = 0; c < 3; ++c) o[3 * r + c] = v.orientation.direction[r][c];
+            o[9 + r] = v.orientation.origin[r];
+        }
+        send('O', o, sizeof o);
+        send_text('S', v.orientation.source);
+    }
     send_text('N', v.name);
     for (const std::string &n : v.notes) send_text('T', n);
     send('V', v.storage.data(), uint64_t(v.storage.size()) * 2);
@@ -266,7 +276,16 @@ VolumeFile load_in_child(const std::string &path, const VolumeOverrides &ov, voi
             std::memcpy(v.dims, payload.data() + 4, 12);
             std::memcpy(v.spacing, payload.data() + 16, 12);
             v.type = hso_voxel_type(type);
-        } else if (kind == 'N') v.name = payload;
+        } else if (kind == 'O' && n == 12 * sizeof(double)) {
+            double o[12];
+            std::memcpy(o, payload.data(), sizeof o);
+            v.orientation.given = true;
+            for (int r = 0; r < 3; ++r) {
+                for (int c = 0; c < 3; ++c) v.orientation.direction[r][c] = o[3 * r + c];
+                v.orientation.origin[r] = o[9 + r];
+            }
+        } else if (kind == 'S') v.orientation.source = payload;
+        else if (kind == 'N') v.name = payload;
         else if (kind == 'T') v.notes.push_back(payload);
         else if (kind == 'U' || kind == 'E') error_kind = kind, error = payload;
     }

@@ -461,9 +461,12 @@ VolumeFile load_dicom_in_process(const std::string &path, const VolumeOverrides 
                                     : "RescaleSlope " + number_text(slices[0].slope) + " and RescaleIntercept " +
                                           number_text(slices[0].intercept) + " applied" +
                                           (series.modality == "CT" ? " (Hounsfield units)" : ""));
-    v.notes.push_back("orientation (LPS mm, reported, not applied): origin " + vec_text(slices[0].position, 3) +
-                      ", x (columns) along " + vec_text(cos0, 3) + ", y (rows) along " + vec_text(cos0 + 3, 3) +
-                      ", z (slices) along " + vec_text(normal, 3));
+    // DICOM's patient coordinates are the tools' LPS: x along a row (the first cosines), y down
+    // the columns, z along the normal the slices were sorted by.
+    const double axes[3][3] = {{cos0[0], cos0[1], cos0[2]}, {cos0[3], cos0[4], cos0[5]}, {normal[0], normal[1], normal[2]}};
+    v.orientation = make_orientation(axes, slices[0].position, "DICOM ImageOrientationPatient and ImagePositionPatient",
+                                     &v.notes);
+    if (v.orientation.given) v.notes.push_back("orientation " + orientation_text(v.orientation));
     return v;
 }
 

@@ -111,18 +111,41 @@ VolumeFile load_metaimage(const std::string &path, const VolumeOverrides &overri
             v.set_spacing(int(a), s);
         }
     }
+    // Orientation: TransformMatrix row a is where index axis a points (as ITK reads it), Offset
+    // where voxel 0 is; MetaImage (ITK) worlds are LPS already.
+    double axes[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, origin[3] = {0, 0, 0};
+    bool oriented = false;
     for (const char *key : {"transformmatrix", "rotation", "orientation"}) {  // synonyms
         if (!h.fields.count(key)) continue;
-        // It is never applied, so one that cannot be read is reported, not fatal.
         const std::vector<std::string> words = split_words(h.fields.at(key));
-        double axes[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
         bool read = int64_t(words.size()) == ndims * ndims;
         for (size_t i = 0; read && i < words.size(); ++i)
             read = parse_finite(words[i], &axes[i / size_t(ndims)][i % size_t(ndims)]);
-        if (read) v.check_orientation(axes, "MetaImage TransformMatrix");
-        else v.notes.push_back("MetaImage TransformMatrix is not " + std::to_string(ndims * ndims) + " numbers; ignored");
+        if (!read) {
+            for (auto &row : axes) row[0] = row[1] = row[2] = 0.0;
+            axes[0][0] = axes[1][1] = axes[2][2] = 1.0;
+            v.notes.push_back("MetaImage TransformMatrix is not " + std::to_string(ndims * ndims) +
+                              " numbers; ignored (index axes taken as patient L, P, S)");
+        }
+        oriented = read;
         break;
     }
+    for (const char *key : {"offset", "position", "origin"}) {  // synonyms
+        if (!h.fields.count(key)) continue;
+        const std::vector<std::string> words = split_words(h.fields.at(key));
+        if (int64_t(words.size()) != ndims) throw ToolError(path + ": MetaImage Offset needs one value per axis");
+        for (size_t i = 0; i < words.size(); ++i)
+            if (!parse_finite(words[i], &origin[i]))
+                throw ToolError(path + ": MetaImage Offset '" + words[i] + "' is not a number");
+        oriented = true;
+        break;
+    }
+    if (ndims == 2) {  // a single slice: its normal for the third axis
+        const double *x = axes[0], *y = axes[1];
+        const double n[3] = {x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2], x[0] * y[1] - x[1] * y[0]};
+        for (int b = 0; b < 3; ++b) axes[2][b] = n[b];
+    }
+    if (oriented) v.set_orientation(axes, origin, "MetaImage TransformMatrix and Offset");
     v.big_endian = boolean(path, h, "binarydatabyteordermsb", "BinaryDataByteOrderMSB") ||
                    boolean(path, h, "elementbyteordermsb", "ElementByteOrderMSB");
     if (h.fields.count("binarydata") && !boolean(path, h, "binarydata", "BinaryData"))

@@ -17,7 +17,7 @@ namespace {
 constexpr uint64_t kHeaderBytes = 348;
 // Byte offsets of the fields used, from the NIfTI-1 header layout.
 constexpr size_t kDim = 40, kDatatype = 70, kBitpix = 72, kPixdim = 76, kVoxOffset = 108, kSclSlope = 112,
-                 kSclInter = 116, kQformCode = 252, kSformCode = 254, kQuatern = 256, kSrow = 280,
+                 kSclInter = 116, kQformCode = 252, kSformCode = 254, kQuatern = 256, kQoffset = 268, kSrow = 280,
                  kMagic = 344;
 
 struct RawHeader {
@@ -71,12 +71,15 @@ RawHeader read_header(const std::string &path) {
     return h;
 }
 
-// The index-to-world axes the header gives (sform first, as the standard prefers, then qform):
-// axes[a] is the world direction of index axis a. False when neither code is set.
-bool orientation_axes(const RawHeader &h, double axes[3][3], const char **source) {
+// The index-to-world map the header gives (sform first, as the standard prefers, then qform),
+// in NIfTI's RAS world: axes[a] is the world step of index axis a (sform: its length is the
+// spacing; qform: unit), origin where voxel 0 is. False when neither code is set.
+bool orientation_axes(const RawHeader &h, double axes[3][3], double origin[3], const char **source) {
     if (h.get<int16_t>(kSformCode) > 0) {
-        for (int row = 0; row < 3; ++row)  // srow_x, srow_y, srow_z: one world coordinate each
+        for (int row = 0; row < 3; ++row) {  // srow_x, srow_y, srow_z: one world coordinate each
             for (int a = 0; a < 3; ++a) axes[a][row] = double(h.get<float>(kSrow + 16 * size_t(row) + 4 * size_t(a)));
+            origin[row] = double(h.get<float>(kSrow + 16 * size_t(row) + 12));
+        }
         *source = "NIfTI sform";
         return true;
     }
@@ -89,6 +92,7 @@ bool orientation_axes(const RawHeader &h, double axes[3][3], const char **source
                                 {2 * (b * d - a * c), 2 * (c * d + a * b), a * a + d * d - c * c - b * b}};
         for (int axis = 0; axis < 3; ++axis)  // a column of r; qfac -1 flips the third
             for (int row = 0; row < 3; ++row) axes[axis][row] = r[row][axis] * (axis == 2 ? qfac : 1.0);
+        for (int row = 0; row < 3; ++row) origin[row] = double(h.get<float>(kQoffset + 4 * size_t(row)));
         *source = "NIfTI qform";
         return true;
     }
@@ -150,9 +154,17 @@ VolumeFile load_nifti(const std::string &path, const VolumeOverrides &overrides,
     v.sample = datatype(path, h.get<int16_t>(kDatatype), h.get<int16_t>(kBitpix));
     for (int a = 0; a < 3 && a < rank; ++a) v.set_spacing(a, double(h.get<float>(kPixdim + 4 * size_t(a + 1))));
 
-    double axes[3][3];
+    double axes[3][3], origin[3];
     const char *source;
-    if (orientation_axes(h, axes, &source)) v.check_orientation(axes, source);
+    if (orientation_axes(h, axes, origin, &source)) {
+        for (int a = 0; a < 3; ++a) {  // RAS to the tools' LPS: x and y change sign
+            axes[a][0] = -axes[a][0];
+            axes[a][1] = -axes[a][1];
+        }
+        origin[0] = -origin[0];
+        origin[1] = -origin[1];
+        v.set_orientation(axes, origin, source);
+    }
 
     const float slope = h.get<float>(kSclSlope), inter = h.get<float>(kSclInter);
     // The standard: a slope of 0 means "no scaling"; NaN is what nibabel writes for the same. An

@@ -108,6 +108,30 @@ std::vector<std::vector<double>> direction_vectors(const std::string &path, cons
     return vectors;
 }
 
+// NRRD's anatomical spaces, turned into the tools' LPS (x and y change sign from RAS, y from
+// LAS); a space with no anatomy (scanner-xyz, 3D-right-handed, none given) is taken as it is.
+void to_lps(const std::string &path, const NrrdHeader &h, double axes[3][3], double origin[3],
+            std::vector<std::string> *notes) {
+    const auto it = h.fields.find("space");
+    const std::string space = it == h.fields.end() ? "" : lower(it->second);
+    bool flip[3] = {false, false, false};
+    if (space == "right-anterior-superior" || space == "ras" || space == "right-anterior-superior-time" ||
+        space == "rast")
+        flip[0] = flip[1] = true;
+    else if (space == "left-anterior-superior" || space == "las" || space == "left-anterior-superior-time" ||
+             space == "last")
+        flip[1] = true;
+    else if (space != "left-posterior-superior" && space != "lps" && space != "left-posterior-superior-time" &&
+             space != "lpst")
+        notes->push_back(path + ": NRRD space '" + (space.empty() ? std::string("(none)") : space) +
+                         "' names no patient directions; its axes are taken as patient L, P, S");
+    for (int b = 0; b < 3; ++b) {
+        if (!flip[b]) continue;
+        origin[b] = -origin[b];
+        for (int a = 0; a < 3; ++a) axes[a][b] = -axes[a][b];
+    }
+}
+
 }  // namespace
 
 bool has_nrrd_magic(const std::string &path) {
@@ -150,7 +174,20 @@ VolumeFile load_nrrd(const std::string &path, const VolumeOverrides &overrides,
         for (size_t a = 0; a < axes.size(); ++a)
             if (!axes[a].empty())
                 for (size_t b = 0; b < 3; ++b) matrix[a][b] = b < axes[a].size() ? axes[a][b] : 0.0;
-        v.check_orientation(matrix, "NRRD 'space directions'");
+        if (axes.size() == 2) {  // a single slice: its normal for the third axis
+            const double *x = matrix[0], *y = matrix[1];
+            const double n[3] = {x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2], x[0] * y[1] - x[1] * y[0]};
+            for (int b = 0; b < 3; ++b) matrix[2][b] = n[b];
+        }
+        double origin[3] = {0, 0, 0};
+        if (h.fields.count("space origin")) {
+            const std::vector<std::vector<double>> o = direction_vectors(path, h.fields.at("space origin"));
+            if (o.size() != 1 || o[0].size() != 3)
+                throw ToolError(path + ": NRRD 'space origin' is not one vector like (0,0,0)");
+            for (int b = 0; b < 3; ++b) origin[b] = o[0][size_t(b)];
+        }
+        to_lps(path, h, matrix, origin, &v.notes);
+        v.set_orientation(matrix, origin, "NRRD 'space directions'");
     }
     if (spacings != h.fields.end()) {
         const std::vector<std::string> words = split_words(spacings->second);

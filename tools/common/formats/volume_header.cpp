@@ -19,18 +19,8 @@ void VolumeHeader::set_spacing(int axis, double value) {
     notes.push_back(buf);
 }
 
-void VolumeHeader::check_orientation(const double axes[3][3], const char *source) {
-    for (int a = 0; a < 3; ++a) {
-        const double own = axes[a][a];
-        bool along = own > 0.0;
-        for (int b = 0; b < 3; ++b)
-            if (b != a) along = along && std::fabs(axes[a][b]) <= 1e-6 * own;
-        if (!along) {
-            notes.push_back(std::string(source) +
-                            " is a rotation or flip; it is not applied (the volume is drawn in index order)");
-            return;
-        }
-    }
+void VolumeHeader::set_orientation(const double axes[3][3], const double origin[3], const char *source) {
+    orientation = make_orientation(axes, origin, source, &notes);
 }
 
 void VolumeHeader::check_overrides(const std::string &path, const VolumeOverrides &o) const {
@@ -46,6 +36,8 @@ VolumeFile VolumeHeader::finish(const std::string &path, const std::vector<unsig
     v.name = volume_stem(path);
     v.format = format;
     v.notes = notes;
+    v.orientation = orientation;
+    if (orientation.given) v.notes.push_back("orientation " + orientation_text(orientation));
     for (int a = 0; a < 3; ++a) {
         v.dims[a] = dims[a];
         v.spacing[a] = o.has_spacing ? o.spacing[a] : spacing[a];

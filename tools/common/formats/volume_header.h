@@ -25,10 +25,11 @@ struct VolumeHeader {
     // Records a header spacing: finite and > 0 is kept (a negative one is a flip: its size is
     // kept), anything else stays 1 with a note.
     void set_spacing(int axis, double value);
-    // Records the header's index-to-world axes (axes[a]: where index axis a points; any
-    // length). The engine draws in index order, so a rotation or flip gets a note saying it is
-    // not applied; `source` names the header field.
-    void check_orientation(const double axes[3][3], const char *source);
+    Orientation orientation;
+    // Records the header's index-to-world map in patient LPS (axes[a]: where index axis a
+    // points, any length; origin: voxel 0), made orthonormal (make_orientation); `source` names
+    // the header field.
+    void set_orientation(const double axes[3][3], const double origin[3], const char *source);
     uint64_t voxel_count() const { return uint64_t(dims[0]) * dims[1] * dims[2]; }
     uint64_t payload_bytes() const { return voxel_count() * sample_bytes(sample); }
 

@@ -18,6 +18,8 @@ class VolumeDesc(ctypes.Structure):
         ("spacing", ctypes.c_float * 3),
         ("row_stride", ctypes.c_size_t),
         ("slice_stride", ctypes.c_size_t),
+        ("direction", ctypes.c_float * 9),
+        ("origin", ctypes.c_float * 3),
     ]
 
 

@@ -74,6 +74,11 @@ class Engine:
     dims (x, y, z) and voxel_type (default uint8), x fastest, native byte order. A writable,
     aligned buffer is used in place; a read-only or misaligned one is copied once.
 
+    spacing, direction and origin place the volume in the world (hso.h, ORIENTATION):
+    direction is 3 rows of 3 numbers whose column a is the world direction of index axis a
+    (None = identity; hso.io volumes carry the file's), origin the world position of voxel 0.
+    Cameras and clip planes are then world space.
+
     Integers are checked against their C types before ctypes sees them (dims, workers,
     octree_levels, render's width and height: uint32_t, the image sizes also at most
     HSO_MAX_IMAGE_DIM; max_samples: uint64_t): TypeError, ValueError or OverflowError naming the
@@ -87,7 +92,8 @@ class Engine:
     behind a long render and never frees memory a render is using."""
 
     def __init__(self, voxels, dims=None, voxel_type=None, spacing=(1.0, 1.0, 1.0), workers=2,
-                 octree_levels=0, distance_map=False, simd="auto", preintegration=False, library=None):
+                 octree_levels=0, distance_map=False, simd="auto", preintegration=False, library=None,
+                 direction=None, origin=(0.0, 0.0, 0.0)):
         self._lib = _ffi.load_library(library)
         self._engine = None
         self._lock = threading.Lock()      # held for every call into the library
@@ -105,6 +111,13 @@ class Engine:
             raise ValueError("spacing must hold three numbers")
         desc.volume.spacing[:] = spacing
         desc.volume.row_stride, desc.volume.slice_stride = volume.row_stride, volume.slice_stride
+        # ORIENTATION in hso.h: 3 x 3 row-major, column a the world direction of index axis a.
+        direction = [0.0] * 9 if direction is None else [float(d) for row in direction for d in row]
+        origin = [float(o) for o in origin]
+        if len(direction) != 9 or len(origin) != 3:
+            raise ValueError("direction must be 3 rows of 3 numbers and origin three numbers")
+        desc.volume.direction[:] = direction
+        desc.volume.origin[:] = origin
         desc.worker_count = _volume.c_uint(workers, 32, "workers")
         desc.octree_levels = _volume.c_uint(octree_levels, 32, "octree_levels")
         desc.build_distance_map = 1 if distance_map else 0
