@@ -136,6 +136,33 @@ exits_with 2 "is after the last" "$tools/hso-render" ball.nrrd --crop 5 4 0 1 0 
 exits_with 2 "is outside the volume" "$tools/hso-render" ball.nrrd --crop 0 1 0 1 0 999
 exits_with 2 "--clip" "$tools/hso-render" ball.nrrd --clip 1 0 0
 
+# Orientation (hso.h, ORIENTATION): a NRRD and its x-flipped twin whose header says so give
+# the same picture from every anatomical view; hso-info and --json report the orientation; bad
+# --view and --up are usage errors.
+/usr/bin/env python3 -c "
+n = 16
+def v(x, y, z): return 200 if (x - 5) ** 2 + (y - 8) ** 2 + (z - 9) ** 2 < 12 else (60 if x > 11 else 0)
+for name, direction, origin, flip in (('plain', '(1,0,0)', '(0,0,0)', False), ('flipped', '(-1,0,0)', '(15,0,0)', True)):
+    header = 'NRRD0004\\ntype: uchar\\ndimension: 3\\nsizes: 16 16 16\\nspace: LPS\\nspace directions: %s (0,1,0) (0,0,1.5)\\nspace origin: %s\\nencoding: raw\\n\\n' % (direction, origin)
+    data = bytes(v(n - 1 - x if flip else x, y, z) for z in range(n) for y in range(n) for x in range(n))
+    open(name + '.nrrd', 'wb').write(header.encode() + data)"
+for view in anterior posterior left right superior inferior; do
+    "$tools/hso-render" plain.nrrd --tf ramp --view "$view" --size 32x32 -o "plain-$view.png" --quiet
+    "$tools/hso-render" flipped.nrrd --tf ramp --view "$view" --size 32x32 -o "flipped-$view.png" --quiet
+    "$tools/hso-diff" "plain-$view.png" "flipped-$view.png" --max-error 0.004 >/dev/null
+    check "--view $view: the flipped twin gives the same picture" test $? -eq 0
+done
+"$tools/hso-diff" plain-anterior.png plain-left.png --max-error 0 >/dev/null
+check "--view anterior and left differ" test $? -eq 1
+"$tools/hso-render" plain.nrrd --tf ramp --view anterior --up 1 0 0 --size 32x32 -o plain-up.png --quiet
+"$tools/hso-diff" plain-anterior.png plain-up.png --max-error 0 >/dev/null
+check "--up turns the picture" test $? -eq 1
+check "hso-info reports the orientation" bash -c "'$tools/hso-info' flipped.nrrd | grep -qF 'index axes point RPS, x along (-1, 0, 0), y along (0, 1, 0), z along (0, 0, 1), voxel 0 at (15, 0, 0)'"
+check "--json reports the orientation" bash -c "'$tools/hso-render' flipped.nrrd --tf ramp --size 8x8 --view left --json | tr -d ' \n' | grep -q '\"orientation\":{\"from_file\":true,\"source\":\"NRRD.spacedirections.\",\"axes\":\"RPS\",\"direction\":\[-1,0,0,0,1,0,0,0,1\],\"origin\":\[15,0,0\]}'"
+exits_with 2 "is not one of anterior|posterior|left|right|superior|inferior" "$tools/hso-render" plain.nrrd --view front
+exits_with 2 "points along the view direction" "$tools/hso-render" plain.nrrd --view anterior --up 0 2 0
+exits_with 2 "--up: the vector is zero" "$tools/hso-render" plain.nrrd --up 0 0 0
+
 # float32 (hso.h, FLOAT VOXELS): a raw float ball named NAME_XxYxZ_float32.raw with a NaN corner
 # and an inf voxel; hso-info reports the finite range and the non-finite counts, every
 # accelerator renders --accel none's PNG, and --type float32 reads the same file renamed.
