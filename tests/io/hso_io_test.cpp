@@ -336,6 +336,49 @@ TEST_CASE("the orbit camera is orbit_camera's, bit for bit, with the dataset's u
           HSO_IO_ERROR_INVALID_ARGUMENT);
 }
 
+TEST_CASE("the view camera is hso-render's --view and --up about the volume's world centre") {
+    VolumeFile shape;
+    shape.dims[0] = 20, shape.dims[1] = 10, shape.dims[2] = 5;
+    shape.spacing[0] = 1, shape.spacing[1] = 2, shape.spacing[2] = 3;
+    // The identity and no view: the orbit camera, bit for bit.
+    const float identity[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, zero[3] = {0, 0, 0};
+    hso_camera a, b;
+    REQUIRE(hso_io_orbit_camera(shape.dims, shape.spacing, "cthead", 10, 20, 1.5, 30, 0, &a, nullptr, 0) == HSO_IO_OK);
+    REQUIRE(hso_io_view_camera(shape.dims, shape.spacing, identity, zero, "cthead", nullptr, nullptr, 10, 20, 1.5,
+                               30, 0, &b, nullptr, 0) == HSO_IO_OK);
+    CHECK(std::memcmp(&a, &b, sizeof a) == 0);
+    // x flipped about a far origin: the target is the box centre in the world, the eye of the
+    // anterior view straight in front of it (LPS -y), heads up.
+    const float flipped[9] = {-1, 0, 0, 0, 1, 0, 0, 0, 1}, origin[3] = {100, -50, 7};
+    REQUIRE(hso_io_view_camera(shape.dims, shape.spacing, flipped, origin, nullptr, "anterior", nullptr, 0, 0, 2, 30,
+                               1, &a, nullptr, 0) == HSO_IO_OK);
+    const double centre[3] = {100.0 - 9.5, -50.0 + 9.0, 7.0 + 6.0};
+    const double diagonal = std::sqrt(20.0 * 20.0 + 20.0 * 20.0 + 15.0 * 15.0);
+    for (int i = 0; i < 3; ++i) CHECK(a.target[i] == doctest::Approx(centre[i]).epsilon(1e-6));
+    CHECK(a.position[0] == doctest::Approx(centre[0]).epsilon(1e-6));
+    CHECK(a.position[1] == doctest::Approx(centre[1] - 2.0 * diagonal).epsilon(1e-6));
+    CHECK(a.position[2] == doctest::Approx(centre[2]).epsilon(1e-6));
+    CHECK((a.up[0] == 0.0f && a.up[1] == 0.0f && a.up[2] == 1.0f));
+    CHECK(a.projection == HSO_PROJECTION_ORTHOGRAPHIC);
+    // --up, and cthead's flip only without a view.
+    const float up[3] = {1, 0, 0};
+    REQUIRE(hso_io_view_camera(shape.dims, shape.spacing, nullptr, nullptr, "cthead", "anterior", up, 0, 0, 2, 30, 0,
+                               &b, nullptr, 0) == HSO_IO_OK);
+    CHECK((b.up[0] == 1.0f && b.up[1] == 0.0f && b.up[2] == 0.0f));
+    char error[HSO_IO_ERROR_SIZE];
+    CHECK(hso_io_view_camera(shape.dims, shape.spacing, nullptr, nullptr, nullptr, "front", nullptr, 0, 0, 2, 30, 0,
+                             &b, error, sizeof error) == HSO_IO_ERROR_INVALID_ARGUMENT);
+    CHECK(std::string(error).find("is not one of anterior") != std::string::npos);
+    const float along[3] = {0, 1, 0};
+    CHECK(hso_io_view_camera(shape.dims, shape.spacing, nullptr, nullptr, nullptr, "anterior", along, 0, 0, 2, 30, 0,
+                             &b, error, sizeof error) == HSO_IO_ERROR_INVALID_ARGUMENT);
+    CHECK(std::string(error).find("along the view direction") != std::string::npos);
+    const float nan_direction[9] = {NAN, 0, 0, 0, 1, 0, 0, 0, 1};
+    CHECK(hso_io_view_camera(shape.dims, shape.spacing, nan_direction, nullptr, nullptr, nullptr, nullptr, 0, 0, 2,
+                             30, 0, &b, nullptr, 0) == HSO_IO_ERROR_INVALID_ARGUMENT);
+    CHECK(b.fov_y_degrees == 0);  // zeroed
+}
+
 // hso-render's settings for a plain run: hso_render.cpp's defaults.
 static hso_render_desc hso_render_defaults() {
     hso_render_desc rd{};

@@ -206,6 +206,37 @@ class Io(unittest.TestCase):
             hso.orbit_camera(Shape, distance=0)
         self.assertIn("distance", caught.exception.message)
 
+    def test_an_oriented_twin_renders_the_same_picture(self):
+        # The ball stored x-flipped, with a header saying so: read with its direction and
+        # origin, given to the engine, seen from the same anatomical view, the same picture.
+        voxels = ball_voxels()
+        flipped = bytearray(len(voxels))
+        for i in range(len(voxels)):
+            x, rest = i % DIMS[0], i // DIMS[0]
+            flipped[i] = voxels[rest * DIMS[0] + DIMS[0] - 1 - x]
+        fields = "type: uchar\ndimension: 3\nsizes: 20 16 12\nspace: LPS\nencoding: raw\n"
+        plain = hso.read_volume(write(self.path("plain.nrrd"), nrrd(
+            fields + "space directions: (1,0,0) (0,1,0) (0,0,1.5)\nspace origin: (0,0,0)\n", voxels)))
+        twin = hso.read_volume(write(self.path("twin.nrrd"), nrrd(
+            fields + "space directions: (-1,0,0) (0,1,0) (0,0,1.5)\nspace origin: (19,0,0)\n", bytes(flipped))))
+        self.assertEqual(twin.direction, ((-1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)))
+        self.assertEqual(twin.origin, (19.0, 0.0, 0.0))
+        self.assertTrue(twin.oriented)
+        images = []
+        for v in (plain, twin):
+            with hso.Engine(v.voxels, v.dims, v.voxel_type, v.spacing, direction=v.direction,
+                            origin=v.origin) as engine:
+                rgba, window = hso.transfer_function("ramp", (0, 230))
+                engine.set_transfer_function(rgba, window)
+                camera = hso.orbit_camera(v, elevation=0, view="left")
+                images.append(as_bytes(engine.render(24, 24, camera=camera)))
+        self.assertEqual(len(images[0]), 24 * 24 * 4)
+        self.assertGreater(sum(images[0]), 0)
+        self.assertLessEqual(max(abs(a - b) for a, b in zip(*images)), 1)
+        with self.assertRaises(hso.IoError) as caught:
+            hso.orbit_camera(plain, view="front")
+        self.assertIn("is not one of anterior", caught.exception.message)
+
     def test_render_equals_the_c_layer_and_hso_render(self):
         path = write(self.path("ball.nrrd"), nrrd("type: uchar\ndimension: 3\nsizes: 20 16 12\nspacings: 1 1 1.25\n"
                                                   "encoding: raw\n", ball_voxels()))

@@ -165,6 +165,11 @@ hso_io_status hso_io_read_volume(const char *path, const hso_io_read_options *op
         volume->size_bytes = size_t(f.voxel_count()) * f.voxel_bytes();
         volume->note_count = uint32_t(holder->notes.size());
         volume->notes = holder->notes.data();
+        for (int r = 0; r < 3; ++r) {
+            volume->origin[r] = float(f.orientation.origin[r]);
+            for (int c = 0; c < 3; ++c) volume->direction[3 * r + c] = float(f.orientation.direction[r][c]);
+        }
+        volume->oriented = f.orientation.given ? 1 : 0;
         volume->internal = holder.release();
         *out = volume.release();
     });
@@ -183,6 +188,8 @@ hso_io_status hso_io_volume_describe(const hso_io_volume *volume, hso_volume_des
     out->type = volume->type;
     std::memcpy(out->dims, volume->dims, sizeof out->dims);
     std::memcpy(out->spacing, volume->spacing, sizeof out->spacing);
+    std::memcpy(out->direction, volume->direction, sizeof out->direction);
+    std::memcpy(out->origin, volume->origin, sizeof out->origin);
     return HSO_IO_OK;
 }
 
@@ -234,33 +241,71 @@ void hso_io_transfer_table_free(hso_io_transfer_table *table) {
     delete table;
 }
 
+namespace {
+
+// The volume shape orbit_camera reads (dims, spacing, orientation), checked as hso-render
+// would; and hso-render's option ranges for the camera.
+VolumeFile camera_shape(const uint32_t dims[3], const float spacing[3], const float *direction,
+                        const float *origin, double azimuth_deg, double elevation_deg, double distance,
+                        double fov_deg) {
+    VolumeFile shape;
+    for (int a = 0; a < 3; ++a) {
+        if (dims[a] < 1 || dims[a] > HSO_MAX_DIM)
+            throw UsageError("dims: each must be in [1, " + std::to_string(HSO_MAX_DIM) + "]");
+        if (!(std::isfinite(spacing[a]) && spacing[a] > 0)) throw UsageError("spacing: each must be finite and > 0");
+        shape.dims[a] = dims[a];
+        shape.spacing[a] = spacing[a];
+    }
+    if (direction || origin) {
+        double axes[3][3], o[3];
+        for (int a = 0; a < 3; ++a) {
+            o[a] = origin ? origin[a] : 0.0;
+            for (int r = 0; r < 3; ++r) axes[a][r] = direction ? direction[3 * r + a] : double(a == r);
+        }
+        std::vector<std::string> notes;
+        shape.orientation = make_orientation(axes, o, "direction", &notes);
+        if (!shape.orientation.given) throw UsageError("direction and origin: not finite, or axes zero or parallel");
+    }
+    check_range(azimuth_deg, -1e6, 1e6, "azimuth");
+    check_range(elevation_deg, -1e6, 1e6, "elevation");
+    check_range(distance, 1e-3, 1e4, "distance");
+    check_range(fov_deg, 0.01, 179, "fov");
+    return shape;
+}
+
+}  // namespace
+
 hso_io_status hso_io_orbit_camera(const uint32_t dims[3], const float spacing[3],
                                   const char *dataset_name, double azimuth_deg,
                                   double elevation_deg, double distance, double fov_deg,
                                   int orthographic, hso_camera *out, char *error,
                                   size_t error_size) {
+    return hso_io_view_camera(dims, spacing, nullptr, nullptr, dataset_name, nullptr, nullptr, azimuth_deg,
+                              elevation_deg, distance, fov_deg, orthographic, out, error, error_size);
+}
+
+hso_io_status hso_io_view_camera(const uint32_t dims[3], const float spacing[3], const float direction[9],
+                                 const float origin[3], const char *dataset_name, const char *view,
+                                 const float up[3], double azimuth_deg, double elevation_deg, double distance,
+                                 double fov_deg, int orthographic, hso_camera *out, char *error,
+                                 size_t error_size) {
     if (out) std::memset(out, 0, sizeof *out);
     if (!dims) return null_pointer(error, error_size, "dims");
     if (!spacing) return null_pointer(error, error_size, "spacing");
     if (!out) return null_pointer(error, error_size, "out");
     return guarded(error, error_size, [&] {
-        VolumeFile shape;  // orbit_camera reads only dims and spacing
-        for (int a = 0; a < 3; ++a) {
-            if (dims[a] < 1 || dims[a] > HSO_MAX_DIM)
-                throw UsageError("dims: each must be in [1, " + std::to_string(HSO_MAX_DIM) + "]");
-            if (!(std::isfinite(spacing[a]) && spacing[a] > 0))
-                throw UsageError("spacing: each must be finite and > 0");
-            shape.dims[a] = dims[a];
-            shape.spacing[a] = spacing[a];
+        const VolumeFile shape =
+            camera_shape(dims, spacing, direction, origin, azimuth_deg, elevation_deg, distance, fov_deg);
+        double up_vector[3];
+        for (int a = 0; up && a < 3; ++a) {
+            check_range(up[a], -1e6, 1e6, "up");
+            up_vector[a] = up[a];
         }
-        // hso-render's option ranges.
-        check_range(azimuth_deg, -1e6, 1e6, "azimuth");
-        check_range(elevation_deg, -1e6, 1e6, "elevation");
-        check_range(distance, 1e-3, 1e4, "distance");
-        check_range(fov_deg, 0.01, 179, "fov");
-        const DatasetInfo *known = dataset_name ? find_dataset(dataset_name) : nullptr;
+        const std::string view_name = view ? view : "";
+        const OrbitBase base = orbit_base(view_name, up ? up_vector : nullptr);
+        const DatasetInfo *known = dataset_name && view_name.empty() && !up ? find_dataset(dataset_name) : nullptr;
         *out = orbit_camera(shape, azimuth_deg, elevation_deg, distance, fov_deg, orthographic != 0,
-                            known ? known->up_sign : 1.0f);
+                            known ? known->up_sign : 1.0f, base);
     });
 }
 

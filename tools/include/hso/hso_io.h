@@ -99,6 +99,13 @@ typedef struct hso_io_volume {
     uint32_t note_count;       /* what the reader changed or ignored (scaling, spacing, ...),
                                   one English sentence each, as hso-render prints them */
     const char *const *notes;
+    /* Where the file puts the volume in patient LPS (+x left, +y posterior, +z superior), as
+       hso_volume_desc takes them (hso.h, ORIENTATION): NIfTI sform/qform and NRRD spaces turned
+       to LPS, MetaImage TransformMatrix/Offset, DICOM orientation and position; the identity
+       and 0 when the file says nothing. */
+    float direction[9];
+    float origin[3];
+    int oriented;              /* non-zero when the file gave the orientation */
     void *internal;            /* the library's; do not touch */
 } hso_io_volume;
 
@@ -113,8 +120,8 @@ hso_io_status hso_io_read_volume(const char *path, const hso_io_read_options *op
 /* Frees a volume and everything it points at. NULL is a no-op. */
 void hso_io_volume_free(hso_io_volume *volume);
 
-/* Fills *out (an hso_engine_desc's volume) with the volume's voxels, type, dims and spacing,
-   strides 0. Returns HSO_IO_ERROR_NULL_POINTER for a NULL argument. */
+/* Fills *out (an hso_engine_desc's volume) with the volume's voxels, type, dims, spacing,
+   direction and origin, strides 0. Returns HSO_IO_ERROR_NULL_POINTER for a NULL argument. */
 hso_io_status hso_io_volume_describe(const hso_io_volume *volume, hso_volume_desc *out);
 
 /* ------------------------------------------------------------------------------------------ */
@@ -171,6 +178,22 @@ hso_io_status hso_io_orbit_camera(const uint32_t dims[3], const float spacing[3]
                                   double elevation_deg, double distance, double fov_deg,
                                   int orthographic, hso_camera *out, char *error,
                                   size_t error_size);
+
+/* hso-render's camera with --view and --up, for a volume placed in the world by direction and
+   origin (hso_io_volume's; NULL = identity and 0): the orbit above turns about the centre of the
+   volume's box in the world. view: NULL or "" for the orbit's own base (at azimuth and elevation
+   0 the eye lies along world +x, up +z), else "anterior", "posterior", "left", "right",
+   "superior" or "inferior": the eye on that side of the patient (LPS), heads up, or anterior up
+   from above and below (hso-render --view; it passes elevation 0 unless --elevation is given).
+   up: NULL for the view's up, else the image's up (hso-render --up; not along the view). A
+   dataset stored head-down (cthead) gets its up flipped only when view and up are both NULL.
+   Bad values: HSO_IO_ERROR_INVALID_ARGUMENT with hso-render's message. */
+hso_io_status hso_io_view_camera(const uint32_t dims[3], const float spacing[3],
+                                 const float direction[9], const float origin[3],
+                                 const char *dataset_name, const char *view, const float up[3],
+                                 double azimuth_deg, double elevation_deg, double distance,
+                                 double fov_deg, int orthographic, hso_camera *out, char *error,
+                                 size_t error_size);
 
 #ifdef __cplusplus
 }

@@ -35,6 +35,9 @@ class Volume(ctypes.Structure):
         ("size_bytes", ctypes.c_size_t),
         ("note_count", ctypes.c_uint32),
         ("notes", ctypes.POINTER(ctypes.c_char_p)),
+        ("direction", ctypes.c_float * 9),
+        ("origin", ctypes.c_float * 3),
+        ("oriented", ctypes.c_int),
         ("internal", ctypes.c_void_p),
     ]
 
@@ -88,6 +91,11 @@ def _declare(lib):
                                         ctypes.c_double, ctypes.c_double, ctypes.c_double, ctypes.c_int, P(Camera),
                                         ctypes.c_char_p, ctypes.c_size_t]
     lib.hso_io_orbit_camera.restype = c_enum
+    lib.hso_io_view_camera.argtypes = [P(ctypes.c_uint32), P(ctypes.c_float), P(ctypes.c_float), P(ctypes.c_float),
+                                       ctypes.c_char_p, ctypes.c_char_p, P(ctypes.c_float), ctypes.c_double,
+                                       ctypes.c_double, ctypes.c_double, ctypes.c_double, ctypes.c_int, P(Camera),
+                                       ctypes.c_char_p, ctypes.c_size_t]
+    lib.hso_io_view_camera.restype = c_enum
     return lib
 
 

@@ -4,7 +4,8 @@ transfer-function presets and files, and its orbit camera.
 
     import hso
     volume = hso.read_volume("../shared/data/engine_256x256x128_uint8.raw.gz")
-    with hso.Engine(volume.voxels, volume.dims, volume.voxel_type, volume.spacing) as engine:
+    with hso.Engine(volume.voxels, volume.dims, volume.voxel_type, volume.spacing,
+                    direction=volume.direction, origin=volume.origin) as engine:
         info = engine.info()
         rgba, window = hso.transfer_function("engine", (info["value_min"], info["value_max"]))
         engine.set_transfer_function(rgba, window)
@@ -59,11 +60,16 @@ class Volume:
     and aligned, so Engine(volume.voxels, ...) uses them in place. dims: (x, y, z); spacing:
     (x, y, z); voxel_type: "uint8", "uint16", "int16" or "float32"; notes: what the reader changed or
     ignored; name: the dataset name (it picks presets and the camera's up); format: the reader;
-    path: the file."""
+    path: the file; direction (3 rows of 3) and origin: where the file puts the volume in patient
+    LPS (hso.h, ORIENTATION; the identity and 0 when it says nothing, oriented False), for
+    Engine(..., direction=volume.direction, origin=volume.origin)."""
 
-    def __init__(self, voxels, dims, spacing, voxel_type, notes, name, format, path):
+    def __init__(self, voxels, dims, spacing, voxel_type, notes, name, format, path,
+                 direction=((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)), origin=(0.0, 0.0, 0.0),
+                 oriented=False):
         self.voxels, self.dims, self.spacing, self.voxel_type = voxels, dims, spacing, voxel_type
         self.notes, self.name, self.format, self.path = notes, name, format, path
+        self.direction, self.origin, self.oriented = direction, origin, oriented
 
     def __repr__(self):
         return (f"Volume(name={self.name!r}, format={self.format!r}, dims={self.dims}, spacing={self.spacing}, "
@@ -101,9 +107,11 @@ def read_volume(path, dims=None, voxel_type=None, spacing=None, library=None):
             voxels = bytearray(v.size_bytes)
             if v.size_bytes:
                 ctypes.memmove((ctypes.c_char * len(voxels)).from_buffer(voxels), v.voxels, v.size_bytes)
+        direction = tuple(tuple(float(v.direction[3 * r + c]) for c in range(3)) for r in range(3))
         return Volume(voxels, dims, tuple(float(s) for s in v.spacing), voxel_type_name,
                       _strings(v.notes, v.note_count), v.name.decode(errors="replace"),
-                      v.format.decode(), v.path.decode(errors="replace"))
+                      v.format.decode(), v.path.decode(errors="replace"), direction,
+                      tuple(float(o) for o in v.origin), bool(v.oriented))
     finally:
         lib.hso_io_volume_free(handle)
 
@@ -152,19 +160,28 @@ def transfer_function(name_or_path, value_range=None, notes=None, library=None):
         lib.hso_io_transfer_table_free(handle)
 
 
-def orbit_camera(volume, azimuth=0.0, elevation=20.0, distance=1.5, fov=30.0, ortho=False, library=None):
+def orbit_camera(volume, azimuth=0.0, elevation=20.0, distance=1.5, fov=30.0, ortho=False, view=None, up=None,
+                 library=None):
     """hso-render's camera (--azimuth, --elevation, --distance in bounding-box diagonals, --fov,
-    --ortho) for volume (anything with dims, spacing and, for the datasets stored head-down,
-    name), as the camera dict Engine.render(camera=...) takes."""
+    --ortho, --view anterior|posterior|left|right|superior|inferior, --up (x, y, z)) for volume
+    (anything with dims, spacing and optionally direction and origin, where the camera turns about
+    the centre of its box in the world; for the datasets stored head-down, name), as the camera
+    dict Engine.render(camera=...) takes. hso-render uses elevation 0 with a view: pass it."""
     lib = _ffi_io.load_library(library)
     dims = (ctypes.c_uint32 * 3)(*[int(d) for d in volume.dims])
     spacing = (ctypes.c_float * 3)(*[float(s) for s in getattr(volume, "spacing", (1.0, 1.0, 1.0))])
+    direction = getattr(volume, "direction", None)
+    origin = getattr(volume, "origin", None)
+    direction = None if direction is None else (ctypes.c_float * 9)(*[float(d) for row in direction for d in row])
+    origin = None if origin is None else (ctypes.c_float * 3)(*[float(o) for o in origin])
+    up = None if up is None else (ctypes.c_float * 3)(*[float(u) for u in up])
     name = getattr(volume, "name", None)
     camera = _ffi_io.Camera()
     error = ctypes.create_string_buffer(_ffi_io.ERROR_SIZE)
-    _check(lib, lib.hso_io_orbit_camera(dims, spacing, name.encode() if name else None, float(azimuth),
-                                        float(elevation), float(distance), float(fov), 1 if ortho else 0,
-                                        ctypes.byref(camera), error, len(error)), error)
+    _check(lib, lib.hso_io_view_camera(dims, spacing, direction, origin, name.encode() if name else None,
+                                       view.encode() if view else None, up, float(azimuth), float(elevation),
+                                       float(distance), float(fov), 1 if ortho else 0, ctypes.byref(camera),
+                                       error, len(error)), error)
     return {
         "projection": "orthographic" if camera.projection == 2 else "perspective",
         "position": tuple(camera.position),
