@@ -54,6 +54,19 @@ int main(void) {
     desc.volume.dims[0] = desc.volume.dims[1] = desc.volume.dims[2] = N;
     desc.simd = HSO_SIMD_SCALAR; /* the scalar level exists on every CPU */
     EXPECT(hso_engine_memory_requirements(&desc, &req) == HSO_OK);
+    /* ORIENTATION: a sheared direction matrix is refused; an x flip about the far face is
+       accepted (and the identity, all zero, is the default). */
+    desc.volume.direction[0] = 1.0f;
+    desc.volume.direction[1] = 0.5f;
+    desc.volume.direction[4] = desc.volume.direction[8] = 1.0f;
+    EXPECT(hso_engine_memory_requirements(&desc, &req) == HSO_ERROR_INVALID_ORIENTATION);
+    printf("HSO_ERROR_INVALID_ORIENTATION: %s\n", hso_status_string(HSO_ERROR_INVALID_ORIENTATION));
+    desc.volume.direction[0] = -1.0f;
+    desc.volume.direction[1] = 0.0f;
+    desc.volume.origin[0] = (float)(N - 1);
+    EXPECT(hso_engine_memory_requirements(&desc, &req) == HSO_OK);
+    memset(desc.volume.direction, 0, sizeof desc.volume.direction);
+    memset(desc.volume.origin, 0, sizeof desc.volume.origin);
     desc.simd = HSO_SIMD_AUTO;   /* the widest level this CPU has */
     EXPECT(hso_engine_memory_requirements(&desc, &req) == HSO_OK);
     EXPECT(req.size > 0 && req.alignment == 64);

@@ -311,10 +311,15 @@ TEST_CASE("direction matrices the engine refuses") {
         Engine e(desc);
         CHECK(e.status() == HSO_ERROR_INVALID_ORIENTATION);
     }
-    // Cosines as files store them (6 digits) pass.
+    // Cosines as files store them (6 digits) pass; the tolerance is 1e-3 on the dot products.
     const float rounded[9] = {0.866025f, -0.5f, 0, 0.5f, 0.866025f, 0, 0, 0, 1};
     hso_engine_desc desc = oriented_desc(plain, rounded, zero);
     hso_memory_requirements req;
     CHECK(hso_engine_memory_requirements(&desc, &req) == HSO_OK);
+    const float inside[9] = {1, 0.0009f, 0, 0, 1, 0, 0, 0, 1}, outside[9] = {1, 0.0011f, 0, 0, 1, 0, 0, 0, 1};
+    desc = oriented_desc(plain, inside, zero);
+    CHECK(hso_engine_memory_requirements(&desc, &req) == HSO_OK);
+    desc = oriented_desc(plain, outside, zero);
+    CHECK(hso_engine_memory_requirements(&desc, &req) == HSO_ERROR_INVALID_ORIENTATION);
     CHECK(std::string(hso_status_string(HSO_ERROR_INVALID_ORIENTATION)).find("orientation") != std::string::npos);
 }

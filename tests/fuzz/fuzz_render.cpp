@@ -3,7 +3,8 @@
 //
 // The input builds (through FuzzedDataProvider) a volume of 1..20 voxels a side (uint8, uint16
 // or int16; noise, sparse points, a ball, a checkerboard, constant, or the input's own bytes),
-// spacings, octree levels, a transfer function (1..256 entries, opacities among 0, 1e-6, 1 and
+// spacings, an orientation for a third (a signed axis permutation or a rotation, about an
+// origin), octree levels, a transfer function (1..256 entries, opacities among 0, 1e-6, 1 and
 // arbitrary; windows possibly narrower than one value), and a render desc whose camera fields
 // are drawn from the values that break ray casters (+-0, denormals, 1e-12, 1e-7 off a face,
 // octant faces, the box's faces, 1e6 .. 3e38, NaN, infinities) or are raw float bits, with or
@@ -121,6 +122,28 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     std::memcpy(desc.volume.dims, dims, sizeof dims);
     static const float spacings[] = {1.0f, 1.0f, 0.1f, 2.5f, 10.0f, 0.5f, 1e-3f, 3.0f};
     for (float &s : desc.volume.spacing) s = spacings[in.ConsumeIntegralInRange<size_t>(0, 7)];
+    // A third of the inputs place the volume in the world (hso.h, ORIENTATION): a signed axis
+    // permutation or a rotation from a quaternion, about an origin; the camera and the clip
+    // planes below are then world space.
+    const int placement = in.ConsumeIntegralInRange<int>(0, 5);
+    if (placement == 1) {
+        static const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+        const int *p = perms[in.ConsumeIntegralInRange<int>(0, 5)];
+        for (int c = 0; c < 3; ++c) desc.volume.direction[3 * p[c] + c] = in.ConsumeBool() ? -1.0f : 1.0f;
+    } else if (placement == 2) {
+        double q[4], n = 0.0;
+        for (double &x : q) n += (x = double(in.ConsumeIntegral<int8_t>())) * x;
+        if (n > 0.0) {
+            n = std::sqrt(n);
+            const double a = q[0] / n, b = q[1] / n, c = q[2] / n, d = q[3] / n;
+            const double r[9] = {a * a + b * b - c * c - d * d, 2 * (b * c - a * d), 2 * (b * d + a * c),
+                                 2 * (b * c + a * d), a * a + c * c - b * b - d * d, 2 * (c * d - a * b),
+                                 2 * (b * d - a * c), 2 * (c * d + a * b), a * a + d * d - c * c - b * b};
+            for (int i = 0; i < 9; ++i) desc.volume.direction[i] = float(r[i]);
+        }
+    }
+    if (placement == 1 || placement == 2)
+        for (float &o : desc.volume.origin) o = in.ConsumeBool() ? 0.0f : float(in.ConsumeIntegral<int16_t>());
     desc.worker_count = 1;
     desc.octree_levels = in.ConsumeIntegralInRange<uint32_t>(0, 16);
     desc.build_distance_map = 1;
