@@ -51,8 +51,13 @@ struct Rig {
     bool distance_map = false;
     uint32_t levels = 0;     // built, top included
     double chord = 0;        // the box diagonal in reference voxels: no ray is longer
-    Rig(Volume v, bool dm = true, uint32_t requested_levels = 0) : volume(std::move(v)), distance_map(dm) {
-        const hso_engine_desc desc = engine_desc(volume, 2, dm, requested_levels);
+    // direction and origin (may be null): the volume's placement in the world (hso.h, ORIENTATION).
+    Rig(Volume v, bool dm = true, uint32_t requested_levels = 0, const float *direction = nullptr,
+        const float *origin = nullptr)
+        : volume(std::move(v)), distance_map(dm) {
+        hso_engine_desc desc = engine_desc(volume, 2, dm, requested_levels);
+        if (direction) std::copy(direction, direction + 9, desc.volume.direction);
+        if (origin) std::copy(origin, origin + 3, desc.volume.origin);
         engine = std::make_unique<Engine>(desc);
         REQUIRE(engine->status() == HSO_OK);
         hso_engine_info info;
