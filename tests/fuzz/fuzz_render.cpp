@@ -132,7 +132,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         for (int c = 0; c < 3; ++c) desc.volume.direction[3 * p[c] + c] = in.ConsumeBool() ? -1.0f : 1.0f;
     } else if (placement == 2) {
         double q[4], n = 0.0;
-        for (double &x : q) n += (x = double(in.ConsumeIntegral<int8_t>())) * x;
+        for (double &x : q) {
+            x = double(in.ConsumeIntegral<int8_t>());
+            n += x * x;
+        }
         if (n > 0.0) {
             n = std::sqrt(n);
             const double a = q[0] / n, b = q[1] / n, c = q[2] / n, d = q[3] / n;
