@@ -497,6 +497,8 @@ TEST_CASE("Header orientations become the volume's direction and origin in patie
     f.srow[2][3] = -7.5f;
     s = nii("sform_scaled.nii", f);
     CHECK(s.codes == "RAS");
+    CHECK(s.spacing[0] == 0.7f);  // the sform's voxel size, not pixdim's 1
+    CHECK(s.notes.find("NIfTI sform gives voxel size 0.7 on axis 0, pixdim 1; the sform's is used") != std::string::npos);
     CHECK((s.origin[0] == -5.0 && s.origin[1] == 0.0 && s.origin[2] == -7.5));
     f.srow[0][0] = -0.7f;  // radiological (LAS) storage: x is flipped
     CHECK(nii("sform_flipped.nii", f).codes == "LAS");

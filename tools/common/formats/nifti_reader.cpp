@@ -164,6 +164,15 @@ VolumeFile load_nifti(const std::string &path, const VolumeOverrides &overrides,
         origin[0] = -origin[0];
         origin[1] = -origin[1];
         v.set_orientation(axes, origin, source);
+        // The sform's columns carry the voxel size (nibabel and ITK take it from there); pixdim,
+        // which should agree, is what the qform scales by.
+        for (int a = 0; a < 3 && v.orientation.given && std::strcmp(source, "NIfTI sform") == 0; ++a) {
+            const double size = std::sqrt(axes[a][0] * axes[a][0] + axes[a][1] * axes[a][1] + axes[a][2] * axes[a][2]);
+            if (std::fabs(size - double(v.spacing[a])) <= 1e-4 * size) continue;
+            v.notes.push_back("NIfTI sform gives voxel size " + number(float(size)) + " on axis " + std::to_string(a) +
+                              ", pixdim " + number(v.spacing[a]) + "; the sform's is used");
+            v.set_spacing(a, size);
+        }
     }
 
     const float slope = h.get<float>(kSclSlope), inter = h.get<float>(kSclInter);
