@@ -11,7 +11,7 @@ namespace hso {
 struct Ray {
     float entry[3];   // index-space position of lattice point 0 (where the ray enters the box)
     float dir[3];     // index-space displacement per reference voxel of t; |dir| <= 1
-    float view[3];    // world-space unit direction, for shading
+    float view[3];    // unit direction in the volume frame (index * spacing), for shading
     uint32_t pixel;   // y * image width + x
     int64_t count;    // lattice points inside the box; 0 for a ray that misses it
 };
