@@ -180,7 +180,7 @@ void scan_value_range(Engine *e) {
         q.fbase = double(lo);
         const double span = double(hi) - double(lo);  // <= 2 FLT_MAX: no overflow in double
         q.fspan = span > 0.0 ? span : 1.0;
-        q.fscale = 256.0 / q.fspan;
+        q.fscale = 254.0 / q.fspan;  // bins 1 .. 254 (Quantizer::bin_float, edge)
         e->quantizer = q;
         return;
     }
