@@ -39,6 +39,7 @@ add_executable(hso_api_tests
   buffer_overlap_test.cpp
   determinism_test.cpp
   engine_memory_test.cpp
+  label_maps_test.cpp
   preintegration_test.cpp
   projections_test.cpp
   clipping_test.cpp
@@ -173,9 +174,11 @@ endif()
 # Release, -O3, at 0.5.0 with float32 voxels, MIP/MinIP and clipping: kernel_avx512.o 305,942,
 # kernel_avx2.o 262,263, scalar 48,811, the rest 103,313; 402,138 at issue 9's SIMD kernels,
 # 547,124 with pre-integration); the budget adds about 5%, rounded up to 740 KiB, so unintended
-# growth fails. Only Release builds without sanitizers are comparable with that figure. (A build
+# growth fails. Label maps (integrate_labels.h: 4 voxel types x shading x 3 levels) took it to
+# 787,857 (kernel_avx512.o 328,292, kernel_avx2.o 289,407, scalar 64,470); the budget is that
+# plus about 5%, 808 KiB. Only Release builds without sanitizers are comparable with that figure. (A build
 # directory keeps its cached value: reconfigure with -UHSO_TEXT_BUDGET after a change here.)
-set(HSO_TEXT_BUDGET 757760 CACHE STRING "Largest allowed .text of libhso.a in bytes (Release builds)")
+set(HSO_TEXT_BUDGET 827392 CACHE STRING "Largest allowed .text of libhso.a in bytes (Release builds)")
 find_program(HSO_SIZE_TOOL NAMES size)
 if(HSO_SIZE_TOOL AND HSO_SANITIZE STREQUAL "" AND CMAKE_BUILD_TYPE STREQUAL "Release")
   add_test(NAME library_size

@@ -570,3 +570,51 @@ TEST_CASE("projections: float32 with negative, tiny, huge, NaN and inf voxels") 
         check_all_equal(e, v, std::string(c.what) + ", MinIP, narrow window", false, 0.5f, false, minip);
     }
 }
+
+// Label tables (hso.h LABEL MAPS): nearest-voxel classification, the octrees' label
+// transparency and the distance map built from it; unshaded and shaded (indicator gradients),
+// clipped too, in every voxel type, with a small table (values beyond it transparent) and a full
+// 256-entry one; and the octree must actually skip the transparent half.
+TEST_CASE("label maps: accelerated == unaccelerated, uint8 / uint16 / int16 / float32, shaded and clipped") {
+    for (hso_voxel_type type : {HSO_VOXEL_UINT8, HSO_VOXEL_UINT16, HSO_VOXEL_INT16, HSO_VOXEL_FLOAT32}) {
+        CAPTURE(type);
+        const Volume v = label_volume(type, 64, 48, 37);
+        Engine e(engine_desc(v, 2, true));
+        REQUIRE(e.status() == HSO_OK);
+        set_table(e, label_table(8));
+        check_all_equal(e, v, "labels, 8 entries", false, 0.5f);
+        check_all_equal(e, v, "labels, 8 entries, shaded", true, 0.7f);
+        check_all_equal(e, v, "labels, clipped, shaded", true, 0.5f, false, clip_obliquely);
+        set_table(e, label_table(256, 5));
+        check_all_equal(e, v, "labels, 256 entries, shaded", true, 1.0f);
+        hso_render_desc rd{};
+        rd.camera = orbit(v, 30, 20, 1.5, false);
+        hso_render_stats stats;
+        render_f32(e, rd, 32, 32, &stats);
+        // uint8 bins are the labels themselves; the other types' bins here are wide (values up to
+        // 30000, 1e30, inf), so the background shares its bin with visible labels.
+        if (type == HSO_VOXEL_UINT8) CHECK(stats.skipped > 0);
+        CHECK(stats.samples > 0);
+    }
+    // Labels 0 .. 12 in 16-bit and float voxels: narrow bins, and the octree skips the background.
+    for (hso_voxel_type type : {HSO_VOXEL_UINT16, HSO_VOXEL_INT16, HSO_VOXEL_FLOAT32}) {
+        CAPTURE(type);
+        const Volume v = make_volume(HSO_VOXEL_UINT8, 64, 48, 37, [](uint32_t x, uint32_t y, uint32_t z) -> int32_t {
+            const uint32_t h = hash3(x, y, z, 11);
+            if (x > 20 && x < 44 && y > 10 && y < 30 && z > 5 && z < 30) return int32_t(1 + h % 12);
+            return 0;
+        });
+        Volume typed = type == HSO_VOXEL_FLOAT32
+                           ? make_float_volume(64, 48, 37, [&](uint32_t x, uint32_t y, uint32_t z) { return float(v.get(x, y, z)); })
+                           : make_volume(type, 64, 48, 37, [&](uint32_t x, uint32_t y, uint32_t z) { return v.get(x, y, z); });
+        Engine e(engine_desc(typed, 2, true));
+        REQUIRE(e.status() == HSO_OK);
+        set_table(e, label_table(8, 2));
+        check_all_equal(e, typed, "labels 0 .. 12, shaded", true, 0.5f);
+        hso_render_desc rd{};
+        rd.camera = orbit(typed, 30, 20, 1.5, false);
+        hso_render_stats stats;
+        render_f32(e, rd, 32, 32, &stats);
+        CHECK(stats.skipped > 0);
+    }
+}

@@ -153,6 +153,31 @@ int main(void) {
         EXPECT(hso_render(engine, &rd, &image, &stats) == HSO_ERROR_INVALID_ARGUMENT);
     }
 
+    /* A label table: the sphere's voxels hold 200, entry 200 is red at opacity 0.5, every other
+       entry transparent. Nearest-label classification: red, never a blend; a projection of
+       labels is refused, and so is a labels value other than 0 or 1. */
+    {
+        static float label_rgba[201 * 4];
+        label_rgba[200 * 4 + 0] = 1.0f;
+        label_rgba[200 * 4 + 3] = 0.5f;
+        memset(&tf, 0, sizeof tf);
+        tf.rgba = label_rgba;
+        tf.entry_count = 201;
+        tf.labels = 2;
+        EXPECT(hso_engine_set_transfer_function(engine, &tf) == HSO_ERROR_INVALID_TRANSFER_FUNCTION);
+        tf.labels = 1; /* the window (0, 0 here) is ignored */
+        EXPECT(hso_engine_set_transfer_function(engine, &tf) == HSO_OK);
+        memset(&rd, 0, sizeof rd);
+        rd.shading = HSO_SHADING_PHONG;
+        EXPECT(hso_render(engine, &rd, &image, &stats) == HSO_OK);
+        EXPECT(pixels[(24 * 64 + 32) * 4 + 0] > 200);
+        EXPECT(pixels[(24 * 64 + 32) * 4 + 3] > 200);
+        EXPECT(pixels[3] == 0);
+        rd.mode = HSO_MODE_MIP;
+        rd.shading = HSO_SHADING_DEFAULT;
+        EXPECT(hso_render(engine, &rd, &image, &stats) == HSO_ERROR_INVALID_ARGUMENT);
+    }
+
     hso_engine_destroy(engine);
     /* The voxels inside an engine block: refused, the voxels untouched. */
     {

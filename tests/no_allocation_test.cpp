@@ -130,3 +130,32 @@ TEST_CASE("zero allocations during hso_render and a transfer-function change, fl
     REQUIRE(hso_engine_set_transfer_function(e.get(), &td) == HSO_OK);
     CHECK(g_allocations.load() - before == 0);
 }
+
+TEST_CASE("zero allocations during a label-map render and a label-table change") {
+    const Volume v = label_volume(HSO_VOXEL_UINT16, 48, 40, 36);
+    Engine e(engine_desc(v, 2, true));
+    REQUIRE(e.status() == HSO_OK);
+    const Table labels = label_table(8);
+    const hso_transfer_function_desc ld = labels.desc();
+    uint64_t before = g_allocations.load();
+    REQUIRE(hso_engine_set_transfer_function(e.get(), &ld) == HSO_OK);  // the distance map too
+    CHECK(g_allocations.load() - before == 0);
+    std::vector<float> px(64 * 48 * 4);
+    hso_image im{px.data(), 64, 48, 0, HSO_FORMAT_RGBA32F};
+    for (hso_accelerator a : {HSO_ACCEL_NONE, HSO_ACCEL_OCTREE, HSO_ACCEL_HALF_SKEWED, HSO_ACCEL_DISTANCE_MAP})
+        for (hso_shading s : {HSO_SHADING_NONE, HSO_SHADING_PHONG}) {
+            CAPTURE(a);
+            CAPTURE(s);
+            hso_render_desc rd{};
+            rd.camera = orbit(v, 40, 30, 1.4, false);
+            rd.accelerator = a;
+            rd.shading = s;
+            hso_render_stats stats;
+            before = g_allocations.load();
+            const hso_status status = hso_render(e.get(), &rd, &im, &stats);
+            const uint64_t after = g_allocations.load();
+            REQUIRE(status == HSO_OK);
+            CHECK(stats.samples > 0);
+            CHECK(after - before == 0);
+        }
+}

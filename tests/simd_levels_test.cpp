@@ -516,3 +516,37 @@ TEST_CASE("projections and clipping: every accelerator x leap x resume x jitter,
         CHECK_MESSAGE(visible, hso_tools::voxel_type_name(type) << ": nothing was visible");
     }
 }
+
+// Label tables (hso.h LABEL MAPS): the lanes' nearest-voxel indices and the per-lane label
+// classification, shading (indicator gradients) and compositing against the scalar reference,
+// in every voxel type, with values beyond the table, clipped too.
+TEST_CASE("label maps: every accelerator x leap x resume x shading x jitter, uint8 / uint16 / int16 / float32, clipped") {
+    for (hso_voxel_type type : {HSO_VOXEL_UINT8, HSO_VOXEL_UINT16, HSO_VOXEL_INT16, HSO_VOXEL_FLOAT32}) {
+        const Volume v = label_volume(type, 29, 23, 19, 4);
+        const EngineSet set = level_set(engine_desc(v, 2, true));
+        const std::vector<Variant> variants = every_variant();
+        const std::vector<Shot> shots = camera_set(v, 24);
+        bool visible = false;
+        for (int tf = 0; tf < 2; ++tf) {
+            set.table(label_table(tf == 0 ? 8 : 256, 3));
+            for (size_t i = 0; i < variants.size(); ++i)
+                for (int shade = 0; shade < 2; ++shade) {
+                    const Shot &shot = shots[(i + size_t(shade) + size_t(tf)) % shots.size()];
+                    const bool jitter = (i + size_t(tf)) % 2 == 1, clipped = i % 3 == 2;
+                    hso_render_desc rd = with_variant(desc_for(shot.camera, shade, jitter, tf ? 0.7f : 0.0f), variants[i]);
+                    if (clipped) {
+                        rd.clip_plane_count = 1;
+                        const float plane[4] = {0.6f, -0.5f, 0.62f, -0.4f * float(v.dims[0])};
+                        for (int c = 0; c < 4; ++c) rd.clip_planes[0][c] = plane[c];
+                    }
+                    visible = compare(set,
+                                      std::string(hso_tools::voxel_type_name(type)) + " | labels " + std::to_string(tf) +
+                                          " | " + shot.what + " | " + variant_label(variants[i]) + " | " +
+                                          flags(shade, jitter) + (clipped ? ", clipped" : ""),
+                                      rd, shot.w, shot.h, kFormats[(i + size_t(shade)) % 2]) ||
+                              visible;
+                }
+        }
+        CHECK_MESSAGE(visible, hso_tools::voxel_type_name(type) << ": nothing was visible");
+    }
+}

@@ -35,6 +35,7 @@ constexpr size_t kEdtBytesPerEntry = sizeof(double) + 3 * sizeof(uint32_t);
 struct TransferFunctionState {
     bool set;
     uint32_t entries;
+    bool labels;        // a label table (hso.h LABEL MAPS): entry v is the value v exactly
     float lo, hi;
     float baked_step;   // step the baked table was corrected for; 0 = stale
     uint32_t segment_nodes;  // pre-integration grid nodes (segment_table.h); 0 without it

@@ -25,17 +25,8 @@ namespace hso {
 constexpr float kAmbient = 0.25f, kDiffuse = 0.75f, kSpecular = 0.3f;  // shininess 32
 constexpr float kFlatGradient2 = 1e-12f;   // |gradient|^2 at or below this has no normal
 
-template <class T>
-HSO_INLINE float shade_factor_and_specular(const RenderSetup &rs, const Ray &ray, const float p[3],
-                                           float *specular) {
-    float g[3];
-    for (int a = 0; a < 3; ++a) {
-        float q0[3] = {p[0], p[1], p[2]}, q1[3] = {p[0], p[1], p[2]};
-        q0[a] -= 1.0f;
-        q1[a] += 1.0f;
-        g[a] = (sample_trilinear<T>(rs.volume, q1) - sample_trilinear<T>(rs.volume, q0)) *
-               rs.gradient_scale[a];
-    }
+// The light a gradient g gives: the factor on the colour, and the highlight in *specular.
+HSO_INLINE float headlight(const Ray &ray, const float g[3], float *specular) {
     const float len2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
     if (!(len2 > kFlatGradient2)) {  // flat field: no normal, light it as if it faced the eye
         *specular = 0.0f;
@@ -51,6 +42,20 @@ HSO_INLINE float shade_factor_and_specular(const RenderSetup &rs, const Ray &ray
     s *= s;                                 // ^32
     *specular = kSpecular * s;
     return kAmbient + kDiffuse * ndotv;
+}
+
+template <class T>
+HSO_INLINE float shade_factor_and_specular(const RenderSetup &rs, const Ray &ray, const float p[3],
+                                           float *specular) {
+    float g[3];
+    for (int a = 0; a < 3; ++a) {
+        float q0[3] = {p[0], p[1], p[2]}, q1[3] = {p[0], p[1], p[2]};
+        q0[a] -= 1.0f;
+        q1[a] += 1.0f;
+        g[a] = (sample_trilinear<T>(rs.volume, q1) - sample_trilinear<T>(rs.volume, q0)) *
+               rs.gradient_scale[a];
+    }
+    return headlight(ray, g, specular);
 }
 
 // Front to back: colour += w * c, opacity += w (as w * 1, the same bits). True when the ray is

@@ -55,6 +55,7 @@ struct Kernel {
     IntegrateRun integrate[uint32_t(VoxelKind::Count)][2];  // [type][shade]
     IntegrateRun integrate_segments[uint32_t(VoxelKind::Count)][2];  // pre-integrated, [type][shade]
     IntegrateRun integrate_extreme[uint32_t(VoxelKind::Count)][2];   // projections, [type][MinIP]
+    IntegrateRun integrate_labels[uint32_t(VoxelKind::Count)][2];    // label tables, [type][shade]
     LaneTile octree[2][2];   // [half-skewed][exact leaps]; nullptr: the scalar traversal
     LaneTile distance_map;   // nullptr: the scalar traversal
     RowRays rays;

@@ -8,6 +8,7 @@
 
 #include "integrate.h"
 #include "integrate_extreme.h"
+#include "integrate_labels.h"
 #include "integrate_segments.h"
 #include "kernel.h"
 #include "traverse_distance_map_lanes.h"
@@ -44,6 +45,14 @@ constexpr Kernel make_kernel(hso_simd level) {
     k.integrate_extreme[uint32_t(VoxelKind::Int16)][1] = integrate_extreme<L, int16_t, false>;
     k.integrate_extreme[uint32_t(VoxelKind::Float32)][0] = integrate_extreme<L, float, true>;
     k.integrate_extreme[uint32_t(VoxelKind::Float32)][1] = integrate_extreme<L, float, false>;
+    k.integrate_labels[uint32_t(VoxelKind::Uint8)][0] = integrate_labels<L, uint8_t, false>;
+    k.integrate_labels[uint32_t(VoxelKind::Uint8)][1] = integrate_labels<L, uint8_t, true>;
+    k.integrate_labels[uint32_t(VoxelKind::Uint16)][0] = integrate_labels<L, uint16_t, false>;
+    k.integrate_labels[uint32_t(VoxelKind::Uint16)][1] = integrate_labels<L, uint16_t, true>;
+    k.integrate_labels[uint32_t(VoxelKind::Int16)][0] = integrate_labels<L, int16_t, false>;
+    k.integrate_labels[uint32_t(VoxelKind::Int16)][1] = integrate_labels<L, int16_t, true>;
+    k.integrate_labels[uint32_t(VoxelKind::Float32)][0] = integrate_labels<L, float, false>;
+    k.integrate_labels[uint32_t(VoxelKind::Float32)][1] = integrate_labels<L, float, true>;
     k.rays = row_rays<L>;
     if constexpr (L::W > 1) {
         k.octree[0][0] = render_rect_lanes<L, false, false>;

@@ -55,6 +55,9 @@ hso_status resolve_options(const Engine &e, const hso_render_desc &d, RenderOpti
                     : mode == HSO_MODE_MINIP ? Projection::Minimum
                                              : Projection::Composite;
     if (o->projection != Projection::Composite && (o->shade || o->preintegrate)) return HSO_ERROR_INVALID_ARGUMENT;
+    // Labels have no order to project and no blend to pre-integrate (hso.h LABEL MAPS).
+    o->labels = e.tf.set && e.tf.labels;
+    if (o->labels && (o->projection != Projection::Composite || o->preintegrate)) return HSO_ERROR_INVALID_ARGUMENT;
     return HSO_OK;
 }
 
@@ -298,6 +301,7 @@ IntegrateRun integrator(const Engine &e, const RenderOptions &o) {
     if (e.config.volume.type == HSO_VOXEL_FLOAT32) kind = VoxelKind::Float32;
     if (o.projection != Projection::Composite)
         return e.kernel->integrate_extreme[uint32_t(kind)][o.projection == Projection::Minimum];
+    if (o.labels) return e.kernel->integrate_labels[uint32_t(kind)][o.shade];
     return o.preintegrate ? e.kernel->integrate_segments[uint32_t(kind)][o.shade]
                           : e.kernel->integrate[uint32_t(kind)][o.shade];
 }

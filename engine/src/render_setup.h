@@ -59,6 +59,7 @@ struct RenderOptions {
     hso_resume resume;
     bool jitter;
     bool preintegrate;
+    bool labels;             // the transfer function is a label table (integrate_labels.h)
     Projection projection;
 };
 

@@ -163,11 +163,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     }
     window_lo *= value_scale;
     window_hi *= value_scale;
-    const hso_transfer_function_desc tf{rgba.data(), entries, window_lo, window_hi};
+    const hso_transfer_function_desc tf{rgba.data(), entries, window_lo, window_hi, 0};
     if (hso_engine_set_transfer_function(engine, &tf) != HSO_OK) {
         // (for float at scale 1e-42 the window's scale is not finite: then the int16 range)
         const float safe_scale = is_float && value_scale < 1e-38f ? 1.0f : value_scale;
-        const hso_transfer_function_desc safe{rgba.data(), entries, float(lo) * safe_scale, float(hi) * safe_scale};
+        const hso_transfer_function_desc safe{rgba.data(), entries, float(lo) * safe_scale, float(hi) * safe_scale, 0};
         if (hso_engine_set_transfer_function(engine, &safe) != HSO_OK) finding("a valid transfer function was refused");
     }
 
@@ -217,6 +217,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         }
     }
     const uint32_t width = in.ConsumeIntegralInRange<uint32_t>(1, 8), height = in.ConsumeIntegralInRange<uint32_t>(1, 8);
+    // A label table for a quarter of the inputs (read last, so older inputs keep their meaning):
+    // the same entries, each the colour of the voxels whose value is exactly its index.
+    const bool labels = in.ConsumeIntegralInRange<int>(0, 3) == 3;
+    if (labels) {
+        hso_transfer_function_desc lt{rgba.data(), entries, window_lo, window_hi, 1};
+        if (hso_engine_set_transfer_function(engine, &lt) != HSO_OK) finding("a valid label table was refused");
+    }
 
     // Keep an input's work bounded: rays * (chord / step) lattice points at most ~2e5.
     double reference = desc.volume.spacing[0], chord2 = 0;
@@ -237,6 +244,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     hso_render_stats rs;
     const hso_status status = hso_render(engine, &rd, &im, &rs);
     const float used_step = rd.step == 0.0f ? 0.5f : rd.step;
+    if (labels && (rd.mode == HSO_MODE_MIP || rd.mode == HSO_MODE_MINIP || rd.preintegrate) && status == HSO_OK)
+        finding("a label table rendered a projection or pre-integrated");
     if (status == HSO_OK) {
         for (float p : ref)
             if (!(p >= 0.0f && p <= 1.0f + 1e-5f)) finding("a pixel of the unaccelerated image is " + std::to_string(p));

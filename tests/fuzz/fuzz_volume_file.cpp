@@ -61,7 +61,7 @@ void check_volume(const hso_tools::VolumeFile &v) {
     hso_engine *e = nullptr;
     if (hso_engine_create(&d, block, req.size, &e) != HSO_OK) finding("engine creation failed");
     const float rgba[8] = {0, 0, 0, 0, 1, 1, 1, 0.5f};
-    hso_transfer_function_desc tf{rgba, 2, -32768.0f, 65535.0f};
+    hso_transfer_function_desc tf{rgba, 2, -32768.0f, 65535.0f, 0};
     if (hso_engine_set_transfer_function(e, &tf) != HSO_OK) finding("transfer function refused");
     float px[4 * 4 * 4];
     hso_image im{px, 4, 4, 0, HSO_FORMAT_RGBA32F};

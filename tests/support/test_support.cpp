@@ -166,7 +166,60 @@ hso_transfer_function_desc Table::desc() const {
     d.entry_count = uint32_t(rgba.size() / 4);
     d.window_lo = lo;
     d.window_hi = hi;
+    d.labels = labels;
     return d;
+}
+
+Table label_table(uint32_t entries, uint32_t seed) {
+    Table t;
+    t.labels = 1;
+    t.lo = 0;
+    t.hi = 0;  // ignored for a label table
+    t.rgba.assign(size_t(entries) * 4, 0.0f);
+    for (uint32_t v = 1; v < entries; ++v) {
+        const uint32_t h = hash3(v, seed, 7, 3);
+        float *e = &t.rgba[4 * size_t(v)];
+        e[0] = float(h % 251) / 250.0f;
+        e[1] = float((h >> 8) % 251) / 250.0f;
+        e[2] = float((h >> 16) % 251) / 250.0f;
+        e[3] = v % 5 == 0 ? 0.0f : 0.15f + 0.75f * float((h >> 24) % 101) / 100.0f;
+    }
+    return t;
+}
+
+Volume label_volume(hso_voxel_type type, uint32_t nx, uint32_t ny, uint32_t nz, uint32_t seed) {
+    const auto label = [=](uint32_t x, uint32_t y, uint32_t z) -> int32_t {
+        const uint32_t h = hash3(x, y, z, seed);
+        if (h % 29 == 0 && x < nx / 2) return int32_t(1 + (h >> 8) % 12);  // noise in one half only
+        if (x >= nx / 2 && x < nx / 2 + 4 && y < ny / 2 && z < nz / 2) return 6;  // a slab on octant faces
+        const double cx = 0.45 * nx, cy = 0.5 * ny, cz = 0.5 * nz;
+        const double d2 = ((x - cx) * (x - cx) + (y - cy) * (y - cy) + (z - cz) * (z - cz)) /
+                          (0.16 * double(nx) * double(nx) + 1.0);
+        if (d2 < 0.15) return 3;
+        if (d2 < 0.4) return x < cx ? 1 : 2;   // two labels meeting at a plane, around label 3
+        if (d2 < 0.7) return 4;
+        if (z < 2 && y >= ny / 3) return 7;     // a thin sheet on the volume's face
+        return 0;
+    };
+    if (type == HSO_VOXEL_FLOAT32)
+        return make_float_volume(nx, ny, nz, [=](uint32_t x, uint32_t y, uint32_t z) -> float {
+            const uint32_t h = hash3(x, y, z, seed + 17);
+            switch (x < nx / 2 ? h % 23 : 22) {
+                case 0: return 2.5f;
+                case 1: return __builtin_nanf("");
+                case 2: return __builtin_inff();
+                case 3: return -1.0f;
+                case 4: return 1e30f;
+                default: return float(label(x, y, z));
+            }
+        });
+    return make_volume(type, nx, ny, nz, [=](uint32_t x, uint32_t y, uint32_t z) -> int32_t {
+        const uint32_t h = x < nx / 2 ? hash3(x, y, z, seed + 17) : 22;
+        if (h % 23 == 0 && type == HSO_VOXEL_INT16) return -3;
+        if (h % 23 == 1 && type != HSO_VOXEL_UINT8) return 30000;
+        if (h % 23 == 2) return 255;
+        return label(x, y, z);
+    });
 }
 
 Table ramp_table(float lo, float hi, float alpha, uint32_t entries) {

@@ -76,8 +76,17 @@ class Engine {
 struct Table {
     std::vector<float> rgba;
     float lo = 0, hi = 1;
+    uint32_t labels = 0;  // hso_transfer_function_desc.labels
     hso_transfer_function_desc desc() const;
 };
+// A label table (labels = 1) of `entries` entries: 0 transparent (background), every fifth
+// label transparent too, the rest distinct colours with opacity 0.15 .. 0.9 (from seed).
+Table label_table(uint32_t entries, uint32_t seed = 1);
+// A label volume of `type`: background 0, nested and touching blobs of labels 1 .. 7 (sharp
+// boundaries at octant faces); in the half x < nx / 2 only, one voxel in 29 replaced by a label
+// 1 .. 12 (some beyond an 8-entry table) and values no small table holds: 255, negative (int16),
+// large (uint16, int16), non-whole, NaN and infinite (float32).
+Volume label_volume(hso_voxel_type type, uint32_t nx, uint32_t ny, uint32_t nz, uint32_t seed = 1);
 Table ramp_table(float lo, float hi, float alpha, uint32_t entries = 256);
 // Opaque-ish band: zero outside [lo, hi], `alpha` inside (an isosurface-like function).
 Table band_table(float window_lo, float window_hi, float lo, float hi, float alpha, uint32_t entries = 256);

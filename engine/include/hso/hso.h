@@ -360,9 +360,30 @@ typedef struct hso_transfer_function_desc {
     uint32_t entry_count;    /* 1 .. HSO_MAX_TRANSFER_FUNCTION_ENTRIES */
     float window_lo;         /* scalar (in voxel units) that maps to entry 0 */
     float window_hi;         /* scalar that maps to entry entry_count - 1; must be > window_lo */
+    uint32_t labels;         /* 0 = a scalar transfer function over the window (below);
+                                1 = a label table: see LABEL MAPS; other values give
+                                HSO_ERROR_INVALID_TRANSFER_FUNCTION */
 } hso_transfer_function_desc;
 /* A scalar s maps to the table position (s - lo) / (hi - lo) * (entry_count - 1), clamped to the
    table, and entries are interpolated linearly. Values outside the window take the end entries. */
+/* LABEL MAPS (labels = 1). The volume holds integer labels (a segmentation, an atlas) and entry v
+   of the table is the colour and opacity (per reference voxel, step-corrected like any sample)
+   of the voxels whose value is exactly v, v = 0 .. entry_count - 1; the window is ignored (not
+   validated). Every other value (negative, entry_count and above, a float voxel that is not a
+   whole number, NaN, +-inf) is transparent. Labels are never interpolated: each lattice point
+   takes the value of its nearest voxel, per axis index round(p) = floor(p + 1/2) (ties go up)
+   clamped to [0, dims - 1], computed exactly, at every SIMD level; that voxel is always one of
+   the 8 a trilinear sample at p would blend, so no label appears that is not among them.
+   HSO_SHADING_PHONG lights the point with the normal of its own label's boundary: the gradient
+   (central differences, one voxel apart, as for scalars) of the trilinear blend of the indicator
+   field [voxel == label]. So the boundary between any two labels is lit, whatever their
+   numbers; where that gradient is zero (inside a region of one label, more than a voxel from its
+   edge) the point is lit as if it faced the eye (ambient + diffuse, no highlight), like a flat
+   scalar field. The octrees skip an octant only when every whole value its 8-bit bins can hold
+   is transparent in the table, and the distance map is built from the same transparency, so
+   every accelerator equals HSO_ACCEL_NONE bit for bit, with the same counters. A label table
+   with HSO_MODE_MIP, HSO_MODE_MINIP or preintegrate = 1 makes hso_render return
+   HSO_ERROR_INVALID_ARGUMENT (there is no order or blend of labels to project or integrate). */
 
 /* Copies the table into the engine and bakes what depends on it: the "is this value range fully
    transparent" table the octrees consult (O(table), no octree is rebuilt) and, when the engine

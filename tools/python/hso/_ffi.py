@@ -44,6 +44,7 @@ class TransferFunctionDesc(ctypes.Structure):
         ("entry_count", ctypes.c_uint32),
         ("window_lo", ctypes.c_float),
         ("window_hi", ctypes.c_float),
+        ("labels", ctypes.c_uint32),
     ]
 
 

@@ -161,15 +161,21 @@ class Engine:
             raise ValueError("the engine is closed")
         return ctypes.c_void_p(self._engine)
 
-    def set_transfer_function(self, rgba, window):
+    def set_transfer_function(self, rgba, window=None, labels=False):
         """rgba: a flat sequence (or float32 buffer) of entry_count * 4 values in [0, 1]
-        (colour not premultiplied, alpha per reference voxel); window: (lo, hi) in voxel units."""
+        (colour not premultiplied, alpha per reference voxel); window: (lo, hi) in voxel units.
+        labels=True: a label table (hso_transfer_function_desc.labels): entry v colours the
+        voxels whose value is exactly v, nearest voxel, never blended; window is ignored."""
+        if window is None and not labels:
+            raise ValueError("a scalar transfer function needs window=(lo, hi)")
+        window = (0.0, 0.0) if window is None else window
         values = list(memoryview(rgba).cast("B").cast("f")) if isinstance(rgba, (bytes, bytearray, memoryview)) \
             else [float(v) for v in (rgba.ravel() if hasattr(rgba, "ravel") else rgba)]
         if len(values) % 4:
             raise ValueError("rgba must hold four values per entry")
         table = (ctypes.c_float * max(len(values), 1))(*values)
-        tf = _ffi.TransferFunctionDesc(table, len(values) // 4, float(window[0]), float(window[1]))
+        tf = _ffi.TransferFunctionDesc(table, len(values) // 4, float(window[0]), float(window[1]),
+                                       1 if labels else 0)
         with self._lock:
             _check(self._lib.hso_engine_set_transfer_function(self._handle(), ctypes.byref(tf)),
                    "hso_engine_set_transfer_function")
