@@ -11,6 +11,7 @@ add_library(hso_tools_io STATIC
   common/regular_file.cpp
   common/replace_file.cpp
   common/transfer_function_file.cpp
+  common/label_table_file.cpp
   common/volume_file.cpp
   common/volume_statistics.cpp
   common/formats/header_text.cpp

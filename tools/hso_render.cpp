@@ -15,6 +15,7 @@
 #endif
 #include "common/image_file.h"
 #include "common/json_writer.h"
+#include "common/label_table_file.h"
 #include "common/progress.h"
 #include "common/progress_bar.h"
 #include "common/transfer_function_file.h"
@@ -35,6 +36,12 @@ volume      --dims X Y Z  --type uint8|uint16|int16|float32  --spacing X Y Z
             --series N|UID (which DICOM series of a directory holding several)
 transfer    --tf FILE|PRESET   (default: the dataset's preset)   --list-presets
             --opaque           (use the dataset's isosurface-like preset)
+            --labels FILE      (the volume is a label map: integer labels, each coloured by
+                               FILE, a 3D Slicer colour table "index name R G B A" (0-255)
+                               or an ITK-SNAP label file; nearest label, never blended;
+                               labels not in FILE are transparent; not with --tf, --mode
+                               mip|minip or --preintegrate)
+            --label-opacity S  (1: multiplies every label's opacity, e.g. 0.3 to see inside)
 camera      --azimuth DEG (0)  --elevation DEG (20)  --distance D (1.5, in bounding-box
             diagonals; below ~0.5 the camera is inside)  --fov DEG (30) | --ortho
             --pan X Y (0 0: moves the camera right by X and up by Y image heights)
@@ -70,7 +77,8 @@ output      --frames N (1; reports the median)  --json  --quiet
 constexpr uint64_t kDefaultMaxSamples = 100000000000ull;
 
 struct Options {
-    std::string volume_path, tf, output;
+    std::string volume_path, tf, output, labels;
+    double label_opacity = 1.0;
     VolumeOverrides overrides;
     bool opaque = false, ortho = false, shade = false, json = false, quiet = false, jitter = true,
          preintegrate = false;
@@ -144,6 +152,8 @@ Options parse(int argc, char **argv) {
             std::exit(0);
         } else if (read_volume_option(r, a, &o.overrides)) {
         } else if (a == "--tf") o.tf = r.value(a);
+        else if (a == "--labels") o.labels = r.value(a);
+        else if (a == "--label-opacity") o.label_opacity = r.number(a, 0, 1e6);
         else if (a == "--opaque") o.opaque = true;
         else if (a == "--azimuth") o.azimuth = r.number(a, -1e6, 1e6);
         else if (a == "--elevation") o.elevation = r.number(a, -1e6, 1e6);
@@ -216,6 +226,12 @@ Options parse(int argc, char **argv) {
     if (o.mode != HSO_MODE_COMPOSITE && (o.shade || o.preintegrate))
         throw UsageError(std::string("--mode ") + (o.mode == HSO_MODE_MIP ? "mip" : "minip") + " takes neither " +
                          (o.shade ? "--shade" : "--preintegrate") + " (a projection has no lighting and no segments)");
+    if (!o.labels.empty() && (!o.tf.empty() || o.opaque))
+        throw UsageError("--labels FILE colours the labels; it takes no --tf or --opaque");
+    if (!o.labels.empty() && (o.mode != HSO_MODE_COMPOSITE || o.preintegrate))
+        throw UsageError(std::string("--labels takes neither ") + (o.preintegrate ? "--preintegrate" : "--mode mip|minip") +
+                         " (labels have no order to project and no blend to pre-integrate)");
+    if (o.label_opacity != 1.0 && o.labels.empty()) throw UsageError("--label-opacity needs --labels FILE");
     if (!o.output.empty()) check_image_path(o.output);
     if (o.turntable && o.output.empty()) throw UsageError("--turntable needs -o OUT.png to name the frames");
     if (o.turntable && o.frames > 1) throw UsageError("--turntable renders each frame once; drop --frames");
@@ -268,7 +284,11 @@ int run(int argc, char **argv) {
     const DatasetInfo *known = find_dataset(volume.name);
     std::string tf_name = o.tf;
     if (tf_name.empty()) tf_name = known ? (o.opaque ? known->opaque : known->translucent) : "ramp";
-    const auto points = load_transfer_function(tf_name);  // read (and refused) before the build
+    if (!o.labels.empty()) tf_name = o.labels;
+    // Read (and refused) before the build.
+    const auto points = o.labels.empty() ? load_transfer_function(tf_name) : std::vector<ControlPoint>{};
+    const LabelTable labels = o.labels.empty() ? LabelTable{} : load_label_table(o.labels, o.label_opacity);
+    if (!o.labels.empty() && labels.visible == 0) volume.notes.push_back(o.labels + ": no label is visible (every opacity is 0)");
 
     const bool use_dm = o.accel == HSO_ACCEL_DISTANCE_MAP;
     const double t_create = seconds_now();
@@ -281,8 +301,10 @@ int run(int argc, char **argv) {
     // Fitted to the voxels' values (the engine found their range while building), so a far
     // control point does not smear the table; its notes are printed with the volume's.
     const hso_engine_info built = session->info();
-    const TransferTable table = fit_transfer_function(points, built.value_min, built.value_max, tf_name, &volume.notes);
-    const hso_transfer_function_desc tfd = table.desc();
+    const TransferTable table = o.labels.empty()
+                                    ? fit_transfer_function(points, built.value_min, built.value_max, tf_name, &volume.notes)
+                                    : TransferTable{};
+    const hso_transfer_function_desc tfd = o.labels.empty() ? table.desc() : labels.desc();
     const double t_tf = seconds_now();
     {
         SlowPhaseNote note(use_dm ? "building the distance map" : "setting the transfer function");
@@ -359,7 +381,7 @@ int run(int argc, char **argv) {
             .value("azimuth", o.azimuth).value("elevation", o.elevation).value("distance", o.distance)
             .value("fov", o.fov).value("pan_x", o.pan[0]).value("pan_y", o.pan[1])
             .value("step", double(o.step)).value("termination", double(o.termination))
-            .value("shade", o.shade).value("tf", tf_name).value("accel", accel_name(o.accel))
+            .value("shade", o.shade).value("tf", o.labels.empty() ? tf_name : std::string()).value("accel", accel_name(o.accel))
             .value("leap", o.leap == HSO_LEAP_TEMPLATE ? "template" : "exact")
             .value("resume", resume_name(o.resume))
             .value("jitter", o.jitter).value("preintegrate", o.preintegrate).value("max_samples", o.max_samples)
@@ -368,6 +390,13 @@ int run(int argc, char **argv) {
             .value("simd_requested", simd_name(o.simd)).value("simd", simd_name(info.simd))
             .value("simd_lanes", info.simd_lanes).value("frames", o.frames)
             .value("turntable", o.turntable);
+        if (!o.labels.empty()) {
+            j.begin_object("labels")
+                .value("file", o.labels).value("entries", uint64_t(labels.rgba.size() / 4))
+                .value("listed", labels.listed).value("visible", labels.visible)
+                .value("opacity_scale", o.label_opacity)
+                .end_object();
+        }
         j.begin_array("clip_planes");
         for (const auto &p : o.clip_planes) {
             j.begin_array();

@@ -92,3 +92,16 @@ side=(--tf ct-skin --shade --azimuth 180 --elevation 170 "${common[@]}")
 "$render" "$data/aneurism_256x256x256_uint8.raw.gz" --mode mip --tf mip --azimuth 30 "${common[@]}" -o "$here/mip-aneurism.png"
 "$render" "$scratch/dicom" --mode mip --tf ct-mip --azimuth 180 --elevation 180 --crop 0 205 0 232 0 112 \
     "${common[@]}" -o "$here/mip-dicom.png"
+
+# Label maps (README, "Label maps"): no label dataset is in ../shared/data, so
+# cthead_labels.py derives one from cthead into the scratch directory (thresholds into tissue
+# classes; NumPy for /usr/bin/python3), coloured by the Slicer table beside this script; and the
+# same voxels through a scalar transfer function with the table's colours, to show what
+# interpolating labels does.
+/usr/bin/python3 "$here/cthead_labels.py" "$data/cthead_256x256x113_uint16.raw.gz" "$scratch/cthead-labels.nii.gz" >/dev/null
+labels=(--labels "$here/cthead-labels.ctbl" --shade --azimuth 200 --elevation 165 --crop 0 205 0 232 0 112 "${common[@]}")
+"$render" "$scratch/cthead-labels.nii.gz" "${labels[@]}" -o "$here/labels-cthead.png"
+"$render" "$scratch/cthead-labels.nii.gz" "${labels[@]}" --clip -1 0 0 127.5 -o "$here/labels-cthead-cut.png"
+printf '0 0 0 0 0\n1 0.902 0.706 0.588 0.0235\n2 0.784 0.353 0.353 0.0118\n3 0.941 0.902 0.784 1\n4 0.471 0.667 1 1\n' > "$scratch/labels-as-scalars.tf"
+"$render" "$scratch/cthead-labels.nii.gz" --tf "$scratch/labels-as-scalars.tf" --shade --azimuth 200 --elevation 165 \
+    --crop 0 205 0 232 0 112 --clip -1 0 0 127.5 "${common[@]}" -o "$here/labels-cthead-interpolated.png"

@@ -167,5 +167,39 @@ check "slice directory read" grep -q "dims        24 x 20 x 3" stack.txt
 check "channel note" grep -q "slices have 4 channels" stack.txt
 check "slice pattern read" bash -c "'$tools/hso-info' 'stack/spin_%04d.png' | grep -q 'format      slices'"
 
+# --labels: a label map (a ball of label 2 around a core of label 1, in a uint8 NRRD) coloured by
+# a 3D Slicer colour table and by an ITK-SNAP label file; bad tables get the file and line and
+# exit 1 before any image is written; --json reports the table.
+{ printf 'NRRD0004\ntype: uchar\ndimension: 3\nsizes: 16 16 16\nencoding: raw\n\n'
+  python3 -c "import sys; sys.stdout.buffer.write(bytes((1 if (x-8)**2+(y-8)**2+(z-8)**2 < 9 else 2) if (x-8)**2+(y-8)**2+(z-8)**2 < 36 else 0 for z in range(16) for y in range(16) for x in range(16)))"
+} > labels.nrrd
+printf '# a Slicer colour table\n0 background 0 0 0 0\n1 core 255 0 0 255\n2 shell 0 0 255 40 # translucent\n' > labels.ctbl
+"$tools/hso-render" labels.nrrd --labels labels.ctbl --shade --size 24x24 -o labels.png --json > labels.json
+check "--labels exits 0" test $? -eq 0
+check "--labels image written" test -s labels.png
+check "--json reports the label table" grep -q '"labels": {"file": "labels.ctbl", "entries": 3, "listed": 3, "visible": 2' labels.json
+printf '0 0 0 0 0 0 0 "Clear Label"\n1 255 0 0 1 1 1 "core"\n2 0 0 255 0.157 1 1 "shell"\n' > labels.txt
+"$tools/hso-render" labels.nrrd --labels labels.txt --shade --size 24x24 -o labels-itk.png >/dev/null 2>&1
+check "ITK-SNAP label file read" test -s labels-itk.png
+printf '1 core 255 0 0 255\n' > core.ctbl
+"$tools/hso-render" labels.nrrd --labels core.ctbl --size 24x24 -o core.png >/dev/null 2>&1
+check "labels missing from the file are transparent (the shell is not drawn)" bash -c "! cmp -s core.png labels.png"
+printf '0 background 0 0 0 0\n1 core 255 0 0\n' > short.ctbl
+exits_with 1 "short.ctbl:2: expected 'index name R G B A'" "$tools/hso-render" labels.nrrd --labels short.ctbl -o never-labels.png
+printf '1 core 255 0 0 255\n2 shell 0 0 300 40\n' > range.ctbl
+exits_with 1 "range.ctbl:2: colour 300 is outside 0 .. 255" "$tools/hso-render" labels.nrrd --labels range.ctbl -o never-labels.png
+printf '1 core 255 0 0 255\n1 again 0 0 255 40\n' > twice.ctbl
+exits_with 1 "twice.ctbl:2: label 1 is listed twice (first on line 1)" "$tools/hso-render" labels.nrrd --labels twice.ctbl -o never-labels.png
+printf '5000 far 255 0 0 255\n' > far.ctbl
+exits_with 1 "far.ctbl:1: label 5000 is outside 0 .. 4095" "$tools/hso-render" labels.nrrd --labels far.ctbl -o never-labels.png
+printf '# nothing\n' > empty.ctbl
+exits_with 1 "empty.ctbl: no labels" "$tools/hso-render" labels.nrrd --labels empty.ctbl -o never-labels.png
+exits_with 1 "cannot open" "$tools/hso-render" labels.nrrd --labels missing.ctbl -o never-labels.png
+exits_with 2 "takes no --tf" "$tools/hso-render" labels.nrrd --labels labels.ctbl --tf ramp -o never-labels.png
+exits_with 2 "--labels takes neither --mode" "$tools/hso-render" labels.nrrd --labels labels.ctbl --mode mip -o never-labels.png
+exits_with 2 "--labels takes neither --preintegrate" "$tools/hso-render" labels.nrrd --labels labels.ctbl --preintegrate -o never-labels.png
+check "no image for a bad label table" test ! -e never-labels.png
+check "no temporary files after the label failures" bash -c '! ls -a | grep -q hso-tmp'
+
 echo "cli: $passes passed, $failures failed"
 [ "$failures" -eq 0 ]
