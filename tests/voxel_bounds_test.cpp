@@ -229,13 +229,15 @@ TEST_CASE("no level reads a byte outside the voxel array (guard pages after and 
                     const float lo = float(r.lo), hi = float(r.hi);
                     const std::vector<Shot> shots = corner_shots(shape.dims);
                     bool visible = false;
-                    for (int tf = 0; tf < 2; ++tf) {
+                    for (int tf = 0; tf < 3; ++tf) {
                         set_case(volume + " | transfer function (distance map build)");
-                        set.table(tf ? band_table(lo, hi, lo + 0.5f * (hi - lo), hi, 0.8f) : ramp_table(lo, hi, 0.7f));
+                        // tf 2: a label table (nearest voxel, indicator gradients at p +- 1).
+                        set.table(tf == 2 ? label_table(256, 7)
+                                          : (tf ? band_table(lo, hi, lo + 0.5f * (hi - lo), hi, 0.8f) : ramp_table(lo, hi, 0.7f)));
                         for (size_t s = 0; s < shots.size(); ++s)
                             for (const Variant &var : variants_for_shot(s))
                                 for (int shade = 0; shade < 2; ++shade) {
-                                    const std::string label = volume + (tf ? " | band" : " | ramp") + " | " +
+                                    const std::string label = volume + (tf == 2 ? " | labels" : (tf ? " | band" : " | ramp")) + " | " +
                                                               shots[s].what + " | " + variant_label(var) +
                                                               (shade ? " | phong" : " | unshaded");
                                     set_case(label);
