@@ -157,6 +157,40 @@ class Float32(unittest.TestCase):
             self.assertGreater(float(e.render(8, 8, "rgba32f")[..., 3].max()), 0.0)
 
 
+class LabelMaps(unittest.TestCase):
+    """set_transfer_function(labels=True): labels 1 and 3 side by side never show label 2's
+    colour (nearest voxel, never a blend), which a scalar window over the same voxels does."""
+
+    TABLE = [0, 0, 0, 0,  1, 0, 0, 0.2,  0, 1, 0, 0.2,  0, 0, 1, 0.2]
+
+    def render(self, voxels, **table):
+        with hso.Engine(voxels, spacing=(1.0, 1.0, 1.0)) as e:
+            e.set_transfer_function(self.TABLE, **table)
+            camera = {"position": (11.0, 60.0, 9.0), "target": (11.0, 8.0, 9.0), "up": (0.0, 0.0, 1.0)}
+            return e.render(32, 32, "rgba32f", camera=camera, shading="phong" if table.get("labels") else "default")
+
+    def test_nearest_labels_never_blend(self):
+        z, y, x = np.mgrid[0:19, 0:17, 0:23]
+        voxels = np.where(x < 11, 1, 3).astype(np.uint16)
+        labels = self.render(voxels, labels=True)
+        unshaded = None
+        with hso.Engine(voxels, spacing=(1.0, 1.0, 1.0)) as e:
+            e.set_transfer_function(self.TABLE, labels=True)
+            unshaded = e.render(32, 32, "rgba32f", camera={"position": (11.0, 60.0, 9.0), "target": (11.0, 8.0, 9.0),
+                                                            "up": (0.0, 0.0, 1.0)})
+        self.assertEqual(float(unshaded[..., 1].max()), 0.0)
+        self.assertGreater(float(unshaded[..., 0].max()), 0.0)
+        self.assertGreater(float(unshaded[..., 2].max()), 0.0)
+        self.assertGreater(float(labels[..., 3].max()), 0.0)
+        scalar = self.render(voxels, window=(0.0, 3.0))
+        self.assertGreater(float(scalar[..., 1].max()), 0.0)
+
+    def test_a_scalar_table_needs_a_window(self):
+        with hso.Engine(np.zeros((2, 2, 2), np.uint8)) as e:
+            with self.assertRaises(ValueError):
+                e.set_transfer_function(self.TABLE)
+
+
 class Refusals(unittest.TestCase):
     def test_refused_dtypes_raise_type_error_naming_the_dtype(self):
         shape = (3, 4, 5)
