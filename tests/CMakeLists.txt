@@ -175,7 +175,7 @@ endif()
 # kernel_avx2.o 262,263, scalar 48,811, the rest 103,313; 402,138 at issue 9's SIMD kernels,
 # 547,124 with pre-integration); the budget adds about 5%, rounded up to 740 KiB, so unintended
 # growth fails. Label maps (integrate_labels.h: 4 voxel types x shading x 3 levels) took it to
-# 787,857 (kernel_avx512.o 328,292, kernel_avx2.o 289,407, scalar 64,470); the budget is that
+# 789,579 (kernel_avx512.o 329,837, kernel_avx2.o 289,584, scalar 64,470); the budget is that
 # plus about 5%, 808 KiB. Only Release builds without sanitizers are comparable with that figure. (A build
 # directory keeps its cached value: reconfigure with -UHSO_TEXT_BUDGET after a change here.)
 set(HSO_TEXT_BUDGET 827392 CACHE STRING "Largest allowed .text of libhso.a in bytes (Release builds)")

@@ -118,21 +118,11 @@ HSO_INLINE ClassifiedLanes<L> classify_lanes(const Classifier &cl, typename L::F
     return out;
 }
 
-// shade_factor_and_specular for W lanes: every lane computes both branches and keeps the one
-// its scalar twin takes.
-template <class L, class T>
-HSO_INLINE void shade_lanes(const RenderSetup &rs, const Ray &ray, const typename L::F p[3],
-                            typename L::F rgb[3]) {
+// headlight() for W lanes, applied to the colour as the scalar kernels apply it: every lane
+// computes both branches and keeps the one its scalar twin takes.
+template <class L>
+HSO_INLINE void headlight_lanes(const Ray &ray, const typename L::F g[3], typename L::F rgb[3]) {
     using F = typename L::F;
-    F g[3];
-    for (int a = 0; a < 3; ++a) {
-        F q0[3] = {p[0], p[1], p[2]}, q1[3] = {p[0], p[1], p[2]};
-        q0[a] = q0[a] - L::set(1.0f);
-        q1[a] = q1[a] + L::set(1.0f);
-        g[a] = (sample_lanes<L, T>(rs.volume, rs.fetch, q1[0], q1[1], q1[2]) -
-                sample_lanes<L, T>(rs.volume, rs.fetch, q0[0], q0[1], q0[2])) *
-               L::set(rs.gradient_scale[a]);
-    }
     const F len2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
     const typename L::M shaped = len2 > L::set(kFlatGradient2);
     F ndotv = (g[0] * L::set(ray.view[0]) + g[1] * L::set(ray.view[1]) + g[2] * L::set(ray.view[2])) / sqrt(len2);
@@ -149,6 +139,24 @@ HSO_INLINE void shade_lanes(const RenderSetup &rs, const Ray &ray, const typenam
         const F v = rgb[i] * k + specular;
         rgb[i] = select(v < L::set(1.0f), v, L::set(1.0f));
     }
+}
+
+// shade_factor_and_specular for W lanes: every lane computes both branches and keeps the one
+// its scalar twin takes.
+template <class L, class T>
+HSO_INLINE void shade_lanes(const RenderSetup &rs, const Ray &ray, const typename L::F p[3],
+                            typename L::F rgb[3]) {
+    using F = typename L::F;
+    F g[3];
+    for (int a = 0; a < 3; ++a) {
+        F q0[3] = {p[0], p[1], p[2]}, q1[3] = {p[0], p[1], p[2]};
+        q0[a] = q0[a] - L::set(1.0f);
+        q1[a] = q1[a] + L::set(1.0f);
+        g[a] = (sample_lanes<L, T>(rs.volume, rs.fetch, q1[0], q1[1], q1[2]) -
+                sample_lanes<L, T>(rs.volume, rs.fetch, q0[0], q0[1], q0[2])) *
+               L::set(rs.gradient_scale[a]);
+    }
+    headlight_lanes<L>(ray, g, rgb);
 }
 
 // Composites the lanes set in `live` one after the other, in lane order. Returns the lane whose

@@ -5,10 +5,10 @@
 // its own label's indicator field [voxel == label], so the boundary between any two labels is
 // lit. Kept apart from integrate_run so the scalar compositing loop stays as it is.
 //
-// The SIMD levels compute the lattice positions and the nearest voxel's index on W lanes (the
-// same float operations as lattice_position and filter_axis), then classify, shade and
-// composite the lanes one after the other with the scalar reference's own functions, so every
-// level gives the reference's bits and counts exactly its samples.
+// The SIMD levels compute the lattice positions, the nearest voxel's index and the shading
+// (indicator blends, gradient, headlight) on W lanes with the scalar reference's float
+// operations in its order, look the labels up lane by lane and composite the visible lanes one
+// after the other, so every level gives the reference's bits and counts exactly its samples.
 #pragma once
 
 #include <cstdint>
@@ -104,6 +104,33 @@ HSO_INLINE bool integrate_labels_scalar(const RenderSetup &rs, const Ray &ray, R
     return false;
 }
 
+// indicator_trilinear for W lanes, each lane with its own label (as int32 and as float): the
+// corners as sample_lanes reads them one at a time, compared, and blended in its order.
+template <class L, class T>
+HSO_INLINE typename L::F indicator_lanes(const VolumeView &v, typename L::F px, typename L::F py, typename L::F pz,
+                                         typename L::I label, typename L::F label_f) {
+    using F = typename L::F;
+    constexpr int W = L::W;
+    const AxisLanes<L> x = axis_lanes<L>(px, v.dim[0]);
+    const AxisLanes<L> y = axis_lanes<L>(py, v.dim[1]);
+    const AxisLanes<L> z = axis_lanes<L>(pz, v.dim[2]);
+    constexpr bool kFloat = __is_same(T, float);
+    alignas(64) int32_t value[kFloat ? 1 : 8][W];
+    alignas(64) float fvalue[kFloat ? 8 : 1][W];
+    if constexpr (kFloat) load_corners<L, T>(v, x, y, z, fvalue);
+    else load_corners<L, T>(v, x, y, z, value);
+    const F one = L::set(1.0f), zero = L::set(0.0f);
+    const auto is = [&](int i) {
+        if constexpr (kFloat) return select(!(L::load(fvalue[i]) != label_f), one, zero);
+        else return select(L::loadi(value[i]) == label, one, zero);
+    };
+    const F a = lerp_lanes<L>(is(0), is(1), x.f);
+    const F b = lerp_lanes<L>(is(2), is(3), x.f);
+    const F c = lerp_lanes<L>(is(4), is(5), x.f);
+    const F d = lerp_lanes<L>(is(6), is(7), x.f);
+    return lerp_lanes<L>(lerp_lanes<L>(a, b, y.f), lerp_lanes<L>(c, d, y.f), z.f);
+}
+
 template <class L, class T, bool Shade>
 HSO_INLINE bool integrate_labels_lanes(const RenderSetup &rs, const Ray &ray, Run run, RayAccum &acc,
                                        WorkerCounters &counters, int64_t *stop) {
@@ -124,24 +151,41 @@ HSO_INLINE bool integrate_labels_lanes(const RenderSetup &rs, const Ray &ray, Ru
         }
         alignas(64) int32_t label[W];
         uint32_t live = 0;
+        for (int j = lanes; j < W; ++j) label[j] = -1;  // past the run: never composited
         for (int j = 0; j < lanes; ++j) {
             label[j] = label_of<T>(v.row_at<T>(index[1][j], index[2][j])[index[0][j]], n);
             if (label[j] >= 0 && rs.classifier.rows[kTableRowFloats * uint32_t(label[j]) + 3] != 0.0f)
                 live |= uint32_t(1) << j;
         }
         if (live) {
-            alignas(64) float px[3][W];
-            for (int a = 0; a < 3; ++a) L::store(px[a], p[a]);
-            do {
-                const int j = __builtin_ctz(live);
-                live &= live - 1;
-                const float pj[3] = {px[0][j], px[1][j], px[2][j]};
-                if (composite_label<T, Shade>(rs, ray, pj, label[j], acc)) {
-                    counters.samples += uint64_t(j + 1);
-                    *stop = k + j;
-                    return true;
+            // The rows of the visible lanes (others stay 0 and are not composited).
+            alignas(64) float colour[4][W] = {};
+            for (uint32_t m = live; m; m &= m - 1) {
+                const int j = __builtin_ctz(m);
+                const float *row = rs.classifier.rows + kTableRowFloats * uint32_t(label[j]);
+                for (int c = 0; c < 4; ++c) colour[c][j] = row[c];
+            }
+            typename L::F rgb[3] = {L::load(colour[0]), L::load(colour[1]), L::load(colour[2])};
+            if (Shade) {  // composite_label's shading, on all lanes
+                const typename L::I li = L::loadi(label);
+                const F lf = to_float(li);
+                F g[3];
+                for (int a = 0; a < 3; ++a) {
+                    F q0[3] = {p[0], p[1], p[2]}, q1[3] = {p[0], p[1], p[2]};
+                    q0[a] = q0[a] - L::set(1.0f);
+                    q1[a] = q1[a] + L::set(1.0f);
+                    g[a] = (indicator_lanes<L, T>(v, q1[0], q1[1], q1[2], li, lf) -
+                            indicator_lanes<L, T>(v, q0[0], q0[1], q0[2], li, lf)) *
+                           L::set(rs.gradient_scale[a]);
                 }
-            } while (live);
+                headlight_lanes<L>(ray, g, rgb);
+            }
+            const int j = composite_lanes<L>(rs, rgb, L::load(colour[3]), live, acc);
+            if (j >= 0) {
+                counters.samples += uint64_t(j + 1);
+                *stop = k + j;
+                return true;
+            }
         }
         counters.samples += uint64_t(lanes);
     }
