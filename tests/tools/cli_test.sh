@@ -178,7 +178,7 @@ printf '# a Slicer colour table\n0 background 0 0 0 0\n1 core 255 0 0 255\n2 she
 check "--labels exits 0" test $? -eq 0
 check "--labels image written" test -s labels.png
 check "--json reports the label table" grep -q '"labels": {"file": "labels.ctbl", "entries": 3, "listed": 3, "visible": 2' labels.json
-printf '0 0 0 0 0 0 0 "Clear Label"\n1 255 0 0 1 1 1 "core"\n2 0 0 255 0.157 1 1 "shell"\n' > labels.txt
+printf '# ITK-SNAP\n0 0 0 0 0 0 0 "Clear Label"\n1 255 0 0 1 1 1 "core #1"\n2 0 0 255 0.157 1 1 "shell" # a comment\n' > labels.txt
 "$tools/hso-render" labels.nrrd --labels labels.txt --shade --size 24x24 -o labels-itk.png >/dev/null 2>&1
 check "ITK-SNAP label file read" test -s labels-itk.png
 printf '1 core 255 0 0 255\n' > core.ctbl

@@ -62,8 +62,15 @@ LabelTable parse_label_table(const std::string &text, const std::string &source,
     while (std::getline(in, line)) {
         ++number_of_line;
         const std::string where = source + ":" + std::to_string(number_of_line);
-        const size_t hash = line.find('#');
-        if (hash != std::string::npos) line.resize(hash);
+        // '#' starts a comment, except inside a quoted ITK-SNAP name ("Label #1").
+        bool quoted = false;
+        for (size_t i = 0; i < line.size(); ++i) {
+            if (line[i] == '"') quoted = !quoted;
+            if (line[i] == '#' && !quoted) {
+                line.resize(i);
+                break;
+            }
+        }
         if (!line.empty() && line.back() == '\r') line.pop_back();
         Entry e{};
         const size_t quote = line.find('"');
