@@ -43,6 +43,7 @@ add_executable(hso_api_tests
   projections_test.cpp
   clipping_test.cpp
   orientation_test.cpp
+  bricks_test.cpp
   render_stop_test.cpp)
 target_link_libraries(hso_api_tests PRIVATE hso_test_support doctest::doctest)
 hso_add_test_per_simd_level(api hso_api_tests LABELS threads)

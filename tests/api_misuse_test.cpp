@@ -318,12 +318,12 @@ TEST_CASE("calls on a destroyed engine are refused, destroy(NULL) is a no-op") {
 
 TEST_CASE("every status has its own string") {
     std::set<std::string> seen;
-    for (int s = HSO_OK; s >= HSO_ERROR_INVALID_ORIENTATION; --s) {
+    for (int s = HSO_OK; s >= HSO_ERROR_INVALID_BRICK; --s) {
         const std::string text = hso_status_string(hso_status(s));
         CHECK(text != "unknown status");
         seen.insert(text);
     }
-    CHECK(seen.size() == size_t(1 - HSO_ERROR_INVALID_ORIENTATION));
+    CHECK(seen.size() == size_t(1 - HSO_ERROR_INVALID_BRICK));
     CHECK(std::string(hso_status_string(HSO_ERROR_SIMD_UNSUPPORTED)).find("SIMD") != std::string::npos);
     CHECK(std::string(hso_status_string(hso_status(-1000))) == "unknown status");
     CHECK(std::string(hso_status_string(hso_status(5))) == "unknown status");

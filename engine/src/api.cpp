@@ -82,6 +82,7 @@ const char *hso_status_string(hso_status status) {
         case HSO_ERROR_BLOCK_IN_USE: return "the memory block holds a live engine (destroy it first)";
         case HSO_ERROR_CANCELLED: return "the render was cancelled";
         case HSO_ERROR_WORK_LIMIT: return "the render needs more samples than max_samples allows";
+        case HSO_ERROR_INVALID_BRICK: return "invalid brick (outside the global volume, or owning voxels without their ghost layer)";
         case HSO_ERROR_INVALID_ORIENTATION: return "invalid volume orientation (direction not orthonormal, or not finite)";
         default: return "unknown status";
     }

@@ -48,6 +48,33 @@ V3 world_point(const RaySpace &s, V3 v) {
             s.origin[1] + d[1][0] * v.x + d[1][1] * v.y + d[1][2] * v.z,
             s.origin[2] + d[2][0] * v.x + d[2][1] * v.y + d[2][2] * v.z};
 }
+// BRICKS in hso.h: the lattice points k = first .. end - 1 of a ray (lattice point 0 at e, `length`
+// further the last) that lie in the brick's half-open box. Each face gives a bound on k from the
+// u where the ray crosses it; a face two bricks share gives both of them the same u (the same
+// double expression), and one takes k >= its bound where the other takes k < it, so every point
+// lies in exactly one brick.
+void brick_points(const RaySpace &s, const double e[3], const double d[3], double step, double length,
+                  int64_t *first, int64_t *end) {
+    double k_lo = 0.0, k_hi = std::floor(length / step) + 1.0;  // k in [k_lo, k_hi)
+    for (int a = 0; a < 3; ++a) {
+        const double lo = s.own_lo[a], hi = s.own_hi[a];
+        if (d[a] == 0.0) {
+            if (e[a] < lo || e[a] > hi || (e[a] == hi && !s.own_hi_closed[a])) k_hi = k_lo;
+            continue;
+        }
+        const double at_lo = (lo - e[a]) / d[a] / step, at_hi = (hi - e[a]) / d[a] / step;
+        if (d[a] > 0.0) {  // in through lo (closed), out through hi
+            k_lo = std::fmax(k_lo, -std::floor(-at_lo));
+            k_hi = std::fmin(k_hi, s.own_hi_closed[a] ? std::floor(at_hi) + 1.0 : -std::floor(-at_hi));
+        } else {  // in through hi, out through lo (closed)
+            k_lo = std::fmax(k_lo, s.own_hi_closed[a] ? -std::floor(-at_hi) : std::floor(at_hi) + 1.0);
+            k_hi = std::fmin(k_hi, std::floor(at_lo) + 1.0);
+        }
+    }
+    *first = int64_t(k_lo);
+    *end = k_hi > k_lo ? int64_t(k_hi) : int64_t(k_lo);
+}
+
 void store(double out[3], V3 a) {
     out[0] = a.x;
     out[1] = a.y;
@@ -59,9 +86,15 @@ void store(double out[3], V3 a) {
 RaySpace make_ray_space(const VolumeConfig &v) {
     RaySpace s{};
     s.reference = v.spacing[0];
+    s.brick = v.brick;
     for (int a = 0; a < 3; ++a) {
         s.lo[a] = -0.5;
-        s.hi[a] = double(v.dims[a]) - 0.5;
+        s.hi[a] = double(v.global_dims[a]) - 0.5;
+        s.own_lo[a] = double(v.owned_first[a]) - 0.5;
+        s.own_hi[a] = double(v.owned_end[a]) - 0.5;
+        s.own_hi_closed[a] = v.owned_end[a] == v.global_dims[a];
+        s.offset[a] = double(v.offset[a]);
+        s.local_hi[a] = double(v.dims[a]) - 0.5;
         s.spacing[a] = v.spacing[a];
         s.reference = v.spacing[a] < s.reference ? v.spacing[a] : s.reference;
         s.origin[a] = v.origin[a];
@@ -96,7 +129,7 @@ hso_status resolve_clipping(const hso_render_desc &d, const VolumeConfig &v, Ray
         c.hi[a] = space->hi[a];
         if (!d.crop) continue;
         const uint32_t first = d.crop_box[2 * a], last = d.crop_box[2 * a + 1];
-        if (first > last || last >= v.dims[a]) return HSO_ERROR_INVALID_ARGUMENT;
+        if (first > last || last >= v.global_dims[a]) return HSO_ERROR_INVALID_ARGUMENT;
         c.lo[a] = double(first) - 0.5;
         c.hi[a] = double(last) + 0.5;
     }
@@ -257,6 +290,18 @@ void make_ray(const CameraFrame &cam, const RaySpace &space, uint32_t x, uint32_
             e[a] = e[a] + d[a] * first;
             e[a] = e[a] < space.lo[a] ? space.lo[a] : (e[a] > space.hi[a] ? space.hi[a] : e[a]);
         }
+    }
+    if (space.brick) {  // the brick's share of the global lattice, in local indices
+        int64_t first, end;
+        brick_points(space, e, d, step, length, &first, &end);
+        if (end <= first) return;
+        for (int a = 0; a < 3; ++a) {
+            double local = e[a] + d[a] * (double(first) * step) - space.offset[a];
+            local = local < -0.5 ? -0.5 : (local > space.local_hi[a] ? space.local_hi[a] : local);
+            out->entry[a] = float(local);
+        }
+        out->count = end - first;
+        return;
     }
     for (int a = 0; a < 3; ++a) out->entry[a] = float(e[a]);
     const double points = std::floor(length / step) + 1.0;

@@ -35,6 +35,11 @@ struct RaySpace {
     bool oriented;              // world = origin + direction * volume frame (hso.h, ORIENTATION)
     double direction[3][3], origin[3];
     RayClip clip;
+    // BRICKS (hso.h): lo and hi above are the global box; the brick owns [own_lo, own_hi) per
+    // axis (closed where own_hi_closed), and local index = global index - offset.
+    bool brick;
+    double own_lo[3], own_hi[3], offset[3], local_hi[3];
+    bool own_hi_closed[3];
 };
 
 RaySpace make_ray_space(const VolumeConfig &v);

@@ -22,6 +22,10 @@ struct VolumeConfig {
     bool oriented;            // false: direction is the identity and origin 0 (world = volume frame)
     double direction[3][3];
     double origin[3];
+    // BRICKS (hso.h): global voxel = local voxel + offset; the brick owns [first, end) per axis.
+    bool brick;
+    uint32_t global_dims[3];  // = dims when not a brick
+    uint32_t offset[3], owned_first[3], owned_end[3];
 };
 
 struct EngineConfig {

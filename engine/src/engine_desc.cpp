@@ -39,6 +39,29 @@ hso_status resolve_orientation(const hso_volume_desc &v, VolumeConfig *out) {
     return HSO_OK;
 }
 
+// BRICKS in hso.h.
+hso_status resolve_brick(const hso_volume_desc &v, VolumeConfig *out) {
+    const bool brick = v.global_dims[0] || v.global_dims[1] || v.global_dims[2];
+    out->brick = brick;
+    for (int a = 0; a < 3; ++a) {
+        if (!brick) {
+            out->global_dims[a] = out->owned_end[a] = out->dims[a];
+            out->offset[a] = out->owned_first[a] = 0;
+            continue;
+        }
+        const uint64_t g = v.global_dims[a], o = v.brick_offset[a], first = v.owned_first[a], end = v.owned_end[a];
+        const uint64_t held_end = o + out->dims[a];
+        if (g < 1 || g > HSO_MAX_DIM || held_end > g || first < o || first >= end || end > held_end)
+            return HSO_ERROR_INVALID_BRICK;
+        if ((first > 0 && first < o + 1) || (end < g && end + 1 > held_end)) return HSO_ERROR_INVALID_BRICK;
+        out->global_dims[a] = uint32_t(g);
+        out->offset[a] = uint32_t(o);
+        out->owned_first[a] = uint32_t(first);
+        out->owned_end[a] = uint32_t(end);
+    }
+    return HSO_OK;
+}
+
 hso_status resolve_volume(const hso_volume_desc &v, VolumeConfig *out) {
     if (!v.voxels) return HSO_ERROR_NULL_POINTER;
     switch (enum_bits(v.type)) {
@@ -80,6 +103,7 @@ hso_status resolve_volume(const hso_volume_desc &v, VolumeConfig *out) {
     out->row_stride = row;
     out->slice_stride = slice;
     out->voxels = static_cast<const unsigned char *>(v.voxels);
+    if (hso_status s = resolve_brick(v, out); s != HSO_OK) return s;
     return resolve_orientation(v, out);
 }
 

@@ -130,18 +130,22 @@ HSO_INLINE void make_rays(const CameraFrame &cam, const RaySpace &space, uint32_
     }
 }
 
-// The kernel's RowRays (kernel.h): make_rays over a row of up to a tile's pixels.
+// The kernel's RowRays (kernel.h): make_rays over a row of up to a tile's pixels. A brick's
+// share of the lattice (hso.h, BRICKS) is found by the scalar set-up only: every level sets rays
+// up bit for bit alike, so the image does not change.
 template <class L>
 void row_rays(const PreparedRender &pr, uint32_t x0, uint32_t n, uint32_t y, Ray *out) {
     if constexpr (L::W > 1) {
-        using DL = typename L::DLanes;
-        for (uint32_t i = 0; i < n; i += DL::W) {
-            const uint32_t m = n - i < uint32_t(DL::W) ? n - i : uint32_t(DL::W);
-            make_rays<DL>(pr.camera, pr.space, x0 + i, m, y, pr.setup.step, pr.options.jitter, out + i);
+        if (!pr.space.brick) {
+            using DL = typename L::DLanes;
+            for (uint32_t i = 0; i < n; i += DL::W) {
+                const uint32_t m = n - i < uint32_t(DL::W) ? n - i : uint32_t(DL::W);
+                make_rays<DL>(pr.camera, pr.space, x0 + i, m, y, pr.setup.step, pr.options.jitter, out + i);
+            }
+            return;
         }
-    } else {
-        for (uint32_t i = 0; i < n; ++i) make_ray(pr.camera, pr.space, x0 + i, y, pr.setup.step, pr.options.jitter, out + i);
     }
+    for (uint32_t i = 0; i < n; ++i) make_ray(pr.camera, pr.space, x0 + i, y, pr.setup.step, pr.options.jitter, out + i);
 }
 
 }  // namespace hso

@@ -55,6 +55,9 @@ hso_status resolve_options(const Engine &e, const hso_render_desc &d, RenderOpti
                     : mode == HSO_MODE_MINIP ? Projection::Minimum
                                              : Projection::Composite;
     if (o->projection != Projection::Composite && (o->shade || o->preintegrate)) return HSO_ERROR_INVALID_ARGUMENT;
+    // A brick's segments and extremes would span bricks (hso.h, BRICKS).
+    if (e.config.volume.brick && (o->projection != Projection::Composite || o->preintegrate))
+        return HSO_ERROR_INVALID_ARGUMENT;
     return HSO_OK;
 }
 

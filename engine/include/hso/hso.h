@@ -188,6 +188,8 @@ typedef enum hso_status {
     HSO_ERROR_WORK_LIMIT = -21,           /* the render needed more than max_samples samples */
     HSO_ERROR_INVALID_ORIENTATION = -22,  /* a volume direction matrix that is not orthonormal,
                                              or a non-finite direction or origin */
+    HSO_ERROR_INVALID_BRICK = -23,        /* a brick outside its global volume, owning voxels it
+                                             does not hold, or without its ghost layer */
     HSO_STATUS_FORCE_32 = 0x7fffffff
 } hso_status;
 
@@ -306,8 +308,31 @@ typedef struct hso_volume_desc {
                                 finite, unit columns at right angles (a rotation or a
                                 reflection) to within 1e-3: see ORIENTATION */
     float origin[3];         /* world position of voxel (0, 0, 0); 0 = the world origin */
+    /* BRICKS (below): all 0 = these voxels are the whole volume. */
+    uint32_t global_dims[3];   /* the whole volume's dims, each 1 .. HSO_MAX_DIM */
+    uint32_t brick_offset[3];  /* global index of this array's voxel (0, 0, 0) */
+    uint32_t owned_first[3];   /* the global voxels this brick renders: first .. end - 1 per axis */
+    uint32_t owned_end[3];
 } hso_volume_desc;
 /* Strides must be multiples of the voxel size, and voxels aligned to the voxel size. */
+/* BRICKS (sort-last rendering of a volume too large for one engine). An engine may hold one
+   brick of a larger volume: its voxels are global voxels brick_offset .. brick_offset + dims - 1,
+   of which it owns owned_first .. owned_end - 1 per axis; the rest are ghost voxels, read by the
+   filter but never rendered by this brick. Give at least one ghost layer beyond the owned voxels
+   on every side that is not a face of the global volume (two with shading, whose gradients read
+   one voxel further); HSO_ERROR_INVALID_BRICK otherwise. direction, origin and the camera are
+   those of the global volume (voxel 0 is global voxel 0), so every brick sees the same rays. A
+   brick renders the points of each ray's global lattice (the whole volume's: t_entry on the
+   global box, jitter and clipping included) that lie in the half-open box it owns, [first - 0.5,
+   end - 0.5) per axis in global index space (closed where end is the global dims), so bricks that
+   tile the volume share out every lattice point exactly once: the lattice_points of the bricks
+   add up to the whole volume's. Each pixel holds the brick's premultiplied RGBA over the
+   background (give 0 to composite): compositing the bricks' images front to back in visibility
+   order, C = C_front + (1 - alpha_front) C_back, gives the whole volume's image up to float
+   rounding (docs/DESIGN.md "Bricks"), exactly so in its lattice points with termination_opacity
+   1 (early termination happens per brick, on the brick's own opacity). Projections and
+   pre-integration with a brick give HSO_ERROR_INVALID_ARGUMENT (a segment or an extreme spans
+   bricks). The crop box is in global voxels. */
 /* ORIENTATION. Voxel (i, j, k) sits at world position origin + D * (i * spacing[0], j *
    spacing[1], k * spacing[2]), D the direction matrix (identity by default): the index-to-world
    matrix of NIfTI, NRRD, MetaImage and DICOM files, split into direction cosines, spacing and
