@@ -20,6 +20,10 @@ class VolumeDesc(ctypes.Structure):
         ("slice_stride", ctypes.c_size_t),
         ("direction", ctypes.c_float * 9),
         ("origin", ctypes.c_float * 3),
+        ("global_dims", ctypes.c_uint32 * 3),
+        ("brick_offset", ctypes.c_uint32 * 3),
+        ("owned_first", ctypes.c_uint32 * 3),
+        ("owned_end", ctypes.c_uint32 * 3),
     ]
 
 
