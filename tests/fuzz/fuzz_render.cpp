@@ -4,7 +4,7 @@
 // The input builds (through FuzzedDataProvider) a volume of 1..20 voxels a side (uint8, uint16
 // or int16; noise, sparse points, a ball, a checkerboard, constant, or the input's own bytes),
 // spacings, an orientation for a third (a signed axis permutation or a rotation, about an
-// origin), octree levels, a transfer function (1..256 entries, opacities among 0, 1e-6, 1 and
+// origin), a brick of a larger volume for a quarter, octree levels, a transfer function (1..256 entries, opacities among 0, 1e-6, 1 and
 // arbitrary; windows possibly narrower than one value), and a render desc whose camera fields
 // are drawn from the values that break ray casters (+-0, denormals, 1e-12, 1e-7 off a face,
 // octant faces, the box's faces, 1e6 .. 3e38, NaN, infinities) or are raw float bits, with or
@@ -147,6 +147,18 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     }
     if (placement == 1 || placement == 2)
         for (float &o : desc.volume.origin) o = in.ConsumeBool() ? 0.0f : float(in.ConsumeIntegral<int16_t>());
+    // A quarter are a brick of a larger volume (hso.h, BRICKS): up to 40 more voxels around
+    // them, owning what their ghost layer allows (or, rarely, too much: refused, and skipped).
+    if (in.ConsumeIntegralInRange<int>(0, 3) == 0)
+        for (int a = 0; a < 3; ++a) {
+            const uint32_t before = in.ConsumeIntegralInRange<uint32_t>(0, 20), after = in.ConsumeIntegralInRange<uint32_t>(0, 20);
+            desc.volume.global_dims[a] = before + dims[a] + after;
+            desc.volume.brick_offset[a] = before;
+            const uint32_t ghost_lo = before ? in.ConsumeIntegralInRange<uint32_t>(0, 2) : 0;
+            const uint32_t ghost_hi = after ? in.ConsumeIntegralInRange<uint32_t>(0, 2) : 0;
+            desc.volume.owned_first[a] = before + ghost_lo;
+            desc.volume.owned_end[a] = before + dims[a] - ghost_hi;
+        }
     desc.worker_count = 1;
     desc.octree_levels = in.ConsumeIntegralInRange<uint32_t>(0, 16);
     desc.build_distance_map = 1;
