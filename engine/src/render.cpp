@@ -58,6 +58,9 @@ hso_status resolve_options(const Engine &e, const hso_render_desc &d, RenderOpti
     // Labels have no order to project and no blend to pre-integrate (hso.h LABEL MAPS).
     o->labels = e.tf.set && e.tf.labels;
     if (o->labels && (o->projection != Projection::Composite || o->preintegrate)) return HSO_ERROR_INVALID_ARGUMENT;
+    // A brick's segments and extremes would span bricks (hso.h, BRICKS).
+    if (e.config.volume.brick && (o->projection != Projection::Composite || o->preintegrate))
+        return HSO_ERROR_INVALID_ARGUMENT;
     return HSO_OK;
 }
 
