@@ -286,7 +286,7 @@ class Binding(unittest.TestCase):
         expected = tuple(int(re.search(r"#define HSO_VERSION_%s (\d+)" % part, text).group(1))
                          for part in ("MAJOR", "MINOR", "PATCH"))
         self.assertEqual(hso.version(), expected)
-        self.assertEqual(expected, (0, 5, 0))  # 0.5.0: hso_render_desc grew mode, clip planes and crop
+        self.assertEqual(expected, (0, 6, 0))  # 0.6.0: hso_volume_desc grew direction, origin and the brick fields, the transfer function labels
 
 
 if __name__ == "__main__":

@@ -140,7 +140,7 @@ extern "C" {
 #endif
 
 #define HSO_VERSION_MAJOR 0
-#define HSO_VERSION_MINOR 5
+#define HSO_VERSION_MINOR 6
 #define HSO_VERSION_PATCH 0
 /* One number that grows with every release: major * 10000 + minor * 100 + patch. */
 #define HSO_VERSION (HSO_VERSION_MAJOR * 10000 + HSO_VERSION_MINOR * 100 + HSO_VERSION_PATCH)
