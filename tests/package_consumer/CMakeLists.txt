@@ -4,7 +4,7 @@
 cmake_minimum_required(VERSION 3.16)
 project(hso_package_consumer LANGUAGES C)
 
-find_package(hso 0.5 REQUIRED CONFIG COMPONENTS io)
+find_package(hso 0.6 REQUIRED CONFIG COMPONENTS io)
 add_executable(hso_consumer consumer.c)
 set_target_properties(hso_consumer PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON)
 target_link_libraries(hso_consumer PRIVATE hso::hso)
