@@ -38,23 +38,10 @@ HSO_INLINE int32_t label_of(T v, int32_t n) {
     }
 }
 
-// The trilinear blend at p of the indicator field [voxel == label], with sample_trilinear's
-// filter and operation order.
+// The trilinear blend at p of the indicator field [voxel == label] (volume.h, blend_trilinear).
 template <class T>
 HSO_INLINE float indicator_trilinear(const VolumeView &v, const float p[3], int32_t label) {
-    const FilterAxis x = filter_axis(p[0], v.dim[0]);
-    const FilterAxis y = filter_axis(p[1], v.dim[1]);
-    const FilterAxis z = filter_axis(p[2], v.dim[2]);
-    const unsigned char *base = v.voxels + y.c0 * v.row + z.c0 * v.slice;
-    const ptrdiff_t dy = (y.c1 - y.c0) * v.row, dz = (z.c1 - z.c0) * v.slice;
-    const T *r00 = reinterpret_cast<const T *>(base), *r10 = reinterpret_cast<const T *>(base + dy);
-    const T *r01 = reinterpret_cast<const T *>(base + dz), *r11 = reinterpret_cast<const T *>(base + dy + dz);
-    const auto is = [label](T value) { return label_of<T>(value, label + 1) == label ? 1.0f : 0.0f; };
-    const float a = lerp(is(r00[x.c0]), is(r00[x.c1]), x.f);
-    const float b = lerp(is(r10[x.c0]), is(r10[x.c1]), x.f);
-    const float c = lerp(is(r01[x.c0]), is(r01[x.c1]), x.f);
-    const float d = lerp(is(r11[x.c0]), is(r11[x.c1]), x.f);
-    return lerp(lerp(a, b, y.f), lerp(c, d, y.f), z.f);
+    return blend_trilinear<T>(v, p, [label](T value) { return label_of<T>(value, label + 1) == label ? 1.0f : 0.0f; });
 }
 
 // Classifies, shades and composites lattice point p whose nearest voxel holds `label` (>= 0).

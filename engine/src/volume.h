@@ -67,9 +67,11 @@ HSO_INLINE FilterAxis filter_axis(float p, int32_t dim) {
 
 HSO_INLINE float lerp(float a, float b, float t) { return a + t * (b - a); }
 
-// The trilinear sample at index-space position p. Reads only voxels c0 and c1 of each axis.
-template <class T>
-HSO_INLINE float sample_trilinear(const VolumeView &v, const float p[3]) {
+// The trilinear blend at index-space position p of value(voxel) (the voxel itself for
+// sample_trilinear, a label's indicator for integrate_labels.h). Reads only voxels c0 and c1 of
+// each axis; every caller gets the same filter and operation order.
+template <class T, class Value>
+HSO_INLINE float blend_trilinear(const VolumeView &v, const float p[3], Value value) {
     const FilterAxis x = filter_axis(p[0], v.dim[0]);
     const FilterAxis y = filter_axis(p[1], v.dim[1]);
     const FilterAxis z = filter_axis(p[2], v.dim[2]);
@@ -78,11 +80,17 @@ HSO_INLINE float sample_trilinear(const VolumeView &v, const float p[3]) {
     const ptrdiff_t dy = (y.c1 - y.c0) * v.row, dz = (z.c1 - z.c0) * v.slice;
     const T *r00 = reinterpret_cast<const T *>(base), *r10 = reinterpret_cast<const T *>(base + dy);
     const T *r01 = reinterpret_cast<const T *>(base + dz), *r11 = reinterpret_cast<const T *>(base + dy + dz);
-    const float a = lerp(float(r00[x.c0]), float(r00[x.c1]), x.f);
-    const float b = lerp(float(r10[x.c0]), float(r10[x.c1]), x.f);
-    const float c = lerp(float(r01[x.c0]), float(r01[x.c1]), x.f);
-    const float d = lerp(float(r11[x.c0]), float(r11[x.c1]), x.f);
+    const float a = lerp(value(r00[x.c0]), value(r00[x.c1]), x.f);
+    const float b = lerp(value(r10[x.c0]), value(r10[x.c1]), x.f);
+    const float c = lerp(value(r01[x.c0]), value(r01[x.c1]), x.f);
+    const float d = lerp(value(r11[x.c0]), value(r11[x.c1]), x.f);
     return lerp(lerp(a, b, y.f), lerp(c, d, y.f), z.f);
+}
+
+// The trilinear sample at index-space position p.
+template <class T>
+HSO_INLINE float sample_trilinear(const VolumeView &v, const float p[3]) {
+    return blend_trilinear<T>(v, p, [](T voxel) { return float(voxel); });
 }
 
 }  // namespace hso
