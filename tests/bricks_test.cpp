@@ -168,8 +168,7 @@ TEST_CASE("bricks composited in visibility order equal the whole volume, and sha
                 const Composite got = render_bricks(v, bricks, rd, table);
                 CHECK(got.lattice_points == ws.lattice_points);
                 CHECK(got.samples == ws.samples);
-                float diff = 0.0f;
-                for (size_t i = 0; i < want.size(); ++i) diff = std::fmax(diff, std::fabs(want[i] - got.rgba[i]));
+                const float diff = largest_difference(want, got.rgba);
                 CHECK(diff <= 1e-5f);
                 worst = std::fmax(worst, diff);
             }
@@ -208,9 +207,7 @@ TEST_CASE("lattice points exactly on a seam belong to one brick") {
                 const std::vector<float> want = render_f32(whole, rd, kSize, kSize, &ws);
                 const Composite got = render_bricks(v, bricks, rd, table);
                 CHECK(got.lattice_points == ws.lattice_points);
-                float diff = 0.0f;
-                for (size_t i = 0; i < want.size(); ++i) diff = std::fmax(diff, std::fabs(want[i] - got.rgba[i]));
-                CHECK(diff <= 1e-5f);
+                CHECK(largest_difference(want, got.rgba) <= 1e-5f);
             }
 }
 

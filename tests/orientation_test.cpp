@@ -67,12 +67,6 @@ hso_engine_desc oriented_desc(const Volume &v, const float direction[9], const f
     return d;
 }
 
-float largest_difference(const std::vector<float> &a, const std::vector<float> &b) {
-    float worst = 0.0f;
-    for (size_t i = 0; i < a.size(); ++i) worst = std::fmax(worst, std::fabs(a[i] - b[i]));
-    return worst;
-}
-
 // Cameras in the plain volume's world: an oblique perspective and an orthographic view.
 std::vector<hso_render_desc> scenes(const Volume &v) {
     std::vector<hso_render_desc> out;

@@ -308,6 +308,12 @@ std::vector<uint8_t> render_u8(const Engine &e, const hso_render_desc &rd, uint3
     return px;
 }
 
+float largest_difference(const std::vector<float> &a, const std::vector<float> &b) {
+    float worst = 0.0f;
+    for (size_t i = 0; i < a.size(); ++i) worst = std::fmax(worst, std::fabs(a[i] - b[i]));
+    return worst;
+}
+
 bool same_bits(const std::vector<float> &a, const std::vector<float> &b, size_t *first) {
     if (a.size() != b.size()) return false;
     for (size_t i = 0; i < a.size(); ++i)

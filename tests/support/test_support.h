@@ -116,6 +116,9 @@ struct Variant {
 };
 std::vector<Variant> accelerated_variants(bool with_distance_map = true);
 
+// The largest absolute difference between two images' floats (same size).
+float largest_difference(const std::vector<float> &a, const std::vector<float> &b);
+
 // Bitwise image equality, and the first differing float (for messages).
 bool same_bits(const std::vector<float> &a, const std::vector<float> &b, size_t *first = nullptr);
 
