@@ -107,7 +107,8 @@ hso_add_test_per_simd_level(oracle hso_oracle_tests LABELS threads)
 add_library(hso_format_fixtures STATIC formats/format_fixtures.cpp)
 target_include_directories(hso_format_fixtures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hso_format_fixtures PUBLIC ZLIB::ZLIB)
-add_executable(hso_formats_tests doctest_main.cpp formats_test.cpp anatomical_views_test.cpp reader_limits_test.cpp transfer_function_fit_test.cpp)
+add_executable(hso_formats_tests doctest_main.cpp formats_test.cpp anatomical_views_test.cpp reader_limits_test.cpp transfer_function_fit_test.cpp
+  brick_layout_test.cpp)
 target_link_libraries(hso_formats_tests PRIVATE hso_tools_io hso_format_fixtures doctest::doctest)
 add_test(NAME formats COMMAND hso_formats_tests)
 
@@ -290,3 +291,10 @@ add_executable(hso_knob_front_tests doctest_main.cpp knob_front_test.cpp
 target_include_directories(hso_knob_front_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools)
 target_link_libraries(hso_knob_front_tests PRIVATE doctest::doctest)
 add_test(NAME knob_front COMMAND hso_knob_front_tests)
+
+# hso-render-mpi (HSO_BUILD_MPI): mpirun -np 4 against hso-render on a shared dataset.
+if(TARGET hso-render-mpi)
+  add_test(NAME render_mpi COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/render_mpi_test.sh
+           $<TARGET_FILE_DIR:hso-render> ${HSO_DATA_DIR} ${MPIEXEC_EXECUTABLE})
+  set_tests_properties(render_mpi PROPERTIES LABELS mpi TIMEOUT 900)
+endif()

@@ -4,11 +4,13 @@
 add_library(hso_tools_io STATIC
   common/cli.cpp
   common/datasets.cpp
+  common/brick_layout.cpp
   common/engine_session.cpp
   common/json_writer.cpp
   common/orientation.cpp
   common/progress.cpp
   common/progress_bar.cpp
+  common/render_options.cpp
   common/regular_file.cpp
   common/replace_file.cpp
   common/transfer_function_file.cpp
@@ -90,6 +92,11 @@ endif()
 
 add_executable(hso-diff hso_diff.cpp)
 target_link_libraries(hso-diff PRIVATE hso_tools_image)
+
+# hso-render-mpi: sort-last rendering of bricks under MPI, composited with IceT (optional).
+if(HSO_BUILD_MPI)
+  add_subdirectory(hso_render_mpi)
+endif()
 
 # hso-view: the volume in a browser; needs cpp-httplib (Debian libcpp-httplib-dev).
 pkg_check_modules(HTTPLIB IMPORTED_TARGET cpp-httplib)

@@ -18,6 +18,7 @@
 #include "common/label_table_file.h"
 #include "common/progress.h"
 #include "common/progress_bar.h"
+#include "common/render_options.h"
 #include "common/transfer_function_file.h"
 #include "common/volume_file.h"
 
@@ -77,66 +78,13 @@ output      --frames N (1; reports the median)  --json  --quiet
                            OUT_0000.png, OUT_0001.png, ...; a progress bar on stderr)
 )";
 
-// Bounds the work of one frame. A legitimate render takes far less (a 4096^2 image at step
-// 0.25 through a 1024^3 volume, unterminated: ~7e10), while a needle volume seen end on at step
-// 1/1024 takes 1e13 and more.
-constexpr uint64_t kDefaultMaxSamples = 100000000000ull;
-
-struct Options {
-    std::string volume_path, tf, output, labels;
+struct Options : RenderOptions {
+    std::string labels;
     double label_opacity = 1.0;
-    VolumeOverrides overrides;
-    bool opaque = false, ortho = false, shade = false, json = false, quiet = false, jitter = true,
-         preintegrate = false;
+    bool preintegrate = false;
     hso_mode mode = HSO_MODE_COMPOSITE;
-    std::vector<std::array<float, 4>> clip_planes;
-    bool crop = false;
-    uint32_t crop_box[6] = {0, 0, 0, 0, 0, 0};
-    double azimuth = 0, elevation = 20, distance = 1.5, fov = 30, pan[2] = {0, 0};
-    bool has_elevation = false, has_up = false;
-    std::string view;  // --view: "" = the orbit's default base
-    double up[3] = {0, 0, 0};
-    uint32_t width = 512, height = 512, frames = 1, levels = 0, threads = 2, turntable = 0;
-    float step = 0.5f, termination = 0.99f, background[4] = {0, 0, 0, 1};
-    // The engine's default: the octree with exact leaps (the fastest exact choice that needs no
-    // distance-map build), or none for a projection of dense data (hso.h, hso_accelerator).
-    hso_accelerator accel = HSO_ACCEL_DEFAULT;
-    hso_leap leap = HSO_LEAP_EXACT;
-    hso_resume resume = HSO_RESUME_DEFAULT;  // the engine picks the fastest (up-one)
-    hso_simd simd = HSO_SIMD_AUTO;
-    uint64_t max_samples = kDefaultMaxSamples;
+    uint32_t turntable = 0;
 };
-
-template <class E>
-E pick(const std::string &option, const std::string &value,
-       std::initializer_list<std::pair<const char *, E>> choices) {
-    std::string names;
-    for (const auto &c : choices) {
-        if (value == c.first) return c.second;
-        names += names.empty() ? c.first : std::string("|") + c.first;
-    }
-    throw UsageError(option + ": '" + value + "' is not one of " + names);
-}
-
-const char *accel_name(hso_accelerator a) {
-    switch (a) {
-        case HSO_ACCEL_NONE: return "none";
-        case HSO_ACCEL_OCTREE: return "octree";
-        case HSO_ACCEL_DISTANCE_MAP: return "distance-map";
-        case HSO_ACCEL_HALF_SKEWED: return "half-skewed";
-        default: return "default";
-    }
-}
-
-const char *resume_name(hso_resume r) {
-    switch (r) {
-        case HSO_RESUME_TOP: return "top";
-        case HSO_RESUME_STAY: return "stay";
-        case HSO_RESUME_UP_ONE: return "up-one";
-        case HSO_RESUME_CLIMB: return "climb";
-        default: return "default";
-    }
-}
 
 std::string frame_path(const std::string &output, uint32_t frame);
 
@@ -159,90 +107,16 @@ Options parse(int argc, char **argv) {
         } else if (a == "--list-presets") {
             for (const Preset &p : presets()) std::printf("%-14s %s\n", p.name, p.description);
             std::exit(0);
-        } else if (read_volume_option(r, a, &o.overrides)) {
-        } else if (a == "--tf") o.tf = r.value(a);
-        else if (a == "--labels") o.labels = r.value(a);
+        } else if (a == "--labels") o.labels = r.value(a);
         else if (a == "--label-opacity") o.label_opacity = r.number(a, 0, 1e6);
-        else if (a == "--opaque") o.opaque = true;
-        else if (a == "--azimuth") o.azimuth = r.number(a, -1e6, 1e6);
-        else if (a == "--elevation") {
-            o.elevation = r.number(a, -1e6, 1e6);
-            o.has_elevation = true;
-        } else if (a == "--view") {
-            o.view = r.value(a);
-            orbit_base(o.view, nullptr);  // refused here, before the volume is read
-        } else if (a == "--up") {
-            for (double &x : o.up) x = r.number(a, -1e6, 1e6);
-            o.has_up = true;
-        }
-        else if (a == "--distance") o.distance = r.number(a, 1e-3, 1e4);
-        else if (a == "--fov") o.fov = r.number(a, 0.01, 179);
-        else if (a == "--ortho") o.ortho = true;
-        else if (a == "--pan") {
-            o.pan[0] = r.number(a, -1e3, 1e3);
-            o.pan[1] = r.number(a, -1e3, 1e3);
-        }
-        else if (a == "--size") {
-            const auto wh = parse_list(r.value(a), 'x', 2, a, 1, HSO_MAX_IMAGE_DIM);
-            o.width = uint32_t(wh[0]);
-            o.height = uint32_t(wh[1]);
-            if (o.width != wh[0] || o.height != wh[1]) throw UsageError("--size takes whole numbers");
-        } else if (a == "-o" || a == "--output") o.output = r.value(a);
-        else if (a == "--background") {
-            const auto c = parse_list(r.value(a), ',', 4, a, 0, 1);
-            for (int i = 0; i < 4; ++i) o.background[i] = float(c[size_t(i)]);
-        } else if (a == "--step") o.step = float(r.number(a, 1.0 / 1024, 64));
-        else if (a == "--termination") o.termination = float(r.number(a, 1e-6, 1));
-        else if (a == "--shade") o.shade = true;
-        else if (a == "--no-jitter") o.jitter = false;
         else if (a == "--preintegrate") o.preintegrate = true;
         else if (a == "--mode")
             o.mode = pick<hso_mode>(a, r.value(a), {{"composite", HSO_MODE_COMPOSITE}, {"mip", HSO_MODE_MIP},
                                                     {"minip", HSO_MODE_MINIP}});
-        else if (a == "--clip") {
-            if (o.clip_planes.size() == HSO_MAX_CLIP_PLANES)
-                throw UsageError("--clip: at most " + std::to_string(HSO_MAX_CLIP_PLANES) + " planes");
-            std::array<float, 4> p{};
-            for (float &x : p) x = float(r.number(a, -1e30, 1e30));
-            if (p[0] == 0.0f && p[1] == 0.0f && p[2] == 0.0f) throw UsageError("--clip: the normal NX NY NZ is zero");
-            o.clip_planes.push_back(p);
-        } else if (a == "--crop") {
-            o.crop = true;
-            for (uint32_t &x : o.crop_box) x = r.integer(a, 0, HSO_MAX_DIM - 1);
-            for (int axis = 0; axis < 3; ++axis)
-                if (o.crop_box[2 * axis] > o.crop_box[2 * axis + 1])
-                    throw UsageError(std::string("--crop: the first ") + "xyz"[axis] + " voxel " +
-                                     std::to_string(o.crop_box[2 * axis]) + " is after the last " +
-                                     std::to_string(o.crop_box[2 * axis + 1]));
-        }
-        else if (a == "--accel")
-            o.accel = pick<hso_accelerator>(a, r.value(a), {{"none", HSO_ACCEL_NONE}, {"octree", HSO_ACCEL_OCTREE},
-                                                            {"half-skewed", HSO_ACCEL_HALF_SKEWED},
-                                                            {"distance-map", HSO_ACCEL_DISTANCE_MAP}});
-        else if (a == "--leap")
-            o.leap = pick<hso_leap>(a, r.value(a), {{"template", HSO_LEAP_TEMPLATE}, {"exact", HSO_LEAP_EXACT}});
-        else if (a == "--resume")
-            o.resume = pick<hso_resume>(a, r.value(a), {{"top", HSO_RESUME_TOP}, {"stay", HSO_RESUME_STAY},
-                                                        {"up-one", HSO_RESUME_UP_ONE}, {"climb", HSO_RESUME_CLIMB}});
-        else if (a == "--levels") o.levels = r.integer(a, 1, HSO_MAX_OCTREE_LEVELS);
-        else if (a == "--threads") o.threads = r.integer(a, 1, HSO_MAX_WORKERS);
-        else if (a == "--simd") o.simd = parse_simd(a, r.value(a));
-        else if (a == "--max-samples") {
-            const double n = r.number(a, 0, 1e18);
-            if (n != std::floor(n)) throw UsageError("--max-samples takes a whole number");
-            o.max_samples = uint64_t(n);
-        }
-        else if (a == "--frames") o.frames = r.integer(a, 1, 10000);
         else if (a == "--turntable") o.turntable = r.integer(a, 1, 10000);
-        else if (a == "--json") o.json = true;
-        else if (a == "--quiet") o.quiet = true;
-        else if (!a.empty() && a[0] == '-') throw UsageError("unknown option '" + a + "' (see --help)");
-        else if (o.volume_path.empty()) o.volume_path = a;
-        else throw UsageError("more than one volume given: '" + o.volume_path + "' and '" + a + "'");
+        else if (!read_render_option(r, a, &o)) throw UsageError("unknown option '" + a + "' (see --help)");
     }
-    if (o.volume_path.empty()) throw UsageError("no volume given (see --help)");
-    if (!o.view.empty() && !o.has_elevation) o.elevation = 0.0;  // the view itself, not 20 degrees above it
-    if (o.has_up) orbit_base(o.view, o.up);  // an up along the view is refused before the volume is read
+    finish_render_options(&o);
     if (o.mode != HSO_MODE_COMPOSITE && (o.shade || o.preintegrate))
         throw UsageError(std::string("--mode ") + (o.mode == HSO_MODE_MIP ? "mip" : "minip") + " takes neither " +
                          (o.shade ? "--shade" : "--preintegrate") + " (a projection has no lighting and no segments)");
@@ -261,12 +135,6 @@ Options parse(int argc, char **argv) {
     return o;
 }
 
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    const size_t n = v.size();
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 void report_load(double fraction, void *) {
     (void)fraction;  // SlowPhaseNote reports slow loads; nothing per chunk
 }
@@ -277,13 +145,6 @@ std::string frame_path(const std::string &output, uint32_t frame) {
     char number[16];
     std::snprintf(number, sizeof number, "_%04u", frame);
     return output.substr(0, dot) + number + output.substr(dot);
-}
-
-void check_render(hso_status s, uint64_t max_samples) {
-    if (s == HSO_ERROR_WORK_LIMIT)
-        throw ToolError("render: the frame needs more than " + std::to_string(max_samples) +
-                        " samples (--max-samples N raises the limit; 0 removes it)");
-    check(s, "render");
 }
 
 int run(int argc, char **argv) {
@@ -332,33 +193,11 @@ int run(int argc, char **argv) {
     }
     const double tf_ms = (seconds_now() - t_tf) * 1e3;
 
-    // An anatomical view or an explicit up says where up is; else a dataset stored head-down
-    // (cthead) is turned upright.
-    const bool own_up = !o.view.empty() || o.has_up;
-    const OrbitBase base = orbit_base(o.view, o.has_up ? o.up : nullptr);
-    auto camera_at = [&](double azimuth) {
-        hso_camera c = orbit_camera(volume, azimuth, o.elevation, o.distance, o.fov, o.ortho,
-                                    known && !own_up ? known->up_sign : 1.0f, base);
-        pan_camera(&c, volume, o.pan[0], o.pan[1]);
-        return c;
-    };
-    hso_render_desc rd{};
-    rd.camera = camera_at(o.azimuth);
-    rd.step = o.step;
-    rd.termination_opacity = o.termination;
-    std::memcpy(rd.background, o.background, sizeof rd.background);
-    rd.shading = o.shade ? HSO_SHADING_PHONG : HSO_SHADING_NONE;
-    rd.accelerator = o.accel;
-    rd.leap = o.leap;
-    rd.resume = o.resume;
-    rd.jitter = o.jitter ? 1 : 0;
+    const OrbitBase base = orbit_base(o.view, o.has_up ? o.up : nullptr);  // for --json's orbit_up
+    auto camera_at = [&](double azimuth) { return render_camera(o, volume, azimuth); };
+    hso_render_desc rd = render_desc(o, camera_at(o.azimuth));
     rd.preintegrate = o.preintegrate ? 1 : 0;
-    rd.max_samples = o.max_samples;
     rd.mode = o.mode;
-    rd.clip_plane_count = uint32_t(o.clip_planes.size());
-    for (size_t i = 0; i < o.clip_planes.size(); ++i) std::memcpy(rd.clip_planes[i], o.clip_planes[i].data(), sizeof rd.clip_planes[i]);
-    rd.crop = o.crop ? 1 : 0;
-    std::memcpy(rd.crop_box, o.crop_box, sizeof rd.crop_box);
 
     const bool is_float = !o.output.empty() && wants_float_pixels(o.output);
     hso_image image{};

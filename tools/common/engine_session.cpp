@@ -13,7 +13,7 @@ void check(hso_status s, const std::string &what) {
 }
 
 EngineSession::EngineSession(const VolumeFile &volume, uint32_t workers, uint32_t levels,
-                             bool distance_map, hso_simd simd, bool preintegration) {
+                             bool distance_map, hso_simd simd, bool preintegration, const VoxelBox *owned) {
     hso_engine_desc desc{};
     desc.volume.voxels = volume.voxels();
     desc.volume.type = volume.type;
@@ -22,6 +22,13 @@ EngineSession::EngineSession(const VolumeFile &volume, uint32_t workers, uint32_
         desc.volume.spacing[a] = volume.spacing[a];
         desc.volume.origin[a] = float(volume.orientation.origin[a]);
         for (int b = 0; b < 3; ++b) desc.volume.direction[3 * a + b] = float(volume.orientation.direction[a][b]);
+        if (volume.global_dims[0]) {
+            if (!owned) throw ToolError("a brick needs the box it owns");
+            desc.volume.global_dims[a] = volume.global_dims[a];
+            desc.volume.brick_offset[a] = volume.box_first[a];
+            desc.volume.owned_first[a] = owned->first[a];
+            desc.volume.owned_end[a] = owned->end[a];
+        }
     }
     desc.worker_count = workers;
     desc.octree_levels = levels;

@@ -15,8 +15,10 @@ void check(hso_status s, const std::string &what);
 
 class EngineSession {
    public:
+    // A box read (volume.global_dims set) is a brick of its file's volume that renders the
+    // voxels `owned` (global indices; required then).
     EngineSession(const VolumeFile &volume, uint32_t workers, uint32_t levels, bool distance_map,
-                  hso_simd simd = HSO_SIMD_AUTO, bool preintegration = false);
+                  hso_simd simd = HSO_SIMD_AUTO, bool preintegration = false, const VoxelBox *owned = nullptr);
     ~EngineSession();
     EngineSession(const EngineSession &) = delete;
     EngineSession &operator=(const EngineSession &) = delete;

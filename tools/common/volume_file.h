@@ -21,11 +21,15 @@ struct VolumeFile {
     std::string format = "raw";    // which reader: raw, nrrd, metaimage, nifti, slices, dicom
     std::vector<std::string> notes; // what the reader changed or ignored (scaling, spacing...)
     Orientation orientation;       // where the file puts the volume in patient LPS (identity if nowhere)
+    uint32_t global_dims[3] = {0, 0, 0}; // a box read: the whole file's dims (0 = this is the whole volume)
+    uint32_t box_first[3] = {0, 0, 0};   // a box read: the file index of this box's voxel (0, 0, 0)
 
     const void *voxels() const { return storage.data(); }
     size_t voxel_bytes() const { return type == HSO_VOXEL_UINT8 ? 1 : (type == HSO_VOXEL_FLOAT32 ? 4 : 2); }
     uint64_t voxel_count() const { return uint64_t(dims[0]) * dims[1] * dims[2]; }
 };
+
+struct VoxelBox { uint32_t first[3]; uint32_t end[3]; };  // voxels first .. end - 1 per axis
 
 // What the command line says about a volume; unset fields come from the file name.
 struct VolumeOverrides {

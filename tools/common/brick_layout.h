@@ -1,0 +1,43 @@
+// How sort-last rendering cuts a volume into bricks, one per process, and in which order their
+// images composite for a camera. The bricks come from recursive bisection (a k-d tree): each cut
+// halves the process count and splits the current box's longest axis in proportion, so every
+// brick is a box and any camera has a front-to-back order — at each cut the side holding the eye
+// (perspective) or the side the rays enter first (orthographic) comes first.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "hso/hso.h"
+#include "volume_file.h"
+
+namespace hso_tools {
+
+struct Brick {
+    VoxelBox owned;   // the voxels this brick renders (hso_volume_desc owned_first / owned_end)
+    VoxelBox stored;  // what it holds: owned plus the ghost layers, cut at the volume's faces
+};
+
+struct BrickLayout {
+    uint32_t dims[3] = {0, 0, 0};
+    std::vector<Brick> bricks;  // brick i belongs to process (MPI rank) i
+    // The k-d tree: a cut of `axis` at global voxel `at` (voxels below it go to `low`); a child
+    // >= 0 is another cut, < 0 is brick ~child.
+    struct Cut {
+        int axis;
+        uint32_t at;
+        int low, high;
+    };
+    std::vector<Cut> cuts;
+    int root = -1;  // ~0 (brick 0) for a single brick
+};
+
+// Cuts a volume of `dims` into `count` bricks, each with `ghosts` layers of ghost voxels (the
+// engine needs 1, 2 with shading). Throws ToolError when a brick would own no voxel.
+BrickLayout split_volume(const uint32_t dims[3], uint32_t count, uint32_t ghosts);
+
+// The bricks front to back as the camera sees them: `volume` gives the volume's spacing and
+// orientation (its dims are the layout's).
+std::vector<int> visibility_order(const BrickLayout &layout, const hso_camera &camera, const VolumeFile &volume);
+
+}  // namespace hso_tools

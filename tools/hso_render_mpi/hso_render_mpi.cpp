@@ -1,0 +1,312 @@
+// hso-render-mpi: sort-last parallel rendering under MPI. Each process (rank) reads only its
+// brick of the volume file (plus ghost voxels), renders it with the global camera into
+// premultiplied RGBA32F over nothing, and IceT composites the images in the bricks' visibility
+// order; rank 0 puts the result over the background and writes the image.
+#include <mpi.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/brick_layout.h"
+#include "common/datasets.h"
+#include "common/engine_session.h"
+#include "common/image_file.h"
+#include "common/json_writer.h"
+#include "common/render_options.h"
+#include "common/transfer_function_file.h"
+#include "common/volume_file.h"
+#include "icet_compositor.h"
+
+using namespace hso_tools;
+
+namespace {
+
+const char *kUsage = R"(usage: mpirun -np N hso-render-mpi VOLUME [options]
+
+Renders VOLUME as N bricks, one per MPI process, and composites them with IceT: each process
+reads only its brick and two layers of ghost voxels from the file (raw .raw/.raw.gz named
+NAME_XxYxZ_TYPE, NRRD or NIfTI-1; a compressed file is decompressed only up to the brick's last
+byte), so the volume need not fit one process. The picture is hso-render's with the same
+options, up to float rounding (docs/DESIGN.md "Bricks"); rank 0 writes it.
+
+Takes hso-render's volume, transfer function, camera, image and rendering options:
+  --dims --type --spacing  --tf --opaque  --azimuth --elevation --distance --fov --ortho --pan
+  --view --up  --size WxH  -o OUT.png|.exr|.tif  --background  --step --shade --no-jitter
+  --clip --crop  --accel --leap --resume --levels --simd --max-samples  --frames --json --quiet
+with these differences:
+  --termination A (1: each brick stops a ray on its own opacity, so below 1 the picture
+                  differs from hso-render's by up to 1 - A where a ray crosses several bricks)
+  --threads N     (1: workers per process; one process per core is the usual choice)
+  --composite radixk|bswap|tree|radixkr|bswap-folding|automatic (radixk: IceT's single-image
+                  compositing strategy)
+Not available with bricks: --mode mip|minip, --preintegrate, --labels, --turntable.
+)";
+
+struct Options : RenderOptions {
+    std::string strategy = "radixk";
+    bool help = false;
+};
+
+Options parse(int argc, char **argv) {
+    Options o;
+    o.termination = 1.0f;
+    o.threads = 1;
+    ArgReader r(argc, argv);
+    std::string a;
+    while (r.next(&a)) {
+        if (a == "-h" || a == "--help") {
+            o.help = true;  // printed by rank 0; every rank then leaves through MPI_Finalize
+            return o;
+        } else if (a == "--composite") o.strategy = r.value(a);
+        else if (a == "--mode" || a == "--preintegrate" || a == "--labels" || a == "--turntable")
+            throw UsageError(a + " is not available in hso-render-mpi (a projection or a pre-integrated segment "
+                                 "spans bricks; labels and turntables are hso-render's)");
+        else if (!read_render_option(r, a, &o)) throw UsageError("unknown option '" + a + "' (see --help)");
+    }
+    finish_render_options(&o);
+    return o;
+}
+
+// Every process stops when one fails, so none waits forever in a collective call that the
+// others have left: a phase's outcome is agreed on (the worst exit code) before the next begins.
+// Each failing process prints its own message, except usage errors, which every process finds
+// alike and rank 0 prints once.
+struct Stop {
+    int exit_code;
+};
+
+template <class Phase>
+void collectively(int rank, Phase &&phase) {
+    int code = 0;
+    std::string message;
+    try {
+        phase();
+    } catch (const ToolError &e) {
+        code = e.exit_code;
+        message = e.what();
+    } catch (const std::exception &e) {
+        code = 1;
+        message = e.what();
+    }
+    int worst = code;
+    MPI_Allreduce(MPI_IN_PLACE, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    if (code && (code != 2 || rank == 0))
+        std::fprintf(stderr, "hso-render-mpi: %s%s\n", code == 2 ? "" : ("rank " + std::to_string(rank) + ": ").c_str(),
+                     message.c_str());
+    if (worst) throw Stop{worst};
+}
+
+// The camera needs the whole volume's box: the box read with its file's dims.
+VolumeFile whole_volume_of(const VolumeFile &brick) {
+    VolumeFile v;
+    v.name = brick.name;
+    v.path = brick.path;
+    v.type = brick.type;
+    std::memcpy(v.dims, brick.global_dims, sizeof v.dims);
+    std::memcpy(v.spacing, brick.spacing, sizeof v.spacing);
+    v.orientation = brick.orientation;
+    return v;
+}
+
+// As the engine rounds RGBA8 (engine/src/pixel.h).
+unsigned char to_unorm8(float v) {
+    v = v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f;
+    return static_cast<unsigned char>(v * 255.0f + 0.5f);
+}
+
+struct FrameTimes {
+    std::vector<double> render_ms, composite_ms, frame_ms;
+};
+
+int run(int argc, char **argv, int rank, int ranks) {
+    Options o;
+    collectively(rank, [&] {
+        o = parse(argc, argv);
+        if (rank == 0 && !o.help && !o.output.empty())
+            check_image_outputs({o.output}, o.width, o.height, wants_float_pixels(o.output));
+    });
+    if (o.help) {
+        if (rank == 0) std::fputs(kUsage, stdout);
+        return 0;
+    }
+
+    // Read, cut, load this rank's brick, build its engine.
+    VolumeFile brick, whole;
+    BrickLayout layout;
+    std::unique_ptr<EngineSession> session;
+    double load_ms = 0, create_ms = 0;
+    collectively(rank, [&] {
+        const VolumeFile info = read_volume_info(o.volume_path, o.overrides);
+        layout = split_volume(info.dims, uint32_t(ranks), 2);  // two ghost layers: shading reads them
+        const Brick &mine = layout.bricks[size_t(rank)];
+        double t = MPI_Wtime();
+        brick = load_volume_box(o.volume_path, o.overrides, mine.stored);
+        load_ms = (MPI_Wtime() - t) * 1e3;
+        whole = whole_volume_of(brick);
+        t = MPI_Wtime();
+        session = std::make_unique<EngineSession>(brick, o.threads, o.levels, o.accel == HSO_ACCEL_DISTANCE_MAP,
+                                                  o.simd, false, &mine.owned);
+        create_ms = (MPI_Wtime() - t) * 1e3;
+    });
+
+    // The transfer function is fitted to the whole volume's value range (hso-render's table):
+    // every brick's range, ghosts included, reduced.
+    const DatasetInfo *known = find_dataset(whole.name);
+    std::string tf_name = o.tf;
+    if (tf_name.empty()) tf_name = known ? (o.opaque ? known->opaque : known->translucent) : "ramp";
+    collectively(rank, [&] {
+        const std::vector<ControlPoint> points = load_transfer_function(tf_name);
+        const hso_engine_info built = session->info();
+        float range[2] = {-built.value_min, built.value_max};
+        MPI_Allreduce(MPI_IN_PLACE, range, 2, MPI_FLOAT, MPI_MAX, MPI_COMM_WORLD);
+        std::vector<std::string> *notes = rank == 0 ? &brick.notes : nullptr;
+        std::vector<std::string> ignored;
+        const TransferTable table = fit_transfer_function(points, -range[0], range[1], tf_name, notes ? notes : &ignored);
+        const hso_transfer_function_desc tfd = table.desc();
+        check(hso_engine_set_transfer_function(session->get(), &tfd), "transfer function " + tf_name);
+    });
+
+    hso_render_desc rd = render_desc(o, render_camera(o, whole, o.azimuth));
+    const float background[4] = {o.background[0], o.background[1], o.background[2], o.background[3]};
+    std::memset(rd.background, 0, sizeof rd.background);  // bricks composite over nothing
+    const std::vector<int> order = visibility_order(layout, rd.camera, whole);
+
+    std::vector<float> pixels(size_t(o.width) * o.height * 4), composited(rank == 0 ? pixels.size() : 0);
+    hso_image image{};
+    image.width = o.width;
+    image.height = o.height;
+    image.format = HSO_FORMAT_RGBA32F;
+    image.pixels = pixels.data();
+    std::unique_ptr<hso_mpi::IceTCompositor> compositor;
+    collectively(rank, [&] { compositor = std::make_unique<hso_mpi::IceTCompositor>(MPI_COMM_WORLD, o.width, o.height, o.strategy); });
+
+    FrameTimes times;
+    hso_render_stats stats{};
+    hso_mpi::CompositeStats composite{};
+    for (uint32_t f = 0; f < o.frames; ++f) {
+        MPI_Barrier(MPI_COMM_WORLD);
+        const double t0 = MPI_Wtime();
+        collectively(rank, [&] { check_render(hso_render(session->get(), &rd, &image, &stats), o.max_samples); });
+        const double t1 = MPI_Wtime();
+        collectively(rank, [&] { composite = compositor->composite(pixels.data(), order, composited.data()); });
+        const double t2 = MPI_Wtime();
+        times.render_ms.push_back(double(stats.nanoseconds) * 1e-6);
+        times.composite_ms.push_back((t2 - t1) * 1e3);
+        times.frame_ms.push_back((t2 - t0) * 1e3);
+    }
+
+    // Rank 0: over the background, as the engine's last step does (store_pixel).
+    collectively(rank, [&] {
+        if (rank != 0 || o.output.empty()) return;
+        const bool is_float = wants_float_pixels(o.output);
+        std::vector<unsigned char> bytes(is_float ? 0 : composited.size());
+        for (size_t p = 0; p < composited.size(); p += 4) {
+            const float behind = 1.0f - composited[p + 3];
+            for (int c = 0; c < 4; ++c) {
+                composited[p + size_t(c)] = composited[p + size_t(c)] + behind * background[c];
+                if (!is_float) bytes[p + size_t(c)] = to_unorm8(composited[p + size_t(c)]);
+            }
+        }
+        write_image(o.output, o.width, o.height, is_float ? static_cast<const void *>(composited.data()) : bytes.data(),
+                    is_float);
+    });
+
+    // What each rank did, gathered on rank 0: medians of its frames.
+    const uint64_t held = brick.voxel_count() * brick.voxel_bytes();
+    const double mine[8] = {median(times.render_ms), median(times.composite_ms), double(composite.bytes_sent),
+                            composite.blend_ms, composite.compress_ms, double(held),
+                            double(session->requirements().size), load_ms};
+    std::vector<double> all(rank == 0 ? 8 * size_t(ranks) : 0);
+    MPI_Gather(mine, 8, MPI_DOUBLE, all.data(), 8, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+    uint64_t counts[3] = {stats.lattice_points, stats.samples, stats.node_visits};
+    MPI_Reduce(rank == 0 ? MPI_IN_PLACE : counts, counts, 3, MPI_UINT64_T, MPI_SUM, 0, MPI_COMM_WORLD);
+    if (rank != 0) return 0;
+
+    double render_max = 0;
+    for (int r = 0; r < ranks; ++r) render_max = std::max(render_max, all[8 * size_t(r)]);
+    const hso_engine_info info = session->info();
+    if (o.json) {
+        JsonWriter j;
+        j.begin_object();
+        j.value("dataset", whole.name).value("file", whole.path).value("ranks", uint64_t(ranks));
+        j.begin_array("dims");
+        for (uint32_t d : whole.dims) j.value(nullptr, d);
+        j.end_array();
+        j.value("type", voxel_type_name(whole.type));
+        j.begin_object("settings")
+            .value("width", o.width).value("height", o.height)
+            .value("projection", o.ortho ? "orthographic" : "perspective")
+            .value("azimuth", o.azimuth).value("elevation", o.elevation).value("distance", o.distance)
+            .value("step", double(o.step)).value("termination", double(o.termination)).value("shade", o.shade)
+            .value("tf", tf_name).value("accel", accel_name(o.accel)).value("threads", o.threads)
+            .value("simd", simd_name(info.simd)).value("frames", o.frames)
+            .value("composite", compositor->strategy_name())
+            .end_object();
+        j.begin_object("stats")
+            .value("lattice_points", counts[0]).value("samples", counts[1]).value("node_visits", counts[2])
+            .end_object();
+        j.begin_object("timings_ms")
+            .value("frame_median", median(times.frame_ms))
+            .value("render_median_slowest_rank", render_max)
+            .value("composite_median", median(times.composite_ms));
+        j.begin_array("frames");
+        for (double t : times.frame_ms) j.value(nullptr, t);
+        j.end_array().end_object();
+        j.begin_array("bricks");
+        for (int r = 0; r < ranks; ++r) {
+            const Brick &b = layout.bricks[size_t(r)];
+            const double *x = &all[8 * size_t(r)];
+            j.begin_object();
+            j.begin_array("owned");
+            for (int a = 0; a < 3; ++a) j.value(nullptr, b.owned.first[a]).value(nullptr, b.owned.end[a]);
+            j.end_array().begin_array("stored");
+            for (int a = 0; a < 3; ++a) j.value(nullptr, b.stored.first[a]).value(nullptr, b.stored.end[a]);
+            j.end_array();
+            j.value("voxel_bytes", uint64_t(x[5])).value("engine_bytes", uint64_t(x[6])).value("load_ms", x[7])
+                .value("render_ms", x[0]).value("composite_ms", x[1]).value("bytes_sent", uint64_t(x[2]))
+                .value("blend_ms", x[3]).value("compress_ms", x[4]);
+            j.end_object();
+        }
+        j.end_array();
+        j.begin_array("order");
+        for (int r : order) j.value(nullptr, uint64_t(r));
+        j.end_array();
+        j.begin_array("notes");
+        for (const std::string &note : brick.notes) j.value(nullptr, note);
+        j.end_array();
+        j.value("output", o.output);
+        j.end_object();
+        std::printf("%s\n", j.str().c_str());
+    } else if (!o.quiet) {
+        uint64_t sent = 0;
+        for (int r = 0; r < ranks; ++r) sent = std::max(sent, uint64_t(all[8 * size_t(r) + 2]));
+        std::printf("%s %ux%u, %d bricks: %.1f ms a frame (median of %u): render %.1f ms (slowest rank), composite "
+                    "%.1f ms (IceT %s, at most %llu bytes sent by a rank), %llu samples%s%s\n",
+                    whole.name.c_str(), o.width, o.height, ranks, median(times.frame_ms), o.frames, render_max,
+                    median(times.composite_ms), compositor->strategy_name(), static_cast<unsigned long long>(sent),
+                    static_cast<unsigned long long>(counts[1]), o.output.empty() ? "" : " -> ", o.output.c_str());
+        for (const std::string &note : brick.notes) std::fprintf(stderr, "hso-render-mpi: note: %s\n", note.c_str());
+    }
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char **argv) {
+    MPI_Init(&argc, &argv);
+    int rank = 0, ranks = 1;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+    int code = 0;
+    try {
+        code = run(argc, argv, rank, ranks);
+    } catch (const Stop &stop) {
+        code = stop.exit_code;
+    }
+    MPI_Finalize();
+    return code;
+}
