@@ -111,15 +111,15 @@ struct Composite {
 };
 
 Composite render_bricks(const Volume &v, const std::vector<Brick> &bricks, const hso_render_desc &rd,
-                        const Table &table) {
+                        const Table &table, uint32_t size = kSize) {
     Composite out;
-    out.rgba.assign(size_t(kSize) * kSize * 4, 0.0f);
+    out.rgba.assign(size_t(size) * size * 4, 0.0f);
     for (size_t i : visibility_order(bricks, v, rd.camera)) {
         Engine e(brick_desc(v, bricks[i]));
         REQUIRE(e.status() == HSO_OK);
         set_table(e, table);
         hso_render_stats s;
-        const std::vector<float> img = render_f32(e, rd, kSize, kSize, &s);
+        const std::vector<float> img = render_f32(e, rd, size, size, &s);
         out.lattice_points += s.lattice_points;
         out.samples += s.samples;
         for (size_t p = 0; p < img.size(); p += 4) {
@@ -209,6 +209,81 @@ TEST_CASE("lattice points exactly on a seam belong to one brick") {
                 CHECK(got.lattice_points == ws.lattice_points);
                 CHECK(largest_difference(want, got.rgba) <= 1e-5f);
             }
+}
+
+TEST_CASE("a brick skips the pixels outside its footprint, never a ray that reaches it") {
+    // A brick sets up only the rays of the 16 x 16 tiles that meet its footprint (the box's
+    // projection, widened): 300 views of 32 x 32 pixels (tile edges every 16 pixels, so a
+    // footprint drawn even a pixel too tight drops rays somewhere), from far and near (corners
+    // behind the eye: no footprint), perspective and orthographic. The bricks still share out
+    // the whole volume's lattice exactly, so no culled tile held a ray that reaches its brick.
+    const Volume v = global_volume();
+    Engine whole(engine_desc(v));
+    REQUIRE(whole.status() == HSO_OK);
+    const Table table = ramp_table(20, 235, 0.08f);
+    set_table(whole, table);
+    const std::vector<Brick> bricks = make_bricks(v, {{{6, 18, 31}, {9, 20}, {11}}});
+    constexpr uint32_t size = 32;
+    for (int view = 0; view < 300; ++view) {
+        const bool ortho = view % 3 == 2;
+        const double distance = view % 4 == 0 ? 0.45 : (view % 4 == 1 ? 0.8 : 1.2 + 0.01 * view);
+        CAPTURE(view);
+        hso_render_desc rd{};
+        rd.camera = orbit(v, 17.0 + 47.3 * view, -70.0 + 13.7 * (view % 11), distance, ortho);
+        rd.step = 0.5f;
+        rd.termination_opacity = 1.0f;
+        rd.jitter = view % 2;
+        hso_render_stats ws;
+        const std::vector<float> want = render_f32(whole, rd, size, size, &ws);
+        const Composite got = render_bricks(v, bricks, rd, table, size);
+        CHECK(got.lattice_points == ws.lattice_points);
+        CHECK(largest_difference(want, got.rgba) <= 1e-5f);
+    }
+}
+
+TEST_CASE("every SIMD level renders a brick bit for bit alike") {
+    // The SIMD levels set a brick's rays up in lanes (ray_lanes.h, brick_rays): the same lattice
+    // share, the same local entry, so the same pixels and counters as the scalar set-up, with
+    // jitter, clip planes and views along the seams.
+    const Volume v = global_volume();
+    const std::vector<Brick> bricks = make_bricks(v, {{{6, 18}, {14}, {11}}});
+    const Table table = ramp_table(20, 235, 0.08f);
+    for (int view = 0; view < 6; ++view) {
+        CAPTURE(view);
+        hso_render_desc rd{};
+        rd.camera = orbit(v, 90.0 * view, view < 4 ? 0.0 : 89.0 - 178.0 * (view - 4), 1.3, view % 2 == 1);
+        rd.step = view % 3 == 0 ? 1.0f : 0.5f;
+        rd.termination_opacity = 1.0f;
+        rd.jitter = view % 2 == 0;
+        if (view == 2) {
+            rd.clip_plane_count = 1;
+            rd.clip_planes[0][0] = 1.0f;
+            rd.clip_planes[0][3] = -12.0f;
+        }
+        for (const Brick &b : bricks) {
+            std::vector<float> reference;
+            hso_render_stats rs{};
+            for (hso_simd level : available_simd_levels()) {
+                CAPTURE(simd_level_name(level));
+                hso_engine_desc d = brick_desc(v, b);
+                d.simd = level;
+                Engine e(d);
+                REQUIRE(e.status() == HSO_OK);
+                set_table(e, table);
+                hso_render_stats s;
+                const std::vector<float> img = render_f32(e, rd, kSize, kSize, &s);
+                if (reference.empty()) {
+                    reference = img;
+                    rs = s;
+                    continue;
+                }
+                CHECK(same_bits(reference, img));
+                CHECK(s.lattice_points == rs.lattice_points);
+                CHECK(s.rays_hit == rs.rays_hit);
+                CHECK(s.samples == rs.samples);
+            }
+        }
+    }
 }
 
 TEST_CASE("every accelerator equals none on every brick") {

@@ -225,6 +225,44 @@ hso_status resolve_camera(const hso_camera &c, const RaySpace &space, uint32_t w
     return HSO_OK;
 }
 
+PixelRect brick_footprint(const CameraFrame &cam, const RaySpace &space) {
+    const PixelRect whole{0, 0, cam.width, cam.height};
+    if (!space.brick) return whole;
+    // A point's coordinates in the ray basis: p - eye = along F + sx R + sy U (perspective: the
+    // ray of (sx / along, sy / along); orthographic: the ray of (sx, sy)), by the reciprocal
+    // basis, which needs no orthonormal frame (the volume's direction is orthonormal to 1e-3).
+    const V3 f{cam.forward[0], cam.forward[1], cam.forward[2]}, r{cam.right[0], cam.right[1], cam.right[2]},
+        u{cam.up[0], cam.up[1], cam.up[2]}, eye{cam.eye[0], cam.eye[1], cam.eye[2]};
+    const V3 rf = cross(r, u), rr = cross(u, f), ru = cross(f, r);
+    const double det = dot(f, rf);
+    if (!(std::fabs(det) > 0.5)) return whole;
+    double x_lo = INFINITY, x_hi = -INFINITY, y_lo = INFINITY, y_hi = -INFINITY;
+    for (int corner = 0; corner < 8; ++corner) {
+        double p[3];
+        for (int a = 0; a < 3; ++a)
+            p[a] = ((corner >> a & 1) ? space.own_hi[a] + 1.0 : space.own_lo[a] - 1.0) * space.spacing[a];
+        const V3 v = sub(V3{p[0], p[1], p[2]}, eye);
+        const double along = dot(v, rf) / det;
+        double sx = dot(v, rr) / det, sy = dot(v, ru) / det;
+        if (!cam.orthographic) {
+            if (!(along > 1e-9 * length(v))) return whole;  // at or behind the eye
+            sx /= along;
+            sy /= along;
+        }
+        const double x = (sx / cam.half_width + 1.0) * 0.5 * cam.width - 0.5;
+        const double y = (1.0 - sy / cam.half_height) * 0.5 * cam.height - 0.5;
+        x_lo = std::fmin(x_lo, x), x_hi = std::fmax(x_hi, x);
+        y_lo = std::fmin(y_lo, y), y_hi = std::fmax(y_hi, y);
+    }
+    if (!(std::isfinite(x_lo) && std::isfinite(x_hi) && std::isfinite(y_lo) && std::isfinite(y_hi))) return whole;
+    auto clamp = [](double v, uint32_t n) { return v < 0.0 ? 0u : (v > double(n) ? n : uint32_t(v)); };
+    PixelRect rect{clamp(std::floor(x_lo) - 2.0, cam.width), clamp(std::floor(y_lo) - 2.0, cam.height),
+                   clamp(std::ceil(x_hi) + 3.0, cam.width), clamp(std::ceil(y_hi) + 3.0, cam.height)};
+    if (rect.x1 < rect.x0) rect.x1 = rect.x0;
+    if (rect.y1 < rect.y0) rect.y1 = rect.y0;
+    return rect;
+}
+
 double pixel_jitter(uint32_t x, uint32_t y) {
     uint32_t h = x * 0x9E3779B1u ^ (y + 0x7F4A7C15u) * 0x85EBCA77u;
     h ^= h >> 15;

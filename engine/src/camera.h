@@ -70,6 +70,18 @@ constexpr double kTinyDirection = 1e-20;
 void make_ray(const CameraFrame &cam, const RaySpace &space, uint32_t x, uint32_t y, double step,
               bool jitter, Ray *out);
 
+// Pixels x0 .. x1 - 1 of rows y0 .. y1 - 1.
+struct PixelRect {
+    uint32_t x0, y0, x1, y1;
+};
+
+// The pixels whose rays can reach a brick's owned box (hso.h, BRICKS): the bounding rectangle
+// of the box's projection, the box widened by a voxel and the rectangle by two pixels so that
+// rounding never drops a ray that make_ray would let in. The whole image for a volume that is
+// no brick, or when a corner of the box lies at or behind a perspective eye. Every other ray
+// misses the brick: its pixel is the background, without setting the ray up.
+PixelRect brick_footprint(const CameraFrame &cam, const RaySpace &space);
+
 // A fixed fraction in [0, 1) per pixel (an integer hash: the same on every run and machine).
 double pixel_jitter(uint32_t x, uint32_t y);
 

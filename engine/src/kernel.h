@@ -36,10 +36,6 @@ using IntegrateRun = bool (*)(const RenderSetup &rs, const Ray &ray, Run run, Ra
 constexpr uint32_t kTileSize = 16;   // pixels per side of the square tiles the workers take
 
 // Pixels [x0, x1) x [y0, y1) of the image.
-struct PixelRect {
-    uint32_t x0, y0, x1, y1;
-};
-
 // make_ray() for pixels (x0 + i, y), i = 0 .. n - 1, into out[i] (n <= kTileSize); the SIMD
 // levels compute several at once (ray_lanes.h), bit for bit as make_ray does.
 using RowRays = void (*)(const PreparedRender &pr, uint32_t x0, uint32_t n, uint32_t y, Ray *out);

@@ -50,6 +50,41 @@ HSO_INLINE void clip_rays(const RaySpace &space, const typename DL::M moving[3],
     }
 }
 
+// brick_points() (camera.cpp) on DL::W rays, and make_ray's move to the brick's local indices:
+// e becomes the local position of the brick's first lattice point, *points its lattice points.
+template <class DL>
+HSO_INLINE void brick_rays(const RaySpace &space, const typename DL::M moving[3], const typename DL::D d[3],
+                           typename DL::D step, typename DL::D e[3], typename DL::D *points, typename DL::M *hit) {
+    using D = typename DL::D;
+    using M = typename DL::M;
+    const D zero = DL::set(0.0), one = DL::set(1.0);
+    D k_lo = zero, k_hi = *points;  // k in [k_lo, k_hi)
+    for (int a = 0; a < 3; ++a) {
+        const D lo = DL::set(space.own_lo[a]), hi = DL::set(space.own_hi[a]);
+        const bool closed = space.own_hi_closed[a];
+        M outside = (e[a] < lo) | (e[a] > hi);
+        if (!closed) outside = outside | (e[a] == hi);
+        k_hi = select((!moving[a]) & outside, k_lo, k_hi);
+        const D at_lo = (lo - e[a]) / d[a] / step, at_hi = (hi - e[a]) / d[a] / step;
+        const D ceil_lo = zero - floor(zero - at_lo), ceil_hi = zero - floor(zero - at_hi);
+        const D past_lo = floor(at_lo) + one, past_hi = floor(at_hi) + one;
+        const M up = d[a] > zero;  // in through lo (closed), out through hi; else the other way
+        const D enter = select(up, ceil_lo, closed ? ceil_hi : past_hi);
+        const D leave = select(up, closed ? past_hi : ceil_hi, past_lo);
+        k_lo = select(moving[a], max(enter, k_lo), k_lo);  // fmax(k_lo, enter)
+        k_hi = select(moving[a], min(leave, k_hi), k_hi);  // fmin(k_hi, leave)
+    }
+    *hit = *hit & (k_lo < k_hi);
+    // make_ray converts k_lo to an integer and back: + 0 does that to a -0.
+    const D first = (k_lo + zero) * step;
+    for (int a = 0; a < 3; ++a) {
+        const D local = e[a] + d[a] * first - DL::set(space.offset[a]);
+        e[a] = select(local < DL::set(-0.5), DL::set(-0.5),
+                      select(local > DL::set(space.local_hi[a]), DL::set(space.local_hi[a]), local));
+    }
+    *points = k_hi - k_lo;
+}
+
 // Rays of pixels (x0 + i, y), i = 0 .. n - 1 (n <= DL::W), into out[i].
 template <class DL>
 HSO_INLINE void make_rays(const CameraFrame &cam, const RaySpace &space, uint32_t x0, uint32_t n, uint32_t y,
@@ -110,7 +145,8 @@ HSO_INLINE void make_rays(const CameraFrame &cam, const RaySpace &space, uint32_
     }
     length = max(length, DL::set(0.0));
     if (space.clip.active) clip_rays<DL>(space, moving, d, DL::set(step), e, &length, &hit);
-    const D points = floor(length / DL::set(step)) + DL::set(1.0);
+    D points = floor(length / DL::set(step)) + DL::set(1.0);
+    if (space.brick) brick_rays<DL>(space, moving, d, DL::set(step), e, &points, &hit);
     alignas(64) double dd[3][W], ee[3][W], count[W];
     for (int a = 0; a < 3; ++a) {
         DL::store(dd[a], d[a]);
@@ -130,20 +166,16 @@ HSO_INLINE void make_rays(const CameraFrame &cam, const RaySpace &space, uint32_
     }
 }
 
-// The kernel's RowRays (kernel.h): make_rays over a row of up to a tile's pixels. A brick's
-// share of the lattice (hso.h, BRICKS) is found by the scalar set-up only: every level sets rays
-// up bit for bit alike, so the image does not change.
+// The kernel's RowRays (kernel.h): make_rays over a row of up to a tile's pixels.
 template <class L>
 void row_rays(const PreparedRender &pr, uint32_t x0, uint32_t n, uint32_t y, Ray *out) {
     if constexpr (L::W > 1) {
-        if (!pr.space.brick) {
-            using DL = typename L::DLanes;
-            for (uint32_t i = 0; i < n; i += DL::W) {
-                const uint32_t m = n - i < uint32_t(DL::W) ? n - i : uint32_t(DL::W);
-                make_rays<DL>(pr.camera, pr.space, x0 + i, m, y, pr.setup.step, pr.options.jitter, out + i);
-            }
-            return;
+        using DL = typename L::DLanes;
+        for (uint32_t i = 0; i < n; i += DL::W) {
+            const uint32_t m = n - i < uint32_t(DL::W) ? n - i : uint32_t(DL::W);
+            make_rays<DL>(pr.camera, pr.space, x0 + i, m, y, pr.setup.step, pr.options.jitter, out + i);
         }
+        return;
     }
     for (uint32_t i = 0; i < n; ++i) make_ray(pr.camera, pr.space, x0 + i, y, pr.setup.step, pr.options.jitter, out + i);
 }

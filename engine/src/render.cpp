@@ -142,14 +142,27 @@ hso_status check_image(const hso_image &im, size_t *stride) {
     return HSO_OK;
 }
 
+// A tile no ray of which reaches the volume (outside a brick's footprint): the background.
+void clear_rect(const PreparedRender &pr, PixelRect rect, unsigned char *pixels) {
+    const float empty[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+    const size_t pixel = pr.float_pixels ? 16 : 4;
+    for (uint32_t y = rect.y0; y < rect.y1; ++y) {
+        unsigned char *row = pixels + size_t(y) * pr.stride;
+        for (uint32_t x = rect.x0; x < rect.x1; ++x) store_pixel(empty, pr.options.background, pr.float_pixels, row + x * pixel);
+    }
+}
+
 void render_tile(void *raw, uint32_t tile, uint32_t worker) {
     const TileJob &job = *static_cast<const TileJob *>(raw);
     if (job.prepared->control->stop.load(std::memory_order_relaxed) != 0) return;
     WorkerCounters &counters = job.engine->scratch(worker)->counters;
-    if (job.lanes)
-        job.lanes(*job.prepared, job.grid.rect(tile), job.pixels, job.integrate, counters);
+    const PixelRect rect = job.grid.rect(tile), &reach = job.prepared->footprint;
+    if (rect.x1 <= reach.x0 || reach.x1 <= rect.x0 || rect.y1 <= reach.y0 || reach.y1 <= rect.y0)
+        clear_rect(*job.prepared, rect, job.pixels);
+    else if (job.lanes)
+        job.lanes(*job.prepared, rect, job.pixels, job.integrate, counters);
     else
-        job.function(job, job.grid.rect(tile), counters);
+        job.function(job, rect, counters);
 }
 
 
@@ -324,6 +337,7 @@ hso_status prepare_render(Engine *e, const hso_render_desc *desc, const hso_imag
         s != HSO_OK)
         return s;
     if (!e->tf.set) return HSO_ERROR_NO_TRANSFER_FUNCTION;
+    out->footprint = brick_footprint(out->camera, out->space);
     out->float_pixels = enum_bits(image->format) == HSO_FORMAT_RGBA32F;
     bake_for_step(e, out->options.step);
     if (out->options.preintegrate) bake_segments_for_step(e, out->options.step);
@@ -371,12 +385,7 @@ hso_status stopped(const Engine &e, const PreparedRender &pr, const RenderContro
     }
     if (s == HSO_OK && (stop & kStopCancelled)) s = HSO_ERROR_CANCELLED;
     if (s == HSO_OK) return s;
-    const float empty[4] = {0.0f, 0.0f, 0.0f, 0.0f};
-    const size_t pixel = pr.float_pixels ? 16 : 4;
-    for (uint32_t y = 0; y < image->height; ++y) {
-        unsigned char *row = static_cast<unsigned char *>(image->pixels) + size_t(y) * pr.stride;
-        for (uint32_t x = 0; x < image->width; ++x) store_pixel(empty, pr.options.background, pr.float_pixels, row + x * pixel);
-    }
+    clear_rect(pr, PixelRect{0, 0, image->width, image->height}, static_cast<unsigned char *>(image->pixels));
     if (stats) *stats = hso_render_stats{};
     return s;
 }
