@@ -13,12 +13,14 @@ add_library(hso_tools_io STATIC
   common/replace_file.cpp
   common/transfer_function_file.cpp
   common/label_table_file.cpp
+  common/volume_box.cpp
   common/volume_file.cpp
   common/volume_statistics.cpp
   common/formats/header_text.cpp
   common/formats/metaimage_reader.cpp
   common/formats/nifti_reader.cpp
   common/formats/nrrd_reader.cpp
+  common/formats/payload_box.cpp
   common/formats/payload_reader.cpp
   common/formats/sample_type.cpp
   common/formats/slice_list.cpp

@@ -14,6 +14,8 @@
 // std::out_of_range from a number parser), an allocation above libFuzzer's malloc limit, a
 // hang. A volume it accepts must also be one the engine accepts: dims 1..65535, storage
 // holding every voxel, finite positive spacings, and (small ones) an engine and a render.
+// Each file is also read as a box (read_volume_info, load_volume_box, volume_file.h): a box
+// read may refuse, but what it accepts must be load_volume's voxels and type at those indices.
 #include <unistd.h>
 
 #include <cmath>
@@ -73,6 +75,34 @@ void check_volume(const hso_tools::VolumeFile &v) {
     std::free(block);
 }
 
+// The middle third of the volume (at least one voxel per axis), read as a box.
+void check_box(const std::string &path, const hso_tools::VolumeOverrides &o, const hso_tools::VolumeFile *whole) {
+    try {
+        const hso_tools::VolumeFile info = hso_tools::read_volume_info(path, o);
+        hso_tools::VoxelBox b;
+        for (int a = 0; a < 3; ++a) {
+            b.first[a] = info.dims[a] / 3;
+            b.end[a] = info.dims[a] - info.dims[a] / 3;
+        }
+        const hso_tools::VolumeFile part = hso_tools::load_volume_box(path, o, b);
+        if (!whole) return;  // the whole read refused damage past the box: allowed (volume_file.h)
+        if (part.type != whole->type || info.type != whole->type) finding("a box read's type differs from load_volume's");
+        if (part.notes != whole->notes && b.end[2] == whole->dims[2] && b.end[1] == whole->dims[1] &&
+            b.end[0] == whole->dims[0])
+            finding("the box holding the last voxel has other notes than load_volume");
+        const size_t n = whole->voxel_bytes();
+        const unsigned char *w = static_cast<const unsigned char *>(whole->voxels());
+        const unsigned char *p = static_cast<const unsigned char *>(part.voxels());
+        for (uint32_t z = b.first[2], i = 0; z < b.end[2]; ++z)
+            for (uint32_t y = b.first[1]; y < b.end[1]; ++y)
+                for (uint32_t x = b.first[0]; x < b.end[0]; ++x, ++i)
+                    if (std::memcmp(w + ((uint64_t(z) * whole->dims[1] + y) * whole->dims[0] + x) * n, p + uint64_t(i) * n, n))
+                        finding("a box read's voxel differs from load_volume's");
+    } catch (const hso_tools::ToolError &) {
+        // refused: an unsupported format or type, or the damage the whole read found
+    }
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int *, char ***) {
@@ -120,8 +150,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     try {
         const hso_tools::VolumeFile v = hso_tools::load_volume(path, o);
         check_volume(v);
+        check_box(path, o, &v);
     } catch (const hso_tools::ToolError &) {
         // a clear refusal: what bad input should get
+        check_box(path, o, nullptr);
     }
     std::remove(path.c_str());
     return 0;

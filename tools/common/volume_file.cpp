@@ -6,6 +6,7 @@
 #include "datasets.h"
 #include "formats/header_text.h"
 #include "formats/payload_reader.h"
+#include "formats/raw_layout.h"
 #include "formats/volume_formats.h"
 #include "regular_file.h"
 #include "tool_error.h"
@@ -66,13 +67,8 @@ bool parse_volume_name(const std::string &path, std::string *name, uint32_t dims
     return true;
 }
 
-VolumeFile load_volume(const std::string &path, const VolumeOverrides &o,
-                       void (*progress)(double, void *), void *user) {
+VolumeFile raw_layout(const std::string &path, const VolumeOverrides &o, PayloadRegion *region) {
     VolumeFile v;
-    // --series picks among DICOM series; anywhere else it would be ignored without a word.
-    if (!o.series.empty() && detect_volume_format(path) != "dicom")
-        throw UsageError(path + ": --series is for DICOM series, and this is not DICOM");
-    if (load_formatted_volume(path, o, progress, user, &v)) return v;
     v.path = path;
     std::string name;
     uint32_t dims[3];
@@ -95,34 +91,45 @@ VolumeFile load_volume(const std::string &path, const VolumeOverrides &o,
 
     // The claim of the name is checked against the file before anything is allocated (a
     // 10-byte file named 65535x65535x65535 must not cost 512 GiB first): stored data by the
-    // file's size, gzip data by what deflate can hold, and then the buffer grows only as data
-    // arrives. Either way the voxels must be the whole file.
+    // file's size, gzip data (in read_payload) by what deflate can hold, and then the buffer
+    // grows only as data arrives. Either way the voxels must be the whole file.
+    // The name alone says whether the data are compressed (.gz): raw voxels may begin with any
+    // bytes, the gzip magic 1f 8b included, so sniffing would misread some valid volumes.
+    *region = PayloadRegion{};
+    region->path = path;
+    region->exact = true;
+    if (ends_with_ci(path, ".gz")) {
+        region->compression = Compression::Deflate;
+        return v;
+    }
+    // A mismatch is reported before the voxels are read (the read checks the size again, on
+    // its own descriptor).
     const uint64_t expected = v.voxel_count() * v.voxel_bytes();
     const std::string needs = std::to_string(v.dims[0]) + "x" + std::to_string(v.dims[1]) + "x" +
                               std::to_string(v.dims[2]) + " " + voxel_type_name(v.type) + " needs " +
                               std::to_string(expected);
-    // The name alone says whether the data are compressed (.gz): raw voxels may begin with any
-    // bytes, the gzip magic 1f 8b included, so sniffing would misread some valid volumes.
+    const uint64_t size = open_regular_file(path).size;
+    const char *hint = starts_with_gzip_magic(path) ? "; it starts like gzip data: name it .gz to read it so" : "";
+    if (size < expected)
+        throw ToolError(path + ": holds " + std::to_string(size) + " bytes of voxels but " + needs +
+                        " (truncated, or wrong dims/type" + hint + ")");
+    if (size > expected)
+        throw ToolError(path + ": holds more than the " + std::to_string(expected) +
+                        " bytes its dims and type need (wrong dims/type?" + hint + ")");
+    return v;
+}
+
+VolumeFile load_volume(const std::string &path, const VolumeOverrides &o,
+                       void (*progress)(double, void *), void *user) {
+    VolumeFile v;
+    // --series picks among DICOM series; anywhere else it would be ignored without a word.
+    if (!o.series.empty() && detect_volume_format(path) != "dicom")
+        throw UsageError(path + ": --series is for DICOM series, and this is not DICOM");
+    if (load_formatted_volume(path, o, progress, user, &v)) return v;
     PayloadRegion region;
-    region.path = path;
-    region.exact = true;
-    std::vector<unsigned char> bytes;
-    if (ends_with_ci(path, ".gz")) {
-        region.compression = Compression::Deflate;
-        bytes = read_payload(region, expected, progress, user);
-    } else {
-        // A mismatch is reported before the voxels are read (the read checks the size again, on
-        // its own descriptor).
-        const uint64_t size = open_regular_file(path).size;
-        const char *hint = starts_with_gzip_magic(path) ? "; it starts like gzip data: name it .gz to read it so" : "";
-        if (size < expected)
-            throw ToolError(path + ": holds " + std::to_string(size) + " bytes of voxels but " + needs +
-                            " (truncated, or wrong dims/type" + hint + ")");
-        if (size > expected)
-            throw ToolError(path + ": holds more than the " + std::to_string(expected) +
-                            " bytes its dims and type need (wrong dims/type?" + hint + ")");
-        bytes = read_payload(region, expected, progress, user);
-    }
+    v = raw_layout(path, o, &region);
+    const uint64_t expected = v.voxel_count() * v.voxel_bytes();
+    const std::vector<unsigned char> bytes = read_payload(region, expected, progress, user);
     v.storage.resize(size_t((expected + 1) / 2));
     std::memcpy(v.storage.data(), bytes.data(), bytes.size());
     return v;

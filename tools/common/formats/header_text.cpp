@@ -86,6 +86,23 @@ std::string read_file_prefix(const std::string &path, size_t max_bytes, uint64_t
     return text;
 }
 
+std::string read_file_prefix(const std::string &path, size_t max_bytes, uint64_t *file_size,
+                             bool (*complete)(const std::string &text)) {
+    const RegularFile in = open_regular_file(path);
+    if (file_size) *file_size = in.size;
+    const size_t limit = size_t(in.size < max_bytes ? in.size : max_bytes);
+    std::string text;
+    for (size_t piece = 4096; text.size() < limit && !complete(text); piece *= 2) {
+        const size_t old = text.size(), want = limit - old < piece ? limit - old : piece;
+        text.resize(old + want);
+        const size_t n = std::fread(&text[old], 1, want, in.file.get());
+        if (std::ferror(in.file.get())) throw ToolError(path + ": read error");
+        text.resize(old + n);
+        if (n < want) break;  // the file shrank
+    }
+    return text;
+}
+
 uint32_t checked_dim(int64_t value, const std::string &what) {
     if (value < 1 || value > int64_t(HSO_MAX_DIM))
         throw ToolError(what + " " + std::to_string(value) + " is outside 1.." + std::to_string(HSO_MAX_DIM));

@@ -27,6 +27,11 @@ std::string file_name_of(const std::string &path);
 // Up to max_bytes from the start of a regular file (throws ToolError if it cannot be opened or
 // is not a regular file); `file_size`, if given, gets the size of the file that was read.
 std::string read_file_prefix(const std::string &path, size_t max_bytes, uint64_t *file_size = nullptr);
+// The same, read in growing pieces (4 KiB, 8 KiB, ...) that stop once complete(text) says the
+// header has ended, so a header is read without the voxels after it (a box read reads only its
+// own). complete() must only look at whole lines, so that stopping early changes nothing.
+std::string read_file_prefix(const std::string &path, size_t max_bytes, uint64_t *file_size,
+                             bool (*complete)(const std::string &text));
 
 // A header size or count bounded by the engine's axis limit, with a message naming `what`.
 uint32_t checked_dim(int64_t value, const std::string &what);

@@ -48,6 +48,15 @@ MetaHeader parse_header(const std::string &path, const std::string &text) {
     }
 }
 
+// The header ends with its (whole) ElementDataFile line; parse_header stops there.
+bool has_data_file_line(const std::string &text) {
+    for (size_t pos = 0, nl; (nl = text.find('\n', pos)) != std::string::npos; pos = nl + 1) {
+        const size_t eq = text.find('=', pos);
+        if (eq < nl && lower(trim(text.substr(pos, eq - pos))) == "elementdatafile") return true;
+    }
+    return false;
+}
+
 const std::string &required(const std::string &path, const MetaHeader &h, const char *key, const char *shown) {
     const auto it = h.fields.find(key);
     if (it == h.fields.end()) throw ToolError(path + ": MetaImage header lacks " + shown);
@@ -78,10 +87,13 @@ SampleType element_type(const std::string &path, const std::string &t) {
 
 }  // namespace
 
-VolumeFile load_metaimage(const std::string &path, const VolumeOverrides &overrides,
-                          void (*progress)(double, void *), void *user) {
-    const MetaHeader h = parse_header(path, read_file_prefix(path, kMaxHeaderBytes));
-    VolumeHeader v;
+VolumeLayout metaimage_layout(const std::string &path, const VolumeOverrides &overrides) {
+    VolumeLayout layout;
+    VolumeHeader &v = layout.header;
+    PayloadRegion &region = layout.region;
+    const std::string text = read_file_prefix(path, kMaxHeaderBytes, nullptr, has_data_file_line);
+    layout.header_bytes = text.size();
+    const MetaHeader h = parse_header(path, text);
     v.format = "metaimage";
     if (h.fields.count("objecttype") && lower(h.fields.at("objecttype")) != "image")
         throw ToolError(path + ": MetaImage ObjectType '" + h.fields.at("objecttype") + "' is not Image");
@@ -151,7 +163,6 @@ VolumeFile load_metaimage(const std::string &path, const VolumeOverrides &overri
     if (h.fields.count("binarydata") && !boolean(path, h, "binarydata", "BinaryData"))
         throw ToolError(path + ": MetaImage BinaryData = False (text data) is not supported");
 
-    PayloadRegion region;
     if (boolean(path, h, "compresseddata", "CompressedData")) region.compression = Compression::Deflate;
     const std::string data_file = h.fields.at("elementdatafile");
     if (lower(data_file) == "local") {
@@ -174,7 +185,13 @@ VolumeFile load_metaimage(const std::string &path, const VolumeOverrides &overri
         }
     }
     v.check_overrides(path, overrides);
-    return v.load(path, region, overrides, progress, user);
+    return layout;
+}
+
+VolumeFile load_metaimage(const std::string &path, const VolumeOverrides &overrides,
+                          void (*progress)(double, void *), void *user) {
+    const VolumeLayout l = metaimage_layout(path, overrides);
+    return l.header.load(path, l.region, overrides, progress, user);
 }
 
 }  // namespace hso_tools

@@ -6,8 +6,13 @@
 #include <string>
 
 #include "../volume_file.h"
+#include "volume_header.h"
 
 namespace hso_tools {
+
+// The header and where the payload lies, without reading the payload (volume_box.cpp reads
+// a part of it). Throws ToolError as the load function below does for the header.
+VolumeLayout metaimage_layout(const std::string &path, const VolumeOverrides &overrides);
 
 // Throws ToolError for a malformed or unsupported header or payload.
 VolumeFile load_metaimage(const std::string &path, const VolumeOverrides &overrides,

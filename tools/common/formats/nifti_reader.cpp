@@ -131,16 +131,18 @@ bool has_nifti_header(const std::string &path) {
     }
 }
 
-VolumeFile load_nifti(const std::string &path, const VolumeOverrides &overrides,
-                      void (*progress)(double, void *), void *user) {
+VolumeLayout nifti_layout(const std::string &path, const VolumeOverrides &overrides) {
+    VolumeLayout layout;
+    VolumeHeader &v = layout.header;
+    PayloadRegion &region = layout.region;
     const RawHeader h = read_header(path);
     const char *magic = reinterpret_cast<const char *>(h.bytes.data() + kMagic);
     const bool single_file = std::memcmp(magic, "n+1", 4) == 0;
     if (!single_file && std::memcmp(magic, "ni1", 4) != 0)
         throw ToolError(path + ": NIfTI magic is neither 'n+1' nor 'ni1' (an ANALYZE 7.5 file?)");
 
-    VolumeHeader v;
     v.format = "nifti";
+    layout.header_bytes = kHeaderBytes;
     v.big_endian = h.swap != host_is_big_endian();
     const int16_t rank = h.get<int16_t>(kDim);
     if (rank < 1 || rank > 7) throw ToolError(path + ": NIfTI dim[0] = " + std::to_string(rank) + " is outside 1..7");
@@ -195,7 +197,6 @@ VolumeFile load_nifti(const std::string &path, const VolumeOverrides &overrides,
     const float offset = h.get<float>(kVoxOffset);
     if (!(offset >= 0.0f && offset < 1e12f) || offset != std::floor(offset))
         throw ToolError(path + ": NIfTI vox_offset " + std::to_string(offset) + " is not a whole, non-negative byte count");
-    PayloadRegion region;
     if (single_file) {
         if (offset < float(kHeaderBytes)) throw ToolError(path + ": NIfTI vox_offset " + std::to_string(offset) + " lies inside the header");
         region.path = path;
@@ -211,7 +212,13 @@ VolumeFile load_nifti(const std::string &path, const VolumeOverrides &overrides,
     if (region.compression == Compression::Deflate) region.skip = uint64_t(offset);
     else region.offset = uint64_t(offset);
     v.check_overrides(path, overrides);
-    return v.load(path, region, overrides, progress, user);
+    return layout;
+}
+
+VolumeFile load_nifti(const std::string &path, const VolumeOverrides &overrides,
+                      void (*progress)(double, void *), void *user) {
+    const VolumeLayout l = nifti_layout(path, overrides);
+    return l.header.load(path, l.region, overrides, progress, user);
 }
 
 }  // namespace hso_tools

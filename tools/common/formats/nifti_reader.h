@@ -8,11 +8,16 @@
 #include <string>
 
 #include "../volume_file.h"
+#include "volume_header.h"
 
 namespace hso_tools {
 
 // True if the file (or its gzip-decoded start) begins with a NIfTI-1 header size (348).
 bool has_nifti_header(const std::string &path);
+
+// The header and where the payload lies, without reading the payload (volume_box.cpp reads
+// a part of it). Throws ToolError as the load function below does for the header.
+VolumeLayout nifti_layout(const std::string &path, const VolumeOverrides &overrides);
 
 // Throws ToolError for a malformed or unsupported header or payload.
 VolumeFile load_nifti(const std::string &path, const VolumeOverrides &overrides,

@@ -61,6 +61,12 @@ NrrdHeader parse_header(const std::string &path, const std::string &text, bool w
     return h;
 }
 
+// An attached header ends at its first empty line ("\n\n", or "\n\r\n" with CR line ends);
+// parse_header never looks past it.
+bool ends_with_blank_line(const std::string &text) {
+    return text.find("\n\n") != std::string::npos || text.find("\n\r\n") != std::string::npos;
+}
+
 SampleType parse_type(const std::string &path, std::string t) {
     t = lower(t);
     static const std::map<std::string, SampleType> kTypes = {
@@ -142,14 +148,15 @@ bool has_nrrd_magic(const std::string &path) {
     }
 }
 
-VolumeFile load_nrrd(const std::string &path, const VolumeOverrides &overrides,
-                     void (*progress)(double, void *), void *user) {
+VolumeLayout nrrd_layout(const std::string &path, const VolumeOverrides &overrides) {
     uint64_t file_size = 0;
-    const std::string text = read_file_prefix(path, kMaxHeaderBytes, &file_size);
+    const std::string text = read_file_prefix(path, kMaxHeaderBytes, &file_size, ends_with_blank_line);
     const bool whole_file = file_size <= text.size();
     const NrrdHeader h = parse_header(path, text, whole_file);
 
-    VolumeHeader v;
+    VolumeLayout layout;
+    layout.header_bytes = text.size();
+    VolumeHeader &v = layout.header;
     v.format = "nrrd";
     v.sample = parse_type(path, required(path, h, "type"));
     int64_t dimension;
@@ -207,8 +214,8 @@ VolumeFile load_nrrd(const std::string &path, const VolumeOverrides &overrides,
     }
 
     const std::string encoding = lower(required(path, h, "encoding"));
-    bool text_encoding = false;
-    PayloadRegion region;
+    bool &text_encoding = layout.text;
+    PayloadRegion &region = layout.region;
     if (encoding == "gzip" || encoding == "gz") region.compression = Compression::Deflate;
     else if (encoding == "text" || encoding == "txt" || encoding == "ascii") text_encoding = true;
     else if (encoding != "raw")
@@ -247,12 +254,17 @@ VolumeFile load_nrrd(const std::string &path, const VolumeOverrides &overrides,
     } else {
         region.skip = uint64_t(byte_skip);
     }
+    if (text_encoding) v.big_endian = host_is_big_endian();  // the text reader encodes in host order
     v.check_overrides(path, overrides);
-    if (text_encoding) {
-        v.big_endian = host_is_big_endian();  // the text reader encodes in host order
-        return v.finish(path, read_text_samples(region, v.voxel_count(), v.sample), overrides);
-    }
-    return v.load(path, region, overrides, progress, user);
+    return layout;
+}
+
+VolumeFile load_nrrd(const std::string &path, const VolumeOverrides &overrides,
+                     void (*progress)(double, void *), void *user) {
+    const VolumeLayout l = nrrd_layout(path, overrides);
+    const VolumeHeader &v = l.header;
+    if (l.text) return v.finish(path, read_text_samples(l.region, v.voxel_count(), v.sample), overrides);
+    return v.load(path, l.region, overrides, progress, user);
 }
 
 }  // namespace hso_tools

@@ -7,11 +7,16 @@
 #include <string>
 
 #include "../volume_file.h"
+#include "volume_header.h"
 
 namespace hso_tools {
 
 // True if the file starts with the NRRD magic ("NRRD000").
 bool has_nrrd_magic(const std::string &path);
+
+// The header and where the payload lies, without reading the payload (volume_box.cpp reads
+// a part of it). Throws ToolError as the load function below does for the header.
+VolumeLayout nrrd_layout(const std::string &path, const VolumeOverrides &overrides);
 
 // Throws ToolError for a malformed or unsupported header or payload.
 VolumeFile load_nrrd(const std::string &path, const VolumeOverrides &overrides,

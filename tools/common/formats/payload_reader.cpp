@@ -8,13 +8,12 @@
 
 #include "../regular_file.h"
 #include "../tool_error.h"
+#include "payload_detail.h"
 
 namespace hso_tools {
 
-namespace {
-
 // Decoded data is appended in pieces of this size, so a lying header costs at most one piece.
-constexpr uint64_t kGrowBytes = uint64_t(32) << 20;
+static constexpr uint64_t kGrowBytes = uint64_t(32) << 20;
 
 void seek_to(const RegularFile &f, const std::string &path, uint64_t offset) {
     if (fseeko(f.file.get(), off_t(offset), SEEK_SET) != 0)
@@ -22,6 +21,30 @@ void seek_to(const RegularFile &f, const std::string &path, uint64_t offset) {
 }
 
 std::string count_text(uint64_t n) { return std::to_string(n) + (n == 1 ? " byte" : " bytes"); }
+
+uint64_t stored_payload_start(const PayloadRegion &r, uint64_t size, uint64_t bytes, PayloadTail *tail) {
+    const uint64_t need = r.offset + r.skip;
+    if (need > size || size - need < bytes)
+        throw ToolError(r.path + ": holds " + count_text(size > need ? size - need : 0) +
+                        " of voxel data after its header, but the header needs " + count_text(bytes) +
+                        " (truncated file, or wrong sizes/type in the header)");
+    if (r.exact && size - need != bytes)
+        throw ToolError(r.path + ": holds more than the " + count_text(bytes) + " of voxel data its header needs");
+    *tail = PayloadTail{};
+    if (!r.from_end && size - need > bytes) *tail = PayloadTail{true, size - need - bytes};
+    return r.from_end ? size - bytes : need;
+}
+
+void check_deflated_claim(const PayloadRegion &r, uint64_t size, uint64_t bytes) {
+    if (r.offset > size) throw ToolError(r.path + ": the compressed data would start past the end of the file");
+    const uint64_t compressed = size - r.offset;
+    const uint64_t wanted = bytes + r.skip;
+    if (wanted < bytes || wanted / kMaxDeflateRatio > compressed)
+        throw ToolError(r.path + ": the header claims " + count_text(wanted) + " of voxel data, but " +
+                        count_text(compressed) + " of compressed data cannot hold that much (wrong sizes in the header?)");
+}
+
+namespace {
 
 void grow(std::vector<unsigned char> *out, uint64_t target) {
     const uint64_t next = out->size() + kGrowBytes < target ? out->size() + kGrowBytes : target;
@@ -31,17 +54,8 @@ void grow(std::vector<unsigned char> *out, uint64_t target) {
 std::vector<unsigned char> read_stored(const PayloadRegion &r, uint64_t bytes, void (*progress)(double, void *),
                                        void *user, PayloadTail *tail) {
     const RegularFile in = open_regular_file(r.path);
-    const uint64_t size = in.size;
-    const uint64_t need = r.offset + r.skip;
-    if (need > size || size - need < bytes)
-        throw ToolError(r.path + ": holds " + count_text(size > need ? size - need : 0) +
-                        " of voxel data after its header, but the header needs " + count_text(bytes) +
-                        " (truncated file, or wrong sizes/type in the header)");
-    if (r.exact && size - need != bytes)
-        throw ToolError(r.path + ": holds more than the " + count_text(bytes) + " of voxel data its header needs");
+    const uint64_t start = stored_payload_start(r, in.size, bytes, tail);
     check_volume_bytes(r.path, bytes);  // a file that does hold that much: a sparse one, say
-    if (!r.from_end && size - need > bytes) *tail = PayloadTail{true, size - need - bytes};
-    const uint64_t start = r.from_end ? size - bytes : need;
     seek_to(in, r.path, start);
     std::FILE *f = in.file.get();
     std::vector<unsigned char> out(static_cast<size_t>(bytes));
@@ -56,7 +70,8 @@ std::vector<unsigned char> read_stored(const PayloadRegion &r, uint64_t bytes, v
     return out;
 }
 
-// After a member's end: true (input positioned at it) if the next bytes start another gzip member.
+}  // namespace
+
 bool next_member(std::FILE *f, z_stream *z, std::vector<unsigned char> &in) {
     if (z->avail_in < 2) {  // keep what is left and top the buffer up
         std::memmove(in.data(), z->next_in, z->avail_in);
@@ -115,16 +130,13 @@ bool more_follows(std::FILE *f, z_stream *z, std::vector<unsigned char> &in, boo
     return z->avail_in > 0 || std::fread(extra, 1, 1, f) > 0;
 }
 
+namespace {
+
 std::vector<unsigned char> read_deflated(const PayloadRegion &r, uint64_t bytes, void (*progress)(double, void *),
                                          void *user, PayloadTail *tail) {
     const RegularFile file = open_regular_file(r.path);
-    const uint64_t size = file.size;
-    if (r.offset > size) throw ToolError(r.path + ": the compressed data would start past the end of the file");
-    const uint64_t compressed = size - r.offset;
+    check_deflated_claim(r, file.size, bytes);
     const uint64_t wanted = bytes + r.skip;
-    if (wanted < bytes || wanted / kMaxDeflateRatio > compressed)
-        throw ToolError(r.path + ": the header claims " + count_text(wanted) + " of voxel data, but " +
-                        count_text(compressed) + " of compressed data cannot hold that much (wrong sizes in the header?)");
     check_volume_bytes(r.path, bytes);
     seek_to(file, r.path, r.offset);
     std::FILE *f = file.file.get();

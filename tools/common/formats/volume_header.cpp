@@ -29,8 +29,7 @@ void VolumeHeader::check_overrides(const std::string &path, const VolumeOverride
                          " file's header gives them");
 }
 
-VolumeFile VolumeHeader::finish(const std::string &path, const std::vector<unsigned char> &payload,
-                                const VolumeOverrides &o) const {
+VolumeFile VolumeHeader::describe(const std::string &path, const VolumeOverrides &o) const {
     VolumeFile v;
     v.path = path;
     v.name = volume_stem(path);
@@ -42,6 +41,12 @@ VolumeFile VolumeHeader::finish(const std::string &path, const std::vector<unsig
         v.dims[a] = dims[a];
         v.spacing[a] = o.has_spacing ? o.spacing[a] : spacing[a];
     }
+    return v;
+}
+
+VolumeFile VolumeHeader::finish(const std::string &path, const std::vector<unsigned char> &payload,
+                                const VolumeOverrides &o) const {
+    VolumeFile v = describe(path, o);
     std::string why;
     char scaling[128];
     std::snprintf(scaling, sizeof scaling, "value scaling %g * stored + %g", map.slope, map.intercept);
@@ -65,11 +70,15 @@ VolumeFile VolumeHeader::load(const std::string &path, const PayloadRegion &regi
                               void (*progress)(double, void *), void *user) const {
     PayloadTail tail;
     VolumeFile v = finish(path, read_payload(region, payload_bytes(), progress, user, &tail), o);
-    if (tail.more)
-        v.notes.push_back(region.path + " holds " +
-                          (tail.bytes ? std::to_string(tail.bytes) + " bytes" : std::string("more data")) +
-                          " after the voxels the header describes; ignored (are its sizes and type right?)");
+    note_tail(region, tail, &v);
     return v;
+}
+
+void note_tail(const PayloadRegion &region, const PayloadTail &tail, VolumeFile *v) {
+    if (tail.more)
+        v->notes.push_back(region.path + " holds " +
+                           (tail.bytes ? std::to_string(tail.bytes) + " bytes" : std::string("more data")) +
+                           " after the voxels the header describes; ignored (are its sizes and type right?)");
 }
 
 std::string volume_stem(const std::string &path) {

@@ -35,6 +35,8 @@ struct VolumeHeader {
 
     // --dims and --type describe headerless files; with a header they are a mistake.
     void check_overrides(const std::string &path, const VolumeOverrides &overrides) const;
+    // The VolumeFile without voxels: name, format, notes, orientation, dims, spacing (type unset).
+    VolumeFile describe(const std::string &path, const VolumeOverrides &overrides) const;
     // Converts the payload (payload_bytes() long) into the engine's types. Throws ToolError if
     // the values cannot be held exactly.
     VolumeFile finish(const std::string &path, const std::vector<unsigned char> &payload,
@@ -42,6 +44,17 @@ struct VolumeHeader {
     // Reads the payload from `region` and finishes; data after the voxels gets a note.
     VolumeFile load(const std::string &path, const PayloadRegion &region, const VolumeOverrides &overrides,
                     void (*progress)(double, void *), void *user) const;
+};
+
+// What load() notes about data after the voxels (nothing if there is none).
+void note_tail(const PayloadRegion &region, const PayloadTail &tail, VolumeFile *v);
+
+// A header format's file before its voxels are read: the header and where its payload lies.
+struct VolumeLayout {
+    VolumeHeader header;
+    PayloadRegion region;
+    bool text = false;  // NRRD text encoding: the samples are decimal numbers, not bytes
+    uint64_t header_bytes = 0;  // bytes read from the header's file to parse it
 };
 
 // The file name without its directory and without a volume extension (.nrrd, .nii.gz, ...).

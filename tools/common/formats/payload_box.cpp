@@ -1,0 +1,160 @@
+#include "payload_box.h"
+
+#include <zlib.h>
+
+#include <cstring>
+#include <memory>
+
+#include "../regular_file.h"
+#include "../tool_error.h"
+#include "payload_detail.h"
+
+namespace hso_tools {
+
+uint64_t BoxRuns::first_byte(uint64_t i) const {
+    const uint64_t y = first[1] + i % size[1], z = first[2] + i / size[1];
+    return ((z * dims[1] + y) * dims[0] + first[0]) * sample;
+}
+
+BoxRuns box_runs(const uint32_t dims[3], uint64_t sample_bytes, const VoxelBox &box) {
+    BoxRuns r;
+    for (int a = 0; a < 3; ++a) {
+        r.dims[a] = dims[a];
+        r.first[a] = box.first[a];
+        r.size[a] = box.end[a] - box.first[a];
+    }
+    r.sample = sample_bytes;
+    r.row_bytes = r.size[0] * sample_bytes;
+    r.count = r.size[1] * r.size[2];
+    return r;
+}
+
+namespace {
+
+void report(void (*progress)(double, void *), void *user, uint64_t done, uint64_t total) {
+    if (progress) progress(total ? double(done) / double(total) : 1.0, user);
+}
+
+std::vector<unsigned char> read_stored_box(const PayloadRegion &r, uint64_t total, const BoxRuns &runs,
+                                           void (*progress)(double, void *), void *user, PayloadTail *tail,
+                                           BoxReadStats *stats) {
+    const RegularFile in = open_regular_file(r.path);
+    const uint64_t start = stored_payload_start(r, in.size, total, tail);
+    const uint64_t bytes = runs.count * runs.row_bytes;
+    check_volume_bytes(r.path, bytes);
+    std::vector<unsigned char> out(static_cast<size_t>(bytes));
+    uint64_t done = 0;
+    for (uint64_t i = 0; i < runs.count;) {
+        // Runs that follow each other in the file (the box spans x, or x and y) are one read.
+        const uint64_t first = runs.first_byte(i);
+        uint64_t end = first + runs.row_bytes;
+        for (++i; i < runs.count && runs.first_byte(i) == end; ++i) end += runs.row_bytes;
+        seek_to(in, r.path, start + first);
+        for (uint64_t got = 0; got < end - first;) {
+            const size_t n = std::fread(out.data() + done + got, 1, size_t(end - first - got), in.file.get());
+            if (n == 0) throw ToolError(r.path + ": read error at byte " + std::to_string(start + first + got));
+            got += n;
+        }
+        done += end - first;
+        stats->stored_bytes += end - first;
+        ++stats->stored_reads;
+        report(progress, user, done, bytes);
+    }
+    return out;
+}
+
+// Copies the part of decoded payload bytes [lo, lo + n) that falls in the box's runs into out;
+// *run is the first run not yet complete.
+void keep_box_bytes(const BoxRuns &runs, const unsigned char *decoded, uint64_t lo, uint64_t n, uint64_t *run,
+                    unsigned char *out) {
+    const uint64_t hi = lo + n;
+    for (; *run < runs.count; ++*run) {
+        const uint64_t rs = runs.first_byte(*run), re = rs + runs.row_bytes;
+        if (rs >= hi) return;
+        const uint64_t a = rs > lo ? rs : lo, b = re < hi ? re : hi;
+        if (a < b) std::memcpy(out + *run * runs.row_bytes + (a - rs), decoded + (a - lo), size_t(b - a));
+        if (re > hi) return;
+    }
+}
+
+std::vector<unsigned char> read_deflated_box(const PayloadRegion &r, uint64_t total, const BoxRuns &runs,
+                                             void (*progress)(double, void *), void *user, PayloadTail *tail,
+                                             BoxReadStats *stats) {
+    const RegularFile file = open_regular_file(r.path);
+    check_deflated_claim(r, file.size, total);
+    const uint64_t bytes = runs.count * runs.row_bytes;
+    check_volume_bytes(r.path, bytes);
+    seek_to(file, r.path, r.offset);
+    std::FILE *f = file.file.get();
+    z_stream z{};
+    if (inflateInit2(&z, 15 + 32) != Z_OK) throw ToolError(r.path + ": cannot start zlib");  // 32: gzip or zlib header
+    std::unique_ptr<z_stream, int (*)(z_stream *)> guard(&z, inflateEnd);
+    std::vector<unsigned char> in(1 << 18), piece(1 << 16), out(static_cast<size_t>(bytes));
+    // Decoded stream bytes needed: the skipped ones, then the payload up to the box's last byte.
+    // Output is asked for no further, so decoding stops right there.
+    const uint64_t stop = r.skip + runs.end_byte();
+    uint64_t decoded = 0, run = 0;
+    bool ended = false, input_done = false;
+    while (decoded < stop && !ended) {
+        if (z.avail_in == 0 && !input_done) {
+            const size_t n = std::fread(in.data(), 1, in.size(), f);
+            input_done = n == 0;
+            z.next_in = in.data();
+            z.avail_in = uInt(n);
+        }
+        z.next_out = piece.data();
+        z.avail_out = uInt(stop - decoded < piece.size() ? stop - decoded : piece.size());
+        const uInt before = z.avail_out;
+        const int rc = inflate(&z, Z_NO_FLUSH);
+        if (rc == Z_DATA_ERROR || rc == Z_NEED_DICT || rc == Z_MEM_ERROR)
+            throw ToolError(r.path + ": corrupt compressed data (" + (z.msg ? z.msg : "zlib error") + ")");
+        const uint64_t produced = before - z.avail_out;
+        // Output zlib still holds needs no input, so the input running out ends only a stall.
+        if (produced == 0 && rc != Z_STREAM_END && input_done) break;
+        if (decoded + produced > r.skip) {
+            const uint64_t from = decoded > r.skip ? decoded : r.skip;
+            keep_box_bytes(runs, piece.data() + (from - decoded), from - r.skip, decoded + produced - from, &run,
+                           out.data());
+        }
+        decoded += produced;
+        stats->decoded_bytes += produced;
+        if (rc == Z_STREAM_END) {  // several gzip members back to back, as read_payload allows
+            if (!next_member(f, &z, in)) ended = true;
+            else if (inflateReset(&z) != Z_OK) throw ToolError(r.path + ": cannot restart zlib");
+        }
+        if (produced) report(progress, user, decoded, stop);
+    }
+    if (decoded < stop)
+        throw ToolError(r.path + ": the compressed data decodes to " + count_text(decoded) + ", but the box needs " +
+                        count_text(stop) + " of it (truncated, or wrong sizes/type)");
+    // The box that ends where the payload ends makes the whole read's end checks.
+    if (runs.end_byte() == total) {
+        if (r.exact) check_ends_here(r.path, total, f, &z, in, ended);
+        else tail->more = more_follows(f, &z, in, ended);
+    }
+    const off_t at = ftello(f);
+    stats->compressed_bytes = at > 0 ? uint64_t(at) - r.offset : 0;
+    return out;
+}
+
+}  // namespace
+
+std::vector<unsigned char> read_payload_box(const PayloadRegion &region, const uint32_t dims[3],
+                                            uint64_t sample_bytes, const VoxelBox &box,
+                                            void (*progress)(double, void *), void *user, PayloadTail *tail,
+                                            BoxReadStats *stats) {
+    PayloadTail ignored_tail;
+    BoxReadStats ignored_stats;
+    if (!tail) tail = &ignored_tail;
+    if (!stats) stats = &ignored_stats;
+    *tail = PayloadTail{};
+    *stats = BoxReadStats{};
+    const BoxRuns runs = box_runs(dims, sample_bytes, box);
+    const uint64_t total = uint64_t(dims[0]) * dims[1] * dims[2] * sample_bytes;
+    if (region.compression == Compression::None)
+        return read_stored_box(region, total, runs, progress, user, tail, stats);
+    if (region.from_end) throw ToolError(region.path + ": compressed data cannot be located from the end of the file");
+    return read_deflated_box(region, total, runs, progress, user, tail, stats);
+}
+
+}  // namespace hso_tools

@@ -1,0 +1,35 @@
+// Reading the voxels of one box of a payload (payload_reader.h) without the rest: a stored
+// payload by seeking to each of the box's x-runs (runs that touch in the file are read as one),
+// a compressed one by decoding from the start (deflate cannot seek), keeping the bytes that
+// fall in the box and stopping after its last byte. Memory is the box plus fixed buffers.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "../volume_file.h"
+#include "payload_reader.h"
+
+namespace hso_tools {
+
+// The x-runs of `box` in a payload of `dims` samples of `sample_bytes` each: run `i` (y fastest,
+// then z) starts at payload byte first_byte(i) and is row_bytes long.
+struct BoxRuns {
+    uint64_t row_bytes = 0, count = 0;
+    uint64_t first_byte(uint64_t i) const;
+    uint64_t end_byte() const { return count ? first_byte(count - 1) + row_bytes : 0; }
+    uint64_t dims[3] = {0, 0, 0}, first[3] = {0, 0, 0}, size[3] = {0, 0, 0}, sample = 0;
+};
+BoxRuns box_runs(const uint32_t dims[3], uint64_t sample_bytes, const VoxelBox &box);
+
+// Reads the box's samples, in file byte order and the payload's x-fastest order. The whole
+// payload (dims) must fit the file as read_payload requires; the box must lie inside dims.
+// `tail` (may be null) is what read_payload reports after the voxels: for a compressed payload
+// only when the box holds the payload's last byte, since only then is the stream decoded that
+// far; the `exact` end check is likewise made then. `stats` (may be null) gets what was read.
+std::vector<unsigned char> read_payload_box(const PayloadRegion &region, const uint32_t dims[3],
+                                            uint64_t sample_bytes, const VoxelBox &box,
+                                            void (*progress)(double, void *), void *user, PayloadTail *tail,
+                                            BoxReadStats *stats);
+
+}  // namespace hso_tools
