@@ -149,7 +149,7 @@ void check_boxes(const std::string &path, const Layout &layout) {
             CHECK(v.global_dims[a] == kDims[a]);
             CHECK(v.box_first[a] == b.first[a]);
         }
-        REQUIRE(v.storage.size() * 2 >= v.voxel_count() * v.voxel_bytes());
+        CHECK(v.storage.size() == (v.voxel_count() * v.voxel_bytes() + 1) / 2);  // the box, not the volume
         uint64_t differing = 0;
         for (uint32_t z = b.first[2]; z < b.end[2]; ++z)
             for (uint32_t y = b.first[1]; y < b.end[1]; ++y)

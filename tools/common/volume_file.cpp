@@ -109,7 +109,9 @@ VolumeFile raw_layout(const std::string &path, const VolumeOverrides &o, Payload
                               std::to_string(v.dims[2]) + " " + voxel_type_name(v.type) + " needs " +
                               std::to_string(expected);
     const uint64_t size = open_regular_file(path).size;
-    const char *hint = starts_with_gzip_magic(path) ? "; it starts like gzip data: name it .gz to read it so" : "";
+    // Sniffed only for the message: a box read must not read voxels outside its box.
+    const char *hint =
+        size != expected && starts_with_gzip_magic(path) ? "; it starts like gzip data: name it .gz to read it so" : "";
     if (size < expected)
         throw ToolError(path + ": holds " + std::to_string(size) + " bytes of voxels but " + needs +
                         " (truncated, or wrong dims/type" + hint + ")");

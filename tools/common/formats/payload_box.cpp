@@ -2,6 +2,7 @@
 
 #include <zlib.h>
 
+#include <cstdio>
 #include <cstring>
 #include <memory>
 
@@ -39,6 +40,9 @@ std::vector<unsigned char> read_stored_box(const PayloadRegion &r, uint64_t tota
                                            void (*progress)(double, void *), void *user, PayloadTail *tail,
                                            BoxReadStats *stats) {
     const RegularFile in = open_regular_file(r.path);
+    // Unbuffered, so each fread is one read(2) of exactly the run: a buffered stream would read
+    // a whole buffer past a short run (voxels outside the box).
+    std::setvbuf(in.file.get(), nullptr, _IONBF, 0);
     const uint64_t start = stored_payload_start(r, in.size, total, tail);
     const uint64_t bytes = runs.count * runs.row_bytes;
     check_volume_bytes(r.path, bytes);
