@@ -76,7 +76,9 @@ VolumeFile load_volume(const std::string &path, const VolumeOverrides &overrides
 struct VoxelBox { uint32_t first[3]; uint32_t end[3]; };  // voxels first .. end - 1 per axis
 // What load_volume would return, without the voxels (storage empty): name, format, type, dims, spacing,
 // orientation, notes. Reads only the header (a raw file: its name and size). Throws the
-// refusals load_volume_box would (so the type it gives is the one every box read gives).
+// refusals load_volume_box would (so the type it gives is the one every box read gives), and
+// checks the payload against the data file's size as a box read does; it notes data after a
+// stored payload, but cannot know what follows a compressed one (that note is missing).
 VolumeFile read_volume_info(const std::string &path, const VolumeOverrides &overrides);
 // Only the voxels in `box` of the volume at path: dims = box size, global_dims = the file's dims,
 // box_first = box.first, everything else as load_volume gives it; the voxels are exactly those
