@@ -62,11 +62,17 @@ gzip -dc "$volume" > tooth.raw
   printf 'space directions: (-1,0,0) (0,1,0) (0,0,1)\nspace origin: (102,0,0)\nencoding: raw\n\n'
   cat tooth.raw; } > tooth.nrrd
 compare nrrd-view 4 tooth.nrrd --view left
+# Each rank read its brick and ghosts only: from the stored NRRD exactly the bytes it holds, and
+# together less than twice the file's voxels (the ghost layers overlap).
+check "nrrd: each rank read exactly its brick" python3 -c "
+import json, sys
+d = json.load(open('nrrd-view-mpi.json'))
+sys.exit(not all(b['file_bytes_read'] == b['voxel_bytes'] and b['voxel_bytes'] < 103 * 94 * 161 for b in d['bricks']))"
 
 # One brick is the whole volume: the same picture bit for bit.
 "$tools/hso-render" "$volume" --size 96x96 --termination 1 -o one-whole.exr --quiet
 mpi 1 "$volume" --size 96x96 -o one-mpi.exr --quiet
-check "one brick: bit for bit" "$tools/hso-diff" one-whole.exr one-mpi.exr --max-error 0
+check "one brick: bit for bit" "$tools/hso-diff" one-whole.exr one-mpi.exr --max-error 0 >/dev/null
 
 # Bad input: every rank stops, the usage message is printed once, no image is written.
 mpi 4 "$volume" --mode mip -o never.png >out.txt 2>err.txt

@@ -139,12 +139,13 @@ int run(int argc, char **argv, int rank, int ranks) {
     BrickLayout layout;
     std::unique_ptr<EngineSession> session;
     double load_ms = 0, create_ms = 0;
+    BoxReadStats read;
     collectively(rank, [&] {
         const VolumeFile info = read_volume_info(o.volume_path, o.overrides);
         layout = split_volume(info.dims, uint32_t(ranks), 2);  // two ghost layers: shading reads them
         const Brick &mine = layout.bricks[size_t(rank)];
         double t = MPI_Wtime();
-        brick = load_volume_box(o.volume_path, o.overrides, mine.stored);
+        brick = load_volume_box_counted(o.volume_path, o.overrides, mine.stored, &read);
         load_ms = (MPI_Wtime() - t) * 1e3;
         whole = whole_volume_of(brick);
         t = MPI_Wtime();
@@ -217,17 +218,19 @@ int run(int argc, char **argv, int rank, int ranks) {
 
     // What each rank did, gathered on rank 0: medians of its frames.
     const uint64_t held = brick.voxel_count() * brick.voxel_bytes();
-    const double mine[8] = {median(times.render_ms), median(times.composite_ms), double(composite.bytes_sent),
-                            composite.blend_ms, composite.compress_ms, double(held),
-                            double(session->requirements().size), load_ms};
-    std::vector<double> all(rank == 0 ? 8 * size_t(ranks) : 0);
-    MPI_Gather(mine, 8, MPI_DOUBLE, all.data(), 8, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+    constexpr int kFields = 10;
+    const double mine[kFields] = {median(times.render_ms), median(times.composite_ms), double(composite.bytes_sent),
+                                  composite.blend_ms, composite.compress_ms, double(held),
+                                  double(session->requirements().size), load_ms,
+                                  double(read.stored_bytes + read.compressed_bytes), double(read.decoded_bytes)};
+    std::vector<double> all(rank == 0 ? kFields * size_t(ranks) : 0);
+    MPI_Gather(mine, kFields, MPI_DOUBLE, all.data(), kFields, MPI_DOUBLE, 0, MPI_COMM_WORLD);
     uint64_t counts[3] = {stats.lattice_points, stats.samples, stats.node_visits};
     MPI_Reduce(rank == 0 ? MPI_IN_PLACE : counts, counts, 3, MPI_UINT64_T, MPI_SUM, 0, MPI_COMM_WORLD);
     if (rank != 0) return 0;
 
     double render_max = 0;
-    for (int r = 0; r < ranks; ++r) render_max = std::max(render_max, all[8 * size_t(r)]);
+    for (int r = 0; r < ranks; ++r) render_max = std::max(render_max, all[kFields * size_t(r)]);
     const hso_engine_info info = session->info();
     if (o.json) {
         JsonWriter j;
@@ -259,7 +262,7 @@ int run(int argc, char **argv, int rank, int ranks) {
         j.begin_array("bricks");
         for (int r = 0; r < ranks; ++r) {
             const Brick &b = layout.bricks[size_t(r)];
-            const double *x = &all[8 * size_t(r)];
+            const double *x = &all[kFields * size_t(r)];
             j.begin_object();
             j.begin_array("owned");
             for (int a = 0; a < 3; ++a) j.value(nullptr, b.owned.first[a]).value(nullptr, b.owned.end[a]);
@@ -267,6 +270,7 @@ int run(int argc, char **argv, int rank, int ranks) {
             for (int a = 0; a < 3; ++a) j.value(nullptr, b.stored.first[a]).value(nullptr, b.stored.end[a]);
             j.end_array();
             j.value("voxel_bytes", uint64_t(x[5])).value("engine_bytes", uint64_t(x[6])).value("load_ms", x[7])
+                .value("file_bytes_read", uint64_t(x[8])).value("bytes_decompressed", uint64_t(x[9]))
                 .value("render_ms", x[0]).value("composite_ms", x[1]).value("bytes_sent", uint64_t(x[2]))
                 .value("blend_ms", x[3]).value("compress_ms", x[4]);
             j.end_object();
@@ -283,7 +287,7 @@ int run(int argc, char **argv, int rank, int ranks) {
         std::printf("%s\n", j.str().c_str());
     } else if (!o.quiet) {
         uint64_t sent = 0;
-        for (int r = 0; r < ranks; ++r) sent = std::max(sent, uint64_t(all[8 * size_t(r) + 2]));
+        for (int r = 0; r < ranks; ++r) sent = std::max(sent, uint64_t(all[kFields * size_t(r) + 2]));
         std::printf("%s %ux%u, %d bricks: %.1f ms a frame (median of %u): render %.1f ms (slowest rank), composite "
                     "%.1f ms (IceT %s, at most %llu bytes sent by a rank), %llu samples%s%s\n",
                     whole.name.c_str(), o.width, o.height, ranks, median(times.frame_ms), o.frames, render_max,
