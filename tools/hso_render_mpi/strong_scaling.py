@@ -4,7 +4,8 @@ hso-render (one process) and by hso-render-mpi with 1, 2 and 4 ranks, the config
 interleaved round after round so that load on this shared machine hits them all alike.
 Prints, per configuration, the median over rounds of: the frame (render + composite, after a
 barrier), the slowest rank's render, the compositing, and the most bytes a rank sent; and the
-memory per rank (voxels held, engine block).
+memory per rank (voxels held, engine block), the load balance (the ranks' mean render time over
+the slowest's) and the speed-up over the first configuration.
 
 usage: strong_scaling.py TOOLS_DIR VOLUME [--size WxH] [--rounds N] [--frames N] [-- options...]
 """
@@ -53,7 +54,7 @@ def main():
             results[name].append(run_json(cmd))
     print(f"{os.path.basename(volume)} {size}, {rounds} rounds x {frames} frames (medians); options: {' '.join(extra) or '-'}")
     print(f"{'configuration':40} {'frame ms':>9} {'render ms':>10} {'composite ms':>13} {'sent B/rank':>12} "
-          f"{'voxels B/rank':>14} {'engine B/rank':>14}")
+          f"{'voxels B/rank':>14} {'engine B/rank':>14} {'balance':>8}")
     base = None
     for name, runs in results.items():
         if "bricks" in runs[0]:
@@ -63,15 +64,19 @@ def main():
             sent = max(b["bytes_sent"] for r in runs for b in r["bricks"])
             voxels = max(b["voxel_bytes"] for b in runs[0]["bricks"])
             engine = max(b["engine_bytes"] for b in runs[0]["bricks"])
+            # Load balance: the ranks' mean render time over the slowest's (1 = even work).
+            balance = statistics.median(statistics.mean(b["render_ms"] for b in r["bricks"]) /
+                                        max(b["render_ms"] for b in r["bricks"]) for r in runs)
         else:
             frame = render = statistics.median(r["timings_ms"]["render_median"] for r in runs)
             comp, sent = 0.0, 0
             d = runs[0]["dims"]
             voxels = d[0] * d[1] * d[2] * (2 if runs[0]["type"] != "uint8" else 1)
             engine = runs[0]["memory_bytes"]["total"]
+            balance = 1.0
         base = base or frame
         print(f"{name:40} {frame:9.1f} {render:10.1f} {comp:13.1f} {sent:12d} {voxels:14d} {engine:14d}"
-              f"   x{base / frame:.2f}")
+              f" {balance:8.2f}   x{base / frame:.2f}")
 
 
 if __name__ == "__main__":
