@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -110,16 +111,25 @@ struct Composite {
     uint64_t lattice_points = 0, samples = 0;
 };
 
-Composite render_bricks(const Volume &v, const std::vector<Brick> &bricks, const hso_render_desc &rd,
-                        const Table &table, uint32_t size = kSize) {
+// One engine per brick, its transfer function set.
+std::vector<std::unique_ptr<Engine>> brick_engines(const Volume &v, const std::vector<Brick> &bricks, const Table &table) {
+    std::vector<std::unique_ptr<Engine>> engines;
+    for (const Brick &b : bricks) {
+        engines.push_back(std::make_unique<Engine>(brick_desc(v, b)));
+        REQUIRE(engines.back()->status() == HSO_OK);
+        set_table(*engines.back(), table);
+    }
+    return engines;
+}
+
+Composite render_bricks(const Volume &v, const std::vector<Brick> &bricks,
+                        const std::vector<std::unique_ptr<Engine>> &engines, const hso_render_desc &rd,
+                        uint32_t size = kSize) {
     Composite out;
     out.rgba.assign(size_t(size) * size * 4, 0.0f);
     for (size_t i : visibility_order(bricks, v, rd.camera)) {
-        Engine e(brick_desc(v, bricks[i]));
-        REQUIRE(e.status() == HSO_OK);
-        set_table(e, table);
         hso_render_stats s;
-        const std::vector<float> img = render_f32(e, rd, size, size, &s);
+        const std::vector<float> img = render_f32(*engines[i], rd, size, size, &s);
         out.lattice_points += s.lattice_points;
         out.samples += s.samples;
         for (size_t p = 0; p < img.size(); p += 4) {
@@ -153,6 +163,7 @@ TEST_CASE("bricks composited in visibility order equal the whole volume, and sha
     for (const Split &sp : splits) {
         CAPTURE(std::string(sp.name));
         const std::vector<Brick> bricks = make_bricks(v, sp.at);
+        const auto engines = brick_engines(v, bricks, table);
         for (bool ortho : {false, true})
             for (bool phong : {false, true}) {
                 CAPTURE(ortho);
@@ -165,7 +176,7 @@ TEST_CASE("bricks composited in visibility order equal the whole volume, and sha
                 rd.shading = phong ? HSO_SHADING_PHONG : HSO_SHADING_NONE;
                 hso_render_stats ws;
                 const std::vector<float> want = render_f32(whole, rd, kSize, kSize, &ws);
-                const Composite got = render_bricks(v, bricks, rd, table);
+                const Composite got = render_bricks(v, bricks, engines, rd);
                 CHECK(got.lattice_points == ws.lattice_points);
                 CHECK(got.samples == ws.samples);
                 const float diff = largest_difference(want, got.rgba);
@@ -185,6 +196,7 @@ TEST_CASE("lattice points exactly on a seam belong to one brick") {
     const Table table = ramp_table(20, 235, 0.08f);
     set_table(whole, table);
     const std::vector<Brick> bricks = make_bricks(v, {{{9, 18, 27}, {14}, {11}}});
+    const auto engines = brick_engines(v, bricks, table);
     double centre[3], size = 0.0;
     for (int a = 0; a < 3; ++a) {
         centre[a] = 0.5 * (v.dims[a] - 1) * v.spacing[a];
@@ -205,7 +217,7 @@ TEST_CASE("lattice points exactly on a seam belong to one brick") {
                 rd.termination_opacity = 1.0f;
                 hso_render_stats ws;
                 const std::vector<float> want = render_f32(whole, rd, kSize, kSize, &ws);
-                const Composite got = render_bricks(v, bricks, rd, table);
+                const Composite got = render_bricks(v, bricks, engines, rd);
                 CHECK(got.lattice_points == ws.lattice_points);
                 CHECK(largest_difference(want, got.rgba) <= 1e-5f);
             }
@@ -223,6 +235,7 @@ TEST_CASE("a brick skips the pixels outside its footprint, never a ray that reac
     const Table table = ramp_table(20, 235, 0.08f);
     set_table(whole, table);
     const std::vector<Brick> bricks = make_bricks(v, {{{6, 18, 31}, {9, 20}, {11}}});
+    const auto engines = brick_engines(v, bricks, table);
     constexpr uint32_t size = 32;
     for (int view = 0; view < 300; ++view) {
         const bool ortho = view % 3 == 2;
@@ -235,7 +248,7 @@ TEST_CASE("a brick skips the pixels outside its footprint, never a ray that reac
         rd.jitter = view % 2;
         hso_render_stats ws;
         const std::vector<float> want = render_f32(whole, rd, size, size, &ws);
-        const Composite got = render_bricks(v, bricks, rd, table, size);
+        const Composite got = render_bricks(v, bricks, engines, rd, size);
         CHECK(got.lattice_points == ws.lattice_points);
         CHECK(largest_difference(want, got.rgba) <= 1e-5f);
     }
