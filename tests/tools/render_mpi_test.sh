@@ -33,11 +33,12 @@ if [ ! -f "$volume" ]; then echo "render_mpi: $volume is missing; skipped"; exit
 
 # Scene: tooth, whole vs 4 bricks; then shaded and orthographic over 3 bricks (an odd split),
 # and an anatomical view of a flipped, uncompressed NRRD copy over 4.
-compare() {  # compare NAME RANKS VOLUME OPTIONS...
+mpi_only=()  # options for hso-render-mpi alone
+compare() {  # compare NAME RANKS VOLUME OPTIONS... (and "${mpi_only[@]}" for hso-render-mpi)
     local name=$1 ranks=$2 vol=$3; shift 3
     "$tools/hso-render" "$vol" --size 160x160 --termination 1 --threads 1 "$@" -o "$name-whole.exr" --json > "$name-whole.json" ||
         { echo "FAIL: hso-render $name" >&2; failures=$((failures + 1)); return; }
-    mpi "$ranks" "$vol" --size 160x160 "$@" -o "$name-mpi.exr" --json > "$name-mpi.json" ||
+    mpi "$ranks" "$vol" --size 160x160 "$@" "${mpi_only[@]}" -o "$name-mpi.exr" --json > "$name-mpi.json" ||
         { echo "FAIL: hso-render-mpi $name" >&2; failures=$((failures + 1)); return; }
     check "$name: within $bound of the whole render" "$tools/hso-diff" "$name-whole.exr" "$name-mpi.exr" --max-error "$bound" >/dev/null
     "$tools/hso-diff" "$name-whole.exr" "$name-mpi.exr" | sed "s/^/render_mpi: $name, $ranks bricks: /"
@@ -57,6 +58,9 @@ compare() {  # compare NAME RANKS VOLUME OPTIONS...
 compare plain 4 "$volume"
 compare shaded-ortho 3 "$volume" --shade --ortho --azimuth 70 --elevation -30
 compare no-accel 8 "$volume" --accel none --no-jitter --azimuth 90 --elevation 0
+mpi_only=(--composite bswap)
+compare binary-swap 4 "$volume" --azimuth 200
+mpi_only=()
 gzip -dc "$volume" > tooth.raw
 { printf 'NRRD0004\ntype: uchar\ndimension: 3\nsizes: 103 94 161\nspace: left-posterior-superior\n'
   printf 'space directions: (-1,0,0) (0,1,0) (0,0,1)\nspace origin: (102,0,0)\nencoding: raw\n\n'
@@ -83,6 +87,13 @@ mpi 4 missing_16x16x16_uint8.raw.gz -o never.png >out.txt 2>err.txt
 rc=$?
 check "missing file: exit 1" test "$rc" -eq 1
 check "missing file: each rank says why" test "$(grep -c 'rank [0-3]: .*missing_16x16x16_uint8.raw.gz' err.txt)" -eq 4
+mpi 2 "$volume" -o missing-dir/never.png >out.txt 2>err.txt
+rc=$?
+check "output in a missing directory: exit 1" test "$rc" -eq 1
+check "output in a missing directory: said" grep -q "cannot" err.txt
+mpi 2 "$volume" --composite nonsense >out.txt 2>err.txt
+rc=$?
+check "unknown --composite: exit 2" test "$rc" -eq 2
 printf 'NRRD0004\ntype: uchar\ndimension: 3\nsizes: 3 1 1\nencoding: raw\n\n\1\2\3' > thin.nrrd
 mpi 4 thin.nrrd -o never.png >out.txt 2>err.txt
 rc=$?
