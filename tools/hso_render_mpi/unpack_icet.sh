@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Unpacks IceT from Debian's ParaView packages into DIR without installing ParaView (whose
-# dependencies run to hundreds of megabytes of Qt and VTK): apt-get download fetches the two
+# dependencies come to about a gigabyte of Qt, VTK and more): apt-get download fetches the two
 # .debs, dpkg -x unpacks them. IceT's core library needs only libc and libm, its MPI layer
 # libmpi (libopenmpi-dev), so nothing else of ParaView is used. Then configure with
 # -DHSO_BUILD_MPI=ON -DHSO_ICET_ROOT=DIR.
