@@ -4,31 +4,22 @@
 #include <IceTMPI.h>
 
 #include <algorithm>
-#include <cstring>
-#include <utility>
 
+#include "common/render_options.h"
 #include "common/tool_error.h"
 
 namespace hso_mpi {
 
 namespace {
 
-const std::pair<const char *, IceTEnum> kStrategies[] = {
-    {"radixk", ICET_SINGLE_IMAGE_STRATEGY_RADIXK},
-    {"bswap", ICET_SINGLE_IMAGE_STRATEGY_BSWAP},
-    {"tree", ICET_SINGLE_IMAGE_STRATEGY_TREE},
-    {"radixkr", ICET_SINGLE_IMAGE_STRATEGY_RADIXKR},
-    {"bswap-folding", ICET_SINGLE_IMAGE_STRATEGY_BSWAP_FOLDING},
-    {"automatic", ICET_SINGLE_IMAGE_STRATEGY_AUTOMATIC},
-};
-
 IceTEnum strategy_enum(const std::string &name) {
-    std::string names;
-    for (const auto &s : kStrategies) {
-        if (name == s.first) return s.second;
-        names += names.empty() ? s.first : std::string("|") + s.first;
-    }
-    throw hso_tools::UsageError("--composite: '" + name + "' is not one of " + names);
+    return hso_tools::pick<IceTEnum>("--composite", name,
+                                     {{"radixk", ICET_SINGLE_IMAGE_STRATEGY_RADIXK},
+                                      {"bswap", ICET_SINGLE_IMAGE_STRATEGY_BSWAP},
+                                      {"tree", ICET_SINGLE_IMAGE_STRATEGY_TREE},
+                                      {"radixkr", ICET_SINGLE_IMAGE_STRATEGY_RADIXKR},
+                                      {"bswap-folding", ICET_SINGLE_IMAGE_STRATEGY_BSWAP_FOLDING},
+                                      {"automatic", ICET_SINGLE_IMAGE_STRATEGY_AUTOMATIC}});
 }
 
 // The smallest rectangle holding every pixel with a non-zero channel (x, y, width, height), in
