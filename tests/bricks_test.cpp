@@ -111,14 +111,18 @@ struct Composite {
     uint64_t lattice_points = 0, samples = 0;
 };
 
-// One engine per brick, its transfer function set.
+// An engine with its transfer function set.
+std::unique_ptr<Engine> ready_engine(const hso_engine_desc &desc, const Table &table) {
+    auto e = std::make_unique<Engine>(desc);
+    REQUIRE(e->status() == HSO_OK);
+    set_table(*e, table);
+    return e;
+}
+
+// One engine per brick.
 std::vector<std::unique_ptr<Engine>> brick_engines(const Volume &v, const std::vector<Brick> &bricks, const Table &table) {
     std::vector<std::unique_ptr<Engine>> engines;
-    for (const Brick &b : bricks) {
-        engines.push_back(std::make_unique<Engine>(brick_desc(v, b)));
-        REQUIRE(engines.back()->status() == HSO_OK);
-        set_table(*engines.back(), table);
-    }
+    for (const Brick &b : bricks) engines.push_back(ready_engine(brick_desc(v, b), table));
     return engines;
 }
 
@@ -144,10 +148,8 @@ Composite render_bricks(const Volume &v, const std::vector<Brick> &bricks,
 
 TEST_CASE("bricks composited in visibility order equal the whole volume, and share its lattice exactly") {
     const Volume v = global_volume();
-    Engine whole(engine_desc(v));
-    REQUIRE(whole.status() == HSO_OK);
     const Table table = ramp_table(20, 235, 0.08f);
-    set_table(whole, table);
+    const auto whole = ready_engine(engine_desc(v), table);
     struct Split {
         const char *name;
         std::array<std::vector<uint32_t>, 3> at;
@@ -175,7 +177,7 @@ TEST_CASE("bricks composited in visibility order equal the whole volume, and sha
                 rd.jitter = 1;
                 rd.shading = phong ? HSO_SHADING_PHONG : HSO_SHADING_NONE;
                 hso_render_stats ws;
-                const std::vector<float> want = render_f32(whole, rd, kSize, kSize, &ws);
+                const std::vector<float> want = render_f32(*whole, rd, kSize, kSize, &ws);
                 const Composite got = render_bricks(v, bricks, engines, rd);
                 CHECK(got.lattice_points == ws.lattice_points);
                 CHECK(got.samples == ws.samples);
@@ -191,10 +193,8 @@ TEST_CASE("lattice points exactly on a seam belong to one brick") {
     // Orthographic along +-x, +-y and +-z without jitter: lattice points at -0.5 + k * step in
     // index units land exactly on the seams (voxel faces) for steps 0.5 and 1.
     const Volume v = global_volume();
-    Engine whole(engine_desc(v));
-    REQUIRE(whole.status() == HSO_OK);
     const Table table = ramp_table(20, 235, 0.08f);
-    set_table(whole, table);
+    const auto whole = ready_engine(engine_desc(v), table);
     const std::vector<Brick> bricks = make_bricks(v, {{{9, 18, 27}, {14}, {11}}});
     const auto engines = brick_engines(v, bricks, table);
     double centre[3], size = 0.0;
@@ -216,7 +216,7 @@ TEST_CASE("lattice points exactly on a seam belong to one brick") {
                 rd.step = step;
                 rd.termination_opacity = 1.0f;
                 hso_render_stats ws;
-                const std::vector<float> want = render_f32(whole, rd, kSize, kSize, &ws);
+                const std::vector<float> want = render_f32(*whole, rd, kSize, kSize, &ws);
                 const Composite got = render_bricks(v, bricks, engines, rd);
                 CHECK(got.lattice_points == ws.lattice_points);
                 CHECK(largest_difference(want, got.rgba) <= 1e-5f);
@@ -230,10 +230,8 @@ TEST_CASE("a brick skips the pixels outside its footprint, never a ray that reac
     // behind the eye: no footprint), perspective and orthographic. The bricks still share out
     // the whole volume's lattice exactly, so no culled tile held a ray that reaches its brick.
     const Volume v = global_volume();
-    Engine whole(engine_desc(v));
-    REQUIRE(whole.status() == HSO_OK);
     const Table table = ramp_table(20, 235, 0.08f);
-    set_table(whole, table);
+    const auto whole = ready_engine(engine_desc(v), table);
     const std::vector<Brick> bricks = make_bricks(v, {{{6, 18, 31}, {9, 20}, {11}}});
     const auto engines = brick_engines(v, bricks, table);
     constexpr uint32_t size = 32;
@@ -247,7 +245,7 @@ TEST_CASE("a brick skips the pixels outside its footprint, never a ray that reac
         rd.termination_opacity = 1.0f;
         rd.jitter = view % 2;
         hso_render_stats ws;
-        const std::vector<float> want = render_f32(whole, rd, size, size, &ws);
+        const std::vector<float> want = render_f32(*whole, rd, size, size, &ws);
         const Composite got = render_bricks(v, bricks, engines, rd, size);
         CHECK(got.lattice_points == ws.lattice_points);
         CHECK(largest_difference(want, got.rgba) <= 1e-5f);

@@ -122,6 +122,13 @@ struct FrameTimes {
     std::vector<double> render_ms, composite_ms, frame_ms;
 };
 
+// What a rank reports to rank 0 (medians of its frames): all doubles, so MPI sends it as such.
+struct RankReport {
+    double render_ms, composite_ms, bytes_sent, blend_ms, compress_ms;
+    double voxel_bytes, engine_bytes, load_ms, file_bytes_read, bytes_decompressed;
+};
+constexpr int kReportDoubles = int(sizeof(RankReport) / sizeof(double));
+
 int run(int argc, char **argv, int rank, int ranks) {
     Options o;
     collectively(rank, [&] {
@@ -217,20 +224,18 @@ int run(int argc, char **argv, int rank, int ranks) {
     });
 
     // What each rank did, gathered on rank 0: medians of its frames.
-    const uint64_t held = brick.voxel_count() * brick.voxel_bytes();
-    constexpr int kFields = 10;
-    const double mine[kFields] = {median(times.render_ms), median(times.composite_ms), double(composite.bytes_sent),
-                                  composite.blend_ms, composite.compress_ms, double(held),
-                                  double(session->requirements().size), load_ms,
-                                  double(read.stored_bytes + read.compressed_bytes), double(read.decoded_bytes)};
-    std::vector<double> all(rank == 0 ? kFields * size_t(ranks) : 0);
-    MPI_Gather(mine, kFields, MPI_DOUBLE, all.data(), kFields, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+    const RankReport mine{median(times.render_ms), median(times.composite_ms), double(composite.bytes_sent),
+                          composite.blend_ms, composite.compress_ms, double(brick.voxel_count() * brick.voxel_bytes()),
+                          double(session->requirements().size), load_ms,
+                          double(read.stored_bytes + read.compressed_bytes), double(read.decoded_bytes)};
+    std::vector<RankReport> all(rank == 0 ? size_t(ranks) : 0);
+    MPI_Gather(&mine, kReportDoubles, MPI_DOUBLE, all.data(), kReportDoubles, MPI_DOUBLE, 0, MPI_COMM_WORLD);
     uint64_t counts[3] = {stats.lattice_points, stats.samples, stats.node_visits};
     MPI_Reduce(rank == 0 ? MPI_IN_PLACE : counts, counts, 3, MPI_UINT64_T, MPI_SUM, 0, MPI_COMM_WORLD);
     if (rank != 0) return 0;
 
     double render_max = 0;
-    for (int r = 0; r < ranks; ++r) render_max = std::max(render_max, all[kFields * size_t(r)]);
+    for (const RankReport &x : all) render_max = std::max(render_max, x.render_ms);
     const hso_engine_info info = session->info();
     if (o.json) {
         JsonWriter j;
@@ -262,17 +267,18 @@ int run(int argc, char **argv, int rank, int ranks) {
         j.begin_array("bricks");
         for (int r = 0; r < ranks; ++r) {
             const Brick &b = layout.bricks[size_t(r)];
-            const double *x = &all[kFields * size_t(r)];
+            const RankReport &x = all[size_t(r)];
             j.begin_object();
             j.begin_array("owned");
             for (int a = 0; a < 3; ++a) j.value(nullptr, b.owned.first[a]).value(nullptr, b.owned.end[a]);
             j.end_array().begin_array("stored");
             for (int a = 0; a < 3; ++a) j.value(nullptr, b.stored.first[a]).value(nullptr, b.stored.end[a]);
             j.end_array();
-            j.value("voxel_bytes", uint64_t(x[5])).value("engine_bytes", uint64_t(x[6])).value("load_ms", x[7])
-                .value("file_bytes_read", uint64_t(x[8])).value("bytes_decompressed", uint64_t(x[9]))
-                .value("render_ms", x[0]).value("composite_ms", x[1]).value("bytes_sent", uint64_t(x[2]))
-                .value("blend_ms", x[3]).value("compress_ms", x[4]);
+            j.value("voxel_bytes", uint64_t(x.voxel_bytes)).value("engine_bytes", uint64_t(x.engine_bytes))
+                .value("load_ms", x.load_ms).value("file_bytes_read", uint64_t(x.file_bytes_read))
+                .value("bytes_decompressed", uint64_t(x.bytes_decompressed)).value("render_ms", x.render_ms)
+                .value("composite_ms", x.composite_ms).value("bytes_sent", uint64_t(x.bytes_sent))
+                .value("blend_ms", x.blend_ms).value("compress_ms", x.compress_ms);
             j.end_object();
         }
         j.end_array();
@@ -287,7 +293,7 @@ int run(int argc, char **argv, int rank, int ranks) {
         std::printf("%s\n", j.str().c_str());
     } else if (!o.quiet) {
         uint64_t sent = 0;
-        for (int r = 0; r < ranks; ++r) sent = std::max(sent, uint64_t(all[kFields * size_t(r) + 2]));
+        for (const RankReport &x : all) sent = std::max(sent, uint64_t(x.bytes_sent));
         std::printf("%s %ux%u, %d bricks: %.1f ms a frame (median of %u): render %.1f ms (slowest rank), composite "
                     "%.1f ms (IceT %s, at most %llu bytes sent by a rank), %llu samples%s%s\n",
                     whole.name.c_str(), o.width, o.height, ranks, median(times.frame_ms), o.frames, render_max,

@@ -4,7 +4,6 @@
 
 #include <cstdio>
 #include <cstring>
-#include <memory>
 
 #include "../regular_file.h"
 #include "../tool_error.h"
@@ -90,9 +89,8 @@ std::vector<unsigned char> read_deflated_box(const PayloadRegion &r, uint64_t to
     check_volume_bytes(r.path, bytes);
     seek_to(file, r.path, r.offset);
     std::FILE *f = file.file.get();
-    z_stream z{};
-    if (inflateInit2(&z, 15 + 32) != Z_OK) throw ToolError(r.path + ": cannot start zlib");  // 32: gzip or zlib header
-    std::unique_ptr<z_stream, int (*)(z_stream *)> guard(&z, inflateEnd);
+    Inflater inflater(r.path);
+    z_stream &z = inflater.z;
     std::vector<unsigned char> in(1 << 18), piece(1 << 16), out(static_cast<size_t>(bytes));
     // Decoded stream bytes needed: the skipped ones, then the payload up to the box's last byte.
     // Output is asked for no further, so decoding stops right there.

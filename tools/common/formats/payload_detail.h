@@ -25,6 +25,15 @@ uint64_t stored_payload_start(const PayloadRegion &r, uint64_t size, uint64_t by
 // A compressed payload: throws ToolError when `size` bytes of file cannot hold the claim.
 void check_deflated_claim(const PayloadRegion &r, uint64_t size, uint64_t bytes);
 
+// A zlib inflate stream for gzip or zlib-wrapped data (either header), ended with its scope.
+struct Inflater {
+    z_stream z{};
+    explicit Inflater(const std::string &path);
+    ~Inflater() { inflateEnd(&z); }
+    Inflater(const Inflater &) = delete;  // zlib keeps a pointer back to z
+    Inflater &operator=(const Inflater &) = delete;
+};
+
 // After a member's end: true (input positioned at it) if the next bytes start another gzip member.
 bool next_member(std::FILE *f, z_stream *z, std::vector<unsigned char> &in);
 // The voxels (`bytes` of them) are all the data: throws ToolError unless the stream ends right

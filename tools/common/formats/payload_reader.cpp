@@ -4,7 +4,6 @@
 
 #include <cstdio>
 #include <cstring>
-#include <memory>
 
 #include "../regular_file.h"
 #include "../tool_error.h"
@@ -14,6 +13,10 @@ namespace hso_tools {
 
 // Decoded data is appended in pieces of this size, so a lying header costs at most one piece.
 static constexpr uint64_t kGrowBytes = uint64_t(32) << 20;
+
+Inflater::Inflater(const std::string &path) {
+    if (inflateInit2(&z, 15 + 32) != Z_OK) throw ToolError(path + ": cannot start zlib");  // 32: gzip or zlib header
+}
 
 void seek_to(const RegularFile &f, const std::string &path, uint64_t offset) {
     if (fseeko(f.file.get(), off_t(offset), SEEK_SET) != 0)
@@ -140,9 +143,8 @@ std::vector<unsigned char> read_deflated(const PayloadRegion &r, uint64_t bytes,
     check_volume_bytes(r.path, bytes);
     seek_to(file, r.path, r.offset);
     std::FILE *f = file.file.get();
-    z_stream z{};
-    if (inflateInit2(&z, 15 + 32) != Z_OK) throw ToolError(r.path + ": cannot start zlib");  // 32: gzip or zlib header
-    std::unique_ptr<z_stream, int (*)(z_stream *)> guard(&z, inflateEnd);
+    Inflater inflater(r.path);
+    z_stream &z = inflater.z;
     std::vector<unsigned char> in(1 << 18), discard(1 << 16), out;
     out.reserve(size_t(bytes < kGrowBytes ? bytes : kGrowBytes));
     uint64_t skipped = 0, got = 0;
