@@ -24,16 +24,18 @@ Volume ramp_volume() {
 // [120, 120 + plateau], rising linearly over `ramp` values before it and falling over `ramp`
 // after it, zero elsewhere. With plateau 4 and ramp 4 the band is 3 voxels of the ramp volume
 // wide: thin against steps of 2 and 3, while the table still resolves it.
-Table thin_band(float alpha, uint32_t plateau, uint32_t ramp) {
+// `entries` other than 256 sample the same function at value 255 i / (entries - 1).
+Table thin_band(float alpha, uint32_t plateau, uint32_t ramp, uint32_t entries = 256) {
     Table t;
     t.lo = 0.0f;
     t.hi = 255.0f;
-    t.rgba.assign(4 * 256, 0.0f);
-    for (uint32_t i = 0; i < 256; ++i) {
+    t.rgba.assign(4 * size_t(entries), 0.0f);
+    for (uint32_t i = 0; i < entries; ++i) {
+        const double value = 255.0 * double(i) / double(entries - 1);
         t.rgba[4 * i + 0] = 1.0f;
         t.rgba[4 * i + 1] = 0.5f;
         t.rgba[4 * i + 2] = 0.25f;
-        const double below = 120.0 - double(i), above = double(i) - 120.0 - plateau;
+        const double below = 120.0 - value, above = value - 120.0 - plateau;
         const double edge = below > 0.0 ? below : (above > 0.0 ? above : 0.0);
         t.rgba[4 * i + 3] = edge >= ramp ? 0.0f : float(alpha * (1.0 - edge / ramp));
     }
@@ -117,6 +119,75 @@ TEST_CASE("pre-integration: at a fine step both classifications converge to the 
     CHECK(worst < 2e-3);
 }
 
+TEST_CASE("pre-integration: a function finer than the grid converges to plain classification") {
+    // hso-render's tables have 4096 entries, so the grid's 256 nodes fall between entries and
+    // each cell spans 16 of them. Seen along z, every pixel of the x-ramp volume holds one
+    // scalar (4 x), so the image draws the extinction the grid gives each value, band and ramps
+    // 2 values wide: the grid must follow the function between its nodes, not blur it.
+    const Volume v = ramp_volume();
+    hso_engine_desc d = engine_desc(v);
+    d.preintegration = 1;
+    Engine e(d);
+    REQUIRE(e.status() == HSO_OK);
+    set_table(e, thin_band(0.5f, 2, 2, 4096));
+    auto along_z = [](bool preintegrate) {
+        hso_render_desc rd{};
+        const double eye[3] = {32.0, 3.5, -50.0}, target[3] = {32.0, 3.5, 8.0}, up[3] = {0.0, 1.0, 0.0};
+        rd.camera = look(true, eye, target, up, 8.0);
+        rd.step = 0.0625f;
+        rd.termination_opacity = 1.0f;
+        rd.preintegrate = preintegrate ? 1 : 0;
+        return rd;
+    };
+    const std::vector<float> pre = render_f32(e, along_z(true), 512, 8);
+    const std::vector<float> plain = render_f32(e, along_z(false), 512, 8);
+    double worst = 0.0, band = 0.0;
+    for (size_t i = 0; i < pre.size(); ++i) {
+        worst = std::fmax(worst, std::fabs(double(pre[i]) - plain[i]));
+        band = std::fmax(band, double(plain[i]));
+    }
+    MESSAGE("4096 entries, largest difference at step 1/16: " << worst << " (largest opacity " << band << ")");
+    REQUIRE(band > 0.9);  // the band is in the picture
+    CHECK(worst < 2e-3);
+}
+
+TEST_CASE("pre-integration: a feature between two grid nodes is drawn, and skipping stays exact") {
+    // Opacity only for values 120.3 .. 120.7 of a 4096-entry table: strictly inside the grid
+    // cell between nodes 120 and 121, both of which are clear. Segments crossing that cell must
+    // composite it, so no accelerator (and no SIMD test for all-clear lanes) may skip it.
+    const Volume v = ramp_volume();
+    hso_engine_desc d = engine_desc(v, 2, true);
+    d.preintegration = 1;
+    Engine e(d);
+    REQUIRE(e.status() == HSO_OK);
+    Table t;
+    t.lo = 0.0f;
+    t.hi = 255.0f;
+    t.rgba.assign(4 * 4096, 0.0f);
+    for (uint32_t i = 0; i < 4096; ++i) {
+        const double value = 255.0 * double(i) / 4095.0;
+        t.rgba[4 * i + 0] = 1.0f;
+        t.rgba[4 * i + 3] = value >= 120.3 && value <= 120.7 ? 0.8f : 0.0f;
+    }
+    set_table(e, t);
+    for (float step : {0.5f, 2.0f}) {
+        CAPTURE(step);
+        hso_render_desc rd = along_x(step, true);
+        rd.accelerator = HSO_ACCEL_NONE;
+        const std::vector<float> ref = render_f32(e, rd, 16, 16);
+        double opacity = 0.0;
+        for (size_t i = 3; i < ref.size(); i += 4) opacity = std::fmax(opacity, double(ref[i]));
+        MESSAGE("step " << step << ": largest opacity of the feature " << opacity);
+        CHECK(opacity > 0.05);
+        for (const Variant &var : accelerated_variants()) {
+            rd.accelerator = var.accel;
+            rd.leap = var.leap;
+            rd.resume = var.resume;
+            CHECK_MESSAGE(same_bits(render_f32(e, rd, 16, 16), ref), var.name());
+        }
+    }
+}
+
 TEST_CASE("pre-integration: needs the engine flag, costs the table, keeps the counters' laws") {
     const Volume v = ramp_volume();
     hso_engine_desc plain_desc = engine_desc(v), pre_desc = plain_desc;
@@ -124,11 +195,12 @@ TEST_CASE("pre-integration: needs the engine flag, costs the table, keeps the co
     hso_memory_requirements plain_req{}, pre_req{};
     REQUIRE(hso_engine_memory_requirements(&plain_desc, &plain_req) == HSO_OK);
     REQUIRE(hso_engine_memory_requirements(&pre_desc, &pre_req) == HSO_OK);
-    // 256 x 256 entries of 4 floats, the 256 nodes, their prefix counts, two 8 KiB skip tables
-    // (octrees, distance map) and the bins' intervals.
-    const size_t table = 256 * 256 * 16 + 256 * 16 + 257 * 4 + 2 * 8192 + 256 * 4;
+    // 256 x 256 entries of 4 floats, the nodes' visibility prefix counts, two 8 KiB skip tables
+    // (octrees, distance map) and the bins' intervals. (The grid itself is recomputed from the
+    // caller's entries when it is needed, not kept.)
+    const size_t table = 256 * 256 * 16 + 257 * 4 + 2 * 8192 + 256 * 4;
     CHECK(pre_req.size >= plain_req.size + table);
-    CHECK(pre_req.size < plain_req.size + table + 6 * 64);  // each of 6 regions 64-byte aligned
+    CHECK(pre_req.size < plain_req.size + table + 5 * 64);  // each of 5 regions 64-byte aligned
     CHECK(pre_req.transfer_function_bytes - plain_req.transfer_function_bytes == pre_req.size - plain_req.size);
     pre_desc.preintegration = 2;
     CHECK(hso_engine_memory_requirements(&pre_desc, &pre_req) == HSO_ERROR_INVALID_ARGUMENT);

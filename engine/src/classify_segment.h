@@ -11,8 +11,9 @@
 // entry instead; b - a is the same float subtraction either way). 16 bytes an entry keep the
 // table at 1 MiB, inside this CPU's L2.
 //
-// Zeros are exact: an entry is exactly 0 when every node from i to j has zero extinction, and a
-// blend of such entries is exactly 0, which is what lets the accelerators skip (segment_table.h).
+// Zeros are exact: an entry is exactly 0 when every node from i to j is invisible (no
+// extinction in it or in the cells between them), and a blend of such entries is exactly 0,
+// which is what lets the accelerators skip (segment_table.h).
 #pragma once
 
 #include <cstdint>
@@ -30,8 +31,8 @@ struct SegmentClassifier {
     int32_t n;            // grid nodes, 2 .. kSegmentNodes
     float last_f;         // float(n - 1)
     float lo, scale;      // grid position = (s - lo) * scale
-    // Nodes with extinction > 0 below node m (m = 0 .. n). Rows between nodes first .. last are
-    // all zero when none of those nodes has extinction.
+    // Visible nodes below node m (m = 0 .. n). Rows between nodes first .. last are all zero
+    // when none of those nodes is visible.
     const uint32_t *node_prefix;
 
     HSO_INLINE bool nodes_transparent(int32_t first, int32_t last) const {
@@ -53,7 +54,13 @@ struct SegmentClassifier {
     HSO_INLINE void classify(float front, float back, float out[4]) const {
         float ff, fb;
         const int32_t i = position(front, &ff), j = position(back, &fb);
-        const float *r0 = rows + kSegmentEntryFloats * (uint32_t(i) * uint32_t(n) + uint32_t(j));
+        blend(uint32_t(i) * uint32_t(n) + uint32_t(j), ff, fb, out);
+    }
+
+    // The blend of entries (i, j) .. (i + 1, j + 1) around `entry` = i * n + j, with the
+    // weights of the front (ff) and the back (fb) in their cells.
+    HSO_INLINE void blend(uint32_t entry, float ff, float fb, float out[4]) const {
+        const float *r0 = rows + kSegmentEntryFloats * entry;
         const float *r1 = r0 + kSegmentEntryFloats * uint32_t(n);
         for (int c = 0; c < 4; ++c) {
             const float a = r0[c] + fb * (r0[4 + c] - r0[c]), b = r1[c] + fb * (r1[4 + c] - r1[c]);

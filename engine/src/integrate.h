@@ -44,6 +44,12 @@ HSO_INLINE float headlight(const Ray &ray, const float g[3], float *specular) {
     return kAmbient + kDiffuse * ndotv;
 }
 
+// A colour channel lit by headlight()'s factor k and highlight: min(c * k + specular, 1).
+HSO_INLINE float lit(float c, float k, float specular) {
+    const float v = c * k + specular;
+    return v < 1.0f ? v : 1.0f;
+}
+
 template <class T>
 HSO_INLINE float shade_factor_and_specular(const RenderSetup &rs, const Ray &ray, const float p[3],
                                            float *specular) {
@@ -82,10 +88,7 @@ HSO_INLINE bool integrate_sample(const RenderSetup &rs, const Ray &ray, const fl
     if (Shade) {
         float specular;
         const float k = shade_factor_and_specular<T>(rs, ray, p, &specular);
-        for (int i = 0; i < 3; ++i) {
-            const float v = c[i] * k + specular;
-            c[i] = v < 1.0f ? v : 1.0f;
-        }
+        for (int i = 0; i < 3; ++i) c[i] = lit(c[i], k, specular);
     }
     return composite(rs, c, alpha, acc);
 }
@@ -118,10 +121,10 @@ HSO_INLINE ClassifiedLanes<L> classify_lanes(const Classifier &cl, typename L::F
     return out;
 }
 
-// headlight() for W lanes, applied to the colour as the scalar kernels apply it: every lane
-// computes both branches and keeps the one its scalar twin takes.
+// headlight() for W lanes: the factor on the colour and the highlight. Every lane computes
+// both branches and keeps the one its scalar twin takes.
 template <class L>
-HSO_INLINE void headlight_lanes(const Ray &ray, const typename L::F g[3], typename L::F rgb[3]) {
+HSO_INLINE void headlight_lanes(const Ray &ray, const typename L::F g[3], typename L::F *k, typename L::F *specular) {
     using F = typename L::F;
     const F len2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
     const typename L::M shaped = len2 > L::set(kFlatGradient2);
@@ -133,19 +136,14 @@ HSO_INLINE void headlight_lanes(const Ray &ray, const typename L::F g[3], typena
     s = s * s;
     s = s * s;
     s = s * s;
-    const F specular = select(shaped, L::set(kSpecular) * s, L::set(0.0f));
-    const F k = select(shaped, L::set(kAmbient) + L::set(kDiffuse) * ndotv, L::set(kAmbient + kDiffuse));
-    for (int i = 0; i < 3; ++i) {
-        const F v = rgb[i] * k + specular;
-        rgb[i] = select(v < L::set(1.0f), v, L::set(1.0f));
-    }
+    *specular = select(shaped, L::set(kSpecular) * s, L::set(0.0f));
+    *k = select(shaped, L::set(kAmbient) + L::set(kDiffuse) * ndotv, L::set(kAmbient + kDiffuse));
 }
 
-// shade_factor_and_specular for W lanes: every lane computes both branches and keeps the one
-// its scalar twin takes.
+// shade_factor_and_specular for W lanes.
 template <class L, class T>
-HSO_INLINE void shade_lanes(const RenderSetup &rs, const Ray &ray, const typename L::F p[3],
-                            typename L::F rgb[3]) {
+HSO_INLINE void shade_factors_lanes(const RenderSetup &rs, const Ray &ray, const typename L::F p[3],
+                                    typename L::F *k, typename L::F *specular) {
     using F = typename L::F;
     F g[3];
     for (int a = 0; a < 3; ++a) {
@@ -156,7 +154,57 @@ HSO_INLINE void shade_lanes(const RenderSetup &rs, const Ray &ray, const typenam
                 sample_lanes<L, T>(rs.volume, rs.fetch, q0[0], q0[1], q0[2])) *
                L::set(rs.gradient_scale[a]);
     }
-    headlight_lanes<L>(ray, g, rgb);
+    headlight_lanes<L>(ray, g, k, specular);
+}
+
+// lit() for W lanes.
+template <class L>
+HSO_INLINE void light_lanes(typename L::F k, typename L::F specular, typename L::F rgb[3]) {
+    for (int i = 0; i < 3; ++i) {
+        const typename L::F v = rgb[i] * k + specular;
+        rgb[i] = select(v < L::set(1.0f), v, L::set(1.0f));
+    }
+}
+
+// Shades W lanes' colours at the points p, as integrate_sample() does one.
+template <class L, class T>
+HSO_INLINE void shade_lanes(const RenderSetup &rs, const Ray &ray, const typename L::F p[3],
+                              typename L::F rgb[3]) {
+    typename L::F k, specular;
+    shade_factors_lanes<L, T>(rs, ray, p, &k, &specular);
+    light_lanes<L>(k, specular, rgb);
+}
+
+// Shading W lanes costs six W-lane trilinear samples however few lanes are visible, and a thin
+// surface often leaves one or two visible lanes in a batch: those are shaded one at a time by
+// the scalar reference instead (six scalar samples each; the same bits, lane by lane).
+constexpr int kLaneByLaneShading = 2;
+
+// The lanes set in `live` shaded one at a time: at[a][j] is lane j's point, c[a][j] its colour.
+template <class L, class T>
+HSO_NOINLINE void shade_lane_by_lane(const RenderSetup &rs, const Ray &ray, const float (*at)[L::W], uint32_t live,
+                                     float (*c)[L::W]) {
+    for (uint32_t m = live; m; m &= m - 1) {
+        const int j = __builtin_ctz(m);
+        const float p[3] = {at[0][j], at[1][j], at[2][j]};
+        float specular;
+        const float k = shade_factor_and_specular<T>(rs, ray, p, &specular);
+        for (int i = 0; i < 3; ++i) c[i][j] = lit(c[i][j], k, specular);
+    }
+}
+
+// shade_lanes() for the lanes set in `live` (the others' colours are left unspecified).
+template <class L, class T>
+HSO_INLINE void shade_live_lanes(const RenderSetup &rs, const Ray &ray, const typename L::F p[3], uint32_t live,
+                                 typename L::F rgb[3]) {
+    if (__builtin_popcount(live) > kLaneByLaneShading) return shade_lanes<L, T>(rs, ray, p, rgb);
+    alignas(64) float at[3][L::W], c[3][L::W];
+    for (int a = 0; a < 3; ++a) {
+        L::store(at[a], p[a]);
+        L::store(c[a], rgb[a]);
+    }
+    shade_lane_by_lane<L, T>(rs, ray, at, live, c);
+    for (int a = 0; a < 3; ++a) rgb[a] = L::load(c[a]);
 }
 
 // Composites the lanes set in `live` one after the other, in lane order. Returns the lane whose
@@ -205,7 +253,7 @@ HSO_INLINE bool integrate_lanes(const RenderSetup &rs, const Ray &ray, Run run, 
             counters.samples += uint64_t(lanes);
             continue;
         }
-        if (Shade) shade_lanes<L, T>(rs, ray, p, cl.rgb);
+        if (Shade) shade_live_lanes<L, T>(rs, ray, p, live, cl.rgb);
         const int j = composite_lanes<L>(rs, cl.rgb, cl.alpha, live, acc);
         if (j >= 0) {
             counters.samples += uint64_t(j + 1);

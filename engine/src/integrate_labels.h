@@ -64,10 +64,7 @@ HSO_INLINE bool composite_label(const RenderSetup &rs, const Ray &ray, const flo
         }
         float specular;
         const float k = headlight(ray, g, &specular);
-        for (int i = 0; i < 3; ++i) {
-            const float v = c[i] * k + specular;
-            c[i] = v < 1.0f ? v : 1.0f;
-        }
+        for (int i = 0; i < 3; ++i) c[i] = lit(c[i], k, specular);
     }
     return composite(rs, c, alpha, acc);
 }
@@ -165,7 +162,9 @@ HSO_INLINE bool integrate_labels_lanes(const RenderSetup &rs, const Ray &ray, Ru
                             indicator_lanes<L, T>(v, q0[0], q0[1], q0[2], li, lf)) *
                            L::set(rs.gradient_scale[a]);
                 }
-                headlight_lanes<L>(ray, g, rgb);
+                F k, specular;
+                headlight_lanes<L>(ray, g, &k, &specular);
+                light_lanes<L>(k, specular, rgb);
             }
             const int j = composite_lanes<L>(rs, rgb, L::load(colour[3]), live, acc);
             if (j >= 0) {

@@ -70,10 +70,7 @@ HSO_INLINE bool integrate_segments_scalar(const RenderSetup &rs, const Ray &ray,
         if (Shade) {
             float specular;
             const float f = shade_factor_and_specular<T>(rs, ray, p, &specular);
-            for (int i = 0; i < 3; ++i) {
-                const float v = c[i] * f + specular;
-                c[i] = v < 1.0f ? v : 1.0f;
-            }
+            for (int i = 0; i < 3; ++i) c[i] = lit(c[i], f, specular);
         }
         if (composite(rs, c, c[3], acc)) return segment_terminates(run, k, counters, stop);
     }
@@ -84,6 +81,12 @@ HSO_INLINE bool integrate_segments_scalar(const RenderSetup &rs, const Ray &ray,
     return false;
 }
 
+// A batch with at most W / 2 segments to composite blends their entries lane by lane
+// (SegmentClassifier::blend, two 32-byte rows each) instead of transposing all W lanes' rows
+// (twice load_rows): the runs of a thin feature are a few points long. (W / 2 measured best at
+// both widths, on a thin shell and a translucent function.) Both give each lane the scalar
+// reference's bits.
+
 // W lattice points at a time: lane j samples point q + j, the back of segment q + j - 1, whose
 // front is the lane before it (lane 0's, the last point of the previous W, or the scalar the
 // last run kept). Without a kept scalar the first W points start at the run's first front, so
@@ -93,6 +96,7 @@ HSO_INLINE bool integrate_segments_lanes(const RenderSetup &rs, const Ray &ray, 
                                          WorkerCounters &counters, int64_t *stop) {
     using F = typename L::F;
     using I = typename L::I;
+    using M = typename L::M;
     constexpr int W = L::W;
     int64_t first, last;
     if (!segment_span(ray, run, acc, &first, &last)) {
@@ -101,22 +105,20 @@ HSO_INLINE bool integrate_segments_lanes(const RenderSetup &rs, const Ray &ray, 
     }
     const SegmentClassifier &sc = rs.segments;
     const F step = L::set(rs.step);
-    // [W - 1]: the front of lane 0; [W + j]: lane j's point, which is lane j + 1's front.
-    alignas(64) float scalars[2 * W];
-    scalars[W - 1] = acc.back;
+    F back = L::set(acc.back);  // lane W - 1: the front of the next W points' lane 0
     int64_t q = acc.has_back && acc.next_segment == first ? first + 1 : first;
     for (; q <= last; q += W) {
         const F t = to_float(L::seti(int32_t(q)) + L::iota()) * step;
         F p[3];
         for (int a = 0; a < 3; ++a) p[a] = L::set(ray.entry[a]) + L::set(ray.dir[a]) * t;
-        const F back = sample_lanes<L, T>(rs.volume, rs.fetch, p[0], p[1], p[2]);
-        L::store(scalars + W, back);
-        const F front = L::loadu(scalars + W - 1);
+        const F before = back;  // its last lane is lane 0's front
+        back = sample_lanes<L, T>(rs.volume, rs.fetch, p[0], p[1], p[2]);
         // Lanes whose segment q + j - 1 lies in [first, last).
         const int lane_lo = q > first ? 0 : 1;
         const int lane_end = last - q + 1 < W ? int(last - q + 1) : W;
+        const M in = L::lanes_below(lane_end) & !L::lanes_below(lane_lo);
         // SegmentClassifier::position() of both ends, lane by lane.
-        F u[2] = {(front - L::set(sc.lo)) * L::set(sc.scale), (back - L::set(sc.lo)) * L::set(sc.scale)};
+        F u[2] = {(L::shift_in(before, back) - L::set(sc.lo)) * L::set(sc.scale), (back - L::set(sc.lo)) * L::set(sc.scale)};
         I cell[2];
         F w[2];
         for (int e = 0; e < 2; ++e) {
@@ -124,31 +126,55 @@ HSO_INLINE bool integrate_segments_lanes(const RenderSetup &rs, const Ray &ray, 
             cell[e] = min(truncate(u[e]), L::seti(sc.n - 2));
             w[e] = u[e] - to_float(cell[e]);
         }
-        scalars[W - 1] = scalars[2 * W - 1];  // the next W points' first front
-        const I lo = min(cell[0], cell[1]), hi = max(cell[0], cell[1]);
-        if (sc.nodes_transparent(reduce_min(lo), reduce_max(hi) + 1)) continue;  // every lane is 0
-        const uint32_t valid = ((uint32_t(2) << (lane_end - 1)) - 1) & ~((uint32_t(1) << lane_lo) - 1);
-        alignas(64) int32_t index0[W], index1[W];
-        const I row = cell[0] * L::seti(sc.n) + cell[1];
-        L::storei(index0, row);
-        L::storei(index1, row + L::seti(sc.n));
-        F r0[2 * kSegmentEntryFloats], r1[2 * kSegmentEntryFloats];  // entries (i, j), (i, j + 1)
-        L::template load_rows<kSegmentEntryFloats>(sc.rows, index0, r0);
-        L::template load_rows<kSegmentEntryFloats>(sc.rows, index1, r1);
-        F rgba[4];
-        for (int c = 0; c < 4; ++c) {
-            const F a = r0[c] + w[1] * (r0[4 + c] - r0[c]), bb = r1[c] + w[1] * (r1[4 + c] - r1[c]);
-            rgba[c] = a + w[0] * (bb - a);
+        const I lo = select(in, min(cell[0], cell[1]), L::seti(sc.n)), hi = select(in, max(cell[0], cell[1]), L::seti(0));
+        if (sc.nodes_transparent(reduce_min(lo), reduce_max(hi) + 1)) continue;  // every segment is 0
+        const uint32_t valid = bits(in);
+        const I entry = cell[0] * L::seti(sc.n) + cell[1];
+        alignas(64) float rgba[4][W];  // the lanes' classified colour and opacity
+        uint32_t live = 0;
+        if (__builtin_popcount(valid) <= W / 2) {
+            alignas(64) int32_t entries[W];
+            alignas(64) float wf[W], wb[W];
+            L::storei(entries, entry);
+            L::store(wf, w[0]);
+            L::store(wb, w[1]);
+            for (uint32_t m = valid; m; m &= m - 1) {
+                const int j = __builtin_ctz(m);
+                float c[4];
+                sc.blend(uint32_t(entries[j]), wf[j], wb[j], c);
+                for (int i = 0; i < 4; ++i) rgba[i][j] = c[i];
+                live |= uint32_t(c[3] != 0.0f) << j;
+            }
+        } else {
+            alignas(64) int32_t index0[W], index1[W];
+            L::storei(index0, entry);
+            L::storei(index1, entry + L::seti(sc.n));
+            F r0[2 * kSegmentEntryFloats], r1[2 * kSegmentEntryFloats];  // entries (i, j), (i, j + 1)
+            L::template load_rows<kSegmentEntryFloats>(sc.rows, index0, r0);
+            L::template load_rows<kSegmentEntryFloats>(sc.rows, index1, r1);
+            for (int c = 0; c < 4; ++c) {
+                const F a = r0[c] + w[1] * (r0[4 + c] - r0[c]), b = r1[c] + w[1] * (r1[4 + c] - r1[c]);
+                L::store(rgba[c], a + w[0] * (b - a));
+            }
+            live = bits(L::load(rgba[3]) != L::set(0.0f)) & valid;
         }
-        uint32_t live = bits(rgba[3] != L::set(0.0f)) & valid;
         if (live == 0) continue;
-        if (Shade) shade_lanes<L, T>(rs, ray, p, rgba);
-        const int j = composite_lanes<L>(rs, rgba, rgba[3], live, acc);
-        if (j >= 0) return segment_terminates(run, q + j - 1, counters, stop);
+        if (Shade) {
+            F rgb[3] = {L::load(rgba[0]), L::load(rgba[1]), L::load(rgba[2])};
+            shade_live_lanes<L, T>(rs, ray, p, live, rgb);
+            for (int i = 0; i < 3; ++i) L::store(rgba[i], rgb[i]);
+        }
+        for (uint32_t m = live; m; m &= m - 1) {
+            const int j = __builtin_ctz(m);
+            const float c[3] = {rgba[0][j], rgba[1][j], rgba[2][j]};
+            if (composite(rs, c, rgba[3][j], acc)) return segment_terminates(run, q + j - 1, counters, stop);
+        }
     }
     // The loop ran past `last` by W - 1 - (last - q_final) points; the scalar at `last` is
     // lane last - q_final of the final W.
-    acc.back = scalars[W + int((last - (q - W)))];
+    alignas(64) float backs[W];
+    L::store(backs, back);
+    acc.back = backs[last - (q - W)];
     acc.has_back = 1;
     acc.next_segment = last;
     counters.samples += uint64_t(run.end - run.begin);

@@ -35,6 +35,11 @@ struct Lanes {
     static HSO_INLINE vm lanes_below(int n) {
         return {_mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_set1_epi32(n), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)))};
     }
+    // Lanes moved up by one, lane 0 taking prev's last: prev[7], a[0], ..., a[6].
+    static HSO_INLINE vf shift_in(vf prev, vf a) {
+        const __m256i up = _mm256_setr_epi32(7, 0, 1, 2, 3, 4, 5, 6);
+        return {_mm256_blend_ps(_mm256_permutevar8x32_ps(a.v, up), _mm256_permutevar8x32_ps(prev.v, up), 1)};
+    }
     // 32-bit loads at base + offset[j] bytes (every offset must be valid, in every lane).
     static HSO_INLINE vi gather(const void *base, vi offset) {
         return {_mm256_i32gather_epi32(static_cast<const int *>(base), offset.v, 1)};

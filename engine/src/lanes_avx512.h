@@ -43,6 +43,10 @@ struct Lanes {
     static HSO_INLINE vf load(const float *p) { return {_mm512_load_ps(p)}; }
     static HSO_INLINE vf loadu(const float *p) { return {_mm512_loadu_ps(p)}; }
     static HSO_INLINE vm lanes_below(int n) { return {__mmask16((uint32_t(1) << n) - 1)}; }
+    // Lanes moved up by one, lane 0 taking prev's last: prev[15], a[0], ..., a[14].
+    static HSO_INLINE vf shift_in(vf prev, vf a) {
+        return {_mm512_castsi512_ps(_mm512_alignr_epi32(_mm512_castps_si512(a.v), _mm512_castps_si512(prev.v), 15))};
+    }
     // 32-bit loads at base + offset[j] bytes (every offset must be valid, in every lane).
     static HSO_INLINE vi gather(const void *base, vi offset) { return {_mm512_i32gather_epi32(offset.v, base, 1)}; }
     // table[index[j]] for a table of 16 int32 (index 0..15).

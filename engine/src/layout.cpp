@@ -88,7 +88,6 @@ hso_status plan_layout(const EngineConfig &cfg, Layout *out) {
     l.tf_bin_prefix = p.take(257, sizeof(uint32_t));
     l.tf_range_bits = p.take(65536 / 64, sizeof(uint64_t));
     if (cfg.preintegration) {
-        l.seg_nodes = p.take(4 * size_t(kSegmentNodes), sizeof(float));
         l.seg_rows = p.take(kSegmentEntryFloats * size_t(kSegmentNodes) * kSegmentNodes, sizeof(float));
         l.seg_node_prefix = p.take(kSegmentNodes + 1, sizeof(uint32_t));
         l.seg_range_bits = p.take(65536 / 64, sizeof(uint64_t));

@@ -59,9 +59,8 @@ struct Layout {
     size_t tf_bin_prefix;    // uint32[257]: count of non-transparent 8-bit bins below q
     size_t tf_range_bits;    // uint64[1024]: bit (hi << 8 | lo) set when [lo, hi] is transparent
     // Pre-integration (segment_table.h), only with cfg.preintegration (else all 0):
-    size_t seg_nodes;        // float[4 * kSegmentNodes]: the grid's colour and extinction
     size_t seg_rows;         // float[4 * kSegmentNodes^2]: segment (front i, back j) at i * n + j
-    size_t seg_node_prefix;  // uint32[kSegmentNodes + 1]: nodes with extinction > 0 below m
+    size_t seg_node_prefix;  // uint32[kSegmentNodes + 1]: visible nodes below m (segment_table.cpp)
     size_t seg_range_bits;   // uint64[1024]: as tf_range_bits, over the segment grid's nodes
     size_t seg_interval;     // int32[256]: the transparent interval each such bin lies in
     size_t seg_dm_bits;      // uint64[1024]: only the interval the distance map may skip

@@ -13,53 +13,84 @@ constexpr double kOpaqueExtinction = 1e30;
 
 double extinction(float alpha) { return alpha >= 1.0f ? kOpaqueExtinction : -std::log1p(-double(alpha)); }
 
-// Nodes of the grid: (r, g, b, tau) each, from the caller's table.
-uint32_t resample_nodes(const float *source, uint32_t entries, float *nodes) {
-    if (entries <= kSegmentNodes) {
-        const uint32_t n = entries < 2 ? 2 : entries;
-        for (uint32_t m = 0; m < n; ++m) {
-            const float *s = source + 4 * (m < entries ? m : entries - 1);
-            for (int c = 0; c < 3; ++c) nodes[4 * m + c] = s[c];
-            nodes[4 * m + 3] = float(extinction(s[3]));
-        }
-        return n;
+// The function the plain classification converges to as the step shrinks: extinction and
+// colour interpolated linearly between the caller's entries (its per-step opacities are
+// interpolated, and 1 - (1 - alpha)^h -> h tau). Positions are in entries, 0 .. entries - 1.
+struct SourceFunction {
+    const float *rgba;
+    uint32_t entries;
+
+    double tau(uint32_t e) const { return extinction(rgba[4 * e + 3]); }
+    // Extinction and colour at position x.
+    void at(double x, double *t, double c[3]) const {
+        const uint32_t e = x <= 0.0 ? 0u : (x >= double(entries - 1) ? entries - 1 : uint32_t(x));
+        const uint32_t e1 = e + 1 < entries ? e + 1 : e;
+        const double f = x - double(e) < 0.0 ? 0.0 : (x - double(e) > 1.0 ? 1.0 : x - double(e));
+        *t = tau(e) + f * (tau(e1) - tau(e));
+        for (int i = 0; i < 3; ++i) c[i] = double(rgba[4 * e + i]) + f * (double(rgba[4 * e1 + i]) - double(rgba[4 * e + i]));
     }
-    // Node m sits at entry position m * spacing and stands for [m - 1/2, m + 1/2] spacings;
-    // entry e for [e - 1/2, e + 1/2]. Each node takes the entries by overlap.
-    const uint32_t n = kSegmentNodes;
-    const double spacing = double(entries - 1) / double(n - 1);
-    for (uint32_t m = 0; m < n; ++m) {
-        const double lo = (double(m) - 0.5) * spacing, hi = (double(m) + 0.5) * spacing;
-        double weight = 0.0, tau = 0.0, colour[3] = {0.0, 0.0, 0.0}, plain[3] = {0.0, 0.0, 0.0};
-        const double first = std::floor(lo + 0.5), last = std::ceil(hi - 0.5);
-        for (double e = first < 0.0 ? 0.0 : first; e <= last && e < double(entries); e += 1.0) {
-            const double a = e - 0.5 > lo ? e - 0.5 : lo, b = e + 0.5 < hi ? e + 0.5 : hi;
-            if (!(b > a)) continue;
-            const float *s = source + 4 * uint32_t(e);
-            const double w = b - a, t = extinction(s[3]);
-            weight += w;
-            tau += w * t;
-            for (int c = 0; c < 3; ++c) {
-                colour[c] += w * t * s[c];
-                plain[c] += w * s[c];
-            }
+};
+
+// The grid: n nodes over the caller's entries (node m at m * spacing entries; the entries
+// themselves when there are kSegmentNodes or fewer), each a point of the source function, and
+// the n - 1 cells between them, each the source's mean extinction over the cell and its
+// extinction-weighted mean colour: exact integrals of the piecewise linear function, so a
+// feature narrower than a cell keeps its optical depth. A segment crossing whole cells then
+// has the source's optical depth; inside a cell the extinction is taken as constant.
+struct Grid {
+    uint32_t n;
+    double spacing;
+    double node_tau[kSegmentNodes], node_colour[kSegmentNodes][3];
+    double cell_tau[kSegmentNodes], cell_colour[kSegmentNodes][3];
+};
+
+void make_grid(const SourceFunction &src, Grid *g) {
+    g->n = src.entries <= kSegmentNodes ? (src.entries < 2 ? 2 : src.entries) : kSegmentNodes;
+    g->spacing = src.entries < 2 ? 0.0 : double(src.entries - 1) / double(g->n - 1);
+    for (uint32_t m = 0; m < g->n; ++m) src.at(double(m) * g->spacing, &g->node_tau[m], g->node_colour[m]);
+    for (uint32_t m = 0; m + 1 < g->n; ++m) {
+        const double x0 = double(m) * g->spacing, x1 = double(m + 1) * g->spacing;
+        double optical = 0.0, emitted[3] = {0.0, 0.0, 0.0}, mean[3];
+        // Pieces between consecutive entry positions, where both functions are linear.
+        for (double a = x0; a < x1;) {
+            const double next = std::floor(a) + 1.0, b = next < x1 ? next : x1;
+            double ta, tb, ca[3], cb[3];
+            src.at(a, &ta, ca);
+            src.at(b, &tb, cb);
+            const double w = b - a;
+            optical += w * 0.5 * (ta + tb);
+            for (int i = 0; i < 3; ++i)
+                emitted[i] += w * (2.0 * ta * ca[i] + ta * cb[i] + tb * ca[i] + 2.0 * tb * cb[i]) / 6.0;
+            a = b;
         }
-        for (int c = 0; c < 3; ++c) nodes[4 * m + c] = float(tau > 0.0 ? colour[c] / tau : plain[c] / weight);
-        nodes[4 * m + 3] = float(tau / weight);
+        for (int i = 0; i < 3; ++i) mean[i] = 0.5 * (g->node_colour[m][i] + g->node_colour[m + 1][i]);
+        g->cell_tau[m] = x1 > x0 ? optical / (x1 - x0) : 0.5 * (g->node_tau[m] + g->node_tau[m + 1]);
+        for (int i = 0; i < 3; ++i) g->cell_colour[m][i] = optical > 0.0 ? emitted[i] / optical : mean[i];
     }
-    return n;
+}
+
+Grid grid_of(const Engine &e) {
+    Grid g;
+    make_grid(SourceFunction{e.at<const float>(e.layout.tf_source), e.tf.entries}, &g);
+    return g;
 }
 
 }  // namespace
 
 void store_segment_grid(Engine *e) {
-    float *nodes = e->at<float>(e->layout.seg_nodes);
-    const uint32_t n = resample_nodes(e->at<const float>(e->layout.tf_source), e->tf.entries, nodes);
+    const Grid g = grid_of(*e);
+    const uint32_t n = g.n;
     e->tf.segment_nodes = n;
     e->tf.segment_step = 0.0f;
+    // A node counts as visible when it has extinction, or when the cell after it has some
+    // although neither end does (a feature inside the cell): then every entry among invisible
+    // nodes first .. last crosses only cells without extinction and is exactly zero.
     uint32_t *prefix = e->at<uint32_t>(e->layout.seg_node_prefix);
     prefix[0] = 0;
-    for (uint32_t m = 0; m < n; ++m) prefix[m + 1] = prefix[m] + (nodes[4 * m + 3] > 0.0f);
+    for (uint32_t m = 0; m < n; ++m) {
+        const bool inner = m + 1 < n && g.cell_tau[m] > 0.0 && !(g.node_tau[m + 1] > 0.0);
+        prefix[m + 1] = prefix[m] + (g.node_tau[m] > 0.0 || inner);
+    }
 
     // Bins whose every readable node is transparent, in intervals [start, end]. A clear bin
     // continues the previous bin's interval only if their node ranges overlap, so an interval's
@@ -109,8 +140,8 @@ void store_segment_grid(Engine *e) {
 
 void bake_segments_for_step(Engine *e, float step) {
     if (e->tf.segment_step == step) return;
-    const uint32_t n = e->tf.segment_nodes;
-    const float *nodes = e->at<const float>(e->layout.seg_nodes);
+    const Grid g = grid_of(*e);
+    const uint32_t n = g.n;
     float *rows = e->at<float>(e->layout.seg_rows);
     auto row = [&](uint32_t i, uint32_t j) { return rows + kSegmentEntryFloats * (size_t(i) * n + j); };
     // Stores a premultiplied colour as the plain table's kind: not premultiplied.
@@ -119,20 +150,15 @@ void bake_segments_for_step(Engine *e, float step) {
         for (int c = 0; c < 3; ++c) r[c] = alpha > 0.0 ? float(colour[c] / alpha) : 0.0f;
         r[3] = float(alpha);
     };
-    // Cells between nodes m and m + 1: mean extinction, extinction-weighted colour.
-    double cell_tau[kSegmentNodes], cell_colour[kSegmentNodes][3], cell_alpha[kSegmentNodes];
     for (uint32_t m = 0; m < n; ++m) {
-        const double t = nodes[4 * m + 3], alpha = -std::expm1(-t * double(step));
-        const double premultiplied[3] = {alpha * nodes[4 * m], alpha * nodes[4 * m + 1], alpha * nodes[4 * m + 2]};
+        const double alpha = -std::expm1(-g.node_tau[m] * double(step));
+        const double premultiplied[3] = {alpha * g.node_colour[m][0], alpha * g.node_colour[m][1],
+                                         alpha * g.node_colour[m][2]};
         put(m, m, premultiplied, alpha);
-        if (m + 1 == n) continue;
-        const double u = nodes[4 * (m + 1) + 3];
-        cell_tau[m] = 0.5 * (t + u);
-        for (int c = 0; c < 3; ++c) {
-            const double a = nodes[4 * m + c], b = nodes[4 * (m + 1) + c];
-            cell_colour[m][c] = t + u > 0.0 ? (t * a + u * b) / (t + u) : 0.5 * (a + b);
-        }
     }
+    const auto &cell_tau = g.cell_tau;
+    const auto &cell_colour = g.cell_colour;
+    double cell_alpha[kSegmentNodes];
     for (uint32_t d = 1; d < n; ++d) {
         // A segment spanning d cells spends step / d of its length in each.
         const double share = double(step) / double(d);

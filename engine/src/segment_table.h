@@ -1,14 +1,15 @@
 // The pre-integration tables (hso_render_desc.preintegrate; classify_segment.h reads them).
 //
 // store_segment_grid(), when the transfer function changes: the grid of at most kSegmentNodes
-// scalars over the function's window, each node's extinction tau = -ln(1 - alpha) and colour
-// (the function's own entries when it has kSegmentNodes or fewer; else each node averages the
-// entries in its footprint, extinction-weighted, so a feature narrower than a node keeps its
+// scalars over the function's window (segment_table.cpp: nodes are points of the function
+// plain classification converges to, extinction tau = -ln(1 - alpha) and colour interpolated
+// linearly between the caller's entries; the cells between nodes carry that function's exact
+// mean extinction and extinction-weighted colour, so a feature narrower than a cell keeps its
 // optical depth), and what pre-integration lets the accelerators skip.
 //
-// What may be skipped: a segment's row is zero exactly when every grid node between its two
-// scalars has zero extinction. The accelerators test octants at lattice points only, so two
-// consecutive skipped points may lie in different transparent octants with a visible one
+// What may be skipped: a segment's row is zero when every grid node between its two scalars is
+// invisible (no extinction at the node, nor in the cell after it; segment_table.cpp). The
+// accelerators test octants at lattice points only, so two consecutive skipped points may lie in different transparent octants with a visible one
 // between them; their segment is zero only if no visible value lies between their scalars,
 // which holds when both lie in ONE interval of transparent 8-bit bins (consecutive clear bins
 // whose node ranges overlap: float32's end bins, which stand for NaN and inf samples, join the
@@ -22,9 +23,9 @@
 //
 // bake_segments_for_step(), per render step (cached): the entries. Entry (i, j) is the
 // emission-absorption integral over one step of a scalar running linearly from node i to node
-// j: the cells between the nodes, each with the mean extinction of its two nodes over its
-// share of the step, composited front to back in double (O(n^3 / 3); 14 ms at n = 256 here, measured as the
-// first pre-integrated frame of hso-render minus the next).
+// j: the cells between the nodes, each with its mean extinction over its share of the step,
+// composited front to back in double (O(n^3 / 3); 14 ms at n = 256 here, measured as the first
+// pre-integrated frame of hso-render minus the next).
 // Entry (i, i) is node i with opacity 1 - exp(-tau * step), the plain table's value there.
 #pragma once
 

@@ -193,7 +193,14 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
         M forced = found & !found;
         I si = L::loadi(skipped_interval);
         if (this->rs.interval_of_bin && bits(found)) {
-            const I interval = L::gather(this->rs.interval_of_bin, zero_outside(found, (empty_key & L::seti(0xff)) * L::seti(4)));
+            const I bin = empty_key & L::seti(0xff);  // a bin of one interval: the octant is empty
+            I interval = L::seti(-1);
+            if (this->rs.interval_count > 0) {
+                for (int32_t m = 0; m < this->rs.interval_count; ++m)
+                    interval = increment_where(bin > L::seti(this->rs.interval_start[m] - 1), interval);
+            } else {
+                interval = L::gather(this->rs.interval_of_bin, zero_outside(found, bin * L::seti(4)));
+            }
             forced = found & !(si < L::seti(0)) & !(interval == si);
             found = found & !forced;
             si = select(found, interval, select(forced, L::seti(-1), si));
