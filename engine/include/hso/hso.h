@@ -533,8 +533,9 @@ typedef struct hso_render_desc {
    function along that linear run over one step, so a thin feature of the transfer function that
    falls between two samples still counts, and a sharp function shows no wood-grain rings at a
    coarse step. The integrals come from a 2D table over a grid of at most 256 scalars spanning
-   the transfer function's window (its own entries when it has 256 or fewer, else the table
-   resampled to 256 with its optical depth kept), interpolated bilinearly; it is rebuilt when
+   the transfer function's window (its own entries when it has 256 or fewer, else 256 points of
+   the function, the cells between them keeping its optical depth exactly), interpolated
+   bilinearly, so at a fine step it converges to plain classification; it is rebuilt when
    the transfer function or the step changes (about 15 ms, on the calling thread).
    With shading, a segment is lit by the gradient at its back point. A ray with n lattice points
    has n - 1 segments; the lattice, the accelerators, jitter and early termination are as
