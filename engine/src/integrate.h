@@ -140,23 +140,6 @@ HSO_INLINE void headlight_lanes(const Ray &ray, const typename L::F g[3], typena
     *k = select(shaped, L::set(kAmbient) + L::set(kDiffuse) * ndotv, L::set(kAmbient + kDiffuse));
 }
 
-// shade_factor_and_specular for W lanes.
-template <class L, class T>
-HSO_INLINE void shade_factors_lanes(const RenderSetup &rs, const Ray &ray, const typename L::F p[3],
-                                    typename L::F *k, typename L::F *specular) {
-    using F = typename L::F;
-    F g[3];
-    for (int a = 0; a < 3; ++a) {
-        F q0[3] = {p[0], p[1], p[2]}, q1[3] = {p[0], p[1], p[2]};
-        q0[a] = q0[a] - L::set(1.0f);
-        q1[a] = q1[a] + L::set(1.0f);
-        g[a] = (sample_lanes<L, T>(rs.volume, rs.fetch, q1[0], q1[1], q1[2]) -
-                sample_lanes<L, T>(rs.volume, rs.fetch, q0[0], q0[1], q0[2])) *
-               L::set(rs.gradient_scale[a]);
-    }
-    headlight_lanes<L>(ray, g, k, specular);
-}
-
 // lit() for W lanes.
 template <class L>
 HSO_INLINE void light_lanes(typename L::F k, typename L::F specular, typename L::F rgb[3]) {
@@ -169,9 +152,19 @@ HSO_INLINE void light_lanes(typename L::F k, typename L::F specular, typename L:
 // Shades W lanes' colours at the points p, as integrate_sample() does one.
 template <class L, class T>
 HSO_INLINE void shade_lanes(const RenderSetup &rs, const Ray &ray, const typename L::F p[3],
-                              typename L::F rgb[3]) {
-    typename L::F k, specular;
-    shade_factors_lanes<L, T>(rs, ray, p, &k, &specular);
+                            typename L::F rgb[3]) {
+    using F = typename L::F;
+    F g[3];
+    for (int a = 0; a < 3; ++a) {
+        F q0[3] = {p[0], p[1], p[2]}, q1[3] = {p[0], p[1], p[2]};
+        q0[a] = q0[a] - L::set(1.0f);
+        q1[a] = q1[a] + L::set(1.0f);
+        g[a] = (sample_lanes<L, T>(rs.volume, rs.fetch, q1[0], q1[1], q1[2]) -
+                sample_lanes<L, T>(rs.volume, rs.fetch, q0[0], q0[1], q0[2])) *
+               L::set(rs.gradient_scale[a]);
+    }
+    F k, specular;
+    headlight_lanes<L>(ray, g, &k, &specular);
     light_lanes<L>(k, specular, rgb);
 }
 

@@ -81,16 +81,14 @@ HSO_INLINE bool integrate_segments_scalar(const RenderSetup &rs, const Ray &ray,
     return false;
 }
 
-// A batch with at most W / 2 segments to composite blends their entries lane by lane
-// (SegmentClassifier::blend, two 32-byte rows each) instead of transposing all W lanes' rows
-// (twice load_rows): the runs of a thin feature are a few points long. (W / 2 measured best at
-// both widths, on a thin shell and a translucent function.) Both give each lane the scalar
-// reference's bits.
-
 // W lattice points at a time: lane j samples point q + j, the back of segment q + j - 1, whose
 // front is the lane before it (lane 0's, the last point of the previous W, or the scalar the
 // last run kept). Without a kept scalar the first W points start at the run's first front, so
-// its lane 0 only supplies lane 1's front.
+// its lane 0 only supplies lane 1's front. A batch with at most W / 2 segments to composite
+// blends their entries lane by lane (SegmentClassifier::blend, two 32-byte rows each) instead
+// of transposing all W lanes' rows twice (load_rows): the runs of a thin feature are a few
+// points long. (W / 2 measured best at both widths, on a thin shell and a translucent
+// function.) Both give each lane the scalar reference's bits.
 template <class L, class T, bool Shade>
 HSO_INLINE bool integrate_segments_lanes(const RenderSetup &rs, const Ray &ray, Run run, RayAccum &acc,
                                          WorkerCounters &counters, int64_t *stop) {
