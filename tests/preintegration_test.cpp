@@ -51,6 +51,13 @@ double band_opacity(double alpha, uint32_t plateau, uint32_t ramp) {
     return -std::expm1(-(plateau * tau + 2.0 * ramp * rising) / kSlope);
 }
 
+// The engine desc for v with pre-integration built (and the distance map, if asked).
+hso_engine_desc preintegrating(const Volume &v, bool distance_map = false) {
+    hso_engine_desc d = engine_desc(v, 2, distance_map);
+    d.preintegration = 1;
+    return d;
+}
+
 // An orthographic view along +x, 16 x 16 pixels over the y-z face; jitter gives every pixel
 // its own lattice phase, so a pixel mean is the error over phases.
 hso_render_desc along_x(float step, bool preintegrate) {
@@ -79,9 +86,7 @@ double rms_error(const std::vector<float> &img, double alpha) {
 
 TEST_CASE("pre-integration: a ramp through a thin band matches the closed form, plain sampling does not") {
     const Volume v = ramp_volume();
-    hso_engine_desc d = engine_desc(v);
-    d.preintegration = 1;
-    Engine e(d);
+    Engine e(preintegrating(v));
     REQUIRE(e.status() == HSO_OK);
     for (uint32_t plateau : {0u, 4u}) {
         for (float alpha : {0.1f, 0.5f}) {
@@ -106,9 +111,7 @@ TEST_CASE("pre-integration: a ramp through a thin band matches the closed form, 
 
 TEST_CASE("pre-integration: at a fine step both classifications converge to the same image") {
     const Volume v = ramp_volume();
-    hso_engine_desc d = engine_desc(v);
-    d.preintegration = 1;
-    Engine e(d);
+    Engine e(preintegrating(v));
     REQUIRE(e.status() == HSO_OK);
     set_table(e, ramp_table(60.0f, 200.0f, 0.05f));
     const std::vector<float> pre = render_f32(e, along_x(0.0625f, true), 16, 16);
@@ -125,9 +128,7 @@ TEST_CASE("pre-integration: a function finer than the grid converges to plain cl
     // scalar (4 x), so the image draws the extinction the grid gives each value, band and ramps
     // 2 values wide: the grid must follow the function between its nodes, not blur it.
     const Volume v = ramp_volume();
-    hso_engine_desc d = engine_desc(v);
-    d.preintegration = 1;
-    Engine e(d);
+    Engine e(preintegrating(v));
     REQUIRE(e.status() == HSO_OK);
     set_table(e, thin_band(0.5f, 2, 2, 4096));
     auto along_z = [](bool preintegrate) {
@@ -156,9 +157,7 @@ TEST_CASE("pre-integration: a feature between two grid nodes is drawn, and skipp
     // cell between nodes 120 and 121, both of which are clear. Segments crossing that cell must
     // composite it, so no accelerator (and no SIMD test for all-clear lanes) may skip it.
     const Volume v = ramp_volume();
-    hso_engine_desc d = engine_desc(v, 2, true);
-    d.preintegration = 1;
-    Engine e(d);
+    Engine e(preintegrating(v, true));
     REQUIRE(e.status() == HSO_OK);
     Table t;
     t.lo = 0.0f;

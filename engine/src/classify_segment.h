@@ -25,6 +25,8 @@ namespace hso {
 
 constexpr uint32_t kSegmentNodes = 256;
 constexpr uint32_t kSegmentEntryFloats = 4;
+// Transparent intervals whose first bins the engine keeps for the SIMD traversals (render_setup.h).
+constexpr uint32_t kSegmentIntervalStarts = 4;
 
 struct SegmentClassifier {
     const float *rows;    // kSegmentEntryFloats per entry, n * n entries

@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "config.h"
+#include "classify_segment.h"
 #include "counters.h"
 #include "job_system.h"
 #include "layout.h"
@@ -40,6 +41,10 @@ struct TransferFunctionState {
     float baked_step;   // step the baked table was corrected for; 0 = stale
     uint32_t segment_nodes;  // pre-integration grid nodes (segment_table.h); 0 without it
     float segment_step;      // step the segment rows were built for; 0 = stale
+    // The first bins of the first kSegmentIntervalStarts transparent intervals
+    // (segment_table.cpp numbers them in bin order) and how many intervals there are.
+    int32_t segment_interval_start[kSegmentIntervalStarts];
+    uint32_t segment_intervals;
 };
 
 struct Engine {

@@ -219,15 +219,9 @@ void fill_setup(const Engine &e, const RenderOptions &o, RenderSetup *rs) {
     if (o.preintegrate) {
         rs->segments = make_segment_classifier(e);
         rs->interval_of_bin = e.at<const int32_t>(e.layout.seg_interval);
-        // Intervals are numbered in bin order, so interval k starts at the k-th start.
-        int32_t count = 0;
-        for (int32_t b = 0; b < 256 && count <= RenderSetup::kIntervalStarts; ++b) {
-            const int32_t k = rs->interval_of_bin[b];
-            if (k < 0 || (b > 0 && rs->interval_of_bin[b - 1] == k)) continue;
-            if (count < RenderSetup::kIntervalStarts) rs->interval_start[count] = b;
-            ++count;
-        }
-        rs->interval_count = count <= RenderSetup::kIntervalStarts ? count : 0;
+        const uint32_t intervals = e.tf.segment_intervals;
+        rs->interval_count = intervals <= kSegmentIntervalStarts ? int32_t(intervals) : 0;
+        for (int32_t k = 0; k < rs->interval_count; ++k) rs->interval_start[k] = e.tf.segment_interval_start[k];
     }
     rs->transparent =
         TransparencyBits{e.at<const uint64_t>(o.preintegrate ? e.layout.seg_range_bits : e.layout.tf_range_bits)};

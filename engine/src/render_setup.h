@@ -27,11 +27,11 @@ struct RenderSetup {
     // in. The octree traversals sample a point whose octant is transparent in another interval
     // than the point skipped before it (segment_table.h).
     const int32_t *interval_of_bin;
-    // With at most kIntervalStarts intervals (a thin shell has two, below and above it), the
-    // SIMD traversals count the starts at or below a bin instead of gathering interval_of_bin:
-    // the same number, without a gather in the traversal's loop. interval_count 0: gather.
-    static constexpr int kIntervalStarts = 4;
-    int32_t interval_start[kIntervalStarts];
+    // With at most kSegmentIntervalStarts intervals (a thin shell has
+    // two, below and above it), the SIMD traversals count the starts at or below a bin instead
+    // of gathering interval_of_bin: the same number, without a gather in the traversal's loop.
+    // interval_count 0: gather.
+    int32_t interval_start[kSegmentIntervalStarts];
     int32_t interval_count;
     Projection projection;      // what rays make of their samples
     ExtremeSetup extreme;       // projections only

@@ -39,17 +39,16 @@ struct SourceFunction {
 // has the source's optical depth; inside a cell the extinction is taken as constant.
 struct Grid {
     uint32_t n;
-    double spacing;
     double node_tau[kSegmentNodes], node_colour[kSegmentNodes][3];
     double cell_tau[kSegmentNodes], cell_colour[kSegmentNodes][3];
 };
 
 void make_grid(const SourceFunction &src, Grid *g) {
     g->n = src.entries <= kSegmentNodes ? (src.entries < 2 ? 2 : src.entries) : kSegmentNodes;
-    g->spacing = src.entries < 2 ? 0.0 : double(src.entries - 1) / double(g->n - 1);
-    for (uint32_t m = 0; m < g->n; ++m) src.at(double(m) * g->spacing, &g->node_tau[m], g->node_colour[m]);
+    const double spacing = src.entries < 2 ? 0.0 : double(src.entries - 1) / double(g->n - 1);
+    for (uint32_t m = 0; m < g->n; ++m) src.at(double(m) * spacing, &g->node_tau[m], g->node_colour[m]);
     for (uint32_t m = 0; m + 1 < g->n; ++m) {
-        const double x0 = double(m) * g->spacing, x1 = double(m + 1) * g->spacing;
+        const double x0 = double(m) * spacing, x1 = double(m + 1) * spacing;
         double optical = 0.0, emitted[3] = {0.0, 0.0, 0.0}, mean[3];
         // Pieces between consecutive entry positions, where both functions are linear.
         for (double a = x0; a < x1;) {
@@ -104,7 +103,10 @@ void store_segment_grid(Engine *e) {
         const bool clear = prefix[last[b] + 1] == prefix[first[b]];
         interval_of[b] = -1;
         if (!clear) continue;
-        if (b == 0 || interval_of[b - 1] < 0 || first[b] > last[b - 1]) interval_end[intervals++] = b;
+        if (b == 0 || interval_of[b - 1] < 0 || first[b] > last[b - 1]) {
+            if (intervals < kSegmentIntervalStarts) e->tf.segment_interval_start[intervals] = int32_t(b);
+            interval_end[intervals++] = b;
+        }
         interval_of[b] = int32_t(intervals - 1);
         interval_end[intervals - 1] = b;
     }
@@ -117,6 +119,7 @@ void store_segment_grid(Engine *e) {
         const int32_t k = interval_of[octants[i].lo];
         if (k >= 0 && octants[i].hi <= interval_end[k]) ++held[k];
     }
+    e->tf.segment_intervals = intervals;
     int32_t chosen = -1;
     for (uint32_t k = 0; k < intervals; ++k)
         if (chosen < 0 || held[k] > held[chosen]) chosen = int32_t(k);
@@ -156,21 +159,19 @@ void bake_segments_for_step(Engine *e, float step) {
                                          alpha * g.node_colour[m][2]};
         put(m, m, premultiplied, alpha);
     }
-    const auto &cell_tau = g.cell_tau;
-    const auto &cell_colour = g.cell_colour;
     double cell_alpha[kSegmentNodes];
     for (uint32_t d = 1; d < n; ++d) {
         // A segment spanning d cells spends step / d of its length in each.
         const double share = double(step) / double(d);
-        for (uint32_t m = 0; m + 1 < n; ++m) cell_alpha[m] = -std::expm1(-cell_tau[m] * share);
+        for (uint32_t m = 0; m + 1 < n; ++m) cell_alpha[m] = -std::expm1(-g.cell_tau[m] * share);
         for (uint32_t i = 0; i + d < n; ++i) {
             double up[4] = {0.0, 0.0, 0.0, 0.0}, down[4] = {0.0, 0.0, 0.0, 0.0};  // premultiplied
             for (uint32_t s = 0; s < d; ++s) {
                 const uint32_t a = i + s, b = i + d - 1 - s;  // i -> i + d, and back
                 const double wa = (1.0 - up[3]) * cell_alpha[a], wb = (1.0 - down[3]) * cell_alpha[b];
                 for (int c = 0; c < 3; ++c) {
-                    up[c] += wa * cell_colour[a][c];
-                    down[c] += wb * cell_colour[b][c];
+                    up[c] += wa * g.cell_colour[a][c];
+                    down[c] += wb * g.cell_colour[b][c];
                 }
                 up[3] += wa;
                 down[3] += wb;
