@@ -12,6 +12,7 @@ add_library(hso STATIC
   src/layout.cpp
   src/octree_build.cpp
   src/projection.cpp
+  src/ray_bounds.cpp
   src/render.cpp
   src/segment_table.cpp
   src/simd_level.cpp

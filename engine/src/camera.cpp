@@ -225,36 +225,58 @@ hso_status resolve_camera(const hso_camera &c, const RaySpace &space, uint32_t w
     return HSO_OK;
 }
 
+ScreenProjection screen_projection(const CameraFrame &cam, const double near[3]) {
+    ScreenProjection s{};
+    // A point's coordinates in the ray basis: p - eye = along F + sx R + sy U (perspective: the
+    // ray of (sx / along, sy / along); orthographic: the ray of (sx, sy)).
+    const V3 f{cam.forward[0], cam.forward[1], cam.forward[2]}, r{cam.right[0], cam.right[1], cam.right[2]},
+        u{cam.up[0], cam.up[1], cam.up[2]};
+    store(s.rf, cross(r, u));
+    store(s.rr, cross(u, f));
+    store(s.ru, cross(f, r));
+    s.det = dot(f, cross(r, u));
+    s.valid = std::fabs(s.det) > 0.5;
+    s.orthographic = cam.orthographic;
+    V3 eye{cam.eye[0], cam.eye[1], cam.eye[2]};
+    if (cam.orthographic) eye = add(eye, scale(f, dot(sub(V3{near[0], near[1], near[2]}, eye), f)));
+    store(s.eye, eye);
+    s.half_width = cam.half_width;
+    s.half_height = cam.half_height;
+    s.width = cam.width;
+    s.height = cam.height;
+    return s;
+}
+
+bool ScreenProjection::to_pixel(const double p[3], double *x, double *y) const {
+    const V3 v{p[0] - eye[0], p[1] - eye[1], p[2] - eye[2]};
+    const double along = dot(v, V3{rf[0], rf[1], rf[2]}) / det;
+    double sx = dot(v, V3{rr[0], rr[1], rr[2]}) / det, sy = dot(v, V3{ru[0], ru[1], ru[2]}) / det;
+    if (!orthographic) {
+        if (!(along > 1e-9 * length(v))) return false;  // at or behind the eye
+        sx /= along;
+        sy /= along;
+    }
+    *x = (sx / half_width + 1.0) * 0.5 * width - 0.5;
+    *y = (1.0 - sy / half_height) * 0.5 * height - 0.5;
+    return std::isfinite(*x) && std::isfinite(*y);
+}
+
 PixelRect brick_footprint(const CameraFrame &cam, const RaySpace &space) {
     const PixelRect whole{0, 0, cam.width, cam.height};
     if (!space.brick) return whole;
-    // A point's coordinates in the ray basis: p - eye = along F + sx R + sy U (perspective: the
-    // ray of (sx / along, sy / along); orthographic: the ray of (sx, sy)), by the reciprocal
-    // basis, which needs no orthonormal frame (the volume's direction is orthonormal to 1e-3).
-    const V3 f{cam.forward[0], cam.forward[1], cam.forward[2]}, r{cam.right[0], cam.right[1], cam.right[2]},
-        u{cam.up[0], cam.up[1], cam.up[2]}, eye{cam.eye[0], cam.eye[1], cam.eye[2]};
-    const V3 rf = cross(r, u), rr = cross(u, f), ru = cross(f, r);
-    const double det = dot(f, rf);
-    if (!(std::fabs(det) > 0.5)) return whole;
+    double centre[3];
+    for (int a = 0; a < 3; ++a) centre[a] = 0.5 * (space.own_lo[a] + space.own_hi[a]) * space.spacing[a];
+    const ScreenProjection screen = screen_projection(cam, centre);
+    if (!screen.valid) return whole;
     double x_lo = INFINITY, x_hi = -INFINITY, y_lo = INFINITY, y_hi = -INFINITY;
     for (int corner = 0; corner < 8; ++corner) {
-        double p[3];
+        double p[3], x, y;
         for (int a = 0; a < 3; ++a)
             p[a] = ((corner >> a & 1) ? space.own_hi[a] + 1.0 : space.own_lo[a] - 1.0) * space.spacing[a];
-        const V3 v = sub(V3{p[0], p[1], p[2]}, eye);
-        const double along = dot(v, rf) / det;
-        double sx = dot(v, rr) / det, sy = dot(v, ru) / det;
-        if (!cam.orthographic) {
-            if (!(along > 1e-9 * length(v))) return whole;  // at or behind the eye
-            sx /= along;
-            sy /= along;
-        }
-        const double x = (sx / cam.half_width + 1.0) * 0.5 * cam.width - 0.5;
-        const double y = (1.0 - sy / cam.half_height) * 0.5 * cam.height - 0.5;
+        if (!screen.to_pixel(p, &x, &y)) return whole;
         x_lo = std::fmin(x_lo, x), x_hi = std::fmax(x_hi, x);
         y_lo = std::fmin(y_lo, y), y_hi = std::fmax(y_hi, y);
     }
-    if (!(std::isfinite(x_lo) && std::isfinite(x_hi) && std::isfinite(y_lo) && std::isfinite(y_hi))) return whole;
     auto clamp = [](double v, uint32_t n) { return v < 0.0 ? 0u : (v > double(n) ? n : uint32_t(v)); };
     PixelRect rect{clamp(std::floor(x_lo) - 2.0, cam.width), clamp(std::floor(y_lo) - 2.0, cam.height),
                    clamp(std::ceil(x_hi) + 3.0, cam.width), clamp(std::ceil(y_hi) + 3.0, cam.height)};
@@ -298,7 +320,7 @@ void make_ray(const CameraFrame &cam, const RaySpace &space, uint32_t x, uint32_
         if (std::fabs(d[a]) < kTinyDirection) d[a] = 0.0;  // also turns -0 into +0
         clip_to_slab(space.lo[a], space.hi[a], o[a], d[a], &t0, &t1);
     }
-    out->count = 0;
+    out->count = out->first = out->end = 0;
     out->pixel = y * cam.width + x;
     if (jitter) t0 += pixel_jitter(x, y) * step;
     if (!(t0 <= t1)) return;
@@ -338,12 +360,12 @@ void make_ray(const CameraFrame &cam, const RaySpace &space, uint32_t x, uint32_
             local = local < -0.5 ? -0.5 : (local > space.local_hi[a] ? space.local_hi[a] : local);
             out->entry[a] = float(local);
         }
-        out->count = end - first;
+        out->count = out->end = end - first;
         return;
     }
     for (int a = 0; a < 3; ++a) out->entry[a] = float(e[a]);
     const double points = std::floor(length / step) + 1.0;
-    out->count = int64_t(points);
+    out->count = out->end = int64_t(points);
 }
 
 }  // namespace hso

@@ -75,6 +75,22 @@ struct PixelRect {
     uint32_t x0, y0, x1, y1;
 };
 
+// Points of the volume frame (index * spacing) to pixel coordinates, pixel (i, j)'s centre at
+// (i, j): for footprints. Uses the camera's reciprocal basis, so needs no orthonormal frame (a
+// volume's direction is orthonormal only to 1e-3). An orthographic eye is first moved along the
+// view to the plane through `near` (a point of the volume frame): the same pixels, and no
+// precision lost to an eye 10^18 voxels away.
+struct ScreenProjection {
+    bool valid;           // false: a degenerate basis (no footprint can be drawn)
+    bool orthographic;
+    double eye[3], rf[3], rr[3], ru[3], det;
+    double half_width, half_height;
+    uint32_t width, height;
+    // False if p lies at or behind a perspective eye (its rays' footprint is then unbounded).
+    bool to_pixel(const double p[3], double *x, double *y) const;
+};
+ScreenProjection screen_projection(const CameraFrame &cam, const double near[3]);
+
 // The pixels whose rays can reach a brick's owned box (hso.h, BRICKS): the bounding rectangle
 // of the box's projection, the box widened by a voxel and the rectangle by two pixels so that
 // rounding never drops a ray that make_ray would let in. The whole image for a volume that is

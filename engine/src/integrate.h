@@ -25,14 +25,15 @@ namespace hso {
 constexpr float kAmbient = 0.25f, kDiffuse = 0.75f, kSpecular = 0.3f;  // shininess 32
 constexpr float kFlatGradient2 = 1e-12f;   // |gradient|^2 at or below this has no normal
 
-// The light a gradient g gives: the factor on the colour, and the highlight in *specular.
-HSO_INLINE float headlight(const Ray &ray, const float g[3], float *specular) {
+// The light a gradient g gives a point seen along the unit vector `view` (Ray::view): the factor
+// on the colour, and the highlight in *specular.
+HSO_INLINE float headlight(const float view[3], const float g[3], float *specular) {
     const float len2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
     if (!(len2 > kFlatGradient2)) {  // flat field: no normal, light it as if it faced the eye
         *specular = 0.0f;
         return kAmbient + kDiffuse;
     }
-    float ndotv = (g[0] * ray.view[0] + g[1] * ray.view[1] + g[2] * ray.view[2]) / __builtin_sqrtf(len2);
+    float ndotv = (g[0] * view[0] + g[1] * view[1] + g[2] * view[2]) / __builtin_sqrtf(len2);
     ndotv = ndotv < 0.0f ? -ndotv : ndotv;  // two-sided
     ndotv = ndotv > 1.0f ? 1.0f : ndotv;
     float s = ndotv * ndotv;                // ^2
@@ -51,7 +52,7 @@ HSO_INLINE float lit(float c, float k, float specular) {
 }
 
 template <class T>
-HSO_INLINE float shade_factor_and_specular(const RenderSetup &rs, const Ray &ray, const float p[3],
+HSO_INLINE float shade_factor_and_specular(const RenderSetup &rs, const float view[3], const float p[3],
                                            float *specular) {
     float g[3];
     for (int a = 0; a < 3; ++a) {
@@ -61,7 +62,7 @@ HSO_INLINE float shade_factor_and_specular(const RenderSetup &rs, const Ray &ray
         g[a] = (sample_trilinear<T>(rs.volume, q1) - sample_trilinear<T>(rs.volume, q0)) *
                rs.gradient_scale[a];
     }
-    return headlight(ray, g, specular);
+    return headlight(view, g, specular);
 }
 
 // Front to back: colour += w * c, opacity += w (as w * 1, the same bits). True when the ray is
@@ -87,7 +88,7 @@ HSO_INLINE bool integrate_sample(const RenderSetup &rs, const Ray &ray, const fl
     if (alpha == 0.0f) return false;  // contributes exactly nothing; skipped space is all this
     if (Shade) {
         float specular;
-        const float k = shade_factor_and_specular<T>(rs, ray, p, &specular);
+        const float k = shade_factor_and_specular<T>(rs, ray.view, p, &specular);
         for (int i = 0; i < 3; ++i) c[i] = lit(c[i], k, specular);
     }
     return composite(rs, c, alpha, acc);
@@ -121,14 +122,15 @@ HSO_INLINE ClassifiedLanes<L> classify_lanes(const Classifier &cl, typename L::F
     return out;
 }
 
-// headlight() for W lanes: the factor on the colour and the highlight. Every lane computes
-// both branches and keeps the one its scalar twin takes.
+// headlight() for W lanes, each seen along its own view: the factor on the colour and the
+// highlight. Every lane computes both branches and keeps the one its scalar twin takes.
 template <class L>
-HSO_INLINE void headlight_lanes(const Ray &ray, const typename L::F g[3], typename L::F *k, typename L::F *specular) {
+HSO_INLINE void headlight_lanes(const typename L::F view[3], const typename L::F g[3], typename L::F *k,
+                                typename L::F *specular) {
     using F = typename L::F;
     const F len2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
     const typename L::M shaped = len2 > L::set(kFlatGradient2);
-    F ndotv = (g[0] * L::set(ray.view[0]) + g[1] * L::set(ray.view[1]) + g[2] * L::set(ray.view[2])) / sqrt(len2);
+    F ndotv = (g[0] * view[0] + g[1] * view[1] + g[2] * view[2]) / sqrt(len2);
     ndotv = select(ndotv < L::set(0.0f), negate(ndotv), ndotv);
     ndotv = select(ndotv > L::set(1.0f), L::set(1.0f), ndotv);
     F s = ndotv * ndotv;
@@ -149,9 +151,16 @@ HSO_INLINE void light_lanes(typename L::F k, typename L::F specular, typename L:
     }
 }
 
-// Shades W lanes' colours at the points p, as integrate_sample() does one.
+// The view of a ray in every lane (the integrators along one ray).
+template <class L>
+struct RayView {
+    typename L::F v[3];
+    HSO_INLINE explicit RayView(const Ray &ray) : v{L::set(ray.view[0]), L::set(ray.view[1]), L::set(ray.view[2])} {}
+};
+
+// Shades W lanes' colours at the points p, seen along `view`, as integrate_sample() does one.
 template <class L, class T>
-HSO_INLINE void shade_lanes(const RenderSetup &rs, const Ray &ray, const typename L::F p[3],
+HSO_INLINE void shade_lanes(const RenderSetup &rs, const typename L::F view[3], const typename L::F p[3],
                             typename L::F rgb[3]) {
     using F = typename L::F;
     F g[3];
@@ -164,7 +173,7 @@ HSO_INLINE void shade_lanes(const RenderSetup &rs, const Ray &ray, const typenam
                L::set(rs.gradient_scale[a]);
     }
     F k, specular;
-    headlight_lanes<L>(ray, g, &k, &specular);
+    headlight_lanes<L>(view, g, &k, &specular);
     light_lanes<L>(k, specular, rgb);
 }
 
@@ -173,30 +182,32 @@ HSO_INLINE void shade_lanes(const RenderSetup &rs, const Ray &ray, const typenam
 // the scalar reference instead (six scalar samples each; the same bits, lane by lane).
 constexpr int kLaneByLaneShading = 2;
 
-// The lanes set in `live` shaded one at a time: at[a][j] is lane j's point, c[a][j] its colour.
+// The lanes set in `live` shaded one at a time: at[a][j] is lane j's point, view[a][j] its view,
+// c[a][j] its colour.
 template <class L, class T>
-HSO_NOINLINE void shade_lane_by_lane(const RenderSetup &rs, const Ray &ray, const float (*at)[L::W], uint32_t live,
-                                     float (*c)[L::W]) {
+HSO_NOINLINE void shade_lane_by_lane(const RenderSetup &rs, const float (*view)[L::W], const float (*at)[L::W],
+                                     uint32_t live, float (*c)[L::W]) {
     for (uint32_t m = live; m; m &= m - 1) {
         const int j = __builtin_ctz(m);
-        const float p[3] = {at[0][j], at[1][j], at[2][j]};
+        const float p[3] = {at[0][j], at[1][j], at[2][j]}, v[3] = {view[0][j], view[1][j], view[2][j]};
         float specular;
-        const float k = shade_factor_and_specular<T>(rs, ray, p, &specular);
+        const float k = shade_factor_and_specular<T>(rs, v, p, &specular);
         for (int i = 0; i < 3; ++i) c[i][j] = lit(c[i][j], k, specular);
     }
 }
 
 // shade_lanes() for the lanes set in `live` (the others' colours are left unspecified).
 template <class L, class T>
-HSO_INLINE void shade_live_lanes(const RenderSetup &rs, const Ray &ray, const typename L::F p[3], uint32_t live,
-                                 typename L::F rgb[3]) {
-    if (__builtin_popcount(live) > kLaneByLaneShading) return shade_lanes<L, T>(rs, ray, p, rgb);
-    alignas(64) float at[3][L::W], c[3][L::W];
+HSO_INLINE void shade_live_lanes(const RenderSetup &rs, const typename L::F view[3], const typename L::F p[3],
+                                 uint32_t live, typename L::F rgb[3]) {
+    if (__builtin_popcount(live) > kLaneByLaneShading) return shade_lanes<L, T>(rs, view, p, rgb);
+    alignas(64) float v[3][L::W], at[3][L::W], c[3][L::W];
     for (int a = 0; a < 3; ++a) {
+        L::store(v[a], view[a]);
         L::store(at[a], p[a]);
         L::store(c[a], rgb[a]);
     }
-    shade_lane_by_lane<L, T>(rs, ray, at, live, c);
+    shade_lane_by_lane<L, T>(rs, v, at, live, c);
     for (int a = 0; a < 3; ++a) rgb[a] = L::load(c[a]);
 }
 
@@ -246,7 +257,7 @@ HSO_INLINE bool integrate_lanes(const RenderSetup &rs, const Ray &ray, Run run, 
             counters.samples += uint64_t(lanes);
             continue;
         }
-        if (Shade) shade_live_lanes<L, T>(rs, ray, p, live, cl.rgb);
+        if (Shade) shade_live_lanes<L, T>(rs, RayView<L>(ray).v, p, live, cl.rgb);
         const int j = composite_lanes<L>(rs, cl.rgb, cl.alpha, live, acc);
         if (j >= 0) {
             counters.samples += uint64_t(j + 1);

@@ -63,7 +63,7 @@ HSO_INLINE bool composite_label(const RenderSetup &rs, const Ray &ray, const flo
                    rs.gradient_scale[a];
         }
         float specular;
-        const float k = headlight(ray, g, &specular);
+        const float k = headlight(ray.view, g, &specular);
         for (int i = 0; i < 3; ++i) c[i] = lit(c[i], k, specular);
     }
     return composite(rs, c, alpha, acc);
@@ -163,7 +163,7 @@ HSO_INLINE bool integrate_labels_lanes(const RenderSetup &rs, const Ray &ray, Ru
                            L::set(rs.gradient_scale[a]);
                 }
                 F k, specular;
-                headlight_lanes<L>(ray, g, &k, &specular);
+                headlight_lanes<L>(RayView<L>(ray).v, g, &k, &specular);
                 light_lanes<L>(k, specular, rgb);
             }
             const int j = composite_lanes<L>(rs, rgb, L::load(colour[3]), live, acc);

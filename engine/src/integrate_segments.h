@@ -69,7 +69,7 @@ HSO_INLINE bool integrate_segments_scalar(const RenderSetup &rs, const Ray &ray,
         if (c[3] == 0.0f) continue;  // contributes exactly nothing
         if (Shade) {
             float specular;
-            const float f = shade_factor_and_specular<T>(rs, ray, p, &specular);
+            const float f = shade_factor_and_specular<T>(rs, ray.view, p, &specular);
             for (int i = 0; i < 3; ++i) c[i] = lit(c[i], f, specular);
         }
         if (composite(rs, c, c[3], acc)) return segment_terminates(run, k, counters, stop);
@@ -159,7 +159,7 @@ HSO_INLINE bool integrate_segments_lanes(const RenderSetup &rs, const Ray &ray, 
         if (live == 0) continue;
         if (Shade) {
             F rgb[3] = {L::load(rgba[0]), L::load(rgba[1]), L::load(rgba[2])};
-            shade_live_lanes<L, T>(rs, ray, p, live, rgb);
+            shade_live_lanes<L, T>(rs, RayView<L>(ray).v, p, live, rgb);
             for (int i = 0; i < 3; ++i) L::store(rgba[i], rgb[i]);
         }
         for (uint32_t m = live; m; m &= m - 1) {

@@ -33,6 +33,12 @@ constexpr VoxelKind voxel_kind_of() {
 using IntegrateRun = bool (*)(const RenderSetup &rs, const Ray &ray, Run run, RayAccum &acc,
                               WorkerCounters &counters, int64_t *stop);
 
+struct RayBatch;
+
+// integrate_batch() (integrate_batch.h) of one level, voxel type and shading: the runs of up to
+// W rays at once, one per lane (plain classification at the SIMD levels; nullptr elsewhere).
+using IntegrateBatch = void (*)(const RenderSetup &rs, RayBatch &batch);
+
 constexpr uint32_t kTileSize = 16;   // pixels per side of the square tiles the workers take
 
 // Pixels [x0, x1) x [y0, y1) of the image.
@@ -41,9 +47,10 @@ constexpr uint32_t kTileSize = 16;   // pixels per side of the square tiles the 
 using RowRays = void (*)(const PreparedRender &pr, uint32_t x0, uint32_t n, uint32_t y, Ray *out);
 
 // A tile of pixels through a traversal that runs many rays at once, one per lane
-// (traverse_octree_lanes.h); `pixels` is the image's first row.
+// (traverse_octree_lanes.h); `pixels` is the image's first row. With `batch` (not nullptr) the
+// lanes' runs are sampled across rays by it, else one ray at a time by `integrate`.
 using LaneTile = void (*)(const PreparedRender &pr, PixelRect rect, unsigned char *pixels, IntegrateRun integrate,
-                          WorkerCounters &counters);
+                          IntegrateBatch batch, WorkerCounters &counters);
 
 struct Kernel {
     hso_simd level;
@@ -52,6 +59,7 @@ struct Kernel {
     IntegrateRun integrate_segments[uint32_t(VoxelKind::Count)][2];  // pre-integrated, [type][shade]
     IntegrateRun integrate_extreme[uint32_t(VoxelKind::Count)][2];   // projections, [type][MinIP]
     IntegrateRun integrate_labels[uint32_t(VoxelKind::Count)][2];    // label tables, [type][shade]
+    IntegrateBatch integrate_batch[uint32_t(VoxelKind::Count)][2];   // across rays, [type][shade]
     LaneTile octree[2][2];   // [half-skewed][exact leaps]; nullptr: the scalar traversal
     LaneTile distance_map;   // nullptr: the scalar traversal
     RowRays rays;

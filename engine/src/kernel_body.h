@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "integrate.h"
+#include "integrate_batch.h"
 #include "integrate_extreme.h"
 #include "integrate_labels.h"
 #include "integrate_segments.h"
@@ -55,6 +56,14 @@ constexpr Kernel make_kernel(hso_simd level) {
     k.integrate_labels[uint32_t(VoxelKind::Float32)][1] = integrate_labels<L, float, true>;
     k.rays = row_rays<L>;
     if constexpr (L::W > 1) {
+        k.integrate_batch[uint32_t(VoxelKind::Uint8)][0] = integrate_batch<L, uint8_t, false>;
+        k.integrate_batch[uint32_t(VoxelKind::Uint8)][1] = integrate_batch<L, uint8_t, true>;
+        k.integrate_batch[uint32_t(VoxelKind::Uint16)][0] = integrate_batch<L, uint16_t, false>;
+        k.integrate_batch[uint32_t(VoxelKind::Uint16)][1] = integrate_batch<L, uint16_t, true>;
+        k.integrate_batch[uint32_t(VoxelKind::Int16)][0] = integrate_batch<L, int16_t, false>;
+        k.integrate_batch[uint32_t(VoxelKind::Int16)][1] = integrate_batch<L, int16_t, true>;
+        k.integrate_batch[uint32_t(VoxelKind::Float32)][0] = integrate_batch<L, float, false>;
+        k.integrate_batch[uint32_t(VoxelKind::Float32)][1] = integrate_batch<L, float, true>;
         k.octree[0][0] = render_rect_lanes<L, false, false>;
         k.octree[0][1] = render_rect_lanes<L, false, true>;
         k.octree[1][0] = render_rect_lanes<L, true, false>;

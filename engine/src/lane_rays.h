@@ -4,14 +4,24 @@
 // scalar twin (OctreeRuns::next, DistanceMapRuns::next) would perform, in the same order and
 // with the same float arithmetic: the same tests, leaps and runs, so images and counters are the
 // scalar traversal's. LaneRays makes the tile's rays (a row at a time, ray_lanes.h), feeds idle
-// lanes the tile's next pixels, samples a lane's run with the level's integrator when a step
-// completes it (the lane waits meanwhile), and finishes a lane's ray: counters, pixel, refill.
+// lanes, samples the runs the steps complete, and finishes each ray: counters, pixel.
+//
+// Every ray in flight has a record (RayRecord). A ray waits while its run is sampled, so it is
+// traversed and sampled in the scalar traversal's order. With an integrator across rays
+// (integrate_batch.h; plain classification) a ray whose run is complete leaves its lane for a
+// slot of the batch, and the lane takes another ray at once: one the batch has returned, else the
+// tile's next pixel. A full batch (W runs, one per ray) is sampled across rays, and the rays
+// that go on wait for a lane. So the steps keep their lanes full, and so does the integrator.
+// Without one (pre-integration, labels, projections) each run is sampled on the spot by the
+// level's integrator, along its ray.
 //
 // A derived traversal provides
-//   void start(int j, const LeapRay &leap)   its own state for the ray just placed in lane j
+//   void start(int j, const LeapRay &leap)             its own state for a new ray in lane j
+//   void save(int j, int32_t own[kOwnState])           lane j's own state, into its record
+//   void restore(int j, const int32_t own[kOwnState], const LeapRay &leap)   and back
 //   void trace_scalar(LaneRay &lr, WorkerCounters &counters)   a ray too long for the lanes
-//   void add_counters(int j)                 its own counters of lane j's ray, into totals
-//   bool step(uint32_t *runs, uint32_t *ended)   see OctreeLanes::step
+//   void add_counters(const int32_t own[kOwnState])    its own counters of a ray, into totals
+//   bool step(uint32_t *runs, uint32_t *ended)         see OctreeLanes::step
 #pragma once
 
 #include <cstddef>
@@ -23,6 +33,7 @@
 #include "leap.h"
 #include "octree_lanes.h"
 #include "pixel.h"
+#include "ray_batch.h"
 #include "ray_lanes.h"
 #include "render_setup.h"
 #include "run.h"
@@ -30,12 +41,24 @@
 
 namespace hso {
 
-// One lane's ray besides what the step vectors hold: what the integrator and the pixel need.
+// One ray besides what the step vectors hold: what the integrator and the pixel need.
 struct LaneRay {
     Ray ray;
     RayAccum acc;
     WorkerCounters counters;   // the integrator's samples and runs for this ray
     uint32_t x, y;
+};
+
+constexpr int kOwnState = 4;   // int32 words of a traversal's own per-ray state
+
+// A ray in flight: its LaneRay, and its lane state while it is out of a lane (in the batch, or
+// waiting for a lane).
+struct RayRecord {
+    LaneRay lr;
+    int32_t k, begin, visits, leaps, end;   // end: its run's end while in the batch
+    float pending;
+    int32_t own[kOwnState];
+    bool last;                               // the run ends the lattice: finish after it
 };
 
 template <class L, class Derived>
@@ -44,10 +67,13 @@ struct LaneRays {
     using I = typename L::I;
     using M = typename L::M;
     static constexpr int W = L::W;
+    // Rays in flight: W in lanes, W in the batch, at most W more waiting for a lane.
+    static constexpr int kRecords = 3 * W;
 
     const PreparedRender &pr;
     const RenderSetup &rs;
     IntegrateRun integrate;
+    IntegrateBatch integrate_across;  // nullptr: runs are sampled along their rays
     unsigned char *pixels;
     WorkerCounters &totals;
     PixelRect rect;
@@ -62,7 +88,14 @@ struct LaneRays {
     alignas(64) int32_t visits[W], leaps[W];
     alignas(64) int32_t run_end[W];                    // where a run a step completed ends
     alignas(64) int32_t bound[W];                      // projections: RayAccum::bound
-    LaneRay lane[W];
+    int32_t record_of[W];                              // the record of lane j's ray
+
+    RayRecord records[kRecords];
+    int32_t free_records[kRecords], free_count = 0;
+    int32_t waiting[kRecords], waiting_first = 0, waiting_count = 0;   // a ring: rays for a lane
+    RayBatch batch;
+    int32_t batch_record[RayBatch::kLanes];
+    int batch_count = 0;
 
     // Where each live lane's ray stands at the start of a step: a leap waiting for the run it
     // ended (leaping), its lattice exhausted (ended), or a lattice point to test (testing).
@@ -74,15 +107,39 @@ struct LaneRays {
         return Phases{leaping, alive & !leaping & !(kk < cnt), alive & !leaping & (kk < cnt)};
     }
 
-    HSO_INLINE LaneRays(const PreparedRender &p, IntegrateRun f, unsigned char *px, WorkerCounters &c, PixelRect r)
-        : pr(p), rs(p.setup), integrate(f), pixels(px), totals(c), rect(r), next_x(r.x0), next_y(r.y0),
-          gate(p.control, c.samples) {}
+    HSO_INLINE LaneRays(const PreparedRender &p, IntegrateRun f, IntegrateBatch across, unsigned char *px,
+                        WorkerCounters &c, PixelRect r)
+        : pr(p), rs(p.setup), integrate(f), integrate_across(across), pixels(px), totals(c), rect(r), next_x(r.x0),
+          next_y(r.y0), gate(p.control, c.samples) {
+        for (int i = kRecords - 1; i >= 0; --i) free_records[free_count++] = i;
+        // The batch's unused lanes still take part in its arithmetic (masked out): keep them
+        // harmless numbers.
+        __builtin_memset(static_cast<void *>(&batch), 0, sizeof batch);
+    }
 
     HSO_INLINE void run_tile() {
-        for (uint32_t y = rect.y0; y < rect.y1; ++y) row_rays<L>(pr, rect.x0, rect.x1 - rect.x0, y, rays[y - rect.y0]);
-        for (int j = 0; j < W; ++j) refill(j);
+        for (uint32_t y = rect.y0; y < rect.y1; ++y) {
+            Ray *row = rays[y - rect.y0];
+            row_rays<L>(pr, rect.x0, rect.x1 - rect.x0, y, row);
+            if (pr.bounds.active)
+                for (uint32_t x = rect.x0; x < rect.x1; ++x)
+                    if (row[x - rect.x0].count > 0) bound_ray(pr.bounds, x, y, rs.step, &row[x - rect.x0]);
+        }
+        for (int j = 0; j < W; ++j) take(j);
         uint32_t runs, ended;
-        while (self().step(&runs, &ended)) serve(runs, ended);
+        for (;;) {
+            if (!self().step(&runs, &ended)) {  // no lane steps: sample the batch, or the tile is done
+                if (batch_count == 0) break;
+                sample_batch();
+                continue;
+            }
+            if (integrate_across) {
+                hand_over(runs, ended);
+                if (batch_count == W) sample_batch();
+            } else {
+                serve(runs, ended);
+            }
+        }
         gate.flush(totals.samples);
     }
 
@@ -107,11 +164,38 @@ struct LaneRays {
     }
 
    private:
-    // Takes the tile's next pixels into lane j until one hits the volume (misses, and rays too
-    // long for the lanes, are finished on the spot), or marks the lane idle.
-    HSO_INLINE void refill(int j) {
+    // Lane j's ray geometry, for point().
+    HSO_INLINE void place(int j, const Ray &ray) {
+        for (int a = 0; a < 3; ++a) {
+            entry[a][j] = ray.entry[a];
+            dir[a][j] = ray.dir[a];
+        }
+        count[j] = int32_t(ray.end);   // where the traversal ends (ray_bounds.h)
+        alive[j] = 1;
+    }
+
+    // Lane j takes a ray: one waiting for a lane, else the tile's next pixel that hits the volume
+    // (misses, and rays too long for the lanes, are finished on the spot). Idle if neither.
+    // Once per run: kept out of line, as are the other per-run and per-ray steps below.
+    HSO_NOINLINE void take(int j) {
         alive[j] = 0;
-        while (next_y < rect.y1) {
+        if (waiting_count > 0) {
+            const int32_t r = waiting[waiting_first];
+            waiting_first = waiting_first + 1 == kRecords ? 0 : waiting_first + 1;
+            --waiting_count;
+            const RayRecord &rec = records[r];
+            record_of[j] = r;
+            place(j, rec.lr.ray);
+            k[j] = rec.k;
+            begin[j] = rec.begin;
+            pending[j] = rec.pending;
+            visits[j] = rec.visits;
+            leaps[j] = rec.leaps;
+            bound[j] = rec.lr.acc.bound;
+            self().restore(j, rec.own, make_leap_ray(rec.lr.ray, rs.step));
+            return;
+        }
+        while (next_y < rect.y1 && free_count > 0) {
             if (!gate.open(totals.samples)) {  // no more rays (render_image overwrites the image)
                 next_y = rect.y1;
                 return;
@@ -121,37 +205,46 @@ struct LaneRays {
                 next_x = rect.x0;
                 ++next_y;
             }
-            LaneRay &lr = lane[j];
-            lr.ray = rays[y - rect.y0][x - rect.x0];
-            lr.acc = RayAccum{};
-            lr.x = x;
-            lr.y = y;
-            if (lr.ray.count == 0) {
-                store(lr);
+            const Ray &ray = rays[y - rect.y0][x - rect.x0];
+            if (ray.count == 0) {
+                store_background(x, y);
                 continue;
             }
-            start_ray(rs, lr.acc);
-            if (lr.ray.count > kMaxLaneRay) {
+            if (ray.first >= ray.end) {  // no visible space on its path (ray_bounds.h)
+                ++totals.rays_hit;
+                totals.lattice_points += uint64_t(ray.count);
+                totals.skipped += uint64_t(ray.count);
+                store_background(x, y);
+                continue;
+            }
+            if (ray.count > kMaxLaneRay) {
+                LaneRay lr{ray, RayAccum{}, WorkerCounters{}, x, y};
+                start_ray(rs, lr.acc);
                 RayCounters counters(totals);
                 ++counters.rays_hit;
                 self().trace_scalar(lr, counters);
                 store(lr);
                 continue;
             }
-            for (int a = 0; a < 3; ++a) {
-                entry[a][j] = lr.ray.entry[a];
-                dir[a][j] = lr.ray.dir[a];
-            }
-            k[j] = 0;
-            count[j] = int32_t(lr.ray.count);
+            // Built in place: a LaneRay assembled elsewhere and copied in stalls on the copy's
+            // store-to-load forwarding.
+            const int32_t r = free_records[--free_count];
+            LaneRay &lr = records[r].lr;
+            lr.ray = ray;
+            lr.acc = RayAccum{};
+            start_ray(rs, lr.acc);
+            lr.counters = WorkerCounters{};
+            lr.x = x;
+            lr.y = y;
+            record_of[j] = r;
+            place(j, ray);
+            k[j] = int32_t(ray.first);
             begin[j] = -1;
             pending[j] = -1.0f;
             visits[j] = leaps[j] = 0;
             bound[j] = lr.acc.bound;
-            lr.counters = WorkerCounters{};
             self().start(j, make_leap_ray(lr.ray, rs.step));
             ++totals.rays_hit;
-            alive[j] = 1;
             return;
         }
     }
@@ -162,10 +255,29 @@ struct LaneRays {
                     pixels + size_t(lr.y) * pr.stride + lr.x * pixel);
     }
 
-    // Lane j's ray is over: its counters join the totals, its pixel is stored, and the lane
-    // takes the next pixel.
-    HSO_INLINE void finish(int j, int64_t lattice_points, bool terminated) {
-        LaneRay &lr = lane[j];
+    // A ray that misses the volume: the background.
+    HSO_INLINE void store_background(uint32_t x, uint32_t y) {
+        const size_t pixel = pr.float_pixels ? 16 : 4;
+        const float none[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+        store_pixel(none, pr.options.background, pr.float_pixels, pixels + size_t(y) * pr.stride + x * pixel);
+    }
+
+    // Lane j's state into its ray's record.
+    HSO_INLINE RayRecord &save(int j) {
+        RayRecord &rec = records[record_of[j]];
+        rec.k = k[j];
+        rec.begin = begin[j];
+        rec.pending = pending[j];
+        rec.visits = visits[j];
+        rec.leaps = leaps[j];
+        self().save(j, rec.own);
+        return rec;
+    }
+
+    // A ray is over: its counters join the totals, its pixel is stored, its record is freed.
+    HSO_NOINLINE void finish(int32_t r, int64_t lattice_points, bool terminated) {
+        const RayRecord &rec = records[r];
+        const LaneRay &lr = rec.lr;
         totals.lattice_points += uint64_t(lattice_points);
         totals.samples += lr.counters.samples;
         totals.runs += lr.counters.runs;
@@ -173,21 +285,28 @@ struct LaneRays {
         // lattice_points, as the scalar traversal counts them).
         totals.skipped += uint64_t(lattice_points) - lr.counters.samples;
         totals.terminated += terminated ? 1 : 0;
-        totals.node_visits += uint64_t(visits[j]);
-        totals.leaps += uint64_t(leaps[j]);
-        self().add_counters(j);
+        totals.node_visits += uint64_t(rec.visits);
+        totals.leaps += uint64_t(rec.leaps);
+        self().add_counters(rec.own);
         store(lr);
-        refill(j);
+        free_records[free_count++] = r;
+    }
+
+    // Lane j's ray is over; the lane takes another.
+    HSO_NOINLINE void finish_lane(int j, int64_t lattice_points, bool terminated) {
+        save(j);
+        finish(record_of[j], lattice_points, terminated);
+        take(j);
     }
 
     // Runs the integrator on lane j's run [begin, end). False when the ray terminated (the lane
     // has been finished).
     HSO_INLINE bool sample(int j, int32_t end) {
-        LaneRay &lr = lane[j];
+        LaneRay &lr = records[record_of[j]].lr;
         ++lr.counters.runs;
         int64_t stop;
         if (integrate(rs, lr.ray, Run{begin[j], end}, lr.acc, lr.counters, &stop)) {
-            finish(j, stop + 1, true);
+            finish_lane(j, stop + 1, true);
             return false;
         }
         begin[j] = -1;
@@ -195,9 +314,9 @@ struct LaneRays {
         return true;
     }
 
-    // The runs and ends one step produced, lane by lane (each lane's events are its own ray's,
-    // so the order between lanes does not matter).
-    HSO_INLINE void serve(uint32_t runs, uint32_t ended) {
+    // The runs and ends one step produced, sampled on the spot, lane by lane (each lane's events
+    // are its own ray's, so the order between lanes does not matter).
+    HSO_NOINLINE void serve(uint32_t runs, uint32_t ended) {
         while (runs) {
             const int j = __builtin_ctz(runs);
             runs &= runs - 1;
@@ -207,8 +326,79 @@ struct LaneRays {
             const int j = __builtin_ctz(ended);
             ended &= ended - 1;
             if (begin[j] >= 0 && !sample(j, count[j])) continue;
-            finish(j, count[j], false);
+            finish_lane(j, records[record_of[j]].lr.ray.count, false);
         }
+    }
+
+    // Lane j's ray, whose run [begin, end) is complete, leaves for the batch; the lane takes
+    // another ray.
+    HSO_NOINLINE void to_batch(int j, int32_t end, bool last) {
+        RayRecord &rec = save(j);
+        rec.end = end;
+        rec.last = last;
+        const int s = batch_count++;
+        batch_record[s] = record_of[j];
+        batch.k[s] = rec.begin;
+        batch.end[s] = end;
+        for (int a = 0; a < 3; ++a) {
+            batch.entry[a][s] = rec.lr.ray.entry[a];
+            batch.dir[a][s] = rec.lr.ray.dir[a];
+            batch.view[a][s] = rec.lr.ray.view[a];
+        }
+        for (int c = 0; c < 4; ++c) batch.rgba[c][s] = rec.lr.acc.rgba[c];
+        take(j);
+    }
+
+    // The runs and ends one step produced, handed to the batch (a lane whose lattice ended
+    // with no run open is finished). The batch fills to W at most: a step completes at most one
+    // run per lane, and a full batch is sampled before the next step.
+    HSO_INLINE void hand_over(uint32_t runs, uint32_t ended) {
+        for (; runs; runs &= runs - 1) {
+            const int j = __builtin_ctz(runs);
+            if (batch_count == W) sample_batch();
+            to_batch(j, run_end[j], false);
+        }
+        for (; ended; ended &= ended - 1) {
+            const int j = __builtin_ctz(ended);
+            if (begin[j] < 0) {
+                finish_lane(j, records[record_of[j]].lr.ray.count, false);
+                continue;
+            }
+            if (batch_count == W) sample_batch();
+            to_batch(j, count[j], true);
+        }
+    }
+
+    // The batch's runs across rays; each ray then waits for a lane, or is finished where it
+    // terminated or its lattice ended. Idle lanes take the waiting rays.
+    HSO_NOINLINE void sample_batch() {
+        const int n = batch_count;
+        batch.lanes = (uint32_t(1) << n) - 1;
+        integrate_across(rs, batch);
+        batch_count = 0;
+        for (int s = 0; s < n; ++s) {
+            const int32_t r = batch_record[s];
+            RayRecord &rec = records[r];
+            LaneRay &lr = rec.lr;
+            for (int c = 0; c < 4; ++c) lr.acc.rgba[c] = batch.rgba[c][s];
+            ++lr.counters.runs;
+            if (batch.stop[s] >= 0) {
+                lr.counters.samples += uint64_t(batch.stop[s] - rec.begin + 1);
+                finish(r, int64_t(batch.stop[s]) + 1, true);
+                continue;
+            }
+            lr.counters.samples += uint64_t(rec.end - rec.begin);
+            if (rec.last) {
+                finish(r, lr.ray.count, false);
+                continue;
+            }
+            rec.begin = -1;
+            const int w = waiting_first + waiting_count;
+            waiting[w >= kRecords ? w - kRecords : w] = r;
+            ++waiting_count;
+        }
+        for (int j = 0; j < W && waiting_count > 0; ++j)
+            if (alive[j] == 0) take(j);
     }
 };
 

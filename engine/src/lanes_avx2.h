@@ -35,6 +35,12 @@ struct Lanes {
     static HSO_INLINE vm lanes_below(int n) {
         return {_mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_set1_epi32(n), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)))};
     }
+    // The mask whose lane j is set where bit j of b is.
+    static HSO_INLINE vm mask_of(uint32_t b) {
+        const __m256i bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+        const __m256i set = _mm256_and_si256(_mm256_set1_epi32(int32_t(b)), bit);
+        return {_mm256_castsi256_ps(_mm256_cmpeq_epi32(set, bit))};
+    }
     // Lanes moved up by one, lane 0 taking prev's last: prev[7], a[0], ..., a[6].
     static HSO_INLINE vf shift_in(vf prev, vf a) {
         const __m256i up = _mm256_setr_epi32(7, 0, 1, 2, 3, 4, 5, 6);

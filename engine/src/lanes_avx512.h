@@ -43,6 +43,7 @@ struct Lanes {
     static HSO_INLINE vf load(const float *p) { return {_mm512_load_ps(p)}; }
     static HSO_INLINE vf loadu(const float *p) { return {_mm512_loadu_ps(p)}; }
     static HSO_INLINE vm lanes_below(int n) { return {__mmask16((uint32_t(1) << n) - 1)}; }
+    static HSO_INLINE vm mask_of(uint32_t b) { return {__mmask16(b)}; }   // lane j set where bit j of b is
     // Lanes moved up by one, lane 0 taking prev's last: prev[15], a[0], ..., a[14].
     static HSO_INLINE vf shift_in(vf prev, vf a) {
         return {_mm512_castsi512_ps(_mm512_alignr_epi32(_mm512_castps_si512(a.v), _mm512_castps_si512(prev.v), 15))};

@@ -18,6 +18,8 @@
 //   |                              |  with preintegration the segment table and its own bits
 //   +------------------------------+  dm_map (only with build_distance_map)
 //   | distance map | 16-bit scratch|  one byte per cell; squared distances between passes
+//   +------------------------------+  ray_bounds
+//   | ray bounds                   |  a render's nearest and farthest depth per pixel block
 //   +------------------------------+  workers
 //   | WorkerScratch x workers      |  counters, distance-transform lines, octree-build rows
 //   +------------------------------+  total
@@ -69,6 +71,7 @@ struct Layout {
     size_t dm_map;           // uint8[cells] safe distances, or 0 without a distance map
     size_t dm_scratch;       // uint16[cells] squared distances between transform passes
 
+    size_t ray_bounds;       // float[2 * kBoundBlocks^2]: a render's ray bounds (ray_bounds.h)
     size_t workers;          // first WorkerScratch
     size_t worker_stride;    // bytes per worker
     size_t edt_line;         // entries per distance-transform line buffer (0: no distance map)

@@ -14,6 +14,9 @@ struct Ray {
     float view[3];    // unit direction in the volume frame (index * spacing), for shading
     uint32_t pixel;   // y * image width + x
     int64_t count;    // lattice points inside the box; 0 for a ray that misses it
+    // The octree traversals consider lattice points first .. end - 1 only (0 .. count unless
+    // ray_bounds.h narrows them): the points outside lie in transparent space.
+    int64_t first, end;
 };
 
 // What a ray has gathered so far: premultiplied colour and opacity, front to back.

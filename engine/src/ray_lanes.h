@@ -162,6 +162,8 @@ HSO_INLINE void make_rays(const CameraFrame &cam, const RaySpace &space, uint32_
             r.entry[a] = float(ee[a][i]);
         }
         r.count = (hits >> i) & 1 ? int64_t(count[i]) : 0;
+        r.first = 0;
+        r.end = r.count;
         r.pixel = y * cam.width + x0 + i;
     }
 }

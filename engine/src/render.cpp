@@ -73,6 +73,7 @@ struct TileJob {
     LaneTile lanes;                // the kernel's traversal across rays, or nullptr
     RowRays rays;
     IntegrateRun integrate;
+    IntegrateBatch across;         // its integrator across rays, or nullptr
     unsigned char *pixels;
     TileGrid grid;
     Engine *engine;
@@ -89,6 +90,9 @@ void render_rect(const TileJob &job, PixelRect rect, WorkerCounters &totals) {
     for (uint32_t y = rect.y0; y < rect.y1; ++y) {
         unsigned char *row = job.pixels + size_t(y) * pr.stride;
         job.rays(pr, rect.x0, rect.x1 - rect.x0, y, rays);
+        if (pr.bounds.active)
+            for (uint32_t x = rect.x0; x < rect.x1; ++x)
+                if (rays[x - rect.x0].count > 0) bound_ray(pr.bounds, x, y, rs.step, &rays[x - rect.x0]);
         for (uint32_t x = rect.x0; x < rect.x1; ++x) {
             if (!gate.open(totals.samples)) return;  // the image is overwritten (render_image)
             const Ray &ray = rays[x - rect.x0];
@@ -160,7 +164,7 @@ void render_tile(void *raw, uint32_t tile, uint32_t worker) {
     if (rect.x1 <= reach.x0 || reach.x1 <= rect.x0 || rect.y1 <= reach.y0 || reach.y1 <= rect.y0)
         clear_rect(*job.prepared, rect, job.pixels);
     else if (job.lanes)
-        job.lanes(*job.prepared, rect, job.pixels, job.integrate, counters);
+        job.lanes(*job.prepared, rect, job.pixels, job.integrate, job.across, counters);
     else
         job.function(job, rect, counters);
 }
@@ -313,11 +317,21 @@ LaneTile lane_tile(const Engine &e, const PreparedRender &pr) {
     return e.kernel->octree[o.accel == HSO_ACCEL_HALF_SKEWED][o.exact];
 }
 
+VoxelKind voxel_kind(const Engine &e) {
+    if (e.config.volume.type == HSO_VOXEL_UINT16) return VoxelKind::Uint16;
+    if (e.config.volume.type == HSO_VOXEL_INT16) return VoxelKind::Int16;
+    if (e.config.volume.type == HSO_VOXEL_FLOAT32) return VoxelKind::Float32;
+    return VoxelKind::Uint8;
+}
+
+// The integrator across rays for the traversals across rays: plain classification only.
+IntegrateBatch integrator_across(const Engine &e, const RenderOptions &o) {
+    if (o.projection != Projection::Composite || o.labels || o.preintegrate) return nullptr;
+    return e.kernel->integrate_batch[uint32_t(voxel_kind(e))][o.shade];
+}
+
 IntegrateRun integrator(const Engine &e, const RenderOptions &o) {
-    VoxelKind kind = VoxelKind::Uint8;
-    if (e.config.volume.type == HSO_VOXEL_UINT16) kind = VoxelKind::Uint16;
-    if (e.config.volume.type == HSO_VOXEL_INT16) kind = VoxelKind::Int16;
-    if (e.config.volume.type == HSO_VOXEL_FLOAT32) kind = VoxelKind::Float32;
+    const VoxelKind kind = voxel_kind(e);
     if (o.projection != Projection::Composite)
         return e.kernel->integrate_extreme[uint32_t(kind)][o.projection == Projection::Minimum];
     if (o.labels) return e.kernel->integrate_labels[uint32_t(kind)][o.shade];
@@ -353,6 +367,7 @@ hso_status prepare_render(Engine *e, const hso_render_desc *desc, const hso_imag
         !projection_pays(out->setup))
         out->options.accel = HSO_ACCEL_NONE;
     out->lane_octree = lane_octree(out->setup);
+    build_ray_bounds(*e, *out, &out->bounds);
     for (uint32_t w = 0; w < e->config.workers; ++w) e->scratch(w)->counters = WorkerCounters{};
     return HSO_OK;
 }
@@ -406,6 +421,7 @@ hso_status render_image(Engine *e, const hso_render_desc *desc, const hso_image 
     job.lanes = lane_tile(*e, pr);
     job.rays = e->kernel->rays;
     job.integrate = integrator(*e, o);
+    job.across = integrator_across(*e, o);
     job.pixels = static_cast<unsigned char *>(image->pixels);
     job.grid = TileGrid::of(image->width, image->height);
     RenderControl control{desc->cancel, desc->max_samples, {0}, {0}};

@@ -12,6 +12,7 @@
 #include "octree.h"
 #include "octree_lanes.h"
 #include "projection.h"
+#include "ray_bounds.h"
 #include "render_control.h"
 #include "volume.h"
 
@@ -79,6 +80,7 @@ struct PreparedRender {
     size_t stride;           // image row stride in bytes
     bool float_pixels;
     LaneOctree lane_octree;  // for the SIMD kernels' traversal across rays
+    RayBounds bounds;        // where each pixel block's rays may meet visible space
     RenderControl *control = nullptr;  // cancel flag and sample budget; null: never stop
 };
 

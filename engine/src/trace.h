@@ -19,10 +19,13 @@ HSO_INLINE void start_ray(const RenderSetup &rs, RayAccum &acc) {
         start_extreme(rs.extreme, rs.classifier, rs.projection == Projection::Maximum, acc);
 }
 
+// The points a source leaves out before ray.first and from ray.end on (ray_bounds.h) count as
+// skipped, as its leaps do.
 template <class Source>
 HSO_INLINE void trace_ray(const RenderSetup &rs, const Ray &ray, Source &source, IntegrateRun integrate,
                           RayAccum &acc, WorkerCounters &counters) {
     Run run;
+    counters.skipped += uint64_t(ray.first);
     while (source.next(run, counters)) {
         ++counters.runs;
         int64_t stop;
@@ -32,6 +35,7 @@ HSO_INLINE void trace_ray(const RenderSetup &rs, const Ray &ray, Source &source,
             return;
         }
     }
+    counters.skipped += uint64_t(ray.count - ray.end);
     counters.lattice_points += uint64_t(ray.count);
 }
 

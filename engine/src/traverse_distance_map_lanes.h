@@ -25,18 +25,20 @@ struct DistanceMapLanes : LaneRays<L, DistanceMapLanes<L>> {
 
     alignas(64) float inv_length[W];
 
-    HSO_INLINE DistanceMapLanes(const PreparedRender &p, IntegrateRun f, unsigned char *px, WorkerCounters &c,
-                                PixelRect r)
-        : B(p, f, px, c, r) {}
+    HSO_INLINE DistanceMapLanes(const PreparedRender &p, IntegrateRun f, IntegrateBatch across, unsigned char *px,
+                                WorkerCounters &c, PixelRect r)
+        : B(p, f, across, px, c, r) {}
 
     HSO_INLINE void start(int j, const LeapRay &leap) { inv_length[j] = leap.inv_length; }
+    HSO_INLINE void save(int, int32_t *) const {}   // no state of its own beyond the ray's
+    HSO_INLINE void restore(int j, const int32_t *, const LeapRay &leap) { start(j, leap); }
 
     HSO_INLINE void trace_scalar(LaneRay &lr, WorkerCounters &counters) {
         DistanceMapRuns source(this->rs, lr.ray, lr.acc);
         trace_ray(this->rs, lr.ray, source, this->integrate, lr.acc, counters);
     }
 
-    HSO_INLINE void add_counters(int) {}
+    HSO_INLINE void add_counters(const int32_t *) {}
 
     // ball_reach(): how far every lane may travel from p (cell c, map value d).
     HSO_INLINE F ball_reach_lanes(const F p[3], const I c[3], I d) const {
@@ -102,8 +104,8 @@ struct DistanceMapLanes : LaneRays<L, DistanceMapLanes<L>> {
 // The kernel entry (kernel.h, LaneTile): a tile of pixels through DistanceMapLanes.
 template <class L>
 void render_rect_distance_map_lanes(const PreparedRender &pr, PixelRect rect, unsigned char *pixels,
-                                    IntegrateRun integrate, WorkerCounters &counters) {
-    DistanceMapLanes<L> lanes(pr, integrate, pixels, counters, rect);
+                                    IntegrateRun integrate, IntegrateBatch across, WorkerCounters &counters) {
+    DistanceMapLanes<L> lanes(pr, integrate, across, pixels, counters, rect);
     lanes.run_tile();
 }
 

@@ -146,13 +146,13 @@ struct OctreeRuns {
     const bool composite;
     const LeapRay lr;
     uint32_t level;
-    int64_t k = 0;
+    int64_t k;
     float pending_reach = -1.0f;  // >= 0: an empty octant found after the last run, not yet leapt
     int32_t skipped_interval = -1;  // pre-integration: the interval of the point before k, if skipped
 
     HSO_INLINE OctreeRuns(const RenderSetup &setup, const Ray &r, const RayAccum &a)
         : rs(setup), ray(r), acc(a), composite(setup.projection == Projection::Composite),
-          lr(make_leap_ray(r, setup.step)), level(setup.top) {}
+          lr(make_leap_ray(r, setup.step)), level(setup.top), k(r.first) {}
 
     HSO_INLINE bool next(Run &run, WorkerCounters &counters) {
         if (pending_reach >= 0.0f) {
@@ -162,7 +162,7 @@ struct OctreeRuns {
         const uint32_t top = rs.top;
         const int32_t *dim = rs.volume.dim;
         int64_t begin = -1;
-        while (k < ray.count) {
+        while (k < ray.end) {
             float p[3];
             lattice_position(ray, k, rs.step, p);
             const int32_t c[3] = {cell_of(p[0], dim[0]), cell_of(p[1], dim[1]), cell_of(p[2], dim[2])};
@@ -223,7 +223,7 @@ struct OctreeRuns {
             const float leaf = octant_reach<true>(rs, lr, rs.conventional[1], p, c, first, 1);
             skipped_interval = -1;
             if (begin < 0) begin = k;
-            k += leap_points(lr, leaf, k, ray.count);
+            k += leap_points(lr, leaf, k, ray.end);
             if (rs.resume == HSO_RESUME_TOP) {
                 counters.shifts_up += top - level;
                 level = top;
@@ -237,7 +237,7 @@ struct OctreeRuns {
 
    private:
     HSO_INLINE void leap(float reach, WorkerCounters &counters) {
-        const int64_t n = leap_points(lr, reach, k, ray.count);
+        const int64_t n = leap_points(lr, reach, k, ray.end);
         k += n;
         ++counters.leaps;
         counters.skipped += uint64_t(n);

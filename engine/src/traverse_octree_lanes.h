@@ -33,10 +33,23 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
     alignas(64) int32_t upper[3][W];
     alignas(64) int32_t skipped_interval[W];   // OctreeRuns::skipped_interval
 
-    HSO_INLINE OctreeLanes(const PreparedRender &p, IntegrateRun f, unsigned char *px, WorkerCounters &c, PixelRect r)
-        : LaneRays<L, OctreeLanes>(p, f, px, c, r), tree(p.lane_octree) {}
+    HSO_INLINE OctreeLanes(const PreparedRender &p, IntegrateRun f, IntegrateBatch across, unsigned char *px,
+                           WorkerCounters &c, PixelRect r)
+        : LaneRays<L, OctreeLanes>(p, f, across, px, c, r), tree(p.lane_octree) {}
 
     HSO_INLINE void start(int j, const LeapRay &leap) {
+        const int32_t own[kOwnState] = {int32_t(this->rs.top), 0, 0, -1};
+        restore(j, own, leap);
+    }
+
+    HSO_INLINE void save(int j, int32_t own[kOwnState]) const {
+        own[0] = level[j];
+        own[1] = shifts_down[j];
+        own[2] = shifts_up[j];
+        own[3] = skipped_interval[j];
+    }
+
+    HSO_INLINE void restore(int j, const int32_t own[kOwnState], const LeapRay &leap) {
         for (int a = 0; a < 3; ++a) {
             inv_abs_dir[a][j] = leap.inv_abs_dir[a];
             never[a][j] = leap.never[a];
@@ -44,9 +57,10 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
             upper[a][j] = leap.upper[a];
         }
         inv_max_abs[j] = leap.inv_max_abs;
-        level[j] = int32_t(this->rs.top);
-        shifts_down[j] = shifts_up[j] = 0;
-        skipped_interval[j] = -1;
+        level[j] = own[0];
+        shifts_down[j] = own[1];
+        shifts_up[j] = own[2];
+        skipped_interval[j] = own[3];
     }
 
     HSO_INLINE void trace_scalar(LaneRay &lr, WorkerCounters &counters) {
@@ -54,9 +68,9 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
         trace_ray(this->rs, lr.ray, source, this->integrate, lr.acc, counters);
     }
 
-    HSO_INLINE void add_counters(int j) {
-        this->totals.shifts_down += uint64_t(shifts_down[j]);
-        this->totals.shifts_up += uint64_t(shifts_up[j]);
+    HSO_INLINE void add_counters(const int32_t own[kOwnState]) {
+        this->totals.shifts_down += uint64_t(own[1]);
+        this->totals.shifts_up += uint64_t(own[2]);
     }
 
     // The C (or H) node of the octant at `lv` whose index per axis is (i, j, kk): true if the
@@ -272,8 +286,8 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
 // The kernel entry (kernel.h, LaneTile): a tile of pixels through OctreeLanes.
 template <class L, bool Skewed, bool Exact>
 void render_rect_lanes(const PreparedRender &pr, PixelRect rect, unsigned char *pixels, IntegrateRun integrate,
-                       WorkerCounters &counters) {
-    OctreeLanes<L, Skewed, Exact> lanes(pr, integrate, pixels, counters, rect);
+                       IntegrateBatch across, WorkerCounters &counters) {
+    OctreeLanes<L, Skewed, Exact> lanes(pr, integrate, across, pixels, counters, rect);
     lanes.run_tile();
 }
 

@@ -1,0 +1,205 @@
+// Ray bounds: see ray_bounds.h.
+#include "ray_bounds.h"
+
+#include <cmath>
+
+#include "camera.h"
+#include "engine.h"
+#include "render_setup.h"
+
+namespace hso {
+namespace {
+
+// What rounding the double arithmetic below can cost a depth, at most (index units): far below a
+// cell, which is the margin the widened octants already keep.
+constexpr double kSlack = 0.25;
+
+// Pixels per block side, at least: smaller blocks bound tighter and cost more to fill.
+constexpr uint32_t kMinBoundBlock = 4;
+
+// Float tables rounded outward, so a stored bound never moves inward.
+float round_down(double v) {
+    float f = float(v);
+    return double(f) > v ? std::nextafter(f, -INFINITY) : f;
+}
+float round_up(double v) {
+    float f = float(v);
+    return double(f) < v ? std::nextafter(f, INFINITY) : f;
+}
+
+// The coarse level whose octants are projected: the finest from 2 up with at most
+// kBoundOctants octants and one per 8 pixels (finer levels give tighter bounds and cost more per
+// render; a small image needs fewer, larger octants to pay for their projection).
+uint32_t bound_level(const RenderSetup &rs, uint64_t pixels) {
+    const uint64_t most = pixels / 8 < kBoundOctants ? pixels / 8 : kBoundOctants;
+    for (uint32_t l = 2; l < rs.top; ++l) {
+        const OctreeLevel &lv = rs.conventional[l];
+        if (uint64_t(lv.n[0]) * lv.n[1] * lv.n[2] <= most) return l;
+    }
+    return rs.top;
+}
+
+// Depth range of the index-space box [lo, hi] seen from the bounds' eye.
+void box_depths(const RayBounds &b, const double lo[3], const double hi[3], double *nearest, double *farthest) {
+    if (b.orthographic) {
+        double n = 0.0, f = 0.0;
+        for (int a = 0; a < 3; ++a) {
+            const double u = b.axis[a], d0 = (lo[a] - b.eye[a]) * u, d1 = (hi[a] - b.eye[a]) * u;
+            n += d0 < d1 ? d0 : d1;
+            f += d0 < d1 ? d1 : d0;
+        }
+        *nearest = n;
+        *farthest = f;
+        return;
+    }
+    double n2 = 0.0, f2 = 0.0;
+    for (int a = 0; a < 3; ++a) {
+        const double e = b.eye[a];
+        const double gap = e < lo[a] ? lo[a] - e : (e > hi[a] ? e - hi[a] : 0.0);
+        const double far = std::fmax(std::fabs(e - lo[a]), std::fabs(hi[a] - e));
+        n2 += gap * gap;
+        f2 += far * far;
+    }
+    *nearest = std::sqrt(n2);
+    *farthest = std::sqrt(f2);
+}
+
+}  // namespace
+
+void build_ray_bounds(const Engine &e, const PreparedRender &pr, RayBounds *out) {
+    RayBounds b{};
+    const RenderOptions &o = pr.options;
+    const RenderSetup &rs = pr.setup;
+    const bool octree = o.accel == HSO_ACCEL_OCTREE || o.accel == HSO_ACCEL_HALF_SKEWED;
+    const CameraFrame &cam = pr.camera;
+    const RaySpace &space = pr.space;
+    double centre[3], frame_centre[3];  // the volume's (the brick's) centre, index space and frame
+    for (int a = 0; a < 3; ++a) {
+        centre[a] = 0.5 * double(rs.volume.dim[a] - 1);
+        frame_centre[a] = (centre[a] + space.offset[a]) * space.spacing[a];
+    }
+    const ScreenProjection screen = screen_projection(cam, frame_centre);
+    *out = b;
+    if (!octree || o.projection != Projection::Composite || o.preintegrate || !screen.valid || rs.top < 1) return;
+
+    // make_ray() runs in double from the eye: its rays stray from the pixels' ideal rays by a few
+    // ulps of the largest coordinate it handles. The widened octants absorb up to a cell of that;
+    // for an eye so far away that more is possible (10^15 voxels and beyond), no bounds.
+    double largest = (cam.half_width + cam.half_height) / space.reference;
+    for (int a = 0; a < 3; ++a) largest += std::fabs(cam.eye[a] / space.spacing[a]) + double(rs.volume.dim[a]);
+    if (!(256.0 * std::ldexp(largest, -53) < 0.5)) return;
+
+    b.orthographic = cam.orthographic;
+    const uint32_t longest = cam.width > cam.height ? cam.width : cam.height;
+    b.block = (longest + kBoundBlocks - 1) / kBoundBlocks;
+    b.block = b.block > kMinBoundBlock ? b.block : kMinBoundBlock;
+    b.columns = (cam.width + b.block - 1) / b.block;
+    b.rows = (cam.height + b.block - 1) / b.block;
+    double axis2 = 0.0;
+    for (int a = 0; a < 3; ++a) {
+        b.eye[a] = cam.eye[a] / space.spacing[a] - space.offset[a];
+        b.axis[a] = cam.forward[a] / space.spacing[a];
+        axis2 += b.axis[a] * b.axis[a];
+    }
+    for (int a = 0; a < 3; ++a) b.axis[a] /= std::sqrt(axis2);
+    if (b.orthographic) {  // depths are relative: move the eye along the view to the centre's plane
+        double along = 0.0;
+        for (int a = 0; a < 3; ++a) along += (centre[a] - b.eye[a]) * b.axis[a];
+        for (int a = 0; a < 3; ++a) b.eye[a] += b.axis[a] * along;
+    }
+    box_depths(b, centre, centre, &b.base, &b.base);
+    if (!std::isfinite(b.base)) return;
+
+    const uint32_t cells = b.columns * b.rows;
+    b.near_depth = e.at<float>(e.layout.ray_bounds);
+    b.far_depth = b.near_depth + cells;
+    for (uint32_t i = 0; i < cells; ++i) {
+        b.near_depth[i] = INFINITY;
+        b.far_depth[i] = -INFINITY;
+    }
+
+    const uint32_t level = bound_level(rs, uint64_t(cam.width) * cam.height);
+    const OctreeLevel &lv = rs.conventional[level];
+    const double w = double(octant_width(level));
+    for (uint32_t z = 0; z < lv.n[2]; ++z)
+        for (uint32_t y = 0; y < lv.n[1]; ++y)
+            for (uint32_t x = 0; x < lv.n[0]; ++x) {
+                if (rs.transparent.empty(lv.nodes[octant_linear(lv.n, x, y, z)])) continue;
+                // The octant's cells widened by one on every side (index space).
+                const uint32_t i[3] = {x, y, z};
+                double lo[3], hi[3];
+                for (int a = 0; a < 3; ++a) {
+                    lo[a] = double(i[a]) * w - 1.0;
+                    hi[a] = double(i[a] + 1) * w + 1.0;
+                }
+                double nearest, farthest;
+                box_depths(b, lo, hi, &nearest, &farthest);
+                // Its footprint: the corners' pixels, widened by a pixel; the whole image when a
+                // corner is at or behind a perspective eye.
+                double x_lo = INFINITY, x_hi = -INFINITY, y_lo = INFINITY, y_hi = -INFINITY;
+                bool whole = false;
+                for (int corner = 0; corner < 8 && !whole; ++corner) {
+                    double p[3], px, py;
+                    for (int a = 0; a < 3; ++a)
+                        p[a] = ((corner >> a & 1) ? hi[a] : lo[a]) + space.offset[a], p[a] *= space.spacing[a];
+                    if (!screen.to_pixel(p, &px, &py)) whole = true;
+                    x_lo = std::fmin(x_lo, px), x_hi = std::fmax(x_hi, px);
+                    y_lo = std::fmin(y_lo, py), y_hi = std::fmax(y_hi, py);
+                }
+                uint32_t bx0 = 0, by0 = 0, bx1 = b.columns, by1 = b.rows;   // blocks [bx0, bx1)
+                if (!whole) {
+                    const double px0 = std::floor(x_lo) - 1.0, px1 = std::ceil(x_hi) + 1.0;
+                    const double py0 = std::floor(y_lo) - 1.0, py1 = std::ceil(y_hi) + 1.0;
+                    if (px1 < 0.0 || py1 < 0.0 || px0 >= double(cam.width) || py0 >= double(cam.height)) continue;
+                    bx0 = px0 > 0.0 ? uint32_t(px0) / b.block : 0;
+                    by0 = py0 > 0.0 ? uint32_t(py0) / b.block : 0;
+                    bx1 = px1 < double(cam.width - 1) ? uint32_t(px1) / b.block + 1 : b.columns;
+                    by1 = py1 < double(cam.height - 1) ? uint32_t(py1) / b.block + 1 : b.rows;
+                }
+                const float n = round_down(nearest - b.base), f = round_up(farthest - b.base);
+                for (uint32_t by = by0; by < by1; ++by)
+                    for (uint32_t bx = bx0; bx < bx1; ++bx) {
+                        const uint32_t c = by * b.columns + bx;
+                        b.near_depth[c] = n < b.near_depth[c] ? n : b.near_depth[c];
+                        b.far_depth[c] = f > b.far_depth[c] ? f : b.far_depth[c];
+                    }
+            }
+    b.active = true;
+    *out = b;
+}
+
+void bound_ray(const RayBounds &b, uint32_t x, uint32_t y, float step, Ray *ray) {
+    const uint32_t c = (y / b.block) * b.columns + x / b.block;
+    const double nearest = double(b.near_depth[c]) + b.base, farthest = double(b.far_depth[c]) + b.base;
+    if (!(nearest <= farthest)) {  // no visible octant covers the block
+        ray->first = ray->end = ray->count;
+        return;
+    }
+    // The ray's depth at t lies in [low + rate_low t, high + rate_high t].
+    double v[3], d[3], len2 = 0.0;
+    for (int a = 0; a < 3; ++a) {
+        v[a] = double(ray->entry[a]) - b.eye[a];
+        d[a] = double(ray->dir[a]);
+        len2 += d[a] * d[a];
+    }
+    const double len = std::sqrt(len2);
+    double high, low, rate_high, rate_low;
+    if (b.orthographic) {
+        high = low = v[0] * b.axis[0] + v[1] * b.axis[1] + v[2] * b.axis[2];
+        rate_high = rate_low = d[0] * b.axis[0] + d[1] * b.axis[1] + d[2] * b.axis[2];
+    } else {
+        high = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+        low = (v[0] * d[0] + v[1] * d[1] + v[2] * d[2]) / len;
+        rate_high = rate_low = len;
+    }
+    const double slack = kSlack + 1e-9 * std::fabs(high);
+    if (!(rate_low > 0.0) || !std::isfinite(high) || !std::isfinite(low)) return;
+    // Points k < first: depth < nearest; points k >= end: depth > farthest.
+    const double first = std::floor((nearest - slack - high) / rate_high / double(step));
+    const double end = std::floor((farthest + slack - low) / rate_low / double(step)) + 2.0;
+    const double count = double(ray->count);
+    ray->first = first > 0.0 ? int64_t(first < count ? first : count) : 0;
+    ray->end = end < count ? (end > double(ray->first) ? int64_t(end) : ray->first) : ray->count;
+}
+
+}  // namespace hso
