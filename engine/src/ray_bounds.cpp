@@ -119,6 +119,7 @@ void build_ray_bounds(const Engine &e, const PreparedRender &pr, RayBounds *out)
     }
 
     const uint32_t level = bound_level(rs, uint64_t(cam.width) * cam.height);
+    b.level = level;
     const OctreeLevel &lv = rs.conventional[level];
     const double w = double(octant_width(level));
     for (uint32_t z = 0; z < lv.n[2]; ++z)

@@ -32,6 +32,7 @@ constexpr uint64_t kBoundOctants = uint64_t(1) << 15;     // the coarse level's 
 struct RayBounds {
     bool active;              // false: every ray keeps first = 0, end = count
     bool orthographic;
+    uint32_t level;           // the C level whose octants were projected
     uint32_t block;           // pixels per block side
     uint32_t columns, rows;   // blocks per row and column
     double eye[3];            // in the engine's (local) index space

@@ -215,6 +215,22 @@ void fill_extreme(const Engine &e, bool maximum, ExtremeSetup *x) {
     x->last = int32_t(e.tf.entries) - 1;
 }
 
+// The visible bins of bin_prefix (transfer_function.h) as intervals, if there are few enough.
+void fill_visible_intervals(const uint32_t *bin_prefix, RenderSetup *rs) {
+    int32_t n = 0;
+    for (int32_t b = 0; b < 256; ++b) {
+        if (bin_prefix[b + 1] == bin_prefix[b]) continue;
+        if (n > 0 && rs->visible_hi[n - 1] == b - 1) {
+            rs->visible_hi[n - 1] = b;
+            continue;
+        }
+        if (n == kVisibleIntervals) return;
+        rs->visible_lo[n] = rs->visible_hi[n] = b;
+        ++n;
+    }
+    rs->visible_intervals = n;
+}
+
 void fill_setup(const Engine &e, const RenderOptions &o, RenderSetup *rs) {
     const VolumeConfig &v = e.config.volume;
     rs->volume = VolumeView(v);
@@ -229,6 +245,8 @@ void fill_setup(const Engine &e, const RenderOptions &o, RenderSetup *rs) {
     }
     rs->transparent =
         TransparencyBits{e.at<const uint64_t>(o.preintegrate ? e.layout.seg_range_bits : e.layout.tf_range_bits)};
+    rs->visible_intervals = -1;
+    if (!o.preintegrate) fill_visible_intervals(e.at<const uint32_t>(e.layout.tf_bin_prefix), rs);
     rs->projection = o.projection;
     if (o.projection != Projection::Composite) fill_extreme(e, o.projection == Projection::Maximum, &rs->extreme);
     rs->step = o.step;
@@ -237,7 +255,7 @@ void fill_setup(const Engine &e, const RenderOptions &o, RenderSetup *rs) {
     float reference = v.spacing[0];
     for (int a = 1; a < 3; ++a) reference = v.spacing[a] < reference ? v.spacing[a] : reference;
     for (int a = 0; a < 3; ++a) rs->gradient_scale[a] = 0.5f * reference / v.spacing[a];
-    rs->top = e.layout.levels;
+    rs->top = rs->start_level = e.layout.levels;
     for (uint32_t l = 1; l <= e.layout.levels; ++l) {
         const uint16_t *t = e.at<const uint16_t>(e.layout.templates[l]);
         const LevelGrid &c = e.layout.conventional[l], &h = e.layout.skewed[l];
@@ -368,6 +386,9 @@ hso_status prepare_render(Engine *e, const hso_render_desc *desc, const hso_imag
         out->options.accel = HSO_ACCEL_NONE;
     out->lane_octree = lane_octree(out->setup);
     build_ray_bounds(*e, *out, &out->bounds);
+    // A bounded ray starts near visible space: at the projected level, not at the top (fewer
+    // node visits than starting one or two levels higher, measured on engine).
+    if (out->bounds.active) out->setup.start_level = out->bounds.level;
     for (uint32_t w = 0; w < e->config.workers; ++w) e->scratch(w)->counters = WorkerCounters{};
     return HSO_OK;
 }

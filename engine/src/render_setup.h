@@ -18,6 +18,8 @@
 
 namespace hso {
 
+constexpr int32_t kVisibleIntervals = 4;
+
 struct RenderSetup {
     VolumeView volume;
     VoxelFetch fetch;           // how the SIMD kernels may read the voxels (volume.h)
@@ -34,6 +36,12 @@ struct RenderSetup {
     // interval_count 0: gather.
     int32_t interval_start[kSegmentIntervalStarts];
     int32_t interval_count;
+    // Plain classification: the visible bins as at most kVisibleIntervals intervals
+    // [visible_lo[i], visible_hi[i]], so the SIMD traversals test a node against them instead of
+    // gathering from `transparent` (the same answer: a node is transparent when it meets none).
+    // visible_intervals -1: more of them, or another classification (gather).
+    int32_t visible_lo[kVisibleIntervals], visible_hi[kVisibleIntervals];
+    int32_t visible_intervals;
     Projection projection;      // what rays make of their samples
     ExtremeSetup extreme;       // projections only
     float step;
@@ -42,6 +50,8 @@ struct RenderSetup {
     hso_resume resume;
 
     uint32_t top;               // top octree level
+    uint32_t start_level;       // the level an octree traversal starts a ray at (top, or below
+                                // it where ray bounds start rays near visible space)
     OctreeLevel conventional[HSO_MAX_OCTREE_LEVELS + 1];
     OctreeLevel skewed[HSO_MAX_OCTREE_LEVELS + 1];
     const uint8_t *distance_map;

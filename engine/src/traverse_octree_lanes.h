@@ -38,7 +38,7 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
         : LaneRays<L, OctreeLanes>(p, f, across, px, c, r), tree(p.lane_octree) {}
 
     HSO_INLINE void start(int j, const LeapRay &leap) {
-        const int32_t own[kOwnState] = {int32_t(this->rs.top), 0, 0, -1};
+        const int32_t own[kOwnState] = {int32_t(this->rs.start_level), 0, 0, -1};
         restore(j, own, leap);
     }
 
@@ -85,7 +85,13 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
         const I key = L::gather(tree.nodes, byte) & L::seti(0xffff);   // lo | hi << 8
         if (node_key) *node_key = key;
         M empty;
-        if (this->rs.projection == Projection::Composite) {
+        if (this->rs.projection == Projection::Composite && this->rs.visible_intervals >= 0) {
+            // Transparent: [lo, hi] meets no visible interval (no second gather after the node's).
+            const I lo = key & L::seti(0xff), hi = shift_right_logical(key, 8);
+            empty = !(hi < lo);
+            for (int32_t v = 0; v < this->rs.visible_intervals; ++v)
+                empty = empty & ((hi < L::seti(this->rs.visible_lo[v])) | (lo > L::seti(this->rs.visible_hi[v])));
+        } else if (this->rs.projection == Projection::Composite) {
             const I word = L::gather(bits, shift_right_logical(key, 5) * L::seti(4));
             empty = (shift_right_logical(word, key & L::seti(31)) & L::seti(1)) == L::seti(1);
         } else {  // MIP: hi <= bound; MinIP: lo >= bound, as 255 - lo <= 255 - bound
@@ -175,10 +181,20 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
                 climbing = parent_empty & (lv < top);
             }
         }
-        I first[3];
-        for (int a = 0; a < 3; ++a) first[a] = shift_left(shift_right_arithmetic(c[a], lv), lv);
+        I first[3], leaf_first[3];
+        for (int a = 0; a < 3; ++a) {
+            first[a] = shift_left(shift_right_arithmetic(c[a], lv), lv);
+            leaf_first[a] = c[a] & L::seti(~1);
+        }
+        // Both exits, out of the lane's C octant and out of its leaf, depend only on the point:
+        // computed whatever the node says, they overlap the gather's latency.
+        const F leaf_reach = exact_reach(p, leaf_first, L::seti(2));
         F reach = L::set(-1.0f);
-        if (bits(c_empty)) reach = select(c_empty, reach_of<Exact>(c_empty, p, c, first, lv), reach);
+        if (Exact) {
+            reach = select(c_empty, exact_reach(p, first, shift_left(one, lv)), reach);
+        } else if (bits(c_empty)) {
+            reach = select(c_empty, template_reach(c_empty, c, first, lv), reach);
+        }
         if (Skewed) {
             const I half = shift_left(one, lv - one);
             M has = testing & (lv > one);
@@ -224,20 +240,25 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
         const M descend = testing & !found & !forced & (lv > one);
         const M leaf = testing & !found & !forced & !(lv > one);
 
-        // Leaps: now, or the one that waited for its run.
-        if (bits(leap_now)) {
-            const F leap_reach = select(leaping, pend, reach);
-            const I n = this->leap_points_lanes(leap_reach, kk, cnt);
-            kk = add_where(leap_now, kk, n);
+        // Leaps (now, or the one that waited for its run) and visible leaves (every lattice
+        // point of the leaf joins the run): the lanes of each advance by one count of points.
+        const M advance = leap_now | leaf;
+        if (bits(advance)) {
+            F t = select(leaping, pend, reach);
+            t = select(leaf, leaf_reach, t);
+            const I n = this->leap_points_lanes(t, kk, cnt);
             lps = increment_where(leap_now, lps);
             if (this->rs.resume == HSO_RESUME_TOP) {
-                sup = add_where(leap_now, sup, top - lv);
-                lv = select(leap_now, top, lv);
+                sup = add_where(advance, sup, top - lv);
+                lv = select(advance, top, lv);
             } else if (this->rs.resume == HSO_RESUME_UP_ONE) {
                 const M up = leap_now & (lv < top);
                 lv = increment_where(up, lv);
                 sup = increment_where(up, sup);
             }
+            si = select(leaf, L::seti(-1), si);
+            bg = select(leaf & (bg < L::seti(0)), kk, bg);
+            kk = add_where(advance, kk, n);
         }
         pend = select(leaping, L::set(-1.0f), select(run_waits, reach, pend));
 
@@ -245,27 +266,13 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
         lv = decrement_where(descend, lv);
         sdown = increment_where(descend, sdown);
 
-        // Visible leaves: every lattice point of the leaf joins the run.
-        const I run_stop = kk;                 // where a waiting run ends
-        M full = leaf;
         if (bits(forced)) {  // one point joins the run
             bg = select(forced & (bg < L::seti(0)), kk, bg);
             kk = increment_where(forced, kk);
         }
-        if (bits(leaf)) {
-            si = select(leaf, L::seti(-1), si);
-            I leaf_first[3];
-            for (int a = 0; a < 3; ++a) leaf_first[a] = c[a] & L::seti(~1);
-            const I leaf_n = this->leap_points_lanes(exact_reach(p, leaf_first, L::seti(2)), kk, cnt);
-            bg = select(leaf & (bg < L::seti(0)), kk, bg);
-            kk = add_where(leaf, kk, leaf_n);
-            if (this->rs.resume == HSO_RESUME_TOP) {
-                sup = add_where(leaf, sup, top - lv);
-                lv = select(leaf, top, lv);
-            }
-            full = leaf & !(kk - bg < L::seti(int32_t(kRunPoints)));
-        }
-        full = full | (forced & !(kk - bg < L::seti(int32_t(kRunPoints))));
+        // A run is complete where an empty octant ends it (run_waits: those lanes did not move,
+        // so their k is where it ends) or where it reached kRunPoints.
+        const M full = (leaf | forced) & !(kk - bg < L::seti(int32_t(kRunPoints)));
 
         L::storei(k, kk);
         L::storei(level, lv);
@@ -276,7 +283,7 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
         L::storei(leaps, lps);
         L::storei(skipped_interval, si);
         L::store(pending, pend);
-        L::storei(run_end, select(run_waits, run_stop, kk));
+        L::storei(run_end, kk);
         *runs = bits(run_waits | full);
         *ended_lanes = bits(ended);
         return true;
