@@ -6,7 +6,8 @@
 //
 // Each lane performs integrate_sample()'s operations on its ray's points in ray order, so each
 // ray gets the bits and the terminating point the scalar reference gives it. A lane whose run
-// ends or whose ray terminates stops; the batch runs until every lane has stopped.
+// ends or whose ray terminates stops; the batch runs until fewer than b.min_lanes lanes sample
+// (ray_batch.h), and b.k says where each lane stopped.
 #pragma once
 
 #include <cstdint>
@@ -33,7 +34,8 @@ void integrate_batch(const RenderSetup &rs, RayBatch &b) {
     I k = L::loadi(b.k), stop = L::seti(-1);
     const I end = L::loadi(b.end);
     M active = L::mask_of(b.lanes) & (k < end);
-    while (bits(active)) {
+    const int min_lanes = b.min_lanes > 1 ? int(b.min_lanes) : 1;
+    while (__builtin_popcount(bits(active)) >= min_lanes) {
         // lattice_position(), then integrate_sample() in every lane.
         const F t = to_float(k) * step;
         F p[3];
@@ -56,6 +58,7 @@ void integrate_batch(const RenderSetup &rs, RayBatch &b) {
     }
     for (int c = 0; c < 4; ++c) L::store(b.rgba[c], rgba[c]);
     L::storei(b.stop, stop);
+    L::storei(b.k, k);
 }
 
 }  // namespace hso

@@ -21,7 +21,7 @@
 //   void restore(int j, const int32_t own[kOwnState], const LeapRay &leap)   and back
 //   void trace_scalar(LaneRay &lr, WorkerCounters &counters)   a ray too long for the lanes
 //   void add_counters(const int32_t own[kOwnState])    its own counters of a ray, into totals
-//   bool step(uint32_t *runs, uint32_t *ended)         see OctreeLanes::step
+//   bool step(int o, uint32_t *runs, uint32_t *ended)  see OctreeLanes::step (lanes o .. o + W - 1)
 #pragma once
 
 #include <cstddef>
@@ -41,21 +41,25 @@
 
 namespace hso {
 
-// One ray besides what the step vectors hold: what the integrator and the pixel need.
+// A ray too long for the lanes, traced by the scalar traversal (Derived::trace_scalar).
 struct LaneRay {
     Ray ray;
     RayAccum acc;
-    WorkerCounters counters;   // the integrator's samples and runs for this ray
+    WorkerCounters counters;
     uint32_t x, y;
 };
 
 constexpr int kOwnState = 4;   // int32 words of a traversal's own per-ray state
 
-// A ray in flight: its LaneRay, and its lane state while it is out of a lane (in the batch, or
-// waiting for a lane).
+// A ray in flight: what the integrator and the pixel need, and its lane state while it is out
+// of a lane (in the batch, or waiting for a lane).
 struct RayRecord {
-    LaneRay lr;
-    int32_t k, begin, visits, leaps, end;   // end: its run's end while in the batch
+    Ray ray;
+    RayAccum acc;
+    uint64_t samples;                        // its samples so far
+    uint32_t runs;                           // and runs
+    uint32_t x, y;
+    int32_t k, begin, visits, leaps, end;    // end: its run's end while in the batch
     float pending;
     int32_t own[kOwnState];
     bool last;                               // the run ends the lattice: finish after it
@@ -67,8 +71,16 @@ struct LaneRays {
     using I = typename L::I;
     using M = typename L::M;
     static constexpr int W = L::W;
-    // Rays in flight: W in lanes, W in the batch, at most W more waiting for a lane.
-    static constexpr int kRecords = 3 * W;
+    // Two groups of W lanes step one after the other, independent of each other: while one
+    // waits on its node gather the core works on the other.
+    static constexpr int kGroups = 2;
+    static constexpr int kLanes = kGroups * W;
+    // Rays in flight: kLanes in lanes, W in the batch, at most W + kLanes waiting for a lane.
+    static constexpr int kRecords = 2 * kLanes + W;
+    // A batch stops once fewer lanes than this are still sampling: their runs go on in the next
+    // batch, beside new ones (fewer idle lanes per sample: 5% fewer instructions on bonsai at
+    // AVX2 than sampling every run out, with 3 of 4 lanes as the bar).
+    static constexpr uint32_t kBatchLanesLeft = uint32_t(W) * 3 / 4;
 
     const PreparedRender &pr;
     const RenderSetup &rs;
@@ -82,13 +94,14 @@ struct LaneRays {
     RayGate gate;                     // asked before each ray whether the render goes on
 
     // Lane state every traversal has (structure of arrays, loaded and stored around each step).
-    alignas(64) int32_t k[W], count[W], begin[W], alive[W];
-    alignas(64) float pending[W];                      // < 0: no leap waiting for a run
-    alignas(64) float entry[3][W], dir[3][W];
-    alignas(64) int32_t visits[W], leaps[W];
-    alignas(64) int32_t run_end[W];                    // where a run a step completed ends
-    alignas(64) int32_t bound[W];                      // projections: RayAccum::bound
-    int32_t record_of[W];                              // the record of lane j's ray
+    // Lane j of group g is at j = g * W + lane; a step of group g sees the W lanes from g * W.
+    alignas(64) int32_t k[kLanes], count[kLanes], begin[kLanes], alive[kLanes];
+    alignas(64) float pending[kLanes];                 // < 0: no leap waiting for a run
+    alignas(64) float entry[3][kLanes], dir[3][kLanes];
+    alignas(64) int32_t visits[kLanes], leaps[kLanes];
+    alignas(64) int32_t run_end[kLanes];               // where a run a step completed ends
+    alignas(64) int32_t bound[kLanes];                 // projections: RayAccum::bound
+    int32_t record_of[kLanes];                         // the record of lane j's ray
 
     RayRecord records[kRecords];
     int32_t free_records[kRecords], free_count = 0;
@@ -125,19 +138,25 @@ struct LaneRays {
                 for (uint32_t x = rect.x0; x < rect.x1; ++x)
                     if (row[x - rect.x0].count > 0) bound_ray(pr.bounds, x, y, rs.step, &row[x - rect.x0]);
         }
-        for (int j = 0; j < W; ++j) take(j);
-        uint32_t runs, ended;
+        for (int j = 0; j < kLanes; ++j) take(j);
+        uint32_t runs[kGroups], ended[kGroups];
         for (;;) {
-            if (!self().step(&runs, &ended)) {  // no lane steps: sample the batch, or the tile is done
+            bool stepped = false;
+            for (int g = 0; g < kGroups; ++g) {
+                runs[g] = ended[g] = 0;
+                stepped |= self().step(g * W, &runs[g], &ended[g]);
+            }
+            if (!stepped) {  // no lane steps: sample the batch, or the tile is done
                 if (batch_count == 0) break;
-                sample_batch();
+                sample_batch(true);
                 continue;
             }
-            if (integrate_across) {
-                hand_over(runs, ended);
-                if (batch_count == W) sample_batch();
-            } else {
-                serve(runs, ended);
+            for (int g = 0; g < kGroups; ++g) {
+                if (integrate_across) {
+                    hand_over(g * W, runs[g], ended[g]);
+                } else {
+                    serve(g * W, runs[g], ended[g]);
+                }
             }
         }
         gate.flush(totals.samples);
@@ -146,11 +165,12 @@ struct LaneRays {
    protected:
     HSO_INLINE Derived &self() { return *static_cast<Derived *>(this); }
 
-    // The lattice point of every lane, lattice_position() and cell_of() as the scalar code does.
-    HSO_INLINE void point(I kk, F p[3], I c[3]) const {
+    // The lattice point of every lane of the group at lane o, lattice_position() and cell_of() as
+    // the scalar code does.
+    HSO_INLINE void point(int o, I kk, F p[3], I c[3]) const {
         const F t = to_float(kk) * L::set(rs.step);
         for (int a = 0; a < 3; ++a) {
-            p[a] = L::load(entry[a]) + L::load(dir[a]) * t;
+            p[a] = L::load(entry[a] + o) + L::load(dir[a] + o) * t;
             c[a] = min(max(truncate(p[a]), L::seti(0)), L::seti(rs.volume.dim[a] - 1));
         }
     }
@@ -185,14 +205,14 @@ struct LaneRays {
             --waiting_count;
             const RayRecord &rec = records[r];
             record_of[j] = r;
-            place(j, rec.lr.ray);
+            place(j, rec.ray);
             k[j] = rec.k;
             begin[j] = rec.begin;
             pending[j] = rec.pending;
             visits[j] = rec.visits;
             leaps[j] = rec.leaps;
-            bound[j] = rec.lr.acc.bound;
-            self().restore(j, rec.own, make_leap_ray(rec.lr.ray, rs.step));
+            bound[j] = rec.acc.bound;
+            self().restore(j, rec.own, make_leap_ray(rec.ray, rs.step));
             return;
         }
         while (next_y < rect.y1 && free_count > 0) {
@@ -223,43 +243,43 @@ struct LaneRays {
                 RayCounters counters(totals);
                 ++counters.rays_hit;
                 self().trace_scalar(lr, counters);
-                store(lr);
+                store(lr.acc.rgba, x, y);
                 continue;
             }
             // Built in place: a LaneRay assembled elsewhere and copied in stalls on the copy's
             // store-to-load forwarding.
             const int32_t r = free_records[--free_count];
-            LaneRay &lr = records[r].lr;
-            lr.ray = ray;
-            lr.acc = RayAccum{};
-            start_ray(rs, lr.acc);
-            lr.counters = WorkerCounters{};
-            lr.x = x;
-            lr.y = y;
+            RayRecord &rec = records[r];
+            rec.ray = ray;
+            rec.acc = RayAccum{};
+            start_ray(rs, rec.acc);
+            rec.samples = 0;
+            rec.runs = 0;
+            rec.x = x;
+            rec.y = y;
             record_of[j] = r;
             place(j, ray);
             k[j] = int32_t(ray.first);
             begin[j] = -1;
             pending[j] = -1.0f;
             visits[j] = leaps[j] = 0;
-            bound[j] = lr.acc.bound;
-            self().start(j, make_leap_ray(lr.ray, rs.step));
+            bound[j] = rec.acc.bound;
+            // (Inline, so only the parts the traversal keeps are computed.)
+            self().start(j, make_leap_ray(ray, rs.step));
             ++totals.rays_hit;
             return;
         }
     }
 
-    HSO_INLINE void store(const LaneRay &lr) {
+    HSO_INLINE void store(const float rgba[4], uint32_t x, uint32_t y) {
         const size_t pixel = pr.float_pixels ? 16 : 4;
-        store_pixel(lr.acc.rgba, pr.options.background, pr.float_pixels,
-                    pixels + size_t(lr.y) * pr.stride + lr.x * pixel);
+        store_pixel(rgba, pr.options.background, pr.float_pixels, pixels + size_t(y) * pr.stride + x * pixel);
     }
 
     // A ray that misses the volume: the background.
     HSO_INLINE void store_background(uint32_t x, uint32_t y) {
-        const size_t pixel = pr.float_pixels ? 16 : 4;
         const float none[4] = {0.0f, 0.0f, 0.0f, 0.0f};
-        store_pixel(none, pr.options.background, pr.float_pixels, pixels + size_t(y) * pr.stride + x * pixel);
+        store(none, x, y);
     }
 
     // Lane j's state into its ray's record.
@@ -277,18 +297,17 @@ struct LaneRays {
     // A ray is over: its counters join the totals, its pixel is stored, its record is freed.
     HSO_NOINLINE void finish(int32_t r, int64_t lattice_points, bool terminated) {
         const RayRecord &rec = records[r];
-        const LaneRay &lr = rec.lr;
         totals.lattice_points += uint64_t(lattice_points);
-        totals.samples += lr.counters.samples;
-        totals.runs += lr.counters.runs;
+        totals.samples += rec.samples;
+        totals.runs += rec.runs;
         // Every lattice point before the end is sampled or leapt over (samples + skipped ==
         // lattice_points, as the scalar traversal counts them).
-        totals.skipped += uint64_t(lattice_points) - lr.counters.samples;
+        totals.skipped += uint64_t(lattice_points) - rec.samples;
         totals.terminated += terminated ? 1 : 0;
         totals.node_visits += uint64_t(rec.visits);
         totals.leaps += uint64_t(rec.leaps);
         self().add_counters(rec.own);
-        store(lr);
+        store(rec.acc.rgba, rec.x, rec.y);
         free_records[free_count++] = r;
     }
 
@@ -302,31 +321,34 @@ struct LaneRays {
     // Runs the integrator on lane j's run [begin, end). False when the ray terminated (the lane
     // has been finished).
     HSO_INLINE bool sample(int j, int32_t end) {
-        LaneRay &lr = records[record_of[j]].lr;
-        ++lr.counters.runs;
+        RayRecord &rec = records[record_of[j]];
+        ++rec.runs;
         int64_t stop;
-        if (integrate(rs, lr.ray, Run{begin[j], end}, lr.acc, lr.counters, &stop)) {
+        WorkerCounters counters{};
+        const bool terminated = integrate(rs, rec.ray, Run{begin[j], end}, rec.acc, counters, &stop);
+        rec.samples += counters.samples;
+        if (terminated) {
             finish_lane(j, stop + 1, true);
             return false;
         }
         begin[j] = -1;
-        bound[j] = lr.acc.bound;
+        bound[j] = rec.acc.bound;
         return true;
     }
 
-    // The runs and ends one step produced, sampled on the spot, lane by lane (each lane's events
-    // are its own ray's, so the order between lanes does not matter).
-    HSO_NOINLINE void serve(uint32_t runs, uint32_t ended) {
+    // The runs and ends one step of the group at lane o produced, sampled on the spot, lane by
+    // lane (each lane's events are its own ray's, so the order between lanes does not matter).
+    HSO_NOINLINE void serve(int o, uint32_t runs, uint32_t ended) {
         while (runs) {
-            const int j = __builtin_ctz(runs);
+            const int j = o + __builtin_ctz(runs);
             runs &= runs - 1;
             sample(j, run_end[j]);
         }
         while (ended) {  // the lattice is exhausted: the last run, if any, then the pixel
-            const int j = __builtin_ctz(ended);
+            const int j = o + __builtin_ctz(ended);
             ended &= ended - 1;
             if (begin[j] >= 0 && !sample(j, count[j])) continue;
-            finish_lane(j, records[record_of[j]].lr.ray.count, false);
+            finish_lane(j, records[record_of[j]].ray.count, false);
         }
     }
 
@@ -341,27 +363,40 @@ struct LaneRays {
         batch.k[s] = rec.begin;
         batch.end[s] = end;
         for (int a = 0; a < 3; ++a) {
-            batch.entry[a][s] = rec.lr.ray.entry[a];
-            batch.dir[a][s] = rec.lr.ray.dir[a];
-            batch.view[a][s] = rec.lr.ray.view[a];
+            batch.entry[a][s] = rec.ray.entry[a];
+            batch.dir[a][s] = rec.ray.dir[a];
+            batch.view[a][s] = rec.ray.view[a];
         }
-        for (int c = 0; c < 4; ++c) batch.rgba[c][s] = rec.lr.acc.rgba[c];
+        for (int c = 0; c < 4; ++c) batch.rgba[c][s] = rec.acc.rgba[c];
         take(j);
     }
 
-    // The runs and ends one step produced, handed to the batch (a lane whose lattice ended
-    // with no run open is finished). The batch fills to W at most: a step completes at most one
-    // run per lane, and a full batch is sampled before the next step.
-    HSO_INLINE void hand_over(uint32_t runs, uint32_t ended) {
+    // Slot s of the batch, a run not done, moved to slot d <= s.
+    HSO_INLINE void keep_in_batch(int s, int d) {
+        if (s == d) return;
+        batch_record[d] = batch_record[s];
+        batch.k[d] = batch.k[s];
+        batch.end[d] = batch.end[s];
+        for (int a = 0; a < 3; ++a) {
+            batch.entry[a][d] = batch.entry[a][s];
+            batch.dir[a][d] = batch.dir[a][s];
+            batch.view[a][d] = batch.view[a][s];
+        }
+        for (int c = 0; c < 4; ++c) batch.rgba[c][d] = batch.rgba[c][s];
+    }
+
+    // The runs and ends one step of the group at lane o produced, handed to the batch (a lane
+    // whose lattice ended with no run open is finished); a full batch is sampled at once.
+    HSO_INLINE void hand_over(int o, uint32_t runs, uint32_t ended) {
         for (; runs; runs &= runs - 1) {
-            const int j = __builtin_ctz(runs);
+            const int j = o + __builtin_ctz(runs);
             if (batch_count == W) sample_batch();
             to_batch(j, run_end[j], false);
         }
         for (; ended; ended &= ended - 1) {
-            const int j = __builtin_ctz(ended);
+            const int j = o + __builtin_ctz(ended);
             if (begin[j] < 0) {
-                finish_lane(j, records[record_of[j]].lr.ray.count, false);
+                finish_lane(j, records[record_of[j]].ray.count, false);
                 continue;
             }
             if (batch_count == W) sample_batch();
@@ -369,27 +404,33 @@ struct LaneRays {
         }
     }
 
-    // The batch's runs across rays; each ray then waits for a lane, or is finished where it
-    // terminated or its lattice ended. Idle lanes take the waiting rays.
-    HSO_NOINLINE void sample_batch() {
+    // The batch's runs across rays, until few lanes are left sampling (or, with `drain`, to the
+    // end); each ray whose run is done then waits for a lane, or is finished where it terminated
+    // or its lattice ended. Runs not done stay in the batch, moved to its front. Idle lanes take
+    // the waiting rays.
+    HSO_NOINLINE void sample_batch(bool drain = false) {
         const int n = batch_count;
         batch.lanes = (uint32_t(1) << n) - 1;
+        batch.min_lanes = drain ? 0 : kBatchLanesLeft;
         integrate_across(rs, batch);
         batch_count = 0;
         for (int s = 0; s < n; ++s) {
             const int32_t r = batch_record[s];
             RayRecord &rec = records[r];
-            LaneRay &lr = rec.lr;
-            for (int c = 0; c < 4; ++c) lr.acc.rgba[c] = batch.rgba[c][s];
-            ++lr.counters.runs;
+            if (batch.stop[s] < 0 && batch.k[s] < batch.end[s]) {  // not done: keep it, at the front
+                keep_in_batch(s, batch_count++);
+                continue;
+            }
+            for (int c = 0; c < 4; ++c) rec.acc.rgba[c] = batch.rgba[c][s];
+            ++rec.runs;
             if (batch.stop[s] >= 0) {
-                lr.counters.samples += uint64_t(batch.stop[s] - rec.begin + 1);
+                rec.samples += uint64_t(batch.stop[s] - rec.begin + 1);
                 finish(r, int64_t(batch.stop[s]) + 1, true);
                 continue;
             }
-            lr.counters.samples += uint64_t(rec.end - rec.begin);
+            rec.samples += uint64_t(rec.end - rec.begin);
             if (rec.last) {
-                finish(r, lr.ray.count, false);
+                finish(r, rec.ray.count, false);
                 continue;
             }
             rec.begin = -1;
@@ -397,7 +438,7 @@ struct LaneRays {
             waiting[w >= kRecords ? w - kRecords : w] = r;
             ++waiting_count;
         }
-        for (int j = 0; j < W && waiting_count > 0; ++j)
+        for (int j = 0; j < kLanes && waiting_count > 0; ++j)
             if (alive[j] == 0) take(j);
     }
 };

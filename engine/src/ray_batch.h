@@ -1,7 +1,9 @@
 // Runs of up to 16 rays, one per lane, for the integrator across rays (integrate_batch.h): the
-// traversal across rays (lane_rays.h) parks each lane whose run is complete and, once enough
-// lanes wait, hands their runs over together. Lane j samples the points k[j] .. end[j] - 1 of its
-// own ray, composited into its rgba; where that ray terminates, stop[j] is the terminating point.
+// traversal across rays (lane_rays.h) hands over each ray whose run is complete and, once W
+// wait, their runs are sampled together. Lane j samples the points k[j] .. end[j] - 1 of its own
+// ray, composited into its rgba; where that ray terminates, stop[j] is the terminating point.
+// Runs differ in length, so a batch stops once fewer than min_lanes lanes are still sampling:
+// k[j] then says how far lane j got, and its run goes on in a later batch beside new ones.
 #pragma once
 
 #include <cstdint>
@@ -14,6 +16,7 @@ struct RayBatch {
     alignas(64) float entry[3][kLanes], dir[3][kLanes], view[3][kLanes];   // the lanes' rays (Ray)
     alignas(64) float rgba[4][kLanes];                                     // their RayAccum::rgba
     uint32_t lanes;                                                         // bit j: lane j has a run
+    uint32_t min_lanes;   // stop once fewer lanes than this are sampling (0: sample every run out)
 };
 
 }  // namespace hso

@@ -255,7 +255,7 @@ void fill_setup(const Engine &e, const RenderOptions &o, RenderSetup *rs) {
     float reference = v.spacing[0];
     for (int a = 1; a < 3; ++a) reference = v.spacing[a] < reference ? v.spacing[a] : reference;
     for (int a = 0; a < 3; ++a) rs->gradient_scale[a] = 0.5f * reference / v.spacing[a];
-    rs->top = rs->start_level = e.layout.levels;
+    rs->top = e.layout.levels;
     for (uint32_t l = 1; l <= e.layout.levels; ++l) {
         const uint16_t *t = e.at<const uint16_t>(e.layout.templates[l]);
         const LevelGrid &c = e.layout.conventional[l], &h = e.layout.skewed[l];
@@ -386,9 +386,6 @@ hso_status prepare_render(Engine *e, const hso_render_desc *desc, const hso_imag
         out->options.accel = HSO_ACCEL_NONE;
     out->lane_octree = lane_octree(out->setup);
     build_ray_bounds(*e, *out, &out->bounds);
-    // A bounded ray starts near visible space: at the projected level, not at the top (fewer
-    // node visits than starting one or two levels higher, measured on engine).
-    if (out->bounds.active) out->setup.start_level = out->bounds.level;
     for (uint32_t w = 0; w < e->config.workers; ++w) e->scratch(w)->counters = WorkerCounters{};
     return HSO_OK;
 }

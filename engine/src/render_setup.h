@@ -50,8 +50,6 @@ struct RenderSetup {
     hso_resume resume;
 
     uint32_t top;               // top octree level
-    uint32_t start_level;       // the level an octree traversal starts a ray at (top, or below
-                                // it where ray bounds start rays near visible space)
     OctreeLevel conventional[HSO_MAX_OCTREE_LEVELS + 1];
     OctreeLevel skewed[HSO_MAX_OCTREE_LEVELS + 1];
     const uint8_t *distance_map;

@@ -23,7 +23,7 @@ struct DistanceMapLanes : LaneRays<L, DistanceMapLanes<L>> {
     static constexpr int W = L::W;
     using B = LaneRays<L, DistanceMapLanes<L>>;
 
-    alignas(64) float inv_length[W];
+    alignas(64) float inv_length[B::kLanes];
 
     HSO_INLINE DistanceMapLanes(const PreparedRender &p, IntegrateRun f, IntegrateBatch across, unsigned char *px,
                                 WorkerCounters &c, PixelRect r)
@@ -54,18 +54,18 @@ struct DistanceMapLanes : LaneRays<L, DistanceMapLanes<L>> {
     }
 
     // One step of every live lane (see OctreeLanes::step). Returns false when no lane has a ray.
-    HSO_INLINE bool step(uint32_t *runs, uint32_t *ended_lanes) {
-        const M alive_m = L::loadi(B::alive) == L::seti(1);
+    HSO_INLINE bool step(int o, uint32_t *runs, uint32_t *ended_lanes) {
+        const M alive_m = L::loadi(B::alive + o) == L::seti(1);
         if (bits(alive_m) == 0) return false;
-        I kk = L::loadi(B::k), bg = L::loadi(B::begin), vis = L::loadi(B::visits), lps = L::loadi(B::leaps);
-        const I cnt = L::loadi(B::count);
-        F pend = L::load(B::pending);
+        I kk = L::loadi(B::k + o), bg = L::loadi(B::begin + o), vis = L::loadi(B::visits + o), lps = L::loadi(B::leaps + o);
+        const I cnt = L::loadi(B::count + o);
+        F pend = L::load(B::pending + o);
 
         const auto [leaping, ended, testing] = B::phases(alive_m, kk, cnt, pend);
 
         F p[3];
         I c[3];
-        this->point(kk, p, c);
+        this->point(o, kk, p, c);
         const int32_t *dim = this->rs.volume.dim;
         const I cell = c[0] + L::seti(dim[0]) * (c[1] + L::seti(dim[1]) * c[2]);
         const I d = L::gather(this->rs.distance_map, zero_outside(testing, cell)) & L::seti(0xff);
@@ -76,7 +76,7 @@ struct DistanceMapLanes : LaneRays<L, DistanceMapLanes<L>> {
         const M run_waits = found & !(bg < L::seti(0));    // the run ends here; leap after it
         const M leap_now = (found & (bg < L::seti(0))) | leaping;
         if (bits(leap_now)) {
-            const F t = select(leaping, pend, reach) * L::load(inv_length);
+            const F t = select(leaping, pend, reach) * L::load(inv_length + o);
             kk = add_where(leap_now, kk, this->leap_points_lanes(t, kk, cnt));
             lps = increment_where(leap_now, lps);
         }
@@ -89,12 +89,12 @@ struct DistanceMapLanes : LaneRays<L, DistanceMapLanes<L>> {
         kk = increment_where(visible, kk);
         const M full = visible & !(kk - bg < L::seti(int32_t(kRunPoints)));
 
-        L::storei(B::k, kk);
-        L::storei(B::begin, bg);
-        L::storei(B::visits, vis);
-        L::storei(B::leaps, lps);
-        L::store(B::pending, pend);
-        L::storei(B::run_end, select(run_waits, run_stop, kk));
+        L::storei(B::k + o, kk);
+        L::storei(B::begin + o, bg);
+        L::storei(B::visits + o, vis);
+        L::storei(B::leaps + o, lps);
+        L::store(B::pending + o, pend);
+        L::storei(B::run_end + o, select(run_waits, run_stop, kk));
         *runs = bits(run_waits | full);
         *ended_lanes = bits(ended);
         return true;

@@ -152,7 +152,7 @@ struct OctreeRuns {
 
     HSO_INLINE OctreeRuns(const RenderSetup &setup, const Ray &r, const RayAccum &a)
         : rs(setup), ray(r), acc(a), composite(setup.projection == Projection::Composite),
-          lr(make_leap_ray(r, setup.step)), level(setup.start_level), k(r.first) {}
+          lr(make_leap_ray(r, setup.step)), level(setup.top), k(r.first) {}
 
     HSO_INLINE bool next(Run &run, WorkerCounters &counters) {
         if (pending_reach >= 0.0f) {

@@ -25,20 +25,21 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
     using I = typename L::I;
     using M = typename L::M;
     static constexpr int W = L::W;
+    static constexpr int N = LaneRays<L, OctreeLanes>::kLanes;
 
     const LaneOctree &tree;
     // The octree traversal's own lane state.
-    alignas(64) int32_t level[W], shifts_down[W], shifts_up[W];
-    alignas(64) float inv_abs_dir[3][W], never[3][W], sign[3][W], inv_max_abs[W];
-    alignas(64) int32_t upper[3][W];
-    alignas(64) int32_t skipped_interval[W];   // OctreeRuns::skipped_interval
+    alignas(64) int32_t level[N], shifts_down[N], shifts_up[N];
+    alignas(64) float inv_abs_dir[3][N], never[3][N], sign[3][N], inv_max_abs[N];
+    alignas(64) int32_t upper[3][N];
+    alignas(64) int32_t skipped_interval[N];   // OctreeRuns::skipped_interval
 
     HSO_INLINE OctreeLanes(const PreparedRender &p, IntegrateRun f, IntegrateBatch across, unsigned char *px,
                            WorkerCounters &c, PixelRect r)
         : LaneRays<L, OctreeLanes>(p, f, across, px, c, r), tree(p.lane_octree) {}
 
     HSO_INLINE void start(int j, const LeapRay &leap) {
-        const int32_t own[kOwnState] = {int32_t(this->rs.start_level), 0, 0, -1};
+        const int32_t own[kOwnState] = {int32_t(this->rs.top), 0, 0, -1};
         restore(j, own, leap);
     }
 
@@ -103,28 +104,28 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
     }
 
     // The lanes' bounds (RayAccum::bound) as node_empty() compares them.
-    HSO_INLINE I projection_limit() const {
-        const I bound = L::loadi(this->bound);
+    HSO_INLINE I projection_limit(int o) const {
+        const I bound = L::loadi(this->bound + o);
         return this->rs.projection == Projection::Minimum ? L::seti(255) - bound : bound;
     }
 
     // octant_reach<true>(): the ray's exit from the octant whose first cells are `first`.
-    HSO_INLINE F exact_reach(const F p[3], const I first[3], I width) const {
+    HSO_INLINE F exact_reach(int o, const F p[3], const I first[3], I width) const {
         constexpr float kFar = 1e9f;
         F t = L::set(__builtin_inff());
         for (int a = 0; a < 3; ++a) {
-            const I face = first[a] + width * L::loadi(upper[a]);
+            const I face = first[a] + width * L::loadi(upper[a] + o);
             const M low = face < L::seti(1), high = face > L::seti(this->rs.volume.dim[a] - 1);
             const F at = select(low, L::set(-kFar), select(high, L::set(kFar), to_float(face)));
-            const F gap = (at - p[a]) * L::load(sign[a]) - L::set(this->rs.margin);
-            const F ta = max(gap, L::set(0.0f)) * L::load(inv_abs_dir[a]) + L::load(never[a]);
+            const F gap = (at - p[a]) * L::load(sign[a] + o) - L::set(this->rs.margin);
+            const F ta = max(gap, L::set(0.0f)) * L::load(inv_abs_dir[a] + o) + L::load(never[a] + o);
             t = min(ta, t);
         }
         return t;
     }
 
     // octant_reach<false>(): the paper's template.
-    HSO_INLINE F template_reach(M active, const I c[3], const I first[3], I lv) const {
+    HSO_INLINE F template_reach(int o, M active, const I c[3], const I first[3], I lv) const {
         const I base = zero_outside(active, L::lookup16(tree.template_offset, lv - L::seti(1)));
         I d;
         for (int a = 0; a < 3; ++a) {
@@ -133,20 +134,23 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
             d = a == 0 ? da : min(da, d);
         }
         const F reach = to_float(d) * L::set(0.1f) - L::set(this->rs.margin);
-        return select(reach > L::set(0.0f), reach * L::load(inv_max_abs), L::set(0.0f));
+        return select(reach > L::set(0.0f), reach * L::load(inv_max_abs + o), L::set(0.0f));
     }
 
     template <bool E>
-    HSO_INLINE F reach_of(M active, const F p[3], const I c[3], const I first[3], I lv) const {
-        if (E) return exact_reach(p, first, shift_left(L::seti(1), lv));
-        return template_reach(active, c, first, lv);
+    HSO_INLINE F reach_of(int o, M active, const F p[3], const I c[3], const I first[3], I lv) const {
+        if (E) return exact_reach(o, p, first, shift_left(L::seti(1), lv));
+        return template_reach(o, active, c, first, lv);
     }
 
-    // One step of every live lane. Returns false when no lane has a ray left.
-    HSO_INLINE bool step(uint32_t *runs, uint32_t *ended_lanes) {
+    // One step of every live lane of the group at lane o. Returns false when none has a ray.
+    HSO_INLINE bool step(int o, uint32_t *runs, uint32_t *ended_lanes) {
         using B = LaneRays<L, OctreeLanes>;
-        int32_t *k = B::k, *alive = B::alive, *begin = B::begin, *visits = B::visits, *leaps = B::leaps, *count = B::count, *run_end = B::run_end;
-        float *pending = B::pending;
+        int32_t *k = B::k + o, *alive = B::alive + o, *begin = B::begin + o, *visits = B::visits + o,
+                *leaps = B::leaps + o, *count = B::count + o, *run_end = B::run_end + o;
+        int32_t *level = this->level + o, *shifts_down = this->shifts_down + o, *shifts_up = this->shifts_up + o,
+                *skipped_interval = this->skipped_interval + o;
+        float *pending = B::pending + o;
         const M alive_m = L::loadi(alive) == L::seti(1);
         if (bits(alive_m) == 0) return false;
         I kk = L::loadi(k), lv = L::loadi(level), bg = L::loadi(begin), vis = L::loadi(visits),
@@ -154,13 +158,13 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
         const I cnt = L::loadi(count);
         F pend = L::load(pending);
         const I top = L::seti(int32_t(this->rs.top)), one = L::seti(1);
-        const I bnd = projection_limit();
+        const I bnd = projection_limit(o);
 
         const auto [leaping, ended, testing] = B::phases(alive_m, kk, cnt, pend);
 
         F p[3];
         I c[3];
-        this->point(kk, p, c);
+        this->point(o, kk, p, c);
 
         // Octant tests at the lane's level (cases 1-4 of the paper's Table 1).
         const uint64_t *bits64 = this->rs.transparent.words;
@@ -188,12 +192,12 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
         }
         // Both exits, out of the lane's C octant and out of its leaf, depend only on the point:
         // computed whatever the node says, they overlap the gather's latency.
-        const F leaf_reach = exact_reach(p, leaf_first, L::seti(2));
+        const F leaf_reach = exact_reach(o, p, leaf_first, L::seti(2));
         F reach = L::set(-1.0f);
         if (Exact) {
-            reach = select(c_empty, exact_reach(p, first, shift_left(one, lv)), reach);
+            reach = select(c_empty, exact_reach(o, p, first, shift_left(one, lv)), reach);
         } else if (bits(c_empty)) {
-            reach = select(c_empty, template_reach(c_empty, c, first, lv), reach);
+            reach = select(c_empty, template_reach(o, c_empty, c, first, lv), reach);
         }
         if (Skewed) {
             const I half = shift_left(one, lv - one);
@@ -205,7 +209,7 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
                 hf[a] = shift_left(hi[a], lv) + half;
             }
             if (bits(has)) {
-                const F h_reach = reach_of<Exact>(has, p, c, hf, lv);
+                const F h_reach = reach_of<Exact>(o, has, p, c, hf, lv);
                 const M read = has & (h_reach > reach);
                 if (bits(read)) {
                     I h_key;
