@@ -5,9 +5,7 @@
 // The voxels a sample blends on the x axis, c0 and c1 = min(c0 + 1, dim - 1), are adjacent in
 // memory, so one load fetches the pair: four loads a sample instead of eight. In the last column
 // (c1 == c0) the pair starting one voxel earlier is loaded and its second voxel used twice, so no
-// load reaches past the row's last voxel. The loads are plain scalar loads through a small
-// buffer, not vector gathers: with both workers running, gathers were 13% slower here (the two
-// hardware threads share the gather unit; docs/DESIGN.md, "Tried and not kept").
+// load reaches past the row's last voxel. Each row of pairs comes by one 32-bit gather.
 #pragma once
 
 #include <cstdint>
@@ -118,12 +116,22 @@ HSO_INLINE typename L::F sample_lanes(const VolumeView &v, const VoxelFetch &fet
         const I base = (x.c0 - last) * L::seti(vb) + y.c0 * L::seti(int32_t(v.row)) + z.c0 * L::seti(int32_t(v.slice));
         const I dy = y.step_up * L::seti(int32_t(v.row)), dz = z.step_up * L::seti(int32_t(v.slice));
         const I offsets[4] = {base, base + dy, base + dz, base + dy + dz};
-        alignas(64) int32_t offset[4][W], pair[4][W];
-        for (int r = 0; r < 4; ++r) L::storei(offset[r], offsets[r]);
-        for (int r = 0; r < 4; ++r)
-            for (int j = 0; j < W; ++j) pair[r][j] = int32_t(load_pair<T>(v.voxels + offset[r][j]));
+        // One 32-bit gather per row of pairs. A uint8 pair is 16 bits, so its gather reads two
+        // bytes past it: where that could leave the volume (its last two bytes), the pairs are
+        // loaded one lane at a time instead.
         I pairs[4];
-        for (int r = 0; r < 4; ++r) pairs[r] = L::loadi(pair[r]);
+        if (sizeof(T) == 2 || bits(offsets[3] > L::seti(int32_t(fetch.span) - 4)) == 0) {
+            for (int r = 0; r < 4; ++r) {
+                pairs[r] = L::gather(v.voxels, offsets[r]);
+                if (sizeof(T) == 1) pairs[r] = pairs[r] & L::seti(0xffff);
+            }
+        } else {
+            alignas(64) int32_t offset[4][W], pair[4][W];
+            for (int r = 0; r < 4; ++r) L::storei(offset[r], offsets[r]);
+            for (int r = 0; r < 4; ++r)
+                for (int j = 0; j < W; ++j) pair[r][j] = int32_t(load_pair<T>(v.voxels + offset[r][j]));
+            for (int r = 0; r < 4; ++r) pairs[r] = L::loadi(pair[r]);
+        }
         const typename L::M in_last = last == L::seti(1);
         for (int r = 0; r < 4; ++r) {
             I first, second;
