@@ -33,7 +33,8 @@ void integrate_batch(const RenderSetup &rs, RayBatch &b) {
     for (int c = 0; c < 4; ++c) rgba[c] = L::load(b.rgba[c]);
     I k = L::loadi(b.k), stop = L::seti(-1);
     const I end = L::loadi(b.end);
-    M active = L::mask_of(b.lanes) & (k < end);
+    const M lanes = L::mask_of(b.lanes);
+    M active = lanes & (k < end), terminated = active & !active;
     const int min_lanes = b.min_lanes > 1 ? int(b.min_lanes) : 1;
     while (__builtin_popcount(bits(active)) >= min_lanes) {
         // lattice_position(), then integrate_sample() in every lane.
@@ -51,6 +52,7 @@ void integrate_batch(const RenderSetup &rs, RayBatch &b) {
             rgba[3] = select(live, rgba[3] + w, rgba[3]);
             const M done = live & (rgba[3] >= termination);
             stop = select(done, k, stop);
+            terminated = terminated | done;
             active = active & !done;
         }
         k = increment_where(active, k);
@@ -59,6 +61,8 @@ void integrate_batch(const RenderSetup &rs, RayBatch &b) {
     for (int c = 0; c < 4; ++c) L::store(b.rgba[c], rgba[c]);
     L::storei(b.stop, stop);
     L::storei(b.k, k);
+    b.terminated = bits(terminated);
+    b.done = bits(lanes & !active);
 }
 
 }  // namespace hso

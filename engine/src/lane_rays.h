@@ -54,7 +54,7 @@ constexpr int kOwnState = 4;   // int32 words of a traversal's own per-ray state
 // A ray in flight: what the integrator and the pixel need, and its lane state while it is out
 // of a lane (in the batch, or waiting for a lane).
 struct RayRecord {
-    Ray ray;
+    const Ray *ray;                          // in the tile's rays
     RayAccum acc;
     uint64_t samples;                        // its samples so far
     uint32_t runs;                           // and runs
@@ -89,8 +89,9 @@ struct LaneRays {
     unsigned char *pixels;
     WorkerCounters &totals;
     PixelRect rect;
-    uint32_t next_x, next_y;          // the tile's next pixel
     Ray rays[kTileSize][kTileSize];   // the tile's rays, [y - y0][x - x0]
+    uint16_t hits[kTileSize * kTileSize];   // the rays with lattice points to trace, in pixel order
+    uint32_t hit_count = 0, next_hit = 0;
     RayGate gate;                     // asked before each ray whether the render goes on
 
     // Lane state every traversal has (structure of arrays, loaded and stored around each step).
@@ -108,7 +109,8 @@ struct LaneRays {
     int32_t waiting[kRecords], waiting_first = 0, waiting_count = 0;   // a ring: rays for a lane
     RayBatch batch;
     int32_t batch_record[RayBatch::kLanes];
-    int batch_count = 0;
+    uint32_t batch_used = 0;                           // bit s: slot s of the batch holds a run
+    static constexpr uint32_t kBatchFull = W == 32 ? ~uint32_t(0) : (uint32_t(1) << W) - 1;
 
     // Where each live lane's ray stands at the start of a step: a leap waiting for the run it
     // ended (leaping), its lattice exhausted (ended), or a lattice point to test (testing).
@@ -122,8 +124,8 @@ struct LaneRays {
 
     HSO_INLINE LaneRays(const PreparedRender &p, IntegrateRun f, IntegrateBatch across, unsigned char *px,
                         WorkerCounters &c, PixelRect r)
-        : pr(p), rs(p.setup), integrate(f), integrate_across(across), pixels(px), totals(c), rect(r), next_x(r.x0),
-          next_y(r.y0), gate(p.control, c.samples) {
+        : pr(p), rs(p.setup), integrate(f), integrate_across(across), pixels(px), totals(c), rect(r),
+          gate(p.control, c.samples) {
         for (int i = kRecords - 1; i >= 0; --i) free_records[free_count++] = i;
         // The batch's unused lanes still take part in its arithmetic (masked out): keep them
         // harmless numbers.
@@ -134,9 +136,22 @@ struct LaneRays {
         for (uint32_t y = rect.y0; y < rect.y1; ++y) {
             Ray *row = rays[y - rect.y0];
             row_rays<L>(pr, rect.x0, rect.x1 - rect.x0, y, row);
-            if (pr.bounds.active)
-                for (uint32_t x = rect.x0; x < rect.x1; ++x)
-                    if (row[x - rect.x0].count > 0) bound_ray(pr.bounds, x, y, rs.step, &row[x - rect.x0]);
+            for (uint32_t x = rect.x0; x < rect.x1; ++x) {
+                Ray &ray = row[x - rect.x0];
+                if (ray.count == 0) {  // a miss: the background
+                    store_background(x, y);
+                    continue;
+                }
+                if (pr.bounds.active) bound_ray(pr.bounds, x, y, rs.step, &ray);
+                if (ray.first >= ray.end) {  // no visible space on its path (ray_bounds.h)
+                    ++totals.rays_hit;
+                    totals.lattice_points += uint64_t(ray.count);
+                    totals.skipped += uint64_t(ray.count);
+                    store_background(x, y);
+                    continue;
+                }
+                hits[hit_count++] = uint16_t((y - rect.y0) * kTileSize + (x - rect.x0));
+            }
         }
         for (int j = 0; j < kLanes; ++j) take(j);
         uint32_t runs[kGroups], ended[kGroups];
@@ -147,7 +162,7 @@ struct LaneRays {
                 stepped |= self().step(g * W, &runs[g], &ended[g]);
             }
             if (!stepped) {  // no lane steps: sample the batch, or the tile is done
-                if (batch_count == 0) break;
+                if (batch_used == 0) break;
                 sample_batch(true);
                 continue;
             }
@@ -194,8 +209,8 @@ struct LaneRays {
         alive[j] = 1;
     }
 
-    // Lane j takes a ray: one waiting for a lane, else the tile's next pixel that hits the volume
-    // (misses, and rays too long for the lanes, are finished on the spot). Idle if neither.
+    // Lane j takes a ray: one waiting for a lane, else the tile's next ray with points to trace
+    // (rays too long for the lanes are traced on the spot). Idle if neither.
     // Once per run: kept out of line, as are the other per-run and per-ray steps below.
     HSO_NOINLINE void take(int j) {
         alive[j] = 0;
@@ -205,38 +220,23 @@ struct LaneRays {
             --waiting_count;
             const RayRecord &rec = records[r];
             record_of[j] = r;
-            place(j, rec.ray);
+            place(j, *rec.ray);
             k[j] = rec.k;
             begin[j] = rec.begin;
             pending[j] = rec.pending;
             visits[j] = rec.visits;
             leaps[j] = rec.leaps;
             bound[j] = rec.acc.bound;
-            self().restore(j, rec.own, make_leap_ray(rec.ray, rs.step));
+            self().restore(j, rec.own, make_leap_ray(*rec.ray, rs.step));
             return;
         }
-        while (next_y < rect.y1 && free_count > 0) {
+        while (next_hit < hit_count && free_count > 0) {
             if (!gate.open(totals.samples)) {  // no more rays (render_image overwrites the image)
-                next_y = rect.y1;
+                next_hit = hit_count;
                 return;
             }
-            const uint32_t x = next_x, y = next_y;
-            if (++next_x == rect.x1) {
-                next_x = rect.x0;
-                ++next_y;
-            }
-            const Ray &ray = rays[y - rect.y0][x - rect.x0];
-            if (ray.count == 0) {
-                store_background(x, y);
-                continue;
-            }
-            if (ray.first >= ray.end) {  // no visible space on its path (ray_bounds.h)
-                ++totals.rays_hit;
-                totals.lattice_points += uint64_t(ray.count);
-                totals.skipped += uint64_t(ray.count);
-                store_background(x, y);
-                continue;
-            }
+            const uint32_t i = hits[next_hit++], x = rect.x0 + i % kTileSize, y = rect.y0 + i / kTileSize;
+            const Ray &ray = rays[i / kTileSize][i % kTileSize];
             if (ray.count > kMaxLaneRay) {
                 LaneRay lr{ray, RayAccum{}, WorkerCounters{}, x, y};
                 start_ray(rs, lr.acc);
@@ -246,11 +246,9 @@ struct LaneRays {
                 store(lr.acc.rgba, x, y);
                 continue;
             }
-            // Built in place: a LaneRay assembled elsewhere and copied in stalls on the copy's
-            // store-to-load forwarding.
             const int32_t r = free_records[--free_count];
             RayRecord &rec = records[r];
-            rec.ray = ray;
+            rec.ray = &ray;
             rec.acc = RayAccum{};
             start_ray(rs, rec.acc);
             rec.samples = 0;
@@ -325,7 +323,7 @@ struct LaneRays {
         ++rec.runs;
         int64_t stop;
         WorkerCounters counters{};
-        const bool terminated = integrate(rs, rec.ray, Run{begin[j], end}, rec.acc, counters, &stop);
+        const bool terminated = integrate(rs, *rec.ray, Run{begin[j], end}, rec.acc, counters, &stop);
         rec.samples += counters.samples;
         if (terminated) {
             finish_lane(j, stop + 1, true);
@@ -348,7 +346,7 @@ struct LaneRays {
             const int j = o + __builtin_ctz(ended);
             ended &= ended - 1;
             if (begin[j] >= 0 && !sample(j, count[j])) continue;
-            finish_lane(j, records[record_of[j]].ray.count, false);
+            finish_lane(j, records[record_of[j]].ray->count, false);
         }
     }
 
@@ -358,31 +356,18 @@ struct LaneRays {
         RayRecord &rec = save(j);
         rec.end = end;
         rec.last = last;
-        const int s = batch_count++;
+        const int s = __builtin_ctz(~batch_used);   // a free slot (a run not done keeps its own)
+        batch_used |= uint32_t(1) << s;
         batch_record[s] = record_of[j];
         batch.k[s] = rec.begin;
         batch.end[s] = end;
         for (int a = 0; a < 3; ++a) {
-            batch.entry[a][s] = rec.ray.entry[a];
-            batch.dir[a][s] = rec.ray.dir[a];
-            batch.view[a][s] = rec.ray.view[a];
+            batch.entry[a][s] = rec.ray->entry[a];
+            batch.dir[a][s] = rec.ray->dir[a];
+            batch.view[a][s] = rec.ray->view[a];
         }
         for (int c = 0; c < 4; ++c) batch.rgba[c][s] = rec.acc.rgba[c];
         take(j);
-    }
-
-    // Slot s of the batch, a run not done, moved to slot d <= s.
-    HSO_INLINE void keep_in_batch(int s, int d) {
-        if (s == d) return;
-        batch_record[d] = batch_record[s];
-        batch.k[d] = batch.k[s];
-        batch.end[d] = batch.end[s];
-        for (int a = 0; a < 3; ++a) {
-            batch.entry[a][d] = batch.entry[a][s];
-            batch.dir[a][d] = batch.dir[a][s];
-            batch.view[a][d] = batch.view[a][s];
-        }
-        for (int c = 0; c < 4; ++c) batch.rgba[c][d] = batch.rgba[c][s];
     }
 
     // The runs and ends one step of the group at lane o produced, handed to the batch (a lane
@@ -390,47 +375,42 @@ struct LaneRays {
     HSO_INLINE void hand_over(int o, uint32_t runs, uint32_t ended) {
         for (; runs; runs &= runs - 1) {
             const int j = o + __builtin_ctz(runs);
-            if (batch_count == W) sample_batch();
+            if (batch_used == kBatchFull) sample_batch();
             to_batch(j, run_end[j], false);
         }
         for (; ended; ended &= ended - 1) {
             const int j = o + __builtin_ctz(ended);
             if (begin[j] < 0) {
-                finish_lane(j, records[record_of[j]].ray.count, false);
+                finish_lane(j, records[record_of[j]].ray->count, false);
                 continue;
             }
-            if (batch_count == W) sample_batch();
+            if (batch_used == kBatchFull) sample_batch();
             to_batch(j, count[j], true);
         }
     }
 
     // The batch's runs across rays, until few lanes are left sampling (or, with `drain`, to the
     // end); each ray whose run is done then waits for a lane, or is finished where it terminated
-    // or its lattice ended. Runs not done stay in the batch, moved to its front. Idle lanes take
-    // the waiting rays.
+    // or its lattice ended. Runs not done keep their slots. Idle lanes take the waiting rays.
     HSO_NOINLINE void sample_batch(bool drain = false) {
-        const int n = batch_count;
-        batch.lanes = (uint32_t(1) << n) - 1;
+        batch.lanes = batch_used;
         batch.min_lanes = drain ? 0 : kBatchLanesLeft;
         integrate_across(rs, batch);
-        batch_count = 0;
-        for (int s = 0; s < n; ++s) {
+        batch_used &= ~batch.done;   // a run not done keeps its slot
+        for (uint32_t m = batch.done; m; m &= m - 1) {
+            const int s = __builtin_ctz(m);
             const int32_t r = batch_record[s];
             RayRecord &rec = records[r];
-            if (batch.stop[s] < 0 && batch.k[s] < batch.end[s]) {  // not done: keep it, at the front
-                keep_in_batch(s, batch_count++);
-                continue;
-            }
             for (int c = 0; c < 4; ++c) rec.acc.rgba[c] = batch.rgba[c][s];
             ++rec.runs;
-            if (batch.stop[s] >= 0) {
+            if (batch.terminated >> s & 1) {
                 rec.samples += uint64_t(batch.stop[s] - rec.begin + 1);
                 finish(r, int64_t(batch.stop[s]) + 1, true);
                 continue;
             }
             rec.samples += uint64_t(rec.end - rec.begin);
             if (rec.last) {
-                finish(r, rec.ray.count, false);
+                finish(r, rec.ray->count, false);
                 continue;
             }
             rec.begin = -1;

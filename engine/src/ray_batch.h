@@ -17,6 +17,8 @@ struct RayBatch {
     alignas(64) float rgba[4][kLanes];                                     // their RayAccum::rgba
     uint32_t lanes;                                                         // bit j: lane j has a run
     uint32_t min_lanes;   // stop once fewer lanes than this are sampling (0: sample every run out)
+    uint32_t done;        // out: lanes whose run is done (sampled out, or its ray terminated)
+    uint32_t terminated;  // out: lanes whose ray terminated (stop[j] is valid)
 };
 
 }  // namespace hso
