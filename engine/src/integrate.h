@@ -178,9 +178,11 @@ HSO_INLINE void shade_lanes(const RenderSetup &rs, const typename L::F view[3], 
 }
 
 // Shading W lanes costs six W-lane trilinear samples however few lanes are visible, and a thin
-// surface often leaves one or two visible lanes in a batch: those are shaded one at a time by
-// the scalar reference instead (six scalar samples each; the same bits, lane by lane).
-constexpr int kLaneByLaneShading = 2;
+// surface often leaves one visible lane in a batch: it is shaded by the scalar reference instead
+// (six scalar samples; the same bits). With the voxel pairs gathered, two lanes already shade
+// cheaper as lanes (2.8% fewer instructions on engine's opaque preset at AVX2 than with two
+// lane by lane; the same time at AVX-512).
+constexpr int kLaneByLaneShading = 1;
 
 // The lanes set in `live` shaded one at a time: at[a][j] is lane j's point, view[a][j] its view,
 // c[a][j] its colour.

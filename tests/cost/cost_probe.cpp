@@ -5,7 +5,9 @@
 //
 // counts exactly the instructions of the renders (deterministic for a given binary: the speed
 // test, tests/cost/instruction_budget.py, bounds them). Without valgrind it just renders.
-// usage: hso-cost-probe VOLUME scalar|avx2|avx512 none|octree|half-skewed|distance-map SIZE [shade]
+// usage: hso-cost-probe VOLUME scalar|avx2|avx512 none|octree|half-skewed|distance-map SIZE [shade|opaque]
+// (shade: the translucent preset, shaded; opaque: the dataset's opaque preset, shaded, as
+// hso-render --opaque --shade renders it)
 #include <valgrind/callgrind.h>
 
 #include <cstdio>
@@ -23,7 +25,7 @@ using namespace hso_tools;
 
 int main(int argc, char **argv) {
     if (argc < 5) {
-        std::fprintf(stderr, "usage: hso-cost-probe VOLUME SIMD ACCEL SIZE [shade]\n");
+        std::fprintf(stderr, "usage: hso-cost-probe VOLUME SIMD ACCEL SIZE [shade|opaque]\n");
         return 2;
     }
     try {
@@ -31,7 +33,8 @@ int main(int argc, char **argv) {
         const hso_simd simd = parse_simd("SIMD", argv[2]);
         const std::string accel = argv[3];
         const uint32_t size = uint32_t(std::stoul(argv[4]));
-        const bool shade = argc > 5 && std::strcmp(argv[5], "shade") == 0;
+        const bool opaque = argc > 5 && std::strcmp(argv[5], "opaque") == 0;
+        const bool shade = opaque || (argc > 5 && std::strcmp(argv[5], "shade") == 0);
         hso_accelerator a = HSO_ACCEL_NONE;
         if (accel == "octree") a = HSO_ACCEL_OCTREE;
         else if (accel == "half-skewed") a = HSO_ACCEL_HALF_SKEWED;
@@ -39,7 +42,8 @@ int main(int argc, char **argv) {
         else if (accel != "none") throw UsageError("ACCEL: '" + accel + "'");
         const DatasetInfo *known = find_dataset(v.name);
         EngineSession engine(v, 1, 0, a == HSO_ACCEL_DISTANCE_MAP, simd);
-        const TransferTable table = bake_transfer_function(load_transfer_function(known ? known->translucent : "ramp"));
+        const char *preset = known ? (opaque ? known->opaque : known->translucent) : "ramp";
+        const TransferTable table = bake_transfer_function(load_transfer_function(preset));
         const hso_transfer_function_desc tf = table.desc();
         check(hso_engine_set_transfer_function(engine.get(), &tf), "transfer function");
         std::vector<float> pixels(size_t(size) * size * 4);
@@ -55,10 +59,10 @@ int main(int argc, char **argv) {
         check(hso_render(engine.get(), &rd, &image, &st), "render");
         CALLGRIND_TOGGLE_COLLECT;
         CALLGRIND_DUMP_STATS_AT("render");
-        std::printf("rays %llu rays_hit %llu samples %llu node_visits %llu runs %llu\n",
+        std::printf("rays %llu rays_hit %llu samples %llu node_visits %llu runs %llu leaps %llu\n",
                     static_cast<unsigned long long>(st.rays), static_cast<unsigned long long>(st.rays_hit),
                     static_cast<unsigned long long>(st.samples), static_cast<unsigned long long>(st.node_visits),
-                    static_cast<unsigned long long>(st.runs));
+                    static_cast<unsigned long long>(st.runs), static_cast<unsigned long long>(st.leaps));
     } catch (const ToolError &e) {
         std::fprintf(stderr, "hso-cost-probe: %s\n", e.what());
         return e.exit_code;
