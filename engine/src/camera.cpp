@@ -261,9 +261,16 @@ bool ScreenProjection::to_pixel(const double p[3], double *x, double *y) const {
     return std::isfinite(*x) && std::isfinite(*y);
 }
 
-PixelRect brick_footprint(const CameraFrame &cam, const RaySpace &space) {
+bool rays_near_ideal(const CameraFrame &cam, const RaySpace &space) {
+    double largest = (cam.half_width + cam.half_height) / space.reference;
+    for (int a = 0; a < 3; ++a) largest += std::fabs(cam.eye[a] / space.spacing[a]) + (space.hi[a] - space.lo[a]);
+    return 256.0 * std::ldexp(largest, -53) < 0.5;
+}
+
+PixelRect footprint(const CameraFrame &cam, const RaySpace &space) {
     const PixelRect whole{0, 0, cam.width, cam.height};
-    if (!space.brick) return whole;
+    // (A brick's rays are set up on the global lattice; its footprint has always been drawn.)
+    if (!space.brick && !rays_near_ideal(cam, space)) return whole;
     double centre[3];
     for (int a = 0; a < 3; ++a) centre[a] = 0.5 * (space.own_lo[a] + space.own_hi[a]) * space.spacing[a];
     const ScreenProjection screen = screen_projection(cam, centre);

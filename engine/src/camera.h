@@ -91,12 +91,18 @@ struct ScreenProjection {
 };
 ScreenProjection screen_projection(const CameraFrame &cam, const double near[3]);
 
-// The pixels whose rays can reach a brick's owned box (hso.h, BRICKS): the bounding rectangle
-// of the box's projection, the box widened by a voxel and the rectangle by two pixels so that
-// rounding never drops a ray that make_ray would let in. The whole image for a volume that is
-// no brick, or when a corner of the box lies at or behind a perspective eye. Every other ray
-// misses the brick: its pixel is the background, without setting the ray up.
-PixelRect brick_footprint(const CameraFrame &cam, const RaySpace &space);
+// Whether make_ray()'s rays, set up in double from the eye, stay within half a cell of the
+// pixels' ideal rays (a few ulps of the largest coordinate it handles): then footprints and ray
+// bounds drawn for the ideal rays hold for them. False only for an eye some 10^15 voxels away.
+bool rays_near_ideal(const CameraFrame &cam, const RaySpace &space);
+
+// The pixels whose rays can reach the volume (for a brick, its owned box; hso.h, BRICKS): the
+// bounding rectangle of the box's projection, the box widened by a voxel and the rectangle by
+// two pixels so that rounding never drops a ray that make_ray would let in. The whole image when
+// a corner of the box lies at or behind a perspective eye, or when the rays may stray
+// (rays_near_ideal). Every other ray misses: its pixel is the background, without setting the
+// ray up.
+PixelRect footprint(const CameraFrame &cam, const RaySpace &space);
 
 // A fixed fraction in [0, 1) per pixel (an integer hash: the same on every run and machine).
 double pixel_jitter(uint32_t x, uint32_t y);

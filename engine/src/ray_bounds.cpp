@@ -82,12 +82,8 @@ void build_ray_bounds(const Engine &e, const PreparedRender &pr, RayBounds *out)
     *out = b;
     if (!octree || o.projection != Projection::Composite || o.preintegrate || !screen.valid || rs.top < 1) return;
 
-    // make_ray() runs in double from the eye: its rays stray from the pixels' ideal rays by a few
-    // ulps of the largest coordinate it handles. The widened octants absorb up to a cell of that;
-    // for an eye so far away that more is possible (10^15 voxels and beyond), no bounds.
-    double largest = (cam.half_width + cam.half_height) / space.reference;
-    for (int a = 0; a < 3; ++a) largest += std::fabs(cam.eye[a] / space.spacing[a]) + double(rs.volume.dim[a]);
-    if (!(256.0 * std::ldexp(largest, -53) < 0.5)) return;
+    // The widened octants absorb up to a cell of the rays' straying from the ideal rays.
+    if (!rays_near_ideal(cam, space)) return;
 
     b.orthographic = cam.orthographic;
     const uint32_t longest = cam.width > cam.height ? cam.width : cam.height;

@@ -146,7 +146,7 @@ hso_status check_image(const hso_image &im, size_t *stride) {
     return HSO_OK;
 }
 
-// A tile no ray of which reaches the volume (outside a brick's footprint): the background.
+// A tile no ray of which reaches the volume (outside its footprint): the background.
 void clear_rect(const PreparedRender &pr, PixelRect rect, unsigned char *pixels) {
     const float empty[4] = {0.0f, 0.0f, 0.0f, 0.0f};
     const size_t pixel = pr.float_pixels ? 16 : 4;
@@ -372,7 +372,7 @@ hso_status prepare_render(Engine *e, const hso_render_desc *desc, const hso_imag
         s != HSO_OK)
         return s;
     if (!e->tf.set) return HSO_ERROR_NO_TRANSFER_FUNCTION;
-    out->footprint = brick_footprint(out->camera, out->space);
+    out->footprint = footprint(out->camera, out->space);
     out->float_pixels = enum_bits(image->format) == HSO_FORMAT_RGBA32F;
     bake_for_step(e, out->options.step);
     if (out->options.preintegrate) bake_segments_for_step(e, out->options.step);

@@ -84,7 +84,7 @@ struct PreparedRender {
     RenderSetup setup;
     CameraFrame camera;
     RaySpace space;
-    PixelRect footprint;     // the pixels whose rays can reach the volume (a brick's share)
+    PixelRect footprint;     // the pixels whose rays can reach the volume (or a brick's share)
     size_t stride;           // image row stride in bytes
     bool float_pixels;
     LaneOctree lane_octree;  // for the SIMD kernels' traversal across rays
