@@ -83,6 +83,11 @@ struct SceneResult {
     bool identical;
 };
 
+// ns per unit of work per core: a render's time over both workers, divided by the work.
+double ns_per_core(double ms, uint32_t workers, double count) {
+    return count > 0 ? ms * 1e6 * workers / count : std::nan("");
+}
+
 }  // namespace
 
 void run_baseline(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings) {
@@ -106,7 +111,10 @@ void run_baseline(const BenchOptions &o, DatasetCache &data, Report &report, Fin
     if (o.simd != HSO_SIMD_AUTO) extra = {"--simd", hso_tools::simd_name(o.simd)};
 
     Table scenes{"baseline", {"dataset", "tf", "projection", label + " ms", "this build ms", label + " / this build",
-                              "identical", "this build = bench render"}};
+                              "identical", "this build = bench render", "ns / sample / core", "ns / ray hit / core",
+                              "samples / run", "node visits / ray hit"}};
+    Table scaling{"baseline_steps", {"dataset", "tf", "step 1 ms", "step 2 ms", "step 4 ms", "step 4 / step 1",
+                                     "node visits / ray hit at 1", "at 4"}};
     std::vector<SceneResult> results;
     std::set<std::string> levels_seen;
     for (const std::string &name : o.datasets) {
@@ -124,15 +132,16 @@ void run_baseline(const BenchOptions &o, DatasetCache &data, Report &report, Fin
                 std::vector<std::string> new_args = scene_args(o, bd, kind, parallel, new_image);
                 new_args.insert(new_args.end(), extra.begin(), extra.end());
                 std::vector<double> old_ms, new_ms;
+                RenderProcess counted{};
                 for (uint32_t round = 0; round < o.baseline_rounds; ++round)
                     for (int turn = 0; turn < 2; ++turn) {
                         // Old first in even rounds, new first in odd ones.
                         if ((turn == 0) == (round % 2 == 0)) {
                             old_ms.push_back(run_render_process(o.baseline_render, old_args).render_median_ms);
                         } else {
-                            const RenderProcess p = run_render_process(render, new_args);
-                            new_ms.push_back(p.render_median_ms);
-                            levels_seen.insert(p.simd.empty() ? "unknown" : p.simd);
+                            counted = run_render_process(render, new_args);
+                            new_ms.push_back(counted.render_median_ms);
+                            levels_seen.insert(counted.simd.empty() ? "unknown" : counted.simd);
                         }
                     }
                 uint32_t w0, h0, w1, h1;
@@ -150,8 +159,37 @@ void run_baseline(const BenchOptions &o, DatasetCache &data, Report &report, Fin
                 const double ratio = old_median / new_median;
                 findings.baseline_over_new.push_back(ratio);
                 results.push_back(SceneResult{kind, projection, ratio, identical});
+                const double per_sample = ns_per_core(new_median, o.workers, counted.samples);
+                const double per_hit = ns_per_core(new_median, o.workers, counted.rays_hit);
+                (shade_for(kind) ? findings.opaque_ns_per_ray_hit : findings.translucent_ns_per_sample)
+                    .push_back(shade_for(kind) ? per_hit : per_sample);
                 scenes.add({text_cell(name), text_cell(kind), text_cell(projection), number_cell(old_median, 1),
-                            number_cell(new_median, 1), ratio_cell(ratio), bool_cell(identical), bool_cell(same_scene)});
+                            number_cell(new_median, 1), ratio_cell(ratio), bool_cell(identical), bool_cell(same_scene),
+                            number_cell(per_sample, 1), number_cell(per_hit, 1),
+                            number_cell(counted.runs > 0 ? counted.samples / counted.runs : std::nan(""), 1),
+                            number_cell(counted.rays_hit > 0 ? counted.node_visits / counted.rays_hit : std::nan(""), 1)});
+                // How the frame follows the step: this build alone, translucent, perspective.
+                if (shade_for(kind) || parallel) continue;
+                std::vector<double> at[3];
+                RenderProcess first{}, last{};
+                const double coarse[3] = {1.0, 2.0, 4.0};
+                for (uint32_t round = 0; round < o.baseline_rounds; ++round)
+                    for (int i = 0; i < 3; ++i) {
+                        BenchOptions step_o = o;
+                        step_o.step = coarse[i];
+                        std::vector<std::string> args = scene_args(step_o, bd, kind, parallel, new_image);
+                        args.insert(args.end(), extra.begin(), extra.end());
+                        const RenderProcess p = run_render_process(render, args);
+                        at[i].push_back(p.render_median_ms);
+                        if (i == 0) first = p;
+                        if (i == 2) last = p;
+                    }
+                const double ms1 = median_of(at[0]), ms2 = median_of(at[1]), ms4 = median_of(at[2]);
+                findings.step4_over_step1.push_back(ms4 / ms1);
+                scaling.add({text_cell(name), text_cell(kind), number_cell(ms1, 1), number_cell(ms2, 1),
+                             number_cell(ms4, 1), percent_cell(ms4 / ms1),
+                             number_cell(first.rays_hit > 0 ? first.node_visits / first.rays_hit : std::nan(""), 1),
+                             number_cell(last.rays_hit > 0 ? last.node_visits / last.rays_hit : std::nan(""), 1)});
             }
         }
     }
@@ -188,8 +226,14 @@ void run_baseline(const BenchOptions &o, DatasetCache &data, Report &report, Fin
         + std::to_string(o.baseline_rounds) + " processes of each per scene, old and new alternating (old first in "
         "even rounds), and the table gives the median over them. `identical` compares the two processes' float "
         "EXR images bit for bit; `this build = bench render` compares this build's with hso-bench's own render of the "
-        "scene, which shows the arguments describe the scene the paper section renders.");
-    sec.tables = {summary, scenes};
+        "scene, which shows the arguments describe the scene the paper section renders. This build's cost per core "
+        "is its median time x " + std::to_string(o.workers) + " workers over the work its last process counted: "
+        "per composited sample (`stats.samples`) and per ray that hits the volume (`stats.rays_hit`).");
+    sec.paragraphs.push_back(
+        "How the frame follows the step (`baseline_steps`): this build alone, each translucent scene in perspective at "
+        "steps 1, 2 and 4, the same arguments otherwise, " + std::to_string(o.baseline_rounds) +
+        " processes per step, medians.");
+    sec.tables = {summary, scenes, scaling};
     report.sections.push_back(sec);
 }
 

@@ -38,6 +38,10 @@ struct Findings {
     std::string baseline_label;                            // "e27184b"
     std::vector<double> baseline_over_new;
     uint64_t baseline_compared = 0, baseline_identical = 0;
+    // This build's cost in those scenes, per core (ms x workers): translucent scenes per
+    // composited sample, opaque ones per ray that hits the volume; and translucent scenes'
+    // time at step 4 / at step 1 (perspective).
+    std::vector<double> translucent_ns_per_sample, opaque_ns_per_ray_hit, step4_over_step1;
     // peers: per scene, VTK fixed-point's time at step 1 / hso's time at the coarsest step
     // reaching VTK's step-1 error (mapper events; whole Render() call). peers_note: why not run.
     std::vector<double> vtk_over_hso_raycast, vtk_over_hso_frame;

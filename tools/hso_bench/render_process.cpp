@@ -38,7 +38,12 @@ RenderProcess run_render_process(const std::string &binary, const std::vector<st
     const double ms = median.empty() ? 0.0 : std::strtod(median.c_str(), &end);
     if (median.empty() || end == median.c_str() || !(ms > 0.0))
         throw hso_tools::ToolError(command + ": no timings_ms.render_median in its output");
-    return RenderProcess{ms, raw_value(r.out, "simd")};
+    const auto stat = [&](const char *key) {
+        const std::string v = raw_value(r.out, key);
+        return v.empty() ? 0.0 : std::strtod(v.c_str(), nullptr);
+    };
+    return RenderProcess{ms, raw_value(r.out, "simd"), stat("rays_hit"), stat("samples"), stat("runs"),
+                         stat("node_visits")};
 }
 
 }  // namespace hso_bench

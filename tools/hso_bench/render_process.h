@@ -1,5 +1,5 @@
-// One hso-render process for one scene: run it with --json and read the two things the baseline
-// section needs from its report (the median of the hso_render calls alone and the SIMD level).
+// One hso-render process for one scene: run it with --json and read what the baseline section
+// needs from its report (the median of the hso_render calls alone, the SIMD level, the counters).
 #pragma once
 
 #include <string>
@@ -10,6 +10,7 @@ namespace hso_bench {
 struct RenderProcess {
     double render_median_ms;   // timings_ms.render_median
     std::string simd;          // settings.simd; "" for a build from before the SIMD core
+    double rays_hit, samples, runs, node_visits;   // stats (0 where the report has none)
 };
 
 // Runs `binary args...` (args must include --json). Throws ToolError with the process's

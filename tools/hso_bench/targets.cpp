@@ -16,8 +16,11 @@ std::vector<double> scene_values(const Findings &f, double SceneRatios::*field, 
     return v;
 }
 
+// How a target's figures read: a ratio ("1.31x"), a share ("12.50%") or a plain number (ns).
+enum class Unit { Ratio, Percent, Number };
+
 void add(Table &t, const std::string &target, const std::string &over, const std::vector<double> &values,
-         double threshold, bool at_least, bool percent = false, bool worst = false) {
+         double threshold, bool at_least, Unit unit = Unit::Ratio, bool worst = false) {
     if (values.empty()) {
         t.add({text_cell(target), text_cell(over), text_cell("-"), text_cell("-"), text_cell("-"), text_cell("not measured")});
         return;
@@ -26,7 +29,9 @@ void add(Table &t, const std::string &target, const std::string &over, const std
     // keep (memory) on the worst one.
     const double g = worst ? (at_least ? min_of(values) : max_of(values)) : geomean_of(values);
     const bool met = at_least ? g >= threshold : g <= threshold;
-    auto cell = [&](double v) { return percent ? percent_cell(v) : ratio_cell(v); };
+    auto cell = [&](double v) {
+        return unit == Unit::Percent ? percent_cell(v) : unit == Unit::Number ? number_cell(v, 1) : ratio_cell(v);
+    };
     t.add({text_cell(target), text_cell(over), cell(g), cell(min_of(values)), cell(max_of(values)),
            bool_cell(met, "met", "MISSED")});
 }
@@ -53,8 +58,10 @@ Section targets_section(const Findings &f) {
         scene_values(f, &SceneRatios::dm_over_hs_exact, false), 1.0, true);
     add(t, "distance-map preprocessing >= 70x the half-skewed build (C + H)", "datasets x transfer functions",
         f.dm_over_structure_build, 70.0, true);
-    add(t, "H memory <= 12.5% of C, in bytes (worst dataset)", "datasets", f.h_over_c_memory, 0.125, false, true, true);
-    add(t, "H nodes <= 12.5% of C nodes (worst dataset)", "datasets", f.h_over_c_nodes, 0.125, false, true, true);
+    add(t, "H memory <= 12.5% of C, in bytes (worst dataset)", "datasets", f.h_over_c_memory, 0.125, false,
+        Unit::Percent, true);
+    add(t, "H nodes <= 12.5% of C nodes (worst dataset)", "datasets", f.h_over_c_nodes, 0.125, false, Unit::Percent,
+        true);
     add(t, "two workers >= 1.9x one worker (half-skewed render)", "datasets", f.two_over_one_worker, 1.9, true);
     add(t, "half-skewed within 1.5x of the oracle (template leaps)", "all scenes",
         scene_values(f, &SceneRatios::hs_template_over_oracle, false), 1.5, false);
@@ -63,10 +70,20 @@ Section targets_section(const Findings &f) {
     add(t, "`none` at the widest SIMD level" + (f.widest_level.empty() ? std::string() : " (" + f.widest_level + ")") +
                " >= 5x the scalar level",
         "datasets (translucent, perspective)", f.none_scalar_over_widest, 5.0, true);
-    add(t, "default accelerator >= 4x " + f.baseline_label, "scenes, side by side", f.baseline_over_new, 4.0, true);
+    // Issue 25 (against e37bf61): the default renderer 2x, a visible sample at the cost of a dense
+    // one, an opaque ray at 100 ns, and a frame that follows the step.
+    add(t, "default accelerator >= 2x " + f.baseline_label, "scenes, side by side", f.baseline_over_new, 2.0, true);
+    add(t, "translucent <= 6 ns per composited sample per core", "translucent scenes, side by side",
+        f.translucent_ns_per_sample, 6.0, false, Unit::Number);
+    add(t, "opaque <= 100 ns per ray hit per core", "opaque scenes, side by side", f.opaque_ns_per_ray_hit, 100.0,
+        false, Unit::Number);
+    add(t, "a translucent frame at step 4 <= 40% of its step-1 time", "translucent scenes, perspective",
+        f.step4_over_step1, 0.40, false, Unit::Percent);
     // Issue 10: hso's time to VTK's step-1 error; the ray cast ratio is the one judged (VTK's
     // mapper alone against hso's render), the frame ratio is shown beside it.
     const std::string peer_over = f.peers_note.empty() ? "scenes (datasets x tfs), measured" : "peers " + f.peers_note;
+    add(t, "hso reaches VTK fixed-point's step-1 error >= 5x faster (VTK ray cast time; issue 25)", peer_over,
+        f.vtk_over_hso_raycast, 5.0, true);
     add(t, "hso reaches VTK fixed-point's step-1 error >= 10x faster (VTK ray cast time)", peer_over,
         f.vtk_over_hso_raycast, 10.0, true);
     add(t, "hso reaches VTK fixed-point's step-1 error >= 10x faster (VTK whole frame)", peer_over,
