@@ -268,7 +268,11 @@ if(TARGET hso-view AND TARGET hso-render AND Python3_Interpreter_FOUND)
                                  $<TARGET_FILE:hso-view> $<TARGET_FILE:hso-render> ${HSO_DATA_DIR})
   add_test(NAME view_browser COMMAND ${view_python} ${CMAKE_CURRENT_SOURCE_DIR}/view/view_browser_test.py
                                      $<TARGET_FILE:hso-view> $<TARGET_FILE:hso-render> ${HSO_DATA_DIR})
-  set_tests_properties(view_api view_browser PROPERTIES SKIP_RETURN_CODE 77 LABELS "view")
+  # Issue 27: hostile connections, headers and bodies, over raw sockets (view_load.py measures
+  # the same under load; it times things, so it is not a test).
+  add_test(NAME view_limits COMMAND ${view_python} ${CMAKE_CURRENT_SOURCE_DIR}/view/view_limits_test.py
+                                    $<TARGET_FILE:hso-view> ${HSO_DATA_DIR})
+  set_tests_properties(view_api view_browser view_limits PROPERTIES SKIP_RETURN_CODE 77 LABELS "view")
 endif()
 
 # The other tests that start tool processes (hso-render, hso-info, hso-view, some reading DICOM
@@ -276,7 +280,7 @@ endif()
 # 1500 s is CTest's own default when include(CTest) sets one (enable_testing() alone sets
 # none): about ten times the slowest of them, cli_hostile_input (70 s Release, 140 s ASan, with
 # ctest -j2 on two cores).
-foreach(spawning_test io_library tools_cli cli_hostile_input cli_write_safety view_api view_browser)
+foreach(spawning_test io_library tools_cli cli_hostile_input cli_write_safety view_api view_browser view_limits)
   if(TEST ${spawning_test})
     set_tests_properties(${spawning_test} PROPERTIES TIMEOUT 1500)
   endif()

@@ -343,12 +343,21 @@ TEST_CASE("bricks the engine refuses, and renders a brick cannot do") {
         {"owning nothing", [](hso_volume_desc &d) { d.owned_end[1] = d.owned_first[1]; }},
         {"a global dim of 0", [](hso_volume_desc &d) { d.global_dims[2] = 0; }},
         {"an offset past the owned voxels", [](hso_volume_desc &d) { d.brick_offset[1] = 1; }},
+        // Issue 27: brick fields the engine would ignore (it would render the whole array).
+        {"owned voxels with global_dims 0", [](hso_volume_desc &d) { d.global_dims[0] = d.global_dims[1] = d.global_dims[2] = 0; }},
+        {"only an offset", [](hso_volume_desc &d) {
+             std::fill(d.global_dims, d.global_dims + 3, 0u);
+             std::fill(d.owned_first, d.owned_first + 3, 0u);
+             std::fill(d.owned_end, d.owned_end + 3, 0u);
+             d.brick_offset[2] = 3;
+         }},
     };
     for (const Bad &b : bad) {
         CAPTURE(std::string(b.what));
         hso_engine_desc d = brick_desc(v, low);
         b.edit(d.volume);
         CHECK(status_of(d) == HSO_ERROR_INVALID_BRICK);
+        CHECK(Engine(d).status() == HSO_ERROR_INVALID_BRICK);
     }
     Engine e(brick_desc(v, low));
     REQUIRE(e.status() == HSO_OK);
@@ -367,4 +376,33 @@ TEST_CASE("bricks the engine refuses, and renders a brick cannot do") {
     CHECK(hso_render(e.get(), &rd, &image, &s) == HSO_OK);
     CHECK(s.lattice_points == 0);  // the box lies wholly in the other brick
     CHECK(std::string(hso_status_string(HSO_ERROR_INVALID_BRICK)).find("brick") != std::string::npos);
+}
+
+// Issue 27: hso.h asks for two ghost layers with shading (its gradients read one voxel past the
+// filter); a brick with one renders unshaded and refuses a shaded render, writing nothing.
+TEST_CASE("a brick with one ghost layer renders, but not shaded") {
+    const Volume v = global_volume();
+    const Brick low = make_bricks(v, {{{18}, {}, {}}})[0];
+    hso_engine_desc one = brick_desc(v, low);
+    one.volume.owned_end[0] = one.volume.dims[0] - 1;  // one held layer past the owned voxels
+    Engine e(one);
+    REQUIRE(e.status() == HSO_OK);
+    set_table(e, band_table(0, 255, 150, 255, 0.7f));
+    hso_render_desc rd{};
+    rd.camera = orbit(v, 200.0, -30.0, 1.4, false);
+    hso_render_stats s;
+    CHECK(render_f32(e, rd, kSize, kSize, &s).size() == size_t(kSize) * kSize * 4);
+    CHECK(s.lattice_points > 0);
+    rd.shading = HSO_SHADING_PHONG;
+    std::vector<float> px(size_t(kSize) * kSize * 4, -1.0f);
+    hso_image image{px.data(), kSize, kSize, 0, HSO_FORMAT_RGBA32F};
+    s.rays = 7;
+    CHECK(hso_render(e.get(), &rd, &image, &s) == HSO_ERROR_INVALID_BRICK);
+    CHECK(s.rays == 0);
+    CHECK(std::all_of(px.begin(), px.end(), [](float p) { return p == -1.0f; }));
+    // The same brick with its second layer shades.
+    Engine two(brick_desc(v, low));
+    REQUIRE(two.status() == HSO_OK);
+    set_table(two, band_table(0, 255, 150, 255, 0.7f));
+    CHECK(hso_render(two.get(), &rd, &image, &s) == HSO_OK);
 }

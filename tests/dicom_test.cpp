@@ -11,6 +11,7 @@
 #include <gdcmTrace.h>
 #include <gdcmWriter.h>
 #include <dirent.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 
@@ -490,6 +491,40 @@ TEST_CASE("refused: colour, MONOCHROME1, non-integral rescale, values beyond 16 
     CHECK(contains(refusal([](int, Spec *s) { s->slope = "100"; }), "fit neither int16 nor uint16"));
     CHECK(contains(refusal([](int, Spec *s) { s->position = ""; }), "has no ImagePositionPatient"));
     CHECK(contains(refusal([](int, Spec *s) { s->position = "1\\2"; }), "is not three numbers"));
+}
+
+// Issue 27: a claim costs nothing until the bytes exist. Two 1 KB files whose Rows and Columns
+// claim 16384 x 16384 16-bit slices (512 MiB each, 1 GiB as a volume) are refused before
+// anything is allocated for them: the helper process that read them stayed small (the largest
+// resident size of any child so far, from getrusage; the cases above start only small ones).
+TEST_CASE("size claims: slices larger than their files are refused before allocating") {
+    TempDir dir;
+    for (int z = 0; z < 2; ++z) {
+        Spec s = ct_slice(z);
+        s.rows = s.cols = 16384;
+        write_dicom(dir.path("claim" + std::to_string(z) + ".dcm"), s);
+    }
+    CHECK(contains(load_error(dir.dir()), "the file is cut short: its pixel data needs 536870912 bytes, the file holds 256"));
+    rusage children{};
+    REQUIRE(getrusage(RUSAGE_CHILDREN, &children) == 0);
+    CHECK_MESSAGE(children.ru_maxrss < 512 * 1024, "a reader child reached " << children.ru_maxrss << " KiB");
+}
+
+// --max-voxels: the series' dims against the cap, before any pixel data is looked at.
+TEST_CASE("size claims: a series over --max-voxels is refused") {
+    TempDir ct;
+    write_ct_series(ct);
+    hso_tools::VolumeOverrides o;
+    o.max_voxels = kCols * kRows * kSlices - 1;
+    std::string e = "(no error)";
+    try {
+        hso_tools::load_volume(ct.dir(), o);
+    } catch (const hso_tools::ToolError &x) {
+        e = x.what();
+    }
+    CHECK(contains(e, "16x8x6 is 768 voxels, more than the 767 a volume may have"));
+    o.max_voxels = kCols * kRows * kSlices;
+    check_ct(hso_tools::load_volume(ct.dir(), o));
 }
 
 TEST_CASE("non-image objects only, a non-DICOM .dcm and a corrupt DICM file") {

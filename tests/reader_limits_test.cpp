@@ -188,3 +188,42 @@ TEST_CASE("Transfer-function files: regular files within the 1 MiB cap only") {
     write_text(t.path("over.tf"), text + "x");
     CHECK(contains(tf_error(t.path("over.tf")), "1048577 bytes, more than the 1048576"));
 }
+
+// Issue 27: the volume cap is a stated number of voxels (--max-voxels, default 2^32), checked
+// by every reader as soon as it knows the dims, before it reads or allocates voxels; a box read
+// is capped by the box it holds, not by the whole file.
+TEST_CASE("Every reader refuses a volume over --max-voxels before reading its voxels") {
+    TempDir t;
+    const Bytes ramp = ramp_u8();  // 5 x 4 x 3 = 60 voxels
+    write_file(t.path("r_5x4x3_uint8.raw"), ramp);
+    write_file(t.path("r_5x4x3_uint8.raw.gz"), gzip_bytes(ramp));
+    write_file(t.path("r.nrrd"), concat(text_bytes("NRRD0004\ntype: uchar\ndimension: 3\nsizes: 5 4 3\nencoding: raw\n\n"), ramp));
+    write_file(t.path("r.mha"), concat(text_bytes("ObjectType = Image\nNDims = 3\nDimSize = 5 4 3\nElementType = MET_UCHAR\n"
+                                                  "ElementDataFile = LOCAL\n"), ramp));
+    write_file(t.path("r.nii"), concat(nifti_header(NiftiFields{}), ramp));
+    VolumeOverrides capped;
+    capped.max_voxels = 59;
+    VolumeOverrides exact;
+    exact.max_voxels = 60;
+    for (const char *name : {"r_5x4x3_uint8.raw", "r_5x4x3_uint8.raw.gz", "r.nrrd", "r.mha", "r.nii"}) {
+        CAPTURE(name);
+        CHECK(contains(load_error(t.path(name), capped), "5x4x3 is 60 voxels, more than the 59 a volume may have"));
+        CHECK(load_error(t.path(name), exact).empty());
+    }
+    VolumeOverrides raw = dims_8();
+    raw.max_voxels = 511;
+    write_file(t.path("eight.bin"), Bytes(512, 7));
+    CHECK(contains(load_error(t.path("eight.bin"), raw), "--max-voxels N raises the limit"));
+    // The default: a 10-byte file named 65535^3 claims 2.8e14 voxels and is refused by the cap
+    // and its size alike, before anything is allocated.
+    write_file(t.path("big_65535x65535x65535_uint8.raw.gz"), gzip_bytes(Bytes(10, 0)));
+    CHECK(contains(load_error(t.path("big_65535x65535x65535_uint8.raw.gz")), "more than the 4294967296 a volume may have"));
+    // A box read holds the box: 2 x 4 x 3 voxels of the file's 60 fit a cap of 24.
+    VolumeOverrides box_cap;
+    box_cap.max_voxels = 24;
+    const hso_tools::VoxelBox box{{0, 0, 0}, {2, 4, 3}};
+    CHECK(hso_tools::load_volume_box(t.path("r.nrrd"), box_cap, box).voxel_count() == 24);
+    box_cap.max_voxels = 23;
+    CHECK_THROWS_WITH_AS(hso_tools::load_volume_box(t.path("r.nrrd"), box_cap, box),
+                         doctest::Contains("2x4x3 is 24 voxels"), hso_tools::ToolError);
+}

@@ -100,12 +100,13 @@ if(HSO_BUILD_MPI)
   add_subdirectory(hso_render_mpi)
 endif()
 
-# hso-view: the volume in a browser; needs cpp-httplib (Debian libcpp-httplib-dev).
-pkg_check_modules(HTTPLIB IMPORTED_TARGET cpp-httplib)
-if(HTTPLIB_FOUND)
+# hso-view: the volume in a browser; its HTTP server is Boost.Beast (header-only; Debian
+# libboost-dev), which bounds what cpp-httplib 0.11 could not (docs/VIEWER.md, "Limits").
+find_package(Boost 1.70 QUIET)
+if(Boost_FOUND)
   add_subdirectory(hso_view)
 else()
-  message(STATUS "hso: cpp-httplib not found; hso-view is not built")
+  message(STATUS "hso: Boost (libboost-dev) not found; hso-view is not built")
 endif()
 
 # libhso_io (tools/include/hso/hso_io.h): the readers, presets and camera above for C programs,

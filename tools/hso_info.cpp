@@ -25,6 +25,7 @@ slices.
 
   --dims X Y Z  --type uint8|uint16|int16|float32  --spacing X Y Z   (as for hso-render)
   --series N|UID  which DICOM series of a directory holding several (they are listed)
+  --max-voxels N  refuse volumes (a header's claim) of more voxels (default 4294967296 = 2^32)
   --levels N    octree levels for the memory estimate (6)
   --threads N   workers for the memory estimate (2)
   --json        print JSON instead of text

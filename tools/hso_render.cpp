@@ -35,6 +35,7 @@ printf pattern (slice_%03d.png) of TIFF/PNG slices.
 
 volume      --dims X Y Z  --type uint8|uint16|int16|float32  --spacing X Y Z
             --series N|UID (which DICOM series of a directory holding several)
+            --max-voxels N (refuse a volume, as its header claims it, of more voxels; 2^32)
 transfer    --tf FILE|PRESET   (default: the dataset's preset)   --list-presets
             --opaque           (use the dataset's isosurface-like preset)
             --labels FILE      (the volume is a label map: integer labels, each coloured by
@@ -215,14 +216,14 @@ int run(int argc, char **argv) {
         bar.update(0);
         for (uint32_t f = 0; f < o.turntable; ++f) {
             rd.camera = camera_at(o.azimuth + 360.0 * f / o.turntable);
-            check_render(hso_render(session->get(), &rd, &image, &stats), o.max_samples);
+            check_render(hso_render(session->get(), &rd, &image, &stats), o.max_samples, volume);
             times.push_back(double(stats.nanoseconds) * 1e-6);
             write_image(frame_path(o.output, f), o.width, o.height, pixels.data(), is_float);
             bar.update(f + 1);
         }
     } else {
         for (uint32_t f = 0; f < o.frames; ++f) {
-            check_render(hso_render(session->get(), &rd, &image, &stats), o.max_samples);
+            check_render(hso_render(session->get(), &rd, &image, &stats), o.max_samples, volume);
             times.push_back(double(stats.nanoseconds) * 1e-6);
         }
         if (!o.output.empty()) write_image(o.output, o.width, o.height, pixels.data(), is_float);

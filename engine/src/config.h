@@ -26,6 +26,7 @@ struct VolumeConfig {
     bool brick;
     uint32_t global_dims[3];  // = dims when not a brick
     uint32_t offset[3], owned_first[3], owned_end[3];
+    bool shading_ghosts;      // two ghost layers on every inner side (or not a brick): shading allowed
 };
 
 struct EngineConfig {

@@ -43,8 +43,11 @@ hso_status resolve_orientation(const hso_volume_desc &v, VolumeConfig *out) {
 hso_status resolve_brick(const hso_volume_desc &v, VolumeConfig *out) {
     const bool brick = v.global_dims[0] || v.global_dims[1] || v.global_dims[2];
     out->brick = brick;
+    out->shading_ghosts = true;
     for (int a = 0; a < 3; ++a) {
         if (!brick) {
+            // Brick fields without global_dims would be ignored: the caller meant a brick.
+            if (v.brick_offset[a] || v.owned_first[a] || v.owned_end[a]) return HSO_ERROR_INVALID_BRICK;
             out->global_dims[a] = out->owned_end[a] = out->dims[a];
             out->offset[a] = out->owned_first[a] = 0;
             continue;
@@ -54,6 +57,8 @@ hso_status resolve_brick(const hso_volume_desc &v, VolumeConfig *out) {
         if (g < 1 || g > HSO_MAX_DIM || held_end > g || first < o || first >= end || end > held_end)
             return HSO_ERROR_INVALID_BRICK;
         if ((first > 0 && first < o + 1) || (end < g && end + 1 > held_end)) return HSO_ERROR_INVALID_BRICK;
+        // Shading's gradients read one voxel further: a second ghost layer (checked per render).
+        if ((first > 0 && first < o + 2) || (end < g && end + 2 > held_end)) out->shading_ghosts = false;
         out->global_dims[a] = uint32_t(g);
         out->offset[a] = uint32_t(o);
         out->owned_first[a] = uint32_t(first);

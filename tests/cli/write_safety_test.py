@@ -9,8 +9,9 @@ allocating; --json output is valid JSON whatever bytes the file names hold.
 
 Everything runs in a fresh temporary directory, each case in its own subdirectory, whose
 exact listing afterwards is checked. Write failures come from RLIMIT_FSIZE (ulimit -f) set in
-the tool's process; allocation failures would come from RLIMIT_AS (1 GiB) set there. Nothing is
-timed.
+the tool's process, and as root from a full disk (ENOSPC): a tmpfs of two pages per case
+(skipped, with a note, where mounting is not allowed); allocation failures would come from
+RLIMIT_AS (1 GiB) set there. Nothing is timed.
 
 usage: write_safety_test.py HSO_RENDER HSO_DIFF [-j N] [--keep]
 """
@@ -103,10 +104,40 @@ class Case:
         self.absent = absent      # fragments stderr must not contain
 
 
-def cases(address_limit):
+def mount_full_disk(path):
+    """A tmpfs of two pages at path (as root); None if mounted, else why not."""
+    os.mkdir(path)
+    if os.geteuid() != 0:
+        return "not root"
+    p = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=8k,mode=0755", "hso-enospc", path],
+                       stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+    return None if p.returncode == 0 else p.stdout.decode(errors="replace").strip() or "mount failed"
+
+
+def cases(address_limit, full_disks=()):
     good = "{in}/ball_8x8x8_uint8.raw"
     missing = "{in}/no_such_volume_8x8x8_uint8.raw"
     c = []
+
+    # A full disk (issue 27): the old file (one page) fits, the new image (a 512x512 render,
+    # tens of KiB) does not; the write fails with ENOSPC, the old file and nothing else remains.
+    for disk, ext in zip(full_disks, ("png", "exr", "tif")):
+        out = os.path.join(disk, "out." + ext)
+
+        def old_on_disk(d, out=out):
+            write(out, OLD)
+
+        def disk_unchanged(d, out_, err, disk=disk, out=out):
+            problems = []
+            if os.listdir(disk) != [os.path.basename(out)]:
+                problems.append("the full disk holds %s" % os.listdir(disk))
+            if read(out) != OLD:
+                problems.append("the old file changed")
+            return problems
+        c.append(Case("%s write on a full disk (ENOSPC): old file kept, no temporary" % ext, "render",
+                      [good, "--size", "512x512", "--quiet", "-o", out], 1,
+                      "out.%s: cannot write image (No space left on device)" % ext,
+                      prepare=old_on_disk, check=disk_unchanged, absent=(".hso",)))
 
     def with_old(*names):
         def prepare(d):
@@ -377,7 +408,15 @@ def main():
     os.mkdir(inputs)
     os.mkdir(os.path.join(root, "victims"))
     write(os.path.join(inputs, "ball_8x8x8_uint8.raw"), ball(8))
-    selected = cases(None if sanitized(tools["diff"]) else ONE_GIB)
+    full_disks, why_not = [], None
+    for ext in ("png", "exr", "tif"):
+        disk = os.path.join(root, "full-" + ext)
+        why_not = mount_full_disk(disk)
+        if why_not:
+            print("note: ENOSPC cases skipped: cannot mount a tmpfs (%s); the ulimit -f cases stand in" % why_not)
+            break
+        full_disks.append(disk)
+    selected = cases(None if sanitized(tools["diff"]) else ONE_GIB, full_disks)
     failed = 0
     with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, args.j)) as pool:
         futures = [pool.submit(run_case, c, tools, inputs, root, i) for i, c in enumerate(selected)]
@@ -391,6 +430,8 @@ def main():
             else:
                 print("ok:   %s" % c.name)
     print("%d of %d cases passed" % (len(selected) - failed, len(selected)))
+    for disk in full_disks:
+        subprocess.run(["umount", disk])
     if not args.keep:
         shutil.rmtree(root, ignore_errors=True)
     else:

@@ -101,5 +101,34 @@ check "too many ranks: exit 1" test "$rc" -eq 1
 check "too many ranks: said" grep -q "too many processes" err.txt
 check "no image from a failed run" test ! -e never.png
 
+# Ranks that disagree stop (issue 27), before any collective that would wait for them: each
+# launched with its own command line (MPMD), or reading a different file under the same name.
+mpmd() { timeout 120 "$mpiexec" --oversubscribe "$@"; }
+mpmd -np 1 "$tools/hso-render-mpi" "$volume" --size 32x32 --frames 2 -o never.png : \
+     -np 1 "$tools/hso-render-mpi" "$volume" --size 32x32 --frames 3 -o never.png >out.txt 2>err.txt
+rc=$?
+check "ranks given different --frames: exit 1, no hang" test "$rc" -eq 1
+check "ranks given different --frames: the option is named" \
+    grep -q "rank 1: the command line differs from rank 0's at --frames: '3' here, '2' on rank 0" err.txt
+mkdir -p here there
+printf 'NRRD0004\ntype: uchar\ndimension: 3\nsizes: 8 8 8\nencoding: raw\n\n' > here/v.nrrd
+head -c 512 /dev/zero >> here/v.nrrd
+printf 'NRRD0004\ntype: uchar\ndimension: 3\nsizes: 8 8 4\nencoding: raw\n\n' > there/v.nrrd
+head -c 256 /dev/zero >> there/v.nrrd
+mpmd -np 1 -wdir "$work/here" "$tools/hso-render-mpi" v.nrrd --size 32x32 -o "$work/never.png" : \
+     -np 1 -wdir "$work/there" "$tools/hso-render-mpi" v.nrrd --size 32x32 -o "$work/never.png" >out.txt 2>err.txt
+rc=$?
+check "ranks reading different files: exit 1" test "$rc" -eq 1
+check "ranks reading different files: the file and field are named" \
+    grep -q "rank 1: v.nrrd: not the volume rank 0 reads: dims 8x8x4 here, 8x8x8 on rank 0" err.txt
+head -c 512 /dev/urandom > there/v_8x8x8_uint8.raw
+head -c 512 /dev/zero > here/v_8x8x8_uint8.raw
+mpmd -np 1 -wdir "$work/here" "$tools/hso-render-mpi" v_8x8x8_uint8.raw --size 32x32 -o "$work/never.png" : \
+     -np 1 -wdir "$work/there" "$tools/hso-render-mpi" v_8x8x8_uint8.raw --size 32x32 -o "$work/never.png" >out.txt 2>err.txt
+rc=$?
+check "ranks reading different raw files of one size: exit 1" test "$rc" -eq 1
+check "ranks reading different raw files of one size: told by the hash" grep -q "hash of the first 64 KiB" err.txt
+check "no image from a disagreeing run" test ! -e never.png
+
 echo "render_mpi: $passes passed, $failures failed"
 [ "$failures" -eq 0 ]

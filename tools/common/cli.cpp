@@ -45,6 +45,10 @@ bool read_volume_option(ArgReader &r, const std::string &option, VolumeOverrides
         o->has_spacing = true;
     } else if (option == "--series") {
         o->series = next();
+    } else if (option == "--max-voxels") {
+        const double n = parse_number(next(), option, 1, 281462092005375.0);  // 65535^3
+        if (n != std::floor(n)) throw UsageError("--max-voxels takes a whole number");
+        o->max_voxels = uint64_t(n);
     } else {
         return false;
     }

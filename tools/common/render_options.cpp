@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 #include "datasets.h"
@@ -123,10 +124,27 @@ hso_render_desc render_desc(const RenderOptions &o, const hso_camera &camera) {
     return rd;
 }
 
-void check_render(hso_status s, uint64_t max_samples) {
+std::string degenerate_camera_cause(const VolumeFile &volume) {
+    if (!volume.orientation.given) return "";
+    double centre[3], diagonal = 0;
+    world_centre(volume, centre, &diagonal);
+    char where[160];
+    std::snprintf(where, sizeof where, "(%g, %g, %g) mm, %.3g box diagonals from the world origin", centre[0],
+                  centre[1], centre[2], std::sqrt(centre[0] * centre[0] + centre[1] * centre[1] + centre[2] * centre[2]) /
+                      (diagonal > 0 ? diagonal : 1));
+    return volume.path + ": its " + volume.orientation.source + " puts the volume's centre at " + where +
+           ", too far for a float camera to be held apart from its target (the origin or direction in the file "
+           "is wrong, or needs moving near 0)";
+}
+
+void check_render(hso_status s, uint64_t max_samples, const VolumeFile &volume) {
     if (s == HSO_ERROR_WORK_LIMIT)
         throw ToolError("render: the frame needs more than " + std::to_string(max_samples) +
                         " samples (--max-samples N raises the limit; 0 removes it)");
+    if (s == HSO_ERROR_INVALID_CAMERA) {
+        const std::string cause = degenerate_camera_cause(volume);
+        if (!cause.empty()) throw ToolError("render: degenerate camera: " + cause);
+    }
     check(s, "render");
 }
 

@@ -69,8 +69,13 @@ hso_camera render_camera(const RenderOptions &o, const VolumeFile &volume, doubl
 // The render desc of the options with `camera`.
 hso_render_desc render_desc(const RenderOptions &o, const hso_camera &camera);
 
-// Throws ToolError for HSO_ERROR_WORK_LIMIT with the --max-samples hint, else as check().
-void check_render(hso_status s, uint64_t max_samples);
+// Throws ToolError for HSO_ERROR_WORK_LIMIT with the --max-samples hint, for
+// HSO_ERROR_INVALID_CAMERA with degenerate_camera_cause(volume), else as check().
+void check_render(hso_status s, uint64_t max_samples, const VolumeFile &volume);
+// The tools aim every camera at the volume's box, so the engine finds one degenerate only when
+// floats cannot hold it apart from its target: the file placed the volume too far away. Names
+// the file, its header field and the volume's centre; "" when the file gave no orientation.
+std::string degenerate_camera_cause(const VolumeFile &volume);
 
 const char *accel_name(hso_accelerator a);
 const char *resume_name(hso_resume r);

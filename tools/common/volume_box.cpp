@@ -109,6 +109,9 @@ VolumeFile load_volume_box_counted(const std::string &path, const VolumeOverride
                                    BoxReadStats *stats, void (*progress)(double, void *), void *user) {
     const BoxSource s = open_box_source(path, overrides);
     check_box(path, box, s.info.dims);
+    uint32_t box_dims[3];
+    for (int a = 0; a < 3; ++a) box_dims[a] = box.end[a] - box.first[a];
+    check_voxel_claim(path, box_dims, overrides);  // what this read holds: the box
     const uint64_t sample = s.sample_bytes();
     PayloadTail tail;
     const std::vector<unsigned char> bytes =

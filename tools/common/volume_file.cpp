@@ -121,6 +121,14 @@ VolumeFile raw_layout(const std::string &path, const VolumeOverrides &o, Payload
     return v;
 }
 
+void check_voxel_claim(const std::string &path, const uint32_t dims[3], const VolumeOverrides &o) {
+    const uint64_t voxels = uint64_t(dims[0]) * dims[1] * dims[2];  // each <= 65535: no overflow
+    if (voxels > o.max_voxels)
+        throw ToolError(path + ": " + std::to_string(dims[0]) + "x" + std::to_string(dims[1]) + "x" +
+                        std::to_string(dims[2]) + " is " + std::to_string(voxels) + " voxels, more than the " +
+                        std::to_string(o.max_voxels) + " a volume may have (--max-voxels N raises the limit)");
+}
+
 VolumeFile load_volume(const std::string &path, const VolumeOverrides &o,
                        void (*progress)(double, void *), void *user) {
     VolumeFile v;
@@ -130,6 +138,7 @@ VolumeFile load_volume(const std::string &path, const VolumeOverrides &o,
     if (load_formatted_volume(path, o, progress, user, &v)) return v;
     PayloadRegion region;
     v = raw_layout(path, o, &region);
+    check_voxel_claim(path, v.dims, o);
     const uint64_t expected = v.voxel_count() * v.voxel_bytes();
     const std::vector<unsigned char> bytes = read_payload(region, expected, progress, user);
     v.storage.resize(size_t((expected + 1) / 2));

@@ -29,6 +29,11 @@ struct VolumeFile {
     uint64_t voxel_count() const { return uint64_t(dims[0]) * dims[1] * dims[2]; }
 };
 
+// The most voxels a reader takes unless --max-voxels says otherwise: 2^32 (2048 x 2048 x 1024,
+// 8 GiB at 16 bits). A header or name is a few bytes that can claim 65535^3; the claim is
+// refused before anything is allocated or decoded, whatever the machine's memory.
+constexpr uint64_t kDefaultMaxVoxels = uint64_t(1) << 32;
+
 // What the command line says about a volume; unset fields come from the file name.
 struct VolumeOverrides {
     bool has_dims = false, has_type = false, has_spacing = false;
@@ -36,7 +41,12 @@ struct VolumeOverrides {
     hso_voxel_type type = HSO_VOXEL_UINT8;
     float spacing[3] = {1, 1, 1};
     std::string series;  // DICOM: which series (its SeriesInstanceUID or 1-based number), "" = the only one
+    uint64_t max_voxels = kDefaultMaxVoxels;  // --max-voxels: the cap on what a read holds (a box read: the box)
 };
+
+// Throws ToolError naming path when dims claim more than overrides.max_voxels voxels. Every
+// reader calls it as soon as it knows the dims, before reading or allocating voxels.
+void check_voxel_claim(const std::string &path, const uint32_t dims[3], const VolumeOverrides &overrides);
 
 // Parses "uint8" / "uint16" / "int16" / "float32" (throws UsageError otherwise).
 hso_voxel_type parse_voxel_type(const std::string &text);

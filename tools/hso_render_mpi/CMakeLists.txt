@@ -23,7 +23,7 @@ if(NOT HSO_ICET_INCLUDE_DIR OR NOT HSO_ICET_CORE_LIBRARY OR NOT HSO_ICET_MPI_LIB
 endif()
 message(STATUS "hso: IceT ${HSO_ICET_CORE_LIBRARY}; MPI ${MPI_CXX_VERSION}")
 
-add_executable(hso-render-mpi hso_render_mpi.cpp icet_compositor.cpp)
+add_executable(hso-render-mpi hso_render_mpi.cpp icet_compositor.cpp rank_agreement.cpp)
 # IceT's and MPI's headers are not ours to keep -Werror clean.
 target_include_directories(hso-render-mpi SYSTEM PRIVATE ${HSO_ICET_INCLUDE_DIR})
 target_include_directories(hso-render-mpi PRIVATE ${PROJECT_SOURCE_DIR}/tools)

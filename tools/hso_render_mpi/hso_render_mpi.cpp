@@ -20,8 +20,11 @@
 #include "common/transfer_function_file.h"
 #include "common/volume_file.h"
 #include "icet_compositor.h"
+#include "rank_agreement.h"
 
 using namespace hso_tools;
+using hso_mpi::check_same_arguments;
+using hso_mpi::check_same_volume;
 
 namespace {
 
@@ -34,7 +37,7 @@ byte), so the volume need not fit one process. The picture is hso-render's with 
 options, up to float rounding (docs/DESIGN.md "Bricks"); rank 0 writes it.
 
 Takes hso-render's volume, transfer function, camera, image and rendering options:
-  --dims --type --spacing  --tf --opaque  --azimuth --elevation --distance --fov --ortho --pan
+  --dims --type --spacing --max-voxels (per brick)  --tf --opaque  --azimuth --elevation --distance --fov --ortho --pan
   --view --up  --size WxH  -o OUT.png|.exr|.tif  --background  --step --shade --no-jitter
   --clip --crop  --accel --leap --resume --levels --simd --max-samples  --frames --json --quiet
 with these differences:
@@ -132,6 +135,7 @@ constexpr int kReportDoubles = int(sizeof(RankReport) / sizeof(double));
 int run(int argc, char **argv, int rank, int ranks) {
     Options o;
     collectively(rank, [&] {
+        check_same_arguments(std::vector<std::string>(argv + 1, argv + argc), MPI_COMM_WORLD);
         o = parse(argc, argv);
         if (rank == 0 && !o.help && !o.output.empty())
             check_image_outputs({o.output}, o.width, o.height, wants_float_pixels(o.output));
@@ -147,9 +151,11 @@ int run(int argc, char **argv, int rank, int ranks) {
     std::unique_ptr<EngineSession> session;
     double load_ms = 0, create_ms = 0;
     BoxReadStats read;
+    VolumeFile header;
+    collectively(rank, [&] { header = read_volume_info(o.volume_path, o.overrides); });
+    collectively(rank, [&] { check_same_volume(header, MPI_COMM_WORLD); });
     collectively(rank, [&] {
-        const VolumeFile info = read_volume_info(o.volume_path, o.overrides);
-        layout = split_volume(info.dims, uint32_t(ranks), 2);  // two ghost layers: shading reads them
+        layout = split_volume(header.dims, uint32_t(ranks), 2);  // two ghost layers: shading reads them
         const Brick &mine = layout.bricks[size_t(rank)];
         double t = MPI_Wtime();
         brick = load_volume_box_counted(o.volume_path, o.overrides, mine.stored, &read);
@@ -198,7 +204,7 @@ int run(int argc, char **argv, int rank, int ranks) {
     for (uint32_t f = 0; f < o.frames; ++f) {
         MPI_Barrier(MPI_COMM_WORLD);
         const double t0 = MPI_Wtime();
-        collectively(rank, [&] { check_render(hso_render(session->get(), &rd, &image, &stats), o.max_samples); });
+        collectively(rank, [&] { check_render(hso_render(session->get(), &rd, &image, &stats), o.max_samples, whole); });
         const double t1 = MPI_Wtime();
         collectively(rank, [&] { composite = compositor->composite(pixels.data(), order, composited.data()); });
         const double t2 = MPI_Wtime();

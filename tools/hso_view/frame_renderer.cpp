@@ -1,6 +1,7 @@
 #include "frame_renderer.h"
 
 #include "common/image_encode.h"
+#include "common/render_options.h"
 #include "common/tool_error.h"
 #include "common/transfer_function_file.h"
 
@@ -103,6 +104,8 @@ bool FrameRenderer::render(const FrameRequest &f, const std::string &tf_text, En
     }
     if (s == HSO_ERROR_WORK_LIMIT)
         throw ToolError("the frame needs more than " + std::to_string(kMaxSamples) + " samples (a coarser step)");
+    if (s == HSO_ERROR_INVALID_CAMERA && !hso_tools::degenerate_camera_cause(volume_).empty())
+        throw ToolError("degenerate camera: " + hso_tools::degenerate_camera_cause(volume_));
     hso_tools::check(s, "render");
 
     if (f.encoding == FrameEncoding::png) {

@@ -41,10 +41,13 @@ Shows VOLUME (any volume hso-render reads) in a web browser: drag to orbit, whee
 shift-drag to pan, and edit the transfer function over the volume's histogram. Frames render
 here and stream to the page; the page shows the hso-render command of the frame in view.
 
-volume      --dims X Y Z  --type uint8|uint16|int16|float32  --spacing X Y Z  --series N|UID  (as hso-render)
+volume      --dims X Y Z  --type uint8|uint16|int16|float32  --spacing X Y Z  --series N|UID  --max-voxels N  (as hso-render)
             --tf FILE|PRESET  (the function the page starts with; default: the dataset's preset)
 server      --port N (8080; 0 = any free port)  --bind ADDR (127.0.0.1)
             --no-browser  (print the URL only; otherwise xdg-open opens it)
+limits      --max-connections N (256; one more is closed at once)  --idle-timeout S (10: a
+            connection with no request begun is closed)  --request-deadline S (20: a request's
+            header and body must arrive within it)
 rendering   --threads N (2)
 )";
 
@@ -54,6 +57,7 @@ struct Options {
     std::vector<std::string> volume_args;  // the path and overrides, for the page's commands
     int port = 8080;
     uint32_t threads = 2;
+    ServerLimits limits;
     bool browser = true;
 };
 
@@ -70,6 +74,10 @@ Options parse(int argc, char **argv) {
         else if (a == "--port") o.port = int(r.integer(a, 0, 65535));
         else if (a == "--bind") o.bind = r.value(a);
         else if (a == "--no-browser") o.browser = false;
+        else if (a == "--max-connections") o.limits.max_connections = r.integer(a, 1, 4096);
+        else if (a == "--idle-timeout") o.limits.idle_timeout = std::chrono::milliseconds(long(r.number(a, 0.1, 3600) * 1e3));
+        else if (a == "--request-deadline")
+            o.limits.request_deadline = std::chrono::milliseconds(long(r.number(a, 0.1, 3600) * 1e3));
         else if (a == "--threads") o.threads = r.integer(a, 1, HSO_MAX_WORKERS);
         else if (!a.empty() && a[0] == '-') throw UsageError("unknown option '" + a + "' (see --help)");
         else if (o.volume_path.empty()) o.volume_path = a;
@@ -190,21 +198,22 @@ int run(int argc, char **argv) {
     settings.token = random_token();
     settings.info_json = info_json(volume, renderer->info(), tf_name, tf_points, known, o.threads);
     settings.source = VolumeSource{o.volume_args, o.threads};
-    ViewServer server(*renderer, settings);
-    const int port = server.bind();
-
+    settings.limits = o.limits;
     const bool loopback = o.bind == "127.0.0.1" || o.bind == "localhost" || o.bind == "::1";
-    if (!loopback)
-        std::fprintf(stderr, "hso-view: warning: listening on %s, not only this machine: anyone who can reach it "
-                             "and has the URL (with its token) can view the volume and use this machine's CPU\n",
-                     o.bind.c_str());
     std::string host = loopback ? (o.bind == "::1" ? "[::1]" : "127.0.0.1") : o.bind;
     if (o.bind == "0.0.0.0" || o.bind == "::") {  // every address: name the machine instead
         char name[256] = {};
         host = gethostname(name, sizeof name - 1) == 0 && name[0] ? name : "THIS-HOST";
+        settings.extra_hosts.push_back(host);  // the URL's host must pass the Host check
     } else if (host.find(':') != std::string::npos && host[0] != '[') {
         host = "[" + host + "]";  // an IPv6 address in a URL
     }
+    ViewServer server(*renderer, settings);
+    const int port = server.bind();
+    if (!loopback)
+        std::fprintf(stderr, "hso-view: warning: listening on %s, not only this machine: anyone who can reach it "
+                             "and has the URL (with its token) can view the volume and use this machine's CPU\n",
+                     o.bind.c_str());
     const std::string url = "http://" + host + ":" + std::to_string(port) + "/?token=" + settings.token;
     std::printf("hso-view: %s (%ux%ux%u %s) at %s\n", volume.name.c_str(), volume.dims[0], volume.dims[1],
                 volume.dims[2], voxel_type_name(volume.type), url.c_str());

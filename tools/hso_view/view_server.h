@@ -1,15 +1,37 @@
-// hso-view's HTTP side (cpp-httplib): the page, the volume's description, frames, and the
-// hso-render command of a frame. Every /api/ request must carry the session token printed in
-// the URL (header X-HSO-Token): other web pages the user has open can reach 127.0.0.1 too,
-// and must not be able to drive the renderer or read the volume.
+// hso-view's HTTP side (Boost.Beast on one Asio thread): the page, the volume's description,
+// frames, and the hso-render command of a frame. Every /api/ request must carry the session
+// token printed in the URL (header X-HSO-Token): other web pages the user has open can reach
+// 127.0.0.1 too, and must not be able to drive the renderer or read the volume.
+//
+// Nothing a client sends costs more than the limits below before it is refused, and no client
+// can hold up another: connections are served by one event loop (a slow or idle one holds a
+// socket and a small buffer, not a thread), each request has a total deadline for its header
+// and body, the header is bounded in bytes and fields, and the token and Host are checked
+// before any body byte is read (only an authorised POST /api/frame may have a body, of at most
+// 1 MiB in any transfer encoding). Frames render on worker threads (frame_renderer.h), so the
+// loop keeps answering while one renders. docs/VIEWER.md, "Limits", lists the numbers.
 #pragma once
 
+#include <chrono>
+#include <cstddef>
 #include <string>
+#include <vector>
 
 #include "frame_renderer.h"
 #include "frame_request.h"
 
 namespace hso_view {
+
+struct ServerLimits {
+    size_t max_connections = 256;    // open at once; one more is closed at once
+    size_t max_header_bytes = 16 << 10;  // request line and header fields
+    size_t max_header_fields = 64;
+    size_t max_body_bytes = 1 << 20; // a transfer function (kMaxTransferFunctionBytes)
+    std::chrono::milliseconds idle_timeout{10000};     // a connection with no request begun
+    std::chrono::milliseconds request_deadline{20000}; // first byte to the body's last
+    std::chrono::milliseconds write_deadline{30000};   // a response (frames can be 64 MiB)
+    unsigned render_threads = 4;     // frames in progress at once (the newest cancels the others)
+};
 
 struct ServerSettings {
     std::string bind = "127.0.0.1";
@@ -17,6 +39,10 @@ struct ServerSettings {
     std::string token;
     std::string info_json;  // GET /api/info
     VolumeSource source;    // for the commands
+    // Host header values accepted besides the loopback names and the bind address (the host
+    // name the URL was printed with): any other is a DNS-rebinding page's, and refused.
+    std::vector<std::string> extra_hosts;
+    ServerLimits limits;
 };
 
 class ViewServer {
@@ -34,8 +60,9 @@ class ViewServer {
     // From any thread: cancels the frame in flight and ends run().
     void stop();
 
+    struct Impl;  // defined in view_server.cpp, where the connections use it
+
    private:
-    struct Impl;
     Impl *impl_;
 };
 

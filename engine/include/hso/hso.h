@@ -189,7 +189,9 @@ typedef enum hso_status {
     HSO_ERROR_INVALID_ORIENTATION = -22,  /* a volume direction matrix that is not orthonormal,
                                              or a non-finite direction or origin */
     HSO_ERROR_INVALID_BRICK = -23,        /* a brick outside its global volume, owning voxels it
-                                             does not hold, or without its ghost layer */
+                                             does not hold, or without its ghost layer; a
+                                             shaded render of a brick with only one; brick
+                                             fields set with global_dims 0 */
     HSO_STATUS_FORCE_32 = 0x7fffffff
 } hso_status;
 
@@ -308,7 +310,8 @@ typedef struct hso_volume_desc {
                                 finite, unit columns at right angles (a rotation or a
                                 reflection) to within 1e-3: see ORIENTATION */
     float origin[3];         /* world position of voxel (0, 0, 0); 0 = the world origin */
-    /* BRICKS (below): all 0 = these voxels are the whole volume. */
+    /* BRICKS (below): all 0 = these voxels are the whole volume (global_dims 0 with any other
+       brick field set is HSO_ERROR_INVALID_BRICK: the brick would be ignored). */
     uint32_t global_dims[3];   /* the whole volume's dims, each 1 .. HSO_MAX_DIM */
     uint32_t brick_offset[3];  /* global index of this array's voxel (0, 0, 0) */
     uint32_t owned_first[3];   /* the global voxels this brick renders: first .. end - 1 per axis */
@@ -320,7 +323,8 @@ typedef struct hso_volume_desc {
    of which it owns owned_first .. owned_end - 1 per axis; the rest are ghost voxels, read by the
    filter but never rendered by this brick. Give at least one ghost layer beyond the owned voxels
    on every side that is not a face of the global volume (two with shading, whose gradients read
-   one voxel further); HSO_ERROR_INVALID_BRICK otherwise. direction, origin and the camera are
+   one voxel further: hso_render refuses HSO_SHADING_PHONG on a brick with one);
+   HSO_ERROR_INVALID_BRICK otherwise. direction, origin and the camera are
    those of the global volume (voxel 0 is global voxel 0), so every brick sees the same rays. A
    brick renders the points of each ray's global lattice (the whole volume's: t_entry on the
    global box, jitter and clipping included) that lie in the half-open box it owns, [first - 0.5,

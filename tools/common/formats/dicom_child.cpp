@@ -183,6 +183,7 @@ VolumeFile load_in_child(const std::string &path, const VolumeOverrides &ov, voi
         args.insert(args.end(), {"--dims", std::to_string(ov.dims[0]), std::to_string(ov.dims[1]),
                                  std::to_string(ov.dims[2])});
     if (ov.has_type) args.insert(args.end(), {"--type", voxel_type_name(ov.type)});
+    if (ov.max_voxels != kDefaultMaxVoxels) args.insert(args.end(), {"--max-voxels", std::to_string(ov.max_voxels)});
     if (ov.has_spacing)
         args.insert(args.end(), {"--spacing", float_text(ov.spacing[0]), float_text(ov.spacing[1]),
                                  float_text(ov.spacing[2])});
@@ -311,7 +312,7 @@ int serve_isolated_read(IsolatedLoader loader, int argc, char **argv) {
     // sanitizer's or anyone's handler first.
     for (int sig : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL}) std::signal(sig, SIG_DFL);
     const char *usage =
-        "usage: hso-dicom-reader [--progress] [--series S] [--dims X Y Z] [--type T] [--spacing X Y Z] -- PATH\n"
+        "usage: hso-dicom-reader [--progress] [--series S] [--dims X Y Z] [--type T] [--spacing X Y Z] [--max-voxels N] -- PATH\n"
         "  (run by hso-render, hso-info and hso-view to read DICOM with GDCM in a process of its own;\n"
         "  it writes a binary stream to its standard output)\n";
     if (::isatty(1)) {
@@ -335,6 +336,7 @@ int serve_isolated_read(IsolatedLoader loader, int argc, char **argv) {
                 ov.has_dims = true;
                 for (int k = 0; k < 3; ++k) ov.dims[k] = uint32_t(std::strtoul(argv[++i], nullptr, 10));
             } else if (a == "--type") need(1), ov.has_type = true, ov.type = parse_voxel_type(argv[++i]);
+            else if (a == "--max-voxels") need(1), ov.max_voxels = std::strtoull(argv[++i], nullptr, 10);
             else if (a == "--spacing") {
                 need(3);
                 ov.has_spacing = true;

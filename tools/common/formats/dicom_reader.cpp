@@ -20,6 +20,7 @@
 #include "header_text.h"
 #include "dicom_child.h"
 #include "dicom_header.h"
+#include "payload_reader.h"
 #include "volume_formats.h"
 
 namespace hso_tools {
@@ -149,6 +150,33 @@ bool ends_with_eoi(const char *p, uint32_t n) {
     if (!b) return false;
     while (n > 0 && b[n - 1] == 0 && n > 2) --n;
     return n >= 2 && b[n - 2] == 0xff && b[n - 1] == 0xd9;
+}
+
+// The best ratio a DICOM codec may reach, as image_claim.h allows other image formats: above RLE
+// (64 : 1), deflate (1032 : 1), JPEG and the run modes of JPEG-LS and JPEG 2000 on real images.
+constexpr uint64_t kMaxCodecRatio = 65536;
+
+// A header is a few bytes that can claim 65535 x 65535 pixels: the claim is checked against
+// the file before anything is allocated or decoded for it. Native samples must all be in the
+// file after the pixel data's offset; compressed ones (fragments, or a deflated data set)
+// within the codec's best ratio of the file's size.
+void check_pixel_claim(const Object &o) {
+    const uint64_t stored = uint64_t(o.rows) * o.columns * o.frames * (o.bits_allocated / 8);
+    const uint64_t size = check_regular_file(o.file);
+    if (!o.encapsulated && !o.deflated) {
+        if (o.pixel_offset == 0 || o.pixel_offset > size || size - o.pixel_offset < stored)
+            throw ToolError(o.file + ": the file is cut short: its pixel data needs " + std::to_string(stored) +
+                            " bytes, the file holds " +
+                            std::to_string(o.pixel_offset && o.pixel_offset <= size ? size - o.pixel_offset : 0));
+        return;
+    }
+    const uint64_t ratio = o.deflated ? kMaxDeflateRatio : kMaxCodecRatio;
+    if (stored / ratio > size)
+        throw ToolError(o.file + ": the header claims " + std::to_string(o.frames) + " frame(s) of " +
+                        std::to_string(o.columns) + "x" + std::to_string(o.rows) + " (" + std::to_string(stored) +
+                        " bytes of samples), more than " + std::to_string(size) + " bytes of " +
+                        (o.deflated ? "deflated" : "compressed") + " data can hold (at most " +
+                        std::to_string(ratio) + " : 1)");
 }
 
 bool integral(double v) { return std::fabs(v - std::round(v)) <= 1e-6 * std::max(1.0, std::fabs(v)); }
@@ -349,6 +377,8 @@ VolumeFile load_dicom_in_process(const std::string &path, const VolumeOverrides 
         v.notes.push_back("--spacing replaces the spacing from the DICOM headers");
     }
     const size_t plane = size_t(first.columns) * first.rows;
+    check_voxel_claim(path, v.dims, ov);
+    for (size_t oi : series.objects) check_pixel_claim(objects[oi]);
     check_volume_bytes(path, uint64_t(plane) * n * 2);
     v.storage.assign(plane * n, 0);
 
@@ -398,15 +428,9 @@ VolumeFile load_dicom_in_process(const std::string &path, const VolumeOverrides 
                 throw ToolError(o.file + ": the compressed pixel data does not end with the JPEG end-of-image marker "
                                 "(the file is cut short or damaged)");
         }
-        // GDCM fills what is missing with zeros, so the file's own size is the witness.
-        if (!o.encapsulated && !o.deflated) {
-            const uint64_t size = check_regular_file(o.file);
-            const uint64_t stored = uint64_t(plane) * o.frames * (first.bits_allocated / 8);
-            if (o.pixel_offset == 0 || o.pixel_offset > size || size - o.pixel_offset < stored)
-                throw ToolError(o.file + ": the file is cut short: its pixel data needs " + std::to_string(stored) +
-                                " bytes, the file holds " +
-                                std::to_string(o.pixel_offset && o.pixel_offset <= size ? size - o.pixel_offset : 0));
-        }
+        // GDCM fills what is missing with zeros, so the file's own size is the witness (again:
+        // the file may have changed since check_pixel_claim).
+        check_pixel_claim(o);
         if (img.GetPixelFormat().GetBitsAllocated() != first.bits_allocated || img.GetBufferLength() != want)
             throw ToolError(o.file + ": the pixel data does not hold " + std::to_string(o.frames) + " frame(s) of " +
                             describe(o));

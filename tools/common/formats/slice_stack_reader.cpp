@@ -101,6 +101,8 @@ VolumeFile load_slice_stack(const std::string &path, const VolumeOverrides &o,
     const std::vector<std::string> files = list_slices(path);
     SliceShape first;
     open_slice(files[0], &first);
+    const uint32_t claimed[3] = {first.width, first.height, uint32_t(files.size())};  // at most HSO_MAX_DIM files
+    check_voxel_claim(path, claimed, o);  // before the other slices' headers are opened
     // Check every header before allocating, so one odd slice fails fast and cheaply.
     for (size_t k = 1; k < files.size(); ++k) {
         SliceShape s;

@@ -27,6 +27,7 @@ void VolumeHeader::check_overrides(const std::string &path, const VolumeOverride
     if (o.has_dims || o.has_type)
         throw UsageError(path + ": --dims and --type are for headerless raw files; this " + format +
                          " file's header gives them");
+    check_voxel_claim(path, dims, o);
 }
 
 VolumeFile VolumeHeader::describe(const std::string &path, const VolumeOverrides &o) const {
