@@ -162,13 +162,17 @@ TEST_CASE("Voxel data beyond the memory cap are refused before anything is alloc
     CHECK_THROWS_WITH_AS(hso_tools::check_volume_bytes("x", hso_tools::volume_bytes_cap() + 1),
                          doctest::Contains("a volume may take"), hso_tools::ToolError);
     // 65535 x 65535 x 16 uint16: 137 GB, above the 32 GiB cap; the sparse file costs nothing.
+    // (--max-voxels lifted to its top: the voxel cap, below, would refuse it first.)
+    VolumeOverrides uncapped;
+    uncapped.max_voxels = uint64_t(65535) * 65535 * 65535;
     const uint64_t bytes = uint64_t(65535) * 65535 * 16 * 2;
     make_sparse(t.path("huge_65535x65535x16_uint16.raw"), bytes);
-    CHECK(contains(load_error(t.path("huge_65535x65535x16_uint16.raw")), "a volume may take"));
+    CHECK(contains(load_error(t.path("huge_65535x65535x16_uint16.raw"), uncapped), "a volume may take"));
+    CHECK(contains(load_error(t.path("huge_65535x65535x16_uint16.raw")), "more than the 4294967296 a volume may have"));
     make_sparse(t.path("huge.raw"), bytes);
     write_text(t.path("huge.nhdr"), "NRRD0004\ntype: ushort\ndimension: 3\nsizes: 65535 65535 16\nendian: little\n"
                                     "encoding: raw\ndata file: huge.raw\n");
-    CHECK(contains(load_error(t.path("huge.nhdr")), "a volume may take"));
+    CHECK(contains(load_error(t.path("huge.nhdr"), uncapped), "a volume may take"));
 }
 
 TEST_CASE("Transfer-function files: regular files within the 1 MiB cap only") {
@@ -214,10 +218,10 @@ TEST_CASE("Every reader refuses a volume over --max-voxels before reading its vo
     raw.max_voxels = 511;
     write_file(t.path("eight.bin"), Bytes(512, 7));
     CHECK(contains(load_error(t.path("eight.bin"), raw), "--max-voxels N raises the limit"));
-    // The default: a 10-byte file named 65535^3 claims 2.8e14 voxels and is refused by the cap
-    // and its size alike, before anything is allocated.
+    // A claim the file cannot hold is told as a lie first (the cap would refuse it too): a
+    // 30-byte gzip file named 65535^3.
     write_file(t.path("big_65535x65535x65535_uint8.raw.gz"), gzip_bytes(Bytes(10, 0)));
-    CHECK(contains(load_error(t.path("big_65535x65535x65535_uint8.raw.gz")), "more than the 4294967296 a volume may have"));
+    CHECK(contains(load_error(t.path("big_65535x65535x65535_uint8.raw.gz")), "cannot hold that much"));
     // A box read holds the box: 2 x 4 x 3 voxels of the file's 60 fit a cap of 24.
     VolumeOverrides box_cap;
     box_cap.max_voxels = 24;

@@ -88,14 +88,19 @@ def tiff(width, height, pages):
     return bytes(out)
 
 
-def nifti(dims, slope=0.0, inter=0.0, magic=b"n+1\0", vox_offset=352.0):
-    """A NIfTI-1 uint8 header (348 bytes); n+1 files add 4 extension bytes before the voxels."""
+def nifti(dims, slope=0.0, inter=0.0, magic=b"n+1\0", vox_offset=352.0, sform=None):
+    """A NIfTI-1 uint8 header (348 bytes); n+1 files add 4 extension bytes before the voxels.
+    sform: three rows of four numbers (sform_code 1)."""
     h = bytearray(348)
     struct.pack_into("<i", h, 0, 348)
     struct.pack_into("<8h", h, 40, 3, *dims, 1, 1, 1, 1)
     struct.pack_into("<hh", h, 70, 2, 8)
     struct.pack_into("<8f", h, 76, 1, 1, 1, 1, 0, 0, 0, 0)
     struct.pack_into("<3f", h, 108, vox_offset, slope, inter)
+    if sform:
+        struct.pack_into("<h", h, 254, 1)
+        for r, row in enumerate(sform):
+            struct.pack_into("<4f", h, 280 + 16 * r, *row)
     h[344:348] = magic
     return bytes(h) + (b"\0" * 4 if magic == b"n+1\0" else b"")
 
@@ -115,6 +120,7 @@ def make_reader_inputs(d, vox):
     write(os.path.join(d, "fifo_pair.hdr"), nifti((8, 8, 8), magic=b"ni1\0", vox_offset=0.0))
     write(os.path.join(d, "nan_inter.nii"), nifti((8, 8, 8), slope=2.0, inter=math.nan) + vox)
     write(os.path.join(d, "nan_slope.nii"), nifti((8, 8, 8), slope=math.nan, inter=-1024.0) + vox)
+    write(os.path.join(d, "far_origin.nii"), nifti((8, 8, 8), sform=((1, 0, 0, 3e38), (0, 1, 0, 0), (0, 0, 1, 0))) + vox)
     # slice stacks with a FIFO, /dev/zero or a directory among their slices
     for stack, odd in (("fifo_slices", os.mkfifo), ("zero_slices", lambda p: os.symlink("/dev/zero", p)),
                        ("dir_slices", os.mkdir)):
@@ -366,8 +372,10 @@ def cases():
     file_case("/dev/zero as a volume", "/dev/zero", "not a regular file (a character device)",
               extra=("--dims", "8", "8", "8", "--type", "uint8"))
     file_case("a file where a directory is expected", "{in}/good_8x8x8_uint8.raw/", "not a directory (a regular file)")
-    file_case("a volume larger than the memory cap (sparse)", "{in}/huge_65535x65535x16_uint16.raw",
-              "a volume may take")
+    file_case("a volume larger than the memory cap (sparse; --max-voxels lifted)", "{in}/huge_65535x65535x16_uint16.raw",
+              "a volume may take", extra=("--max-voxels", "281462092005375"))
+    file_case("a volume over --max-voxels (sparse, default cap)", "{in}/huge_65535x65535x16_uint16.raw",
+              "65535x65535x16 is 68717379600 voxels, more than the 4294967296 a volume may have")
     file_case("a .raw.gz that is not gzip", "{in}/not_gzip_8x8x8_uint8.raw.gz", "corrupt compressed data")
     file_case("NIfTI scl_slope with a NaN scl_inter", "{in}/nan_inter.nii", "scl_inter nan")
     file_case("a multi-page TIFF slice", "{in}/pages", "holds more than one page")
@@ -390,6 +398,9 @@ def cases():
                   "is smoothed over about", outputs=("out.png",)))
     c.append(Case("note: grey+alpha slices are read unassociated", ["{in}/grey_alpha", *tiny, "-o", "out.png"], 0,
                   "grey with alpha; the grey values are used as stored", outputs=("out.png",)))
+    # Issue 27: the camera is degenerate because of the file's origin, and the message says so.
+    c.append(Case("a NIfTI sform origin of 3e38 (a degenerate camera) names the file", ["{in}/far_origin.nii", *tiny,
+                  "-o", "out.png"], 1, "far_origin.nii: its NIfTI sform puts the volume's centre at (-3e+38, -3.5, 3.5) mm"))
     c.append(Case("note: NIfTI scl_inter beside a NaN scl_slope", ["{in}/nan_slope.nii", *tiny, "-o", "out.png"], 0,
                   "scl_inter -1024 is ignored", outputs=("out.png",)))
     return c

@@ -138,8 +138,9 @@ VolumeFile load_volume(const std::string &path, const VolumeOverrides &o,
     if (load_formatted_volume(path, o, progress, user, &v)) return v;
     PayloadRegion region;
     v = raw_layout(path, o, &region);
-    check_voxel_claim(path, v.dims, o);
     const uint64_t expected = v.voxel_count() * v.voxel_bytes();
+    check_payload_claim(region, expected);
+    check_voxel_claim(path, v.dims, o);
     const std::vector<unsigned char> bytes = read_payload(region, expected, progress, user);
     v.storage.resize(size_t((expected + 1) / 2));
     std::memcpy(v.storage.data(), bytes.data(), bytes.size());

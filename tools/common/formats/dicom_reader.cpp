@@ -377,8 +377,8 @@ VolumeFile load_dicom_in_process(const std::string &path, const VolumeOverrides 
         v.notes.push_back("--spacing replaces the spacing from the DICOM headers");
     }
     const size_t plane = size_t(first.columns) * first.rows;
-    check_voxel_claim(path, v.dims, ov);
     for (size_t oi : series.objects) check_pixel_claim(objects[oi]);
+    check_voxel_claim(path, v.dims, ov);
     check_volume_bytes(path, uint64_t(plane) * n * 2);
     v.storage.assign(plane * n, 0);
 

@@ -263,7 +263,10 @@ VolumeFile load_nrrd(const std::string &path, const VolumeOverrides &overrides,
                      void (*progress)(double, void *), void *user) {
     const VolumeLayout l = nrrd_layout(path, overrides);
     const VolumeHeader &v = l.header;
-    if (l.text) return v.finish(path, read_text_samples(l.region, v.voxel_count(), v.sample), overrides);
+    if (l.text) {
+        check_voxel_claim(path, v.dims, overrides);  // the text's size is checked as it is read
+        return v.finish(path, read_text_samples(l.region, v.voxel_count(), v.sample), overrides);
+    }
     return v.load(path, l.region, overrides, progress, user);
 }
 

@@ -190,6 +190,13 @@ std::vector<unsigned char> read_deflated(const PayloadRegion &r, uint64_t bytes,
 
 }  // namespace
 
+void check_payload_claim(const PayloadRegion &r, uint64_t bytes) {
+    const uint64_t size = open_regular_file(r.path).size;
+    PayloadTail ignored;
+    if (r.compression == Compression::None) stored_payload_start(r, size, bytes, &ignored);
+    else check_deflated_claim(r, size, bytes);
+}
+
 bool starts_with_gzip_magic(const std::string &path) {
     try {
         const RegularFile in = open_regular_file(path);

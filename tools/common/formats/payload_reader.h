@@ -39,6 +39,10 @@ std::vector<unsigned char> read_payload(const PayloadRegion &region, uint64_t by
                                         void (*progress)(double, void *) = nullptr,
                                         void *user = nullptr, PayloadTail *tail = nullptr);
 
+// Throws the ToolError read_payload would for a payload of `bytes` the file cannot hold (stored:
+// not in the file; compressed: beyond deflate's ratio), without reading it.
+void check_payload_claim(const PayloadRegion &region, uint64_t bytes);
+
 // True if the file's first two bytes are the gzip magic number (false if it cannot be read).
 // Only for names that say nothing: an explicit name (.raw, .gz, .nii) is never overridden.
 bool starts_with_gzip_magic(const std::string &path);

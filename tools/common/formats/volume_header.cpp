@@ -27,7 +27,6 @@ void VolumeHeader::check_overrides(const std::string &path, const VolumeOverride
     if (o.has_dims || o.has_type)
         throw UsageError(path + ": --dims and --type are for headerless raw files; this " + format +
                          " file's header gives them");
-    check_voxel_claim(path, dims, o);
 }
 
 VolumeFile VolumeHeader::describe(const std::string &path, const VolumeOverrides &o) const {
@@ -69,6 +68,8 @@ VolumeFile VolumeHeader::finish(const std::string &path, const std::vector<unsig
 
 VolumeFile VolumeHeader::load(const std::string &path, const PayloadRegion &region, const VolumeOverrides &o,
                               void (*progress)(double, void *), void *user) const {
+    check_payload_claim(region, payload_bytes());  // a lying header is told as such, then the cap
+    check_voxel_claim(path, dims, o);
     PayloadTail tail;
     VolumeFile v = finish(path, read_payload(region, payload_bytes(), progress, user, &tail), o);
     note_tail(region, tail, &v);
