@@ -7,7 +7,9 @@ a connection over the cap is closed at once. Deterministic: statuses, messages a
 connections (socket timeouts only guard against a hang). The timed load (latency, RSS) is
 view_load.py.
 
-usage: view_limits_test.py HSO_VIEW DATA_DIR"""
+usage: view_limits_test.py HSO_VIEW DATA_DIR [--without-limit-options]
+(--without-limit-options: for an hso-view older than these options, as docs/ROBUSTNESS.md runs
+e37bf61's: its default deadlines, and the cap case skipped)"""
 import os
 import socket
 import sys
@@ -92,11 +94,12 @@ def exchange(v, data, send_more=None):
 
 def main():
     hso_view, data = os.path.abspath(sys.argv[1]), sys.argv[2]
+    old = "--without-limit-options" in sys.argv[3:]
     volume = os.path.join(data, "tooth_103x94x161_uint8.raw.gz")
     if not os.path.exists(volume):
         print(f"SKIP: {volume} is missing")
         return 77
-    with View(hso_view, volume, "--idle-timeout", "1.5", "--request-deadline", "3") as v:
+    with View(hso_view, volume, *([] if old else ["--idle-timeout", "1.5", "--request-deadline", "3"])) as v:
         tok = f"X-HSO-Token: {v.token}"
         frame = "/api/frame?w=32&h=32"
 
@@ -207,6 +210,9 @@ def main():
         check("hso-view stops cleanly after all that", code == 0 and err == "", f"{code} {err!r}")
 
     # The connection cap: one more is closed at once; the ones open keep working.
+    if old:
+        print(f"{len(failures)} failures" if failures else "all passed")
+        return 1 if failures else 0
     with View(hso_view, volume, "--max-connections", "4") as v:
         held = [connect(v) for _ in range(4)]
         extra = connect(v)

@@ -7,8 +7,10 @@ and the RSS growth over the idle server; exits 1 if a normal request took 1 s or
 no answer) or the RSS grew by 20 MB or more. A measurement, not a CTest test: it takes
 DURATION seconds and times things.
 
-usage: view_load.py HSO_VIEW VOLUME [--idle 64] [--slow 64] [--body-mb 300] [--duration 20]
-       [--extra-args "..."]"""
+With --headers-mb N, one more connection sends N megabytes of header fields (1 KB each).
+
+usage: view_load.py HSO_VIEW VOLUME [--idle 64] [--slow 64] [--body-mb 300] [--headers-mb 0]
+       [--duration 20] [--extra-args "..."]"""
 import argparse
 import os
 import re
@@ -51,6 +53,7 @@ def main():
     ap.add_argument("--idle", type=int, default=64)
     ap.add_argument("--slow", type=int, default=64)
     ap.add_argument("--body-mb", type=int, default=300)
+    ap.add_argument("--headers-mb", type=int, default=0)
     ap.add_argument("--duration", type=float, default=20)
     ap.add_argument("--extra-args", default="")
     a = ap.parse_args()
@@ -109,10 +112,23 @@ def main():
             pass
         results[f"chunked body sent ({'with' if with_token else 'without'} the token)"] = f"{sent >> 20} MiB"
 
+    def many_headers():
+        sent = 0
+        try:
+            s = socket.create_connection(("127.0.0.1", port))
+            s.sendall(f"GET /api/status HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\n".encode())
+            while sent < a.headers_mb << 20 and not stop.is_set():
+                s.sendall(b"X-Many-%d: %s\r\n" % (sent, b"b" * 1000))
+                sent += 1024
+        except OSError:
+            pass
+        results["header fields sent"] = f"{sent / (1 << 20):.2f} MiB"
+
     results = {}
     threads = [threading.Thread(target=idle) for _ in range(a.idle)]
     threads += [threading.Thread(target=slow, args=(n,)) for n in range(a.slow)]
     threads += [threading.Thread(target=chunked, args=(t,)) for t in ((False, True) if a.body_mb else ())]
+    threads += [threading.Thread(target=many_headers)] if a.headers_mb else []
     for t in threads:
         t.daemon = True
         t.start()
@@ -133,7 +149,8 @@ def main():
 
     growth_mb = (peak - base) / 1024
     worst = max(latencies) if latencies else float("inf")
-    print(f"view_load: {a.idle} idle + {a.slow} slow connections, {a.body_mb} MB chunked bodies, {a.duration:.0f} s")
+    print(f"view_load: {a.idle} idle + {a.slow} slow connections, {a.body_mb} MB chunked bodies, "
+          f"{a.headers_mb} MB of headers, {a.duration:.0f} s")
     for k, v in results.items():
         print(f"view_load: {k}: {v}")
     print(f"view_load: normal requests: {len(latencies)} answered, {missed} not answered within 5 s")
