@@ -82,7 +82,9 @@ const char *hso_status_string(hso_status status) {
         case HSO_ERROR_BLOCK_IN_USE: return "the memory block holds a live engine (destroy it first)";
         case HSO_ERROR_CANCELLED: return "the render was cancelled";
         case HSO_ERROR_WORK_LIMIT: return "the render needs more samples than max_samples allows";
-        case HSO_ERROR_INVALID_BRICK: return "invalid brick (outside the global volume, owning voxels without their ghost layer, shaded with fewer than two ghost layers, or brick fields without global_dims)";
+        case HSO_ERROR_INVALID_BRICK:
+            return "invalid brick (outside the global volume, owning voxels without their ghost layer, shaded "
+                   "with one, or brick fields without global_dims)";
         case HSO_ERROR_INVALID_ORIENTATION: return "invalid volume orientation (direction not orthonormal, or not finite)";
         default: return "unknown status";
     }
@@ -174,7 +176,8 @@ hso_status hso_render(hso_engine *engine, const hso_render_desc *desc, const hso
     BusyGuard guard(e);
     if (!guard.acquired()) return HSO_ERROR_BUSY;
     // BRICKS in hso.h: a brick with one ghost layer renders, but not shaded.
-    if (desc && enum_bits(desc->shading) == HSO_SHADING_PHONG && !e->config.volume.shading_ghosts) return HSO_ERROR_INVALID_BRICK;
+    if (desc && enum_bits(desc->shading) == HSO_SHADING_PHONG && !e->config.volume.shading_ghosts)
+        return HSO_ERROR_INVALID_BRICK;
     return render_image(e, desc, image, stats);
 }
 

@@ -37,7 +37,8 @@ byte), so the volume need not fit one process. The picture is hso-render's with 
 options, up to float rounding (docs/DESIGN.md "Bricks"); rank 0 writes it.
 
 Takes hso-render's volume, transfer function, camera, image and rendering options:
-  --dims --type --spacing --max-voxels (per brick)  --tf --opaque  --azimuth --elevation --distance --fov --ortho --pan
+  --dims --type --spacing  --max-voxels (a cap on each brick)  --tf --opaque
+  --azimuth --elevation --distance --fov --ortho --pan
   --view --up  --size WxH  -o OUT.png|.exr|.tif  --background  --step --shade --no-jitter
   --clip --crop  --accel --leap --resume --levels --simd --max-samples  --frames --json --quiet
 with these differences:
@@ -204,7 +205,9 @@ int run(int argc, char **argv, int rank, int ranks) {
     for (uint32_t f = 0; f < o.frames; ++f) {
         MPI_Barrier(MPI_COMM_WORLD);
         const double t0 = MPI_Wtime();
-        collectively(rank, [&] { check_render(hso_render(session->get(), &rd, &image, &stats), o.max_samples, whole); });
+        collectively(rank, [&] {
+            check_render(hso_render(session->get(), &rd, &image, &stats), o.max_samples, whole);
+        });
         const double t1 = MPI_Wtime();
         collectively(rank, [&] { composite = compositor->composite(pixels.data(), order, composited.data()); });
         const double t2 = MPI_Wtime();

@@ -41,7 +41,8 @@ Shows VOLUME (any volume hso-render reads) in a web browser: drag to orbit, whee
 shift-drag to pan, and edit the transfer function over the volume's histogram. Frames render
 here and stream to the page; the page shows the hso-render command of the frame in view.
 
-volume      --dims X Y Z  --type uint8|uint16|int16|float32  --spacing X Y Z  --series N|UID  --max-voxels N  (as hso-render)
+volume      --dims X Y Z  --type uint8|uint16|int16|float32  --spacing X Y Z  --series N|UID
+            --max-voxels N  (as hso-render)
             --tf FILE|PRESET  (the function the page starts with; default: the dataset's preset)
 server      --port N (8080; 0 = any free port)  --bind ADDR (127.0.0.1)
             --no-browser  (print the URL only; otherwise xdg-open opens it)
@@ -75,7 +76,8 @@ Options parse(int argc, char **argv) {
         else if (a == "--bind") o.bind = r.value(a);
         else if (a == "--no-browser") o.browser = false;
         else if (a == "--max-connections") o.limits.max_connections = r.integer(a, 1, 4096);
-        else if (a == "--idle-timeout") o.limits.idle_timeout = std::chrono::milliseconds(long(r.number(a, 0.1, 3600) * 1e3));
+        else if (a == "--idle-timeout")
+            o.limits.idle_timeout = std::chrono::milliseconds(long(r.number(a, 0.1, 3600) * 1e3));
         else if (a == "--request-deadline")
             o.limits.request_deadline = std::chrono::milliseconds(long(r.number(a, 0.1, 3600) * 1e3));
         else if (a == "--threads") o.threads = r.integer(a, 1, HSO_MAX_WORKERS);

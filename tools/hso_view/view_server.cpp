@@ -204,7 +204,6 @@ class Session : public std::enable_shared_from_this<Session> {
         if (ec == http::error::header_limit || ec == http::error::buffer_overflow)
             return refuse(http::status::request_header_fields_too_large,
                           "the request header is over the " + std::to_string(limits_.max_header_bytes) + " byte limit");
-        if (ec == http::error::body_limit) return refuse_body_size();
         if (ec == beast::error::timeout || ec == http::error::end_of_stream || ec == asio::error::eof ||
             ec == asio::error::connection_reset || ec == asio::error::operation_aborted)
             return close();
@@ -301,8 +300,10 @@ class Session : public std::enable_shared_from_this<Session> {
                                   keep_alive]() mutable {
                 Response res = self->render_frame(params, body);
                 res.keep_alive(keep_alive);
-                asio::post(self->stream_.get_executor(),
-                           [self, res = std::move(res)]() mutable { self->send(std::move(res)); });
+                // The session moves back to its thread whole: no reference is left here, so the
+                // session never ends (and touches the server's count) on a worker.
+                const auto executor = self->stream_.get_executor();
+                asio::post(executor, [self = std::move(self), res = std::move(res)]() mutable { self->send(std::move(res)); });
             });
             return;
         }
@@ -316,7 +317,8 @@ class Session : public std::enable_shared_from_this<Session> {
         try {
             if (path_ == "/api/info" || path_ == "/api/status" || path_ == "/api/command" || path_ == "/api/frame") {
                 if (!get) return text_response(http::status::method_not_allowed, "hso-view: " + path_ + " takes GET");
-                if (path_ == "/api/info") return make_response(http::status::ok, "application/json", server_.settings.info_json);
+                if (path_ == "/api/info")
+                    return make_response(http::status::ok, "application/json", server_.settings.info_json);
                 if (path_ == "/api/status") {
                     const FrameRenderer::Status s = server_.renderer.status();
                     hso_tools::JsonWriter j;
@@ -358,8 +360,7 @@ class Session : public std::enable_shared_from_this<Session> {
             }
             char ms[32];
             std::snprintf(ms, sizeof ms, "%.3f", out.render_ms);
-            Response res = make_response(http::status::ok, out.mime,
-                                         std::string(reinterpret_cast<const char *>(out.bytes.data()), out.bytes.size()));
+            Response res = make_response(http::status::ok, out.mime, std::string(out.bytes.begin(), out.bytes.end()));
             res.set("X-HSO-Render-Ms", ms);
             res.set("X-HSO-Samples", std::to_string(out.samples));
             return res;
