@@ -83,16 +83,15 @@ std::vector<std::pair<std::string, std::string>> describe(const hso_tools::Volum
     return d;
 }
 
-}  // namespace
-
+// The first difference between a rank's arguments and rank 0's, as a message ("" if none).
 std::string argument_difference(const std::vector<std::string> &mine, const std::vector<std::string> &first) {
     const size_t n = mine.size() > first.size() ? mine.size() : first.size();
     for (size_t i = 0; i < n; ++i) {
         const bool have = i < mine.size(), theirs = i < first.size();
         if (have && theirs && mine[i] == first[i]) continue;
-        // The option the differing word belongs to: itself, or the nearest option before it
-        // (a value), or none (the volume path, given first).
-        const std::vector<std::string> &words = have ? mine : first;
+        // The option the differing word belongs to, as rank 0 has it (the reference): the word
+        // itself, or the nearest option before it (a value), or none (the volume path).
+        const std::vector<std::string> &words = theirs ? first : mine;
         std::string option;
         for (size_t k = i + 1; k-- > 0;)
             if (!words[k].empty() && words[k][0] == '-') {
@@ -108,6 +107,8 @@ std::string argument_difference(const std::vector<std::string> &mine, const std:
     }
     return "";
 }
+
+}  // namespace
 
 void check_same_arguments(const std::vector<std::string> &args, MPI_Comm comm) {
     const std::vector<std::string> first = split(broadcast_from_first(join(args), comm));

@@ -25,7 +25,4 @@ void check_same_arguments(const std::vector<std::string> &args, MPI_Comm comm);
 // header, and for raw files the first voxels).
 void check_same_volume(const hso_tools::VolumeFile &info, MPI_Comm comm);
 
-// The first difference between a rank's arguments and rank 0's, as a message ("" if none).
-std::string argument_difference(const std::vector<std::string> &mine, const std::vector<std::string> &first);
-
 }  // namespace hso_mpi
