@@ -183,10 +183,12 @@ endif()
 # 789,579 (kernel_avx512.o 329,837, kernel_avx2.o 289,584, scalar 64,470); the budget is that
 # plus about 5%, 808 KiB. Shading lane by lane and blending segments lane by lane (issue 10's
 # speed-ups for thin surfaces) took it to 830,168 (kernel_avx512.o 345,397, kernel_avx2.o 303,044,
-# scalar 64,470); the budget is that plus about 5%, 852 KiB. Only Release builds without
+# scalar 64,470); the budget is that plus about 5%, 852 KiB. Runs sampled across rays (issue 25)
+# took it down to 765,519 (kernel_avx512.o 291,660, kernel_avx2.o 272,445, scalar 64,478); the
+# budget is that plus about 5%, 786 KiB. Only Release builds without
 # sanitizers are comparable with that figure. (A build directory keeps its cached value:
 # reconfigure with -UHSO_TEXT_BUDGET after a change here.)
-set(HSO_TEXT_BUDGET 872448 CACHE STRING "Largest allowed .text of libhso.a in bytes (Release builds)")
+set(HSO_TEXT_BUDGET 804864 CACHE STRING "Largest allowed .text of libhso.a in bytes (Release builds)")
 find_program(HSO_SIZE_TOOL NAMES size)
 if(HSO_SIZE_TOOL AND HSO_SANITIZE STREQUAL "" AND CMAKE_BUILD_TYPE STREQUAL "Release")
   add_test(NAME library_size
