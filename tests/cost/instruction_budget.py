@@ -33,9 +33,11 @@ import tempfile
 DATASET = "hydrogen_atom_128x128x128_uint8.raw.gz"  # 64x64 under callgrind: about a second a case
 SIZE = 64
 LEVELS = ("scalar", "avx2")                          # not avx512: valgrind does not emulate it
-CASES = (  # name, accelerator, counter the instructions are divided by, what the figure is
-    ("none", "none", "samples", "instructions per composited sample"),
-    ("octree", "octree", "rays", "instructions per ray"),
+CASES = (  # name, accelerator, probe mode, counter the instructions are divided by, what the figure is
+    ("none", "none", "", "samples", "instructions per composited sample"),
+    ("octree", "octree", "", "rays", "instructions per ray"),
+    # The opaque preset, shaded: the shaded path of the integrator across rays at AVX2.
+    ("octree_opaque", "octree", "opaque", "rays", "instructions per ray, opaque preset shaded"),
 )
 SKIP = 77
 
@@ -45,12 +47,12 @@ def skip(reason):
     sys.exit(SKIP)
 
 
-def measure_case(probe, volume, level, accel):
+def measure_case(probe, volume, level, accel, mode):
     """(instructions of the render, the probe's counters) under callgrind."""
     with tempfile.TemporaryDirectory(prefix="hso-callgrind-") as scratch:
         out = os.path.join(scratch, "callgrind.out")
         command = ["valgrind", "--tool=callgrind", "--collect-atstart=no", f"--callgrind-out-file={out}",
-                   probe, volume, level, accel, str(SIZE)]
+                   probe, volume, level, accel, str(SIZE)] + ([mode] if mode else [])
         run = subprocess.run(command, capture_output=True, text=True)
         if run.returncode != 0:
             print(f"FAIL: {' '.join(command)} exited with {run.returncode}\n{run.stdout}{run.stderr}")
@@ -81,12 +83,13 @@ def measure_all(probe, data_dir):
         skip("valgrind is not installed (apt-get install valgrind)")
     if not os.path.exists(volume):
         skip(f"dataset missing: {volume}")
-    print(f"{DATASET}, {SIZE}x{SIZE}, translucent preset; valgrind cannot run AVX-512: levels {', '.join(LEVELS)}",
+    print(f"{DATASET}, {SIZE}x{SIZE}, translucent preset (octree_opaque: opaque, shaded); valgrind cannot run "
+          f"AVX-512: levels {', '.join(LEVELS)}",
           file=sys.stderr)
     results = []  # (name, figure, what, instructions, counters)
-    for case, accel, divisor, what in CASES:
+    for case, accel, mode, divisor, what in CASES:
         for level in LEVELS:
-            instructions, counters = measure_case(probe, volume, level, accel)
+            instructions, counters = measure_case(probe, volume, level, accel, mode)
             if counters.get(divisor, 0) == 0:
                 print(f"FAIL: {case}.{level}: no {divisor} to divide by ({counters})")
                 sys.exit(1)
@@ -121,7 +124,7 @@ def print_budgets(results, margin, probe):
     print("#       --data-dir ../shared/data --measure > tests/cost/budgets.txt")
     print(f"# measured at {source_revision()}, {valgrind_version()}")
     for name, figure, what, instructions, counters in results:
-        print(f"{name:<14} {figure:12.3f} {figure * (1 + margin):12.3f}   "
+        print(f"{name:<20} {figure:12.3f} {figure * (1 + margin):12.3f}   "
               f"# {what}: {instructions} instructions, {counters.get('rays', 0)} rays, "
               f"{counters.get('samples', 0)} samples")
 
@@ -166,19 +169,19 @@ def main():
         return 0
 
     failures = 0
-    print(f"{'case':<14} {'measured':>12} {'allowed':>12} {'budgeted':>12}")
+    print(f"{'case':<20} {'measured':>12} {'allowed':>12} {'budgeted':>12}")
     for name, figure, what, instructions, counters in results:
         if name not in budgets:
-            print(f"{name:<14} {figure:12.3f} {'-':>12} {'-':>12}  FAIL: no budget in {args.budgets}")
+            print(f"{name:<20} {figure:12.3f} {'-':>12} {'-':>12}  FAIL: no budget in {args.budgets}")
             failures += 1
             continue
         measured, allowed = budgets[name]
         verdict = "ok" if figure <= allowed else "FAIL: over budget"
         failures += figure > allowed
-        print(f"{name:<14} {figure:12.3f} {allowed:12.3f} {measured:12.3f}  {figure / measured - 1:+7.2%}  {verdict}"
+        print(f"{name:<20} {figure:12.3f} {allowed:12.3f} {measured:12.3f}  {figure / measured - 1:+7.2%}  {verdict}"
               f"  ({what}; {instructions} instructions)")
     for name in sorted(set(budgets) - {r[0] for r in results}):
-        print(f"{name:<14} FAIL: in {args.budgets} but not measured")
+        print(f"{name:<20} FAIL: in {args.budgets} but not measured")
         failures += 1
     print("instruction budget: " + ("FAILED" if failures else "ok"))
     return 1 if failures else 0
