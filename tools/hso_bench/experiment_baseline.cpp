@@ -113,8 +113,10 @@ void run_baseline(const BenchOptions &o, DatasetCache &data, Report &report, Fin
     Table scenes{"baseline", {"dataset", "tf", "projection", label + " ms", "this build ms", label + " / this build",
                               "identical", "this build = bench render", "ns / sample / core", "ns / ray hit / core",
                               "samples / run", "node visits / ray hit"}};
-    Table scaling{"baseline_steps", {"dataset", "tf", "step 1 ms", "step 2 ms", "step 4 ms", "step 4 / step 1",
-                                     "node visits / ray hit at 1", "at 4"}};
+    Table scaling{"baseline_steps", {"dataset", "tf", "step", label + " ms", "this build ms", label + " / this build",
+                                     label + " ns / ray hit / core", "this build ns / ray hit / core",
+                                     label + " node visits / ray hit", "this build node visits / ray hit",
+                                     "this build ms / its step-1 ms"}};
     std::vector<SceneResult> results;
     std::set<std::string> levels_seen;
     for (const std::string &name : o.datasets) {
@@ -168,28 +170,36 @@ void run_baseline(const BenchOptions &o, DatasetCache &data, Report &report, Fin
                             number_cell(per_sample, 1), number_cell(per_hit, 1),
                             number_cell(counted.runs > 0 ? counted.samples / counted.runs : std::nan(""), 1),
                             number_cell(counted.rays_hit > 0 ? counted.node_visits / counted.rays_hit : std::nan(""), 1)});
-                // How the frame follows the step: this build alone, translucent, perspective.
+                // How the frame follows the step, before and after: translucent, perspective.
                 if (shade_for(kind) || parallel) continue;
-                std::vector<double> at[3];
-                RenderProcess first{}, last{};
-                const double coarse[3] = {1.0, 2.0, 4.0};
-                for (uint32_t round = 0; round < o.baseline_rounds; ++round)
-                    for (int i = 0; i < 3; ++i) {
-                        BenchOptions step_o = o;
-                        step_o.step = coarse[i];
-                        std::vector<std::string> args = scene_args(step_o, bd, kind, parallel, new_image);
-                        args.insert(args.end(), extra.begin(), extra.end());
-                        const RenderProcess p = run_render_process(render, args);
-                        at[i].push_back(p.render_median_ms);
-                        if (i == 0) first = p;
-                        if (i == 2) last = p;
+                double step1_ms = 0.0;
+                for (const double step : {1.0, 2.0, 4.0}) {
+                    BenchOptions step_o = o;
+                    step_o.step = step;
+                    const std::vector<std::string> old_step = scene_args(step_o, bd, kind, parallel, old_image);
+                    std::vector<std::string> new_step = scene_args(step_o, bd, kind, parallel, new_image);
+                    new_step.insert(new_step.end(), extra.begin(), extra.end());
+                    std::vector<double> before, after;
+                    RenderProcess b{}, a{};
+                    for (uint32_t round = 0; round < o.baseline_rounds; ++round) {
+                        b = run_render_process(o.baseline_render, old_step);
+                        a = run_render_process(render, new_step);
+                        before.push_back(b.render_median_ms);
+                        after.push_back(a.render_median_ms);
                     }
-                const double ms1 = median_of(at[0]), ms2 = median_of(at[1]), ms4 = median_of(at[2]);
-                findings.step4_over_step1.push_back(ms4 / ms1);
-                scaling.add({text_cell(name), text_cell(kind), number_cell(ms1, 1), number_cell(ms2, 1),
-                             number_cell(ms4, 1), percent_cell(ms4 / ms1),
-                             number_cell(first.rays_hit > 0 ? first.node_visits / first.rays_hit : std::nan(""), 1),
-                             number_cell(last.rays_hit > 0 ? last.node_visits / last.rays_hit : std::nan(""), 1)});
+                    const double ms_b = median_of(before), ms_a = median_of(after);
+                    if (step == 1.0) step1_ms = ms_a;
+                    if (step == 4.0) findings.step4_over_step1.push_back(ms_a / step1_ms);
+                    const auto per_hit = [](const RenderProcess &p, double v) {
+                        return p.rays_hit > 0 ? v / p.rays_hit : std::nan("");
+                    };
+                    scaling.add({text_cell(name), text_cell(kind), general_cell(step), number_cell(ms_b, 1),
+                                 number_cell(ms_a, 1), ratio_cell(ms_b / ms_a),
+                                 number_cell(ns_per_core(ms_b, o.workers, b.rays_hit), 1),
+                                 number_cell(ns_per_core(ms_a, o.workers, a.rays_hit), 1),
+                                 number_cell(per_hit(b, b.node_visits), 1), number_cell(per_hit(a, a.node_visits), 1),
+                                 percent_cell(ms_a / step1_ms)});
+                }
             }
         }
     }
@@ -230,9 +240,10 @@ void run_baseline(const BenchOptions &o, DatasetCache &data, Report &report, Fin
         "is its median time x " + std::to_string(o.workers) + " workers over the work its last process counted: "
         "per composited sample (`stats.samples`) and per ray that hits the volume (`stats.rays_hit`).");
     sec.paragraphs.push_back(
-        "How the frame follows the step (`baseline_steps`): this build alone, each translucent scene in perspective at "
-        "steps 1, 2 and 4, the same arguments otherwise, " + std::to_string(o.baseline_rounds) +
-        " processes per step, medians.");
+        "How the frame follows the step (`baseline_steps`): each translucent scene in perspective at steps 1, 2 "
+        "and 4, the same arguments otherwise, " + std::to_string(o.baseline_rounds) +
+        " processes of each build per step, alternating, medians; node visits per ray that hits the volume from "
+        "each build's last process.");
     sec.tables = {summary, scenes, scaling};
     report.sections.push_back(sec);
 }
