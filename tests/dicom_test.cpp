@@ -15,6 +15,7 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <utility>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -55,7 +56,51 @@ struct Spec {
     std::vector<unsigned char> pixels;  // little-endian samples
     // Enhanced multi-frame: per-frame positions, shared orientation, spacing and rescale.
     std::vector<std::string> frame_positions;
+    // Siemens MOSAIC: ImageType, the slice count in (0019,100A) (0: not written), a CSA image
+    // header (0029,1010) of (name, value) elements, SpacingBetweenSlices.
+    std::string image_type, spacing_between;
+    uint16_t mosaic_count = 0;
+    std::vector<std::pair<std::string, std::string>> csa;
 };
+
+// A Siemens CSA2 ("SV10") header: per element a 64-byte name, VM, VR, SyngoDT, item count (a
+// multiple of 6) and 77, then each item's length (four times, 77 third) and its text padded to
+// 4 bytes.
+std::string csa_header(const std::vector<std::pair<std::string, std::string>> &elements) {
+    std::string out = std::string("SV10\4\3\2\1", 8);
+    auto u32 = [&](uint32_t v) {
+        for (int i = 0; i < 4; ++i) out += char((v >> (8 * i)) & 0xff);
+    };
+    u32(uint32_t(elements.size()));
+    u32(77);
+    for (const auto &e : elements) {
+        std::string name = e.first;
+        name.resize(64, '\0');
+        out += name;
+        const bool count = e.first == "NumberOfImagesInMosaic";  // IS (SyngoDT 6), else FD (4)
+        std::vector<std::string> items;
+        std::istringstream in(e.second);
+        for (std::string item; std::getline(in, item, '\\');) items.push_back(item);
+        u32(uint32_t(items.size()));
+        out += count ? std::string("IS\0\0", 4) : std::string("FD\0\0", 4);
+        u32(count ? 6 : 4);
+        items.resize((items.size() + 5) / 6 * 6);  // Siemens pads the items to a multiple of 6
+        u32(uint32_t(items.size()));
+        u32(77);
+        for (std::string item : items) {
+            if (item.empty()) {
+                for (uint32_t v : {0u, 0u, 77u, 0u}) u32(v);
+                continue;
+            }
+            item += '\0';
+            const uint32_t len = uint32_t(item.size());
+            for (uint32_t v : {len, len, 77u, len}) u32(v);
+            item.resize((item.size() + 3) / 4 * 4, '\0');
+            out += item;
+        }
+    }
+    return out;
+}
 
 void put(gdcm::DataSet &ds, uint16_t g, uint16_t e, gdcm::VR vr, std::string value) {
     if (value.empty()) return;
@@ -118,6 +163,16 @@ void write_dicom(const std::string &path, const Spec &s) {
         put_us(ds, 0x0028, 0x0101, s.bits_stored);
         put_us(ds, 0x0028, 0x0102, uint16_t(s.bits_stored - 1));
         put_us(ds, 0x0028, 0x0103, s.pixel_representation);
+        put(ds, 0x0008, 0x0008, gdcm::VR::CS, s.image_type);
+        put(ds, 0x0018, 0x0088, gdcm::VR::DS, s.spacing_between);
+        if (s.mosaic_count) {
+            put(ds, 0x0019, 0x0010, gdcm::VR::LO, "SIEMENS MR HEADER");
+            put_us(ds, 0x0019, 0x100a, s.mosaic_count);
+        }
+        if (!s.csa.empty()) {
+            put(ds, 0x0029, 0x0010, gdcm::VR::LO, "SIEMENS CSA HEADER");
+            put(ds, 0x0029, 0x1010, gdcm::VR::OB, csa_header(s.csa));
+        }
         if (s.frame_positions.empty()) {
             put(ds, 0x0020, 0x0032, gdcm::VR::DS, s.position);
             put(ds, 0x0020, 0x0037, gdcm::VR::DS, s.orientation);
@@ -378,6 +433,112 @@ TEST_CASE("a multi-frame file: frames placed by their per-frame positions") {
     CHECK(contains(load_error(dir.path("flat.dcm")), "4 frames but no per-frame positions"));
 }
 
+// A Siemens MOSAIC of 3 slices of 8x4 in a 2x2 grid (16x8 stored, the fourth tile empty); the
+// stored value of (x, y) in slice k is 1000 k + 10 y + x.
+Spec mosaic_spec() {
+    Spec s;
+    s.sop_class = "1.2.840.10008.5.1.4.1.1.4";
+    s.modality = "MR";
+    s.slope = s.intercept = "";
+    s.pixel_representation = 0;
+    s.image_type = "ORIGINAL\\PRIMARY\\M\\ND\\MOSAIC";
+    s.position = "-10\\20\\30";
+    s.spacing_between = "3";
+    std::vector<int> v(size_t(kCols) * kRows, 0);
+    for (int k = 0; k < 3; ++k)
+        for (int y = 0; y < 4; ++y)
+            for (int x = 0; x < 8; ++x) v[size_t((k / 2 * 4 + y) * kCols + k % 2 * 8 + x)] = 1000 * k + 10 * y + x;
+    s.pixels = samples16(v);
+    return s;
+}
+
+// Slice z of the volume holds tile tile_of[z].
+void check_mosaic(const VolumeFile &v, const int tile_of[3]) {
+    REQUIRE(v.type == HSO_VOXEL_UINT16);
+    REQUIRE(v.dims[0] == 8);
+    REQUIRE(v.dims[1] == 4);
+    REQUIRE(v.dims[2] == 3);
+    CHECK(v.spacing[2] == doctest::Approx(3));
+    const uint16_t *vox = reinterpret_cast<const uint16_t *>(v.voxels());
+    int wrong = 0;
+    for (int z = 0; z < 3; ++z)
+        for (int y = 0; y < 4; ++y)
+            for (int x = 0; x < 8; ++x)
+                if (vox[(z * 4 + y) * 8 + x] != 1000 * tile_of[z] + 10 * y + x) ++wrong;
+    CHECK(wrong == 0);
+    CHECK(contains(joined(v.notes), "Siemens MOSAIC unpacked: 3 slices of 8x4 from a 2x2 grid of tiles"));
+}
+
+TEST_CASE("a Siemens MOSAIC is unpacked into its slices, placed from the mosaic's position") {
+    TempDir dir;
+    // The count in (0019,100A) only, no CSA header: the slices follow the row x column normal.
+    Spec s = mosaic_spec();
+    s.mosaic_count = 3;
+    write_dicom(dir.path("mosaic.dcm"), s);
+    const int forward[3] = {0, 1, 2};
+    const VolumeFile v = load(dir.path("mosaic.dcm"));
+    check_mosaic(v, forward);
+    // The first tile's top-left voxel: half the unused width (8 columns x 0.25 mm) and height
+    // (4 rows x 0.5 mm) along the rows and columns from the mosaic's position.
+    REQUIRE(v.orientation.given);
+    CHECK(v.orientation.origin[0] == doctest::Approx(-9));
+    CHECK(v.orientation.origin[1] == doctest::Approx(21));
+    CHECK(v.orientation.origin[2] == doctest::Approx(30));
+
+    // The CSA header's count and a SliceNormalVector opposite to row x column: tile k lies 3 k
+    // mm below tile 0, so the volume's z runs from tile 2 up.
+    Spec reversed = mosaic_spec();
+    reversed.csa = {{"NumberOfImagesInMosaic", "3"}, {"SliceNormalVector", "0\\0\\-1"}};
+    write_dicom(dir.path("reversed.dcm"), reversed);
+    const int backward[3] = {2, 1, 0};
+    const VolumeFile r = load(dir.path("reversed.dcm"));
+    check_mosaic(r, backward);
+    CHECK(r.orientation.origin[2] == doctest::Approx(24));
+
+    // A mosaic that does not say how many slices it holds, or whose count does not tile it.
+    Spec unknown = mosaic_spec();
+    write_dicom(dir.path("unknown.dcm"), unknown);
+    CHECK(contains(load_error(dir.path("unknown.dcm")), "a Siemens MOSAIC (ImageType MOSAIC, 16x8) that says neither"));
+    Spec odd = mosaic_spec();
+    odd.mosaic_count = 10;  // a 4x4 grid: 16 columns split, 8 rows do not split in 4 of 2
+    odd.image_type = "ORIGINAL\\PRIMARY\\MOSAIC";
+    odd.rows = 6;
+    odd.pixels.resize(size_t(kCols) * 6 * 2);
+    write_dicom(dir.path("odd.dcm"), odd);
+    CHECK(contains(load_error(dir.path("odd.dcm")), "its 10 slices need a 4x4 grid of tiles, which does not divide"));
+    Spec sideways = mosaic_spec();
+    sideways.csa = {{"NumberOfImagesInMosaic", "3"}, {"SliceNormalVector", "0\\1\\0"}};
+    write_dicom(dir.path("sideways.dcm"), sideways);
+    CHECK(contains(load_error(dir.path("sideways.dcm")), "is not along the slices' normal"));
+}
+
+TEST_CASE("a study folder: series in subfolders are found and listed with their folders") {
+    TempDir dir;
+    write_ct_series(dir, "study");
+    ::mkdir(dir.path("study/CT_2").c_str(), 0755);
+    ::mkdir(dir.path("study/CT_2/deeper").c_str(), 0755);
+    for (int z = 0; z < 2; ++z) {
+        Spec s;
+        s.series_uid = "1.2.826.0.1.3680043.9.7777.300";
+        s.series_number = "2";
+        s.description = "second";
+        s.position = "0\\0\\" + std::to_string(z);
+        s.sop_instance = "1.2.826.0.1.3680043.9.7777.6." + std::to_string(z);
+        s.pixels = ct_plane(z);
+        write_dicom(dir.path("study/CT_2/deeper/s" + std::to_string(z) + ".dcm"), s);
+    }
+    // Only folders at the top: a DICOM study all the same (not a slice stack).
+    ::mkdir(dir.path("top").c_str(), 0755);
+    ::rename(dir.path("study").c_str(), dir.path("top/study").c_str());
+    CHECK(hso_tools::detect_volume_format(dir.path("top")) == "dicom");
+    const std::string e = load_error(dir.path("top"));
+    CHECK(contains(e, "2 DICOM series; pick one with --series"));
+    CHECK(contains(e, "1: 1.2.826.0.1.3680043.9.7777.100  CT  'test series'  6 slices  16x8  in study/"));
+    CHECK(contains(e, "2: 1.2.826.0.1.3680043.9.7777.300  CT  'second'  2 slices  16x8  in study/CT_2/deeper/"));
+    check_ct(load(dir.path("top"), "1"));
+    CHECK(load(dir.path("top"), "2").dims[2] == 2);
+}
+
 TEST_CASE("compressed copies (JPEG-LS, RLE, JPEG 2000 lossless) give the same voxels") {
     TempDir dir;
     write_ct_series(dir, "plain");
@@ -475,7 +636,7 @@ TEST_CASE("refused: mixed sizes, orientations, missing or duplicate slices, unev
                    "mixed PixelSpacing"));
 }
 
-TEST_CASE("refused: colour, MONOCHROME1, non-integral rescale, values beyond 16 bits, no position") {
+TEST_CASE("refused: colour, MONOCHROME1, a zero or overflowing rescale, no position") {
     CHECK(contains(refusal([](int, Spec *s) {
                        s->photometric = "RGB";
                        s->samples = 3;
@@ -485,11 +646,71 @@ TEST_CASE("refused: colour, MONOCHROME1, non-integral rescale, values beyond 16 
                    }),
                    "only greyscale (MONOCHROME2)"));
     CHECK(contains(refusal([](int, Spec *s) { s->photometric = "MONOCHROME1"; }), "MONOCHROME1 (inverted greyscale)"));
-    CHECK(contains(refusal([](int, Spec *s) { s->slope = "0.5"; }), "no float voxels yet"));
-    CHECK(contains(refusal([](int, Spec *s) { s->intercept = "-1024.5"; }), "no float voxels yet"));
-    CHECK(contains(refusal([](int, Spec *s) { s->slope = "100"; }), "fit neither int16 nor uint16"));
+    CHECK(contains(refusal([](int, Spec *s) { s->slope = "0"; }), "RescaleSlope 0 (with RescaleIntercept -1024)"));
+    // 1e36 times stored values up to ~2300: beyond float32, named by slope and intercept.
+    CHECK(contains(refusal([](int, Spec *s) { s->slope = "1e36"; }),
+                   "RescaleSlope 1e+36 and RescaleIntercept -1024 map the stored samples to"));
+    CHECK(contains(refusal([](int, Spec *s) { s->slope = "1e36"; }), "beyond the float32 range"));
     CHECK(contains(refusal([](int, Spec *s) { s->position = ""; }), "has no ImagePositionPatient"));
     CHECK(contains(refusal([](int, Spec *s) { s->position = "1\\2"; }), "is not three numbers"));
+}
+
+// A four-slice axial series (as refusal() writes it) read with its rescale changed.
+VolumeFile rescaled_series(const std::string &slope, const std::string &intercept) {
+    TempDir dir;
+    for (int z = 0; z < 4; ++z) {
+        Spec s;
+        s.position = "0\\0\\" + std::to_string(2 * z);
+        s.sop_instance = "1.2.826.0.1.3680043.9.7777.2." + std::to_string(z);
+        s.pixels = ct_plane(z);
+        s.slope = slope;
+        s.intercept = intercept;
+        write_dicom(dir.path("s" + std::to_string(z) + ".dcm"), s);
+    }
+    return load(dir.dir());
+}
+
+// Every voxel against slope * stored + intercept computed in double, rounded to float32 once.
+int float_mismatches(const VolumeFile &v, double slope, double intercept) {
+    const float *vox = reinterpret_cast<const float *>(v.voxels());
+    int wrong = 0;
+    for (int z = 0; z < 4; ++z)
+        for (int y = 0; y < kRows; ++y)
+            for (int x = 0; x < kCols; ++x)
+                if (vox[(size_t(z) * kRows + y) * kCols + x] != float(slope * ct_stored(x, y, z) + intercept)) ++wrong;
+    return wrong;
+}
+
+TEST_CASE("a non-integral or out-of-range rescale gives float32 voxels: the rescaled values") {
+    // Philips MR and PET write slopes like these; before float voxels they were refused.
+    for (const auto &c : {std::make_pair("0.5", "-1024"), std::make_pair("1", "-1024.5"),
+                          std::make_pair("1.2345678", "3.25")}) {
+        CAPTURE(c.first);
+        CAPTURE(c.second);
+        const VolumeFile v = rescaled_series(c.first, c.second);
+        REQUIRE(v.type == HSO_VOXEL_FLOAT32);
+        REQUIRE(v.storage.size() == size_t(kCols) * kRows * 4 * 2);
+        CHECK(float_mismatches(v, std::stod(c.first), std::stod(c.second)) == 0);
+        CHECK(contains(joined(v.notes), std::string("RescaleSlope ") + c.first));
+        CHECK(contains(joined(v.notes), "are not integers: float32 voxels"));
+    }
+    // Integral, but beyond 16 bits: 100 x, 2^62 x and 1e30 x the stored values (the last two
+    // overflowed the int64 rescale before, leaving every voxel 0).
+    for (const char *slope : {"100", "4611686018427387904", "1e30"}) {
+        CAPTURE(slope);
+        const VolumeFile v = rescaled_series(slope, "-1024");
+        REQUIRE(v.type == HSO_VOXEL_FLOAT32);
+        CHECK(float_mismatches(v, std::stod(slope), -1024) == 0);
+        CHECK(contains(joined(v.notes), "beyond 16-bit integers: float32 voxels"));
+    }
+    // 2^62 * stored is exact in float32 (the stored values have fewer than 24 bits) once the
+    // intercept is 0; 100 * stored - 1024 too (below 2^24).
+    CHECK(contains(joined(rescaled_series("4611686018427387904", "0").notes), "(every value exact)"));
+    CHECK(contains(joined(rescaled_series("100", "-1024").notes), "(every value exact)"));
+    // Integral and within 16 bits stays integer: stored / 1 * 2 + 7 as int16.
+    const VolumeFile twice = rescaled_series("2", "7");
+    CHECK(twice.type == HSO_VOXEL_INT16);
+    CHECK(reinterpret_cast<const int16_t *>(twice.voxels())[3] == 2 * ct_stored(3, 0, 0) + 7);
 }
 
 TEST_CASE("non-image objects only, a non-DICOM .dcm and a corrupt DICM file") {

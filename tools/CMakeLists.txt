@@ -18,6 +18,8 @@ add_library(hso_tools_io STATIC
   common/volume_box.cpp
   common/volume_file.cpp
   common/volume_statistics.cpp
+  common/formats/dicom_child.cpp
+  common/formats/directory_tree.cpp
   common/formats/header_text.cpp
   common/formats/metaimage_reader.cpp
   common/formats/nifti_reader.cpp
@@ -55,11 +57,12 @@ if(HSO_BUILD_SHARED)
 endif()
 
 # DICOM series through GDCM (optional). The tools that link it define HSO_HAVE_DICOM and call
-# enable_dicom(); libhso_io does not carry it (its installed package would need GDCM).
+# enable_dicom(). GDCM itself runs only in hso-dicom-reader; the side that starts it
+# (dicom_child.cpp) needs no GDCM, so it is in hso_tools_io and libhso_io reads DICOM through
+# the same helper without linking GDCM.
 if(GDCM_FOUND AND TARGET gdcmMSFF)
   message(STATUS "hso: GDCM ${GDCM_VERSION} found; the DICOM reader is built")
-  add_library(hso_tools_dicom STATIC common/formats/dicom_reader.cpp
-    common/formats/dicom_header.cpp common/formats/dicom_child.cpp)
+  add_library(hso_tools_dicom STATIC common/formats/dicom_reader.cpp common/formats/dicom_header.cpp)
   # GDCM's headers are not -Werror clean: the imported target's include directory is SYSTEM.
   target_link_libraries(hso_tools_dicom PUBLIC hso_tools_io PRIVATE gdcmMSFF)
   target_compile_definitions(hso_tools_dicom INTERFACE HSO_HAVE_DICOM=1)

@@ -11,6 +11,11 @@ target_include_directories(hso_io
 # is not installed) so the exported target carries them.
 target_link_libraries(hso_io PUBLIC hso ZLIB::ZLIB PkgConfig::OIIO Threads::Threads)
 add_dependencies(hso_io hso_tools_io hso_tools_image)
+# DICOM through the tools' GDCM helper, hso-dicom-reader, when this build has it: a process,
+# not a library, so libhso_io links no GDCM.
+if(TARGET hso-dicom-reader)
+  set_property(SOURCE hso_io.cpp APPEND PROPERTY COMPILE_DEFINITIONS HSO_IO_DICOM=1)
+endif()
 
 # libhso_io.so (HSO_BUILD_SHARED), for Python's ctypes: the same objects, exporting only hso_io_*
 # (the tools' C++ stays private). It links libhso.so rather than a copy of the engine, and finds

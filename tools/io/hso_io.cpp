@@ -16,7 +16,9 @@
 
 #include "common/datasets.h"
 #include "common/engine_session.h"
+#include "common/formats/dicom_child.h"
 #include "common/formats/slice_stack_reader.h"
+#include "common/formats/volume_formats.h"
 #include "common/tool_error.h"
 #include "common/transfer_function_file.h"
 #include "common/volume_file.h"
@@ -102,6 +104,7 @@ VolumeOverrides overrides_from(const hso_io_read_options *o) {
         }
         v.has_spacing = true;
     }
+    if (o->series) v.series = o->series;
     return v;
 }
 
@@ -147,8 +150,13 @@ hso_io_status hso_io_read_volume(const char *path, const hso_io_read_options *op
         // The slice-stack reader lives with the OpenImageIO code and is switched on through a
         // plain global pointer, as the tools do at start-up; once, so that threads reading
         // volumes at the same time do not race on it.
-        static std::once_flag slices_enabled;
-        std::call_once(slices_enabled, enable_slice_stacks);
+        static std::once_flag readers_enabled;
+        std::call_once(readers_enabled, [] {
+            enable_slice_stacks();
+#ifdef HSO_IO_DICOM
+            set_dicom_loader(load_in_child);  // GDCM in hso-dicom-reader, as the tools run it
+#endif
+        });
         const VolumeOverrides overrides = overrides_from(options);
         auto holder = std::make_unique<VolumeHolder>();
         holder->file = load_volume(path, overrides);

@@ -1,5 +1,6 @@
 #include "dicom_child.h"
 
+#include <dlfcn.h>
 #include <fcntl.h>
 #include <limits.h>
 #include <spawn.h>
@@ -92,20 +93,28 @@ bool read_all(int fd, void *data, size_t n) {
 
 bool executable(const std::string &file) { return ::access(file.c_str(), X_OK) == 0; }
 
+std::string beside(const std::string &file) {
+    const size_t slash = file.rfind('/');
+    return file.substr(0, slash == std::string::npos ? 0 : slash + 1) + kReaderName;
+}
+
 // Where hso-dicom-reader is: next to the running executable (the installed tools and the build
-// tree's tools/ both have it there), else $HSO_DICOM_READER (set by CTest for the test
-// executables, which are built in tests/), else the install bin directory this was configured
-// for (a tool copied elsewhere).
+// tree's tools/ both have it there), else next to the shared library holding this code
+// (libhso_io.so in the Python package, which carries the helper beside it), else
+// $HSO_DICOM_READER (set by CTest for the test executables, which are built in tests/), else
+// the install bin directory this was configured for (a tool copied elsewhere).
 std::string find_reader(const std::string &volume) {
     std::string self = "the running program";
     char buf[PATH_MAX];
     const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
     if (n > 0) {
         self.assign(buf, size_t(n));
-        const size_t slash = self.rfind('/');
-        const std::string beside = self.substr(0, slash == std::string::npos ? 0 : slash + 1) + kReaderName;
-        if (executable(beside)) return beside;
+        if (executable(beside(self))) return beside(self);
     }
+    Dl_info where_this_is{};
+    if (::dladdr(reinterpret_cast<void *>(&find_reader), &where_this_is) && where_this_is.dli_fname &&
+        std::strchr(where_this_is.dli_fname, '/') && executable(beside(where_this_is.dli_fname)))
+        return beside(where_this_is.dli_fname);
     if (const char *env = std::getenv("HSO_DICOM_READER")) {
         if (*env && executable(env)) return env;
         if (*env) {
@@ -255,7 +264,7 @@ VolumeFile load_in_child(const std::string &path, const VolumeOverrides &ov, voi
         uint64_t n;
         if (!read_all(h.fd, &kind, 1) || !read_all(h.fd, &n, sizeof n)) break;
         if (kind == 'V') {
-            if (n % 2 || n / 2 > v.voxel_count() + 1) break;
+            if (n % 2 || n > v.voxel_count() * v.voxel_bytes() + 1) break;  // after H: the type is known
             v.storage.resize(size_t(n / 2));
             if (!read_all(h.fd, v.storage.data(), size_t(n))) break;
             complete = true;
@@ -296,6 +305,10 @@ VolumeFile load_in_child(const std::string &path, const VolumeOverrides &ov, voi
     if (error_kind == 'U') throw UsageError(error);
     if (error_kind == 'E') throw ToolError(error);
     if (complete && WIFEXITED(status) && WEXITSTATUS(status) == 0) return v;
+    // 127 before any message: the dynamic loader could not start it.
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 127 && last_file.empty())
+        throw ToolError(path + ": the DICOM reader " + reader + " could not start (exit status 127: a shared "
+                        "library it needs, GDCM's, is missing; apt-get install libgdcm3.0)");
     const std::string how = WIFSIGNALED(status) ? "crashed (signal " + std::to_string(WTERMSIG(status)) + ")"
                                                 : "failed (exit status " + std::to_string(WEXITSTATUS(status)) + ")";
     if (!in_gdcm)

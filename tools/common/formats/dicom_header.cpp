@@ -1,6 +1,7 @@
 #include "dicom_header.h"
 
 #include <gdcmAttribute.h>
+#include <gdcmCSAHeader.h>
 #include <gdcmReader.h>
 #include <gdcmSequenceOfItems.h>
 
@@ -9,6 +10,7 @@
 #include <cstdio>
 #include <cstring>
 #include <set>
+#include <sstream>
 
 #include "hso/hso.h"
 #include "../tool_error.h"
@@ -83,6 +85,15 @@ bool numbers(const std::string &s, size_t count, double *out) {
 std::string number_text(double v) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.6g", v + 0.0);  // + 0.0: no "-0" for a cross product's zeros
+    return buf;
+}
+
+std::string exact_text(double v) {
+    char buf[32];
+    for (int digits = 6; digits <= 17; ++digits) {
+        std::snprintf(buf, sizeof buf, "%.*g", digits, v + 0.0);
+        if (std::strtod(buf, nullptr) == v) break;
+    }
     return buf;
 }
 
@@ -190,6 +201,90 @@ std::string check_meta_group(const std::string &file) {
     return problem;
 }
 
+// One of a backslash-separated list of codes (ImageType: ORIGINAL\PRIMARY\M\ND\MOSAIC).
+bool has_code(const std::string &list, const char *code) {
+    std::istringstream in(list);
+    for (std::string item; std::getline(in, item, '\\');)
+        if (trim(item) == code) return true;
+    return false;
+}
+
+// An element of the Siemens CSA image header (0029,xx10) as text, "" when absent.
+std::string csa_text(const gdcm::DataSet &ds, const char *name) {
+    gdcm::CSAHeader csa;
+    const gdcm::PrivateTag &tag = csa.GetCSAImageHeaderInfoTag();
+    if (!ds.FindDataElement(tag) || !csa.LoadFromDataElement(ds.GetDataElement(tag)) ||
+        !csa.FindCSAElementByName(name))
+        return "";
+    const gdcm::CSAElement &e = csa.GetCSAElementByName(name);
+    const gdcm::ByteValue *bv = e.IsEmpty() ? nullptr : e.GetByteValue();
+    return bv && bv->GetPointer() ? trim(std::string(bv->GetPointer(), bv->GetLength())) : "";
+}
+
+// How many slices a MOSAIC holds: the CSA header's NumberOfImagesInMosaic, else the private
+// (0019,100A) of "SIEMENS MR HEADER" (what anonymisers leave); 0 when neither says.
+uint32_t mosaic_slice_count(const gdcm::DataSet &ds) {
+    double n = 0;
+    if (numbers(csa_text(ds, "NumberOfImagesInMosaic"), 1, &n) && n >= 1 && n <= HSO_MAX_DIM && n == std::floor(n))
+        return uint32_t(n);
+    const gdcm::PrivateTag count(0x0019, 0x0a, "SIEMENS MR HEADER");
+    if (!ds.FindDataElement(count)) return 0;
+    const gdcm::ByteValue *bv = ds.GetDataElement(count).GetByteValue();
+    if (!bv || bv->GetLength() != 2) return 0;
+    const unsigned char *b = reinterpret_cast<const unsigned char *>(bv->GetPointer());
+    return uint32_t(b[0] | (b[1] << 8));
+}
+
+// A Siemens MOSAIC unpacked into its slices: the tiles' size, and a Slice per tile. The stored
+// image's position is that of its top-left pixel as if the mosaic were one large slice, so the
+// first tile's lies half the unused width and height further along the rows and columns; the
+// tiles follow one another along the CSA SliceNormalVector (row x column, or its opposite) at
+// SpacingBetweenSlices (else SliceThickness).
+void unpack_mosaic(const std::string &file, const gdcm::DataSet &ds, const Slice &stored, Object *o) {
+    const uint32_t n = mosaic_slice_count(ds);
+    const std::string what = file + ": a Siemens MOSAIC (ImageType MOSAIC, " + std::to_string(o->columns) + "x" +
+                             std::to_string(o->rows) + ")";
+    if (n == 0)
+        throw ToolError(what + " that says neither in its CSA header (NumberOfImagesInMosaic) nor in (0019,100A) "
+                        "how many slices it holds, so it cannot be unpacked");
+    if (o->frames > 1) throw ToolError(what + " with " + std::to_string(o->frames) + " frames; one mosaic per file is read");
+    const uint32_t grid = uint32_t(std::ceil(std::sqrt(double(n))));
+    if (o->rows % grid || o->columns % grid)
+        throw ToolError(what + ": its " + std::to_string(n) + " slices need a " + std::to_string(grid) + "x" +
+                        std::to_string(grid) + " grid of tiles, which does not divide the image");
+    const uint32_t rows = o->rows / grid, columns = o->columns / grid;
+    const double *r = stored.cosines, *c = stored.cosines + 3;
+    double normal[3] = {r[1] * c[2] - r[2] * c[1], r[2] * c[0] - r[0] * c[2], r[0] * c[1] - r[1] * c[0]};
+    double snv[3];
+    const std::string snv_text = csa_text(ds, "SliceNormalVector");
+    if (!snv_text.empty()) {
+        const double length = numbers(snv_text, 3, snv) ? std::sqrt(snv[0] * snv[0] + snv[1] * snv[1] + snv[2] * snv[2]) : 0;
+        const double along = length > 0 ? (snv[0] * normal[0] + snv[1] * normal[1] + snv[2] * normal[2]) / length : 0;
+        if (std::fabs(std::fabs(along) - 1) > 1e-4)
+            throw ToolError(what + ": its CSA SliceNormalVector '" + printable(snv_text) +
+                            "' is not along the slices' normal (row x column direction)");
+        if (along < 0)
+            for (double &x : normal) x = -x;
+    }
+    double gap = 0;
+    const std::string between = text(ds, gdcm::Tag(0x0018, 0x0088)), thickness = text(ds, gdcm::Tag(0x0018, 0x0050));
+    if (!(numbers(between, 1, &gap) && gap > 0) && !(numbers(thickness, 1, &gap) && gap > 0) && n > 1)
+        throw ToolError(what + " without SpacingBetweenSlices or SliceThickness: its slices cannot be placed");
+    // PixelSpacing is [between rows, between columns]; 1 when absent, as for any slice.
+    const double dy = o->pixel_spacing[0] > 0 ? o->pixel_spacing[0] : 1, dx = o->pixel_spacing[1] > 0 ? o->pixel_spacing[1] : 1;
+    const double across = 0.5 * (o->columns - columns) * dx, down = 0.5 * (o->rows - rows) * dy;
+    o->rows = rows;
+    o->columns = columns;
+    o->frames = n;
+    o->mosaic_grid = grid;
+    for (uint32_t k = 0; k < n; ++k) {
+        Slice s = stored;
+        s.frame = k;
+        for (int i = 0; i < 3; ++i) s.position[i] = stored.position[i] + across * r[i] + down * c[i] + k * gap * normal[i];
+        o->slices.push_back(s);
+    }
+}
+
 }  // namespace
 
 bool read_header(const std::string &file, Object *o) {
@@ -241,6 +336,7 @@ bool read_header(const std::string &file, Object *o) {
     const gdcm::Tag ipp(0x0020, 0x0032), iop(0x0020, 0x0037), spacing(0x0028, 0x0030), slope(0x0028, 0x1053),
         intercept(0x0028, 0x1052);
     const bool enhanced = has(ds, gdcm::Tag(0x5200, 0x9230)) || has(ds, gdcm::Tag(0x5200, 0x9229));
+    const bool mosaic = !enhanced && has_code(text(ds, gdcm::Tag(0x0008, 0x0008)), "MOSAIC");
     std::string spacing_text = text(ds, spacing);
     if (enhanced && spacing_text.empty()) spacing_text = frame_text(ds, 0, measures, spacing);
     if (!spacing_text.empty() && (!numbers(spacing_text, 2, o->pixel_spacing) || !(o->pixel_spacing[0] > 0) ||
@@ -258,12 +354,16 @@ bool read_header(const std::string &file, Object *o) {
                            pick(plane_orientation, iop), &s);
             parse_rescale(file, pick(value_transform, slope), pick(value_transform, intercept), &s);
         } else {
+            parse_geometry(file, "", text(ds, ipp), text(ds, iop), &s);
+            parse_rescale(file, text(ds, slope), text(ds, intercept), &s);
+            if (mosaic) {
+                unpack_mosaic(file, ds, s, o);
+                return true;
+            }
             // One position for all frames would stack them on top of each other.
             if (o->frames > 1)
                 throw ToolError(file + ": " + std::to_string(o->frames) + " frames but no per-frame positions "
                                 "(PerFrameFunctionalGroupsSequence), so the frames cannot be placed");
-            parse_geometry(file, "", text(ds, ipp), text(ds, iop), &s);
-            parse_rescale(file, text(ds, slope), text(ds, intercept), &s);
         }
         o->slices.push_back(s);
     }

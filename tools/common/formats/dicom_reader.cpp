@@ -1,6 +1,5 @@
 #include "dicom_reader.h"
 
-#include <dirent.h>
 #include <gdcmImage.h>
 #include <gdcmImageReader.h>
 #include <gdcmSequenceOfFragments.h>
@@ -9,6 +8,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cfloat>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -20,6 +20,7 @@
 #include "header_text.h"
 #include "dicom_child.h"
 #include "dicom_header.h"
+#include "directory_tree.h"
 #include "volume_formats.h"
 
 namespace hso_tools {
@@ -28,6 +29,7 @@ namespace {
 
 using dicom::Object;
 using dicom::Slice;
+using dicom::exact_text;
 using dicom::number_text;
 using dicom::printable;
 using dicom::vec_text;
@@ -42,32 +44,18 @@ constexpr double kMissingFactor = 1.5;      // a gap above 1.5 x the median is a
 constexpr double kDuplicateMm = 1e-3;       // two slices closer than 1 micrometre coincide
 constexpr double kTiltTolerance = 0.01;     // sideways drift up to 1% of the distance (0.57 deg)
 
-// Every regular file of a directory, in name order (listing order is arbitrary); notes what is
-// skipped.
+// Every regular file under a directory, its subdirectories too (a study folder holds a folder
+// per series), in path order; notes what is skipped.
 std::vector<std::string> directory_files(const std::string &dir, std::vector<std::string> *notes) {
-    DIR *d = opendir(dir.c_str());
-    if (!d) throw ToolError(dir + ": cannot list the directory (" + std::strerror(errno) + ")");
-    std::vector<std::string> names;
-    while (const dirent *e = readdir(d))
-        if (e->d_name[0] != '.') names.push_back(e->d_name);
-    closedir(d);
-    std::sort(names.begin(), names.end());
-    const std::string prefix = dir.back() == '/' ? dir : dir + "/";
     std::vector<std::string> files;
-    size_t skipped = 0;
-    std::string first_skipped;
-    for (const std::string &n : names) {
-        struct stat st;
-        if (stat((prefix + n).c_str(), &st) == 0 && S_ISREG(st.st_mode)) {
-            files.push_back(prefix + n);
-        } else if (skipped++ == 0) {
-            first_skipped = n;
-        }
-    }
+    std::string example;
+    const size_t skipped = walk_directory(dir, [&](const std::string &f) {
+        files.push_back(f);
+        return true;
+    }, &example);
     if (skipped)
-        notes->push_back(std::to_string(skipped) + " entr" + (skipped == 1 ? "y" : "ies") + " of " + dir +
-                         " that are not regular files (subdirectories are not searched) ignored, e.g. " +
-                         first_skipped);
+        notes->push_back(std::to_string(skipped) + " entr" + (skipped == 1 ? "y" : "ies") + " under " + dir +
+                         " that are neither files nor folders searched ignored, e.g. " + example);
     return files;
 }
 
@@ -78,19 +66,24 @@ struct Series {
     size_t slice_count = 0;
 };
 
-std::string series_line(size_t n, const Series &s, const std::vector<Object> &objects) {
+// One line of the series list: number, UID, modality, description, size, and the folder (below
+// the directory given) its first file is in.
+std::string series_line(size_t n, const Series &s, const std::vector<Object> &objects, const std::string &top) {
     const Object &o = objects[s.objects[0]];
+    std::string folder = o.file.substr(0, o.file.find_last_of('/') + 1);
+    const std::string prefix = top.back() == '/' ? top : top + "/";
+    folder = folder.compare(0, prefix.size(), prefix) == 0 ? folder.substr(prefix.size()) : folder;
     return "  " + std::to_string(n) + ": " + (s.uid.empty() ? "(no SeriesInstanceUID)" : s.uid) + "  " +
            (s.modality.empty() ? "?" : s.modality) + "  '" + s.description + "'  " + std::to_string(s.slice_count) +
            " slice" + (s.slice_count == 1 ? "" : "s") + "  " + std::to_string(o.columns) + "x" +
-           std::to_string(o.rows);
+           std::to_string(o.rows) + (folder.empty() ? "" : "  in " + folder);
 }
 
 // The one series to read: the only one, or the one --series names.
 const Series &choose_series(const std::string &path, const std::vector<Series> &all, const std::string &wanted,
                             const std::vector<Object> &objects) {
     std::string list;
-    for (size_t i = 0; i < all.size(); ++i) list += "\n" + series_line(i + 1, all[i], objects);
+    for (size_t i = 0; i < all.size(); ++i) list += "\n" + series_line(i + 1, all[i], objects, path);
     if (wanted.empty()) {
         if (all.size() == 1) return all[0];
         throw ToolError(path + ": " + std::to_string(all.size()) +
@@ -317,20 +310,14 @@ VolumeFile load_dicom_in_process(const std::string &path, const VolumeOverrides 
         spacing_z = (slices[n - 1].along - slices[0].along) / double(n - 1);
     }
 
-    // The value range the rescaled samples can take, and whether slope/intercept keep integers.
-    const Object &o0 = first;
-    const double lo = o0.pixel_representation ? -std::ldexp(1.0, int(o0.bits_stored) - 1) : 0.0;
-    const double hi = o0.pixel_representation ? std::ldexp(1.0, int(o0.bits_stored) - 1) - 1
-                                              : std::ldexp(1.0, int(o0.bits_stored)) - 1;
-    double dmin = INFINITY, dmax = -INFINITY;
-    bool rescaled = false, per_slice = false;
+    // Slope and intercept, per slice. They are applied in double; an integral rescale whose
+    // values all fit 16 bits keeps integer voxels, anything else becomes float32.
+    bool rescaled = false, per_slice = false, integral_rescale = true;
     for (const Slice &s : slices) {
-        if (!integral(s.slope) || !integral(s.intercept) || s.slope == 0)
-            throw ToolError(where(s) + ": RescaleSlope " + number_text(s.slope) + " and RescaleIntercept " +
-                            number_text(s.intercept) + " do not map integers to integers; the engine has no "
-                            "float voxels yet, so these values cannot be kept exactly");
-        dmin = std::min({dmin, s.slope * lo + s.intercept, s.slope * hi + s.intercept});
-        dmax = std::max({dmax, s.slope * lo + s.intercept, s.slope * hi + s.intercept});
+        if (s.slope == 0)
+            throw ToolError(where(s) + ": RescaleSlope 0 (with RescaleIntercept " + exact_text(s.intercept) +
+                            ") maps every sample to one value");
+        integral_rescale = integral_rescale && integral(s.slope) && integral(s.intercept);
         if (s.slope != 1 || s.intercept != 0) rescaled = true;
         if (s.slope != slices[0].slope || s.intercept != slices[0].intercept) per_slice = true;
     }
@@ -349,8 +336,10 @@ VolumeFile load_dicom_in_process(const std::string &path, const VolumeOverrides 
         v.notes.push_back("--spacing replaces the spacing from the DICOM headers");
     }
     const size_t plane = size_t(first.columns) * first.rows;
-    check_volume_bytes(path, uint64_t(plane) * n * 2);
-    v.storage.assign(plane * n, 0);
+    check_volume_bytes(path, uint64_t(plane) * n * (integral_rescale ? 2 : 4));
+    // The stored samples first (their low 16 bits), rescaled once every slice is in.
+    std::vector<uint16_t> stored(plane * n, 0);
+    std::vector<int32_t> stored_min(n, INT32_MAX), stored_max(n, INT32_MIN);
 
     // Where each frame goes: z of (object, frame).
     std::map<std::pair<size_t, uint32_t>, size_t> z_of;
@@ -358,15 +347,13 @@ VolumeFile load_dicom_in_process(const std::string &path, const VolumeOverrides 
     std::vector<const Slice *> by_z(n);
     for (size_t z = 0; z < n; ++z) by_z[z] = &slices[z];
 
-    // Decode file by file (a multi-frame file once), rescale, and keep the low 16 bits: the
-    // same bits whether the range settles on int16 or uint16, decided from the values seen.
+    // Decode file by file (a multi-frame file, or a mosaic, once).
     const unsigned bytes = first.bits_allocated / 8;
     const int32_t mask = int32_t((1u << first.bits_stored) - 1);
-    int64_t amin = INT64_MAX, amax = INT64_MIN;
     size_t done = 0;
     for (size_t oi : series.objects) {
         const Object &o = objects[oi];
-        const uint64_t want = uint64_t(plane) * o.frames * bytes;
+        const uint64_t want = o.stored_samples() * bytes;
         std::vector<char> buf(want);
         {  // GDCM at work: a crash in here is GDCM's (see dicom_child.h)
             const GdcmSection gdcm_section(o.file);
@@ -382,10 +369,9 @@ VolumeFile load_dicom_in_process(const std::string &path, const VolumeOverrides 
                 throw ToolError(o.file + ": no pixel data (the file ends before it, or it is not an image)");
             const gdcm::DataElement &pde = pds.GetDataElement(kPixelData);
             if (const gdcm::ByteValue *bv = pde.GetByteValue()) {
-                const uint64_t stored = uint64_t(plane) * o.frames * (first.bits_allocated / 8);
-                if (bv->GetLength() < stored || pde.GetVL() < stored)
+                if (bv->GetLength() < want || pde.GetVL() < want)
                     throw ToolError(o.file + ": the pixel data holds " + std::to_string(bv->GetLength()) +
-                                    " bytes, " + std::to_string(stored) + " are needed (the file is cut short)");
+                                    " bytes, " + std::to_string(want) + " are needed (the file is cut short)");
         }
         // The JPEG family (lossless, JPEG-LS, JPEG 2000) ends each codestream with the EOI
         // marker FF D9; libjpeg decodes a cut-short stream without failing, inventing the rest.
@@ -401,9 +387,8 @@ VolumeFile load_dicom_in_process(const std::string &path, const VolumeOverrides 
         // GDCM fills what is missing with zeros, so the file's own size is the witness.
         if (!o.encapsulated && !o.deflated) {
             const uint64_t size = check_regular_file(o.file);
-            const uint64_t stored = uint64_t(plane) * o.frames * (first.bits_allocated / 8);
-            if (o.pixel_offset == 0 || o.pixel_offset > size || size - o.pixel_offset < stored)
-                throw ToolError(o.file + ": the file is cut short: its pixel data needs " + std::to_string(stored) +
+            if (o.pixel_offset == 0 || o.pixel_offset > size || size - o.pixel_offset < want)
+                throw ToolError(o.file + ": the file is cut short: its pixel data needs " + std::to_string(want) +
                                 " bytes, the file holds " +
                                 std::to_string(o.pixel_offset && o.pixel_offset <= size ? size - o.pixel_offset : 0));
         }
@@ -413,42 +398,104 @@ VolumeFile load_dicom_in_process(const std::string &path, const VolumeOverrides 
         if (!img.GetBuffer(buf.data()))
             throw ToolError(o.file + ": GDCM cannot decode the pixel data (transfer syntax " + o.transfer_syntax + ")");
         }
+        const unsigned char *samples = reinterpret_cast<const unsigned char *>(buf.data());
+        const size_t stored_columns = size_t(o.columns) * (o.mosaic_grid ? o.mosaic_grid : 1);
         for (uint32_t f = 0; f < o.frames; ++f) {
             const size_t z = z_of.at({oi, f});
-            const Slice &s = *by_z[z];
-            const int64_t slope = int64_t(std::llround(s.slope)), intercept = int64_t(std::llround(s.intercept));
-            const unsigned char *src = reinterpret_cast<const unsigned char *>(buf.data()) + size_t(f) * plane * bytes;
-            uint16_t *dst = v.storage.data() + z * plane;
-            for (size_t i = 0; i < plane; ++i) {
-                // GDCM hands samples in native (little-endian) order; only the low BitsStored
-                // bits are the value (overlays may live above them), sign-extended if signed.
-                int32_t raw = bytes == 1 ? src[i] : int32_t(src[2 * i] | (src[2 * i + 1] << 8));
-                raw &= mask;
-                if (first.pixel_representation && (raw >> (first.bits_stored - 1)))
-                    raw -= int32_t(1) << first.bits_stored;
-                const int64_t value = slope * raw + intercept;
-                amin = std::min(amin, value);
-                amax = std::max(amax, value);
-                dst[i] = uint16_t(uint64_t(value) & 0xffff);
-            }
+            // A frame's first sample: frame f of a multi-frame file, tile f of a mosaic.
+            const size_t first_sample = o.mosaic_grid ? (size_t(f / o.mosaic_grid) * o.rows * stored_columns +
+                                                         size_t(f % o.mosaic_grid) * o.columns)
+                                                      : size_t(f) * plane;
+            uint16_t *dst = stored.data() + z * plane;
+            int32_t lo = INT32_MAX, hi = INT32_MIN;
+            for (size_t y = 0; y < o.rows; ++y)
+                for (size_t x = 0; x < o.columns; ++x) {
+                    const size_t i = first_sample + y * stored_columns + x;
+                    // GDCM hands samples in native (little-endian) order; only the low BitsStored
+                    // bits are the value (overlays may live above them), sign-extended if signed.
+                    int32_t raw = bytes == 1 ? samples[i] : int32_t(samples[2 * i] | (samples[2 * i + 1] << 8));
+                    raw &= mask;
+                    if (first.pixel_representation && (raw >> (first.bits_stored - 1)))
+                        raw -= int32_t(1) << first.bits_stored;
+                    lo = std::min(lo, raw);
+                    hi = std::max(hi, raw);
+                    dst[y * o.columns + x] = uint16_t(raw);
+                }
+            stored_min[z] = lo;
+            stored_max[z] = hi;
         }
         if (progress) progress(double(++done) / double(series.objects.size()), user);
     }
 
-    // The voxel type: by the range the headers allow when it fits, else by the values present.
-    const bool fits_u16 = amin >= 0 && amax <= 65535, fits_i16 = amin >= -32768 && amax <= 32767;
-    if (first.bits_allocated == 8 && dmin >= 0 && dmax <= 255) {
-        v.type = HSO_VOXEL_UINT8;
-        unsigned char *b = reinterpret_cast<unsigned char *>(v.storage.data());
-        for (size_t i = 0; i < plane * n; ++i) b[i] = uint8_t(v.storage[i]);  // byte i never passes voxel i
-        v.storage.resize((plane * n + 1) / 2);
-    } else if (fits_i16 && (dmin < 0 || !fits_u16)) {
-        v.type = HSO_VOXEL_INT16;
-    } else if (fits_u16) {
-        v.type = HSO_VOXEL_UINT16;
+    // The rescaled range, in double: from each slice's stored extremes, and from the range the
+    // headers allow (BitsStored), which decides uint8 for 8-bit data.
+    const double lo_allowed = first.pixel_representation ? -std::ldexp(1.0, int(first.bits_stored) - 1) : 0.0;
+    const double hi_allowed = first.pixel_representation ? std::ldexp(1.0, int(first.bits_stored) - 1) - 1
+                                                         : std::ldexp(1.0, int(first.bits_stored)) - 1;
+    double vmin = INFINITY, vmax = -INFINITY, dmin = INFINITY, dmax = -INFINITY, largest_term = 0;
+    for (size_t z = 0; z < n; ++z) {
+        const Slice &s = *by_z[z];
+        for (double raw : {double(stored_min[z]), double(stored_max[z])}) {
+            vmin = std::min(vmin, s.slope * raw + s.intercept);
+            vmax = std::max(vmax, s.slope * raw + s.intercept);
+        }
+        for (double raw : {lo_allowed, hi_allowed}) {
+            dmin = std::min(dmin, s.slope * raw + s.intercept);
+            dmax = std::max(dmax, s.slope * raw + s.intercept);
+        }
+        largest_term = std::max({largest_term, std::fabs(s.slope) * hi_allowed, std::fabs(s.slope) * -lo_allowed,
+                                 std::fabs(s.intercept)});
+    }
+    auto sample_at = [&](size_t z, size_t i) {  // the stored sample, sign restored
+        const uint16_t u = stored[z * plane + i];
+        return first.pixel_representation ? double(int16_t(u)) : double(u);
+    };
+    // Integers stay integers while every product and sum is exact in double (2^53) and the
+    // values fit 16 bits.
+    const bool fits_u16 = vmin >= 0 && vmax <= 65535, fits_i16 = vmin >= -32768 && vmax <= 32767;
+    const bool integer = integral_rescale && 2 * largest_term < 0x1p53 && (fits_u16 || fits_i16);
+    const std::string rescale_text = "RescaleSlope " + exact_text(slices[0].slope) + " and RescaleIntercept " +
+                                     exact_text(slices[0].intercept) + (per_slice ? " (and other values in other slices)" : "");
+    if (integer) {
+        v.type = first.bits_allocated == 8 && dmin >= 0 && dmax <= 255 ? HSO_VOXEL_UINT8
+                 : fits_i16 && (dmin < 0 || !fits_u16)                 ? HSO_VOXEL_INT16
+                                                                       : HSO_VOXEL_UINT16;
+        for (size_t z = 0; z < n; ++z) {
+            const Slice &s = *by_z[z];
+            for (size_t i = 0; i < plane; ++i)
+                stored[z * plane + i] = uint16_t(int32_t(s.slope * sample_at(z, i) + s.intercept));
+        }
+        v.storage = std::move(stored);
+        if (v.type == HSO_VOXEL_UINT8) {
+            unsigned char *b = reinterpret_cast<unsigned char *>(v.storage.data());
+            for (size_t i = 0; i < plane * n; ++i) b[i] = uint8_t(v.storage[i]);  // byte i never passes voxel i
+            v.storage.resize((plane * n + 1) / 2);
+        }
     } else {
-        throw ToolError(path + ": the rescaled values span " + std::to_string(amin) + " to " + std::to_string(amax) +
-                        ", which fit neither int16 nor uint16 (the engine has no wider voxels yet)");
+        // float32 holds the rescaled values rounded to the nearest float32; a value beyond its
+        // range would become an infinity, so it is refused.
+        if (!(std::fabs(vmin) <= double(FLT_MAX)) || !(std::fabs(vmax) <= double(FLT_MAX)))
+            throw ToolError(path + ": " + rescale_text + " map the stored samples to " + number_text(vmin) + " .. " +
+                            number_text(vmax) + ", beyond the float32 range");
+        check_volume_bytes(path, uint64_t(plane) * n * 4);
+        v.type = HSO_VOXEL_FLOAT32;
+        v.storage.assign(plane * n * 2, 0);
+        float *out = reinterpret_cast<float *>(v.storage.data());
+        uint64_t rounded = 0;
+        for (size_t z = 0; z < n; ++z) {
+            const Slice &s = *by_z[z];
+            for (size_t i = 0; i < plane; ++i) {
+                const double value = s.slope * sample_at(z, i) + s.intercept;
+                out[z * plane + i] = float(value);
+                rounded += double(out[z * plane + i]) != value;
+            }
+        }
+        v.notes.push_back(rescale_text + (integral_rescale ? " give values " + number_text(vmin) + " .. " +
+                                                                 number_text(vmax) + ", beyond 16-bit integers"
+                                                           : " are not integers") +
+                          ": float32 voxels" +
+                          (rounded ? " (" + std::to_string(rounded) + " values rounded to the nearest float32)"
+                                   : " (every value exact)"));
     }
 
     v.notes.push_back("DICOM series " + series.uid + " (" + (series.modality.empty() ? "?" : series.modality) +
@@ -456,7 +503,11 @@ VolumeFile load_dicom_in_process(const std::string &path, const VolumeOverrides 
                       std::to_string(n) + " slice" + (n == 1 ? "" : "s") + " from " +
                       std::to_string(series.objects.size()) + " file" + (series.objects.size() == 1 ? "" : "s") +
                       ", sorted by ImagePositionPatient along the slice normal");
-    if (rescaled)
+    if (first.mosaic_grid)
+        v.notes.push_back("Siemens MOSAIC unpacked: " + std::to_string(first.frames) + " slices of " +
+                          std::to_string(first.columns) + "x" + std::to_string(first.rows) + " from a " +
+                          std::to_string(first.mosaic_grid) + "x" + std::to_string(first.mosaic_grid) + " grid of tiles");
+    if (rescaled && integer)
         v.notes.push_back(per_slice ? "RescaleSlope/Intercept applied slice by slice (they differ between slices)"
                                     : "RescaleSlope " + number_text(slices[0].slope) + " and RescaleIntercept " +
                                           number_text(slices[0].intercept) + " applied" +

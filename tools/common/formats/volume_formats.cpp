@@ -1,12 +1,12 @@
 #include "volume_formats.h"
 
-#include <dirent.h>
 #include <sys/stat.h>
 
 #include <cstdio>
 #include <cstring>
 
 #include "../tool_error.h"
+#include "directory_tree.h"
 #include "header_text.h"
 #include "metaimage_reader.h"
 #include "nifti_reader.h"
@@ -49,22 +49,18 @@ bool has_dicom_magic(const std::string &path) {
 }
 
 bool directory_has_dicom(const std::string &path) {
-    DIR *dir = opendir(path.c_str());
-    if (!dir) return false;
-    const std::string prefix = path.back() == '/' ? path : path + "/";
     bool found = false;
-    while (const dirent *entry = readdir(dir)) {
-        const std::string name = entry->d_name;
-        if (name[0] == '.') continue;
-        // PNG/TIFF slices are not opened here (a big stack would cost a read each); the slice
-        // reader checks each one for the DICOM magic itself.
-        if (ends_with_ci(name, ".png") || ends_with_ci(name, ".tif") || ends_with_ci(name, ".tiff")) continue;
-        if ((ends_with_ci(name, ".dcm") && is_regular(prefix + name)) || has_dicom_magic(prefix + name)) {
-            found = true;
-            break;
-        }
+    try {
+        walk_directory(path, [&](const std::string &file) {
+            // PNG/TIFF slices are not opened here (a big stack would cost a read each); the slice
+            // reader checks each one for the DICOM magic itself.
+            if (ends_with_ci(file, ".png") || ends_with_ci(file, ".tif") || ends_with_ci(file, ".tiff")) return true;
+            found = ends_with_ci(file, ".dcm") || has_dicom_magic(file);
+            return !found;
+        });
+    } catch (const ToolError &) {
+        return false;  // not listable, or too big to search: not taken for DICOM here
     }
-    closedir(dir);
     return found;
 }
 

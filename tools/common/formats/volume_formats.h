@@ -23,7 +23,8 @@ extern const char *const kNoDicomReader;
 
 // True if the file is a regular file with "DICM" at offset 128 (the DICOM Part 10 preamble).
 bool has_dicom_magic(const std::string &path);
-// True if path is a directory holding a .dcm file or a file with the DICOM magic.
+// True if path is a directory holding a .dcm file or a file with the DICOM magic, in it or in
+// its subdirectories (walk_directory).
 bool directory_has_dicom(const std::string &path);
 
 // The format name that would read path ("nrrd", "metaimage", "nifti", "dicom", "slices"), or ""

@@ -81,6 +81,8 @@ typedef struct hso_io_read_options {
     uint32_t dims[3];     /* all three 0 = from the file; else each 1 .. HSO_MAX_DIM */
     hso_voxel_type type;  /* 0 = from the file (uint8 for a raw file whose name says nothing) */
     float spacing[3];     /* all three 0 = from the file; else each in [1e-6, 1e6] */
+    const char *series;   /* DICOM: which series of a folder holding several (its number in the
+                             list the error gives, or its SeriesInstanceUID); NULL = the only one */
 } hso_io_read_options;
 
 /* A volume in memory the library allocated. Every field is read-only; free it with
@@ -89,13 +91,14 @@ typedef struct hso_io_volume {
     const char *path;          /* the path it was read from */
     const char *name;          /* dataset name: "engine" for engine_256x256x128_uint8.raw.gz, the
                                   file name for other files (it picks presets and the up sign) */
-    const char *format;        /* the reader: "raw", "nrrd", "metaimage", "nifti" or "slices" */
+    const char *format;        /* the reader: "raw", "nrrd", "metaimage", "nifti", "slices" or
+                                  "dicom" */
     hso_voxel_type type;       /* HSO_VOXEL_UINT8, _UINT16, _INT16 or _FLOAT32 (float files) */
     uint32_t dims[3];
     float spacing[3];
     const void *voxels;        /* dims[0] * dims[1] * dims[2] voxels, x fastest, native byte
                                   order, aligned to the voxel size: ready for hso_volume_desc */
-    size_t size_bytes;         /* bytes at voxels: the voxel count times 1 or 2 */
+    size_t size_bytes;         /* bytes at voxels: the voxel count times 1, 2 or 4 */
     uint32_t note_count;       /* what the reader changed or ignored (scaling, spacing, ...),
                                   one English sentence each, as hso-render prints them */
     const char *const *notes;
@@ -110,9 +113,12 @@ typedef struct hso_io_volume {
 } hso_io_volume;
 
 /* Reads the volume at path as the tools do: NRRD (.nrrd/.nhdr), MetaImage (.mha/.mhd), NIfTI-1
-   (.nii/.nii.gz/.hdr), a slice stack (a directory or printf pattern of TIFF/PNG slices), else
-   headerless raw voxels, plain or gzip-compressed; format by extension, then by content, with
-   the same checks (regular files only, size caps, sizes that match). options may be NULL.
+   (.nii/.nii.gz/.hdr), a DICOM series (a folder, searched with its subfolders, or one file;
+   read by hso-dicom-reader, the tools' GDCM helper process, found beside the program, beside
+   this library, at $HSO_DICOM_READER or in the install bin directory), a slice stack (a
+   directory or printf pattern of TIFF/PNG slices), else headerless raw voxels, plain or
+   gzip-compressed; format by extension, then by content, with the same checks (regular files
+   only, size caps, sizes that match). options may be NULL.
    On success *out is a new volume; on failure NULL, with the tools' message in error. */
 hso_io_status hso_io_read_volume(const char *path, const hso_io_read_options *options,
                                  hso_io_volume **out, char *error, size_t error_size);

@@ -20,6 +20,7 @@ class ReadOptions(ctypes.Structure):
         ("dims", ctypes.c_uint32 * 3),
         ("type", c_enum),
         ("spacing", ctypes.c_float * 3),
+        ("series", ctypes.c_char_p),
     ]
 
 
