@@ -165,12 +165,18 @@ if(TARGET hso_shared AND Python3_Interpreter_FOUND AND HSO_SANITIZE STREQUAL "")
 endif()
 # hso.io (libhso_io.so) against io_reference, a C99 program on libhso_io.a and libhso.a.
 if(TARGET hso_shared AND TARGET hso_io_shared AND Python3_Interpreter_FOUND AND HSO_SANITIZE STREQUAL "")
+  # DICOM goes through the tools' helper, which neither test program has beside it here.
+  set(python_io_dicom_reader "")
+  if(TARGET hso-dicom-reader)
+    set(python_io_dicom_reader HSO_DICOM_READER=$<TARGET_FILE:hso-dicom-reader>)
+  endif()
   add_executable(hso_io_reference python/io_reference.c)
   set_target_properties(hso_io_reference PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
   target_compile_options(hso_io_reference PRIVATE -std=c99 -pedantic)
   target_link_libraries(hso_io_reference PRIVATE hso_io)
   add_test(NAME python_io
     COMMAND ${CMAKE_COMMAND} -E env HSO_LIBRARY=$<TARGET_FILE:hso_shared> HSO_IO_LIBRARY=$<TARGET_FILE:hso_io_shared>
+            ${python_io_dicom_reader}
             ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_io.py $<TARGET_FILE:hso_io_reference> ${HSO_DATA_DIR})
   set_tests_properties(python_io PROPERTIES LABELS "python")
 endif()

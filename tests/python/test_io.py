@@ -21,6 +21,9 @@ if os.environ.get("HSO_TEST_INSTALLED") != "1":  # else the installed package (t
 import hso  # noqa: E402
 from hso import _ffi_io  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import dicom_fixture  # noqa: E402
+
 REFERENCE = None
 DATA_DIR = None
 DIMS = (20, 16, 12)  # the ball's
@@ -149,6 +152,50 @@ class Io(unittest.TestCase):
         with self.assertRaises(hso.IoError) as caught:
             hso.read_volume(self.path("missing.nii.gz"))
         self.assertIn("cannot open", str(caught.exception))
+
+    def test_read_volume_dicom_as_the_tools_read_it(self):
+        # A study folder: the series one folder down. CT with intercept -1024 becomes int16 HU,
+        # placed by its positions; a non-integral slope gives float32, the rescaled values.
+        stored = lambda x, y, z: 37 * x - 101 * y + 523 * z - 700  # noqa: E731
+        dicom_fixture.write_series(self.path("study/ct"), 6, 5, 4, stored, gap=2.5, intercept="-1024",
+                                   spacing=(0.5, 0.75))
+        v = hso.read_volume(self.path("study"))
+        self.assertEqual((v.format, v.voxel_type, v.dims), ("dicom", "int16", (6, 5, 4)))
+        self.assertEqual(v.spacing, (0.5, 0.75, 2.5))
+        self.assertTrue(v.oriented)
+        want = [stored(x, y, z) - 1024 for z in range(4) for y in range(5) for x in range(6)]
+        self.assertEqual(as_bytes(v.voxels), struct.pack(f"={len(want)}h", *want))
+        self.assertTrue(any("RescaleIntercept -1024 applied" in n for n in v.notes))
+        dicom_fixture.write_series(self.path("pet"), 6, 5, 3, stored, slope="0.25", intercept="1.5",
+                                   series="1.2.826.0.1.3680043.9.7777.600")
+        p = hso.read_volume(self.path("pet"))
+        self.assertEqual(p.voxel_type, "float32")
+        want = [0.25 * stored(x, y, z) + 1.5 for z in range(3) for y in range(5) for x in range(6)]
+        self.assertEqual(as_bytes(p.voxels), struct.pack(f"={len(want)}f", *want))
+        # Two series side by side: listed, then picked with series=.
+        shutil.copytree(self.path("pet"), self.path("study/pet"))
+        with self.assertRaises(hso.IoError) as caught:
+            hso.read_volume(self.path("study"))
+        self.assertIn("2 DICOM series; pick one with --series", caught.exception.message)
+        self.assertIn("in pet/", caught.exception.message)
+        self.assertEqual(hso.read_volume(self.path("study"), series="1.2.826.0.1.3680043.9.7777.600").voxel_type,
+                         "float32")
+
+    def test_dicom_render_equals_the_c_layer(self):
+        ball = ball_voxels()
+        dicom_fixture.write_series(self.path("ball"), DIMS[0], DIMS[1], DIMS[2],
+                                   lambda x, y, z: ball[(z * DIMS[1] + y) * DIMS[0] + x], gap=1.0)
+        volume = hso.read_volume(self.path("ball"))
+        self.assertEqual(volume.voxel_type, "int16")  # signed samples stay signed
+        with hso.Engine(volume.voxels, volume.dims, volume.voxel_type, volume.spacing, direction=volume.direction,
+                        origin=volume.origin) as engine:
+            info = engine.info()
+            rgba, window = hso.transfer_function("ramp", (info["value_min"], info["value_max"]))
+            engine.set_transfer_function(rgba, window)
+            image = as_bytes(engine.render(32, 24, "rgba8", camera=hso.orbit_camera(volume, azimuth=30),
+                                           **HSO_RENDER_SETTINGS))
+        self.assertEqual(image, run_reference(self.dir, self.path("ball"), "ramp", 30, 20, 1.5, 30, False, 32, 24))
+        self.assertTrue(any(image[i] for i in range(0, len(image), 4)))
 
     def test_shared_dataset(self):
         path = os.path.join(DATA_DIR or "", "hydrogen_atom_128x128x128_uint8.raw.gz")

@@ -1,6 +1,7 @@
 """Builds the hso wheel: runs CMake on the repository root (../..), builds libhso.so (target
-hso_shared) and, when the tree has it, libhso_io.so (hso_io_shared), and puts them inside the
-hso package next to the .py files, where hso._ffi.load_library looks first. The wheel is
+hso_shared) and, when the tree has them, libhso_io.so (hso_io_shared) and hso-dicom-reader (its
+DICOM helper), and puts them inside the hso package next to the .py files, where
+hso._ffi.load_library looks first. The wheel is
 platform-specific (py3-none-<platform>): no CPython extension, so any Python 3 on that
 platform can load it, but it carries native code. Why setuptools: see pyproject.toml.
 
@@ -24,8 +25,11 @@ except ImportError:
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
-# CMake target -> the file in the package. hso_io_shared is optional (not every tree has it).
+# CMake target -> the file in the package. hso_io_shared is optional (not every tree has it), and
+# so is hso-dicom-reader (GDCM found): libhso_io.so reads DICOM through that helper process, which
+# it finds beside itself.
 LIBRARIES = {"hso_shared": "libhso.so", "hso_io_shared": "libhso_io.so"}
+PROGRAMS = {"hso-dicom-reader": os.path.join("tools", "hso-dicom-reader")}
 
 
 def project_version():
@@ -67,9 +71,16 @@ class BuildWithCMake(build_py):
                                  capture_output=True, text=True).stdout
         if re.search(r"\bhso_io_shared\b", listing):
             targets.append("hso_io_shared")
+        if re.search(r"(^|\s)hso-dicom-reader(:|\s|$)", listing, re.M):
+            targets.append("hso-dicom-reader")
         jobs = os.environ.get("CMAKE_BUILD_PARALLEL_LEVEL") or str(os.cpu_count() or 1)
         run(["cmake", "--build", build_dir, "-j", jobs, "--target"] + targets)
         for target in targets:
+            if target in PROGRAMS:  # copied with its mode: it is executed
+                source = os.path.join(build_dir, PROGRAMS[target])
+                shutil.copy(source, os.path.join(self.build_lib, "hso", os.path.basename(source)))
+                print(f"setup.py: {target} -> {os.path.join(self.build_lib, 'hso')}", flush=True)
+                continue
             name = LIBRARIES[target]
             # lib_dir/libhso.so is the symlink chain's front; copyfile follows it to the file.
             shutil.copyfile(os.path.join(lib_dir, name), os.path.join(self.build_lib, "hso", name))

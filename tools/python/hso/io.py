@@ -1,5 +1,5 @@
 """The tools' side of hso for Python, through libhso_io.so (tools/include/hso/hso_io.h): the
-volume readers of hso-render (raw, gzip, NRRD, MetaImage, NIfTI-1, slice stacks), its
+volume readers of hso-render (raw, gzip, NRRD, MetaImage, NIfTI-1, slice stacks, DICOM), its
 transfer-function presets and files, and its orbit camera.
 
     import hso
@@ -76,13 +76,18 @@ class Volume:
                 f"voxel_type={self.voxel_type!r}, notes={len(self.notes)})")
 
 
-def read_volume(path, dims=None, voxel_type=None, spacing=None, library=None):
-    """Reads the volume at path with hso-render's readers and checks. dims, voxel_type and
-    spacing are hso-render's --dims, --type and --spacing (for raw files whose name does not
-    give NAME_XxYxZ_TYPE, or to override the file). The voxels are copied once into memory
-    Python owns; the library's copy is freed before returning."""
+def read_volume(path, dims=None, voxel_type=None, spacing=None, series=None, library=None):
+    """Reads the volume at path with hso-render's readers and checks: raw, NRRD, MetaImage,
+    NIfTI-1, slice stacks and DICOM (a folder, searched with its subfolders, or one file). dims,
+    voxel_type and spacing are hso-render's --dims, --type and --spacing (for raw files whose
+    name does not give NAME_XxYxZ_TYPE, or to override the file); series its --series (which
+    DICOM series of a folder holding several: its number in the list the error gives, or its
+    SeriesInstanceUID). The voxels are copied once into memory Python owns; the library's copy
+    is freed before returning."""
     lib = _ffi_io.load_library(library)
     options = _ffi_io.ReadOptions()
+    if series is not None:
+        options.series = str(series).encode()
     if dims is not None:
         options.dims[:] = [int(d) for d in dims]
     if voxel_type is not None:
