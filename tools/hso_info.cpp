@@ -88,6 +88,8 @@ void print_text(const VolumeFile &v, const VolumeStatistics &s, const hso_memory
                 static_cast<unsigned long long>(n));
     std::printf("type        %s (%s of voxels)\n", voxel_type_name(v.type), mib(n * v.voxel_bytes()).c_str());
     std::printf("spacing     %g x %g x %g\n", double(v.spacing[0]), double(v.spacing[1]), double(v.spacing[2]));
+    // (A file that gives one has it in a note below.)
+    if (!v.orientation.given) std::printf("orientation %s\n", orientation_text(v.orientation).c_str());
     if (s.is_float) {
         std::printf("values      %g .. %g (finite), mean %g, %.2f%% exactly 0\n", s.float_min, s.float_max, s.mean,
                     n ? 100.0 * double(s.zero) / double(n) : 0.0);
@@ -131,6 +133,17 @@ void print_json(const VolumeFile &v, const VolumeStatistics &s, const hso_memory
     j.value("type", voxel_type_name(v.type));
     j.begin_array("spacing");
     for (float sp : v.spacing) j.value(nullptr, double(sp));
+    j.end_array();
+    // Where the file puts the volume in patient LPS, as hso_volume_desc takes it (row-major
+    // direction; the identity and 0, from_file false, when the file says nothing).
+    j.begin_object("orientation").value("from_file", v.orientation.given).value("source", v.orientation.source)
+        .value("axes", axis_codes(v.orientation));
+    j.end_object();
+    j.begin_array("direction");
+    for (const auto &row : v.orientation.direction)
+        for (double x : row) j.value(nullptr, x);
+    j.end_array().begin_array("origin");
+    for (double x : v.orientation.origin) j.value(nullptr, x);
     j.end_array();
     if (s.is_float) {
         j.begin_object("values")

@@ -52,7 +52,12 @@ camera      --azimuth DEG (0)  --elevation DEG (20)  --distance D (1.5, in bound
             turn about the view's up)  --up X Y Z (the image's up, world LPS)
             The volume sits in the world as its file says (NIfTI sform/qform, NRRD space
             directions, MetaImage TransformMatrix, DICOM orientation); raw files and slice
-            stacks: voxel (i,j,k) at (i,j,k) * spacing
+            stacks: voxel (i,j,k) at (i,j,k) * spacing, and --view takes those axes as LPS
+            (with a note). Without --view or --up the orbit turns about the world's z, seen
+            from +x; the datasets of ../shared/data are shown upright instead (bonsai, teapot
+            and cthead are stored lying down)
+            --index-orbit  (the orbit of versions up to 0.6: +x and +z for every dataset,
+            cthead flipped; the cameras of hso-bench's scenes)
 image       --size WxH (512x512)  -o OUT.png|.exr|.tif  (EXR/TIFF keep float RGBA32F)
             --background R,G,B,A (0,0,0,1)
 rendering   --step S (0.5 voxels)  --termination A (0.99; 1 disables)  --shade
@@ -193,7 +198,10 @@ int run(int argc, char **argv) {
     }
     const double tf_ms = (seconds_now() - t_tf) * 1e3;
 
-    const OrbitBase base = orbit_base(o.view, o.has_up ? o.up : nullptr);  // for --json's orbit_up
+    // For --json's orbit_up (the index orbit's is the default base's).
+    const OrbitBase base = o.index_orbit ? OrbitBase{} : scene_orbit_base(volume, o.view, o.has_up ? o.up : nullptr);
+    const std::string note = view_note(o, volume);
+    if (!note.empty()) volume.notes.push_back(note);
     auto camera_at = [&](double azimuth) { return render_camera(o, volume, azimuth); };
     hso_render_desc rd = render_desc(o, camera_at(o.azimuth));
     rd.preintegrate = o.preintegrate ? 1 : 0;
@@ -251,7 +259,7 @@ int run(int argc, char **argv) {
             .value("projection", o.ortho ? "orthographic" : "perspective")
             .value("azimuth", o.azimuth).value("elevation", o.elevation).value("distance", o.distance)
             .value("fov", o.fov).value("pan_x", o.pan[0]).value("pan_y", o.pan[1]).value("view", o.view);
-        j.begin_array("orbit_up");  // what --azimuth turns about (before cthead's flip)
+        j.begin_array("orbit_up");  // what --azimuth turns about (--index-orbit: before cthead's flip)
         for (double x : base.up) j.value(nullptr, x);
         j.end_array();
         j.value("step", double(o.step))

@@ -56,6 +56,10 @@ struct.pack_into("<8h", h, 40, 3, 256, 256, 113, 1, 1, 1, 1)
 struct.pack_into("<hh", h, 70, 2, 8)                     # uint8
 struct.pack_into("<8f", h, 76, 1, 1, 1, 2, 1, 1, 1, 1)   # pixdim: 1 x 1 x 2
 struct.pack_into("<fff", h, 108, 352, 0, 0)              # vox_offset; no scaling
+# Where cthead's axes point (RAS, as NIfTI's sform has it): x towards the patient's left, y to
+# the back, z from the top of the head down, 2 mm apart; so --view anterior shows the face.
+struct.pack_into("<hh", h, 252, 0, 1)                    # qform_code 0, sform_code 1 (scanner)
+struct.pack_into("<12f", h, 280, -1, 0, 0, 0, 0, -1, 0, 0, 0, 0, -2, 0)
 h[344:348] = b"n+1\0"
 with gzip.open(sys.argv[2], "wb", compresslevel=1) as f:
     f.write(bytes(h) + labels.tobytes())

@@ -21,6 +21,7 @@
 #include "common/engine_session.h"
 #include "common/formats/slice_stack_reader.h"
 #include "common/image_file.h"
+#include "common/render_options.h"
 #include "common/tool_error.h"
 #include "common/transfer_function_file.h"
 #include "common/volume_file.h"
@@ -292,7 +293,7 @@ TEST_CASE("transfer functions: the tools' fitted table, and file errors") {
     CHECK(std::string(error) == want_error);
 }
 
-TEST_CASE("the orbit camera is orbit_camera's, bit for bit, with the dataset's up sign") {
+TEST_CASE("the orbit camera is hso-render's, bit for bit, with the dataset's upright orbit") {
     VolumeFile shape;
     shape.dims[0] = 256, shape.dims[1] = 256, shape.dims[2] = 113;
     shape.spacing[0] = 1, shape.spacing[1] = 1, shape.spacing[2] = 2;
@@ -306,21 +307,27 @@ TEST_CASE("the orbit camera is orbit_camera's, bit for bit, with the dataset's u
           View{"engine", -720, 90, 3, 60, 0}, View{"unknown", 10, 45, 1e4, 0.01, 1},
           View{nullptr, 0, 0, 1e-3, 179, 0}}) {
         CAPTURE(v.az);
-        const hso_tools::DatasetInfo *known = v.name ? hso_tools::find_dataset(v.name) : nullptr;
-        const hso_camera want = hso_tools::orbit_camera(
-            shape, v.az, v.el, v.dist, v.fov, v.ortho != 0, known ? known->up_sign : 1.0f);
+        VolumeFile named = shape;
+        named.name = v.name ? v.name : "";
+        const hso_camera want = hso_tools::orbit_camera(shape, v.az, v.el, v.dist, v.fov, v.ortho != 0, 1.0f,
+                                                        hso_tools::scene_orbit_base(named, "", nullptr));
         hso_camera got;
         REQUIRE(hso_io_orbit_camera(shape.dims, shape.spacing, v.name, v.az, v.el, v.dist, v.fov,
                                     v.ortho, &got, nullptr, 0) == HSO_IO_OK);
         CHECK(std::memcmp(&got, &want, sizeof got) == 0);
     }
-    // cthead is stored head-down: its up is flipped.
+    // cthead is stored head-down, its face towards -y: seen from -y (raised by the elevation
+    // towards the top of the head, -z), the image's up mostly -z; the engine from +x, up +z.
     hso_camera a, b;
     REQUIRE(hso_io_orbit_camera(shape.dims, shape.spacing, "cthead", 0, 20, 1.5, 30, 0, &a, nullptr,
                                 0) == HSO_IO_OK);
     REQUIRE(hso_io_orbit_camera(shape.dims, shape.spacing, "engine", 0, 20, 1.5, 30, 0, &b, nullptr,
                                 0) == HSO_IO_OK);
-    CHECK(a.up[2] == -b.up[2]);
+    CHECK(a.position[1] < a.target[1]);
+    CHECK(a.position[2] < a.target[2]);
+    CHECK(a.up[2] < -0.9f);
+    CHECK(b.position[0] > b.target[0]);
+    CHECK(b.up[2] > 0.9f);
     // hso-render's option ranges.
     char error[HSO_IO_ERROR_SIZE];
     CHECK(hso_io_orbit_camera(shape.dims, shape.spacing, nullptr, 0, 20, 0, 30, 0, &a, error,
@@ -340,13 +347,20 @@ TEST_CASE("the view camera is hso-render's --view and --up about the volume's wo
     VolumeFile shape;
     shape.dims[0] = 20, shape.dims[1] = 10, shape.dims[2] = 5;
     shape.spacing[0] = 1, shape.spacing[1] = 2, shape.spacing[2] = 3;
-    // The identity and no view: the orbit camera, bit for bit.
+    // The identity and no view: the orbit camera, bit for bit. A placement given (as an oriented
+    // file gives one) is shown as it says: no dataset's upright orbit then, as in hso-render.
     const float identity[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, zero[3] = {0, 0, 0};
     hso_camera a, b;
-    REQUIRE(hso_io_orbit_camera(shape.dims, shape.spacing, "cthead", 10, 20, 1.5, 30, 0, &a, nullptr, 0) == HSO_IO_OK);
+    REQUIRE(hso_io_orbit_camera(shape.dims, shape.spacing, "ball", 10, 20, 1.5, 30, 0, &a, nullptr, 0) == HSO_IO_OK);
+    REQUIRE(hso_io_view_camera(shape.dims, shape.spacing, identity, zero, "ball", nullptr, nullptr, 10, 20, 1.5,
+                               30, 0, &b, nullptr, 0) == HSO_IO_OK);
+    CHECK(std::memcmp(&a, &b, sizeof a) == 0);
     REQUIRE(hso_io_view_camera(shape.dims, shape.spacing, identity, zero, "cthead", nullptr, nullptr, 10, 20, 1.5,
                                30, 0, &b, nullptr, 0) == HSO_IO_OK);
     CHECK(std::memcmp(&a, &b, sizeof a) == 0);
+    REQUIRE(hso_io_view_camera(shape.dims, shape.spacing, nullptr, nullptr, "cthead", nullptr, nullptr, 10, 20, 1.5,
+                               30, 0, &b, nullptr, 0) == HSO_IO_OK);
+    CHECK(std::memcmp(&a, &b, sizeof a) != 0);
     // x flipped about a far origin: the target is the box centre in the world, the eye of the
     // anterior view straight in front of it (LPS -y), heads up.
     const float flipped[9] = {-1, 0, 0, 0, 1, 0, 0, 0, 1}, origin[3] = {100, -50, 7};
@@ -360,7 +374,7 @@ TEST_CASE("the view camera is hso-render's --view and --up about the volume's wo
     CHECK(a.position[2] == doctest::Approx(centre[2]).epsilon(1e-6));
     CHECK((a.up[0] == 0.0f && a.up[1] == 0.0f && a.up[2] == 1.0f));
     CHECK(a.projection == HSO_PROJECTION_ORTHOGRAPHIC);
-    // --up, and cthead's flip only without a view.
+    // --up, and cthead's upright orbit only without a view.
     const float up[3] = {1, 0, 0};
     REQUIRE(hso_io_view_camera(shape.dims, shape.spacing, nullptr, nullptr, "cthead", "anterior", up, 0, 0, 2, 30, 0,
                                &b, nullptr, 0) == HSO_IO_OK);

@@ -163,6 +163,37 @@ exits_with 2 "is not one of anterior|posterior|left|right|superior|inferior" "$t
 exits_with 2 "points along the view direction" "$tools/hso-render" plain.nrrd --view anterior --up 0 2 0
 exits_with 2 "--up: the vector is zero" "$tools/hso-render" plain.nrrd --up 0 0 0
 
+# Upright by default: a raw file named like a dataset of ../shared/data gets the orbit that shows
+# that dataset upright (bonsai's up is +y, the teapot's -y seen from +z, cthead's -z seen from
+# -y), the same camera --view/--up name; --index-orbit keeps the orbit of earlier versions; --view
+# on a file without orientation says its index axes are taken as LPS; hso-info --json gives the
+# direction and origin as fields.
+python3 -c "import sys; sys.stdout.buffer.write(bytes(200 if (x-5)**2+(y-9)**2+(z-8)**2 < 20 else (90 if y < 3 else 0) for z in range(16) for y in range(16) for x in range(16)))" > shape.bin
+cp shape.bin bonsai_16x16x16_uint8.raw && cp shape.bin boston_teapot_16x16x16_uint8.raw && cp shape.bin shape_16x16x16_uint8.raw
+python3 -c "import sys; d = open('shape.bin', 'rb').read(); sys.stdout.buffer.write(bytes(b for v in d for b in ((v * 10) & 255, (v * 10) >> 8)))" > cthead_16x16x16_uint16.raw
+cp cthead_16x16x16_uint16.raw shape_16x16x16_uint16.raw
+up=(--size 24x24 --quiet)
+"$tools/hso-render" bonsai_16x16x16_uint8.raw "${up[@]}" -o up-bonsai.png
+"$tools/hso-render" shape_16x16x16_uint8.raw --tf bonsai --up 0 1 0 "${up[@]}" -o up-bonsai-named.png
+check "bonsai: its own orbit, up +y" cmp -s up-bonsai.png up-bonsai-named.png
+"$tools/hso-render" boston_teapot_16x16x16_uint8.raw "${up[@]}" -o up-teapot.png
+"$tools/hso-render" shape_16x16x16_uint8.raw --tf teapot --view superior --elevation 20 "${up[@]}" -o up-teapot-named.png
+check "teapot: its own orbit, from +z, up -y" cmp -s up-teapot.png up-teapot-named.png
+"$tools/hso-render" cthead_16x16x16_uint16.raw "${up[@]}" -o up-cthead.png
+"$tools/hso-render" shape_16x16x16_uint16.raw --spacing 1 1 2 --tf cthead-bone --view anterior --up 0 0 -1 --elevation 20 \
+    "${up[@]}" -o up-cthead-named.png
+check "cthead: its own orbit, from -y, up -z, and cthead-bone" cmp -s up-cthead.png up-cthead-named.png
+"$tools/hso-render" bonsai_16x16x16_uint8.raw --index-orbit "${up[@]}" -o up-bonsai-index.png
+"$tools/hso-render" shape_16x16x16_uint8.raw --tf bonsai "${up[@]}" -o up-bonsai-plain.png
+check "--index-orbit: the orbit of earlier versions" cmp -s up-bonsai-index.png up-bonsai-plain.png
+check "the upright orbit differs from it" bash -c "! cmp -s up-bonsai.png up-bonsai-index.png"
+exits_with 2 "--index-orbit is the orbit of earlier versions" "$tools/hso-render" bonsai_16x16x16_uint8.raw --index-orbit --view left
+exits_with 0 "--view left: shape_16x16x16_uint8.raw gives no orientation, so its index axes are taken as patient LPS" \
+    "$tools/hso-render" shape_16x16x16_uint8.raw --view left --size 8x8 -o view-note.png
+check "no LPS note for a file that gives its orientation" bash -c "'$tools/hso-render' plain.nrrd --view left --size 8x8 -o view-nrrd.png 2>&1 | grep -vq 'taken as patient LPS'"
+check "hso-info --json: direction and origin" bash -c "'$tools/hso-info' flipped.nrrd --json | tr -d ' \n' | grep -q '\"direction\":\[-1,0,0,0,1,0,0,0,1\],\"origin\":\[15,0,0\]'"
+check "hso-info --json: the identity for a raw file" bash -c "'$tools/hso-info' shape_16x16x16_uint8.raw --json | tr -d ' \n' | grep -q '\"orientation\":{\"from_file\":false,\"source\":\"\",\"axes\":\"LPS\"},\"direction\":\[1,0,0,0,1,0,0,0,1\],\"origin\":\[0,0,0\]'"
+
 # float32 (hso.h, FLOAT VOXELS): a raw float ball named NAME_XxYxZ_float32.raw with a NaN corner
 # and an inf voxel; hso-info reports the finite range and the non-finite counts, every
 # accelerator renders --accel none's PNG, and --type float32 reads the same file renamed.

@@ -5,15 +5,20 @@
 
 namespace hso_tools {
 
+// Which way is up, looked at (docs/images/make_images.sh draws them): the bonsai's trunk grows
+// along +y and the teapot's lid faces -y (seen from +z: spout left, handle right); cthead's z runs
+// from the top of the skull to the neck and its face looks towards -y. The others stand as
+// stored: the engine block, the lobster lying on its resin, the tooth crown up (+z), the aneurism
+// and the hydrogen atom.
 static const DatasetInfo kDatasets[] = {
-    {"engine", {1, 1, 1}, 1, "engine", "engine-iso"},
-    {"bonsai", {1, 1, 1}, 1, "bonsai", "bonsai-iso"},
-    {"aneurism", {1, 1, 1}, 1, "aneurism", "aneurism-iso"},
-    {"boston_teapot", {1, 1, 1}, 1, "teapot", "teapot-iso"},
-    {"cthead", {1, 1, 2}, -1, "cthead", "cthead-iso"},
-    {"lobster", {1, 1, 1.4f}, 1, "lobster", "lobster-iso"},
-    {"tooth", {1, 1, 1}, 1, "tooth", "tooth-iso"},
-    {"hydrogen_atom", {1, 1, 1}, 1, "hydrogen", "hydrogen-iso"},
+    {"engine", {1, 1, 1}, {1, 0, 0}, {0, 0, 1}, 1, "engine", "engine-iso"},
+    {"bonsai", {1, 1, 1}, {1, 0, 0}, {0, 1, 0}, 1, "bonsai", "bonsai-iso"},
+    {"aneurism", {1, 1, 1}, {1, 0, 0}, {0, 0, 1}, 1, "aneurism", "aneurism-iso"},
+    {"boston_teapot", {1, 1, 1}, {0, 0, 1}, {0, -1, 0}, 1, "teapot", "teapot-iso"},
+    {"cthead", {1, 1, 2}, {0, -1, 0}, {0, 0, -1}, -1, "cthead-bone", "cthead-iso"},
+    {"lobster", {1, 1, 1.4f}, {1, 0, 0}, {0, 0, 1}, 1, "lobster", "lobster-iso"},
+    {"tooth", {1, 1, 1}, {1, 0, 0}, {0, 0, 1}, 1, "tooth", "tooth-iso"},
+    {"hydrogen_atom", {1, 1, 1}, {1, 0, 0}, {0, 0, 1}, 1, "hydrogen", "hydrogen-iso"},
 };
 
 const DatasetInfo *find_dataset(const std::string &name) {

@@ -11,7 +11,13 @@ namespace hso_tools {
 struct DatasetInfo {
     const char *name;            // file-name prefix, e.g. "engine"
     float spacing[3];
-    float up_sign;               // -1 flips the orbit camera's up (cthead: z runs skull to neck)
+    // How the dataset is shown upright: the orbit's base in its index axes (raw files carry no
+    // orientation), up the object's up (bonsai +y, teapot -y, cthead -z: z runs skull to neck)
+    // and eye the side that faces the viewer at azimuth 0.
+    double eye[3], up[3];
+    // hso-bench's scenes keep the orbit of earlier versions, so runs stay comparable: eye +x and
+    // up +z for every dataset, the image's up flipped by up_sign (-1: cthead).
+    float up_sign;
     const char *translucent;     // preset names
     const char *opaque;
 };

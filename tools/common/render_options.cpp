@@ -23,6 +23,7 @@ bool read_render_option(ArgReader &r, const std::string &a, RenderOptions *o) {
         for (double &x : o->up) x = r.number(a, -1e6, 1e6);
         o->has_up = true;
     }
+    else if (a == "--index-orbit") o->index_orbit = true;
     else if (a == "--distance") o->distance = r.number(a, 1e-3, 1e4);
     else if (a == "--fov") o->fov = r.number(a, 0.01, 179);
     else if (a == "--ortho") o->ortho = true;
@@ -87,20 +88,34 @@ bool read_render_option(ArgReader &r, const std::string &a, RenderOptions *o) {
 
 void finish_render_options(RenderOptions *o) {
     if (o->volume_path.empty()) throw UsageError("no volume given (see --help)");
+    if (o->index_orbit && (!o->view.empty() || o->has_up))
+        throw UsageError("--index-orbit is the orbit of earlier versions; it takes no --view or --up");
     if (!o->view.empty() && !o->has_elevation) o->elevation = 0.0;  // the view itself, not 20 degrees above it
     if (o->has_up) orbit_base(o->view, o->up);  // an up along the view is refused before the volume is read
 }
 
-hso_camera render_camera(const RenderOptions &o, const VolumeFile &volume, double azimuth) {
-    // An anatomical view or an explicit up says where up is; else a dataset stored head-down
-    // (cthead) is turned upright.
-    const bool own_up = !o.view.empty() || o.has_up;
+OrbitBase scene_orbit_base(const VolumeFile &volume, const std::string &view, const double *up) {
     const DatasetInfo *known = find_dataset(volume.name);
-    const OrbitBase base = orbit_base(o.view, o.has_up ? o.up : nullptr);
-    hso_camera c = orbit_camera(volume, azimuth, o.elevation, o.distance, o.fov, o.ortho,
-                                known && !own_up ? known->up_sign : 1.0f, base);
+    if (!view.empty() || up || !known || volume.orientation.given) return orbit_base(view, up);
+    OrbitBase base;
+    for (int a = 0; a < 3; ++a) base.eye[a] = known->eye[a], base.up[a] = known->up[a];
+    return base;
+}
+
+hso_camera render_camera(const RenderOptions &o, const VolumeFile &volume, double azimuth) {
+    const DatasetInfo *known = find_dataset(volume.name);
+    hso_camera c = o.index_orbit ? orbit_camera(volume, azimuth, o.elevation, o.distance, o.fov, o.ortho,
+                                                known ? known->up_sign : 1.0f)
+                                 : orbit_camera(volume, azimuth, o.elevation, o.distance, o.fov, o.ortho, 1.0f,
+                                                scene_orbit_base(volume, o.view, o.has_up ? o.up : nullptr));
     pan_camera(&c, volume, o.pan[0], o.pan[1]);
     return c;
+}
+
+std::string view_note(const RenderOptions &o, const VolumeFile &volume) {
+    if (o.view.empty() || volume.orientation.given) return "";
+    return "--view " + o.view + ": " + volume.path + " gives no orientation, so its index axes are taken as "
+           "patient LPS (x towards the patient's left, y towards the back, z towards the head)";
 }
 
 hso_render_desc render_desc(const RenderOptions &o, const hso_camera &camera) {

@@ -31,6 +31,7 @@ struct RenderOptions {
     uint32_t crop_box[6] = {0, 0, 0, 0, 0, 0};
     double azimuth = 0, elevation = 20, distance = 1.5, fov = 30, pan[2] = {0, 0};
     bool has_elevation = false, has_up = false;
+    bool index_orbit = false;  // --index-orbit: the orbit of earlier versions (hso-bench's scenes)
     std::string view;  // --view: "" = the orbit's default base
     double up[3] = {0, 0, 0};
     uint32_t width = 512, height = 512, frames = 1, levels = 0, threads = 2;
@@ -63,9 +64,18 @@ bool read_render_option(ArgReader &r, const std::string &option, RenderOptions *
 // the view. Throws UsageError.
 void finish_render_options(RenderOptions *o);
 
+// What an orbit of `volume` turns about: --view and --up when given (view "" and up null: not
+// given); else, for a dataset of ../shared/data whose file gives no orientation, the base that
+// shows it upright (DatasetInfo::eye and up); else the world's x and z (OrbitBase's default).
+// Throws UsageError as orbit_base does.
+OrbitBase scene_orbit_base(const VolumeFile &volume, const std::string &view, const double *up);
+
 // The orbit camera the options describe for `volume` (the whole volume: its dims, spacing and
 // orientation), at `azimuth` degrees, panned.
 hso_camera render_camera(const RenderOptions &o, const VolumeFile &volume, double azimuth);
+
+// The note hso-render prints for --view on a volume whose file gives no orientation; "" if none.
+std::string view_note(const RenderOptions &o, const VolumeFile &volume);
 // The render desc of the options with `camera`.
 hso_render_desc render_desc(const RenderOptions &o, const hso_camera &camera);
 

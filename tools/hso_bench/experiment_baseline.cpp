@@ -23,6 +23,12 @@
 namespace hso_bench {
 namespace {
 
+std::string join_words(const std::vector<std::string> &words) {
+    std::string s;
+    for (const std::string &w : words) s += (s.empty() ? "" : " ") + w;
+    return s;
+}
+
 // A directory for the processes' images, removed with everything in it at the end.
 struct TempDir {
     std::filesystem::path path;
@@ -102,8 +108,10 @@ void run_baseline(const BenchOptions &o, DatasetCache &data, Report &report, Fin
     require_executable(render, o.render.empty() ? "this build's hso-render (beside hso-bench; or give --render)" : "--render");
     const TempDir dir;
     const std::string old_image = (dir.path / "baseline.exr").string(), new_image = (dir.path / "this.exr").string();
-    std::vector<std::string> extra;   // this build only: a forced level (the old build has none)
-    if (o.simd != HSO_SIMD_AUTO) extra = {"--simd", hso_tools::simd_name(o.simd)};
+    // This build only: the orbit the old build (and hso-bench's scenes) used, which hso-render no
+    // longer takes by default for bonsai, teapot and cthead; and a forced level (the old build has none).
+    std::vector<std::string> extra{"--index-orbit"};
+    if (o.simd != HSO_SIMD_AUTO) extra.insert(extra.end(), {"--simd", hso_tools::simd_name(o.simd)});
 
     Table scenes{"baseline", {"dataset", "tf", "projection", label + " ms", "this build ms", label + " / this build",
                               "identical", "this build = bench render"}};
@@ -182,7 +190,7 @@ void run_baseline(const BenchOptions &o, DatasetCache &data, Report &report, Fin
     sec.paragraphs.push_back(
         "`" + o.baseline_render + "` (" + label + ") against `" + render + "` (this build; SIMD level " + levels +
         "), each scene of the paper section rendered by both as separate processes with the same arguments, e.g. `" +
-        shown_args.substr(1) + "`" + (extra.empty() ? "" : " (this build also gets `--simd " + extra[1] + "`)") +
+        shown_args.substr(1) + "` (this build also gets `" + join_words(extra) + "`)" +
         ". Each process renders " + std::to_string(o.frames) + " frames and reports their median "
         "(`timings_ms.render_median`: the hso_render call alone, without loading or octree build); "
         + std::to_string(o.baseline_rounds) + " processes of each per scene, old and new alternating (old first in "

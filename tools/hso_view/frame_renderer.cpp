@@ -16,8 +16,8 @@ constexpr uint64_t kMaxSamples = 100000000000ull;
 
 }  // namespace
 
-FrameRenderer::FrameRenderer(const hso_tools::VolumeFile &volume, uint32_t threads, float up_sign)
-    : volume_(volume), session_(volume, threads, 0, false), up_sign_(up_sign) {}
+FrameRenderer::FrameRenderer(const hso_tools::VolumeFile &volume, uint32_t threads, const hso_tools::OrbitBase &base)
+    : volume_(volume), session_(volume, threads, 0, false), base_(base) {}
 
 uint64_t FrameRenderer::take_ticket_and_cancel_older() {
     std::lock_guard<std::mutex> lock(state_mutex_);
@@ -74,7 +74,7 @@ bool FrameRenderer::render(const FrameRequest &f, const std::string &tf_text, En
     }
 
     hso_render_desc rd{};
-    rd.camera = hso_tools::orbit_camera(volume_, f.azimuth, f.elevation, f.distance, 30.0, false, up_sign_);
+    rd.camera = hso_tools::orbit_camera(volume_, f.azimuth, f.elevation, f.distance, 30.0, false, 1.0f, base_);
     hso_tools::pan_camera(&rd.camera, volume_, f.pan_x, f.pan_y);
     // Everything else as hso-render's defaults, so render_command() reproduces the frame.
     rd.step = float(f.step);

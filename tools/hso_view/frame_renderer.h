@@ -24,7 +24,8 @@ struct EncodedFrame {
 
 class FrameRenderer {
    public:
-    FrameRenderer(const hso_tools::VolumeFile &volume, uint32_t threads, float up_sign);
+    // `base`: what the page's orbit turns about, hso-render's for the volume (scene_orbit_base).
+    FrameRenderer(const hso_tools::VolumeFile &volume, uint32_t threads, const hso_tools::OrbitBase &base);
 
     // Renders `frame` with the transfer function `tf_text` (the format of --tf files; set on the
     // engine only when it differs from the last one) into PNG or JPEG bytes. False when a newer
@@ -50,7 +51,7 @@ class FrameRenderer {
 
     const hso_tools::VolumeFile &volume_;
     hso_tools::EngineSession session_;
-    const float up_sign_;
+    const hso_tools::OrbitBase base_;
     std::mutex engine_mutex_;          // held for the whole of a transfer-function change and render
     std::string current_tf_;           // under engine_mutex_
     mutable std::mutex state_mutex_;   // guards the fields below

@@ -21,6 +21,7 @@
 #include "common/formats/slice_stack_reader.h"
 #include "common/json_writer.h"
 #include "common/progress.h"
+#include "common/render_options.h"
 #include "common/tool_error.h"
 #include "common/transfer_function_file.h"
 #include "common/volume_file.h"
@@ -182,7 +183,7 @@ int run(int argc, char **argv) {
     std::unique_ptr<FrameRenderer> renderer;
     {
         SlowPhaseNote note("building octrees");
-        renderer = std::make_unique<FrameRenderer>(volume, o.threads, known ? known->up_sign : 1.0f);
+        renderer = std::make_unique<FrameRenderer>(volume, o.threads, scene_orbit_base(volume, "", nullptr));
     }
     ServerSettings settings;
     settings.bind = o.bind;

@@ -16,6 +16,7 @@
 
 #include "common/datasets.h"
 #include "common/engine_session.h"
+#include "common/render_options.h"
 #include "common/formats/dicom_child.h"
 #include "common/formats/slice_stack_reader.h"
 #include "common/formats/volume_formats.h"
@@ -309,11 +310,10 @@ hso_io_status hso_io_view_camera(const uint32_t dims[3], const float spacing[3],
             check_range(up[a], -1e6, 1e6, "up");
             up_vector[a] = up[a];
         }
-        const std::string view_name = view ? view : "";
-        const OrbitBase base = orbit_base(view_name, up ? up_vector : nullptr);
-        const DatasetInfo *known = dataset_name && view_name.empty() && !up ? find_dataset(dataset_name) : nullptr;
-        *out = orbit_camera(shape, azimuth_deg, elevation_deg, distance, fov_deg, orthographic != 0,
-                            known ? known->up_sign : 1.0f, base);
+        VolumeFile named = shape;  // hso-render's orbit: the dataset's upright one, unless told otherwise
+        named.name = dataset_name ? dataset_name : "";
+        *out = orbit_camera(shape, azimuth_deg, elevation_deg, distance, fov_deg, orthographic != 0, 1.0f,
+                            scene_orbit_base(named, view ? view : "", up ? up_vector : nullptr));
     });
 }
 

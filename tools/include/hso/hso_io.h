@@ -90,7 +90,8 @@ typedef struct hso_io_read_options {
 typedef struct hso_io_volume {
     const char *path;          /* the path it was read from */
     const char *name;          /* dataset name: "engine" for engine_256x256x128_uint8.raw.gz, the
-                                  file name for other files (it picks presets and the up sign) */
+                                  file name for other files (it picks presets and the view
+                                  that shows the dataset upright) */
     const char *format;        /* the reader: "raw", "nrrd", "metaimage", "nifti", "slices" or
                                   "dicom" */
     hso_voxel_type type;       /* HSO_VOXEL_UINT8, _UINT16, _INT16 or _FLOAT32 (float files) */
@@ -175,7 +176,8 @@ void hso_io_transfer_table_free(hso_io_transfer_table *table);
    z axis, elevation (degrees) above its x-y plane, distance in bounding-box diagonals, fov_deg
    the perspective's vertical field of view, orthographic non-zero for --ortho (the image is
    then one diagonal high). dataset_name (may be NULL) is hso_io_volume.name: a dataset of
-   ../shared/data stored head-down (cthead) gets its up vector flipped, as in hso-render. The
+   ../shared/data gets the orbit that shows it upright, as in hso-render (bonsai, teapot and
+   cthead are stored lying down: the orbit then turns about their up, not z). The
    ranges are hso-render's options': azimuth and elevation within +-1e6, distance in
    [1e-3, 1e4], fov_deg in [0.01, 179]; dims each 1 .. HSO_MAX_DIM, spacing finite and > 0.
    On failure *out is zeroed. */
@@ -192,7 +194,8 @@ hso_io_status hso_io_orbit_camera(const uint32_t dims[3], const float spacing[3]
    "superior" or "inferior": the eye on that side of the patient (LPS), heads up, or anterior up
    from above and below (hso-render --view; it passes elevation 0 unless --elevation is given).
    up: NULL for the view's up, else the image's up (hso-render --up; not along the view). A
-   dataset stored head-down (cthead) gets its up flipped only when view and up are both NULL.
+   dataset's upright orbit applies only when view and up are both NULL and so are direction and
+   origin (a file that gives its orientation is shown as it says).
    Bad values: HSO_IO_ERROR_INVALID_ARGUMENT with hso-render's message. */
 hso_io_status hso_io_view_camera(const uint32_t dims[3], const float spacing[3],
                                  const float direction[9], const float origin[3],

@@ -170,13 +170,17 @@ def orbit_camera(volume, azimuth=0.0, elevation=20.0, distance=1.5, fov=30.0, or
     """hso-render's camera (--azimuth, --elevation, --distance in bounding-box diagonals, --fov,
     --ortho, --view anterior|posterior|left|right|superior|inferior, --up (x, y, z)) for volume
     (anything with dims, spacing and optionally direction and origin, where the camera turns about
-    the centre of its box in the world; for the datasets stored head-down, name), as the camera
-    dict Engine.render(camera=...) takes. hso-render uses elevation 0 with a view: pass it."""
+    the centre of its box in the world; name, for the datasets of ../shared/data, which get the
+    orbit that shows them upright unless view or up is given or the volume is oriented), as the
+    camera dict Engine.render(camera=...) takes. hso-render uses elevation 0 with a view: pass it."""
     lib = _ffi_io.load_library(library)
     dims = (ctypes.c_uint32 * 3)(*[int(d) for d in volume.dims])
     spacing = (ctypes.c_float * 3)(*[float(s) for s in getattr(volume, "spacing", (1.0, 1.0, 1.0))])
-    direction = getattr(volume, "direction", None)
-    origin = getattr(volume, "origin", None)
+    # A volume whose file gave no orientation (oriented False) is placed as the C side places
+    # one without: that is when a dataset of ../shared/data gets its upright orbit.
+    placed = getattr(volume, "oriented", True)
+    direction = getattr(volume, "direction", None) if placed else None
+    origin = getattr(volume, "origin", None) if placed else None
     direction = None if direction is None else (ctypes.c_float * 9)(*[float(d) for row in direction for d in row])
     origin = None if origin is None else (ctypes.c_float * 3)(*[float(o) for o in origin])
     up = None if up is None else (ctypes.c_float * 3)(*[float(u) for u in up])
