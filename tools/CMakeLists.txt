@@ -3,6 +3,7 @@
 # File formats, options and presets (zlib only; the tests use it too).
 add_library(hso_tools_io STATIC
   common/cli.cpp
+  common/colormaps.cpp
   common/datasets.cpp
   common/brick_layout.cpp
   common/engine_session.cpp
@@ -13,6 +14,7 @@ add_library(hso_tools_io STATIC
   common/render_options.cpp
   common/regular_file.cpp
   common/replace_file.cpp
+  common/scene_transfer_function.cpp
   common/transfer_function_file.cpp
   common/label_table_file.cpp
   common/volume_box.cpp

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "common/cli.h"
+#include "common/colormaps.h"
 #include "common/datasets.h"
 #include "common/engine_session.h"
 #include "common/formats/slice_stack_reader.h"
@@ -19,6 +20,7 @@
 #include "common/progress.h"
 #include "common/progress_bar.h"
 #include "common/render_options.h"
+#include "common/scene_transfer_function.h"
 #include "common/transfer_function_file.h"
 #include "common/volume_file.h"
 
@@ -35,8 +37,15 @@ printf pattern (slice_%03d.png) of TIFF/PNG slices.
 
 volume      --dims X Y Z  --type uint8|uint16|int16|float32  --spacing X Y Z
             --series N|UID (which DICOM series of a directory holding several)
-transfer    --tf FILE|PRESET   (default: the dataset's preset)   --list-presets
+transfer    --tf FILE|PRESET   (default: the dataset's preset; for --mode mip|minip a grey
+                               ramp over the data's values)   --list-presets
             --opaque           (use the dataset's isosurface-like preset)
+            --window W --level L  (the values L - W/2 .. L + W/2: a colormap spans them, and a
+                               --tf function's control points are moved onto them)
+            --colormap grey|bone|hot|viridis|inferno|magma|plasma  (the transfer function is
+                               the colormap over the window, or over the data's values: opaque
+                               for MIP/MinIP; for compositing a ramp from transparent at the
+                               bottom to opacity 0.3 at the top)
             --labels FILE      (the volume is a label map: integer labels, each coloured by
                                FILE, a 3D Slicer colour table "index name R G B A" (0-255)
                                or an ITK-SNAP label file; nearest label, never blended;
@@ -110,7 +119,12 @@ Options parse(int argc, char **argv) {
             std::fputs(kUsage, stdout);
             std::exit(0);
         } else if (a == "--list-presets") {
-            for (const Preset &p : presets()) std::printf("%-14s %s\n", p.name, p.description);
+            std::printf("%-14s %-24s %s\n", "preset", "for", "shows");
+            for (const Preset &p : presets()) std::printf("%-14s %-24s %s\n", p.name, p.suits, p.description);
+            std::string names;
+            for (const std::string &n : colormap_names()) names += (names.empty() ? "" : ", ") + n;
+            std::printf("\ncolormaps (--colormap, over --window W --level L or the data's values): %s\n"
+                        "--mode mip|minip without --tf: grey over the data's values\n", names.c_str());
             std::exit(0);
         } else if (a == "--labels") o.labels = r.value(a);
         else if (a == "--label-opacity") o.label_opacity = r.number(a, 0, 1e6);
@@ -127,6 +141,8 @@ Options parse(int argc, char **argv) {
                          (o.shade ? "--shade" : "--preintegrate") + " (a projection has no lighting and no segments)");
     if (!o.labels.empty() && (!o.tf.empty() || o.opaque))
         throw UsageError("--labels FILE colours the labels; it takes no --tf or --opaque");
+    if (!o.labels.empty() && (!o.colormap.empty() || o.has_window))
+        throw UsageError("--labels FILE colours the labels; it takes no --colormap or --window");
     if (!o.labels.empty() && (o.mode != HSO_MODE_COMPOSITE || o.preintegrate))
         throw UsageError(std::string("--labels takes neither ") + (o.preintegrate ? "--preintegrate" : "--mode mip|minip") +
                          " (labels have no order to project and no blend to pre-integrate)");
@@ -168,11 +184,9 @@ int run(int argc, char **argv) {
                              std::to_string(o.crop_box[2 * axis + 1]) + " is outside the volume (" +
                              std::to_string(volume.dims[axis]) + " voxels along " + "xyz"[axis] + ")");
     const DatasetInfo *known = find_dataset(volume.name);
-    std::string tf_name = o.tf;
-    if (tf_name.empty()) tf_name = known ? (o.opaque ? known->opaque : known->translucent) : "ramp";
-    if (!o.labels.empty()) tf_name = o.labels;
-    // Read (and refused) before the build.
-    const auto points = o.labels.empty() ? load_transfer_function(tf_name) : std::vector<ControlPoint>{};
+    // A preset or file is read (and refused) before the build; a colormap waits for the values.
+    std::unique_ptr<SceneTransfer> scene_tf;
+    if (o.labels.empty()) scene_tf = std::make_unique<SceneTransfer>(transfer_choice(o, o.mode), known);
     const LabelTable labels = o.labels.empty() ? LabelTable{} : load_label_table(o.labels, o.label_opacity);
     if (!o.labels.empty() && labels.visible == 0) volume.notes.push_back(o.labels + ": no label is visible (every opacity is 0)");
 
@@ -187,9 +201,14 @@ int run(int argc, char **argv) {
     // Fitted to the voxels' values (the engine found their range while building), so a far
     // control point does not smear the table; its notes are printed with the volume's.
     const hso_engine_info built = session->info();
-    const TransferTable table = o.labels.empty()
-                                    ? fit_transfer_function(points, built.value_min, built.value_max, tf_name, &volume.notes)
-                                    : TransferTable{};
+    std::string tf_name = o.labels, tf_description;
+    TransferTable table;
+    if (scene_tf) {
+        const std::vector<ControlPoint> points = scene_tf->points(built.value_min, built.value_max, &tf_description);
+        tf_name = scene_tf->name().empty() ? "colormap" : scene_tf->name();
+        if (scene_tf->name().empty() || o.has_window) volume.notes.push_back("transfer function: " + tf_description);
+        table = fit_transfer_function(points, built.value_min, built.value_max, tf_name, &volume.notes);
+    }
     const hso_transfer_function_desc tfd = o.labels.empty() ? table.desc() : labels.desc();
     const double t_tf = seconds_now();
     {
@@ -264,7 +283,9 @@ int run(int argc, char **argv) {
         j.end_array();
         j.value("step", double(o.step))
             .value("termination", double(o.termination))
-            .value("shade", o.shade).value("tf", o.labels.empty() ? tf_name : std::string()).value("accel", accel_name(o.accel))
+            .value("shade", o.shade).value("tf", scene_tf ? scene_tf->name() : std::string())
+            .value("colormap", scene_tf && scene_tf->name().empty() ? (o.colormap.empty() ? "grey" : o.colormap) : "")
+            .value("transfer_function", tf_description).value("accel", accel_name(o.accel))
             .value("leap", o.leap == HSO_LEAP_TEMPLATE ? "template" : "exact")
             .value("resume", resume_name(o.resume))
             .value("jitter", o.jitter).value("preintegrate", o.preintegrate).value("max_samples", o.max_samples)

@@ -194,6 +194,35 @@ check "no LPS note for a file that gives its orientation" bash -c "'$tools/hso-r
 check "hso-info --json: direction and origin" bash -c "'$tools/hso-info' flipped.nrrd --json | tr -d ' \n' | grep -q '\"direction\":\[-1,0,0,0,1,0,0,0,1\],\"origin\":\[15,0,0\]'"
 check "hso-info --json: the identity for a raw file" bash -c "'$tools/hso-info' shape_16x16x16_uint8.raw --json | tr -d ' \n' | grep -q '\"orientation\":{\"from_file\":false,\"source\":\"\",\"axes\":\"LPS\"},\"direction\":\[1,0,0,0,1,0,0,0,1\],\"origin\":\[0,0,0\]'"
 
+# CT/MR conventions: --mode mip without --tf is a grey ramp over the data's values; --colormap
+# over --window/--level is the colormap's own points there; --window/--level moves a --tf
+# function's points onto the window; each equals the hand-written function, PNG byte for byte.
+mip=(--mode mip --size 24x24 --quiet)
+"$tools/hso-render" ball.nrrd "${mip[@]}" -o mip-default.png
+printf '0 0 0 0 1\n200 1 1 1 1\n' > grey-0-200.tf
+"$tools/hso-render" ball.nrrd "${mip[@]}" --tf grey-0-200.tf -o mip-grey.png
+check "--mode mip without --tf: grey over the data's values" cmp -s mip-default.png mip-grey.png
+"$tools/hso-render" ball.nrrd "${mip[@]}" --colormap hot --window 100 --level 150 -o mip-hot.png
+printf '100 0.0416 0 0 1\n136.5079 1 0 0 1\n174.6032 1 1 0 1\n200 1 1 1 1\n' > hot-100-200.tf
+"$tools/hso-render" ball.nrrd "${mip[@]}" --tf hot-100-200.tf -o mip-hot-file.png
+check "--colormap hot --window 100 --level 150: hot's points over 100 .. 200" cmp -s mip-hot.png mip-hot-file.png
+"$tools/hso-render" ball.nrrd --tf ramp --window 100 --level 100 --size 24x24 --quiet -o ramp-window.png
+python3 -c "print('50 0 0 0 0'); print('%.17g 0 0 0 0' % (50 + 32 * 100 / 255)); print('150 1 1 1 0.3')" > ramp-moved.tf
+"$tools/hso-render" ball.nrrd --tf ramp-moved.tf --size 24x24 --quiet -o ramp-moved.png
+check "--window/--level moves the points of --tf onto the window" cmp -s ramp-window.png ramp-moved.png
+"$tools/hso-render" ball.nrrd --colormap grey --size 24x24 --quiet -o composite-grey.png
+printf '0 0 0 0 0\n200 1 1 1 0.3\n' > grey-ramp.tf
+"$tools/hso-render" ball.nrrd --tf grey-ramp.tf --size 24x24 --quiet -o composite-grey-file.png
+check "--colormap in composite: transparent at the bottom, opacity 0.3 at the top" cmp -s composite-grey.png composite-grey-file.png
+check "--json names the colormap" bash -c "'$tools/hso-render' ball.nrrd --mode mip --size 8x8 --json | grep -q '\"colormap\": \"grey\", \"transfer_function\": \"colormap grey over the data.s values 0 .. 200, opaque\"'"
+check "--list-presets says what each preset is for" bash -c "'$tools/hso-render' --list-presets | grep -Eq '^ct-bone +CT in HU \(int16\) '"
+check "--list-presets lists the colormaps" bash -c "'$tools/hso-render' --list-presets | grep -q 'colormaps (--colormap, .*): grey, bone, hot, viridis'"
+exits_with 2 "--window W needs --level L" "$tools/hso-render" ball.nrrd --window 10 -o never-wl.png
+exits_with 2 "--level L needs --window W" "$tools/hso-render" ball.nrrd --level 10 -o never-wl.png
+exits_with 2 "--colormap: 'jet' is not one of grey|bone|hot|viridis|inferno|magma|plasma" "$tools/hso-render" ball.nrrd --colormap jet
+exits_with 2 "--colormap makes the transfer function; it takes no --tf" "$tools/hso-render" ball.nrrd --colormap hot --tf ramp
+exits_with 2 "--window: 0 is outside" "$tools/hso-render" ball.nrrd --window 0 --level 1
+
 # float32 (hso.h, FLOAT VOXELS): a raw float ball named NAME_XxYxZ_float32.raw with a NaN corner
 # and an inf voxel; hso-info reports the finite range and the non-finite counts, every
 # accelerator renders --accel none's PNG, and --type float32 reads the same file renamed.

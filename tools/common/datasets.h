@@ -24,6 +24,7 @@ struct DatasetInfo {
 
 struct Preset {
     const char *name;
+    const char *suits;           // the data it is made for: "CT in HU (int16)", "any uint8 scan"
     const char *description;
     const char *points;          // "scalar r g b a" lines
 };

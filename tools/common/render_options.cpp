@@ -11,6 +11,14 @@ namespace hso_tools {
 bool read_render_option(ArgReader &r, const std::string &a, RenderOptions *o) {
     if (read_volume_option(r, a, &o->overrides)) {
     } else if (a == "--tf") o->tf = r.value(a);
+    else if (a == "--colormap") o->colormap = r.value(a);
+    else if (a == "--window") {
+        o->window = r.number(a, 1e-30, 1e30);
+        o->has_window = true;
+    } else if (a == "--level") {
+        o->level = r.number(a, -1e30, 1e30);
+        o->has_level = true;
+    }
     else if (a == "--opaque") o->opaque = true;
     else if (a == "--azimuth") o->azimuth = r.number(a, -1e6, 1e6);
     else if (a == "--elevation") {
@@ -88,10 +96,26 @@ bool read_render_option(ArgReader &r, const std::string &a, RenderOptions *o) {
 
 void finish_render_options(RenderOptions *o) {
     if (o->volume_path.empty()) throw UsageError("no volume given (see --help)");
+    if (o->has_window != o->has_level)
+        throw UsageError(o->has_window ? "--window W needs --level L (the window's centre)"
+                                       : "--level L needs --window W (the window's width)");
+    check_transfer_choice(transfer_choice(*o, HSO_MODE_COMPOSITE));
     if (o->index_orbit && (!o->view.empty() || o->has_up))
         throw UsageError("--index-orbit is the orbit of earlier versions; it takes no --view or --up");
     if (!o->view.empty() && !o->has_elevation) o->elevation = 0.0;  // the view itself, not 20 degrees above it
     if (o->has_up) orbit_base(o->view, o->up);  // an up along the view is refused before the volume is read
+}
+
+TransferChoice transfer_choice(const RenderOptions &o, hso_mode mode) {
+    TransferChoice c;
+    c.tf = o.tf;
+    c.opaque = o.opaque;
+    c.colormap = o.colormap;
+    c.has_window = o.has_window;
+    c.window = o.window;
+    c.level = o.level;
+    c.mode = mode;
+    return c;
 }
 
 OrbitBase scene_orbit_base(const VolumeFile &volume, const std::string &view, const double *up) {

@@ -12,6 +12,7 @@
 
 #include "cli.h"
 #include "engine_session.h"
+#include "scene_transfer_function.h"
 #include "hso/hso.h"
 #include "volume_file.h"
 
@@ -24,6 +25,9 @@ constexpr uint64_t kDefaultMaxSamples = 100000000000ull;
 
 struct RenderOptions {
     std::string volume_path, tf, output;
+    std::string colormap;                    // --colormap ("" = none)
+    bool has_window = false, has_level = false;
+    double window = 0, level = 0;            // --window W --level L
     VolumeOverrides overrides;
     bool opaque = false, ortho = false, shade = false, json = false, quiet = false, jitter = true;
     std::vector<std::array<float, 4>> clip_planes;
@@ -69,6 +73,10 @@ void finish_render_options(RenderOptions *o);
 // shows it upright (DatasetInfo::eye and up); else the world's x and z (OrbitBase's default).
 // Throws UsageError as orbit_base does.
 OrbitBase scene_orbit_base(const VolumeFile &volume, const std::string &view, const double *up);
+
+// The transfer-function choice of the options (--tf, --opaque, --colormap, --window, --level)
+// for a render in `mode`.
+TransferChoice transfer_choice(const RenderOptions &o, hso_mode mode);
 
 // The orbit camera the options describe for `volume` (the whole volume: its dims, spacing and
 // orientation), at `azimuth` degrees, panned.

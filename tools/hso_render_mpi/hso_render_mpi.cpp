@@ -164,13 +164,14 @@ int run(int argc, char **argv, int rank, int ranks) {
     // The transfer function is fitted to the whole volume's value range (hso-render's table):
     // every brick's range, ghosts included, reduced.
     const DatasetInfo *known = find_dataset(whole.name);
-    std::string tf_name = o.tf;
-    if (tf_name.empty()) tf_name = known ? (o.opaque ? known->opaque : known->translucent) : "ramp";
+    std::string tf_name;
     collectively(rank, [&] {
-        const std::vector<ControlPoint> points = load_transfer_function(tf_name);
+        const SceneTransfer scene_tf(transfer_choice(o, HSO_MODE_COMPOSITE), known);
+        tf_name = scene_tf.name().empty() ? "colormap" : scene_tf.name();
         const hso_engine_info built = session->info();
         float range[2] = {-built.value_min, built.value_max};
         MPI_Allreduce(MPI_IN_PLACE, range, 2, MPI_FLOAT, MPI_MAX, MPI_COMM_WORLD);
+        const std::vector<ControlPoint> points = scene_tf.points(-range[0], range[1]);
         std::vector<std::string> *notes = rank == 0 ? &brick.notes : nullptr;
         std::vector<std::string> ignored;
         const TransferTable table = fit_transfer_function(points, -range[0], range[1], tf_name, notes ? notes : &ignored);
