@@ -179,6 +179,15 @@ if(TARGET hso_shared AND TARGET hso_io_shared AND Python3_Interpreter_FOUND AND 
             ${python_io_dicom_reader}
             ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_io.py $<TARGET_FILE:hso_io_reference> ${HSO_DATA_DIR})
   set_tests_properties(python_io PROPERTIES LABELS "python")
+  # hso.render and oriented volumes from Python against hso-render's PNGs (hso-diff).
+  if(TARGET hso-render AND TARGET hso-diff)
+    add_test(NAME python_render
+      COMMAND ${CMAKE_COMMAND} -E env HSO_LIBRARY=$<TARGET_FILE:hso_shared> HSO_IO_LIBRARY=$<TARGET_FILE:hso_io_shared>
+              ${python_io_dicom_reader}
+              ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_render.py $<TARGET_FILE:hso-render>
+              $<TARGET_FILE:hso-diff> ${HSO_DATA_DIR})
+    set_tests_properties(python_render PROPERTIES LABELS "python")
+  endif()
 endif()
 
 # The static library's size budget. .text of libhso.a measured 720,329 bytes (g++ 12.2,

@@ -52,6 +52,7 @@ add_library(hso_tools_image STATIC
   common/image_claim.cpp
   common/image_encode.cpp
   common/image_file.cpp
+  common/movie_file.cpp
   common/formats/slice_stack_reader.cpp)
 target_link_libraries(hso_tools_image PUBLIC hso_tools_io PkgConfig::OIIO)
 if(HSO_BUILD_SHARED)

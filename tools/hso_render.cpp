@@ -16,7 +16,9 @@
 #endif
 #include "common/image_file.h"
 #include "common/json_writer.h"
+#include "common/image_encode.h"
 #include "common/label_table_file.h"
+#include "common/movie_file.h"
 #include "common/progress.h"
 #include "common/progress_bar.h"
 #include "common/render_options.h"
@@ -89,7 +91,10 @@ rendering   --step S (0.5 voxels)  --termination A (0.99; 1 disables)  --shade
             needs more samples stops with an error instead of running for hours
 output      --frames N (1; reports the median)  --json  --quiet
             --turntable N  (N frames orbiting the volume from --azimuth, written to
-                           OUT_0000.png, OUT_0001.png, ...; a progress bar on stderr)
+                           OUT_0000.png, OUT_0001.png, ...; a progress bar on stderr;
+                           -o OUT.gif writes one animated GIF, -o OUT.mp4 one H.264 movie
+                           through ffmpeg, apt-get install ffmpeg)
+            --fps N (30: the movie's frame rate)
 )";
 
 struct Options : RenderOptions {
@@ -98,13 +103,15 @@ struct Options : RenderOptions {
     bool preintegrate = false;
     hso_mode mode = HSO_MODE_COMPOSITE;
     uint32_t turntable = 0;
+    uint32_t fps = 0;  // --fps (0: not given; movies play at 30)
+    bool movie() const { return turntable && is_movie_path(output); }
 };
 
 std::string frame_path(const std::string &output, uint32_t frame);
 
-// The files a run writes: OUT, or the turntable's frames.
+// The files a run writes: OUT, or the turntable's frames (one movie file for .gif and .mp4).
 std::vector<std::string> output_paths(const Options &o) {
-    if (!o.turntable) return {o.output};
+    if (!o.turntable || o.movie()) return {o.output};
     std::vector<std::string> paths;
     for (uint32_t f = 0; f < o.turntable; ++f) paths.push_back(frame_path(o.output, f));
     return paths;
@@ -133,6 +140,7 @@ Options parse(int argc, char **argv) {
             o.mode = pick<hso_mode>(a, r.value(a), {{"composite", HSO_MODE_COMPOSITE}, {"mip", HSO_MODE_MIP},
                                                     {"minip", HSO_MODE_MINIP}});
         else if (a == "--turntable") o.turntable = r.integer(a, 1, 10000);
+        else if (a == "--fps") o.fps = r.integer(a, 1, 120);
         else if (!read_render_option(r, a, &o)) throw UsageError("unknown option '" + a + "' (see --help)");
     }
     finish_render_options(&o);
@@ -147,12 +155,16 @@ Options parse(int argc, char **argv) {
         throw UsageError(std::string("--labels takes neither ") + (o.preintegrate ? "--preintegrate" : "--mode mip|minip") +
                          " (labels have no order to project and no blend to pre-integrate)");
     if (o.label_opacity != 1.0 && o.labels.empty()) throw UsageError("--label-opacity needs --labels FILE");
-    if (!o.output.empty()) check_image_path(o.output);
+    if (!o.turntable && image_extension(o.output) == "mp4")
+        throw UsageError(o.output + ": an MP4 is a movie; add --turntable N (or write .png)");
+    if (!o.output.empty() && !o.movie()) check_image_path(o.output);
     if (o.turntable && o.output.empty()) throw UsageError("--turntable needs -o OUT.png to name the frames");
     if (o.turntable && o.frames > 1) throw UsageError("--turntable renders each frame once; drop --frames");
+    if (o.fps && !o.movie()) throw UsageError("--fps is the frame rate of a movie: --turntable N -o OUT.gif|OUT.mp4");
     // Every output's path and format (with the real size) are checked before the volume is even
     // read, so a bad output fails at once instead of after the render.
-    if (!o.output.empty()) check_image_outputs(output_paths(o), o.width, o.height, wants_float_pixels(o.output));
+    if (o.movie()) check_movie_output(o.output);
+    else if (!o.output.empty()) check_image_outputs(output_paths(o), o.width, o.height, wants_float_pixels(o.output));
     return o;
 }
 
@@ -240,13 +252,17 @@ int run(int argc, char **argv) {
         // Equal azimuth steps over a full circle; frame 0 is the --azimuth view.
         ProgressBar bar("turntable", o.turntable, !o.quiet);
         bar.update(0);
+        std::unique_ptr<MovieWriter> movie;
+        if (o.movie()) movie = std::make_unique<MovieWriter>(o.output, o.width, o.height, o.fps ? o.fps : 30);
         for (uint32_t f = 0; f < o.turntable; ++f) {
             rd.camera = camera_at(o.azimuth + 360.0 * f / o.turntable);
             check_render(hso_render(session->get(), &rd, &image, &stats), o.max_samples);
             times.push_back(double(stats.nanoseconds) * 1e-6);
-            write_image(frame_path(o.output, f), o.width, o.height, pixels.data(), is_float);
+            if (movie) movie->add_frame(pixels.data());
+            else write_image(frame_path(o.output, f), o.width, o.height, pixels.data(), is_float);
             bar.update(f + 1);
         }
+        if (movie) movie->finish();
     } else {
         for (uint32_t f = 0; f < o.frames; ++f) {
             check_render(hso_render(session->get(), &rd, &image, &stats), o.max_samples);
@@ -342,7 +358,9 @@ int run(int argc, char **argv) {
         j.end_array();
         j.value("output", o.output);
         j.begin_array("outputs");
-        if (o.turntable)
+        if (o.movie())
+            j.value(nullptr, o.output);
+        else if (o.turntable)
             for (uint32_t f = 0; f < o.turntable; ++f) j.value(nullptr, frame_path(o.output, f));
         else if (!o.output.empty())
             j.value(nullptr, o.output);
@@ -350,7 +368,10 @@ int run(int argc, char **argv) {
         j.end_object();
         std::printf("%s\n", j.str().c_str());
     } else if (!o.quiet) {
-        if (o.turntable)
+        if (o.movie())
+            std::printf("%s %ux%u %s: %u turntable frames, %.1f ms median -> %s\n", volume.name.c_str(), o.width,
+                        o.height, accel_name(o.accel), o.turntable, median(times), o.output.c_str());
+        else if (o.turntable)
             std::printf("%s %ux%u %s: %u turntable frames, %.1f ms median -> %s .. %s\n", volume.name.c_str(),
                         o.width, o.height, accel_name(o.accel), o.turntable, median(times),
                         frame_path(o.output, 0).c_str(), frame_path(o.output, o.turntable - 1).c_str());

@@ -49,8 +49,18 @@ PY
 "$work/venv/bin/python" "$src/tests/python/test_numpy.py" "$reference"
 # hso.io, when the wheel has libhso_io.so and its C reference program was built beside this one.
 io_reference=$(dirname "$reference")/hso_io_reference
+# DICOM goes through the package's own hso-dicom-reader (unset: nothing else may be found).
+unset HSO_DICOM_READER
+tools=$(dirname "$(dirname "$reference")")/tools  # the build tree's tools, beside its tests
 if "$python" -m zipfile -l "$wheel" | grep -q ' *hso/libhso_io\.so ' && [ -x "$io_reference" ]; then
+  if [ -x "$tools/hso-dicom-reader" ] && ! "$python" -m zipfile -l "$wheel" | grep -q ' *hso/hso-dicom-reader '; then
+    echo "test_installed.sh: no hso/hso-dicom-reader beside hso/libhso_io.so in the wheel" >&2; exit 1
+  fi
   "$work/venv/bin/python" "$src/tests/python/test_io.py" "$io_reference" "$src/../shared/data"
+  # hso.render against the tools of the same build tree (their PNGs, compared by hso-diff).
+  if [ -x "$tools/hso-render" ] && [ -x "$tools/hso-diff" ]; then
+    "$work/venv/bin/python" "$src/tests/python/test_render.py" "$tools/hso-render" "$tools/hso-diff" "$src/../shared/data"
+  fi
 fi
 if [ $# -lt 2 ]; then rm -rf "$work"; fi
 echo "test_installed.sh: passed"

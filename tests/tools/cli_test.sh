@@ -54,6 +54,54 @@ exits_with 2 "outside" "$tools/hso-render" ball.nrrd --turntable 0 -o x.png
 exits_with 1 "cannot" "$tools/hso-render" ball.nrrd --tf ramp --turntable 2 --size 8x8 -o no/such/dir/f.png
 check "nothing written into a missing directory" test ! -e no
 
+# Movies: --turntable N -o OUT.gif is one animated GIF of N frames (its frame 0 is frame 0's
+# picture, up to the palette); -o OUT.mp4 one H.264 movie through ffmpeg when it is on the PATH,
+# otherwise exit 1 with what to install, before anything is rendered. The progress bar stays.
+gif_frames() {  # gif_frames FILE: "WIDTHxHEIGHT FRAMES", walking the GIF's blocks
+    python3 - "$1" <<'PY'
+import struct, sys
+d = open(sys.argv[1], "rb").read()
+assert d[:6] in (b"GIF87a", b"GIF89a"), d[:6]
+w, h, flags = struct.unpack("<HHB", d[6:11])
+at = 13 + (3 << ((flags & 7) + 1) if flags & 0x80 else 0)
+frames = 0
+def skip_sub_blocks(at):
+    while d[at]:
+        at += d[at] + 1
+    return at + 1
+while d[at] != 0x3B:
+    if d[at] == 0x21:
+        at = skip_sub_blocks(at + 2)
+    else:
+        assert d[at] == 0x2C
+        frames += 1
+        local = d[at + 9]
+        at += 10 + (3 << ((local & 7) + 1) if local & 0x80 else 0)
+        at = skip_sub_blocks(at + 1)
+print(f"{w}x{h} {frames}")
+PY
+}
+"$tools/hso-render" ball.nrrd --tf ramp --turntable 5 --size 24x20 -o spin.gif 2>gif-bar.txt >/dev/null
+check "animated GIF written" test -s spin.gif
+check "the GIF holds 5 frames of 24x20" test "$(gif_frames spin.gif)" = "24x20 5"
+check "no numbered frames for a movie" test ! -e spin_0004.png
+check "the movie keeps the progress bar" grep -q "turntable \[#*\] 5/5" gif-bar.txt
+"$tools/hso-render" ball.nrrd --tf ramp --turntable 1 --size 24x20 -o first.png --quiet
+check "the GIF's first frame is frame 0 (within the palette's error)" "$tools/hso-diff" first_0000.png spin.gif --max-error 0.15
+check "--json lists the one movie file" bash -c "'$tools/hso-render' ball.nrrd --tf ramp --turntable 2 --size 8x8 -o j.gif --json 2>/dev/null | grep -q '\"outputs\": \[\"j.gif\"\]'"
+exits_with 1 "writing MP4 needs ffmpeg, which is not on the PATH (apt-get install ffmpeg); an animated GIF needs nothing more: -o spin.gif" \
+    env PATH=/nonexistent "$tools/hso-render" ball.nrrd --turntable 3 -o spin.mp4
+exits_with 2 "an MP4 is a movie; add --turntable N" "$tools/hso-render" ball.nrrd -o still.mp4
+exits_with 2 "--fps is the frame rate of a movie" "$tools/hso-render" ball.nrrd --fps 10 -o still.png
+if command -v ffmpeg >/dev/null && command -v ffprobe >/dev/null; then
+    "$tools/hso-render" ball.nrrd --tf ramp --turntable 4 --size 25x19 --fps 12 -o spin.mp4 2>/dev/null >/dev/null
+    check "MP4 written" test -s spin.mp4
+    check "the MP4 is H.264, 4 frames at 12 fps, padded to 26x20" bash -c "[ \"\$(ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=codec_name,width,height,r_frame_rate,nb_read_frames -of csv=p=0 spin.mp4)\" = 'h264,26,20,12/1,4' ]"
+else
+    echo "cli: ffmpeg not on the PATH: the MP4 encoding itself is not tested here (its refusal is)"
+fi
+check "no temporary files after the movies" bash -c '! ls -a | grep -q "\.tmp$"'
+
 # hso-diff: identical images, differing ones, a heat map, a threshold, mismatched sizes.
 "$tools/hso-diff" spin_0000.png spin_0000.png > same.txt
 check "identical images exit 0" test $? -eq 0

@@ -17,6 +17,7 @@
 #include "common/datasets.h"
 #include "common/engine_session.h"
 #include "common/render_options.h"
+#include "common/scene_transfer_function.h"
 #include "common/formats/dicom_child.h"
 #include "common/formats/slice_stack_reader.h"
 #include "common/formats/volume_formats.h"
@@ -39,6 +40,17 @@ struct TableHolder {
     std::vector<std::string> notes;
     std::vector<const char *> note_pointers;
 };
+
+// The public face of a baked table and its notes, which it points into.
+hso_io_transfer_table *public_table(std::unique_ptr<TableHolder> holder) {
+    for (const std::string &note : holder->notes) holder->note_pointers.push_back(note.c_str());
+    auto table = std::make_unique<hso_io_transfer_table>();
+    table->desc = holder->table.desc();
+    table->note_count = uint32_t(holder->note_pointers.size());
+    table->notes = holder->note_pointers.data();
+    table->internal = holder.release();
+    return table.release();
+}
 
 void set_error(char *error, size_t error_size, const char *message) {
     if (!error || error_size == 0) return;
@@ -234,13 +246,42 @@ hso_io_status hso_io_transfer_function(const char *preset_or_path, double value_
         holder->table = value_lo <= value_hi ? fit_transfer_function(points, value_lo, value_hi,
                                                                      preset_or_path, &holder->notes)
                                              : bake_transfer_function(points);
-        for (const std::string &note : holder->notes) holder->note_pointers.push_back(note.c_str());
-        auto table = std::make_unique<hso_io_transfer_table>();
-        table->desc = holder->table.desc();
-        table->note_count = uint32_t(holder->note_pointers.size());
-        table->notes = holder->note_pointers.data();
-        table->internal = holder.release();
-        *out = table.release();
+        *out = public_table(std::move(holder));
+    });
+}
+
+hso_io_status hso_io_scene_transfer_function(const hso_io_transfer_request *request, double value_lo,
+                                             double value_hi, hso_io_transfer_table **out, char *error,
+                                             size_t error_size) {
+    if (out) *out = nullptr;
+    if (!request) return null_pointer(error, error_size, "request");
+    if (!out) return null_pointer(error, error_size, "out");
+    return guarded(error, error_size, [&] {
+        check_range(value_lo, -3.4e38, 3.4e38, "value_lo");
+        check_range(value_hi, value_lo, 3.4e38, "value_hi");
+        TransferChoice choice;
+        choice.tf = request->tf ? request->tf : "";
+        choice.opaque = request->opaque != 0;
+        choice.colormap = request->colormap ? request->colormap : "";
+        if (request->window != 0 || request->level != 0) {
+            check_range(request->window, 1e-30, 1e30, "window");
+            check_range(request->level, -1e30, 1e30, "level");
+            choice.has_window = true;
+            choice.window = request->window;
+            choice.level = request->level;
+        }
+        if (request->mode != HSO_MODE_DEFAULT && request->mode != HSO_MODE_COMPOSITE &&
+            request->mode != HSO_MODE_MIP && request->mode != HSO_MODE_MINIP)
+            throw UsageError("mode: not an hso_mode");
+        choice.mode = request->mode == HSO_MODE_DEFAULT ? HSO_MODE_COMPOSITE : request->mode;
+        const SceneTransfer scene(choice, request->dataset_name ? find_dataset(request->dataset_name) : nullptr);
+        auto holder = std::make_unique<TableHolder>();
+        std::string description;
+        const std::vector<ControlPoint> points = scene.points(value_lo, value_hi, &description);
+        if (scene.name().empty() || choice.has_window) holder->notes.push_back("transfer function: " + description);
+        holder->table = fit_transfer_function(points, value_lo, value_hi, scene.name().empty() ? "colormap" : scene.name(),
+                                              &holder->notes);
+        *out = public_table(std::move(holder));
     });
 }
 

@@ -165,6 +165,35 @@ typedef struct hso_io_transfer_table {
 hso_io_status hso_io_transfer_function(const char *preset_or_path, double value_lo, double value_hi,
                                        hso_io_transfer_table **out, char *error, size_t error_size);
 
+/* What hso-render's transfer-function options ask for (zero-initialise, then set what is given):
+   tf       --tf: a preset or a transfer-function file; NULL = not given
+   opaque   --opaque: the dataset's isosurface-like preset
+   colormap --colormap: "grey", "bone", "hot", "viridis", "inferno", "magma" or "plasma"; NULL = none
+   window, level  --window W --level L when window > 0 (0 = none): a colormap spans
+            L - W/2 .. L + W/2; a tf's control points are moved linearly onto that span
+   mode     the render's hso_mode (0 = composite): MIP and MinIP without tf make a grey colormap
+   dataset_name  hso_io_volume.name: a dataset of ../shared/data picks its own preset */
+typedef struct hso_io_transfer_request {
+    const char *tf;
+    int opaque;
+    const char *colormap;
+    double window, level;
+    hso_mode mode;
+    const char *dataset_name;
+} hso_io_transfer_request;
+
+/* hso-render's transfer function for a request: tf (or the dataset's preset, or "ramp") as
+   hso_io_transfer_function bakes it; or the colormap over the window, or over [value_lo,
+   value_hi] without one (opaque for MIP and MinIP; for compositing transparent at the bottom,
+   opacity rising to 0.3 at the top). value_lo and value_hi are the voxels' range
+   (hso_engine_info's value_min and value_max), to which the table is fitted. A colormap or a
+   window adds a note saying what the function is. Bad requests (an unknown colormap, a colormap
+   with tf or opaque, a window of 0 or less given with a level... ) get
+   HSO_IO_ERROR_INVALID_ARGUMENT with hso-render's message; a bad file HSO_IO_ERROR_INPUT. */
+hso_io_status hso_io_scene_transfer_function(const hso_io_transfer_request *request, double value_lo,
+                                             double value_hi, hso_io_transfer_table **out, char *error,
+                                             size_t error_size);
+
 /* Frees a table. NULL is a no-op. */
 void hso_io_transfer_table_free(hso_io_transfer_table *table);
 

@@ -43,6 +43,18 @@ class Volume(ctypes.Structure):
     ]
 
 
+class TransferRequest(ctypes.Structure):
+    _fields_ = [
+        ("tf", ctypes.c_char_p),
+        ("opaque", ctypes.c_int),
+        ("colormap", ctypes.c_char_p),
+        ("window", ctypes.c_double),
+        ("level", ctypes.c_double),
+        ("mode", c_enum),
+        ("dataset_name", ctypes.c_char_p),
+    ]
+
+
 class TransferTable(ctypes.Structure):
     _fields_ = [
         ("desc", TransferFunctionDesc),
@@ -57,6 +69,7 @@ STRUCTS = {
     "hso_io_read_options": ReadOptions,
     "hso_io_volume": Volume,
     "hso_io_transfer_table": TransferTable,
+    "hso_io_transfer_request": TransferRequest,
     "hso_transfer_function_desc": TransferFunctionDesc,
     "hso_camera": Camera,
 }
@@ -86,6 +99,9 @@ def _declare(lib):
     lib.hso_io_transfer_function.argtypes = [ctypes.c_char_p, ctypes.c_double, ctypes.c_double,
                                              P(P(TransferTable)), ctypes.c_char_p, ctypes.c_size_t]
     lib.hso_io_transfer_function.restype = c_enum
+    lib.hso_io_scene_transfer_function.argtypes = [P(TransferRequest), ctypes.c_double, ctypes.c_double,
+                                                   P(P(TransferTable)), ctypes.c_char_p, ctypes.c_size_t]
+    lib.hso_io_scene_transfer_function.restype = c_enum
     lib.hso_io_transfer_table_free.argtypes = [P(TransferTable)]
     lib.hso_io_transfer_table_free.restype = None
     lib.hso_io_orbit_camera.argtypes = [P(ctypes.c_uint32), P(ctypes.c_float), ctypes.c_char_p, ctypes.c_double,

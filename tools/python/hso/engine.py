@@ -4,7 +4,7 @@ rendering into arrays it allocates. Errors from the library raise HsoError carry
 import ctypes
 import threading
 
-from . import _ffi, _volume
+from . import _ffi, _geometry, _image_object, _volume
 
 VOXEL_TYPES = _volume.VOXEL_TYPES                                   # name -> (enum, bytes)
 FORMATS = {"rgba8": (1, 4), "rgba32f": (2, 16)}                      # name -> (enum, bytes per pixel)
@@ -47,6 +47,14 @@ def _numpy():
         return None
 
 
+def _ijk_as_zyx(voxels):
+    """An array indexed [i, j, k] (nibabel's order) as the [z, y, x] view the engine takes."""
+    np = _numpy()
+    if np is None or not isinstance(voxels, np.ndarray) or voxels.ndim != 3:
+        raise ValueError("affine= takes a 3-D NumPy array indexed [i, j, k] (nibabel's order)")
+    return voxels.T
+
+
 def version():
     """The library's version as (major, minor, patch)."""
     v = _ffi.load_library().hso_version()
@@ -77,7 +85,18 @@ class Engine:
     spacing, direction and origin place the volume in the world (hso.h, ORIENTATION):
     direction is 3 rows of 3 numbers whose column a is the world direction of index axis a
     (None = identity; hso.io volumes carry the file's), origin the world position of voxel 0.
-    Cameras and clip planes are then world space.
+    Cameras and clip planes are then world space. Engine.from_volume(hso.read_volume(path))
+    takes all of them from the file.
+
+    affine: instead of spacing, direction and origin, nibabel's 4 x 4 voxel-to-world matrix
+    (RAS+ millimetres) for an array in nibabel's order, indexed [i, j, k] (x first, as
+    img.get_fdata() and np.asanyarray(img.dataobj) give it): the array is read in that order
+    (a Fortran-order [i, j, k] array is a C-order [k, j, i] one, read in place) and placed as
+    hso-render places the NIfTI file that affine came from (RAS turned to LPS). An image object
+    with .affine and .dataobj (a nibabel image; duck-typed, hso does not need nibabel) may be
+    passed as voxels: its samples become the voxels hso-render's NIfTI reader makes of the file
+    (scl_slope and scl_inter applied when exact, integers as uint8, uint16 or int16, floats as
+    float32) and its affine places them.
 
     Integers are checked against their C types before ctypes sees them (dims, workers,
     octree_levels, render's width and height: uint32_t, the image sizes also at most
@@ -91,14 +110,30 @@ class Engine:
     too, waits for it to return and only then frees the engine's memory, so it never hangs
     behind a long render and never frees memory a render is using."""
 
-    def __init__(self, voxels, dims=None, voxel_type=None, spacing=(1.0, 1.0, 1.0), workers=2,
+    def __init__(self, voxels, dims=None, voxel_type=None, spacing=None, workers=2,
                  octree_levels=0, distance_map=False, simd="auto", preintegration=False, library=None,
-                 direction=None, origin=(0.0, 0.0, 0.0)):
+                 direction=None, origin=None, affine=None):
         self._lib = _ffi.load_library(library)
         self._engine = None
         self._lock = threading.Lock()      # held for every call into the library
         self._cancel = ctypes.c_uint32(0)  # hso_render_desc.cancel of every render
         self._closing = False
+        self.notes = []                    # what taking an image object changed (its value scaling)
+        placed = affine is not None or _image_object.is_image_object(voxels)
+        if placed and (spacing is not None or direction is not None or origin is not None):
+            raise ValueError("an affine (or an image object's) gives the spacing, direction and origin; "
+                             "pass either it or them")
+        if _image_object.is_image_object(voxels):
+            if affine is not None:
+                raise ValueError("an image object carries its own affine; pass it alone")
+            taken = _image_object.from_image(voxels)
+            voxels, spacing, direction, origin = taken["voxels"], taken["spacing"], taken["direction"], taken["origin"]
+            self.notes = taken["notes"]
+        elif affine is not None:
+            spacing, direction, origin = _geometry.affine_placement(affine)
+            voxels = _ijk_as_zyx(voxels)
+        spacing = (1.0, 1.0, 1.0) if spacing is None else spacing
+        origin = (0.0, 0.0, 0.0) if origin is None else origin
         volume = _volume.volume(voxels, dims, voxel_type)
         self._voxels = volume.keep         # the library reads it in place until close()
 
@@ -136,6 +171,14 @@ class Engine:
                                            ctypes.byref(handle)), "hso_engine_create")
         self._engine = handle.value
         self.dims, self.voxel_type = volume.dims, volume.voxel_type
+
+    @classmethod
+    def from_volume(cls, volume, **options):
+        """An engine over a volume hso.read_volume gave, placed where its file says (voxels, dims,
+        voxel type, spacing, direction and origin); options are the constructor's others
+        (workers, octree_levels, distance_map, simd, preintegration, library)."""
+        return cls(volume.voxels, volume.dims, volume.voxel_type, volume.spacing, direction=volume.direction,
+                   origin=volume.origin, **options)
 
     def cancel(self):
         """Stops the render in progress on another thread, if any: it raises HsoError with

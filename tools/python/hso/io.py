@@ -138,18 +138,51 @@ def default_transfer_function(volume, opaque=False):
     return lib.hso_io_default_transfer_function(ctypes.byref(v), 1 if opaque else 0).decode()
 
 
-def transfer_function(name_or_path, value_range=None, notes=None, library=None):
+MODES = {"composite": 1, "mip": 2, "minip": 3}  # hso_mode
+
+
+def transfer_function(name_or_path=None, value_range=None, notes=None, library=None, *, window=None, level=None,
+                      colormap=None, mode="composite", opaque=False, dataset=None):
     """Bakes a preset or a transfer-function file as hso-render does and returns (rgba, window)
     for Engine.set_transfer_function(rgba, window). value_range: (lo, hi), the voxels' values
     (Engine.info()'s value_min and value_max), to which the table is fitted; None spans the
     control points. rgba is a float32 NumPy array of 4 values per entry when NumPy is
-    importable, else a list of floats. notes: a list to extend with what fitting changed."""
+    importable, else a list of floats. notes: a list to extend with what fitting changed.
+
+    The keywords are hso-render's other transfer-function options, and need value_range:
+    window and level (--window W --level L: a colormap spans L - W/2 .. L + W/2, a preset's or
+    file's control points are moved onto it), colormap (--colormap: "grey", "bone", "hot",
+    "viridis", "inferno", "magma", "plasma"), mode ("composite", "mip", "minip": a projection
+    without name_or_path is a grey colormap), opaque (--opaque) and dataset (a volume's name:
+    its preset when name_or_path is None). So transfer_function(None, value_range,
+    dataset=volume.name) is hso-render's default for that volume."""
     lib = _ffi_io.load_library(library)
-    lo, hi = (float("nan"), float("nan")) if value_range is None else (float(value_range[0]), float(value_range[1]))
     error = ctypes.create_string_buffer(_ffi_io.ERROR_SIZE)
     handle = ctypes.POINTER(_ffi_io.TransferTable)()
-    _check(lib, lib.hso_io_transfer_function(_path_bytes(name_or_path), lo, hi, ctypes.byref(handle), error,
-                                             len(error)), error)
+    scene = name_or_path is None or window is not None or level is not None or colormap is not None or \
+        mode != "composite" or opaque or dataset is not None
+    if scene:
+        if value_range is None:
+            raise ValueError("window, level, colormap, mode, opaque, dataset and a missing name need value_range")
+        if (window is None) != (level is None):
+            raise ValueError("window and level go together (hso-render --window W --level L)")
+        if mode not in MODES:
+            raise ValueError(f"mode must be one of {', '.join(MODES)}, not {mode!r}")
+        request = _ffi_io.TransferRequest()
+        request.tf = None if name_or_path is None else _path_bytes(name_or_path)
+        request.opaque = 1 if opaque else 0
+        request.colormap = None if colormap is None else str(colormap).encode()
+        request.window, request.level = (0.0, 0.0) if window is None else (float(window), float(level))
+        request.mode = MODES[mode]
+        request.dataset_name = None if dataset is None else str(dataset).encode()
+        status = lib.hso_io_scene_transfer_function(ctypes.byref(request), float(value_range[0]),
+                                                    float(value_range[1]), ctypes.byref(handle), error, len(error))
+    else:
+        lo, hi = (float("nan"), float("nan")) if value_range is None else (float(value_range[0]),
+                                                                           float(value_range[1]))
+        status = lib.hso_io_transfer_function(_path_bytes(name_or_path), lo, hi, ctypes.byref(handle), error,
+                                              len(error))
+    _check(lib, status, error)
     try:
         t = handle.contents
         count = t.desc.entry_count * 4
