@@ -130,6 +130,7 @@ add_executable(hso-bench
   hso_bench/datasets_bench.cpp
   hso_bench/experiment_baseline.cpp
   hso_bench/experiment_error.cpp
+  hso_bench/experiment_frames.cpp
   hso_bench/experiment_growth.cpp
   hso_bench/experiment_knobs.cpp
   hso_bench/experiment_levels.cpp

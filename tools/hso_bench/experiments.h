@@ -50,6 +50,8 @@ struct Findings {
     }
 };
 
+// The user's table: ms per 512x512 frame per dataset and transfer function, and VTK's.
+void run_frames(const BenchOptions &o, DatasetCache &data, Report &report);
 void run_paper_experiment(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings);
 void run_levels(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings);
 void run_baseline(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings);

@@ -102,6 +102,7 @@ int run(int argc, char **argv) {
         std::fprintf(stderr, "%s: %.0f s\n", section, s);
         section_times += std::string(section_times.empty() ? "" : ", ") + section + " " + number_cell(s, 0).text + " s";
     };
+    timed("frames", [&] { run_frames(o, data, report); });
     timed("paper", [&] { run_paper_experiment(o, data, report, findings); });
     timed("levels", [&] { run_levels(o, data, report, findings); });
     timed("baseline", [&] { run_baseline(o, data, report, findings); });
@@ -114,16 +115,18 @@ int run(int argc, char **argv) {
     const double seconds = hso_tools::seconds_now() - start;
     report.settings += "; ran in " + number_cell(seconds, 0).text + " s (" + section_times + ")";
     report.load = load_at_start + " / " + load_average();
-    report.sections.insert(report.sections.begin(), targets_section(findings));
+    // The user's table first (frames, when it ran), then the targets, then the sections.
+    const bool frames_ran = has(o.sections, "frames");
+    report.sections.insert(report.sections.begin() + (frames_ran ? 1 : 0), targets_section(findings));
 
     if (!o.out_dir.empty()) report.write(o.out_dir);
     if (!o.doc_path.empty()) splice_into_document(o.doc_path, report.markdown(plot_prefix_for(o.doc_path, o.out_dir)));
     if (o.out_dir.empty()) {
         std::fputs(report.markdown("").c_str(), stdout);
     } else {
-        // The verdicts on the terminal; everything else is in the files.
+        // The frame times and the verdicts on the terminal; everything else is in the files.
         Report summary = report;
-        summary.sections.resize(1);
+        summary.sections.resize(frames_ran ? 2 : 1);
         std::fputs(summary.markdown("").c_str(), stdout);
         std::printf("wrote %s/bench.md, bench.json, *.csv and plots (%.0f s)\n", o.out_dir.c_str(), seconds);
     }

@@ -20,8 +20,10 @@ Redoes Lim & Shin's experiment on the shared datasets, measures every SIMD level
 traversal apart), an older build side by side and speed against error, and compares every
 accelerator with the oracle (the best any empty-space skipper could do).
 
-sections    --sections paper,levels,baseline,error,knobs,peers,analytic,scaling,growth
-                               (default: all; baseline needs --baseline-render and is
+sections    --sections frames,paper,levels,baseline,error,knobs,peers,analytic,scaling,growth
+                               (default: all; frames, the report's first table, is ms per
+                               512x512 frame per dataset and transfer function, and VTK's
+                               when it is installed; baseline needs --baseline-render and is
                                skipped without it; peers needs VTK and is skipped, with a
                                note, without it)
             --quick            a small subset of everything (under 2 minutes)
@@ -143,7 +145,7 @@ void apply_quick(BenchOptions &o, const std::vector<std::string> &given) {
 
 const std::vector<std::string> &all_sections() {
     // Report order: the paper's experiment, then what the SIMD core and the older engine add.
-    static const std::vector<std::string> names = {"paper", "levels", "baseline", "error", "knobs", "peers", "analytic", "scaling", "growth"};
+    static const std::vector<std::string> names = {"frames", "paper", "levels", "baseline", "error", "knobs", "peers", "analytic", "scaling", "growth"};
     return names;
 }
 
