@@ -89,6 +89,24 @@ if(HSO_SANITIZE STREQUAL "")
             ${PROJECT_SOURCE_DIR}/engine/include $<TARGET_FILE:hso> ${CMAKE_CURRENT_BINARY_DIR}/readme_quick_start)
 endif()
 
+# Every shell, CMake and Python block of README.md, run as written (tests/readme_blocks_test.py;
+# the comment above a block says how, or why not). The Python blocks install the package into a
+# venv from this build tree's libraries, so they need HSO_BUILD_SHARED (label python: CI's Python
+# step runs them). Not under sanitizers: the blocks run the tools and libraries as users would.
+find_package(Python3 COMPONENTS Interpreter)
+if(HSO_SANITIZE STREQUAL "" AND Python3_Interpreter_FOUND AND TARGET hso-render)
+  add_test(NAME readme_blocks
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/readme_blocks_test.py ${PROJECT_SOURCE_DIR}
+            ${PROJECT_BINARY_DIR} ${HSO_DATA_DIR})
+  set_tests_properties(readme_blocks PROPERTIES TIMEOUT 1500)
+  if(TARGET hso_shared AND TARGET hso_io_shared)
+    add_test(NAME readme_python
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/readme_blocks_test.py ${PROJECT_SOURCE_DIR}
+              ${PROJECT_BINARY_DIR} ${HSO_DATA_DIR} --kind python)
+    set_tests_properties(readme_python PROPERTIES LABELS "python" TIMEOUT 1500)
+  endif()
+endif()
+
 # The allocation counter replaces malloc, which sanitizers must own.
 if(HSO_SANITIZE STREQUAL "")
   add_executable(hso_no_allocation_test ${HSO_SIMD_MAIN} no_allocation_test.cpp)

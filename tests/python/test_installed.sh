@@ -49,9 +49,11 @@ PY
 "$work/venv/bin/python" "$src/tests/python/test_numpy.py" "$reference"
 # hso.io, when the wheel has libhso_io.so and its C reference program was built beside this one.
 io_reference=$(dirname "$reference")/hso_io_reference
-# DICOM goes through the package's own hso-dicom-reader (unset: nothing else may be found).
+# DICOM goes through the package's own hso-dicom-reader (unset: nothing else may be found); the
+# C reference program, built in the tree, is told the tree's.
 unset HSO_DICOM_READER
 tools=$(dirname "$(dirname "$reference")")/tools  # the build tree's tools, beside its tests
+[ -x "$tools/hso-dicom-reader" ] && export HSO_REFERENCE_DICOM_READER="$tools/hso-dicom-reader"
 if "$python" -m zipfile -l "$wheel" | grep -q ' *hso/libhso_io\.so ' && [ -x "$io_reference" ]; then
   if [ -x "$tools/hso-dicom-reader" ] && ! "$python" -m zipfile -l "$wheel" | grep -q ' *hso/hso-dicom-reader '; then
     echo "test_installed.sh: no hso/hso-dicom-reader beside hso/libhso_io.so in the wheel" >&2; exit 1

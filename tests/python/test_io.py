@@ -51,8 +51,13 @@ def nrrd(fields, payload):
 
 
 def run_reference(out_dir, volume, preset, azimuth, elevation, distance, fov, ortho, width, height):
+    # The C program reads DICOM through the build tree's helper: HSO_REFERENCE_DICOM_READER when
+    # the Python side must find the package's own (test_installed.sh), else HSO_DICOM_READER.
+    env = dict(os.environ)
+    if os.environ.get("HSO_REFERENCE_DICOM_READER"):
+        env["HSO_DICOM_READER"] = os.environ["HSO_REFERENCE_DICOM_READER"]
     subprocess.run([REFERENCE, out_dir, volume, preset, str(azimuth), str(elevation), str(distance), str(fov),
-                    "1" if ortho else "0", str(width), str(height)], check=True)
+                    "1" if ortho else "0", str(width), str(height)], check=True, env=env)
     with open(os.path.join(out_dir, "rgba8.bin"), "rb") as f:
         return f.read()
 

@@ -7,6 +7,10 @@ platform can load it, but it carries native code. Why setuptools: see pyproject.
 
 Environment: HSO_CMAKE_BUILD_DIR (default tools/python/build/cmake, kept between builds),
 HSO_CMAKE_ARGS (more -D options, e.g. -DHSO_WERROR=ON), CMAKE_BUILD_PARALLEL_LEVEL (jobs).
+HSO_BUILT_TREE=DIR: take the files from DIR, a build tree of this checkout configured with
+-DHSO_BUILD_SHARED=ON, after bringing its targets up to date there, instead of configuring a
+build of their own (not reconfigured; its libraries keep their build-tree RUNPATH): how the
+README test installs the package in seconds. Wheels to hand out come from the default.
 The build needs the whole checkout: a source distribution of tools/python alone cannot build."""
 
 import os
@@ -55,8 +59,13 @@ class BuildWithCMake(build_py):
         # Start from an empty package directory: a module deleted from hso/ must not linger.
         shutil.rmtree(os.path.join(self.build_lib, "hso"), ignore_errors=True)
         super().run()
-        build_dir = os.path.abspath(os.environ.get("HSO_CMAKE_BUILD_DIR") or os.path.join(HERE, "build", "cmake"))
+        built_tree = os.environ.get("HSO_BUILT_TREE")
+        build_dir = os.path.abspath(built_tree or os.environ.get("HSO_CMAKE_BUILD_DIR") or
+                                    os.path.join(HERE, "build", "cmake"))
         lib_dir = os.path.join(build_dir, "wheel-lib")
+        if built_tree:
+            self.copy_built(build_dir)
+            return
         configure = ["cmake", "-S", ROOT, "-B", build_dir, "-DCMAKE_BUILD_TYPE=Release",
                      "-DHSO_BUILD_SHARED=ON", "-DHSO_BUILD_TESTS=OFF", "-DHSO_BUILD_BENCH=OFF",
                      # Every .so in one known place, and no RUNPATH into this build tree: the
@@ -85,6 +94,21 @@ class BuildWithCMake(build_py):
             # lib_dir/libhso.so is the symlink chain's front; copyfile follows it to the file.
             shutil.copyfile(os.path.join(lib_dir, name), os.path.join(self.build_lib, "hso", name))
             print(f"setup.py: {name} -> {os.path.join(self.build_lib, 'hso')}", flush=True)
+
+
+    def copy_built(self, build_dir):
+        """The files of an existing build tree (HSO_BUILT_TREE), its targets built first."""
+        where = {"hso_shared": os.path.join("engine", "libhso.so"),
+                 "hso_io_shared": os.path.join("tools", "io", "libhso_io.so"),
+                 "hso-dicom-reader": PROGRAMS["hso-dicom-reader"]}
+        targets = [t for t, path in where.items() if os.path.exists(os.path.join(build_dir, path))]
+        if "hso_shared" not in targets:
+            raise SystemExit(f"setup.py: HSO_BUILT_TREE={build_dir} has no engine/libhso.so "
+                             "(configure it with -DHSO_BUILD_SHARED=ON and build it)")
+        run(["cmake", "--build", build_dir, "--target"] + targets)
+        for target in targets:
+            shutil.copy(os.path.join(build_dir, where[target]), os.path.join(self.build_lib, "hso"))
+            print(f"setup.py: {where[target]} -> {os.path.join(self.build_lib, 'hso')}", flush=True)
 
 
 class NativeDistribution(Distribution):
