@@ -11,7 +11,7 @@ endif()
 
 option(HSO_WERROR "Treat warnings as errors" OFF)
 option(HSO_BUILD_TESTS "Build the test suite" ON)
-option(HSO_BUILD_BENCH "Build hso-bench and hso-policy-study (measurement tools, not tested)" ON)
+option(HSO_BUILD_BENCH "Build hso-bench and hso-policy-study (measurement tools; the bench_frames test checks the report's first table)" ON)
 option(HSO_BUILD_MPI "Build hso-render-mpi (needs MPI and IceT; see tools/hso_render_mpi)" OFF)
 set(HSO_SANITIZE "" CACHE STRING "Sanitizer build: '', 'address' (ASan+UBSan) or 'thread' (TSan)")
 

@@ -330,6 +330,13 @@ target_include_directories(hso_knob_front_tests PRIVATE ${PROJECT_SOURCE_DIR}/to
 target_link_libraries(hso_knob_front_tests PRIVATE doctest::doctest)
 add_test(NAME knob_front COMMAND hso_knob_front_tests)
 
+# hso-bench's report opens with the frame times (issue 28): the section's structure on hydrogen.
+if(TARGET hso-bench)
+  add_test(NAME bench_frames COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/bench_frames_test.sh
+           $<TARGET_FILE:hso-bench> ${HSO_DATA_DIR})
+  set_tests_properties(bench_frames PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+endif()
+
 # hso-render-mpi (HSO_BUILD_MPI): mpirun -np 4 against hso-render on a shared dataset.
 if(TARGET hso-render-mpi)
   add_test(NAME render_mpi COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/render_mpi_test.sh

@@ -232,15 +232,22 @@ TEST_CASE("presets: hso-render --list-presets, in order") {
     for (uint32_t i = 0; i < hso_io_preset_count(); ++i) {
         CHECK(std::string(hso_io_preset_name(i)) == want[i].name);
         CHECK(std::string(hso_io_preset_description(i)) == want[i].description);
+        CHECK(std::string(hso_io_preset_suits(i)) == want[i].suits);
         char line[512];
-        std::snprintf(line, sizeof line, "%-14s %s\n", hso_io_preset_name(i),
+        std::snprintf(line, sizeof line, "%-14s %-24s %s\n", hso_io_preset_name(i), hso_io_preset_suits(i),
                       hso_io_preset_description(i));
         listed += line;
     }
     CHECK(hso_io_preset_name(hso_io_preset_count()) == nullptr);
     CHECK(hso_io_preset_description(hso_io_preset_count()) == nullptr);
+    CHECK(hso_io_preset_suits(hso_io_preset_count()) == nullptr);
+    // hso-render's list: a header line, the presets as the library lists them, then the colormaps.
     int status;
-    CHECK(run(quoted(hso_render_path()) + " --list-presets", &status) == listed);
+    const std::string printed = run(quoted(hso_render_path()) + " --list-presets", &status);
+    const size_t rows = printed.find('\n') + 1;
+    CHECK(printed.substr(0, rows) == "preset         for                      shows\n");
+    CHECK(printed.substr(rows, listed.size()) == listed);
+    CHECK(printed.find("colormaps (--colormap", rows + listed.size()) != std::string::npos);
 }
 
 TEST_CASE("transfer functions: the tools' fitted table, and file errors") {

@@ -220,6 +220,8 @@ class Io(unittest.TestCase):
         self.assertEqual(len(set(names)), len(names))
         self.assertTrue(all(isinstance(d, str) and d for _, d in presets))
         self.assertEqual(dict(presets)["ramp"], "generic uint8 ramp: transparent below 32, then grey to white")
+        suits = {name: what for name, _, what in hso.presets(suits=True)}
+        self.assertEqual((suits["ct-bone"], suits["ramp"]), ("CT in HU (int16)", "any uint8 scan"))
 
     def test_transfer_function(self):
         rgba, window = hso.transfer_function("ramp")

@@ -238,7 +238,7 @@ check "the upright orbit differs from it" bash -c "! cmp -s up-bonsai.png up-bon
 exits_with 2 "--index-orbit is the orbit of earlier versions" "$tools/hso-render" bonsai_16x16x16_uint8.raw --index-orbit --view left
 exits_with 0 "--view left: shape_16x16x16_uint8.raw gives no orientation, so its index axes are taken as patient LPS" \
     "$tools/hso-render" shape_16x16x16_uint8.raw --view left --size 8x8 -o view-note.png
-check "no LPS note for a file that gives its orientation" bash -c "'$tools/hso-render' plain.nrrd --view left --size 8x8 -o view-nrrd.png 2>&1 | grep -vq 'taken as patient LPS'"
+check "no LPS note for a file that gives its orientation" bash -c "! '$tools/hso-render' plain.nrrd --view left --size 8x8 -o view-nrrd.png 2>&1 | grep -q 'taken as patient LPS'"
 check "hso-info --json: direction and origin" bash -c "'$tools/hso-info' flipped.nrrd --json | tr -d ' \n' | grep -q '\"direction\":\[-1,0,0,0,1,0,0,0,1\],\"origin\":\[15,0,0\]'"
 check "hso-info --json: the identity for a raw file" bash -c "'$tools/hso-info' shape_16x16x16_uint8.raw --json | tr -d ' \n' | grep -q '\"orientation\":{\"from_file\":false,\"source\":\"\",\"axes\":\"LPS\"},\"direction\":\[1,0,0,0,1,0,0,0,1\],\"origin\":\[0,0,0\]'"
 

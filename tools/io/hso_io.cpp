@@ -226,6 +226,10 @@ const char *hso_io_preset_description(uint32_t index) {
     return index < presets().size() ? presets()[index].description : nullptr;
 }
 
+const char *hso_io_preset_suits(uint32_t index) {
+    return index < presets().size() ? presets()[index].suits : nullptr;
+}
+
 const char *hso_io_default_transfer_function(const hso_io_volume *volume, int opaque) {
     // hso-render's choice when --tf is not given.
     const DatasetInfo *known = volume ? find_dataset(volume->name) : nullptr;

@@ -140,6 +140,9 @@ hso_io_status hso_io_volume_describe(const hso_io_volume *volume, hso_volume_des
 uint32_t hso_io_preset_count(void);
 const char *hso_io_preset_name(uint32_t index);
 const char *hso_io_preset_description(uint32_t index);
+/* The data a preset is made for, as --list-presets says it: "CT in HU (int16)", "any uint8
+   scan", "cthead (raw CT units)", ... */
+const char *hso_io_preset_suits(uint32_t index);
 
 /* The preset hso-render uses for this volume when --tf is not given: the dataset's translucent
    (or, with opaque non-zero, its isosurface-like) preset for the datasets of ../shared/data,

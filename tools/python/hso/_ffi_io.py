@@ -94,6 +94,8 @@ def _declare(lib):
     lib.hso_io_preset_name.restype = ctypes.c_char_p
     lib.hso_io_preset_description.argtypes = [ctypes.c_uint32]
     lib.hso_io_preset_description.restype = ctypes.c_char_p
+    lib.hso_io_preset_suits.argtypes = [ctypes.c_uint32]
+    lib.hso_io_preset_suits.restype = ctypes.c_char_p
     lib.hso_io_default_transfer_function.argtypes = [P(Volume), ctypes.c_int]
     lib.hso_io_default_transfer_function.restype = ctypes.c_char_p
     lib.hso_io_transfer_function.argtypes = [ctypes.c_char_p, ctypes.c_double, ctypes.c_double,

@@ -121,10 +121,12 @@ def read_volume(path, dims=None, voxel_type=None, spacing=None, series=None, lib
         lib.hso_io_volume_free(handle)
 
 
-def presets(library=None):
-    """hso-render --list-presets: a list of (name, description)."""
+def presets(library=None, suits=False):
+    """hso-render --list-presets: a list of (name, description), or with suits=True of (name,
+    description, what data it is for: "CT in HU (int16)", "any uint8 scan", ...)."""
     lib = _ffi_io.load_library(library)
-    return [(lib.hso_io_preset_name(i).decode(), lib.hso_io_preset_description(i).decode())
+    return [(lib.hso_io_preset_name(i).decode(), lib.hso_io_preset_description(i).decode()) +
+            ((lib.hso_io_preset_suits(i).decode(),) if suits else ())
             for i in range(lib.hso_io_preset_count())]
 
 
