@@ -14,9 +14,9 @@
 #ifdef HSO_HAVE_DICOM
 #include "common/formats/dicom_reader.h"
 #endif
+#include "common/image_encode.h"
 #include "common/image_file.h"
 #include "common/json_writer.h"
-#include "common/image_encode.h"
 #include "common/label_table_file.h"
 #include "common/movie_file.h"
 #include "common/progress.h"
@@ -216,10 +216,9 @@ int run(int argc, char **argv) {
     std::string tf_name = o.labels, tf_description;
     TransferTable table;
     if (scene_tf) {
-        const std::vector<ControlPoint> points = scene_tf->points(built.value_min, built.value_max, &tf_description);
-        tf_name = scene_tf->name().empty() ? "colormap" : scene_tf->name();
-        if (scene_tf->name().empty() || o.has_window) volume.notes.push_back("transfer function: " + tf_description);
-        table = fit_transfer_function(points, built.value_min, built.value_max, tf_name, &volume.notes);
+        tf_name = scene_tf->source();
+        table = fit_transfer_function(scene_tf->points(built.value_min, built.value_max, &tf_description, &volume.notes),
+                                      built.value_min, built.value_max, tf_name, &volume.notes);
     }
     const hso_transfer_function_desc tfd = o.labels.empty() ? table.desc() : labels.desc();
     const double t_tf = seconds_now();

@@ -37,7 +37,8 @@ SceneTransfer::SceneTransfer(const TransferChoice &choice, const DatasetInfo *kn
     loaded_ = load_transfer_function(name_);
 }
 
-std::vector<ControlPoint> SceneTransfer::points(double value_lo, double value_hi, std::string *description) const {
+std::vector<ControlPoint> SceneTransfer::points(double value_lo, double value_hi, std::string *description,
+                                                std::vector<std::string> *notes) const {
     const double lo = choice_.has_window ? choice_.level - 0.5 * choice_.window : value_lo;
     const double hi = choice_.has_window ? choice_.level + 0.5 * choice_.window : value_hi;
     const std::string window = choice_.has_window ? "the window " + range_text(lo, hi)
@@ -67,6 +68,7 @@ std::vector<ControlPoint> SceneTransfer::points(double value_lo, double value_hi
         what = "colormap " + name + " over " + window + (projection ? ", opaque" : rising);
     }
     if (description) *description = what;
+    if (notes && (name_.empty() || choice_.has_window)) notes->push_back("transfer function: " + what);
     return points;
 }
 

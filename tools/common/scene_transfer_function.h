@@ -40,12 +40,16 @@ class SceneTransfer {
    public:
     // Reads (or refuses, ToolError) a preset or file now, before the volume's engine is built.
     SceneTransfer(const TransferChoice &choice, const DatasetInfo *known);
-    // The control points for a volume whose values lie in [value_lo, value_hi]; *description
-    // (may be null) gets what they are, for notes: "preset engine", "colormap grey over the
-    // data's values 0 .. 255", "preset ct-bone moved onto the window 300 .. 1800".
-    std::vector<ControlPoint> points(double value_lo, double value_hi, std::string *description = nullptr) const;
+    // The control points for a volume whose values lie in [value_lo, value_hi]. *description
+    // (may be null) gets what they are: "preset engine", "colormap grey over the data's values
+    // 0 .. 255", "preset ct-bone moved onto the window 300 .. 1800"; notes (may be null) get it as
+    // "transfer function: ..." unless it is just the preset or file named.
+    std::vector<ControlPoint> points(double value_lo, double value_hi, std::string *description = nullptr,
+                                     std::vector<std::string> *notes = nullptr) const;
     // The preset or file, or "" for a colormap (the tf --json reports).
     const std::string &name() const { return name_; }
+    // What messages call the function: the preset or file, or "colormap".
+    std::string source() const { return name_.empty() ? "colormap" : name_; }
 
    private:
     TransferChoice choice_;

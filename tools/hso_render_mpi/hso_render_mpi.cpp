@@ -167,7 +167,7 @@ int run(int argc, char **argv, int rank, int ranks) {
     std::string tf_name;
     collectively(rank, [&] {
         const SceneTransfer scene_tf(transfer_choice(o, HSO_MODE_COMPOSITE), known);
-        tf_name = scene_tf.name().empty() ? "colormap" : scene_tf.name();
+        tf_name = scene_tf.source();
         const hso_engine_info built = session->info();
         float range[2] = {-built.value_min, built.value_max};
         MPI_Allreduce(MPI_IN_PLACE, range, 2, MPI_FLOAT, MPI_MAX, MPI_COMM_WORLD);

@@ -280,11 +280,8 @@ hso_io_status hso_io_scene_transfer_function(const hso_io_transfer_request *requ
         choice.mode = request->mode == HSO_MODE_DEFAULT ? HSO_MODE_COMPOSITE : request->mode;
         const SceneTransfer scene(choice, request->dataset_name ? find_dataset(request->dataset_name) : nullptr);
         auto holder = std::make_unique<TableHolder>();
-        std::string description;
-        const std::vector<ControlPoint> points = scene.points(value_lo, value_hi, &description);
-        if (scene.name().empty() || choice.has_window) holder->notes.push_back("transfer function: " + description);
-        holder->table = fit_transfer_function(points, value_lo, value_hi, scene.name().empty() ? "colormap" : scene.name(),
-                                              &holder->notes);
+        const std::vector<ControlPoint> points = scene.points(value_lo, value_hi, nullptr, &holder->notes);
+        holder->table = fit_transfer_function(points, value_lo, value_hi, scene.source(), &holder->notes);
         *out = public_table(std::move(holder));
     });
 }
