@@ -18,8 +18,8 @@ struct DatasetInfo {
     // hso-bench's scenes keep the orbit of earlier versions, so runs stay comparable: eye +x and
     // up +z for every dataset, the image's up flipped by up_sign (-1: cthead).
     float up_sign;
-    const char *translucent;     // preset names
-    const char *opaque;
+    const char *translucent;     // preset names: hso-render's default (cthead: cthead-bone, not the
+    const char *opaque;          // washed-out "cthead") and --opaque's
 };
 
 struct Preset {
