@@ -707,10 +707,17 @@ TEST_CASE("a non-integral or out-of-range rescale gives float32 voxels: the resc
     // intercept is 0; 100 * stored - 1024 too (below 2^24).
     CHECK(contains(joined(rescaled_series("4611686018427387904", "0").notes), "(every value exact)"));
     CHECK(contains(joined(rescaled_series("100", "-1024").notes), "(every value exact)"));
-    // Integral and within 16 bits stays integer: stored / 1 * 2 + 7 as int16.
+    // Integral and within 16 bits stays integer: stored * 2 + 7 as int16; DS text that only
+    // reads as an integer (0.99999999) is the integer it means, never truncated below it.
     const VolumeFile twice = rescaled_series("2", "7");
     CHECK(twice.type == HSO_VOXEL_INT16);
     CHECK(reinterpret_cast<const int16_t *>(twice.voxels())[3] == 2 * ct_stored(3, 0, 0) + 7);
+    const VolumeFile almost = rescaled_series("0.99999999", "-1023.9999999");
+    REQUIRE(almost.type == HSO_VOXEL_INT16);
+    const int16_t *hu = reinterpret_cast<const int16_t *>(almost.voxels());
+    int off = 0;
+    for (int i = 0; i < kCols * kRows; ++i) off += hu[i] != ct_stored(i % kCols, i / kCols, 0) - 1024;
+    CHECK(off == 0);
 }
 
 TEST_CASE("non-image objects only, a non-DICOM .dcm and a corrupt DICM file") {

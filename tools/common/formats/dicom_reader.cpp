@@ -321,6 +321,9 @@ VolumeFile load_dicom_in_process(const std::string &path, const VolumeOverrides 
         if (s.slope != 1 || s.intercept != 0) rescaled = true;
         if (s.slope != slices[0].slope || s.intercept != slices[0].intercept) per_slice = true;
     }
+    // DS text of an integer may read as 0.9999999: integral ones are the integers they mean.
+    for (Slice &s : slices)
+        if (integral_rescale) s.slope = std::round(s.slope), s.intercept = std::round(s.intercept);
 
     v.dims[0] = first.columns;
     v.dims[1] = first.rows;
