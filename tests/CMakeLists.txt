@@ -89,6 +89,24 @@ if(HSO_SANITIZE STREQUAL "")
             ${PROJECT_SOURCE_DIR}/engine/include $<TARGET_FILE:hso> ${CMAKE_CURRENT_BINARY_DIR}/readme_quick_start)
 endif()
 
+# Every shell, CMake and Python block of README.md, run as written (tests/readme_blocks_test.py;
+# the comment above a block says how, or why not). The Python blocks install the package into a
+# venv from this build tree's libraries, so they need HSO_BUILD_SHARED (label python: CI's Python
+# step runs them). Not under sanitizers: the blocks run the tools and libraries as users would.
+find_package(Python3 COMPONENTS Interpreter)
+if(HSO_SANITIZE STREQUAL "" AND Python3_Interpreter_FOUND AND TARGET hso-render)
+  add_test(NAME readme_blocks
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/readme_blocks_test.py ${PROJECT_SOURCE_DIR}
+            ${PROJECT_BINARY_DIR} ${HSO_DATA_DIR})
+  set_tests_properties(readme_blocks PROPERTIES TIMEOUT 1500)
+  if(TARGET hso_shared AND TARGET hso_io_shared)
+    add_test(NAME readme_python
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/readme_blocks_test.py ${PROJECT_SOURCE_DIR}
+              ${PROJECT_BINARY_DIR} ${HSO_DATA_DIR} --kind python)
+    set_tests_properties(readme_python PROPERTIES LABELS "python" TIMEOUT 1500)
+  endif()
+endif()
+
 # The allocation counter replaces malloc, which sanitizers must own.
 if(HSO_SANITIZE STREQUAL "")
   add_executable(hso_no_allocation_test ${HSO_SIMD_MAIN} no_allocation_test.cpp)
@@ -165,14 +183,29 @@ if(TARGET hso_shared AND Python3_Interpreter_FOUND AND HSO_SANITIZE STREQUAL "")
 endif()
 # hso.io (libhso_io.so) against io_reference, a C99 program on libhso_io.a and libhso.a.
 if(TARGET hso_shared AND TARGET hso_io_shared AND Python3_Interpreter_FOUND AND HSO_SANITIZE STREQUAL "")
+  # DICOM goes through the tools' helper, which neither test program has beside it here.
+  set(python_io_dicom_reader "")
+  if(TARGET hso-dicom-reader)
+    set(python_io_dicom_reader HSO_DICOM_READER=$<TARGET_FILE:hso-dicom-reader>)
+  endif()
   add_executable(hso_io_reference python/io_reference.c)
   set_target_properties(hso_io_reference PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
   target_compile_options(hso_io_reference PRIVATE -std=c99 -pedantic)
   target_link_libraries(hso_io_reference PRIVATE hso_io)
   add_test(NAME python_io
     COMMAND ${CMAKE_COMMAND} -E env HSO_LIBRARY=$<TARGET_FILE:hso_shared> HSO_IO_LIBRARY=$<TARGET_FILE:hso_io_shared>
+            ${python_io_dicom_reader}
             ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_io.py $<TARGET_FILE:hso_io_reference> ${HSO_DATA_DIR})
   set_tests_properties(python_io PROPERTIES LABELS "python")
+  # hso.render and oriented volumes from Python against hso-render's PNGs (hso-diff).
+  if(TARGET hso-render AND TARGET hso-diff)
+    add_test(NAME python_render
+      COMMAND ${CMAKE_COMMAND} -E env HSO_LIBRARY=$<TARGET_FILE:hso_shared> HSO_IO_LIBRARY=$<TARGET_FILE:hso_io_shared>
+              ${python_io_dicom_reader}
+              ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_render.py $<TARGET_FILE:hso-render>
+              $<TARGET_FILE:hso-diff> ${HSO_DATA_DIR})
+    set_tests_properties(python_render PROPERTIES LABELS "python")
+  endif()
 endif()
 
 # The static library's size budget. .text of libhso.a measured 720,329 bytes (g++ 12.2,
@@ -302,6 +335,13 @@ add_executable(hso_knob_front_tests doctest_main.cpp knob_front_test.cpp
 target_include_directories(hso_knob_front_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools)
 target_link_libraries(hso_knob_front_tests PRIVATE doctest::doctest)
 add_test(NAME knob_front COMMAND hso_knob_front_tests)
+
+# hso-bench's report opens with the frame times (issue 28): the section's structure on hydrogen.
+if(TARGET hso-bench)
+  add_test(NAME bench_frames COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/bench_frames_test.sh
+           $<TARGET_FILE:hso-bench> ${HSO_DATA_DIR})
+  set_tests_properties(bench_frames PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+endif()
 
 # hso-render-mpi (HSO_BUILD_MPI): mpirun -np 4 against hso-render on a shared dataset.
 if(TARGET hso-render-mpi)

@@ -3,6 +3,7 @@
 # File formats, options and presets (zlib only; the tests use it too).
 add_library(hso_tools_io STATIC
   common/cli.cpp
+  common/colormaps.cpp
   common/datasets.cpp
   common/brick_layout.cpp
   common/engine_session.cpp
@@ -13,11 +14,14 @@ add_library(hso_tools_io STATIC
   common/render_options.cpp
   common/regular_file.cpp
   common/replace_file.cpp
+  common/scene_transfer_function.cpp
   common/transfer_function_file.cpp
   common/label_table_file.cpp
   common/volume_box.cpp
   common/volume_file.cpp
   common/volume_statistics.cpp
+  common/formats/dicom_child.cpp
+  common/formats/directory_tree.cpp
   common/formats/header_text.cpp
   common/formats/metaimage_reader.cpp
   common/formats/nifti_reader.cpp
@@ -48,6 +52,7 @@ add_library(hso_tools_image STATIC
   common/image_claim.cpp
   common/image_encode.cpp
   common/image_file.cpp
+  common/movie_file.cpp
   common/formats/slice_stack_reader.cpp)
 target_link_libraries(hso_tools_image PUBLIC hso_tools_io PkgConfig::OIIO)
 if(HSO_BUILD_SHARED)
@@ -55,11 +60,12 @@ if(HSO_BUILD_SHARED)
 endif()
 
 # DICOM series through GDCM (optional). The tools that link it define HSO_HAVE_DICOM and call
-# enable_dicom(); libhso_io does not carry it (its installed package would need GDCM).
+# enable_dicom(). GDCM itself runs only in hso-dicom-reader; the side that starts it
+# (dicom_child.cpp) needs no GDCM, so it is in hso_tools_io and libhso_io reads DICOM through
+# the same helper without linking GDCM.
 if(GDCM_FOUND AND TARGET gdcmMSFF)
   message(STATUS "hso: GDCM ${GDCM_VERSION} found; the DICOM reader is built")
-  add_library(hso_tools_dicom STATIC common/formats/dicom_reader.cpp
-    common/formats/dicom_header.cpp common/formats/dicom_child.cpp)
+  add_library(hso_tools_dicom STATIC common/formats/dicom_reader.cpp common/formats/dicom_header.cpp)
   # GDCM's headers are not -Werror clean: the imported target's include directory is SYSTEM.
   target_link_libraries(hso_tools_dicom PUBLIC hso_tools_io PRIVATE gdcmMSFF)
   target_compile_definitions(hso_tools_dicom INTERFACE HSO_HAVE_DICOM=1)
@@ -125,6 +131,7 @@ add_executable(hso-bench
   hso_bench/datasets_bench.cpp
   hso_bench/experiment_baseline.cpp
   hso_bench/experiment_error.cpp
+  hso_bench/experiment_frames.cpp
   hso_bench/experiment_growth.cpp
   hso_bench/experiment_knobs.cpp
   hso_bench/experiment_levels.cpp

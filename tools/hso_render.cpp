@@ -7,18 +7,22 @@
 #include <vector>
 
 #include "common/cli.h"
+#include "common/colormaps.h"
 #include "common/datasets.h"
 #include "common/engine_session.h"
 #include "common/formats/slice_stack_reader.h"
 #ifdef HSO_HAVE_DICOM
 #include "common/formats/dicom_reader.h"
 #endif
+#include "common/image_encode.h"
 #include "common/image_file.h"
 #include "common/json_writer.h"
 #include "common/label_table_file.h"
+#include "common/movie_file.h"
 #include "common/progress.h"
 #include "common/progress_bar.h"
 #include "common/render_options.h"
+#include "common/scene_transfer_function.h"
 #include "common/transfer_function_file.h"
 #include "common/volume_file.h"
 
@@ -36,8 +40,15 @@ printf pattern (slice_%03d.png) of TIFF/PNG slices.
 volume      --dims X Y Z  --type uint8|uint16|int16|float32  --spacing X Y Z
             --series N|UID (which DICOM series of a directory holding several)
             --max-voxels N (refuse a volume, as its header claims it, of more voxels; 2^32)
-transfer    --tf FILE|PRESET   (default: the dataset's preset)   --list-presets
+transfer    --tf FILE|PRESET   (default: the dataset's preset; for --mode mip|minip a grey
+                               ramp over the data's values)   --list-presets
             --opaque           (use the dataset's isosurface-like preset)
+            --window W --level L  (the values L - W/2 .. L + W/2: a colormap spans them, and a
+                               --tf function's control points are moved onto them)
+            --colormap grey|bone|hot|viridis|inferno|magma|plasma  (the transfer function is
+                               the colormap over the window, or over the data's values: opaque
+                               for MIP/MinIP; for compositing a ramp from transparent at the
+                               bottom to opacity 0.3 at the top)
             --labels FILE      (the volume is a label map: integer labels, each coloured by
                                FILE, a 3D Slicer colour table "index name R G B A" (0-255)
                                or an ITK-SNAP label file; nearest label, never blended;
@@ -53,7 +64,12 @@ camera      --azimuth DEG (0)  --elevation DEG (20)  --distance D (1.5, in bound
             turn about the view's up)  --up X Y Z (the image's up, world LPS)
             The volume sits in the world as its file says (NIfTI sform/qform, NRRD space
             directions, MetaImage TransformMatrix, DICOM orientation); raw files and slice
-            stacks: voxel (i,j,k) at (i,j,k) * spacing
+            stacks: voxel (i,j,k) at (i,j,k) * spacing, and --view takes those axes as LPS
+            (with a note). Without --view or --up the orbit turns about the world's z, seen
+            from +x; the datasets of ../shared/data are shown upright instead (bonsai, teapot
+            and cthead are stored lying down)
+            --index-orbit  (the orbit of versions up to 0.6: +x and +z for every dataset,
+            cthead flipped; the cameras of hso-bench's scenes)
 image       --size WxH (512x512)  -o OUT.png|.exr|.tif  (EXR/TIFF keep float RGBA32F)
             --background R,G,B,A (0,0,0,1)
 rendering   --step S (0.5 voxels)  --termination A (0.99; 1 disables)  --shade
@@ -76,7 +92,10 @@ rendering   --step S (0.5 voxels)  --termination A (0.99; 1 disables)  --shade
             needs more samples stops with an error instead of running for hours
 output      --frames N (1; reports the median)  --json  --quiet
             --turntable N  (N frames orbiting the volume from --azimuth, written to
-                           OUT_0000.png, OUT_0001.png, ...; a progress bar on stderr)
+                           OUT_0000.png, OUT_0001.png, ...; a progress bar on stderr;
+                           -o OUT.gif writes one animated GIF, -o OUT.mp4 one H.264 movie
+                           through ffmpeg, apt-get install ffmpeg)
+            --fps N (30: the movie's frame rate)
 )";
 
 struct Options : RenderOptions {
@@ -85,13 +104,15 @@ struct Options : RenderOptions {
     bool preintegrate = false;
     hso_mode mode = HSO_MODE_COMPOSITE;
     uint32_t turntable = 0;
+    uint32_t fps = 0;  // --fps (0: not given; movies play at 30)
+    bool movie() const { return turntable && is_movie_path(output); }
 };
 
 std::string frame_path(const std::string &output, uint32_t frame);
 
-// The files a run writes: OUT, or the turntable's frames.
+// The files a run writes: OUT, or the turntable's frames (one movie file for .gif and .mp4).
 std::vector<std::string> output_paths(const Options &o) {
-    if (!o.turntable) return {o.output};
+    if (!o.turntable || o.movie()) return {o.output};
     std::vector<std::string> paths;
     for (uint32_t f = 0; f < o.turntable; ++f) paths.push_back(frame_path(o.output, f));
     return paths;
@@ -106,7 +127,12 @@ Options parse(int argc, char **argv) {
             std::fputs(kUsage, stdout);
             std::exit(0);
         } else if (a == "--list-presets") {
-            for (const Preset &p : presets()) std::printf("%-14s %s\n", p.name, p.description);
+            std::printf("%-14s %-24s %s\n", "preset", "for", "shows");
+            for (const Preset &p : presets()) std::printf("%-14s %-24s %s\n", p.name, p.suits, p.description);
+            std::string names;
+            for (const std::string &n : colormap_names()) names += (names.empty() ? "" : ", ") + n;
+            std::printf("\ncolormaps (--colormap, over --window W --level L or the data's values): %s\n"
+                        "--mode mip|minip without --tf: grey over the data's values\n", names.c_str());
             std::exit(0);
         } else if (a == "--labels") o.labels = r.value(a);
         else if (a == "--label-opacity") o.label_opacity = r.number(a, 0, 1e6);
@@ -115,6 +141,7 @@ Options parse(int argc, char **argv) {
             o.mode = pick<hso_mode>(a, r.value(a), {{"composite", HSO_MODE_COMPOSITE}, {"mip", HSO_MODE_MIP},
                                                     {"minip", HSO_MODE_MINIP}});
         else if (a == "--turntable") o.turntable = r.integer(a, 1, 10000);
+        else if (a == "--fps") o.fps = r.integer(a, 1, 120);
         else if (!read_render_option(r, a, &o)) throw UsageError("unknown option '" + a + "' (see --help)");
     }
     finish_render_options(&o);
@@ -123,16 +150,22 @@ Options parse(int argc, char **argv) {
                          (o.shade ? "--shade" : "--preintegrate") + " (a projection has no lighting and no segments)");
     if (!o.labels.empty() && (!o.tf.empty() || o.opaque))
         throw UsageError("--labels FILE colours the labels; it takes no --tf or --opaque");
+    if (!o.labels.empty() && (!o.colormap.empty() || o.has_window))
+        throw UsageError("--labels FILE colours the labels; it takes no --colormap or --window");
     if (!o.labels.empty() && (o.mode != HSO_MODE_COMPOSITE || o.preintegrate))
         throw UsageError(std::string("--labels takes neither ") + (o.preintegrate ? "--preintegrate" : "--mode mip|minip") +
                          " (labels have no order to project and no blend to pre-integrate)");
     if (o.label_opacity != 1.0 && o.labels.empty()) throw UsageError("--label-opacity needs --labels FILE");
-    if (!o.output.empty()) check_image_path(o.output);
+    if (!o.turntable && image_extension(o.output) == "mp4")
+        throw UsageError(o.output + ": an MP4 is a movie; add --turntable N (or write .png)");
+    if (!o.output.empty() && !o.movie()) check_image_path(o.output);
     if (o.turntable && o.output.empty()) throw UsageError("--turntable needs -o OUT.png to name the frames");
     if (o.turntable && o.frames > 1) throw UsageError("--turntable renders each frame once; drop --frames");
+    if (o.fps && !o.movie()) throw UsageError("--fps is the frame rate of a movie: --turntable N -o OUT.gif|OUT.mp4");
     // Every output's path and format (with the real size) are checked before the volume is even
     // read, so a bad output fails at once instead of after the render.
-    if (!o.output.empty()) check_image_outputs(output_paths(o), o.width, o.height, wants_float_pixels(o.output));
+    if (o.movie()) check_movie_output(o.output);
+    else if (!o.output.empty()) check_image_outputs(output_paths(o), o.width, o.height, wants_float_pixels(o.output));
     return o;
 }
 
@@ -164,11 +197,9 @@ int run(int argc, char **argv) {
                              std::to_string(o.crop_box[2 * axis + 1]) + " is outside the volume (" +
                              std::to_string(volume.dims[axis]) + " voxels along " + "xyz"[axis] + ")");
     const DatasetInfo *known = find_dataset(volume.name);
-    std::string tf_name = o.tf;
-    if (tf_name.empty()) tf_name = known ? (o.opaque ? known->opaque : known->translucent) : "ramp";
-    if (!o.labels.empty()) tf_name = o.labels;
-    // Read (and refused) before the build.
-    const auto points = o.labels.empty() ? load_transfer_function(tf_name) : std::vector<ControlPoint>{};
+    // A preset or file is read (and refused) before the build; a colormap waits for the values.
+    std::unique_ptr<SceneTransfer> scene_tf;
+    if (o.labels.empty()) scene_tf = std::make_unique<SceneTransfer>(transfer_choice(o, o.mode), known);
     const LabelTable labels = o.labels.empty() ? LabelTable{} : load_label_table(o.labels, o.label_opacity);
     if (!o.labels.empty() && labels.visible == 0) volume.notes.push_back(o.labels + ": no label is visible (every opacity is 0)");
 
@@ -183,9 +214,13 @@ int run(int argc, char **argv) {
     // Fitted to the voxels' values (the engine found their range while building), so a far
     // control point does not smear the table; its notes are printed with the volume's.
     const hso_engine_info built = session->info();
-    const TransferTable table = o.labels.empty()
-                                    ? fit_transfer_function(points, built.value_min, built.value_max, tf_name, &volume.notes)
-                                    : TransferTable{};
+    std::string tf_name = o.labels, tf_description;
+    TransferTable table;
+    if (scene_tf) {
+        tf_name = scene_tf->source();
+        table = fit_transfer_function(scene_tf->points(built.value_min, built.value_max, &tf_description, &volume.notes),
+                                      built.value_min, built.value_max, tf_name, &volume.notes);
+    }
     const hso_transfer_function_desc tfd = o.labels.empty() ? table.desc() : labels.desc();
     const double t_tf = seconds_now();
     {
@@ -194,7 +229,10 @@ int run(int argc, char **argv) {
     }
     const double tf_ms = (seconds_now() - t_tf) * 1e3;
 
-    const OrbitBase base = orbit_base(o.view, o.has_up ? o.up : nullptr);  // for --json's orbit_up
+    // For --json's orbit_up (the index orbit's is the default base's).
+    const OrbitBase base = o.index_orbit ? OrbitBase{} : scene_orbit_base(volume, o.view, o.has_up ? o.up : nullptr);
+    const std::string note = view_note(o, volume);
+    if (!note.empty()) volume.notes.push_back(note);
     auto camera_at = [&](double azimuth) { return render_camera(o, volume, azimuth); };
     hso_render_desc rd = render_desc(o, camera_at(o.azimuth));
     rd.preintegrate = o.preintegrate ? 1 : 0;
@@ -214,13 +252,17 @@ int run(int argc, char **argv) {
         // Equal azimuth steps over a full circle; frame 0 is the --azimuth view.
         ProgressBar bar("turntable", o.turntable, !o.quiet);
         bar.update(0);
+        std::unique_ptr<MovieWriter> movie;
+        if (o.movie()) movie = std::make_unique<MovieWriter>(o.output, o.width, o.height, o.fps ? o.fps : 30);
         for (uint32_t f = 0; f < o.turntable; ++f) {
             rd.camera = camera_at(o.azimuth + 360.0 * f / o.turntable);
             check_render(hso_render(session->get(), &rd, &image, &stats), o.max_samples, volume);
             times.push_back(double(stats.nanoseconds) * 1e-6);
-            write_image(frame_path(o.output, f), o.width, o.height, pixels.data(), is_float);
+            if (movie) movie->add_frame(pixels.data());
+            else write_image(frame_path(o.output, f), o.width, o.height, pixels.data(), is_float);
             bar.update(f + 1);
         }
+        if (movie) movie->finish();
     } else {
         for (uint32_t f = 0; f < o.frames; ++f) {
             check_render(hso_render(session->get(), &rd, &image, &stats), o.max_samples, volume);
@@ -252,12 +294,14 @@ int run(int argc, char **argv) {
             .value("projection", o.ortho ? "orthographic" : "perspective")
             .value("azimuth", o.azimuth).value("elevation", o.elevation).value("distance", o.distance)
             .value("fov", o.fov).value("pan_x", o.pan[0]).value("pan_y", o.pan[1]).value("view", o.view);
-        j.begin_array("orbit_up");  // what --azimuth turns about (before cthead's flip)
+        j.begin_array("orbit_up");  // what --azimuth turns about (--index-orbit: before cthead's flip)
         for (double x : base.up) j.value(nullptr, x);
         j.end_array();
         j.value("step", double(o.step))
             .value("termination", double(o.termination))
-            .value("shade", o.shade).value("tf", o.labels.empty() ? tf_name : std::string()).value("accel", accel_name(o.accel))
+            .value("shade", o.shade).value("tf", scene_tf ? scene_tf->name() : std::string())
+            .value("colormap", scene_tf && scene_tf->name().empty() ? (o.colormap.empty() ? "grey" : o.colormap) : "")
+            .value("transfer_function", tf_description).value("accel", accel_name(o.accel))
             .value("leap", o.leap == HSO_LEAP_TEMPLATE ? "template" : "exact")
             .value("resume", resume_name(o.resume))
             .value("jitter", o.jitter).value("preintegrate", o.preintegrate).value("max_samples", o.max_samples)
@@ -314,7 +358,9 @@ int run(int argc, char **argv) {
         j.end_array();
         j.value("output", o.output);
         j.begin_array("outputs");
-        if (o.turntable)
+        if (o.movie())
+            j.value(nullptr, o.output);
+        else if (o.turntable)
             for (uint32_t f = 0; f < o.turntable; ++f) j.value(nullptr, frame_path(o.output, f));
         else if (!o.output.empty())
             j.value(nullptr, o.output);
@@ -322,7 +368,10 @@ int run(int argc, char **argv) {
         j.end_object();
         std::printf("%s\n", j.str().c_str());
     } else if (!o.quiet) {
-        if (o.turntable)
+        if (o.movie())
+            std::printf("%s %ux%u %s: %u turntable frames, %.1f ms median -> %s\n", volume.name.c_str(), o.width,
+                        o.height, accel_name(o.accel), o.turntable, median(times), o.output.c_str());
+        else if (o.turntable)
             std::printf("%s %ux%u %s: %u turntable frames, %.1f ms median -> %s .. %s\n", volume.name.c_str(),
                         o.width, o.height, accel_name(o.accel), o.turntable, median(times),
                         frame_path(o.output, 0).c_str(), frame_path(o.output, o.turntable - 1).c_str());

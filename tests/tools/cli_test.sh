@@ -54,6 +54,54 @@ exits_with 2 "outside" "$tools/hso-render" ball.nrrd --turntable 0 -o x.png
 exits_with 1 "cannot" "$tools/hso-render" ball.nrrd --tf ramp --turntable 2 --size 8x8 -o no/such/dir/f.png
 check "nothing written into a missing directory" test ! -e no
 
+# Movies: --turntable N -o OUT.gif is one animated GIF of N frames (its frame 0 is frame 0's
+# picture, up to the palette); -o OUT.mp4 one H.264 movie through ffmpeg when it is on the PATH,
+# otherwise exit 1 with what to install, before anything is rendered. The progress bar stays.
+gif_frames() {  # gif_frames FILE: "WIDTHxHEIGHT FRAMES", walking the GIF's blocks
+    python3 - "$1" <<'PY'
+import struct, sys
+d = open(sys.argv[1], "rb").read()
+assert d[:6] in (b"GIF87a", b"GIF89a"), d[:6]
+w, h, flags = struct.unpack("<HHB", d[6:11])
+at = 13 + (3 << ((flags & 7) + 1) if flags & 0x80 else 0)
+frames = 0
+def skip_sub_blocks(at):
+    while d[at]:
+        at += d[at] + 1
+    return at + 1
+while d[at] != 0x3B:
+    if d[at] == 0x21:
+        at = skip_sub_blocks(at + 2)
+    else:
+        assert d[at] == 0x2C
+        frames += 1
+        local = d[at + 9]
+        at += 10 + (3 << ((local & 7) + 1) if local & 0x80 else 0)
+        at = skip_sub_blocks(at + 1)
+print(f"{w}x{h} {frames}")
+PY
+}
+"$tools/hso-render" ball.nrrd --tf ramp --turntable 5 --size 24x20 -o spin.gif 2>gif-bar.txt >/dev/null
+check "animated GIF written" test -s spin.gif
+check "the GIF holds 5 frames of 24x20" test "$(gif_frames spin.gif)" = "24x20 5"
+check "no numbered frames for a movie" test ! -e spin_0004.png
+check "the movie keeps the progress bar" grep -q "turntable \[#*\] 5/5" gif-bar.txt
+"$tools/hso-render" ball.nrrd --tf ramp --turntable 1 --size 24x20 -o first.png --quiet
+check "the GIF's first frame is frame 0 (within the palette's error)" "$tools/hso-diff" first_0000.png spin.gif --max-error 0.15
+check "--json lists the one movie file" bash -c "'$tools/hso-render' ball.nrrd --tf ramp --turntable 2 --size 8x8 -o j.gif --json 2>/dev/null | grep -q '\"outputs\": \[\"j.gif\"\]'"
+exits_with 1 "writing MP4 needs ffmpeg, which is not on the PATH (apt-get install ffmpeg); an animated GIF needs nothing more: -o spin.gif" \
+    env PATH=/nonexistent "$tools/hso-render" ball.nrrd --turntable 3 -o spin.mp4
+exits_with 2 "an MP4 is a movie; add --turntable N" "$tools/hso-render" ball.nrrd -o still.mp4
+exits_with 2 "--fps is the frame rate of a movie" "$tools/hso-render" ball.nrrd --fps 10 -o still.png
+if command -v ffmpeg >/dev/null && command -v ffprobe >/dev/null; then
+    "$tools/hso-render" ball.nrrd --tf ramp --turntable 4 --size 25x19 --fps 12 -o spin.mp4 2>/dev/null >/dev/null
+    check "MP4 written" test -s spin.mp4
+    check "the MP4 is H.264, 4 frames at 12 fps, padded to 26x20" bash -c "[ \"\$(ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=codec_name,width,height,r_frame_rate,nb_read_frames -of csv=p=0 spin.mp4)\" = 'h264,26,20,12/1,4' ]"
+else
+    echo "cli: ffmpeg not on the PATH: the MP4 encoding itself is not tested here (its refusal is)"
+fi
+check "no temporary files after the movies" bash -c '! ls -a | grep -q "\.tmp$"'
+
 # hso-diff: identical images, differing ones, a heat map, a threshold, mismatched sizes.
 "$tools/hso-diff" spin_0000.png spin_0000.png > same.txt
 check "identical images exit 0" test $? -eq 0
@@ -162,6 +210,66 @@ check "--json reports the orientation" bash -c "'$tools/hso-render' flipped.nrrd
 exits_with 2 "is not one of anterior|posterior|left|right|superior|inferior" "$tools/hso-render" plain.nrrd --view front
 exits_with 2 "points along the view direction" "$tools/hso-render" plain.nrrd --view anterior --up 0 2 0
 exits_with 2 "--up: the vector is zero" "$tools/hso-render" plain.nrrd --up 0 0 0
+
+# Upright by default: a raw file named like a dataset of ../shared/data gets the orbit that shows
+# that dataset upright (bonsai's up is +y, the teapot's -y seen from +z, cthead's -z seen from
+# -y), the same camera --view/--up name; --index-orbit keeps the orbit of earlier versions; --view
+# on a file without orientation says its index axes are taken as LPS; hso-info --json gives the
+# direction and origin as fields.
+python3 -c "import sys; sys.stdout.buffer.write(bytes(200 if (x-5)**2+(y-9)**2+(z-8)**2 < 20 else (90 if y < 3 else 0) for z in range(16) for y in range(16) for x in range(16)))" > shape.bin
+cp shape.bin bonsai_16x16x16_uint8.raw && cp shape.bin boston_teapot_16x16x16_uint8.raw && cp shape.bin shape_16x16x16_uint8.raw
+python3 -c "import sys; d = open('shape.bin', 'rb').read(); sys.stdout.buffer.write(bytes(b for v in d for b in ((v * 10) & 255, (v * 10) >> 8)))" > cthead_16x16x16_uint16.raw
+cp cthead_16x16x16_uint16.raw shape_16x16x16_uint16.raw
+up=(--size 24x24 --quiet)
+"$tools/hso-render" bonsai_16x16x16_uint8.raw "${up[@]}" -o up-bonsai.png
+"$tools/hso-render" shape_16x16x16_uint8.raw --tf bonsai --up 0 1 0 "${up[@]}" -o up-bonsai-named.png
+check "bonsai: its own orbit, up +y" cmp -s up-bonsai.png up-bonsai-named.png
+"$tools/hso-render" boston_teapot_16x16x16_uint8.raw "${up[@]}" -o up-teapot.png
+"$tools/hso-render" shape_16x16x16_uint8.raw --tf teapot --view superior --elevation 20 "${up[@]}" -o up-teapot-named.png
+check "teapot: its own orbit, from +z, up -y" cmp -s up-teapot.png up-teapot-named.png
+"$tools/hso-render" cthead_16x16x16_uint16.raw "${up[@]}" -o up-cthead.png
+"$tools/hso-render" shape_16x16x16_uint16.raw --spacing 1 1 2 --tf cthead-bone --view anterior --up 0 0 -1 --elevation 20 \
+    "${up[@]}" -o up-cthead-named.png
+check "cthead: its own orbit, from -y, up -z, and cthead-bone" cmp -s up-cthead.png up-cthead-named.png
+"$tools/hso-render" bonsai_16x16x16_uint8.raw --index-orbit "${up[@]}" -o up-bonsai-index.png
+"$tools/hso-render" shape_16x16x16_uint8.raw --tf bonsai "${up[@]}" -o up-bonsai-plain.png
+check "--index-orbit: the orbit of earlier versions" cmp -s up-bonsai-index.png up-bonsai-plain.png
+check "the upright orbit differs from it" bash -c "! cmp -s up-bonsai.png up-bonsai-index.png"
+exits_with 2 "--index-orbit is the orbit of earlier versions" "$tools/hso-render" bonsai_16x16x16_uint8.raw --index-orbit --view left
+exits_with 0 "--view left: shape_16x16x16_uint8.raw gives no orientation, so its index axes are taken as patient LPS" \
+    "$tools/hso-render" shape_16x16x16_uint8.raw --view left --size 8x8 -o view-note.png
+check "no LPS note for a file that gives its orientation" bash -c "! '$tools/hso-render' plain.nrrd --view left --size 8x8 -o view-nrrd.png 2>&1 | grep -q 'taken as patient LPS'"
+check "hso-info --json: direction and origin" bash -c "'$tools/hso-info' flipped.nrrd --json | tr -d ' \n' | grep -q '\"direction\":\[-1,0,0,0,1,0,0,0,1\],\"origin\":\[15,0,0\]'"
+check "hso-info --json: the identity for a raw file" bash -c "'$tools/hso-info' shape_16x16x16_uint8.raw --json | tr -d ' \n' | grep -q '\"orientation\":{\"from_file\":false,\"source\":\"\",\"axes\":\"LPS\"},\"direction\":\[1,0,0,0,1,0,0,0,1\],\"origin\":\[0,0,0\]'"
+
+# CT/MR conventions: --mode mip without --tf is a grey ramp over the data's values; --colormap
+# over --window/--level is the colormap's own points there; --window/--level moves a --tf
+# function's points onto the window; each equals the hand-written function, PNG byte for byte.
+mip=(--mode mip --size 24x24 --quiet)
+"$tools/hso-render" ball.nrrd "${mip[@]}" -o mip-default.png
+printf '0 0 0 0 1\n200 1 1 1 1\n' > grey-0-200.tf
+"$tools/hso-render" ball.nrrd "${mip[@]}" --tf grey-0-200.tf -o mip-grey.png
+check "--mode mip without --tf: grey over the data's values" cmp -s mip-default.png mip-grey.png
+"$tools/hso-render" ball.nrrd "${mip[@]}" --colormap hot --window 100 --level 150 -o mip-hot.png
+printf '100 0.0416 0 0 1\n136.5079 1 0 0 1\n174.6032 1 1 0 1\n200 1 1 1 1\n' > hot-100-200.tf
+"$tools/hso-render" ball.nrrd "${mip[@]}" --tf hot-100-200.tf -o mip-hot-file.png
+check "--colormap hot --window 100 --level 150: hot's points over 100 .. 200" cmp -s mip-hot.png mip-hot-file.png
+"$tools/hso-render" ball.nrrd --tf ramp --window 100 --level 100 --size 24x24 --quiet -o ramp-window.png
+python3 -c "print('50 0 0 0 0'); print('%.17g 0 0 0 0' % (50 + 32 * 100 / 255)); print('150 1 1 1 0.3')" > ramp-moved.tf
+"$tools/hso-render" ball.nrrd --tf ramp-moved.tf --size 24x24 --quiet -o ramp-moved.png
+check "--window/--level moves the points of --tf onto the window" cmp -s ramp-window.png ramp-moved.png
+"$tools/hso-render" ball.nrrd --colormap grey --size 24x24 --quiet -o composite-grey.png
+printf '0 0 0 0 0\n200 1 1 1 0.3\n' > grey-ramp.tf
+"$tools/hso-render" ball.nrrd --tf grey-ramp.tf --size 24x24 --quiet -o composite-grey-file.png
+check "--colormap in composite: transparent at the bottom, opacity 0.3 at the top" cmp -s composite-grey.png composite-grey-file.png
+check "--json names the colormap" bash -c "'$tools/hso-render' ball.nrrd --mode mip --size 8x8 --json | grep -q '\"colormap\": \"grey\", \"transfer_function\": \"colormap grey over the data.s values 0 .. 200, opaque\"'"
+check "--list-presets says what each preset is for" bash -c "'$tools/hso-render' --list-presets | grep -Eq '^ct-bone +CT in HU \(int16\) '"
+check "--list-presets lists the colormaps" bash -c "'$tools/hso-render' --list-presets | grep -q 'colormaps (--colormap, .*): grey, bone, hot, viridis'"
+exits_with 2 "--window W needs --level L" "$tools/hso-render" ball.nrrd --window 10 -o never-wl.png
+exits_with 2 "--level L needs --window W" "$tools/hso-render" ball.nrrd --level 10 -o never-wl.png
+exits_with 2 "--colormap: 'jet' is not one of grey|bone|hot|viridis|inferno|magma|plasma" "$tools/hso-render" ball.nrrd --colormap jet
+exits_with 2 "--colormap makes the transfer function; it takes no --tf" "$tools/hso-render" ball.nrrd --colormap hot --tf ramp
+exits_with 2 "--window: 0 is outside" "$tools/hso-render" ball.nrrd --window 0 --level 1
 
 # float32 (hso.h, FLOAT VOXELS): a raw float ball named NAME_XxYxZ_float32.raw with a NaN corner
 # and an inf voxel; hso-info reports the finite range and the non-finite counts, every

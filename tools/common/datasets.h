@@ -11,13 +11,20 @@ namespace hso_tools {
 struct DatasetInfo {
     const char *name;            // file-name prefix, e.g. "engine"
     float spacing[3];
-    float up_sign;               // -1 flips the orbit camera's up (cthead: z runs skull to neck)
-    const char *translucent;     // preset names
-    const char *opaque;
+    // How the dataset is shown upright: the orbit's base in its index axes (raw files carry no
+    // orientation), up the object's up (bonsai +y, teapot -y, cthead -z: z runs skull to neck)
+    // and eye the side that faces the viewer at azimuth 0.
+    double eye[3], up[3];
+    // hso-bench's scenes keep the orbit of earlier versions, so runs stay comparable: eye +x and
+    // up +z for every dataset, the image's up flipped by up_sign (-1: cthead).
+    float up_sign;
+    const char *translucent;     // preset names: hso-render's default (cthead: cthead-bone, not the
+    const char *opaque;          // washed-out "cthead") and --opaque's
 };
 
 struct Preset {
     const char *name;
+    const char *suits;           // the data it is made for: "CT in HU (int16)", "any uint8 scan"
     const char *description;
     const char *points;          // "scalar r g b a" lines
 };
