@@ -1,6 +1,6 @@
 // Knobs that trade error for time, each measured as a front per scene: time against RMSE versus
 // a plain, no-jitter step-1/16 reference. The knobs: the step; the early-termination opacity (at
-// step 0.5); jitter (at steps 2 and 1); pre-integrated classification (at steps 2, 1, 0.5). The
+// step 0.5); jitter (at steps 2 and 1); pre-integrated classification (at steps 4, 2, 1, 0.5). The
 // scenes: each knob dataset's translucent and opaque presets (the error section's) and a thin
 // shell (transfer_functions/NAME-thin-shell.tf), pre-integration's case.
 //
@@ -30,11 +30,11 @@ namespace {
 
 constexpr double kReferenceStep = 1.0 / 16;
 constexpr float kDefaultTermination = 0.99f;   // the engine's default (termination_opacity 0)
-const std::vector<double> kPlainSteps = {2, 1, 0.5, 0.25};
+const std::vector<double> kPlainSteps = {4, 2, 1, 0.5, 0.25};
 const std::vector<float> kTerminations = {0.9f, 0.95f, 0.99f, 1.0f};
 constexpr double kTerminationStep = 0.5;
 const std::vector<double> kJitterSteps = {2, 1};
-const std::vector<double> kPreintegrationSteps = {2, 1, 0.5};
+const std::vector<double> kPreintegrationSteps = {4, 2, 1, 0.5};
 const std::vector<std::string> kScenes = {"translucent", "opaque", "thin-shell"};
 // Every knob's timings use the default accelerator (hso-render's): octree, exact leaps. All
 // accelerators give `none`'s image bit for bit (the error section checks it), so the error
@@ -156,7 +156,7 @@ void run_knobs(const BenchOptions &o, DatasetCache &data, Report &report) {
         ", termination at the default 0.99), and the render time. Knobs: the step (plain, no jitter); the early "
         "ray termination opacity at step 0.5 (1 = off; note the reference itself terminates at 0.99); jitter at steps 2 "
         "and 1 (against the same no-jitter reference, so jitter's error includes its noise); pre-integrated "
-        "classification at steps 2, 1, 0.5 (no jitter). Scenes: the translucent and opaque presets of the error section "
+        "classification at steps 4, 2, 1, 0.5 (no jitter). Scenes: the translucent and opaque presets of the error section "
         "and a thin shell (`NAME-thin-shell.tf`: opaque-ish over a band 4 values wide, its value chosen per dataset from "
         "the histogram; each file says why). All renders use the default accelerator (octree, exact leaps), which gives "
         "the unaccelerated image bit for bit. Time: in-process renders, one engine per step (so no table is rebaked "
@@ -167,6 +167,11 @@ void run_knobs(const BenchOptions &o, DatasetCache &data, Report &report) {
     Table summary{"knobs_thin_shell", {"dataset", "pre step 2 RMSE / plain step 2", "plain step at that RMSE", "its ms",
                                        "pre step 2 ms", "plain / pre time"}};
     uint32_t shell_scenes = 0, shell_wins = 0;
+    // hso-render's default (plain, step 0.5, no jitter, termination 0.99) against every measured
+    // configuration that reaches its error: which is the fastest there.
+    Table fastest{"knobs_fastest", {"dataset", "scene", "default RMSE (plain, step 0.5)", "default ms",
+                                    "fastest at that RMSE or below", "its RMSE", "its ms", "default / fastest time"}};
+    uint32_t default_scenes = 0, default_fastest = 0;
     for (const std::string &name : o.knob_datasets) {
         const BenchDataset &bd = *find_bench_dataset(name);
         const hso_tools::VolumeFile &v = data.get(name);
@@ -226,6 +231,23 @@ void run_knobs(const BenchOptions &o, DatasetCache &data, Report &report) {
                                    : line == "jitter on"                                ? row.knob.substr(8)
                                                                                         : row.setting.substr(0, row.setting.find(' ')));
             }
+            {
+                const size_t d = plan.find({0.5, kDefaultTermination, false, false});
+                size_t best = d;
+                for (size_t i = 0; i < results.size(); ++i)
+                    if (results[i].rmse <= results[d].rmse && results[i].ms < results[best].ms) best = i;
+                std::string what;
+                for (const Row &row : plan.rows)
+                    if (row.config == best && what.empty()) what = row.knob + " " + row.setting;
+                const Config &c = plan.configs[best];
+                if (c.preintegrate) what = "pre-integration, step " + text_of(c.step);
+                else if (best == d) what = "the default";
+                ++default_scenes;
+                default_fastest += best == d;
+                fastest.add({text_cell(name), text_cell(kind), number_cell(results[d].rmse, 6), number_cell(results[d].ms, 1),
+                             text_cell(what), number_cell(results[best].rmse, 6), number_cell(results[best].ms, 1),
+                             ratio_cell(results[d].ms / results[best].ms)});
+            }
             if (kind == "thin-shell") {
                 const ShellVerdict verdict = thin_shell_verdict(plan, results);
                 table.notes = verdict.lines;
@@ -259,6 +281,14 @@ void run_knobs(const BenchOptions &o, DatasetCache &data, Report &report) {
                 sec.plots.push_back(Plot{file, name + " " + kind + ": knobs, time against RMSE"});
             }
         }
+    }
+    if (default_scenes) {
+        sec.paragraphs.push_back(
+            "Fastest at the default's error (`knobs_fastest`): for each scene, among every configuration measured above, "
+            "the fastest whose RMSE is at most that of hso-render's default (plain classification, step 0.5, no jitter, "
+            "termination 0.99). The default was itself the fastest in " + std::to_string(default_fastest) + " of " +
+            std::to_string(default_scenes) + " scenes.");
+        sec.tables.push_back(fastest);
     }
     if (shell_scenes) {
         sec.paragraphs.push_back(
