@@ -290,6 +290,20 @@ target_include_directories(hso_peer_scene_tests PRIVATE ${PROJECT_SOURCE_DIR}/to
 target_link_libraries(hso_peer_scene_tests PRIVATE hso_tools_io doctest::doctest)
 add_test(NAME peer_scene COMMAND hso_peer_scene_tests)
 
+# hso-bench's VolPack peer (built where libvolpack1-dev is): its image of a small generated
+# volume against hso's, and against hso's shifted half a pixel and seen from behind (which must
+# differ more), so a wrong half-pixel offset or depth sign in the driver fails. A few seconds.
+if(TARGET hso-volpack-peer)
+  add_executable(hso_volpack_peer_tests doctest_main.cpp volpack_peer_test.cpp
+    ${PROJECT_SOURCE_DIR}/tools/hso_bench/volpack_driver.cpp ${PROJECT_SOURCE_DIR}/tools/hso_bench/peer_process.cpp
+    ${PROJECT_SOURCE_DIR}/tools/hso_bench/child_process.cpp ${PROJECT_SOURCE_DIR}/tools/hso_bench/scene.cpp)
+  target_include_directories(hso_volpack_peer_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+  target_link_libraries(hso_volpack_peer_tests PRIVATE hso_tools_io doctest::doctest)
+  add_test(NAME volpack_peer COMMAND hso_volpack_peer_tests)
+  set_tests_properties(volpack_peer PROPERTIES TIMEOUT 300
+                       ENVIRONMENT "HSO_VOLPACK_PEER=$<TARGET_FILE:hso-volpack-peer>")
+endif()
+
 # hso-bench's knobs section: the log-linear interpolation of a plain step front (no timing).
 add_executable(hso_knob_front_tests doctest_main.cpp knob_front_test.cpp
   ${PROJECT_SOURCE_DIR}/tools/hso_bench/knob_front.cpp)

@@ -129,6 +129,7 @@ add_executable(hso-bench
   hso_bench/experiment_levels.cpp
   hso_bench/experiment_paper.cpp
   hso_bench/experiment_scaling.cpp
+  hso_bench/experiment_volpack.cpp
   hso_bench/histogram.cpp
   hso_bench/image_metrics.cpp
   hso_bench/image_read.cpp
@@ -137,6 +138,8 @@ add_executable(hso-bench
   hso_bench/main.cpp
   hso_bench/methods.cpp
   hso_bench/options.cpp
+  hso_bench/peer_images.cpp
+  hso_bench/peer_process.cpp
   hso_bench/peer_scene.cpp
   hso_bench/experiment_peers.cpp
   hso_bench/plot.cpp
@@ -147,6 +150,7 @@ add_executable(hso-bench
   hso_bench/simd_support.cpp
   hso_bench/targets.cpp
   hso_bench/traversal_timing.cpp
+  hso_bench/volpack_driver.cpp
   hso_bench/vtk_driver.cpp)
 target_compile_definitions(hso-bench PRIVATE
   HSO_BENCH_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
@@ -155,6 +159,20 @@ target_compile_definitions(hso-bench PRIVATE
   HSO_BENCH_VTK_PEER_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/hso_bench/vtk_peer.py"
   HSO_BENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 target_link_libraries(hso-bench PRIVATE hso_tools_image hso_oracle)
+
+# hso-bench's VolPack peer (Debian libvolpack1-dev): a program of its own that hso-bench runs
+# as a child process, built beside it, so hso-bench itself never links VolPack.
+find_path(HSO_VOLPACK_INCLUDE_DIR volpack.h)
+find_library(HSO_VOLPACK_LIBRARY volpack)
+if(HSO_VOLPACK_INCLUDE_DIR AND HSO_VOLPACK_LIBRARY)
+  message(STATUS "hso: VolPack found (${HSO_VOLPACK_LIBRARY}); hso-volpack-peer is built")
+  add_executable(hso-volpack-peer hso_bench/volpack_peer.cpp)
+  target_include_directories(hso-volpack-peer SYSTEM PRIVATE ${HSO_VOLPACK_INCLUDE_DIR})
+  target_link_libraries(hso-volpack-peer PRIVATE hso_tools_io ${HSO_VOLPACK_LIBRARY} m)
+  add_dependencies(hso-bench hso-volpack-peer)
+else()
+  message(STATUS "hso: VolPack not found; hso-bench's VolPack peer is skipped (install libvolpack1-dev)")
+endif()
 
 # The policy study behind the defaults (docs/DESIGN.md); needs valgrind's callgrind.h.
 include(CheckIncludeFileCXX)

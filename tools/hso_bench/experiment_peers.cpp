@@ -3,16 +3,17 @@
 // each renders the steps, hso and VTK rounds alternating so load from elsewhere hits both,
 // and each step's image is scored against the renderer's own converged image and against
 // hso's. The headline: the time hso needs to reach the error VTK's fixed-point mapper has at
-// its default sample distance (1 voxel), against VTK's time there.
+// its default sample distance (1 voxel), against VTK's time there. run_peers runs this and
+// the VolPack peer (experiment_volpack.cpp), each as --peers asks.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 #include "common/engine_session.h"
-#include "common/image_file.h"
 #include "experiments.h"
 #include "image_metrics.h"
 #include "methods.h"
+#include "peer_images.h"
 #include "peer_scene.h"
 #include "plot.h"
 #include "scene.h"
@@ -30,41 +31,9 @@ struct Curve {
     std::vector<float> reference;                    // at the reference step
 };
 
-// Premultiplied RGBA over black, 8 bits, as a display (and docs) would show it.
-uint8_t to_byte(float v) { return uint8_t(std::lround(255.0 * std::clamp(double(v), 0.0, 1.0))); }
-
-// hso | VTK | |difference| x 10 (largest channel, grey): the scene-match picture.
-void write_side_by_side(const std::string &path, const std::vector<float> &a, const std::vector<float> &b,
-                        uint32_t size) {
-    const uint32_t w = 3 * size;
-    std::vector<uint8_t> rgb(size_t(w) * size * 3);
-    for (uint32_t y = 0; y < size; ++y)
-        for (uint32_t x = 0; x < size; ++x) {
-            const size_t p = (size_t(y) * size + x) * 4;
-            float d = 0;
-            for (int c = 0; c < 4; ++c) d = std::max(d, std::fabs(a[p + c] - b[p + c]));
-            for (int c = 0; c < 3; ++c) {
-                rgb[(size_t(y) * w + x) * 3 + c] = to_byte(a[p + c]);
-                rgb[(size_t(y) * w + size + x) * 3 + c] = to_byte(b[p + c]);
-                rgb[(size_t(y) * w + 2 * size + x) * 3 + c] = to_byte(10 * d);
-            }
-        }
-    hso_tools::write_image(path, w, size, rgb.data(), false, 3);
-}
-
-// The image as the window holds it: every premultiplied channel rounded to 8 bits. Scored
-// against the float original it is the floor of any 8-bit image's RMSE (VTK's are 8-bit).
-std::vector<float> quantised(const std::vector<float> &image) {
-    std::vector<float> q(image.size());
-    for (size_t i = 0; i < image.size(); ++i) q[i] = float(to_byte(image[i])) / 255.0f;
-    return q;
-}
-
 std::string step_text(double s) { return general_cell(s).text; }
 
-}  // namespace
-
-void run_peers(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings) {
+void run_vtk(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings) {
     Section sec;
     sec.title = "Peers: VTK";
     const std::string unavailable = vtk_unavailable_reason();
@@ -264,6 +233,13 @@ void run_peers(const BenchOptions &o, DatasetCache &data, Report &report, Findin
     sec.tables.push_back(steps);
     sec.tables.push_back(headline);
     report.sections.push_back(sec);
+}
+
+}  // namespace
+
+void run_peers(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings) {
+    if (has(o.peers, "vtk")) run_vtk(o, data, report, findings);
+    if (has(o.peers, "volpack")) run_volpack(o, data, report, findings);
 }
 
 }  // namespace hso_bench

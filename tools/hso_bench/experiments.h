@@ -42,6 +42,10 @@ struct Findings {
     // reaching VTK's step-1 error (mapper events; whole Render() call). peers_note: why not run.
     std::vector<double> vtk_over_hso_raycast, vtk_over_hso_frame;
     std::string peers_note;
+    // peers, VolPack: per scene, VolPack's render time (one thread) / hso's time at the step
+    // where its error reaches VolPack's, with one worker and with two. volpack_note: why not run.
+    std::vector<double> volpack_over_hso_one, volpack_over_hso_two;
+    std::string volpack_note;
 
     // Everything the exit status depends on: images, baseline images and traversal counters.
     bool all_exact() const {
@@ -55,6 +59,7 @@ void run_levels(const BenchOptions &o, DatasetCache &data, Report &report, Findi
 void run_baseline(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings);
 void run_speed_error(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings);
 void run_peers(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings);
+void run_volpack(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings);
 void run_analytic(const BenchOptions &o, Report &report, Findings &findings);
 void run_scaling(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings);
 void run_growth(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings);

@@ -12,6 +12,7 @@
 #include "machine.h"
 #include "options.h"
 #include "simd_support.h"
+#include "volpack_driver.h"
 #include "vtk_driver.h"
 
 using namespace hso_bench;
@@ -75,11 +76,14 @@ int run(int argc, char **argv) {
     if (!simd_available)
         throw hso_tools::UsageError(std::string("--simd ") + hso_tools::simd_name(o.simd) +
                                     ": this CPU (or build) lacks it; it has " + simd_support_text(simd));
-    // Asked for by name, a missing VTK is an error before any work; in a default run the peers
+    // Asked for by name, a missing peer is an error before any work; in a default run the peers
     // section only notes it (run_peers).
     if (o.peers_asked && has(o.sections, "peers")) {
-        const std::string missing = vtk_unavailable_reason();
-        if (!missing.empty()) throw hso_tools::ToolError("--peers vtk: " + missing);
+        for (const std::string &peer : o.peers) {
+            const std::string missing = peer == "vtk" ? vtk_unavailable_reason()
+                                                      : volpack_unavailable_reason(volpack_driver_beside_me());
+            if (!missing.empty()) throw hso_tools::ToolError("--peers " + peer + ": " + missing);
+        }
     }
     const MachineInfo machine = machine_info();
     Report report;

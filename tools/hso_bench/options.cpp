@@ -54,12 +54,16 @@ knobs       --knob-datasets LIST (all selected; --quick: hydrogen,tooth)
                                fronts (time against RMSE vs plain step 1/16) on each dataset's
                                translucent, opaque and thin-shell scenes; every configuration
                                renders --error-frames frames per round, in turn
-peers       --peers vtk (vtk)   VTK 9 side by side (apt-get install python3-vtk9 xvfb);
-                               asking for it where VTK is missing is an error
+peers       --peers vtk,volpack (both)  VTK 9 (apt-get install python3-vtk9 xvfb) and VolPack
+                               (apt-get install libvolpack1-dev, then build again) side by
+                               side; asking for a peer that is missing here is an error
             --peer-datasets LIST (all selected)  --peer-mappers fixed-point,gpu (fixed-point;
                                --quick: both; the GPU mapper on llvmpipe is slow)
             --peer-reference-step S (0.125)  --peer-rounds N (2)  --peer-timeout SECONDS (900)
                                (uses --steps, --tfs, --size, --workers, --warmup, --error-frames)
+            --volpack-steps LIST (8,4,2,1,0.5)  hso's steps in which VolPack's error is looked
+                               for (VolPack: orthographic, unshaded, one thread; hso with one
+                               worker and two; uses --frames, --tf-repeats)
 scaling     --scaling-datasets LIST (all selected)
 growth      --growth-datasets LIST (hydrogen)  --growth-factors LIST (1,2,4)
 output      --out DIR          writes bench.md, *.csv, bench.json and the plots there
@@ -163,7 +167,8 @@ BenchOptions parse_options(int argc, char **argv) {
     o.projections = {"perspective", "parallel"};
     o.error_tfs = {"translucent"};
     o.growth_datasets = {"hydrogen"};
-    o.peers = {"vtk"};
+    o.peers = {"vtk", "volpack"};
+    o.volpack_steps = {8, 4, 2, 1, 0.5};
     // The GPU mapper on llvmpipe takes minutes per scene at 512x512 (over an hour for the eight
     // datasets), so a full run has only the fixed-point peer unless asked; --quick has both.
     o.peer_mappers = {"fixed-point"};
@@ -185,13 +190,14 @@ BenchOptions parse_options(int argc, char **argv) {
             o.sections = choices(a, r.value(a), all_sections());
             o.peers_asked = o.peers_asked || has(o.sections, "peers");
         } else if (a == "--peers") {
-            o.peers = choices(a, r.value(a), {"vtk"});
+            o.peers = choices(a, r.value(a), {"vtk", "volpack"});
             o.peers_asked = true;
         } else if (a == "--peer-datasets") o.peer_datasets = dataset_list(a, r.value(a));
         else if (a == "--peer-mappers") o.peer_mappers = choices(a, r.value(a), {"fixed-point", "gpu"});
         else if (a == "--peer-reference-step") o.peer_reference_step = r.number(a, 1.0 / 1024, 64);
         else if (a == "--peer-rounds") o.peer_rounds = r.integer(a, 1, 100);
         else if (a == "--peer-timeout") o.peer_timeout = r.integer(a, 10, 86400);
+        else if (a == "--volpack-steps") o.volpack_steps = number_list(a, r.value(a), 1.0 / 1024, 64);
         else if (a == "--data") o.data_dir = r.value(a);
         else if (a == "--tf-dir") o.tf_dir = r.value(a);
         else if (a == "--out") o.out_dir = r.value(a);

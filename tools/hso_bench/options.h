@@ -26,10 +26,11 @@ struct BenchOptions {
     std::vector<std::string> scaling_datasets;
     std::vector<std::string> growth_datasets;
     std::vector<std::string> knob_datasets;
-    std::vector<std::string> peers;         // vtk
+    std::vector<std::string> peers;         // vtk, volpack
     std::vector<std::string> peer_datasets;
     std::vector<std::string> peer_mappers;  // fixed-point, gpu (the GPU mapper on Mesa: reference only)
-    bool peers_asked = false;               // --peers or --sections peers given: VTK missing is an error
+    bool peers_asked = false;               // --peers or --sections peers given: a missing peer is an error
+    std::vector<double> volpack_steps;      // hso's steps searched for VolPack's error
     std::vector<double> steps;              // speed against error
     std::vector<uint32_t> growth_factors;
     double step = 0.5;                      // the paper experiment's step

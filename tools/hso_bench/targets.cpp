@@ -40,8 +40,9 @@ Section targets_section(const Findings &f) {
         "Judged on the geometric mean over the scenes (or datasets) listed, the memory limit on the worst "
         "dataset; min and max show the spread. "
         "Speed ratios are time of the other method / time of half-skewed, except for the SIMD target (time at "
-        "the scalar level / time at the widest), the older engine's (its time / this build's) and VTK's (VTK's time "
-        "at step 1 / hso's at the coarsest step reaching VTK's error there).");
+        "the scalar level / time at the widest), the older engine's (its time / this build's), VTK's (VTK's time "
+        "at step 1 / hso's at the coarsest step reaching VTK's error there) and VolPack's (its render time / hso's "
+        "at the step reaching VolPack's error).");
     Table t{"targets", {"target", "over", "measured", "min", "max", "verdict"}};
     add(t, "half-skewed >= 1.31x faster than the octree (template leaps, the paper's)", "paper's datasets, all scenes",
         scene_values(f, &SceneRatios::octree_over_hs_template, true), 1.31, true);
@@ -71,6 +72,14 @@ Section targets_section(const Findings &f) {
         f.vtk_over_hso_raycast, 10.0, true);
     add(t, "hso reaches VTK fixed-point's step-1 error >= 10x faster (VTK whole frame)", peer_over,
         f.vtk_over_hso_frame, 10.0, true);
+    // Issue 25: at VolPack's error, hso's time on two workers (and, the compass goal, on one)
+    // against VolPack's one-thread render.
+    const std::string volpack_over =
+        f.volpack_note.empty() ? "scenes (datasets x tfs), orthographic, unshaded" : "VolPack " + f.volpack_note;
+    add(t, "at VolPack's error, hso on two workers at least as fast as VolPack on one thread", volpack_over,
+        f.volpack_over_hso_two, 1.0, true);
+    add(t, "at VolPack's error, hso on one worker at least as fast as VolPack on one thread", volpack_over,
+        f.volpack_over_hso_one, 1.0, true);
     auto count_row = [&](const std::string &what, uint64_t compared, uint64_t matching) {
         t.add({text_cell(what), text_cell("every comparison"),
                text_cell(std::to_string(matching) + " of " + std::to_string(compared)), text_cell("-"), text_cell("-"),
