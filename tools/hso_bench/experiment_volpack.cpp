@@ -216,8 +216,11 @@ void run_volpack(const BenchOptions &o, DatasetCache &data, Report &report, Find
         "Headline: VolPack's RMSE against hso's step " + ref_text + " image (premultiplied RGBA, all four "
         "channels), and the coarsest hso step whose RMSE against that image is at most VolPack's: bracketed "
         "by the measured steps (the last column names the coarsest measured one), then halved six times in "
-        "log(step), each midpoint rendered and scored; *hso RMSE* is that step's. The ratios are VolPack's "
-        "render time / hso's at that step: above 1x, hso is faster.");
+        "log(step), each midpoint rendered and scored; *hso RMSE* is that step's (where the coarsest measured "
+        "step already meets it, that step: a coarser one might too). hso's error does not fall monotonically "
+        "with the step at this scale (its fixed lattice rings), so this is a step where it crosses VolPack's, "
+        "not always the coarsest. The ratios are VolPack's render time / hso's at that step: above 1x, hso is "
+        "faster.");
     sec.tables.push_back(scenes);
     sec.tables.push_back(ladder);
     sec.tables.push_back(headline);
