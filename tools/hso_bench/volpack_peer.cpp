@@ -240,9 +240,9 @@ void table_at(const Scene &s, double v, float rgba[4]) {
     for (int c = 0; c < 4; ++c) rgba[c] = float(s.table[i * 4 + c] + t * (s.table[j * 4 + c] - s.table[i * 4 + c]));
 }
 
-void vp_check(vpContext *vpc, vpResult r, const char *what) {
+void vp_check(vpResult r, const char *what) {
     if (r != VP_OK)
-        throw ToolError(std::string("VolPack: ") + what + ": " + vpGetErrorString(r ? r : vpGetError(vpc)));
+        throw ToolError(std::string("VolPack: ") + what + ": " + vpGetErrorString(r));
 }
 
 double ms_since(std::chrono::steady_clock::time_point t0) {
@@ -260,6 +260,8 @@ int run(int argc, char **argv) {
     o.type = s.type;
     const hso_tools::VolumeFile v = hso_tools::load_volume(s.volume_path, o);
     const size_t count = size_t(v.voxel_count());
+    // VolPack takes the voxel array's size as an int.
+    if (count > size_t(INT32_MAX) / sizeof(uint16_t)) throw ToolError(s.volume_path + ": too large for VolPack");
     // The lookup shader's colour index must be a 2-byte field (vp_check.c), so every voxel is
     // one uint16 that both the shader and the classifier index.
     std::vector<uint16_t> voxels(count);
@@ -293,57 +295,57 @@ int run(int argc, char **argv) {
         ~Destroy() { vpDestroyContext(c); }
     } destroy{vpc};
     const int stride = int(sizeof(uint16_t));
-    vp_check(vpc, vpSetVolumeSize(vpc, int(s.dims[0]), int(s.dims[1]), int(s.dims[2])), "volume size");
-    vp_check(vpc, vpSetVoxelSize(vpc, stride, 1, 1, 1), "voxel size");
-    vp_check(vpc, vpSetVoxelField(vpc, 0, stride, 0, int(max_value)), "voxel field");
-    vp_check(vpc, vpSetRawVoxels(vpc, voxels.data(), int(count * sizeof(uint16_t)), stride, stride * int(s.dims[0]),
+    vp_check(vpSetVolumeSize(vpc, int(s.dims[0]), int(s.dims[1]), int(s.dims[2])), "volume size");
+    vp_check(vpSetVoxelSize(vpc, stride, 1, 1, 1), "voxel size");
+    vp_check(vpSetVoxelField(vpc, 0, stride, 0, int(max_value)), "voxel field");
+    vp_check(vpSetRawVoxels(vpc, voxels.data(), int(count * sizeof(uint16_t)), stride, stride * int(s.dims[0]),
                                  stride * int(s.dims[0] * s.dims[1])),
              "raw voxels");
-    vp_check(vpc, vpSetClassifierTable(vpc, 0, 0, opacity.data(), int(opacity.size() * sizeof(float))), "classifier");
-    vp_check(vpc, vpSetLookupShader(vpc, 3, 1, 0, colour.data(), int(colour.size() * sizeof(float)), 0, nullptr, 0),
+    vp_check(vpSetClassifierTable(vpc, 0, 0, opacity.data(), int(opacity.size() * sizeof(float))), "classifier");
+    vp_check(vpSetLookupShader(vpc, 3, 1, 0, colour.data(), int(colour.size() * sizeof(float)), 0, nullptr, 0),
              "shader");
-    vp_check(vpc, vpSetd(vpc, VP_MIN_VOXEL_OPACITY, 0.999 * kQuantum), "minimum voxel opacity");
-    vp_check(vpc, vpSetd(vpc, VP_MAX_RAY_OPACITY, s.termination), "maximum ray opacity");
+    vp_check(vpSetd(vpc, VP_MIN_VOXEL_OPACITY, 0.999 * kQuantum), "minimum voxel opacity");
+    vp_check(vpSetd(vpc, VP_MAX_RAY_OPACITY, s.termination), "maximum ray opacity");
 
     // The min-max octree speeds up every later classification (VolPack's manual advises it when
     // one volume is classified with several transfer functions). Nodes of 4 voxels, split where
     // they span more than 1/64 of the values (4 for 8-bit data, as VolPack's example).
     auto t0 = std::chrono::steady_clock::now();
-    vp_check(vpc, vpMinMaxOctreeThreshold(vpc, 0, std::max(1, int(max_value + 1) / 64)), "octree threshold");
-    vp_check(vpc, vpCreateMinMaxOctree(vpc, 0, 4), "octree");
+    vp_check(vpMinMaxOctreeThreshold(vpc, 0, std::max(1, int(max_value + 1) / 64)), "octree threshold");
+    vp_check(vpCreateMinMaxOctree(vpc, 0, 4), "octree");
     const double octree_ms = ms_since(t0);
     std::vector<double> classify_ms;
     for (uint32_t i = 0; i < s.classifications; ++i) {
         t0 = std::chrono::steady_clock::now();
-        vp_check(vpc, vpClassifyVolume(vpc), "classification");
+        vp_check(vpClassifyVolume(vpc), "classification");
         classify_ms.push_back(ms_since(t0));
     }
     int classified_bytes = 0;
     for (int option : {VP_VIEW_X_SIZE, VP_VIEW_Y_SIZE, VP_VIEW_Z_SIZE}) {
         int bytes = 0;
-        vp_check(vpc, vpGeti(vpc, option, &bytes), "classified size");
+        vp_check(vpGeti(vpc, option, &bytes), "classified size");
         classified_bytes += bytes;
     }
 
     double model[4][4];
     model_matrix(s, camera, model);
-    vp_check(vpc, vpCurrentMatrix(vpc, VP_PROJECT), "projection matrix");
-    vp_check(vpc, vpIdentityMatrix(vpc), "projection matrix");
-    vp_check(vpc, vpCurrentMatrix(vpc, VP_VIEW), "view matrix");
-    vp_check(vpc, vpIdentityMatrix(vpc), "view matrix");
-    vp_check(vpc, vpCurrentMatrix(vpc, VP_MODEL), "model matrix");
-    vp_check(vpc, vpSetMatrix(vpc, model), "model matrix");
+    vp_check(vpCurrentMatrix(vpc, VP_PROJECT), "projection matrix");
+    vp_check(vpIdentityMatrix(vpc), "projection matrix");
+    vp_check(vpCurrentMatrix(vpc, VP_VIEW), "view matrix");
+    vp_check(vpIdentityMatrix(vpc), "view matrix");
+    vp_check(vpCurrentMatrix(vpc, VP_MODEL), "model matrix");
+    vp_check(vpSetMatrix(vpc, model), "model matrix");
     std::vector<unsigned char> image(size_t(s.width) * s.height * 4);
-    vp_check(vpc, vpSetImage(vpc, image.data(), int(s.width), int(s.height), int(s.width * 4), VP_RGBA), "image");
+    vp_check(vpSetImage(vpc, image.data(), int(s.width), int(s.height), int(s.width * 4), VP_RGBA), "image");
 
     std::vector<double> render_ms;
     for (uint32_t f = 0; f < s.warmup + s.frames; ++f) {
         t0 = std::chrono::steady_clock::now();
-        vp_check(vpc, vpRenderClassifiedVolume(vpc), "render");
+        vp_check(vpRenderClassifiedVolume(vpc), "render");
         if (f >= s.warmup) render_ms.push_back(ms_since(t0));
     }
     int axis = 0;
-    vp_check(vpc, vpGeti(vpc, VP_VIEW_AXIS, &axis), "view axis");
+    vp_check(vpGeti(vpc, VP_VIEW_AXIS, &axis), "view axis");
 
     const std::string image_path = out_dir + "/image.rgba8";
     {
