@@ -72,7 +72,7 @@ void run_volpack(const BenchOptions &o, DatasetCache &data, Report &report, Find
     const std::string ref_text = step_text(o.peer_reference_step);
     Table scenes{"volpack_scenes",
                  {"dataset", "tf", "slices along", "opacity exponent", "classified MiB", "octree ms", "classify ms",
-                  "render ms", "RMSE vs hso", "max abs vs hso", "RMSE vs hso (bytes as stored)", "8-bit floor RMSE"}};
+                  "hso tf change ms", "render ms", "RMSE vs hso", "max abs vs hso", "RMSE vs hso (bytes as stored)", "8-bit floor RMSE"}};
     Table ladder{"volpack_hso_steps", {"dataset", "tf", "step", "hso RMSE vs own", "hso ms (2 workers)"}};
     Table headline{"volpack_headline",
                    {"dataset", "tf", "VolPack RMSE", "VolPack ms", "hso step", "hso RMSE", "hso ms (1 worker)",
@@ -87,8 +87,13 @@ void run_volpack(const BenchOptions &o, DatasetCache &data, Report &report, Find
             const std::string tf_label = kind + (shade_for(kind) ? " (unshaded)" : "");
             const hso_tools::TransferTable tf = load_table(transfer_function_path(o.tf_dir, bd, kind));
             const hso_transfer_function_desc tfd = tf.desc();
-            for (hso_engine *e : {one.get(), two.get()})
-                hso_tools::check(hso_engine_set_transfer_function(e, &tfd), "transfer function");
+            hso_tools::check(hso_engine_set_transfer_function(one.get(), &tfd), "transfer function");
+            // hso's price of a transfer-function change, as the engine times it (two workers).
+            std::vector<double> hso_tf_ms;
+            for (uint32_t r = 0; r < o.tf_repeats; ++r) {
+                hso_tools::check(hso_engine_set_transfer_function(two.get(), &tfd), "transfer function");
+                hso_tf_ms.push_back(double(two.info().transfer_function_ns) * 1e-6);
+            }
             const std::vector<Variant> hso_one{Variant{one.get(), Method::OctreeExact}};
             const std::vector<Variant> hso_two{Variant{two.get(), Method::OctreeExact}};
             auto scene = [&](double step) { return scene_desc(v, true, false, step); };
@@ -150,7 +155,8 @@ void run_volpack(const BenchOptions &o, DatasetCache &data, Report &report, Find
             const double vp_median = median_of(vp_ms);
             scenes.add({text_cell(name), text_cell(tf_label), text_cell(vp.principal_axis),
                         number_cell(vp.opacity_exponent, 4), number_cell(double(vp.classified_bytes) / 1048576.0, 1),
-                        number_cell(vp.octree_ms, 1), number_cell(median_of(classify_ms), 1), number_cell(vp_median, 2),
+                        number_cell(vp.octree_ms, 1), number_cell(median_of(classify_ms), 1),
+                        number_cell(median_of(hso_tf_ms), 3), number_cell(vp_median, 2),
                         number_cell(e.rmse, 6), number_cell(e.max_abs, 4), number_cell(stored.rmse, 6),
                         number_cell(floor.rmse, 6)});
             if (step > 0) {
@@ -206,8 +212,9 @@ void run_volpack(const BenchOptions &o, DatasetCache &data, Report &report, Find
         "floor* is hso's reference rounded to 8 bits against itself.");
     sec.paragraphs.push_back(
         "Times: VolPack's *classify* is vpClassifyVolume with the octree (its three run-length encoded copies, "
-        "paid on every transfer-function change; hso's transfer-function change is timed in the paper "
-        "section), *octree* the min-max octree (once per volume), *render* vpRenderClassifiedVolume into the "
+        "paid on every transfer-function change), *hso tf change* hso_engine_set_transfer_function as the engine "
+        "times it (hso_engine_info.transfer_function_ns, two workers), *octree* VolPack's min-max octree (once "
+        "per volume), *render* vpRenderClassifiedVolume into the "
         "caller's buffer; hso's is its render call. Medians over " + std::to_string(o.peer_rounds) +
         " round(s) x " + std::to_string(o.frames) + " frames after " + std::to_string(o.warmup) +
         " warm-up (" + std::to_string(o.tf_repeats) + " classifications per round), rounds alternating the "
