@@ -26,10 +26,10 @@
 namespace {
 
 constexpr uint32_t kSize = 96;
-// Measured: RMSE 0.0027 against hso's image; 0.0077 and 0.0076 against hso's half a pixel to
-// the side (x, y), 0.0101 seen from behind. The driver with its half-pixel offset left out gave
-// 0.0102 (0.0076 with it left out in x alone), with the other depth sign 0.0083. The bound sits
-// between, with room on both sides.
+// Measured: RMSE 0.0029 against hso's image; 0.0077 against hso's half a pixel to the side
+// (either axis), 0.0101 seen from behind. The driver with its half-pixel offset left out gave
+// 0.0102 (0.0077 with it left out along x alone, 0.0074 along y alone), with the other depth
+// sign 0.0083. The bound sits between, with room on both sides.
 constexpr double kBound = 0.0045;
 
 // 40 x 36 x 28 voxels of spacing (1, 1, 1.5): two Gaussian blobs (sigma 3 world units), their

@@ -72,7 +72,8 @@ void run_volpack(const BenchOptions &o, DatasetCache &data, Report &report, Find
     const std::string ref_text = step_text(o.peer_reference_step);
     Table scenes{"volpack_scenes",
                  {"dataset", "tf", "slices along", "opacity exponent", "classified MiB", "octree ms", "classify ms",
-                  "hso tf change ms", "render ms", "RMSE vs hso", "max abs vs hso", "RMSE vs hso (bytes as stored)", "8-bit floor RMSE"}};
+                  "hso tf change ms", "render ms", "RMSE vs hso", "max abs vs hso", "RMSE vs hso (bytes read as midpoints)",
+                  "8-bit floor RMSE"}};
     Table ladder{"volpack_hso_steps", {"dataset", "tf", "step", "hso RMSE vs own", "hso ms (2 workers)"}};
     Table headline{"volpack_headline",
                    {"dataset", "tf", "VolPack RMSE", "VolPack ms", "hso step", "hso RMSE", "hso ms (1 worker)",
@@ -108,7 +109,7 @@ void run_volpack(const BenchOptions &o, DatasetCache &data, Report &report, Find
             VolpackRun vp = run_volpack_peer(driver, scene_text, o.size, o.peer_timeout);
             version = vp.version;
             const ImageError e = image_error(vp.image, reference);
-            const ImageError stored = image_error(vp.stored, reference);
+            const ImageError midpoint = image_error(vp.midpoint, reference);
             const ImageError floor = image_error(quantised(reference), reference);
             if (!o.out_dir.empty()) {
                 const std::string file = "volpack_" + name + "_" + kind + ".png";
@@ -157,7 +158,7 @@ void run_volpack(const BenchOptions &o, DatasetCache &data, Report &report, Find
                         number_cell(vp.opacity_exponent, 4), number_cell(double(vp.classified_bytes) / 1048576.0, 1),
                         number_cell(vp.octree_ms, 1), number_cell(median_of(classify_ms), 1),
                         number_cell(median_of(hso_tf_ms), 3), number_cell(vp_median, 2),
-                        number_cell(e.rmse, 6), number_cell(e.max_abs, 4), number_cell(stored.rmse, 6),
+                        number_cell(e.rmse, 6), number_cell(e.max_abs, 4), number_cell(midpoint.rmse, 6),
                         number_cell(floor.rmse, 6)});
             if (step > 0) {
                 const double ms1 = median_of(one_ms), ms2 = median_of(two_ms);
@@ -207,9 +208,12 @@ void run_volpack(const BenchOptions &o, DatasetCache &data, Report &report, Find
         "through one slice in voxel-index units, hso per smallest spacing of world distance: for anisotropic "
         "data (cthead) the driver raises hso's opacities to the *opacity exponent* that makes the two agree "
         "for this view, which ties the classification to the view. VolPack keeps each voxel's opacity in 8 "
-        "bits (truncated: the driver adds half a quantum so it rounds) and writes an 8-bit image (truncated: "
-        "a byte b > 0 is read as (b + 0.5) / 255; *bytes as stored* scores b / 255 instead). The *8-bit "
-        "floor* is hso's reference rounded to 8 bits against itself.");
+        "bits by truncation, which loses every voxel under 1/255 (hydrogen's RMSE went from 0.0015 to 0.0069): "
+        "the driver adds half a quantum to each non-zero opacity so that it rounds. Its image is 8-bit, also "
+        "truncated, and is scored as VolPack wrote it (byte / 255); *bytes read as midpoints* scores (b + 0.5) "
+        "/ 255 for b > 0 instead, the unbiased reading, which comes out higher on most scenes because "
+        "VolPack's pre-classified images are a little more opaque than hso's and truncation offsets part of "
+        "that. The *8-bit floor* is hso's reference rounded to 8 bits against itself.");
     sec.paragraphs.push_back(
         "Times: VolPack's *classify* is vpClassifyVolume with the octree (its three run-length encoded copies, "
         "paid on every transfer-function change), *hso tf change* hso_engine_set_transfer_function as the engine "

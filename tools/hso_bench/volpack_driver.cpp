@@ -90,10 +90,10 @@ VolpackRun run_volpack_peer(const std::string &driver, const std::string &scene_
     const size_t bytes = size_t(size) * size * 4;
     const std::vector<unsigned char> pixels = read_driver_file(dir.path + "/image.rgba8", bytes, kDriver);
     run.image.resize(bytes);
-    run.stored.resize(bytes);
+    run.midpoint.resize(bytes);
     for (size_t i = 0; i < bytes; ++i) {
-        run.stored[i] = float(pixels[i]) / 255.0f;
-        run.image[i] = pixels[i] ? (float(pixels[i]) + 0.5f) / 255.0f : 0.0f;
+        run.image[i] = float(pixels[i]) / 255.0f;
+        run.midpoint[i] = pixels[i] ? (float(pixels[i]) + 0.5f) / 255.0f : 0.0f;
     }
     return run;
 }

@@ -40,10 +40,10 @@ struct VolpackRun {
     uint64_t classified_bytes = 0;   // its three run-length encoded copies
     double octree_ms = 0;            // the min-max octree, once per volume
     std::vector<double> classify_ms, render_ms;
-    // VolPack's 8-bit image as floats, row 0 at the top, premultiplied: `stored` is byte / 255;
-    // `image` reads a byte b > 0 as (b + 0.5) / 255, the middle of the values VolPack's
-    // truncation maps to b, so that it carries rounding noise as any rounded 8-bit image does.
-    std::vector<float> image, stored;
+    // VolPack's 8-bit image as floats, row 0 at the top, premultiplied: `image` is byte / 255,
+    // as VolPack wrote it; `midpoint` reads a byte b > 0 as (b + 0.5) / 255, the middle of the
+    // values VolPack's truncation to 8 bits maps to b.
+    std::vector<float> image, midpoint;
 };
 
 // Runs the driver on `scene_text` (volpack_scene_text) at size x size; throws ToolError with the

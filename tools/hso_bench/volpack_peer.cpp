@@ -27,8 +27,9 @@
 //   through one slice in voxel-index units; hso's is per reference voxel (the smallest spacing)
 //   of world distance, so for anisotropic data the opacity given is raised to the exponent that
 //   turns one into the other for this view (1 for isotropic data). VolPack stores each voxel's
-//   opacity in 8 bits by truncation; half a quantum is added to every non-zero entry so that it
-//   rounds instead, and voxels that round to 0 are discarded (VP_MIN_VOXEL_OPACITY).
+//   opacity in 8 bits by truncation, which would lose every voxel under 1/255; half a quantum is
+//   added to every non-zero entry so that it rounds instead, and voxels that round to 0 are
+//   discarded (VP_MIN_VOXEL_OPACITY), which changes no pixel.
 // - Early ray termination at hso's termination opacity (VP_MAX_RAY_OPACITY).
 #include <volpack.h>
 
