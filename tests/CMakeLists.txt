@@ -256,9 +256,10 @@ if(TARGET hso-render AND TARGET hso-diff AND Python3_Interpreter_FOUND)
 endif()
 
 # hso-view (issue 13): its HTTP side (token, assets, frames equal to hso-render's files, bad
-# requests, a newer frame cancelling the one in flight, shutdown), then the page in headless
-# chromium through Selenium (skips without chromium, chromedriver or python3-selenium). Debian's
-# python3 is the one python3-selenium installs into.
+# requests, a newer frame cancelling the one in flight, shutdown), what the page's controls ask
+# of it (issue 29: modes, views, clipping, slices, label maps, presets), then the page in
+# headless chromium through Selenium (skips without chromium, chromedriver or python3-selenium).
+# Debian's python3 is the one python3-selenium installs into.
 if(TARGET hso-view AND TARGET hso-render AND Python3_Interpreter_FOUND)
   set(view_python ${Python3_EXECUTABLE})
   if(EXISTS /usr/bin/python3)
@@ -266,13 +267,15 @@ if(TARGET hso-view AND TARGET hso-render AND Python3_Interpreter_FOUND)
   endif()
   add_test(NAME view_api COMMAND ${view_python} ${CMAKE_CURRENT_SOURCE_DIR}/view/view_api_test.py
                                  $<TARGET_FILE:hso-view> $<TARGET_FILE:hso-render> ${HSO_DATA_DIR})
+  add_test(NAME view_features COMMAND ${view_python} ${CMAKE_CURRENT_SOURCE_DIR}/view/view_features_test.py
+                                      $<TARGET_FILE:hso-view> $<TARGET_FILE:hso-render> ${HSO_DATA_DIR})
   add_test(NAME view_browser COMMAND ${view_python} ${CMAKE_CURRENT_SOURCE_DIR}/view/view_browser_test.py
                                      $<TARGET_FILE:hso-view> $<TARGET_FILE:hso-render> ${HSO_DATA_DIR})
   # Issue 27: hostile connections, headers and bodies, over raw sockets (view_load.py measures
   # the same under load; it times things, so it is not a test).
   add_test(NAME view_limits COMMAND ${view_python} ${CMAKE_CURRENT_SOURCE_DIR}/view/view_limits_test.py
                                     $<TARGET_FILE:hso-view> ${HSO_DATA_DIR})
-  set_tests_properties(view_api view_browser view_limits PROPERTIES SKIP_RETURN_CODE 77 LABELS "view")
+  set_tests_properties(view_api view_features view_browser view_limits PROPERTIES SKIP_RETURN_CODE 77 LABELS "view")
 endif()
 
 # The other tests that start tool processes (hso-render, hso-info, hso-view, some reading DICOM
@@ -280,7 +283,7 @@ endif()
 # 1500 s is CTest's own default when include(CTest) sets one (enable_testing() alone sets
 # none): about ten times the slowest of them, cli_hostile_input (70 s Release, 140 s ASan, with
 # ctest -j2 on two cores).
-foreach(spawning_test io_library tools_cli cli_hostile_input cli_write_safety view_api view_browser view_limits)
+foreach(spawning_test io_library tools_cli cli_hostile_input cli_write_safety view_api view_features view_browser view_limits)
   if(TEST ${spawning_test})
     set_tests_properties(${spawning_test} PROPERTIES TIMEOUT 1500)
   endif()

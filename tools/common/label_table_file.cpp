@@ -49,11 +49,7 @@ double number(const std::string &token, double lo, double hi, const std::string 
 }  // namespace
 
 LabelTable parse_label_table(const std::string &text, const std::string &source, double opacity_scale) {
-    struct Entry {
-        uint32_t label;
-        float rgba[4];
-    };
-    std::vector<Entry> entries;
+    std::vector<LabelEntry> entries;
     std::vector<uint32_t> line_of;  // line of each listed label, for duplicates
     std::istringstream in(text);
     std::string line;
@@ -72,11 +68,13 @@ LabelTable parse_label_table(const std::string &text, const std::string &source,
             }
         }
         if (!line.empty() && line.back() == '\r') line.pop_back();
-        Entry e{};
+        LabelEntry e{};
         const size_t quote = line.find('"');
         if (quote != std::string::npos) {
             // ITK-SNAP: index R G B A visible mesh "name"
-            if (line.find('"', quote + 1) == std::string::npos) throw ToolError(where + ": the label name's closing quote is missing");
+            const size_t closing = line.find('"', quote + 1);
+            if (closing == std::string::npos) throw ToolError(where + ": the label name's closing quote is missing");
+            e.name = line.substr(quote + 1, closing - quote - 1);
             std::istringstream fields(line.substr(0, quote));
             std::vector<std::string> f;
             for (std::string t; fields >> t;) f.push_back(t);
@@ -86,7 +84,7 @@ LabelTable parse_label_table(const std::string &text, const std::string &source,
             e.label = uint32_t(whole(f[0], 0, max_label, where, "label"));
             for (int c = 0; c < 3; ++c) e.rgba[c] = float(whole(f[1 + c], 0, 255, where, "colour") / 255.0);
             e.rgba[3] = float(number(f[4], 0, 1, where, "opacity"));
-            if (whole(f[5], 0, 1, where, "visible flag") == 0) e.rgba[3] = 0.0f;
+            e.visible = whole(f[5], 0, 1, where, "visible flag") == 1;
         } else {
             // 3D Slicer: index name R G B A
             std::istringstream fields(line);
@@ -97,10 +95,11 @@ LabelTable parse_label_table(const std::string &text, const std::string &source,
                 throw ToolError(where + ": expected 'index name R G B A' (3D Slicer colour table, 0 .. 255), found " +
                                 std::to_string(f.size()) + " fields");
             e.label = uint32_t(whole(f[0], 0, max_label, where, "label"));
+            e.name = f[1];
             for (int c = 0; c < 3; ++c) e.rgba[c] = float(whole(f[2 + c], 0, 255, where, "colour") / 255.0);
             e.rgba[3] = float(whole(f[5], 0, 255, where, "opacity") / 255.0);
+            e.visible = true;
         }
-        e.rgba[3] = float(std::fmin(1.0, double(e.rgba[3]) * opacity_scale));
         for (size_t i = 0; i < entries.size(); ++i)
             if (entries[i].label == e.label)
                 throw ToolError(where + ": label " + std::to_string(e.label) + " is listed twice (first on line " +
@@ -112,11 +111,14 @@ LabelTable parse_label_table(const std::string &text, const std::string &source,
     if (entries.empty()) throw ToolError(source + ": no labels (lines 'index name R G B A')");
     LabelTable t;
     t.rgba.assign(4 * size_t(largest + 1), 0.0f);
-    for (const Entry &e : entries) {
-        for (int c = 0; c < 4; ++c) t.rgba[4 * size_t(e.label) + c] = e.rgba[c];
+    for (const LabelEntry &e : entries) {
+        float *c = &t.rgba[4 * size_t(e.label)];
+        for (int k = 0; k < 3; ++k) c[k] = e.rgba[k];
+        c[3] = e.visible ? float(std::fmin(1.0, double(e.rgba[3]) * opacity_scale)) : 0.0f;
         ++t.listed;
-        t.visible += e.rgba[3] > 0.0f;
+        t.visible += c[3] > 0.0f;
     }
+    t.entries = std::move(entries);
     return t;
 }
 

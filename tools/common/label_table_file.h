@@ -14,8 +14,16 @@
 
 namespace hso_tools {
 
+struct LabelEntry {
+    uint32_t label;
+    std::string name;          // "" when the file gives none
+    float rgba[4];             // as the file gives it (opacity before any scale)
+    bool visible;              // ITK-SNAP's visible flag (Slicer tables: always); hidden = opacity 0
+};
+
 struct LabelTable {
     std::vector<float> rgba;   // entry v = label v; entries = largest label listed + 1
+    std::vector<LabelEntry> entries;  // the labels as the file lists them, in its order
     uint32_t listed = 0;       // labels the file names
     uint32_t visible = 0;      // of those, with opacity > 0
     hso_transfer_function_desc desc() const;  // labels = 1

@@ -1,5 +1,5 @@
 # hso-view: the volume in a browser (see main.cpp). The page in page/ is compiled in.
-set(page_files index.html viewer.css tf_editor.js viewer.js)
+set(page_files index.html viewer.css tf_editor.js orientation_cube.js slice_panes.js clip_controls.js label_list.js viewer.js)
 list(TRANSFORM page_files PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/page/)
 string(REPLACE ";" "|" page_files_arg "${page_files}")
 add_custom_command(
@@ -16,6 +16,8 @@ add_executable(hso-view
   frame_request.cpp
   view_server.cpp
   http_text.cpp
+  preset_fit.cpp
+  slice_panes.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/page_assets.cpp)
 # Beside hso-render (build/tools/), where the README and the tests look for the tools.
 set_target_properties(hso-view PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/..)

@@ -20,16 +20,21 @@ struct EncodedFrame {
     const char *mime = "image/png";
     double render_ms = 0;  // the engine's own time for the frame (hso_render_stats)
     uint64_t samples = 0;
+    // The camera's right, up and back (towards the eye) in the world, unit vectors: the page
+    // turns its orientation cube with them.
+    double right[3] = {}, up[3] = {}, back[3] = {};
 };
 
 class FrameRenderer {
    public:
-    FrameRenderer(const hso_tools::VolumeFile &volume, uint32_t threads, float up_sign);
+    // `labels`: the volume is a label map (hso-view --labels), coloured by label tables.
+    FrameRenderer(const hso_tools::VolumeFile &volume, uint32_t threads, bool labels);
 
-    // Renders `frame` with the transfer function `tf_text` (the format of --tf files; set on the
-    // engine only when it differs from the last one) into PNG or JPEG bytes. False when a newer
-    // request superseded this one (nothing is written to *out then). Throws UsageError for a
-    // bad transfer function, ToolError when the engine refuses the frame.
+    // Renders `frame` with `tf_text`, the transfer function in the format of --tf files (or,
+    // for a label map, the label table in the format of --labels files), set on the engine only
+    // when it differs from the last one, into PNG or JPEG bytes. False when a newer request
+    // superseded this one (nothing is written to *out then). Throws UsageError for a bad
+    // function or table, ToolError when the engine refuses the frame.
     bool render(const FrameRequest &frame, const std::string &tf_text, EncodedFrame *out);
 
     // Cancels the frame in flight and every waiting request (for shutting down).
@@ -50,9 +55,9 @@ class FrameRenderer {
 
     const hso_tools::VolumeFile &volume_;
     hso_tools::EngineSession session_;
-    const float up_sign_;
+    const bool labels_;
     std::mutex engine_mutex_;          // held for the whole of a transfer-function change and render
-    std::string current_tf_;           // under engine_mutex_
+    std::string current_tf_;           // under engine_mutex_: the text, and the label opacity
     mutable std::mutex state_mutex_;   // guards the fields below
     uint64_t ticket_ = 0;              // the newest request's number
     uint32_t *in_flight_cancel_ = nullptr;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common/cli.h"
+#include "common/orientation.h"
 #include "common/tool_error.h"
 
 namespace hso_view {
@@ -12,37 +13,112 @@ using hso_tools::UsageError;
 
 namespace {
 
-std::string shortest(double v) {
+template <class T>
+std::string shortest(T v) {
     char text[64];
     const auto r = std::to_chars(text, text + sizeof text, v);
     return std::string(text, r.ptr);
 }
 
+std::vector<std::string> split(const std::string &text, char sep) {
+    std::vector<std::string> parts;
+    size_t start = 0;
+    for (size_t cut; (cut = text.find(sep, start)) != std::string::npos; start = cut + 1)
+        parts.push_back(text.substr(start, cut - start));
+    parts.push_back(text.substr(start));
+    return parts;
+}
+
+const char *mode_name(hso_mode m) { return m == HSO_MODE_MIP ? "mip" : m == HSO_MODE_MINIP ? "minip" : "composite"; }
+
 }  // namespace
 
-FrameRequest parse_frame_request(const std::multimap<std::string, std::string> &params) {
+FrameRequest parse_frame_request(const std::multimap<std::string, std::string> &params, const VolumeShape &shape) {
     FrameRequest f;
+    hso_tools::RenderOptions &o = f.scene;
+    o.has_elevation = true;  // the page always orbits from its own elevation (20 unless it says)
     for (auto it = params.begin(); it != params.end(); ++it) {
         const std::string &key = it->first, &text = it->second;
         if (params.count(key) > 1) throw UsageError("parameter '" + key + "' is given more than once");
         const std::string what = "parameter '" + key + "'";
         // The ranges are hso-render's, so every frame the page gets has a command that works.
-        if (key == "az") f.azimuth = hso_tools::parse_number(text, what, -1e6, 1e6);
-        else if (key == "el") f.elevation = hso_tools::parse_number(text, what, -1e6, 1e6);
-        else if (key == "dist") f.distance = hso_tools::parse_number(text, what, 1e-3, 1e4);
-        else if (key == "panx") f.pan_x = hso_tools::parse_number(text, what, -1e3, 1e3);
-        else if (key == "pany") f.pan_y = hso_tools::parse_number(text, what, -1e3, 1e3);
-        else if (key == "w") f.width = hso_tools::parse_integer(text, what, 1, kMaxFrameSide);
-        else if (key == "h") f.height = hso_tools::parse_integer(text, what, 1, kMaxFrameSide);
-        else if (key == "step") f.step = hso_tools::parse_number(text, what, 1.0 / 1024, 64);
-        else if (key == "shade") f.shade = hso_tools::parse_integer(text, what, 0, 1) == 1;
-        else if (key == "format") {
+        if (key == "az") o.azimuth = hso_tools::parse_number(text, what, -1e6, 1e6);
+        else if (key == "el") o.elevation = hso_tools::parse_number(text, what, -1e6, 1e6);
+        else if (key == "dist") o.distance = hso_tools::parse_number(text, what, 1e-3, 1e4);
+        else if (key == "panx") o.pan[0] = hso_tools::parse_number(text, what, -1e3, 1e3);
+        else if (key == "pany") o.pan[1] = hso_tools::parse_number(text, what, -1e3, 1e3);
+        else if (key == "w") o.width = hso_tools::parse_integer(text, what, 1, kMaxFrameSide);
+        else if (key == "h") o.height = hso_tools::parse_integer(text, what, 1, kMaxFrameSide);
+        else if (key == "step") o.step = float(hso_tools::parse_number(text, what, 1.0 / 1024, 64));
+        else if (key == "shade") o.shade = hso_tools::parse_integer(text, what, 0, 1) == 1;
+        else if (key == "view") {
+            double eye[3], up[3];
+            if (!hso_tools::anatomical_view(text, eye, up))
+                throw UsageError(what + ": '" + text + "' is not one of anterior|posterior|left|right|superior|inferior");
+            o.view = text;
+        } else if (key == "mode")
+            f.mode = hso_tools::pick<hso_mode>(what, text, {{"composite", HSO_MODE_COMPOSITE}, {"mip", HSO_MODE_MIP},
+                                                            {"minip", HSO_MODE_MINIP}});
+        else if (key == "clip") {
+            const std::vector<std::string> planes = split(text, ';');
+            if (planes.size() > HSO_MAX_CLIP_PLANES)
+                throw UsageError(what + ": at most " + std::to_string(HSO_MAX_CLIP_PLANES) + " planes");
+            for (const std::string &plane : planes) {
+                const std::vector<double> p = hso_tools::parse_list(plane, ',', 4, what, -1e30, 1e30);
+                if (p[0] == 0 && p[1] == 0 && p[2] == 0) throw UsageError(what + ": a plane's normal is zero");
+                o.clip_planes.push_back({float(p[0]), float(p[1]), float(p[2]), float(p[3])});
+            }
+        } else if (key == "crop") {
+            const std::vector<double> box = hso_tools::parse_list(text, ',', 6, what, 0, HSO_MAX_DIM - 1);
+            for (int axis = 0; axis < 3; ++axis) {
+                const double first = box[size_t(2 * axis)], last = box[size_t(2 * axis + 1)];
+                if (first != std::floor(first) || last != std::floor(last))
+                    throw UsageError(what + " takes whole voxel numbers");
+                if (first > last || last >= shape.dims[axis])
+                    throw UsageError(what + ": " + "xyz"[axis] + " voxels " + shortest(first) + " .. " +
+                                     shortest(last) + " are not within 0 .. " + std::to_string(shape.dims[axis] - 1));
+                o.crop_box[2 * axis] = uint32_t(first);
+                o.crop_box[2 * axis + 1] = uint32_t(last);
+            }
+            o.crop = true;
+        } else if (key == "labelopacity") {
+            if (!shape.labels) throw UsageError(what + " is for label maps (hso-view --labels FILE)");
+            f.label_opacity = hso_tools::parse_number(text, what, 0, 1e6);
+        } else if (key == "format") {
             if (text == "png") f.encoding = FrameEncoding::png;
             else if (text == "jpeg") f.encoding = FrameEncoding::jpeg;
             else throw UsageError(what + ": '" + text + "' is not png or jpeg");
         } else throw UsageError("unknown parameter '" + key + "'");
     }
+    // hso-render refuses these too.
+    if (f.mode != HSO_MODE_COMPOSITE && o.shade)
+        throw UsageError(std::string("mode ") + mode_name(f.mode) + " takes no shading (a projection has no lighting)");
+    if (f.mode != HSO_MODE_COMPOSITE && shape.labels)
+        throw UsageError(std::string("mode ") + mode_name(f.mode) + ": a label map is composited (labels have no order to project)");
     return f;
+}
+
+SliceRequest parse_slice_request(const std::multimap<std::string, std::string> &params, const uint32_t normal_dims[3],
+                                 bool labels) {
+    SliceRequest s;
+    bool has_pane = false, has_lo = false, has_hi = false;
+    for (auto it = params.begin(); it != params.end(); ++it) {
+        const std::string &key = it->first, &text = it->second;
+        if (params.count(key) > 1) throw UsageError("parameter '" + key + "' is given more than once");
+        const std::string what = "parameter '" + key + "'";
+        if (key == "pane") s.pane = int(hso_tools::parse_integer(text, what, 0, 2)), has_pane = true;
+        else if (key == "index") s.index = hso_tools::parse_integer(text, what, 0, HSO_MAX_DIM - 1);
+        else if (key == "lo" && !labels) s.lo = hso_tools::parse_number(text, what, -1e30, 1e30), has_lo = true;
+        else if (key == "hi" && !labels) s.hi = hso_tools::parse_number(text, what, -1e30, 1e30), has_hi = true;
+        else throw UsageError("unknown parameter '" + key + "'" + (labels && (key == "lo" || key == "hi") ?
+                              " (a label map's slices are coloured by its label table)" : ""));
+    }
+    if (!has_pane) throw UsageError("parameter 'pane' (0, 1 or 2) is missing");
+    if (!labels && (!has_lo || !has_hi)) throw UsageError("parameters 'lo' and 'hi' (the grey window) are missing");
+    if (s.index >= normal_dims[s.pane])
+        throw UsageError("parameter 'index': " + std::to_string(s.index) + " is outside 0 .. " +
+                         std::to_string(normal_dims[s.pane] - 1));
+    return s;
 }
 
 std::string shell_word(const std::string &arg) {
@@ -58,15 +134,25 @@ std::string shell_word(const std::string &arg) {
 
 std::string render_command(const FrameRequest &f, const VolumeSource &source, const std::string &tf_file,
                            const std::string &output) {
+    const hso_tools::RenderOptions &o = f.scene;
     std::string cmd = "hso-render";
     for (const std::string &a : source.args) cmd += " " + shell_word(a);
-    cmd += " --tf " + shell_word(tf_file);
-    cmd += " --azimuth " + shortest(f.azimuth) + " --elevation " + shortest(f.elevation) + " --distance " +
-           shortest(f.distance);
-    if (f.pan_x != 0.0 || f.pan_y != 0.0) cmd += " --pan " + shortest(f.pan_x) + " " + shortest(f.pan_y);
-    cmd += " --size " + std::to_string(f.width) + "x" + std::to_string(f.height);
-    cmd += " --step " + shortest(f.step);
-    if (f.shade) cmd += " --shade";
+    cmd += (source.labels ? " --labels " : " --tf ") + shell_word(tf_file);
+    if (source.labels && f.label_opacity != 1.0) cmd += " --label-opacity " + shortest(f.label_opacity);
+    if (f.mode != HSO_MODE_COMPOSITE) cmd += std::string(" --mode ") + mode_name(f.mode);
+    if (!o.view.empty()) cmd += " --view " + o.view;
+    cmd += " --azimuth " + shortest(o.azimuth) + " --elevation " + shortest(o.elevation) + " --distance " +
+           shortest(o.distance);
+    if (o.pan[0] != 0.0 || o.pan[1] != 0.0) cmd += " --pan " + shortest(o.pan[0]) + " " + shortest(o.pan[1]);
+    cmd += " --size " + std::to_string(o.width) + "x" + std::to_string(o.height);
+    cmd += " --step " + shortest(o.step);
+    if (o.shade) cmd += " --shade";
+    for (const auto &p : o.clip_planes)
+        cmd += " --clip " + shortest(p[0]) + " " + shortest(p[1]) + " " + shortest(p[2]) + " " + shortest(p[3]);
+    if (o.crop) {
+        cmd += " --crop";
+        for (uint32_t c : o.crop_box) cmd += " " + std::to_string(c);
+    }
     cmd += " --threads " + std::to_string(source.threads);
     cmd += " -o " + shell_word(output);
     return cmd;

@@ -1,12 +1,15 @@
 // One frame as the page asks for it: the view, the image size and the rendering settings, read
-// and range-checked from the query string; and the hso-render command line that renders the
-// same frame, bit for bit (the page shows it, the browser test runs it).
+// and range-checked from the query string into hso-render's own options (RenderOptions, so the
+// camera and the render desc are made by the same code as hso-render's); and the hso-render
+// command line that renders the same frame, bit for bit (the page shows it, the tests run it).
 #pragma once
 
 #include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
+
+#include "common/render_options.h"
 
 namespace hso_view {
 
@@ -16,28 +19,49 @@ constexpr uint32_t kMaxFrameSide = 4096;
 enum class FrameEncoding { png, jpeg };
 
 struct FrameRequest {
-    // The orbit camera of hso-render: degrees, bounding-box diagonals, image heights.
-    double azimuth = 0, elevation = 20, distance = 1.5, pan_x = 0, pan_y = 0;
-    uint32_t width = 512, height = 512;
-    double step = 0.5;  // reference voxels, as hso-render's --step
-    bool shade = false;
+    // az el dist panx pany w h step shade view clip crop, as hso-render's --azimuth ...
+    hso_tools::RenderOptions scene;
+    hso_mode mode = HSO_MODE_COMPOSITE;  // mode=composite|mip|minip (--mode)
+    double label_opacity = 1.0;          // labelopacity= (--label-opacity; label maps only)
     FrameEncoding encoding = FrameEncoding::png;
 };
 
-// The query parameters (az, el, dist, panx, pany, w, h, step, shade=0|1, format=png|jpeg); a
-// missing one keeps its default. Throws hso_tools::UsageError naming the parameter for an
-// unknown or repeated one, or a value out of hso-render's range.
-FrameRequest parse_frame_request(const std::multimap<std::string, std::string> &params);
+// What the server knows of the volume that a request is checked against.
+struct VolumeShape {
+    uint32_t dims[3] = {1, 1, 1};
+    bool labels = false;  // hso-view --labels: a label map, coloured by a label table
+};
+
+// The query parameters (az, el, dist, panx, pany, w, h, step, shade=0|1, format=png|jpeg,
+// view=anterior|..., mode=composite|mip|minip, clip=NX,NY,NZ,D;... (up to 6 planes),
+// crop=X0,X1,Y0,Y1,Z0,Z1, labelopacity=S); a missing one keeps hso-render's default. Throws
+// hso_tools::UsageError naming the parameter for an unknown or repeated one, a value out of
+// hso-render's range, or a combination hso-render refuses (shading or labels with a projection).
+FrameRequest parse_frame_request(const std::multimap<std::string, std::string> &params, const VolumeShape &shape);
+
+// One slice pane's image (slice_panes.h): pane=0|1|2 (axial, coronal, sagittal), index=K along
+// its normal, and for a scalar volume the grey window lo=L&hi=H (a label map's colours come
+// with the request's body, the page's label table).
+struct SliceRequest {
+    int pane = 0;
+    uint32_t index = 0;
+    double lo = 0, hi = 1;
+};
+// Throws hso_tools::UsageError as parse_frame_request does; `normal_dims` = the number of
+// slices of each pane.
+SliceRequest parse_slice_request(const std::multimap<std::string, std::string> &params, const uint32_t normal_dims[3],
+                                 bool labels);
 
 // What the command needs besides the frame: how hso-view was told to read the volume.
 struct VolumeSource {
     std::vector<std::string> args;  // the volume path, then --dims/--type/--spacing as given
     uint32_t threads = 2;
+    bool labels = false;            // the command takes --labels TABLE instead of --tf
 };
 
-// "hso-render VOLUME ... --tf TF_FILE ... -o OUT": each number printed as the shortest text
-// that reads back as the same double, so hso-render renders exactly the frame hso-view did.
-// Arguments are quoted for a POSIX shell where they need it.
+// "hso-render VOLUME ... --tf TF_FILE ... -o OUT" (or --labels TF_FILE for a label map): each
+// number printed as the shortest text that reads back as the same value, so hso-render renders
+// exactly the frame hso-view did. Arguments are quoted for a POSIX shell where they need it.
 std::string render_command(const FrameRequest &frame, const VolumeSource &source, const std::string &tf_file,
                            const std::string &output);
 

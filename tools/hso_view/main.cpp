@@ -20,12 +20,16 @@
 #endif
 #include "common/formats/slice_stack_reader.h"
 #include "common/json_writer.h"
+#include "common/label_table_file.h"
+#include "common/orientation.h"
 #include "common/progress.h"
 #include "common/tool_error.h"
 #include "common/transfer_function_file.h"
 #include "common/volume_file.h"
 #include "common/volume_statistics.h"
 #include "frame_renderer.h"
+#include "preset_fit.h"
+#include "slice_panes.h"
 #include "view_server.h"
 
 extern char **environ;
@@ -38,12 +42,18 @@ namespace {
 const char *kUsage = R"(usage: hso-view VOLUME [options]
 
 Shows VOLUME (any volume hso-render reads) in a web browser: drag to orbit, wheel to zoom,
-shift-drag to pan, and edit the transfer function over the volume's histogram. Frames render
-here and stream to the page; the page shows the hso-render command of the frame in view.
+shift-drag to pan; edit the transfer function over the volume's histogram, window and level;
+composite, MIP or MinIP; clip planes and a crop box; the six anatomical views; three slice
+panes with a linked crosshair. Frames render here and stream to the page, a coarse one first,
+then finer; the page copies the hso-render command of the frame in view and saves its PNG.
 
 volume      --dims X Y Z  --type uint8|uint16|int16|float32  --spacing X Y Z  --series N|UID
             --max-voxels N  (as hso-render)
             --tf FILE|PRESET  (the function the page starts with; default: the dataset's preset)
+            --labels FILE  (the volume is a label map, coloured by FILE, a 3D Slicer colour
+                           table or ITK-SNAP label file, as hso-render --labels; the page lists
+                           the labels, each with its colour, and shows or hides each one)
+            --label-opacity S  (1: the opacity scale the page starts with)
 server      --port N (8080; 0 = any free port)  --bind ADDR (127.0.0.1)
             --no-browser  (print the URL only; otherwise xdg-open opens it)
 limits      --max-connections N (256; one more is closed at once)  --idle-timeout S (10: a
@@ -53,7 +63,8 @@ rendering   --threads N (2)
 )";
 
 struct Options {
-    std::string volume_path, tf, bind = "127.0.0.1";
+    std::string volume_path, tf, labels, bind = "127.0.0.1";
+    double label_opacity = 1.0;
     VolumeOverrides overrides;
     std::vector<std::string> volume_args;  // the path and overrides, for the page's commands
     int port = 8080;
@@ -72,6 +83,8 @@ Options parse(int argc, char **argv) {
             std::exit(0);
         } else if (read_volume_option(r, a, &o.overrides, &o.volume_args)) {
         } else if (a == "--tf") o.tf = r.value(a);
+        else if (a == "--labels") o.labels = r.value(a);
+        else if (a == "--label-opacity") o.label_opacity = r.number(a, 0, 1e6);
         else if (a == "--port") o.port = int(r.integer(a, 0, 65535));
         else if (a == "--bind") o.bind = r.value(a);
         else if (a == "--no-browser") o.browser = false;
@@ -86,6 +99,8 @@ Options parse(int argc, char **argv) {
         else throw UsageError("more than one volume given: '" + o.volume_path + "' and '" + a + "'");
     }
     if (o.volume_path.empty()) throw UsageError("no volume given (see --help)");
+    if (!o.labels.empty() && !o.tf.empty()) throw UsageError("--labels FILE colours the labels; it takes no --tf");
+    if (o.label_opacity != 1.0 && o.labels.empty()) throw UsageError("--label-opacity needs --labels FILE");
     // Absolute, so the page's commands work from any directory.
     o.volume_args.insert(o.volume_args.begin(), std::filesystem::absolute(o.volume_path).lexically_normal().string());
     return o;
@@ -111,9 +126,55 @@ void write_points(JsonWriter &j, const std::vector<ControlPoint> &points) {
     j.end_array();
 }
 
+void write_vector(JsonWriter &j, const char *name, const double v[3]) {
+    j.begin_array(name);
+    for (int a = 0; a < 3; ++a) j.value(nullptr, v[a]);
+    j.end_array();
+}
+
+// Where the volume sits in the world: the patient frame (if any), the box's centre, diagonal
+// and corners (the page aims clip planes with them), and the slice panes.
+void write_geometry(JsonWriter &j, const VolumeFile &v) {
+    j.begin_object("orientation").value("patient", v.orientation.given).value("source", v.orientation.source)
+        .value("axes", axis_codes(v.orientation)).end_object();
+    double centre[3], diagonal = 0;
+    world_centre(v, centre, &diagonal);
+    j.begin_object("box");
+    write_vector(j, "centre", centre);
+    j.value("diagonal", diagonal).begin_array("corners");
+    for (int c = 0; c < 8; ++c) {
+        double voxel[3], world[3];
+        for (int a = 0; a < 3; ++a) voxel[a] = (c >> a & 1) ? v.dims[a] - 0.5 : -0.5;
+        voxel_world(v, voxel, world);
+        write_vector(j, nullptr, world);
+    }
+    j.end_array().end_object();
+    j.begin_array("panes");
+    for (const SlicePane &p : slice_panes(v)) {
+        j.begin_object().value("name", p.name).value("normal", p.normal).value("across", p.across)
+            .value("down", p.down).value("across_flip", p.across_flip).value("down_flip", p.down_flip)
+            .value("left", p.left).value("right", p.right).value("top", p.top).value("bottom", p.bottom).end_object();
+    }
+    j.end_array();
+}
+
+void write_labels(JsonWriter &j, const LabelTable &table, const std::string &file, double opacity) {
+    j.begin_object("labels").value("file", file).value("opacity", opacity).begin_array("entries");
+    for (const LabelEntry &e : table.entries) {
+        j.begin_object().value("label", e.label).value("name", e.name).value("visible", e.visible);
+        j.begin_array("rgba");
+        for (float c : e.rgba) j.value(nullptr, tidy(c));
+        j.end_array().end_object();
+    }
+    j.end_array().end_object();
+}
+
+const char *fit_name(PresetFit f) { return f == PresetFit::own ? "own" : f == PresetFit::fits ? "fits" : "other"; }
+
 // GET /api/info: what the page needs to draw its controls.
 std::string info_json(const VolumeFile &v, const hso_engine_info &built, const std::string &tf_name,
-                      const std::vector<ControlPoint> &tf_points, const DatasetInfo *known, uint32_t threads) {
+                      const std::vector<ControlPoint> &tf_points, const DatasetInfo *known, uint32_t threads,
+                      const LabelTable *labels, const std::string &labels_file, double label_opacity) {
     const VolumeStatistics stats = volume_statistics(v, 256);
     JsonWriter j;
     j.begin_object();
@@ -125,6 +186,7 @@ std::string info_json(const VolumeFile &v, const hso_engine_info &built, const s
     j.end_array();
     j.value("value_min", double(built.value_min)).value("value_max", double(built.value_max));
     j.value("threads", threads).value("max_side", kMaxFrameSide);
+    write_geometry(j, v);
     j.begin_array("histogram");  // [lo, hi, count] per bin, values inclusive
     for (const HistogramBin &b : stats.bins) {
         j.begin_array();
@@ -132,17 +194,23 @@ std::string info_json(const VolumeFile &v, const hso_engine_info &built, const s
         j.end_array();
     }
     j.end_array();
-    j.begin_object("initial").value("name", tf_name);
-    write_points(j, tf_points);
-    j.end_object();
-    j.begin_array("presets");
-    for (const Preset &p : presets()) {
-        j.begin_object().value("name", p.name).value("description", p.description);
-        write_points(j, load_transfer_function(p.name));
+    if (labels) {
+        write_labels(j, *labels, labels_file, label_opacity);
+    } else {
+        j.begin_object("initial").value("name", tf_name);
+        write_points(j, tf_points);
         j.end_object();
+        j.value("value_kind", value_kind(v, stats));
+        j.begin_array("presets");
+        for (const Preset &p : presets()) {
+            const std::vector<ControlPoint> points = load_transfer_function(p.name);
+            j.begin_object().value("name", p.name).value("description", p.description)
+                .value("fit", fit_name(preset_fit(p, points, v, stats, known)));
+            write_points(j, points);
+            j.end_object();
+        }
+        j.end_array();
     }
-    j.end_array();
-    if (known) j.value("translucent_preset", known->translucent).value("opaque_preset", known->opaque);
     j.begin_array("notes");
     for (const std::string &n : v.notes) j.value(nullptr, n);
     j.end_array();
@@ -187,19 +255,25 @@ int run(int argc, char **argv) {
     for (const std::string &note : volume.notes) std::fprintf(stderr, "hso-view: note: %s\n", note.c_str());
     const DatasetInfo *known = find_dataset(volume.name);
     const std::string tf_name = !o.tf.empty() ? o.tf : known ? known->translucent : "ramp";
-    const std::vector<ControlPoint> tf_points = load_transfer_function(tf_name);
+    const bool labels = !o.labels.empty();
+    // Read (and refused) before the build, as hso-render does.
+    const std::vector<ControlPoint> tf_points = labels ? std::vector<ControlPoint>{} : load_transfer_function(tf_name);
+    const LabelTable label_table = labels ? load_label_table(o.labels) : LabelTable{};
 
     std::unique_ptr<FrameRenderer> renderer;
     {
         SlowPhaseNote note("building octrees");
-        renderer = std::make_unique<FrameRenderer>(volume, o.threads, known ? known->up_sign : 1.0f);
+        renderer = std::make_unique<FrameRenderer>(volume, o.threads, labels);
     }
     ServerSettings settings;
     settings.bind = o.bind;
     settings.port = o.port;
     settings.token = random_token();
-    settings.info_json = info_json(volume, renderer->info(), tf_name, tf_points, known, o.threads);
-    settings.source = VolumeSource{o.volume_args, o.threads};
+    settings.info_json = info_json(volume, renderer->info(), tf_name, tf_points, known, o.threads,
+                                   labels ? &label_table : nullptr, o.labels, o.label_opacity);
+    settings.source = VolumeSource{o.volume_args, o.threads, labels};
+    for (int a = 0; a < 3; ++a) settings.shape.dims[a] = volume.dims[a];
+    settings.shape.labels = labels;
     settings.limits = o.limits;
     const bool loopback = o.bind == "127.0.0.1" || o.bind == "localhost" || o.bind == "::1";
     std::string host = loopback ? (o.bind == "::1" ? "[::1]" : "127.0.0.1") : o.bind;

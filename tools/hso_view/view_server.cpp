@@ -4,6 +4,7 @@
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 
+#include <array>
 #include <condition_variable>
 #include <cstdio>
 #include <deque>
@@ -17,10 +18,13 @@
 #include <set>
 #include <thread>
 
+#include "common/image_encode.h"
 #include "common/json_writer.h"
+#include "common/label_table_file.h"
 #include "common/tool_error.h"
 #include "http_text.h"
 #include "page_assets.h"
+#include "slice_panes.h"
 
 namespace hso_view {
 
@@ -232,11 +236,12 @@ class Session : public std::enable_shared_from_this<Session> {
                           "this request lacks the session token (open the URL hso-view printed)");
 
         const bool has_body = parser_->chunked() || (parser_->content_length() && *parser_->content_length() > 0);
-        const bool frame = path_ == "/api/frame" && req.method() == http::verb::post;
-        if (frame && req[http::field::content_type].substr(0, 10) != "text/plain")
+        const bool takes_body = (path_ == "/api/frame" || path_ == "/api/slice") && req.method() == http::verb::post;
+        if (takes_body && has_body && req[http::field::content_type].substr(0, 10) != "text/plain")
             // A form body would be parsed into the parameters; the function is plain text.
-            return refuse(http::status::unsupported_media_type, "the transfer function is sent as text/plain");
-        if (has_body && !frame) return refuse(http::status::payload_too_large, "this request takes no body");
+            return refuse(http::status::unsupported_media_type,
+                          "the transfer function or label table is sent as text/plain");
+        if (has_body && !takes_body) return refuse(http::status::payload_too_large, "this request takes no body");
         if (parser_->content_length() && *parser_->content_length() > limits_.max_body_bytes) return refuse_body_size();
         parser_->body_limit(limits_.max_body_bytes);  // the decoded body, chunk by chunk
         if (!has_body || parser_->is_done()) return answer();
@@ -292,13 +297,14 @@ class Session : public std::enable_shared_from_this<Session> {
         Request req = parser_->release();
         parser_.reset();
         const bool keep_alive = req.keep_alive();
-        if (path_ == "/api/frame" && req.method() == http::verb::post) {
+        if ((path_ == "/api/frame" || path_ == "/api/slice") && req.method() == http::verb::post) {
             // Off this thread: a frame takes from milliseconds to minutes.
             stream_.expires_never();  // the client, who has the token, waits for the frame
             auto params = parse_query(query_);
+            const bool frame = path_ == "/api/frame";
             server_.workers.post([self = shared_from_this(), params = std::move(params), body = std::move(req.body()),
-                                  keep_alive]() mutable {
-                Response res = self->render_frame(params, body);
+                                  keep_alive, frame]() mutable {
+                Response res = frame ? self->render_frame(params, body) : self->render_slice(params, body);
                 res.keep_alive(keep_alive);
                 // The session moves back to its thread whole: no reference is left here, so the
                 // session never ends (and touches the server's count) on a worker.
@@ -315,7 +321,8 @@ class Session : public std::enable_shared_from_this<Session> {
     Response route(const Request &req) {
         const bool get = req.method() == http::verb::get;
         try {
-            if (path_ == "/api/info" || path_ == "/api/status" || path_ == "/api/command" || path_ == "/api/frame") {
+            if (path_ == "/api/info" || path_ == "/api/status" || path_ == "/api/command" || path_ == "/api/voxel" ||
+                path_ == "/api/frame" || path_ == "/api/slice") {
                 if (!get) return text_response(http::status::method_not_allowed, "hso-view: " + path_ + " takes GET");
                 if (path_ == "/api/info")
                     return make_response(http::status::ok, "application/json", server_.settings.info_json);
@@ -329,11 +336,12 @@ class Session : public std::enable_shared_from_this<Session> {
                 if (path_ == "/api/command") {
                     auto params = parse_query(query_);
                     params.erase("format");  // the command writes a PNG whatever the page was sent
-                    const FrameRequest frame = parse_frame_request(params);
-                    return text_response(http::status::ok,
-                                         render_command(frame, server_.settings.source, "view.tf", "view.png"));
+                    const FrameRequest frame = parse_frame_request(params, server_.settings.shape);
+                    const std::string table = server_.settings.source.labels ? "view-labels.txt" : "view.tf";
+                    return text_response(http::status::ok, render_command(frame, server_.settings.source, table, "view.png"));
                 }
-                return text_response(http::status::method_not_allowed, "hso-view: /api/frame takes POST");
+                if (path_ == "/api/voxel") return voxel_json(parse_query(query_));
+                return text_response(http::status::method_not_allowed, "hso-view: " + path_ + " takes POST");
             }
             if (path_ == "/favicon.ico" && get) return make_response(http::status::no_content, "", "");
             const PageAsset *asset = get ? find_page_asset(path_) : nullptr;
@@ -347,10 +355,63 @@ class Session : public std::enable_shared_from_this<Session> {
         }
     }
 
+    // GET /api/voxel?x=&y=&z=: the voxel's value and the world position of its centre.
+    Response voxel_json(const std::multimap<std::string, std::string> &params) {
+        const hso_tools::VolumeFile &v = server_.renderer.volume();
+        uint32_t at[3] = {0, 0, 0};
+        bool given[3] = {false, false, false};
+        for (const auto &[key, text] : params) {
+            const int axis = key == "x" ? 0 : key == "y" ? 1 : key == "z" ? 2 : -1;
+            if (axis < 0) throw UsageError("unknown parameter '" + key + "'");
+            if (given[axis]) throw UsageError("parameter '" + key + "' is given more than once");
+            at[axis] = hso_tools::parse_integer(text, "parameter '" + key + "'", 0, v.dims[axis] - 1);
+            given[axis] = true;
+        }
+        if (!given[0] || !given[1] || !given[2]) throw UsageError("parameters 'x', 'y' and 'z' are needed");
+        const double voxel[3] = {double(at[0]), double(at[1]), double(at[2])};
+        double world[3];
+        voxel_world(v, voxel, world);
+        hso_tools::JsonWriter j;
+        j.begin_object().value("value", voxel_value(v, at[0], at[1], at[2])).begin_array("world");
+        for (double w : world) j.value(nullptr, w);
+        j.end_array().end_object();
+        return make_response(http::status::ok, "application/json", j.str());
+    }
+
+    // On a worker thread: one slice pane's image, PNG (reads the volume only).
+    Response render_slice(const std::multimap<std::string, std::string> &params, const std::string &table_text) {
+        try {
+            const hso_tools::VolumeFile &v = server_.renderer.volume();
+            const bool labels = server_.settings.shape.labels;
+            const std::array<SlicePane, 3> panes = slice_panes(v);
+            const uint32_t slices[3] = {v.dims[panes[0].normal], v.dims[panes[1].normal], v.dims[panes[2].normal]};
+            const SliceRequest r = parse_slice_request(params, slices, labels);
+            SliceLook look{r.lo, r.hi, nullptr};
+            hso_tools::LabelTable table;
+            if (labels) {
+                try {
+                    table = hso_tools::parse_label_table(table_text, "the page's label table");
+                } catch (const ToolError &e) {
+                    throw UsageError(e.what());
+                }
+                look.labels = &table;
+            } else if (!table_text.empty()) {
+                throw UsageError("a slice of a scalar volume takes no body (its window is lo and hi)");
+            }
+            const SlicePane &pane = panes[size_t(r.pane)];
+            const std::vector<uint32_t> pixels = slice_pixels(v, pane, r.index, look);
+            const std::vector<unsigned char> png = hso_tools::encode_image(
+                "slice.png", {v.dims[pane.across], v.dims[pane.down], 4, false}, pixels.data());
+            return make_response(http::status::ok, "image/png", std::string(png.begin(), png.end()));
+        } catch (...) {
+            return error_response(std::current_exception());
+        }
+    }
+
     // On a worker thread: touches no socket, only the renderer.
     Response render_frame(const std::multimap<std::string, std::string> &params, const std::string &tf_text) {
         try {
-            const FrameRequest frame = parse_frame_request(params);
+            const FrameRequest frame = parse_frame_request(params, server_.settings.shape);
             EncodedFrame out;
             if (!server_.renderer.render(frame, tf_text, &out)) {
                 // Not an error: a newer frame took its place, and that one will be shown.
@@ -363,6 +424,14 @@ class Session : public std::enable_shared_from_this<Session> {
             Response res = make_response(http::status::ok, out.mime, std::string(out.bytes.begin(), out.bytes.end()));
             res.set("X-HSO-Render-Ms", ms);
             res.set("X-HSO-Samples", std::to_string(out.samples));
+            std::string axes;  // right, up, back: what the page's orientation cube turns with
+            for (const double *v : {out.right, out.up, out.back})
+                for (int a = 0; a < 3; ++a) {
+                    char number[32];
+                    std::snprintf(number, sizeof number, "%.6f", v[a]);
+                    axes += (axes.empty() ? "" : ",") + std::string(number);
+                }
+            res.set("X-HSO-Camera", axes);
             return res;
         } catch (...) {
             return error_response(std::current_exception());

@@ -7,8 +7,8 @@
 // can hold up another: connections are served by one event loop (a slow or idle one holds a
 // socket and a small buffer, not a thread), each request has a total deadline for its header
 // and body, the header is bounded in bytes and fields, and the token and Host are checked
-// before any body byte is read (only an authorised POST /api/frame may have a body, of at most
-// 1 MiB in any transfer encoding). Frames render on worker threads (frame_renderer.h), so the
+// before any body byte is read (only an authorised POST /api/frame or /api/slice may have a
+// body, of at most 1 MiB in any transfer encoding). Frames render on worker threads (frame_renderer.h), so the
 // loop keeps answering while one renders. docs/VIEWER.md, "Limits", lists the numbers.
 #pragma once
 
@@ -39,6 +39,7 @@ struct ServerSettings {
     std::string token;
     std::string info_json;  // GET /api/info
     VolumeSource source;    // for the commands
+    VolumeShape shape;      // what frame requests are checked against
     // Host header values accepted besides the loopback names and the bind address (the host
     // name the URL was printed with): any other is a DNS-rebinding page's, and refused.
     std::vector<std::string> extra_hosts;
