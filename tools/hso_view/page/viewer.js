@@ -26,6 +26,7 @@ const hsoView = window.hsoView = {
   previews: 0,           // coarser rungs shown so far
   ladder: [],            // the rungs shown since the last change, in order
   firstFrameMs: null,    // performance.now() when the first frame showed (the page's start is 0)
+  fullFrameMs: null,     // and when the first full frame did
   lastFinal: null,       // {query, tfText, blob, renderMs}
   camera: null,          // the frame on screen's camera axes: {right, up, back}
   view: { ...DEFAULT_VIEW },
@@ -101,7 +102,13 @@ async function sendFrame(rung) {
     showError('');
     const total = performance.now() - started;
     roundTripMs[rung] = total;
-    if (hsoView.firstFrameMs === null) hsoView.firstFrameMs = performance.now();
+    if (hsoView.firstFrameMs === null) {
+      hsoView.firstFrameMs = performance.now();
+      // The slices come after the first frame, so they do not hold it up.
+      slices.enabled = true;
+      slices.refresh();
+      showCursor(slices.cursor);
+    }
     const renderMs = Number(res.headers.get('X-HSO-Render-Ms'));
     const camera = res.headers.get('X-HSO-Camera').split(',').map(Number);
     hsoView.camera = { right: camera.slice(0, 3), up: camera.slice(3, 6), back: camera.slice(6, 9) };
@@ -117,6 +124,7 @@ async function sendFrame(rung) {
       if (inFlight !== mine) return;
       hsoView.finals += 1;
       hsoView.state = 'idle';
+      if (hsoView.fullFrameMs === null) hsoView.fullFrameMs = performance.now();
       if (screenshotWanted) saveScreenshot();
     }
   } catch (e) {
@@ -491,9 +499,6 @@ async function start() {
   $('copy-command').addEventListener('click', copyCommand);
   setFrameSize();
   changed();
-  slices.enabled = true;
-  slices.refresh();
-  showCursor(slices.cursor);
 }
 
 start().catch((e) => { showError(String(e)); hsoView.state = 'error'; });
