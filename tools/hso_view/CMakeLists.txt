@@ -1,5 +1,5 @@
 # hso-view: the volume in a browser (see main.cpp). The page in page/ is compiled in.
-set(page_files index.html viewer.css tf_editor.js orientation_cube.js slice_panes.js clip_controls.js label_list.js viewer.js)
+set(page_files index.html viewer.css boot.js tf_editor.js orientation_cube.js slice_panes.js clip_controls.js label_list.js viewer.js)
 list(TRANSFORM page_files PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/page/)
 string(REPLACE ";" "|" page_files_arg "${page_files}")
 add_custom_command(

@@ -177,8 +177,10 @@ function changed() {
 function setFrameSize() {
   const size = sizeSetting(), img = $('frame');
   img.style.width = img.style.height = size + 'px';
-  slices.setSize(Math.floor((size - 8) / 3));
 }
+
+// Three panes side by side under the view, as wide as it together.
+function setSliceSize() { slices.setSize(Math.floor((sizeSetting() - 8) / 3)); }
 
 // --- the screenshot and the command -----------------------------------------------------------
 function saveScreenshot() {
@@ -319,7 +321,7 @@ function syncWindowLevel() {
   windowLevel = { w: Math.max(s1 - s0, 1e-6), l: (s0 + s1) / 2 };
   $('window').value = $('window-value').value = editor.round(windowLevel.w);
   $('level').value = $('level-value').value = editor.round(windowLevel.l);
-  slices.refresh();
+  if (slices) slices.refresh();  // (none yet while the page starts)
 }
 
 function applyWindowLevel(w, l) {
@@ -473,32 +475,36 @@ async function showCursor(voxel) {
     ` · ${hsoView.info.orientation.patient ? 'LPS' : 'world'} (${world}) mm`;
 }
 
+// The first frame is asked for as soon as what it needs is set up (the transfer function or
+// label table, the clip controls); the slice panes and the rest of the page follow.
 async function start() {
-  const res = await api('/api/info');
+  const res = await (window.hsoInfoRequest || api('/api/info'));
   if (!res.ok) { showError(await res.text()); hsoView.state = 'error'; return; }
   const info = hsoView.info = await res.json();
+  cube = new OrientationCube($('orientation-cube'), info.orientation.patient);
+  clips = new ClipControls(info, changed);
+  if (info.labels) setupLabels(info); else setupTransferFunction(info);
+  setFrameSize();
+  changed();
+
   document.title = `hso-view: ${info.name}`;
   $('title').textContent = info.name;
   $('volume-info').textContent = `${info.dims.join('×')} ${info.type}, spacing ${info.spacing.join(':')}, ` +
     `values ${info.value_min}…${info.value_max} (${info.format}); ${info.threads} render threads`;
   $('notes').textContent = info.notes.join(' · ');
-  cube = new OrientationCube($('orientation-cube'), info.orientation.patient);
-  clips = new ClipControls(info, changed);
   $('clip-facing').addEventListener('click', () => {
     const back = hsoView.camera ? hsoView.camera.back : [0, 0, 1];
     clips.add(back.map((x) => round(-x, 6)));
   });
   slices = new SlicePanes($('slices'), info, api, sliceLook, showCursor);
-  if (info.labels) setupLabels(info); else setupTransferFunction(info);
+  setSliceSize();
   setupViews(info);
   setupViewport();
   hsoView.parts = { editor, cube, slices, clips, labels };
   for (const id of ['step', 'shade']) $(id).addEventListener('change', changed);
-  $('size').addEventListener('change', () => { setFrameSize(); changed(); });
+  $('size').addEventListener('change', () => { setFrameSize(); setSliceSize(); changed(); });
   $('screenshot').addEventListener('click', saveScreenshot);
   $('copy-command').addEventListener('click', copyCommand);
-  setFrameSize();
-  changed();
 }
 
 start().catch((e) => { showError(String(e)); hsoView.state = 'error'; });
