@@ -18,6 +18,7 @@ add_executable(hso-view
   http_text.cpp
   preset_fit.cpp
   slice_panes.cpp
+  volume_requests.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/page_assets.cpp)
 # Beside hso-render (build/tools/), where the README and the tests look for the tools.
 set_target_properties(hso-view PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/..)

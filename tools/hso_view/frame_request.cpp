@@ -98,29 +98,6 @@ FrameRequest parse_frame_request(const std::multimap<std::string, std::string> &
     return f;
 }
 
-SliceRequest parse_slice_request(const std::multimap<std::string, std::string> &params, const uint32_t normal_dims[3],
-                                 bool labels) {
-    SliceRequest s;
-    bool has_pane = false, has_lo = false, has_hi = false;
-    for (auto it = params.begin(); it != params.end(); ++it) {
-        const std::string &key = it->first, &text = it->second;
-        if (params.count(key) > 1) throw UsageError("parameter '" + key + "' is given more than once");
-        const std::string what = "parameter '" + key + "'";
-        if (key == "pane") s.pane = int(hso_tools::parse_integer(text, what, 0, 2)), has_pane = true;
-        else if (key == "index") s.index = hso_tools::parse_integer(text, what, 0, HSO_MAX_DIM - 1);
-        else if (key == "lo" && !labels) s.lo = hso_tools::parse_number(text, what, -1e30, 1e30), has_lo = true;
-        else if (key == "hi" && !labels) s.hi = hso_tools::parse_number(text, what, -1e30, 1e30), has_hi = true;
-        else throw UsageError("unknown parameter '" + key + "'" + (labels && (key == "lo" || key == "hi") ?
-                              " (a label map's slices are coloured by its label table)" : ""));
-    }
-    if (!has_pane) throw UsageError("parameter 'pane' (0, 1 or 2) is missing");
-    if (!labels && (!has_lo || !has_hi)) throw UsageError("parameters 'lo' and 'hi' (the grey window) are missing");
-    if (s.index >= normal_dims[s.pane])
-        throw UsageError("parameter 'index': " + std::to_string(s.index) + " is outside 0 .. " +
-                         std::to_string(normal_dims[s.pane] - 1));
-    return s;
-}
-
 std::string shell_word(const std::string &arg) {
     bool plain = !arg.empty();
     for (char c : arg)

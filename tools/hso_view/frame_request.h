@@ -39,19 +39,6 @@ struct VolumeShape {
 // hso-render's range, or a combination hso-render refuses (shading or labels with a projection).
 FrameRequest parse_frame_request(const std::multimap<std::string, std::string> &params, const VolumeShape &shape);
 
-// One slice pane's image (slice_panes.h): pane=0|1|2 (axial, coronal, sagittal), index=K along
-// its normal, and for a scalar volume the grey window lo=L&hi=H (a label map's colours come
-// with the request's body, the page's label table).
-struct SliceRequest {
-    int pane = 0;
-    uint32_t index = 0;
-    double lo = 0, hi = 1;
-};
-// Throws hso_tools::UsageError as parse_frame_request does; `normal_dims` = the number of
-// slices of each pane.
-SliceRequest parse_slice_request(const std::multimap<std::string, std::string> &params, const uint32_t normal_dims[3],
-                                 bool labels);
-
 // What the command needs besides the frame: how hso-view was told to read the volume.
 struct VolumeSource {
     std::vector<std::string> args;  // the volume path, then --dims/--type/--spacing as given

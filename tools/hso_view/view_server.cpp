@@ -4,7 +4,6 @@
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 
-#include <array>
 #include <condition_variable>
 #include <cstdio>
 #include <deque>
@@ -18,13 +17,11 @@
 #include <set>
 #include <thread>
 
-#include "common/image_encode.h"
 #include "common/json_writer.h"
-#include "common/label_table_file.h"
 #include "common/tool_error.h"
 #include "http_text.h"
 #include "page_assets.h"
-#include "slice_panes.h"
+#include "volume_requests.h"
 
 namespace hso_view {
 
@@ -340,7 +337,9 @@ class Session : public std::enable_shared_from_this<Session> {
                     const std::string table = server_.settings.source.labels ? "view-labels.txt" : "view.tf";
                     return text_response(http::status::ok, render_command(frame, server_.settings.source, table, "view.png"));
                 }
-                if (path_ == "/api/voxel") return voxel_json(parse_query(query_));
+                if (path_ == "/api/voxel")
+                    return make_response(http::status::ok, "application/json",
+                                         voxel_json(server_.renderer.volume(), parse_query(query_)));
                 return text_response(http::status::method_not_allowed, "hso-view: " + path_ + " takes POST");
             }
             if (path_ == "/favicon.ico" && get) return make_response(http::status::no_content, "", "");
@@ -355,53 +354,11 @@ class Session : public std::enable_shared_from_this<Session> {
         }
     }
 
-    // GET /api/voxel?x=&y=&z=: the voxel's value and the world position of its centre.
-    Response voxel_json(const std::multimap<std::string, std::string> &params) {
-        const hso_tools::VolumeFile &v = server_.renderer.volume();
-        uint32_t at[3] = {0, 0, 0};
-        bool given[3] = {false, false, false};
-        for (const auto &[key, text] : params) {
-            const int axis = key == "x" ? 0 : key == "y" ? 1 : key == "z" ? 2 : -1;
-            if (axis < 0) throw UsageError("unknown parameter '" + key + "'");
-            if (given[axis]) throw UsageError("parameter '" + key + "' is given more than once");
-            at[axis] = hso_tools::parse_integer(text, "parameter '" + key + "'", 0, v.dims[axis] - 1);
-            given[axis] = true;
-        }
-        if (!given[0] || !given[1] || !given[2]) throw UsageError("parameters 'x', 'y' and 'z' are needed");
-        const double voxel[3] = {double(at[0]), double(at[1]), double(at[2])};
-        double world[3];
-        voxel_world(v, voxel, world);
-        hso_tools::JsonWriter j;
-        j.begin_object().value("value", voxel_value(v, at[0], at[1], at[2])).begin_array("world");
-        for (double w : world) j.value(nullptr, w);
-        j.end_array().end_object();
-        return make_response(http::status::ok, "application/json", j.str());
-    }
-
-    // On a worker thread: one slice pane's image, PNG (reads the volume only).
+    // On a worker thread: one slice pane's image (reads the volume only).
     Response render_slice(const std::multimap<std::string, std::string> &params, const std::string &table_text) {
         try {
-            const hso_tools::VolumeFile &v = server_.renderer.volume();
-            const bool labels = server_.settings.shape.labels;
-            const std::array<SlicePane, 3> panes = slice_panes(v);
-            const uint32_t slices[3] = {v.dims[panes[0].normal], v.dims[panes[1].normal], v.dims[panes[2].normal]};
-            const SliceRequest r = parse_slice_request(params, slices, labels);
-            SliceLook look{r.lo, r.hi, nullptr};
-            hso_tools::LabelTable table;
-            if (labels) {
-                try {
-                    table = hso_tools::parse_label_table(table_text, "the page's label table");
-                } catch (const ToolError &e) {
-                    throw UsageError(e.what());
-                }
-                look.labels = &table;
-            } else if (!table_text.empty()) {
-                throw UsageError("a slice of a scalar volume takes no body (its window is lo and hi)");
-            }
-            const SlicePane &pane = panes[size_t(r.pane)];
-            const std::vector<uint32_t> pixels = slice_pixels(v, pane, r.index, look);
-            const std::vector<unsigned char> png = hso_tools::encode_image(
-                "slice.png", {v.dims[pane.across], v.dims[pane.down], 4, false}, pixels.data());
+            const std::vector<unsigned char> png =
+                slice_png(server_.renderer.volume(), server_.settings.shape.labels, params, table_text);
             return make_response(http::status::ok, "image/png", std::string(png.begin(), png.end()));
         } catch (...) {
             return error_response(std::current_exception());
