@@ -248,6 +248,8 @@ int run(int argc, char **argv) {
     sigaddset(&stop_signals, SIGTERM);
     pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
 
+    const bool labels = !o.labels.empty();
+    const LabelTable label_table = labels ? load_label_table(o.labels) : LabelTable{};  // refused before the read
     VolumeFile volume = [&] {
         SlowPhaseNote note("loading " + o.volume_path);
         return load_volume(o.volume_path, o.overrides);
@@ -255,10 +257,8 @@ int run(int argc, char **argv) {
     for (const std::string &note : volume.notes) std::fprintf(stderr, "hso-view: note: %s\n", note.c_str());
     const DatasetInfo *known = find_dataset(volume.name);
     const std::string tf_name = !o.tf.empty() ? o.tf : known ? known->translucent : "ramp";
-    const bool labels = !o.labels.empty();
     // Read (and refused) before the build, as hso-render does.
     const std::vector<ControlPoint> tf_points = labels ? std::vector<ControlPoint>{} : load_transfer_function(tf_name);
-    const LabelTable label_table = labels ? load_label_table(o.labels) : LabelTable{};
 
     std::unique_ptr<FrameRenderer> renderer;
     {
