@@ -35,11 +35,8 @@ CHROMIUM, CHROMEDRIVER = "/usr/bin/chromium", "/usr/bin/chromedriver"
 failures = []
 
 
-T0 = time.monotonic()
-
-
 def check(what, ok, detail=""):
-    print(f"{time.monotonic() - T0:6.1f} " + ("ok   " if ok else "FAIL ") + what + (f": {detail}" if detail and not ok else ""))
+    print(("ok   " if ok else "FAIL ") + what + (f": {detail}" if detail and not ok else ""))
     if not ok:
         failures.append(what)
 

@@ -198,6 +198,15 @@ def main():
                                          ("/api/slice?pane=0&index=1&lo=0&hi=1", page_table, "coloured by its label table")]:
                 status, _, text = v.request(path, body=body)
                 check(f"label map: {path} is refused", status == 400 and fragment.encode() in text, f"{status} {text!r}")
+        # An ITK-SNAP file's hidden label starts hidden, with its own opacity kept for showing it.
+        itk = os.path.join(tmp, "labels.txt")
+        with open(itk, "w") as f:
+            f.write('1 230 80 60 1 1 1 "sphere"\n2 60 160 230 0.5 0 1 "box # hidden"\n')
+        with View(hso_view, volume, "--labels", itk, "--label-opacity", "0.5") as v:
+            info = json.loads(v.request("/api/info")[2])["labels"]
+            check("an ITK-SNAP table: names with their '#', the visible flag, the file's opacity, the opacity scale",
+                  [(e["name"], e["visible"], e["rgba"][3]) for e in info["entries"]]
+                  == [("sphere", True, 1), ("box # hidden", False, 0.5)] and info["opacity"] == 0.5, str(info))
         for args, fragment in [([volume, "--labels", table, "--tf", "ramp"], "takes no --tf"),
                                ([volume, "--label-opacity", "0.5"], "needs --labels"),
                                ([volume, "--labels", os.path.join(tmp, "none.ctbl")], "none.ctbl")]:
