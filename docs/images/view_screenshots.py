@@ -40,6 +40,13 @@ def script(driver, js, *args):
     return driver.execute_script(js, *args)
 
 
+def set_size(driver, side, finals):
+    """Chooses the frame size `side` as the Size menu does; waits for its full frame."""
+    script(driver, "const s = document.getElementById('size'); s.value = arguments[0];"
+                   "s.dispatchEvent(new Event('change'));", side)
+    return wait_idle(driver, finals)
+
+
 def views_shot(driver, out):
     driver.find_element("id", "views").screenshot(out)
     print(out)
@@ -50,7 +57,7 @@ def page_shot(driver, out, width=1440):
     driver.execute_cdp_cmd("Emulation.setDeviceMetricsOverride",
                            {"width": width, "height": 1000, "deviceScaleFactor": 1, "mobile": False})
     time.sleep(0.3)
-    height = script(driver, "return document.documentElement.scrollHeight;")
+    height = script(driver, "return Math.ceil(document.querySelector('main').getBoundingClientRect().bottom);")
     driver.execute_cdp_cmd("Emulation.setDeviceMetricsOverride",
                            {"width": width, "height": height, "deviceScaleFactor": 1, "mobile": False})
     time.sleep(0.3)
@@ -83,9 +90,7 @@ def main():
                 n = wait_idle(driver, n)
                 page_shot(driver, os.path.join(here, "hso-view.png"))
                 # The anterior button, the cube and the slice panes at 384.
-                script(driver, "const s = document.getElementById('size'); s.value = '384';"
-                               "s.dispatchEvent(new Event('change'));")
-                n = wait_idle(driver, n)
+                n = set_size(driver, "384", n)
                 driver.find_element("id", "view-anterior").click()
                 n = wait_idle(driver, n)
                 views_shot(driver, os.path.join(here, "hso-view-anterior.png"))
@@ -99,9 +104,7 @@ def main():
             with View(hso_view, os.path.join(DATA, "aneurism_256x256x256_uint8.raw.gz")) as v:
                 driver.get(v.url)
                 n = wait_idle(driver)
-                script(driver, "const s = document.getElementById('size'); s.value = '384';"
-                               "s.dispatchEvent(new Event('change'));")
-                n = wait_idle(driver, n)
+                n = set_size(driver, "384", n)
                 driver.find_element("css selector", "input[name=mode][value=mip]").click()
                 n = wait_idle(driver, n)
                 views_shot(driver, os.path.join(here, "hso-view-mip.png"))

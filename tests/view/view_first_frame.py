@@ -5,7 +5,7 @@ page's own clock (performance.now(), 0 when the navigation began), when the firs
 ladder's coarse rung) showed and when the first full frame did; prints each load and the
 medians, with the sizes and steps of the ladder.
 
-The page's resource timings of the last load show where the time went.
+The page's resource timings of the first and the last load show where the time went.
 
 usage: view_first_frame.py HSO_VIEW VOLUME [--loads N] [hso-view options...]"""
 import os
@@ -43,7 +43,7 @@ def main():
                 first.append(s[0])
                 full.append(s[1])
                 print(f"load {n + 1}: first frame {s[0]:.0f} ms, full frame {s[1]:.0f} ms (rungs shown {s[2]})")
-                if n == loads - 1:
+                if n in (0, loads - 1):
                     for name, start, end in driver.execute_script(
                             "return [['page (DOM ready)', 0, performance.timing.domContentLoadedEventEnd - "
                             "performance.timing.navigationStart]].concat(performance.getEntriesByType('resource')"

@@ -347,12 +347,19 @@ function greyRamp() {
   return [{ s: lo, r: 0, g: 0, b: 0, a: 1 }, { s: hi, r: 1, g: 1, b: 1, a: 1 }];
 }
 
+// Small opacities are the rule (they are per reference voxel): the axis starts where they fit.
+function fitOpacityAxis(points) {
+  const top = Math.max(...points.map((p) => p.a));
+  $('opacity-max').value = ['0.05', '0.2', '0.5', '1'].find((m) => top <= Number(m)) || '1';
+  editor.setOpacityMax(Number($('opacity-max').value));
+}
+
 function setMode(mode) {
   tfByMode[hsoView.mode] = editor.points.map((p) => ({ ...p }));
   hsoView.mode = mode;
-  editor.setPoints(tfByMode[mode] || greyRamp());
-  $('opacity-max').value = mode === 'composite' ? $('opacity-max').value : '1';
-  editor.setOpacityMax(Number($('opacity-max').value));
+  const points = tfByMode[mode] || greyRamp();
+  fitOpacityAxis(points);
+  editor.setPoints(points);
   $('shade').disabled = mode !== 'composite';
   $('preset').value = '';
   syncWindowLevel();
@@ -437,10 +444,7 @@ function setupTransferFunction(info) {
   for (const radio of document.querySelectorAll('input[name=mode]'))
     radio.addEventListener('change', () => setMode(radio.value));
   const initial = pointsOf(info.initial.points);
-  // Small opacities are the rule (they are per reference voxel): start the axis where they fit.
-  const top = Math.max(...initial.map((p) => p.a));
-  $('opacity-max').value = ['0.05', '0.2', '0.5', '1'].find((m) => top <= Number(m)) || '1';
-  editor.setOpacityMax(Number($('opacity-max').value));
+  fitOpacityAxis(initial);
   editor.setPoints(initial);
   if (info.presets.some((p) => p.name === info.initial.name)) $('preset').value = info.initial.name;
   syncWindowLevel();
