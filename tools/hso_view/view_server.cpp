@@ -21,6 +21,7 @@
 #include "common/tool_error.h"
 #include "http_text.h"
 #include "page_assets.h"
+#include "volume_requests.h"
 
 namespace hso_view {
 
@@ -232,11 +233,12 @@ class Session : public std::enable_shared_from_this<Session> {
                           "this request lacks the session token (open the URL hso-view printed)");
 
         const bool has_body = parser_->chunked() || (parser_->content_length() && *parser_->content_length() > 0);
-        const bool frame = path_ == "/api/frame" && req.method() == http::verb::post;
-        if (frame && req[http::field::content_type].substr(0, 10) != "text/plain")
+        const bool takes_body = (path_ == "/api/frame" || path_ == "/api/slice") && req.method() == http::verb::post;
+        if (takes_body && has_body && req[http::field::content_type].substr(0, 10) != "text/plain")
             // A form body would be parsed into the parameters; the function is plain text.
-            return refuse(http::status::unsupported_media_type, "the transfer function is sent as text/plain");
-        if (has_body && !frame) return refuse(http::status::payload_too_large, "this request takes no body");
+            return refuse(http::status::unsupported_media_type,
+                          "the transfer function or label table is sent as text/plain");
+        if (has_body && !takes_body) return refuse(http::status::payload_too_large, "this request takes no body");
         if (parser_->content_length() && *parser_->content_length() > limits_.max_body_bytes) return refuse_body_size();
         parser_->body_limit(limits_.max_body_bytes);  // the decoded body, chunk by chunk
         if (!has_body || parser_->is_done()) return answer();
@@ -292,13 +294,14 @@ class Session : public std::enable_shared_from_this<Session> {
         Request req = parser_->release();
         parser_.reset();
         const bool keep_alive = req.keep_alive();
-        if (path_ == "/api/frame" && req.method() == http::verb::post) {
+        if ((path_ == "/api/frame" || path_ == "/api/slice") && req.method() == http::verb::post) {
             // Off this thread: a frame takes from milliseconds to minutes.
             stream_.expires_never();  // the client, who has the token, waits for the frame
             auto params = parse_query(query_);
+            const bool frame = path_ == "/api/frame";
             server_.workers.post([self = shared_from_this(), params = std::move(params), body = std::move(req.body()),
-                                  keep_alive]() mutable {
-                Response res = self->render_frame(params, body);
+                                  keep_alive, frame]() mutable {
+                Response res = frame ? self->render_frame(params, body) : self->render_slice(params, body);
                 res.keep_alive(keep_alive);
                 // The session moves back to its thread whole: no reference is left here, so the
                 // session never ends (and touches the server's count) on a worker.
@@ -315,7 +318,8 @@ class Session : public std::enable_shared_from_this<Session> {
     Response route(const Request &req) {
         const bool get = req.method() == http::verb::get;
         try {
-            if (path_ == "/api/info" || path_ == "/api/status" || path_ == "/api/command" || path_ == "/api/frame") {
+            if (path_ == "/api/info" || path_ == "/api/status" || path_ == "/api/command" || path_ == "/api/voxel" ||
+                path_ == "/api/frame" || path_ == "/api/slice") {
                 if (!get) return text_response(http::status::method_not_allowed, "hso-view: " + path_ + " takes GET");
                 if (path_ == "/api/info")
                     return make_response(http::status::ok, "application/json", server_.settings.info_json);
@@ -329,11 +333,14 @@ class Session : public std::enable_shared_from_this<Session> {
                 if (path_ == "/api/command") {
                     auto params = parse_query(query_);
                     params.erase("format");  // the command writes a PNG whatever the page was sent
-                    const FrameRequest frame = parse_frame_request(params);
-                    return text_response(http::status::ok,
-                                         render_command(frame, server_.settings.source, "view.tf", "view.png"));
+                    const FrameRequest frame = parse_frame_request(params, server_.settings.shape);
+                    const std::string table = server_.settings.source.labels ? "view-labels.txt" : "view.tf";
+                    return text_response(http::status::ok, render_command(frame, server_.settings.source, table, "view.png"));
                 }
-                return text_response(http::status::method_not_allowed, "hso-view: /api/frame takes POST");
+                if (path_ == "/api/voxel")
+                    return make_response(http::status::ok, "application/json",
+                                         voxel_json(server_.renderer.volume(), parse_query(query_)));
+                return text_response(http::status::method_not_allowed, "hso-view: " + path_ + " takes POST");
             }
             if (path_ == "/favicon.ico" && get) return make_response(http::status::no_content, "", "");
             const PageAsset *asset = get ? find_page_asset(path_) : nullptr;
@@ -347,10 +354,21 @@ class Session : public std::enable_shared_from_this<Session> {
         }
     }
 
+    // On a worker thread: one slice pane's image (reads the volume only).
+    Response render_slice(const std::multimap<std::string, std::string> &params, const std::string &table_text) {
+        try {
+            const std::vector<unsigned char> png =
+                slice_png(server_.renderer.volume(), server_.settings.shape.labels, params, table_text);
+            return make_response(http::status::ok, "image/png", std::string(png.begin(), png.end()));
+        } catch (...) {
+            return error_response(std::current_exception());
+        }
+    }
+
     // On a worker thread: touches no socket, only the renderer.
     Response render_frame(const std::multimap<std::string, std::string> &params, const std::string &tf_text) {
         try {
-            const FrameRequest frame = parse_frame_request(params);
+            const FrameRequest frame = parse_frame_request(params, server_.settings.shape);
             EncodedFrame out;
             if (!server_.renderer.render(frame, tf_text, &out)) {
                 // Not an error: a newer frame took its place, and that one will be shown.
@@ -363,6 +381,14 @@ class Session : public std::enable_shared_from_this<Session> {
             Response res = make_response(http::status::ok, out.mime, std::string(out.bytes.begin(), out.bytes.end()));
             res.set("X-HSO-Render-Ms", ms);
             res.set("X-HSO-Samples", std::to_string(out.samples));
+            std::string axes;  // right, up, back: what the page's orientation cube turns with
+            for (const double *v : {out.right, out.up, out.back})
+                for (int a = 0; a < 3; ++a) {
+                    char number[32];
+                    std::snprintf(number, sizeof number, "%.6f", v[a]);
+                    axes += (axes.empty() ? "" : ",") + std::string(number);
+                }
+            res.set("X-HSO-Camera", axes);
             return res;
         } catch (...) {
             return error_response(std::current_exception());
