@@ -8,6 +8,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
+#include <map>
+#include <memory>
 
 #include "common/engine_session.h"
 #include "experiments.h"
@@ -33,6 +36,18 @@ struct Curve {
 
 std::string step_text(double s) { return general_cell(s).text; }
 
+// The headline's hso candidates beside the curve's plain steps: what the knobs section finds can
+// be fastest at an error (a coarser plain step, and pre-integration at coarse steps).
+struct Config {
+    double step;
+    bool preintegrate;
+};
+constexpr Config kExtraConfigs[] = {{4, false}, {4, true}, {2, true}, {1, true}, {0.5, true}};
+
+std::string config_text(const Config &c) {
+    return (c.preintegrate ? "pre-integrated, step " : "step ") + step_text(c.step);
+}
+
 void run_vtk(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings) {
     Section sec;
     sec.title = "Peers: VTK";
@@ -55,11 +70,17 @@ void run_vtk(const BenchOptions &o, DatasetCache &data, Report &report, Findings
     Table steps{"peers_speed_error", {"dataset", "tf", "step", "renderer", "median ms", "median frame ms",
                                       "RMSE vs own", "max abs vs own", "RMSE vs hso", "frames"}};
     Table headline{"peers_headline", {"dataset", "tf", "VTK step-1 RMSE", "VTK ray cast ms", "VTK frame ms",
-                                      "hso step", "hso RMSE", "hso ms", "ray cast ratio", "frame ratio"}};
+                                      "hso configuration", "hso RMSE", "hso ms", "ray cast ratio", "frame ratio"}};
     for (const std::string &name : o.peer_datasets) {
         const BenchDataset &bd = *find_bench_dataset(name);
         const hso_tools::VolumeFile &v = data.get(name);
         hso_tools::EngineSession engine(v, o.workers, 0, false, o.simd);
+        // Pre-integration: one engine per step, as the knobs section has (a render at another step
+        // than an engine's last rebakes its segment table).
+        std::map<double, std::unique_ptr<hso_tools::EngineSession>> pre_engines;
+        for (const Config &c : kExtraConfigs)
+            if (c.preintegrate && !pre_engines.count(c.step))
+                pre_engines[c.step] = std::make_unique<hso_tools::EngineSession>(v, o.workers, 0, false, o.simd, true);
         for (const std::string &kind : o.tfs) {
             std::fprintf(stderr, "peers: %s %s\n", name.c_str(), kind.c_str());
             const std::vector<hso_tools::ControlPoint> points =
@@ -67,6 +88,8 @@ void run_vtk(const BenchOptions &o, DatasetCache &data, Report &report, Findings
             const hso_tools::TransferTable tf = hso_tools::bake_transfer_function(points);
             const hso_transfer_function_desc tfd = tf.desc();
             hso_tools::check(hso_engine_set_transfer_function(engine.get(), &tfd), "transfer function");
+            for (auto &e : pre_engines)
+                hso_tools::check(hso_engine_set_transfer_function(e.second->get(), &tfd), "transfer function");
             const bool shade = shade_for(kind);
             // hso's default accelerator (the conventional octree, exact leaps): what hso-render uses.
             const std::vector<Variant> hso_variant{Variant{engine.get(), Method::OctreeExact}};
@@ -112,7 +135,11 @@ void run_vtk(const BenchOptions &o, DatasetCache &data, Report &report, Findings
                 }
             }
 
-            // The steps, rounds alternating: hso's steps, then each VTK mapper's (one process).
+            // The steps, rounds alternating: hso's steps and extra configurations, then each VTK
+            // mapper's (one process).
+            const size_t n_extra = std::size(kExtraConfigs);
+            std::vector<std::vector<double>> extra_ms(n_extra);
+            std::vector<std::vector<float>> extra_images(n_extra);
             for (Curve &c : curves) {
                 c.ms.assign(n_steps, {});
                 c.frame_ms.assign(n_steps, {});
@@ -125,6 +152,16 @@ void run_vtk(const BenchOptions &o, DatasetCache &data, Report &report, Findings
                     curves[0].ms[i].insert(curves[0].ms[i].end(), mh.ms.begin(), mh.ms.end());
                     curves[0].frame_ms[i].insert(curves[0].frame_ms[i].end(), mh.ms.begin(), mh.ms.end());
                     curves[0].images[i] = mh.image;
+                }
+                for (size_t i = 0; i < n_extra; ++i) {
+                    hso_render_desc rd = scene_desc(v, false, shade, kExtraConfigs[i].step);
+                    rd.preintegrate = kExtraConfigs[i].preintegrate ? 1 : 0;
+                    const Config &c = kExtraConfigs[i];
+                    const std::vector<Variant> variant{
+                        Variant{c.preintegrate ? pre_engines.at(c.step)->get() : engine.get(), Method::OctreeExact}};
+                    const Measurement mh = measure(variant, rd, o.size, o.warmup, o.error_frames)[0];
+                    extra_ms[i].insert(extra_ms[i].end(), mh.ms.begin(), mh.ms.end());
+                    extra_images[i] = mh.image;
                 }
                 for (size_t m = 0; m < mappers.size(); ++m) {
                     const VtkRun r = run_vtk_peer(vtk_json(mappers[m], o.steps, o.warmup, o.error_frames), o.size,
@@ -163,6 +200,13 @@ void run_vtk(const BenchOptions &o, DatasetCache &data, Report &report, Findings
                 }
                 series.push_back(sr);
             }
+            for (size_t i = 0; i < n_extra; ++i) {
+                const ImageError e = image_error(extra_images[i], curves[0].reference);
+                steps.add({text_cell(name), text_cell(kind), text_cell(config_text(kExtraConfigs[i])), text_cell("hso"),
+                           number_cell(median_of(extra_ms[i]), 1), number_cell(median_of(extra_ms[i]), 1),
+                           number_cell(e.rmse, 6), number_cell(e.max_abs, 5), number_cell(e.rmse, 6),
+                           count_cell(extra_ms[i].size())});
+            }
             if (!o.out_dir.empty()) {
                 const std::string file = "peers_speed_error_" + name + "_" + kind + ".png";
                 PlotSpec spec;
@@ -174,26 +218,35 @@ void run_vtk(const BenchOptions &o, DatasetCache &data, Report &report, Findings
                 sec.plots.push_back(Plot{file, name + " " + kind + ": hso and VTK, time against RMSE"});
             }
 
-            // The headline: VTK fixed-point at step 1 against the coarsest hso step as good.
+            // The headline: VTK fixed-point at step 1 against hso's fastest configuration as good.
             const auto fixed = std::find(mappers.begin(), mappers.end(), "fixed-point");
             if (step_one >= 0 && fixed != mappers.end() && own_rmse0.size() == n_steps) {
                 const Curve &c = curves[1 + size_t(fixed - mappers.begin())];
                 const double vtk_err = image_error(c.images[size_t(step_one)], c.reference).rmse;
                 const double vtk_cast = median_of(c.ms[size_t(step_one)]), vtk_frame = median_of(c.frame_ms[size_t(step_one)]);
-                long best = -1;
+                struct Candidate {
+                    std::string what;
+                    double rmse, ms;
+                };
+                std::vector<Candidate> candidates;
                 for (size_t i = 0; i < n_steps; ++i)
-                    if (own_rmse0[i] <= vtk_err && (best < 0 || o.steps[i] > o.steps[size_t(best)])) best = long(i);
-                if (best >= 0) {
-                    const double hso_ms = median_of(curves[0].ms[size_t(best)]);
+                    candidates.push_back({config_text({o.steps[i], false}), own_rmse0[i], median_of(curves[0].ms[i])});
+                for (size_t i = 0; i < n_extra; ++i)
+                    candidates.push_back({config_text(kExtraConfigs[i]),
+                                          image_error(extra_images[i], curves[0].reference).rmse, median_of(extra_ms[i])});
+                const Candidate *best = nullptr;
+                for (const Candidate &k : candidates)
+                    if (k.rmse <= vtk_err && (!best || k.ms < best->ms)) best = &k;
+                if (best) {
+                    const double hso_ms = best->ms;
                     headline.add({text_cell(name), text_cell(kind), number_cell(vtk_err, 6), number_cell(vtk_cast, 1),
-                                  number_cell(vtk_frame, 1), text_cell(step_text(o.steps[size_t(best)])),
-                                  number_cell(own_rmse0[size_t(best)], 6), number_cell(hso_ms, 1),
-                                  ratio_cell(vtk_cast / hso_ms), ratio_cell(vtk_frame / hso_ms)});
+                                  number_cell(vtk_frame, 1), text_cell(best->what), number_cell(best->rmse, 6),
+                                  number_cell(hso_ms, 1), ratio_cell(vtk_cast / hso_ms), ratio_cell(vtk_frame / hso_ms)});
                     findings.vtk_over_hso_raycast.push_back(vtk_cast / hso_ms);
                     findings.vtk_over_hso_frame.push_back(vtk_frame / hso_ms);
                 } else {
                     headline.add({text_cell(name), text_cell(kind), number_cell(vtk_err, 6), number_cell(vtk_cast, 1),
-                                  number_cell(vtk_frame, 1), text_cell("none of the steps"), text_cell("-"),
+                                  number_cell(vtk_frame, 1), text_cell("none of the configurations"), text_cell("-"),
                                   text_cell("-"), text_cell("-"), text_cell("-")});
                 }
             }
@@ -226,9 +279,10 @@ void run_vtk(const BenchOptions &o, DatasetCache &data, Report &report, Findings
         "renderer's own step " + step_text(o.peer_reference_step) + " image, *vs hso* against hso's.");
     sec.paragraphs.push_back(
         "Headline: per scene, VTK fixed-point's RMSE at step 1 (its default sample distance) against its own "
-        "converged image; the coarsest measured hso step whose RMSE against hso's converged image is at most "
-        "that (measured, not interpolated; a step coarser than the coarsest measured might do too); the "
-        "ratios of VTK's time at step 1 to hso's at that step.");
+        "converged image; hso's fastest measured configuration whose RMSE against hso's converged image is at "
+        "most that, among the plain steps above, plain step 4 and pre-integration at steps 4, 2, 1 and 0.5 "
+        "(each measured in the same rounds; named per row); the ratios of VTK's time at step 1 to hso's "
+        "there.");
     sec.tables.push_back(match);
     sec.tables.push_back(steps);
     sec.tables.push_back(headline);
