@@ -13,6 +13,7 @@
 #include "integrate.h"
 #include "kernel.h"
 #include "pixel.h"
+#include "ray_bounds.h"
 #include "render.h"
 #include "trace.h"
 #include "traverse_distance_map.h"
@@ -238,6 +239,15 @@ void stops_tile(void *raw, uint32_t tile, uint32_t worker) {
 // The set-up pass: the rays alone, from the engine's kernel a row of a tile at a time, as renders
 // make them. Counting the hit rays and their lattice points keeps the rays alive (and gives a
 // check: the same rays_hit as a render).
+// A row of a tile's rays as hso_render's scalar path makes them: the row set-up, then each
+// hit ray bounded by its pixel block's visible depths (render_rect, render.cpp).
+void bounded_rays(const Engine &e, const PreparedRender &pr, const PixelRect &rect, uint32_t y, Ray *rays) {
+    e.kernel->rays(pr, rect.x0, rect.x1 - rect.x0, y, rays);
+    if (pr.bounds.active)
+        for (uint32_t x = rect.x0; x < rect.x1; ++x)
+            if (rays[x - rect.x0].count > 0) bound_ray(pr.bounds, x, y, pr.setup.step, &rays[x - rect.x0]);
+}
+
 void setup_tile(void *raw, uint32_t tile, uint32_t worker) {
     TraversalJob &job = *static_cast<TraversalJob *>(raw);
     const PreparedRender &pr = *job.prepared;
@@ -245,7 +255,7 @@ void setup_tile(void *raw, uint32_t tile, uint32_t worker) {
     const PixelRect rect = job.grid.rect(tile);
     Ray rays[kTileSize];
     for (uint32_t y = rect.y0; y < rect.y1; ++y) {
-        job.engine->kernel->rays(pr, rect.x0, rect.x1 - rect.x0, y, rays);
+        bounded_rays(*job.engine, pr, rect, y, rays);
         for (uint32_t x = rect.x0; x < rect.x1; ++x) {
             const Ray &ray = rays[x - rect.x0];
             if (ray.count > 0) {
@@ -280,6 +290,7 @@ void traverse_lanes_tile(void *raw, uint32_t tile, uint32_t worker) {
 template <class Source>
 HSO_INLINE void trace_to_stop(const Ray &ray, Source &source, int64_t stop, WorkerCounters &counters) {
     Run run;
+    counters.skipped += uint64_t(ray.first);
     while (source.next(run, counters)) {
         ++counters.runs;
         if (stop >= run.begin && stop < run.end) {
@@ -290,6 +301,7 @@ HSO_INLINE void trace_to_stop(const Ray &ray, Source &source, int64_t stop, Work
         }
         counters.samples += uint64_t(run.end - run.begin);
     }
+    counters.skipped += uint64_t(ray.count - ray.end);
     counters.lattice_points += uint64_t(ray.count);
 }
 
@@ -301,14 +313,20 @@ void traverse_tile(void *raw, uint32_t tile, uint32_t worker) {
     const PreparedRender &pr = *job.prepared;
     const RenderSetup &rs = pr.setup;
     WorkerCounters &totals = job.engine->scratch(worker)->counters;
-    for_each_ray(pr, job.grid.rect(tile), [&](uint32_t x, uint32_t y, const Ray &ray) {
-        if (ray.count == 0) return;
-        RayCounters counters(totals);
-        ++counters.rays_hit;
-        const RayAccum acc{};  // composite only (prepared_call): no bound to follow
-        Source source(rs, ray, acc);
-        trace_to_stop(ray, source, job.stops_in[size_t(y) * job.grid.width + x], counters);
-    });
+    const PixelRect rect = job.grid.rect(tile);
+    Ray rays[kTileSize];
+    for (uint32_t y = rect.y0; y < rect.y1; ++y) {
+        bounded_rays(*job.engine, pr, rect, y, rays);
+        for (uint32_t x = rect.x0; x < rect.x1; ++x) {
+            const Ray &ray = rays[x - rect.x0];
+            if (ray.count == 0) continue;
+            RayCounters counters(totals);
+            ++counters.rays_hit;
+            const RayAccum acc{};  // composite only (prepared_call): no bound to follow
+            Source source(rs, ray, acc);
+            trace_to_stop(ray, source, job.stops_in[size_t(y) * job.grid.width + x], counters);
+        }
+    }
 }
 
 // The run source hso_render picks for the resolved options (render.cpp, tile_function).

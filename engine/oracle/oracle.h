@@ -95,8 +95,8 @@ hso_status traversal_stops(hso_engine *engine, const hso_render_desc *desc, cons
                            int64_t *stops);
 
 enum class TraversalPass {
-    SetUp,     // make_ray for every pixel
-    Traverse   // make_ray, then the desc's accelerator's runs up to the recorded stops
+    SetUp,     // make_ray for every pixel, bounded by the ray bounds as hso_render bounds it
+    Traverse   // the same rays, then the desc's accelerator's runs up to the recorded stops
 };
 
 // Traversal alone, steps 2 and 3, for the desc's accelerator, leap and resume. Traverse needs
