@@ -46,8 +46,8 @@ Section targets_section(const Findings &f) {
         "dataset; min and max show the spread. "
         "Speed ratios are time of the other method / time of half-skewed, except for the SIMD target (time at "
         "the scalar level / time at the widest), the older engine's (its time / this build's), VTK's (VTK's time "
-        "at step 1 / hso's at the coarsest step reaching VTK's error there) and VolPack's (its render time / hso's "
-        "at the step reaching VolPack's error).");
+        "at step 1 / hso's in its fastest measured configuration reaching VTK's error there) and VolPack's (its "
+        "render time / hso's at the step reaching VolPack's error).");
     Table t{"targets", {"target", "over", "measured", "min", "max", "verdict"}};
     add(t, "half-skewed >= 1.31x faster than the octree (template leaps, the paper's)", "paper's datasets, all scenes",
         scene_values(f, &SceneRatios::octree_over_hs_template, true), 1.31, true);
