@@ -5,9 +5,13 @@ add_library(hso_tools_io STATIC
   common/cli.cpp
   common/datasets.cpp
   common/brick_layout.cpp
+  common/brick_render.cpp
+  common/byte_size.cpp
   common/engine_session.cpp
   common/json_writer.cpp
   common/orientation.cpp
+  common/payload_copy.cpp
+  common/process_memory.cpp
   common/progress.cpp
   common/progress_bar.cpp
   common/render_options.cpp
@@ -17,7 +21,9 @@ add_library(hso_tools_io STATIC
   common/label_table_file.cpp
   common/volume_box.cpp
   common/volume_file.cpp
+  common/volume_scan.cpp
   common/volume_statistics.cpp
+  common/work_grid.cpp
   common/formats/header_text.cpp
   common/formats/metaimage_reader.cpp
   common/formats/nifti_reader.cpp
@@ -80,7 +86,7 @@ else()
   set(HSO_DICOM_LIB "")
 endif()
 
-add_executable(hso-render hso_render.cpp)
+add_executable(hso-render hso_render.cpp hso_render_bricks.cpp)
 target_link_libraries(hso-render PRIVATE hso_tools_image ${HSO_DICOM_LIB})
 
 add_executable(hso-info hso_info.cpp)

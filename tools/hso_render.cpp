@@ -6,6 +6,7 @@
 #include <cstring>
 #include <vector>
 
+#include "common/byte_size.h"
 #include "common/cli.h"
 #include "common/datasets.h"
 #include "common/engine_session.h"
@@ -21,6 +22,7 @@
 #include "common/render_options.h"
 #include "common/transfer_function_file.h"
 #include "common/volume_file.h"
+#include "hso_render_bricks.h"
 
 using namespace hso_tools;
 
@@ -73,6 +75,16 @@ rendering   --step S (0.5 voxels)  --termination A (0.99; 1 disables)  --shade
             the same image, bit for bit)
             --max-samples N (1e11, about 5 minutes on two cores; 0 = no limit): a frame that
             needs more samples stops with an error instead of running for hours
+large       --max-memory SIZE (e.g. 512MiB, 8GiB: when the voxels and the engine would not
+            fit SIZE, the volume is rendered in bricks, each read from the file, rendered,
+            composited front to back and freed; peak memory stays under SIZE plus the
+            images; raw, NRRD, MetaImage and NIfTI-1 files; a compressed one is decoded
+            once into a temporary file; --termination then defaults to 1, and applies per
+            brick; not with --mode mip|minip, --preintegrate, --labels, --turntable)
+            --bricks N (exactly N bricks, with or without --max-memory)
+            --cut voxels|work (voxels: bricks of equal voxels, the fewest for a limit;
+            work: of equal expected samples under the transfer function and camera)
+            --temp-dir DIR (where a compressed file's decoded copy goes: $TMPDIR or /tmp)
 output      --frames N (1; reports the median)  --json  --quiet
             --turntable N  (N frames orbiting the volume from --azimuth, written to
                            OUT_0000.png, OUT_0001.png, ...; a progress bar on stderr)
@@ -84,6 +96,8 @@ struct Options : RenderOptions {
     bool preintegrate = false;
     hso_mode mode = HSO_MODE_COMPOSITE;
     uint32_t turntable = 0;
+    BrickCommand bricks;
+    bool brick_mode() const { return bricks.max_memory || bricks.bricks; }
 };
 
 std::string frame_path(const std::string &output, uint32_t frame);
@@ -114,6 +128,8 @@ Options parse(int argc, char **argv) {
             o.mode = pick<hso_mode>(a, r.value(a), {{"composite", HSO_MODE_COMPOSITE}, {"mip", HSO_MODE_MIP},
                                                     {"minip", HSO_MODE_MINIP}});
         else if (a == "--turntable") o.turntable = r.integer(a, 1, 10000);
+        else if (a == "--max-memory") o.bricks.max_memory = parse_byte_size(r.value(a), a);
+        else if (a == "--bricks") o.bricks.bricks = r.integer(a, 1, 65536);
         else if (!read_render_option(r, a, &o)) throw UsageError("unknown option '" + a + "' (see --help)");
     }
     finish_render_options(&o);
@@ -126,6 +142,20 @@ Options parse(int argc, char **argv) {
         throw UsageError(std::string("--labels takes neither ") + (o.preintegrate ? "--preintegrate" : "--mode mip|minip") +
                          " (labels have no order to project and no blend to pre-integrate)");
     if (o.label_opacity != 1.0 && o.labels.empty()) throw UsageError("--label-opacity needs --labels FILE");
+    if (!o.brick_mode() && (!o.cut.empty() || !o.temp_dir.empty()))
+        throw UsageError(std::string(o.cut.empty() ? "--temp-dir" : "--cut") + " is for brick rendering: give --max-memory SIZE or --bricks N");
+    if (o.brick_mode()) {
+        const char *refused = o.mode != HSO_MODE_COMPOSITE ? "--mode mip|minip"
+                              : o.preintegrate           ? "--preintegrate"
+                              : !o.labels.empty()        ? "--labels"
+                              : o.turntable              ? "--turntable"
+                              : o.frames > 1             ? "--frames"
+                                                         : nullptr;
+        if (refused)
+            throw UsageError(std::string(refused) + " is not available with --max-memory or --bricks (a projection, a "
+                             "pre-integrated segment or a label's nearest voxel spans bricks; a turntable or repeated "
+                             "frames would read every brick again)");
+    }
     if (!o.output.empty()) check_image_path(o.output);
     if (o.turntable && o.output.empty()) throw UsageError("--turntable needs -o OUT.png to name the frames");
     if (o.turntable && o.frames > 1) throw UsageError("--turntable renders each frame once; drop --frames");
@@ -153,6 +183,7 @@ int run(int argc, char **argv) {
     enable_dicom();
 #endif
     const Options o = parse(argc, argv);
+    if (o.brick_mode()) return render_in_bricks(o, o.bricks);
     VolumeFile volume = [&] {
         SlowPhaseNote note("loading " + o.volume_path);
         return load_volume(o.volume_path, o.overrides, report_load, nullptr);

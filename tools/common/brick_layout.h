@@ -32,9 +32,25 @@ struct BrickLayout {
     int root = -1;  // ~0 (brick 0) for a single brick
 };
 
+// Expected rendering work per cell of a coarse grid over the volume (work_grid.h makes one):
+// cell (cx, cy, cz) owns voxels c * cell .. (c + 1) * cell - 1 per axis, the last cell up to the
+// volume's end; its work is spread evenly over them.
+struct WorkMap {
+    uint32_t dims[3] = {0, 0, 0};
+    uint32_t cell = 1;
+    uint32_t cells[3] = {0, 0, 0};
+    std::vector<double> weight;  // x fastest
+    VoxelBox cell_box(uint32_t cx, uint32_t cy, uint32_t cz) const;
+    // The work in `box`: each cell's weight times the share of its voxels inside.
+    double box_work(const VoxelBox &box) const;
+};
+
 // Cuts a volume of `dims` into `count` bricks, each with `ghosts` layers of ghost voxels (the
-// engine needs 1, 2 with shading). Throws ToolError when a brick would own no voxel.
-BrickLayout split_volume(const uint32_t dims[3], uint32_t count, uint32_t ghosts);
+// engine needs 1, 2 with shading). Each cut splits the longest axis of its box so that the two
+// sides hold voxels — or, given `work` (of the same dims), expected work — in proportion to
+// their brick counts; a box without work is cut by voxels. Throws ToolError when a brick would
+// own no voxel.
+BrickLayout split_volume(const uint32_t dims[3], uint32_t count, uint32_t ghosts, const WorkMap *work = nullptr);
 
 // The bricks front to back as the camera sees them: `volume` gives the volume's spacing and
 // orientation (its dims are the layout's).

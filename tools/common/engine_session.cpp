@@ -12,8 +12,10 @@ void check(hso_status s, const std::string &what) {
     if (s != HSO_OK) throw ToolError(what + ": " + hso_status_string(s));
 }
 
-EngineSession::EngineSession(const VolumeFile &volume, uint32_t workers, uint32_t levels,
-                             bool distance_map, hso_simd simd, bool preintegration, const VoxelBox *owned) {
+namespace {
+
+hso_engine_desc engine_desc(const VolumeFile &volume, uint32_t workers, uint32_t levels, bool distance_map,
+                            hso_simd simd, bool preintegration, const VoxelBox *owned) {
     hso_engine_desc desc{};
     desc.volume.voxels = volume.voxels();
     desc.volume.type = volume.type;
@@ -35,6 +37,25 @@ EngineSession::EngineSession(const VolumeFile &volume, uint32_t workers, uint32_
     desc.build_distance_map = distance_map ? 1 : 0;
     desc.simd = simd;
     desc.preintegration = preintegration ? 1 : 0;
+    return desc;
+}
+
+}  // namespace
+
+uint64_t engine_bytes(const VolumeFile &volume, uint32_t workers, uint32_t levels, bool distance_map, hso_simd simd,
+                      const VoxelBox *owned) {
+    hso_engine_desc desc = engine_desc(volume, workers, levels, distance_map, simd, false, owned);
+    // The size depends on the shape only: a stand-in for voxels not read yet, aligned for any type.
+    alignas(16) static const unsigned char stand_in[16] = {};
+    if (!desc.volume.voxels) desc.volume.voxels = stand_in;
+    hso_memory_requirements r;
+    check(hso_engine_memory_requirements(&desc, &r), "engine memory query");
+    return uint64_t(r.size) + r.alignment;
+}
+
+EngineSession::EngineSession(const VolumeFile &volume, uint32_t workers, uint32_t levels,
+                             bool distance_map, hso_simd simd, bool preintegration, const VoxelBox *owned) {
+    hso_engine_desc desc = engine_desc(volume, workers, levels, distance_map, simd, preintegration, owned);
     check(hso_engine_memory_requirements(&desc, &requirements_), "engine memory query");
     const size_t size = (requirements_.size + requirements_.alignment - 1) & ~(requirements_.alignment - 1);
     memory_ = std::aligned_alloc(requirements_.alignment, size);

@@ -33,6 +33,11 @@ class EngineSession {
     hso_memory_requirements requirements_{};
 };
 
+// What EngineSession would allocate for `volume` (its voxels may be absent: only the shape
+// counts): the engine block, rounded up as the session rounds it.
+uint64_t engine_bytes(const VolumeFile &volume, uint32_t workers, uint32_t levels, bool distance_map, hso_simd simd,
+                      const VoxelBox *owned);
+
 // "auto", "scalar", "avx2", "avx512": the names --simd takes and --json reports.
 const char *simd_name(hso_simd level);
 // The level a --simd value names; throws UsageError for anything else.

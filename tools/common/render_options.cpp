@@ -40,7 +40,11 @@ bool read_render_option(ArgReader &r, const std::string &a, RenderOptions *o) {
         const auto c = parse_list(r.value(a), ',', 4, a, 0, 1);
         for (int i = 0; i < 4; ++i) o->background[i] = float(c[size_t(i)]);
     } else if (a == "--step") o->step = float(r.number(a, 1.0 / 1024, 64));
-    else if (a == "--termination") o->termination = float(r.number(a, 1e-6, 1));
+    else if (a == "--termination") {
+        o->termination = float(r.number(a, 1e-6, 1));
+        o->has_termination = true;
+    } else if (a == "--cut") o->cut = pick<const char *>(a, r.value(a), {{"voxels", "voxels"}, {"work", "work"}});
+    else if (a == "--temp-dir") o->temp_dir = r.value(a);
     else if (a == "--shade") o->shade = true;
     else if (a == "--no-jitter") o->jitter = false;
     else if (a == "--clip") {

@@ -42,6 +42,10 @@ struct RenderOptions {
     hso_resume resume = HSO_RESUME_DEFAULT;  // the engine picks the fastest (up-one)
     hso_simd simd = HSO_SIMD_AUTO;
     uint64_t max_samples = kDefaultMaxSamples;
+    bool has_termination = false;  // --termination given (brick rendering defaults it to 1)
+    // Bricks (hso-render --max-memory, hso-render-mpi): --cut voxels|work ("" = the tool's
+    // default) and --temp-dir DIR for a compressed file's decoded copy ("" = $TMPDIR or /tmp).
+    std::string cut, temp_dir;
 };
 
 // The value of an option that names one of `choices`; UsageError listing them otherwise.

@@ -1,30 +1,21 @@
-// load_volume_box and read_volume_info (volume_file.h): the header readers' layouts, the rule
-// that refuses value-dependent conversions, and payload_box for the voxels.
+// BoxSource (box_source.h), and load_volume_box and read_volume_info (volume_file.h) on it: the
+// header readers' layouts, the rule that refuses value-dependent conversions, and payload_box
+// for the voxels.
+#include <algorithm>
 #include <cstring>
 
-#include "formats/payload_detail.h"
+#include "box_source.h"
 #include "formats/metaimage_reader.h"
 #include "formats/nifti_reader.h"
 #include "formats/nrrd_reader.h"
-#include "formats/payload_box.h"
+#include "formats/payload_detail.h"
 #include "formats/raw_layout.h"
 #include "formats/volume_formats.h"
 #include "tool_error.h"
-#include "volume_file.h"
 
 namespace hso_tools {
 
 namespace {
-
-// A file a box read accepts: what load_volume would give without voxels, and where they lie.
-struct BoxSource {
-    VolumeFile info;
-    PayloadRegion region;
-    bool has_header = false;
-    uint64_t header_bytes = 0;
-    VolumeHeader header;  // has_header: the samples as the file stores them
-    uint64_t sample_bytes() const { return has_header ? hso_tools::sample_bytes(header.sample) : info.voxel_bytes(); }
-};
 
 // The engine type every box of this header's data gets, or a ToolError when load_volume would
 // decide it, or the values, from the values themselves (see volume_file.h).
@@ -42,15 +33,7 @@ hso_voxel_type header_decided_type(const std::string &path, const VolumeHeader &
                     ", which the whole-file read converts depending on the values; convert the file first");
 }
 
-BoxSource open_box_source(const std::string &path, const VolumeOverrides &o) {
-    const std::string format = detect_volume_format(path);
-    if (!o.series.empty() && format != "dicom")  // as load_volume says
-        throw UsageError(path + ": --series is for DICOM series, and this is not DICOM");
-    BoxSource s;
-    if (format.empty()) {
-        s.info = raw_layout(path, o, &s.region);
-        return s;
-    }
+VolumeLayout header_layout(const std::string &path, const std::string &format, const VolumeOverrides &o) {
     VolumeLayout layout;
     if (format == "nrrd") layout = nrrd_layout(path, o);
     else if (format == "metaimage") layout = metaimage_layout(path, o);
@@ -62,13 +45,7 @@ BoxSource open_box_source(const std::string &path, const VolumeOverrides &o) {
     if (layout.text)
         throw ToolError(path + ": box reads are not supported for NRRD text encoding (the samples cannot be found "
                         "without reading all before them); convert it to raw or gzip encoding first");
-    s.has_header = true;
-    s.header_bytes = layout.header_bytes;
-    s.header = layout.header;
-    s.region = layout.region;
-    s.info = s.header.describe(path, o);
-    s.info.type = header_decided_type(path, s.header);
-    return s;
+    return layout;
 }
 
 void check_box(const std::string &path, const VoxelBox &box, const uint32_t dims[3]) {
@@ -84,20 +61,98 @@ void check_box(const std::string &path, const VoxelBox &box, const uint32_t dims
 
 }  // namespace
 
-VolumeFile read_volume_info(const std::string &path, const VolumeOverrides &overrides) {
-    BoxSource s = open_box_source(path, overrides);
+BoxSource::BoxSource(const std::string &path, const VolumeOverrides &o) {
+    const std::string format = detect_volume_format(path);
+    if (!o.series.empty() && format != "dicom")  // as load_volume says
+        throw UsageError(path + ": --series is for DICOM series, and this is not DICOM");
+    if (format.empty()) {
+        info_ = raw_layout(path, o, &region_);
+    } else {
+        const VolumeLayout layout = header_layout(path, format, o);
+        has_header_ = true;
+        header_bytes_ = layout.header_bytes;
+        header_ = layout.header;
+        region_ = layout.region;
+        info_ = header_.describe(path, o);
+        info_.type = header_decided_type(path, header_);
+    }
+    box_notes_ = info_.notes;
     // The payload's fit in its file, as a box read checks it; what follows a compressed payload
     // is not known without decoding it all.
-    const uint64_t bytes = s.info.voxel_count() * s.sample_bytes();
-    const uint64_t size = open_regular_file(s.region.path).size;
-    if (s.region.compression == Compression::Deflate) {
-        check_deflated_claim(s.region, size, bytes);
+    const uint64_t size = open_regular_file(region_.path).size;
+    if (compressed()) {
+        check_deflated_claim(region_, size, payload_bytes());
     } else {
         PayloadTail tail;
-        stored_payload_start(s.region, size, bytes, &tail);
-        note_tail(s.region, tail, &s.info);
+        stored_payload_start(region_, size, payload_bytes(), &tail);
+        note_tail(region_, tail, &info_);
     }
-    return s.info;
+}
+
+uint64_t BoxSource::sample_bytes() const {
+    return has_header_ ? hso_tools::sample_bytes(header_.sample) : info_.voxel_bytes();
+}
+
+void BoxSource::to_host_order(unsigned char *bytes, uint64_t n) const {
+    const uint64_t size = sample_bytes();
+    if (has_header_ && size > 1 && header_.big_endian != host_is_big_endian())
+        for (uint64_t i = 0; i + size <= n; i += size) std::reverse(bytes + i, bytes + i + size);
+    // As the whole read of a header format stores float32 (through a double, sample_type.cpp,
+    // which quiets a signalling NaN; raw files keep their bits), so that a box holds the very
+    // bits load_volume holds.
+    if (has_header_ && info_.type == HSO_VOXEL_FLOAT32)
+        for (uint64_t i = 0; i + 4 <= n; i += 4) {
+            uint32_t bits;
+            std::memcpy(&bits, bytes + i, 4);
+            if ((bits & 0x7f800000u) == 0x7f800000u && (bits & 0x007fffffu)) bits |= 0x00400000u;
+            std::memcpy(bytes + i, &bits, 4);
+        }
+}
+
+VolumeFile BoxSource::read(const VoxelBox &box, BoxReadStats *stats, void (*progress)(double, void *),
+                           void *user) const {
+    const std::string &path = info_.path;
+    check_box(path, box, info_.dims);
+    // The box as a volume of its own: what the whole read gives, without value conversions
+    // (header_decided_type accepts only types stored as the engine holds them, unscaled, whose
+    // conversion adds no notes), the storage filled in place.
+    VolumeFile v = info_;
+    v.notes = box_notes_;
+    for (int a = 0; a < 3; ++a) {
+        v.dims[a] = box.end[a] - box.first[a];
+        v.global_dims[a] = info_.dims[a];
+        v.box_first[a] = box.first[a];
+    }
+    const uint64_t bytes = v.voxel_count() * sample_bytes();
+    check_volume_bytes(region_.path, bytes);
+    v.storage.assign(size_t((bytes + 1) / 2), 0);
+    unsigned char *out = reinterpret_cast<unsigned char *>(v.storage.data());
+    PayloadTail tail;
+    BoxReadStats ignored;
+    read_payload_box(region_, info_.dims, sample_bytes(), box, out, progress, user, &tail, stats ? stats : &ignored);
+    if (stats) stats->header_bytes = header_bytes_;
+    to_host_order(out, bytes);
+    note_tail(region_, tail, &v);
+    return v;
+}
+
+void BoxSource::decode_all(const PayloadSink &sink, BoxReadStats *stats) {
+    if (!compressed()) throw ToolError(info_.path + ": internal error: decode_all on a stored payload");
+    PayloadTail tail;
+    BoxReadStats ignored;
+    inflate_payload(region_, payload_bytes(), payload_bytes(), sink, nullptr, nullptr, &tail, stats ? stats : &ignored);
+    note_tail(region_, tail, &info_);
+}
+
+void BoxSource::read_from_copy(const std::string &path) {
+    PayloadRegion copy;
+    copy.path = path;
+    copy.exact = true;
+    region_ = copy;
+}
+
+VolumeFile read_volume_info(const std::string &path, const VolumeOverrides &overrides) {
+    return BoxSource(path, overrides).info();
 }
 
 VolumeFile load_volume_box(const std::string &path, const VolumeOverrides &overrides, const VoxelBox &box,
@@ -107,34 +162,7 @@ VolumeFile load_volume_box(const std::string &path, const VolumeOverrides &overr
 
 VolumeFile load_volume_box_counted(const std::string &path, const VolumeOverrides &overrides, const VoxelBox &box,
                                    BoxReadStats *stats, void (*progress)(double, void *), void *user) {
-    const BoxSource s = open_box_source(path, overrides);
-    check_box(path, box, s.info.dims);
-    const uint64_t sample = s.sample_bytes();
-    PayloadTail tail;
-    const std::vector<unsigned char> bytes =
-        read_payload_box(s.region, s.info.dims, sample, box, progress, user, &tail, stats);
-    if (stats) stats->header_bytes = s.header_bytes;
-    VolumeFile v;
-    if (s.has_header) {
-        // The box as a volume of its own: finish() decodes its byte order, and with the types
-        // accepted here it picks the type header_decided_type gave and adds no notes of its own.
-        VolumeHeader part = s.header;
-        for (int a = 0; a < 3; ++a) part.dims[a] = box.end[a] - box.first[a];
-        v = part.finish(path, bytes, overrides);
-        if (v.type != s.info.type)
-            throw ToolError(path + ": internal error: the box read's type differs from the whole read's");
-        note_tail(s.region, tail, &v);
-    } else {
-        v = s.info;
-        for (int a = 0; a < 3; ++a) v.dims[a] = box.end[a] - box.first[a];
-        v.storage.resize(size_t((bytes.size() + 1) / 2));
-        if (!bytes.empty()) std::memcpy(v.storage.data(), bytes.data(), bytes.size());
-    }
-    for (int a = 0; a < 3; ++a) {
-        v.global_dims[a] = s.info.dims[a];
-        v.box_first[a] = box.first[a];
-    }
-    return v;
+    return BoxSource(path, overrides).read(box, stats, progress, user);
 }
 
 }  // namespace hso_tools

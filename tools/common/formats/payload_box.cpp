@@ -1,6 +1,9 @@
 #include "payload_box.h"
 
+#include <unistd.h>
 #include <zlib.h>
+
+#include <cerrno>
 
 #include <cstdio>
 #include <cstring>
@@ -35,35 +38,30 @@ void report(void (*progress)(double, void *), void *user, uint64_t done, uint64_
     if (progress) progress(total ? double(done) / double(total) : 1.0, user);
 }
 
-std::vector<unsigned char> read_stored_box(const PayloadRegion &r, uint64_t total, const BoxRuns &runs,
-                                           void (*progress)(double, void *), void *user, PayloadTail *tail,
-                                           BoxReadStats *stats) {
+void read_stored_box(const PayloadRegion &r, uint64_t total, const BoxRuns &runs, unsigned char *out,
+                     void (*progress)(double, void *), void *user, PayloadTail *tail, BoxReadStats *stats) {
     const RegularFile in = open_regular_file(r.path);
-    // Unbuffered, so each fread is one read(2) of exactly the run: a buffered stream would read
-    // a whole buffer past a short run (voxels outside the box).
-    std::setvbuf(in.file.get(), nullptr, _IONBF, 0);
+    const int fd = fileno(in.file.get());
     const uint64_t start = stored_payload_start(r, in.size, total, tail);
     const uint64_t bytes = runs.count * runs.row_bytes;
-    check_volume_bytes(r.path, bytes);
-    std::vector<unsigned char> out(static_cast<size_t>(bytes));
     uint64_t done = 0;
     for (uint64_t i = 0; i < runs.count;) {
-        // Runs that follow each other in the file (the box spans x, or x and y) are one read.
+        // Runs that follow each other in the file (the box spans x, or x and y) are one read;
+        // each read is one pread(2) of exactly the run (no stream buffer reading past it).
         const uint64_t first = runs.first_byte(i);
         uint64_t end = first + runs.row_bytes;
         for (++i; i < runs.count && runs.first_byte(i) == end; ++i) end += runs.row_bytes;
-        seek_to(in, r.path, start + first);
         for (uint64_t got = 0; got < end - first;) {
-            const size_t n = std::fread(out.data() + done + got, 1, size_t(end - first - got), in.file.get());
-            if (n == 0) throw ToolError(r.path + ": read error at byte " + std::to_string(start + first + got));
-            got += n;
+            const ssize_t n = pread(fd, out + done + got, size_t(end - first - got), off_t(start + first + got));
+            if (n < 0 && errno == EINTR) continue;
+            if (n <= 0) throw ToolError(r.path + ": read error at byte " + std::to_string(start + first + got));
+            got += uint64_t(n);
         }
         done += end - first;
         stats->stored_bytes += end - first;
         ++stats->stored_reads;
         report(progress, user, done, bytes);
     }
-    return out;
 }
 
 // Copies the part of decoded payload bytes [lo, lo + n) that falls in the box's runs into out;
@@ -80,22 +78,21 @@ void keep_box_bytes(const BoxRuns &runs, const unsigned char *decoded, uint64_t 
     }
 }
 
-std::vector<unsigned char> read_deflated_box(const PayloadRegion &r, uint64_t total, const BoxRuns &runs,
-                                             void (*progress)(double, void *), void *user, PayloadTail *tail,
-                                             BoxReadStats *stats) {
+}  // namespace
+
+void inflate_payload(const PayloadRegion &r, uint64_t total, uint64_t end, const PayloadSink &sink,
+                     void (*progress)(double, void *), void *user, PayloadTail *tail, BoxReadStats *stats) {
     const RegularFile file = open_regular_file(r.path);
     check_deflated_claim(r, file.size, total);
-    const uint64_t bytes = runs.count * runs.row_bytes;
-    check_volume_bytes(r.path, bytes);
     seek_to(file, r.path, r.offset);
     std::FILE *f = file.file.get();
     Inflater inflater(r.path);
     z_stream &z = inflater.z;
-    std::vector<unsigned char> in(1 << 18), piece(1 << 16), out(static_cast<size_t>(bytes));
-    // Decoded stream bytes needed: the skipped ones, then the payload up to the box's last byte.
-    // Output is asked for no further, so decoding stops right there.
-    const uint64_t stop = r.skip + runs.end_byte();
-    uint64_t decoded = 0, run = 0;
+    std::vector<unsigned char> in(1 << 18), piece(1 << 16);
+    // Decoded stream bytes needed: the skipped ones, then the payload up to `end`. Output is
+    // asked for no further, so decoding stops right there.
+    const uint64_t stop = r.skip + end;
+    uint64_t decoded = 0;
     bool ended = false, input_done = false;
     while (decoded < stop && !ended) {
         if (z.avail_in == 0 && !input_done) {
@@ -115,8 +112,7 @@ std::vector<unsigned char> read_deflated_box(const PayloadRegion &r, uint64_t to
         if (produced == 0 && rc != Z_STREAM_END && input_done) break;
         if (decoded + produced > r.skip) {
             const uint64_t from = decoded > r.skip ? decoded : r.skip;
-            keep_box_bytes(runs, piece.data() + (from - decoded), from - r.skip, decoded + produced - from, &run,
-                           out.data());
+            sink(from - r.skip, piece.data() + (from - decoded), size_t(decoded + produced - from));
         }
         decoded += produced;
         stats->decoded_bytes += produced;
@@ -129,22 +125,18 @@ std::vector<unsigned char> read_deflated_box(const PayloadRegion &r, uint64_t to
     if (decoded < stop)
         throw ToolError(r.path + ": the compressed data decodes to " + count_text(decoded) + ", but the box needs " +
                         count_text(stop) + " of it (truncated, or wrong sizes/type)");
-    // The box that ends where the payload ends makes the whole read's end checks.
-    if (runs.end_byte() == total) {
+    // The read that ends where the payload ends makes the whole read's end checks.
+    if (end == total) {
         if (r.exact) check_ends_here(r.path, total, f, &z, in, ended);
         else tail->more = more_follows(f, &z, in, ended);
     }
     const off_t at = ftello(f);
     stats->compressed_bytes = at > 0 ? uint64_t(at) - r.offset : 0;
-    return out;
 }
 
-}  // namespace
-
-std::vector<unsigned char> read_payload_box(const PayloadRegion &region, const uint32_t dims[3],
-                                            uint64_t sample_bytes, const VoxelBox &box,
-                                            void (*progress)(double, void *), void *user, PayloadTail *tail,
-                                            BoxReadStats *stats) {
+void read_payload_box(const PayloadRegion &region, const uint32_t dims[3], uint64_t sample_bytes, const VoxelBox &box,
+                      unsigned char *out, void (*progress)(double, void *), void *user, PayloadTail *tail,
+                      BoxReadStats *stats) {
     PayloadTail ignored_tail;
     BoxReadStats ignored_stats;
     if (!tail) tail = &ignored_tail;
@@ -153,10 +145,12 @@ std::vector<unsigned char> read_payload_box(const PayloadRegion &region, const u
     *stats = BoxReadStats{};
     const BoxRuns runs = box_runs(dims, sample_bytes, box);
     const uint64_t total = uint64_t(dims[0]) * dims[1] * dims[2] * sample_bytes;
-    if (region.compression == Compression::None)
-        return read_stored_box(region, total, runs, progress, user, tail, stats);
+    if (region.compression == Compression::None) return read_stored_box(region, total, runs, out, progress, user, tail, stats);
     if (region.from_end) throw ToolError(region.path + ": compressed data cannot be located from the end of the file");
-    return read_deflated_box(region, total, runs, progress, user, tail, stats);
+    uint64_t run = 0;
+    inflate_payload(region, total, runs.end_byte(),
+                    [&](uint64_t first, const unsigned char *data, size_t n) { keep_box_bytes(runs, data, first, n, &run, out); },
+                    progress, user, tail, stats);
 }
 
 }  // namespace hso_tools

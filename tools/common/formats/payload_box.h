@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "../volume_file.h"
@@ -22,14 +23,23 @@ struct BoxRuns {
 };
 BoxRuns box_runs(const uint32_t dims[3], uint64_t sample_bytes, const VoxelBox &box);
 
-// Reads the box's samples, in file byte order and the payload's x-fastest order. The whole
-// payload (dims) must fit the file as read_payload requires; the box must lie inside dims.
-// `tail` (may be null) is what read_payload reports after the voxels: for a compressed payload
-// only when the box holds the payload's last byte, since only then is the stream decoded that
-// far; the `exact` end check is likewise made then. `stats` (may be null) gets what was read.
-std::vector<unsigned char> read_payload_box(const PayloadRegion &region, const uint32_t dims[3],
-                                            uint64_t sample_bytes, const VoxelBox &box,
-                                            void (*progress)(double, void *), void *user, PayloadTail *tail,
-                                            BoxReadStats *stats);
+// Reads the box's samples into `out` (the box's bytes: box voxels times sample_bytes), in file
+// byte order and the payload's x-fastest order. The whole payload (dims) must fit the file as
+// read_payload requires; the box must lie inside dims. `tail` (may be null) is what
+// read_payload reports after the voxels: for a compressed payload only when the box holds the
+// payload's last byte, since only then is the stream decoded that far; the `exact` end check is
+// likewise made then. `stats` (may be null) gets what was read.
+void read_payload_box(const PayloadRegion &region, const uint32_t dims[3], uint64_t sample_bytes, const VoxelBox &box,
+                      unsigned char *out, void (*progress)(double, void *), void *user, PayloadTail *tail,
+                      BoxReadStats *stats);
+
+// Payload bytes [first, first + n) as they are decoded, in order.
+using PayloadSink = std::function<void(uint64_t first, const unsigned char *bytes, size_t n)>;
+// Decodes the payload bytes [0, end) of a compressed region whose payload is `total` bytes,
+// handing them to `sink` in pieces of at most 64 KiB. With end == total it makes the whole
+// read's end checks (`exact`: nothing may follow; otherwise `tail` says whether something does).
+// Throws ToolError for damaged or short data. `stats` gets the bytes decoded and read.
+void inflate_payload(const PayloadRegion &region, uint64_t total, uint64_t end, const PayloadSink &sink,
+                     void (*progress)(double, void *), void *user, PayloadTail *tail, BoxReadStats *stats);
 
 }  // namespace hso_tools
