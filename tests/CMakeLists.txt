@@ -227,6 +227,10 @@ endif()
 # The command-line tools: hso-info, hso-render --turntable, hso-diff, slice stacks.
 if(TARGET hso-render AND TARGET hso-info AND TARGET hso-diff AND Python3_Interpreter_FOUND)
   add_test(NAME tools_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_test.sh $<TARGET_FILE_DIR:hso-render>)
+  # hso-render --max-memory / --bricks against the whole render (NumPy writes the volumes).
+  add_test(NAME render_bricks COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/render_bricks_test.py
+           $<TARGET_FILE_DIR:hso-render> ${HSO_DATA_DIR})
+  set_tests_properties(render_bricks PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
 # Hard cases for numerical stability (issue 5): every accelerator x leap x resume equals NONE

@@ -30,11 +30,15 @@ std::vector<double> slice_work(const WorkMap &w, const VoxelBox &box, int axis) 
                 along[at[axis]] += fc * w.weight[(size_t(at[2]) * w.cells[1] + at[1]) * w.cells[0] + at[0]];
         }
     }
-    std::vector<double> slices;
+    // A cell's work lies at positions [c * cell, (c + 1) * cell) (estimate_work: a point at x
+    // is in the cell of floor(x)), while voxel v owns the positions [v - 0.5, v + 0.5) (the
+    // bricks' half-open boxes): half of each unit of positions goes to each voxel it touches.
+    std::vector<double> at_position, slices;
     for (uint32_t v = box.first[axis]; v < box.end[axis]; ++v) {
         const uint32_t cell = std::min(v / w.cell, w.cells[axis] - 1);
         const VoxelBox cb = w.cell_box(axis == 0 ? cell : 0, axis == 1 ? cell : 0, axis == 2 ? cell : 0);
-        slices.push_back(along[cell] / double(cb.end[axis] - cb.first[axis]));
+        at_position.push_back(along[cell] / double(cb.end[axis] - cb.first[axis]));
+        slices.push_back(0.5 * (at_position.back() + at_position[at_position.size() > 1 ? at_position.size() - 2 : 0]));
     }
     return slices;
 }
@@ -108,7 +112,7 @@ double WorkMap::box_work(const VoxelBox &box) const {
     double sum = 0;
     uint32_t lo[3], hi[3];
     for (int a = 0; a < 3; ++a) {
-        lo[a] = std::min(box.first[a] / cell, cells[a] - 1);
+        lo[a] = std::min((box.first[a] ? box.first[a] - 1 : 0) / cell, cells[a] - 1);
         hi[a] = std::min((box.end[a] + cell - 1) / cell, cells[a]);
     }
     for (uint32_t z = lo[2]; z < hi[2]; ++z)
@@ -116,11 +120,15 @@ double WorkMap::box_work(const VoxelBox &box) const {
             for (uint32_t x = lo[0]; x < hi[0]; ++x) {
                 const double w = weight[(size_t(z) * cells[1] + y) * cells[0] + x];
                 if (w == 0) continue;
+                // The box owns positions [first - 0.5, end - 0.5) (the volume's faces closed),
+                // the cell's work lies at [c * cell, (c + 1) * cell): see slice_work.
                 const VoxelBox cb = cell_box(x, y, z);
                 double f = w;
                 for (int a = 0; a < 3; ++a) {
-                    const uint32_t s = std::max(cb.first[a], box.first[a]), e = std::min(cb.end[a], box.end[a]);
-                    f *= e > s ? double(e - s) / double(cb.end[a] - cb.first[a]) : 0.0;
+                    const double lo = box.first[a] ? box.first[a] - 0.5 : 0.0;
+                    const double hi = box.end[a] < dims[a] ? box.end[a] - 0.5 : double(dims[a]);
+                    const double s = std::max(double(cb.first[a]), lo), e = std::min(double(cb.end[a]), hi);
+                    f *= e > s ? (e - s) / double(cb.end[a] - cb.first[a]) : 0.0;
                 }
                 sum += f;
             }

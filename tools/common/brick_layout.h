@@ -41,7 +41,8 @@ struct WorkMap {
     uint32_t cells[3] = {0, 0, 0};
     std::vector<double> weight;  // x fastest
     VoxelBox cell_box(uint32_t cx, uint32_t cy, uint32_t cz) const;
-    // The work in `box`: each cell's weight times the share of its voxels inside.
+    // The work in `box`: each cell's weight times the share of it inside (the cell's work at
+    // positions [c * cell, (c + 1) * cell), the box's [first - 0.5, end - 0.5)).
     double box_work(const VoxelBox &box) const;
 };
 

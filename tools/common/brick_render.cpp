@@ -60,6 +60,9 @@ BrickRenderer::BrickRenderer(const std::string &path, const VolumeOverrides &ove
         report_.scan_bytes_read = scan_slices(source_, &grid_, 0, source_.info().dims[2], slab);
     }
     report_.scan_ms = ms_since(start);
+#ifdef __GLIBC__
+    malloc_trim(0);  // the slabs' memory, which glibc may keep for reuse, is not the baseline's
+#endif
     report_.baseline_bytes = resident_bytes();
 }
 

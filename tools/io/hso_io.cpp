@@ -14,9 +14,11 @@
 #include <string>
 #include <vector>
 
+#include "common/brick_render.h"
 #include "common/datasets.h"
 #include "common/engine_session.h"
 #include "common/formats/slice_stack_reader.h"
+#include "common/progress.h"
 #include "common/tool_error.h"
 #include "common/transfer_function_file.h"
 #include "common/volume_file.h"
@@ -113,6 +115,30 @@ void check_range(double value, double lo, double hi, const char *what) {
     throw UsageError(buf);
 }
 
+// The public struct over a volume the holder keeps (voxels NULL when it holds none).
+hso_io_volume *new_volume(std::unique_ptr<VolumeHolder> holder) {
+    auto volume = std::make_unique<hso_io_volume>();
+    const VolumeFile &f = holder->file;
+    for (const std::string &note : f.notes) holder->notes.push_back(note.c_str());
+    volume->path = f.path.c_str();
+    volume->name = f.name.c_str();
+    volume->format = f.format.c_str();
+    volume->type = f.type;
+    std::memcpy(volume->dims, f.dims, sizeof volume->dims);
+    std::memcpy(volume->spacing, f.spacing, sizeof volume->spacing);
+    volume->voxels = f.storage.empty() ? nullptr : f.voxels();
+    volume->size_bytes = f.storage.empty() ? 0 : size_t(f.voxel_count()) * f.voxel_bytes();
+    volume->note_count = uint32_t(holder->notes.size());
+    volume->notes = holder->notes.data();
+    for (int r = 0; r < 3; ++r) {
+        volume->origin[r] = float(f.orientation.origin[r]);
+        for (int c = 0; c < 3; ++c) volume->direction[3 * r + c] = float(f.orientation.direction[r][c]);
+    }
+    volume->oriented = f.orientation.given ? 1 : 0;
+    volume->internal = holder.release();
+    return volume.release();
+}
+
 }  // namespace
 
 extern "C" {
@@ -152,26 +178,19 @@ hso_io_status hso_io_read_volume(const char *path, const hso_io_read_options *op
         const VolumeOverrides overrides = overrides_from(options);
         auto holder = std::make_unique<VolumeHolder>();
         holder->file = load_volume(path, overrides);
-        auto volume = std::make_unique<hso_io_volume>();
-        const VolumeFile &f = holder->file;
-        for (const std::string &note : f.notes) holder->notes.push_back(note.c_str());
-        volume->path = f.path.c_str();
-        volume->name = f.name.c_str();
-        volume->format = f.format.c_str();
-        volume->type = f.type;
-        std::memcpy(volume->dims, f.dims, sizeof volume->dims);
-        std::memcpy(volume->spacing, f.spacing, sizeof volume->spacing);
-        volume->voxels = f.voxels();
-        volume->size_bytes = size_t(f.voxel_count()) * f.voxel_bytes();
-        volume->note_count = uint32_t(holder->notes.size());
-        volume->notes = holder->notes.data();
-        for (int r = 0; r < 3; ++r) {
-            volume->origin[r] = float(f.orientation.origin[r]);
-            for (int c = 0; c < 3; ++c) volume->direction[3 * r + c] = float(f.orientation.direction[r][c]);
-        }
-        volume->oriented = f.orientation.given ? 1 : 0;
-        volume->internal = holder.release();
-        *out = volume.release();
+        *out = new_volume(std::move(holder));
+    });
+}
+
+hso_io_status hso_io_read_volume_info(const char *path, const hso_io_read_options *options, hso_io_volume **out,
+                                      char *error, size_t error_size) {
+    if (out) *out = nullptr;
+    if (!path) return null_pointer(error, error_size, "path");
+    if (!out) return null_pointer(error, error_size, "out");
+    return guarded(error, error_size, [&] {
+        auto holder = std::make_unique<VolumeHolder>();
+        holder->file = read_volume_info(path, overrides_from(options));
+        *out = new_volume(std::move(holder));
     });
 }
 
@@ -306,6 +325,79 @@ hso_io_status hso_io_view_camera(const uint32_t dims[3], const float spacing[3],
         const DatasetInfo *known = dataset_name && view_name.empty() && !up ? find_dataset(dataset_name) : nullptr;
         *out = orbit_camera(shape, azimuth_deg, elevation_deg, distance, fov_deg, orthographic != 0,
                             known ? known->up_sign : 1.0f, base);
+    });
+}
+
+hso_io_status hso_io_render_bricks(const char *path, const hso_io_read_options *options,
+                                   const char *transfer_function, const hso_render_desc *render,
+                                   const hso_io_brick_options *bricks, const hso_image *image,
+                                   hso_io_brick_report *report, char *error, size_t error_size) {
+    if (report) std::memset(report, 0, sizeof *report);
+    if (!path) return null_pointer(error, error_size, "path");
+    if (!render) return null_pointer(error, error_size, "render");
+    if (!image) return null_pointer(error, error_size, "image");
+    if (!image->pixels) return null_pointer(error, error_size, "image->pixels");
+    return guarded(error, error_size, [&] {
+        const double start = seconds_now();
+        const hso_io_brick_options none{};
+        const hso_io_brick_options &b = bricks ? *bricks : none;
+        if (!b.max_memory && !b.bricks) throw UsageError("bricks: give max_memory, bricks or both");
+        if (b.bricks > 65536) throw UsageError("bricks->bricks: at most 65536");
+        if (image->format != HSO_FORMAT_RGBA8 && image->format != HSO_FORMAT_RGBA32F)
+            throw UsageError("image->format: not HSO_FORMAT_RGBA8 or HSO_FORMAT_RGBA32F");
+        if (image->width < 1 || image->height < 1 || image->width > HSO_MAX_IMAGE_DIM || image->height > HSO_MAX_IMAGE_DIM)
+            throw UsageError("image: width and height must be in [1, " + std::to_string(HSO_MAX_IMAGE_DIM) + "]");
+        const size_t pixel = image->format == HSO_FORMAT_RGBA8 ? 4 : 16;
+        const size_t stride = image->row_stride ? image->row_stride : image->width * pixel;
+        if (stride < image->width * pixel || stride % 4)
+            throw UsageError("image->row_stride: less than a row, or not a multiple of 4");
+        BrickSettings settings;
+        settings.max_memory = b.max_memory;
+        settings.bricks = b.bricks;
+        settings.cut_by_work = b.cut_by_work != 0;
+        settings.temp_dir = b.temp_dir ? b.temp_dir : "";
+        settings.workers = b.worker_count ? b.worker_count : 2;
+        settings.simd = b.simd;
+        if (b.progress) settings.progress = [&](uint32_t done, uint32_t total) { b.progress(done, total, b.user); };
+        BrickRenderer renderer(path, overrides_from(options), settings);
+        const VolumeFile &volume = renderer.volume();
+        const DatasetInfo *known = find_dataset(volume.name);
+        const std::string tf_name = transfer_function ? transfer_function : (known ? known->translucent : "ramp");
+        float lo, hi;
+        renderer.value_range(&lo, &hi);
+        std::vector<std::string> notes;
+        const TransferTable table = fit_transfer_function(load_transfer_function(tf_name), lo, hi, tf_name, &notes);
+        hso_render_desc rd = *render;
+        const hso_camera zero{};
+        if (std::memcmp(&rd.camera, &zero, sizeof zero) == 0)  // hso-render's default camera
+            rd.camera = orbit_camera(volume, 0, 20, 1.5, 30, false, known ? known->up_sign : 1.0f);
+        std::vector<float> rgba(size_t(image->width) * image->height * 4);
+        renderer.render(table.desc(), rd, image->width, image->height, rgba.data());
+        // All or nothing: the caller's image is written only now.
+        const size_t row = size_t(image->width) * 4;
+        for (uint32_t y = 0; y < image->height; ++y) {
+            unsigned char *out = static_cast<unsigned char *>(image->pixels) + y * stride;
+            if (image->format == HSO_FORMAT_RGBA32F) std::memcpy(out, rgba.data() + y * row, row * sizeof(float));
+            else rgba8_from_float(rgba.data() + y * row, row, out);
+        }
+        if (report) {
+            const BrickReport &r = renderer.report();
+            hso_io_brick_report out{};
+            out.brick_count = uint32_t(r.bricks.size());
+            out.samples = r.totals.samples;
+            out.lattice_points = r.totals.lattice_points;
+            out.least_brick_samples = UINT64_MAX;
+            for (const BrickRun &run : r.bricks) {
+                out.least_brick_samples = std::min(out.least_brick_samples, run.stats.samples);
+                out.most_brick_samples = std::max(out.most_brick_samples, run.stats.samples);
+            }
+            out.work_balance = r.work_balance;
+            out.largest_brick_bytes = r.largest_brick_bytes;
+            out.peak_resident_bytes = r.peak_resident_bytes;
+            out.decoded_copy_bytes = r.decoded_copy ? r.copy_bytes : 0;
+            out.milliseconds = (seconds_now() - start) * 1e3;
+            *report = out;
+        }
     });
 }
 

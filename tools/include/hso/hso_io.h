@@ -195,6 +195,72 @@ hso_io_status hso_io_view_camera(const uint32_t dims[3], const float spacing[3],
                                  double fov_deg, int orthographic, hso_camera *out, char *error,
                                  size_t error_size);
 
+/* ------------------------------------------------------------------------------------------ */
+/* Volumes larger than memory                                                                 */
+/* ------------------------------------------------------------------------------------------ */
+
+/* What hso_io_read_volume would give, without reading the voxels: a volume whose voxels are
+   NULL and size_bytes 0 (name, format, type, dims, spacing, orientation, notes), from the
+   header alone (a raw file: its name and size), with the payload's size checked against the
+   file. Only the formats hso_io_render_bricks reads: raw (.raw, .raw.gz), NRRD (raw or gzip
+   encoding), MetaImage and NIfTI-1, with voxels stored as uint8, uint16, int16 or float32 and
+   no value scaling; anything else fails with HSO_IO_ERROR_INPUT and a message saying why. Its
+   dims, spacing, direction and origin are what hso_io_view_camera takes. Free with
+   hso_io_volume_free(). */
+hso_io_status hso_io_read_volume_info(const char *path, const hso_io_read_options *options,
+                                      hso_io_volume **out, char *error, size_t error_size);
+
+/* How hso_io_render_bricks cuts and reads the volume (hso-render --max-memory, --bricks, --cut,
+   --temp-dir, --threads, --simd). Zero fields are the defaults. */
+typedef struct hso_io_brick_options {
+    uint64_t max_memory;      /* bytes the whole process may hold, the images aside (its code and
+                                 libraries, a brick's voxels and engine block, the work grid):
+                                 bricks are cut until the largest fits. 0 = no limit (then bricks
+                                 must be given) */
+    uint32_t bricks;          /* 0 = the fewest that fit max_memory; else exactly this many
+                                 (1 .. 65536), HSO_IO_ERROR_INPUT if the largest does not fit */
+    int cut_by_work;          /* 0: bricks of equal voxels (the fewest for a limit); non-zero:
+                                 of equal expected samples under the transfer function and camera */
+    const char *temp_dir;     /* a compressed file is decoded once into a temporary file here
+                                 (removed before returning); NULL = $TMPDIR, else /tmp */
+    uint32_t worker_count;    /* 0 = 2 */
+    hso_simd simd;            /* 0 = HSO_SIMD_AUTO */
+    void (*progress)(uint32_t done, uint32_t total, void *user);  /* NULL, or called before the
+                                 first brick (done 0) and after each */
+    void *user;
+} hso_io_brick_options;
+
+/* What a brick render did. */
+typedef struct hso_io_brick_report {
+    uint32_t brick_count;
+    uint64_t samples;              /* summed over the bricks (hso_render_stats.samples) */
+    uint64_t lattice_points;       /* summed: the whole volume's, shared out */
+    uint64_t least_brick_samples, most_brick_samples;
+    double work_balance;           /* least over most: 1 = every brick took the same work */
+    uint64_t largest_brick_bytes;  /* the largest brick's voxels plus engine block */
+    uint64_t peak_resident_bytes;  /* the process's peak resident size so far (getrusage) */
+    uint64_t decoded_copy_bytes;   /* a compressed file's temporary copy; 0 for stored data */
+    double milliseconds;           /* the whole call */
+} hso_io_brick_report;
+
+/* Renders the volume at path brick by brick, as hso-render --max-memory does: one pass over
+   the file (a compressed payload decoded into a temporary stored copy) for the value range and
+   the work grid, then each brick read, rendered on the global lattice, composited front to back
+   in visibility order and freed before the next is read. The picture is that of the whole
+   volume rendered with the same desc, up to float rounding (docs/MPI.md, "Exactness"); early
+   termination happens per brick, so give render->termination_opacity 1 for the whole render's
+   picture at 1. transfer_function: a preset or file (NULL = hso_io_default_transfer_function),
+   fitted to the whole volume's values as hso-render fits it. render: hso_render_desc as for
+   hso_render (a camera of all zeros = hso-render's default orbit camera); projections,
+   pre-integration and label tables give HSO_IO_ERROR_INVALID_ARGUMENT. image: RGBA8 or RGBA32F
+   (row_stride 0 = packed), written only on success (premultiplied, over render->background).
+   report may be NULL. options, bricks: NULL = defaults (bricks NULL or with neither max_memory
+   nor bricks set: HSO_IO_ERROR_INVALID_ARGUMENT). */
+hso_io_status hso_io_render_bricks(const char *path, const hso_io_read_options *options,
+                                   const char *transfer_function, const hso_render_desc *render,
+                                   const hso_io_brick_options *bricks, const hso_image *image,
+                                   hso_io_brick_report *report, char *error, size_t error_size);
+
 #ifdef __cplusplus
 }
 #endif

@@ -9,7 +9,7 @@ import ctypes
 import glob
 import os
 
-from ._ffi import Camera, TransferFunctionDesc  # the hso.h structs hso_io.h embeds
+from ._ffi import Camera, Image, RenderDesc, TransferFunctionDesc  # the hso.h structs hso_io.h uses
 
 c_enum = ctypes.c_int32
 ERROR_SIZE = 1024  # HSO_IO_ERROR_SIZE
@@ -51,6 +51,38 @@ class TransferTable(ctypes.Structure):
     ]
 
 
+# void (*progress)(uint32_t done, uint32_t total, void *user)
+BrickProgress = ctypes.CFUNCTYPE(None, ctypes.c_uint32, ctypes.c_uint32, ctypes.c_void_p)
+
+
+class BrickOptions(ctypes.Structure):
+    _fields_ = [
+        ("max_memory", ctypes.c_uint64),
+        ("bricks", ctypes.c_uint32),
+        ("cut_by_work", ctypes.c_int),
+        ("temp_dir", ctypes.c_char_p),
+        ("worker_count", ctypes.c_uint32),
+        ("simd", c_enum),
+        ("progress", BrickProgress),
+        ("user", ctypes.c_void_p),
+    ]
+
+
+class BrickReport(ctypes.Structure):
+    _fields_ = [
+        ("brick_count", ctypes.c_uint32),
+        ("samples", ctypes.c_uint64),
+        ("lattice_points", ctypes.c_uint64),
+        ("least_brick_samples", ctypes.c_uint64),
+        ("most_brick_samples", ctypes.c_uint64),
+        ("work_balance", ctypes.c_double),
+        ("largest_brick_bytes", ctypes.c_uint64),
+        ("peak_resident_bytes", ctypes.c_uint64),
+        ("decoded_copy_bytes", ctypes.c_uint64),
+        ("milliseconds", ctypes.c_double),
+    ]
+
+
 # The struct names of hso_io.h (and the hso.h ones it embeds), for the size check.
 STRUCTS = {
     "hso_io_read_options": ReadOptions,
@@ -58,6 +90,8 @@ STRUCTS = {
     "hso_io_transfer_table": TransferTable,
     "hso_transfer_function_desc": TransferFunctionDesc,
     "hso_camera": Camera,
+    "hso_io_brick_options": BrickOptions,
+    "hso_io_brick_report": BrickReport,
 }
 
 _library = None
@@ -96,6 +130,12 @@ def _declare(lib):
                                        ctypes.c_double, ctypes.c_double, ctypes.c_double, ctypes.c_int, P(Camera),
                                        ctypes.c_char_p, ctypes.c_size_t]
     lib.hso_io_view_camera.restype = c_enum
+    lib.hso_io_read_volume_info.argtypes = [ctypes.c_char_p, P(ReadOptions), P(P(Volume)), ctypes.c_char_p,
+                                            ctypes.c_size_t]
+    lib.hso_io_read_volume_info.restype = c_enum
+    lib.hso_io_render_bricks.argtypes = [ctypes.c_char_p, P(ReadOptions), ctypes.c_char_p, P(RenderDesc),
+                                         P(BrickOptions), P(Image), P(BrickReport), ctypes.c_char_p, ctypes.c_size_t]
+    lib.hso_io_render_bricks.restype = c_enum
     return lib
 
 
