@@ -172,7 +172,10 @@ if(TARGET hso_shared AND TARGET hso_io_shared AND Python3_Interpreter_FOUND AND 
   add_test(NAME python_io
     COMMAND ${CMAKE_COMMAND} -E env HSO_LIBRARY=$<TARGET_FILE:hso_shared> HSO_IO_LIBRARY=$<TARGET_FILE:hso_io_shared>
             ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_io.py $<TARGET_FILE:hso_io_reference> ${HSO_DATA_DIR})
-  set_tests_properties(python_io PROPERTIES LABELS "python")
+  add_test(NAME python_bricks
+    COMMAND ${CMAKE_COMMAND} -E env HSO_LIBRARY=$<TARGET_FILE:hso_shared> HSO_IO_LIBRARY=$<TARGET_FILE:hso_io_shared>
+            ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_bricks.py)
+  set_tests_properties(python_io python_bricks PROPERTIES LABELS "python")
 endif()
 
 # The static library's size budget. .text of libhso.a measured 720,329 bytes (g++ 12.2,

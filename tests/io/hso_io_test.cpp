@@ -457,3 +457,127 @@ TEST_CASE("a render through the C layer's volume, table and camera is hso-render
     hso_engine_destroy(engine);
     hso_io_volume_free(volume);
 }
+
+TEST_CASE("hso_io_read_volume_info: hso_io_read_volume's fields without the voxels") {
+    TempDir t;
+    const std::string ball = write_ball(t, "ball.nrrd");
+    char error[HSO_IO_ERROR_SIZE];
+    hso_io_volume *whole = nullptr, *info = nullptr;
+    REQUIRE(hso_io_read_volume(ball.c_str(), nullptr, &whole, error, sizeof error) == HSO_IO_OK);
+    REQUIRE_MESSAGE(hso_io_read_volume_info(ball.c_str(), nullptr, &info, error, sizeof error) == HSO_IO_OK, error);
+    CHECK(info->voxels == nullptr);
+    CHECK(info->size_bytes == 0);
+    CHECK(std::string(info->name) == whole->name);
+    CHECK(std::string(info->format) == whole->format);
+    CHECK(info->type == whole->type);
+    CHECK(std::memcmp(info->dims, whole->dims, sizeof info->dims) == 0);
+    CHECK(std::memcmp(info->spacing, whole->spacing, sizeof info->spacing) == 0);
+    CHECK(std::memcmp(info->direction, whole->direction, sizeof info->direction) == 0);
+    CHECK(info->note_count == whole->note_count);
+    hso_io_volume_free(info);
+    hso_io_volume_free(whole);
+    // Slice stacks and DICOM cannot be read a box at a time: said so.
+    hso_io_volume *none = reinterpret_cast<hso_io_volume *>(1);
+    CHECK(hso_io_read_volume_info(t.path("").c_str(), nullptr, &none, error, sizeof error) == HSO_IO_ERROR_INPUT);
+    CHECK(none == nullptr);
+    CHECK(std::string(error).find("box reads are not supported") != std::string::npos);
+}
+
+TEST_CASE("hso_io_render_bricks is hso-render --bricks / --max-memory, PNG for PNG") {
+    TempDir t;
+    const std::string ball = write_ball(t, "ball.nrrd");
+    char error[HSO_IO_ERROR_SIZE];
+    hso_io_volume *info = nullptr;
+    REQUIRE(hso_io_read_volume_info(ball.c_str(), nullptr, &info, error, sizeof error) == HSO_IO_OK);
+    struct Case {
+        uint32_t bricks;
+        int by_work;
+        const char *extra;  // hso-render options for the same request
+    };
+    for (const Case &c : {Case{3, 0, "--bricks 3 --tf ramp --azimuth 30"}, Case{4, 1, "--bricks 4 --cut work --tf ramp --azimuth 30"}}) {
+        CAPTURE(c.extra);
+        hso_render_desc rd = hso_render_defaults();
+        rd.termination_opacity = 1.0f;  // hso-render's brick default
+        REQUIRE(hso_io_orbit_camera(info->dims, info->spacing, info->name, 30, 20, 1.5, 30, 0, &rd.camera, error,
+                                    sizeof error) == HSO_IO_OK);
+        const uint32_t w = 48, h = 40;
+        std::vector<unsigned char> pixels(w * h * 4);
+        const hso_image image = {pixels.data(), w, h, 0, HSO_FORMAT_RGBA8};
+        hso_io_brick_options options{};
+        options.bricks = c.bricks;
+        options.cut_by_work = c.by_work;
+        struct Seen {
+            uint32_t calls = 0, last = 0, total = 0;
+        } seen;
+        options.progress = [](uint32_t done, uint32_t total, void *user) {
+            Seen *s = static_cast<Seen *>(user);
+            ++s->calls;
+            s->last = done;
+            s->total = total;
+        };
+        options.user = &seen;
+        hso_io_brick_report report;
+        REQUIRE_MESSAGE(hso_io_render_bricks(ball.c_str(), nullptr, "ramp", &rd, &options, &image, &report, error,
+                                             sizeof error) == HSO_IO_OK,
+                        error);
+        CHECK(report.brick_count == c.bricks);
+        CHECK(seen.calls == c.bricks + 1);
+        CHECK(seen.last == c.bricks);
+        CHECK(seen.total == c.bricks);
+        CHECK(report.least_brick_samples <= report.most_brick_samples);
+        CHECK(report.work_balance == doctest::Approx(double(report.least_brick_samples) / double(report.most_brick_samples)));
+        CHECK(report.samples > 0);
+        CHECK(report.decoded_copy_bytes == 0);  // a stored NRRD is read in place
+        CHECK(report.peak_resident_bytes > 0);
+        hso_tools::write_image(t.path("mine.png"), w, h, pixels.data(), false);
+        int status;
+        run(quoted(hso_render_path()) + " " + quoted(ball) + " --size 48x40 --quiet " + c.extra + " -o " +
+                quoted(t.path("theirs.png")),
+            &status);
+        REQUIRE(status == 0);
+        CHECK(read_bytes(t.path("mine.png")) == read_bytes(t.path("theirs.png")));
+        std::remove(t.path("theirs.png").c_str());
+    }
+    // A zero camera is hso-render's default orbit; RGBA32F with a padded row.
+    {
+        hso_render_desc rd = hso_render_defaults();
+        rd.termination_opacity = 1.0f;
+        const uint32_t w = 32, h = 24, stride = 32 * 16 + 64;
+        std::vector<unsigned char> pixels(stride * h, 0xAB);
+        const hso_image image = {pixels.data(), w, h, stride, HSO_FORMAT_RGBA32F};
+        hso_io_brick_options options{};
+        options.max_memory = uint64_t(1) << 32;
+        REQUIRE(hso_io_render_bricks(ball.c_str(), nullptr, nullptr, &rd, &options, &image, nullptr, error,
+                                     sizeof error) == HSO_IO_OK);
+        for (uint32_t y = 0; y < h; ++y)  // the padding is not the image's
+            for (uint32_t i = w * 16; i < stride; ++i) CHECK(pixels[y * stride + i] == 0xAB);
+        float corner[4];
+        std::memcpy(corner, pixels.data(), sizeof corner);
+        CHECK(corner[3] == 1.0f);  // the default background, opaque black
+    }
+    // Refusals: a status and a message, the image untouched.
+    std::vector<unsigned char> pixels(16 * 16 * 4, 7);
+    const hso_image image = {pixels.data(), 16, 16, 0, HSO_FORMAT_RGBA8};
+    hso_render_desc rd = hso_render_defaults();
+    hso_io_brick_options options{};
+    CHECK(hso_io_render_bricks(ball.c_str(), nullptr, nullptr, &rd, &options, &image, nullptr, error, sizeof error) ==
+          HSO_IO_ERROR_INVALID_ARGUMENT);
+    CHECK(std::string(error).find("max_memory") != std::string::npos);
+    options.bricks = 2;
+    rd.mode = HSO_MODE_MIP;
+    CHECK(hso_io_render_bricks(ball.c_str(), nullptr, nullptr, &rd, &options, &image, nullptr, error, sizeof error) ==
+          HSO_IO_ERROR_INVALID_ARGUMENT);
+    CHECK(std::string(error).find("projection") != std::string::npos);
+    rd.mode = HSO_MODE_COMPOSITE;
+    options.max_memory = 1 << 20;
+    CHECK(hso_io_render_bricks(ball.c_str(), nullptr, nullptr, &rd, &options, &image, nullptr, error, sizeof error) ==
+          HSO_IO_ERROR_INVALID_ARGUMENT);
+    CHECK(std::string(error).find("leaves nothing for the voxels") != std::string::npos);
+    options.max_memory = 0;
+    CHECK(hso_io_render_bricks(t.path("missing.nrrd").c_str(), nullptr, nullptr, &rd, &options, &image, nullptr, error,
+                               sizeof error) == HSO_IO_ERROR_INPUT);
+    CHECK(hso_io_render_bricks(nullptr, nullptr, nullptr, &rd, &options, &image, nullptr, error, sizeof error) ==
+          HSO_IO_ERROR_NULL_POINTER);
+    for (unsigned char p : pixels) CHECK(p == 7);
+    hso_io_volume_free(info);
+}

@@ -50,10 +50,12 @@ int main(int argc, char **argv) {
     }
     n = snprintf(sizes, sizeof sizes,
                  "hso_io_read_options %u\nhso_io_volume %u\nhso_io_transfer_table %u\n"
-                 "hso_transfer_function_desc %u\nhso_camera %u\n",
+                 "hso_transfer_function_desc %u\nhso_camera %u\nhso_io_brick_options %u\n"
+                 "hso_io_brick_report %u\n",
                  (unsigned)sizeof(hso_io_read_options), (unsigned)sizeof(hso_io_volume),
                  (unsigned)sizeof(hso_io_transfer_table),
-                 (unsigned)sizeof(hso_transfer_function_desc), (unsigned)sizeof(hso_camera));
+                 (unsigned)sizeof(hso_transfer_function_desc), (unsigned)sizeof(hso_camera),
+                 (unsigned)sizeof(hso_io_brick_options), (unsigned)sizeof(hso_io_brick_report));
     if (write_file(argv[1], "struct_sizes.txt", sizes, (size_t)n)) return 1;
 
     if (hso_io_read_volume(argv[2], NULL, &volume, error, sizeof error) != HSO_IO_OK)

@@ -51,6 +51,7 @@ PY
 io_reference=$(dirname "$reference")/hso_io_reference
 if "$python" -m zipfile -l "$wheel" | grep -q ' *hso/libhso_io\.so ' && [ -x "$io_reference" ]; then
   "$work/venv/bin/python" "$src/tests/python/test_io.py" "$io_reference" "$src/../shared/data"
+  "$work/venv/bin/python" "$src/tests/python/test_bricks.py"
 fi
 if [ $# -lt 2 ]; then rm -rf "$work"; fi
 echo "test_installed.sh: passed"

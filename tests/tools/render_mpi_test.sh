@@ -11,6 +11,9 @@ mpiexec=$3
 work=$(mktemp -d "${TMPDIR:-/tmp}/hso-mpi-XXXXXX")
 trap 'rm -rf "$work"' EXIT
 cd "$work" || exit 1
+# A compressed volume is decoded once into a temporary file: here, so the test sees it go.
+mkdir -p "$work/tmp"
+export TMPDIR="$work/tmp"
 # Open MPI refuses root unless told (CI runs as root), and more ranks than cores unless told.
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 mpi() { local n=$1; shift; timeout 300 "$mpiexec" -np "$n" --oversubscribe "$tools/hso-render-mpi" "$@"; }
@@ -56,6 +59,24 @@ compare() {  # compare NAME RANKS VOLUME OPTIONS... (and "${mpi_only[@]}" for hs
     fi
 }
 compare plain 4 "$volume"
+# The default cut is by work: every brick's samples reported, their sum the total, the balance
+# their smallest over their largest, and better than the voxel cut's.
+mpi_only=(--cut voxels)
+compare plain-voxels 4 "$volume"
+mpi_only=()
+check "work cut: the bricks' samples and the balance" python3 -c "
+import json, sys
+w, v = json.load(open('plain-mpi.json')), json.load(open('plain-voxels-mpi.json'))
+s = [b['samples'] for b in w['bricks']]
+ok = sum(s) == w['stats']['samples'] and abs(w['work_balance'] - min(s) / max(s)) < 1e-6
+ok = ok and w['settings']['cut'] == 'work' and v['settings']['cut'] == 'voxels'
+print('render_mpi: 4 bricks, work balance by voxels %.3f, by work %.3f' % (v['work_balance'], w['work_balance']))
+sys.exit(not (ok and w['work_balance'] > v['work_balance']))"
+check "gzip: decoded once, the copy gone" python3 -c "
+import json, os, sys
+d = json.load(open('plain-mpi.json'))
+sys.exit(not (d['compressed_input']['decoded_copy'] and d['compressed_input']['copy_bytes'] == 103 * 94 * 161
+              and not os.listdir('$work/tmp')))"
 compare shaded-ortho 3 "$volume" --shade --ortho --azimuth 70 --elevation -30
 compare no-accel 8 "$volume" --accel none --no-jitter --azimuth 90 --elevation 0
 mpi_only=(--composite bswap)

@@ -153,7 +153,8 @@ int run(int argc, char **argv, int rank, int ranks) {
         if (by_work) grid = std::make_unique<WorkGrid>(source->info().dims);
     });
     const double scan_start = MPI_Wtime();
-    if (source->compressed()) {
+    const bool compressed = source->compressed();
+    if (compressed) {
         collectively(rank, [&] {
             if (rank != 0) return;
             copy = std::make_unique<PayloadCopy>(copy_dir, source->payload_bytes(),
@@ -329,8 +330,8 @@ int run(int argc, char **argv, int rank, int ranks) {
             .value("composite", compositor->strategy_name()).value("cut", o.cut)
             .end_object();
         j.value("work_balance", balance).value("estimated_balance", estimated_balance);
-        j.begin_object("compressed_input").value("decoded_copy", source->compressed());
-        if (source->compressed()) j.value("directory", copy_dir).value("copy_bytes", source->payload_bytes());
+        j.begin_object("compressed_input").value("decoded_copy", compressed);
+        if (compressed) j.value("directory", copy_dir).value("copy_bytes", source->payload_bytes());
         j.end_object();
         j.begin_object("stats")
             .value("lattice_points", counts[0]).value("samples", counts[1]).value("node_visits", counts[2])
