@@ -108,7 +108,7 @@ add_library(hso_format_fixtures STATIC formats/format_fixtures.cpp)
 target_include_directories(hso_format_fixtures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hso_format_fixtures PUBLIC ZLIB::ZLIB)
 add_executable(hso_formats_tests doctest_main.cpp formats_test.cpp anatomical_views_test.cpp reader_limits_test.cpp transfer_function_fit_test.cpp
-  volume_box_test.cpp brick_layout_test.cpp)
+  volume_box_test.cpp brick_layout_test.cpp work_cut_test.cpp)
 target_link_libraries(hso_formats_tests PRIVATE hso_tools_io hso_format_fixtures doctest::doctest)
 # volume_box_test.cpp compares a box of a shared dataset with the whole read (skipped without it).
 target_compile_definitions(hso_formats_tests PRIVATE HSO_DATA_DIR="${HSO_DATA_DIR}")
