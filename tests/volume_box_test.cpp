@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "common/box_source.h"
 #include "common/tool_error.h"
 #include "common/volume_file.h"
 #include "formats/format_fixtures.h"
@@ -76,6 +77,11 @@ uint64_t expected_reads(const VoxelBox &b) {
     const bool full_x = b.first[0] == 0 && b.end[0] == kDims[0], full_y = b.first[1] == 0 && b.end[1] == kDims[1];
     const uint64_t ny = b.end[1] - b.first[1], nz = b.end[2] - b.first[2];
     return full_x ? (full_y ? 1 : nz) : ny * nz;
+}
+
+// The payload byte of the box's first voxel.
+uint64_t start_offset(const VoxelBox &b, uint64_t sample) {
+    return ((uint64_t(b.first[2]) * kDims[1] + b.first[1]) * kDims[0] + b.first[0]) * sample;
 }
 
 // One past the payload byte of the box's last voxel.
@@ -166,6 +172,15 @@ void check_boxes(const std::string &path, const Layout &layout) {
             CHECK(stats.stored_bytes == v.voxel_count() * layout.sample);
             CHECK(stats.stored_reads == expected_reads(b));
             CHECK(stats.decoded_bytes == 0);
+            CHECK(stats.gap_bytes == 0);
+            // Whole-page reads (the brick renderer's): the same voxels, the box's bytes plus
+            // the gaps between its runs (all under a page here), in one read.
+            BoxReadStats pages;
+            const VolumeFile p = hso_tools::BoxSource(path, VolumeOverrides{}).read(b, &pages, true);
+            CHECK(p.storage == v.storage);
+            CHECK(pages.stored_bytes == v.voxel_count() * layout.sample + pages.gap_bytes);
+            CHECK(pages.stored_bytes == end_offset(b, layout.sample) - start_offset(b, layout.sample));
+            CHECK(pages.stored_reads == 1);
         }
     }
 }

@@ -23,6 +23,7 @@ add_library(hso_tools_io STATIC
   common/volume_file.cpp
   common/volume_scan.cpp
   common/volume_statistics.cpp
+  common/work_estimate.cpp
   common/work_grid.cpp
   common/formats/header_text.cpp
   common/formats/metaimage_reader.cpp

@@ -137,7 +137,8 @@ int render_in_bricks(const RenderOptions &o, const BrickCommand &command) {
             box_json(j, "owned", r.brick.owned);
             box_json(j, "stored", r.brick.stored);
             j.value("voxel_bytes", r.voxel_bytes).value("engine_bytes", r.engine_bytes)
-                .value("file_bytes_read", r.file_bytes_read).value("payload_span_bytes", r.payload_span)
+                .value("file_bytes_read", r.file_bytes_read).value("gap_bytes_read", r.gap_bytes)
+                .value("payload_span_bytes", r.payload_span)
                 .value("estimated_work", r.estimated_work).value("samples", r.stats.samples)
                 .value("lattice_points", r.stats.lattice_points).value("load_ms", r.load_ms)
                 .value("create_ms", r.create_ms).value("render_ms", r.render_ms);

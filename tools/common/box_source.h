@@ -26,9 +26,10 @@ class BoxSource {
     uint64_t payload_bytes() const { return info_.voxel_count() * sample_bytes(); }
 
     // The voxels of `box` (global indices), as load_volume_box_counted gives them: read into the
-    // returned storage directly, so a box costs its own bytes and nothing more.
-    VolumeFile read(const VoxelBox &box, BoxReadStats *stats = nullptr, void (*progress)(double, void *) = nullptr,
-                    void *user = nullptr) const;
+    // returned storage directly, so a box costs its own bytes and nothing more. `pages`: a
+    // stored payload's runs less than a page apart are read as one (read_payload_box).
+    VolumeFile read(const VoxelBox &box, BoxReadStats *stats = nullptr, bool pages = false,
+                    void (*progress)(double, void *) = nullptr, void *user = nullptr) const;
 
     // Decodes the whole compressed payload once, in order, handing its bytes (file byte order)
     // to `sink`, with the whole read's end checks; notes what follows the payload, as a box read

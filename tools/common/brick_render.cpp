@@ -145,6 +145,11 @@ void BrickRenderer::render(const hso_transfer_function_desc &tf, const hso_rende
     const BrickLayout &layout = report_.layout;
     report_.order = visibility_order(layout, rd_in.camera, source_.info());
     report_.bricks.assign(layout.bricks.size(), BrickRun{});
+    for (size_t b = 0; b < layout.bricks.size(); ++b) {
+        report_.bricks[b].brick = layout.bricks[b];
+        if (settings_.cut_by_work) report_.bricks[b].estimated_work = work.box_work(layout.bricks[b].owned);
+    }
+    work = WorkMap{};  // 8 bytes a cell, not to be held beside the bricks
 
     hso_render_desc rd = rd_in;
     std::memset(rd.background, 0, sizeof rd.background);  // bricks composite over nothing
@@ -162,16 +167,15 @@ void BrickRenderer::render(const hso_transfer_function_desc &tf, const hso_rende
     if (settings_.progress) settings_.progress(0, uint32_t(layout.bricks.size()));
     for (int index : report_.order) {
         BrickRun &run = report_.bricks[size_t(index)];
-        run.brick = layout.bricks[size_t(index)];
-        if (settings_.cut_by_work) run.estimated_work = work.box_work(run.brick.owned);
         const BoxRuns runs = box_runs(source_.info().dims, source_.sample_bytes(), run.brick.stored);
         run.payload_span = runs.end_byte() - runs.first_byte(0);
         {
             double t = seconds_now();
             BoxReadStats read;
-            const VolumeFile voxels = source_.read(run.brick.stored, &read);
+            const VolumeFile voxels = source_.read(run.brick.stored, &read, true);
             run.load_ms = ms_since(t);
             run.file_bytes_read = read.stored_bytes + read.compressed_bytes;
+            run.gap_bytes = read.gap_bytes;
             run.voxel_bytes = voxels.voxel_count() * voxels.voxel_bytes();
             t = seconds_now();
             EngineSession session(voxels, settings_.workers, settings_.levels, settings_.distance_map, settings_.simd,

@@ -40,6 +40,7 @@ struct BrickRun {
     Brick brick;
     uint64_t voxel_bytes = 0, engine_bytes = 0;  // what it held
     uint64_t file_bytes_read = 0;                // from the file (or the decoded copy)
+    uint64_t gap_bytes = 0;                      // of which between its rows (whole-page reads)
     uint64_t payload_span = 0;  // payload bytes from its first to its last (what a seek index would decode)
     double estimated_work = 0;  // its share of the work map (cut by work), else 0
     double load_ms = 0, create_ms = 0, render_ms = 0;

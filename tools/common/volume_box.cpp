@@ -109,7 +109,7 @@ void BoxSource::to_host_order(unsigned char *bytes, uint64_t n) const {
         }
 }
 
-VolumeFile BoxSource::read(const VoxelBox &box, BoxReadStats *stats, void (*progress)(double, void *),
+VolumeFile BoxSource::read(const VoxelBox &box, BoxReadStats *stats, bool pages, void (*progress)(double, void *),
                            void *user) const {
     const std::string &path = info_.path;
     check_box(path, box, info_.dims);
@@ -129,7 +129,7 @@ VolumeFile BoxSource::read(const VoxelBox &box, BoxReadStats *stats, void (*prog
     unsigned char *out = reinterpret_cast<unsigned char *>(v.storage.data());
     PayloadTail tail;
     BoxReadStats ignored;
-    read_payload_box(region_, info_.dims, sample_bytes(), box, out, progress, user, &tail, stats ? stats : &ignored);
+    read_payload_box(region_, info_.dims, sample_bytes(), box, out, pages, progress, user, &tail, stats ? stats : &ignored);
     if (stats) stats->header_bytes = header_bytes_;
     to_host_order(out, bytes);
     note_tail(region_, tail, &v);
@@ -162,7 +162,7 @@ VolumeFile load_volume_box(const std::string &path, const VolumeOverrides &overr
 
 VolumeFile load_volume_box_counted(const std::string &path, const VolumeOverrides &overrides, const VoxelBox &box,
                                    BoxReadStats *stats, void (*progress)(double, void *), void *user) {
-    return BoxSource(path, overrides).read(box, stats, progress, user);
+    return BoxSource(path, overrides).read(box, stats, false, progress, user);
 }
 
 }  // namespace hso_tools

@@ -95,8 +95,11 @@ VolumeFile load_volume_box(const std::string &path, const VolumeOverrides &overr
 struct BoxReadStats {
     uint64_t header_bytes = 0;      // header: bytes read to parse it (NIfTI: 348; NRRD, MetaImage:
                                     // the header in 4 KiB, 8 KiB... pieces until it ends)
-    uint64_t stored_bytes = 0;      // stored payload: bytes read (exactly the box's x-runs)
+    uint64_t stored_bytes = 0;      // stored payload: bytes read (exactly the box's x-runs, and the
+                                    // gaps below when whole pages are read)
     uint64_t stored_reads = 0;      // stored payload: seek-and-read calls (x-runs that touch are one)
+    uint64_t gap_bytes = 0;         // stored payload, whole-page reads (BoxSource::read): bytes read
+                                    // between runs less than a page apart, and dropped
     uint64_t decoded_bytes = 0;     // compressed payload: bytes decompressed (= skipped bytes + the
                                     // payload offset just past the box's last byte)
     uint64_t compressed_bytes = 0;  // compressed payload: bytes read from the file

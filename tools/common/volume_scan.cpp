@@ -22,7 +22,7 @@ uint64_t scan_slices(const BoxSource &source, WorkGrid *grid, uint32_t z_first, 
     for (uint32_t z = z_first; z < z_end; z += per_slab) {
         const VoxelBox slab{{0, 0, z}, {info.dims[0], info.dims[1], std::min(z_end, z + per_slab)}};
         BoxReadStats stats;
-        const VolumeFile v = source.read(slab, &stats);
+        const VolumeFile v = source.read(slab, &stats, true);
         grid->add_slices(v.voxels(), v.type, z, v.dims[2]);
         read += stats.stored_bytes + stats.compressed_bytes;
     }

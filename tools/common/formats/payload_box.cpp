@@ -38,26 +38,51 @@ void report(void (*progress)(double, void *), void *user, uint64_t done, uint64_
     if (progress) progress(total ? double(done) / double(total) : 1.0, user);
 }
 
-void read_stored_box(const PayloadRegion &r, uint64_t total, const BoxRuns &runs, unsigned char *out,
+void pread_all(int fd, const std::string &path, unsigned char *to, uint64_t n, uint64_t at) {
+    for (uint64_t got = 0; got < n;) {
+        const ssize_t k = pread(fd, to + got, size_t(n - got), off_t(at + got));
+        if (k < 0 && errno == EINTR) continue;
+        if (k <= 0) throw ToolError(path + ": read error at byte " + std::to_string(at + got));
+        got += uint64_t(k);
+    }
+}
+
+// Whole-page reads: runs less than a page apart are read as one span (at most 4 MiB), the bytes
+// between them dropped; the disk reads those pages anyway, and one read(2) per short run costs
+// more than the copy (a 1024^3 volume cut in bricks of 516 voxels: 266,256 runs a brick).
+constexpr uint64_t kPageGap = 4096, kSpanBytes = uint64_t(4) << 20;
+
+void read_stored_box(const PayloadRegion &r, uint64_t total, const BoxRuns &runs, unsigned char *out, bool pages,
                      void (*progress)(double, void *), void *user, PayloadTail *tail, BoxReadStats *stats) {
     const RegularFile in = open_regular_file(r.path);
     const int fd = fileno(in.file.get());
     const uint64_t start = stored_payload_start(r, in.size, total, tail);
     const uint64_t bytes = runs.count * runs.row_bytes;
+    std::vector<unsigned char> span;
     uint64_t done = 0;
     for (uint64_t i = 0; i < runs.count;) {
         // Runs that follow each other in the file (the box spans x, or x and y) are one read;
-        // each read is one pread(2) of exactly the run (no stream buffer reading past it).
-        const uint64_t first = runs.first_byte(i);
+        // each read is one pread(2) of exactly the runs (no stream buffer reading past them).
+        const uint64_t first = runs.first_byte(i), first_run = i;
         uint64_t end = first + runs.row_bytes;
         for (++i; i < runs.count && runs.first_byte(i) == end; ++i) end += runs.row_bytes;
-        for (uint64_t got = 0; got < end - first;) {
-            const ssize_t n = pread(fd, out + done + got, size_t(end - first - got), off_t(start + first + got));
-            if (n < 0 && errno == EINTR) continue;
-            if (n <= 0) throw ToolError(r.path + ": read error at byte " + std::to_string(start + first + got));
-            got += uint64_t(n);
+        if (pages && runs.row_bytes < kSpanBytes / 2) {  // and runs a gap of less than a page later
+            while (i < runs.count && runs.first_byte(i) - end < kPageGap &&
+                   runs.first_byte(i) + runs.row_bytes - first <= kSpanBytes)
+                end = runs.first_byte(i++) + runs.row_bytes;
         }
-        done += end - first;
+        const uint64_t held = (i - first_run) * runs.row_bytes;
+        if (held == end - first) {
+            pread_all(fd, r.path, out + done, end - first, start + first);
+        } else {
+            span.resize(size_t(end - first));
+            pread_all(fd, r.path, span.data(), end - first, start + first);
+            for (uint64_t k = first_run; k < i; ++k)
+                std::memcpy(out + done + (k - first_run) * runs.row_bytes, span.data() + (runs.first_byte(k) - first),
+                            size_t(runs.row_bytes));
+            stats->gap_bytes += end - first - held;
+        }
+        done += held;
         stats->stored_bytes += end - first;
         ++stats->stored_reads;
         report(progress, user, done, bytes);
@@ -135,7 +160,7 @@ void inflate_payload(const PayloadRegion &r, uint64_t total, uint64_t end, const
 }
 
 void read_payload_box(const PayloadRegion &region, const uint32_t dims[3], uint64_t sample_bytes, const VoxelBox &box,
-                      unsigned char *out, void (*progress)(double, void *), void *user, PayloadTail *tail,
+                      unsigned char *out, bool pages, void (*progress)(double, void *), void *user, PayloadTail *tail,
                       BoxReadStats *stats) {
     PayloadTail ignored_tail;
     BoxReadStats ignored_stats;
@@ -145,7 +170,8 @@ void read_payload_box(const PayloadRegion &region, const uint32_t dims[3], uint6
     *stats = BoxReadStats{};
     const BoxRuns runs = box_runs(dims, sample_bytes, box);
     const uint64_t total = uint64_t(dims[0]) * dims[1] * dims[2] * sample_bytes;
-    if (region.compression == Compression::None) return read_stored_box(region, total, runs, out, progress, user, tail, stats);
+    if (region.compression == Compression::None)
+        return read_stored_box(region, total, runs, out, pages, progress, user, tail, stats);
     if (region.from_end) throw ToolError(region.path + ": compressed data cannot be located from the end of the file");
     uint64_t run = 0;
     inflate_payload(region, total, runs.end_byte(),

@@ -25,12 +25,14 @@ BoxRuns box_runs(const uint32_t dims[3], uint64_t sample_bytes, const VoxelBox &
 
 // Reads the box's samples into `out` (the box's bytes: box voxels times sample_bytes), in file
 // byte order and the payload's x-fastest order. The whole payload (dims) must fit the file as
-// read_payload requires; the box must lie inside dims. `tail` (may be null) is what
-// read_payload reports after the voxels: for a compressed payload only when the box holds the
-// payload's last byte, since only then is the stream decoded that far; the `exact` end check is
-// likewise made then. `stats` (may be null) gets what was read.
+// read_payload requires; the box must lie inside dims. A stored payload is read run by run, or,
+// with `pages`, in spans over runs less than a page apart (the bytes between them read and
+// dropped: stats->gap_bytes), far fewer reads for a box of short rows. `tail` (may be null) is
+// what read_payload reports after the voxels: for a compressed payload only when the box holds
+// the payload's last byte, since only then is the stream decoded that far; the `exact` end
+// check is likewise made then. `stats` (may be null) gets what was read.
 void read_payload_box(const PayloadRegion &region, const uint32_t dims[3], uint64_t sample_bytes, const VoxelBox &box,
-                      unsigned char *out, void (*progress)(double, void *), void *user, PayloadTail *tail,
+                      unsigned char *out, bool pages, void (*progress)(double, void *), void *user, PayloadTail *tail,
                       BoxReadStats *stats);
 
 // Payload bytes [first, first + n) as they are decoded, in order.
