@@ -18,10 +18,30 @@ void cells_of(uint32_t v, uint32_t cell, uint32_t n, uint32_t *a, uint32_t *b) {
     if (*b >= n) *b = *a;
 }
 
+// The range of n values (integers in their own type, so the loop vectorises, as the engine's
+// scan_slice does); false when there is no finite one (float32: NaN and inf have no place).
 template <class T>
-bool usable(T) { return true; }
+bool range_of(const T *p, uint32_t n, float *lo, float *hi) {
+    T a = p[0], b = p[0];
+    for (uint32_t i = 1; i < n; ++i) {
+        a = p[i] < a ? p[i] : a;
+        b = p[i] > b ? p[i] : b;
+    }
+    *lo = float(a), *hi = float(b);
+    return true;
+}
+
 template <>
-bool usable<float>(float v) { return std::fabs(v) <= FLT_MAX; }  // false for NaN and inf
+bool range_of<float>(const float *p, uint32_t n, float *lo, float *hi) {
+    float a = FLT_MAX, b = -FLT_MAX;
+    for (uint32_t i = 0; i < n; ++i) {
+        if (!(std::fabs(p[i]) <= FLT_MAX)) continue;
+        a = p[i] < a ? p[i] : a;
+        b = p[i] > b ? p[i] : b;
+    }
+    *lo = a, *hi = b;
+    return a <= b;
+}
 
 // One slice folded into per-slice cell ranges (cells[0] x cells[1]).
 template <class T>
@@ -33,14 +53,8 @@ void fold_slice(const T *slice, const WorkGrid &g, float *slo, float *shi) {
         cells_of(y, c, g.cells[1], &cy0, &cy1);
         for (uint32_t cx = 0; cx < g.cells[0]; ++cx) {
             const uint32_t x0 = cx * c, x1 = cx + 1 == g.cells[0] ? nx - 1 : std::min((cx + 1) * c, nx - 1);
-            float lo = FLT_MAX, hi = -FLT_MAX;
-            for (uint32_t x = x0; x <= x1; ++x) {
-                if (!usable(row[x])) continue;
-                const float v = float(row[x]);
-                lo = v < lo ? v : lo;
-                hi = v > hi ? v : hi;
-            }
-            if (lo > hi) continue;
+            float lo, hi;
+            if (!range_of(row + x0, x1 - x0 + 1, &lo, &hi)) continue;
             for (uint32_t cy : {cy0, cy1}) {
                 const size_t i = size_t(cy) * g.cells[0] + cx;
                 slo[i] = std::min(slo[i], lo);

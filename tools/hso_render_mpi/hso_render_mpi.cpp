@@ -20,6 +20,7 @@
 #include "common/engine_session.h"
 #include "common/image_file.h"
 #include "common/json_writer.h"
+#include "common/process_memory.h"
 #include "common/render_options.h"
 #include "common/transfer_function_file.h"
 #include "common/volume_file.h"
@@ -121,6 +122,7 @@ struct RankReport {
     double render_ms, composite_ms, bytes_sent, blend_ms, compress_ms;
     double voxel_bytes, engine_bytes, load_ms, file_bytes_read, bytes_decompressed;
     double samples, lattice_points, estimated_work, scan_ms, scan_bytes;  // (counts below 2^53: exact)
+    double peak_resident;  // the rank's peak resident size so far (getrusage)
 };
 constexpr int kReportDoubles = int(sizeof(RankReport) / sizeof(double));
 
@@ -294,7 +296,8 @@ int run(int argc, char **argv, int rank, int ranks) {
                           double(session->requirements().size), load_ms,
                           double(read.stored_bytes + read.compressed_bytes), double(read.decoded_bytes),
                           double(stats.samples), double(stats.lattice_points),
-                          by_work ? work.box_work(own.owned) : 0.0, scan_ms, double(scan_bytes)};
+                          by_work ? work.box_work(own.owned) : 0.0, scan_ms, double(scan_bytes),
+                          double(peak_resident_bytes())};
     std::vector<RankReport> all(rank == 0 ? size_t(ranks) : 0);
     MPI_Gather(&mine, kReportDoubles, MPI_DOUBLE, all.data(), kReportDoubles, MPI_DOUBLE, 0, MPI_COMM_WORLD);
     uint64_t counts[3] = {stats.lattice_points, stats.samples, stats.node_visits};
@@ -360,7 +363,8 @@ int run(int argc, char **argv, int rank, int ranks) {
                 .value("composite_ms", x.composite_ms).value("bytes_sent", uint64_t(x.bytes_sent))
                 .value("blend_ms", x.blend_ms).value("compress_ms", x.compress_ms)
                 .value("samples", uint64_t(x.samples)).value("lattice_points", uint64_t(x.lattice_points))
-                .value("estimated_work", x.estimated_work).value("scan_bytes_read", uint64_t(x.scan_bytes));
+                .value("estimated_work", x.estimated_work).value("scan_bytes_read", uint64_t(x.scan_bytes))
+                .value("peak_resident_bytes", uint64_t(x.peak_resident));
             j.end_object();
         }
         j.end_array();
