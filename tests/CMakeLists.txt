@@ -89,6 +89,24 @@ if(HSO_SANITIZE STREQUAL "")
             ${PROJECT_SOURCE_DIR}/engine/include $<TARGET_FILE:hso> ${CMAKE_CURRENT_BINARY_DIR}/readme_quick_start)
 endif()
 
+# Every shell, CMake and Python block of README.md, run as written (tests/readme_blocks_test.py;
+# the comment above a block says how, or why not). The Python blocks install the package into a
+# venv from this build tree's libraries, so they need HSO_BUILD_SHARED (label python: CI's Python
+# step runs them). Not under sanitizers: the blocks run the tools and libraries as users would.
+find_package(Python3 COMPONENTS Interpreter)
+if(HSO_SANITIZE STREQUAL "" AND Python3_Interpreter_FOUND AND TARGET hso-render)
+  add_test(NAME readme_blocks
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/readme_blocks_test.py ${PROJECT_SOURCE_DIR}
+            ${PROJECT_BINARY_DIR} ${HSO_DATA_DIR})
+  set_tests_properties(readme_blocks PROPERTIES TIMEOUT 1500)
+  if(TARGET hso_shared AND TARGET hso_io_shared)
+    add_test(NAME readme_python
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/readme_blocks_test.py ${PROJECT_SOURCE_DIR}
+              ${PROJECT_BINARY_DIR} ${HSO_DATA_DIR} --kind python)
+    set_tests_properties(readme_python PROPERTIES LABELS "python" TIMEOUT 1500)
+  endif()
+endif()
+
 # The allocation counter replaces malloc, which sanitizers must own.
 if(HSO_SANITIZE STREQUAL "")
   add_executable(hso_no_allocation_test ${HSO_SIMD_MAIN} no_allocation_test.cpp)
@@ -165,17 +183,32 @@ if(TARGET hso_shared AND Python3_Interpreter_FOUND AND HSO_SANITIZE STREQUAL "")
 endif()
 # hso.io (libhso_io.so) against io_reference, a C99 program on libhso_io.a and libhso.a.
 if(TARGET hso_shared AND TARGET hso_io_shared AND Python3_Interpreter_FOUND AND HSO_SANITIZE STREQUAL "")
+  # DICOM goes through the tools' helper, which neither test program has beside it here.
+  set(python_io_dicom_reader "")
+  if(TARGET hso-dicom-reader)
+    set(python_io_dicom_reader HSO_DICOM_READER=$<TARGET_FILE:hso-dicom-reader>)
+  endif()
   add_executable(hso_io_reference python/io_reference.c)
   set_target_properties(hso_io_reference PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
   target_compile_options(hso_io_reference PRIVATE -std=c99 -pedantic)
   target_link_libraries(hso_io_reference PRIVATE hso_io)
   add_test(NAME python_io
     COMMAND ${CMAKE_COMMAND} -E env HSO_LIBRARY=$<TARGET_FILE:hso_shared> HSO_IO_LIBRARY=$<TARGET_FILE:hso_io_shared>
+            ${python_io_dicom_reader}
             ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_io.py $<TARGET_FILE:hso_io_reference> ${HSO_DATA_DIR})
   add_test(NAME python_bricks
     COMMAND ${CMAKE_COMMAND} -E env HSO_LIBRARY=$<TARGET_FILE:hso_shared> HSO_IO_LIBRARY=$<TARGET_FILE:hso_io_shared>
             ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_bricks.py)
   set_tests_properties(python_io python_bricks PROPERTIES LABELS "python")
+  # hso.render and oriented volumes from Python against hso-render's PNGs (hso-diff).
+  if(TARGET hso-render AND TARGET hso-diff)
+    add_test(NAME python_render
+      COMMAND ${CMAKE_COMMAND} -E env HSO_LIBRARY=$<TARGET_FILE:hso_shared> HSO_IO_LIBRARY=$<TARGET_FILE:hso_io_shared>
+              ${python_io_dicom_reader}
+              ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_render.py $<TARGET_FILE:hso-render>
+              $<TARGET_FILE:hso-diff> ${HSO_DATA_DIR})
+    set_tests_properties(python_render PROPERTIES LABELS "python")
+  endif()
 endif()
 
 # The static library's size budget. .text of libhso.a measured 720,329 bytes (g++ 12.2,
@@ -186,10 +219,12 @@ endif()
 # 789,579 (kernel_avx512.o 329,837, kernel_avx2.o 289,584, scalar 64,470); the budget is that
 # plus about 5%, 808 KiB. Shading lane by lane and blending segments lane by lane (issue 10's
 # speed-ups for thin surfaces) took it to 830,168 (kernel_avx512.o 345,397, kernel_avx2.o 303,044,
-# scalar 64,470); the budget is that plus about 5%, 852 KiB. Only Release builds without
+# scalar 64,470); the budget is that plus about 5%, 852 KiB. Runs sampled across rays (issue 25)
+# took it down to 765,519 (kernel_avx512.o 291,660, kernel_avx2.o 272,445, scalar 64,478); the
+# budget is that plus about 5%, 786 KiB. Only Release builds without
 # sanitizers are comparable with that figure. (A build directory keeps its cached value:
 # reconfigure with -UHSO_TEXT_BUDGET after a change here.)
-set(HSO_TEXT_BUDGET 872448 CACHE STRING "Largest allowed .text of libhso.a in bytes (Release builds)")
+set(HSO_TEXT_BUDGET 804864 CACHE STRING "Largest allowed .text of libhso.a in bytes (Release builds)")
 find_program(HSO_SIZE_TOOL NAMES size)
 if(HSO_SIZE_TOOL AND HSO_SANITIZE STREQUAL "" AND CMAKE_BUILD_TYPE STREQUAL "Release")
   add_test(NAME library_size
@@ -263,9 +298,10 @@ if(TARGET hso-render AND TARGET hso-diff AND Python3_Interpreter_FOUND)
 endif()
 
 # hso-view (issue 13): its HTTP side (token, assets, frames equal to hso-render's files, bad
-# requests, a newer frame cancelling the one in flight, shutdown), then the page in headless
-# chromium through Selenium (skips without chromium, chromedriver or python3-selenium). Debian's
-# python3 is the one python3-selenium installs into.
+# requests, a newer frame cancelling the one in flight, shutdown), what the page's controls ask
+# of it (issue 29: modes, views, clipping, slices, label maps, presets), then the page in
+# headless chromium through Selenium (skips without chromium, chromedriver or python3-selenium).
+# Debian's python3 is the one python3-selenium installs into.
 if(TARGET hso-view AND TARGET hso-render AND Python3_Interpreter_FOUND)
   set(view_python ${Python3_EXECUTABLE})
   if(EXISTS /usr/bin/python3)
@@ -273,9 +309,15 @@ if(TARGET hso-view AND TARGET hso-render AND Python3_Interpreter_FOUND)
   endif()
   add_test(NAME view_api COMMAND ${view_python} ${CMAKE_CURRENT_SOURCE_DIR}/view/view_api_test.py
                                  $<TARGET_FILE:hso-view> $<TARGET_FILE:hso-render> ${HSO_DATA_DIR})
+  add_test(NAME view_features COMMAND ${view_python} ${CMAKE_CURRENT_SOURCE_DIR}/view/view_features_test.py
+                                      $<TARGET_FILE:hso-view> $<TARGET_FILE:hso-render> ${HSO_DATA_DIR})
   add_test(NAME view_browser COMMAND ${view_python} ${CMAKE_CURRENT_SOURCE_DIR}/view/view_browser_test.py
                                      $<TARGET_FILE:hso-view> $<TARGET_FILE:hso-render> ${HSO_DATA_DIR})
-  set_tests_properties(view_api view_browser PROPERTIES SKIP_RETURN_CODE 77 LABELS "view")
+  # Issue 27: hostile connections, headers and bodies, over raw sockets (view_load.py measures
+  # the same under load; it times things, so it is not a test).
+  add_test(NAME view_limits COMMAND ${view_python} ${CMAKE_CURRENT_SOURCE_DIR}/view/view_limits_test.py
+                                    $<TARGET_FILE:hso-view> ${HSO_DATA_DIR})
+  set_tests_properties(view_api view_features view_browser view_limits PROPERTIES SKIP_RETURN_CODE 77 LABELS "view")
 endif()
 
 # The other tests that start tool processes (hso-render, hso-info, hso-view, some reading DICOM
@@ -283,7 +325,7 @@ endif()
 # 1500 s is CTest's own default when include(CTest) sets one (enable_testing() alone sets
 # none): about ten times the slowest of them, cli_hostile_input (70 s Release, 140 s ASan, with
 # ctest -j2 on two cores).
-foreach(spawning_test io_library tools_cli cli_hostile_input cli_write_safety view_api view_browser)
+foreach(spawning_test io_library tools_cli cli_hostile_input cli_write_safety view_api view_features view_browser view_limits)
   if(TEST ${spawning_test})
     set_tests_properties(${spawning_test} PROPERTIES TIMEOUT 1500)
   endif()
@@ -297,12 +339,33 @@ target_include_directories(hso_peer_scene_tests PRIVATE ${PROJECT_SOURCE_DIR}/to
 target_link_libraries(hso_peer_scene_tests PRIVATE hso_tools_io doctest::doctest)
 add_test(NAME peer_scene COMMAND hso_peer_scene_tests)
 
+# hso-bench's VolPack peer (built where libvolpack1-dev is): its image of a small generated
+# volume against hso's, and against hso's shifted half a pixel and seen from behind (which must
+# differ more), so a wrong half-pixel offset or depth sign in the driver fails. A few seconds.
+if(TARGET hso-volpack-peer)
+  add_executable(hso_volpack_peer_tests doctest_main.cpp volpack_peer_test.cpp
+    ${PROJECT_SOURCE_DIR}/tools/hso_bench/volpack_driver.cpp ${PROJECT_SOURCE_DIR}/tools/hso_bench/peer_process.cpp
+    ${PROJECT_SOURCE_DIR}/tools/hso_bench/child_process.cpp ${PROJECT_SOURCE_DIR}/tools/hso_bench/scene.cpp)
+  target_include_directories(hso_volpack_peer_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+  target_link_libraries(hso_volpack_peer_tests PRIVATE hso_tools_io doctest::doctest)
+  add_test(NAME volpack_peer COMMAND hso_volpack_peer_tests)
+  set_tests_properties(volpack_peer PROPERTIES TIMEOUT 300
+                       ENVIRONMENT "HSO_VOLPACK_PEER=$<TARGET_FILE:hso-volpack-peer>")
+endif()
+
 # hso-bench's knobs section: the log-linear interpolation of a plain step front (no timing).
 add_executable(hso_knob_front_tests doctest_main.cpp knob_front_test.cpp
   ${PROJECT_SOURCE_DIR}/tools/hso_bench/knob_front.cpp)
 target_include_directories(hso_knob_front_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools)
 target_link_libraries(hso_knob_front_tests PRIVATE doctest::doctest)
 add_test(NAME knob_front COMMAND hso_knob_front_tests)
+
+# hso-bench's report opens with the frame times (issue 28): the section's structure on hydrogen.
+if(TARGET hso-bench)
+  add_test(NAME bench_frames COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/bench_frames_test.sh
+           $<TARGET_FILE:hso-bench> ${HSO_DATA_DIR})
+  set_tests_properties(bench_frames PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+endif()
 
 # hso-render-mpi (HSO_BUILD_MPI): mpirun -np 4 against hso-render on a shared dataset.
 if(TARGET hso-render-mpi)

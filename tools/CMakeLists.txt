@@ -3,6 +3,7 @@
 # File formats, options and presets (zlib only; the tests use it too).
 add_library(hso_tools_io STATIC
   common/cli.cpp
+  common/colormaps.cpp
   common/datasets.cpp
   common/brick_layout.cpp
   common/brick_render.cpp
@@ -17,6 +18,7 @@ add_library(hso_tools_io STATIC
   common/render_options.cpp
   common/regular_file.cpp
   common/replace_file.cpp
+  common/scene_transfer_function.cpp
   common/transfer_function_file.cpp
   common/label_table_file.cpp
   common/volume_box.cpp
@@ -25,6 +27,8 @@ add_library(hso_tools_io STATIC
   common/volume_statistics.cpp
   common/work_estimate.cpp
   common/work_grid.cpp
+  common/formats/dicom_child.cpp
+  common/formats/directory_tree.cpp
   common/formats/header_text.cpp
   common/formats/metaimage_reader.cpp
   common/formats/nifti_reader.cpp
@@ -55,6 +59,7 @@ add_library(hso_tools_image STATIC
   common/image_claim.cpp
   common/image_encode.cpp
   common/image_file.cpp
+  common/movie_file.cpp
   common/formats/slice_stack_reader.cpp)
 target_link_libraries(hso_tools_image PUBLIC hso_tools_io PkgConfig::OIIO)
 if(HSO_BUILD_SHARED)
@@ -62,11 +67,12 @@ if(HSO_BUILD_SHARED)
 endif()
 
 # DICOM series through GDCM (optional). The tools that link it define HSO_HAVE_DICOM and call
-# enable_dicom(); libhso_io does not carry it (its installed package would need GDCM).
+# enable_dicom(). GDCM itself runs only in hso-dicom-reader; the side that starts it
+# (dicom_child.cpp) needs no GDCM, so it is in hso_tools_io and libhso_io reads DICOM through
+# the same helper without linking GDCM.
 if(GDCM_FOUND AND TARGET gdcmMSFF)
   message(STATUS "hso: GDCM ${GDCM_VERSION} found; the DICOM reader is built")
-  add_library(hso_tools_dicom STATIC common/formats/dicom_reader.cpp
-    common/formats/dicom_header.cpp common/formats/dicom_child.cpp)
+  add_library(hso_tools_dicom STATIC common/formats/dicom_reader.cpp common/formats/dicom_header.cpp)
   # GDCM's headers are not -Werror clean: the imported target's include directory is SYSTEM.
   target_link_libraries(hso_tools_dicom PUBLIC hso_tools_io PRIVATE gdcmMSFF)
   target_compile_definitions(hso_tools_dicom INTERFACE HSO_HAVE_DICOM=1)
@@ -107,12 +113,13 @@ if(HSO_BUILD_MPI)
   add_subdirectory(hso_render_mpi)
 endif()
 
-# hso-view: the volume in a browser; needs cpp-httplib (Debian libcpp-httplib-dev).
-pkg_check_modules(HTTPLIB IMPORTED_TARGET cpp-httplib)
-if(HTTPLIB_FOUND)
+# hso-view: the volume in a browser; its HTTP server is Boost.Beast (header-only; Debian
+# libboost-dev), which bounds what cpp-httplib 0.11 could not (docs/VIEWER.md, "Limits").
+find_package(Boost 1.70 QUIET)
+if(Boost_FOUND)
   add_subdirectory(hso_view)
 else()
-  message(STATUS "hso: cpp-httplib not found; hso-view is not built")
+  message(STATUS "hso: Boost (libboost-dev) not found; hso-view is not built")
 endif()
 
 # libhso_io (tools/include/hso/hso_io.h): the readers, presets and camera above for C programs,
@@ -131,11 +138,13 @@ add_executable(hso-bench
   hso_bench/datasets_bench.cpp
   hso_bench/experiment_baseline.cpp
   hso_bench/experiment_error.cpp
+  hso_bench/experiment_frames.cpp
   hso_bench/experiment_growth.cpp
   hso_bench/experiment_knobs.cpp
   hso_bench/experiment_levels.cpp
   hso_bench/experiment_paper.cpp
   hso_bench/experiment_scaling.cpp
+  hso_bench/experiment_volpack.cpp
   hso_bench/histogram.cpp
   hso_bench/image_metrics.cpp
   hso_bench/image_read.cpp
@@ -144,6 +153,8 @@ add_executable(hso-bench
   hso_bench/main.cpp
   hso_bench/methods.cpp
   hso_bench/options.cpp
+  hso_bench/peer_images.cpp
+  hso_bench/peer_process.cpp
   hso_bench/peer_scene.cpp
   hso_bench/experiment_peers.cpp
   hso_bench/plot.cpp
@@ -154,6 +165,7 @@ add_executable(hso-bench
   hso_bench/simd_support.cpp
   hso_bench/targets.cpp
   hso_bench/traversal_timing.cpp
+  hso_bench/volpack_driver.cpp
   hso_bench/vtk_driver.cpp)
 target_compile_definitions(hso-bench PRIVATE
   HSO_BENCH_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
@@ -162,6 +174,20 @@ target_compile_definitions(hso-bench PRIVATE
   HSO_BENCH_VTK_PEER_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/hso_bench/vtk_peer.py"
   HSO_BENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 target_link_libraries(hso-bench PRIVATE hso_tools_image hso_oracle)
+
+# hso-bench's VolPack peer (Debian libvolpack1-dev): a program of its own that hso-bench runs
+# as a child process, built beside it, so hso-bench itself never links VolPack.
+find_path(HSO_VOLPACK_INCLUDE_DIR volpack.h)
+find_library(HSO_VOLPACK_LIBRARY volpack)
+if(HSO_VOLPACK_INCLUDE_DIR AND HSO_VOLPACK_LIBRARY)
+  message(STATUS "hso: VolPack found (${HSO_VOLPACK_LIBRARY}); hso-volpack-peer is built")
+  add_executable(hso-volpack-peer hso_bench/volpack_peer.cpp)
+  target_include_directories(hso-volpack-peer SYSTEM PRIVATE ${HSO_VOLPACK_INCLUDE_DIR})
+  target_link_libraries(hso-volpack-peer PRIVATE hso_tools_io ${HSO_VOLPACK_LIBRARY} m)
+  add_dependencies(hso-bench hso-volpack-peer)
+else()
+  message(STATUS "hso: VolPack not found; hso-bench's VolPack peer is skipped (install libvolpack1-dev)")
+endif()
 
 # The policy study behind the defaults (docs/DESIGN.md); needs valgrind's callgrind.h.
 include(CheckIncludeFileCXX)

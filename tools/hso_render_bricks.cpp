@@ -10,6 +10,7 @@
 #include "common/json_writer.h"
 #include "common/progress.h"
 #include "common/progress_bar.h"
+#include "common/scene_transfer_function.h"
 #include "common/transfer_function_file.h"
 
 namespace hso_tools {
@@ -59,13 +60,15 @@ int render_in_bricks(const RenderOptions &o, const BrickCommand &command) {
     const BrickReport &report = renderer->report();
     if (o.json) whole.notes.insert(whole.notes.begin(), copy_notes.begin(), copy_notes.end());
     // hso-render's transfer function, fitted to the whole volume's values.
-    const DatasetInfo *known = find_dataset(whole.name);
-    std::string tf_name = o.tf;
-    if (tf_name.empty()) tf_name = known ? (o.opaque ? known->opaque : known->translucent) : "ramp";
+    const SceneTransfer scene_tf(transfer_choice(o, HSO_MODE_COMPOSITE), find_dataset(whole.name));
     float value_min, value_max;
     renderer->value_range(&value_min, &value_max);
-    const TransferTable table =
-        fit_transfer_function(load_transfer_function(tf_name), value_min, value_max, tf_name, &whole.notes);
+    const std::string tf_name = scene_tf.source();
+    std::string tf_description;
+    const TransferTable table = fit_transfer_function(
+        scene_tf.points(value_min, value_max, &tf_description, &whole.notes), value_min, value_max, tf_name, &whole.notes);
+    const std::string view = view_note(o, whole);
+    if (!view.empty()) whole.notes.push_back(view);
 
     RenderOptions scene = o;
     if (!o.has_termination) scene.termination = 1.0f;  // each brick terminates on its own opacity
@@ -104,7 +107,9 @@ int render_in_bricks(const RenderOptions &o, const BrickCommand &command) {
             .value("projection", o.ortho ? "orthographic" : "perspective")
             .value("azimuth", o.azimuth).value("elevation", o.elevation).value("distance", o.distance)
             .value("view", o.view).value("step", double(o.step)).value("termination", double(scene.termination))
-            .value("shade", o.shade).value("tf", tf_name).value("accel", accel_name(o.accel))
+            .value("shade", o.shade).value("tf", scene_tf.name())
+            .value("colormap", scene_tf.name().empty() ? (o.colormap.empty() ? "grey" : o.colormap) : "")
+            .value("transfer_function", tf_description).value("accel", accel_name(o.accel))
             .value("threads", o.threads).value("max_memory", command.max_memory).value("bricks_asked", command.bricks)
             .value("cut", settings.cut_by_work ? "work" : "voxels")
             .end_object();

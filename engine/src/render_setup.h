@@ -12,10 +12,13 @@
 #include "octree.h"
 #include "octree_lanes.h"
 #include "projection.h"
+#include "ray_bounds.h"
 #include "render_control.h"
 #include "volume.h"
 
 namespace hso {
+
+constexpr int32_t kVisibleIntervals = 4;
 
 struct RenderSetup {
     VolumeView volume;
@@ -33,6 +36,12 @@ struct RenderSetup {
     // interval_count 0: gather.
     int32_t interval_start[kSegmentIntervalStarts];
     int32_t interval_count;
+    // Plain classification: the visible bins as at most kVisibleIntervals intervals
+    // [visible_lo[i], visible_hi[i]], so the SIMD traversals test a node against them instead of
+    // gathering from `transparent` (the same answer: a node is transparent when it meets none).
+    // visible_intervals -1: more of them, or another classification (gather).
+    int32_t visible_lo[kVisibleIntervals], visible_hi[kVisibleIntervals];
+    int32_t visible_intervals;
     Projection projection;      // what rays make of their samples
     ExtremeSetup extreme;       // projections only
     float step;
@@ -75,10 +84,11 @@ struct PreparedRender {
     RenderSetup setup;
     CameraFrame camera;
     RaySpace space;
-    PixelRect footprint;     // the pixels whose rays can reach the volume (a brick's share)
+    PixelRect footprint;     // the pixels whose rays can reach the volume (or a brick's share)
     size_t stride;           // image row stride in bytes
     bool float_pixels;
     LaneOctree lane_octree;  // for the SIMD kernels' traversal across rays
+    RayBounds bounds;        // where each pixel block's rays may meet visible space
     RenderControl *control = nullptr;  // cancel flag and sample budget; null: never stop
 };
 

@@ -25,18 +25,32 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
     using I = typename L::I;
     using M = typename L::M;
     static constexpr int W = L::W;
+    static constexpr int N = LaneRays<L, OctreeLanes>::kLanes;
 
     const LaneOctree &tree;
     // The octree traversal's own lane state.
-    alignas(64) int32_t level[W], shifts_down[W], shifts_up[W];
-    alignas(64) float inv_abs_dir[3][W], never[3][W], sign[3][W], inv_max_abs[W];
-    alignas(64) int32_t upper[3][W];
-    alignas(64) int32_t skipped_interval[W];   // OctreeRuns::skipped_interval
+    alignas(64) int32_t level[N], shifts_down[N], shifts_up[N];
+    alignas(64) float inv_abs_dir[3][N], never[3][N], sign[3][N], inv_max_abs[N];
+    alignas(64) int32_t upper[3][N];
+    alignas(64) int32_t skipped_interval[N];   // OctreeRuns::skipped_interval
 
-    HSO_INLINE OctreeLanes(const PreparedRender &p, IntegrateRun f, unsigned char *px, WorkerCounters &c, PixelRect r)
-        : LaneRays<L, OctreeLanes>(p, f, px, c, r), tree(p.lane_octree) {}
+    HSO_INLINE OctreeLanes(const PreparedRender &p, IntegrateRun f, IntegrateBatch across, unsigned char *px,
+                           WorkerCounters &c, PixelRect r)
+        : LaneRays<L, OctreeLanes>(p, f, across, px, c, r), tree(p.lane_octree) {}
 
     HSO_INLINE void start(int j, const LeapRay &leap) {
+        const int32_t own[kOwnState] = {int32_t(this->rs.top), 0, 0, -1};
+        restore(j, own, leap);
+    }
+
+    HSO_INLINE void save(int j, int32_t own[kOwnState]) const {
+        own[0] = level[j];
+        own[1] = shifts_down[j];
+        own[2] = shifts_up[j];
+        own[3] = skipped_interval[j];
+    }
+
+    HSO_INLINE void restore(int j, const int32_t own[kOwnState], const LeapRay &leap) {
         for (int a = 0; a < 3; ++a) {
             inv_abs_dir[a][j] = leap.inv_abs_dir[a];
             never[a][j] = leap.never[a];
@@ -44,9 +58,10 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
             upper[a][j] = leap.upper[a];
         }
         inv_max_abs[j] = leap.inv_max_abs;
-        level[j] = int32_t(this->rs.top);
-        shifts_down[j] = shifts_up[j] = 0;
-        skipped_interval[j] = -1;
+        level[j] = own[0];
+        shifts_down[j] = own[1];
+        shifts_up[j] = own[2];
+        skipped_interval[j] = own[3];
     }
 
     HSO_INLINE void trace_scalar(LaneRay &lr, WorkerCounters &counters) {
@@ -54,9 +69,9 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
         trace_ray(this->rs, lr.ray, source, this->integrate, lr.acc, counters);
     }
 
-    HSO_INLINE void add_counters(int j) {
-        this->totals.shifts_down += uint64_t(shifts_down[j]);
-        this->totals.shifts_up += uint64_t(shifts_up[j]);
+    HSO_INLINE void add_counters(const int32_t own[kOwnState]) {
+        this->totals.shifts_down += uint64_t(own[1]);
+        this->totals.shifts_up += uint64_t(own[2]);
     }
 
     // The C (or H) node of the octant at `lv` whose index per axis is (i, j, kk): true if the
@@ -71,7 +86,13 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
         const I key = L::gather(tree.nodes, byte) & L::seti(0xffff);   // lo | hi << 8
         if (node_key) *node_key = key;
         M empty;
-        if (this->rs.projection == Projection::Composite) {
+        if (this->rs.projection == Projection::Composite && this->rs.visible_intervals >= 0) {
+            // Transparent: [lo, hi] meets no visible interval (no second gather after the node's).
+            const I lo = key & L::seti(0xff), hi = shift_right_logical(key, 8);
+            empty = !(hi < lo);
+            for (int32_t v = 0; v < this->rs.visible_intervals; ++v)
+                empty = empty & ((hi < L::seti(this->rs.visible_lo[v])) | (lo > L::seti(this->rs.visible_hi[v])));
+        } else if (this->rs.projection == Projection::Composite) {
             const I word = L::gather(bits, shift_right_logical(key, 5) * L::seti(4));
             empty = (shift_right_logical(word, key & L::seti(31)) & L::seti(1)) == L::seti(1);
         } else {  // MIP: hi <= bound; MinIP: lo >= bound, as 255 - lo <= 255 - bound
@@ -83,28 +104,28 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
     }
 
     // The lanes' bounds (RayAccum::bound) as node_empty() compares them.
-    HSO_INLINE I projection_limit() const {
-        const I bound = L::loadi(this->bound);
+    HSO_INLINE I projection_limit(int o) const {
+        const I bound = L::loadi(this->bound + o);
         return this->rs.projection == Projection::Minimum ? L::seti(255) - bound : bound;
     }
 
     // octant_reach<true>(): the ray's exit from the octant whose first cells are `first`.
-    HSO_INLINE F exact_reach(const F p[3], const I first[3], I width) const {
+    HSO_INLINE F exact_reach(int o, const F p[3], const I first[3], I width) const {
         constexpr float kFar = 1e9f;
         F t = L::set(__builtin_inff());
         for (int a = 0; a < 3; ++a) {
-            const I face = first[a] + width * L::loadi(upper[a]);
+            const I face = first[a] + width * L::loadi(upper[a] + o);
             const M low = face < L::seti(1), high = face > L::seti(this->rs.volume.dim[a] - 1);
             const F at = select(low, L::set(-kFar), select(high, L::set(kFar), to_float(face)));
-            const F gap = (at - p[a]) * L::load(sign[a]) - L::set(this->rs.margin);
-            const F ta = max(gap, L::set(0.0f)) * L::load(inv_abs_dir[a]) + L::load(never[a]);
+            const F gap = (at - p[a]) * L::load(sign[a] + o) - L::set(this->rs.margin);
+            const F ta = max(gap, L::set(0.0f)) * L::load(inv_abs_dir[a] + o) + L::load(never[a] + o);
             t = min(ta, t);
         }
         return t;
     }
 
     // octant_reach<false>(): the paper's template.
-    HSO_INLINE F template_reach(M active, const I c[3], const I first[3], I lv) const {
+    HSO_INLINE F template_reach(int o, M active, const I c[3], const I first[3], I lv) const {
         const I base = zero_outside(active, L::lookup16(tree.template_offset, lv - L::seti(1)));
         I d;
         for (int a = 0; a < 3; ++a) {
@@ -113,20 +134,23 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
             d = a == 0 ? da : min(da, d);
         }
         const F reach = to_float(d) * L::set(0.1f) - L::set(this->rs.margin);
-        return select(reach > L::set(0.0f), reach * L::load(inv_max_abs), L::set(0.0f));
+        return select(reach > L::set(0.0f), reach * L::load(inv_max_abs + o), L::set(0.0f));
     }
 
     template <bool E>
-    HSO_INLINE F reach_of(M active, const F p[3], const I c[3], const I first[3], I lv) const {
-        if (E) return exact_reach(p, first, shift_left(L::seti(1), lv));
-        return template_reach(active, c, first, lv);
+    HSO_INLINE F reach_of(int o, M active, const F p[3], const I c[3], const I first[3], I lv) const {
+        if (E) return exact_reach(o, p, first, shift_left(L::seti(1), lv));
+        return template_reach(o, active, c, first, lv);
     }
 
-    // One step of every live lane. Returns false when no lane has a ray left.
-    HSO_INLINE bool step(uint32_t *runs, uint32_t *ended_lanes) {
+    // One step of every live lane of the group at lane o. Returns false when none has a ray.
+    HSO_INLINE bool step(int o, uint32_t *runs, uint32_t *ended_lanes) {
         using B = LaneRays<L, OctreeLanes>;
-        int32_t *k = B::k, *alive = B::alive, *begin = B::begin, *visits = B::visits, *leaps = B::leaps, *count = B::count, *run_end = B::run_end;
-        float *pending = B::pending;
+        int32_t *k = B::k + o, *alive = B::alive + o, *begin = B::begin + o, *visits = B::visits + o,
+                *leaps = B::leaps + o, *count = B::count + o, *run_end = B::run_end + o;
+        int32_t *level = this->level + o, *shifts_down = this->shifts_down + o, *shifts_up = this->shifts_up + o,
+                *skipped_interval = this->skipped_interval + o;
+        float *pending = B::pending + o;
         const M alive_m = L::loadi(alive) == L::seti(1);
         if (bits(alive_m) == 0) return false;
         I kk = L::loadi(k), lv = L::loadi(level), bg = L::loadi(begin), vis = L::loadi(visits),
@@ -134,13 +158,13 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
         const I cnt = L::loadi(count);
         F pend = L::load(pending);
         const I top = L::seti(int32_t(this->rs.top)), one = L::seti(1);
-        const I bnd = projection_limit();
+        const I bnd = projection_limit(o);
 
         const auto [leaping, ended, testing] = B::phases(alive_m, kk, cnt, pend);
 
         F p[3];
         I c[3];
-        this->point(kk, p, c);
+        this->point(o, kk, p, c);
 
         // Octant tests at the lane's level (cases 1-4 of the paper's Table 1).
         const uint64_t *bits64 = this->rs.transparent.words;
@@ -161,10 +185,20 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
                 climbing = parent_empty & (lv < top);
             }
         }
-        I first[3];
-        for (int a = 0; a < 3; ++a) first[a] = shift_left(shift_right_arithmetic(c[a], lv), lv);
+        I first[3], leaf_first[3];
+        for (int a = 0; a < 3; ++a) {
+            first[a] = shift_left(shift_right_arithmetic(c[a], lv), lv);
+            leaf_first[a] = c[a] & L::seti(~1);
+        }
+        // Both exits, out of the lane's C octant and out of its leaf, depend only on the point:
+        // computed whatever the node says, they overlap the gather's latency.
+        const F leaf_reach = exact_reach(o, p, leaf_first, L::seti(2));
         F reach = L::set(-1.0f);
-        if (bits(c_empty)) reach = select(c_empty, reach_of<Exact>(c_empty, p, c, first, lv), reach);
+        if (Exact) {
+            reach = select(c_empty, exact_reach(o, p, first, shift_left(one, lv)), reach);
+        } else if (bits(c_empty)) {
+            reach = select(c_empty, template_reach(o, c_empty, c, first, lv), reach);
+        }
         if (Skewed) {
             const I half = shift_left(one, lv - one);
             M has = testing & (lv > one);
@@ -175,7 +209,7 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
                 hf[a] = shift_left(hi[a], lv) + half;
             }
             if (bits(has)) {
-                const F h_reach = reach_of<Exact>(has, p, c, hf, lv);
+                const F h_reach = reach_of<Exact>(o, has, p, c, hf, lv);
                 const M read = has & (h_reach > reach);
                 if (bits(read)) {
                     I h_key;
@@ -210,20 +244,25 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
         const M descend = testing & !found & !forced & (lv > one);
         const M leaf = testing & !found & !forced & !(lv > one);
 
-        // Leaps: now, or the one that waited for its run.
-        if (bits(leap_now)) {
-            const F leap_reach = select(leaping, pend, reach);
-            const I n = this->leap_points_lanes(leap_reach, kk, cnt);
-            kk = add_where(leap_now, kk, n);
+        // Leaps (now, or the one that waited for its run) and visible leaves (every lattice
+        // point of the leaf joins the run): the lanes of each advance by one count of points.
+        const M advance = leap_now | leaf;
+        if (bits(advance)) {
+            F t = select(leaping, pend, reach);
+            t = select(leaf, leaf_reach, t);
+            const I n = this->leap_points_lanes(t, kk, cnt);
             lps = increment_where(leap_now, lps);
             if (this->rs.resume == HSO_RESUME_TOP) {
-                sup = add_where(leap_now, sup, top - lv);
-                lv = select(leap_now, top, lv);
+                sup = add_where(advance, sup, top - lv);
+                lv = select(advance, top, lv);
             } else if (this->rs.resume == HSO_RESUME_UP_ONE) {
                 const M up = leap_now & (lv < top);
                 lv = increment_where(up, lv);
                 sup = increment_where(up, sup);
             }
+            si = select(leaf, L::seti(-1), si);
+            bg = select(leaf & (bg < L::seti(0)), kk, bg);
+            kk = add_where(advance, kk, n);
         }
         pend = select(leaping, L::set(-1.0f), select(run_waits, reach, pend));
 
@@ -231,27 +270,13 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
         lv = decrement_where(descend, lv);
         sdown = increment_where(descend, sdown);
 
-        // Visible leaves: every lattice point of the leaf joins the run.
-        const I run_stop = kk;                 // where a waiting run ends
-        M full = leaf;
         if (bits(forced)) {  // one point joins the run
             bg = select(forced & (bg < L::seti(0)), kk, bg);
             kk = increment_where(forced, kk);
         }
-        if (bits(leaf)) {
-            si = select(leaf, L::seti(-1), si);
-            I leaf_first[3];
-            for (int a = 0; a < 3; ++a) leaf_first[a] = c[a] & L::seti(~1);
-            const I leaf_n = this->leap_points_lanes(exact_reach(p, leaf_first, L::seti(2)), kk, cnt);
-            bg = select(leaf & (bg < L::seti(0)), kk, bg);
-            kk = add_where(leaf, kk, leaf_n);
-            if (this->rs.resume == HSO_RESUME_TOP) {
-                sup = add_where(leaf, sup, top - lv);
-                lv = select(leaf, top, lv);
-            }
-            full = leaf & !(kk - bg < L::seti(int32_t(kRunPoints)));
-        }
-        full = full | (forced & !(kk - bg < L::seti(int32_t(kRunPoints))));
+        // A run is complete where an empty octant ends it (run_waits: those lanes did not move,
+        // so their k is where it ends) or where it reached kRunPoints.
+        const M full = (leaf | forced) & !(kk - bg < L::seti(int32_t(kRunPoints)));
 
         L::storei(k, kk);
         L::storei(level, lv);
@@ -262,7 +287,7 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
         L::storei(leaps, lps);
         L::storei(skipped_interval, si);
         L::store(pending, pend);
-        L::storei(run_end, select(run_waits, run_stop, kk));
+        L::storei(run_end, kk);
         *runs = bits(run_waits | full);
         *ended_lanes = bits(ended);
         return true;
@@ -272,8 +297,8 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
 // The kernel entry (kernel.h, LaneTile): a tile of pixels through OctreeLanes.
 template <class L, bool Skewed, bool Exact>
 void render_rect_lanes(const PreparedRender &pr, PixelRect rect, unsigned char *pixels, IntegrateRun integrate,
-                       WorkerCounters &counters) {
-    OctreeLanes<L, Skewed, Exact> lanes(pr, integrate, pixels, counters, rect);
+                       IntegrateBatch across, WorkerCounters &counters) {
+    OctreeLanes<L, Skewed, Exact> lanes(pr, integrate, across, pixels, counters, rect);
     lanes.run_tile();
 }
 

@@ -74,6 +74,26 @@ class Bricks(unittest.TestCase):
                     self.assertLessEqual(difference, BOUND)
                 self.assertGreater(float(image[..., 0].max()), 0.0)  # the ball is drawn
 
+    def test_hso_render_with_max_memory(self):
+        """hso.render(path, max_memory=..., bricks=...) goes brick by brick: one brick and three
+        are the whole render at termination 1 within a level of RGBA8 (the brick path rounds its
+        float composite to bytes, the engine its own pixels; in RGBA32F one brick is exact,
+        test_equals_the_whole_render)."""
+        want = hso.render(self.raw, size=(48, 40), preset="ramp", azimuth=30, termination=1.0)
+        one = hso.render(self.raw, size=(48, 40), preset="ramp", azimuth=30, max_memory="4GiB")
+        self.assertEqual(one.report["brick_count"], 1)
+        self.assertEqual(len(bytes(one)), len(bytes(want)))
+        self.assertLessEqual(max(abs(a - b) for a, b in zip(bytes(one), bytes(want))), 1)
+        three = hso.render(self.raw, size=(48, 40), preset="ramp", azimuth=30, bricks=3, cut="work")
+        self.assertEqual(three.report["brick_count"], 3)
+        self.assertLessEqual(max(abs(a - b) for a, b in zip(bytes(three), bytes(want))), 1)
+        self.assertGreater(max(bytes(three)[0::4]), 0)  # the ball is drawn
+        for bad in ({"mode": "mip"}, {"colormap": "hot"}, {"crop": (0, 9, 0, 9, 0, 9)}):
+            with self.subTest(refused=bad), self.assertRaises(ValueError):
+                hso.render(self.raw, size=(8, 8), bricks=2, **bad)
+        with self.assertRaises(TypeError):
+            hso.render(hso.read_volume(self.raw), size=(8, 8), max_memory="1GiB")
+
     def test_gzip_and_a_memory_limit(self):
         packed = os.path.join(self.dir, "ball_40x34x29_uint8.raw.gz")
         with open(packed, "wb") as f:

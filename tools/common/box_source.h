@@ -49,6 +49,7 @@ class BoxSource {
     uint64_t header_bytes_ = 0;
     VolumeHeader header_;  // has_header_: the samples as the file stores them
     bool big_endian_ = false;
+    uint64_t max_voxels_;  // --max-voxels: the cap on what one box read holds
 };
 
 }  // namespace hso_tools

@@ -183,7 +183,7 @@ void BrickRenderer::render(const hso_transfer_function_desc &tf, const hso_rende
             run.create_ms = ms_since(t);
             run.engine_bytes = session.requirements().size;
             check(hso_engine_set_transfer_function(session.get(), &tf), "transfer function");
-            check_render(hso_render(session.get(), &rd, &image, &run.stats), rd.max_samples);
+            check_render(hso_render(session.get(), &rd, &image, &run.stats), rd.max_samples, source_.info());
             run.render_ms = double(run.stats.nanoseconds) * 1e-6;
         }  // the brick's voxels and engine are freed here, before the next is read
 #ifdef __GLIBC__

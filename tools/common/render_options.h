@@ -12,6 +12,7 @@
 
 #include "cli.h"
 #include "engine_session.h"
+#include "scene_transfer_function.h"
 #include "hso/hso.h"
 #include "volume_file.h"
 
@@ -24,6 +25,9 @@ constexpr uint64_t kDefaultMaxSamples = 100000000000ull;
 
 struct RenderOptions {
     std::string volume_path, tf, output;
+    std::string colormap;                    // --colormap ("" = none)
+    bool has_window = false, has_level = false;
+    double window = 0, level = 0;            // --window W --level L
     VolumeOverrides overrides;
     bool opaque = false, ortho = false, shade = false, json = false, quiet = false, jitter = true;
     std::vector<std::array<float, 4>> clip_planes;
@@ -31,6 +35,7 @@ struct RenderOptions {
     uint32_t crop_box[6] = {0, 0, 0, 0, 0, 0};
     double azimuth = 0, elevation = 20, distance = 1.5, fov = 30, pan[2] = {0, 0};
     bool has_elevation = false, has_up = false;
+    bool index_orbit = false;  // --index-orbit: the orbit of earlier versions (hso-bench's scenes)
     std::string view;  // --view: "" = the orbit's default base
     double up[3] = {0, 0, 0};
     uint32_t width = 512, height = 512, frames = 1, levels = 0, threads = 2;
@@ -67,14 +72,32 @@ bool read_render_option(ArgReader &r, const std::string &option, RenderOptions *
 // the view. Throws UsageError.
 void finish_render_options(RenderOptions *o);
 
+// What an orbit of `volume` turns about: --view and --up when given (view "" and up null: not
+// given); else, for a dataset of ../shared/data whose file gives no orientation, the base that
+// shows it upright (DatasetInfo::eye and up); else the world's x and z (OrbitBase's default).
+// Throws UsageError as orbit_base does.
+OrbitBase scene_orbit_base(const VolumeFile &volume, const std::string &view, const double *up);
+
+// The transfer-function choice of the options (--tf, --opaque, --colormap, --window, --level)
+// for a render in `mode`.
+TransferChoice transfer_choice(const RenderOptions &o, hso_mode mode);
+
 // The orbit camera the options describe for `volume` (the whole volume: its dims, spacing and
 // orientation), at `azimuth` degrees, panned.
 hso_camera render_camera(const RenderOptions &o, const VolumeFile &volume, double azimuth);
+
+// The note hso-render prints for --view on a volume whose file gives no orientation; "" if none.
+std::string view_note(const RenderOptions &o, const VolumeFile &volume);
 // The render desc of the options with `camera`.
 hso_render_desc render_desc(const RenderOptions &o, const hso_camera &camera);
 
-// Throws ToolError for HSO_ERROR_WORK_LIMIT with the --max-samples hint, else as check().
-void check_render(hso_status s, uint64_t max_samples);
+// Throws ToolError for HSO_ERROR_WORK_LIMIT with the --max-samples hint, for
+// HSO_ERROR_INVALID_CAMERA with degenerate_camera_cause(volume), else as check().
+void check_render(hso_status s, uint64_t max_samples, const VolumeFile &volume);
+// The tools aim every camera at the volume's box, so the engine finds one degenerate only when
+// floats cannot hold it apart from its target: the file placed the volume too far away. Names
+// the file, its header field and the volume's centre; "" when the file gave no orientation.
+std::string degenerate_camera_cause(const VolumeFile &volume);
 
 const char *accel_name(hso_accelerator a);
 const char *resume_name(hso_resume r);

@@ -61,7 +61,7 @@ void check_box(const std::string &path, const VoxelBox &box, const uint32_t dims
 
 }  // namespace
 
-BoxSource::BoxSource(const std::string &path, const VolumeOverrides &o) {
+BoxSource::BoxSource(const std::string &path, const VolumeOverrides &o) : max_voxels_(o.max_voxels) {
     const std::string format = detect_volume_format(path);
     if (!o.series.empty() && format != "dicom")  // as load_volume says
         throw UsageError(path + ": --series is for DICOM series, and this is not DICOM");
@@ -123,6 +123,9 @@ VolumeFile BoxSource::read(const VoxelBox &box, BoxReadStats *stats, bool pages,
         v.global_dims[a] = info_.dims[a];
         v.box_first[a] = box.first[a];
     }
+    VolumeOverrides cap;
+    cap.max_voxels = max_voxels_;
+    check_voxel_claim(path, v.dims, cap);  // what this read holds: the box
     const uint64_t bytes = v.voxel_count() * sample_bytes();
     check_volume_bytes(region_.path, bytes);
     v.storage.assign(size_t((bytes + 1) / 2), 0);

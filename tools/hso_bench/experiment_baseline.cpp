@@ -23,6 +23,12 @@
 namespace hso_bench {
 namespace {
 
+std::string join_words(const std::vector<std::string> &words) {
+    std::string s;
+    for (const std::string &w : words) s += (s.empty() ? "" : " ") + w;
+    return s;
+}
+
 // A directory for the processes' images, removed with everything in it at the end.
 struct TempDir {
     std::filesystem::path path;
@@ -83,6 +89,11 @@ struct SceneResult {
     bool identical;
 };
 
+// ns per unit of work per core: a render's time over both workers, divided by the work.
+double ns_per_core(double ms, uint32_t workers, double count) {
+    return count > 0 ? ms * 1e6 * workers / count : std::nan("");
+}
+
 }  // namespace
 
 void run_baseline(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings) {
@@ -102,11 +113,18 @@ void run_baseline(const BenchOptions &o, DatasetCache &data, Report &report, Fin
     require_executable(render, o.render.empty() ? "this build's hso-render (beside hso-bench; or give --render)" : "--render");
     const TempDir dir;
     const std::string old_image = (dir.path / "baseline.exr").string(), new_image = (dir.path / "this.exr").string();
-    std::vector<std::string> extra;   // this build only: a forced level (the old build has none)
-    if (o.simd != HSO_SIMD_AUTO) extra = {"--simd", hso_tools::simd_name(o.simd)};
+    // This build only: the orbit the old build (and hso-bench's scenes) used, which hso-render no
+    // longer takes by default for bonsai, teapot and cthead; and a forced level (the old build has none).
+    std::vector<std::string> extra{"--index-orbit"};
+    if (o.simd != HSO_SIMD_AUTO) extra.insert(extra.end(), {"--simd", hso_tools::simd_name(o.simd)});
 
     Table scenes{"baseline", {"dataset", "tf", "projection", label + " ms", "this build ms", label + " / this build",
-                              "identical", "this build = bench render"}};
+                              "identical", "this build = bench render", "ns / sample / core", "ns / ray hit / core",
+                              "samples / run", "node visits / ray hit"}};
+    Table scaling{"baseline_steps", {"dataset", "tf", "step", label + " ms", "this build ms", label + " / this build",
+                                     label + " ns / ray hit / core", "this build ns / ray hit / core",
+                                     label + " node visits / ray hit", "this build node visits / ray hit",
+                                     "this build ms / its step-1 ms"}};
     std::vector<SceneResult> results;
     std::set<std::string> levels_seen;
     for (const std::string &name : o.datasets) {
@@ -124,15 +142,16 @@ void run_baseline(const BenchOptions &o, DatasetCache &data, Report &report, Fin
                 std::vector<std::string> new_args = scene_args(o, bd, kind, parallel, new_image);
                 new_args.insert(new_args.end(), extra.begin(), extra.end());
                 std::vector<double> old_ms, new_ms;
+                RenderProcess counted{};
                 for (uint32_t round = 0; round < o.baseline_rounds; ++round)
                     for (int turn = 0; turn < 2; ++turn) {
                         // Old first in even rounds, new first in odd ones.
                         if ((turn == 0) == (round % 2 == 0)) {
                             old_ms.push_back(run_render_process(o.baseline_render, old_args).render_median_ms);
                         } else {
-                            const RenderProcess p = run_render_process(render, new_args);
-                            new_ms.push_back(p.render_median_ms);
-                            levels_seen.insert(p.simd.empty() ? "unknown" : p.simd);
+                            counted = run_render_process(render, new_args);
+                            new_ms.push_back(counted.render_median_ms);
+                            levels_seen.insert(counted.simd.empty() ? "unknown" : counted.simd);
                         }
                     }
                 uint32_t w0, h0, w1, h1;
@@ -150,8 +169,45 @@ void run_baseline(const BenchOptions &o, DatasetCache &data, Report &report, Fin
                 const double ratio = old_median / new_median;
                 findings.baseline_over_new.push_back(ratio);
                 results.push_back(SceneResult{kind, projection, ratio, identical});
+                const double per_sample = ns_per_core(new_median, o.workers, counted.samples);
+                const double per_hit = ns_per_core(new_median, o.workers, counted.rays_hit);
+                (shade_for(kind) ? findings.opaque_ns_per_ray_hit : findings.translucent_ns_per_sample)
+                    .push_back(shade_for(kind) ? per_hit : per_sample);
                 scenes.add({text_cell(name), text_cell(kind), text_cell(projection), number_cell(old_median, 1),
-                            number_cell(new_median, 1), ratio_cell(ratio), bool_cell(identical), bool_cell(same_scene)});
+                            number_cell(new_median, 1), ratio_cell(ratio), bool_cell(identical), bool_cell(same_scene),
+                            number_cell(per_sample, 1), number_cell(per_hit, 1),
+                            number_cell(counted.runs > 0 ? counted.samples / counted.runs : std::nan(""), 1),
+                            number_cell(counted.rays_hit > 0 ? counted.node_visits / counted.rays_hit : std::nan(""), 1)});
+                // How the frame follows the step, before and after: translucent, perspective.
+                if (shade_for(kind) || parallel) continue;
+                double step1_ms = 0.0;
+                for (const double step : {1.0, 2.0, 4.0}) {
+                    BenchOptions step_o = o;
+                    step_o.step = step;
+                    const std::vector<std::string> old_step = scene_args(step_o, bd, kind, parallel, old_image);
+                    std::vector<std::string> new_step = scene_args(step_o, bd, kind, parallel, new_image);
+                    new_step.insert(new_step.end(), extra.begin(), extra.end());
+                    std::vector<double> before, after;
+                    RenderProcess b{}, a{};
+                    for (uint32_t round = 0; round < o.baseline_rounds; ++round) {
+                        b = run_render_process(o.baseline_render, old_step);
+                        a = run_render_process(render, new_step);
+                        before.push_back(b.render_median_ms);
+                        after.push_back(a.render_median_ms);
+                    }
+                    const double ms_b = median_of(before), ms_a = median_of(after);
+                    if (step == 1.0) step1_ms = ms_a;
+                    if (step == 4.0) findings.step4_over_step1.push_back(ms_a / step1_ms);
+                    const auto per_hit = [](const RenderProcess &p, double v) {
+                        return p.rays_hit > 0 ? v / p.rays_hit : std::nan("");
+                    };
+                    scaling.add({text_cell(name), text_cell(kind), general_cell(step), number_cell(ms_b, 1),
+                                 number_cell(ms_a, 1), ratio_cell(ms_b / ms_a),
+                                 number_cell(ns_per_core(ms_b, o.workers, b.rays_hit), 1),
+                                 number_cell(ns_per_core(ms_a, o.workers, a.rays_hit), 1),
+                                 number_cell(per_hit(b, b.node_visits), 1), number_cell(per_hit(a, a.node_visits), 1),
+                                 percent_cell(ms_a / step1_ms)});
+                }
             }
         }
     }
@@ -182,14 +238,21 @@ void run_baseline(const BenchOptions &o, DatasetCache &data, Report &report, Fin
     sec.paragraphs.push_back(
         "`" + o.baseline_render + "` (" + label + ") against `" + render + "` (this build; SIMD level " + levels +
         "), each scene of the paper section rendered by both as separate processes with the same arguments, e.g. `" +
-        shown_args.substr(1) + "`" + (extra.empty() ? "" : " (this build also gets `--simd " + extra[1] + "`)") +
+        shown_args.substr(1) + "` (this build also gets `" + join_words(extra) + "`)" +
         ". Each process renders " + std::to_string(o.frames) + " frames and reports their median "
         "(`timings_ms.render_median`: the hso_render call alone, without loading or octree build); "
         + std::to_string(o.baseline_rounds) + " processes of each per scene, old and new alternating (old first in "
         "even rounds), and the table gives the median over them. `identical` compares the two processes' float "
         "EXR images bit for bit; `this build = bench render` compares this build's with hso-bench's own render of the "
-        "scene, which shows the arguments describe the scene the paper section renders.");
-    sec.tables = {summary, scenes};
+        "scene, which shows the arguments describe the scene the paper section renders. This build's cost per core "
+        "is its median time x " + std::to_string(o.workers) + " workers over the work its last process counted: "
+        "per composited sample (`stats.samples`) and per ray that hits the volume (`stats.rays_hit`).");
+    sec.paragraphs.push_back(
+        "How the frame follows the step (`baseline_steps`): each translucent scene in perspective at steps 1, 2 "
+        "and 4, the same arguments otherwise, " + std::to_string(o.baseline_rounds) +
+        " processes of each build per step, alternating, medians; node visits per ray that hits the volume from "
+        "each build's last process.");
+    sec.tables = {summary, scenes, scaling};
     report.sections.push_back(sec);
 }
 

@@ -38,10 +38,18 @@ struct Findings {
     std::string baseline_label;                            // "e27184b"
     std::vector<double> baseline_over_new;
     uint64_t baseline_compared = 0, baseline_identical = 0;
+    // This build's cost in those scenes, per core (ms x workers): translucent scenes per
+    // composited sample, opaque ones per ray that hits the volume; and translucent scenes'
+    // time at step 4 / at step 1 (perspective).
+    std::vector<double> translucent_ns_per_sample, opaque_ns_per_ray_hit, step4_over_step1;
     // peers: per scene, VTK fixed-point's time at step 1 / hso's time at the coarsest step
     // reaching VTK's step-1 error (mapper events; whole Render() call). peers_note: why not run.
     std::vector<double> vtk_over_hso_raycast, vtk_over_hso_frame;
     std::string peers_note;
+    // peers, VolPack: per scene, VolPack's render time (one thread) / hso's time at the step
+    // where its error reaches VolPack's, with one worker and with two. volpack_note: why not run.
+    std::vector<double> volpack_over_hso_one, volpack_over_hso_two;
+    std::string volpack_note;
 
     // Everything the exit status depends on: images, baseline images and traversal counters.
     bool all_exact() const {
@@ -50,11 +58,14 @@ struct Findings {
     }
 };
 
+// The user's table: ms per 512x512 frame per dataset and transfer function, and VTK's.
+void run_frames(const BenchOptions &o, DatasetCache &data, Report &report);
 void run_paper_experiment(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings);
 void run_levels(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings);
 void run_baseline(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings);
 void run_speed_error(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings);
 void run_peers(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings);
+void run_volpack(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings);
 void run_analytic(const BenchOptions &o, Report &report, Findings &findings);
 void run_scaling(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings);
 void run_growth(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings);

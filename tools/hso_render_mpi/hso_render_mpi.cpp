@@ -22,13 +22,17 @@
 #include "common/json_writer.h"
 #include "common/process_memory.h"
 #include "common/render_options.h"
+#include "common/scene_transfer_function.h"
 #include "common/transfer_function_file.h"
 #include "common/volume_file.h"
 #include "common/volume_scan.h"
 #include "common/work_grid.h"
 #include "icet_compositor.h"
+#include "rank_agreement.h"
 
 using namespace hso_tools;
+using hso_mpi::check_same_arguments;
+using hso_mpi::check_same_volume;
 
 namespace {
 
@@ -42,7 +46,8 @@ process. The picture is hso-render's with the same options, up to float rounding
 (docs/DESIGN.md "Bricks"); rank 0 writes it.
 
 Takes hso-render's volume, transfer function, camera, image and rendering options:
-  --dims --type --spacing  --tf --opaque  --azimuth --elevation --distance --fov --ortho --pan
+  --dims --type --spacing  --max-voxels (a cap on each brick)  --tf --opaque
+  --azimuth --elevation --distance --fov --ortho --pan
   --view --up  --size WxH  -o OUT.png|.exr|.tif  --background  --step --shade --no-jitter
   --clip --crop  --accel --leap --resume --levels --simd --max-samples  --frames --json --quiet
 with these differences:
@@ -129,6 +134,7 @@ constexpr int kReportDoubles = int(sizeof(RankReport) / sizeof(double));
 int run(int argc, char **argv, int rank, int ranks) {
     Options o;
     collectively(rank, [&] {
+        check_same_arguments(std::vector<std::string>(argv + 1, argv + argc), MPI_COMM_WORLD);
         o = parse(argc, argv);
         if (rank == 0 && !o.help && !o.output.empty())
             check_image_outputs({o.output}, o.width, o.height, wants_float_pixels(o.output));
@@ -152,6 +158,9 @@ int run(int argc, char **argv, int rank, int ranks) {
     std::string copy_dir = o.temp_dir.empty() ? default_temporary_directory() : o.temp_dir;
     collectively(rank, [&] {
         source = std::make_unique<BoxSource>(o.volume_path, o.overrides);
+    });
+    collectively(rank, [&] { check_same_volume(source->info(), MPI_COMM_WORLD); });
+    collectively(rank, [&] {
         if (by_work) grid = std::make_unique<WorkGrid>(source->info().dims);
     });
     const double scan_start = MPI_Wtime();
@@ -192,10 +201,9 @@ int run(int argc, char **argv, int rank, int ranks) {
     // hso-render's transfer function, fitted to the whole volume's value range: from the work
     // grid, or else every brick's range (ghosts included) reduced once the engines are built.
     const DatasetInfo *known = find_dataset(whole.name);
-    std::string tf_name = o.tf;
-    if (tf_name.empty()) tf_name = known ? (o.opaque ? known->opaque : known->translucent) : "ramp";
-    std::vector<ControlPoint> points;
-    collectively(rank, [&] { points = load_transfer_function(tf_name); });
+    std::unique_ptr<SceneTransfer> scene_tf;
+    collectively(rank, [&] { scene_tf = std::make_unique<SceneTransfer>(transfer_choice(o, HSO_MODE_COMPOSITE), known); });
+    const std::string tf_name = scene_tf->source();
     std::vector<std::string> ignored;
     std::vector<std::string> *notes = rank == 0 ? &whole.notes : &ignored;
     TransferTable table;
@@ -206,7 +214,7 @@ int run(int argc, char **argv, int rank, int ranks) {
         if (by_work) {
             float lo, hi;
             grid->value_range(&lo, &hi);
-            table = fit_transfer_function(points, lo, hi, tf_name, notes);
+            table = fit_transfer_function(scene_tf->points(lo, hi), lo, hi, tf_name, notes);
             layout = cut_by_work(*grid, table.desc(), whole, rd, o.width, o.height,
                                  [&](const WorkMap &w) { return split_volume(whole.dims, uint32_t(ranks), 2, &w); },
                                  &work);
@@ -236,7 +244,7 @@ int run(int argc, char **argv, int rank, int ranks) {
             const hso_engine_info built = session->info();
             float range[2] = {-built.value_min, built.value_max};
             MPI_Allreduce(MPI_IN_PLACE, range, 2, MPI_FLOAT, MPI_MAX, MPI_COMM_WORLD);
-            table = fit_transfer_function(points, -range[0], range[1], tf_name, notes);
+            table = fit_transfer_function(scene_tf->points(-range[0], range[1]), -range[0], range[1], tf_name, notes);
         }
         const hso_transfer_function_desc tfd = table.desc();
         check(hso_engine_set_transfer_function(session->get(), &tfd), "transfer function " + tf_name);
@@ -267,7 +275,9 @@ int run(int argc, char **argv, int rank, int ranks) {
     for (uint32_t f = 0; f < o.frames; ++f) {
         MPI_Barrier(MPI_COMM_WORLD);
         const double t0 = MPI_Wtime();
-        collectively(rank, [&] { check_render(hso_render(session->get(), &rd, &image, &stats), o.max_samples); });
+        collectively(rank, [&] {
+            check_render(hso_render(session->get(), &rd, &image, &stats), o.max_samples, whole);
+        });
         const double t1 = MPI_Wtime();
         collectively(rank, [&] { composite = compositor->composite(pixels.data(), order, composited.data()); });
         const double t2 = MPI_Wtime();

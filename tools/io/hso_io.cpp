@@ -17,7 +17,11 @@
 #include "common/brick_render.h"
 #include "common/datasets.h"
 #include "common/engine_session.h"
+#include "common/render_options.h"
+#include "common/scene_transfer_function.h"
+#include "common/formats/dicom_child.h"
 #include "common/formats/slice_stack_reader.h"
+#include "common/formats/volume_formats.h"
 #include "common/progress.h"
 #include "common/tool_error.h"
 #include "common/transfer_function_file.h"
@@ -38,6 +42,17 @@ struct TableHolder {
     std::vector<std::string> notes;
     std::vector<const char *> note_pointers;
 };
+
+// The public face of a baked table and its notes, which it points into.
+hso_io_transfer_table *public_table(std::unique_ptr<TableHolder> holder) {
+    for (const std::string &note : holder->notes) holder->note_pointers.push_back(note.c_str());
+    auto table = std::make_unique<hso_io_transfer_table>();
+    table->desc = holder->table.desc();
+    table->note_count = uint32_t(holder->note_pointers.size());
+    table->notes = holder->note_pointers.data();
+    table->internal = holder.release();
+    return table.release();
+}
 
 void set_error(char *error, size_t error_size, const char *message) {
     if (!error || error_size == 0) return;
@@ -104,6 +119,7 @@ VolumeOverrides overrides_from(const hso_io_read_options *o) {
         }
         v.has_spacing = true;
     }
+    if (o->series) v.series = o->series;
     return v;
 }
 
@@ -173,8 +189,13 @@ hso_io_status hso_io_read_volume(const char *path, const hso_io_read_options *op
         // The slice-stack reader lives with the OpenImageIO code and is switched on through a
         // plain global pointer, as the tools do at start-up; once, so that threads reading
         // volumes at the same time do not race on it.
-        static std::once_flag slices_enabled;
-        std::call_once(slices_enabled, enable_slice_stacks);
+        static std::once_flag readers_enabled;
+        std::call_once(readers_enabled, [] {
+            enable_slice_stacks();
+#ifdef HSO_IO_DICOM
+            set_dicom_loader(load_in_child);  // GDCM in hso-dicom-reader, as the tools run it
+#endif
+        });
         const VolumeOverrides overrides = overrides_from(options);
         auto holder = std::make_unique<VolumeHolder>();
         holder->file = load_volume(path, overrides);
@@ -224,6 +245,10 @@ const char *hso_io_preset_description(uint32_t index) {
     return index < presets().size() ? presets()[index].description : nullptr;
 }
 
+const char *hso_io_preset_suits(uint32_t index) {
+    return index < presets().size() ? presets()[index].suits : nullptr;
+}
+
 const char *hso_io_default_transfer_function(const hso_io_volume *volume, int opaque) {
     // hso-render's choice when --tf is not given.
     const DatasetInfo *known = volume ? find_dataset(volume->name) : nullptr;
@@ -244,13 +269,39 @@ hso_io_status hso_io_transfer_function(const char *preset_or_path, double value_
         holder->table = value_lo <= value_hi ? fit_transfer_function(points, value_lo, value_hi,
                                                                      preset_or_path, &holder->notes)
                                              : bake_transfer_function(points);
-        for (const std::string &note : holder->notes) holder->note_pointers.push_back(note.c_str());
-        auto table = std::make_unique<hso_io_transfer_table>();
-        table->desc = holder->table.desc();
-        table->note_count = uint32_t(holder->note_pointers.size());
-        table->notes = holder->note_pointers.data();
-        table->internal = holder.release();
-        *out = table.release();
+        *out = public_table(std::move(holder));
+    });
+}
+
+hso_io_status hso_io_scene_transfer_function(const hso_io_transfer_request *request, double value_lo,
+                                             double value_hi, hso_io_transfer_table **out, char *error,
+                                             size_t error_size) {
+    if (out) *out = nullptr;
+    if (!request) return null_pointer(error, error_size, "request");
+    if (!out) return null_pointer(error, error_size, "out");
+    return guarded(error, error_size, [&] {
+        check_range(value_lo, -3.4e38, 3.4e38, "value_lo");
+        check_range(value_hi, value_lo, 3.4e38, "value_hi");
+        TransferChoice choice;
+        choice.tf = request->tf ? request->tf : "";
+        choice.opaque = request->opaque != 0;
+        choice.colormap = request->colormap ? request->colormap : "";
+        if (request->window != 0 || request->level != 0) {
+            check_range(request->window, 1e-30, 1e30, "window");
+            check_range(request->level, -1e30, 1e30, "level");
+            choice.has_window = true;
+            choice.window = request->window;
+            choice.level = request->level;
+        }
+        if (request->mode != HSO_MODE_DEFAULT && request->mode != HSO_MODE_COMPOSITE &&
+            request->mode != HSO_MODE_MIP && request->mode != HSO_MODE_MINIP)
+            throw UsageError("mode: not an hso_mode");
+        choice.mode = request->mode == HSO_MODE_DEFAULT ? HSO_MODE_COMPOSITE : request->mode;
+        const SceneTransfer scene(choice, request->dataset_name ? find_dataset(request->dataset_name) : nullptr);
+        auto holder = std::make_unique<TableHolder>();
+        const std::vector<ControlPoint> points = scene.points(value_lo, value_hi, nullptr, &holder->notes);
+        holder->table = fit_transfer_function(points, value_lo, value_hi, scene.source(), &holder->notes);
+        *out = public_table(std::move(holder));
     });
 }
 
@@ -320,11 +371,10 @@ hso_io_status hso_io_view_camera(const uint32_t dims[3], const float spacing[3],
             check_range(up[a], -1e6, 1e6, "up");
             up_vector[a] = up[a];
         }
-        const std::string view_name = view ? view : "";
-        const OrbitBase base = orbit_base(view_name, up ? up_vector : nullptr);
-        const DatasetInfo *known = dataset_name && view_name.empty() && !up ? find_dataset(dataset_name) : nullptr;
-        *out = orbit_camera(shape, azimuth_deg, elevation_deg, distance, fov_deg, orthographic != 0,
-                            known ? known->up_sign : 1.0f, base);
+        VolumeFile named = shape;  // hso-render's orbit: the dataset's upright one, unless told otherwise
+        named.name = dataset_name ? dataset_name : "";
+        *out = orbit_camera(shape, azimuth_deg, elevation_deg, distance, fov_deg, orthographic != 0, 1.0f,
+                            scene_orbit_base(named, view ? view : "", up ? up_vector : nullptr));
     });
 }
 
@@ -370,7 +420,7 @@ hso_io_status hso_io_render_bricks(const char *path, const hso_io_read_options *
         hso_render_desc rd = *render;
         const hso_camera zero{};
         if (std::memcmp(&rd.camera, &zero, sizeof zero) == 0)  // hso-render's default camera
-            rd.camera = orbit_camera(volume, 0, 20, 1.5, 30, false, known ? known->up_sign : 1.0f);
+            rd.camera = render_camera(RenderOptions{}, volume, 0);
         std::vector<float> rgba(size_t(image->width) * image->height * 4);
         renderer.render(table.desc(), rd, image->width, image->height, rgba.data());
         // All or nothing: the caller's image is written only now.

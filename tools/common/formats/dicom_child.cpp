@@ -1,5 +1,6 @@
 #include "dicom_child.h"
 
+#include <dlfcn.h>
 #include <fcntl.h>
 #include <limits.h>
 #include <spawn.h>
@@ -92,20 +93,28 @@ bool read_all(int fd, void *data, size_t n) {
 
 bool executable(const std::string &file) { return ::access(file.c_str(), X_OK) == 0; }
 
+std::string beside(const std::string &file) {
+    const size_t slash = file.rfind('/');
+    return file.substr(0, slash == std::string::npos ? 0 : slash + 1) + kReaderName;
+}
+
 // Where hso-dicom-reader is: next to the running executable (the installed tools and the build
-// tree's tools/ both have it there), else $HSO_DICOM_READER (set by CTest for the test
-// executables, which are built in tests/), else the install bin directory this was configured
-// for (a tool copied elsewhere).
+// tree's tools/ both have it there), else next to the shared library holding this code
+// (libhso_io.so in the Python package, which carries the helper beside it), else
+// $HSO_DICOM_READER (set by CTest for the test executables, which are built in tests/), else
+// the install bin directory this was configured for (a tool copied elsewhere).
 std::string find_reader(const std::string &volume) {
     std::string self = "the running program";
     char buf[PATH_MAX];
     const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
     if (n > 0) {
         self.assign(buf, size_t(n));
-        const size_t slash = self.rfind('/');
-        const std::string beside = self.substr(0, slash == std::string::npos ? 0 : slash + 1) + kReaderName;
-        if (executable(beside)) return beside;
+        if (executable(beside(self))) return beside(self);
     }
+    Dl_info where_this_is{};
+    if (::dladdr(reinterpret_cast<void *>(&find_reader), &where_this_is) && where_this_is.dli_fname &&
+        std::strchr(where_this_is.dli_fname, '/') && executable(beside(where_this_is.dli_fname)))
+        return beside(where_this_is.dli_fname);
     if (const char *env = std::getenv("HSO_DICOM_READER")) {
         if (*env && executable(env)) return env;
         if (*env) {
@@ -183,6 +192,7 @@ VolumeFile load_in_child(const std::string &path, const VolumeOverrides &ov, voi
         args.insert(args.end(), {"--dims", std::to_string(ov.dims[0]), std::to_string(ov.dims[1]),
                                  std::to_string(ov.dims[2])});
     if (ov.has_type) args.insert(args.end(), {"--type", voxel_type_name(ov.type)});
+    if (ov.max_voxels != kDefaultMaxVoxels) args.insert(args.end(), {"--max-voxels", std::to_string(ov.max_voxels)});
     if (ov.has_spacing)
         args.insert(args.end(), {"--spacing", float_text(ov.spacing[0]), float_text(ov.spacing[1]),
                                  float_text(ov.spacing[2])});
@@ -255,7 +265,7 @@ VolumeFile load_in_child(const std::string &path, const VolumeOverrides &ov, voi
         uint64_t n;
         if (!read_all(h.fd, &kind, 1) || !read_all(h.fd, &n, sizeof n)) break;
         if (kind == 'V') {
-            if (n % 2 || n / 2 > v.voxel_count() + 1) break;
+            if (n % 2 || n > v.voxel_count() * v.voxel_bytes() + 1) break;  // after H: the type is known
             v.storage.resize(size_t(n / 2));
             if (!read_all(h.fd, v.storage.data(), size_t(n))) break;
             complete = true;
@@ -296,6 +306,10 @@ VolumeFile load_in_child(const std::string &path, const VolumeOverrides &ov, voi
     if (error_kind == 'U') throw UsageError(error);
     if (error_kind == 'E') throw ToolError(error);
     if (complete && WIFEXITED(status) && WEXITSTATUS(status) == 0) return v;
+    // 127 before any message: the dynamic loader could not start it.
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 127 && last_file.empty())
+        throw ToolError(path + ": the DICOM reader " + reader + " could not start (exit status 127: a shared "
+                        "library it needs, GDCM's, is missing; apt-get install libgdcm3.0)");
     const std::string how = WIFSIGNALED(status) ? "crashed (signal " + std::to_string(WTERMSIG(status)) + ")"
                                                 : "failed (exit status " + std::to_string(WEXITSTATUS(status)) + ")";
     if (!in_gdcm)
@@ -311,7 +325,7 @@ int serve_isolated_read(IsolatedLoader loader, int argc, char **argv) {
     // sanitizer's or anyone's handler first.
     for (int sig : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL}) std::signal(sig, SIG_DFL);
     const char *usage =
-        "usage: hso-dicom-reader [--progress] [--series S] [--dims X Y Z] [--type T] [--spacing X Y Z] -- PATH\n"
+        "usage: hso-dicom-reader [--progress] [--series S] [--dims X Y Z] [--type T] [--spacing X Y Z] [--max-voxels N] -- PATH\n"
         "  (run by hso-render, hso-info and hso-view to read DICOM with GDCM in a process of its own;\n"
         "  it writes a binary stream to its standard output)\n";
     if (::isatty(1)) {
@@ -335,6 +349,7 @@ int serve_isolated_read(IsolatedLoader loader, int argc, char **argv) {
                 ov.has_dims = true;
                 for (int k = 0; k < 3; ++k) ov.dims[k] = uint32_t(std::strtoul(argv[++i], nullptr, 10));
             } else if (a == "--type") need(1), ov.has_type = true, ov.type = parse_voxel_type(argv[++i]);
+            else if (a == "--max-voxels") need(1), ov.max_voxels = std::strtoull(argv[++i], nullptr, 10);
             else if (a == "--spacing") {
                 need(3);
                 ov.has_spacing = true;

@@ -81,6 +81,8 @@ typedef struct hso_io_read_options {
     uint32_t dims[3];     /* all three 0 = from the file; else each 1 .. HSO_MAX_DIM */
     hso_voxel_type type;  /* 0 = from the file (uint8 for a raw file whose name says nothing) */
     float spacing[3];     /* all three 0 = from the file; else each in [1e-6, 1e6] */
+    const char *series;   /* DICOM: which series of a folder holding several (its number in the
+                             list the error gives, or its SeriesInstanceUID); NULL = the only one */
 } hso_io_read_options;
 
 /* A volume in memory the library allocated. Every field is read-only; free it with
@@ -88,14 +90,16 @@ typedef struct hso_io_read_options {
 typedef struct hso_io_volume {
     const char *path;          /* the path it was read from */
     const char *name;          /* dataset name: "engine" for engine_256x256x128_uint8.raw.gz, the
-                                  file name for other files (it picks presets and the up sign) */
-    const char *format;        /* the reader: "raw", "nrrd", "metaimage", "nifti" or "slices" */
+                                  file name for other files (it picks presets and the view
+                                  that shows the dataset upright) */
+    const char *format;        /* the reader: "raw", "nrrd", "metaimage", "nifti", "slices" or
+                                  "dicom" */
     hso_voxel_type type;       /* HSO_VOXEL_UINT8, _UINT16, _INT16 or _FLOAT32 (float files) */
     uint32_t dims[3];
     float spacing[3];
     const void *voxels;        /* dims[0] * dims[1] * dims[2] voxels, x fastest, native byte
                                   order, aligned to the voxel size: ready for hso_volume_desc */
-    size_t size_bytes;         /* bytes at voxels: the voxel count times 1 or 2 */
+    size_t size_bytes;         /* bytes at voxels: the voxel count times 1, 2 or 4 */
     uint32_t note_count;       /* what the reader changed or ignored (scaling, spacing, ...),
                                   one English sentence each, as hso-render prints them */
     const char *const *notes;
@@ -110,9 +114,12 @@ typedef struct hso_io_volume {
 } hso_io_volume;
 
 /* Reads the volume at path as the tools do: NRRD (.nrrd/.nhdr), MetaImage (.mha/.mhd), NIfTI-1
-   (.nii/.nii.gz/.hdr), a slice stack (a directory or printf pattern of TIFF/PNG slices), else
-   headerless raw voxels, plain or gzip-compressed; format by extension, then by content, with
-   the same checks (regular files only, size caps, sizes that match). options may be NULL.
+   (.nii/.nii.gz/.hdr), a DICOM series (a folder, searched with its subfolders, or one file;
+   read by hso-dicom-reader, the tools' GDCM helper process, found beside the program, beside
+   this library, at $HSO_DICOM_READER or in the install bin directory), a slice stack (a
+   directory or printf pattern of TIFF/PNG slices), else headerless raw voxels, plain or
+   gzip-compressed; format by extension, then by content, with the same checks (regular files
+   only, size caps, sizes that match). options may be NULL.
    On success *out is a new volume; on failure NULL, with the tools' message in error. */
 hso_io_status hso_io_read_volume(const char *path, const hso_io_read_options *options,
                                  hso_io_volume **out, char *error, size_t error_size);
@@ -133,6 +140,9 @@ hso_io_status hso_io_volume_describe(const hso_io_volume *volume, hso_volume_des
 uint32_t hso_io_preset_count(void);
 const char *hso_io_preset_name(uint32_t index);
 const char *hso_io_preset_description(uint32_t index);
+/* The data a preset is made for, as --list-presets says it: "CT in HU (int16)", "any uint8
+   scan", "cthead (raw CT units)", ... */
+const char *hso_io_preset_suits(uint32_t index);
 
 /* The preset hso-render uses for this volume when --tf is not given: the dataset's translucent
    (or, with opaque non-zero, its isosurface-like) preset for the datasets of ../shared/data,
@@ -158,6 +168,35 @@ typedef struct hso_io_transfer_table {
 hso_io_status hso_io_transfer_function(const char *preset_or_path, double value_lo, double value_hi,
                                        hso_io_transfer_table **out, char *error, size_t error_size);
 
+/* What hso-render's transfer-function options ask for (zero-initialise, then set what is given):
+   tf       --tf: a preset or a transfer-function file; NULL = not given
+   opaque   --opaque: the dataset's isosurface-like preset
+   colormap --colormap: "grey", "bone", "hot", "viridis", "inferno", "magma" or "plasma"; NULL = none
+   window, level  --window W --level L when window > 0 (0 = none): a colormap spans
+            L - W/2 .. L + W/2; a tf's control points are moved linearly onto that span
+   mode     the render's hso_mode (0 = composite): MIP and MinIP without tf make a grey colormap
+   dataset_name  hso_io_volume.name: a dataset of ../shared/data picks its own preset */
+typedef struct hso_io_transfer_request {
+    const char *tf;
+    int opaque;
+    const char *colormap;
+    double window, level;
+    hso_mode mode;
+    const char *dataset_name;
+} hso_io_transfer_request;
+
+/* hso-render's transfer function for a request: tf (or the dataset's preset, or "ramp") as
+   hso_io_transfer_function bakes it; or the colormap over the window, or over [value_lo,
+   value_hi] without one (opaque for MIP and MinIP; for compositing transparent at the bottom,
+   opacity rising to 0.3 at the top). value_lo and value_hi are the voxels' range
+   (hso_engine_info's value_min and value_max), to which the table is fitted. A colormap or a
+   window adds a note saying what the function is. Bad requests (an unknown colormap, a colormap
+   with tf or opaque, a window of 0 or less given with a level... ) get
+   HSO_IO_ERROR_INVALID_ARGUMENT with hso-render's message; a bad file HSO_IO_ERROR_INPUT. */
+hso_io_status hso_io_scene_transfer_function(const hso_io_transfer_request *request, double value_lo,
+                                             double value_hi, hso_io_transfer_table **out, char *error,
+                                             size_t error_size);
+
 /* Frees a table. NULL is a no-op. */
 void hso_io_transfer_table_free(hso_io_transfer_table *table);
 
@@ -169,7 +208,8 @@ void hso_io_transfer_table_free(hso_io_transfer_table *table);
    z axis, elevation (degrees) above its x-y plane, distance in bounding-box diagonals, fov_deg
    the perspective's vertical field of view, orthographic non-zero for --ortho (the image is
    then one diagonal high). dataset_name (may be NULL) is hso_io_volume.name: a dataset of
-   ../shared/data stored head-down (cthead) gets its up vector flipped, as in hso-render. The
+   ../shared/data gets the orbit that shows it upright, as in hso-render (bonsai, teapot and
+   cthead are stored lying down: the orbit then turns about their up, not z). The
    ranges are hso-render's options': azimuth and elevation within +-1e6, distance in
    [1e-3, 1e4], fov_deg in [0.01, 179]; dims each 1 .. HSO_MAX_DIM, spacing finite and > 0.
    On failure *out is zeroed. */
@@ -186,7 +226,8 @@ hso_io_status hso_io_orbit_camera(const uint32_t dims[3], const float spacing[3]
    "superior" or "inferior": the eye on that side of the patient (LPS), heads up, or anterior up
    from above and below (hso-render --view; it passes elevation 0 unless --elevation is given).
    up: NULL for the view's up, else the image's up (hso-render --up; not along the view). A
-   dataset stored head-down (cthead) gets its up flipped only when view and up are both NULL.
+   dataset's upright orbit applies only when view and up are both NULL and so are direction and
+   origin (a file that gives its orientation is shown as it says).
    Bad values: HSO_IO_ERROR_INVALID_ARGUMENT with hso-render's message. */
 hso_io_status hso_io_view_camera(const uint32_t dims[3], const float spacing[3],
                                  const float direction[9], const float origin[3],

@@ -1,5 +1,5 @@
 """The tools' side of hso for Python, through libhso_io.so (tools/include/hso/hso_io.h): the
-volume readers of hso-render (raw, gzip, NRRD, MetaImage, NIfTI-1, slice stacks), its
+volume readers of hso-render (raw, gzip, NRRD, MetaImage, NIfTI-1, slice stacks, DICOM), its
 transfer-function presets and files, and its orbit camera.
 
     import hso
@@ -76,13 +76,18 @@ class Volume:
                 f"voxel_type={self.voxel_type!r}, notes={len(self.notes)})")
 
 
-def read_volume(path, dims=None, voxel_type=None, spacing=None, library=None):
-    """Reads the volume at path with hso-render's readers and checks. dims, voxel_type and
-    spacing are hso-render's --dims, --type and --spacing (for raw files whose name does not
-    give NAME_XxYxZ_TYPE, or to override the file). The voxels are copied once into memory
-    Python owns; the library's copy is freed before returning."""
+def read_volume(path, dims=None, voxel_type=None, spacing=None, series=None, library=None):
+    """Reads the volume at path with hso-render's readers and checks: raw, NRRD, MetaImage,
+    NIfTI-1, slice stacks and DICOM (a folder, searched with its subfolders, or one file). dims,
+    voxel_type and spacing are hso-render's --dims, --type and --spacing (for raw files whose
+    name does not give NAME_XxYxZ_TYPE, or to override the file); series its --series (which
+    DICOM series of a folder holding several: its number in the list the error gives, or its
+    SeriesInstanceUID). The voxels are copied once into memory Python owns; the library's copy
+    is freed before returning."""
     lib = _ffi_io.load_library(library)
     options = _ffi_io.ReadOptions()
+    if series is not None:
+        options.series = str(series).encode()
     if dims is not None:
         options.dims[:] = [int(d) for d in dims]
     if voxel_type is not None:
@@ -116,10 +121,12 @@ def read_volume(path, dims=None, voxel_type=None, spacing=None, library=None):
         lib.hso_io_volume_free(handle)
 
 
-def presets(library=None):
-    """hso-render --list-presets: a list of (name, description)."""
+def presets(library=None, suits=False):
+    """hso-render --list-presets: a list of (name, description), or with suits=True of (name,
+    description, what data it is for: "CT in HU (int16)", "any uint8 scan", ...)."""
     lib = _ffi_io.load_library(library)
-    return [(lib.hso_io_preset_name(i).decode(), lib.hso_io_preset_description(i).decode())
+    return [(lib.hso_io_preset_name(i).decode(), lib.hso_io_preset_description(i).decode()) +
+            ((lib.hso_io_preset_suits(i).decode(),) if suits else ())
             for i in range(lib.hso_io_preset_count())]
 
 
@@ -133,18 +140,51 @@ def default_transfer_function(volume, opaque=False):
     return lib.hso_io_default_transfer_function(ctypes.byref(v), 1 if opaque else 0).decode()
 
 
-def transfer_function(name_or_path, value_range=None, notes=None, library=None):
+MODES = {"composite": 1, "mip": 2, "minip": 3}  # hso_mode
+
+
+def transfer_function(name_or_path=None, value_range=None, notes=None, library=None, *, window=None, level=None,
+                      colormap=None, mode="composite", opaque=False, dataset=None):
     """Bakes a preset or a transfer-function file as hso-render does and returns (rgba, window)
     for Engine.set_transfer_function(rgba, window). value_range: (lo, hi), the voxels' values
     (Engine.info()'s value_min and value_max), to which the table is fitted; None spans the
     control points. rgba is a float32 NumPy array of 4 values per entry when NumPy is
-    importable, else a list of floats. notes: a list to extend with what fitting changed."""
+    importable, else a list of floats. notes: a list to extend with what fitting changed.
+
+    The keywords are hso-render's other transfer-function options, and need value_range:
+    window and level (--window W --level L: a colormap spans L - W/2 .. L + W/2, a preset's or
+    file's control points are moved onto it), colormap (--colormap: "grey", "bone", "hot",
+    "viridis", "inferno", "magma", "plasma"), mode ("composite", "mip", "minip": a projection
+    without name_or_path is a grey colormap), opaque (--opaque) and dataset (a volume's name:
+    its preset when name_or_path is None). So transfer_function(None, value_range,
+    dataset=volume.name) is hso-render's default for that volume."""
     lib = _ffi_io.load_library(library)
-    lo, hi = (float("nan"), float("nan")) if value_range is None else (float(value_range[0]), float(value_range[1]))
     error = ctypes.create_string_buffer(_ffi_io.ERROR_SIZE)
     handle = ctypes.POINTER(_ffi_io.TransferTable)()
-    _check(lib, lib.hso_io_transfer_function(_path_bytes(name_or_path), lo, hi, ctypes.byref(handle), error,
-                                             len(error)), error)
+    scene = name_or_path is None or window is not None or level is not None or colormap is not None or \
+        mode != "composite" or opaque or dataset is not None
+    if scene:
+        if value_range is None:
+            raise ValueError("window, level, colormap, mode, opaque, dataset and a missing name need value_range")
+        if (window is None) != (level is None):
+            raise ValueError("window and level go together (hso-render --window W --level L)")
+        if mode not in MODES:
+            raise ValueError(f"mode must be one of {', '.join(MODES)}, not {mode!r}")
+        request = _ffi_io.TransferRequest()
+        request.tf = None if name_or_path is None else _path_bytes(name_or_path)
+        request.opaque = 1 if opaque else 0
+        request.colormap = None if colormap is None else str(colormap).encode()
+        request.window, request.level = (0.0, 0.0) if window is None else (float(window), float(level))
+        request.mode = MODES[mode]
+        request.dataset_name = None if dataset is None else str(dataset).encode()
+        status = lib.hso_io_scene_transfer_function(ctypes.byref(request), float(value_range[0]),
+                                                    float(value_range[1]), ctypes.byref(handle), error, len(error))
+    else:
+        lo, hi = (float("nan"), float("nan")) if value_range is None else (float(value_range[0]),
+                                                                           float(value_range[1]))
+        status = lib.hso_io_transfer_function(_path_bytes(name_or_path), lo, hi, ctypes.byref(handle), error,
+                                              len(error))
+    _check(lib, status, error)
     try:
         t = handle.contents
         count = t.desc.entry_count * 4
@@ -165,13 +205,17 @@ def orbit_camera(volume, azimuth=0.0, elevation=20.0, distance=1.5, fov=30.0, or
     """hso-render's camera (--azimuth, --elevation, --distance in bounding-box diagonals, --fov,
     --ortho, --view anterior|posterior|left|right|superior|inferior, --up (x, y, z)) for volume
     (anything with dims, spacing and optionally direction and origin, where the camera turns about
-    the centre of its box in the world; for the datasets stored head-down, name), as the camera
-    dict Engine.render(camera=...) takes. hso-render uses elevation 0 with a view: pass it."""
+    the centre of its box in the world; name, for the datasets of ../shared/data, which get the
+    orbit that shows them upright unless view or up is given or the volume is oriented), as the
+    camera dict Engine.render(camera=...) takes. hso-render uses elevation 0 with a view: pass it."""
     lib = _ffi_io.load_library(library)
     dims = (ctypes.c_uint32 * 3)(*[int(d) for d in volume.dims])
     spacing = (ctypes.c_float * 3)(*[float(s) for s in getattr(volume, "spacing", (1.0, 1.0, 1.0))])
-    direction = getattr(volume, "direction", None)
-    origin = getattr(volume, "origin", None)
+    # A volume whose file gave no orientation (oriented False) is placed as the C side places
+    # one without: that is when a dataset of ../shared/data gets its upright orbit.
+    placed = getattr(volume, "oriented", True)
+    direction = getattr(volume, "direction", None) if placed else None
+    origin = getattr(volume, "origin", None) if placed else None
     direction = None if direction is None else (ctypes.c_float * 9)(*[float(d) for row in direction for d in row])
     origin = None if origin is None else (ctypes.c_float * 3)(*[float(o) for o in origin])
     up = None if up is None else (ctypes.c_float * 3)(*[float(u) for u in up])
