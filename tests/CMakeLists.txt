@@ -126,7 +126,7 @@ add_library(hso_format_fixtures STATIC formats/format_fixtures.cpp)
 target_include_directories(hso_format_fixtures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hso_format_fixtures PUBLIC ZLIB::ZLIB)
 add_executable(hso_formats_tests doctest_main.cpp formats_test.cpp anatomical_views_test.cpp reader_limits_test.cpp transfer_function_fit_test.cpp
-  volume_box_test.cpp brick_layout_test.cpp)
+  volume_box_test.cpp brick_layout_test.cpp work_cut_test.cpp)
 target_link_libraries(hso_formats_tests PRIVATE hso_tools_io hso_format_fixtures doctest::doctest)
 # volume_box_test.cpp compares a box of a shared dataset with the whole read (skipped without it).
 target_compile_definitions(hso_formats_tests PRIVATE HSO_DATA_DIR="${HSO_DATA_DIR}")
@@ -196,7 +196,10 @@ if(TARGET hso_shared AND TARGET hso_io_shared AND Python3_Interpreter_FOUND AND 
     COMMAND ${CMAKE_COMMAND} -E env HSO_LIBRARY=$<TARGET_FILE:hso_shared> HSO_IO_LIBRARY=$<TARGET_FILE:hso_io_shared>
             ${python_io_dicom_reader}
             ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_io.py $<TARGET_FILE:hso_io_reference> ${HSO_DATA_DIR})
-  set_tests_properties(python_io PROPERTIES LABELS "python")
+  add_test(NAME python_bricks
+    COMMAND ${CMAKE_COMMAND} -E env HSO_LIBRARY=$<TARGET_FILE:hso_shared> HSO_IO_LIBRARY=$<TARGET_FILE:hso_io_shared>
+            ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_bricks.py)
+  set_tests_properties(python_io python_bricks PROPERTIES LABELS "python")
   # hso.render and oriented volumes from Python against hso-render's PNGs (hso-diff).
   if(TARGET hso-render AND TARGET hso-diff)
     add_test(NAME python_render
@@ -262,6 +265,10 @@ endif()
 # The command-line tools: hso-info, hso-render --turntable, hso-diff, slice stacks.
 if(TARGET hso-render AND TARGET hso-info AND TARGET hso-diff AND Python3_Interpreter_FOUND)
   add_test(NAME tools_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_test.sh $<TARGET_FILE_DIR:hso-render>)
+  # hso-render --max-memory / --bricks against the whole render (NumPy writes the volumes).
+  add_test(NAME render_bricks COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/render_bricks_test.py
+           $<TARGET_FILE_DIR:hso-render> ${HSO_DATA_DIR})
+  set_tests_properties(render_bricks PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
 # Hard cases for numerical stability (issue 5): every accelerator x leap x resume equals NONE

@@ -6,9 +6,13 @@ add_library(hso_tools_io STATIC
   common/colormaps.cpp
   common/datasets.cpp
   common/brick_layout.cpp
+  common/brick_render.cpp
+  common/byte_size.cpp
   common/engine_session.cpp
   common/json_writer.cpp
   common/orientation.cpp
+  common/payload_copy.cpp
+  common/process_memory.cpp
   common/progress.cpp
   common/progress_bar.cpp
   common/render_options.cpp
@@ -19,7 +23,10 @@ add_library(hso_tools_io STATIC
   common/label_table_file.cpp
   common/volume_box.cpp
   common/volume_file.cpp
+  common/volume_scan.cpp
   common/volume_statistics.cpp
+  common/work_estimate.cpp
+  common/work_grid.cpp
   common/formats/dicom_child.cpp
   common/formats/directory_tree.cpp
   common/formats/header_text.cpp
@@ -86,7 +93,7 @@ else()
   set(HSO_DICOM_LIB "")
 endif()
 
-add_executable(hso-render hso_render.cpp)
+add_executable(hso-render hso_render.cpp hso_render_bricks.cpp)
 target_link_libraries(hso-render PRIVATE hso_tools_image ${HSO_DICOM_LIB})
 
 add_executable(hso-info hso_info.cpp)

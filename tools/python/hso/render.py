@@ -45,7 +45,7 @@ def render(source, view=None, size=(512, 512), preset=None, mode="composite", *,
            window=None, level=None, shade=False, azimuth=0.0, elevation=None, distance=1.5, fov=30.0, ortho=False,
            up=None, step=0.5, termination=0.99, background=(0.0, 0.0, 0.0, 1.0), jitter=True, accelerator="default",
            leap="exact", preintegrate=False, clip_planes=(), crop=None, threads=2, max_samples=10 ** 11,
-           spacing=None, series=None):
+           spacing=None, series=None, max_memory=None, bricks=0, cut="voxels", temp_dir=None):
     """Renders source and returns the picture: an (height, width, 4) uint8 NumPy array of RGBA
     (hso.picture.Image) that shows itself in Jupyter and has save(path) (PNG); its notes are what
     the reader and the transfer function changed, as hso-render prints them.
@@ -61,7 +61,25 @@ def render(source, view=None, size=(512, 512), preset=None, mode="composite", *,
     z), --step, --termination, --background (r, g, b, a), jitter (False: --no-jitter), --accel
     (accelerator), --leap, --preintegrate, --clip (clip_planes: up to six (nx, ny, nz, d)),
     --crop (x0, x1, y0, y1, z0, z1), --threads, --max-samples, --spacing and --series (for a
-    path)."""
+    path).
+
+    max_memory ("8GiB", "512MiB" or bytes), bricks (a count), cut ("voxels" or "work") and
+    temp_dir are hso-render --max-memory, --bricks, --cut and --temp-dir: a volume file larger
+    than memory is read, rendered and freed brick by brick (hso.bricks.render_bricks, docs/LARGE.md),
+    each brick ending a ray on its own opacity at termination 1 (pass termination=1.0 to the
+    whole render to compare); the scene's preset, camera and rendering keywords apply, while
+    mode, opaque, colormap, window, level, preintegrate, clip_planes, crop and series are
+    refused. The picture's report is the brick report (brick_count, work_balance,
+    peak_resident_bytes, ...)."""
+    if max_memory is not None or bricks:
+        return _render_in_bricks(source, size, preset, view, azimuth, elevation, distance, fov, ortho, up, spacing,
+                                 refused={"mode": mode != "composite", "opaque": opaque, "colormap": colormap is not None,
+                                          "window": window is not None, "level": level is not None,
+                                          "preintegrate": preintegrate, "clip_planes": bool(clip_planes),
+                                          "crop": crop is not None, "series": series is not None},
+                                 max_memory=max_memory, bricks=bricks, cut=cut, temp_dir=temp_dir, step=step,
+                                 termination=termination, shading="phong" if shade else "none",
+                                 background=background, jitter=jitter, accelerator=accelerator, threads=threads)
     if mode != "composite" and (shade or preintegrate):
         raise ValueError(f"mode {mode!r} takes neither shade nor preintegrate (a projection has no lighting and no "
                          "segments), as hso-render refuses them")
@@ -87,4 +105,26 @@ def render(source, view=None, size=(512, 512), preset=None, mode="composite", *,
                                mode=mode, clip_planes=clip_planes, crop=crop)
     image = picture(pixels, width, height)
     image.notes = notes
+    return image
+
+
+def _render_in_bricks(source, size, preset, view, azimuth, elevation, distance, fov, ortho, up, spacing, refused,
+                      **scene):
+    """hso.render's max_memory / bricks path: the camera hso.render makes, from the file's header
+    alone, then hso.bricks.render_bricks."""
+    from . import bricks  # libhso_io's brick renderer, loaded only when asked for
+
+    if not isinstance(source, (str, bytes, os.PathLike)):
+        raise TypeError("max_memory and bricks render a volume file brick by brick: source must be a path")
+    named = [name for name, given in refused.items() if given]
+    if named:
+        raise ValueError(f"{', '.join(named)} cannot be used with max_memory or bricks (the brick renderer "
+                         "takes a preset or a transfer-function file and composites)")
+    info = bricks.read_volume_info(source, spacing=spacing)
+    camera = io.orbit_camera(info, azimuth, (0.0 if view else 20.0) if elevation is None else elevation, distance,
+                             fov, ortho, view=view, up=up)
+    pixels, report = bricks.render_bricks(source, size=size, tf=preset, camera=camera, spacing=spacing, **scene)
+    image = picture(pixels, size[0], size[1])
+    image.notes = list(info.notes)
+    image.report = report
     return image
