@@ -108,6 +108,14 @@ VoxelBox WorkMap::cell_box(uint32_t cx, uint32_t cy, uint32_t cz) const {
     return b;
 }
 
+// GCC 12 with -fsanitize=undefined -fno-sanitize-recover=all at -O2 (CI's sanitizer build)
+// reports two temporaries of its own instrumentation here ("'a.9' is used uninitialized", or
+// "may be", on box.first[a]): a false positive, silenced for this function alone.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 double WorkMap::box_work(const VoxelBox &box) const {
     double sum = 0;
     uint32_t lo[3], hi[3];
@@ -134,6 +142,9 @@ double WorkMap::box_work(const VoxelBox &box) const {
             }
     return sum;
 }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 BrickLayout split_volume(const uint32_t dims[3], uint32_t count, uint32_t ghosts, const WorkMap *work) {
     if (count == 0) throw ToolError("no bricks asked for");
