@@ -1,22 +1,29 @@
-# libhso.a: the engine. Files in src/ follow the pipeline: volume -> octree_build (C, H,
-# templates) -> transfer_function (and segment_table, for pre-integration) -> distance_map ->
-# camera/ray -> traverse_* (sources of runs) -> integrate, integrate_segments (the W-lane
-# integrators) -> kernel_<level> (one per SIMD level) -> render (tiles on the job_system) -> api.
+# libhso.a: the engine. src/ is in folders by stage, each including only folders below it
+# (tests/engine_layers_test.py checks the #include lines):
+#   base -> octree -> classify -> setup -> arena -> build -> traverse -> integrate -> kernel ->
+#   render -> api
+# base: types every stage uses; octree, classify: the structures and the transfer function's
+# lookups; setup: the camera, rays and the render set-up the kernels read (and their function
+# types); arena: the engine object in the caller's block and the job system; build: what writes
+# the block (octrees, distance map, tables); traverse: sources of runs; integrate: the W-lane
+# integrators; kernel: the only folder compiled per instruction set; render: tiles on the jobs;
+# api: hso.h's functions.
 add_library(hso STATIC
-  src/api.cpp
-  src/camera.cpp
-  src/distance_map.cpp
-  src/engine_desc.cpp
-  src/job_system.cpp
-  src/kernel_scalar.cpp
-  src/layout.cpp
-  src/octree_build.cpp
-  src/projection.cpp
-  src/ray_bounds.cpp
-  src/render.cpp
-  src/segment_table.cpp
-  src/simd_level.cpp
-  src/transfer_function.cpp
+  src/classify/projection.cpp
+  src/setup/camera.cpp
+  src/setup/ray_bounds.cpp
+  src/arena/job_system.cpp
+  src/arena/layout.cpp
+  src/build/distance_map.cpp
+  src/build/octree_build.cpp
+  src/build/segment_table.cpp
+  src/build/transfer_function.cpp
+  src/kernel/kernel_scalar.cpp
+  src/kernel/simd_level.cpp
+  src/render/ray_bounds_build.cpp
+  src/render/render.cpp
+  src/api/api.cpp
+  src/api/engine_desc.cpp
   $<TARGET_OBJECTS:hso_platform>)
 add_library(hso::hso ALIAS hso)
 target_include_directories(hso
@@ -33,9 +40,9 @@ target_compile_options(hso PRIVATE -ffp-contract=off -fno-exceptions -fno-rtti -
 # the library runs on any x86-64 and picks a kernel from CPUID at engine creation. No -mfma:
 # nothing may fuse.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
-  target_sources(hso PRIVATE src/kernel_avx2.cpp src/kernel_avx512.cpp)
-  set_source_files_properties(src/kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
-  set_source_files_properties(src/kernel_avx512.cpp PROPERTIES
+  target_sources(hso PRIVATE src/kernel/kernel_avx2.cpp src/kernel/kernel_avx512.cpp)
+  set_source_files_properties(src/kernel/kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
+  set_source_files_properties(src/kernel/kernel_avx512.cpp PROPERTIES
     COMPILE_OPTIONS "-mavx512f;-mavx512bw;-mavx512vl;-mavx512dq")
   target_compile_definitions(hso PRIVATE HSO_X86_KERNELS=1)
 else()

@@ -232,6 +232,13 @@ if(HSO_SIZE_TOOL AND HSO_SANITIZE STREQUAL "" AND CMAKE_BUILD_TYPE STREQUAL "Rel
             -P ${CMAKE_CURRENT_SOURCE_DIR}/size_budget.cmake)
 endif()
 
+# engine/src's folders by stage: each includes only itself and the stages below it
+# (tests/engine_layers_test.py reads every #include line; no build needed).
+if(Python3_Interpreter_FOUND)
+  add_test(NAME engine_layers
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/engine_layers_test.py ${PROJECT_SOURCE_DIR}/engine/src)
+endif()
+
 # The AVX code of libhso.a stays in its two kernel objects: no AVX instruction elsewhere, no
 # kernel function defined under a name another object defines (tests/kernel_isolation.py). Like
 # library_size, only Release builds without sanitizers (instrumented code adds its own

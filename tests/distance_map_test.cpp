@@ -6,9 +6,9 @@
 #include <cmath>
 #include <random>
 
-#include "engine.h"
+#include "arena/engine.h"
+#include "build/transfer_function.h"
 #include "support/test_support.h"
-#include "transfer_function.h"
 
 using namespace hso_test;
 

@@ -12,7 +12,7 @@ kernel_avx2.cpp.o and kernel_avx512.cpp.o may hold AVX instructions. Two ways th
   (b) a function the kernels define under a name another object also defines (an inline helper
       that is not forced inline, a template instantiated with the same arguments): the linker
       keeps one copy of such a weak symbol for all callers, possibly the AVX-512 one for the
-      scalar kernel (engine/src/compiler.h). Checked with nm --defined-only: no function symbol
+      scalar kernel (engine/src/base/compiler.h). Checked with nm --defined-only: no function symbol
       (T, t, W, w) of a kernel object is defined in any other object of the archive, the other
       kernel included.
 

@@ -12,9 +12,9 @@
 #include <cstdint>
 #include <random>
 
-#include "octree_build.h"
-#include "traverse_distance_map.h"
-#include "traverse_octree.h"
+#include "build/octree_build.h"
+#include "traverse/traverse_distance_map.h"
+#include "traverse/traverse_octree.h"
 
 namespace {
 

@@ -7,12 +7,12 @@
 #include <cmath>
 #include <random>
 
+#include "arena/engine.h"
+#include "base/octree_index.h"
+#include "build/octree_build.h"
+#include "build/transfer_function.h"
 #include "distance_template_check.h"
-#include "engine.h"
-#include "octree_build.h"
-#include "octree_index.h"
 #include "support/test_support.h"
-#include "transfer_function.h"
 
 using namespace hso_test;
 

@@ -1,4 +1,4 @@
-// The benchmark's oracle (engine/src/oracle.h, internal): replaying only the recorded samples
+// The benchmark's oracle (engine/oracle/oracle.h, internal): replaying only the recorded samples
 // must give the HSO_ACCEL_NONE image bit for bit, with NONE's lattice-point and termination
 // counts, and never more samples than NONE takes.
 #include <doctest/doctest.h>

@@ -1,5 +1,5 @@
 // No level reads a byte outside the voxel array, [first voxel, last voxel's last byte]: the
-// SIMD kernels load x-adjacent voxel pairs (engine/src/sample_lanes.h), and a pair loaded one
+// SIMD kernels load x-adjacent voxel pairs (engine/src/integrate/sample_lanes.h), and a pair loaded one
 // voxel too far, or a 32-bit load of a uint8 pair, would touch the byte just past the last voxel
 // or just before the first. Each array is placed with mmap so that the byte after its last
 // voxel byte is the first byte of a PROT_NONE page, or (separately) so that its first voxel is

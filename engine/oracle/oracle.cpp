@@ -7,18 +7,18 @@
 #include <atomic>
 #include <cstring>
 
-#include "camera.h"
-#include "engine.h"
+#include "arena/engine.h"
+#include "base/pixel.h"
 #include "hso_platform/clock.h"
-#include "integrate.h"
-#include "kernel.h"
-#include "pixel.h"
-#include "ray_bounds.h"
-#include "render.h"
-#include "trace.h"
-#include "traverse_distance_map.h"
-#include "traverse_none.h"
-#include "traverse_octree.h"
+#include "integrate/integrate.h"
+#include "kernel/kernel.h"
+#include "render/render.h"
+#include "setup/camera.h"
+#include "setup/ray_bounds.h"
+#include "traverse/trace.h"
+#include "traverse/traverse_distance_map.h"
+#include "traverse/traverse_none.h"
+#include "traverse/traverse_octree.h"
 
 namespace hso {
 namespace {

@@ -55,8 +55,8 @@
 
 #include <cstdint>
 
+#include "base/run.h"
 #include "hso/hso.h"
-#include "run.h"
 
 namespace hso {
 

@@ -99,7 +99,7 @@ class BrickRenderer {
     BrickReport report_;
 };
 
-// Premultiplied RGBA32F to RGBA8 as the engine rounds (engine/src/pixel.h).
+// Premultiplied RGBA32F to RGBA8 as the engine rounds (engine/src/base/pixel.h).
 void rgba8_from_float(const float *rgba, size_t values, unsigned char *out);
 
 }  // namespace hso_tools

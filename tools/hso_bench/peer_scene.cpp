@@ -8,7 +8,7 @@
 namespace hso_bench {
 namespace {
 
-// hso's Blinn-Phong headlight (engine/src/integrate.h: kAmbient, kDiffuse, kSpecular, shininess
+// hso's Blinn-Phong headlight (engine/src/integrate/integrate.h: kAmbient, kDiffuse, kSpecular, shininess
 // 32). Copied, not included: the engine's internals are not the tools' API.
 constexpr double kAmbient = 0.25, kDiffuse = 0.75, kSpecular = 0.3, kSpecularPower = 32;
 

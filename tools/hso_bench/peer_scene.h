@@ -36,7 +36,7 @@ struct PeerScene {
 };
 
 // The driver's SCENE.json (see vtk_peer.py) for this volume, control points and camera.
-// Shading, when on, carries hso's Blinn-Phong constants (engine/src/integrate.h).
+// Shading, when on, carries hso's Blinn-Phong constants (engine/src/integrate/integrate.h).
 std::string peer_scene_json(const hso_tools::VolumeFile &volume, const std::vector<hso_tools::ControlPoint> &points,
                             const hso_camera &camera, const PeerScene &scene);
 

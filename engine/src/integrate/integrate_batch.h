@@ -1,0 +1,111 @@
+// integrate_run() across rays: each lane samples its own ray's run, one point per lane and
+// iteration, and composites it into its own accumulator (the SIMD kernels' plain classification
+// only; ray_batch.h says how the runs arrive). Along one ray, compositing is a serial chain of
+// three float operations per visible sample whatever the lane width; across rays the W chains
+// run side by side, so a visible sample costs what a dense one does.
+//
+// Each lane performs integrate_sample()'s operations on its ray's points in ray order, so each
+// ray gets the bits and the terminating point the scalar reference gives it. A lane whose run
+// ends or whose ray terminates stops; the batch runs until fewer than b.min_lanes lanes sample
+// (ray_batch.h), and b.k says where each lane stopped (the next point it has not composited).
+#pragma once
+
+#include <cstdint>
+
+#include "integrate/integrate.h"
+#include "setup/ray_batch.h"
+
+namespace hso {
+
+template <class L, class T, bool Shade>
+void integrate_batch(const RenderSetup &rs, RayBatch &b) {
+    static_assert(L::W <= RayBatch::kLanes, "RayBatch is too narrow for these lanes");
+    using F = typename L::F;
+    using I = typename L::I;
+    using M = typename L::M;
+    const F step = L::set(rs.step), one = L::set(1.0f), zero = L::set(0.0f), termination = L::set(rs.termination);
+    F entry[3], dir[3], view[3], rgba[4];
+    for (int a = 0; a < 3; ++a) {
+        entry[a] = L::load(b.entry[a]);
+        dir[a] = L::load(b.dir[a]);
+        if (Shade) view[a] = L::load(b.view[a]);
+    }
+    for (int c = 0; c < 4; ++c) rgba[c] = L::load(b.rgba[c]);
+    I k = L::loadi(b.k), stop = L::seti(-1);
+    const I end = L::loadi(b.end);
+    const M lanes = L::mask_of(b.lanes);
+    M active = lanes & (k < end), terminated = active & !active;
+    const int min_lanes = b.min_lanes > 1 ? int(b.min_lanes) : 1;
+    // lattice_position() in every lane.
+    const auto position = [&](F p[3]) {
+        const F t = to_float(k) * step;
+        for (int a = 0; a < 3; ++a) p[a] = entry[a] + dir[a] * t;
+    };
+    // composite() in the lanes of m: w = (1 - opacity) * alpha, colour += w * c, opacity += w.
+    const auto composite_where = [&](M m, const F c[3], F alpha) {
+        const F w = (one - rgba[3]) * alpha;
+        for (int i = 0; i < 3; ++i) rgba[i] = select(m, rgba[i] + w * c[i], rgba[i]);
+        rgba[3] = select(m, rgba[3] + w, rgba[3]);
+        const M done = m & (rgba[3] >= termination);
+        stop = select(done, k, stop);
+        terminated = terminated | done;
+        active = active & !done;
+    };
+    if constexpr (!Shade) {
+        while (__builtin_popcount(bits(active)) >= min_lanes) {
+            F p[3];
+            position(p);
+            const ClassifiedLanes<L> cl =
+                classify_lanes<L>(rs.classifier, sample_lanes<L, T>(rs.volume, rs.fetch, p[0], p[1], p[2]));
+            const M live = active & (cl.alpha != zero);
+            if (bits(live)) composite_where(live, cl.rgb, cl.alpha);
+            k = increment_where(active, k);
+            active = active & (k < end);
+        }
+    } else {
+        // Shading costs six samples a lane whatever the number of lanes it is done for, and at any
+        // point few lanes are visible. So a lane whose point is visible waits there, classified,
+        // while the others go on; once kShadeTogether lanes wait (or no other lane can go on)
+        // they are shaded together and composited. Each lane still takes its own points in order.
+        constexpr int kShadeTogether = L::W / 2;
+        M waiting = active & !active;
+        F wrgb[3] = {zero, zero, zero}, walpha = zero;
+        for (;;) {
+            const M sampling = active & !waiting;
+            const bool go = __builtin_popcount(bits(active)) >= min_lanes && bits(sampling) != 0;
+            if (go) {
+                F p[3];
+                position(p);
+                const ClassifiedLanes<L> cl =
+                    classify_lanes<L>(rs.classifier, sample_lanes<L, T>(rs.volume, rs.fetch, p[0], p[1], p[2]));
+                const M live = sampling & (cl.alpha != zero);
+                if (bits(live)) {
+                    for (int c = 0; c < 3; ++c) wrgb[c] = select(live, cl.rgb[c], wrgb[c]);
+                    walpha = select(live, cl.alpha, walpha);
+                    waiting = waiting | live;
+                }
+                k = increment_where(sampling & !live, k);
+                active = active & (k < end);
+            }
+            const int n = __builtin_popcount(bits(waiting));
+            if (n > 0 && (!go || n >= kShadeTogether || bits(active & !waiting) == 0)) {
+                F p[3];
+                position(p);  // a waiting lane's k is its visible point
+                shade_live_lanes<L, T>(rs, view, p, bits(waiting), wrgb);
+                composite_where(waiting, wrgb, walpha);
+                k = increment_where(waiting & active, k);
+                active = active & (k < end);
+                waiting = active & !active;
+                continue;
+            }
+            if (!go) break;
+        }
+    }
+    for (int c = 0; c < 4; ++c) L::store(b.rgba[c], rgba[c]);
+    L::storei(b.stop, stop);
+    L::storei(b.k, k);
+    b.terminated = bits(terminated);
+    b.done = bits(lanes & !active);
+}
+
+}  // namespace hso

@@ -1,0 +1,158 @@
+// The trilinear filter of volume.h, W lattice points at a time (the SIMD kernels only; the
+// scalar kernel calls sample_trilinear). Each lane does what sample_trilinear does, operation
+// for operation, so it gets the same bits.
+//
+// The voxels a sample blends on the x axis, c0 and c1 = min(c0 + 1, dim - 1), are adjacent in
+// memory, so one load fetches the pair: four loads a sample instead of eight. In the last column
+// (c1 == c0) the pair starting one voxel earlier is loaded and its second voxel used twice, so no
+// load reaches past the row's last voxel. Each row of pairs comes by one 32-bit gather.
+#pragma once
+
+#include <cstdint>
+
+#include "base/volume.h"
+
+namespace hso {
+
+// One axis of the filter for W lanes: first cell, whether the second voxel is clamped onto the
+// first (the last cell), and the blend weight.
+template <class L>
+struct AxisLanes {
+    typename L::I c0, step_up;   // step_up: 1 where c1 = c0 + 1, else 0
+    typename L::F f;
+};
+
+template <class L>
+HSO_INLINE AxisLanes<L> axis_lanes(typename L::F p, int32_t dim) {
+    using I = typename L::I;
+    AxisLanes<L> a;
+    // cell_of(): truncation, clamped into [0, dim - 1].
+    a.c0 = min(max(truncate(p), L::seti(0)), L::seti(dim - 1));
+    const I c1 = min(a.c0 + L::seti(1), L::seti(dim - 1));
+    a.step_up = c1 - a.c0;
+    a.f = max(p - to_float(a.c0), L::set(0.0f));   // f > 0 ? f : 0
+    return a;
+}
+
+// The pair's two voxels as int32, from the packed pair (first voxel in the low bits).
+template <class L, class T>
+HSO_INLINE void unpack_pair(typename L::I pair, typename L::I *first, typename L::I *second) {
+    if (sizeof(T) == 1) {
+        *first = pair & L::seti(0xff);
+        *second = shift_right_logical(pair, 8);
+    } else if (T(-1) > T(0)) {  // uint16
+        *first = pair & L::seti(0xffff);
+        *second = shift_right_logical(pair, 16);
+    } else {                    // int16: sign-extend both halves
+        *first = shift_right_arithmetic(shift_left(pair, 16), 16);
+        *second = shift_right_arithmetic(pair, 16);
+    }
+}
+
+// The pair of voxels at p: 16 bits for uint8 (loading 32 could read past the volume's end),
+// 32 for 16-bit types.
+template <class T>
+HSO_INLINE uint32_t load_pair(const unsigned char *p) {
+    if (sizeof(T) == 1) {
+        uint16_t v;
+        __builtin_memcpy(&v, p, 2);
+        return v;
+    }
+    uint32_t v;
+    __builtin_memcpy(&v, p, 4);
+    return v;
+}
+
+template <class L>
+HSO_INLINE typename L::F lerp_lanes(typename L::F a, typename L::F b, typename L::F t) {
+    return a + t * (b - a);
+}
+
+// The 8 corner voxels of W samples one voxel at a time (64-bit addresses), into out[corner][lane]
+// with corner (dx, dy, dz) at dx + 2 dy + 4 dz, each as a Value (int32, or float for float
+// voxels).
+template <class L, class T, class Value>
+HSO_INLINE void load_corners(const VolumeView &v, const AxisLanes<L> &x, const AxisLanes<L> &y, const AxisLanes<L> &z,
+                             Value (*out)[L::W]) {
+    constexpr int W = L::W;
+    alignas(64) int32_t cx[W], cy[W], cz[W], ux[W], uy[W], uz[W];
+    L::storei(cx, x.c0);
+    L::storei(cy, y.c0);
+    L::storei(cz, z.c0);
+    L::storei(ux, x.step_up);
+    L::storei(uy, y.step_up);
+    L::storei(uz, z.step_up);
+    for (int j = 0; j < W; ++j)
+        for (int corner = 0; corner < 8; ++corner) {
+            const int32_t xi = cx[j] + (corner & 1 ? ux[j] : 0);
+            const int32_t yi = cy[j] + (corner & 2 ? uy[j] : 0);
+            const int32_t zi = cz[j] + (corner & 4 ? uz[j] : 0);
+            out[corner][j] = Value(v.row_at<T>(yi, zi)[xi]);
+        }
+}
+
+// The trilinear sample at W index-space positions.
+template <class L, class T>
+HSO_INLINE typename L::F sample_lanes(const VolumeView &v, const VoxelFetch &fetch, typename L::F px,
+                                      typename L::F py, typename L::F pz) {
+    using F = typename L::F;
+    using I = typename L::I;
+    constexpr int W = L::W;
+    const AxisLanes<L> x = axis_lanes<L>(px, v.dim[0]);
+    const AxisLanes<L> y = axis_lanes<L>(py, v.dim[1]);
+    const AxisLanes<L> z = axis_lanes<L>(pz, v.dim[2]);
+    alignas(64) int32_t value[8][W];   // corner (dx, dy, dz) at [dx + 2 dy + 4 dz]
+    alignas(64) float fvalue[8][W];    // the same for float voxels, taken as they are
+    constexpr bool kFloat = __is_same(T, float);
+    if constexpr (kFloat) {
+        // Float voxels: one at a time (voxel_fetch never pairs them), the value itself, NaN and
+        // inf included (converting those to int32 would be undefined).
+        load_corners<L, T>(v, x, y, z, fvalue);
+    } else if (fetch.pairs) {
+        // Byte offsets of the four pairs; they fit in int32 (VoxelFetch). In the last column the
+        // pair starts one voxel earlier.
+        const int32_t vb = int32_t(sizeof(T));
+        const I last = L::seti(1) - x.step_up;
+        const I base = (x.c0 - last) * L::seti(vb) + y.c0 * L::seti(int32_t(v.row)) + z.c0 * L::seti(int32_t(v.slice));
+        const I dy = y.step_up * L::seti(int32_t(v.row)), dz = z.step_up * L::seti(int32_t(v.slice));
+        const I offsets[4] = {base, base + dy, base + dz, base + dy + dz};
+        // One 32-bit gather per row of pairs. A uint8 pair is 16 bits, so its gather reads two
+        // bytes past it: where that could leave the volume (its last two bytes), the pairs are
+        // loaded one lane at a time instead.
+        I pairs[4];
+        if (sizeof(T) == 2 || bits(offsets[3] > L::seti(int32_t(fetch.span) - 4)) == 0) {
+            for (int r = 0; r < 4; ++r) {
+                pairs[r] = L::gather(v.voxels, offsets[r]);
+                if (sizeof(T) == 1) pairs[r] = pairs[r] & L::seti(0xffff);
+            }
+        } else {
+            alignas(64) int32_t offset[4][W], pair[4][W];
+            for (int r = 0; r < 4; ++r) L::storei(offset[r], offsets[r]);
+            for (int r = 0; r < 4; ++r)
+                for (int j = 0; j < W; ++j) pair[r][j] = int32_t(load_pair<T>(v.voxels + offset[r][j]));
+            for (int r = 0; r < 4; ++r) pairs[r] = L::loadi(pair[r]);
+        }
+        const typename L::M in_last = last == L::seti(1);
+        for (int r = 0; r < 4; ++r) {
+            I first, second;
+            unpack_pair<L, T>(pairs[r], &first, &second);
+            L::storei(value[2 * r], select(in_last, second, first));
+            L::storei(value[2 * r + 1], second);
+        }
+    } else {
+        // One voxel at a time with 64-bit addresses: rows of one voxel, or volumes of 2 GiB and
+        // more.
+        load_corners<L, T>(v, x, y, z, value);
+    }
+    const auto corner = [&](int i) {
+        if constexpr (kFloat) return L::load(fvalue[i]);
+        else return to_float(L::loadi(value[i]));
+    };
+    const F a = lerp_lanes<L>(corner(0), corner(1), x.f);
+    const F b = lerp_lanes<L>(corner(2), corner(3), x.f);
+    const F c = lerp_lanes<L>(corner(4), corner(5), x.f);
+    const F d = lerp_lanes<L>(corner(6), corner(7), x.f);
+    return lerp_lanes<L>(lerp_lanes<L>(a, b, y.f), lerp_lanes<L>(c, d, y.f), z.f);
+}
+
+}  // namespace hso

@@ -1,0 +1,29 @@
+// The sampling kernels: one table per SIMD level. kernel_scalar.cpp, kernel_avx2.cpp and
+// kernel_avx512.cpp each compile kernel_body.h for their instruction set (per-file compiler
+// flags; the rest of the library stays baseline x86-64), and the engine picks one table when it
+// is created (simd_level.cpp). The traversals do not depend on the level: they are compiled once
+// (trace.h, render.cpp) and hand each run to the table's integrator. A kernel reads only a
+// RenderSetup: no kernel sees the engine object or the job system.
+#pragma once
+
+#include "setup/kernel_types.h"
+
+namespace hso {
+
+struct Kernel {
+    hso_simd level;
+    uint32_t lanes;
+    IntegrateRun integrate[uint32_t(VoxelKind::Count)][2];  // [type][shade]
+    IntegrateRun integrate_segments[uint32_t(VoxelKind::Count)][2];  // pre-integrated, [type][shade]
+    IntegrateRun integrate_extreme[uint32_t(VoxelKind::Count)][2];   // projections, [type][MinIP]
+    IntegrateRun integrate_labels[uint32_t(VoxelKind::Count)][2];    // label tables, [type][shade]
+    IntegrateBatch integrate_batch[uint32_t(VoxelKind::Count)][2];   // across rays, [type][shade]
+    LaneTile octree[2][2];   // [half-skewed][exact leaps]; nullptr: the scalar traversal
+    LaneTile distance_map;   // nullptr: the scalar traversal
+    RowRays rays;
+};
+
+// The kernel of a level, or nullptr if this build has none (the SIMD levels exist on x86-64).
+const Kernel *kernel_for(hso_simd level);
+
+}  // namespace hso

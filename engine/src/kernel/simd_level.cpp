@@ -1,0 +1,66 @@
+// resolve_simd(), kernel_for() and scalar_integrator(): see simd_level.h, kernel.h and
+// setup/kernel_types.h.
+#include "kernel/simd_level.h"
+
+#include "hso_platform/cpu.h"
+#include "kernel/kernel.h"
+
+namespace hso {
+
+extern const Kernel kScalarKernel;
+#if HSO_X86_KERNELS
+extern const Kernel kAvx2Kernel, kAvx512Kernel;
+#endif
+
+const Kernel *kernel_for(hso_simd level) {
+    switch (level) {
+        case HSO_SIMD_SCALAR: return &kScalarKernel;
+#if HSO_X86_KERNELS
+        case HSO_SIMD_AVX2: return &kAvx2Kernel;
+        case HSO_SIMD_AVX512: return &kAvx512Kernel;
+#endif
+        default: return nullptr;
+    }
+}
+
+IntegrateRun scalar_integrator(IntegratorKind kind, VoxelKind type, uint32_t variant) {
+    const Kernel &k = kScalarKernel;
+    switch (kind) {
+        case IntegratorKind::Segments: return k.integrate_segments[uint32_t(type)][variant];
+        case IntegratorKind::Extreme: return k.integrate_extreme[uint32_t(type)][variant];
+        case IntegratorKind::Labels: return k.integrate_labels[uint32_t(type)][variant];
+    }
+    return nullptr;
+}
+
+namespace {
+
+bool available(hso_simd level, const platform::CpuFeatures &cpu) {
+    if (!kernel_for(level)) return false;
+    switch (level) {
+        case HSO_SIMD_SCALAR: return true;
+        case HSO_SIMD_AVX2: return cpu.avx2;
+        case HSO_SIMD_AVX512: return cpu.avx512;
+        default: return false;
+    }
+}
+
+}  // namespace
+
+hso_status resolve_simd(uint32_t requested, hso_simd *out) {
+    *out = HSO_SIMD_SCALAR;
+    if (requested > HSO_SIMD_AVX512) return HSO_ERROR_INVALID_ENUM;
+    const platform::CpuFeatures cpu = platform::cpu_features();
+    if (requested == HSO_SIMD_AUTO) {
+        if (available(HSO_SIMD_AVX512, cpu))
+            *out = HSO_SIMD_AVX512;
+        else if (available(HSO_SIMD_AVX2, cpu))
+            *out = HSO_SIMD_AVX2;
+        return HSO_OK;
+    }
+    if (!available(hso_simd(requested), cpu)) return HSO_ERROR_SIMD_UNSUPPORTED;
+    *out = hso_simd(requested);
+    return HSO_OK;
+}
+
+}  // namespace hso

@@ -1,0 +1,458 @@
+// Rendering: see render.h. The traversal and the kernel's integrator are chosen once per render
+// (traversal; voxel type x shading), then every tile of the image runs through them on the job
+// system.
+#include "render/ray_bounds_build.h"
+#include "render/render.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "base/byte_spans.h"
+#include "base/defaults.h"
+#include "base/pixel.h"
+#include "build/distance_map.h"
+#include "build/segment_table.h"
+#include "build/transfer_function.h"
+#include "hso_platform/clock.h"
+#include "octree/leap.h"
+#include "setup/camera.h"
+#include "traverse/trace.h"
+#include "traverse/traverse_distance_map.h"
+#include "traverse/traverse_none.h"
+#include "traverse/traverse_octree.h"
+
+namespace hso {
+namespace {
+
+hso_status resolve_options(const Engine &e, const hso_render_desc &d, RenderOptions *o) {
+    o->step = d.step == 0.0f ? kDefaultStep : d.step;
+    if (!(o->step >= 1.0f / 1024.0f && o->step <= 64.0f)) return HSO_ERROR_INVALID_ARGUMENT;
+    o->termination = d.termination_opacity == 0.0f ? kDefaultTermination : d.termination_opacity;
+    if (!(o->termination > 0.0f && o->termination <= 1.0f)) return HSO_ERROR_INVALID_ARGUMENT;
+    for (int i = 0; i < 4; ++i) {
+        if (!(d.background[i] >= 0.0f && d.background[i] <= 1.0f)) return HSO_ERROR_INVALID_ARGUMENT;
+        o->background[i] = d.background[i];
+    }
+    const uint32_t shading = enum_bits(d.shading), accel = enum_bits(d.accelerator),
+                   leap = enum_bits(d.leap), resume = enum_bits(d.resume);
+    if (shading > HSO_SHADING_PHONG || accel > HSO_ACCEL_DISTANCE_MAP || leap > HSO_LEAP_EXACT ||
+        resume > HSO_RESUME_CLIMB)
+        return HSO_ERROR_INVALID_ENUM;
+    o->shade = shading == HSO_SHADING_PHONG;
+    // Defaults are the fastest exact choices measured (docs/DESIGN.md, "Choosing the defaults").
+    o->accel = accel == HSO_ACCEL_DEFAULT ? HSO_ACCEL_OCTREE : hso_accelerator(accel);
+    o->exact = leap != HSO_LEAP_TEMPLATE;
+    o->resume = resume == HSO_RESUME_DEFAULT ? HSO_RESUME_UP_ONE : hso_resume(resume);
+    if (d.jitter > 1) return HSO_ERROR_INVALID_ARGUMENT;
+    o->jitter = d.jitter == 1;
+    if (o->accel == HSO_ACCEL_DISTANCE_MAP && !e.config.distance_map) return HSO_ERROR_NOT_BUILT;
+    if (d.preintegrate > 1) return HSO_ERROR_INVALID_ARGUMENT;
+    o->preintegrate = d.preintegrate == 1;
+    if (o->preintegrate && !e.config.preintegration) return HSO_ERROR_NOT_BUILT;
+    const uint32_t mode = enum_bits(d.mode);
+    if (mode > HSO_MODE_MINIP) return HSO_ERROR_INVALID_ENUM;
+    o->projection = mode == HSO_MODE_MIP     ? Projection::Maximum
+                    : mode == HSO_MODE_MINIP ? Projection::Minimum
+                                             : Projection::Composite;
+    if (o->projection != Projection::Composite && (o->shade || o->preintegrate)) return HSO_ERROR_INVALID_ARGUMENT;
+    // Labels have no order to project and no blend to pre-integrate (hso.h LABEL MAPS).
+    o->labels = e.tf.set && e.tf.labels;
+    if (o->labels && (o->projection != Projection::Composite || o->preintegrate)) return HSO_ERROR_INVALID_ARGUMENT;
+    // A brick's segments and extremes would span bricks (hso.h, BRICKS).
+    if (e.config.volume.brick && (o->projection != Projection::Composite || o->preintegrate))
+        return HSO_ERROR_INVALID_ARGUMENT;
+    return HSO_OK;
+}
+
+struct TileJob;
+using TileFunction = void (*)(const TileJob &job, PixelRect rect, WorkerCounters &counters);
+
+struct TileJob {
+    const PreparedRender *prepared;
+    TileFunction function;
+    LaneTile lanes;                // the kernel's traversal across rays, or nullptr
+    RowRays rays;
+    IntegrateRun integrate;
+    IntegrateBatch across;         // its integrator across rays, or nullptr
+    unsigned char *pixels;
+    TileGrid grid;
+    Engine *engine;
+};
+
+// Every ray of a rectangle of pixels: set-up, traversal, the level's integrator, pixel store.
+template <class Source>
+void render_rect(const TileJob &job, PixelRect rect, WorkerCounters &totals) {
+    const PreparedRender &pr = *job.prepared;
+    const RenderSetup &rs = pr.setup;
+    const size_t pixel = pr.float_pixels ? 16 : 4;
+    Ray rays[kTileSize];
+    RayGate gate(pr.control, totals.samples);
+    for (uint32_t y = rect.y0; y < rect.y1; ++y) {
+        unsigned char *row = job.pixels + size_t(y) * pr.stride;
+        job.rays(pr, rect.x0, rect.x1 - rect.x0, y, rays);
+        if (pr.bounds.active)
+            for (uint32_t x = rect.x0; x < rect.x1; ++x)
+                if (rays[x - rect.x0].count > 0) bound_ray(pr.bounds, x, y, rs.step, &rays[x - rect.x0]);
+        for (uint32_t x = rect.x0; x < rect.x1; ++x) {
+            if (!gate.open(totals.samples)) return;  // the image is overwritten (render_image)
+            const Ray &ray = rays[x - rect.x0];
+            RayAccum acc{};
+            if (ray.count > 0) {
+                RayCounters counters(totals);
+                ++counters.rays_hit;
+                start_ray(rs, acc);
+                Source source(rs, ray, acc);
+                trace_ray(rs, ray, source, job.integrate, acc, counters);
+            }
+            store_pixel(acc.rgba, pr.options.background, pr.float_pixels, row + x * pixel);
+        }
+    }
+    gate.flush(totals.samples);
+}
+
+TileFunction tile_function(const RenderOptions &o) {
+    // The distance map holds the transfer function's transparency, which projections ignore.
+    if (o.projection != Projection::Composite) {
+        switch (o.accel) {
+            case HSO_ACCEL_NONE:
+            case HSO_ACCEL_DISTANCE_MAP: return render_rect<NoneRuns>;
+            case HSO_ACCEL_OCTREE: return o.exact ? render_rect<OctreeRuns<false, true, true>> : render_rect<OctreeRuns<false, false, true>>;
+            default: return o.exact ? render_rect<OctreeRuns<true, true, true>> : render_rect<OctreeRuns<true, false, true>>;
+        }
+    }
+    switch (o.accel) {
+        case HSO_ACCEL_NONE: return render_rect<NoneRuns>;
+        case HSO_ACCEL_OCTREE: return o.exact ? render_rect<OctreeRuns<false, true>> : render_rect<OctreeRuns<false, false>>;
+        case HSO_ACCEL_DISTANCE_MAP: return render_rect<DistanceMapRuns>;
+        default: return o.exact ? render_rect<OctreeRuns<true, true>> : render_rect<OctreeRuns<true, false>>;
+    }
+}
+
+uint32_t pixel_bytes(hso_pixel_format f) { return f == HSO_FORMAT_RGBA32F ? 16u : 4u; }
+
+hso_status check_image(const hso_image &im, size_t *stride) {
+    if (!im.pixels) return HSO_ERROR_NULL_POINTER;
+    const uint32_t format = enum_bits(im.format);
+    if (format > HSO_FORMAT_RGBA32F) return HSO_ERROR_INVALID_ENUM;
+    if (im.width < 1 || im.height < 1 || im.width > HSO_MAX_IMAGE_DIM || im.height > HSO_MAX_IMAGE_DIM)
+        return HSO_ERROR_INVALID_IMAGE;
+    const size_t tight = size_t(im.width) * pixel_bytes(hso_pixel_format(format));
+    *stride = im.row_stride ? im.row_stride : tight;
+    if (*stride < tight || *stride % 4 != 0) return HSO_ERROR_INVALID_STRIDE;
+    size_t bytes;
+    if (__builtin_mul_overflow(*stride, size_t(im.height), &bytes)) return HSO_ERROR_SIZE_OVERFLOW;
+    if (format == HSO_FORMAT_RGBA32F && reinterpret_cast<uintptr_t>(im.pixels) % 4 != 0)
+        return HSO_ERROR_INVALID_IMAGE;
+    return HSO_OK;
+}
+
+// A tile no ray of which reaches the volume (outside its footprint): the background.
+void clear_rect(const PreparedRender &pr, PixelRect rect, unsigned char *pixels) {
+    const float empty[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+    const size_t pixel = pr.float_pixels ? 16 : 4;
+    for (uint32_t y = rect.y0; y < rect.y1; ++y) {
+        unsigned char *row = pixels + size_t(y) * pr.stride;
+        for (uint32_t x = rect.x0; x < rect.x1; ++x) store_pixel(empty, pr.options.background, pr.float_pixels, row + x * pixel);
+    }
+}
+
+void render_tile(void *raw, uint32_t tile, uint32_t worker) {
+    const TileJob &job = *static_cast<const TileJob *>(raw);
+    if (job.prepared->control->stop.load(std::memory_order_relaxed) != 0) return;
+    WorkerCounters &counters = job.engine->scratch(worker)->counters;
+    const PixelRect rect = job.grid.rect(tile), &reach = job.prepared->footprint;
+    if (rect.x1 <= reach.x0 || reach.x1 <= rect.x0 || rect.y1 <= reach.y0 || reach.y1 <= rect.y0)
+        clear_rect(*job.prepared, rect, job.pixels);
+    else if (job.lanes)
+        job.lanes(*job.prepared, rect, job.pixels, job.integrate, job.across, counters);
+    else
+        job.function(job, rect, counters);
+}
+
+
+
+// A projection's clamp range, grid and bin bounds (projection.h, hso.h PROJECTIONS).
+void fill_extreme(const Engine &e, bool maximum, ExtremeSetup *x) {
+    // Integer voxels: the window, cut to just beyond the voxels' range (samples outside it cannot
+    // occur, so the cut changes nothing but lets a ray stop at the largest value). A window
+    // wholly beside the data collapses to the one end every sample clamps to. Float voxels keep
+    // the window: an infinite voxel's samples lie beyond any finite range and classify as the
+    // window's end entries.
+    const float vmin = float(e.value_min), vmax = float(e.value_max);
+    if (e.quantizer.is_float) {
+        x->lo = e.tf.lo;
+        x->hi = e.tf.hi;
+    } else if (maximum) {
+        x->hi = e.tf.hi < vmax ? e.tf.hi : vmax;
+        x->lo = e.tf.lo > vmin - 1.0f ? e.tf.lo : vmin - 1.0f;
+        x->lo = x->lo < x->hi ? x->lo : x->hi;
+    } else {
+        x->lo = e.tf.lo > vmin ? e.tf.lo : vmin;
+        x->hi = e.tf.hi < vmax + 1.0f ? e.tf.hi : vmax + 1.0f;
+        x->hi = x->hi > x->lo ? x->hi : x->lo;
+    }
+    // The worst rounding of a float trilinear sample at the voxels' magnitude (the bound
+    // bin_node_ranges uses), and the grid: the smallest power of two above twice that, and
+    // coarse enough that the window's ends divided by it stay far inside float range.
+    const Quantizer &q = e.quantizer;
+    const double rounding = q.magnitude() * std::ldexp(1.0, -20) + std::ldexp(1.0, q.is_float ? -120 : -40);
+    int exponent;
+    std::frexp(2.0 * rounding, &exponent);  // 2 * rounding < 2^exponent
+    const double window = std::fabs(x->lo) > std::fabs(x->hi) ? std::fabs(x->lo) : std::fabs(x->hi);
+    if (window > 0.0) exponent = std::max(exponent, std::ilogb(window) - 100);
+    x->grid = float(std::ldexp(1.0, exponent));
+    x->inv_grid = float(std::ldexp(1.0, -exponent));
+    const double g = x->grid;
+    const auto down = [g](double v) { return float(std::floor(v / g) * g); };
+    const auto up = [g](double v) { return float(std::ceil(v / g) * g); };
+    x->start = maximum ? down(x->lo) : up(x->hi);
+    x->end = maximum ? down(x->hi) : up(x->lo);
+    for (uint32_t b = 0; b < 256; ++b) {
+        x->below[b] = down(q.highest(b) + rounding);
+        x->above[b] = up(q.lowest(b) - rounding);
+    }
+    x->entries = e.at<const float>(e.layout.tf_source);
+    x->last = int32_t(e.tf.entries) - 1;
+}
+
+// The visible bins of bin_prefix (transfer_function.h) as intervals, if there are few enough.
+void fill_visible_intervals(const uint32_t *bin_prefix, RenderSetup *rs) {
+    int32_t n = 0;
+    for (int32_t b = 0; b < 256; ++b) {
+        if (bin_prefix[b + 1] == bin_prefix[b]) continue;
+        if (n > 0 && rs->visible_hi[n - 1] == b - 1) {
+            rs->visible_hi[n - 1] = b;
+            continue;
+        }
+        if (n == kVisibleIntervals) return;
+        rs->visible_lo[n] = rs->visible_hi[n] = b;
+        ++n;
+    }
+    rs->visible_intervals = n;
+}
+
+void fill_setup(const Engine &e, const RenderOptions &o, RenderSetup *rs) {
+    const VolumeConfig &v = e.config.volume;
+    rs->volume = VolumeView(v);
+    rs->fetch = voxel_fetch(v);
+    rs->classifier = make_classifier(e);
+    if (o.preintegrate) {
+        rs->segments = make_segment_classifier(e);
+        rs->interval_of_bin = e.at<const int32_t>(e.layout.seg_interval);
+        const uint32_t intervals = e.tf.segment_intervals;
+        rs->interval_count = intervals <= kSegmentIntervalStarts ? int32_t(intervals) : 0;
+        for (int32_t k = 0; k < rs->interval_count; ++k) rs->interval_start[k] = e.tf.segment_interval_start[k];
+    }
+    rs->transparent =
+        TransparencyBits{e.at<const uint64_t>(o.preintegrate ? e.layout.seg_range_bits : e.layout.tf_range_bits)};
+    rs->visible_intervals = -1;
+    if (!o.preintegrate) fill_visible_intervals(e.at<const uint32_t>(e.layout.tf_bin_prefix), rs);
+    rs->projection = o.projection;
+    if (o.projection != Projection::Composite) fill_extreme(e, o.projection == Projection::Maximum, &rs->extreme);
+    rs->step = o.step;
+    rs->termination = o.termination;
+    rs->resume = o.resume;
+    float reference = v.spacing[0];
+    for (int a = 1; a < 3; ++a) reference = v.spacing[a] < reference ? v.spacing[a] : reference;
+    for (int a = 0; a < 3; ++a) rs->gradient_scale[a] = 0.5f * reference / v.spacing[a];
+    rs->top = e.layout.levels;
+    for (uint32_t l = 1; l <= e.layout.levels; ++l) {
+        const uint16_t *t = e.at<const uint16_t>(e.layout.templates[l]);
+        const LevelGrid &c = e.layout.conventional[l], &h = e.layout.skewed[l];
+        rs->conventional[l] = OctreeLevel{e.at<const RangeNode>(c.offset), {c.n[0], c.n[1], c.n[2]}, t};
+        rs->skewed[l] = OctreeLevel{e.at<const RangeNode>(h.offset), {h.n[0], h.n[1], h.n[2]}, t};
+    }
+    rs->distance_map = e.config.distance_map ? e.at<const uint8_t>(e.layout.dm_map) : nullptr;
+    uint32_t longest = v.dims[0] > v.dims[1] ? v.dims[0] : v.dims[1];
+    longest = longest > v.dims[2] ? longest : v.dims[2];
+    rs->margin = leap_margin(longest);
+}
+
+// The default accelerator for a projection: the octree pays only where rays can skip from their
+// first point on, i.e. where much of the volume lies on the far side of the window's end (the
+// background of an angiogram below a MIP's window); in dense data its traversal costs more than
+// the dense sampler, which does no classification (docs/DESIGN.md, "Projections"). Counts the
+// level-3 octants (a coarser level when that has more than 2^18) a ray's starting bound already
+// skips: where a third or more were, the octree was the faster on each of the nine shared
+// datasets measured; where fewer were, none was.
+bool projection_pays(const RenderSetup &rs) {
+    RayAccum start{};
+    const bool maximum = rs.projection == Projection::Maximum;
+    start_extreme(rs.extreme, rs.classifier, maximum, start);
+    uint32_t level = rs.top < 3 ? rs.top : 3;
+    const auto count = [&rs](uint32_t lv) {
+        const OctreeLevel &l = rs.conventional[lv];
+        return uint64_t(l.n[0]) * l.n[1] * l.n[2];
+    };
+    while (level < rs.top && count(level) > (uint64_t(1) << 18)) ++level;
+    const OctreeLevel &l = rs.conventional[level];
+    const uint64_t nodes = count(level);
+    uint64_t skippable = 0;
+    for (uint64_t i = 0; i < nodes; ++i)
+        skippable += maximum ? int32_t(l.nodes[i].hi) <= start.bound : int32_t(l.nodes[i].lo) >= start.bound;
+    return 3 * skippable >= nodes;
+}
+
+}  // namespace
+
+LaneOctree lane_octree(const RenderSetup &rs) {
+    LaneOctree t{};
+    for (int i = 0; i < 16; ++i)
+        t.c_n0[i] = t.c_n1[i] = t.c_offset[i] = t.h_n0[i] = t.h_n1[i] = t.h_offset[i] = t.template_offset[i] = 0;
+    if (rs.top < 1 || rs.top > 16) return t;
+    t.nodes = reinterpret_cast<const unsigned char *>(rs.conventional[1].nodes);
+    t.templates = reinterpret_cast<const unsigned char *>(rs.conventional[1].distance_template);
+    // One level of C or H into the tables; false if its nodes lie beyond a 31-bit offset.
+    const auto place = [&](const OctreeLevel &lv, uint32_t i, int32_t *n0, int32_t *n1, int32_t *offset) {
+        const int64_t first = reinterpret_cast<const unsigned char *>(lv.nodes) - t.nodes;
+        const int64_t end = first + 2 * int64_t(lv.n[0]) * lv.n[1] * lv.n[2];
+        if (first < 0 || end >= (int64_t(1) << 31)) return false;
+        n0[i] = int32_t(lv.n[0]);
+        n1[i] = int32_t(lv.n[1]);
+        offset[i] = int32_t(first);
+        return true;
+    };
+    for (uint32_t l = 1; l <= rs.top; ++l) {
+        const OctreeLevel &c = rs.conventional[l], &h = rs.skewed[l];
+        if (!place(c, l - 1, t.c_n0, t.c_n1, t.c_offset)) return t;
+        if (l >= 2 && h.nodes && !place(h, l - 1, t.h_n0, t.h_n1, t.h_offset)) return t;
+        const int64_t to = reinterpret_cast<const unsigned char *>(c.distance_template) - t.templates;
+        if (to < 0 || to >= (int64_t(1) << 30)) return t;
+        t.template_offset[l - 1] = int32_t(to);
+    }
+    t.usable = true;
+    return t;
+}
+
+LaneTile lane_tile(const Engine &e, const PreparedRender &pr) {
+    const RenderOptions &o = pr.options;
+    if (o.accel == HSO_ACCEL_DISTANCE_MAP && o.projection != Projection::Composite) return nullptr;  // tile_function
+    if (o.accel == HSO_ACCEL_DISTANCE_MAP) {  // its map is indexed with 32-bit lanes
+        const int32_t *d = pr.setup.volume.dim;
+        return uint64_t(d[0]) * uint64_t(d[1]) * uint64_t(d[2]) < (uint64_t(1) << 31) ? e.kernel->distance_map : nullptr;
+    }
+    if (!pr.lane_octree.usable || o.accel == HSO_ACCEL_NONE) return nullptr;
+    return e.kernel->octree[o.accel == HSO_ACCEL_HALF_SKEWED][o.exact];
+}
+
+VoxelKind voxel_kind(const Engine &e) {
+    if (e.config.volume.type == HSO_VOXEL_UINT16) return VoxelKind::Uint16;
+    if (e.config.volume.type == HSO_VOXEL_INT16) return VoxelKind::Int16;
+    if (e.config.volume.type == HSO_VOXEL_FLOAT32) return VoxelKind::Float32;
+    return VoxelKind::Uint8;
+}
+
+// The integrator across rays for the traversals across rays: plain classification only.
+IntegrateBatch integrator_across(const Engine &e, const RenderOptions &o) {
+    if (o.projection != Projection::Composite || o.labels || o.preintegrate) return nullptr;
+    return e.kernel->integrate_batch[uint32_t(voxel_kind(e))][o.shade];
+}
+
+IntegrateRun integrator(const Engine &e, const RenderOptions &o) {
+    const VoxelKind kind = voxel_kind(e);
+    if (o.projection != Projection::Composite)
+        return e.kernel->integrate_extreme[uint32_t(kind)][o.projection == Projection::Minimum];
+    if (o.labels) return e.kernel->integrate_labels[uint32_t(kind)][o.shade];
+    return o.preintegrate ? e.kernel->integrate_segments[uint32_t(kind)][o.shade]
+                          : e.kernel->integrate[uint32_t(kind)][o.shade];
+}
+
+hso_status prepare_render(Engine *e, const hso_render_desc *desc, const hso_image *image,
+                          PreparedRender *out) {
+    if (!desc || !image) return HSO_ERROR_NULL_POINTER;
+    if (hso_status s = resolve_options(*e, *desc, &out->options); s != HSO_OK) return s;
+    if (hso_status s = check_image(*image, &out->stride); s != HSO_OK) return s;
+    const ByteSpan pixels = image_span(image->pixels, out->stride, image->width, image->height,
+                                       pixel_bytes(hso_pixel_format(enum_bits(image->format))));
+    if (pixels.overlaps(ByteSpan::of(e->base, e->layout.total)) || pixels.overlaps(voxel_span(e->config.volume)))
+        return HSO_ERROR_OVERLAP;
+    out->space = make_ray_space(e->config.volume);
+    if (hso_status s = resolve_clipping(*desc, e->config.volume, &out->space); s != HSO_OK) return s;
+    if (hso_status s = resolve_camera(desc->camera, out->space, image->width, image->height, &out->camera);
+        s != HSO_OK)
+        return s;
+    if (!e->tf.set) return HSO_ERROR_NO_TRANSFER_FUNCTION;
+    out->footprint = footprint(out->camera, out->space);
+    out->float_pixels = enum_bits(image->format) == HSO_FORMAT_RGBA32F;
+    bake_for_step(e, out->options.step);
+    if (out->options.preintegrate) bake_segments_for_step(e, out->options.step);
+    // The distance map holds what one classification may skip: rebuilt when the other asks.
+    if (out->options.accel == HSO_ACCEL_DISTANCE_MAP && e->dm_segments != out->options.preintegrate)
+        build_distance_map(e, out->options.preintegrate);
+    out->setup = RenderSetup{};
+    fill_setup(*e, out->options, &out->setup);
+    if (desc->accelerator == HSO_ACCEL_DEFAULT && out->options.projection != Projection::Composite &&
+        !projection_pays(out->setup))
+        out->options.accel = HSO_ACCEL_NONE;
+    out->lane_octree = lane_octree(out->setup);
+    build_ray_bounds(*e, *out, &out->bounds);
+    for (uint32_t w = 0; w < e->config.workers; ++w) e->scratch(w)->counters = WorkerCounters{};
+    return HSO_OK;
+}
+
+void sum_counters(const Engine &e, uint64_t rays, hso_render_stats *stats) {
+    WorkerCounters c{};
+    for (uint32_t w = 0; w < e.config.workers; ++w) c += e.scratch(w)->counters;
+    hso_render_stats s{};
+    s.rays = rays;
+    s.rays_hit = c.rays_hit;
+    s.lattice_points = c.lattice_points;
+    s.samples = c.samples;
+    s.node_visits = c.node_visits;
+    s.level_shifts_down = c.shifts_down;
+    s.level_shifts_up = c.shifts_up;
+    s.leaps = c.leaps;
+    s.skipped = c.skipped;
+    s.runs = c.runs;
+    s.terminated = c.terminated;
+    *stats = s;
+}
+
+// After the workers are done: whether the render stopped early (a stopped render's image is
+// the background everywhere, so what it holds never depends on how far the workers got).
+hso_status stopped(const Engine &e, const PreparedRender &pr, const RenderControl &control, const hso_image *image,
+                   hso_render_stats *stats) {
+    const uint32_t stop = control.stop.load(std::memory_order_relaxed);
+    hso_status s = HSO_OK;
+    if (control.max_samples) {  // decided on the exact total: the same for every schedule
+        WorkerCounters c{};
+        for (uint32_t w = 0; w < e.config.workers; ++w) c += e.scratch(w)->counters;
+        if ((stop & kStopOverBudget) || c.samples > control.max_samples) s = HSO_ERROR_WORK_LIMIT;
+    }
+    if (s == HSO_OK && (stop & kStopCancelled)) s = HSO_ERROR_CANCELLED;
+    if (s == HSO_OK) return s;
+    clear_rect(pr, PixelRect{0, 0, image->width, image->height}, static_cast<unsigned char *>(image->pixels));
+    if (stats) *stats = hso_render_stats{};
+    return s;
+}
+
+hso_status render_image(Engine *e, const hso_render_desc *desc, const hso_image *image,
+                        hso_render_stats *stats) {
+    const uint64_t start = platform::clock_ns();
+    PreparedRender pr;
+    if (hso_status s = prepare_render(e, desc, image, &pr); s != HSO_OK) return s;
+    const RenderOptions &o = pr.options;
+    TileJob job{};
+    job.engine = e;
+    job.prepared = &pr;
+    job.function = tile_function(o);
+    job.lanes = lane_tile(*e, pr);
+    job.rays = e->kernel->rays;
+    job.integrate = integrator(*e, o);
+    job.across = integrator_across(*e, o);
+    job.pixels = static_cast<unsigned char *>(image->pixels);
+    job.grid = TileGrid::of(image->width, image->height);
+    RenderControl control{desc->cancel, desc->max_samples, {0}, {0}};
+    pr.control = &control;
+    if (control.cancel && __atomic_load_n(control.cancel, __ATOMIC_RELAXED) != 0) control.stop = kStopCancelled;
+    jobs_run(&e->jobs, render_tile, &job, job.grid.count);
+    if (hso_status s = stopped(*e, pr, control, image, stats); s != HSO_OK) return s;
+    if (stats) {
+        sum_counters(*e, uint64_t(image->width) * image->height, stats);
+        stats->nanoseconds = platform::clock_ns() - start;
+    }
+    return HSO_OK;
+}
+
+}  // namespace hso

@@ -1,0 +1,378 @@
+// Cameras and ray set-up: see camera.h.
+#include "setup/camera.h"
+
+#include <cmath>
+
+#include "base/defaults.h"
+
+namespace hso {
+namespace {
+
+struct V3 {
+    double x, y, z;
+};
+V3 v3(const float a[3]) { return {a[0], a[1], a[2]}; }
+V3 sub(V3 a, V3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+V3 add(V3 a, V3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+V3 scale(V3 a, double s) { return {a.x * s, a.y * s, a.z * s}; }
+double dot(V3 a, V3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+V3 cross(V3 a, V3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+double length(V3 a) { return std::sqrt(dot(a, a)); }
+bool finite3(const float a[3]) { return std::isfinite(a[0]) && std::isfinite(a[1]) && std::isfinite(a[2]); }
+bool zero3(const float a[3]) { return a[0] == 0.0f && a[1] == 0.0f && a[2] == 0.0f; }
+// One axis of a slab test: narrows [t0, t1] to where o + d t lies in [lo, hi]; a ray parallel
+// to the slab (d == 0) and outside it gets t1 = -1. ray_lanes.h does the same in lanes.
+void clip_to_slab(double lo, double hi, double o, double d, double *t0, double *t1) {
+    if (d == 0.0) {
+        if (o < lo || o > hi) *t1 = -1.0;
+        return;
+    }
+    double ta = (lo - o) / d, tb = (hi - o) / d;
+    if (ta > tb) {
+        const double swap = ta;
+        ta = tb;
+        tb = swap;
+    }
+    *t0 = ta > *t0 ? ta : *t0;
+    *t1 = tb < *t1 ? tb : *t1;
+}
+// World and volume frame (hso.h, ORIENTATION): the direction matrix D and its transpose.
+V3 volume_vector(const RaySpace &s, V3 w) {
+    const double(*d)[3] = s.direction;
+    return {d[0][0] * w.x + d[1][0] * w.y + d[2][0] * w.z, d[0][1] * w.x + d[1][1] * w.y + d[2][1] * w.z,
+            d[0][2] * w.x + d[1][2] * w.y + d[2][2] * w.z};
+}
+V3 world_point(const RaySpace &s, V3 v) {
+    const double(*d)[3] = s.direction;
+    return {s.origin[0] + d[0][0] * v.x + d[0][1] * v.y + d[0][2] * v.z,
+            s.origin[1] + d[1][0] * v.x + d[1][1] * v.y + d[1][2] * v.z,
+            s.origin[2] + d[2][0] * v.x + d[2][1] * v.y + d[2][2] * v.z};
+}
+// BRICKS in hso.h: the lattice points k = first .. end - 1 of a ray (lattice point 0 at e, `length`
+// further the last) that lie in the brick's half-open box. Each face gives a bound on k from the
+// u where the ray crosses it; a face two bricks share gives both of them the same u (the same
+// double expression), and one takes k >= its bound where the other takes k < it, so every point
+// lies in exactly one brick.
+void brick_points(const RaySpace &s, const double e[3], const double d[3], double step, double length,
+                  int64_t *first, int64_t *end) {
+    double k_lo = 0.0, k_hi = std::floor(length / step) + 1.0;  // k in [k_lo, k_hi)
+    for (int a = 0; a < 3; ++a) {
+        const double lo = s.own_lo[a], hi = s.own_hi[a];
+        if (d[a] == 0.0) {
+            if (e[a] < lo || e[a] > hi || (e[a] == hi && !s.own_hi_closed[a])) k_hi = k_lo;
+            continue;
+        }
+        const double at_lo = (lo - e[a]) / d[a] / step, at_hi = (hi - e[a]) / d[a] / step;
+        if (d[a] > 0.0) {  // in through lo (closed), out through hi
+            k_lo = std::fmax(k_lo, -std::floor(-at_lo));
+            k_hi = std::fmin(k_hi, s.own_hi_closed[a] ? std::floor(at_hi) + 1.0 : -std::floor(-at_hi));
+        } else {  // in through hi, out through lo (closed)
+            k_lo = std::fmax(k_lo, s.own_hi_closed[a] ? -std::floor(-at_hi) : std::floor(at_hi) + 1.0);
+            k_hi = std::fmin(k_hi, std::floor(at_lo) + 1.0);
+        }
+    }
+    *first = int64_t(k_lo);
+    *end = k_hi > k_lo ? int64_t(k_hi) : int64_t(k_lo);
+}
+
+void store(double out[3], V3 a) {
+    out[0] = a.x;
+    out[1] = a.y;
+    out[2] = a.z;
+}
+
+}  // namespace
+
+RaySpace make_ray_space(const VolumeConfig &v) {
+    RaySpace s{};
+    s.reference = v.spacing[0];
+    s.brick = v.brick;
+    for (int a = 0; a < 3; ++a) {
+        s.lo[a] = -0.5;
+        s.hi[a] = double(v.global_dims[a]) - 0.5;
+        s.own_lo[a] = double(v.owned_first[a]) - 0.5;
+        s.own_hi[a] = double(v.owned_end[a]) - 0.5;
+        s.own_hi_closed[a] = v.owned_end[a] == v.global_dims[a];
+        s.offset[a] = double(v.offset[a]);
+        s.local_hi[a] = double(v.dims[a]) - 0.5;
+        s.spacing[a] = v.spacing[a];
+        s.reference = v.spacing[a] < s.reference ? v.spacing[a] : s.reference;
+        s.origin[a] = v.origin[a];
+        for (int b = 0; b < 3; ++b) s.direction[a][b] = v.direction[a][b];
+    }
+    s.oriented = v.oriented;
+    return s;
+}
+
+hso_status resolve_clipping(const hso_render_desc &d, const VolumeConfig &v, RaySpace *space) {
+    RayClip &c = space->clip;
+    c = RayClip{};
+    if (d.clip_plane_count > HSO_MAX_CLIP_PLANES || d.crop > 1) return HSO_ERROR_INVALID_ARGUMENT;
+    for (uint32_t i = 0; i < d.clip_plane_count; ++i) {
+        const float *p = d.clip_planes[i];
+        if (!finite3(p) || !std::isfinite(p[3]) || zero3(p)) return HSO_ERROR_INVALID_ARGUMENT;
+        // World w = origin + D v, so n . w + d = (D^T n) . v + (n . origin + d); and the volume
+        // frame v = index * spacing, so (D^T n) . v = (D^T n * spacing) . index.
+        V3 n = v3(p);
+        double offset = p[3];
+        if (space->oriented) {
+            offset += dot(n, V3{space->origin[0], space->origin[1], space->origin[2]});
+            n = volume_vector(*space, n);
+        }
+        const double *m = &n.x;
+        for (int a = 0; a < 3; ++a) c.plane[i][a] = m[a] * space->spacing[a];
+        c.plane[i][3] = offset;
+    }
+    c.planes = d.clip_plane_count;
+    for (int a = 0; a < 3; ++a) {
+        c.lo[a] = space->lo[a];
+        c.hi[a] = space->hi[a];
+        if (!d.crop) continue;
+        const uint32_t first = d.crop_box[2 * a], last = d.crop_box[2 * a + 1];
+        if (first > last || last >= v.global_dims[a]) return HSO_ERROR_INVALID_ARGUMENT;
+        c.lo[a] = double(first) - 0.5;
+        c.hi[a] = double(last) + 0.5;
+    }
+    c.active = d.crop || c.planes > 0;
+    return HSO_OK;
+}
+
+bool clip_ray(const RayClip &clip, const double e[3], const double d[3], double step, double *first,
+              double *length) {
+    double u0 = 0.0, u1 = *length;
+    for (int a = 0; a < 3; ++a) clip_to_slab(clip.lo[a], clip.hi[a], e[a], d[a], &u0, &u1);  // the crop box
+    for (uint32_t i = 0; i < clip.planes; ++i) {
+        const double *m = clip.plane[i];
+        const double f0 = m[0] * e[0] + m[1] * e[1] + m[2] * e[2] + m[3];
+        const double fd = m[0] * d[0] + m[1] * d[1] + m[2] * d[2];
+        if (fd == 0.0) {
+            if (f0 < 0.0) u1 = -1.0;  // parallel and outside
+            continue;
+        }
+        const double u = (0.0 - f0) / fd;  // where the ray crosses the plane
+        if (fd > 0.0) u0 = u > u0 ? u : u0;
+        if (fd < 0.0) u1 = u < u1 ? u : u1;
+    }
+    // The first lattice point at or after u0: the lattice does not move (hso.h, CLIPPING).
+    const double k = 0.0 - std::floor((0.0 - u0) / step);
+    *first = k * step;
+    *length = u1 - *first;
+    return u0 <= u1 && *first <= u1;
+}
+
+hso_status resolve_camera(const hso_camera &c, const RaySpace &space, uint32_t width,
+                          uint32_t height, CameraFrame *out) {
+    *out = CameraFrame{};
+    if (!finite3(c.position) || !finite3(c.target) || !finite3(c.up) ||
+        !std::isfinite(c.fov_y_degrees) || !std::isfinite(c.view_height))
+        return HSO_ERROR_INVALID_ARGUMENT;
+    const uint32_t projection = enum_bits(c.projection);
+    if (projection > HSO_PROJECTION_ORTHOGRAPHIC) return HSO_ERROR_INVALID_ENUM;
+    const double fov = c.fov_y_degrees == 0.0f ? kDefaultFovDegrees : c.fov_y_degrees;
+    if (!(fov > 0.0 && fov <= 179.0) || c.view_height < 0.0f) return HSO_ERROR_INVALID_ARGUMENT;
+
+    // The volume's box in its own frame, for the defaults (its centre taken to the world).
+    V3 lo{}, hi{};
+    double *l = &lo.x, *h = &hi.x;
+    for (int a = 0; a < 3; ++a) {
+        l[a] = space.lo[a] * space.spacing[a];
+        h[a] = space.hi[a] * space.spacing[a];
+    }
+    const V3 centre = space.oriented ? world_point(space, scale(add(lo, hi), 0.5)) : scale(add(lo, hi), 0.5);
+    const double diagonal = length(sub(hi, lo));
+
+    V3 eye = v3(c.position), target = v3(c.target), up = v3(c.up);
+    if (zero3(c.position) && zero3(c.target) && zero3(c.up)) {
+        eye = sub(centre, V3{0.0, 0.0, kDefaultCameraDistance * diagonal});
+        target = centre;
+    }
+    V3 forward = sub(target, eye);
+    const double distance = length(forward);
+    // Relative test: position and target must differ by more than float noise at their size.
+    const double size = length(eye) + length(target);
+    if (!(distance > 1e-6 * size) || distance == 0.0) return HSO_ERROR_INVALID_CAMERA;
+    forward = scale(forward, 1.0 / distance);
+    if (zero3(c.up)) up = std::fabs(forward.y) < 0.999 ? V3{0, 1, 0} : V3{0, 0, 1};
+    V3 right = cross(forward, up);
+    const double rl = length(right);
+    if (!(rl > 1e-6 * length(up))) return HSO_ERROR_INVALID_CAMERA;
+    right = scale(right, 1.0 / rl);
+    up = cross(right, forward);
+    if (space.oriented) {  // the frame, built in the world, seen from the volume frame
+        const V3 o{space.origin[0], space.origin[1], space.origin[2]};
+        eye = volume_vector(space, sub(eye, o));
+        forward = volume_vector(space, forward);
+        right = volume_vector(space, right);
+        up = volume_vector(space, up);
+    }
+
+    out->orthographic = projection == HSO_PROJECTION_ORTHOGRAPHIC;
+    store(out->eye, eye);
+    store(out->forward, forward);
+    store(out->right, right);
+    store(out->up, up);
+    const double aspect = double(width) / double(height);
+    if (out->orthographic) {
+        const double view = c.view_height == 0.0f ? diagonal : double(c.view_height);
+        if (!(view > 0.0)) return HSO_ERROR_INVALID_ARGUMENT;
+        out->half_height = 0.5 * view;
+    } else {
+        out->half_height = std::tan(0.5 * fov * 3.14159265358979323846 / 180.0);
+    }
+    out->half_width = out->half_height * aspect;
+    out->width = width;
+    out->height = height;
+    return HSO_OK;
+}
+
+ScreenProjection screen_projection(const CameraFrame &cam, const double near[3]) {
+    ScreenProjection s{};
+    // A point's coordinates in the ray basis: p - eye = along F + sx R + sy U (perspective: the
+    // ray of (sx / along, sy / along); orthographic: the ray of (sx, sy)).
+    const V3 f{cam.forward[0], cam.forward[1], cam.forward[2]}, r{cam.right[0], cam.right[1], cam.right[2]},
+        u{cam.up[0], cam.up[1], cam.up[2]};
+    store(s.rf, cross(r, u));
+    store(s.rr, cross(u, f));
+    store(s.ru, cross(f, r));
+    s.det = dot(f, cross(r, u));
+    s.valid = std::fabs(s.det) > 0.5;
+    s.orthographic = cam.orthographic;
+    V3 eye{cam.eye[0], cam.eye[1], cam.eye[2]};
+    if (cam.orthographic) eye = add(eye, scale(f, dot(sub(V3{near[0], near[1], near[2]}, eye), f)));
+    store(s.eye, eye);
+    s.half_width = cam.half_width;
+    s.half_height = cam.half_height;
+    s.width = cam.width;
+    s.height = cam.height;
+    return s;
+}
+
+bool ScreenProjection::to_pixel(const double p[3], double *x, double *y) const {
+    const V3 v{p[0] - eye[0], p[1] - eye[1], p[2] - eye[2]};
+    const double along = dot(v, V3{rf[0], rf[1], rf[2]}) / det;
+    double sx = dot(v, V3{rr[0], rr[1], rr[2]}) / det, sy = dot(v, V3{ru[0], ru[1], ru[2]}) / det;
+    if (!orthographic) {
+        if (!(along > 1e-9 * length(v))) return false;  // at or behind the eye
+        sx /= along;
+        sy /= along;
+    }
+    *x = (sx / half_width + 1.0) * 0.5 * width - 0.5;
+    *y = (1.0 - sy / half_height) * 0.5 * height - 0.5;
+    return std::isfinite(*x) && std::isfinite(*y);
+}
+
+bool rays_near_ideal(const CameraFrame &cam, const RaySpace &space) {
+    double largest = (cam.half_width + cam.half_height) / space.reference;
+    for (int a = 0; a < 3; ++a) largest += std::fabs(cam.eye[a] / space.spacing[a]) + (space.hi[a] - space.lo[a]);
+    return 256.0 * std::ldexp(largest, -53) < 0.5;
+}
+
+PixelRect footprint(const CameraFrame &cam, const RaySpace &space) {
+    const PixelRect whole{0, 0, cam.width, cam.height};
+    // (A brick's rays are set up on the global lattice; its footprint has always been drawn.)
+    if (!space.brick && !rays_near_ideal(cam, space)) return whole;
+    double centre[3];
+    for (int a = 0; a < 3; ++a) centre[a] = 0.5 * (space.own_lo[a] + space.own_hi[a]) * space.spacing[a];
+    const ScreenProjection screen = screen_projection(cam, centre);
+    if (!screen.valid) return whole;
+    double x_lo = INFINITY, x_hi = -INFINITY, y_lo = INFINITY, y_hi = -INFINITY;
+    for (int corner = 0; corner < 8; ++corner) {
+        double p[3], x, y;
+        for (int a = 0; a < 3; ++a)
+            p[a] = ((corner >> a & 1) ? space.own_hi[a] + 1.0 : space.own_lo[a] - 1.0) * space.spacing[a];
+        if (!screen.to_pixel(p, &x, &y)) return whole;
+        x_lo = std::fmin(x_lo, x), x_hi = std::fmax(x_hi, x);
+        y_lo = std::fmin(y_lo, y), y_hi = std::fmax(y_hi, y);
+    }
+    auto clamp = [](double v, uint32_t n) { return v < 0.0 ? 0u : (v > double(n) ? n : uint32_t(v)); };
+    PixelRect rect{clamp(std::floor(x_lo) - 2.0, cam.width), clamp(std::floor(y_lo) - 2.0, cam.height),
+                   clamp(std::ceil(x_hi) + 3.0, cam.width), clamp(std::ceil(y_hi) + 3.0, cam.height)};
+    if (rect.x1 < rect.x0) rect.x1 = rect.x0;
+    if (rect.y1 < rect.y0) rect.y1 = rect.y0;
+    return rect;
+}
+
+double pixel_jitter(uint32_t x, uint32_t y) {
+    uint32_t h = x * 0x9E3779B1u ^ (y + 0x7F4A7C15u) * 0x85EBCA77u;
+    h ^= h >> 15;
+    h *= 0x2C1B3C6Du;
+    h ^= h >> 12;
+    h *= 0x297A2D39u;
+    h ^= h >> 15;
+    return double(h >> 8) * (1.0 / 16777216.0);
+}
+
+void make_ray(const CameraFrame &cam, const RaySpace &space, uint32_t x, uint32_t y, double step,
+              bool jitter, Ray *out) {
+    const double sx = (2.0 * (x + 0.5) / cam.width - 1.0) * cam.half_width;
+    const double sy = (1.0 - 2.0 * (y + 0.5) / cam.height) * cam.half_height;
+    double origin[3], dir[3];
+    for (int a = 0; a < 3; ++a) {
+        if (cam.orthographic) {
+            origin[a] = cam.eye[a] + sx * cam.right[a] + sy * cam.up[a];
+            dir[a] = cam.forward[a];
+        } else {
+            origin[a] = cam.eye[a];
+            dir[a] = cam.forward[a] + sx * cam.right[a] + sy * cam.up[a];
+        }
+    }
+    const double len = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+    double t0 = 0.0, t1 = INFINITY;
+    double o[3], d[3];
+    for (int a = 0; a < 3; ++a) {
+        out->view[a] = float(dir[a] / len);
+        // Index space; t in reference voxels.
+        o[a] = origin[a] / space.spacing[a];
+        d[a] = dir[a] / len * space.reference / space.spacing[a];
+        if (std::fabs(d[a]) < kTinyDirection) d[a] = 0.0;  // also turns -0 into +0
+        clip_to_slab(space.lo[a], space.hi[a], o[a], d[a], &t0, &t1);
+    }
+    out->count = out->first = out->end = 0;
+    out->pixel = y * cam.width + x;
+    if (jitter) t0 += pixel_jitter(x, y) * step;
+    if (!(t0 <= t1)) return;
+    double e[3];
+    for (int a = 0; a < 3; ++a) {
+        out->dir[a] = float(d[a]);
+        // Clamp the entry into the box: rounding must not put lattice point 0 outside it.
+        e[a] = o[a] + d[a] * t0;
+        e[a] = e[a] < space.lo[a] ? space.lo[a] : (e[a] > space.hi[a] ? space.hi[a] : e[a]);
+    }
+    // The path length through the box, measured from the entry point rather than as t1 - t0:
+    // both of those are distances from the eye, and for an eye ~1e16 voxels away a double's ulp
+    // there is as large as the box, so t1 - t0 could exceed the box's diagonal several times
+    // over (lattice points far outside the box, sampling the clamped edge voxels). From the
+    // entry, which lies in the box, the exit is exact to a few ulps of the box's size.
+    double length = t1 - t0;
+    for (int a = 0; a < 3; ++a) {
+        if (d[a] == 0.0) continue;
+        const double exit = ((d[a] > 0.0 ? space.hi[a] : space.lo[a]) - e[a]) / d[a];
+        length = exit < length ? exit : length;
+    }
+    length = length > 0.0 ? length : 0.0;
+    if (space.clip.active) {  // the entry moves to the first kept lattice point
+        double first;
+        if (!clip_ray(space.clip, e, d, step, &first, &length)) return;
+        for (int a = 0; a < 3; ++a) {
+            e[a] = e[a] + d[a] * first;
+            e[a] = e[a] < space.lo[a] ? space.lo[a] : (e[a] > space.hi[a] ? space.hi[a] : e[a]);
+        }
+    }
+    if (space.brick) {  // the brick's share of the global lattice, in local indices
+        int64_t first, end;
+        brick_points(space, e, d, step, length, &first, &end);
+        if (end <= first) return;
+        for (int a = 0; a < 3; ++a) {
+            double local = e[a] + d[a] * (double(first) * step) - space.offset[a];
+            local = local < -0.5 ? -0.5 : (local > space.local_hi[a] ? space.local_hi[a] : local);
+            out->entry[a] = float(local);
+        }
+        out->count = out->end = end - first;
+        return;
+    }
+    for (int a = 0; a < 3; ++a) out->entry[a] = float(e[a]);
+    const double points = std::floor(length / step) + 1.0;
+    out->count = out->end = int64_t(points);
+}
+
+}  // namespace hso

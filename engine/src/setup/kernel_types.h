@@ -1,0 +1,61 @@
+// The contract between the set-up and the kernels: the types of the functions a kernel table
+// holds (kernel/kernel.h) and that the traversals and integrators are written against, so that
+// traverse/ and integrate/ never include the table itself.
+#pragma once
+
+#include <cstdint>
+
+#include "base/counters.h"
+#include "base/ray.h"
+#include "base/run.h"
+#include "hso/hso.h"
+#include "setup/render_setup.h"
+
+namespace hso {
+
+// Voxel types in table order.
+enum class VoxelKind : uint32_t { Uint8, Uint16, Int16, Float32, Count };
+
+// The table row of voxel type T (for kernels that borrow another level's copy of a function).
+template <class T>
+constexpr VoxelKind voxel_kind_of() {
+    return __is_same(T, float) ? VoxelKind::Float32
+           : sizeof(T) == 1    ? VoxelKind::Uint8
+           : T(-1) < T(0)      ? VoxelKind::Int16
+                               : VoxelKind::Uint16;
+}
+
+// integrate_run() (integrate.h) of one level, voxel type and shading: samples and composites the
+// points of `run` in order; true when the ray terminated, with *stop = the terminating point.
+using IntegrateRun = bool (*)(const RenderSetup &rs, const Ray &ray, Run run, RayAccum &acc,
+                              WorkerCounters &counters, int64_t *stop);
+
+struct RayBatch;
+
+// integrate_batch() (integrate_batch.h) of one level, voxel type and shading: the runs of up to
+// W rays at once, one per lane (plain classification at the SIMD levels; nullptr elsewhere).
+using IntegrateBatch = void (*)(const RenderSetup &rs, RayBatch &batch);
+
+// The integrators of a kernel table (kernel/kernel.h), by row.
+enum class IntegratorKind : uint32_t { Segments, Extreme, Labels };
+
+// The scalar kernel's integrator of `kind` for voxel type `type` and `variant` (the row's second
+// index: shading, or MinIP for projections). The SIMD integrators hand it the runs too long for
+// their lanes (the same bits), so no scalar copy of an integrator is compiled with their
+// instruction set (kernel_isolation). Defined with the tables (kernel/simd_level.cpp).
+IntegrateRun scalar_integrator(IntegratorKind kind, VoxelKind type, uint32_t variant);
+
+constexpr uint32_t kTileSize = 16;   // pixels per side of the square tiles the workers take
+
+// Pixels [x0, x1) x [y0, y1) of the image.
+// make_ray() for pixels (x0 + i, y), i = 0 .. n - 1, into out[i] (n <= kTileSize); the SIMD
+// levels compute several at once (ray_lanes.h), bit for bit as make_ray does.
+using RowRays = void (*)(const PreparedRender &pr, uint32_t x0, uint32_t n, uint32_t y, Ray *out);
+
+// A tile of pixels through a traversal that runs many rays at once, one per lane
+// (traverse_octree_lanes.h); `pixels` is the image's first row. With `batch` (not nullptr) the
+// lanes' runs are sampled across rays by it, else one ray at a time by `integrate`.
+using LaneTile = void (*)(const PreparedRender &pr, PixelRect rect, unsigned char *pixels, IntegrateRun integrate,
+                          IntegrateBatch batch, WorkerCounters &counters);
+
+}  // namespace hso

@@ -1,0 +1,86 @@
+// HSO_ACCEL_DISTANCE_MAP, the paper's comparison method A, as a source of runs (run.h): every
+// cell stores (a lower bound of) the Euclidean distance from its centre to the centre of the
+// nearest non-transparent cell; 0 marks a cell that must be sampled. A ray leaps by what that
+// distance guarantees; points where it cannot leap join the run being built.
+#pragma once
+
+#include "base/counters.h"
+#include "base/octree_index.h"
+#include "base/run.h"
+#include "octree/leap.h"
+#include "setup/render_setup.h"
+
+namespace hso {
+
+// Half the diagonal of a cell: the farthest a point that maps to a cell lies from its centre
+// (positions are clamped into [0, dim - 1] first, see below).
+constexpr float kHalfCellDiagonal = 0.8660254f;
+
+// How far (index units, margin deducted) a ray may travel from p, which lies in cell c whose
+// map value is d > 0, while every point it reaches maps to a transparent cell. Clamping
+// positions into [0, dim - 1] never lengthens a path and does not change their cells, so it
+// measures from the clamped position: every point within the reach of it maps to a cell whose
+// centre is closer to c's than d, hence transparent. May be <= 0 (no leap).
+HSO_INLINE float ball_reach(const RenderSetup &rs, const float p[3], const int32_t c[3], uint8_t d) {
+    float off2 = 0.0f;
+    for (int a = 0; a < 3; ++a) {
+        float q = p[a] < 0.0f ? 0.0f : p[a];
+        q = q > float(rs.volume.dim[a] - 1) ? float(rs.volume.dim[a] - 1) : q;
+        const float o = q - (float(c[a]) + 0.5f);
+        off2 += o * o;
+    }
+    return float(d) - __builtin_sqrtf(off2) - kHalfCellDiagonal - rs.margin;
+}
+
+struct DistanceMapRuns {
+    const RenderSetup &rs;
+    const Ray &ray;
+    const LeapRay lr;
+    int64_t k = 0;
+    float pending_reach = -1.0f;  // > 0: a leap found after the last run, not yet taken
+
+    HSO_INLINE DistanceMapRuns(const RenderSetup &setup, const Ray &r, const RayAccum &)
+        : rs(setup), ray(r), lr(make_leap_ray(r, setup.step)) {}
+
+    HSO_INLINE bool next(Run &run, WorkerCounters &counters) {
+        if (pending_reach > 0.0f) {
+            leap(pending_reach, counters);
+            pending_reach = -1.0f;
+        }
+        const int32_t *dim = rs.volume.dim;
+        int64_t begin = -1;
+        while (k < ray.count) {
+            float p[3];
+            lattice_position(ray, k, rs.step, p);
+            const int32_t c[3] = {cell_of(p[0], dim[0]), cell_of(p[1], dim[1]), cell_of(p[2], dim[2])};
+            ++counters.node_visits;
+            const uint8_t d = rs.distance_map[c[0] + int64_t(dim[0]) * (c[1] + int64_t(dim[1]) * c[2])];
+            const float reach = d != 0 ? ball_reach(rs, p, c, d) : 0.0f;
+            if (reach > 0.0f) {
+                if (begin >= 0) {  // the run ends here; leap once it has been sampled
+                    pending_reach = reach;
+                    run = Run{begin, k};
+                    return true;
+                }
+                leap(reach, counters);
+                continue;
+            }
+            if (begin < 0) begin = k;
+            ++k;
+            if (k - begin >= kRunPoints) break;
+        }
+        if (begin < 0) return false;
+        run = Run{begin, k};
+        return true;
+    }
+
+   private:
+    HSO_INLINE void leap(float reach, WorkerCounters &counters) {
+        const int64_t n = leap_points(lr, reach * lr.inv_length, k, ray.count);
+        k += n;
+        ++counters.leaps;
+        counters.skipped += uint64_t(n);
+    }
+};
+
+}  // namespace hso

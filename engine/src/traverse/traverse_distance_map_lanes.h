@@ -1,0 +1,112 @@
+// The distance-map traversal of traverse_distance_map.h for W rays at once, one ray per lane
+// (the SIMD kernels only; the shared machinery is lane_rays.h). A step advances every live lane
+// by one map lookup (a gather of the byte of its lattice point's cell), by the leap its last run
+// made wait, or notes that its lattice has ended. Each lane performs DistanceMapRuns::next()'s
+// operations in its order, so leaps, runs and counters are the scalar traversal's.
+// The map is indexed with 32-bit lanes: volumes of 2^31 cells or more use the scalar traversal
+// (render.cpp, lane_tile).
+#pragma once
+
+#include <cstdint>
+
+#include "traverse/lane_rays.h"
+#include "traverse/trace.h"
+#include "traverse/traverse_distance_map.h"
+
+namespace hso {
+
+template <class L>
+struct DistanceMapLanes : LaneRays<L, DistanceMapLanes<L>> {
+    using F = typename L::F;
+    using I = typename L::I;
+    using M = typename L::M;
+    static constexpr int W = L::W;
+    using B = LaneRays<L, DistanceMapLanes<L>>;
+
+    alignas(64) float inv_length[B::kLanes];
+
+    HSO_INLINE DistanceMapLanes(const PreparedRender &p, IntegrateRun f, IntegrateBatch across, unsigned char *px,
+                                WorkerCounters &c, PixelRect r)
+        : B(p, f, across, px, c, r) {}
+
+    HSO_INLINE void start(int j, const LeapRay &leap) { inv_length[j] = leap.inv_length; }
+    HSO_INLINE void save(int, int32_t *) const {}   // no state of its own beyond the ray's
+    HSO_INLINE void restore(int j, const int32_t *, const LeapRay &leap) { start(j, leap); }
+
+    HSO_INLINE void trace_scalar(LaneRay &lr, WorkerCounters &counters) {
+        DistanceMapRuns source(this->rs, lr.ray, lr.acc);
+        trace_ray(this->rs, lr.ray, source, this->integrate, lr.acc, counters);
+    }
+
+    HSO_INLINE void add_counters(const int32_t *) {}
+
+    // ball_reach(): how far every lane may travel from p (cell c, map value d).
+    HSO_INLINE F ball_reach_lanes(const F p[3], const I c[3], I d) const {
+        F off2 = L::set(0.0f);
+        for (int a = 0; a < 3; ++a) {
+            const F edge = L::set(float(this->rs.volume.dim[a] - 1));
+            F q = select(p[a] < L::set(0.0f), L::set(0.0f), p[a]);
+            q = select(q > edge, edge, q);
+            const F o = q - (to_float(c[a]) + L::set(0.5f));
+            off2 = off2 + o * o;
+        }
+        return to_float(d) - sqrt(off2) - L::set(kHalfCellDiagonal) - L::set(this->rs.margin);
+    }
+
+    // One step of every live lane (see OctreeLanes::step). Returns false when no lane has a ray.
+    HSO_INLINE bool step(int o, uint32_t *runs, uint32_t *ended_lanes) {
+        const M alive_m = L::loadi(B::alive + o) == L::seti(1);
+        if (bits(alive_m) == 0) return false;
+        I kk = L::loadi(B::k + o), bg = L::loadi(B::begin + o), vis = L::loadi(B::visits + o), lps = L::loadi(B::leaps + o);
+        const I cnt = L::loadi(B::count + o);
+        F pend = L::load(B::pending + o);
+
+        const auto [leaping, ended, testing] = B::phases(alive_m, kk, cnt, pend);
+
+        F p[3];
+        I c[3];
+        this->point(o, kk, p, c);
+        const int32_t *dim = this->rs.volume.dim;
+        const I cell = c[0] + L::seti(dim[0]) * (c[1] + L::seti(dim[1]) * c[2]);
+        const I d = L::gather(this->rs.distance_map, zero_outside(testing, cell)) & L::seti(0xff);
+        vis = increment_where(testing, vis);
+        const F reach = select(d == L::seti(0), L::set(0.0f), ball_reach_lanes(p, c, d));
+
+        const M found = testing & (reach > L::set(0.0f));
+        const M run_waits = found & !(bg < L::seti(0));    // the run ends here; leap after it
+        const M leap_now = (found & (bg < L::seti(0))) | leaping;
+        if (bits(leap_now)) {
+            const F t = select(leaping, pend, reach) * L::load(inv_length + o);
+            kk = add_where(leap_now, kk, this->leap_points_lanes(t, kk, cnt));
+            lps = increment_where(leap_now, lps);
+        }
+        pend = select(leaping, L::set(-1.0f), select(run_waits, reach, pend));
+
+        // A point the map cannot leap over joins the run.
+        const M visible = testing & !found;
+        const I run_stop = kk;
+        bg = select(visible & (bg < L::seti(0)), kk, bg);
+        kk = increment_where(visible, kk);
+        const M full = visible & !(kk - bg < L::seti(int32_t(kRunPoints)));
+
+        L::storei(B::k + o, kk);
+        L::storei(B::begin + o, bg);
+        L::storei(B::visits + o, vis);
+        L::storei(B::leaps + o, lps);
+        L::store(B::pending + o, pend);
+        L::storei(B::run_end + o, select(run_waits, run_stop, kk));
+        *runs = bits(run_waits | full);
+        *ended_lanes = bits(ended);
+        return true;
+    }
+};
+
+// The kernel entry (kernel.h, LaneTile): a tile of pixels through DistanceMapLanes.
+template <class L>
+void render_rect_distance_map_lanes(const PreparedRender &pr, PixelRect rect, unsigned char *pixels,
+                                    IntegrateRun integrate, IntegrateBatch across, WorkerCounters &counters) {
+    DistanceMapLanes<L> lanes(pr, integrate, across, pixels, counters, rect);
+    lanes.run_tile();
+}
+
+}  // namespace hso

@@ -1,0 +1,305 @@
+// The octree traversal of traverse_octree.h for W rays at once, one ray per lane (the SIMD
+// kernels only; the machinery every traversal across rays shares is lane_rays.h). A step
+// advances every live lane by one octant test at its level (C, then H where H's leap would be
+// the longer one), by the leap its last run made wait, or notes that its lattice has ended;
+// nodes come by gathers through the per-level tables of octree_lanes.h. Each lane performs
+// OctreeRuns::next()'s operations in its order, so leaps, level shifts, runs and counters are
+// the scalar traversal's.
+//
+// Lane arithmetic is 32-bit: rays of more than kMaxLaneRay lattice points go through the scalar
+// traversal inside the lane loop, and octrees whose nodes do not fit 31-bit byte offsets
+// (LaneOctree::usable) through the scalar tile loop (render.cpp).
+#pragma once
+
+#include <cstdint>
+
+#include "traverse/lane_rays.h"
+#include "traverse/trace.h"
+#include "traverse/traverse_octree.h"
+
+namespace hso {
+
+template <class L, bool Skewed, bool Exact>
+struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
+    using F = typename L::F;
+    using I = typename L::I;
+    using M = typename L::M;
+    static constexpr int W = L::W;
+    static constexpr int N = LaneRays<L, OctreeLanes>::kLanes;
+
+    const LaneOctree &tree;
+    // The octree traversal's own lane state.
+    alignas(64) int32_t level[N], shifts_down[N], shifts_up[N];
+    alignas(64) float inv_abs_dir[3][N], never[3][N], sign[3][N], inv_max_abs[N];
+    alignas(64) int32_t upper[3][N];
+    alignas(64) int32_t skipped_interval[N];   // OctreeRuns::skipped_interval
+
+    HSO_INLINE OctreeLanes(const PreparedRender &p, IntegrateRun f, IntegrateBatch across, unsigned char *px,
+                           WorkerCounters &c, PixelRect r)
+        : LaneRays<L, OctreeLanes>(p, f, across, px, c, r), tree(p.lane_octree) {}
+
+    HSO_INLINE void start(int j, const LeapRay &leap) {
+        const int32_t own[kOwnState] = {int32_t(this->rs.top), 0, 0, -1};
+        restore(j, own, leap);
+    }
+
+    HSO_INLINE void save(int j, int32_t own[kOwnState]) const {
+        own[0] = level[j];
+        own[1] = shifts_down[j];
+        own[2] = shifts_up[j];
+        own[3] = skipped_interval[j];
+    }
+
+    HSO_INLINE void restore(int j, const int32_t own[kOwnState], const LeapRay &leap) {
+        for (int a = 0; a < 3; ++a) {
+            inv_abs_dir[a][j] = leap.inv_abs_dir[a];
+            never[a][j] = leap.never[a];
+            sign[a][j] = leap.sign[a];
+            upper[a][j] = leap.upper[a];
+        }
+        inv_max_abs[j] = leap.inv_max_abs;
+        level[j] = own[0];
+        shifts_down[j] = own[1];
+        shifts_up[j] = own[2];
+        skipped_interval[j] = own[3];
+    }
+
+    HSO_INLINE void trace_scalar(LaneRay &lr, WorkerCounters &counters) {
+        OctreeRuns<Skewed, Exact, true> source(this->rs, lr.ray, lr.acc);  // rare: one copy for any mode
+        trace_ray(this->rs, lr.ray, source, this->integrate, lr.acc, counters);
+    }
+
+    HSO_INLINE void add_counters(const int32_t own[kOwnState]) {
+        this->totals.shifts_down += uint64_t(own[1]);
+        this->totals.shifts_up += uint64_t(own[2]);
+    }
+
+    // The C (or H) node of the octant at `lv` whose index per axis is (i, j, kk): true if the
+    // traversal may skip it (skippable(): transparent, or, for projections, unable to beat the
+    // lane's extreme: `limit` as projection_limit() gives it). *node_key (if given) receives
+    // the node as lo | hi << 8.
+    HSO_INLINE M node_empty(M active, const int32_t *n0, const int32_t *n1, const int32_t *offset, I lv, I i, I jj,
+                            I kk, const uint64_t *bits, I limit, I *node_key = nullptr) const {
+        const I idx = lv - L::seti(1);
+        const I linear = i + L::lookup16(n0, idx) * (jj + L::lookup16(n1, idx) * kk);
+        const I byte = zero_outside(active, L::lookup16(offset, idx) + linear + linear);
+        const I key = L::gather(tree.nodes, byte) & L::seti(0xffff);   // lo | hi << 8
+        if (node_key) *node_key = key;
+        M empty;
+        if (this->rs.projection == Projection::Composite && this->rs.visible_intervals >= 0) {
+            // Transparent: [lo, hi] meets no visible interval (no second gather after the node's).
+            const I lo = key & L::seti(0xff), hi = shift_right_logical(key, 8);
+            empty = !(hi < lo);
+            for (int32_t v = 0; v < this->rs.visible_intervals; ++v)
+                empty = empty & ((hi < L::seti(this->rs.visible_lo[v])) | (lo > L::seti(this->rs.visible_hi[v])));
+        } else if (this->rs.projection == Projection::Composite) {
+            const I word = L::gather(bits, shift_right_logical(key, 5) * L::seti(4));
+            empty = (shift_right_logical(word, key & L::seti(31)) & L::seti(1)) == L::seti(1);
+        } else {  // MIP: hi <= bound; MinIP: lo >= bound, as 255 - lo <= 255 - bound
+            const bool maximum = this->rs.projection == Projection::Maximum;
+            const I bin = maximum ? shift_right_logical(key, 8) : L::seti(255) - (key & L::seti(0xff));
+            empty = !(bin > limit);
+        }
+        return active & empty;
+    }
+
+    // The lanes' bounds (RayAccum::bound) as node_empty() compares them.
+    HSO_INLINE I projection_limit(int o) const {
+        const I bound = L::loadi(this->bound + o);
+        return this->rs.projection == Projection::Minimum ? L::seti(255) - bound : bound;
+    }
+
+    // octant_reach<true>(): the ray's exit from the octant whose first cells are `first`.
+    HSO_INLINE F exact_reach(int o, const F p[3], const I first[3], I width) const {
+        constexpr float kFar = 1e9f;
+        F t = L::set(__builtin_inff());
+        for (int a = 0; a < 3; ++a) {
+            const I face = first[a] + width * L::loadi(upper[a] + o);
+            const M low = face < L::seti(1), high = face > L::seti(this->rs.volume.dim[a] - 1);
+            const F at = select(low, L::set(-kFar), select(high, L::set(kFar), to_float(face)));
+            const F gap = (at - p[a]) * L::load(sign[a] + o) - L::set(this->rs.margin);
+            const F ta = max(gap, L::set(0.0f)) * L::load(inv_abs_dir[a] + o) + L::load(never[a] + o);
+            t = min(ta, t);
+        }
+        return t;
+    }
+
+    // octant_reach<false>(): the paper's template.
+    HSO_INLINE F template_reach(int o, M active, const I c[3], const I first[3], I lv) const {
+        const I base = zero_outside(active, L::lookup16(tree.template_offset, lv - L::seti(1)));
+        I d;
+        for (int a = 0; a < 3; ++a) {
+            const I off = base + (c[a] - first[a]) * L::seti(2);
+            const I da = L::gather(tree.templates, zero_outside(active, off)) & L::seti(0xffff);
+            d = a == 0 ? da : min(da, d);
+        }
+        const F reach = to_float(d) * L::set(0.1f) - L::set(this->rs.margin);
+        return select(reach > L::set(0.0f), reach * L::load(inv_max_abs + o), L::set(0.0f));
+    }
+
+    template <bool E>
+    HSO_INLINE F reach_of(int o, M active, const F p[3], const I c[3], const I first[3], I lv) const {
+        if (E) return exact_reach(o, p, first, shift_left(L::seti(1), lv));
+        return template_reach(o, active, c, first, lv);
+    }
+
+    // One step of every live lane of the group at lane o. Returns false when none has a ray.
+    HSO_INLINE bool step(int o, uint32_t *runs, uint32_t *ended_lanes) {
+        using B = LaneRays<L, OctreeLanes>;
+        int32_t *k = B::k + o, *alive = B::alive + o, *begin = B::begin + o, *visits = B::visits + o,
+                *leaps = B::leaps + o, *count = B::count + o, *run_end = B::run_end + o;
+        int32_t *level = this->level + o, *shifts_down = this->shifts_down + o, *shifts_up = this->shifts_up + o,
+                *skipped_interval = this->skipped_interval + o;
+        float *pending = B::pending + o;
+        const M alive_m = L::loadi(alive) == L::seti(1);
+        if (bits(alive_m) == 0) return false;
+        I kk = L::loadi(k), lv = L::loadi(level), bg = L::loadi(begin), vis = L::loadi(visits),
+          sdown = L::loadi(shifts_down), sup = L::loadi(shifts_up), lps = L::loadi(leaps);
+        const I cnt = L::loadi(count);
+        F pend = L::load(pending);
+        const I top = L::seti(int32_t(this->rs.top)), one = L::seti(1);
+        const I bnd = projection_limit(o);
+
+        const auto [leaping, ended, testing] = B::phases(alive_m, kk, cnt, pend);
+
+        F p[3];
+        I c[3];
+        this->point(o, kk, p, c);
+
+        // Octant tests at the lane's level (cases 1-4 of the paper's Table 1).
+        const uint64_t *bits64 = this->rs.transparent.words;
+        I empty_key;  // the empty octant's node, where one is found
+        M c_empty = node_empty(testing, tree.c_n0, tree.c_n1, tree.c_offset, lv, shift_right_arithmetic(c[0], lv),
+                               shift_right_arithmetic(c[1], lv), shift_right_arithmetic(c[2], lv), bits64, bnd, &empty_key);
+        vis = increment_where(testing, vis);
+        if (this->rs.resume == HSO_RESUME_CLIMB) {
+            M climbing = c_empty & (lv < top);
+            while (bits(climbing)) {
+                const I up = lv + one;
+                const M parent_empty = node_empty(climbing, tree.c_n0, tree.c_n1, tree.c_offset, up,
+                                                  shift_right_arithmetic(c[0], up), shift_right_arithmetic(c[1], up),
+                                                  shift_right_arithmetic(c[2], up), bits64, bnd);
+                vis = increment_where(climbing, vis);
+                lv = increment_where(parent_empty, lv);
+                sup = increment_where(parent_empty, sup);
+                climbing = parent_empty & (lv < top);
+            }
+        }
+        I first[3], leaf_first[3];
+        for (int a = 0; a < 3; ++a) {
+            first[a] = shift_left(shift_right_arithmetic(c[a], lv), lv);
+            leaf_first[a] = c[a] & L::seti(~1);
+        }
+        // Both exits, out of the lane's C octant and out of its leaf, depend only on the point:
+        // computed whatever the node says, they overlap the gather's latency.
+        const F leaf_reach = exact_reach(o, p, leaf_first, L::seti(2));
+        F reach = L::set(-1.0f);
+        if (Exact) {
+            reach = select(c_empty, exact_reach(o, p, first, shift_left(one, lv)), reach);
+        } else if (bits(c_empty)) {
+            reach = select(c_empty, template_reach(o, c_empty, c, first, lv), reach);
+        }
+        if (Skewed) {
+            const I half = shift_left(one, lv - one);
+            M has = testing & (lv > one);
+            I hi[3], hf[3];
+            for (int a = 0; a < 3; ++a) {
+                has = has & !(c[a] < half);
+                hi[a] = shift_right_arithmetic(c[a] - half, lv);
+                hf[a] = shift_left(hi[a], lv) + half;
+            }
+            if (bits(has)) {
+                const F h_reach = reach_of<Exact>(o, has, p, c, hf, lv);
+                const M read = has & (h_reach > reach);
+                if (bits(read)) {
+                    I h_key;
+                    const M h_empty = node_empty(read, tree.h_n0, tree.h_n1, tree.h_offset, lv, hi[0], hi[1], hi[2], bits64, bnd, &h_key);
+                    vis = increment_where(read, vis);
+                    reach = select(h_empty, h_reach, reach);
+                    empty_key = select(h_empty, h_key, empty_key);
+                }
+            }
+        }
+
+        M found = testing & (reach >= L::set(0.0f));
+        // Pre-integration: a point in another transparent interval than the skipped one before
+        // it joins the run (OctreeRuns::next).
+        M forced = found & !found;
+        I si = L::loadi(skipped_interval);
+        if (this->rs.interval_of_bin && bits(found)) {
+            const I bin = empty_key & L::seti(0xff);  // a bin of one interval: the octant is empty
+            I interval = L::seti(-1);
+            if (this->rs.interval_count > 0) {
+                for (int32_t m = 0; m < this->rs.interval_count; ++m)
+                    interval = increment_where(bin > L::seti(this->rs.interval_start[m] - 1), interval);
+            } else {
+                interval = L::gather(this->rs.interval_of_bin, zero_outside(found, bin * L::seti(4)));
+            }
+            forced = found & !(si < L::seti(0)) & !(interval == si);
+            found = found & !forced;
+            si = select(found, interval, select(forced, L::seti(-1), si));
+        }
+        const M run_waits = found & !(bg < L::seti(0));    // the run ends here; leap after it
+        const M leap_now = (found & (bg < L::seti(0))) | leaping;
+        const M descend = testing & !found & !forced & (lv > one);
+        const M leaf = testing & !found & !forced & !(lv > one);
+
+        // Leaps (now, or the one that waited for its run) and visible leaves (every lattice
+        // point of the leaf joins the run): the lanes of each advance by one count of points.
+        const M advance = leap_now | leaf;
+        if (bits(advance)) {
+            F t = select(leaping, pend, reach);
+            t = select(leaf, leaf_reach, t);
+            const I n = this->leap_points_lanes(t, kk, cnt);
+            lps = increment_where(leap_now, lps);
+            if (this->rs.resume == HSO_RESUME_TOP) {
+                sup = add_where(advance, sup, top - lv);
+                lv = select(advance, top, lv);
+            } else if (this->rs.resume == HSO_RESUME_UP_ONE) {
+                const M up = leap_now & (lv < top);
+                lv = increment_where(up, lv);
+                sup = increment_where(up, sup);
+            }
+            si = select(leaf, L::seti(-1), si);
+            bg = select(leaf & (bg < L::seti(0)), kk, bg);
+            kk = add_where(advance, kk, n);
+        }
+        pend = select(leaping, L::set(-1.0f), select(run_waits, reach, pend));
+
+        // Descents.
+        lv = decrement_where(descend, lv);
+        sdown = increment_where(descend, sdown);
+
+        if (bits(forced)) {  // one point joins the run
+            bg = select(forced & (bg < L::seti(0)), kk, bg);
+            kk = increment_where(forced, kk);
+        }
+        // A run is complete where an empty octant ends it (run_waits: those lanes did not move,
+        // so their k is where it ends) or where it reached kRunPoints.
+        const M full = (leaf | forced) & !(kk - bg < L::seti(int32_t(kRunPoints)));
+
+        L::storei(k, kk);
+        L::storei(level, lv);
+        L::storei(begin, bg);
+        L::storei(visits, vis);
+        L::storei(shifts_down, sdown);
+        L::storei(shifts_up, sup);
+        L::storei(leaps, lps);
+        L::storei(skipped_interval, si);
+        L::store(pending, pend);
+        L::storei(run_end, kk);
+        *runs = bits(run_waits | full);
+        *ended_lanes = bits(ended);
+        return true;
+    }
+};
+
+// The kernel entry (kernel.h, LaneTile): a tile of pixels through OctreeLanes.
+template <class L, bool Skewed, bool Exact>
+void render_rect_lanes(const PreparedRender &pr, PixelRect rect, unsigned char *pixels, IntegrateRun integrate,
+                       IntegrateBatch across, WorkerCounters &counters) {
+    OctreeLanes<L, Skewed, Exact> lanes(pr, integrate, across, pixels, counters, rect);
+    lanes.run_tile();
+}
+
+}  // namespace hso
