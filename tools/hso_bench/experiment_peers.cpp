@@ -154,9 +154,9 @@ void run_vtk(const BenchOptions &o, DatasetCache &data, Report &report, Findings
                     curves[0].images[i] = mh.image;
                 }
                 for (size_t i = 0; i < n_extra; ++i) {
-                    hso_render_desc rd = scene_desc(v, false, shade, kExtraConfigs[i].step);
-                    rd.preintegrate = kExtraConfigs[i].preintegrate ? 1 : 0;
                     const Config &c = kExtraConfigs[i];
+                    hso_render_desc rd = scene_desc(v, false, shade, c.step);
+                    rd.preintegrate = c.preintegrate ? 1 : 0;
                     const std::vector<Variant> variant{
                         Variant{c.preintegrate ? pre_engines.at(c.step)->get() : engine.get(), Method::OctreeExact}};
                     const Measurement mh = measure(variant, rd, o.size, o.warmup, o.error_frames)[0];
