@@ -108,21 +108,20 @@ VoxelBox WorkMap::cell_box(uint32_t cx, uint32_t cy, uint32_t cz) const {
     return b;
 }
 
-// GCC 12 with -fsanitize=undefined -fno-sanitize-recover=all at -O2 (CI's sanitizer build)
-// reports two temporaries of its own instrumentation here ("'a.9' is used uninitialized", or
-// "may be", on box.first[a]): a false positive, silenced for this function alone.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
 double WorkMap::box_work(const VoxelBox &box) const {
-    double sum = 0;
-    uint32_t lo[3], hi[3];
+    // The box's faces as plain values, read once.
+    uint32_t first[3], end[3], lo[3], hi[3];
     for (int a = 0; a < 3; ++a) {
-        lo[a] = std::min((box.first[a] ? box.first[a] - 1 : 0) / cell, cells[a] - 1);
-        hi[a] = std::min((box.end[a] + cell - 1) / cell, cells[a]);
+        first[a] = box.first[a];
+        end[a] = box.end[a];
     }
+    for (int a = 0; a < 3; ++a) {
+        const uint32_t below = first[a] > 0 ? (first[a] - 1) / cell : 0, top = cells[a] - 1;
+        const uint32_t above = (end[a] + cell - 1) / cell;
+        lo[a] = below < top ? below : top;
+        hi[a] = above < cells[a] ? above : cells[a];
+    }
+    double sum = 0;
     for (uint32_t z = lo[2]; z < hi[2]; ++z)
         for (uint32_t y = lo[1]; y < hi[1]; ++y)
             for (uint32_t x = lo[0]; x < hi[0]; ++x) {
@@ -133,18 +132,15 @@ double WorkMap::box_work(const VoxelBox &box) const {
                 const VoxelBox cb = cell_box(x, y, z);
                 double f = w;
                 for (int a = 0; a < 3; ++a) {
-                    const double lo = box.first[a] ? box.first[a] - 0.5 : 0.0;
-                    const double hi = box.end[a] < dims[a] ? box.end[a] - 0.5 : double(dims[a]);
-                    const double s = std::max(double(cb.first[a]), lo), e = std::min(double(cb.end[a]), hi);
+                    const double from = first[a] ? first[a] - 0.5 : 0.0;
+                    const double to = end[a] < dims[a] ? end[a] - 0.5 : double(dims[a]);
+                    const double s = std::max(double(cb.first[a]), from), e = std::min(double(cb.end[a]), to);
                     f *= e > s ? (e - s) / double(cb.end[a] - cb.first[a]) : 0.0;
                 }
                 sum += f;
             }
     return sum;
 }
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
 
 BrickLayout split_volume(const uint32_t dims[3], uint32_t count, uint32_t ghosts, const WorkMap *work) {
     if (count == 0) throw ToolError("no bricks asked for");
