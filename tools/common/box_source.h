@@ -48,7 +48,6 @@ class BoxSource {
     bool has_header_ = false;
     uint64_t header_bytes_ = 0;
     VolumeHeader header_;  // has_header_: the samples as the file stores them
-    bool big_endian_ = false;
     uint64_t max_voxels_;  // --max-voxels: the cap on what one box read holds
 };
 
