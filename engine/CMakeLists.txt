@@ -20,8 +20,10 @@ add_library(hso STATIC
   src/build/transfer_function.cpp
   src/kernel/kernel_scalar.cpp
   src/kernel/simd_level.cpp
+  src/render/extreme_setup.cpp
   src/render/ray_bounds_build.cpp
   src/render/render.cpp
+  src/render/render_plan.cpp
   src/api/api.cpp
   src/api/engine_desc.cpp
   $<TARGET_OBJECTS:hso_platform>)

@@ -85,3 +85,40 @@ TEST_CASE("an all-transparent volume maps to 255 everywhere, an all-visible one 
     for (size_t i = 0; i < 300 * 3 * 2; ++i) not_zero += map[i] != 0;
     CHECK(not_zero == 0);
 }
+
+// An engine that keeps pre-integration holds its map beside the plain one, both built when the
+// transfer function is set: a render reads the one for its classification and writes neither,
+// whichever it asked for before.
+TEST_CASE("with pre-integration both maps are built at the transfer function, and renders rebuild neither") {
+    std::mt19937 rng(5);
+    // A slab above the band (x < 6) beside a background below it, with a few voxels anywhere.
+    const Volume v = make_volume(HSO_VOXEL_UINT16, 29, 23, 31, [&](uint32_t x, uint32_t, uint32_t) -> int32_t {
+        const int32_t r = int32_t(rng() % 4000);
+        return rng() % 300 == 0 ? r : x < 6 ? 3000 : 100;
+    });
+    hso_engine_desc d = engine_desc(v, 2, true);
+    d.preintegration = 1;
+    Engine engine(d);
+    REQUIRE(engine.status() == HSO_OK);
+    const hso::Engine &e = *reinterpret_cast<const hso::Engine *>(engine.get());
+    REQUIRE(e.layout.dm_seg_map != 0);
+    // Transparent below and above a band: pre-integration's map skips one interval only, so
+    // the two maps differ.
+    set_table(engine, band_table(0, 4000, 1000, 2000, 1.0f));
+    const size_t cells = size_t(v.dims[0]) * v.dims[1] * v.dims[2];
+    const uint8_t *plain = e.at<const uint8_t>(e.layout.dm_map), *segments = e.at<const uint8_t>(e.layout.dm_seg_map);
+    const std::vector<uint8_t> plain_before(plain, plain + cells), segments_before(segments, segments + cells);
+    CHECK(plain_before == brute_force_map(v, e));
+    CHECK(plain_before != segments_before);
+    hso_render_desc rd{};
+    rd.camera = orbit(v, 30, 20, 1.5, false);
+    rd.accelerator = HSO_ACCEL_DISTANCE_MAP;
+    for (uint32_t preintegrate : {1u, 0u, 1u}) {
+        rd.preintegrate = preintegrate;
+        hso_render_stats stats;
+        render_f32(engine, rd, 24, 24, &stats);
+        CHECK(stats.samples > 0);
+        CHECK(std::vector<uint8_t>(plain, plain + cells) == plain_before);
+        CHECK(std::vector<uint8_t>(segments, segments + cells) == segments_before);
+    }
+}

@@ -91,6 +91,12 @@ TEST_CASE("memory requirements: the parts match the structures' sizes") {
     CHECK(with_dm.distance_map_bytes >= 3ull * 256 * 256 * 128);
     CHECK(with_dm.size > plain.size + 3ull * 256 * 256 * 128);
     CHECK(plain.size % 64 == 0);
+    // Pre-integration keeps a map of its own: one more byte per cell.
+    d.preintegration = 1;
+    hso_memory_requirements both_maps;
+    REQUIRE(hso_engine_memory_requirements(&d, &both_maps) == HSO_OK);
+    CHECK(both_maps.distance_map_bytes >= with_dm.distance_map_bytes + 256ull * 256 * 128);
+    CHECK(both_maps.distance_map_bytes <= with_dm.distance_map_bytes + 256ull * 256 * 128 + 64);
 }
 
 TEST_CASE("two engines in one process render independently on two threads") {

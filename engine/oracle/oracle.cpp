@@ -89,6 +89,23 @@ void dense_walk(const RenderSetup &rs, const Ray &ray, WorkerCounters &counters,
     sink.flush();
 }
 
+// A ray's given runs (the record pass's), clipped to its lattice: the replay's run source.
+struct GivenRuns {
+    const Run *runs;
+    uint64_t count;
+    int64_t points;
+    HSO_INLINE bool next(Run &run, WorkerCounters &) {
+        while (count > 0) {
+            run = *runs++;
+            --count;
+            run.begin = run.begin > 0 ? run.begin : 0;
+            run.end = run.end < points ? run.end : points;
+            if (run.begin < run.end) return true;
+        }
+        return false;
+    }
+};
+
 template <class T, bool Shade, Pass P>
 void oracle_tile(void *raw, uint32_t tile, uint32_t worker) {
     OracleJob &job = *static_cast<OracleJob *>(raw);
@@ -175,10 +192,11 @@ hso_status prepared_call(hso_engine *handle, const hso_render_desc *desc, const 
     BusyFlag busy(e);
     if (!busy.held()) return HSO_ERROR_BUSY;
     PreparedRender pr;
-    if (hso_status s = prepare_render(e, desc, image, &pr); s != HSO_OK) return s;
+    RenderPlan plan;
+    if (hso_status s = prepare_render(e, desc, image, &pr, &plan); s != HSO_OK) return s;
     // The dense passes record what compositing changes: projections have no oracle.
     if (pr.options.projection != Projection::Composite) return HSO_ERROR_INVALID_ARGUMENT;
-    if (hso_status s = body(e, pr); s != HSO_OK) return s;
+    if (hso_status s = body(e, pr, plan); s != HSO_OK) return s;
     if (stats) {
         sum_counters(*e, uint64_t(image->width) * image->height, stats);
         stats->nanoseconds = platform::clock_ns() - start;
@@ -189,7 +207,7 @@ hso_status prepared_call(hso_engine *handle, const hso_render_desc *desc, const 
 // Runs pass P of the oracle over all tiles.
 hso_status run_pass(hso_engine *handle, const hso_render_desc *desc, const hso_image *image, Pass pass,
                     OracleJob *job, hso_render_stats *stats) {
-    return prepared_call(handle, desc, image, stats, [&](Engine *e, const PreparedRender &pr) {
+    return prepared_call(handle, desc, image, stats, [&](Engine *e, const PreparedRender &pr, const RenderPlan &plan) {
         const uint64_t rays = uint64_t(image->width) * image->height;
         if (pass != Pass::Count && job->ray_start[rays] > 0 && !(pass == Pass::Record ? job->runs_out : job->runs_in))
             return HSO_ERROR_NULL_POINTER;
@@ -197,7 +215,7 @@ hso_status run_pass(hso_engine *handle, const hso_render_desc *desc, const hso_i
         job->prepared = &pr;
         job->grid = TileGrid::of(image->width, image->height);
         job->pixels = static_cast<unsigned char *>(image->pixels);
-        job->integrate = integrator(*e, pr.options);
+        job->integrate = plan.integrate;
         jobs_run(&e->jobs, pick_tile(e->config.volume.type, pr.options.shade, pass), job, job->grid.count);
         return HSO_OK;
     });
@@ -268,9 +286,13 @@ void setup_tile(void *raw, uint32_t tile, uint32_t worker) {
 
 // The integrator's stand-in for the kernel's traversal across rays: ends the ray at its
 // recorded stop and counts samples as integrate_run does, without sampling.
-bool stop_at_recorded(const RenderSetup &rs, const Ray &ray, Run run, RayAccum &, WorkerCounters &counters,
+// The stops reach it through the worker's thread (IntegrateRun has no slot for them: the kernels'
+// set-up carries nothing for the benchmark), set by traverse_lanes_tile before the kernel runs.
+thread_local const int64_t *t_recorded_stops = nullptr;
+
+bool stop_at_recorded(const RenderSetup &, const Ray &ray, Run run, RayAccum &, WorkerCounters &counters,
                       int64_t *stop) {
-    const int64_t s = rs.recorded_stops[ray.pixel];
+    const int64_t s = t_recorded_stops[ray.pixel];
     if (s >= run.begin && s < run.end) {
         counters.samples += uint64_t(s + 1 - run.begin);
         *stop = s;
@@ -282,6 +304,7 @@ bool stop_at_recorded(const RenderSetup &rs, const Ray &ray, Run run, RayAccum &
 
 void traverse_lanes_tile(void *raw, uint32_t tile, uint32_t worker) {
     TraversalJob &job = *static_cast<TraversalJob *>(raw);
+    t_recorded_stops = job.stops_in;
     job.lanes(*job.prepared, job.grid.rect(tile), job.pixels, stop_at_recorded, nullptr, job.engine->scratch(worker)->counters);
 }
 
@@ -329,28 +352,27 @@ void traverse_tile(void *raw, uint32_t tile, uint32_t worker) {
     }
 }
 
-// The run source hso_render picks for the resolved options (render.cpp, tile_function).
-JobFunction traversal_for(const RenderOptions &o) {
-    switch (o.accel) {
-        case HSO_ACCEL_NONE: return traverse_tile<NoneRuns>;
-        case HSO_ACCEL_OCTREE: return o.exact ? traverse_tile<OctreeRuns<false, true>> : traverse_tile<OctreeRuns<false, false>>;
-        case HSO_ACCEL_DISTANCE_MAP: return traverse_tile<DistanceMapRuns>;
-        default: return o.exact ? traverse_tile<OctreeRuns<true, true>> : traverse_tile<OctreeRuns<true, false>>;
+// The run source hso_render runs for the plan (render.cpp, tile_function; composite only).
+JobFunction traversal_for(const RenderPlan &p) {
+    switch (p.traversal) {
+        case Traversal::None: return traverse_tile<NoneRuns>;
+        case Traversal::Octree: return p.exact ? traverse_tile<OctreeRuns<false, true>> : traverse_tile<OctreeRuns<false, false>>;
+        case Traversal::DistanceMap: return traverse_tile<DistanceMapRuns>;
+        case Traversal::HalfSkewed: return p.exact ? traverse_tile<OctreeRuns<true, true>> : traverse_tile<OctreeRuns<true, false>>;
     }
+    return traverse_tile<NoneRuns>;
 }
 
 hso_status run_traversal(hso_engine *handle, const hso_render_desc *desc, const hso_image *image,
                          JobFunction fixed, TraversalJob *job, hso_render_stats *stats) {
-    return prepared_call(handle, desc, image, stats, [&](Engine *e, const PreparedRender &prepared) {
-        PreparedRender pr = prepared;
-        pr.setup.recorded_stops = job->stops_in;
+    return prepared_call(handle, desc, image, stats, [&](Engine *e, const PreparedRender &pr, const RenderPlan &plan) {
         job->engine = e;
         job->prepared = &pr;
         job->grid = TileGrid::of(image->width, image->height);
-        job->integrate = integrator(*e, pr.options);
-        job->lanes = lane_tile(*e, pr);
+        job->integrate = plan.integrate;
+        job->lanes = plan.lanes;
         job->pixels = static_cast<unsigned char *>(image->pixels);
-        JobFunction tile = fixed ? fixed : (job->lanes ? traverse_lanes_tile : traversal_for(pr.options));
+        JobFunction tile = fixed ? fixed : (job->lanes ? traverse_lanes_tile : traversal_for(plan));
         jobs_run(&e->jobs, tile, job, job->grid.count);
         return HSO_OK;
     });

@@ -357,7 +357,8 @@ typedef struct hso_engine_desc {
                                     leaf level is 1 (octants 2 cells wide); level l is 2^l wide.
                                     Levels above the one that covers the volume are not built. */
     uint32_t build_distance_map; /* 0 = no; 1 = also build the Euclidean distance map (about
-                                    3 bytes per voxel; rebuilt by every transfer-function change) */
+                                    3 bytes per voxel, 4 with preintegration, which keeps a map
+                                    of its own; rebuilt by every transfer-function change) */
     hso_simd simd;               /* 0 = the widest level the CPU has; a level the CPU lacks gives
                                     HSO_ERROR_SIMD_UNSUPPORTED (from the memory query too) */
     uint32_t preintegration;     /* 0 = no; 1 = also keep the pre-integration table (1 MiB, in

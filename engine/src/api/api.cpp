@@ -14,6 +14,7 @@
 #include "hso_platform/clock.h"
 #include "kernel/kernel.h"
 #include "render/render.h"
+#include "render/render_plan.h"
 
 using namespace hso;
 
@@ -135,6 +136,7 @@ hso_status hso_engine_create(const hso_engine_desc *desc, void *memory, size_t m
     build_half_skewed_octree(e);
     e->skewed_build_ns = platform::clock_ns() - t1;
     build_distance_templates(e);
+    describe_lane_octree(e);
     e->magic = kEngineMagic;
     *out_engine = reinterpret_cast<hso_engine *>(e);
     return HSO_OK;
@@ -159,10 +161,11 @@ hso_status hso_engine_set_transfer_function(hso_engine *engine, const hso_transf
     if (hso_status s = validate_transfer_function(tf); s != HSO_OK) return s;
     const uint64_t t0 = platform::clock_ns();
     store_transfer_function(e, tf);
+    decide_projection_traversals(e);
     const uint64_t t1 = platform::clock_ns();
     e->tf_ns = t1 - t0;
     if (e->config.distance_map) {
-        build_distance_map(e, false);
+        build_distance_maps(e);
         e->dm_ns = platform::clock_ns() - t1;
     }
     return HSO_OK;

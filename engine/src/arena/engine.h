@@ -12,6 +12,7 @@
 #include "base/counters.h"
 #include "classify/classify_segment.h"
 #include "octree/octree.h"
+#include "octree/octree_lanes.h"
 
 namespace hso {
 
@@ -45,6 +46,9 @@ struct TransferFunctionState {
     // (segment_table.cpp numbers them in bin order) and how many intervals there are.
     int32_t segment_interval_start[kSegmentIntervalStarts];
     uint32_t segment_intervals;
+    // [MinIP]: the octree is the faster traversal for a projection that leaves the accelerator
+    // to the engine (render_plan.cpp, decided when the function is set).
+    bool octree_pays[2];
 };
 
 struct Engine {
@@ -60,7 +64,8 @@ struct Engine {
     float float_min, float_max;    // float32: the finite voxels' range (0, 0 if none)
     Quantizer quantizer;
     TransferFunctionState tf;
-    bool dm_segments;          // the distance map was built for what pre-integration skips
+    LaneOctree lane_octree;    // the octrees as the SIMD traversals index them (octree_build.h)
+    bool dm_building_segments; // the distance map being built is pre-integration's (distance_map.cpp)
 
     uint64_t octree_build_ns, skewed_build_ns, tf_ns, dm_ns;
 

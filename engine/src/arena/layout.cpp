@@ -101,6 +101,9 @@ hso_status plan_layout(const EngineConfig &cfg, Layout *out) {
     mark = p.end;
     if (cfg.distance_map) {
         l.dm_map = p.take(size_t(l.cells), sizeof(uint8_t));
+        // Pre-integration skips other cells (segment_table.h): its own map, built beside the
+        // plain one at each transfer-function change, so no render rebuilds a map.
+        if (cfg.preintegration) l.dm_seg_map = p.take(size_t(l.cells), sizeof(uint8_t));
         l.dm_scratch = p.take(size_t(l.cells), sizeof(uint16_t));
     }
     l.dm_bytes = p.end - mark;

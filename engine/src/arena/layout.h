@@ -17,7 +17,8 @@
 //   |                              |  prefix counts, the 64 Kbit (lo, hi) transparency table;
 //   |                              |  with preintegration the segment table and its own bits
 //   +------------------------------+  dm_map (only with build_distance_map)
-//   | distance map | 16-bit scratch|  one byte per cell; squared distances between passes
+//   | distance map | 16-bit scratch|  one byte per cell; squared distances between passes;
+//   |                              |  with preintegration a second map, for its classification
 //   +------------------------------+  ray_bounds
 //   | ray bounds                   |  a render's nearest and farthest depth per pixel block
 //   +------------------------------+  workers
@@ -69,6 +70,7 @@ struct Layout {
 
     uint64_t cells;          // dims[0] * dims[1] * dims[2]
     size_t dm_map;           // uint8[cells] safe distances, or 0 without a distance map
+    size_t dm_seg_map;       // the same for pre-integration's classification (0 without it)
     size_t dm_scratch;       // uint16[cells] squared distances between transform passes
 
     size_t ray_bounds;       // float[2 * kBoundBlocks^2]: a render's ray bounds (ray_bounds.h)

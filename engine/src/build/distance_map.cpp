@@ -75,7 +75,7 @@ void pass_x(void *raw, uint32_t z, uint32_t worker) {
     const int32_t nx = vol.dim[0], ny = vol.dim[1];
     const int32_t z1 = int32_t(z) + 1 < vol.dim[2] ? int32_t(z) + 1 : int32_t(z);
     const TransparencyBits empty{
-        e->at<const uint64_t>(e->dm_segments ? e->layout.seg_dm_bits : e->layout.tf_range_bits)};
+        e->at<const uint64_t>(e->dm_building_segments ? e->layout.seg_dm_bits : e->layout.tf_range_bits)};
     const Quantizer qz = e->quantizer;
     const EdtBuffers b = e->edt_buffers(worker);
     uint16_t *out = e->at<uint16_t>(e->layout.dm_scratch) + size_t(z) * nx * ny;
@@ -146,7 +146,7 @@ void pass_z(void *raw, uint32_t y, uint32_t worker) {
     const EdtBuffers b = e->edt_buffers(worker);
     const size_t slice = size_t(nx) * ny;
     const uint16_t *in = e->at<uint16_t>(e->layout.dm_scratch) + size_t(y) * nx;
-    uint8_t *map = e->at<uint8_t>(e->layout.dm_map) + size_t(y) * nx;
+    uint8_t *map = e->at<uint8_t>(e->dm_building_segments ? e->layout.dm_seg_map : e->layout.dm_map) + size_t(y) * nx;
     for (uint32_t x = 0; x < nx; ++x) {
         for (uint32_t z = 0; z < nz; ++z) b.f[z] = in[x + z * slice];
         transform_line(b, nz);
@@ -154,10 +154,8 @@ void pass_z(void *raw, uint32_t y, uint32_t worker) {
     }
 }
 
-}  // namespace
-
 void build_distance_map(Engine *e, bool segments) {
-    e->dm_segments = segments;
+    e->dm_building_segments = segments;
     const uint32_t *dims = e->config.volume.dims;
     switch (e->config.volume.type) {
         case HSO_VOXEL_UINT16: jobs_run(&e->jobs, pass_x<uint16_t>, e, dims[2]); break;
@@ -167,6 +165,14 @@ void build_distance_map(Engine *e, bool segments) {
     }
     jobs_run(&e->jobs, pass_y, e, dims[2]);
     jobs_run(&e->jobs, pass_z, e, dims[1]);
+}
+
+}  // namespace
+
+void build_distance_maps(Engine *e) {
+    build_distance_map(e, false);
+    // Label tables are never pre-integrated (hso_render refuses): no segment grid to map.
+    if (e->config.preintegration && !e->tf.labels) build_distance_map(e, true);
 }
 
 }  // namespace hso

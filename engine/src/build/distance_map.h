@@ -9,7 +9,13 @@
 
 namespace hso {
 
-// For what a render with (segments) or without pre-integration may skip (segment_table.h).
-void build_distance_map(Engine *e, bool segments);
+// The map of what a render without pre-integration may skip and, when the engine keeps
+// pre-integration, the map of what a pre-integrated render may skip (segment_table.h).
+void build_distance_maps(Engine *e);
+
+// The map a render with (segments) or without pre-integration reads.
+inline const uint8_t *distance_map_for(const Engine &e, bool segments) {
+    return e.at<const uint8_t>(segments ? e.layout.dm_seg_map : e.layout.dm_map);
+}
 
 }  // namespace hso

@@ -221,4 +221,33 @@ void build_distance_templates(Engine *e) {
     }
 }
 
+void describe_lane_octree(Engine *e) {
+    LaneOctree &t = e->lane_octree;
+    t = LaneOctree{};
+    for (int i = 0; i < 16; ++i)
+        t.c_n0[i] = t.c_n1[i] = t.c_offset[i] = t.h_n0[i] = t.h_n1[i] = t.h_offset[i] = t.template_offset[i] = 0;
+    const uint32_t top = e->layout.levels;
+    if (top < 1 || top > 16) return;
+    t.nodes = e->at<const unsigned char>(e->layout.conventional[1].offset);
+    t.templates = e->at<const unsigned char>(e->layout.templates[1]);
+    // One level of C or H into the tables; false if its nodes lie beyond a 31-bit offset.
+    const auto place = [&](const LevelGrid &lv, uint32_t i, int32_t *n0, int32_t *n1, int32_t *offset) {
+        const int64_t first = e->at<const unsigned char>(lv.offset) - t.nodes;
+        const int64_t end = first + 2 * int64_t(lv.n[0]) * lv.n[1] * lv.n[2];
+        if (first < 0 || end >= (int64_t(1) << 31)) return false;
+        n0[i] = int32_t(lv.n[0]);
+        n1[i] = int32_t(lv.n[1]);
+        offset[i] = int32_t(first);
+        return true;
+    };
+    for (uint32_t l = 1; l <= top; ++l) {
+        if (!place(e->layout.conventional[l], l - 1, t.c_n0, t.c_n1, t.c_offset)) return;
+        if (l >= 2 && !place(e->layout.skewed[l], l - 1, t.h_n0, t.h_n1, t.h_offset)) return;
+        const int64_t to = e->at<const unsigned char>(e->layout.templates[l]) - t.templates;
+        if (to < 0 || to >= (int64_t(1) << 30)) return;
+        t.template_offset[l - 1] = int32_t(to);
+    }
+    t.usable = true;
+}
+
 }  // namespace hso

@@ -1,6 +1,7 @@
 // Building the acceleration structures that depend only on the voxels (done once, at engine
 // creation, on all workers): the value range and quantizer, the conventional min/max octree C,
-// the half-skewed overlay H and the distance templates.
+// the half-skewed overlay H, the distance templates and the tables that index them from 32-bit
+// lanes.
 #pragma once
 
 #include "arena/engine.h"
@@ -15,6 +16,8 @@ void build_conventional_octree(Engine *e);
 void build_half_skewed_octree(Engine *e);
 // Fills the per-level distance templates.
 void build_distance_templates(Engine *e);
+// Fills e->lane_octree, the levels' tables for the SIMD traversals (octree_lanes.h).
+void describe_lane_octree(Engine *e);
 
 // The template's generator: chamfer distance (10 per axis step) from cell j of an octant w
 // cells wide to the octant's boundary cells, along one axis. The 3-D template value of a cell is

@@ -21,14 +21,9 @@ struct LaneOctree {
     alignas(64) int32_t c_n0[16], c_n1[16], c_offset[16];
     alignas(64) int32_t h_n0[16], h_n1[16], h_offset[16];
     alignas(64) int32_t template_offset[16];
-    bool usable = false;
-
+    bool usable = false;  // false: a node lies beyond a 31-bit offset or the octree has more
+                          // than 16 levels (the scalar traversal then takes every ray)
 };
 
-struct RenderSetup;
-
-// The tables for a render's octrees; usable = false if a node lies beyond a 31-bit offset or
-// the octree has more than 16 levels (the scalar traversal then takes every ray).
-LaneOctree lane_octree(const RenderSetup &rs);
 
 }  // namespace hso

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "arena/engine.h"
+#include "render/render_plan.h"
 #include "setup/camera.h"
 #include "setup/render_setup.h"
 
@@ -62,11 +63,11 @@ void box_depths(const RayBounds &b, const double lo[3], const double hi[3], doub
 
 }  // namespace
 
-void build_ray_bounds(const Engine &e, const PreparedRender &pr, RayBounds *out) {
+void build_ray_bounds(const Engine &e, const PreparedRender &pr, const RenderPlan &plan, RayBounds *out) {
     RayBounds b{};
     const RenderOptions &o = pr.options;
     const RenderSetup &rs = pr.setup;
-    const bool octree = o.accel == HSO_ACCEL_OCTREE || o.accel == HSO_ACCEL_HALF_SKEWED;
+    const bool octree = plan.traversal == Traversal::Octree || plan.traversal == Traversal::HalfSkewed;
     const CameraFrame &cam = pr.camera;
     const RaySpace &space = pr.space;
     double centre[3], frame_centre[3];  // the volume's (the brick's) centre, index space and frame

@@ -8,9 +8,10 @@ namespace hso {
 
 struct Engine;
 struct PreparedRender;
+struct RenderPlan;
 
 // The bounds of one render (composite, plain classification, an octree accelerator); others get
 // active = false. The tables live in the engine's block.
-void build_ray_bounds(const Engine &e, const PreparedRender &pr, RayBounds *out);
+void build_ray_bounds(const Engine &e, const PreparedRender &pr, const RenderPlan &plan, RayBounds *out);
 
 }  // namespace hso

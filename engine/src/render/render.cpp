@@ -1,6 +1,6 @@
-// Rendering: see render.h. The traversal and the kernel's integrator are chosen once per render
-// (traversal; voxel type x shading), then every tile of the image runs through them on the job
-// system.
+// Rendering: see render.h. prepare_render() resolves the options, takes the render plan
+// (render_plan.h: the traversal and the kernel's functions) and sets up what the kernels read;
+// then every tile of the image runs through the plan on the job system.
 #include "render/ray_bounds_build.h"
 #include "render/render.h"
 
@@ -16,6 +16,7 @@
 #include "build/transfer_function.h"
 #include "hso_platform/clock.h"
 #include "octree/leap.h"
+#include "render/extreme_setup.h"
 #include "setup/camera.h"
 #include "traverse/trace.h"
 #include "traverse/traverse_distance_map.h"
@@ -42,6 +43,7 @@ hso_status resolve_options(const Engine &e, const hso_render_desc &d, RenderOpti
     o->shade = shading == HSO_SHADING_PHONG;
     // Defaults are the fastest exact choices measured (docs/DESIGN.md, "Choosing the defaults").
     o->accel = accel == HSO_ACCEL_DEFAULT ? HSO_ACCEL_OCTREE : hso_accelerator(accel);
+    o->accel_default = accel == HSO_ACCEL_DEFAULT;
     o->exact = leap != HSO_LEAP_TEMPLATE;
     o->resume = resume == HSO_RESUME_DEFAULT ? HSO_RESUME_UP_ONE : hso_resume(resume);
     if (d.jitter > 1) return HSO_ERROR_INVALID_ARGUMENT;
@@ -111,22 +113,20 @@ void render_rect(const TileJob &job, PixelRect rect, WorkerCounters &totals) {
     gate.flush(totals.samples);
 }
 
-TileFunction tile_function(const RenderOptions &o) {
-    // The distance map holds the transfer function's transparency, which projections ignore.
-    if (o.projection != Projection::Composite) {
-        switch (o.accel) {
-            case HSO_ACCEL_NONE:
-            case HSO_ACCEL_DISTANCE_MAP: return render_rect<NoneRuns>;
-            case HSO_ACCEL_OCTREE: return o.exact ? render_rect<OctreeRuns<false, true, true>> : render_rect<OctreeRuns<false, false, true>>;
-            default: return o.exact ? render_rect<OctreeRuns<true, true, true>> : render_rect<OctreeRuns<true, false, true>>;
-        }
+// The plan's traversal as the scalar render_rect runs it (projections test nodes against the
+// ray's extreme, OctreeRuns' third parameter).
+TileFunction tile_function(const RenderPlan &p, bool projection) {
+    switch (p.traversal) {
+        case Traversal::None: return render_rect<NoneRuns>;
+        case Traversal::DistanceMap: return render_rect<DistanceMapRuns>;
+        case Traversal::Octree:
+            if (projection) return p.exact ? render_rect<OctreeRuns<false, true, true>> : render_rect<OctreeRuns<false, false, true>>;
+            return p.exact ? render_rect<OctreeRuns<false, true>> : render_rect<OctreeRuns<false, false>>;
+        case Traversal::HalfSkewed:
+            if (projection) return p.exact ? render_rect<OctreeRuns<true, true, true>> : render_rect<OctreeRuns<true, false, true>>;
+            return p.exact ? render_rect<OctreeRuns<true, true>> : render_rect<OctreeRuns<true, false>>;
     }
-    switch (o.accel) {
-        case HSO_ACCEL_NONE: return render_rect<NoneRuns>;
-        case HSO_ACCEL_OCTREE: return o.exact ? render_rect<OctreeRuns<false, true>> : render_rect<OctreeRuns<false, false>>;
-        case HSO_ACCEL_DISTANCE_MAP: return render_rect<DistanceMapRuns>;
-        default: return o.exact ? render_rect<OctreeRuns<true, true>> : render_rect<OctreeRuns<true, false>>;
-    }
+    return render_rect<NoneRuns>;
 }
 
 uint32_t pixel_bytes(hso_pixel_format f) { return f == HSO_FORMAT_RGBA32F ? 16u : 4u; }
@@ -171,50 +171,6 @@ void render_tile(void *raw, uint32_t tile, uint32_t worker) {
 }
 
 
-
-// A projection's clamp range, grid and bin bounds (projection.h, hso.h PROJECTIONS).
-void fill_extreme(const Engine &e, bool maximum, ExtremeSetup *x) {
-    // Integer voxels: the window, cut to just beyond the voxels' range (samples outside it cannot
-    // occur, so the cut changes nothing but lets a ray stop at the largest value). A window
-    // wholly beside the data collapses to the one end every sample clamps to. Float voxels keep
-    // the window: an infinite voxel's samples lie beyond any finite range and classify as the
-    // window's end entries.
-    const float vmin = float(e.value_min), vmax = float(e.value_max);
-    if (e.quantizer.is_float) {
-        x->lo = e.tf.lo;
-        x->hi = e.tf.hi;
-    } else if (maximum) {
-        x->hi = e.tf.hi < vmax ? e.tf.hi : vmax;
-        x->lo = e.tf.lo > vmin - 1.0f ? e.tf.lo : vmin - 1.0f;
-        x->lo = x->lo < x->hi ? x->lo : x->hi;
-    } else {
-        x->lo = e.tf.lo > vmin ? e.tf.lo : vmin;
-        x->hi = e.tf.hi < vmax + 1.0f ? e.tf.hi : vmax + 1.0f;
-        x->hi = x->hi > x->lo ? x->hi : x->lo;
-    }
-    // The worst rounding of a float trilinear sample at the voxels' magnitude (the bound
-    // bin_node_ranges uses), and the grid: the smallest power of two above twice that, and
-    // coarse enough that the window's ends divided by it stay far inside float range.
-    const Quantizer &q = e.quantizer;
-    const double rounding = q.magnitude() * std::ldexp(1.0, -20) + std::ldexp(1.0, q.is_float ? -120 : -40);
-    int exponent;
-    std::frexp(2.0 * rounding, &exponent);  // 2 * rounding < 2^exponent
-    const double window = std::fabs(x->lo) > std::fabs(x->hi) ? std::fabs(x->lo) : std::fabs(x->hi);
-    if (window > 0.0) exponent = std::max(exponent, std::ilogb(window) - 100);
-    x->grid = float(std::ldexp(1.0, exponent));
-    x->inv_grid = float(std::ldexp(1.0, -exponent));
-    const double g = x->grid;
-    const auto down = [g](double v) { return float(std::floor(v / g) * g); };
-    const auto up = [g](double v) { return float(std::ceil(v / g) * g); };
-    x->start = maximum ? down(x->lo) : up(x->hi);
-    x->end = maximum ? down(x->hi) : up(x->lo);
-    for (uint32_t b = 0; b < 256; ++b) {
-        x->below[b] = down(q.highest(b) + rounding);
-        x->above[b] = up(q.lowest(b) - rounding);
-    }
-    x->entries = e.at<const float>(e.layout.tf_source);
-    x->last = int32_t(e.tf.entries) - 1;
-}
 
 // The visible bins of bin_prefix (transfer_function.h) as intervals, if there are few enough.
 void fill_visible_intervals(const uint32_t *bin_prefix, RenderSetup *rs) {
@@ -263,105 +219,19 @@ void fill_setup(const Engine &e, const RenderOptions &o, RenderSetup *rs) {
         rs->conventional[l] = OctreeLevel{e.at<const RangeNode>(c.offset), {c.n[0], c.n[1], c.n[2]}, t};
         rs->skewed[l] = OctreeLevel{e.at<const RangeNode>(h.offset), {h.n[0], h.n[1], h.n[2]}, t};
     }
-    rs->distance_map = e.config.distance_map ? e.at<const uint8_t>(e.layout.dm_map) : nullptr;
+    rs->distance_map = e.config.distance_map ? distance_map_for(e, o.preintegrate) : nullptr;
     uint32_t longest = v.dims[0] > v.dims[1] ? v.dims[0] : v.dims[1];
     longest = longest > v.dims[2] ? longest : v.dims[2];
     rs->margin = leap_margin(longest);
 }
 
-// The default accelerator for a projection: the octree pays only where rays can skip from their
-// first point on, i.e. where much of the volume lies on the far side of the window's end (the
-// background of an angiogram below a MIP's window); in dense data its traversal costs more than
-// the dense sampler, which does no classification (docs/DESIGN.md, "Projections"). Counts the
-// level-3 octants (a coarser level when that has more than 2^18) a ray's starting bound already
-// skips: where a third or more were, the octree was the faster on each of the nine shared
-// datasets measured; where fewer were, none was.
-bool projection_pays(const RenderSetup &rs) {
-    RayAccum start{};
-    const bool maximum = rs.projection == Projection::Maximum;
-    start_extreme(rs.extreme, rs.classifier, maximum, start);
-    uint32_t level = rs.top < 3 ? rs.top : 3;
-    const auto count = [&rs](uint32_t lv) {
-        const OctreeLevel &l = rs.conventional[lv];
-        return uint64_t(l.n[0]) * l.n[1] * l.n[2];
-    };
-    while (level < rs.top && count(level) > (uint64_t(1) << 18)) ++level;
-    const OctreeLevel &l = rs.conventional[level];
-    const uint64_t nodes = count(level);
-    uint64_t skippable = 0;
-    for (uint64_t i = 0; i < nodes; ++i)
-        skippable += maximum ? int32_t(l.nodes[i].hi) <= start.bound : int32_t(l.nodes[i].lo) >= start.bound;
-    return 3 * skippable >= nodes;
-}
-
 }  // namespace
 
-LaneOctree lane_octree(const RenderSetup &rs) {
-    LaneOctree t{};
-    for (int i = 0; i < 16; ++i)
-        t.c_n0[i] = t.c_n1[i] = t.c_offset[i] = t.h_n0[i] = t.h_n1[i] = t.h_offset[i] = t.template_offset[i] = 0;
-    if (rs.top < 1 || rs.top > 16) return t;
-    t.nodes = reinterpret_cast<const unsigned char *>(rs.conventional[1].nodes);
-    t.templates = reinterpret_cast<const unsigned char *>(rs.conventional[1].distance_template);
-    // One level of C or H into the tables; false if its nodes lie beyond a 31-bit offset.
-    const auto place = [&](const OctreeLevel &lv, uint32_t i, int32_t *n0, int32_t *n1, int32_t *offset) {
-        const int64_t first = reinterpret_cast<const unsigned char *>(lv.nodes) - t.nodes;
-        const int64_t end = first + 2 * int64_t(lv.n[0]) * lv.n[1] * lv.n[2];
-        if (first < 0 || end >= (int64_t(1) << 31)) return false;
-        n0[i] = int32_t(lv.n[0]);
-        n1[i] = int32_t(lv.n[1]);
-        offset[i] = int32_t(first);
-        return true;
-    };
-    for (uint32_t l = 1; l <= rs.top; ++l) {
-        const OctreeLevel &c = rs.conventional[l], &h = rs.skewed[l];
-        if (!place(c, l - 1, t.c_n0, t.c_n1, t.c_offset)) return t;
-        if (l >= 2 && h.nodes && !place(h, l - 1, t.h_n0, t.h_n1, t.h_offset)) return t;
-        const int64_t to = reinterpret_cast<const unsigned char *>(c.distance_template) - t.templates;
-        if (to < 0 || to >= (int64_t(1) << 30)) return t;
-        t.template_offset[l - 1] = int32_t(to);
-    }
-    t.usable = true;
-    return t;
-}
-
-LaneTile lane_tile(const Engine &e, const PreparedRender &pr) {
-    const RenderOptions &o = pr.options;
-    if (o.accel == HSO_ACCEL_DISTANCE_MAP && o.projection != Projection::Composite) return nullptr;  // tile_function
-    if (o.accel == HSO_ACCEL_DISTANCE_MAP) {  // its map is indexed with 32-bit lanes
-        const int32_t *d = pr.setup.volume.dim;
-        return uint64_t(d[0]) * uint64_t(d[1]) * uint64_t(d[2]) < (uint64_t(1) << 31) ? e.kernel->distance_map : nullptr;
-    }
-    if (!pr.lane_octree.usable || o.accel == HSO_ACCEL_NONE) return nullptr;
-    return e.kernel->octree[o.accel == HSO_ACCEL_HALF_SKEWED][o.exact];
-}
-
-VoxelKind voxel_kind(const Engine &e) {
-    if (e.config.volume.type == HSO_VOXEL_UINT16) return VoxelKind::Uint16;
-    if (e.config.volume.type == HSO_VOXEL_INT16) return VoxelKind::Int16;
-    if (e.config.volume.type == HSO_VOXEL_FLOAT32) return VoxelKind::Float32;
-    return VoxelKind::Uint8;
-}
-
-// The integrator across rays for the traversals across rays: plain classification only.
-IntegrateBatch integrator_across(const Engine &e, const RenderOptions &o) {
-    if (o.projection != Projection::Composite || o.labels || o.preintegrate) return nullptr;
-    return e.kernel->integrate_batch[uint32_t(voxel_kind(e))][o.shade];
-}
-
-IntegrateRun integrator(const Engine &e, const RenderOptions &o) {
-    const VoxelKind kind = voxel_kind(e);
-    if (o.projection != Projection::Composite)
-        return e.kernel->integrate_extreme[uint32_t(kind)][o.projection == Projection::Minimum];
-    if (o.labels) return e.kernel->integrate_labels[uint32_t(kind)][o.shade];
-    return o.preintegrate ? e.kernel->integrate_segments[uint32_t(kind)][o.shade]
-                          : e.kernel->integrate[uint32_t(kind)][o.shade];
-}
-
 hso_status prepare_render(Engine *e, const hso_render_desc *desc, const hso_image *image,
-                          PreparedRender *out) {
+                          PreparedRender *out, RenderPlan *plan) {
     if (!desc || !image) return HSO_ERROR_NULL_POINTER;
     if (hso_status s = resolve_options(*e, *desc, &out->options); s != HSO_OK) return s;
+    *plan = plan_render(*e, out->options);
     if (hso_status s = check_image(*image, &out->stride); s != HSO_OK) return s;
     const ByteSpan pixels = image_span(image->pixels, out->stride, image->width, image->height,
                                        pixel_bytes(hso_pixel_format(enum_bits(image->format))));
@@ -377,16 +247,10 @@ hso_status prepare_render(Engine *e, const hso_render_desc *desc, const hso_imag
     out->float_pixels = enum_bits(image->format) == HSO_FORMAT_RGBA32F;
     bake_for_step(e, out->options.step);
     if (out->options.preintegrate) bake_segments_for_step(e, out->options.step);
-    // The distance map holds what one classification may skip: rebuilt when the other asks.
-    if (out->options.accel == HSO_ACCEL_DISTANCE_MAP && e->dm_segments != out->options.preintegrate)
-        build_distance_map(e, out->options.preintegrate);
     out->setup = RenderSetup{};
     fill_setup(*e, out->options, &out->setup);
-    if (desc->accelerator == HSO_ACCEL_DEFAULT && out->options.projection != Projection::Composite &&
-        !projection_pays(out->setup))
-        out->options.accel = HSO_ACCEL_NONE;
-    out->lane_octree = lane_octree(out->setup);
-    build_ray_bounds(*e, *out, &out->bounds);
+    out->lane_octree = e->lane_octree;
+    build_ray_bounds(*e, *out, *plan, &out->bounds);
     for (uint32_t w = 0; w < e->config.workers; ++w) e->scratch(w)->counters = WorkerCounters{};
     return HSO_OK;
 }
@@ -431,16 +295,16 @@ hso_status render_image(Engine *e, const hso_render_desc *desc, const hso_image 
                         hso_render_stats *stats) {
     const uint64_t start = platform::clock_ns();
     PreparedRender pr;
-    if (hso_status s = prepare_render(e, desc, image, &pr); s != HSO_OK) return s;
-    const RenderOptions &o = pr.options;
+    RenderPlan plan;
+    if (hso_status s = prepare_render(e, desc, image, &pr, &plan); s != HSO_OK) return s;
     TileJob job{};
     job.engine = e;
     job.prepared = &pr;
-    job.function = tile_function(o);
-    job.lanes = lane_tile(*e, pr);
+    job.function = tile_function(plan, pr.options.projection != Projection::Composite);
+    job.lanes = plan.lanes;
     job.rays = e->kernel->rays;
-    job.integrate = integrator(*e, o);
-    job.across = integrator_across(*e, o);
+    job.integrate = plan.integrate;
+    job.across = plan.across;
     job.pixels = static_cast<unsigned char *>(image->pixels);
     job.grid = TileGrid::of(image->width, image->height);
     RenderControl control{desc->cancel, desc->max_samples, {0}, {0}};

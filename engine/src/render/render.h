@@ -7,6 +7,7 @@
 
 #include "arena/engine.h"
 #include "kernel/kernel.h"
+#include "render/render_plan.h"
 #include "setup/render_setup.h"
 
 namespace hso {
@@ -30,19 +31,11 @@ struct TileGrid {
     }
 };
 
-// Validates desc and image against the engine, bakes the transfer function for the step and
-// clears the workers' counters. Writes nothing to the image.
+// Validates desc and image against the engine, plans the render (render_plan.h), bakes the
+// transfer function for the step, sets up the kernels' view and clears the workers' counters.
+// Writes nothing to the image.
 hso_status prepare_render(Engine *e, const hso_render_desc *desc, const hso_image *image,
-                          PreparedRender *out);
-
-// The engine's integrator (its SIMD level, its voxel type) for the render's mode: compositing
-// points or segments, with or without shading, or a projection.
-IntegrateRun integrator(const Engine &e, const RenderOptions &o);
-
-// The kernel's traversal of many rays at once (one per lane), where the engine's level has one
-// for the render's accelerator (octree, half-skewed, distance map) and its structure fits 32-bit
-// lanes; else nullptr.
-LaneTile lane_tile(const Engine &e, const PreparedRender &pr);
+                          PreparedRender *out, RenderPlan *plan);
 
 // Sums the workers' counters into stats (nanoseconds left to the caller).
 void sum_counters(const Engine &e, uint64_t rays, hso_render_stats *stats);

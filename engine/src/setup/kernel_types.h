@@ -37,7 +37,7 @@ struct RayBatch;
 using IntegrateBatch = void (*)(const RenderSetup &rs, RayBatch &batch);
 
 // The integrators of a kernel table (kernel/kernel.h), by row.
-enum class IntegratorKind : uint32_t { Segments, Extreme, Labels };
+enum class IntegratorKind : uint32_t { Points, Segments, Extreme, Labels };
 
 // The scalar kernel's integrator of `kind` for voxel type `type` and `variant` (the row's second
 // index: shading, or MinIP for projections). The SIMD integrators hand it the runs too long for

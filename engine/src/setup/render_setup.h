@@ -58,18 +58,14 @@ struct RenderSetup {
     // later lattice positions can never carry a skipped sample across it. Bounded by the
     // rounding of entry + dir * (k * step) at the volume's size (see leap.h).
     float margin;
-
-    // BENCHMARK-ONLY (engine/oracle/, traversal_render): per pixel, the lattice point where a
-    // real render terminated the ray, for the stand-in integrator that times traversal alone.
-    // Null in every render.
-    const int64_t *recorded_stops;
 };
 
 // The render desc with defaults applied.
 struct RenderOptions {
     float step, termination, background[4];
     bool shade;
-    hso_accelerator accel;
+    hso_accelerator accel;   // HSO_ACCEL_DEFAULT resolved to the octree
+    bool accel_default;      // the caller left it to the engine (a projection's may differ)
     bool exact;
     hso_resume resume;
     bool jitter;

@@ -39,21 +39,4 @@ HSO_INLINE void trace_ray(const RenderSetup &rs, const Ray &ray, Source &source,
     counters.lattice_points += uint64_t(ray.count);
 }
 
-// A ray's given runs (the benchmark oracle's recording), clipped to its lattice.
-struct GivenRuns {
-    const Run *runs;
-    uint64_t count;
-    int64_t points;
-    HSO_INLINE bool next(Run &run, WorkerCounters &) {
-        while (count > 0) {
-            run = *runs++;
-            --count;
-            run.begin = run.begin > 0 ? run.begin : 0;
-            run.end = run.end < points ? run.end : points;
-            if (run.begin < run.end) return true;
-        }
-        return false;
-    }
-};
-
 }  // namespace hso
