@@ -16,6 +16,9 @@ target_compile_definitions(hso_test_support PRIVATE HSO_DATA_DIR="${HSO_DATA_DIR
 # Every test of such a binary gets SKIP_RETURN_CODE 77.
 set(HSO_SIMD_MAIN ${CMAKE_CURRENT_SOURCE_DIR}/support/simd_level_main.cpp)
 set(HSO_TEST_SIMD_LEVELS scalar avx2 avx512)
+# Levels whose per-level suites run the reduced scene sweep (HSO_TEST_SCOPE=reduced,
+# support/test_support.h): CI's sanitizer builds name the levels below the widest (.ci/run).
+set(HSO_TEST_REDUCED_LEVELS "" CACHE STRING "SIMD levels (scalar;avx2;avx512) whose suites sweep fewer scenes")
 
 # Registers NAME.LEVEL for every level, each running TARGET with HSO_TEST_SIMD=LEVEL, so the
 # suite runs once per SIMD level (api.scalar, api.avx2, api.avx512). LABELS go on each.
@@ -23,7 +26,12 @@ function(hso_add_test_per_simd_level name target)
   cmake_parse_arguments(arg "" "" "LABELS" ${ARGN})
   foreach(level IN LISTS HSO_TEST_SIMD_LEVELS)
     add_test(NAME ${name}.${level} COMMAND ${target})
-    set_tests_properties(${name}.${level} PROPERTIES ENVIRONMENT "HSO_TEST_SIMD=${level}" SKIP_RETURN_CODE 77)
+    set(scope full)
+    if(level IN_LIST HSO_TEST_REDUCED_LEVELS)
+      set(scope reduced)
+    endif()
+    set_tests_properties(${name}.${level} PROPERTIES ENVIRONMENT "HSO_TEST_SIMD=${level};HSO_TEST_SCOPE=${scope}"
+      SKIP_RETURN_CODE 77)
     if(arg_LABELS)
       set_tests_properties(${name}.${level} PROPERTIES LABELS "${arg_LABELS}")
     endif()

@@ -58,6 +58,12 @@ std::vector<Scene> camera_set(const Volume &v) {
     s.push_back({"perspective close-up", orbit(v, 200, 20, 0.7, false, 60), 40, 40});
     s.push_back({"camera inside", orbit(v, 30, -15, 0.15, false, 90), 40, 40});
     s.push_back({"from below, steep", orbit(v, 10, -80, 1.2, false), 40, 40});
+    if (reduced_scope()) {  // test_support.h: one scene of each kind of ray
+        const size_t kept[] = {0, 3, 7, 9};  // on faces, grazing, space diagonal, camera inside
+        std::vector<Scene> few;
+        for (size_t i : kept) few.push_back(s[i]);
+        return few;
+    }
     return s;
 }
 

@@ -15,7 +15,8 @@ int main(int argc, char **argv) {
         std::printf("skipped: this CPU lacks %s\n", hso_test::simd_level_name(level));
         return 77;
     }
-    std::printf("simd level: %s (HSO_TEST_SIMD)\n", hso_test::simd_level_name(level));
+    std::printf("simd level: %s (HSO_TEST_SIMD)%s\n", hso_test::simd_level_name(level),
+                hso_test::reduced_scope() ? ", reduced scene sweep (HSO_TEST_SCOPE)" : "");
     doctest::Context context(argc, argv);
     return context.run();
 }

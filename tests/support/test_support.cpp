@@ -105,6 +105,19 @@ hso_simd test_simd_level() {
     return level;
 }
 
+static bool parse_test_scope() {
+    const char *value = std::getenv("HSO_TEST_SCOPE");
+    if (!value || !*value || std::strcmp(value, "full") == 0) return false;
+    if (std::strcmp(value, "reduced") == 0) return true;
+    std::fprintf(stderr, "HSO_TEST_SCOPE=%s: expected full or reduced\n", value);
+    std::exit(2);
+}
+
+bool reduced_scope() {
+    static const bool reduced = parse_test_scope();
+    return reduced;
+}
+
 const char *simd_level_name(hso_simd level) {
     switch (level) {
         case HSO_SIMD_AUTO: return "auto";

@@ -47,6 +47,12 @@ const char *simd_level_name(hso_simd level);  // "auto", "scalar", "avx2", "avx5
 // Whether this CPU (and build) has the level: the memory query of a tiny desc does not answer
 // HSO_ERROR_SIMD_UNSUPPORTED. HSO_SIMD_AUTO is always available.
 bool simd_level_available(hso_simd level);
+// HSO_TEST_SCOPE=reduced (unset or "full": false; any other value is fatal, as for
+// HSO_TEST_SIMD): the suites that sweep every scene for each variant take a representative few
+// scenes (each kind of ray: axis-aligned on octant faces, grazing the faces, oblique
+// perspective, from inside). CI's sanitizer builds use it at the SIMD levels below the widest;
+// the plain build runs the full sweep at every level, the sanitizers at the widest.
+bool reduced_scope();
 // The explicit levels this CPU has, scalar first.
 std::vector<hso_simd> available_simd_levels();
 
