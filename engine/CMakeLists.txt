@@ -13,7 +13,8 @@ add_library(hso STATIC
   src/setup/camera.cpp
   src/setup/ray_bounds.cpp
   src/arena/job_system.cpp
-  src/arena/layout.cpp
+  src/arena/plan_layout.cpp
+  src/build/bin_ranges.cpp
   src/build/distance_map.cpp
   src/build/octree_build.cpp
   src/build/segment_table.cpp

@@ -5,7 +5,7 @@
 #include <type_traits>
 
 #include "arena/engine.h"
-#include "arena/layout.h"
+#include "arena/plan_layout.h"
 #include "base/byte_spans.h"
 #include "base/config.h"
 #include "build/distance_map.h"

@@ -85,7 +85,4 @@ struct Layout {
     size_t conventional_bytes, skewed_bytes, template_bytes, tf_bytes, dm_bytes, scratch_bytes;
 };
 
-// Fills *out for cfg. Returns HSO_ERROR_SIZE_OVERFLOW if any size exceeds size_t.
-hso_status plan_layout(const EngineConfig &cfg, Layout *out);
-
 }  // namespace hso

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "build/transfer_function.h"
+#include "build/bin_ranges.h"
 
 namespace hso {
 namespace {

@@ -1,5 +1,5 @@
 // plan_layout(): the arena map. Every byte the engine touches is placed here.
-#include "arena/layout.h"
+#include "arena/plan_layout.h"
 
 #include "arena/engine.h"
 #include "base/octree_index.h"
