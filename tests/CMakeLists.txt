@@ -2,13 +2,13 @@
 # command-line tests of the tools.
 find_package(doctest REQUIRED)
 
-if(NOT TARGET hso_tools_io)
+if(NOT TARGET hso_tools_zlib)
   message(FATAL_ERROR "the tests need zlib (for reading the shared datasets)")
 endif()
 
 add_library(hso_test_support STATIC support/test_support.cpp)
 target_include_directories(hso_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hso_test_support PUBLIC hso hso_tools_io)
+target_link_libraries(hso_test_support PUBLIC hso hso_tools_zlib)
 target_compile_definitions(hso_test_support PRIVATE HSO_DATA_DIR="${HSO_DATA_DIR}")
 
 # Suites that create engines through test_support use support/simd_level_main.cpp: it reads
@@ -127,30 +127,30 @@ target_include_directories(hso_format_fixtures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(hso_format_fixtures PUBLIC ZLIB::ZLIB)
 add_executable(hso_formats_tests doctest_main.cpp formats_test.cpp anatomical_views_test.cpp reader_limits_test.cpp transfer_function_fit_test.cpp
   volume_box_test.cpp brick_layout_test.cpp work_cut_test.cpp)
-target_link_libraries(hso_formats_tests PRIVATE hso_tools_io hso_format_fixtures doctest::doctest)
+target_link_libraries(hso_formats_tests PRIVATE hso_tools_zlib hso_format_fixtures doctest::doctest)
 # volume_box_test.cpp compares a box of a shared dataset with the whole read (skipped without it).
 target_compile_definitions(hso_formats_tests PRIVATE HSO_DATA_DIR="${HSO_DATA_DIR}")
 add_test(NAME formats COMMAND hso_formats_tests)
 
-if(TARGET hso_tools_image)
+if(TARGET hso_tools_oiio)
   # Slice stacks go through OpenImageIO.
   add_executable(hso_slice_stack_tests doctest_main.cpp slice_stack_test.cpp)
-  target_link_libraries(hso_slice_stack_tests PRIVATE hso_tools_image hso_format_fixtures doctest::doctest)
+  target_link_libraries(hso_slice_stack_tests PRIVATE hso_tools_oiio hso_format_fixtures doctest::doctest)
   add_test(NAME slice_stacks COMMAND hso_slice_stack_tests)
 endif()
 
 # DICOM series (GDCM): fixtures written by the test with GDCM, then read back voxel for voxel;
 # the last case runs hso-info and hso-render on them.
-# The reader runs GDCM in hso-dicom-reader (tools/common/formats/dicom_child.h), which a program
+# The reader runs GDCM in hso-dicom-reader (tools/common/core/dicom_child.h), which a program
 # finds next to itself; the test executable lives in tests/, not tools/, so it is told the
 # helper's path in HSO_DICOM_READER (the generator expression names the file this build made,
 # whatever the build directory or generator; a compile definition would also be baked into a
 # binary that outlives the build tree). hso-info and hso-render find theirs beside them.
 # The test starts a helper per load (about a hundred): TIMEOUT makes a hang fail the test
 # instead of using up the CI job (10-15 s Release, 16-43 s ASan, on two cores).
-if(TARGET hso_tools_dicom AND TARGET hso-render AND TARGET hso-dicom-reader)
+if(TARGET hso_tools_gdcm AND TARGET hso-render AND TARGET hso-dicom-reader)
   add_executable(hso_dicom_tests doctest_main.cpp dicom_test.cpp)
-  target_link_libraries(hso_dicom_tests PRIVATE hso_tools_dicom hso_tools_image hso_format_fixtures gdcmMSFF doctest::doctest)
+  target_link_libraries(hso_dicom_tests PRIVATE hso_tools_gdcm hso_tools_oiio hso_format_fixtures gdcmMSFF doctest::doctest)
   add_dependencies(hso_dicom_tests hso-dicom-reader)
   add_test(NAME dicom COMMAND ${CMAKE_COMMAND} -E env HSO_INFO=$<TARGET_FILE:hso-info> HSO_RENDER=$<TARGET_FILE:hso-render>
            HSO_DICOM_READER=$<TARGET_FILE:hso-dicom-reader> $<TARGET_FILE:hso_dicom_tests>)
@@ -161,7 +161,7 @@ endif()
 # transfer-function tables, the orbit camera, and a render equal to hso-render's PNG.
 if(TARGET hso_io AND TARGET hso-render)
   add_executable(hso_io_tests doctest_main.cpp io/hso_io_test.cpp)
-  target_link_libraries(hso_io_tests PRIVATE hso_io hso_tools_image hso_format_fixtures doctest::doctest)
+  target_link_libraries(hso_io_tests PRIVATE hso_io hso_tools_oiio hso_format_fixtures doctest::doctest)
   add_test(NAME io_library COMMAND ${CMAKE_COMMAND} -E env HSO_RENDER=$<TARGET_FILE:hso-render> $<TARGET_FILE:hso_io_tests>)
 endif()
 
@@ -259,7 +259,7 @@ include(CheckIncludeFileCXX)
 check_include_file_cxx(valgrind/callgrind.h HSO_HAVE_CALLGRIND_H)
 if(HSO_HAVE_CALLGRIND_H)
   add_executable(hso-cost-probe cost/cost_probe.cpp)
-  target_link_libraries(hso-cost-probe PRIVATE hso_tools_io)
+  target_link_libraries(hso-cost-probe PRIVATE hso_tools_zlib)
   if(Python3_Interpreter_FOUND AND HSO_SANITIZE STREQUAL "" AND CMAKE_BUILD_TYPE STREQUAL "Release")
     add_test(NAME instruction_budget
       COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cost/instruction_budget.py
@@ -343,7 +343,7 @@ endforeach()
 add_executable(hso_peer_scene_tests doctest_main.cpp peer_scene_test.cpp
   ${PROJECT_SOURCE_DIR}/tools/hso_bench/peer_scene.cpp ${PROJECT_SOURCE_DIR}/tools/hso_bench/scene.cpp)
 target_include_directories(hso_peer_scene_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools)
-target_link_libraries(hso_peer_scene_tests PRIVATE hso_tools_io doctest::doctest)
+target_link_libraries(hso_peer_scene_tests PRIVATE hso_tools_zlib doctest::doctest)
 add_test(NAME peer_scene COMMAND hso_peer_scene_tests)
 
 # hso-bench's VolPack peer (built where libvolpack1-dev is): its image of a small generated
@@ -354,7 +354,7 @@ if(TARGET hso-volpack-peer)
     ${PROJECT_SOURCE_DIR}/tools/hso_bench/volpack_driver.cpp ${PROJECT_SOURCE_DIR}/tools/hso_bench/peer_process.cpp
     ${PROJECT_SOURCE_DIR}/tools/hso_bench/child_process.cpp ${PROJECT_SOURCE_DIR}/tools/hso_bench/scene.cpp)
   target_include_directories(hso_volpack_peer_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools)
-  target_link_libraries(hso_volpack_peer_tests PRIVATE hso_tools_io doctest::doctest)
+  target_link_libraries(hso_volpack_peer_tests PRIVATE hso_tools_zlib doctest::doctest)
   add_test(NAME volpack_peer COMMAND hso_volpack_peer_tests)
   set_tests_properties(volpack_peer PROPERTIES TIMEOUT 300
                        ENVIRONMENT "HSO_VOLPACK_PEER=$<TARGET_FILE:hso-volpack-peer>")

@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "common/engine_session.h"
-#include "common/formats/volume_formats.h"
-#include "common/volume_file.h"
+#include "common/core/engine_session.h"
+#include "common/zlib/volume_file.h"
+#include "common/zlib/volume_formats.h"
 #include "formats/format_fixtures.h"
 
 using namespace hso_test;

@@ -1,4 +1,4 @@
-// hso-render-mpi's cut of a volume into bricks and their compositing order (tools/common/
+// hso-render-mpi's cut of a volume into bricks and their compositing order (tools/common/core/
 // brick_layout.h): the owned boxes tile the volume, the ghosts are what the engine needs, and the
 // order is front to back along every ray of the camera, wherever the eye is.
 #include <doctest/doctest.h>
@@ -8,8 +8,8 @@
 #include <random>
 #include <vector>
 
-#include "common/brick_layout.h"
-#include "common/tool_error.h"
+#include "common/core/brick_layout.h"
+#include "common/core/tool_error.h"
 
 using namespace hso_tools;
 

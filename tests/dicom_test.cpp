@@ -1,4 +1,4 @@
-// The DICOM reader (tools/common/formats/dicom_reader.h) on series this test writes itself with
+// The DICOM reader (tools/common/gdcm/dicom_reader.h) on series this test writes itself with
 // GDCM's data-set writer, tag by tag, so every header field is exactly what the case needs:
 // CT in HU, sorting by position (not names or InstanceNumber), PixelSpacing order, 12-bit MR,
 // multi-frame, compressed copies, several series, and each refusal with its message. The CLI
@@ -26,11 +26,11 @@
 #include <string>
 #include <vector>
 
-#include "common/formats/dicom_reader.h"
-#include "common/formats/slice_stack_reader.h"
-#include "common/formats/volume_formats.h"
-#include "common/tool_error.h"
-#include "common/volume_file.h"
+#include "common/core/tool_error.h"
+#include "common/gdcm/dicom_reader.h"
+#include "common/oiio/slice_stack_reader.h"
+#include "common/zlib/volume_file.h"
+#include "common/zlib/volume_formats.h"
 #include "formats/format_fixtures.h"
 
 using namespace hso_test;
@@ -822,7 +822,7 @@ struct StopReading : std::runtime_error {
 
 }  // namespace
 
-// GDCM runs in hso-dicom-reader (tools/common/formats/dicom_child.h), started per load: the
+// GDCM runs in hso-dicom-reader (tools/common/core/dicom_child.h), started per load: the
 // options reach it, progress comes back, an exception from the progress callback kills and
 // reaps it, nothing is left behind, and without the helper the message says what is missing.
 TEST_CASE("the reader's helper process: options, progress, no zombie or descriptor left, found or named") {

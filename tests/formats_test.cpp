@@ -7,11 +7,11 @@
 #include <cstring>
 #include <string>
 
-#include "common/formats/slice_list.h"
-#include "common/formats/volume_formats.h"
-#include "common/tool_error.h"
-#include "common/volume_file.h"
-#include "common/volume_statistics.h"
+#include "common/core/slice_list.h"
+#include "common/core/tool_error.h"
+#include "common/core/volume_statistics.h"
+#include "common/zlib/volume_file.h"
+#include "common/zlib/volume_formats.h"
 #include "formats/format_fixtures.h"
 
 using namespace hso_test;

@@ -11,10 +11,10 @@
 #include <cstdio>
 #include <string>
 
-#include "common/regular_file.h"
-#include "common/tool_error.h"
-#include "common/transfer_function_file.h"
-#include "common/volume_file.h"
+#include "common/core/regular_file.h"
+#include "common/core/tool_error.h"
+#include "common/core/transfer_function_file.h"
+#include "common/zlib/volume_file.h"
 #include "formats/format_fixtures.h"
 
 using namespace hso_test;

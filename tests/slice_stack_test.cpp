@@ -9,9 +9,9 @@
 #include <cstdio>
 #include <vector>
 
-#include "common/formats/slice_stack_reader.h"
-#include "common/tool_error.h"
-#include "common/volume_file.h"
+#include "common/core/tool_error.h"
+#include "common/oiio/slice_stack_reader.h"
+#include "common/zlib/volume_file.h"
 #include "formats/format_fixtures.h"
 
 using namespace hso_test;

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "common/transfer_function_file.h"
+#include "common/core/transfer_function_file.h"
 
 using hso_tools::ControlPoint;
 using hso_tools::TransferTable;

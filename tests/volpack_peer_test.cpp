@@ -16,9 +16,9 @@
 #include <string>
 #include <vector>
 
-#include "common/engine_session.h"
-#include "common/transfer_function_file.h"
-#include "common/volume_file.h"
+#include "common/core/engine_session.h"
+#include "common/core/transfer_function_file.h"
+#include "common/core/volume.h"
 #include "hso_bench/peer_process.h"
 #include "hso_bench/scene.h"
 #include "hso_bench/volpack_driver.h"

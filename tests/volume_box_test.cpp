@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "common/box_source.h"
-#include "common/tool_error.h"
-#include "common/volume_file.h"
+#include "common/core/tool_error.h"
+#include "common/zlib/box_source.h"
+#include "common/zlib/volume_file.h"
 #include "formats/format_fixtures.h"
 
 using namespace hso_test;

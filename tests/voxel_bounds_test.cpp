@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include "common/volume_file.h"
+#include "common/core/volume.h"
 #include "simd/level_compare.h"
 
 using namespace hso_levels;

@@ -11,15 +11,16 @@
 #include <random>
 #include <vector>
 
-#include "common/box_source.h"
-#include "common/brick_layout.h"
-#include "common/byte_size.h"
-#include "common/engine_session.h"
-#include "common/payload_copy.h"
-#include "common/tool_error.h"
-#include "common/transfer_function_file.h"
-#include "common/volume_scan.h"
-#include "common/work_grid.h"
+#include "common/core/brick_layout.h"
+#include "common/core/byte_size.h"
+#include "common/core/engine_session.h"
+#include "common/core/payload_copy.h"
+#include "common/core/tool_error.h"
+#include "common/core/transfer_function_file.h"
+#include "common/core/work_grid.h"
+#include "common/zlib/box_source.h"
+#include "common/zlib/volume_file.h"
+#include "common/zlib/volume_scan.h"
 #include "formats/format_fixtures.h"
 
 using namespace hso_tools;

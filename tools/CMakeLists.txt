@@ -1,51 +1,62 @@
-# Command-line tools. The only code in the project that uses OpenImageIO and zlib.
+# Command-line tools. The only code in the project that uses OpenImageIO, zlib and GDCM.
 
-# File formats, options and presets (zlib only; the tests use it too).
-add_library(hso_tools_io STATIC
-  common/cli.cpp
-  common/colormaps.cpp
-  common/datasets.cpp
-  common/brick_layout.cpp
-  common/brick_render.cpp
-  common/byte_size.cpp
-  common/engine_session.cpp
-  common/json_writer.cpp
-  common/orientation.cpp
-  common/payload_copy.cpp
-  common/process_memory.cpp
-  common/progress.cpp
-  common/progress_bar.cpp
-  common/render_options.cpp
-  common/regular_file.cpp
-  common/replace_file.cpp
-  common/scene_transfer_function.cpp
-  common/transfer_function_file.cpp
-  common/label_table_file.cpp
-  common/volume_box.cpp
-  common/volume_file.cpp
-  common/volume_scan.cpp
-  common/volume_statistics.cpp
-  common/work_estimate.cpp
-  common/work_grid.cpp
-  common/formats/dicom_child.cpp
-  common/formats/directory_tree.cpp
-  common/formats/header_text.cpp
-  common/formats/metaimage_reader.cpp
-  common/formats/nifti_reader.cpp
-  common/formats/nrrd_reader.cpp
-  common/formats/payload_box.cpp
-  common/formats/payload_reader.cpp
-  common/formats/sample_type.cpp
-  common/formats/slice_list.cpp
-  common/formats/text_samples.cpp
-  common/formats/volume_formats.cpp
-  common/formats/volume_header.cpp)
-target_include_directories(hso_tools_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hso_tools_io PUBLIC hso ZLIB::ZLIB Threads::Threads)
+# tools/common, one folder per library, each folder one more dependency than the one below it:
+#   core/  hso_tools_core  the engine and the C++ standard library: options, presets, transfer
+#                          functions, cameras, the engine session, bricks' layout, file helpers
+#   zlib/  hso_tools_zlib  + zlib: the volume-file readers (raw, NRRD, MetaImage, NIfTI-1), box
+#                          reads and the brick renderer (the tests use it too)
+#   oiio/  hso_tools_oiio  + OpenImageIO: image files (all or nothing), movies, slice stacks
+#   gdcm/  hso_tools_gdcm  + GDCM: DICOM series (optional), run only in hso-dicom-reader
+# Each is included by its path ("common/zlib/volume_file.h"), so an include says what it needs.
+add_library(hso_tools_core STATIC
+  common/core/brick_layout.cpp
+  common/core/byte_size.cpp
+  common/core/cli.cpp
+  common/core/colormaps.cpp
+  common/core/datasets.cpp
+  common/core/dicom_child.cpp
+  common/core/directory_tree.cpp
+  common/core/engine_session.cpp
+  common/core/header_text.cpp
+  common/core/json_writer.cpp
+  common/core/label_table_file.cpp
+  common/core/orientation.cpp
+  common/core/payload_copy.cpp
+  common/core/process_memory.cpp
+  common/core/progress.cpp
+  common/core/progress_bar.cpp
+  common/core/regular_file.cpp
+  common/core/render_options.cpp
+  common/core/replace_file.cpp
+  common/core/sample_type.cpp
+  common/core/scene_transfer_function.cpp
+  common/core/slice_list.cpp
+  common/core/transfer_function_file.cpp
+  common/core/volume.cpp
+  common/core/volume_statistics.cpp
+  common/core/work_estimate.cpp
+  common/core/work_grid.cpp)
+target_include_directories(hso_tools_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hso_tools_core PUBLIC hso Threads::Threads)
+
+add_library(hso_tools_zlib STATIC
+  common/zlib/brick_render.cpp
+  common/zlib/metaimage_reader.cpp
+  common/zlib/nifti_reader.cpp
+  common/zlib/nrrd_reader.cpp
+  common/zlib/payload_box.cpp
+  common/zlib/payload_reader.cpp
+  common/zlib/text_samples.cpp
+  common/zlib/volume_box.cpp
+  common/zlib/volume_file.cpp
+  common/zlib/volume_formats.cpp
+  common/zlib/volume_header.cpp
+  common/zlib/volume_scan.cpp)
+target_link_libraries(hso_tools_zlib PUBLIC hso_tools_core ZLIB::ZLIB)
 # libhso_io.so is made of these objects (io/CMakeLists.txt), so they are built position
 # independent when it is built.
 if(HSO_BUILD_SHARED)
-  set_target_properties(hso_tools_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  set_target_properties(hso_tools_core hso_tools_zlib PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endif()
 
 if(NOT OIIO_FOUND)
@@ -54,39 +65,41 @@ if(NOT OIIO_FOUND)
 endif()
 
 # Image files through OpenImageIO: writes all or nothing, reads with their claimed sizes checked,
-# slice stacks.
-add_library(hso_tools_image STATIC
-  common/image_claim.cpp
-  common/image_encode.cpp
-  common/image_file.cpp
-  common/movie_file.cpp
-  common/formats/slice_stack_reader.cpp)
-target_link_libraries(hso_tools_image PUBLIC hso_tools_io PkgConfig::OIIO)
+# movies, slice stacks (read through zlib/'s format registry, hence on hso_tools_zlib).
+add_library(hso_tools_oiio STATIC
+  common/oiio/image_claim.cpp
+  common/oiio/image_encode.cpp
+  common/oiio/image_file.cpp
+  common/oiio/movie_file.cpp
+  common/oiio/slice_stack_reader.cpp)
+target_link_libraries(hso_tools_oiio PUBLIC hso_tools_zlib PkgConfig::OIIO)
 if(HSO_BUILD_SHARED)
-  set_target_properties(hso_tools_image PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  set_target_properties(hso_tools_oiio PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endif()
 
 # DICOM series through GDCM (optional). The tools that link it define HSO_HAVE_DICOM and call
 # enable_dicom(). GDCM itself runs only in hso-dicom-reader; the side that starts it
-# (dicom_child.cpp) needs no GDCM, so it is in hso_tools_io and libhso_io reads DICOM through
-# the same helper without linking GDCM.
+# (core/dicom_child.cpp) needs no GDCM, so it is in hso_tools_core and libhso_io reads DICOM
+# through the same helper without linking GDCM.
 if(GDCM_FOUND AND TARGET gdcmMSFF)
   message(STATUS "hso: GDCM ${GDCM_VERSION} found; the DICOM reader is built")
-  add_library(hso_tools_dicom STATIC common/formats/dicom_reader.cpp common/formats/dicom_header.cpp)
+  add_library(hso_tools_gdcm STATIC
+    common/gdcm/dicom_header.cpp
+    common/gdcm/dicom_reader.cpp)
   # GDCM's headers are not -Werror clean: the imported target's include directory is SYSTEM.
-  target_link_libraries(hso_tools_dicom PUBLIC hso_tools_io PRIVATE gdcmMSFF)
-  target_compile_definitions(hso_tools_dicom INTERFACE HSO_HAVE_DICOM=1)
-  set(HSO_DICOM_LIB hso_tools_dicom)
+  target_link_libraries(hso_tools_gdcm PUBLIC hso_tools_zlib PRIVATE gdcmMSFF)
+  target_compile_definitions(hso_tools_gdcm INTERFACE HSO_HAVE_DICOM=1)
+  set(HSO_DICOM_LIB hso_tools_gdcm)
   # GDCM runs in hso-dicom-reader, a process of its own started with posix_spawn for each load
-  # (common/formats/dicom_child.h): GDCM aborts on some damaged files, and a forked copy of a
+  # (common/core/dicom_child.h): GDCM aborts on some damaged files, and a forked copy of a
   # multithreaded tool must not run the reader. The tools look for it next to themselves (it is
   # built into and installed in the same directory), then at $HSO_DICOM_READER (set by CTest
   # for the test executables in tests/), then in the configured install bin directory.
   include(GNUInstallDirs)
-  set_property(SOURCE common/formats/dicom_child.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+  set_property(SOURCE common/core/dicom_child.cpp APPEND PROPERTY COMPILE_DEFINITIONS
                HSO_DICOM_READER_INSTALL_DIR="${CMAKE_INSTALL_FULL_BINDIR}")
   add_executable(hso-dicom-reader hso_dicom_reader.cpp)
-  target_link_libraries(hso-dicom-reader PRIVATE hso_tools_dicom)
+  target_link_libraries(hso-dicom-reader PRIVATE hso_tools_gdcm)
   install(TARGETS hso-dicom-reader RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 else()
   message(STATUS "hso: GDCM not found; DICOM input is refused (install libgdcm-dev)")
@@ -94,10 +107,10 @@ else()
 endif()
 
 add_executable(hso-render hso_render.cpp hso_render_bricks.cpp)
-target_link_libraries(hso-render PRIVATE hso_tools_image ${HSO_DICOM_LIB})
+target_link_libraries(hso-render PRIVATE hso_tools_oiio ${HSO_DICOM_LIB})
 
 add_executable(hso-info hso_info.cpp)
-target_link_libraries(hso-info PRIVATE hso_tools_image ${HSO_DICOM_LIB})
+target_link_libraries(hso-info PRIVATE hso_tools_oiio ${HSO_DICOM_LIB})
 
 # Building a tool that reads DICOM builds the helper it runs (--target hso-render is enough).
 if(TARGET hso-dicom-reader)
@@ -106,7 +119,7 @@ if(TARGET hso-dicom-reader)
 endif()
 
 add_executable(hso-diff hso_diff.cpp)
-target_link_libraries(hso-diff PRIVATE hso_tools_image)
+target_link_libraries(hso-diff PRIVATE hso_tools_oiio)
 
 # hso-render-mpi: sort-last rendering of bricks under MPI, composited with IceT (optional).
 if(HSO_BUILD_MPI)
@@ -173,7 +186,7 @@ target_compile_definitions(hso-bench PRIVATE
   HSO_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   HSO_BENCH_VTK_PEER_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/hso_bench/vtk_peer.py"
   HSO_BENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
-target_link_libraries(hso-bench PRIVATE hso_tools_image hso_oracle)
+target_link_libraries(hso-bench PRIVATE hso_tools_oiio hso_oracle)
 
 # hso-bench's VolPack peer (Debian libvolpack1-dev): a program of its own that hso-bench runs
 # as a child process, built beside it, so hso-bench itself never links VolPack.
@@ -183,7 +196,7 @@ if(HSO_VOLPACK_INCLUDE_DIR AND HSO_VOLPACK_LIBRARY)
   message(STATUS "hso: VolPack found (${HSO_VOLPACK_LIBRARY}); hso-volpack-peer is built")
   add_executable(hso-volpack-peer hso_bench/volpack_peer.cpp)
   target_include_directories(hso-volpack-peer SYSTEM PRIVATE ${HSO_VOLPACK_INCLUDE_DIR})
-  target_link_libraries(hso-volpack-peer PRIVATE hso_tools_io ${HSO_VOLPACK_LIBRARY} m)
+  target_link_libraries(hso-volpack-peer PRIVATE hso_tools_zlib ${HSO_VOLPACK_LIBRARY} m)
   add_dependencies(hso-bench hso-volpack-peer)
 else()
   message(STATUS "hso: VolPack not found; hso-bench's VolPack peer is skipped (install libvolpack1-dev)")
@@ -194,5 +207,5 @@ include(CheckIncludeFileCXX)
 check_include_file_cxx(valgrind/callgrind.h HSO_HAVE_CALLGRIND_H)
 if(HSO_HAVE_CALLGRIND_H)
   add_executable(hso-policy-study policy_study/policy_study.cpp)
-  target_link_libraries(hso-policy-study PRIVATE hso_tools_io)
+  target_link_libraries(hso-policy-study PRIVATE hso_tools_zlib)
 endif()

@@ -7,11 +7,11 @@
 #include <cstdio>
 #include <vector>
 
-#include "common/cli.h"
-#include "common/image_claim.h"
-#include "common/image_file.h"
-#include "common/json_writer.h"
-#include "common/tool_error.h"
+#include "common/core/cli.h"
+#include "common/core/json_writer.h"
+#include "common/core/tool_error.h"
+#include "common/oiio/image_claim.h"
+#include "common/oiio/image_file.h"
 
 using namespace hso_tools;
 

@@ -2,15 +2,15 @@
 #include <cstdio>
 #include <cstring>
 
-#include "common/cli.h"
-#include "common/engine_session.h"
-#include "common/formats/slice_stack_reader.h"
+#include "common/core/cli.h"
+#include "common/core/engine_session.h"
+#include "common/oiio/slice_stack_reader.h"
 #ifdef HSO_HAVE_DICOM
-#include "common/formats/dicom_reader.h"
+#include "common/gdcm/dicom_reader.h"
 #endif
-#include "common/json_writer.h"
-#include "common/volume_file.h"
-#include "common/volume_statistics.h"
+#include "common/core/json_writer.h"
+#include "common/core/volume_statistics.h"
+#include "common/zlib/volume_file.h"
 
 using namespace hso_tools;
 

@@ -3,15 +3,15 @@
 #include <cstdio>
 #include <vector>
 
-#include "common/brick_render.h"
-#include "common/byte_size.h"
-#include "common/datasets.h"
-#include "common/image_file.h"
-#include "common/json_writer.h"
-#include "common/progress.h"
-#include "common/progress_bar.h"
-#include "common/scene_transfer_function.h"
-#include "common/transfer_function_file.h"
+#include "common/core/byte_size.h"
+#include "common/core/datasets.h"
+#include "common/core/json_writer.h"
+#include "common/core/progress.h"
+#include "common/core/progress_bar.h"
+#include "common/core/scene_transfer_function.h"
+#include "common/core/transfer_function_file.h"
+#include "common/oiio/image_file.h"
+#include "common/zlib/brick_render.h"
 
 namespace hso_tools {
 

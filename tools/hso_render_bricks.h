@@ -1,10 +1,10 @@
 // hso-render --max-memory SIZE / --bricks N: the render of a volume larger than memory, brick by
-// brick in this process (common/brick_render.h), with hso-render's options, output and --json.
+// brick in this process (common/zlib/brick_render.h), with hso-render's options, output and --json.
 #pragma once
 
 #include <cstdint>
 
-#include "common/render_options.h"
+#include "common/core/render_options.h"
 
 namespace hso_tools {
 

@@ -220,7 +220,7 @@ def cases(address_limit, full_disks=()):
                       [good, *TINY, "-o", "out." + ext], 0, setup=plant_links(ext), check=links_harmless(ext)))
 
     # The output itself a symlink: rename replaces the link, never writes its target (decided
-    # in tools/common/replace_file.h). A dangling link the same.
+    # in tools/common/core/replace_file.h). A dangling link the same.
     def link_output(dangling):
         def prepare(d):
             os.symlink(victim_of(d) + (".missing" if dangling else ""), os.path.join(d, "out.png"))

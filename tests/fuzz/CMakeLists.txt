@@ -5,7 +5,7 @@
 #   cmake -S . -B build-fuzz -G Ninja -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
 #         -DHSO_FUZZ=ON -DHSO_BUILD_TESTS=OFF && cmake --build build-fuzz --target hso_fuzz
 #   tests/fuzz/run_fuzzers.sh build-fuzz 60
-if(NOT TARGET hso_tools_io)
+if(NOT TARGET hso_tools_zlib)
   message(FATAL_ERROR "HSO_FUZZ needs zlib (the volume-file readers)")
 endif()
 
@@ -13,7 +13,7 @@ set(HSO_FUZZ_TARGETS fuzz_volume_file fuzz_transfer_function fuzz_render)
 foreach(target IN LISTS HSO_FUZZ_TARGETS)
   add_executable(${target} ${target}.cpp)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
-  target_link_libraries(${target} PRIVATE hso_tools_io)
+  target_link_libraries(${target} PRIVATE hso_tools_zlib)
 endforeach()
 add_custom_target(hso_fuzz DEPENDS ${HSO_FUZZ_TARGETS})
 

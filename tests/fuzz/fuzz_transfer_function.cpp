@@ -1,4 +1,4 @@
-// libFuzzer target: the transfer-function text parser (tools/common/transfer_function_file.cpp)
+// libFuzzer target: the transfer-function text parser (tools/common/core/transfer_function_file.cpp)
 // and what the tools do with its result.
 //
 // Input: the text of a transfer-function file. parse_transfer_function() may refuse it with
@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "common/tool_error.h"
-#include "common/transfer_function_file.h"
+#include "common/core/tool_error.h"
+#include "common/core/transfer_function_file.h"
 #include "hso/hso.h"
 
 namespace {

@@ -25,8 +25,8 @@
 #include <string>
 #include <vector>
 
-#include "common/tool_error.h"
-#include "common/volume_file.h"
+#include "common/core/tool_error.h"
+#include "common/zlib/volume_file.h"
 #include "hso/hso.h"
 
 namespace {

@@ -17,14 +17,14 @@
 #include <string>
 #include <vector>
 
-#include "common/datasets.h"
-#include "common/engine_session.h"
-#include "common/formats/slice_stack_reader.h"
-#include "common/image_file.h"
-#include "common/render_options.h"
-#include "common/tool_error.h"
-#include "common/transfer_function_file.h"
-#include "common/volume_file.h"
+#include "common/core/datasets.h"
+#include "common/core/engine_session.h"
+#include "common/core/render_options.h"
+#include "common/core/tool_error.h"
+#include "common/core/transfer_function_file.h"
+#include "common/oiio/image_file.h"
+#include "common/oiio/slice_stack_reader.h"
+#include "common/zlib/volume_file.h"
 #include "formats/format_fixtures.h"
 
 using namespace hso_test;

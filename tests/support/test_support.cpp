@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <sys/stat.h>
 
-#include "common/volume_file.h"
+#include "common/zlib/volume_file.h"
 
 #ifndef HSO_DATA_DIR
 #error "HSO_DATA_DIR must be defined by the build"

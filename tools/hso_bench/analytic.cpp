@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <functional>
 
-#include "common/engine_session.h"
-#include "common/transfer_function_file.h"
+#include "common/core/engine_session.h"
+#include "common/core/transfer_function_file.h"
 #include "experiments.h"
 #include "methods.h"
 

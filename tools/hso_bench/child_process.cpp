@@ -10,7 +10,7 @@
 #include <cstring>
 #include <filesystem>
 
-#include "common/tool_error.h"
+#include "common/core/tool_error.h"
 
 extern char **environ;
 

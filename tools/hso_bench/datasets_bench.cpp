@@ -1,7 +1,8 @@
 #include "datasets_bench.h"
 
-#include "common/progress.h"
-#include "common/tool_error.h"
+#include "common/core/progress.h"
+#include "common/core/tool_error.h"
+#include "common/zlib/volume_file.h"
 
 namespace hso_bench {
 

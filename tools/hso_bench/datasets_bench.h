@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "common/volume_file.h"
+#include "common/core/volume.h"
 
 namespace hso_bench {
 

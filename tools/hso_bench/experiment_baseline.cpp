@@ -11,8 +11,8 @@
 #include <set>
 
 #include "child_process.h"
-#include "common/engine_session.h"
-#include "common/tool_error.h"
+#include "common/core/engine_session.h"
+#include "common/core/tool_error.h"
 #include "experiments.h"
 #include "image_metrics.h"
 #include "image_read.h"

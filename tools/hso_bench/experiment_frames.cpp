@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <limits>
 
-#include "common/engine_session.h"
+#include "common/core/engine_session.h"
 #include "experiments.h"
 #include "methods.h"
 #include "peer_scene.h"

@@ -2,7 +2,7 @@
 // linear resolution, same world size and camera: build times, memory and render times.
 #include <cstdio>
 
-#include "common/engine_session.h"
+#include "common/core/engine_session.h"
 #include "experiments.h"
 #include "methods.h"
 #include "resample.h"

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <limits>
 
-#include "common/engine_session.h"
+#include "common/core/engine_session.h"
 #include "experiments.h"
 #include "image_metrics.h"
 #include "methods.h"

@@ -12,7 +12,7 @@
 #include <map>
 #include <memory>
 
-#include "common/engine_session.h"
+#include "common/core/engine_session.h"
 #include "experiments.h"
 #include "image_metrics.h"
 #include "methods.h"

@@ -2,7 +2,7 @@
 // for the structure builds, the distance-map rebuild and the renders of one scene.
 #include <cstdio>
 
-#include "common/engine_session.h"
+#include "common/core/engine_session.h"
 #include "experiments.h"
 #include "image_metrics.h"
 #include "methods.h"

@@ -8,7 +8,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "common/engine_session.h"
+#include "common/core/engine_session.h"
 #include "experiments.h"
 #include "image_metrics.h"
 #include "methods.h"

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "common/volume_file.h"
+#include "common/core/volume.h"
 
 namespace hso_bench {
 

@@ -2,8 +2,8 @@
 
 #include <OpenImageIO/imageio.h>
 
-#include "common/image_claim.h"
-#include "common/tool_error.h"
+#include "common/core/tool_error.h"
+#include "common/oiio/image_claim.h"
 
 namespace hso_bench {
 

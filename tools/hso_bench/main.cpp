@@ -4,9 +4,9 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "common/engine_session.h"
-#include "common/progress.h"
-#include "common/tool_error.h"
+#include "common/core/engine_session.h"
+#include "common/core/progress.h"
+#include "common/core/tool_error.h"
 #include "experiments.h"
 #include "histogram.h"
 #include "machine.h"

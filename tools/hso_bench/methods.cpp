@@ -2,9 +2,9 @@
 
 #include <memory>
 
-#include "common/engine_session.h"
-#include "common/progress.h"
-#include "common/tool_error.h"
+#include "common/core/engine_session.h"
+#include "common/core/progress.h"
+#include "common/core/tool_error.h"
 #include "oracle.h"
 #include "stats.h"
 

@@ -4,8 +4,8 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "common/cli.h"
-#include "common/engine_session.h"
+#include "common/core/cli.h"
+#include "common/core/engine_session.h"
 #include "datasets_bench.h"
 
 using hso_tools::ArgReader;

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "common/image_file.h"
+#include "common/oiio/image_file.h"
 
 namespace hso_bench {
 namespace {

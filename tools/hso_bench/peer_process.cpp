@@ -9,7 +9,7 @@
 #include <limits>
 #include <sstream>
 
-#include "common/tool_error.h"
+#include "common/core/tool_error.h"
 
 namespace hso_bench {
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "common/json_writer.h"
+#include "common/core/json_writer.h"
 
 namespace hso_bench {
 namespace {

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "common/transfer_function_file.h"
-#include "common/volume_file.h"
+#include "common/core/transfer_function_file.h"
+#include "common/core/volume.h"
 #include "hso/hso.h"
 
 namespace hso_bench {

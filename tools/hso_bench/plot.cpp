@@ -7,8 +7,8 @@
 #include <cstdio>
 #include <vector>
 
-#include "common/image_file.h"
-#include "common/tool_error.h"
+#include "common/core/tool_error.h"
+#include "common/oiio/image_file.h"
 
 namespace hso_bench {
 namespace {

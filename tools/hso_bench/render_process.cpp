@@ -3,7 +3,7 @@
 #include <cstdlib>
 
 #include "child_process.h"
-#include "common/tool_error.h"
+#include "common/core/tool_error.h"
 
 namespace hso_bench {
 namespace {

@@ -6,8 +6,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "common/json_writer.h"
-#include "common/tool_error.h"
+#include "common/core/json_writer.h"
+#include "common/core/tool_error.h"
 
 namespace hso_bench {
 namespace {

@@ -5,7 +5,7 @@
 
 #include <cstdint>
 
-#include "common/volume_file.h"
+#include "common/core/volume.h"
 
 namespace hso_bench {
 

@@ -1,7 +1,7 @@
 #include "scene.h"
 
-#include "common/datasets.h"
-#include "common/engine_session.h"
+#include "common/core/datasets.h"
+#include "common/core/engine_session.h"
 
 namespace hso_bench {
 

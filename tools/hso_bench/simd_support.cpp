@@ -3,8 +3,8 @@
 #include <cstdlib>
 #include <initializer_list>
 
-#include "common/engine_session.h"
-#include "common/tool_error.h"
+#include "common/core/engine_session.h"
+#include "common/core/tool_error.h"
 
 namespace hso_bench {
 namespace {

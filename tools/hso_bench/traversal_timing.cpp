@@ -2,8 +2,8 @@
 
 #include <map>
 
-#include "common/engine_session.h"
-#include "common/tool_error.h"
+#include "common/core/engine_session.h"
+#include "common/core/tool_error.h"
 #include "oracle.h"
 #include "stats.h"
 

@@ -4,7 +4,7 @@
 #include <filesystem>
 
 #include "child_process.h"
-#include "common/tool_error.h"
+#include "common/core/tool_error.h"
 #include "peer_process.h"
 
 namespace hso_bench {

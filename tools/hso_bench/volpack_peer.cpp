@@ -42,9 +42,9 @@
 #include <string>
 #include <vector>
 
-#include "common/json_writer.h"
-#include "common/tool_error.h"
-#include "common/volume_file.h"
+#include "common/core/json_writer.h"
+#include "common/core/tool_error.h"
+#include "common/zlib/volume_file.h"
 
 using hso_tools::ToolError;
 

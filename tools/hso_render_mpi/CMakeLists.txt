@@ -27,6 +27,6 @@ add_executable(hso-render-mpi hso_render_mpi.cpp icet_compositor.cpp rank_agreem
 # IceT's and MPI's headers are not ours to keep -Werror clean.
 target_include_directories(hso-render-mpi SYSTEM PRIVATE ${HSO_ICET_INCLUDE_DIR})
 target_include_directories(hso-render-mpi PRIVATE ${PROJECT_SOURCE_DIR}/tools)
-target_link_libraries(hso-render-mpi PRIVATE hso_tools_image MPI::MPI_CXX ${HSO_ICET_MPI_LIBRARY} ${HSO_ICET_CORE_LIBRARY})
+target_link_libraries(hso-render-mpi PRIVATE hso_tools_oiio MPI::MPI_CXX ${HSO_ICET_MPI_LIBRARY} ${HSO_ICET_CORE_LIBRARY})
 install(TARGETS hso-render-mpi RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 set_target_properties(hso-render-mpi PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/tools")  # beside the other tools

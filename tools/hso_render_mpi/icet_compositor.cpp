@@ -5,8 +5,8 @@
 
 #include <algorithm>
 
-#include "common/render_options.h"
-#include "common/tool_error.h"
+#include "common/core/render_options.h"
+#include "common/core/tool_error.h"
 
 namespace hso_mpi {
 

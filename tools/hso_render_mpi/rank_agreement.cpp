@@ -4,8 +4,8 @@
 #include <cstdio>
 #include <cstring>
 
-#include "common/regular_file.h"
-#include "common/tool_error.h"
+#include "common/core/regular_file.h"
+#include "common/core/tool_error.h"
 
 namespace hso_mpi {
 

@@ -23,7 +23,7 @@ add_executable(hso-view
 # Beside hso-render (build/tools/), where the README and the tests look for the tools.
 set_target_properties(hso-view PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/..)
 target_include_directories(hso-view PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hso-view PRIVATE hso_tools_image ${HSO_DICOM_LIB} Boost::headers Threads::Threads)
+target_link_libraries(hso-view PRIVATE hso_tools_oiio ${HSO_DICOM_LIB} Boost::headers Threads::Threads)
 if(TARGET hso-dicom-reader)
   add_dependencies(hso-view hso-dicom-reader)  # the DICOM reader's helper, beside it in build/tools/
 endif()

@@ -2,11 +2,11 @@
 
 #include <cmath>
 
-#include "common/image_encode.h"
-#include "common/label_table_file.h"
-#include "common/render_options.h"
-#include "common/tool_error.h"
-#include "common/transfer_function_file.h"
+#include "common/core/label_table_file.h"
+#include "common/core/render_options.h"
+#include "common/core/tool_error.h"
+#include "common/core/transfer_function_file.h"
+#include "common/oiio/image_encode.h"
 
 namespace hso_view {
 

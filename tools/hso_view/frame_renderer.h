@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "common/engine_session.h"
-#include "common/volume_file.h"
+#include "common/core/engine_session.h"
+#include "common/core/volume.h"
 #include "frame_request.h"
 
 namespace hso_view {

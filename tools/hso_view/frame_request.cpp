@@ -3,9 +3,9 @@
 #include <charconv>
 #include <cmath>
 
-#include "common/cli.h"
-#include "common/orientation.h"
-#include "common/tool_error.h"
+#include "common/core/cli.h"
+#include "common/core/orientation.h"
+#include "common/core/tool_error.h"
 
 namespace hso_view {
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "common/render_options.h"
+#include "common/core/render_options.h"
 
 namespace hso_view {
 

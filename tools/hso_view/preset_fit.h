@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
-#include "common/datasets.h"
-#include "common/transfer_function_file.h"
-#include "common/volume_file.h"
-#include "common/volume_statistics.h"
+#include "common/core/datasets.h"
+#include "common/core/transfer_function_file.h"
+#include "common/core/volume.h"
+#include "common/core/volume_statistics.h"
 
 namespace hso_view {
 

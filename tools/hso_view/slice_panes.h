@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "common/label_table_file.h"
-#include "common/volume_file.h"
+#include "common/core/label_table_file.h"
+#include "common/core/volume.h"
 
 namespace hso_view {
 

@@ -17,8 +17,8 @@
 #include <set>
 #include <thread>
 
-#include "common/json_writer.h"
-#include "common/tool_error.h"
+#include "common/core/json_writer.h"
+#include "common/core/tool_error.h"
 #include "http_text.h"
 #include "page_assets.h"
 #include "volume_requests.h"

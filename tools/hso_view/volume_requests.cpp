@@ -2,11 +2,11 @@
 
 #include <array>
 
-#include "common/cli.h"
-#include "common/image_encode.h"
-#include "common/json_writer.h"
-#include "common/label_table_file.h"
-#include "common/tool_error.h"
+#include "common/core/cli.h"
+#include "common/core/json_writer.h"
+#include "common/core/label_table_file.h"
+#include "common/core/tool_error.h"
+#include "common/oiio/image_encode.h"
 #include "slice_panes.h"
 
 namespace hso_view {

@@ -1,16 +1,17 @@
 # libhso_io.a: the C face (hso_io.cpp, header in tools/include/hso/hso_io.h) of the tools' file
 # readers, presets and orbit camera. It is made of hso_io.cpp plus the very objects of
-# hso_tools_io and hso_tools_image, so an installed libhso_io.a needs nothing of the build tree
-# and the readers exist once. Unlike libhso.a it allocates and needs zlib and OpenImageIO.
-add_library(hso_io STATIC hso_io.cpp $<TARGET_OBJECTS:hso_tools_io> $<TARGET_OBJECTS:hso_tools_image>)
+# hso_tools_core, hso_tools_zlib and hso_tools_oiio (tools/common/core, zlib and oiio), so an
+# installed libhso_io.a needs nothing of the build tree and the readers exist once. Unlike libhso.a it allocates and needs zlib and OpenImageIO.
+add_library(hso_io STATIC hso_io.cpp $<TARGET_OBJECTS:hso_tools_core> $<TARGET_OBJECTS:hso_tools_zlib>
+            $<TARGET_OBJECTS:hso_tools_oiio>)
 add_library(hso::hso_io ALIAS hso_io)
 target_include_directories(hso_io
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/tools/include>
   PRIVATE ${PROJECT_SOURCE_DIR}/tools)
-# The objects above need what hso_tools_image needs; named here (not hso_tools_image itself, which
+# The objects above need what hso_tools_oiio needs; named here (not hso_tools_oiio itself, which
 # is not installed) so the exported target carries them.
 target_link_libraries(hso_io PUBLIC hso ZLIB::ZLIB PkgConfig::OIIO Threads::Threads)
-add_dependencies(hso_io hso_tools_io hso_tools_image)
+add_dependencies(hso_io hso_tools_core hso_tools_zlib hso_tools_oiio)
 # DICOM through the tools' GDCM helper, hso-dicom-reader, when this build has it: a process,
 # not a library, so libhso_io links no GDCM.
 if(TARGET hso-dicom-reader)
@@ -21,7 +22,8 @@ endif()
 # (the tools' C++ stays private). It links libhso.so rather than a copy of the engine, and finds
 # it beside itself once installed (or in a wheel).
 if(HSO_BUILD_SHARED)
-  add_library(hso_io_shared SHARED hso_io.cpp $<TARGET_OBJECTS:hso_tools_io> $<TARGET_OBJECTS:hso_tools_image>)
+  add_library(hso_io_shared SHARED hso_io.cpp $<TARGET_OBJECTS:hso_tools_core> $<TARGET_OBJECTS:hso_tools_zlib>
+            $<TARGET_OBJECTS:hso_tools_oiio>)
   add_library(hso::hso_io_shared ALIAS hso_io_shared)
   set_target_properties(hso_io_shared PROPERTIES
     OUTPUT_NAME hso_io
@@ -33,7 +35,7 @@ if(HSO_BUILD_SHARED)
     PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/tools/include>
     PRIVATE ${PROJECT_SOURCE_DIR}/tools)
   target_link_libraries(hso_io_shared PUBLIC hso_shared PRIVATE ZLIB::ZLIB PkgConfig::OIIO Threads::Threads)
-  add_dependencies(hso_io_shared hso_tools_io hso_tools_image)
+  add_dependencies(hso_io_shared hso_tools_core hso_tools_zlib hso_tools_oiio)
   target_link_options(hso_io_shared PRIVATE
     "LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/cmake/hso_io_exports.map"
     "LINKER:--no-undefined")

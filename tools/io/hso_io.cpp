@@ -14,18 +14,18 @@
 #include <string>
 #include <vector>
 
-#include "common/brick_render.h"
-#include "common/datasets.h"
-#include "common/engine_session.h"
-#include "common/render_options.h"
-#include "common/scene_transfer_function.h"
-#include "common/formats/dicom_child.h"
-#include "common/formats/slice_stack_reader.h"
-#include "common/formats/volume_formats.h"
-#include "common/progress.h"
-#include "common/tool_error.h"
-#include "common/transfer_function_file.h"
-#include "common/volume_file.h"
+#include "common/core/datasets.h"
+#include "common/core/dicom_child.h"
+#include "common/core/engine_session.h"
+#include "common/core/progress.h"
+#include "common/core/render_options.h"
+#include "common/core/scene_transfer_function.h"
+#include "common/core/tool_error.h"
+#include "common/core/transfer_function_file.h"
+#include "common/oiio/slice_stack_reader.h"
+#include "common/zlib/brick_render.h"
+#include "common/zlib/volume_file.h"
+#include "common/zlib/volume_formats.h"
 
 using namespace hso_tools;
 

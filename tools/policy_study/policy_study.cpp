@@ -10,11 +10,11 @@
 #include <string>
 #include <vector>
 
-#include "common/datasets.h"
-#include "common/engine_session.h"
-#include "common/transfer_function_file.h"
-#include "common/tool_error.h"
-#include "common/volume_file.h"
+#include "common/core/datasets.h"
+#include "common/core/engine_session.h"
+#include "common/core/tool_error.h"
+#include "common/core/transfer_function_file.h"
+#include "common/zlib/volume_file.h"
 
 using namespace hso_tools;
 

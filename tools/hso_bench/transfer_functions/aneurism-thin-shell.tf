@@ -1,4 +1,4 @@
-# hso-bench transfer function: "scalar r g b a" per line (tools/common/transfer_function_file.h).
+# hso-bench transfer function: "scalar r g b a" per line (tools/common/core/transfer_function_file.h).
 # Histogram (hso-bench --histogram --datasets aneurism): aneurism (uint8): 99% of voxels are 0 (p99 = 1); the vessels spread thinly over 8..255 with a
 # peak at 248..255 (contrast agent); 0.6% of voxels >= 40.
 # Thin shell (the knobs section; pre-integration's case): opaque-ish only for 80..84 (ramps 78..80 and

@@ -1,4 +1,4 @@
-# hso-bench transfer function: "scalar r g b a" per line (tools/common/transfer_function_file.h).
+# hso-bench transfer function: "scalar r g b a" per line (tools/common/core/transfer_function_file.h).
 # Histogram (hso-bench --histogram --datasets bonsai): bonsai (uint8): background peak near 2 (p50 = 0), valley near 26, leaves peak near 34..47,
 # trunk and pot up to a bump at 200..207 (1.6% of voxels >= 200).
 # Translucent: Zero up to 35 (above the valley), translucent green leaves, brown trunk, bright pot.

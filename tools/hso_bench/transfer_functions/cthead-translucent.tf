@@ -1,4 +1,4 @@
-# hso-bench transfer function: "scalar r g b a" per line (tools/common/transfer_function_file.h).
+# hso-bench transfer function: "scalar r g b a" per line (tools/common/core/transfer_function_file.h).
 # Histogram (hso-bench --histogram --datasets cthead): cthead (uint16, 12-bit raw units): air near 26 (p10 = 22, p50 = 52), valley near 793, soft tissue
 # peak near 1048 (1023..1124), bone from about 1200 up to 3272 (7.1% of voxels >= 1125).
 # Translucent: Zero up to 600 (far above the air), faint skin over the soft-tissue peak, a gap at 1350, bone

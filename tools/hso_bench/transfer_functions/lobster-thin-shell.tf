@@ -1,4 +1,4 @@
-# hso-bench transfer function: "scalar r g b a" per line (tools/common/transfer_function_file.h).
+# hso-bench transfer function: "scalar r g b a" per line (tools/common/core/transfer_function_file.h).
 # Histogram (hso-bench --histogram --datasets lobster): lobster (uint8): resin peak near 10 (p50 = 10; 94% of voxels < 32, falling off at 24..31), flesh
 # 32..135, shell peak near 138, valley near 114.
 # Thin shell (the knobs section; pre-integration's case): opaque-ish only for 50..54 (ramps 48..50 and

@@ -1,4 +1,4 @@
-# hso-bench transfer function: "scalar r g b a" per line (tools/common/transfer_function_file.h).
+# hso-bench transfer function: "scalar r g b a" per line (tools/common/core/transfer_function_file.h).
 # Histogram (hso-bench --histogram --datasets teapot): boston_teapot (uint8): background peak near 2 (91% of voxels < 16), valley near 38, the pot's
 # wall peak near 46, the lobster inside at 112..127.
 # Translucent: Zero up to 30, faint blue pot from 50, the lobster (>= 128) bright.

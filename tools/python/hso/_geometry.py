@@ -1,6 +1,6 @@
 """Where a volume sits in hso's world (patient LPS, hso.h ORIENTATION) when it comes with a
 voxel-to-world affine in nibabel's convention: 4 x 4, RAS+ millimetres, applied to the voxel
-indices [i, j, k, 1]. The arithmetic is the tools' (tools/common/orientation.cpp and the NIfTI
+indices [i, j, k, 1]. The arithmetic is the tools' (tools/common/core/orientation.cpp and the NIfTI
 reader), step for step in double precision, so an image handed over from Python is placed
 exactly where hso-render places the file it came from."""
 

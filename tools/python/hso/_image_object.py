@@ -1,7 +1,7 @@
 """Image objects in nibabel's shape, duck-typed (hso does not depend on nibabel): anything with
 `.affine` (4 x 4, RAS+, over the indices [i, j, k]) and `.dataobj` (an array indexed [i, j, k],
 or nibabel's ArrayProxy with get_unscaled(), slope and inter). Their samples become the voxel
-types hso-render's readers give the same file (tools/common/formats/sample_type.cpp): scaling
+types hso-render's readers give the same file (tools/common/core/sample_type.cpp): scaling
 applied when every scaled value is exact, integers held as uint8, uint16 or int16, floats as
 float32; and their affine the placement the NIfTI reader gives it."""
 
@@ -9,7 +9,7 @@ import os
 
 from ._geometry import affine_placement
 
-# hso-render's NIfTI datatypes (tools/common/formats/nifti_reader.cpp).
+# hso-render's NIfTI datatypes (tools/common/zlib/nifti_reader.cpp).
 _INTEGER_KINDS = {("u", 1), ("i", 1), ("u", 2), ("i", 2), ("u", 4), ("i", 4)}
 _FLOAT32_MAX = 3.4028234663852886e38
 
