@@ -111,10 +111,7 @@ output      --frames N (1; reports the median)  --json  --quiet
 )";
 
 struct Options : RenderOptions {
-    std::string labels;
-    double label_opacity = 1.0;
     bool preintegrate = false;
-    hso_mode mode = HSO_MODE_COMPOSITE;
     uint32_t turntable = 0;
     BrickCommand bricks;
     bool brick_mode() const { return bricks.max_memory || bricks.bricks; }
@@ -249,8 +246,7 @@ int run(int argc, char **argv) {
     TransferTable table;
     if (scene_tf) {
         tf_name = scene_tf->source();
-        table = fit_transfer_function(scene_tf->points(built.value_min, built.value_max, &tf_description, &volume.notes),
-                                      built.value_min, built.value_max, tf_name, &volume.notes);
+        table = scene_tf->table(built.value_min, built.value_max, &volume.notes, &tf_description);
     }
     const hso_transfer_function_desc tfd = o.labels.empty() ? table.desc() : labels.desc();
     const double t_tf = seconds_now();

@@ -65,8 +65,7 @@ int render_in_bricks(const RenderOptions &o, const BrickCommand &command) {
     renderer->value_range(&value_min, &value_max);
     const std::string tf_name = scene_tf.source();
     std::string tf_description;
-    const TransferTable table = fit_transfer_function(
-        scene_tf.points(value_min, value_max, &tf_description, &whole.notes), value_min, value_max, tf_name, &whole.notes);
+    const TransferTable table = scene_tf.table(value_min, value_max, &whole.notes, &tf_description);
     const std::string view = view_note(o, whole);
     if (!view.empty()) whole.notes.push_back(view);
 

@@ -214,7 +214,7 @@ int run(int argc, char **argv, int rank, int ranks) {
         if (by_work) {
             float lo, hi;
             grid->value_range(&lo, &hi);
-            table = fit_transfer_function(scene_tf->points(lo, hi), lo, hi, tf_name, notes);
+            table = scene_tf->table(lo, hi, notes);
             layout = cut_by_work(*grid, table.desc(), whole, rd, o.width, o.height,
                                  [&](const WorkMap &w) { return split_volume(whole.dims, uint32_t(ranks), 2, &w); },
                                  &work);
@@ -244,7 +244,7 @@ int run(int argc, char **argv, int rank, int ranks) {
             const hso_engine_info built = session->info();
             float range[2] = {-built.value_min, built.value_max};
             MPI_Allreduce(MPI_IN_PLACE, range, 2, MPI_FLOAT, MPI_MAX, MPI_COMM_WORLD);
-            table = fit_transfer_function(scene_tf->points(-range[0], range[1]), -range[0], range[1], tf_name, notes);
+            table = scene_tf->table(-range[0], range[1], notes);
         }
         const hso_transfer_function_desc tfd = table.desc();
         check(hso_engine_set_transfer_function(session->get(), &tfd), "transfer function " + tf_name);

@@ -66,13 +66,13 @@ bool FrameRenderer::render(const FrameRequest &f, const std::string &tf_text, En
     hso_tools::LabelTable label_table;
     try {
         if (labels_)
-            label_table = hso_tools::parse_label_table(tf_text, "the page's label table", f.label_opacity);
+            label_table = hso_tools::parse_label_table(tf_text, "the page's label table", f.scene.label_opacity);
         else
             points = hso_tools::parse_transfer_function(tf_text, "the page's transfer function");
     } catch (const ToolError &e) {
         throw hso_tools::UsageError(e.what());
     }
-    const std::string tf_key = labels_ ? tf_text + "\n# label opacity " + std::to_string(f.label_opacity) : tf_text;
+    const std::string tf_key = labels_ ? tf_text + "\n# label opacity " + std::to_string(f.scene.label_opacity) : tf_text;
 
     std::lock_guard<std::mutex> engine_lock(engine_mutex_);
     uint32_t cancel = 0;  // set by a newer request while this one renders
@@ -113,7 +113,7 @@ bool FrameRenderer::render(const FrameRequest &f, const std::string &tf_text, En
     // the frame; only the cancel flag is the viewer's own.
     const hso_tools::RenderOptions &o = f.scene;
     hso_render_desc rd = hso_tools::render_desc(o, hso_tools::render_camera(o, volume_, o.azimuth));
-    rd.mode = f.mode;
+    rd.mode = o.mode;
     rd.max_samples = kMaxSamples;
     rd.cancel = &cancel;
     camera_axes(rd.camera, out);

@@ -57,7 +57,7 @@ FrameRequest parse_frame_request(const std::multimap<std::string, std::string> &
                 throw UsageError(what + ": '" + text + "' is not one of anterior|posterior|left|right|superior|inferior");
             o.view = text;
         } else if (key == "mode")
-            f.mode = hso_tools::pick<hso_mode>(what, text, {{"composite", HSO_MODE_COMPOSITE}, {"mip", HSO_MODE_MIP},
+            o.mode = hso_tools::pick<hso_mode>(what, text, {{"composite", HSO_MODE_COMPOSITE}, {"mip", HSO_MODE_MIP},
                                                             {"minip", HSO_MODE_MINIP}});
         else if (key == "clip") {
             const std::vector<std::string> planes = split(text, ';');
@@ -83,7 +83,7 @@ FrameRequest parse_frame_request(const std::multimap<std::string, std::string> &
             o.crop = true;
         } else if (key == "labelopacity") {
             if (!shape.labels) throw UsageError(what + " is for label maps (hso-view --labels FILE)");
-            f.label_opacity = hso_tools::parse_number(text, what, 0, 1e6);
+            o.label_opacity = hso_tools::parse_number(text, what, 0, 1e6);
         } else if (key == "format") {
             if (text == "png") f.encoding = FrameEncoding::png;
             else if (text == "jpeg") f.encoding = FrameEncoding::jpeg;
@@ -91,10 +91,10 @@ FrameRequest parse_frame_request(const std::multimap<std::string, std::string> &
         } else throw UsageError("unknown parameter '" + key + "'");
     }
     // hso-render refuses these too.
-    if (f.mode != HSO_MODE_COMPOSITE && o.shade)
-        throw UsageError(std::string("mode ") + mode_name(f.mode) + " takes no shading (a projection has no lighting)");
-    if (f.mode != HSO_MODE_COMPOSITE && shape.labels)
-        throw UsageError(std::string("mode ") + mode_name(f.mode) + ": a label map is composited (labels have no order to project)");
+    if (o.mode != HSO_MODE_COMPOSITE && o.shade)
+        throw UsageError(std::string("mode ") + mode_name(o.mode) + " takes no shading (a projection has no lighting)");
+    if (o.mode != HSO_MODE_COMPOSITE && shape.labels)
+        throw UsageError(std::string("mode ") + mode_name(o.mode) + ": a label map is composited (labels have no order to project)");
     return f;
 }
 
@@ -115,8 +115,9 @@ std::string render_command(const FrameRequest &f, const VolumeSource &source, co
     std::string cmd = "hso-render";
     for (const std::string &a : source.args) cmd += " " + shell_word(a);
     cmd += (source.labels ? " --labels " : " --tf ") + shell_word(tf_file);
-    if (source.labels && f.label_opacity != 1.0) cmd += " --label-opacity " + shortest(f.label_opacity);
-    if (f.mode != HSO_MODE_COMPOSITE) cmd += std::string(" --mode ") + mode_name(f.mode);
+    if (source.labels && o.label_opacity != hso_tools::RenderOptions().label_opacity)
+        cmd += " --label-opacity " + shortest(o.label_opacity);
+    if (o.mode != HSO_MODE_COMPOSITE) cmd += std::string(" --mode ") + mode_name(o.mode);
     if (!o.view.empty()) cmd += " --view " + o.view;
     cmd += " --azimuth " + shortest(o.azimuth) + " --elevation " + shortest(o.elevation) + " --distance " +
            shortest(o.distance);

@@ -19,10 +19,9 @@ constexpr uint32_t kMaxFrameSide = 4096;
 enum class FrameEncoding { png, jpeg };
 
 struct FrameRequest {
-    // az el dist panx pany w h step shade view clip crop, as hso-render's --azimuth ...
+    // az el dist panx pany w h step shade view clip crop mode labelopacity, as hso-render's
+    // --azimuth ... --mode --label-opacity, from hso-render's defaults
     hso_tools::RenderOptions scene;
-    hso_mode mode = HSO_MODE_COMPOSITE;  // mode=composite|mip|minip (--mode)
-    double label_opacity = 1.0;          // labelopacity= (--label-opacity; label maps only)
     FrameEncoding encoding = FrameEncoding::png;
 };
 
@@ -42,7 +41,7 @@ FrameRequest parse_frame_request(const std::multimap<std::string, std::string> &
 // What the command needs besides the frame: how hso-view was told to read the volume.
 struct VolumeSource {
     std::vector<std::string> args;  // the volume path, then --dims/--type/--spacing as given
-    uint32_t threads = 2;
+    uint32_t threads = hso_tools::RenderOptions().threads;
     bool labels = false;            // the command takes --labels TABLE instead of --tf
 };
 

@@ -64,12 +64,12 @@ rendering   --threads N (2)
 )";
 
 struct Options {
-    std::string volume_path, tf, labels, bind = "127.0.0.1";
-    double label_opacity = 1.0;
-    VolumeOverrides overrides;
+    // The volume, --dims/--type/--spacing, --tf, --labels, --label-opacity and --threads, with
+    // hso-render's defaults: hso-render renders the frames the page shows.
+    RenderOptions scene;
+    std::string bind = "127.0.0.1";
     std::vector<std::string> volume_args;  // the path and overrides, for the page's commands
     int port = 8080;
-    uint32_t threads = 2;
     ServerLimits limits;
     bool browser = true;
 };
@@ -82,10 +82,10 @@ Options parse(int argc, char **argv) {
         if (a == "-h" || a == "--help") {
             std::fputs(kUsage, stdout);
             std::exit(0);
-        } else if (read_volume_option(r, a, &o.overrides, &o.volume_args)) {
-        } else if (a == "--tf") o.tf = r.value(a);
-        else if (a == "--labels") o.labels = r.value(a);
-        else if (a == "--label-opacity") o.label_opacity = r.number(a, 0, 1e6);
+        } else if (read_volume_option(r, a, &o.scene.overrides, &o.volume_args)) {
+        } else if (a == "--tf") o.scene.tf = r.value(a);
+        else if (a == "--labels") o.scene.labels = r.value(a);
+        else if (a == "--label-opacity") o.scene.label_opacity = r.number(a, 0, 1e6);
         else if (a == "--port") o.port = int(r.integer(a, 0, 65535));
         else if (a == "--bind") o.bind = r.value(a);
         else if (a == "--no-browser") o.browser = false;
@@ -94,16 +94,18 @@ Options parse(int argc, char **argv) {
             o.limits.idle_timeout = std::chrono::milliseconds(long(r.number(a, 0.1, 3600) * 1e3));
         else if (a == "--request-deadline")
             o.limits.request_deadline = std::chrono::milliseconds(long(r.number(a, 0.1, 3600) * 1e3));
-        else if (a == "--threads") o.threads = r.integer(a, 1, HSO_MAX_WORKERS);
+        else if (a == "--threads") o.scene.threads = r.integer(a, 1, HSO_MAX_WORKERS);
         else if (!a.empty() && a[0] == '-') throw UsageError("unknown option '" + a + "' (see --help)");
-        else if (o.volume_path.empty()) o.volume_path = a;
-        else throw UsageError("more than one volume given: '" + o.volume_path + "' and '" + a + "'");
+        else if (o.scene.volume_path.empty()) o.scene.volume_path = a;
+        else throw UsageError("more than one volume given: '" + o.scene.volume_path + "' and '" + a + "'");
     }
-    if (o.volume_path.empty()) throw UsageError("no volume given (see --help)");
-    if (!o.labels.empty() && !o.tf.empty()) throw UsageError("--labels FILE colours the labels; it takes no --tf");
-    if (o.label_opacity != 1.0 && o.labels.empty()) throw UsageError("--label-opacity needs --labels FILE");
+    const RenderOptions &s = o.scene;
+    if (s.volume_path.empty()) throw UsageError("no volume given (see --help)");
+    if (!s.labels.empty() && !s.tf.empty()) throw UsageError("--labels FILE colours the labels; it takes no --tf");
+    if (s.label_opacity != RenderOptions().label_opacity && s.labels.empty())
+        throw UsageError("--label-opacity needs --labels FILE");
     // Absolute, so the page's commands work from any directory.
-    o.volume_args.insert(o.volume_args.begin(), std::filesystem::absolute(o.volume_path).lexically_normal().string());
+    o.volume_args.insert(o.volume_args.begin(), std::filesystem::absolute(o.scene.volume_path).lexically_normal().string());
     return o;
 }
 
@@ -249,30 +251,38 @@ int run(int argc, char **argv) {
     sigaddset(&stop_signals, SIGTERM);
     pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
 
-    const bool labels = !o.labels.empty();
-    const LabelTable label_table = labels ? load_label_table(o.labels) : LabelTable{};  // refused before the read
+    const RenderOptions &scene = o.scene;
+    const bool labels = !scene.labels.empty();
+    const LabelTable label_table = labels ? load_label_table(scene.labels) : LabelTable{};  // refused before the read
     VolumeFile volume = [&] {
-        SlowPhaseNote note("loading " + o.volume_path);
-        return load_volume(o.volume_path, o.overrides);
+        SlowPhaseNote note("loading " + scene.volume_path);
+        return load_volume(scene.volume_path, scene.overrides);
     }();
     for (const std::string &note : volume.notes) std::fprintf(stderr, "hso-view: note: %s\n", note.c_str());
     const DatasetInfo *known = find_dataset(volume.name);
-    const std::string tf_name = !o.tf.empty() ? o.tf : known ? known->translucent : "ramp";
-    // Read (and refused) before the build, as hso-render does.
-    const std::vector<ControlPoint> tf_points = labels ? std::vector<ControlPoint>{} : load_transfer_function(tf_name);
+    // hso-render's choice of function (--tf, else the dataset's preset, else ramp), read (and
+    // refused) before the build as hso-render reads it.
+    std::unique_ptr<SceneTransfer> scene_tf;
+    if (!labels) scene_tf = std::make_unique<SceneTransfer>(transfer_choice(scene, HSO_MODE_COMPOSITE), known);
 
     std::unique_ptr<FrameRenderer> renderer;
     {
         SlowPhaseNote note("building octrees");
-        renderer = std::make_unique<FrameRenderer>(volume, o.threads, labels);
+        renderer = std::make_unique<FrameRenderer>(volume, scene.threads, labels);
     }
+    // The page starts from the function's own control points (a preset or file: the values'
+    // range moves none of them); it fits them to that range with each frame's table.
+    const hso_engine_info built = renderer->info();
+    const std::string tf_name = scene_tf ? scene_tf->name() : "";
+    const std::vector<ControlPoint> tf_points =
+        scene_tf ? scene_tf->points(built.value_min, built.value_max) : std::vector<ControlPoint>{};
     ServerSettings settings;
     settings.bind = o.bind;
     settings.port = o.port;
     settings.token = random_token();
-    settings.info_json = info_json(volume, renderer->info(), tf_name, tf_points, known, o.threads,
-                                   labels ? &label_table : nullptr, o.labels, o.label_opacity);
-    settings.source = VolumeSource{o.volume_args, o.threads, labels};
+    settings.info_json = info_json(volume, built, tf_name, tf_points, known, scene.threads,
+                                   labels ? &label_table : nullptr, scene.labels, scene.label_opacity);
+    settings.source = VolumeSource{o.volume_args, scene.threads, labels};
     for (int a = 0; a < 3; ++a) settings.shape.dims[a] = volume.dims[a];
     settings.shape.labels = labels;
     settings.limits = o.limits;

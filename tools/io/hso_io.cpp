@@ -299,8 +299,7 @@ hso_io_status hso_io_scene_transfer_function(const hso_io_transfer_request *requ
         choice.mode = request->mode == HSO_MODE_DEFAULT ? HSO_MODE_COMPOSITE : request->mode;
         const SceneTransfer scene(choice, request->dataset_name ? find_dataset(request->dataset_name) : nullptr);
         auto holder = std::make_unique<TableHolder>();
-        const std::vector<ControlPoint> points = scene.points(value_lo, value_hi, nullptr, &holder->notes);
-        holder->table = fit_transfer_function(points, value_lo, value_hi, scene.source(), &holder->notes);
+        holder->table = scene.table(value_lo, value_hi, &holder->notes);
         *out = public_table(std::move(holder));
     });
 }
@@ -412,11 +411,13 @@ hso_io_status hso_io_render_bricks(const char *path, const hso_io_read_options *
         BrickRenderer renderer(path, overrides_from(options), settings);
         const VolumeFile &volume = renderer.volume();
         const DatasetInfo *known = find_dataset(volume.name);
-        const std::string tf_name = transfer_function ? transfer_function : (known ? known->translucent : "ramp");
+        TransferChoice choice;
+        choice.tf = transfer_function ? transfer_function : "";
+        const SceneTransfer scene(choice, known);
         float lo, hi;
         renderer.value_range(&lo, &hi);
         std::vector<std::string> notes;
-        const TransferTable table = fit_transfer_function(load_transfer_function(tf_name), lo, hi, tf_name, &notes);
+        const TransferTable table = scene.table(lo, hi, &notes);
         hso_render_desc rd = *render;
         const hso_camera zero{};
         if (std::memcmp(&rd.camera, &zero, sizeof zero) == 0)  // hso-render's default camera

@@ -1,6 +1,7 @@
 // The command-line options that describe one scene — volume, transfer function, camera, image
-// and rendering settings — shared by hso-render and hso-render-mpi, so the two take the same
-// words for the same things and turn them into the same camera and render desc.
+// and rendering settings — shared by hso-render, hso-render-mpi and hso-view (its command line
+// and the page's frame requests), so they take the same words for the same things, start from
+// the same defaults and turn them into the same camera and render desc.
 #pragma once
 
 #include <array>
@@ -48,6 +49,10 @@ struct RenderOptions {
     hso_simd simd = HSO_SIMD_AUTO;
     uint64_t max_samples = kDefaultMaxSamples;
     bool has_termination = false;  // --termination given (brick rendering defaults it to 1)
+    // hso-render's and hso-view's (hso-render-mpi composites, and takes no label map).
+    hso_mode mode = HSO_MODE_COMPOSITE;  // --mode composite|mip|minip
+    std::string labels;                  // --labels FILE: the volume is a label map ("" = it is not)
+    double label_opacity = 1.0;          // --label-opacity S
     // Bricks (hso-render --max-memory, hso-render-mpi): --cut voxels|work ("" = the tool's
     // default) and --temp-dir DIR for a compressed file's decoded copy ("" = $TMPDIR or /tmp).
     std::string cut, temp_dir;

@@ -72,4 +72,10 @@ std::vector<ControlPoint> SceneTransfer::points(double value_lo, double value_hi
     return points;
 }
 
+TransferTable SceneTransfer::table(double value_lo, double value_hi, std::vector<std::string> *notes,
+                                   std::string *description) const {
+    const std::vector<ControlPoint> fitted = points(value_lo, value_hi, description, notes);
+    return fit_transfer_function(fitted, value_lo, value_hi, source(), notes);
+}
+
 }  // namespace hso_tools

@@ -1,6 +1,7 @@
 // The transfer function an hso-render scene asks for (--tf, --opaque, --colormap, --window and
-// --level, --mode): shared by hso-render, hso-render-mpi and libhso_io (so Python's hso.render
-// makes the same one).
+// --level, --mode): shared by hso-render (whole and in bricks), hso-render-mpi, hso-view and
+// libhso_io (so Python's hso.render makes the same one). Each reads it with SceneTransfer before
+// the engine is built and bakes it with table() once the voxels' value range is known.
 //
 //   --tf NAME|FILE (or --opaque)  that function; with --window W --level L its control points
 //                 are moved linearly so their span becomes [L - W/2, L + W/2] (what hso-view's
@@ -46,6 +47,10 @@ class SceneTransfer {
     // "transfer function: ..." unless it is just the preset or file named.
     std::vector<ControlPoint> points(double value_lo, double value_hi, std::string *description = nullptr,
                                      std::vector<std::string> *notes = nullptr) const;
+    // The table the engine gets: points() fitted to [value_lo, value_hi] (fit_transfer_function,
+    // under source()'s name). notes (may be null) get points()'s note, then the fit's.
+    TransferTable table(double value_lo, double value_hi, std::vector<std::string> *notes,
+                        std::string *description = nullptr) const;
     // The preset or file, or "" for a colormap (the tf --json reports).
     const std::string &name() const { return name_; }
     // What messages call the function: the preset or file, or "colormap".
