@@ -131,6 +131,7 @@ target_link_libraries(hso_formats_tests PRIVATE hso_tools_zlib hso_format_fixtur
 # volume_box_test.cpp compares a box of a shared dataset with the whole read (skipped without it).
 target_compile_definitions(hso_formats_tests PRIVATE HSO_DATA_DIR="${HSO_DATA_DIR}")
 add_test(NAME formats COMMAND hso_formats_tests)
+set_tests_properties(formats PROPERTIES SKIP_RETURN_CODE 77)
 
 if(TARGET hso_tools_oiio)
   # Slice stacks go through OpenImageIO.
@@ -154,7 +155,7 @@ if(TARGET hso_tools_gdcm AND TARGET hso-render AND TARGET hso-dicom-reader)
   add_dependencies(hso_dicom_tests hso-dicom-reader)
   add_test(NAME dicom COMMAND ${CMAKE_COMMAND} -E env HSO_INFO=$<TARGET_FILE:hso-info> HSO_RENDER=$<TARGET_FILE:hso-render>
            HSO_DICOM_READER=$<TARGET_FILE:hso-dicom-reader> $<TARGET_FILE:hso_dicom_tests>)
-  set_tests_properties(dicom PROPERTIES TIMEOUT 600)
+  set_tests_properties(dicom PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
 endif()
 
 # libhso_io (tools/include/hso/hso_io.h) against the tools it wraps: readers, messages, presets,
@@ -200,6 +201,7 @@ if(TARGET hso_shared AND TARGET hso_io_shared AND Python3_Interpreter_FOUND AND 
     COMMAND ${CMAKE_COMMAND} -E env HSO_LIBRARY=$<TARGET_FILE:hso_shared> HSO_IO_LIBRARY=$<TARGET_FILE:hso_io_shared>
             ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_bricks.py)
   set_tests_properties(python_io python_bricks PROPERTIES LABELS "python")
+  set_tests_properties(python_io PROPERTIES SKIP_RETURN_CODE 77)  # without the shared datasets
   # hso.render and oriented volumes from Python against hso-render's PNGs (hso-diff).
   if(TARGET hso-render AND TARGET hso-diff)
     add_test(NAME python_render
@@ -207,7 +209,7 @@ if(TARGET hso_shared AND TARGET hso_io_shared AND Python3_Interpreter_FOUND AND 
               ${python_io_dicom_reader}
               ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_render.py $<TARGET_FILE:hso-render>
               $<TARGET_FILE:hso-diff> ${HSO_DATA_DIR})
-    set_tests_properties(python_render PROPERTIES LABELS "python")
+    set_tests_properties(python_render PROPERTIES LABELS "python" SKIP_RETURN_CODE 77)
   endif()
 endif()
 
@@ -378,5 +380,5 @@ endif()
 if(TARGET hso-render-mpi)
   add_test(NAME render_mpi COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/render_mpi_test.sh
            $<TARGET_FILE_DIR:hso-render> ${HSO_DATA_DIR} ${MPIEXEC_EXECUTABLE})
-  set_tests_properties(render_mpi PROPERTIES LABELS mpi TIMEOUT 900)
+  set_tests_properties(render_mpi PROPERTIES LABELS mpi TIMEOUT 900 SKIP_RETURN_CODE 77)
 endif()

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <string>
 
+#include "support/data_skip.h"
 #include "support/test_support.h"
 
 using namespace hso_test;
@@ -172,7 +173,7 @@ void for_each_small_dataset(F f) {
     for (const DatasetCase &c : kSmallDatasets) {
         CAPTURE(c.file);
         if (!have_dataset(c.file)) {
-            MESSAGE("dataset missing, skipped: " << c.file);
+            skip_for_missing_data("dataset missing, skipped: " + std::string(c.file));
             continue;
         }
         f(c, load_dataset(c.file));

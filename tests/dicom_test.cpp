@@ -32,6 +32,7 @@
 #include "common/zlib/volume_file.h"
 #include "common/zlib/volume_formats.h"
 #include "formats/format_fixtures.h"
+#include "support/data_skip.h"
 
 using namespace hso_test;
 using hso_tools::VolumeFile;
@@ -928,7 +929,7 @@ TEST_CASE("hso-info lists and picks series, hso-render renders a DICOM directory
     const char *info = std::getenv("HSO_INFO");
     const char *render = std::getenv("HSO_RENDER");
     if (!info || !render) {
-        MESSAGE("HSO_INFO / HSO_RENDER not set; the command-line part is skipped");
+        hso_test::skip_for_missing_data("HSO_INFO / HSO_RENDER not set; the command-line part is skipped");
         return;
     }
     TempDir dir;

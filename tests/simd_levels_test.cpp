@@ -17,6 +17,7 @@
 
 #include "common/core/volume.h"
 #include "simd/level_compare.h"
+#include "support/data_skip.h"
 
 using namespace hso_levels;
 
@@ -402,7 +403,7 @@ TEST_CASE("the small shared datasets: tooth and hydrogen atom") {
     for (const Case &c : {Case{"tooth_103x94x161_uint8.raw.gz", 100, 255, 130},
                           Case{"hydrogen_atom_128x128x128_uint8.raw.gz", 8, 80, 30}}) {
         if (!have_dataset(c.file)) {
-            MESSAGE("dataset missing, skipped: " << c.file);
+            hso_test::skip_for_missing_data("dataset missing, skipped: " + std::string(c.file));
             continue;
         }
         const Volume v = load_dataset(c.file);

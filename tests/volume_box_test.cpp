@@ -14,6 +14,7 @@
 #include "common/zlib/box_source.h"
 #include "common/zlib/volume_file.h"
 #include "formats/format_fixtures.h"
+#include "support/data_skip.h"
 
 using namespace hso_test;
 using hso_tools::BoxReadStats;
@@ -454,10 +455,10 @@ TEST_CASE("Box reads of truncated, lying or overlong files") {
 }
 
 TEST_CASE("A box of a shared dataset equals load_volume's voxels") {
-    const std::string path = std::string(HSO_DATA_DIR) + "/tooth_103x94x161_uint8.raw.gz";
+    const std::string path = hso_test::data_dir() + "/tooth_103x94x161_uint8.raw.gz";
     struct stat st;
     if (stat(path.c_str(), &st) != 0) {
-        MESSAGE("../shared/data is missing: the shared-dataset box read is not checked");
+        hso_test::skip_for_missing_data("../shared/data is missing: the shared-dataset box read is not checked");
         return;
     }
     const VolumeFile whole = load_volume(path, VolumeOverrides{});

@@ -58,11 +58,13 @@ if "$python" -m zipfile -l "$wheel" | grep -q ' *hso/libhso_io\.so ' && [ -x "$i
   if [ -x "$tools/hso-dicom-reader" ] && ! "$python" -m zipfile -l "$wheel" | grep -q ' *hso/hso-dicom-reader '; then
     echo "test_installed.sh: no hso/hso-dicom-reader beside hso/libhso_io.so in the wheel" >&2; exit 1
   fi
-  "$work/venv/bin/python" "$src/tests/python/test_io.py" "$io_reference" "$src/../shared/data"
+  # 77: every test passed, the shared datasets' ones skipped (tests/python/data_skip.py).
+  skips_ok() { "$@" || [ $? -eq 77 ]; }
+  skips_ok "$work/venv/bin/python" "$src/tests/python/test_io.py" "$io_reference" "$src/../shared/data"
   "$work/venv/bin/python" "$src/tests/python/test_bricks.py"
   # hso.render against the tools of the same build tree (their PNGs, compared by hso-diff).
   if [ -x "$tools/hso-render" ] && [ -x "$tools/hso-diff" ]; then
-    "$work/venv/bin/python" "$src/tests/python/test_render.py" "$tools/hso-render" "$tools/hso-diff" "$src/../shared/data"
+    skips_ok "$work/venv/bin/python" "$src/tests/python/test_render.py" "$tools/hso-render" "$tools/hso-diff" "$src/../shared/data"
   fi
 fi
 if [ $# -lt 2 ]; then rm -rf "$work"; fi

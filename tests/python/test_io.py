@@ -22,7 +22,9 @@ import hso  # noqa: E402
 from hso import _ffi_io  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import data_skip  # noqa: E402
 import dicom_fixture  # noqa: E402
+from data_skip import skip_for_missing_data  # noqa: E402
 
 REFERENCE = None
 DATA_DIR = None
@@ -205,7 +207,7 @@ class Io(unittest.TestCase):
     def test_shared_dataset(self):
         path = os.path.join(DATA_DIR or "", "hydrogen_atom_128x128x128_uint8.raw.gz")
         if not DATA_DIR or not os.path.isfile(path):
-            self.skipTest("no hydrogen_atom in the data directory")
+            skip_for_missing_data(self, "no hydrogen_atom in the data directory")
         v = hso.read_volume(path)
         self.assertEqual((v.name, v.dims, v.voxel_type, v.format), ("hydrogen_atom", (128, 128, 128), "uint8", "raw"))
         self.assertEqual(len(as_bytes(v.voxels)), 128 ** 3)
@@ -313,4 +315,4 @@ class Io(unittest.TestCase):
 if __name__ == "__main__":
     REFERENCE = sys.argv[1]
     DATA_DIR = sys.argv[2] if len(sys.argv) > 2 else None
-    unittest.main(argv=sys.argv[:1], verbosity=1)
+    data_skip.main()

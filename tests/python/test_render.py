@@ -24,6 +24,10 @@ import hso  # noqa: E402
 from hso._geometry import affine_placement  # noqa: E402
 from hso.picture import picture as as_picture  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import data_skip  # noqa: E402
+from data_skip import skip_for_missing_data  # noqa: E402
+
 try:
     import numpy as np
 except ImportError:
@@ -219,7 +223,7 @@ class Render(unittest.TestCase):
     def test_the_dataset_of_the_readme(self):
         path = os.path.join(DATA_DIR or "", "bonsai_256x256x256_uint8.raw.gz")
         if not DATA_DIR or not os.path.isfile(path):
-            self.skipTest("no bonsai in the data directory")
+            skip_for_missing_data(self, "no bonsai in the data directory")
         want = self.hso_render(path, self.path("bonsai-cli.png"))
         hso.render(path, size=(64, 48)).save(self.path("bonsai.png"))
         self.assert_same_pixels(want, self.path("bonsai.png"))
@@ -228,4 +232,4 @@ class Render(unittest.TestCase):
 if __name__ == "__main__":
     RENDER, DIFF = sys.argv[1], sys.argv[2]
     DATA_DIR = sys.argv[3] if len(sys.argv) > 3 else None
-    unittest.main(argv=sys.argv[:1], verbosity=1)
+    data_skip.main()

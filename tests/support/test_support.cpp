@@ -8,6 +8,7 @@
 #include <sys/stat.h>
 
 #include "common/zlib/volume_file.h"
+#include "support/data_skip.h"
 
 #ifndef HSO_DATA_DIR
 #error "HSO_DATA_DIR must be defined by the build"
@@ -73,7 +74,7 @@ Volume make_volume(hso_voxel_type type, uint32_t nx, uint32_t ny, uint32_t nz,
     return v;
 }
 
-static std::string data_file(const std::string &file) { return std::string(HSO_DATA_DIR) + "/" + file; }
+static std::string data_file(const std::string &file) { return data_dir() + "/" + file; }
 
 bool have_dataset(const std::string &file) {
     struct stat st;

@@ -33,8 +33,9 @@ Volume make_volume(hso_voxel_type type, uint32_t nx, uint32_t ny, uint32_t nz,
 // A float32 volume whose voxel (x, y, z) holds f(x, y, z) exactly (NaN and inf included).
 Volume make_float_volume(uint32_t nx, uint32_t ny, uint32_t nz, const std::function<float(uint32_t, uint32_t, uint32_t)> &f);
 
-// Datasets from HSO_DATA_DIR. have_dataset() is false when the directory is missing (a machine
-// without ../shared/data): tests that need one report that and skip.
+// Datasets from data_dir() (support/data_skip.h). have_dataset() is false when the directory is
+// missing (a machine without ../shared/data): tests that need one skip with
+// skip_for_missing_data(), so the binary is reported skipped, not passed.
 bool have_dataset(const std::string &file);
 Volume load_dataset(const std::string &file);
 

@@ -88,7 +88,11 @@ def main():
     scenes = [("plain", "ball_61x47x53_uint8.raw", []),
               ("shaded-ortho", "ball_61x47x53_uint8.raw.gz", ["--shade", "--ortho", "--azimuth", "70", "--elevation", "-30"]),
               ("no-accel", "ball_61x47x53_uint8.raw", ["--accel", "none", "--no-jitter", "--azimuth", "90", "--elevation", "0"])]
-    if data and os.path.exists(f"{data}/tooth_103x94x161_uint8.raw.gz"):
+    # The shared dataset's scene, or a skip (exit 77 below): the generated ones still run first.
+    missing_data = not (data and os.path.exists(f"{data}/tooth_103x94x161_uint8.raw.gz"))
+    if missing_data:
+        print(f"render_bricks: tooth_103x94x161_uint8.raw.gz is not in '{data}'; its scene is skipped")
+    else:
         scenes.append(("tooth", f"{data}/tooth_103x94x161_uint8.raw.gz", ["--azimuth", "200"]))
     for name, volume, extra in scenes:
         whole = render(volume, "--size", "96x80", "--termination", "1", *extra, "-o", f"{name}-whole.exr")
@@ -175,7 +179,7 @@ def main():
 
     subprocess.run(["rm", "-rf", work])
     print(f"render_bricks: {len(failures)} failed")
-    return 1 if failures else 0
+    return 1 if failures else 77 if missing_data else 0
 
 
 if __name__ == "__main__":

@@ -32,7 +32,7 @@ check() {  # check "what" command...
 json_field() { python3 -c "import json, sys; d = json.load(open(sys.argv[1])); print(eval('d' + sys.argv[2]))" "$@"; }
 
 volume="$data/tooth_103x94x161_uint8.raw.gz"
-if [ ! -f "$volume" ]; then echo "render_mpi: $volume is missing; skipped"; exit 0; fi
+if [ ! -f "$volume" ]; then echo "render_mpi: $volume is missing; skipped"; exit 77; fi
 
 # Scene: tooth, whole vs 4 bricks; then shaded and orthographic over 3 bricks (an odd split),
 # and an anatomical view of a flipped, uncompressed NRRD copy over 4.
