@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """The hso-view pictures of docs/VIEWER.md and the README: the page driven in headless chromium
-(as tests/view/view_browser_test.py drives it) and photographed.
+(as tests/tools/view/view_browser_test.py drives it) and photographed.
 
 usage: /usr/bin/python3 docs/images/view_screenshots.py BUILD_DIR   (from the checkout; needs
 chromium, chromium-driver, python3-selenium and NumPy, and ../shared/data)

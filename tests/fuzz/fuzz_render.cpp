@@ -12,7 +12,7 @@
 //   - every accelerator x leap x resume returns the same status as HSO_ACCEL_NONE;
 //   - on success: the same RGBA32F image bit for bit, every value finite in [0, 1], the same
 //     rays / hits / lattice points, samples + skipped = lattice points, and the work bounds of
-//     tests/hard_cases/hard_case_check.h (lattice points per ray <= box chord / step + 2, node
+//     tests/engine/hard_cases/hard_case_check.h (lattice points per ray <= box chord / step + 2, node
 //     visits <= 3 * levels * (lattice points + HSO_RUN_POINTS * terminated rays), distance-map
 //     lookups <= lattice points + (HSO_RUN_POINTS - 1) * terminated rays, 0 <= shifts down - up
 //     <= hits * (levels - 1)). A terminated ray's lattice_points end at its terminating point,

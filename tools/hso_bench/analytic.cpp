@@ -1,5 +1,5 @@
 // The analytic case: a homogeneous volume, whose opacity along a ray of L reference voxels is
-// Beer-Lambert's 1 - (1 - a)^L exactly (as in tests/analytic_test.cpp). The rendered opacity
+// Beer-Lambert's 1 - (1 - a)^L exactly (as in tests/engine/analytic_test.cpp). The rendered opacity
 // of the centre pixel of an orthographic view, per step, against that.
 #include <algorithm>
 #include <cmath>

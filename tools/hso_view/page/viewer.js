@@ -19,7 +19,7 @@ const VIEWS = [  // hso-render --view: [name, letter with a patient frame, the i
   ['anterior', 'A', '-y'], ['posterior', 'P', '+y'], ['left', 'L', '+x'],
   ['right', 'R', '-x'], ['superior', 'S', '+z'], ['inferior', 'I', '-z']];
 
-// The page's state, also read by the browser test (tests/view/view_browser_test.py).
+// The page's state, also read by the browser test (tests/tools/view/view_browser_test.py).
 const hsoView = window.hsoView = {
   state: 'loading',      // 'busy' while a ladder climbs, 'idle' once the full frame shows
   finals: 0,             // full frames shown so far

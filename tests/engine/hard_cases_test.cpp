@@ -1,5 +1,5 @@
 // Hard cases for numerical stability (issue 5). Every scene goes through hso_hard::check_scene
-// (tests/hard_cases/hard_case_check.h): every accelerator x leap mode x resume policy equals
+// (tests/engine/hard_cases/hard_case_check.h): every accelerator x leap mode x resume policy equals
 // HSO_ACCEL_NONE bit for bit on RGBA32F, no NaN/Inf, every ray's work bounded.
 //
 // Categories: ray directions (exactly along axes, face and space diagonals, components +0, -0,

@@ -13,5 +13,5 @@ set(text ${CMAKE_MATCH_1})
 message(STATUS "libhso.a .text = ${text} bytes, budget ${BUDGET} bytes")
 if(text GREATER BUDGET)
   message(FATAL_ERROR "libhso.a .text is ${text} bytes, over the budget of ${BUDGET} bytes. If the growth is "
-                      "wanted, raise HSO_TEXT_BUDGET in tests/CMakeLists.txt and the figure in README.md.")
+                      "wanted, raise HSO_TEXT_BUDGET in tests/engine/CMakeLists.txt and the figure in README.md.")
 endif()

@@ -4,7 +4,7 @@
 //     valgrind --tool=callgrind --collect-atstart=no hso-cost-probe VOLUME SIMD ACCEL SIZE
 //
 // counts exactly the instructions of the renders (deterministic for a given binary: the speed
-// test, tests/cost/instruction_budget.py, bounds them). Without valgrind it just renders.
+// test, tests/engine/cost/instruction_budget.py, bounds them). Without valgrind it just renders.
 // usage: hso-cost-probe VOLUME scalar|avx2|avx512 none|octree|half-skewed|distance-map SIZE [shade|opaque]
 // (shade: the translucent preset, shaded; opaque: the dataset's opaque preset, shaded, as
 // hso-render --opaque --shade renders it)

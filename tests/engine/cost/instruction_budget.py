@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
-"""The speed-constrained test: instruction counts of one render, bounded by tests/cost/budgets.txt.
+"""The speed-constrained test: instruction counts of one render, bounded by tests/engine/cost/budgets.txt.
 
-Runs hso-cost-probe (tests/cost/cost_probe.cpp: callgrind client requests around one
+Runs hso-cost-probe (tests/engine/cost/cost_probe.cpp: callgrind client requests around one
 hso_render, after a warm-up render) under
 
     valgrind --tool=callgrind --collect-atstart=no
@@ -114,14 +114,14 @@ def read_budgets(path):
 
 
 def print_budgets(results, margin, probe):
-    print("# Instruction budgets of the instruction_budget test (tests/cost/instruction_budget.py).")
+    print("# Instruction budgets of the instruction_budget test (tests/engine/cost/instruction_budget.py).")
     print(f"# {DATASET}, {SIZE}x{SIZE}, one worker, under valgrind --tool=callgrind --collect-atstart=no;")
     print("# none: instructions per composited sample; octree: instructions per ray (all rays).")
     print(f"# One line per case: NAME MEASURED ALLOWED, where ALLOWED = MEASURED x (1 + margin), margin {margin:.0%}.")
     print("# The test fails when a case's figure exceeds ALLOWED. Regenerate (Release build, after intended")
     print("# changes) with:")
-    print("#   python3 tests/cost/instruction_budget.py --probe build/tests/hso-cost-probe \\")
-    print("#       --data-dir ../shared/data --measure > tests/cost/budgets.txt")
+    print("#   python3 tests/engine/cost/instruction_budget.py --probe build/tests/engine/hso-cost-probe \\")
+    print("#       --data-dir ../shared/data --measure > tests/engine/cost/budgets.txt")
     print(f"# measured at {source_revision()}, {valgrind_version()}")
     for name, figure, what, instructions, counters in results:
         print(f"{name:<20} {figure:12.3f} {figure * (1 + margin):12.3f}   "

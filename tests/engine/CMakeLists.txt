@@ -1,0 +1,132 @@
+# libhso's tests (tests/CMakeLists.txt defines what they share).
+
+# Suites that see only the public API: identity, determinism, misuse, memory, analytic.
+add_executable(hso_api_tests
+  ${HSO_SIMD_MAIN}
+  accel_identity_test.cpp
+  analytic_test.cpp
+  api_misuse_test.cpp
+  buffer_overlap_test.cpp
+  determinism_test.cpp
+  engine_memory_test.cpp
+  label_maps_test.cpp
+  preintegration_test.cpp
+  projections_test.cpp
+  clipping_test.cpp
+  orientation_test.cpp
+  bricks_test.cpp
+  render_stop_test.cpp)
+target_link_libraries(hso_api_tests PRIVATE hso_test_support doctest::doctest)
+hso_add_test_per_simd_level(api hso_api_tests LABELS threads)
+
+# Every SIMD level against the scalar one, bit for bit and counter for counter (it loops over
+# the levels itself, so it runs once), and no level reading outside the voxel array (guard
+# pages). Public API only.
+add_executable(hso_simd_levels_tests ${HSO_SIMD_MAIN} simd_levels_test.cpp)
+target_link_libraries(hso_simd_levels_tests PRIVATE hso_test_support doctest::doctest)
+add_test(NAME simd_levels COMMAND hso_simd_levels_tests)
+set_tests_properties(simd_levels PROPERTIES SKIP_RETURN_CODE 77)
+add_executable(hso_voxel_bounds_tests ${HSO_SIMD_MAIN} voxel_bounds_test.cpp)
+target_link_libraries(hso_voxel_bounds_tests PRIVATE hso_test_support doctest::doctest)
+add_test(NAME voxel_bounds COMMAND hso_voxel_bounds_tests)
+set_tests_properties(voxel_bounds PROPERTIES SKIP_RETURN_CODE 77)
+
+# Suites that check the engine's internal structures against brute force.
+add_executable(hso_internal_tests
+  ${HSO_SIMD_MAIN}
+  distance_map_test.cpp
+  leap_margin_test.cpp
+  octree_structure_test.cpp
+  traversal_counting_test.cpp)
+target_include_directories(hso_internal_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/platform/include)
+target_link_libraries(hso_internal_tests PRIVATE hso_test_support doctest::doctest)
+add_test(NAME internal COMMAND hso_internal_tests)
+set_tests_properties(internal PROPERTIES SKIP_RETURN_CODE 77)
+
+# The C99 compile-and-run test of hso.h.
+add_executable(hso_c_api_test c_api_test.c)
+set_target_properties(hso_c_api_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_compile_options(hso_c_api_test PRIVATE -std=c99 -pedantic -Wall -Wextra -Werror)
+target_link_libraries(hso_c_api_test PRIVATE hso)
+add_test(NAME c_api COMMAND hso_c_api_test)
+
+# The allocation counter replaces malloc, which sanitizers must own.
+if(HSO_SANITIZE STREQUAL "")
+  add_executable(hso_no_allocation_test ${HSO_SIMD_MAIN} no_allocation_test.cpp)
+  target_link_libraries(hso_no_allocation_test PRIVATE hso_test_support doctest::doctest)
+  add_test(NAME no_allocation COMMAND hso_no_allocation_test)
+  set_tests_properties(no_allocation PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+
+# The benchmark's oracle (the hso_oracle library, engine/oracle/): this suite sees its header,
+# the others only the public one.
+add_executable(hso_oracle_tests ${HSO_SIMD_MAIN} oracle_test.cpp)
+target_link_libraries(hso_oracle_tests PRIVATE hso_test_support hso_oracle doctest::doctest)
+hso_add_test_per_simd_level(oracle hso_oracle_tests LABELS threads)
+
+# The static library's size budget. .text of libhso.a measured 720,329 bytes (g++ 12.2,
+# Release, -O3, at 0.5.0 with float32 voxels, MIP/MinIP and clipping: kernel_avx512.o 305,942,
+# kernel_avx2.o 262,263, scalar 48,811, the rest 103,313; 402,138 at issue 9's SIMD kernels,
+# 547,124 with pre-integration); the budget adds about 5%, rounded up to 740 KiB, so unintended
+# growth fails. Label maps (integrate_labels.h: 4 voxel types x shading x 3 levels) took it to
+# 789,579 (kernel_avx512.o 329,837, kernel_avx2.o 289,584, scalar 64,470); the budget is that
+# plus about 5%, 808 KiB. Shading lane by lane and blending segments lane by lane (issue 10's
+# speed-ups for thin surfaces) took it to 830,168 (kernel_avx512.o 345,397, kernel_avx2.o 303,044,
+# scalar 64,470); the budget is that plus about 5%, 852 KiB. Runs sampled across rays (issue 25)
+# took it down to 765,519 (kernel_avx512.o 291,660, kernel_avx2.o 272,445, scalar 64,478); the
+# budget is that plus about 5%, 786 KiB. Only Release builds without
+# sanitizers are comparable with that figure. (A build directory keeps its cached value:
+# reconfigure with -UHSO_TEXT_BUDGET after a change here.)
+set(HSO_TEXT_BUDGET 804864 CACHE STRING "Largest allowed .text of libhso.a in bytes (Release builds)")
+find_program(HSO_SIZE_TOOL NAMES size)
+if(HSO_SIZE_TOOL AND HSO_SANITIZE STREQUAL "" AND CMAKE_BUILD_TYPE STREQUAL "Release")
+  add_test(NAME library_size
+    COMMAND ${CMAKE_COMMAND} -DSIZE=${HSO_SIZE_TOOL} -DLIBRARY=$<TARGET_FILE:hso> -DBUDGET=${HSO_TEXT_BUDGET}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/size_budget.cmake)
+endif()
+
+# engine/src's folders by stage: each includes only itself and the stages below it
+# (tests/engine/engine_layers_test.py reads every #include line; no build needed).
+if(Python3_Interpreter_FOUND)
+  add_test(NAME engine_layers
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/engine_layers_test.py ${PROJECT_SOURCE_DIR}/engine/src)
+endif()
+
+# The AVX code of libhso.a stays in its two kernel objects: no AVX instruction elsewhere, no
+# kernel function defined under a name another object defines (tests/engine/kernel_isolation.py). Like
+# library_size, only Release builds without sanitizers (instrumented code adds its own
+# symbols), and only where the x86 kernels are built.
+if(Python3_Interpreter_FOUND AND CMAKE_OBJDUMP AND CMAKE_NM AND HSO_SANITIZE STREQUAL ""
+   AND CMAKE_BUILD_TYPE STREQUAL "Release" AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  add_test(NAME kernel_isolation
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/kernel_isolation.py ${CMAKE_OBJDUMP} ${CMAKE_NM}
+            $<TARGET_FILE:hso>)
+endif()
+
+# The speed-constrained test (issue item 7): instruction counts of one small render under
+# callgrind, per composited sample (none) and per ray (octree), at the scalar and AVX2 levels,
+# against tests/engine/cost/budgets.txt. hso-cost-probe needs valgrind's callgrind.h; the test needs
+# valgrind itself and skips (77) without it or without the dataset. Release builds without
+# sanitizers only: the budgets were measured on one.
+include(CheckIncludeFileCXX)
+check_include_file_cxx(valgrind/callgrind.h HSO_HAVE_CALLGRIND_H)
+if(HSO_HAVE_CALLGRIND_H)
+  add_executable(hso-cost-probe cost/cost_probe.cpp)
+  target_link_libraries(hso-cost-probe PRIVATE hso_tools_zlib)
+  if(Python3_Interpreter_FOUND AND HSO_SANITIZE STREQUAL "" AND CMAKE_BUILD_TYPE STREQUAL "Release")
+    add_test(NAME instruction_budget
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cost/instruction_budget.py
+              --probe $<TARGET_FILE:hso-cost-probe> --data-dir ${HSO_DATA_DIR}
+              --budgets ${CMAKE_CURRENT_SOURCE_DIR}/cost/budgets.txt)
+    set_tests_properties(instruction_budget PROPERTIES SKIP_RETURN_CODE 77 LABELS "cost")
+  endif()
+endif()
+
+# Hard cases for numerical stability (issue 5): every accelerator x leap x resume equals NONE
+# bit for bit, with bounded work, on degenerate directions, geometry, volumes, data, transfer
+# functions and steps. Public API only.
+# Run once per SIMD level; at a level other than scalar each scene's unaccelerated image is also
+# compared with a scalar engine's.
+add_executable(hso_hard_cases_tests ${HSO_SIMD_MAIN} hard_cases_test.cpp)
+target_link_libraries(hso_hard_cases_tests PRIVATE hso_test_support doctest::doctest)
+hso_add_test_per_simd_level(hard_cases hso_hard_cases_tests)
