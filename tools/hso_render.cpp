@@ -6,26 +6,26 @@
 #include <cstring>
 #include <vector>
 
-#include "common/byte_size.h"
-#include "common/cli.h"
-#include "common/colormaps.h"
-#include "common/datasets.h"
-#include "common/engine_session.h"
-#include "common/formats/slice_stack_reader.h"
+#include "common/core/byte_size.h"
+#include "common/core/cli.h"
+#include "common/core/colormaps.h"
+#include "common/core/datasets.h"
+#include "common/core/engine_session.h"
+#include "common/oiio/slice_stack_reader.h"
 #ifdef HSO_HAVE_DICOM
-#include "common/formats/dicom_reader.h"
+#include "common/gdcm/dicom_reader.h"
 #endif
-#include "common/image_encode.h"
-#include "common/image_file.h"
-#include "common/json_writer.h"
-#include "common/label_table_file.h"
-#include "common/movie_file.h"
-#include "common/progress.h"
-#include "common/progress_bar.h"
-#include "common/render_options.h"
-#include "common/scene_transfer_function.h"
-#include "common/transfer_function_file.h"
-#include "common/volume_file.h"
+#include "common/core/json_writer.h"
+#include "common/core/label_table_file.h"
+#include "common/core/progress.h"
+#include "common/core/progress_bar.h"
+#include "common/core/render_options.h"
+#include "common/core/scene_transfer_function.h"
+#include "common/core/transfer_function_file.h"
+#include "common/oiio/image_encode.h"
+#include "common/oiio/image_file.h"
+#include "common/oiio/movie_file.h"
+#include "common/zlib/volume_file.h"
 #include "hso_render_bricks.h"
 
 using namespace hso_tools;
@@ -111,10 +111,7 @@ output      --frames N (1; reports the median)  --json  --quiet
 )";
 
 struct Options : RenderOptions {
-    std::string labels;
-    double label_opacity = 1.0;
     bool preintegrate = false;
-    hso_mode mode = HSO_MODE_COMPOSITE;
     uint32_t turntable = 0;
     BrickCommand bricks;
     bool brick_mode() const { return bricks.max_memory || bricks.bricks; }
@@ -249,8 +246,7 @@ int run(int argc, char **argv) {
     TransferTable table;
     if (scene_tf) {
         tf_name = scene_tf->source();
-        table = fit_transfer_function(scene_tf->points(built.value_min, built.value_max, &tf_description, &volume.notes),
-                                      built.value_min, built.value_max, tf_name, &volume.notes);
+        table = scene_tf->table(built.value_min, built.value_max, &volume.notes, &tf_description);
     }
     const hso_transfer_function_desc tfd = o.labels.empty() ? table.desc() : labels.desc();
     const double t_tf = seconds_now();
