@@ -1,5 +1,5 @@
 # libhso.a: the engine. src/ is in folders by stage, each including only folders below it
-# (tests/engine_layers_test.py checks the #include lines):
+# (tests/engine/engine_layers_test.py checks the #include lines):
 #   base -> octree -> classify -> setup -> arena -> build -> traverse -> integrate -> kernel ->
 #   render -> api
 # base: types every stage uses; octree, classify: the structures and the transfer function's

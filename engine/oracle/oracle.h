@@ -1,6 +1,6 @@
 // BENCHMARK-ONLY. The oracle: the floor no empty-space skipper can beat. It is not part of the
 // public API (hso.h) nor of libhso.a: it is its own library (hso_oracle, engine/oracle/), built
-// on the engine's internals, and only hso-bench and tests/oracle_test.cpp link it.
+// on the engine's internals, and only hso-bench and tests/engine/oracle_test.cpp link it.
 //
 // The oracle renders in three passes over the same render desc and image size:
 //   1. oracle_count: a dense pass (every lattice point sampled, as HSO_ACCEL_NONE does) that
@@ -19,7 +19,7 @@
 // the sampling code does inside. Replay hands the recorded runs to the engine's own kernel (the
 // same make_ray and integrate_run as every traversal, at the engine's SIMD level), so the oracle
 // image equals the HSO_ACCEL_NONE image bit for bit (hso-bench checks it on every scene;
-// tests/oracle_test.cpp pins it).
+// tests/engine/oracle_test.cpp pins it).
 //
 // The three calls must get the same engine state (transfer function), render desc and image
 // size; oracle_record refuses run counts that disagree with the buffer, and replay never reads

@@ -137,7 +137,7 @@ HSO_INLINE float octant_reach(const RenderSetup &rs, const LeapRay &lr, const Oc
 
 // Projections = false: compositing only, the bound a constant kNoBound, so the loop is exactly
 // the compositing one (a runtime choice in it cost the scalar traversal 5% more instructions,
-// tests/cost); true: any mode, the bound read from the ray's accumulator.
+// tests/engine/cost); true: any mode, the bound read from the ray's accumulator.
 template <bool Skewed, bool Exact, bool Projections = false>
 struct OctreeRuns {
     const RenderSetup &rs;
