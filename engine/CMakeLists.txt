@@ -38,16 +38,38 @@ target_compile_options(hso PRIVATE -ffp-contract=off -fno-exceptions -fno-rtti -
 
 # The SIMD kernels: each file alone is compiled for its instruction set, never -march=native, so
 # the library runs on any x86-64 and picks a kernel from CPUID at engine creation. No -mfma:
-# nothing may fuse.
-if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
-  target_sources(hso PRIVATE src/kernel/kernel_avx2.cpp src/kernel/kernel_avx512.cpp)
-  set_source_files_properties(src/kernel/kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
-  set_source_files_properties(src/kernel/kernel_avx512.cpp PROPERTIES
-    COMPILE_OPTIONS "-mavx512f;-mavx512bw;-mavx512vl;-mavx512dq")
-  target_compile_definitions(hso PRIVATE HSO_X86_KERNELS=1)
-else()
-  target_compile_definitions(hso PRIVATE HSO_X86_KERNELS=0)
+# nothing may fuse. HSO_SIMD_LEVELS lists the ones to build (as Embree's EMBREE_ISA_* options
+# do): an embedded build keeps one kernel, or none but the scalar one, which is always built.
+# A level left out is refused as one the CPU lacks (simd_level.cpp).
+set(HSO_SIMD_LEVELS "avx2;avx512" CACHE STRING
+    "SIMD kernels built besides the scalar one: a list of avx2, avx512 (may be empty; x86-64 only)")
+set(hso_kernel_flags_avx2 "-mavx2")
+set(hso_kernel_flags_avx512 "-mavx512f;-mavx512bw;-mavx512vl;-mavx512dq")
+set(built "")
+foreach(level IN LISTS HSO_SIMD_LEVELS)
+  if(NOT level MATCHES "^(avx2|avx512)$")
+    message(FATAL_ERROR "HSO_SIMD_LEVELS: unknown level '${level}' (expected a list of avx2, avx512)")
+  endif()
+  if(NOT level IN_LIST built)
+    list(APPEND built ${level})
+  endif()
+endforeach()
+if(built AND NOT CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  message(STATUS "hso: ${CMAKE_SYSTEM_PROCESSOR} has no x86 SIMD kernels; only the scalar one is built")
+  set(built "")
 endif()
+foreach(level avx2 avx512)
+  string(TOUPPER ${level} LEVEL)
+  if(level IN_LIST built)
+    target_sources(hso PRIVATE src/kernel/kernel_${level}.cpp)
+    set_source_files_properties(src/kernel/kernel_${level}.cpp PROPERTIES COMPILE_OPTIONS "${hso_kernel_flags_${level}}")
+    target_compile_definitions(hso PRIVATE HSO_KERNEL_${LEVEL}=1)
+  else()
+    target_compile_definitions(hso PRIVATE HSO_KERNEL_${LEVEL}=0)
+  endif()
+endforeach()
+set(HSO_BUILT_SIMD_LEVELS "${built}" CACHE INTERNAL "The SIMD kernels this build compiles (HSO_SIMD_LEVELS, checked)")
+message(STATUS "hso: SIMD kernels: scalar ${built}")
 
 # BENCHMARK-ONLY: the oracle (oracle/oracle.h), on the engine's internals. hso-bench and the
 # oracle tests link it; it is not part of libhso.a and is not installed.

@@ -211,25 +211,31 @@ if(TARGET hso_shared AND TARGET hso_io_shared AND Python3_Interpreter_FOUND AND 
   endif()
 endif()
 
-# The static library's size budget. .text of libhso.a measured 720,329 bytes (g++ 12.2,
-# Release, -O3, at 0.5.0 with float32 voxels, MIP/MinIP and clipping: kernel_avx512.o 305,942,
-# kernel_avx2.o 262,263, scalar 48,811, the rest 103,313; 402,138 at issue 9's SIMD kernels,
-# 547,124 with pre-integration); the budget adds about 5%, rounded up to 740 KiB, so unintended
-# growth fails. Label maps (integrate_labels.h: 4 voxel types x shading x 3 levels) took it to
-# 789,579 (kernel_avx512.o 329,837, kernel_avx2.o 289,584, scalar 64,470); the budget is that
-# plus about 5%, 808 KiB. Shading lane by lane and blending segments lane by lane (issue 10's
-# speed-ups for thin surfaces) took it to 830,168 (kernel_avx512.o 345,397, kernel_avx2.o 303,044,
-# scalar 64,470); the budget is that plus about 5%, 852 KiB. Runs sampled across rays (issue 25)
-# took it down to 765,519 (kernel_avx512.o 291,660, kernel_avx2.o 272,445, scalar 64,478); the
-# budget is that plus about 5%, 786 KiB. Only Release builds without
-# sanitizers are comparable with that figure. (A build directory keeps its cached value:
-# reconfigure with -UHSO_TEXT_BUDGET after a change here.)
-set(HSO_TEXT_BUDGET 804864 CACHE STRING "Largest allowed .text of libhso.a in bytes (Release builds)")
+# The static library's size budget, per configuration (HSO_SIMD_LEVELS): the .text of the
+# objects every build has (the scalar kernel and the rest of the engine) plus that of each SIMD
+# kernel the build lists, each measured (g++ 12.2, Release, -O3) plus about 5%, so unintended
+# growth fails in any configuration. History of the whole library's .text (all three levels):
+# 402,138 at issue 9's SIMD kernels; 547,124 with pre-integration; 720,329 at 0.5.0 (float32
+# voxels, MIP/MinIP, clipping); 789,579 with label maps; 830,168 with shading and blending lane
+# by lane; 765,519 with runs sampled across rays (issue 25). Issue 26 (shading a runtime flag, one
+# scalar copy of the rare fallbacks, see README "Library size"): measured below. Only Release
+# builds without sanitizers are comparable. HSO_TEXT_BUDGET, if set, replaces the sum.
+set(hso_text_common 211681)    # measured 201,601: scalar kernel 64,478, the rest 137,123
+set(hso_text_avx2 286172)      # measured kernel_avx2.cpp.o 272,545
+set(hso_text_avx512 306206)    # measured kernel_avx512.cpp.o 291,625
+set(HSO_TEXT_BUDGET "" CACHE STRING "Largest allowed .text of libhso.a in bytes (Release builds); empty: per HSO_SIMD_LEVELS")
+set(hso_text_budget ${HSO_TEXT_BUDGET})
+if(hso_text_budget STREQUAL "")
+  set(hso_text_budget ${hso_text_common})
+  foreach(level IN LISTS HSO_BUILT_SIMD_LEVELS)
+    math(EXPR hso_text_budget "${hso_text_budget} + ${hso_text_${level}}")
+  endforeach()
+endif()
 find_program(HSO_SIZE_TOOL NAMES size)
 if(HSO_SIZE_TOOL AND HSO_SANITIZE STREQUAL "" AND CMAKE_BUILD_TYPE STREQUAL "Release")
   add_test(NAME library_size
-    COMMAND ${CMAKE_COMMAND} -DSIZE=${HSO_SIZE_TOOL} -DLIBRARY=$<TARGET_FILE:hso> -DBUDGET=${HSO_TEXT_BUDGET}
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/size_budget.cmake)
+    COMMAND ${CMAKE_COMMAND} -DSIZE=${HSO_SIZE_TOOL} -DLIBRARY=$<TARGET_FILE:hso> -DBUDGET=${hso_text_budget}
+            "-DLEVELS=scalar ${HSO_BUILT_SIMD_LEVELS}" -P ${CMAKE_CURRENT_SOURCE_DIR}/size_budget.cmake)
 endif()
 
 # engine/src's folders by stage: each includes only itself and the stages below it
@@ -239,15 +245,15 @@ if(Python3_Interpreter_FOUND)
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/engine_layers_test.py ${PROJECT_SOURCE_DIR}/engine/src)
 endif()
 
-# The AVX code of libhso.a stays in its two kernel objects: no AVX instruction elsewhere, no
-# kernel function defined under a name another object defines (tests/kernel_isolation.py). Like
-# library_size, only Release builds without sanitizers (instrumented code adds its own
-# symbols), and only where the x86 kernels are built.
+# The AVX code of libhso.a stays in its kernel objects (those HSO_SIMD_LEVELS lists, and only
+# those): no AVX instruction elsewhere, no kernel function defined under a name another object
+# defines (tests/kernel_isolation.py). Like library_size, only Release builds without
+# sanitizers (instrumented code adds its own symbols), and only on x86-64.
 if(Python3_Interpreter_FOUND AND CMAKE_OBJDUMP AND CMAKE_NM AND HSO_SANITIZE STREQUAL ""
    AND CMAKE_BUILD_TYPE STREQUAL "Release" AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
   add_test(NAME kernel_isolation
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/kernel_isolation.py ${CMAKE_OBJDUMP} ${CMAKE_NM}
-            $<TARGET_FILE:hso>)
+            $<TARGET_FILE:hso> ${HSO_BUILT_SIMD_LEVELS})
 endif()
 
 # The speed-constrained test (issue item 7): instruction counts of one small render under

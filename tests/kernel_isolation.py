@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Checks that the AVX2 and AVX-512 code of libhso.a stays inside its two kernel objects.
+"""Checks that the AVX2 and AVX-512 code of libhso.a stays inside its kernel objects.
 
 The library runs on any x86-64 and picks a kernel from CPUID at engine creation, so only
 kernel_avx2.cpp.o and kernel_avx512.cpp.o may hold AVX instructions. Two ways that breaks:
@@ -16,13 +16,15 @@ kernel_avx2.cpp.o and kernel_avx512.cpp.o may hold AVX instructions. Two ways th
       (T, t, W, w) of a kernel object is defined in any other object of the archive, the other
       kernel included.
 
-usage: kernel_isolation.py OBJDUMP NM LIBRARY      (exit 0: isolated, 1: not, 2: tool error)
+usage: kernel_isolation.py OBJDUMP NM LIBRARY [LEVEL ...]   (exit 0: isolated, 1: not, 2: tool error)
+LEVELs: the SIMD kernels the build compiled (HSO_SIMD_LEVELS: avx2, avx512); each must be in the
+archive, and no other kernel may be.
 """
 import re
 import subprocess
 import sys
 
-KERNELS = ("kernel_avx2.cpp.o", "kernel_avx512.cpp.o")
+ALL_KERNELS = ("kernel_avx2.cpp.o", "kernel_avx512.cpp.o")
 WIDE_REGISTER = re.compile(r"%(?:[yz]mm[0-9]+|k[0-7])\b")
 MEMBER = re.compile(r"^(\S+):\s+file format")          # objdump: "api.cpp.o:     file format elf64-x86-64"
 FUNCTION = re.compile(r"^[0-9a-f]+ <(.+)>:$")          # objdump: "0000000000000000 <hso_render>:"
@@ -40,7 +42,7 @@ def run(command):
         sys.exit(2)
 
 
-def avx_outside_kernels(objdump, library):
+def avx_outside_kernels(objdump, library, kernels):
     """{object: [(function, instruction), ...]} for AVX instructions outside the kernels."""
     found, member, function = {}, None, None
     members = set()
@@ -55,7 +57,7 @@ def avx_outside_kernels(objdump, library):
             function = m.group(1)
             continue
         m = INSTRUCTION.match(line)
-        if not m or member in KERNELS:
+        if not m or member in kernels:
             continue
         instruction = m.group(1).strip()
         mnemonic = instruction.split(None, 1)[0] if instruction else ""
@@ -80,27 +82,32 @@ def defined_symbols(nm, library):
 
 
 def main():
-    if len(sys.argv) != 4:
+    if len(sys.argv) < 4 or any(f"kernel_{level}.cpp.o" not in ALL_KERNELS for level in sys.argv[4:]):
         print(__doc__, file=sys.stderr)
         return 2
-    objdump, nm, library = sys.argv[1:]
+    objdump, nm, library = sys.argv[1:4]
+    kernels = tuple(f"kernel_{level}.cpp.o" for level in sys.argv[4:])
     failures = 0
 
-    avx, members = avx_outside_kernels(objdump, library)
-    missing = [k for k in KERNELS if k not in members]
+    avx, members = avx_outside_kernels(objdump, library, kernels)
+    missing = [k for k in kernels if k not in members]
     if missing:
-        print(f"FAIL: {library} has no {', '.join(missing)} (the check assumes the two x86 kernels)")
+        print(f"FAIL: {library} has no {', '.join(missing)}, a kernel the build lists")
+        failures += 1
+    extra = [k for k in ALL_KERNELS if k in members and k not in kernels]
+    if extra:
+        print(f"FAIL: {library} has {', '.join(extra)}, a kernel the build does not list")
         failures += 1
     for member, hits in sorted(avx.items()):
         failures += 1
         print(f"FAIL (a): {member} holds {len(hits)} AVX instruction(s) outside the kernels, e.g.:")
         for function, instruction in hits[:5]:
             print(f"    in {function}: {instruction}")
-    checked = sorted(members - set(KERNELS))
+    checked = sorted(members - set(kernels))
     print(f"(a) {len(checked)} objects outside the kernels checked for %ymm/%zmm/%k and VEX/EVEX instructions")
 
     symbols = defined_symbols(nm, library)
-    for kernel in KERNELS:
+    for kernel in kernels:
         functions = {name for name, kind in symbols.get(kernel, {}).items() if kind in FUNCTION_TYPES}
         for other, defined in sorted(symbols.items()):
             if other == kernel:

@@ -88,8 +88,8 @@ rendering   --step S (0.5 voxels)  --termination A (0.99; 1 disables)  --shade
             --leap template|exact (exact)  --resume top|stay|up-one|climb (up-one, the
             fastest for both octrees)
             --levels N (6)  --threads N (2)
-            --simd auto|scalar|avx2|avx512 (auto: the widest this CPU has; every level gives
-            the same image, bit for bit)
+            --simd auto|scalar|avx2|avx512 (auto: the widest this CPU and build have; every
+            level gives the same image, bit for bit)
             --max-samples N (1e11, about 5 minutes on two cores; 0 = no limit): a frame that
             needs more samples stops with an error instead of running for hours
 large       --max-memory SIZE (e.g. 512MiB, 8GiB: when the voxels and the engine would not

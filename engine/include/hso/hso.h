@@ -65,7 +65,8 @@
  * Sampling (trilinear filter, classification, shading), the octree traversals and ray set-up
  * run on 16 lanes with AVX-512, 8 with AVX2, or one at a time: the scalar reference, and the only
  * level on CPUs without AVX2 (hso_engine_desc.simd; the default is the widest level the CPU and
- * the operating system support). Every level computes, lane by lane, the scalar level's float
+ * the operating system support and the build has: CMake's HSO_SIMD_LEVELS lists the kernels
+ * built besides the scalar one, and a level left out is refused as one the CPU lacks). Every level computes, lane by lane, the scalar level's float
  * operations in its order, so every level gives the same image bit for bit and the same
  * counters. The library is built for baseline x86-64; only its kernels are compiled for AVX2
  * and AVX-512, and they run only where CPUID says so. No level reads a byte outside the voxel
@@ -256,7 +257,7 @@ typedef enum hso_accelerator {
    and the same counters (hso_render_stats); only the speed differs. The level is fixed when
    the engine is created. */
 typedef enum hso_simd {
-    HSO_SIMD_AUTO = 0,       /* the widest level this CPU has */
+    HSO_SIMD_AUTO = 0,       /* the widest level this CPU (and build) has */
     HSO_SIMD_SCALAR = 1,     /* one lattice point at a time: the reference, on every CPU */
     HSO_SIMD_AVX2 = 2,       /* 8 lattice points along a ray at a time (x86-64 with AVX2) */
     HSO_SIMD_AVX512 = 3,     /* 16 at a time (AVX-512 F, BW, VL and DQ) */

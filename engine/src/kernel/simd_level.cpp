@@ -7,16 +7,23 @@
 
 namespace hso {
 
+// HSO_KERNEL_<LEVEL>: whether this build compiled kernel_<level>.cpp (HSO_SIMD_LEVELS,
+// engine/CMakeLists.txt). A level it did not is refused as one the CPU lacks.
 extern const Kernel kScalarKernel;
-#if HSO_X86_KERNELS
-extern const Kernel kAvx2Kernel, kAvx512Kernel;
+#if HSO_KERNEL_AVX2
+extern const Kernel kAvx2Kernel;
+#endif
+#if HSO_KERNEL_AVX512
+extern const Kernel kAvx512Kernel;
 #endif
 
 const Kernel *kernel_for(hso_simd level) {
     switch (level) {
         case HSO_SIMD_SCALAR: return &kScalarKernel;
-#if HSO_X86_KERNELS
+#if HSO_KERNEL_AVX2
         case HSO_SIMD_AVX2: return &kAvx2Kernel;
+#endif
+#if HSO_KERNEL_AVX512
         case HSO_SIMD_AVX512: return &kAvx512Kernel;
 #endif
         default: return nullptr;
