@@ -82,7 +82,7 @@ void dense_walk(const RenderSetup &rs, const Ray &ray, WorkerCounters &counters,
         float p[3];
         lattice_position(ray, k, rs.step, p);
         const RayAccum before = acc;
-        const bool terminated = integrate_sample<T, Shade>(rs, ray, p, acc, counters);
+        const bool terminated = integrate_sample<T>(rs, ray, p, acc, counters, Shade);
         if (terminated || std::memcmp(&before, &acc, sizeof acc) != 0) sink.add(k);
         if (terminated) break;
     }

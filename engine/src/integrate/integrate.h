@@ -17,6 +17,7 @@
 #include "base/volume.h"
 #include "classify/classify.h"
 #include "integrate/sample_lanes.h"
+#include "setup/kernel_types.h"
 #include "setup/render_setup.h"
 
 namespace hso {
@@ -76,17 +77,17 @@ HSO_INLINE bool composite(const RenderSetup &rs, const float c[3], float alpha, 
     return acc.rgba[3] >= rs.termination;
 }
 
-// The scalar reference: samples the point p and composites it. Returns true when the ray is
-// terminated.
-template <class T, bool Shade>
-HSO_INLINE bool integrate_sample(const RenderSetup &rs, const Ray &ray, const float p[3],
-                                 RayAccum &acc, WorkerCounters &counters) {
+// The scalar reference: samples the point p and composites it, shaded if `shade`. Returns true
+// when the ray is terminated.
+template <class T>
+HSO_INLINE bool integrate_sample(const RenderSetup &rs, const Ray &ray, const float p[3], RayAccum &acc,
+                                 WorkerCounters &counters, bool shade) {
     ++counters.samples;
     float c[4];
     rs.classifier.classify(sample_trilinear<T>(rs.volume, p), c);
     const float alpha = c[3];
     if (alpha == 0.0f) return false;  // contributes exactly nothing; skipped space is all this
-    if (Shade) {
+    if (shade) {
         float specular;
         const float k = shade_factor_and_specular<T>(rs, ray.view, p, &specular);
         for (int i = 0; i < 3; ++i) c[i] = lit(c[i], k, specular);
@@ -213,6 +214,14 @@ HSO_INLINE void shade_live_lanes(const RenderSetup &rs, const typename L::F view
     for (int a = 0; a < 3; ++a) rgb[a] = L::load(c[a]);
 }
 
+// shade_live_lanes() out of line, for the integrators along one ray: one copy per voxel type
+// serves the point and the segment integrators, called once per W points with a visible one.
+template <class L, class T>
+HSO_NOINLINE void shade_ray_lanes(const RenderSetup &rs, const Ray &ray, const typename L::F p[3], uint32_t live,
+                                  typename L::F rgb[3]) {
+    shade_live_lanes<L, T>(rs, RayView<L>(ray).v, p, live, rgb);
+}
+
 // Composites the lanes set in `live` one after the other, in lane order. Returns the lane whose
 // composite terminated the ray, or -1.
 template <class L>
@@ -259,7 +268,7 @@ HSO_INLINE bool integrate_lanes(const RenderSetup &rs, const Ray &ray, Run run, 
             counters.samples += uint64_t(lanes);
             continue;
         }
-        if (Shade) shade_live_lanes<L, T>(rs, RayView<L>(ray).v, p, live, cl.rgb);
+        if (Shade) shade_ray_lanes<L, T>(rs, ray, p, live, cl.rgb);
         const int j = composite_lanes<L>(rs, cl.rgb, cl.alpha, live, acc);
         if (j >= 0) {
             counters.samples += uint64_t(j + 1);
@@ -271,23 +280,47 @@ HSO_INLINE bool integrate_lanes(const RenderSetup &rs, const Ray &ray, Run run, 
     return false;
 }
 
-// Samples and composites the points of `run` in order. Returns true when the ray is terminated,
-// with *stop = the terminating point. Called through the kernel table (kernel.h), once per run.
-template <class L, class T, bool Shade>
-bool integrate_run(const RenderSetup &rs, const Ray &ray, Run run, RayAccum &acc, WorkerCounters &counters,
-                   int64_t *stop) {
-    if constexpr (L::W > 1) {
-        if (run.end <= kMaxLaneIndex) return integrate_lanes<L, T, Shade>(rs, ray, run, acc, counters, stop);
-    }
+// The scalar reference's loop over the points of a run.
+template <class T, bool Shade>
+HSO_INLINE bool integrate_points(const RenderSetup &rs, const Ray &ray, Run run, RayAccum &acc,
+                                 WorkerCounters &counters, int64_t *stop) {
     for (int64_t k = run.begin; k < run.end; ++k) {
         float p[3];
         lattice_position(ray, k, rs.step, p);
-        if (integrate_sample<T, Shade>(rs, ray, p, acc, counters)) {
+        if (integrate_sample<T>(rs, ray, p, acc, counters, Shade)) {
             *stop = k;
             return true;
         }
     }
     return false;
+}
+
+// Samples and composites the points of `run` in order, shaded if rs.shade. Returns true when the
+// ray is terminated, with *stop = the terminating point. Called through the kernel table
+// (kernel.h), once per run.
+template <class L, class T, bool Shade>
+HSO_INLINE bool integrate_along(const RenderSetup &rs, const Ray &ray, Run run, RayAccum &acc,
+                                WorkerCounters &counters, int64_t *stop) {
+    if constexpr (L::W > 1) return integrate_lanes<L, T, Shade>(rs, ray, run, acc, counters, stop);
+    else return integrate_points<T, Shade>(rs, ray, run, acc, counters, stop);
+}
+
+// One table entry for both shadings, but two loops, not one testing a flag: any shading code in
+// the unshaded loop, inline or a call, costs that loop registers (instruction_budget, per
+// composited sample: none.avx2 +4.2% inline, +2.5% as a call; none.scalar +3.5%), and that loop
+// is `none`'s and the distance map's. The shaded loop calls its shading out of line
+// (shade_ray_lanes), so both stay small.
+template <class L, class T>
+bool integrate_run(const RenderSetup &rs, const Ray &ray, Run run, RayAccum &acc, WorkerCounters &counters,
+                   int64_t *stop) {
+    if constexpr (L::W > 1) {
+        // Longer rays are rare enough to borrow the scalar kernel's copy (the same bits) rather
+        // than carry one more in every SIMD kernel.
+        if (run.end > kMaxLaneIndex)
+            return scalar_integrator(IntegratorKind::Points, voxel_kind_of<T>(), 0)(rs, ray, run, acc, counters, stop);
+    }
+    return rs.shade ? integrate_along<L, T, true>(rs, ray, run, acc, counters, stop)
+                    : integrate_along<L, T, false>(rs, ray, run, acc, counters, stop);
 }
 
 }  // namespace hso

@@ -45,15 +45,15 @@ HSO_INLINE float indicator_trilinear(const VolumeView &v, const float p[3], int3
 }
 
 // Classifies, shades and composites lattice point p whose nearest voxel holds `label` (>= 0).
-// True when the ray is terminated.
-template <class T, bool Shade>
+// Shaded if `shade`. True when the ray is terminated.
+template <class T>
 HSO_INLINE bool composite_label(const RenderSetup &rs, const Ray &ray, const float p[3], int32_t label,
-                                RayAccum &acc) {
+                                RayAccum &acc, bool shade) {
     const float *row = rs.classifier.rows + kTableRowFloats * uint32_t(label);
     const float alpha = row[3];
     if (alpha == 0.0f) return false;
     float c[3] = {row[0], row[1], row[2]};
-    if (Shade) {
+    if (shade) {
         float g[3];
         for (int a = 0; a < 3; ++a) {
             float q0[3] = {p[0], p[1], p[2]}, q1[3] = {p[0], p[1], p[2]};
@@ -69,9 +69,10 @@ HSO_INLINE bool composite_label(const RenderSetup &rs, const Ray &ray, const flo
     return composite(rs, c, alpha, acc);
 }
 
-template <class T, bool Shade>
+template <class T>
 HSO_INLINE bool integrate_labels_scalar(const RenderSetup &rs, const Ray &ray, Run run, RayAccum &acc,
                                         WorkerCounters &counters, int64_t *stop) {
+    const bool shade = rs.shade;
     const VolumeView &v = rs.volume;
     const int32_t n = rs.classifier.last + 1;
     for (int64_t k = run.begin; k < run.end; ++k) {
@@ -80,7 +81,7 @@ HSO_INLINE bool integrate_labels_scalar(const RenderSetup &rs, const Ray &ray, R
         ++counters.samples;
         const int32_t label = label_of<T>(
             v.row_at<T>(nearest_index(p[1], v.dim[1]), nearest_index(p[2], v.dim[2]))[nearest_index(p[0], v.dim[0])], n);
-        if (label >= 0 && composite_label<T, Shade>(rs, ray, p, label, acc)) {
+        if (label >= 0 && composite_label<T>(rs, ray, p, label, acc, shade)) {
             *stop = k;
             return true;
         }
@@ -115,9 +116,10 @@ HSO_INLINE typename L::F indicator_lanes(const VolumeView &v, typename L::F px, 
     return lerp_lanes<L>(lerp_lanes<L>(a, b, y.f), lerp_lanes<L>(c, d, y.f), z.f);
 }
 
-template <class L, class T, bool Shade>
+template <class L, class T>
 HSO_INLINE bool integrate_labels_lanes(const RenderSetup &rs, const Ray &ray, Run run, RayAccum &acc,
                                        WorkerCounters &counters, int64_t *stop) {
+    const bool shade = rs.shade;  // tested once per W points with a visible one
     using F = typename L::F;
     constexpr int W = L::W;
     const VolumeView &v = rs.volume;
@@ -150,7 +152,7 @@ HSO_INLINE bool integrate_labels_lanes(const RenderSetup &rs, const Ray &ray, Ru
                 for (int c = 0; c < 4; ++c) colour[c][j] = row[c];
             }
             typename L::F rgb[3] = {L::load(colour[0]), L::load(colour[1]), L::load(colour[2])};
-            if (Shade) {  // composite_label's shading, on all lanes
+            if (shade) {  // composite_label's shading, on all lanes
                 const typename L::I li = L::loadi(label);
                 const F lf = to_float(li);
                 F g[3];
@@ -178,17 +180,18 @@ HSO_INLINE bool integrate_labels_lanes(const RenderSetup &rs, const Ray &ray, Ru
     return false;
 }
 
-// integrate_run() for label tables. Called through the kernel table (kernel.h), once per run.
-template <class L, class T, bool Shade>
+// integrate_run() for label tables, shaded if rs.shade. Called through the kernel table
+// (kernel.h), once per run.
+template <class L, class T>
 bool integrate_labels(const RenderSetup &rs, const Ray &ray, Run run, RayAccum &acc, WorkerCounters &counters,
                       int64_t *stop) {
     if constexpr (L::W > 1) {
-        if (run.end <= kMaxLaneIndex) return integrate_labels_lanes<L, T, Shade>(rs, ray, run, acc, counters, stop);
+        if (run.end <= kMaxLaneIndex) return integrate_labels_lanes<L, T>(rs, ray, run, acc, counters, stop);
         // Longer rays borrow the scalar kernel's copy (the same bits), as integrate_extreme does.
-        return scalar_integrator(IntegratorKind::Labels, voxel_kind_of<T>(), uint32_t(Shade))(
+        return scalar_integrator(IntegratorKind::Labels, voxel_kind_of<T>(), 0)(
             rs, ray, run, acc, counters, stop);
     } else {
-        return integrate_labels_scalar<T, Shade>(rs, ray, run, acc, counters, stop);
+        return integrate_labels_scalar<T>(rs, ray, run, acc, counters, stop);
     }
 }
 

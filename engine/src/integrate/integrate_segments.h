@@ -50,9 +50,10 @@ HSO_INLINE bool segment_terminates(Run run, int64_t k, WorkerCounters &counters,
 }
 
 // The scalar reference: one segment at a time.
-template <class T, bool Shade>
+template <class T>
 HSO_INLINE bool integrate_segments_scalar(const RenderSetup &rs, const Ray &ray, Run run, RayAccum &acc,
                                           WorkerCounters &counters, int64_t *stop) {
+    const bool shade = rs.shade;
     int64_t first, last;
     if (!segment_span(ray, run, acc, &first, &last)) {
         counters.samples += uint64_t(run.end - run.begin);
@@ -67,7 +68,7 @@ HSO_INLINE bool integrate_segments_scalar(const RenderSetup &rs, const Ray &ray,
         rs.segments.classify(front, back, c);
         front = back;
         if (c[3] == 0.0f) continue;  // contributes exactly nothing
-        if (Shade) {
+        if (shade) {
             float specular;
             const float f = shade_factor_and_specular<T>(rs, ray.view, p, &specular);
             for (int i = 0; i < 3; ++i) c[i] = lit(c[i], f, specular);
@@ -88,8 +89,9 @@ HSO_INLINE bool integrate_segments_scalar(const RenderSetup &rs, const Ray &ray,
 // blends their entries lane by lane (SegmentClassifier::blend, two 32-byte rows each) instead
 // of transposing all W lanes' rows twice (load_rows): the runs of a thin feature are a few
 // points long. (W / 2 measured best at both widths, on a thin shell and a translucent
-// function.) Both give each lane the scalar reference's bits.
-template <class L, class T, bool Shade>
+// function.) Both give each lane the scalar reference's bits. Shading is tested once per W
+// points with a visible segment (a flag, as in integrate_lanes()).
+template <class L, class T>
 HSO_INLINE bool integrate_segments_lanes(const RenderSetup &rs, const Ray &ray, Run run, RayAccum &acc,
                                          WorkerCounters &counters, int64_t *stop) {
     using F = typename L::F;
@@ -102,6 +104,7 @@ HSO_INLINE bool integrate_segments_lanes(const RenderSetup &rs, const Ray &ray, 
         return false;
     }
     const SegmentClassifier &sc = rs.segments;
+    const bool shade = rs.shade;
     const F step = L::set(rs.step);
     F back = L::set(acc.back);  // lane W - 1: the front of the next W points' lane 0
     int64_t q = acc.has_back && acc.next_segment == first ? first + 1 : first;
@@ -157,9 +160,9 @@ HSO_INLINE bool integrate_segments_lanes(const RenderSetup &rs, const Ray &ray, 
             live = bits(L::load(rgba[3]) != L::set(0.0f)) & valid;
         }
         if (live == 0) continue;
-        if (Shade) {
+        if (shade) {
             F rgb[3] = {L::load(rgba[0]), L::load(rgba[1]), L::load(rgba[2])};
-            shade_live_lanes<L, T>(rs, RayView<L>(ray).v, p, live, rgb);
+            shade_ray_lanes<L, T>(rs, ray, p, live, rgb);
             for (int i = 0; i < 3; ++i) L::store(rgba[i], rgb[i]);
         }
         for (uint32_t m = live; m; m &= m - 1) {
@@ -179,19 +182,17 @@ HSO_INLINE bool integrate_segments_lanes(const RenderSetup &rs, const Ray &ray, 
     return false;
 }
 
-// integrate_run() for segments: composites the segments `run` touches (see above). Called
-// through the kernel table (kernel.h), once per run.
-template <class L, class T, bool Shade>
+// integrate_run() for segments: composites the segments `run` touches (see above), shaded if
+// rs.shade. Called through the kernel table (kernel.h), once per run.
+template <class L, class T>
 bool integrate_segments(const RenderSetup &rs, const Ray &ray, Run run, RayAccum &acc, WorkerCounters &counters,
                         int64_t *stop) {
     if constexpr (L::W > 1) {
-        if (run.end <= kMaxLaneIndex) return integrate_segments_lanes<L, T, Shade>(rs, ray, run, acc, counters, stop);
-        // Longer rays are rare enough to borrow the scalar kernel's copy (the same bits) rather
-        // than carry one more in every SIMD kernel.
-        return scalar_integrator(IntegratorKind::Segments, voxel_kind_of<T>(), uint32_t(Shade))(
-            rs, ray, run, acc, counters, stop);
+        if (run.end <= kMaxLaneIndex) return integrate_segments_lanes<L, T>(rs, ray, run, acc, counters, stop);
+        // Longer rays borrow the scalar kernel's copy (the same bits), as integrate_run() does.
+        return scalar_integrator(IntegratorKind::Segments, voxel_kind_of<T>(), 0)(rs, ray, run, acc, counters, stop);
     } else {
-        return integrate_segments_scalar<T, Shade>(rs, ray, run, acc, counters, stop);
+        return integrate_segments_scalar<T>(rs, ray, run, acc, counters, stop);
     }
 }
 

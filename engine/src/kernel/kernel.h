@@ -13,17 +13,21 @@ namespace hso {
 struct Kernel {
     hso_simd level;
     uint32_t lanes;
-    IntegrateRun integrate[uint32_t(VoxelKind::Count)][2];  // [type][shade]
-    IntegrateRun integrate_segments[uint32_t(VoxelKind::Count)][2];  // pre-integrated, [type][shade]
+    // Along one ray, [type]: each reads RenderSetup::shade (once per run, or per visible sample
+    // where that measured neutral), so no entry is compiled twice for shading.
+    IntegrateRun integrate[uint32_t(VoxelKind::Count)];
+    IntegrateRun integrate_segments[uint32_t(VoxelKind::Count)];     // pre-integrated
     IntegrateRun integrate_extreme[uint32_t(VoxelKind::Count)][2];   // projections, [type][MinIP]
-    IntegrateRun integrate_labels[uint32_t(VoxelKind::Count)][2];    // label tables, [type][shade]
-    IntegrateBatch integrate_batch[uint32_t(VoxelKind::Count)][2];   // across rays, [type][shade]
+    IntegrateRun integrate_labels[uint32_t(VoxelKind::Count)];       // label tables
+    // Across rays, [type][shade]: the shaded batch is another loop (lanes wait to be shaded).
+    IntegrateBatch integrate_batch[uint32_t(VoxelKind::Count)][2];
     LaneTile octree[2][2];   // [half-skewed][exact leaps]; nullptr: the scalar traversal
     LaneTile distance_map;   // nullptr: the scalar traversal
     RowRays rays;
 };
 
-// The kernel of a level, or nullptr if this build has none (the SIMD levels exist on x86-64).
+// The kernel of a level, or nullptr if this build has none (the SIMD levels exist on x86-64, and
+// only those HSO_SIMD_LEVELS lists).
 const Kernel *kernel_for(hso_simd level);
 
 }  // namespace hso

@@ -1,5 +1,6 @@
-// The body of every kernel (kernel.h): integrate_run() over the lane type L, for each voxel type
-// and shading, compiled once per instruction set by kernel_<level>.cpp. Every function it calls
+// The body of every kernel (kernel.h): the integrators over the lane type L, for each voxel type
+// (and projection or, across rays, shading), compiled once per instruction set by
+// kernel_<level>.cpp. Every function it calls
 // is either a template on L (so each instruction set gets its own symbol) or forced inline; see
 // compiler.h.
 #pragma once
@@ -17,53 +18,32 @@
 
 namespace hso {
 
+// One voxel type's row of every integrator table.
+template <class L, class T>
+constexpr void add_voxel_type(Kernel &k) {
+    constexpr uint32_t t = uint32_t(voxel_kind_of<T>());
+    k.integrate[t] = integrate_run<L, T>;
+    k.integrate_segments[t] = integrate_segments<L, T>;
+    k.integrate_labels[t] = integrate_labels<L, T>;
+    k.integrate_extreme[t][0] = integrate_extreme<L, T, true>;
+    k.integrate_extreme[t][1] = integrate_extreme<L, T, false>;
+    if constexpr (L::W > 1) {
+        k.integrate_batch[t][0] = integrate_batch<L, T, false>;
+        k.integrate_batch[t][1] = integrate_batch<L, T, true>;
+    }
+}
+
 template <class L>
 constexpr Kernel make_kernel(hso_simd level) {
     Kernel k{};
     k.level = level;
     k.lanes = uint32_t(L::W);
-    k.integrate[uint32_t(VoxelKind::Uint8)][0] = integrate_run<L, uint8_t, false>;
-    k.integrate[uint32_t(VoxelKind::Uint8)][1] = integrate_run<L, uint8_t, true>;
-    k.integrate[uint32_t(VoxelKind::Uint16)][0] = integrate_run<L, uint16_t, false>;
-    k.integrate[uint32_t(VoxelKind::Uint16)][1] = integrate_run<L, uint16_t, true>;
-    k.integrate[uint32_t(VoxelKind::Int16)][0] = integrate_run<L, int16_t, false>;
-    k.integrate[uint32_t(VoxelKind::Int16)][1] = integrate_run<L, int16_t, true>;
-    k.integrate_segments[uint32_t(VoxelKind::Uint8)][0] = integrate_segments<L, uint8_t, false>;
-    k.integrate_segments[uint32_t(VoxelKind::Uint8)][1] = integrate_segments<L, uint8_t, true>;
-    k.integrate_segments[uint32_t(VoxelKind::Uint16)][0] = integrate_segments<L, uint16_t, false>;
-    k.integrate_segments[uint32_t(VoxelKind::Uint16)][1] = integrate_segments<L, uint16_t, true>;
-    k.integrate_segments[uint32_t(VoxelKind::Int16)][0] = integrate_segments<L, int16_t, false>;
-    k.integrate_segments[uint32_t(VoxelKind::Int16)][1] = integrate_segments<L, int16_t, true>;
-    k.integrate[uint32_t(VoxelKind::Float32)][0] = integrate_run<L, float, false>;
-    k.integrate[uint32_t(VoxelKind::Float32)][1] = integrate_run<L, float, true>;
-    k.integrate_segments[uint32_t(VoxelKind::Float32)][0] = integrate_segments<L, float, false>;
-    k.integrate_segments[uint32_t(VoxelKind::Float32)][1] = integrate_segments<L, float, true>;
-    k.integrate_extreme[uint32_t(VoxelKind::Uint8)][0] = integrate_extreme<L, uint8_t, true>;
-    k.integrate_extreme[uint32_t(VoxelKind::Uint8)][1] = integrate_extreme<L, uint8_t, false>;
-    k.integrate_extreme[uint32_t(VoxelKind::Uint16)][0] = integrate_extreme<L, uint16_t, true>;
-    k.integrate_extreme[uint32_t(VoxelKind::Uint16)][1] = integrate_extreme<L, uint16_t, false>;
-    k.integrate_extreme[uint32_t(VoxelKind::Int16)][0] = integrate_extreme<L, int16_t, true>;
-    k.integrate_extreme[uint32_t(VoxelKind::Int16)][1] = integrate_extreme<L, int16_t, false>;
-    k.integrate_extreme[uint32_t(VoxelKind::Float32)][0] = integrate_extreme<L, float, true>;
-    k.integrate_extreme[uint32_t(VoxelKind::Float32)][1] = integrate_extreme<L, float, false>;
-    k.integrate_labels[uint32_t(VoxelKind::Uint8)][0] = integrate_labels<L, uint8_t, false>;
-    k.integrate_labels[uint32_t(VoxelKind::Uint8)][1] = integrate_labels<L, uint8_t, true>;
-    k.integrate_labels[uint32_t(VoxelKind::Uint16)][0] = integrate_labels<L, uint16_t, false>;
-    k.integrate_labels[uint32_t(VoxelKind::Uint16)][1] = integrate_labels<L, uint16_t, true>;
-    k.integrate_labels[uint32_t(VoxelKind::Int16)][0] = integrate_labels<L, int16_t, false>;
-    k.integrate_labels[uint32_t(VoxelKind::Int16)][1] = integrate_labels<L, int16_t, true>;
-    k.integrate_labels[uint32_t(VoxelKind::Float32)][0] = integrate_labels<L, float, false>;
-    k.integrate_labels[uint32_t(VoxelKind::Float32)][1] = integrate_labels<L, float, true>;
+    add_voxel_type<L, uint8_t>(k);
+    add_voxel_type<L, uint16_t>(k);
+    add_voxel_type<L, int16_t>(k);
+    add_voxel_type<L, float>(k);
     k.rays = row_rays<L>;
     if constexpr (L::W > 1) {
-        k.integrate_batch[uint32_t(VoxelKind::Uint8)][0] = integrate_batch<L, uint8_t, false>;
-        k.integrate_batch[uint32_t(VoxelKind::Uint8)][1] = integrate_batch<L, uint8_t, true>;
-        k.integrate_batch[uint32_t(VoxelKind::Uint16)][0] = integrate_batch<L, uint16_t, false>;
-        k.integrate_batch[uint32_t(VoxelKind::Uint16)][1] = integrate_batch<L, uint16_t, true>;
-        k.integrate_batch[uint32_t(VoxelKind::Int16)][0] = integrate_batch<L, int16_t, false>;
-        k.integrate_batch[uint32_t(VoxelKind::Int16)][1] = integrate_batch<L, int16_t, true>;
-        k.integrate_batch[uint32_t(VoxelKind::Float32)][0] = integrate_batch<L, float, false>;
-        k.integrate_batch[uint32_t(VoxelKind::Float32)][1] = integrate_batch<L, float, true>;
         k.octree[0][0] = render_rect_lanes<L, false, false>;
         k.octree[0][1] = render_rect_lanes<L, false, true>;
         k.octree[1][0] = render_rect_lanes<L, true, false>;

@@ -252,6 +252,7 @@ void fill_setup(const Engine &e, const RenderOptions &o, RenderSetup *rs) {
     if (o.projection != Projection::Composite) fill_extreme(e, o.projection == Projection::Maximum, &rs->extreme);
     rs->step = o.step;
     rs->termination = o.termination;
+    rs->shade = o.shade;
     rs->resume = o.resume;
     float reference = v.spacing[0];
     for (int a = 1; a < 3; ++a) reference = v.spacing[a] < reference ? v.spacing[a] : reference;
@@ -353,9 +354,8 @@ IntegrateRun integrator(const Engine &e, const RenderOptions &o) {
     const VoxelKind kind = voxel_kind(e);
     if (o.projection != Projection::Composite)
         return e.kernel->integrate_extreme[uint32_t(kind)][o.projection == Projection::Minimum];
-    if (o.labels) return e.kernel->integrate_labels[uint32_t(kind)][o.shade];
-    return o.preintegrate ? e.kernel->integrate_segments[uint32_t(kind)][o.shade]
-                          : e.kernel->integrate[uint32_t(kind)][o.shade];
+    if (o.labels) return e.kernel->integrate_labels[uint32_t(kind)];
+    return o.preintegrate ? e.kernel->integrate_segments[uint32_t(kind)] : e.kernel->integrate[uint32_t(kind)];
 }
 
 hso_status prepare_render(Engine *e, const hso_render_desc *desc, const hso_image *image,

@@ -25,8 +25,9 @@ constexpr VoxelKind voxel_kind_of() {
                                : VoxelKind::Uint16;
 }
 
-// integrate_run() (integrate.h) of one level, voxel type and shading: samples and composites the
-// points of `run` in order; true when the ray terminated, with *stop = the terminating point.
+// integrate_run() (integrate.h) of one level and voxel type: samples and composites the points
+// of `run` in order (shaded if rs.shade); true when the ray terminated, with *stop = the
+// terminating point.
 using IntegrateRun = bool (*)(const RenderSetup &rs, const Ray &ray, Run run, RayAccum &acc,
                               WorkerCounters &counters, int64_t *stop);
 
@@ -37,10 +38,10 @@ struct RayBatch;
 using IntegrateBatch = void (*)(const RenderSetup &rs, RayBatch &batch);
 
 // The integrators of a kernel table (kernel/kernel.h), by row.
-enum class IntegratorKind : uint32_t { Segments, Extreme, Labels };
+enum class IntegratorKind : uint32_t { Points, Segments, Extreme, Labels };
 
-// The scalar kernel's integrator of `kind` for voxel type `type` and `variant` (the row's second
-// index: shading, or MinIP for projections). The SIMD integrators hand it the runs too long for
+// The scalar kernel's integrator of `kind` for voxel type `type` and `variant` (MinIP for
+// projections, else 0). The SIMD integrators hand it the runs too long for
 // their lanes (the same bits), so no scalar copy of an integrator is compiled with their
 // instruction set (kernel_isolation). Defined with the tables (kernel/simd_level.cpp).
 IntegrateRun scalar_integrator(IntegratorKind kind, VoxelKind type, uint32_t variant);

@@ -46,6 +46,7 @@ struct RenderSetup {
     ExtremeSetup extreme;       // projections only
     float step;
     float termination;          // early ray termination opacity
+    bool shade;                 // headlight shading (the integrators test it per visible sample)
     float gradient_scale[3];    // reference / spacing: turns index-space differences into world
     hso_resume resume;
 
