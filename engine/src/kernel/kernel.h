@@ -21,7 +21,7 @@ struct Kernel {
     IntegrateRun integrate_labels[uint32_t(VoxelKind::Count)];       // label tables
     // Across rays, [type][shade]: the shaded batch is another loop (lanes wait to be shaded).
     IntegrateBatch integrate_batch[uint32_t(VoxelKind::Count)][2];
-    LaneTile octree[2][2];   // [half-skewed][exact leaps]; nullptr: the scalar traversal
+    LaneTile octree;         // either octree, either leap (PreparedRender::options); nullptr: the scalar traversal
     LaneTile distance_map;   // nullptr: the scalar traversal
     RowRays rays;
 };

@@ -44,10 +44,7 @@ constexpr Kernel make_kernel(hso_simd level) {
     add_voxel_type<L, float>(k);
     k.rays = row_rays<L>;
     if constexpr (L::W > 1) {
-        k.octree[0][0] = render_rect_lanes<L, false, false>;
-        k.octree[0][1] = render_rect_lanes<L, false, true>;
-        k.octree[1][0] = render_rect_lanes<L, true, false>;
-        k.octree[1][1] = render_rect_lanes<L, true, true>;
+        k.octree = render_rect_lanes<L>;
         k.distance_map = render_rect_distance_map_lanes<L>;
     }
     return k;

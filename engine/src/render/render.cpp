@@ -334,7 +334,7 @@ LaneTile lane_tile(const Engine &e, const PreparedRender &pr) {
         return uint64_t(d[0]) * uint64_t(d[1]) * uint64_t(d[2]) < (uint64_t(1) << 31) ? e.kernel->distance_map : nullptr;
     }
     if (!pr.lane_octree.usable || o.accel == HSO_ACCEL_NONE) return nullptr;
-    return e.kernel->octree[o.accel == HSO_ACCEL_HALF_SKEWED][o.exact];
+    return e.kernel->octree;
 }
 
 VoxelKind voxel_kind(const Engine &e) {

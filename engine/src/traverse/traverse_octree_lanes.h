@@ -9,6 +9,10 @@
 // Lane arithmetic is 32-bit: rays of more than kMaxLaneRay lattice points go through the scalar
 // traversal inside the lane loop, and octrees whose nodes do not fit 31-bit byte offsets
 // (LaneOctree::usable) through the scalar tile loop (render.cpp).
+//
+// Half-skewed and the leap rule are flags read once per tile, not template arguments: each is
+// one uniform branch per step of W lanes, and one copy of the traversal serves the four
+// combinations (issue 26: half the code).
 #pragma once
 
 #include <cstdint>
@@ -19,8 +23,18 @@
 
 namespace hso {
 
+// A ray too long for the lanes through the scalar traversal: rare, so out of line, one copy per
+// octree and leap rule.
 template <class L, bool Skewed, bool Exact>
-struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
+HSO_NOINLINE void trace_octree_scalar(const RenderSetup &rs, LaneRay &lr, IntegrateRun integrate,
+                                      WorkerCounters &counters) {
+    static_assert(L::W > 1, "the scalar kernel has no traversal across rays");
+    OctreeRuns<Skewed, Exact, true> source(rs, lr.ray, lr.acc);  // one copy for any mode
+    trace_ray(rs, lr.ray, source, integrate, lr.acc, counters);
+}
+
+template <class L>
+struct OctreeLanes : LaneRays<L, OctreeLanes<L>> {
     using F = typename L::F;
     using I = typename L::I;
     using M = typename L::M;
@@ -28,6 +42,7 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
     static constexpr int N = LaneRays<L, OctreeLanes>::kLanes;
 
     const LaneOctree &tree;
+    const bool skewed, exact;   // half-skewed octree; exact leaps (else the paper's template)
     // The octree traversal's own lane state.
     alignas(64) int32_t level[N], shifts_down[N], shifts_up[N];
     alignas(64) float inv_abs_dir[3][N], never[3][N], sign[3][N], inv_max_abs[N];
@@ -36,7 +51,10 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
 
     HSO_INLINE OctreeLanes(const PreparedRender &p, IntegrateRun f, IntegrateBatch across, unsigned char *px,
                            WorkerCounters &c, PixelRect r)
-        : LaneRays<L, OctreeLanes>(p, f, across, px, c, r), tree(p.lane_octree) {}
+        : LaneRays<L, OctreeLanes>(p, f, across, px, c, r),
+          tree(p.lane_octree),
+          skewed(p.options.accel == HSO_ACCEL_HALF_SKEWED),
+          exact(p.options.exact) {}
 
     HSO_INLINE void start(int j, const LeapRay &leap) {
         const int32_t own[kOwnState] = {int32_t(this->rs.top), 0, 0, -1};
@@ -65,8 +83,9 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
     }
 
     HSO_INLINE void trace_scalar(LaneRay &lr, WorkerCounters &counters) {
-        OctreeRuns<Skewed, Exact, true> source(this->rs, lr.ray, lr.acc);  // rare: one copy for any mode
-        trace_ray(this->rs, lr.ray, source, this->integrate, lr.acc, counters);
+        const auto f = skewed ? (exact ? trace_octree_scalar<L, true, true> : trace_octree_scalar<L, true, false>)
+                              : (exact ? trace_octree_scalar<L, false, true> : trace_octree_scalar<L, false, false>);
+        f(this->rs, lr, this->integrate, counters);
     }
 
     HSO_INLINE void add_counters(const int32_t own[kOwnState]) {
@@ -137,9 +156,8 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
         return select(reach > L::set(0.0f), reach * L::load(inv_max_abs + o), L::set(0.0f));
     }
 
-    template <bool E>
     HSO_INLINE F reach_of(int o, M active, const F p[3], const I c[3], const I first[3], I lv) const {
-        if (E) return exact_reach(o, p, first, shift_left(L::seti(1), lv));
+        if (exact) return exact_reach(o, p, first, shift_left(L::seti(1), lv));
         return template_reach(o, active, c, first, lv);
     }
 
@@ -194,12 +212,12 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
         // computed whatever the node says, they overlap the gather's latency.
         const F leaf_reach = exact_reach(o, p, leaf_first, L::seti(2));
         F reach = L::set(-1.0f);
-        if (Exact) {
+        if (exact) {
             reach = select(c_empty, exact_reach(o, p, first, shift_left(one, lv)), reach);
         } else if (bits(c_empty)) {
             reach = select(c_empty, template_reach(o, c_empty, c, first, lv), reach);
         }
-        if (Skewed) {
+        if (skewed) {
             const I half = shift_left(one, lv - one);
             M has = testing & (lv > one);
             I hi[3], hf[3];
@@ -209,7 +227,7 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
                 hf[a] = shift_left(hi[a], lv) + half;
             }
             if (bits(has)) {
-                const F h_reach = reach_of<Exact>(o, has, p, c, hf, lv);
+                const F h_reach = reach_of(o, has, p, c, hf, lv);
                 const M read = has & (h_reach > reach);
                 if (bits(read)) {
                     I h_key;
@@ -294,11 +312,12 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
     }
 };
 
-// The kernel entry (kernel.h, LaneTile): a tile of pixels through OctreeLanes.
-template <class L, bool Skewed, bool Exact>
+// The kernel entry (kernel.h, LaneTile): a tile of pixels through OctreeLanes, on the octree and
+// with the leaps pr.options name.
+template <class L>
 void render_rect_lanes(const PreparedRender &pr, PixelRect rect, unsigned char *pixels, IntegrateRun integrate,
                        IntegrateBatch across, WorkerCounters &counters) {
-    OctreeLanes<L, Skewed, Exact> lanes(pr, integrate, across, pixels, counters, rect);
+    OctreeLanes<L> lanes(pr, integrate, across, pixels, counters, rect);
     lanes.run_tile();
 }
 
