@@ -46,6 +46,12 @@ enum class IntegratorKind : uint32_t { Points, Segments, Extreme, Labels };
 // instruction set (kernel_isolation). Defined with the tables (kernel/simd_level.cpp).
 IntegrateRun scalar_integrator(IntegratorKind kind, VoxelKind type, uint32_t variant);
 
+// The scalar octree traversal (traverse_octree.h, either octree and leap rule, projections
+// included) of one ray, for the rays too long for the SIMD traversals' 32-bit lanes: rare, so one
+// copy for every level, compiled with the scalar kernel (kernel/kernel_scalar.cpp).
+void trace_octree_scalar(const RenderSetup &rs, const Ray &ray, RayAccum &acc, IntegrateRun integrate,
+                         WorkerCounters &counters, bool skewed, bool exact);
+
 constexpr uint32_t kTileSize = 16;   // pixels per side of the square tiles the workers take
 
 // Pixels [x0, x1) x [y0, y1) of the image.

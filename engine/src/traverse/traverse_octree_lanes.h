@@ -23,16 +23,6 @@
 
 namespace hso {
 
-// A ray too long for the lanes through the scalar traversal: rare, so out of line, one copy per
-// octree and leap rule.
-template <class L, bool Skewed, bool Exact>
-HSO_NOINLINE void trace_octree_scalar(const RenderSetup &rs, LaneRay &lr, IntegrateRun integrate,
-                                      WorkerCounters &counters) {
-    static_assert(L::W > 1, "the scalar kernel has no traversal across rays");
-    OctreeRuns<Skewed, Exact, true> source(rs, lr.ray, lr.acc);  // one copy for any mode
-    trace_ray(rs, lr.ray, source, integrate, lr.acc, counters);
-}
-
 template <class L>
 struct OctreeLanes : LaneRays<L, OctreeLanes<L>> {
     using F = typename L::F;
@@ -83,9 +73,7 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L>> {
     }
 
     HSO_INLINE void trace_scalar(LaneRay &lr, WorkerCounters &counters) {
-        const auto f = skewed ? (exact ? trace_octree_scalar<L, true, true> : trace_octree_scalar<L, true, false>)
-                              : (exact ? trace_octree_scalar<L, false, true> : trace_octree_scalar<L, false, false>);
-        f(this->rs, lr, this->integrate, counters);
+        trace_octree_scalar(this->rs, lr.ray, lr.acc, this->integrate, counters, skewed, exact);
     }
 
     HSO_INLINE void add_counters(const int32_t own[kOwnState]) {
