@@ -217,20 +217,17 @@ endif()
 # growth fails in any configuration. History of the whole library's .text (all three levels):
 # 402,138 at issue 9's SIMD kernels; 547,124 with pre-integration; 720,329 at 0.5.0 (float32
 # voxels, MIP/MinIP, clipping); 789,579 with label maps; 830,168 with shading and blending lane
-# by lane; 765,519 with runs sampled across rays (issue 25). Issue 26 (shading a runtime flag, one
-# scalar copy of the rare fallbacks, see README "Library size"): measured below. Only Release
-# builds without sanitizers are comparable. HSO_TEXT_BUDGET, if set, replaces the sum.
-set(hso_text_common 211681)    # measured 201,601: scalar kernel 64,478, the rest 137,123
-set(hso_text_avx2 286172)      # measured kernel_avx2.cpp.o 272,545
-set(hso_text_avx512 306206)    # measured kernel_avx512.cpp.o 291,625
-set(HSO_TEXT_BUDGET "" CACHE STRING "Largest allowed .text of libhso.a in bytes (Release builds); empty: per HSO_SIMD_LEVELS")
-set(hso_text_budget ${HSO_TEXT_BUDGET})
-if(hso_text_budget STREQUAL "")
-  set(hso_text_budget ${hso_text_common})
-  foreach(level IN LISTS HSO_BUILT_SIMD_LEVELS)
-    math(EXPR hso_text_budget "${hso_text_budget} + ${hso_text_${level}}")
-  endforeach()
-endif()
+# by lane; 765,771 with runs sampled across rays (issue 25); 581,985 with shading, half-skewed
+# and the leap rule read at run time and one scalar copy of the rare long-ray paths (issue 26,
+# README "Library size"): the figures below. Only Release builds without sanitizers are
+# comparable.
+set(hso_text_common 213575)    # measured 203,405: kernel_scalar.cpp.o 66,330, the rest 137,075
+set(hso_text_avx2 188920)      # measured kernel_avx2.cpp.o 179,924
+set(hso_text_avx512 208589)    # measured kernel_avx512.cpp.o 198,656
+set(hso_text_budget ${hso_text_common})
+foreach(level IN LISTS HSO_BUILT_SIMD_LEVELS)
+  math(EXPR hso_text_budget "${hso_text_budget} + ${hso_text_${level}}")
+endforeach()
 find_program(HSO_SIZE_TOOL NAMES size)
 if(HSO_SIZE_TOOL AND HSO_SANITIZE STREQUAL "" AND CMAKE_BUILD_TYPE STREQUAL "Release")
   add_test(NAME library_size

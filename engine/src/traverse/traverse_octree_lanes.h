@@ -10,9 +10,10 @@
 // traversal inside the lane loop, and octrees whose nodes do not fit 31-bit byte offsets
 // (LaneOctree::usable) through the scalar tile loop (render.cpp).
 //
-// Half-skewed and the leap rule are flags read once per tile, not template arguments: each is
-// one uniform branch per step of W lanes, and one copy of the traversal serves the four
-// combinations (issue 26: half the code).
+// The default (the conventional octree, exact leaps) is compiled as such; the three other
+// combinations of half-skewed and the leap rule share one copy that reads them as flags, one
+// uniform branch per step of W lanes (issue 26: half the code). As flags for the default too,
+// they cost its traversal 1.6% more instructions (instruction_budget's octree.avx2 scene).
 #pragma once
 
 #include <cstdint>
@@ -23,8 +24,8 @@
 
 namespace hso {
 
-template <class L>
-struct OctreeLanes : LaneRays<L, OctreeLanes<L>> {
+template <class L, bool Flags>
+struct OctreeLanes : LaneRays<L, OctreeLanes<L, Flags>> {
     using F = typename L::F;
     using I = typename L::I;
     using M = typename L::M;
@@ -32,7 +33,8 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L>> {
     static constexpr int N = LaneRays<L, OctreeLanes>::kLanes;
 
     const LaneOctree &tree;
-    const bool skewed, exact;   // half-skewed octree; exact leaps (else the paper's template)
+    // Half-skewed octree; exact leaps (else the paper's template). Without Flags: false, true.
+    const bool skewed, exact;
     // The octree traversal's own lane state.
     alignas(64) int32_t level[N], shifts_down[N], shifts_up[N];
     alignas(64) float inv_abs_dir[3][N], never[3][N], sign[3][N], inv_max_abs[N];
@@ -43,8 +45,8 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L>> {
                            WorkerCounters &c, PixelRect r)
         : LaneRays<L, OctreeLanes>(p, f, across, px, c, r),
           tree(p.lane_octree),
-          skewed(p.options.accel == HSO_ACCEL_HALF_SKEWED),
-          exact(p.options.exact) {}
+          skewed(Flags && p.options.accel == HSO_ACCEL_HALF_SKEWED),
+          exact(!Flags || p.options.exact) {}
 
     HSO_INLINE void start(int j, const LeapRay &leap) {
         const int32_t own[kOwnState] = {int32_t(this->rs.top), 0, 0, -1};
@@ -145,7 +147,7 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L>> {
     }
 
     HSO_INLINE F reach_of(int o, M active, const F p[3], const I c[3], const I first[3], I lv) const {
-        if (exact) return exact_reach(o, p, first, shift_left(L::seti(1), lv));
+        if (!Flags || exact) return exact_reach(o, p, first, shift_left(L::seti(1), lv));
         return template_reach(o, active, c, first, lv);
     }
 
@@ -200,12 +202,12 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L>> {
         // computed whatever the node says, they overlap the gather's latency.
         const F leaf_reach = exact_reach(o, p, leaf_first, L::seti(2));
         F reach = L::set(-1.0f);
-        if (exact) {
+        if (!Flags || exact) {
             reach = select(c_empty, exact_reach(o, p, first, shift_left(one, lv)), reach);
         } else if (bits(c_empty)) {
             reach = select(c_empty, template_reach(o, c_empty, c, first, lv), reach);
         }
-        if (skewed) {
+        if (Flags && skewed) {
             const I half = shift_left(one, lv - one);
             M has = testing & (lv > one);
             I hi[3], hf[3];
@@ -305,8 +307,13 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L>> {
 template <class L>
 void render_rect_lanes(const PreparedRender &pr, PixelRect rect, unsigned char *pixels, IntegrateRun integrate,
                        IntegrateBatch across, WorkerCounters &counters) {
-    OctreeLanes<L> lanes(pr, integrate, across, pixels, counters, rect);
-    lanes.run_tile();
+    if (pr.options.accel == HSO_ACCEL_OCTREE && pr.options.exact) {
+        OctreeLanes<L, false> lanes(pr, integrate, across, pixels, counters, rect);
+        lanes.run_tile();
+    } else {
+        OctreeLanes<L, true> lanes(pr, integrate, across, pixels, counters, rect);
+        lanes.run_tile();
+    }
 }
 
 }  // namespace hso
