@@ -219,8 +219,8 @@ endif()
 # voxels, MIP/MinIP, clipping); 789,579 with label maps; 830,168 with shading and blending lane
 # by lane; 765,771 with runs sampled across rays (issue 25); 581,985 with shading, half-skewed
 # and the leap rule read at run time and one scalar copy of the rare long-ray paths (issue 26,
-# README "Library size"): the figures below. Only Release builds without sanitizers are
-# comparable.
+# README "Library size"): the figures below (sums: all three 581,985; -DHSO_SIMD_LEVELS=avx2
+# 383,297; scalar only 203,341). Only Release builds without sanitizers are comparable.
 set(hso_text_common 213575)    # measured 203,405: kernel_scalar.cpp.o 66,330, the rest 137,075
 set(hso_text_avx2 188920)      # measured kernel_avx2.cpp.o 179,924
 set(hso_text_avx512 208589)    # measured kernel_avx512.cpp.o 198,656
@@ -228,11 +228,12 @@ set(hso_text_budget ${hso_text_common})
 foreach(level IN LISTS HSO_BUILT_SIMD_LEVELS)
   math(EXPR hso_text_budget "${hso_text_budget} + ${hso_text_${level}}")
 endforeach()
+list(JOIN HSO_BUILT_SIMD_LEVELS " " hso_built_levels)
 find_program(HSO_SIZE_TOOL NAMES size)
 if(HSO_SIZE_TOOL AND HSO_SANITIZE STREQUAL "" AND CMAKE_BUILD_TYPE STREQUAL "Release")
   add_test(NAME library_size
     COMMAND ${CMAKE_COMMAND} -DSIZE=${HSO_SIZE_TOOL} -DLIBRARY=$<TARGET_FILE:hso> -DBUDGET=${hso_text_budget}
-            "-DLEVELS=scalar ${HSO_BUILT_SIMD_LEVELS}" -P ${CMAKE_CURRENT_SOURCE_DIR}/size_budget.cmake)
+            "-DLEVELS=scalar ${hso_built_levels}" -P ${CMAKE_CURRENT_SOURCE_DIR}/size_budget.cmake)
 endif()
 
 # engine/src's folders by stage: each includes only itself and the stages below it
