@@ -208,6 +208,7 @@ void fill_setup(const Engine &e, const RenderOptions &o, RenderSetup *rs) {
     if (o.projection != Projection::Composite) fill_extreme(e, o.projection == Projection::Maximum, &rs->extreme);
     rs->step = o.step;
     rs->termination = o.termination;
+    rs->shade = o.shade;
     rs->resume = o.resume;
     float reference = v.spacing[0];
     for (int a = 1; a < 3; ++a) reference = v.spacing[a] < reference ? v.spacing[a] : reference;

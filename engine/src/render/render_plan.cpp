@@ -30,14 +30,15 @@ Traversal traversal_for(const Engine &e, const RenderOptions &o) {
     }
 }
 
-LaneTile lanes_for(const Engine &e, Traversal t, bool exact) {
+LaneTile lanes_for(const Engine &e, Traversal t) {
     switch (t) {
         case Traversal::None: return nullptr;
         case Traversal::DistanceMap: {  // its map is indexed with 32-bit lanes
             const uint32_t *d = e.config.volume.dims;
             return uint64_t(d[0]) * d[1] * d[2] < (uint64_t(1) << 31) ? e.kernel->distance_map : nullptr;
         }
-        default: return e.lane_octree.usable ? e.kernel->octree[t == Traversal::HalfSkewed][exact] : nullptr;
+        // Either octree, either leap: the kernel reads them from the render's options.
+        default: return e.lane_octree.usable ? e.kernel->octree : nullptr;
     }
 }
 
@@ -70,27 +71,18 @@ RenderPlan plan_render(const Engine &e, const RenderOptions &o) {
     RenderPlan p{};
     p.traversal = traversal_for(e, o);
     p.exact = o.exact;
-    p.lanes = lanes_for(e, p.traversal, o.exact);
+    p.lanes = lanes_for(e, p.traversal);
     const Kernel &k = *e.kernel;
     const uint32_t type = uint32_t(voxel_kind(e));
-    if (o.projection != Projection::Composite) {
-        p.integrator = IntegratorKind::Extreme;
-        p.variant = o.projection == Projection::Minimum;
-        p.integrate = k.integrate_extreme[type][p.variant];
-        return p;
-    }
-    p.variant = o.shade;
-    if (o.labels) {
-        p.integrator = IntegratorKind::Labels;
-        p.integrate = k.integrate_labels[type][p.variant];
-    } else if (o.preintegrate) {
-        p.integrator = IntegratorKind::Segments;
-        p.integrate = k.integrate_segments[type][p.variant];
-    } else {
-        // Plain classification: the only integrator with lanes across rays.
-        p.integrator = IntegratorKind::Points;
-        p.integrate = k.integrate[type][p.variant];
-        p.across = k.integrate_batch[type][p.variant];
+    if (o.projection != Projection::Composite)
+        p.integrate = k.integrate_extreme[type][o.projection == Projection::Minimum];
+    else if (o.labels)
+        p.integrate = k.integrate_labels[type];
+    else if (o.preintegrate)
+        p.integrate = k.integrate_segments[type];
+    else {  // plain classification: the only integrator with a batch across rays
+        p.integrate = k.integrate[type];
+        p.across = k.integrate_batch[type][o.shade];
     }
     return p;
 }

@@ -18,8 +18,6 @@ enum class Traversal : uint32_t { None, Octree, HalfSkewed, DistanceMap };
 struct RenderPlan {
     Traversal traversal;
     bool exact;                 // the octrees' leaps: exact (else the distance templates)
-    IntegratorKind integrator;
-    uint32_t variant;           // the kernel row's second index: shading, or MinIP
     LaneTile lanes;             // the kernel's traversal across rays, or nullptr: the scalar one
     IntegrateRun integrate;     // the kernel's integrator of one ray's runs
     IntegrateBatch across;      // its integrator across rays, or nullptr

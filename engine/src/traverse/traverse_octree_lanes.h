@@ -9,6 +9,11 @@
 // Lane arithmetic is 32-bit: rays of more than kMaxLaneRay lattice points go through the scalar
 // traversal inside the lane loop, and octrees whose nodes do not fit 31-bit byte offsets
 // (LaneOctree::usable) through the scalar tile loop (render.cpp).
+//
+// The default (the conventional octree, exact leaps) is compiled as such; the three other
+// combinations of half-skewed and the leap rule share one copy that reads them as flags, one
+// uniform branch per step of W lanes (issue 26: half the code). As flags for the default too,
+// they cost its traversal 1.6% more instructions (instruction_budget's octree.avx2 scene).
 #pragma once
 
 #include <cstdint>
@@ -19,8 +24,8 @@
 
 namespace hso {
 
-template <class L, bool Skewed, bool Exact>
-struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
+template <class L, bool Flags>
+struct OctreeLanes : LaneRays<L, OctreeLanes<L, Flags>> {
     using F = typename L::F;
     using I = typename L::I;
     using M = typename L::M;
@@ -28,6 +33,8 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
     static constexpr int N = LaneRays<L, OctreeLanes>::kLanes;
 
     const LaneOctree &tree;
+    // Half-skewed octree; exact leaps (else the paper's template). Without Flags: false, true.
+    const bool skewed, exact;
     // The octree traversal's own lane state.
     alignas(64) int32_t level[N], shifts_down[N], shifts_up[N];
     alignas(64) float inv_abs_dir[3][N], never[3][N], sign[3][N], inv_max_abs[N];
@@ -36,7 +43,10 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
 
     HSO_INLINE OctreeLanes(const PreparedRender &p, IntegrateRun f, IntegrateBatch across, unsigned char *px,
                            WorkerCounters &c, PixelRect r)
-        : LaneRays<L, OctreeLanes>(p, f, across, px, c, r), tree(p.lane_octree) {}
+        : LaneRays<L, OctreeLanes>(p, f, across, px, c, r),
+          tree(p.lane_octree),
+          skewed(Flags && p.options.accel == HSO_ACCEL_HALF_SKEWED),
+          exact(!Flags || p.options.exact) {}
 
     HSO_INLINE void start(int j, const LeapRay &leap) {
         const int32_t own[kOwnState] = {int32_t(this->rs.top), 0, 0, -1};
@@ -65,8 +75,7 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
     }
 
     HSO_INLINE void trace_scalar(LaneRay &lr, WorkerCounters &counters) {
-        OctreeRuns<Skewed, Exact, true> source(this->rs, lr.ray, lr.acc);  // rare: one copy for any mode
-        trace_ray(this->rs, lr.ray, source, this->integrate, lr.acc, counters);
+        trace_octree_scalar(this->rs, lr.ray, lr.acc, this->integrate, counters, skewed, exact);
     }
 
     HSO_INLINE void add_counters(const int32_t own[kOwnState]) {
@@ -137,9 +146,8 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
         return select(reach > L::set(0.0f), reach * L::load(inv_max_abs + o), L::set(0.0f));
     }
 
-    template <bool E>
     HSO_INLINE F reach_of(int o, M active, const F p[3], const I c[3], const I first[3], I lv) const {
-        if (E) return exact_reach(o, p, first, shift_left(L::seti(1), lv));
+        if (!Flags || exact) return exact_reach(o, p, first, shift_left(L::seti(1), lv));
         return template_reach(o, active, c, first, lv);
     }
 
@@ -194,12 +202,12 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
         // computed whatever the node says, they overlap the gather's latency.
         const F leaf_reach = exact_reach(o, p, leaf_first, L::seti(2));
         F reach = L::set(-1.0f);
-        if (Exact) {
+        if (!Flags || exact) {
             reach = select(c_empty, exact_reach(o, p, first, shift_left(one, lv)), reach);
         } else if (bits(c_empty)) {
             reach = select(c_empty, template_reach(o, c_empty, c, first, lv), reach);
         }
-        if (Skewed) {
+        if (Flags && skewed) {
             const I half = shift_left(one, lv - one);
             M has = testing & (lv > one);
             I hi[3], hf[3];
@@ -209,7 +217,7 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
                 hf[a] = shift_left(hi[a], lv) + half;
             }
             if (bits(has)) {
-                const F h_reach = reach_of<Exact>(o, has, p, c, hf, lv);
+                const F h_reach = reach_of(o, has, p, c, hf, lv);
                 const M read = has & (h_reach > reach);
                 if (bits(read)) {
                     I h_key;
@@ -294,12 +302,18 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Skewed, Exact>> {
     }
 };
 
-// The kernel entry (kernel.h, LaneTile): a tile of pixels through OctreeLanes.
-template <class L, bool Skewed, bool Exact>
+// The kernel entry (kernel.h, LaneTile): a tile of pixels through OctreeLanes, on the octree and
+// with the leaps pr.options name.
+template <class L>
 void render_rect_lanes(const PreparedRender &pr, PixelRect rect, unsigned char *pixels, IntegrateRun integrate,
                        IntegrateBatch across, WorkerCounters &counters) {
-    OctreeLanes<L, Skewed, Exact> lanes(pr, integrate, across, pixels, counters, rect);
-    lanes.run_tile();
+    if (pr.options.accel == HSO_ACCEL_OCTREE && pr.options.exact) {
+        OctreeLanes<L, false> lanes(pr, integrate, across, pixels, counters, rect);
+        lanes.run_tile();
+    } else {
+        OctreeLanes<L, true> lanes(pr, integrate, across, pixels, counters, rect);
+        lanes.run_tile();
+    }
 }
 
 }  // namespace hso
