@@ -55,13 +55,20 @@ HSO_INLINE LeapRay make_leap_ray(const Ray &r, float step) {
 // differ from their exact difference by at most twice that. leap_margin_test checks it.
 HSO_INLINE float leap_margin(uint32_t longest) { return float(longest + 2) * 0x1p-19f; }
 
+// 1 - 2^-20: shortens a leap's point count to absorb the rounding of the products that give it
+// (leap_points here and its lanes twin, LaneRays::leap_points_lanes).
+constexpr float kLeapShrink = 0.99999905f;
+
+// Where an octant face outside the volume moves to when a ray's reach is measured (octant_reach,
+// exact_reach): beyond anything a ray can travel, so the volume's own boundary decides.
+constexpr float kFarFace = 1e9f;
+
 // Lattice points to advance, given the distance `t` (in reference voxels, already shortened by
 // the margin, possibly +inf) that the ray may travel from point k without leaving the region.
 // Always >= 1 and never past the end of the lattice.
 HSO_INLINE int64_t leap_points(const LeapRay &l, float t, int64_t k, int64_t count) {
     const int64_t remaining = count - k;
-    // 1 - 2^-20 absorbs the rounding of the products here.
-    const float m = t * l.inv_step * 0.99999905f;
+    const float m = t * l.inv_step * kLeapShrink;
     if (!(m >= 0.0f)) return 1;  // NaN cannot happen by construction; never trust it anyway
     if (!(m < float(remaining))) return remaining;
     return int64_t(m) + 1;

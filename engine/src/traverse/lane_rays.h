@@ -193,7 +193,7 @@ struct LaneRays {
     // leap_points(): lattice points to advance for a reach t from point k.
     HSO_INLINE I leap_points_lanes(F t, I kk, I cnt) const {
         const I remaining = cnt - kk;
-        const F m = t * L::set(1.0f / rs.step) * L::set(0.99999905f);
+        const F m = t * L::set(1.0f / rs.step) * L::set(kLeapShrink);
         const I n = truncate(m) + L::seti(1);
         return select(!(m >= L::set(0.0f)), L::seti(1), select(!(m < to_float(remaining)), remaining, n));
     }

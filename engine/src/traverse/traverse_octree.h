@@ -96,7 +96,6 @@ HSO_INLINE float octant_reach(const RenderSetup &rs, const LeapRay &lr, const Oc
         // The three axes go through the SSE lanes with the same float operations (the minimum
         // of values that are never NaN or -0 does not depend on the order).
         const int32_t w = int32_t(octant_width(level));
-        constexpr float kFar = 1e9f;
 #if defined(__SSE2__)
         const __m128i upper = _mm_load_si128(reinterpret_cast<const __m128i *>(lr.upper));
         const __m128i face = _mm_add_epi32(_mm_setr_epi32(first[0], first[1], first[2], 0),
@@ -105,8 +104,8 @@ HSO_INLINE float octant_reach(const RenderSetup &rs, const LeapRay &lr, const Oc
         const __m128i dim = _mm_load_si128(reinterpret_cast<const __m128i *>(rs.volume.dim));
         const __m128i high = _mm_cmpgt_epi32(face, _mm_sub_epi32(dim, _mm_set1_epi32(1)));  // face >= dim
         __m128 at = _mm_cvtepi32_ps(face);
-        at = _mm_or_ps(_mm_andnot_ps(_mm_castsi128_ps(high), at), _mm_and_ps(_mm_castsi128_ps(high), _mm_set1_ps(kFar)));
-        at = _mm_or_ps(_mm_andnot_ps(_mm_castsi128_ps(low), at), _mm_and_ps(_mm_castsi128_ps(low), _mm_set1_ps(-kFar)));
+        at = _mm_or_ps(_mm_andnot_ps(_mm_castsi128_ps(high), at), _mm_and_ps(_mm_castsi128_ps(high), _mm_set1_ps(kFarFace)));
+        at = _mm_or_ps(_mm_andnot_ps(_mm_castsi128_ps(low), at), _mm_and_ps(_mm_castsi128_ps(low), _mm_set1_ps(-kFarFace)));
         const __m128 gap = _mm_sub_ps(_mm_mul_ps(_mm_sub_ps(at, _mm_setr_ps(p[0], p[1], p[2], 0.0f)), _mm_load_ps(lr.sign)),
                                       _mm_set1_ps(rs.margin));
         const __m128 ta = _mm_add_ps(_mm_mul_ps(_mm_max_ps(gap, _mm_setzero_ps()), _mm_load_ps(lr.inv_abs_dir)),
@@ -117,7 +116,7 @@ HSO_INLINE float octant_reach(const RenderSetup &rs, const LeapRay &lr, const Oc
         float t = __builtin_inff();
         for (int a = 0; a < 3; ++a) {
             const int32_t face = first[a] + w * lr.upper[a];
-            const float at = face <= 0 ? -kFar : (face >= rs.volume.dim[a] ? kFar : float(face));
+            const float at = face <= 0 ? -kFarFace : (face >= rs.volume.dim[a] ? kFarFace : float(face));
             const float gap = (at - p[a]) * lr.sign[a] - rs.margin;
             const float ta = (gap > 0.0f ? gap : 0.0f) * lr.inv_abs_dir[a] + lr.never[a];
             t = ta < t ? ta : t;

@@ -120,12 +120,11 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Flags>> {
 
     // octant_reach<true>(): the ray's exit from the octant whose first cells are `first`.
     HSO_INLINE F exact_reach(int o, const F p[3], const I first[3], I width) const {
-        constexpr float kFar = 1e9f;
         F t = L::set(__builtin_inff());
         for (int a = 0; a < 3; ++a) {
             const I face = first[a] + width * L::loadi(upper[a] + o);
             const M low = face < L::seti(1), high = face > L::seti(this->rs.volume.dim[a] - 1);
-            const F at = select(low, L::set(-kFar), select(high, L::set(kFar), to_float(face)));
+            const F at = select(low, L::set(-kFarFace), select(high, L::set(kFarFace), to_float(face)));
             const F gap = (at - p[a]) * L::load(sign[a] + o) - L::set(this->rs.margin);
             const F ta = max(gap, L::set(0.0f)) * L::load(inv_abs_dir[a] + o) + L::load(never[a] + o);
             t = min(ta, t);
