@@ -89,6 +89,14 @@ struct SceneResult {
     bool identical;
 };
 
+// Whether an hso-render knows --index-orbit (builds since the datasets are shown upright by
+// default): such a baseline gets it too, so both builds render the same view; an older one has
+// only that orbit.
+bool knows_index_orbit(const std::string &render) {
+    const ProcessResult r = run_process({render, "--help"});
+    return (r.out + r.err).find("--index-orbit") != std::string::npos;
+}
+
 // ns per unit of work per core: a render's time over both workers, divided by the work.
 double ns_per_core(double ms, uint32_t workers, double count) {
     return count > 0 ? ms * 1e6 * workers / count : std::nan("");
@@ -113,9 +121,11 @@ void run_baseline(const BenchOptions &o, DatasetCache &data, Report &report, Fin
     require_executable(render, o.render.empty() ? "this build's hso-render (beside hso-bench; or give --render)" : "--render");
     const TempDir dir;
     const std::string old_image = (dir.path / "baseline.exr").string(), new_image = (dir.path / "this.exr").string();
-    // This build only: the orbit the old build (and hso-bench's scenes) used, which hso-render no
-    // longer takes by default for bonsai, teapot and cthead; and a forced level (the old build has none).
-    std::vector<std::string> extra{"--index-orbit"};
+    // The orbit hso-bench's scenes use, which hso-render no longer takes by default for bonsai,
+    // teapot and cthead (to the old build too when it knows the option); and, for this build only,
+    // a forced level (the old build may have none).
+    std::vector<std::string> extra{"--index-orbit"}, old_extra;
+    if (knows_index_orbit(o.baseline_render)) old_extra.push_back("--index-orbit");
     if (o.simd != HSO_SIMD_AUTO) extra.insert(extra.end(), {"--simd", hso_tools::simd_name(o.simd)});
 
     Table scenes{"baseline", {"dataset", "tf", "projection", label + " ms", "this build ms", label + " / this build",
@@ -139,6 +149,7 @@ void run_baseline(const BenchOptions &o, DatasetCache &data, Report &report, Fin
                 std::fprintf(stderr, "baseline: %s %s %s\n", name.c_str(), kind.c_str(), projection.c_str());
                 const bool parallel = projection == "parallel";
                 std::vector<std::string> old_args = scene_args(o, bd, kind, parallel, old_image);
+                old_args.insert(old_args.end(), old_extra.begin(), old_extra.end());
                 std::vector<std::string> new_args = scene_args(o, bd, kind, parallel, new_image);
                 new_args.insert(new_args.end(), extra.begin(), extra.end());
                 std::vector<double> old_ms, new_ms;
@@ -184,7 +195,8 @@ void run_baseline(const BenchOptions &o, DatasetCache &data, Report &report, Fin
                 for (const double step : {1.0, 2.0, 4.0}) {
                     BenchOptions step_o = o;
                     step_o.step = step;
-                    const std::vector<std::string> old_step = scene_args(step_o, bd, kind, parallel, old_image);
+                    std::vector<std::string> old_step = scene_args(step_o, bd, kind, parallel, old_image);
+                    old_step.insert(old_step.end(), old_extra.begin(), old_extra.end());
                     std::vector<std::string> new_step = scene_args(step_o, bd, kind, parallel, new_image);
                     new_step.insert(new_step.end(), extra.begin(), extra.end());
                     std::vector<double> before, after;
