@@ -170,8 +170,6 @@ void render_tile(void *raw, uint32_t tile, uint32_t worker) {
         job.function(job, rect, counters);
 }
 
-
-
 // The visible bins of bin_prefix (transfer_function.h) as intervals, if there are few enough.
 void fill_visible_intervals(const uint32_t *bin_prefix, RenderSetup *rs) {
     int32_t n = 0;
