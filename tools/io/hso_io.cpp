@@ -310,6 +310,9 @@ void hso_io_transfer_table_free(hso_io_transfer_table *table) {
     delete table;
 }
 
+}  // extern "C"
+
+// (Outside the extern "C" block: these return C++ types.)
 namespace {
 
 // The volume shape orbit_camera reads (dims, spacing, orientation), checked as hso-render
@@ -343,6 +346,8 @@ VolumeFile camera_shape(const uint32_t dims[3], const float spacing[3], const fl
 }
 
 }  // namespace
+
+extern "C" {
 
 hso_io_status hso_io_orbit_camera(const uint32_t dims[3], const float spacing[3],
                                   const char *dataset_name, double azimuth_deg,
