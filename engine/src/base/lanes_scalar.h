@@ -138,4 +138,18 @@ HSO_INLINE smd operator|(smd a, smd b) { return {a.m || b.m}; }
 HSO_INLINE sd select(smd m, sd a, sd b) { return m.m ? a : b; }
 HSO_INLINE uint32_t bits(smd m) { return uint32_t(m.m); }
 
+// One 64-bit integer lane: the scalar traversal's lattice indices, which may pass 2^31 (a ray
+// across 1000:1 voxels); the SIMD lanes take rays of at most kMaxLaneRay points. Only what
+// leap_points (octree/leap.h) needs.
+struct sl { int64_t v; };
+
+HSO_INLINE sl operator+(sl a, sl b) { return {int64_t(uint64_t(a.v) + uint64_t(b.v))}; }
+HSO_INLINE sl operator-(sl a, sl b) { return {int64_t(uint64_t(a.v) - uint64_t(b.v))}; }
+HSO_INLINE sl select(sm m, sl a, sl b) { return m.m ? a : b; }
+HSO_INLINE sf to_float(sl a) { return {float(a.v)}; }
+// CVTTSS2SI to 64 bits: toward zero, INT64_MIN when the result does not fit (NaN included).
+HSO_INLINE sl truncate_wide(sf a) {
+    return {a.v >= -0x1p63f && a.v < 0x1p63f ? int64_t(a.v) : INT64_MIN};
+}
+
 }  // namespace hso::scalar
