@@ -352,13 +352,21 @@ void traverse_tile(void *raw, uint32_t tile, uint32_t worker) {
     }
 }
 
-// The run source hso_render runs for the plan (render.cpp, tile_function; composite only).
+// OctreeRuns as hso_render's scalar traversal runs it for the plan's octree and leap rule
+// (kernel_scalar.cpp, trace_octree_scalar), constructed as traverse_tile constructs a source.
+template <bool Skewed, bool Exact>
+struct PlanOctreeRuns : OctreeRuns<Skewed || !Exact> {
+    PlanOctreeRuns(const RenderSetup &rs, const Ray &ray, const RayAccum &acc)
+        : OctreeRuns<Skewed || !Exact>(rs, ray, acc, Skewed, Exact) {}
+};
+
+// The run source hso_render runs for the plan (render.cpp, trace_function; composite only).
 JobFunction traversal_for(const RenderPlan &p) {
     switch (p.traversal) {
         case Traversal::None: return traverse_tile<NoneRuns>;
-        case Traversal::Octree: return p.exact ? traverse_tile<OctreeRuns<false, true>> : traverse_tile<OctreeRuns<false, false>>;
+        case Traversal::Octree: return p.exact ? traverse_tile<PlanOctreeRuns<false, true>> : traverse_tile<PlanOctreeRuns<false, false>>;
         case Traversal::DistanceMap: return traverse_tile<DistanceMapRuns>;
-        case Traversal::HalfSkewed: return p.exact ? traverse_tile<OctreeRuns<true, true>> : traverse_tile<OctreeRuns<true, false>>;
+        case Traversal::HalfSkewed: return p.exact ? traverse_tile<PlanOctreeRuns<true, true>> : traverse_tile<PlanOctreeRuns<true, false>>;
     }
     return traverse_tile<NoneRuns>;
 }

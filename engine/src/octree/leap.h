@@ -9,7 +9,9 @@
 #pragma once
 
 #include <cstdint>
+#include <type_traits>
 
+#include "base/lanes_scalar.h"
 #include "base/octree_index.h"
 #include "base/ray.h"
 
@@ -56,22 +58,92 @@ HSO_INLINE LeapRay make_leap_ray(const Ray &r, float step) {
 HSO_INLINE float leap_margin(uint32_t longest) { return float(longest + 2) * 0x1p-19f; }
 
 // 1 - 2^-20: shortens a leap's point count to absorb the rounding of the products that give it
-// (leap_points here and its lanes twin, LaneRays::leap_points_lanes).
+// (leap_points).
 constexpr float kLeapShrink = 0.99999905f;
 
-// Where an octant face outside the volume moves to when a ray's reach is measured (octant_reach,
-// exact_reach): beyond anything a ray can travel, so the volume's own boundary decides.
+// Where an octant face outside the volume moves to when a ray's reach is measured (exact_reach):
+// beyond anything a ray can travel, so the volume's own boundary decides.
 constexpr float kFarFace = 1e9f;
+
+// The distance templates' unit: tenths of a cell (build/octree_build.h, template_distance).
+constexpr float kTemplateUnit = 0.1f;
+
+// The bodies below are lane bodies (issue 26: the scalar reference is the lane body at W = 1):
+// the SIMD traversals run them on W rays at once, the scalar traversal on scalar::Lanes
+// (base/lanes_scalar.h), so both do the same float operations in the same order by
+// construction.
 
 // Lattice points to advance, given the distance `t` (in reference voxels, already shortened by
 // the margin, possibly +inf) that the ray may travel from point k without leaving the region.
-// Always >= 1 and never past the end of the lattice.
+// Always >= 1 and never past the end of the lattice. C is L::I in the SIMD lanes (rays of at
+// most kMaxLaneRay points) and scalar::sl in the scalar traversal (64-bit lattice indices).
+template <class L, class C>
+HSO_INLINE C leap_points(typename L::F t, typename L::F inv_step, C k, C count) {
+    using F = typename L::F;
+    const C remaining = count - k;
+    const F m = t * inv_step * L::set(kLeapShrink);
+    C whole, one;  // m toward zero, in the count's width
+    if constexpr (std::is_same_v<C, typename L::I>) {
+        whole = truncate(m);
+        one = L::seti(1);
+    } else {
+        whole = truncate_wide(m);
+        one = C{1};
+    }
+    // (m is never NaN by construction; a NaN would still leap one point.)
+    return select(!(m >= L::set(0.0f)), one, select(!(m < to_float(remaining)), remaining, whole + one));
+}
+
 HSO_INLINE int64_t leap_points(const LeapRay &l, float t, int64_t k, int64_t count) {
-    const int64_t remaining = count - k;
-    const float m = t * l.inv_step * kLeapShrink;
-    if (!(m >= 0.0f)) return 1;  // NaN cannot happen by construction; never trust it anyway
-    if (!(m < float(remaining))) return remaining;
-    return int64_t(m) + 1;
+    using namespace scalar;
+    return leap_points<Lanes>(sf{t}, sf{l.inv_step}, sl{k}, sl{count}).v;
+}
+
+// A ray's per-axis leap geometry as a lane body reads it: lane data of axis a at
+// field + a * stride (the SIMD traversals' [3][lanes] arrays, or LeapRay's own fields).
+struct LeapAxes {
+    const float *inv_abs_dir, *never, *sign;
+    const int32_t *upper;
+    int stride;
+};
+
+HSO_INLINE LeapAxes leap_axes(const LeapRay &l) { return LeapAxes{l.inv_abs_dir, l.never, l.sign, l.upper, 1}; }
+
+// How far (reference voxels, margin deducted) the ray may travel from p before it leaves the
+// octant box of `width` cells whose first cells are `first`, branch-free: the face it leaves
+// through is the upper one where it moves up. A face on the volume's side is no boundary (every
+// position beyond it still maps to this octant's cells: cell_of clamps), so it moves to "far".
+// An axis the ray does not move along adds +inf. Per axis:
+//   face = first + width * upper
+//   at   = face <= 0 ? -far : (face >= dim ? far : float(face))
+//   gap  = (at - p) * sign - margin
+//   t_a  = max(gap, 0) * inv_abs_dir + never,   reach = min over the axes.
+template <class L>
+HSO_INLINE typename L::F exact_reach(const LeapAxes &g, const int32_t dim[3], float margin, const typename L::F p[3],
+                                     const typename L::I first[3], typename L::I width) {
+    using F = typename L::F;
+    using I = typename L::I;
+    using M = typename L::M;
+    F t = L::set(__builtin_inff());
+    for (int a = 0; a < 3; ++a) {
+        const int o = a * g.stride;
+        const I face = first[a] + width * L::loadi(g.upper + o);
+        const M low = face < L::seti(1), high = face > L::seti(dim[a] - 1);
+        const F at = select(low, L::set(-kFarFace), select(high, L::set(kFarFace), to_float(face)));
+        const F gap = (at - p[a]) * L::load(g.sign + o) - L::set(margin);
+        const F ta = max(gap, L::set(0.0f)) * L::load(g.inv_abs_dir + o) + L::load(g.never + o);
+        t = min(ta, t);
+    }
+    return t;
+}
+
+// The paper's template reach: the chamfer distances d[a] (template units) from the cell to the
+// octant's boundary along each axis; a cube of half-width min d around p lies in the octant.
+template <class L>
+HSO_INLINE typename L::F template_reach(const typename L::I d[3], float margin, typename L::F inv_max_abs) {
+    using F = typename L::F;
+    const F reach = to_float(min(d[2], min(d[1], d[0]))) * L::set(kTemplateUnit) - L::set(margin);
+    return select(reach > L::set(0.0f), reach * inv_max_abs, L::set(0.0f));
 }
 
 }  // namespace hso

@@ -21,7 +21,6 @@
 #include "traverse/trace.h"
 #include "traverse/traverse_distance_map.h"
 #include "traverse/traverse_none.h"
-#include "traverse/traverse_octree.h"
 
 namespace hso {
 namespace {
@@ -68,11 +67,13 @@ hso_status resolve_options(const Engine &e, const hso_render_desc &d, RenderOpti
 }
 
 struct TileJob;
-using TileFunction = void (*)(const TileJob &job, PixelRect rect, WorkerCounters &counters);
+// The plan's traversal of one ray into acc, for the scalar tile loop (render_rect).
+using TraceRay = void (*)(const TileJob &job, const Ray &ray, RayAccum &acc, WorkerCounters &counters);
 
 struct TileJob {
     const PreparedRender *prepared;
-    TileFunction function;
+    TraceRay trace;
+    bool skewed, exact;            // the octree traversal's choices (trace_octree)
     LaneTile lanes;                // the kernel's traversal across rays, or nullptr
     RowRays rays;
     IntegrateRun integrate;
@@ -82,8 +83,32 @@ struct TileJob {
     Engine *engine;
 };
 
+void trace_none(const TileJob &job, const Ray &ray, RayAccum &acc, WorkerCounters &counters) {
+    const RenderSetup &rs = job.prepared->setup;
+    NoneRuns source(rs, ray, acc);
+    trace_ray(rs, ray, source, job.integrate, acc, counters);
+}
+
+void trace_distance_map(const TileJob &job, const Ray &ray, RayAccum &acc, WorkerCounters &counters) {
+    trace_distance_map_scalar(job.prepared->setup, ray, acc, job.integrate, counters);
+}
+
+// Either octree, either leap, any mode: one copy, with the scalar kernel (kernel_scalar.cpp).
+void trace_octree(const TileJob &job, const Ray &ray, RayAccum &acc, WorkerCounters &counters) {
+    trace_octree_scalar(job.prepared->setup, ray, acc, job.integrate, counters, job.skewed, job.exact);
+}
+
+TraceRay trace_function(Traversal t) {
+    switch (t) {
+        case Traversal::None: return trace_none;
+        case Traversal::DistanceMap: return trace_distance_map;
+        case Traversal::Octree:
+        case Traversal::HalfSkewed: return trace_octree;
+    }
+    return trace_none;
+}
+
 // Every ray of a rectangle of pixels: set-up, traversal, the level's integrator, pixel store.
-template <class Source>
 void render_rect(const TileJob &job, PixelRect rect, WorkerCounters &totals) {
     const PreparedRender &pr = *job.prepared;
     const RenderSetup &rs = pr.setup;
@@ -104,29 +129,12 @@ void render_rect(const TileJob &job, PixelRect rect, WorkerCounters &totals) {
                 RayCounters counters(totals);
                 ++counters.rays_hit;
                 start_ray(rs, acc);
-                Source source(rs, ray, acc);
-                trace_ray(rs, ray, source, job.integrate, acc, counters);
+                job.trace(job, ray, acc, counters);
             }
             store_pixel(acc.rgba, pr.options.background, pr.float_pixels, row + x * pixel);
         }
     }
     gate.flush(totals.samples);
-}
-
-// The plan's traversal as the scalar render_rect runs it (projections test nodes against the
-// ray's extreme, OctreeRuns' third parameter).
-TileFunction tile_function(const RenderPlan &p, bool projection) {
-    switch (p.traversal) {
-        case Traversal::None: return render_rect<NoneRuns>;
-        case Traversal::DistanceMap: return render_rect<DistanceMapRuns>;
-        case Traversal::Octree:
-            if (projection) return p.exact ? render_rect<OctreeRuns<false, true, true>> : render_rect<OctreeRuns<false, false, true>>;
-            return p.exact ? render_rect<OctreeRuns<false, true>> : render_rect<OctreeRuns<false, false>>;
-        case Traversal::HalfSkewed:
-            if (projection) return p.exact ? render_rect<OctreeRuns<true, true, true>> : render_rect<OctreeRuns<true, false, true>>;
-            return p.exact ? render_rect<OctreeRuns<true, true>> : render_rect<OctreeRuns<true, false>>;
-    }
-    return render_rect<NoneRuns>;
 }
 
 uint32_t pixel_bytes(hso_pixel_format f) { return f == HSO_FORMAT_RGBA32F ? 16u : 4u; }
@@ -167,7 +175,7 @@ void render_tile(void *raw, uint32_t tile, uint32_t worker) {
     else if (job.lanes)
         job.lanes(*job.prepared, rect, job.pixels, job.integrate, job.across, counters);
     else
-        job.function(job, rect, counters);
+        render_rect(job, rect, counters);
 }
 
 // The visible bins of bin_prefix (transfer_function.h) as intervals, if there are few enough.
@@ -299,7 +307,9 @@ hso_status render_image(Engine *e, const hso_render_desc *desc, const hso_image 
     TileJob job{};
     job.engine = e;
     job.prepared = &pr;
-    job.function = tile_function(plan, pr.options.projection != Projection::Composite);
+    job.trace = trace_function(plan.traversal);
+    job.skewed = plan.traversal == Traversal::HalfSkewed;
+    job.exact = plan.exact;
     job.lanes = plan.lanes;
     job.rays = e->kernel->rays;
     job.integrate = plan.integrate;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "base/defaults.h"
+#include "base/lanes_scalar.h"
 
 namespace hso {
 namespace {
@@ -20,22 +21,6 @@ V3 cross(V3 a, V3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x
 double length(V3 a) { return std::sqrt(dot(a, a)); }
 bool finite3(const float a[3]) { return std::isfinite(a[0]) && std::isfinite(a[1]) && std::isfinite(a[2]); }
 bool zero3(const float a[3]) { return a[0] == 0.0f && a[1] == 0.0f && a[2] == 0.0f; }
-// One axis of a slab test: narrows [t0, t1] to where o + d t lies in [lo, hi]; a ray parallel
-// to the slab (d == 0) and outside it gets t1 = -1. ray_lanes.h does the same in lanes.
-void clip_to_slab(double lo, double hi, double o, double d, double *t0, double *t1) {
-    if (d == 0.0) {
-        if (o < lo || o > hi) *t1 = -1.0;
-        return;
-    }
-    double ta = (lo - o) / d, tb = (hi - o) / d;
-    if (ta > tb) {
-        const double swap = ta;
-        ta = tb;
-        tb = swap;
-    }
-    *t0 = ta > *t0 ? ta : *t0;
-    *t1 = tb < *t1 ? tb : *t1;
-}
 // World and volume frame (hso.h, ORIENTATION): the direction matrix D and its transpose.
 V3 volume_vector(const RaySpace &s, V3 w) {
     const double(*d)[3] = s.direction;
@@ -48,33 +33,6 @@ V3 world_point(const RaySpace &s, V3 v) {
             s.origin[1] + d[1][0] * v.x + d[1][1] * v.y + d[1][2] * v.z,
             s.origin[2] + d[2][0] * v.x + d[2][1] * v.y + d[2][2] * v.z};
 }
-// BRICKS in hso.h: the lattice points k = first .. end - 1 of a ray (lattice point 0 at e, `length`
-// further the last) that lie in the brick's half-open box. Each face gives a bound on k from the
-// u where the ray crosses it; a face two bricks share gives both of them the same u (the same
-// double expression), and one takes k >= its bound where the other takes k < it, so every point
-// lies in exactly one brick.
-void brick_points(const RaySpace &s, const double e[3], const double d[3], double step, double length,
-                  int64_t *first, int64_t *end) {
-    double k_lo = 0.0, k_hi = std::floor(length / step) + 1.0;  // k in [k_lo, k_hi)
-    for (int a = 0; a < 3; ++a) {
-        const double lo = s.own_lo[a], hi = s.own_hi[a];
-        if (d[a] == 0.0) {
-            if (e[a] < lo || e[a] > hi || (e[a] == hi && !s.own_hi_closed[a])) k_hi = k_lo;
-            continue;
-        }
-        const double at_lo = (lo - e[a]) / d[a] / step, at_hi = (hi - e[a]) / d[a] / step;
-        if (d[a] > 0.0) {  // in through lo (closed), out through hi
-            k_lo = std::fmax(k_lo, -std::floor(-at_lo));
-            k_hi = std::fmin(k_hi, s.own_hi_closed[a] ? std::floor(at_hi) + 1.0 : -std::floor(-at_hi));
-        } else {  // in through hi, out through lo (closed)
-            k_lo = std::fmax(k_lo, s.own_hi_closed[a] ? -std::floor(-at_hi) : std::floor(at_hi) + 1.0);
-            k_hi = std::fmin(k_hi, std::floor(at_lo) + 1.0);
-        }
-    }
-    *first = int64_t(k_lo);
-    *end = k_hi > k_lo ? int64_t(k_hi) : int64_t(k_lo);
-}
-
 void store(double out[3], V3 a) {
     out[0] = a.x;
     out[1] = a.y;
@@ -135,29 +93,6 @@ hso_status resolve_clipping(const hso_render_desc &d, const VolumeConfig &v, Ray
     }
     c.active = d.crop || c.planes > 0;
     return HSO_OK;
-}
-
-bool clip_ray(const RayClip &clip, const double e[3], const double d[3], double step, double *first,
-              double *length) {
-    double u0 = 0.0, u1 = *length;
-    for (int a = 0; a < 3; ++a) clip_to_slab(clip.lo[a], clip.hi[a], e[a], d[a], &u0, &u1);  // the crop box
-    for (uint32_t i = 0; i < clip.planes; ++i) {
-        const double *m = clip.plane[i];
-        const double f0 = m[0] * e[0] + m[1] * e[1] + m[2] * e[2] + m[3];
-        const double fd = m[0] * d[0] + m[1] * d[1] + m[2] * d[2];
-        if (fd == 0.0) {
-            if (f0 < 0.0) u1 = -1.0;  // parallel and outside
-            continue;
-        }
-        const double u = (0.0 - f0) / fd;  // where the ray crosses the plane
-        if (fd > 0.0) u0 = u > u0 ? u : u0;
-        if (fd < 0.0) u1 = u < u1 ? u : u1;
-    }
-    // The first lattice point at or after u0: the lattice does not move (hso.h, CLIPPING).
-    const double k = 0.0 - std::floor((0.0 - u0) / step);
-    *first = k * step;
-    *length = u1 - *first;
-    return u0 <= u1 && *first <= u1;
 }
 
 hso_status resolve_camera(const hso_camera &c, const RaySpace &space, uint32_t width,
@@ -304,75 +239,7 @@ double pixel_jitter(uint32_t x, uint32_t y) {
 
 void make_ray(const CameraFrame &cam, const RaySpace &space, uint32_t x, uint32_t y, double step,
               bool jitter, Ray *out) {
-    const double sx = (2.0 * (x + 0.5) / cam.width - 1.0) * cam.half_width;
-    const double sy = (1.0 - 2.0 * (y + 0.5) / cam.height) * cam.half_height;
-    double origin[3], dir[3];
-    for (int a = 0; a < 3; ++a) {
-        if (cam.orthographic) {
-            origin[a] = cam.eye[a] + sx * cam.right[a] + sy * cam.up[a];
-            dir[a] = cam.forward[a];
-        } else {
-            origin[a] = cam.eye[a];
-            dir[a] = cam.forward[a] + sx * cam.right[a] + sy * cam.up[a];
-        }
-    }
-    const double len = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
-    double t0 = 0.0, t1 = INFINITY;
-    double o[3], d[3];
-    for (int a = 0; a < 3; ++a) {
-        out->view[a] = float(dir[a] / len);
-        // Index space; t in reference voxels.
-        o[a] = origin[a] / space.spacing[a];
-        d[a] = dir[a] / len * space.reference / space.spacing[a];
-        if (std::fabs(d[a]) < kTinyDirection) d[a] = 0.0;  // also turns -0 into +0
-        clip_to_slab(space.lo[a], space.hi[a], o[a], d[a], &t0, &t1);
-    }
-    out->count = out->first = out->end = 0;
-    out->pixel = y * cam.width + x;
-    if (jitter) t0 += pixel_jitter(x, y) * step;
-    if (!(t0 <= t1)) return;
-    double e[3];
-    for (int a = 0; a < 3; ++a) {
-        out->dir[a] = float(d[a]);
-        // Clamp the entry into the box: rounding must not put lattice point 0 outside it.
-        e[a] = o[a] + d[a] * t0;
-        e[a] = e[a] < space.lo[a] ? space.lo[a] : (e[a] > space.hi[a] ? space.hi[a] : e[a]);
-    }
-    // The path length through the box, measured from the entry point rather than as t1 - t0:
-    // both of those are distances from the eye, and for an eye ~1e16 voxels away a double's ulp
-    // there is as large as the box, so t1 - t0 could exceed the box's diagonal several times
-    // over (lattice points far outside the box, sampling the clamped edge voxels). From the
-    // entry, which lies in the box, the exit is exact to a few ulps of the box's size.
-    double length = t1 - t0;
-    for (int a = 0; a < 3; ++a) {
-        if (d[a] == 0.0) continue;
-        const double exit = ((d[a] > 0.0 ? space.hi[a] : space.lo[a]) - e[a]) / d[a];
-        length = exit < length ? exit : length;
-    }
-    length = length > 0.0 ? length : 0.0;
-    if (space.clip.active) {  // the entry moves to the first kept lattice point
-        double first;
-        if (!clip_ray(space.clip, e, d, step, &first, &length)) return;
-        for (int a = 0; a < 3; ++a) {
-            e[a] = e[a] + d[a] * first;
-            e[a] = e[a] < space.lo[a] ? space.lo[a] : (e[a] > space.hi[a] ? space.hi[a] : e[a]);
-        }
-    }
-    if (space.brick) {  // the brick's share of the global lattice, in local indices
-        int64_t first, end;
-        brick_points(space, e, d, step, length, &first, &end);
-        if (end <= first) return;
-        for (int a = 0; a < 3; ++a) {
-            double local = e[a] + d[a] * (double(first) * step) - space.offset[a];
-            local = local < -0.5 ? -0.5 : (local > space.local_hi[a] ? space.local_hi[a] : local);
-            out->entry[a] = float(local);
-        }
-        out->count = out->end = end - first;
-        return;
-    }
-    for (int a = 0; a < 3; ++a) out->entry[a] = float(e[a]);
-    const double points = std::floor(length / step) + 1.0;
-    out->count = out->end = int64_t(points);
+    make_rays<scalar::DLanes>(cam, space, x, 1, y, step, jitter, out);
 }
 
 }  // namespace hso

@@ -190,14 +190,6 @@ struct LaneRays {
         }
     }
 
-    // leap_points(): lattice points to advance for a reach t from point k.
-    HSO_INLINE I leap_points_lanes(F t, I kk, I cnt) const {
-        const I remaining = cnt - kk;
-        const F m = t * L::set(1.0f / rs.step) * L::set(kLeapShrink);
-        const I n = truncate(m) + L::seti(1);
-        return select(!(m >= L::set(0.0f)), L::seti(1), select(!(m < to_float(remaining)), remaining, n));
-    }
-
    private:
     // Lane j's ray geometry, for point().
     HSO_INLINE void place(int j, const Ray &ray) {

@@ -5,9 +5,11 @@
 #pragma once
 
 #include "base/counters.h"
+#include "base/lanes_scalar.h"
 #include "base/octree_index.h"
 #include "base/run.h"
 #include "octree/leap.h"
+#include "setup/kernel_types.h"
 #include "setup/render_setup.h"
 
 namespace hso {
@@ -20,16 +22,28 @@ constexpr float kHalfCellDiagonal = 0.8660254f;
 // map value is d > 0, while every point it reaches maps to a transparent cell. Clamping
 // positions into [0, dim - 1] never lengthens a path and does not change their cells, so it
 // measures from the clamped position: every point within the reach of it maps to a cell whose
-// centre is closer to c's than d, hence transparent. May be <= 0 (no leap).
-HSO_INLINE float ball_reach(const RenderSetup &rs, const float p[3], const int32_t c[3], uint8_t d) {
-    float off2 = 0.0f;
+// centre is closer to c's than d, hence transparent. May be <= 0 (no leap). A lane body:
+// DistanceMapLanes runs it on W rays, the scalar traversal on scalar::Lanes.
+template <class L>
+HSO_INLINE typename L::F ball_reach(const int32_t dim[3], float margin, const typename L::F p[3],
+                                    const typename L::I c[3], typename L::I d) {
+    using F = typename L::F;
+    F off2 = L::set(0.0f);
     for (int a = 0; a < 3; ++a) {
-        float q = p[a] < 0.0f ? 0.0f : p[a];
-        q = q > float(rs.volume.dim[a] - 1) ? float(rs.volume.dim[a] - 1) : q;
-        const float o = q - (float(c[a]) + 0.5f);
-        off2 += o * o;
+        const F edge = L::set(float(dim[a] - 1));
+        F q = select(p[a] < L::set(0.0f), L::set(0.0f), p[a]);
+        q = select(q > edge, edge, q);
+        const F o = q - (to_float(c[a]) + L::set(0.5f));
+        off2 = off2 + o * o;
     }
-    return float(d) - __builtin_sqrtf(off2) - kHalfCellDiagonal - rs.margin;
+    return to_float(d) - sqrt(off2) - L::set(kHalfCellDiagonal) - L::set(margin);
+}
+
+HSO_INLINE float ball_reach(const RenderSetup &rs, const float p[3], const int32_t c[3], uint8_t d) {
+    using namespace scalar;
+    const sf at[3] = {{p[0]}, {p[1]}, {p[2]}};
+    const si cell[3] = {{c[0]}, {c[1]}, {c[2]}};
+    return ball_reach<Lanes>(rs.volume.dim, rs.margin, at, cell, si{d}).v;
 }
 
 struct DistanceMapRuns {
@@ -82,5 +96,10 @@ struct DistanceMapRuns {
         counters.skipped += uint64_t(n);
     }
 };
+
+// DistanceMapRuns through trace_ray, one ray: the one copy (kernel/kernel_scalar.cpp) for the
+// scalar tile loop (render.cpp) and the rays too long for DistanceMapLanes.
+void trace_distance_map_scalar(const RenderSetup &rs, const Ray &ray, RayAccum &acc, IntegrateRun integrate,
+                               WorkerCounters &counters);
 
 }  // namespace hso

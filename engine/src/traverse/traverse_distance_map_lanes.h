@@ -10,7 +10,6 @@
 #include <cstdint>
 
 #include "traverse/lane_rays.h"
-#include "traverse/trace.h"
 #include "traverse/traverse_distance_map.h"
 
 namespace hso {
@@ -34,24 +33,10 @@ struct DistanceMapLanes : LaneRays<L, DistanceMapLanes<L>> {
     HSO_INLINE void restore(int j, const int32_t *, const LeapRay &leap) { start(j, leap); }
 
     HSO_INLINE void trace_scalar(LaneRay &lr, WorkerCounters &counters) {
-        DistanceMapRuns source(this->rs, lr.ray, lr.acc);
-        trace_ray(this->rs, lr.ray, source, this->integrate, lr.acc, counters);
+        trace_distance_map_scalar(this->rs, lr.ray, lr.acc, this->integrate, counters);
     }
 
     HSO_INLINE void add_counters(const int32_t *) {}
-
-    // ball_reach(): how far every lane may travel from p (cell c, map value d).
-    HSO_INLINE F ball_reach_lanes(const F p[3], const I c[3], I d) const {
-        F off2 = L::set(0.0f);
-        for (int a = 0; a < 3; ++a) {
-            const F edge = L::set(float(this->rs.volume.dim[a] - 1));
-            F q = select(p[a] < L::set(0.0f), L::set(0.0f), p[a]);
-            q = select(q > edge, edge, q);
-            const F o = q - (to_float(c[a]) + L::set(0.5f));
-            off2 = off2 + o * o;
-        }
-        return to_float(d) - sqrt(off2) - L::set(kHalfCellDiagonal) - L::set(this->rs.margin);
-    }
 
     // One step of every live lane (see OctreeLanes::step). Returns false when no lane has a ray.
     HSO_INLINE bool step(int o, uint32_t *runs, uint32_t *ended_lanes) {
@@ -70,14 +55,14 @@ struct DistanceMapLanes : LaneRays<L, DistanceMapLanes<L>> {
         const I cell = c[0] + L::seti(dim[0]) * (c[1] + L::seti(dim[1]) * c[2]);
         const I d = L::gather(this->rs.distance_map, zero_outside(testing, cell)) & L::seti(0xff);
         vis = increment_where(testing, vis);
-        const F reach = select(d == L::seti(0), L::set(0.0f), ball_reach_lanes(p, c, d));
+        const F reach = select(d == L::seti(0), L::set(0.0f), ball_reach<L>(dim, this->rs.margin, p, c, d));
 
         const M found = testing & (reach > L::set(0.0f));
         const M run_waits = found & !(bg < L::seti(0));    // the run ends here; leap after it
         const M leap_now = (found & (bg < L::seti(0))) | leaping;
         if (bits(leap_now)) {
             const F t = select(leaping, pend, reach) * L::load(inv_length + o);
-            kk = add_where(leap_now, kk, this->leap_points_lanes(t, kk, cnt));
+            kk = add_where(leap_now, kk, leap_points<L>(t, L::set(1.0f / this->rs.step), kk, cnt));
             lps = increment_where(leap_now, lps);
         }
         pend = select(leaping, L::set(-1.0f), select(run_waits, reach, pend));

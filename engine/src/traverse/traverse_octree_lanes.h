@@ -118,36 +118,27 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Flags>> {
         return this->rs.projection == Projection::Minimum ? L::seti(255) - bound : bound;
     }
 
-    // octant_reach<true>(): the ray's exit from the octant whose first cells are `first`.
-    HSO_INLINE F exact_reach(int o, const F p[3], const I first[3], I width) const {
-        F t = L::set(__builtin_inff());
-        for (int a = 0; a < 3; ++a) {
-            const I face = first[a] + width * L::loadi(upper[a] + o);
-            const M low = face < L::seti(1), high = face > L::seti(this->rs.volume.dim[a] - 1);
-            const F at = select(low, L::set(-kFarFace), select(high, L::set(kFarFace), to_float(face)));
-            const F gap = (at - p[a]) * L::load(sign[a] + o) - L::set(this->rs.margin);
-            const F ta = max(gap, L::set(0.0f)) * L::load(inv_abs_dir[a] + o) + L::load(never[a] + o);
-            t = min(ta, t);
-        }
-        return t;
+    // The lanes' leap geometry, for the lane bodies of leap.h.
+    HSO_INLINE LeapAxes axes(int o) const { return LeapAxes{inv_abs_dir[0] + o, never[0] + o, sign[0] + o, upper[0] + o, N}; }
+
+    HSO_INLINE F exact_reach_of(int o, const F p[3], const I first[3], I width) const {
+        return exact_reach<L>(axes(o), this->rs.volume.dim, this->rs.margin, p, first, width);
     }
 
-    // octant_reach<false>(): the paper's template.
-    HSO_INLINE F template_reach(int o, M active, const I c[3], const I first[3], I lv) const {
+    // The paper's template: the three distances gathered from the level's template.
+    HSO_INLINE F template_reach_of(int o, M active, const I c[3], const I first[3], I lv) const {
         const I base = zero_outside(active, L::lookup16(tree.template_offset, lv - L::seti(1)));
-        I d;
+        I d[3];
         for (int a = 0; a < 3; ++a) {
             const I off = base + (c[a] - first[a]) * L::seti(2);
-            const I da = L::gather(tree.templates, zero_outside(active, off)) & L::seti(0xffff);
-            d = a == 0 ? da : min(da, d);
+            d[a] = L::gather(tree.templates, zero_outside(active, off)) & L::seti(0xffff);
         }
-        const F reach = to_float(d) * L::set(0.1f) - L::set(this->rs.margin);
-        return select(reach > L::set(0.0f), reach * L::load(inv_max_abs + o), L::set(0.0f));
+        return template_reach<L>(d, this->rs.margin, L::load(inv_max_abs + o));
     }
 
     HSO_INLINE F reach_of(int o, M active, const F p[3], const I c[3], const I first[3], I lv) const {
-        if (!Flags || exact) return exact_reach(o, p, first, shift_left(L::seti(1), lv));
-        return template_reach(o, active, c, first, lv);
+        if (!Flags || exact) return exact_reach_of(o, p, first, shift_left(L::seti(1), lv));
+        return template_reach_of(o, active, c, first, lv);
     }
 
     // One step of every live lane of the group at lane o. Returns false when none has a ray.
@@ -199,12 +190,12 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Flags>> {
         }
         // Both exits, out of the lane's C octant and out of its leaf, depend only on the point:
         // computed whatever the node says, they overlap the gather's latency.
-        const F leaf_reach = exact_reach(o, p, leaf_first, L::seti(2));
+        const F leaf_reach = exact_reach_of(o, p, leaf_first, L::seti(2));
         F reach = L::set(-1.0f);
         if (!Flags || exact) {
-            reach = select(c_empty, exact_reach(o, p, first, shift_left(one, lv)), reach);
+            reach = select(c_empty, exact_reach_of(o, p, first, shift_left(one, lv)), reach);
         } else if (bits(c_empty)) {
-            reach = select(c_empty, template_reach(o, c_empty, c, first, lv), reach);
+            reach = select(c_empty, template_reach_of(o, c_empty, c, first, lv), reach);
         }
         if (Flags && skewed) {
             const I half = shift_left(one, lv - one);
@@ -257,7 +248,7 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Flags>> {
         if (bits(advance)) {
             F t = select(leaping, pend, reach);
             t = select(leaf, leaf_reach, t);
-            const I n = this->leap_points_lanes(t, kk, cnt);
+            const I n = leap_points<L>(t, L::set(1.0f / this->rs.step), kk, cnt);
             lps = increment_where(leap_now, lps);
             if (this->rs.resume == HSO_RESUME_TOP) {
                 sup = add_where(advance, sup, top - lv);
