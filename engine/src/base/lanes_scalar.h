@@ -12,6 +12,10 @@
 
 #include "base/compiler.h"
 
+#if defined(__SSE2__) && defined(__x86_64__)
+#include <emmintrin.h>
+#endif
+
 namespace hso::scalar {
 
 struct sf { float v; };
@@ -148,8 +152,13 @@ HSO_INLINE sl operator-(sl a, sl b) { return {int64_t(uint64_t(a.v) - uint64_t(b
 HSO_INLINE sl select(sm m, sl a, sl b) { return m.m ? a : b; }
 HSO_INLINE sf to_float(sl a) { return {float(a.v)}; }
 // CVTTSS2SI to 64 bits: toward zero, INT64_MIN when the result does not fit (NaN included).
+// On x86-64 the instruction itself (the range test would cost the scalar traversal's leaps).
 HSO_INLINE sl truncate_wide(sf a) {
+#if defined(__SSE2__) && defined(__x86_64__)
+    return {_mm_cvttss_si64(_mm_set_ss(a.v))};
+#else
     return {a.v >= -0x1p63f && a.v < 0x1p63f ? int64_t(a.v) : INT64_MIN};
+#endif
 }
 
 }  // namespace hso::scalar
