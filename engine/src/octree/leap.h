@@ -15,6 +15,10 @@
 #include "base/octree_index.h"
 #include "base/ray.h"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace hso {
 
 // Per axis, padded to 4 lanes for SSE (the fourth lane never limits a leap: never[3] = +inf).
@@ -28,9 +32,16 @@ struct alignas(16) LeapRay {
     float inv_step;
 };
 
+// 1 / |dir|: how far in t a ball of radius 1 reaches (the distance map's leaps).
+HSO_INLINE float inverse_length(const Ray &r) {
+    float len2 = 0.0f;
+    for (int a = 0; a < 3; ++a) len2 += r.dir[a] * r.dir[a];
+    return 1.0f / __builtin_sqrtf(len2);
+}
+
 HSO_INLINE LeapRay make_leap_ray(const Ray &r, float step) {
     LeapRay l;
-    float max_abs = 0.0f, len2 = 0.0f;
+    float max_abs = 0.0f;
     for (int a = 0; a < 3; ++a) {
         const float d = r.dir[a];
         const float ad = __builtin_fabsf(d);
@@ -39,7 +50,6 @@ HSO_INLINE LeapRay make_leap_ray(const Ray &r, float step) {
         l.sign[a] = d > 0.0f ? 1.0f : -1.0f;
         l.upper[a] = d > 0.0f ? 1 : 0;
         max_abs = ad > max_abs ? ad : max_abs;
-        len2 += d * d;
     }
     l.inv_abs_dir[3] = 0.0f;
     l.never[3] = __builtin_inff();
@@ -47,7 +57,7 @@ HSO_INLINE LeapRay make_leap_ray(const Ray &r, float step) {
     l.upper[3] = 0;
     // A ray that reaches a traversal has a non-zero direction (camera validation).
     l.inv_max_abs = 1.0f / max_abs;
-    l.inv_length = 1.0f / __builtin_sqrtf(len2);
+    l.inv_length = inverse_length(r);
     l.inv_step = 1.0f / step;
     return l;
 }
@@ -109,30 +119,64 @@ struct LeapAxes {
 
 HSO_INLINE LeapAxes leap_axes(const LeapRay &l) { return LeapAxes{l.inv_abs_dir, l.never, l.sign, l.upper, 1}; }
 
+#if defined(__SSE2__)
+// The three axes of one ray in SSE lanes (the fourth idle): what axis_exit needs of a lane type,
+// for the scalar traversal (baseline x86-64 has SSE2).
+namespace axes {
+struct F { __m128 v; };
+struct I { __m128i v; };
+struct M { __m128 m; };
+struct Lanes {
+    using F = axes::F;
+    using I = axes::I;
+    using M = axes::M;
+    static HSO_INLINE F set(float x) { return {_mm_set1_ps(x)}; }
+    static HSO_INLINE I seti(int32_t x) { return {_mm_set1_epi32(x)}; }
+};
+HSO_INLINE F operator+(F a, F b) { return {_mm_add_ps(a.v, b.v)}; }
+HSO_INLINE F operator-(F a, F b) { return {_mm_sub_ps(a.v, b.v)}; }
+HSO_INLINE F operator*(F a, F b) { return {_mm_mul_ps(a.v, b.v)}; }
+HSO_INLINE F max(F a, F b) { return {_mm_max_ps(a.v, b.v)}; }
+HSO_INLINE M operator<(I a, I b) { return {_mm_castsi128_ps(_mm_cmplt_epi32(a.v, b.v))}; }
+HSO_INLINE M operator>(I a, I b) { return {_mm_castsi128_ps(_mm_cmpgt_epi32(a.v, b.v))}; }
+HSO_INLINE F select(M m, F a, F b) { return {_mm_or_ps(_mm_and_ps(m.m, a.v), _mm_andnot_ps(m.m, b.v))}; }
+HSO_INLINE F to_float(I a) { return {_mm_cvtepi32_ps(a.v)}; }
+}  // namespace axes
+#endif
+
 // How far (reference voxels, margin deducted) the ray may travel from p before it leaves the
-// octant box of `width` cells whose first cells are `first`, branch-free: the face it leaves
-// through is the upper one where it moves up. A face on the volume's side is no boundary (every
-// position beyond it still maps to this octant's cells: cell_of clamps), so it moves to "far".
-// An axis the ray does not move along adds +inf. Per axis:
-//   face = first + width * upper
+// octant box, on one axis: the face it leaves through is the upper one where it moves up
+// (face = first + width * upper, the caller's integers). A face on the volume's side is no
+// boundary (every position beyond it still maps to this octant's cells: cell_of clamps), so it
+// moves to "far". An axis the ray does not move along gives +inf:
 //   at   = face <= 0 ? -far : (face >= dim ? far : float(face))
 //   gap  = (at - p) * sign - margin
-//   t_a  = max(gap, 0) * inv_abs_dir + never,   reach = min over the axes.
+//   t_a  = max(gap, 0) * inv_abs_dir + never.
+// The reach is the minimum over the axes: exact_reach for the SIMD traversals' rays in lanes;
+// the scalar traversal runs the same body with the three axes in SSE lanes (traverse_octree.h),
+// and the minimum of values that are never NaN or -0 does not depend on the order.
+template <class L>
+HSO_INLINE typename L::F axis_exit(typename L::I face, typename L::I dim_minus_one, typename L::F p,
+                                   typename L::F sign, typename L::F margin, typename L::F inv_abs_dir,
+                                   typename L::F never) {
+    using F = typename L::F;
+    using M = typename L::M;
+    const M low = face < L::seti(1), high = face > dim_minus_one;
+    const F at = select(low, L::set(-kFarFace), select(high, L::set(kFarFace), to_float(face)));
+    const F gap = (at - p) * sign - margin;
+    return max(gap, L::set(0.0f)) * inv_abs_dir + never;
+}
+
 template <class L>
 HSO_INLINE typename L::F exact_reach(const LeapAxes &g, const int32_t dim[3], float margin, const typename L::F p[3],
                                      const typename L::I first[3], typename L::I width) {
-    using F = typename L::F;
-    using I = typename L::I;
-    using M = typename L::M;
-    F t = L::set(__builtin_inff());
+    typename L::F t = L::set(__builtin_inff());
     for (int a = 0; a < 3; ++a) {
         const int o = a * g.stride;
-        const I face = first[a] + width * L::loadi(g.upper + o);
-        const M low = face < L::seti(1), high = face > L::seti(dim[a] - 1);
-        const F at = select(low, L::set(-kFarFace), select(high, L::set(kFarFace), to_float(face)));
-        const F gap = (at - p[a]) * L::load(g.sign + o) - L::set(margin);
-        const F ta = max(gap, L::set(0.0f)) * L::load(g.inv_abs_dir + o) + L::load(g.never + o);
-        t = min(ta, t);
+        const typename L::I face = first[a] + width * L::loadi(g.upper + o);
+        t = min(axis_exit<L>(face, L::seti(dim[a] - 1), p[a], L::load(g.sign + o), L::set(margin),
+                             L::load(g.inv_abs_dir + o), L::load(g.never + o)),
+                t);
     }
     return t;
 }

@@ -66,14 +66,33 @@ hso_status resolve_options(const Engine &e, const hso_render_desc &d, RenderOpti
     return HSO_OK;
 }
 
-struct TileJob;
-// The plan's traversal of one ray into acc, for the scalar tile loop (render_rect).
-using TraceRay = void (*)(const TileJob &job, const Ray &ray, RayAccum &acc, WorkerCounters &counters);
+// The plan's traversal of one ray into acc, for the scalar tile loop (render_rect): the
+// scalar traversals' own entries (trace_octree_scalar's signature; only the octree reads its
+// choices), or nullptr for HSO_ACCEL_NONE, the whole lattice one run, which render_rect<true>
+// runs inline (the usual path of projections at every level: no call per ray).
+using TraceRay = void (*)(const RenderSetup &rs, const Ray &ray, RayAccum &acc, IntegrateRun integrate,
+                          WorkerCounters &counters, bool skewed, bool exact);
+
+void trace_distance_map(const RenderSetup &rs, const Ray &ray, RayAccum &acc, IntegrateRun integrate,
+                        WorkerCounters &counters, bool, bool) {
+    trace_distance_map_scalar(rs, ray, acc, integrate, counters);
+}
+
+TraceRay trace_function(Traversal t) {
+    switch (t) {
+        case Traversal::None: return nullptr;
+        case Traversal::DistanceMap: return trace_distance_map;
+        // Either octree, either leap, any mode: one copy, with the scalar kernel.
+        case Traversal::Octree:
+        case Traversal::HalfSkewed: return trace_octree_scalar;
+    }
+    return nullptr;
+}
 
 struct TileJob {
     const PreparedRender *prepared;
-    TraceRay trace;
-    bool skewed, exact;            // the octree traversal's choices (trace_octree)
+    TraceRay trace;                // nullptr: NoneRuns
+    bool skewed, exact;            // the octree traversal's choices
     LaneTile lanes;                // the kernel's traversal across rays, or nullptr
     RowRays rays;
     IntegrateRun integrate;
@@ -83,32 +102,8 @@ struct TileJob {
     Engine *engine;
 };
 
-void trace_none(const TileJob &job, const Ray &ray, RayAccum &acc, WorkerCounters &counters) {
-    const RenderSetup &rs = job.prepared->setup;
-    NoneRuns source(rs, ray, acc);
-    trace_ray(rs, ray, source, job.integrate, acc, counters);
-}
-
-void trace_distance_map(const TileJob &job, const Ray &ray, RayAccum &acc, WorkerCounters &counters) {
-    trace_distance_map_scalar(job.prepared->setup, ray, acc, job.integrate, counters);
-}
-
-// Either octree, either leap, any mode: one copy, with the scalar kernel (kernel_scalar.cpp).
-void trace_octree(const TileJob &job, const Ray &ray, RayAccum &acc, WorkerCounters &counters) {
-    trace_octree_scalar(job.prepared->setup, ray, acc, job.integrate, counters, job.skewed, job.exact);
-}
-
-TraceRay trace_function(Traversal t) {
-    switch (t) {
-        case Traversal::None: return trace_none;
-        case Traversal::DistanceMap: return trace_distance_map;
-        case Traversal::Octree:
-        case Traversal::HalfSkewed: return trace_octree;
-    }
-    return trace_none;
-}
-
 // Every ray of a rectangle of pixels: set-up, traversal, the level's integrator, pixel store.
+template <bool Dense>
 void render_rect(const TileJob &job, PixelRect rect, WorkerCounters &totals) {
     const PreparedRender &pr = *job.prepared;
     const RenderSetup &rs = pr.setup;
@@ -129,7 +124,12 @@ void render_rect(const TileJob &job, PixelRect rect, WorkerCounters &totals) {
                 RayCounters counters(totals);
                 ++counters.rays_hit;
                 start_ray(rs, acc);
-                job.trace(job, ray, acc, counters);
+                if (Dense) {
+                    NoneRuns source(rs, ray, acc);
+                    trace_ray(rs, ray, source, job.integrate, acc, counters);
+                } else {
+                    job.trace(rs, ray, acc, job.integrate, counters, job.skewed, job.exact);
+                }
             }
             store_pixel(acc.rgba, pr.options.background, pr.float_pixels, row + x * pixel);
         }
@@ -175,7 +175,7 @@ void render_tile(void *raw, uint32_t tile, uint32_t worker) {
     else if (job.lanes)
         job.lanes(*job.prepared, rect, job.pixels, job.integrate, job.across, counters);
     else
-        render_rect(job, rect, counters);
+        job.trace ? render_rect<false>(job, rect, counters) : render_rect<true>(job, rect, counters);
 }
 
 // The visible bins of bin_prefix (transfer_function.h) as intervals, if there are few enough.

@@ -230,6 +230,15 @@ HSO_INLINE void make_rays(const CameraFrame &cam, const RaySpace &space, uint32_
         t0 = t0 + DL::load(offset);
     }
     M hit = t0 <= t1;
+    if (bits(hit) == 0) {  // all of them miss the box (a row's ends): nothing more to set up
+        for (uint32_t i = 0; i < n; ++i) {
+            Ray &r = out[i];
+            for (int a = 0; a < 3; ++a) r.view[a] = float(view[a][i]);
+            r.count = r.first = r.end = 0;
+            r.pixel = y * cam.width + x0 + i;
+        }
+        return;
+    }
     D e[3];
     for (int a = 0; a < 3; ++a) {
         // Clamp the entry into the box: rounding must not put lattice point 0 outside it.

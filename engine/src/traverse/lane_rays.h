@@ -16,12 +16,11 @@
 // level's integrator, along its ray.
 //
 // A derived traversal provides
-//   void start(int j, const LeapRay &leap)             its own state for a new ray in lane j
-//   void save(int j, int32_t own[kOwnState])           lane j's own state, into its record
-//   void restore(int j, const int32_t own[kOwnState], const LeapRay &leap)   and back
-//   void trace_scalar(LaneRay &lr, WorkerCounters &counters)   a ray too long for the lanes
-//   void add_counters(const int32_t own[kOwnState])    its own counters of a ray, into totals
 //   bool step(int o, uint32_t *runs, uint32_t *ended)  see OctreeLanes::step (lanes o .. o + W - 1)
+// and sets a new ray's own state (LaneRayPool::own_start) and, through the pool's constructor,
+// the scalar traversal of a ray too long for the lanes and which leaps it takes. Everything
+// else is the pool's, one copy per SIMD level for every traversal (issue 26: half the code);
+// only the step loop is per traversal.
 #pragma once
 
 #include <cstddef>
@@ -49,7 +48,12 @@ struct LaneRay {
     uint32_t x, y;
 };
 
-constexpr int kOwnState = 4;   // int32 words of a traversal's own per-ray state
+// int32 words of a traversal's own per-ray state; words 1 and 2 count its level shifts down and
+// up (the totals' shifts_down, shifts_up; 0 for a traversal without levels).
+constexpr int kOwnState = 4;
+
+// The scalar traversal of a ray too long for the lanes (its counters into `counters`).
+using LongRay = void (*)(const PreparedRender &pr, LaneRay &ray, IntegrateRun integrate, WorkerCounters &counters);
 
 // A ray in flight: what the integrator and the pixel need, and its lane state while it is out
 // of a lane (in the batch, or waiting for a lane).
@@ -65,8 +69,9 @@ struct RayRecord {
     bool last;                               // the run ends the lattice: finish after it
 };
 
-template <class L, class Derived>
-struct LaneRays {
+// The rays of a tile in flight, their lanes and records, the batch: every traversal's.
+template <class L>
+struct LaneRayPool {
     using F = typename L::F;
     using I = typename L::I;
     using M = typename L::M;
@@ -102,7 +107,16 @@ struct LaneRays {
     alignas(64) int32_t visits[kLanes], leaps[kLanes];
     alignas(64) int32_t run_end[kLanes];               // where a run a step completed ends
     alignas(64) int32_t bound[kLanes];                 // projections: RayAccum::bound
+    alignas(64) int32_t own[kOwnState][kLanes];        // the traversal's own state (kOwnState)
+    // The ray's leap geometry (LeapRay), as the lane bodies of leap.h read it: inv_length for
+    // ball leaps (the distance map), the rest for octant leaps.
+    alignas(64) float inv_abs_dir[3][kLanes], never[3][kLanes], sign[3][kLanes];
+    alignas(64) int32_t upper[3][kLanes];
+    alignas(64) float inv_max_abs[kLanes], inv_length[kLanes];
     int32_t record_of[kLanes];                         // the record of lane j's ray
+    int32_t own_start[kOwnState] = {};                 // a new ray's own state (the traversal's)
+    LongRay trace_long;
+    const bool ball_leaps;
 
     RayRecord records[kRecords];
     int32_t free_records[kRecords], free_count = 0;
@@ -122,17 +136,18 @@ struct LaneRays {
         return Phases{leaping, alive & !leaping & !(kk < cnt), alive & !leaping & (kk < cnt)};
     }
 
-    HSO_INLINE LaneRays(const PreparedRender &p, IntegrateRun f, IntegrateBatch across, unsigned char *px,
-                        WorkerCounters &c, PixelRect r)
+    HSO_INLINE LaneRayPool(const PreparedRender &p, IntegrateRun f, IntegrateBatch across, unsigned char *px,
+                           WorkerCounters &c, PixelRect r, LongRay long_ray, bool balls)
         : pr(p), rs(p.setup), integrate(f), integrate_across(across), pixels(px), totals(c), rect(r),
-          gate(p.control, c.samples) {
+          gate(p.control, c.samples), trace_long(long_ray), ball_leaps(balls) {
         for (int i = kRecords - 1; i >= 0; --i) free_records[free_count++] = i;
         // The batch's unused lanes still take part in its arithmetic (masked out): keep them
         // harmless numbers.
         __builtin_memset(static_cast<void *>(&batch), 0, sizeof batch);
     }
 
-    HSO_INLINE void run_tile() {
+    // The tile's rays, and the hits among them (a miss's pixel, the background, is stored now).
+    HSO_NOINLINE void set_up_tile() {
         for (uint32_t y = rect.y0; y < rect.y1; ++y) {
             Ray *row = rays[y - rect.y0];
             row_rays<L>(pr, rect.x0, rect.x1 - rect.x0, y, row);
@@ -154,31 +169,7 @@ struct LaneRays {
             }
         }
         for (int j = 0; j < kLanes; ++j) take(j);
-        uint32_t runs[kGroups], ended[kGroups];
-        for (;;) {
-            bool stepped = false;
-            for (int g = 0; g < kGroups; ++g) {
-                runs[g] = ended[g] = 0;
-                stepped |= self().step(g * W, &runs[g], &ended[g]);
-            }
-            if (!stepped) {  // no lane steps: sample the batch, or the tile is done
-                if (batch_used == 0) break;
-                sample_batch(true);
-                continue;
-            }
-            for (int g = 0; g < kGroups; ++g) {
-                if (integrate_across) {
-                    hand_over(g * W, runs[g], ended[g]);
-                } else {
-                    serve(g * W, runs[g], ended[g]);
-                }
-            }
-        }
-        gate.flush(totals.samples);
     }
-
-   protected:
-    HSO_INLINE Derived &self() { return *static_cast<Derived *>(this); }
 
     // The lattice point of every lane of the group at lane o, lattice_position() and cell_of() as
     // the scalar code does.
@@ -190,13 +181,26 @@ struct LaneRays {
         }
     }
 
-   private:
-    // Lane j's ray geometry, for point().
-    HSO_INLINE void place(int j, const Ray &ray) {
+    // Lane j's ray geometry, for point() and the leaps (only what the traversal's leaps read:
+    // a division or a square root fewer per ray), and its own state.
+    HSO_INLINE void place(int j, const Ray &ray, const int32_t own_state[kOwnState]) {
         for (int a = 0; a < 3; ++a) {
             entry[a][j] = ray.entry[a];
             dir[a][j] = ray.dir[a];
         }
+        if (ball_leaps) {
+            inv_length[j] = inverse_length(ray);
+        } else {
+            const LeapRay leap = make_leap_ray(ray, rs.step);
+            for (int a = 0; a < 3; ++a) {
+                inv_abs_dir[a][j] = leap.inv_abs_dir[a];
+                never[a][j] = leap.never[a];
+                sign[a][j] = leap.sign[a];
+                upper[a][j] = leap.upper[a];
+            }
+            inv_max_abs[j] = leap.inv_max_abs;
+        }
+        for (int s = 0; s < kOwnState; ++s) own[s][j] = own_state[s];
         count[j] = int32_t(ray.end);   // where the traversal ends (ray_bounds.h)
         alive[j] = 1;
     }
@@ -212,14 +216,13 @@ struct LaneRays {
             --waiting_count;
             const RayRecord &rec = records[r];
             record_of[j] = r;
-            place(j, *rec.ray);
+            place(j, *rec.ray, rec.own);
             k[j] = rec.k;
             begin[j] = rec.begin;
             pending[j] = rec.pending;
             visits[j] = rec.visits;
             leaps[j] = rec.leaps;
             bound[j] = rec.acc.bound;
-            self().restore(j, rec.own, make_leap_ray(*rec.ray, rs.step));
             return;
         }
         while (next_hit < hit_count && free_count > 0) {
@@ -234,7 +237,7 @@ struct LaneRays {
                 start_ray(rs, lr.acc);
                 RayCounters counters(totals);
                 ++counters.rays_hit;
-                self().trace_scalar(lr, counters);
+                trace_long(pr, lr, integrate, counters);
                 store(lr.acc.rgba, x, y);
                 continue;
             }
@@ -248,14 +251,12 @@ struct LaneRays {
             rec.x = x;
             rec.y = y;
             record_of[j] = r;
-            place(j, ray);
+            place(j, ray, own_start);
             k[j] = int32_t(ray.first);
             begin[j] = -1;
             pending[j] = -1.0f;
             visits[j] = leaps[j] = 0;
             bound[j] = rec.acc.bound;
-            // (Inline, so only the parts the traversal keeps are computed.)
-            self().start(j, make_leap_ray(ray, rs.step));
             ++totals.rays_hit;
             return;
         }
@@ -280,7 +281,7 @@ struct LaneRays {
         rec.pending = pending[j];
         rec.visits = visits[j];
         rec.leaps = leaps[j];
-        self().save(j, rec.own);
+        for (int s = 0; s < kOwnState; ++s) rec.own[s] = own[s][j];
         return rec;
     }
 
@@ -296,7 +297,8 @@ struct LaneRays {
         totals.terminated += terminated ? 1 : 0;
         totals.node_visits += uint64_t(rec.visits);
         totals.leaps += uint64_t(rec.leaps);
-        self().add_counters(rec.own);
+        totals.shifts_down += uint64_t(rec.own[1]);
+        totals.shifts_up += uint64_t(rec.own[2]);
         store(rec.acc.rgba, rec.x, rec.y);
         free_records[free_count++] = r;
     }
@@ -412,6 +414,39 @@ struct LaneRays {
         }
         for (int j = 0; j < kLanes && waiting_count > 0; ++j)
             if (alive[j] == 0) take(j);
+    }
+};
+
+// A traversal across rays: the pool, and the loop that steps its lanes.
+template <class L, class Derived>
+struct LaneRays : LaneRayPool<L> {
+    using LaneRayPool<L>::LaneRayPool;
+
+    HSO_INLINE void run_tile() {
+        using P = LaneRayPool<L>;
+        constexpr int W = L::W;
+        this->set_up_tile();
+        uint32_t runs[P::kGroups], ended[P::kGroups];
+        for (;;) {
+            bool stepped = false;
+            for (int g = 0; g < P::kGroups; ++g) {
+                runs[g] = ended[g] = 0;
+                stepped |= static_cast<Derived *>(this)->step(g * W, &runs[g], &ended[g]);
+            }
+            if (!stepped) {  // no lane steps: sample the batch, or the tile is done
+                if (this->batch_used == 0) break;
+                this->sample_batch(true);
+                continue;
+            }
+            for (int g = 0; g < P::kGroups; ++g) {
+                if (this->integrate_across) {
+                    this->hand_over(g * W, runs[g], ended[g]);
+                } else {
+                    this->serve(g * W, runs[g], ended[g]);
+                }
+            }
+        }
+        this->gate.flush(this->totals.samples);
     }
 };
 

@@ -22,21 +22,13 @@ struct DistanceMapLanes : LaneRays<L, DistanceMapLanes<L>> {
     static constexpr int W = L::W;
     using B = LaneRays<L, DistanceMapLanes<L>>;
 
-    alignas(64) float inv_length[B::kLanes];
-
     HSO_INLINE DistanceMapLanes(const PreparedRender &p, IntegrateRun f, IntegrateBatch across, unsigned char *px,
                                 WorkerCounters &c, PixelRect r)
-        : B(p, f, across, px, c, r) {}
+        : B(p, f, across, px, c, r, trace_long_ray, true) {}   // no own state beyond the ray's
 
-    HSO_INLINE void start(int j, const LeapRay &leap) { inv_length[j] = leap.inv_length; }
-    HSO_INLINE void save(int, int32_t *) const {}   // no state of its own beyond the ray's
-    HSO_INLINE void restore(int j, const int32_t *, const LeapRay &leap) { start(j, leap); }
-
-    HSO_INLINE void trace_scalar(LaneRay &lr, WorkerCounters &counters) {
-        trace_distance_map_scalar(this->rs, lr.ray, lr.acc, this->integrate, counters);
+    static void trace_long_ray(const PreparedRender &p, LaneRay &lr, IntegrateRun integrate, WorkerCounters &counters) {
+        trace_distance_map_scalar(p.setup, lr.ray, lr.acc, integrate, counters);
     }
-
-    HSO_INLINE void add_counters(const int32_t *) {}
 
     // One step of every live lane (see OctreeLanes::step). Returns false when no lane has a ray.
     HSO_INLINE bool step(int o, uint32_t *runs, uint32_t *ended_lanes) {
@@ -61,7 +53,7 @@ struct DistanceMapLanes : LaneRays<L, DistanceMapLanes<L>> {
         const M run_waits = found & !(bg < L::seti(0));    // the run ends here; leap after it
         const M leap_now = (found & (bg < L::seti(0))) | leaping;
         if (bits(leap_now)) {
-            const F t = select(leaping, pend, reach) * L::load(inv_length + o);
+            const F t = select(leaping, pend, reach) * L::load(B::inv_length + o);
             kk = add_where(leap_now, kk, leap_points<L>(t, L::set(1.0f / this->rs.step), kk, cnt));
             lps = increment_where(leap_now, lps);
         }

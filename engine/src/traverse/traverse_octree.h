@@ -81,12 +81,29 @@ template <bool Exact>
 HSO_INLINE float octant_reach(const RenderSetup &rs, const LeapRay &lr, const OctreeLevel &lv,
                               const float p[3], const int32_t c[3], const int32_t first[3],
                               uint32_t level) {
-    using namespace scalar;
     if (Exact) {
+        const int32_t w = int32_t(octant_width(level));
+#if defined(__SSE2__)
+        // axis_exit with the three axes in SSE lanes, then their minimum (a third of the
+        // instructions of three scalar passes: the scalar instruction budget).
+        const __m128i upper = _mm_load_si128(reinterpret_cast<const __m128i *>(lr.upper));
+        const axes::I face{_mm_add_epi32(_mm_setr_epi32(first[0], first[1], first[2], 0),
+                                         _mm_and_si128(_mm_sub_epi32(_mm_setzero_si128(), upper), _mm_set1_epi32(w)))};
+        const __m128i dim = _mm_load_si128(reinterpret_cast<const __m128i *>(rs.volume.dim));
+        const axes::F ta = axis_exit<axes::Lanes>(face, axes::I{_mm_sub_epi32(dim, _mm_set1_epi32(1))},
+                                                  axes::F{_mm_setr_ps(p[0], p[1], p[2], 0.0f)}, axes::F{_mm_load_ps(lr.sign)},
+                                                  axes::Lanes::set(rs.margin), axes::F{_mm_load_ps(lr.inv_abs_dir)},
+                                                  axes::F{_mm_load_ps(lr.never)});
+        const __m128 m = _mm_min_ps(ta.v, _mm_shuffle_ps(ta.v, ta.v, _MM_SHUFFLE(1, 0, 3, 2)));
+        return _mm_cvtss_f32(_mm_min_ss(m, _mm_shuffle_ps(m, m, _MM_SHUFFLE(2, 3, 0, 1))));
+#else
+        using namespace scalar;
         const sf at[3] = {{p[0]}, {p[1]}, {p[2]}};
         const si from[3] = {{first[0]}, {first[1]}, {first[2]}};
-        return exact_reach<Lanes>(leap_axes(lr), rs.volume.dim, rs.margin, at, from, si{int32_t(octant_width(level))}).v;
+        return exact_reach<Lanes>(leap_axes(lr), rs.volume.dim, rs.margin, at, from, si{w}).v;
+#endif
     }
+    using namespace scalar;
     const uint16_t *dt = lv.distance_template;
     const si d[3] = {{dt[c[0] - first[0]]}, {dt[c[1] - first[1]]}, {dt[c[2] - first[2]]}};
     return template_reach<Lanes>(d, rs.margin, sf{lr.inv_max_abs}).v;

@@ -35,52 +35,24 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Flags>> {
     const LaneOctree &tree;
     // Half-skewed octree; exact leaps (else the paper's template). Without Flags: false, true.
     const bool skewed, exact;
-    // The octree traversal's own lane state.
-    alignas(64) int32_t level[N], shifts_down[N], shifts_up[N];
-    alignas(64) float inv_abs_dir[3][N], never[3][N], sign[3][N], inv_max_abs[N];
-    alignas(64) int32_t upper[3][N];
-    alignas(64) int32_t skipped_interval[N];   // OctreeRuns::skipped_interval
+    // The pool's own state words: the level, shifts down, shifts up, and OctreeRuns'
+    // skipped_interval.
+    static constexpr int kLevel = 0, kShiftsDown = 1, kShiftsUp = 2, kSkippedInterval = 3;
 
     HSO_INLINE OctreeLanes(const PreparedRender &p, IntegrateRun f, IntegrateBatch across, unsigned char *px,
                            WorkerCounters &c, PixelRect r)
-        : LaneRays<L, OctreeLanes>(p, f, across, px, c, r),
+        : LaneRays<L, OctreeLanes>(p, f, across, px, c, r, trace_long_ray, false),
           tree(p.lane_octree),
           skewed(Flags && p.options.accel == HSO_ACCEL_HALF_SKEWED),
-          exact(!Flags || p.options.exact) {}
-
-    HSO_INLINE void start(int j, const LeapRay &leap) {
-        const int32_t own[kOwnState] = {int32_t(this->rs.top), 0, 0, -1};
-        restore(j, own, leap);
+          exact(!Flags || p.options.exact) {
+        this->own_start[kLevel] = int32_t(p.setup.top);   // OctreeRuns' start
+        this->own_start[kSkippedInterval] = -1;
     }
 
-    HSO_INLINE void save(int j, int32_t own[kOwnState]) const {
-        own[0] = level[j];
-        own[1] = shifts_down[j];
-        own[2] = shifts_up[j];
-        own[3] = skipped_interval[j];
-    }
-
-    HSO_INLINE void restore(int j, const int32_t own[kOwnState], const LeapRay &leap) {
-        for (int a = 0; a < 3; ++a) {
-            inv_abs_dir[a][j] = leap.inv_abs_dir[a];
-            never[a][j] = leap.never[a];
-            sign[a][j] = leap.sign[a];
-            upper[a][j] = leap.upper[a];
-        }
-        inv_max_abs[j] = leap.inv_max_abs;
-        level[j] = own[0];
-        shifts_down[j] = own[1];
-        shifts_up[j] = own[2];
-        skipped_interval[j] = own[3];
-    }
-
-    HSO_INLINE void trace_scalar(LaneRay &lr, WorkerCounters &counters) {
-        trace_octree_scalar(this->rs, lr.ray, lr.acc, this->integrate, counters, skewed, exact);
-    }
-
-    HSO_INLINE void add_counters(const int32_t own[kOwnState]) {
-        this->totals.shifts_down += uint64_t(own[1]);
-        this->totals.shifts_up += uint64_t(own[2]);
+    // A ray too long for the lanes: the scalar traversal, on the same octree with the same leaps.
+    static void trace_long_ray(const PreparedRender &p, LaneRay &lr, IntegrateRun integrate, WorkerCounters &counters) {
+        trace_octree_scalar(p.setup, lr.ray, lr.acc, integrate, counters, p.options.accel == HSO_ACCEL_HALF_SKEWED,
+                            p.options.exact);
     }
 
     // The C (or H) node of the octant at `lv` whose index per axis is (i, j, kk): true if the
@@ -119,7 +91,9 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Flags>> {
     }
 
     // The lanes' leap geometry, for the lane bodies of leap.h.
-    HSO_INLINE LeapAxes axes(int o) const { return LeapAxes{inv_abs_dir[0] + o, never[0] + o, sign[0] + o, upper[0] + o, N}; }
+    HSO_INLINE LeapAxes axes(int o) const {
+        return LeapAxes{this->inv_abs_dir[0] + o, this->never[0] + o, this->sign[0] + o, this->upper[0] + o, N};
+    }
 
     HSO_INLINE F exact_reach_of(int o, const F p[3], const I first[3], I width) const {
         return exact_reach<L>(axes(o), this->rs.volume.dim, this->rs.margin, p, first, width);
@@ -133,7 +107,7 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Flags>> {
             const I off = base + (c[a] - first[a]) * L::seti(2);
             d[a] = L::gather(tree.templates, zero_outside(active, off)) & L::seti(0xffff);
         }
-        return template_reach<L>(d, this->rs.margin, L::load(inv_max_abs + o));
+        return template_reach<L>(d, this->rs.margin, L::load(this->inv_max_abs + o));
     }
 
     HSO_INLINE F reach_of(int o, M active, const F p[3], const I c[3], const I first[3], I lv) const {
@@ -146,8 +120,8 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Flags>> {
         using B = LaneRays<L, OctreeLanes>;
         int32_t *k = B::k + o, *alive = B::alive + o, *begin = B::begin + o, *visits = B::visits + o,
                 *leaps = B::leaps + o, *count = B::count + o, *run_end = B::run_end + o;
-        int32_t *level = this->level + o, *shifts_down = this->shifts_down + o, *shifts_up = this->shifts_up + o,
-                *skipped_interval = this->skipped_interval + o;
+        int32_t *level = this->own[kLevel] + o, *shifts_down = this->own[kShiftsDown] + o,
+                *shifts_up = this->own[kShiftsUp] + o, *skipped_interval = this->own[kSkippedInterval] + o;
         float *pending = B::pending + o;
         const M alive_m = L::loadi(alive) == L::seti(1);
         if (bits(alive_m) == 0) return false;
