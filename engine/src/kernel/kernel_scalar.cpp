@@ -13,16 +13,15 @@ const Kernel kScalarKernel = make_kernel<scalar::Lanes>(HSO_SIMD_SCALAR);
 
 // The only copies of the scalar octree traversal: the default compiled as such, and one for
 // every other octree, leap rule and mode (OctreeRuns' flags). Every scalar render and the
-// SIMD traversals' too-long rays come here (render.cpp, traverse_octree_lanes.h). The ray and
-// its counters are copied into this frame: references to them could alias each other (int64
-// and uint64), which would reload the ray's fields after every count.
+// SIMD traversals' too-long rays come here (render.cpp, traverse_octree_lanes.h). The ray is
+// copied into this frame: a reference to it could alias the counters (int64 and uint64), which
+// would reload the ray's fields after every count.
 template <class Source, class... Choices>
 HSO_INLINE void trace_copy(const RenderSetup &rs, const Ray &given, RayAccum &acc, IntegrateRun integrate,
                            WorkerCounters &counters, Choices... choices) {
     const Ray ray = given;
-    RayCounters local(counters);
     Source source(rs, ray, acc, choices...);
-    trace_ray(rs, ray, source, integrate, acc, local);
+    trace_ray(rs, ray, source, integrate, acc, counters);
 }
 
 void trace_octree_scalar(const RenderSetup &rs, const Ray &ray, RayAccum &acc, IntegrateRun integrate,

@@ -101,7 +101,7 @@ HSO_INLINE C leap_points(typename L::F t, typename L::F inv_step, C k, C count) 
         one = C{1};
     }
     // (m is never NaN by construction; a NaN would still leap one point.)
-    return select(!(m >= L::set(0.0f)), one, select(!(m < to_float(remaining)), remaining, whole + one));
+    return select(m >= L::set(0.0f), select(m < to_float(remaining), whole + one, remaining), one);
 }
 
 HSO_INLINE int64_t leap_points(const LeapRay &l, float t, int64_t k, int64_t count) {
