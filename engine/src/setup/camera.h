@@ -216,13 +216,14 @@ HSO_INLINE void make_rays(const CameraFrame &cam, const RaySpace &space, uint32_
         d[a] = dir[a] / len * DL::set(space.reference) / DL::set(space.spacing[a]);
         d[a] = select(abs(d[a]) < DL::set(kTinyDirection), DL::set(0.0), d[a]);  // also -0 to +0
         moving[a] = !(d[a] == DL::set(0.0));
-        const M outside = (o[a] < DL::set(space.lo[a])) | (o[a] > DL::set(space.hi[a]));
-        t1 = select((!moving[a]) & outside, DL::set(-1.0), t1);
+        // The slab test. Where the ray does not move along a (d = +0), ta and tb are -inf and
+        // +inf inside the slab, NaN on a face (max and min then keep t0 and t1: a > b ? a : b),
+        // and both +inf or both -inf outside it, which empties [t0, t1]: a miss, as it must be.
         D ta = (DL::set(space.lo[a]) - o[a]) / d[a], tb = (DL::set(space.hi[a]) - o[a]) / d[a];
         const M swap = ta > tb;
         const D lo = select(swap, tb, ta), hi = select(swap, ta, tb);
-        t0 = select(moving[a], max(lo, t0), t0);
-        t1 = select(moving[a], min(hi, t1), t1);
+        t0 = max(lo, t0);
+        t1 = min(hi, t1);
     }
     if (jitter) {
         alignas(64) double offset[W];
