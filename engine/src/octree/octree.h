@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "base/lanes_scalar.h"
 #include "base/octree_index.h"
 
 namespace hso {
@@ -71,13 +72,31 @@ struct OctreeLevel {
     const uint16_t *distance_template;   // chamfer units, indexed by cell within the octant
 };
 
+// The node tests as lane bodies on a node's key lo | hi << 8 (the SIMD traversals gather W
+// keys; the scalar code runs them on scalar::Lanes):
+// transparent_key: bit `key` of the transparency bits below, read as little-endian 32-bit words.
+template <class L>
+HSO_INLINE typename L::M transparent_key(const uint64_t *words, typename L::I key) {
+    const typename L::I word = L::gather(words, shift_right_logical(key, 5) * L::seti(4));
+    return (shift_right_logical(word, key & L::seti(31)) & L::seti(1)) == L::seti(1);
+}
+
+// beaten_key, for projections: the node cannot beat the ray's extreme, whose bin bound is b
+// (projection.h): MIP hi <= b, MinIP lo >= b, as 255 - lo <= 255 - b; `limit` is b or 255 - b.
+template <class L>
+HSO_INLINE typename L::M beaten_key(bool maximum, typename L::I key, typename L::I limit) {
+    const typename L::I bin = maximum ? shift_right_logical(key, 8) : L::seti(255) - (key & L::seti(0xff));
+    return !(bin > limit);
+}
+
+HSO_INLINE int32_t node_key(RangeNode n) { return int32_t(n.lo) | int32_t(n.hi) << 8; }
+
 // "Every value in [lo, hi] has zero opacity" for every (lo, hi) pair, one bit each (8 KiB, so
 // it stays in L1); rebuilt from the transfer function, never from the voxels.
 struct TransparencyBits {
     const uint64_t *words;
     HSO_INLINE bool empty(RangeNode n) const {
-        const uint32_t key = uint32_t(n.lo) | uint32_t(n.hi) << 8;
-        return (words[key >> 6] >> (key & 63)) & 1u;
+        return bits(transparent_key<scalar::Lanes>(words, scalar::si{node_key(n)})) != 0;
     }
 };
 

@@ -40,7 +40,8 @@ namespace hso {
 constexpr int32_t kNoBound = INT32_MIN;
 HSO_INLINE bool skippable(const RenderSetup &rs, RangeNode n, int32_t bound) {
     if (bound == kNoBound) return rs.transparent.empty(n);
-    return rs.projection == Projection::Maximum ? int32_t(n.hi) <= bound : int32_t(n.lo) >= bound;
+    const bool maximum = rs.projection == Projection::Maximum;
+    return bits(beaten_key<scalar::Lanes>(maximum, scalar::si{node_key(n)}, scalar::si{maximum ? bound : 255 - bound}));
 }
 
 // Octant tests, each counted as one node visit; *node (if given) receives the node read.

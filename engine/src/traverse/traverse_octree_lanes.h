@@ -74,12 +74,9 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Flags>> {
             for (int32_t v = 0; v < this->rs.visible_intervals; ++v)
                 empty = empty & ((hi < L::seti(this->rs.visible_lo[v])) | (lo > L::seti(this->rs.visible_hi[v])));
         } else if (this->rs.projection == Projection::Composite) {
-            const I word = L::gather(bits, shift_right_logical(key, 5) * L::seti(4));
-            empty = (shift_right_logical(word, key & L::seti(31)) & L::seti(1)) == L::seti(1);
-        } else {  // MIP: hi <= bound; MinIP: lo >= bound, as 255 - lo <= 255 - bound
-            const bool maximum = this->rs.projection == Projection::Maximum;
-            const I bin = maximum ? shift_right_logical(key, 8) : L::seti(255) - (key & L::seti(0xff));
-            empty = !(bin > limit);
+            empty = transparent_key<L>(bits, key);
+        } else {
+            empty = beaten_key<L>(this->rs.projection == Projection::Maximum, key, limit);
         }
         return active & empty;
     }
