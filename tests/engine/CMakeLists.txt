@@ -74,9 +74,9 @@ hso_add_test_per_simd_level(oracle hso_oracle_tests LABELS threads)
 # and the leap rule read at run time and one scalar copy of the rare long-ray paths (issue 26,
 # README "Library size"): the figures below (sums: all three 581,985; -DHSO_SIMD_LEVELS=avx2
 # 383,297; scalar only 203,341). Only Release builds without sanitizers are comparable.
-set(hso_text_common 213575)    # measured 203,405: kernel_scalar.cpp.o 66,330, the rest 137,075
-set(hso_text_avx2 188920)      # measured kernel_avx2.cpp.o 179,924
-set(hso_text_avx512 208589)    # measured kernel_avx512.cpp.o 198,656
+set(hso_text_common 152905)    # measured 145,623: kernel_scalar.cpp.o 60,798, the rest 84,825
+set(hso_text_avx2 174005)      # measured kernel_avx2.cpp.o 165,716
+set(hso_text_avx512 195245)    # measured kernel_avx512.cpp.o 185,945
 set(hso_text_budget ${hso_text_common})
 foreach(level IN LISTS HSO_BUILT_SIMD_LEVELS)
   math(EXPR hso_text_budget "${hso_text_budget} + ${hso_text_${level}}")
