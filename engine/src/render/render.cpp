@@ -21,7 +21,6 @@
 #include "traverse/trace.h"
 #include "traverse/traverse_distance_map.h"
 #include "traverse/traverse_none.h"
-#include "traverse/traverse_octree.h"
 
 namespace hso {
 namespace {
@@ -67,12 +66,33 @@ hso_status resolve_options(const Engine &e, const hso_render_desc &d, RenderOpti
     return HSO_OK;
 }
 
-struct TileJob;
-using TileFunction = void (*)(const TileJob &job, PixelRect rect, WorkerCounters &counters);
+// The plan's traversal of one ray into acc, for the scalar tile loop (render_rect): the
+// scalar traversals' own entries (trace_octree_scalar's signature; only the octree reads its
+// choices), or nullptr for HSO_ACCEL_NONE, the whole lattice one run, which render_rect<true>
+// runs inline (the usual path of projections at every level: no call per ray).
+using TraceRay = void (*)(const RenderSetup &rs, const Ray &ray, RayAccum &acc, IntegrateRun integrate,
+                          WorkerCounters &counters, bool skewed, bool exact);
+
+void trace_distance_map(const RenderSetup &rs, const Ray &ray, RayAccum &acc, IntegrateRun integrate,
+                        WorkerCounters &counters, bool, bool) {
+    trace_distance_map_scalar(rs, ray, acc, integrate, counters);
+}
+
+TraceRay trace_function(Traversal t) {
+    switch (t) {
+        case Traversal::None: return nullptr;
+        case Traversal::DistanceMap: return trace_distance_map;
+        // Either octree, either leap, any mode: one copy, with the scalar kernel.
+        case Traversal::Octree:
+        case Traversal::HalfSkewed: return trace_octree_scalar;
+    }
+    return nullptr;
+}
 
 struct TileJob {
     const PreparedRender *prepared;
-    TileFunction function;
+    TraceRay trace;                // nullptr: NoneRuns
+    bool skewed, exact;            // the octree traversal's choices
     LaneTile lanes;                // the kernel's traversal across rays, or nullptr
     RowRays rays;
     IntegrateRun integrate;
@@ -83,7 +103,7 @@ struct TileJob {
 };
 
 // Every ray of a rectangle of pixels: set-up, traversal, the level's integrator, pixel store.
-template <class Source>
+template <bool Dense>
 void render_rect(const TileJob &job, PixelRect rect, WorkerCounters &totals) {
     const PreparedRender &pr = *job.prepared;
     const RenderSetup &rs = pr.setup;
@@ -104,29 +124,17 @@ void render_rect(const TileJob &job, PixelRect rect, WorkerCounters &totals) {
                 RayCounters counters(totals);
                 ++counters.rays_hit;
                 start_ray(rs, acc);
-                Source source(rs, ray, acc);
-                trace_ray(rs, ray, source, job.integrate, acc, counters);
+                if (Dense) {
+                    NoneRuns source(rs, ray, acc);
+                    trace_ray(rs, ray, source, job.integrate, acc, counters);
+                } else {
+                    job.trace(rs, ray, acc, job.integrate, counters, job.skewed, job.exact);
+                }
             }
             store_pixel(acc.rgba, pr.options.background, pr.float_pixels, row + x * pixel);
         }
     }
     gate.flush(totals.samples);
-}
-
-// The plan's traversal as the scalar render_rect runs it (projections test nodes against the
-// ray's extreme, OctreeRuns' third parameter).
-TileFunction tile_function(const RenderPlan &p, bool projection) {
-    switch (p.traversal) {
-        case Traversal::None: return render_rect<NoneRuns>;
-        case Traversal::DistanceMap: return render_rect<DistanceMapRuns>;
-        case Traversal::Octree:
-            if (projection) return p.exact ? render_rect<OctreeRuns<false, true, true>> : render_rect<OctreeRuns<false, false, true>>;
-            return p.exact ? render_rect<OctreeRuns<false, true>> : render_rect<OctreeRuns<false, false>>;
-        case Traversal::HalfSkewed:
-            if (projection) return p.exact ? render_rect<OctreeRuns<true, true, true>> : render_rect<OctreeRuns<true, false, true>>;
-            return p.exact ? render_rect<OctreeRuns<true, true>> : render_rect<OctreeRuns<true, false>>;
-    }
-    return render_rect<NoneRuns>;
 }
 
 uint32_t pixel_bytes(hso_pixel_format f) { return f == HSO_FORMAT_RGBA32F ? 16u : 4u; }
@@ -167,7 +175,7 @@ void render_tile(void *raw, uint32_t tile, uint32_t worker) {
     else if (job.lanes)
         job.lanes(*job.prepared, rect, job.pixels, job.integrate, job.across, counters);
     else
-        job.function(job, rect, counters);
+        job.trace ? render_rect<false>(job, rect, counters) : render_rect<true>(job, rect, counters);
 }
 
 // The visible bins of bin_prefix (transfer_function.h) as intervals, if there are few enough.
@@ -299,7 +307,9 @@ hso_status render_image(Engine *e, const hso_render_desc *desc, const hso_image 
     TileJob job{};
     job.engine = e;
     job.prepared = &pr;
-    job.function = tile_function(plan, pr.options.projection != Projection::Composite);
+    job.trace = trace_function(plan.traversal);
+    job.skewed = plan.traversal == Traversal::HalfSkewed;
+    job.exact = plan.exact;
     job.lanes = plan.lanes;
     job.rays = e->kernel->rays;
     job.integrate = plan.integrate;

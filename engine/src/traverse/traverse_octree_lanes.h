@@ -35,52 +35,24 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Flags>> {
     const LaneOctree &tree;
     // Half-skewed octree; exact leaps (else the paper's template). Without Flags: false, true.
     const bool skewed, exact;
-    // The octree traversal's own lane state.
-    alignas(64) int32_t level[N], shifts_down[N], shifts_up[N];
-    alignas(64) float inv_abs_dir[3][N], never[3][N], sign[3][N], inv_max_abs[N];
-    alignas(64) int32_t upper[3][N];
-    alignas(64) int32_t skipped_interval[N];   // OctreeRuns::skipped_interval
+    // The pool's own state words: the level, shifts down, shifts up, and OctreeRuns'
+    // skipped_interval.
+    static constexpr int kLevel = 0, kShiftsDown = 1, kShiftsUp = 2, kSkippedInterval = 3;
 
     HSO_INLINE OctreeLanes(const PreparedRender &p, IntegrateRun f, IntegrateBatch across, unsigned char *px,
                            WorkerCounters &c, PixelRect r)
-        : LaneRays<L, OctreeLanes>(p, f, across, px, c, r),
+        : LaneRays<L, OctreeLanes>(p, f, across, px, c, r, trace_long_ray, false),
           tree(p.lane_octree),
           skewed(Flags && p.options.accel == HSO_ACCEL_HALF_SKEWED),
-          exact(!Flags || p.options.exact) {}
-
-    HSO_INLINE void start(int j, const LeapRay &leap) {
-        const int32_t own[kOwnState] = {int32_t(this->rs.top), 0, 0, -1};
-        restore(j, own, leap);
+          exact(!Flags || p.options.exact) {
+        this->own_start[kLevel] = int32_t(p.setup.top);   // OctreeRuns' start
+        this->own_start[kSkippedInterval] = -1;
     }
 
-    HSO_INLINE void save(int j, int32_t own[kOwnState]) const {
-        own[0] = level[j];
-        own[1] = shifts_down[j];
-        own[2] = shifts_up[j];
-        own[3] = skipped_interval[j];
-    }
-
-    HSO_INLINE void restore(int j, const int32_t own[kOwnState], const LeapRay &leap) {
-        for (int a = 0; a < 3; ++a) {
-            inv_abs_dir[a][j] = leap.inv_abs_dir[a];
-            never[a][j] = leap.never[a];
-            sign[a][j] = leap.sign[a];
-            upper[a][j] = leap.upper[a];
-        }
-        inv_max_abs[j] = leap.inv_max_abs;
-        level[j] = own[0];
-        shifts_down[j] = own[1];
-        shifts_up[j] = own[2];
-        skipped_interval[j] = own[3];
-    }
-
-    HSO_INLINE void trace_scalar(LaneRay &lr, WorkerCounters &counters) {
-        trace_octree_scalar(this->rs, lr.ray, lr.acc, this->integrate, counters, skewed, exact);
-    }
-
-    HSO_INLINE void add_counters(const int32_t own[kOwnState]) {
-        this->totals.shifts_down += uint64_t(own[1]);
-        this->totals.shifts_up += uint64_t(own[2]);
+    // A ray too long for the lanes: the scalar traversal, on the same octree with the same leaps.
+    static void trace_long_ray(const PreparedRender &p, LaneRay &lr, IntegrateRun integrate, WorkerCounters &counters) {
+        trace_octree_scalar(p.setup, lr.ray, lr.acc, integrate, counters, p.options.accel == HSO_ACCEL_HALF_SKEWED,
+                            p.options.exact);
     }
 
     // The C (or H) node of the octant at `lv` whose index per axis is (i, j, kk): true if the
@@ -102,12 +74,9 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Flags>> {
             for (int32_t v = 0; v < this->rs.visible_intervals; ++v)
                 empty = empty & ((hi < L::seti(this->rs.visible_lo[v])) | (lo > L::seti(this->rs.visible_hi[v])));
         } else if (this->rs.projection == Projection::Composite) {
-            const I word = L::gather(bits, shift_right_logical(key, 5) * L::seti(4));
-            empty = (shift_right_logical(word, key & L::seti(31)) & L::seti(1)) == L::seti(1);
-        } else {  // MIP: hi <= bound; MinIP: lo >= bound, as 255 - lo <= 255 - bound
-            const bool maximum = this->rs.projection == Projection::Maximum;
-            const I bin = maximum ? shift_right_logical(key, 8) : L::seti(255) - (key & L::seti(0xff));
-            empty = !(bin > limit);
+            empty = transparent_key<L>(bits, key);
+        } else {
+            empty = beaten_key<L>(this->rs.projection == Projection::Maximum, key, limit);
         }
         return active & empty;
     }
@@ -118,36 +87,29 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Flags>> {
         return this->rs.projection == Projection::Minimum ? L::seti(255) - bound : bound;
     }
 
-    // octant_reach<true>(): the ray's exit from the octant whose first cells are `first`.
-    HSO_INLINE F exact_reach(int o, const F p[3], const I first[3], I width) const {
-        F t = L::set(__builtin_inff());
-        for (int a = 0; a < 3; ++a) {
-            const I face = first[a] + width * L::loadi(upper[a] + o);
-            const M low = face < L::seti(1), high = face > L::seti(this->rs.volume.dim[a] - 1);
-            const F at = select(low, L::set(-kFarFace), select(high, L::set(kFarFace), to_float(face)));
-            const F gap = (at - p[a]) * L::load(sign[a] + o) - L::set(this->rs.margin);
-            const F ta = max(gap, L::set(0.0f)) * L::load(inv_abs_dir[a] + o) + L::load(never[a] + o);
-            t = min(ta, t);
-        }
-        return t;
+    // The lanes' leap geometry, for the lane bodies of leap.h.
+    HSO_INLINE LeapAxes axes(int o) const {
+        return LeapAxes{this->inv_abs_dir[0] + o, this->never[0] + o, this->sign[0] + o, this->upper[0] + o, N};
     }
 
-    // octant_reach<false>(): the paper's template.
-    HSO_INLINE F template_reach(int o, M active, const I c[3], const I first[3], I lv) const {
+    HSO_INLINE F exact_reach_of(int o, const F p[3], const I first[3], I width) const {
+        return exact_reach<L>(axes(o), this->rs.volume.dim, this->rs.margin, p, first, width);
+    }
+
+    // The paper's template: the three distances gathered from the level's template.
+    HSO_INLINE F template_reach_of(int o, M active, const I c[3], const I first[3], I lv) const {
         const I base = zero_outside(active, L::lookup16(tree.template_offset, lv - L::seti(1)));
-        I d;
+        I d[3];
         for (int a = 0; a < 3; ++a) {
             const I off = base + (c[a] - first[a]) * L::seti(2);
-            const I da = L::gather(tree.templates, zero_outside(active, off)) & L::seti(0xffff);
-            d = a == 0 ? da : min(da, d);
+            d[a] = L::gather(tree.templates, zero_outside(active, off)) & L::seti(0xffff);
         }
-        const F reach = to_float(d) * L::set(0.1f) - L::set(this->rs.margin);
-        return select(reach > L::set(0.0f), reach * L::load(inv_max_abs + o), L::set(0.0f));
+        return template_reach<L>(d, this->rs.margin, L::load(this->inv_max_abs + o));
     }
 
     HSO_INLINE F reach_of(int o, M active, const F p[3], const I c[3], const I first[3], I lv) const {
-        if (!Flags || exact) return exact_reach(o, p, first, shift_left(L::seti(1), lv));
-        return template_reach(o, active, c, first, lv);
+        if (!Flags || exact) return exact_reach_of(o, p, first, shift_left(L::seti(1), lv));
+        return template_reach_of(o, active, c, first, lv);
     }
 
     // One step of every live lane of the group at lane o. Returns false when none has a ray.
@@ -155,8 +117,8 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Flags>> {
         using B = LaneRays<L, OctreeLanes>;
         int32_t *k = B::k + o, *alive = B::alive + o, *begin = B::begin + o, *visits = B::visits + o,
                 *leaps = B::leaps + o, *count = B::count + o, *run_end = B::run_end + o;
-        int32_t *level = this->level + o, *shifts_down = this->shifts_down + o, *shifts_up = this->shifts_up + o,
-                *skipped_interval = this->skipped_interval + o;
+        int32_t *level = this->own[kLevel] + o, *shifts_down = this->own[kShiftsDown] + o,
+                *shifts_up = this->own[kShiftsUp] + o, *skipped_interval = this->own[kSkippedInterval] + o;
         float *pending = B::pending + o;
         const M alive_m = L::loadi(alive) == L::seti(1);
         if (bits(alive_m) == 0) return false;
@@ -199,12 +161,12 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Flags>> {
         }
         // Both exits, out of the lane's C octant and out of its leaf, depend only on the point:
         // computed whatever the node says, they overlap the gather's latency.
-        const F leaf_reach = exact_reach(o, p, leaf_first, L::seti(2));
+        const F leaf_reach = exact_reach_of(o, p, leaf_first, L::seti(2));
         F reach = L::set(-1.0f);
         if (!Flags || exact) {
-            reach = select(c_empty, exact_reach(o, p, first, shift_left(one, lv)), reach);
+            reach = select(c_empty, exact_reach_of(o, p, first, shift_left(one, lv)), reach);
         } else if (bits(c_empty)) {
-            reach = select(c_empty, template_reach(o, c_empty, c, first, lv), reach);
+            reach = select(c_empty, template_reach_of(o, c_empty, c, first, lv), reach);
         }
         if (Flags && skewed) {
             const I half = shift_left(one, lv - one);
@@ -257,7 +219,7 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Flags>> {
         if (bits(advance)) {
             F t = select(leaping, pend, reach);
             t = select(leaf, leaf_reach, t);
-            const I n = this->leap_points_lanes(t, kk, cnt);
+            const I n = leap_points<L>(t, L::set(1.0f / this->rs.step), kk, cnt);
             lps = increment_where(leap_now, lps);
             if (this->rs.resume == HSO_RESUME_TOP) {
                 sup = add_where(advance, sup, top - lv);
