@@ -51,17 +51,4 @@ HSO_INLINE void start_extreme(const ExtremeSetup &x, const Classifier &cl, bool 
     settle_extreme(x, cl, maximum, acc);
 }
 
-// A sample clamped to [lo, hi] (a NaN becomes the end that never wins: lo for MIP, hi for
-// MinIP) and put on the grid, down for MIP, up for MinIP. The SIMD levels do the same selects.
-HSO_INLINE float project_sample(const ExtremeSetup &x, bool maximum, float s) {
-    if (maximum) {
-        float c = s > x.lo ? s : x.lo;
-        c = c < x.hi ? c : x.hi;
-        return __builtin_floorf(c * x.inv_grid) * x.grid;
-    }
-    float c = s < x.hi ? s : x.hi;
-    c = c > x.lo ? c : x.lo;
-    return __builtin_ceilf(c * x.inv_grid) * x.grid;
-}
-
 }  // namespace hso

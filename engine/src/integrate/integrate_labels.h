@@ -3,12 +3,13 @@
 // of its nearest voxel (never a blend of labels), which selects one baked table row as it is, or
 // nothing when the value is no label of the table; shading lights the point by the gradient of
 // its own label's indicator field [voxel == label], so the boundary between any two labels is
-// lit. Kept apart from integrate_run so the scalar compositing loop stays as it is.
+// lit. A mode of its own (integrate_skeleton.h), so the plain compositing loop stays as it is.
 //
-// The SIMD levels compute the lattice positions, the nearest voxel's index and the shading
-// (indicator blends, gradient, headlight) on W lanes with the scalar reference's float
-// operations in its order, look the labels up lane by lane and composite the visible lanes one
-// after the other, so every level gives the reference's bits and counts exactly its samples.
+// Every level, the scalar reference at W = 1 included, computes the lattice positions, the
+// nearest voxel's index and the shading (indicator blends, gradient, headlight) on its lanes
+// with the same float operations in the same order, looks the labels up lane by lane and
+// composites the visible lanes one after the other, so every level gives the reference's bits
+// and counts exactly its samples.
 #pragma once
 
 #include <cstdint>
@@ -17,14 +18,6 @@
 #include "setup/kernel_types.h"
 
 namespace hso {
-
-// Nearest voxel index on one axis: round half up of p, clamped to [0, dim - 1]. f = p - c0 is
-// exact (c0 <= p < c0 + 1, or f clamped to 0 below the first voxel), so f >= 1/2 is exactly
-// p >= c0 + 1/2; the voxel is one of the two filter_axis blends.
-HSO_INLINE int32_t nearest_index(float p, int32_t dim) {
-    const FilterAxis a = filter_axis(p, dim);
-    return a.f >= 0.5f ? a.c1 : a.c0;
-}
 
 // The label of voxel value v, or -1 when v is no entry of an n-entry table (float: not a whole
 // number in [0, n), NaN and infinities included).
@@ -38,59 +31,9 @@ HSO_INLINE int32_t label_of(T v, int32_t n) {
     }
 }
 
-// The trilinear blend at p of the indicator field [voxel == label] (volume.h, blend_trilinear).
-template <class T>
-HSO_INLINE float indicator_trilinear(const VolumeView &v, const float p[3], int32_t label) {
-    return blend_trilinear<T>(v, p, [label](T value) { return label_of<T>(value, label + 1) == label ? 1.0f : 0.0f; });
-}
-
-// Classifies, shades and composites lattice point p whose nearest voxel holds `label` (>= 0).
-// Shaded if `shade`. True when the ray is terminated.
-template <class T>
-HSO_INLINE bool composite_label(const RenderSetup &rs, const Ray &ray, const float p[3], int32_t label,
-                                RayAccum &acc, bool shade) {
-    const float *row = rs.classifier.rows + kTableRowFloats * uint32_t(label);
-    const float alpha = row[3];
-    if (alpha == 0.0f) return false;
-    float c[3] = {row[0], row[1], row[2]};
-    if (shade) {
-        float g[3];
-        for (int a = 0; a < 3; ++a) {
-            float q0[3] = {p[0], p[1], p[2]}, q1[3] = {p[0], p[1], p[2]};
-            q0[a] -= 1.0f;
-            q1[a] += 1.0f;
-            g[a] = (indicator_trilinear<T>(rs.volume, q1, label) - indicator_trilinear<T>(rs.volume, q0, label)) *
-                   rs.gradient_scale[a];
-        }
-        float specular;
-        const float k = headlight(ray.view, g, &specular);
-        for (int i = 0; i < 3; ++i) c[i] = lit(c[i], k, specular);
-    }
-    return composite(rs, c, alpha, acc);
-}
-
-template <class T>
-HSO_INLINE bool integrate_labels_scalar(const RenderSetup &rs, const Ray &ray, Run run, RayAccum &acc,
-                                        WorkerCounters &counters, int64_t *stop) {
-    const bool shade = rs.shade;
-    const VolumeView &v = rs.volume;
-    const int32_t n = rs.classifier.last + 1;
-    for (int64_t k = run.begin; k < run.end; ++k) {
-        float p[3];
-        lattice_position(ray, k, rs.step, p);
-        ++counters.samples;
-        const int32_t label = label_of<T>(
-            v.row_at<T>(nearest_index(p[1], v.dim[1]), nearest_index(p[2], v.dim[2]))[nearest_index(p[0], v.dim[0])], n);
-        if (label >= 0 && composite_label<T>(rs, ray, p, label, acc, shade)) {
-            *stop = k;
-            return true;
-        }
-    }
-    return false;
-}
-
-// indicator_trilinear for W lanes, each lane with its own label (as int32 and as float): the
-// corners as sample_lanes reads them one at a time, compared, and blended in its order.
+// The trilinear blend of the indicator field [voxel == label] (volume.h, blend_trilinear) at W
+// points, each lane with its own label (as int32 and as float): the corners as sample_lanes
+// reads them one at a time, compared, and blended in its order.
 template <class L, class T>
 HSO_INLINE typename L::F indicator_lanes(const VolumeView &v, typename L::F px, typename L::F py, typename L::F pz,
                                          typename L::I label, typename L::F label_f) {
@@ -116,83 +59,87 @@ HSO_INLINE typename L::F indicator_lanes(const VolumeView &v, typename L::F px, 
     return lerp_lanes<L>(lerp_lanes<L>(a, b, y.f), lerp_lanes<L>(c, d, y.f), z.f);
 }
 
+// The mode of label tables (integrate_skeleton.h): the lattice positions, the nearest voxel's
+// index (round half up, clamped: one of the two filter_axis voxels) and the shading on W lanes,
+// the labels looked up lane by lane.
 template <class L, class T>
-HSO_INLINE bool integrate_labels_lanes(const RenderSetup &rs, const Ray &ray, Run run, RayAccum &acc,
-                                       WorkerCounters &counters, int64_t *stop) {
-    const bool shade = rs.shade;  // tested once per W points with a visible one
+struct Labels {
+    static constexpr IntegratorKind kKind = IntegratorKind::Labels;
+    static constexpr int kStopOffset = 0;
+    static constexpr int W = L::W;
+    using Voxel = T;
     using F = typename L::F;
-    constexpr int W = L::W;
-    const VolumeView &v = rs.volume;
-    const int32_t n = rs.classifier.last + 1;
-    const F step = L::set(rs.step), half = L::set(0.5f);
-    for (int64_t k = run.begin; k < run.end; k += W) {
-        const int lanes = run.end - k < W ? int(run.end - k) : W;
-        const F t = to_float(L::seti(int32_t(k)) + L::iota()) * step;  // lattice_position()
-        F p[3];
+    const RenderSetup &rs;
+    const Ray &ray;
+    RayAccum &acc;
+    alignas(64) int32_t label[W];
+    F rgb[3], alpha;
+
+    HSO_INLINE Labels(const RenderSetup &s, const Ray &r, RayAccum &a) : rs(s), ray(r), acc(a) {}
+    HSO_INLINE bool start(Run run, int64_t *first, int64_t *end) const {
+        *first = run.begin;
+        *end = run.end;
+        return true;
+    }
+
+    HSO_INLINE uint32_t classify(int64_t, const F p[3], uint32_t in) {
+        const VolumeView &v = rs.volume;
+        const int32_t n = rs.classifier.last + 1;
         alignas(64) int32_t index[3][W];
         for (int a = 0; a < 3; ++a) {
-            p[a] = L::set(ray.entry[a]) + L::set(ray.dir[a]) * t;
-            const AxisLanes<L> axis = axis_lanes<L>(p[a], v.dim[a]);  // nearest_index()
-            L::storei(index[a], axis.c0 + select(axis.f >= half, axis.step_up, L::seti(0)));
+            const AxisLanes<L> axis = axis_lanes<L>(p[a], v.dim[a]);
+            L::storei(index[a], axis.c0 + select(axis.f >= L::set(0.5f), axis.step_up, L::seti(0)));
         }
-        alignas(64) int32_t label[W];
         uint32_t live = 0;
-        for (int j = lanes; j < W; ++j) label[j] = -1;  // past the run: never composited
-        for (int j = 0; j < lanes; ++j) {
+        for (int j = 0; j < W; ++j) {
+            label[j] = -1;  // past the run, or no label: never composited
+            if (!(in >> j & 1)) continue;
             label[j] = label_of<T>(v.row_at<T>(index[1][j], index[2][j])[index[0][j]], n);
             if (label[j] >= 0 && rs.classifier.rows[kTableRowFloats * uint32_t(label[j]) + 3] != 0.0f)
                 live |= uint32_t(1) << j;
         }
-        if (live) {
-            // The rows of the visible lanes (others stay 0 and are not composited).
-            alignas(64) float colour[4][W] = {};
-            for (uint32_t m = live; m; m &= m - 1) {
-                const int j = __builtin_ctz(m);
-                const float *row = rs.classifier.rows + kTableRowFloats * uint32_t(label[j]);
-                for (int c = 0; c < 4; ++c) colour[c][j] = row[c];
-            }
-            typename L::F rgb[3] = {L::load(colour[0]), L::load(colour[1]), L::load(colour[2])};
-            if (shade) {  // composite_label's shading, on all lanes
-                const typename L::I li = L::loadi(label);
-                const F lf = to_float(li);
-                F g[3];
-                for (int a = 0; a < 3; ++a) {
-                    F q0[3] = {p[0], p[1], p[2]}, q1[3] = {p[0], p[1], p[2]};
-                    q0[a] = q0[a] - L::set(1.0f);
-                    q1[a] = q1[a] + L::set(1.0f);
-                    g[a] = (indicator_lanes<L, T>(v, q1[0], q1[1], q1[2], li, lf) -
-                            indicator_lanes<L, T>(v, q0[0], q0[1], q0[2], li, lf)) *
-                           L::set(rs.gradient_scale[a]);
-                }
-                F k, specular;
-                headlight_lanes<L>(RayView<L>(ray).v, g, &k, &specular);
-                light_lanes<L>(k, specular, rgb);
-            }
-            const int j = composite_lanes<L>(rs, rgb, L::load(colour[3]), live, acc);
-            if (j >= 0) {
-                counters.samples += uint64_t(j + 1);
-                *stop = k + j;
-                return true;
-            }
+        if (live == 0) return 0;
+        // The rows of the visible lanes (others stay 0 and are not composited).
+        alignas(64) float colour[4][W] = {};
+        for (uint32_t m = live; m; m &= m - 1) {
+            const int j = __builtin_ctz(m);
+            const float *row = rs.classifier.rows + kTableRowFloats * uint32_t(label[j]);
+            for (int c = 0; c < 4; ++c) colour[c][j] = row[c];
         }
-        counters.samples += uint64_t(lanes);
+        for (int c = 0; c < 3; ++c) rgb[c] = L::load(colour[c]);
+        alpha = L::load(colour[3]);
+        return live;
     }
-    return false;
-}
+
+    // Each point lit by the gradient of its own label's indicator field.
+    HSO_INLINE void shade(const F p[3], uint32_t) {
+        if (!rs.shade) return;
+        const typename L::I li = L::loadi(label);
+        const F lf = to_float(li);
+        F g[3];
+        for (int a = 0; a < 3; ++a) {
+            F q0[3] = {p[0], p[1], p[2]}, q1[3] = {p[0], p[1], p[2]};
+            q0[a] = q0[a] - L::set(1.0f);
+            q1[a] = q1[a] + L::set(1.0f);
+            g[a] = (indicator_lanes<L, T>(rs.volume, q1[0], q1[1], q1[2], li, lf) -
+                    indicator_lanes<L, T>(rs.volume, q0[0], q0[1], q0[2], li, lf)) *
+                   L::set(rs.gradient_scale[a]);
+        }
+        F k, specular;
+        headlight_lanes<L>(RayView<L>(ray).v, g, &k, &specular);
+        light_lanes<L>(k, specular, rgb);
+    }
+
+    HSO_INLINE int composite(uint32_t live) { return composite_lanes<L>(rs, rgb, alpha, live, acc); }
+    HSO_INLINE void finish(int64_t) const {}
+};
 
 // integrate_run() for label tables, shaded if rs.shade. Called through the kernel table
 // (kernel.h), once per run.
 template <class L, class T>
 bool integrate_labels(const RenderSetup &rs, const Ray &ray, Run run, RayAccum &acc, WorkerCounters &counters,
                       int64_t *stop) {
-    if constexpr (L::W > 1) {
-        if (run.end <= kMaxLaneIndex) return integrate_labels_lanes<L, T>(rs, ray, run, acc, counters, stop);
-        // Longer rays borrow the scalar kernel's copy (the same bits), as integrate_extreme does.
-        return scalar_integrator(IntegratorKind::Labels, voxel_kind_of<T>(), 0)(
-            rs, ray, run, acc, counters, stop);
-    } else {
-        return integrate_labels_scalar<T>(rs, ray, run, acc, counters, stop);
-    }
+    return integrate_or_borrow<L, Labels<L, T>>(rs, ray, run, acc, counters, stop);
 }
 
 }  // namespace hso

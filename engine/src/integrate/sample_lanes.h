@@ -1,6 +1,6 @@
-// The trilinear filter of volume.h, W lattice points at a time (the SIMD kernels only; the
-// scalar kernel calls sample_trilinear). Each lane does what sample_trilinear does, operation
-// for operation, so it gets the same bits.
+// The trilinear filter of volume.h, W lattice points at a time (at W = 1, sample_trilinear
+// itself). Each lane does what sample_trilinear does, operation for operation, so it gets the
+// same bits.
 //
 // The voxels a sample blends on the x axis, c0 and c1 = min(c0 + 1, dim - 1), are adjacent in
 // memory, so one load fetches the pair: four loads a sample instead of eight. In the last column
@@ -70,8 +70,9 @@ HSO_INLINE typename L::F lerp_lanes(typename L::F a, typename L::F b, typename L
 
 // The 8 corner voxels of W samples one voxel at a time (64-bit addresses), into out[corner][lane]
 // with corner (dx, dy, dz) at dx + 2 dy + 4 dz, each as a Value (int32, or float for float
-// voxels).
-template <class L, class T, class Value>
+// voxels). Rolled: a lane at a time in a loop, for the rare volumes of sample_lanes below, whose
+// unrolled loads would take room in every integrator of every SIMD kernel.
+template <class L, class T, class Value, bool Rolled = false>
 HSO_INLINE void load_corners(const VolumeView &v, const AxisLanes<L> &x, const AxisLanes<L> &y, const AxisLanes<L> &z,
                              Value (*out)[L::W]) {
     constexpr int W = L::W;
@@ -82,13 +83,20 @@ HSO_INLINE void load_corners(const VolumeView &v, const AxisLanes<L> &x, const A
     L::storei(ux, x.step_up);
     L::storei(uy, y.step_up);
     L::storei(uz, z.step_up);
-    for (int j = 0; j < W; ++j)
+    const auto lane = [&](int j) {
         for (int corner = 0; corner < 8; ++corner) {
             const int32_t xi = cx[j] + (corner & 1 ? ux[j] : 0);
             const int32_t yi = cy[j] + (corner & 2 ? uy[j] : 0);
             const int32_t zi = cz[j] + (corner & 4 ? uz[j] : 0);
             out[corner][j] = Value(v.row_at<T>(yi, zi)[xi]);
         }
+    };
+    if constexpr (Rolled) {  // the rare volumes' way: a loop, not 8 W unrolled loads in every integrator
+#pragma GCC unroll 1
+        for (int j = 0; j < W; ++j) lane(j);
+    } else {
+        for (int j = 0; j < W; ++j) lane(j);
+    }
 }
 
 // The trilinear sample at W index-space positions.
@@ -98,6 +106,13 @@ HSO_INLINE typename L::F sample_lanes(const VolumeView &v, const VoxelFetch &fet
     using F = typename L::F;
     using I = typename L::I;
     constexpr int W = L::W;
+    if constexpr (W == 1) {  // one lane: the filter itself (its eight loads need no pairing)
+        float p[3];
+        L::store(&p[0], px);
+        L::store(&p[1], py);
+        L::store(&p[2], pz);
+        return L::set(sample_trilinear<T>(v, p));
+    }
     const AxisLanes<L> x = axis_lanes<L>(px, v.dim[0]);
     const AxisLanes<L> y = axis_lanes<L>(py, v.dim[1]);
     const AxisLanes<L> z = axis_lanes<L>(pz, v.dim[2]);
@@ -128,6 +143,7 @@ HSO_INLINE typename L::F sample_lanes(const VolumeView &v, const VoxelFetch &fet
         } else {
             alignas(64) int32_t offset[4][W], pair[4][W];
             for (int r = 0; r < 4; ++r) L::storei(offset[r], offsets[r]);
+#pragma GCC unroll 1  // rare: a loop, as load_corners' Rolled
             for (int r = 0; r < 4; ++r)
                 for (int j = 0; j < W; ++j) pair[r][j] = int32_t(load_pair<T>(v.voxels + offset[r][j]));
             for (int r = 0; r < 4; ++r) pairs[r] = L::loadi(pair[r]);
@@ -142,7 +158,7 @@ HSO_INLINE typename L::F sample_lanes(const VolumeView &v, const VoxelFetch &fet
     } else {
         // One voxel at a time with 64-bit addresses: rows of one voxel, or volumes of 2 GiB and
         // more.
-        load_corners<L, T>(v, x, y, z, value);
+        load_corners<L, T, int32_t, true>(v, x, y, z, value);
     }
     const auto corner = [&](int i) {
         if constexpr (kFloat) return L::load(fvalue[i]);

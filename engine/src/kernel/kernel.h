@@ -13,12 +13,10 @@ namespace hso {
 struct Kernel {
     hso_simd level;
     uint32_t lanes;
-    // Along one ray, [type]: each reads RenderSetup::shade (once per run, or per visible sample
-    // where that measured neutral), so no entry is compiled twice for shading.
-    IntegrateRun integrate[uint32_t(VoxelKind::Count)];
-    IntegrateRun integrate_segments[uint32_t(VoxelKind::Count)];     // pre-integrated
-    IntegrateRun integrate_extreme[uint32_t(VoxelKind::Count)][2];   // projections, [type][MinIP]
-    IntegrateRun integrate_labels[uint32_t(VoxelKind::Count)];       // label tables
+    // Along one ray, [kind][type]: each reads RenderSetup::shade (once per run, or per visible
+    // sample where that measured neutral) and the projection, so no entry is compiled twice for
+    // either.
+    IntegrateRun integrate[uint32_t(IntegratorKind::Count)][uint32_t(VoxelKind::Count)];
     // Across rays, [type][shade]: the shaded batch is another loop (lanes wait to be shaded).
     IntegrateBatch integrate_batch[uint32_t(VoxelKind::Count)][2];
     LaneTile octree;         // either octree, either leap (PreparedRender::options); nullptr: the scalar traversal

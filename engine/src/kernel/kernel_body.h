@@ -22,11 +22,10 @@ namespace hso {
 template <class L, class T>
 constexpr void add_voxel_type(Kernel &k) {
     constexpr uint32_t t = uint32_t(voxel_kind_of<T>());
-    k.integrate[t] = integrate_run<L, T>;
-    k.integrate_segments[t] = integrate_segments<L, T>;
-    k.integrate_labels[t] = integrate_labels<L, T>;
-    k.integrate_extreme[t][0] = integrate_extreme<L, T, true>;
-    k.integrate_extreme[t][1] = integrate_extreme<L, T, false>;
+    k.integrate[uint32_t(IntegratorKind::Points)][t] = integrate_run<L, T>;
+    k.integrate[uint32_t(IntegratorKind::Segments)][t] = integrate_segments<L, T>;
+    k.integrate[uint32_t(IntegratorKind::Extreme)][t] = integrate_extreme<L, T>;
+    k.integrate[uint32_t(IntegratorKind::Labels)][t] = integrate_labels<L, T>;
     if constexpr (L::W > 1) {
         k.integrate_batch[t][0] = integrate_batch<L, T, false>;
         k.integrate_batch[t][1] = integrate_batch<L, T, true>;

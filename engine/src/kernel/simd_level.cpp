@@ -30,15 +30,8 @@ const Kernel *kernel_for(hso_simd level) {
     }
 }
 
-IntegrateRun scalar_integrator(IntegratorKind kind, VoxelKind type, uint32_t variant) {
-    const Kernel &k = kScalarKernel;
-    switch (kind) {
-        case IntegratorKind::Points: return k.integrate[uint32_t(type)];
-        case IntegratorKind::Segments: return k.integrate_segments[uint32_t(type)];
-        case IntegratorKind::Extreme: return k.integrate_extreme[uint32_t(type)][variant];
-        case IntegratorKind::Labels: return k.integrate_labels[uint32_t(type)];
-    }
-    return nullptr;
+IntegrateRun scalar_integrator(IntegratorKind kind, VoxelKind type) {
+    return kScalarKernel.integrate[uint32_t(kind)][uint32_t(type)];
 }
 
 namespace {

@@ -74,16 +74,13 @@ RenderPlan plan_render(const Engine &e, const RenderOptions &o) {
     p.lanes = lanes_for(e, p.traversal);
     const Kernel &k = *e.kernel;
     const uint32_t type = uint32_t(voxel_kind(e));
-    if (o.projection != Projection::Composite)
-        p.integrate = k.integrate_extreme[type][o.projection == Projection::Minimum];
-    else if (o.labels)
-        p.integrate = k.integrate_labels[type];
-    else if (o.preintegrate)
-        p.integrate = k.integrate_segments[type];
-    else {  // plain classification: the only integrator with a batch across rays
-        p.integrate = k.integrate[type];
+    const IntegratorKind kind = o.projection != Projection::Composite ? IntegratorKind::Extreme
+                                : o.labels                             ? IntegratorKind::Labels
+                                : o.preintegrate                       ? IntegratorKind::Segments
+                                                                       : IntegratorKind::Points;
+    p.integrate = k.integrate[uint32_t(kind)][type];
+    if (kind == IntegratorKind::Points)  // plain classification: the only integrator with a batch across rays
         p.across = k.integrate_batch[type][o.shade];
-    }
     return p;
 }
 

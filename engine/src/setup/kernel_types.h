@@ -37,14 +37,22 @@ struct RayBatch;
 // W rays at once, one per lane (plain classification at the SIMD levels; nullptr elsewhere).
 using IntegrateBatch = void (*)(const RenderSetup &rs, RayBatch &batch);
 
-// The integrators of a kernel table (kernel/kernel.h), by row.
-enum class IntegratorKind : uint32_t { Points, Segments, Extreme, Labels };
+// The integrators of a kernel table (kernel/kernel.h), by row: the modes of the integrator
+// skeleton (integrate/integrate_skeleton.h), each read once per run whatever it tests at run
+// time (shading, MIP or MinIP).
+enum class IntegratorKind : uint32_t {
+    Points,     // plain classification (integrate.h)
+    Segments,   // pre-integrated (integrate_segments.h)
+    Extreme,    // MIP and MinIP (integrate_extreme.h)
+    Labels,     // label tables (integrate_labels.h)
+    Count
+};
 
-// The scalar kernel's integrator of `kind` for voxel type `type` and `variant` (MinIP for
-// projections, else 0). The SIMD integrators hand it the runs too long for
-// their lanes (the same bits), so no scalar copy of an integrator is compiled with their
-// instruction set (kernel_isolation). Defined with the tables (kernel/simd_level.cpp).
-IntegrateRun scalar_integrator(IntegratorKind kind, VoxelKind type, uint32_t variant);
+// The scalar kernel's integrator of `kind` for voxel type `type`. The SIMD integrators hand it
+// the runs too long for their lanes (the same bits), so no scalar copy of an integrator is
+// compiled with their instruction set (kernel_isolation). Defined with the tables
+// (kernel/simd_level.cpp).
+IntegrateRun scalar_integrator(IntegratorKind kind, VoxelKind type);
 
 // The scalar octree traversal (traverse_octree.h, either octree and leap rule, projections
 // included) of one ray, for the rays too long for the SIMD traversals' 32-bit lanes: rare, so one
