@@ -71,12 +71,14 @@ hso_add_test_per_simd_level(oracle hso_oracle_tests LABELS threads)
 # 402,138 at issue 9's SIMD kernels; 547,124 with pre-integration; 720,329 at 0.5.0 (float32
 # voxels, MIP/MinIP, clipping); 789,579 with label maps; 830,168 with shading and blending lane
 # by lane; 765,771 with runs sampled across rays (issue 25); 581,985 with shading, half-skewed
-# and the leap rule read at run time and one scalar copy of the rare long-ray paths (issue 26,
-# README "Library size"): the figures below (sums: all three 581,985; -DHSO_SIMD_LEVELS=avx2
-# 383,297; scalar only 203,341). Only Release builds without sanitizers are comparable.
-set(hso_text_common 213575)    # measured 203,405: kernel_scalar.cpp.o 66,330, the rest 137,075
-set(hso_text_avx2 188920)      # measured kernel_avx2.cpp.o 179,924
-set(hso_text_avx512 208589)    # measured kernel_avx512.cpp.o 198,656
+# and the leap rule read at run time and one scalar copy of the rare long-ray paths (issue 26);
+# 534,171 with one integrator skeleton, MinIP as the MIP of negated samples and the rare voxel
+# loads rolled (issue 26, README "Library size"): the figures below (sums: all three 534,171;
+# -DHSO_SIMD_LEVELS=avx2 361,114; scalar only 196,314). Only Release builds without sanitizers
+# are comparable.
+set(hso_text_common 206130)    # measured 196,314: kernel_scalar.cpp.o 59,497, the rest 136,817
+set(hso_text_avx2 173040)      # measured kernel_avx2.cpp.o 164,800
+set(hso_text_avx512 181710)    # measured kernel_avx512.cpp.o 173,057
 set(hso_text_budget ${hso_text_common})
 foreach(level IN LISTS HSO_BUILT_SIMD_LEVELS)
   math(EXPR hso_text_budget "${hso_text_budget} + ${hso_text_${level}}")

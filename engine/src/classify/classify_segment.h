@@ -32,31 +32,13 @@ struct SegmentClassifier {
     const float *rows;    // kSegmentEntryFloats per entry, n * n entries
     int32_t n;            // grid nodes, 2 .. kSegmentNodes
     float last_f;         // float(n - 1)
-    float lo, scale;      // grid position = (s - lo) * scale
+    float lo, scale;      // grid position = (s - lo) * scale, clamped to [0, n - 1]; its cell: 0 .. n - 2
     // Visible nodes below node m (m = 0 .. n). Rows between nodes first .. last are all zero
     // when none of those nodes is visible.
     const uint32_t *node_prefix;
 
     HSO_INLINE bool nodes_transparent(int32_t first, int32_t last) const {
         return node_prefix[last + 1] == node_prefix[first];
-    }
-
-    // The grid cell a scalar falls in (0 .. n - 2) and the blend weight in it (0 .. 1).
-    HSO_INLINE int32_t position(float s, float *f) const {
-        float u = (s - lo) * scale;
-        u = u > 0.0f ? u : 0.0f;
-        u = u < last_f ? u : last_f;
-        int32_t i = int32_t(u);
-        i = i < n - 2 ? i : n - 2;
-        *f = u - float(i);
-        return i;
-    }
-
-    // Colour (not premultiplied) and opacity of the segment from scalar `front` to `back`.
-    HSO_INLINE void classify(float front, float back, float out[4]) const {
-        float ff, fb;
-        const int32_t i = position(front, &ff), j = position(back, &fb);
-        blend(uint32_t(i) * uint32_t(n) + uint32_t(j), ff, fb, out);
     }
 
     // The blend of entries (i, j) .. (i + 1, j + 1) around `entry` = i * n + j, with the

@@ -75,7 +75,7 @@ struct Segments {
         back = sample_lanes<L, T>(rs.volume, rs.fetch, p[0], p[1], p[2]);
         const uint32_t valid = q > first ? in : in & ~uint32_t(1);  // segment q + j - 1 in [first, last)
         const typename L::M valid_lanes = L::mask_of(valid);
-        // SegmentClassifier::position() of both ends, lane by lane.
+        // Both ends' grid cells (0 .. n - 2) and weights in them, lane by lane.
         F u[2] = {(L::shift_in(before, back) - L::set(sc.lo)) * L::set(sc.scale), (back - L::set(sc.lo)) * L::set(sc.scale)};
         I cell[2];
         F w[2];
