@@ -72,13 +72,13 @@ hso_add_test_per_simd_level(oracle hso_oracle_tests LABELS threads)
 # voxels, MIP/MinIP, clipping); 789,579 with label maps; 830,168 with shading and blending lane
 # by lane; 765,771 with runs sampled across rays (issue 25); 581,985 with shading, half-skewed
 # and the leap rule read at run time and one scalar copy of the rare long-ray paths (issue 26);
-# 534,171 with one integrator skeleton, MinIP as the MIP of negated samples and the rare voxel
-# loads rolled (issue 26, README "Library size"): the figures below (sums: all three 534,171;
-# -DHSO_SIMD_LEVELS=avx2 361,114; scalar only 196,314). Only Release builds without sanitizers
+# 533,728 with one integrator skeleton, MinIP as the MIP of negated samples and the rare voxel
+# loads rolled (issue 26, README "Library size"): the figures below (sums: all three 533,728;
+# -DHSO_SIMD_LEVELS=avx2 360,908; scalar only 196,338). Only Release builds without sanitizers
 # are comparable.
-set(hso_text_common 206130)    # measured 196,314: kernel_scalar.cpp.o 59,497, the rest 136,817
-set(hso_text_avx2 173040)      # measured kernel_avx2.cpp.o 164,800
-set(hso_text_avx512 181710)    # measured kernel_avx512.cpp.o 173,057
+set(hso_text_common 206155)    # measured 196,338: kernel_scalar.cpp.o 59,301, the rest 137,037
+set(hso_text_avx2 172800)      # measured kernel_avx2.cpp.o 164,570
+set(hso_text_avx512 181460)    # measured kernel_avx512.cpp.o 172,820
 set(hso_text_budget ${hso_text_common})
 foreach(level IN LISTS HSO_BUILT_SIMD_LEVELS)
   math(EXPR hso_text_budget "${hso_text_budget} + ${hso_text_${level}}")

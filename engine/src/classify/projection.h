@@ -31,6 +31,9 @@ struct ExtremeSetup {
     float grid, inv_grid;  // g and 1 / g, powers of two
     float start;         // a ray's extreme before its first sample: lo (MIP) or hi (MinIP)
     float end;           // the extreme that ends a ray: hi (MIP) or lo (MinIP)
+    // The integrator's view (integrate_extreme.h: a MinIP is the MIP of the negated samples):
+    // sign 1 (MIP) or -1 (MinIP), and the clamp range and `end` times it.
+    float sign, signed_lo, signed_hi, signed_end;
     // below[q]: the largest sample an octant whose highest bin is q can give (MIP);
     // above[q]: the smallest sample an octant whose lowest bin is q can give (MinIP).
     float below[256], above[256];

@@ -42,9 +42,8 @@ struct Extreme {
     uint32_t ends;            // the lanes at the end of the range
 
     HSO_INLINE Extreme(const RenderSetup &s, const Ray &, RayAccum &a)
-        : rs(s), acc(a), maximum(s.projection == Projection::Maximum), sign(maximum ? 1.0f : -1.0f),
-          lo(maximum ? s.extreme.lo : -s.extreme.hi), hi(maximum ? s.extreme.hi : -s.extreme.lo),
-          end(sign * s.extreme.end), e(sign * a.extreme) {}
+        : rs(s), acc(a), maximum(s.projection == Projection::Maximum), sign(s.extreme.sign), lo(s.extreme.signed_lo),
+          hi(s.extreme.signed_hi), end(s.extreme.signed_end), e(sign * a.extreme) {}
     HSO_INLINE bool start(Run run, int64_t *first, int64_t *end_) const {
         *first = run.begin;
         *end_ = run.end;

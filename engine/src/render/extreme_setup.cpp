@@ -41,6 +41,10 @@ void fill_extreme(const Engine &e, bool maximum, ExtremeSetup *x) {
     const auto up = [g](double v) { return float(std::ceil(v / g) * g); };
     x->start = maximum ? down(x->lo) : up(x->hi);
     x->end = maximum ? down(x->hi) : up(x->lo);
+    x->sign = maximum ? 1.0f : -1.0f;
+    x->signed_lo = maximum ? x->lo : -x->hi;
+    x->signed_hi = maximum ? x->hi : -x->lo;
+    x->signed_end = x->sign * x->end;
     for (uint32_t b = 0; b < 256; ++b) {
         x->below[b] = down(q.highest(b) + rounding);
         x->above[b] = up(q.lowest(b) - rounding);
