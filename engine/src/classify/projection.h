@@ -31,6 +31,9 @@ struct ExtremeSetup {
     float grid, inv_grid;  // g and 1 / g, powers of two
     float start;         // a ray's extreme before its first sample: lo (MIP) or hi (MinIP)
     float end;           // the extreme that ends a ray: hi (MIP) or lo (MinIP)
+    // The integrator's view (integrate_extreme.h: a MinIP is the MIP of the negated samples):
+    // sign 1 (MIP) or -1 (MinIP), and the clamp range and `end` times it.
+    float sign, signed_lo, signed_hi, signed_end;
     // below[q]: the largest sample an octant whose highest bin is q can give (MIP);
     // above[q]: the smallest sample an octant whose lowest bin is q can give (MinIP).
     float below[256], above[256];
@@ -49,19 +52,6 @@ void settle_extreme(const ExtremeSetup &x, const Classifier &cl, bool maximum, R
 HSO_INLINE void start_extreme(const ExtremeSetup &x, const Classifier &cl, bool maximum, RayAccum &acc) {
     acc.extreme = x.start;
     settle_extreme(x, cl, maximum, acc);
-}
-
-// A sample clamped to [lo, hi] (a NaN becomes the end that never wins: lo for MIP, hi for
-// MinIP) and put on the grid, down for MIP, up for MinIP. The SIMD levels do the same selects.
-HSO_INLINE float project_sample(const ExtremeSetup &x, bool maximum, float s) {
-    if (maximum) {
-        float c = s > x.lo ? s : x.lo;
-        c = c < x.hi ? c : x.hi;
-        return __builtin_floorf(c * x.inv_grid) * x.grid;
-    }
-    float c = s < x.hi ? s : x.hi;
-    c = c > x.lo ? c : x.lo;
-    return __builtin_ceilf(c * x.inv_grid) * x.grid;
 }
 
 }  // namespace hso
