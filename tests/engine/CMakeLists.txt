@@ -73,12 +73,14 @@ hso_add_test_per_simd_level(oracle hso_oracle_tests LABELS threads)
 # by lane; 765,771 with runs sampled across rays (issue 25); 581,985 with shading, half-skewed
 # and the leap rule read at run time and one scalar copy of the rare long-ray paths (issue 26);
 # 533,728 with one integrator skeleton, MinIP as the MIP of negated samples and the rare voxel
-# loads rolled (issue 26, README "Library size"): the figures below (sums: all three 533,728;
-# -DHSO_SIMD_LEVELS=avx2 360,908; scalar only 196,338). Only Release builds without sanitizers
-# are comparable.
-set(hso_text_common 206155)    # measured 196,338: kernel_scalar.cpp.o 59,301, the rest 137,037
-set(hso_text_avx2 172800)      # measured kernel_avx2.cpp.o 164,570
-set(hso_text_avx512 181460)    # measured kernel_avx512.cpp.o 172,820
+# loads rolled; 497,284 with the traversal twins as one lane body and the scalar traversal's
+# choices as flags; 410,628 with both, label maps one copy per level for every voxel type and
+# the single-lane shading one scalar copy (issue 26, README "Library size"): the figures below
+# (sums: all three 410,628; -DHSO_SIMD_LEVELS=avx2 268,727; scalar only 137,305). Only
+# Release builds without sanitizers are comparable.
+set(hso_text_common 144245)    # measured 137,377: kernel_scalar.cpp.o 52,500, the rest 84,877
+set(hso_text_avx2 137950)      # measured kernel_avx2.cpp.o 131,382
+set(hso_text_avx512 148960)    # measured kernel_avx512.cpp.o 141,869
 set(hso_text_budget ${hso_text_common})
 foreach(level IN LISTS HSO_BUILT_SIMD_LEVELS)
   math(EXPR hso_text_budget "${hso_text_budget} + ${hso_text_${level}}")

@@ -9,17 +9,39 @@
 
 namespace hso {
 
+// Voxel types in table order.
+enum class VoxelKind : uint32_t { Uint8, Uint16, Int16, Float32, Count };
+
+// The table row of voxel type T (for kernels that borrow another level's copy of a function).
+template <class T>
+constexpr VoxelKind voxel_kind_of() {
+    return __is_same(T, float) ? VoxelKind::Float32
+           : sizeof(T) == 1    ? VoxelKind::Uint8
+           : T(-1) < T(0)      ? VoxelKind::Int16
+                               : VoxelKind::Uint16;
+}
+
+// The kind of an hso_voxel_type (never DEFAULT).
+constexpr VoxelKind voxel_kind(hso_voxel_type t) {
+    return t == HSO_VOXEL_UINT16 ? VoxelKind::Uint16
+           : t == HSO_VOXEL_INT16 ? VoxelKind::Int16
+           : t == HSO_VOXEL_FLOAT32 ? VoxelKind::Float32
+                                    : VoxelKind::Uint8;
+}
+
 struct VolumeView {
     alignas(16) int32_t dim[4] = {0, 0, 0, 0};  // [3] pads it for 4-lane loads; never used
     const unsigned char *voxels = nullptr;
     ptrdiff_t row = 0, slice = 0;  // bytes
+    VoxelKind kind = VoxelKind::Uint8;  // the type every kernel entry was chosen by
 
     VolumeView() = default;
     explicit VolumeView(const VolumeConfig &v)
         : dim{int32_t(v.dims[0]), int32_t(v.dims[1]), int32_t(v.dims[2]), 0},
           voxels(v.voxels),
           row(ptrdiff_t(v.row_stride)),
-          slice(ptrdiff_t(v.slice_stride)) {}
+          slice(ptrdiff_t(v.slice_stride)),
+          kind(voxel_kind(v.type)) {}
 
     template <class T>
     const T *row_at(int32_t y, int32_t z) const {

@@ -146,21 +146,32 @@ HSO_INLINE void shade_lanes(const RenderSetup &rs, const typename L::F view[3], 
 // lane by lane; the same time at AVX-512).
 constexpr int kLaneByLaneShading = 1;
 
-// The lanes set in `live` shaded one at a time by shade_lanes at W = 1: at[a][j] is lane j's
-// point, view[a][j] its view, c[a][j] its colour. (Borrowing the scalar kernel's copy instead,
-// one for every level, saved 10.7 KB but took octree_opaque.avx2 from 1188.2 to 1190.3
-// instructions per ray.)
-template <class L, class T>
+// One point shaded by shade_lanes at W = 1: the scalar kernel's entry ShadePoint
+// (kernel_types.h), which every level borrows for the lanes it shades one at a time.
+template <class T>
+void shade_point(const RenderSetup &rs, const float view[3], const float at[3], float rgb[3]) {
+    using S = scalar::Lanes;
+    const S::F p[3] = {S::load(&at[0]), S::load(&at[1]), S::load(&at[2])};
+    const S::F v[3] = {S::load(&view[0]), S::load(&view[1]), S::load(&view[2])};
+    S::F c[3] = {S::load(&rgb[0]), S::load(&rgb[1]), S::load(&rgb[2])};
+    shade_lanes<S, T>(rs, v, p, c);
+    for (int i = 0; i < 3; ++i) S::store(&rgb[i], c[i]);
+}
+
+// The lanes set in `live` shaded one at a time by the scalar kernel's shade_point: at[a][j] is
+// lane j's point, view[a][j] its view, c[a][j] its colour. One copy per level for every voxel
+// type, as the "one out-of-line copy of rare scalar fallbacks" asks: 10.7 KB less than
+// a copy per level and type, for octree_opaque.avx2 1188.2 -> 1190.3 instructions per ray.
+template <class L>
 HSO_NOINLINE void shade_lane_by_lane(const RenderSetup &rs, const float (*view)[L::W], const float (*at)[L::W],
                                      uint32_t live, float (*c)[L::W]) {
-    using S = scalar::Lanes;
+    const ShadePoint shade = scalar_shade_point(rs.volume.kind);
     for (uint32_t m = live; m; m &= m - 1) {
         const int j = __builtin_ctz(m);
-        const S::F p[3] = {S::load(&at[0][j]), S::load(&at[1][j]), S::load(&at[2][j])};
-        const S::F v[3] = {S::load(&view[0][j]), S::load(&view[1][j]), S::load(&view[2][j])};
-        S::F rgb[3] = {S::load(&c[0][j]), S::load(&c[1][j]), S::load(&c[2][j])};
-        shade_lanes<S, T>(rs, v, p, rgb);
-        for (int i = 0; i < 3; ++i) S::store(&c[i][j], rgb[i]);
+        const float p[3] = {at[0][j], at[1][j], at[2][j]}, v[3] = {view[0][j], view[1][j], view[2][j]};
+        float rgb[3] = {c[0][j], c[1][j], c[2][j]};
+        shade(rs, v, p, rgb);
+        for (int i = 0; i < 3; ++i) c[i][j] = rgb[i];
     }
 }
 
@@ -175,7 +186,7 @@ HSO_INLINE void shade_live_lanes(const RenderSetup &rs, const typename L::F view
         L::store(at[a], p[a]);
         L::store(c[a], rgb[a]);
     }
-    shade_lane_by_lane<L, T>(rs, v, at, live, c);
+    shade_lane_by_lane<L>(rs, v, at, live, c);
     for (int a = 0; a < 3; ++a) rgb[a] = L::load(c[a]);
 }
 
@@ -225,7 +236,6 @@ template <class L, class T, bool Shade>
 struct Points {
     static constexpr IntegratorKind kKind = IntegratorKind::Points;
     static constexpr int kStopOffset = 0;
-    using Voxel = T;
     using F = typename L::F;
     const RenderSetup &rs;
     const Ray &ray;

@@ -30,7 +30,6 @@ template <class L, class T>
 struct Extreme {
     static constexpr IntegratorKind kKind = IntegratorKind::Extreme;
     static constexpr int kStopOffset = 0;
-    using Voxel = T;
     using F = typename L::F;
     const RenderSetup &rs;
     RayAccum &acc;

@@ -48,7 +48,6 @@ struct Segments {
     static constexpr IntegratorKind kKind = IntegratorKind::Segments;
     static constexpr int kStopOffset = -1;  // segment k stops the ray at its front, point k
     static constexpr int W = L::W;
-    using Voxel = T;
     using F = typename L::F;
     using I = typename L::I;
     const RenderSetup &rs;

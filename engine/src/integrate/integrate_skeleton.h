@@ -93,7 +93,7 @@ HSO_INLINE bool integrate_or_borrow(const RenderSetup &rs, const Ray &ray, Run r
                                     WorkerCounters &counters, int64_t *stop) {
     if constexpr (L::W > 1) {
         if (run.end > kMaxLaneIndex)
-            return scalar_integrator(Mode::kKind, voxel_kind_of<typename Mode::Voxel>())(
+            return scalar_integrator(Mode::kKind, rs.volume.kind)(
                 rs, ray, run, acc, counters, stop);
     }
     return integrate_with<L, Mode>(rs, ray, run, acc, counters, stop);

@@ -22,6 +22,7 @@ struct Kernel {
     LaneTile octree;         // either octree, either leap (PreparedRender::options); nullptr: the scalar traversal
     LaneTile distance_map;   // nullptr: the scalar traversal
     RowRays rays;
+    ShadePoint shade_point[uint32_t(VoxelKind::Count)];  // the scalar kernel's only
 };
 
 // The kernel of a level, or nullptr if this build has none (the SIMD levels exist on x86-64, and

@@ -25,7 +25,8 @@ constexpr void add_voxel_type(Kernel &k) {
     k.integrate[uint32_t(IntegratorKind::Points)][t] = integrate_run<L, T>;
     k.integrate[uint32_t(IntegratorKind::Segments)][t] = integrate_segments<L, T>;
     k.integrate[uint32_t(IntegratorKind::Extreme)][t] = integrate_extreme<L, T>;
-    k.integrate[uint32_t(IntegratorKind::Labels)][t] = integrate_labels<L, T>;
+    k.integrate[uint32_t(IntegratorKind::Labels)][t] = integrate_labels<L>;  // one copy, any type
+    if constexpr (L::W == 1) k.shade_point[t] = shade_point<T>;
     if constexpr (L::W > 1) {
         k.integrate_batch[t][0] = integrate_batch<L, T, false>;
         k.integrate_batch[t][1] = integrate_batch<L, T, true>;

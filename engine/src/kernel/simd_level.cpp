@@ -34,6 +34,8 @@ IntegrateRun scalar_integrator(IntegratorKind kind, VoxelKind type) {
     return kScalarKernel.integrate[uint32_t(kind)][uint32_t(type)];
 }
 
+ShadePoint scalar_shade_point(VoxelKind type) { return kScalarKernel.shade_point[uint32_t(type)]; }
+
 namespace {
 
 bool available(hso_simd level, const platform::CpuFeatures &cpu) {

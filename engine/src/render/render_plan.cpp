@@ -8,13 +8,6 @@
 namespace hso {
 namespace {
 
-VoxelKind voxel_kind(const Engine &e) {
-    if (e.config.volume.type == HSO_VOXEL_UINT16) return VoxelKind::Uint16;
-    if (e.config.volume.type == HSO_VOXEL_INT16) return VoxelKind::Int16;
-    if (e.config.volume.type == HSO_VOXEL_FLOAT32) return VoxelKind::Float32;
-    return VoxelKind::Uint8;
-}
-
 Traversal traversal_for(const Engine &e, const RenderOptions &o) {
     // The distance map holds the transfer function's transparency, which projections ignore;
     // a projection that leaves the choice to the engine gets the octree where it pays.
@@ -73,7 +66,7 @@ RenderPlan plan_render(const Engine &e, const RenderOptions &o) {
     p.exact = o.exact;
     p.lanes = lanes_for(e, p.traversal);
     const Kernel &k = *e.kernel;
-    const uint32_t type = uint32_t(voxel_kind(e));
+    const uint32_t type = uint32_t(voxel_kind(e.config.volume.type));
     const IntegratorKind kind = o.projection != Projection::Composite ? IntegratorKind::Extreme
                                 : o.labels                             ? IntegratorKind::Labels
                                 : o.preintegrate                       ? IntegratorKind::Segments

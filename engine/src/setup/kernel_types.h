@@ -13,18 +13,6 @@
 
 namespace hso {
 
-// Voxel types in table order.
-enum class VoxelKind : uint32_t { Uint8, Uint16, Int16, Float32, Count };
-
-// The table row of voxel type T (for kernels that borrow another level's copy of a function).
-template <class T>
-constexpr VoxelKind voxel_kind_of() {
-    return __is_same(T, float) ? VoxelKind::Float32
-           : sizeof(T) == 1    ? VoxelKind::Uint8
-           : T(-1) < T(0)      ? VoxelKind::Int16
-                               : VoxelKind::Uint16;
-}
-
 // integrate_run() (integrate.h) of one level and voxel type: samples and composites the points
 // of `run` in order (shaded if rs.shade); true when the ray terminated, with *stop = the
 // terminating point.
@@ -53,6 +41,11 @@ enum class IntegratorKind : uint32_t {
 // compiled with their instruction set (kernel_isolation). Defined with the tables
 // (kernel/simd_level.cpp).
 IntegrateRun scalar_integrator(IntegratorKind kind, VoxelKind type);
+
+// The scalar kernel's shading of one point (integrate.h, shade_point) for voxel type `type`:
+// what the SIMD levels call for a batch with a single visible lane.
+using ShadePoint = void (*)(const RenderSetup &rs, const float view[3], const float p[3], float rgb[3]);
+ShadePoint scalar_shade_point(VoxelKind type);
 
 // The scalar octree traversal (traverse_octree.h, either octree and leap rule, projections
 // included) of one ray, for the rays too long for the SIMD traversals' 32-bit lanes: rare, so one
