@@ -74,13 +74,13 @@ hso_add_test_per_simd_level(oracle hso_oracle_tests LABELS threads)
 # and the leap rule read at run time and one scalar copy of the rare long-ray paths (issue 26);
 # 533,728 with one integrator skeleton, MinIP as the MIP of negated samples and the rare voxel
 # loads rolled; 497,284 with the traversal twins as one lane body and the scalar traversal's
-# choices as flags; 410,628 with both, label maps one copy per level for every voxel type and
+# choices as flags; 411,013 with both, label maps one copy per level for every voxel type and
 # the single-lane shading one scalar copy (issue 26, README "Library size"): the figures below
-# (sums: all three 410,628; -DHSO_SIMD_LEVELS=avx2 268,727; scalar only 137,305). Only
+# (sums: all three 411,013; -DHSO_SIMD_LEVELS=avx2 268,882; scalar only 137,394). Only
 # Release builds without sanitizers are comparable.
-set(hso_text_common 144245)    # measured 137,377: kernel_scalar.cpp.o 52,500, the rest 84,877
-set(hso_text_avx2 137950)      # measured kernel_avx2.cpp.o 131,382
-set(hso_text_avx512 148960)    # measured kernel_avx512.cpp.o 141,869
+set(hso_text_common 144340)    # measured 137,466: kernel_scalar.cpp.o 52,589, the rest 84,877
+set(hso_text_avx2 138020)      # measured kernel_avx2.cpp.o 131,448
+set(hso_text_avx512 149205)    # measured kernel_avx512.cpp.o 142,099
 set(hso_text_budget ${hso_text_common})
 foreach(level IN LISTS HSO_BUILT_SIMD_LEVELS)
   math(EXPR hso_text_budget "${hso_text_budget} + ${hso_text_${level}}")

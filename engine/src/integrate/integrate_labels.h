@@ -47,31 +47,36 @@ HSO_INLINE void load_labels(const VolumeView &v, const int32_t (*index)[L::W], u
 }
 
 // The trilinear blend of the indicator field [voxel == label] (volume.h, blend_trilinear) at W
-// points, each lane with its own label (as a float): the corners as sample_lanes reads them one
-// at a time, compared, and blended in its order. The corners are compared as floats whatever the
-// voxel type: an integer voxel and a label are whole numbers below 2^24, equal exactly when
-// their floats are, and a float voxel is compared as it is (NaN equals no label).
+// points, each lane with its own label (as int32 and as float): the corners as sample_lanes
+// reads them one at a time, compared (integers as int32, float voxels as they are: NaN equals no
+// label), and blended in its order.
 template <class L>
 HSO_INLINE typename L::F indicator_lanes(const VolumeView &v, typename L::F px, typename L::F py, typename L::F pz,
-                                         typename L::F label_f) {
+                                         typename L::I label, typename L::F label_f) {
     using F = typename L::F;
     constexpr int W = L::W;
     const AxisLanes<L> x = axis_lanes<L>(px, v.dim[0]);
     const AxisLanes<L> y = axis_lanes<L>(py, v.dim[1]);
     const AxisLanes<L> z = axis_lanes<L>(pz, v.dim[2]);
-    alignas(64) float value[8][W];
-    switch (v.kind) {
-        case VoxelKind::Uint8: load_corners<L, uint8_t, float, true>(v, x, y, z, value); break;
-        case VoxelKind::Uint16: load_corners<L, uint16_t, float, true>(v, x, y, z, value); break;
-        case VoxelKind::Int16: load_corners<L, int16_t, float, true>(v, x, y, z, value); break;
-        default: load_corners<L, float, float, true>(v, x, y, z, value); break;
-    }
     const F one = L::set(1.0f), zero = L::set(0.0f);
-    const auto is = [&](int i) { return select(!(L::load(value[i]) != label_f), one, zero); };
-    const F a = lerp_lanes<L>(is(0), is(1), x.f);
-    const F b = lerp_lanes<L>(is(2), is(3), x.f);
-    const F c = lerp_lanes<L>(is(4), is(5), x.f);
-    const F d = lerp_lanes<L>(is(6), is(7), x.f);
+    F in[8];
+    if (v.kind == VoxelKind::Float32) {
+        alignas(64) float value[8][W];
+        load_corners<L, float>(v, x, y, z, value);
+        for (int i = 0; i < 8; ++i) in[i] = select(!(L::load(value[i]) != label_f), one, zero);
+    } else {
+        alignas(64) int32_t value[8][W];
+        switch (v.kind) {
+            case VoxelKind::Uint8: load_corners<L, uint8_t>(v, x, y, z, value); break;
+            case VoxelKind::Uint16: load_corners<L, uint16_t>(v, x, y, z, value); break;
+            default: load_corners<L, int16_t>(v, x, y, z, value); break;
+        }
+        for (int i = 0; i < 8; ++i) in[i] = select(L::loadi(value[i]) == label, one, zero);
+    }
+    const F a = lerp_lanes<L>(in[0], in[1], x.f);
+    const F b = lerp_lanes<L>(in[2], in[3], x.f);
+    const F c = lerp_lanes<L>(in[4], in[5], x.f);
+    const F d = lerp_lanes<L>(in[6], in[7], x.f);
     return lerp_lanes<L>(lerp_lanes<L>(a, b, y.f), lerp_lanes<L>(c, d, y.f), z.f);
 }
 
@@ -132,14 +137,15 @@ struct Labels {
     // Each point lit by the gradient of its own label's indicator field.
     HSO_INLINE void shade(const F p[3], uint32_t) {
         if (!rs.shade) return;
-        const F lf = to_float(L::loadi(label));
+        const typename L::I li = L::loadi(label);
+        const F lf = to_float(li);
         F g[3];
         for (int a = 0; a < 3; ++a) {
             F q0[3] = {p[0], p[1], p[2]}, q1[3] = {p[0], p[1], p[2]};
             q0[a] = q0[a] - L::set(1.0f);
             q1[a] = q1[a] + L::set(1.0f);
-            g[a] = (indicator_lanes<L>(rs.volume, q1[0], q1[1], q1[2], lf) -
-                    indicator_lanes<L>(rs.volume, q0[0], q0[1], q0[2], lf)) *
+            g[a] = (indicator_lanes<L>(rs.volume, q1[0], q1[1], q1[2], li, lf) -
+                    indicator_lanes<L>(rs.volume, q0[0], q0[1], q0[2], li, lf)) *
                    L::set(rs.gradient_scale[a]);
         }
         F k, specular;
