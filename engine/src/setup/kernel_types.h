@@ -48,8 +48,9 @@ using ShadePoint = void (*)(const RenderSetup &rs, const float view[3], const fl
 ShadePoint scalar_shade_point(VoxelKind type);
 
 // The scalar octree traversal (traverse_octree.h, either octree and leap rule, projections
-// included) of one ray, for the rays too long for the SIMD traversals' 32-bit lanes: rare, so one
-// copy for every level, compiled with the scalar kernel (kernel/kernel_scalar.cpp).
+// included) of one ray: every ray of a scalar render and of a traversal without lanes, and the
+// rays too long for the SIMD traversals' 32-bit lanes; one copy for every level, compiled with
+// the scalar kernel (kernel/kernel_scalar.cpp).
 void trace_octree_scalar(const RenderSetup &rs, const Ray &ray, RayAccum &acc, IntegrateRun integrate,
                          WorkerCounters &counters, bool skewed, bool exact);
 
