@@ -263,7 +263,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         if (hso_engine_set_transfer_function(engine, &lt) != HSO_OK) finding("a valid label table was refused");
     }
 
-    // Keep an input's work bounded: rays * (chord / step) lattice points at most ~2e5.
+    // Keep an input's work bounded: rays * (chord / step) lattice points at most ~2e4 per render.
+    // An input renders 18 times, and under the fuzz build's coverage instrumentation a float
+    // voxel's lattice point costs ~9 us (the per-lane corner loads, each compare traced): at the
+    // earlier 2e5, one ray through a 14x16x16 float volume took 8.1 s alone and 13 s beside the
+    // other targets, past libFuzzer's 10 s slow-unit report (CI, stop 34;
+    // the seed slow-float-ray). At 2e4 the worst input is ~3.2 s alone.
+    constexpr double kMaxLatticePoints = 2e4;
     double reference = desc.volume.spacing[0], chord2 = 0;
     for (int i = 0; i < 3; ++i) {
         reference = desc.volume.spacing[i] < reference ? desc.volume.spacing[i] : reference;
@@ -271,8 +277,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     }
     const double chord = std::sqrt(chord2) / reference;
     const float step = rd.step == 0.0f ? 0.5f : rd.step;
-    if (std::isfinite(step) && step > 0.0f && double(width) * height * (chord / step + 2.0) > 2e5)
-        rd.step = float(double(width) * height * (chord + 2.0) / 2e5) + 1.0f / 1024.0f;
+    if (std::isfinite(step) && step > 0.0f && double(width) * height * (chord / step + 2.0) > kMaxLatticePoints)
+        rd.step = float(double(width) * height * (chord + 2.0) / kMaxLatticePoints) + 1.0f / 1024.0f;
 
     // ---- the oracle and every variant
     const size_t count = size_t(width) * height * 4;
