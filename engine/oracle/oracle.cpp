@@ -305,7 +305,8 @@ bool stop_at_recorded(const RenderSetup &, const Ray &ray, Run run, RayAccum &, 
 void traverse_lanes_tile(void *raw, uint32_t tile, uint32_t worker) {
     TraversalJob &job = *static_cast<TraversalJob *>(raw);
     t_recorded_stops = job.stops_in;
-    job.lanes(*job.prepared, job.grid.rect(tile), job.pixels, stop_at_recorded, nullptr, job.engine->scratch(worker)->counters);
+    job.lanes(*job.prepared, job.grid.rect(tile), job.pixels, job.engine->tile_rays(worker), stop_at_recorded, nullptr,
+              job.engine->scratch(worker)->counters);
 }
 
 // trace_ray (trace.h) with the integrator replaced by the recorded stop: the same runs, the

@@ -10,6 +10,7 @@
 #include "arena/layout.h"
 #include "base/config.h"
 #include "base/counters.h"
+#include "base/ray.h"
 #include "classify/classify_segment.h"
 #include "octree/octree.h"
 #include "octree/octree_lanes.h"
@@ -77,6 +78,10 @@ struct Engine {
     // A worker's scratch rows for the leaf builder (room for two int32 rows of dims[0]).
     int32_t *build_rows(uint32_t worker) const {
         return reinterpret_cast<int32_t *>(reinterpret_cast<unsigned char *>(scratch(worker)) + layout.build_line);
+    }
+    // A worker's room for the rays of the tile it renders (the traversals across rays).
+    Ray *tile_rays(uint32_t worker) const {
+        return reinterpret_cast<Ray *>(reinterpret_cast<unsigned char *>(scratch(worker)) + layout.tile_rays);
     }
     // A worker's line buffers for the distance transform, layout.edt_line entries each.
     EdtBuffers edt_buffers(uint32_t worker) const {

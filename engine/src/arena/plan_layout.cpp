@@ -111,15 +111,15 @@ hso_status plan_layout(const EngineConfig &cfg, Layout *out) {
     // The ray bounds (counted with the scratch: a render's working memory), then worker
     // scratch: counters, then (with a distance map) the line buffers of the
     // Felzenszwalb-Huttenlocher transform, each long enough for the longest axis plus one, then
-    // the leaf builder's two rows.
+    // the leaf builder's two rows, then the rays of the tile the worker renders.
     mark = p.end;
     l.ray_bounds = p.take(size_t(kBoundTableBytes));
     uint32_t longest = d[0] > d[1] ? d[0] : d[1];
     longest = longest > d[2] ? longest : d[2];
     l.edt_line = cfg.distance_map ? size_t(longest) + 1 : 0;
     l.build_line = sizeof(WorkerScratch) + l.edt_line * kEdtBytesPerEntry;
-    l.worker_stride = (l.build_line + 2 * size_t(d[0]) * sizeof(int32_t) + kArenaAlignment - 1) &
-                      ~(kArenaAlignment - 1);
+    l.tile_rays = (l.build_line + 2 * size_t(d[0]) * sizeof(int32_t) + alignof(Ray) - 1) & ~(alignof(Ray) - 1);
+    l.worker_stride = (l.tile_rays + kTileRays * sizeof(Ray) + kArenaAlignment - 1) & ~(kArenaAlignment - 1);
     l.workers = p.take(cfg.workers, l.worker_stride);
     l.scratch_bytes = p.end - mark + sizeof(JobSystem);
 

@@ -19,6 +19,12 @@ struct Ray {
     int64_t first, end;
 };
 
+// Pixels per side of the square tiles the workers take. The traversals across rays keep a tile's
+// rays in the worker's scratch (64 KiB at 32: too much for a caller's stack), and a larger tile
+// drains its lanes less often (tried 8 / 16 / 32 / 64: docs/DESIGN.md, "Tiles").
+constexpr uint32_t kTileSize = 32;
+constexpr uint32_t kTileRays = kTileSize * kTileSize;
+
 // What a ray has gathered so far: premultiplied colour and opacity, front to back.
 struct RayAccum {
     float rgba[4];

@@ -173,7 +173,7 @@ void render_tile(void *raw, uint32_t tile, uint32_t worker) {
     if (rect.x1 <= reach.x0 || reach.x1 <= rect.x0 || rect.y1 <= reach.y0 || reach.y1 <= rect.y0)
         clear_rect(*job.prepared, rect, job.pixels);
     else if (job.lanes)
-        job.lanes(*job.prepared, rect, job.pixels, job.integrate, job.across, counters);
+        job.lanes(*job.prepared, rect, job.pixels, job.engine->tile_rays(worker), job.integrate, job.across, counters);
     else
         job.trace ? render_rect<false>(job, rect, counters) : render_rect<true>(job, rect, counters);
 }

@@ -54,17 +54,16 @@ ShadePoint scalar_shade_point(VoxelKind type);
 void trace_octree_scalar(const RenderSetup &rs, const Ray &ray, RayAccum &acc, IntegrateRun integrate,
                          WorkerCounters &counters, bool skewed, bool exact);
 
-constexpr uint32_t kTileSize = 16;   // pixels per side of the square tiles the workers take
-
 // Pixels [x0, x1) x [y0, y1) of the image.
 // make_ray() for pixels (x0 + i, y), i = 0 .. n - 1, into out[i] (n <= kTileSize); the SIMD
 // levels compute several at once (ray_lanes.h), bit for bit as make_ray does.
 using RowRays = void (*)(const PreparedRender &pr, uint32_t x0, uint32_t n, uint32_t y, Ray *out);
 
 // A tile of pixels through a traversal that runs many rays at once, one per lane
-// (traverse_octree_lanes.h); `pixels` is the image's first row. With `batch` (not nullptr) the
-// lanes' runs are sampled across rays by it, else one ray at a time by `integrate`.
-using LaneTile = void (*)(const PreparedRender &pr, PixelRect rect, unsigned char *pixels, IntegrateRun integrate,
-                          IntegrateBatch batch, WorkerCounters &counters);
+// (traverse_octree_lanes.h); `pixels` is the image's first row and `rays` the worker's room for
+// the tile's rays (kTileRays, in the caller's block: Engine::tile_rays). With `batch` (not
+// nullptr) the lanes' runs are sampled across rays by it, else one ray at a time by `integrate`.
+using LaneTile = void (*)(const PreparedRender &pr, PixelRect rect, unsigned char *pixels, Ray *rays,
+                          IntegrateRun integrate, IntegrateBatch batch, WorkerCounters &counters);
 
 }  // namespace hso

@@ -94,7 +94,7 @@ struct LaneRayPool {
     unsigned char *pixels;
     WorkerCounters &totals;
     PixelRect rect;
-    Ray rays[kTileSize][kTileSize];   // the tile's rays, [y - y0][x - x0]
+    Ray *const rays;                  // the tile's rays, [(y - y0) * kTileSize + x - x0]
     uint16_t hits[kTileSize * kTileSize];   // the rays with lattice points to trace, in pixel order
     uint32_t hit_count = 0, next_hit = 0;
     RayGate gate;                     // asked before each ray whether the render goes on
@@ -137,8 +137,8 @@ struct LaneRayPool {
     }
 
     HSO_INLINE LaneRayPool(const PreparedRender &p, IntegrateRun f, IntegrateBatch across, unsigned char *px,
-                           WorkerCounters &c, PixelRect r, LongRay long_ray, bool balls)
-        : pr(p), rs(p.setup), integrate(f), integrate_across(across), pixels(px), totals(c), rect(r),
+                           Ray *tile_rays, WorkerCounters &c, PixelRect r, LongRay long_ray, bool balls)
+        : pr(p), rs(p.setup), integrate(f), integrate_across(across), pixels(px), totals(c), rect(r), rays(tile_rays),
           gate(p.control, c.samples), trace_long(long_ray), ball_leaps(balls) {
         for (int i = kRecords - 1; i >= 0; --i) free_records[free_count++] = i;
         // The batch's unused lanes still take part in its arithmetic (masked out): keep them
@@ -149,7 +149,7 @@ struct LaneRayPool {
     // The tile's rays, and the hits among them (a miss's pixel, the background, is stored now).
     HSO_NOINLINE void set_up_tile() {
         for (uint32_t y = rect.y0; y < rect.y1; ++y) {
-            Ray *row = rays[y - rect.y0];
+            Ray *row = rays + (y - rect.y0) * kTileSize;
             row_rays<L>(pr, rect.x0, rect.x1 - rect.x0, y, row);
             for (uint32_t x = rect.x0; x < rect.x1; ++x) {
                 Ray &ray = row[x - rect.x0];
@@ -231,7 +231,7 @@ struct LaneRayPool {
                 return;
             }
             const uint32_t i = hits[next_hit++], x = rect.x0 + i % kTileSize, y = rect.y0 + i / kTileSize;
-            const Ray &ray = rays[i / kTileSize][i % kTileSize];
+            const Ray &ray = rays[i];
             if (ray.count > kMaxLaneRay) {
                 LaneRay lr{ray, RayAccum{}, WorkerCounters{}, x, y};
                 start_ray(rs, lr.acc);

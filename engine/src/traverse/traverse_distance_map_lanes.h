@@ -23,8 +23,8 @@ struct DistanceMapLanes : LaneRays<L, DistanceMapLanes<L>> {
     using B = LaneRays<L, DistanceMapLanes<L>>;
 
     HSO_INLINE DistanceMapLanes(const PreparedRender &p, IntegrateRun f, IntegrateBatch across, unsigned char *px,
-                                WorkerCounters &c, PixelRect r)
-        : B(p, f, across, px, c, r, trace_long_ray, true) {}   // no own state beyond the ray's
+                                Ray *rays, WorkerCounters &c, PixelRect r)
+        : B(p, f, across, px, rays, c, r, trace_long_ray, true) {}   // no own state beyond the ray's
 
     static void trace_long_ray(const PreparedRender &p, LaneRay &lr, IntegrateRun integrate, WorkerCounters &counters) {
         trace_distance_map_scalar(p.setup, lr.ray, lr.acc, integrate, counters);
@@ -80,9 +80,9 @@ struct DistanceMapLanes : LaneRays<L, DistanceMapLanes<L>> {
 
 // The kernel entry (kernel.h, LaneTile): a tile of pixels through DistanceMapLanes.
 template <class L>
-void render_rect_distance_map_lanes(const PreparedRender &pr, PixelRect rect, unsigned char *pixels,
+void render_rect_distance_map_lanes(const PreparedRender &pr, PixelRect rect, unsigned char *pixels, Ray *rays,
                                     IntegrateRun integrate, IntegrateBatch across, WorkerCounters &counters) {
-    DistanceMapLanes<L> lanes(pr, integrate, across, pixels, counters, rect);
+    DistanceMapLanes<L> lanes(pr, integrate, across, pixels, rays, counters, rect);
     lanes.run_tile();
 }
 

@@ -40,8 +40,8 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Flags>> {
     static constexpr int kLevel = 0, kShiftsDown = 1, kShiftsUp = 2, kSkippedInterval = 3;
 
     HSO_INLINE OctreeLanes(const PreparedRender &p, IntegrateRun f, IntegrateBatch across, unsigned char *px,
-                           WorkerCounters &c, PixelRect r)
-        : LaneRays<L, OctreeLanes>(p, f, across, px, c, r, trace_long_ray, false),
+                           Ray *rays, WorkerCounters &c, PixelRect r)
+        : LaneRays<L, OctreeLanes>(p, f, across, px, rays, c, r, trace_long_ray, false),
           tree(p.lane_octree),
           skewed(Flags && p.options.accel == HSO_ACCEL_HALF_SKEWED),
           exact(!Flags || p.options.exact) {
@@ -266,13 +266,13 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Flags>> {
 // The kernel entry (kernel.h, LaneTile): a tile of pixels through OctreeLanes, on the octree and
 // with the leaps pr.options name.
 template <class L>
-void render_rect_lanes(const PreparedRender &pr, PixelRect rect, unsigned char *pixels, IntegrateRun integrate,
-                       IntegrateBatch across, WorkerCounters &counters) {
+void render_rect_lanes(const PreparedRender &pr, PixelRect rect, unsigned char *pixels, Ray *rays,
+                       IntegrateRun integrate, IntegrateBatch across, WorkerCounters &counters) {
     if (pr.options.accel == HSO_ACCEL_OCTREE && pr.options.exact) {
-        OctreeLanes<L, false> lanes(pr, integrate, across, pixels, counters, rect);
+        OctreeLanes<L, false> lanes(pr, integrate, across, pixels, rays, counters, rect);
         lanes.run_tile();
     } else {
-        OctreeLanes<L, true> lanes(pr, integrate, across, pixels, counters, rect);
+        OctreeLanes<L, true> lanes(pr, integrate, across, pixels, rays, counters, rect);
         lanes.run_tile();
     }
 }
