@@ -478,6 +478,48 @@ TEST_CASE("float32 with NaN, +-inf, negative and huge values: every accelerator 
     }
 }
 
+// Pre-integration: at the SIMD levels the octree and distance-map traversals hand each run to
+// the batch across rays (integrate_batch_segments.h), where each lane walks its own ray's
+// segments; the scalar level walks them along the ray. A translucent ramp (long runs that meet,
+// the kept back scalar carried from one run, and one batch, to the next), an opaque band (rays
+// terminated at a segment's front point, often the skipped point before a run), a thin shell
+// (short runs, segments reaching in from skipped points) and termination at 0.5: every level
+// must give the scalar level's bits and counters, shaded or not, for every voxel type.
+TEST_CASE("pre-integrated: every accelerator x leap x resume x shading, uint8 / uint16 / int16, runs that meet and terminate") {
+    for (hso_voxel_type type : {HSO_VOXEL_UINT8, HSO_VOXEL_UINT16, HSO_VOXEL_INT16}) {
+        const Volume v = full_range_volume(type, 29, 23, 19, 11);
+        hso_engine_desc d = engine_desc(v, 2, true);
+        d.preintegration = 1;
+        const EngineSet set = level_set(d);
+        const Range r = type_range(type);
+        const float lo = float(r.lo), span = float(r.hi) - float(r.lo);
+        const std::vector<Variant> variants = every_variant();
+        const Shot shots[] = {{"oblique perspective", orbit(v, 33, 21, 1.4, false), 24, 24}, inside_centre(v),
+                              grazing_ortho(v, 1)};
+        bool visible = false;
+        for (int tf = 0; tf < 4; ++tf) {
+            const char *names[] = {"ramp", "band", "thin shell", "ramp, termination 0.5"};
+            set.table(tf == 1 ? band_for(type)
+                      : tf == 2 ? band_table(lo, float(r.hi), lo + 0.42f * span, lo + 0.47f * span, 0.8f)
+                                : ramp_for(type));
+            for (size_t i = 0; i < variants.size(); ++i)
+                for (int shade = 0; shade < 2; ++shade) {
+                    const Shot &shot = shots[(i + size_t(tf)) % 3];
+                    const bool jitter = (i + size_t(shade)) % 2 == 1;
+                    hso_render_desc rd = with_variant(desc_for(shot.camera, shade, jitter, tf == 2 ? 0.7f : 0.0f), variants[i]);
+                    rd.preintegrate = 1;
+                    if (tf == 3) rd.termination_opacity = 0.5f;
+                    visible = compare(set,
+                                      std::string(hso_tools::voxel_type_name(type)) + " | pre-integrated " + names[tf] +
+                                          " | " + shot.what + " | " + variant_label(variants[i]) + " | " + flags(shade, jitter),
+                                      rd, shot.w, shot.h, kFormats[(i + size_t(tf)) % 2]) ||
+                              visible;
+                }
+        }
+        CHECK_MESSAGE(visible, hso_tools::voxel_type_name(type) << ": nothing was visible");
+    }
+}
+
 TEST_CASE("tally of the level comparisons") {
     const Tally &t = tally();
     MESSAGE(t.comparisons << " renders compared with a scalar render (" << t.renders << " renders, " << t.visible

@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "base/octree_index.h"
+#include "base/run.h"
 
 namespace hso {
 
@@ -32,6 +33,33 @@ struct RayAccum {
     float extreme;
     int32_t bound;
 };
+
+// Pre-integration's walk over a run (integrate_segments.h, along one ray and across rays):
+// the segments [first, last) to composite for `run`, after those already done.
+HSO_INLINE bool segment_span(const Ray &ray, Run run, const RayAccum &acc, int64_t *first, int64_t *last) {
+    const int64_t before = run.begin - 1;
+    *first = before > acc.next_segment ? before : acc.next_segment;
+    *last = run.end < ray.count - 1 ? run.end : ray.count - 1;
+    return *first < *last;
+}
+
+// segment_span(), and whether the kept scalar is the front of its first segment (the point
+// `first` need not be read again): the walk then starts at point first + 1, else at `first`,
+// whose scalar only fronts the next segment. Segments::start and the pool's to_batch (across
+// rays) both start a run's walk here.
+HSO_INLINE bool segment_walk(const Ray &ray, Run run, const RayAccum &acc, int64_t *first, int64_t *last,
+                             bool *fronted) {
+    if (!segment_span(ray, run, acc, first, last)) return false;
+    *fronted = acc.has_back && acc.next_segment == *first;
+    return true;
+}
+
+// What a walk that ends at point `last` keeps for the ray's next run: `back`, the scalar there.
+HSO_INLINE void keep_back(RayAccum &acc, int64_t last, float back) {
+    acc.back = back;
+    acc.has_back = 1;
+    acc.next_segment = last;
+}
 
 // Position of lattice point k: t_k - t_entry = k * step, measured from the entry point so
 // that coordinates stay small (a camera 10^6 voxels away loses no precision).

@@ -25,24 +25,86 @@
 
 namespace hso {
 
-// The segments [first, last) to composite for `run`, after those already done.
-HSO_INLINE bool segment_span(const Ray &ray, Run run, const RayAccum &acc, int64_t *first, int64_t *last) {
-    const int64_t before = run.begin - 1;
-    *first = before > acc.next_segment ? before : acc.next_segment;
-    *last = run.end < ray.count - 1 ? run.end : ray.count - 1;
-    return *first < *last;
+// The segments of the lanes set in `valid`, lane j running from scalar front[j] to back[j],
+// classified into rgba[c][j]: the lanes with something to composite (opacity not 0). The
+// integrator along one ray (Segments) and the one across rays (integrate_batch_segments.h) both
+// classify through it, so they give each segment the same bits. Both ends' grid cells and
+// weights are computed lane by lane; the blend either as SegmentClassifier::blend does, one lane
+// at a time (two 32-byte rows each), or with all W lanes' rows transposed twice (load_rows): at
+// most W / 2 segments take the first, since the runs of a thin feature are a few points long
+// (W / 2 measured best at both widths, on a thin shell and a translucent function), and one lane
+// always does. Both give each lane the same bits.
+template <class L>
+HSO_INLINE uint32_t classify_segment_lanes(const SegmentClassifier &sc, typename L::F front, typename L::F back,
+                                           uint32_t valid, float (&rgba)[4][L::W]) {
+    using F = typename L::F;
+    using I = typename L::I;
+    constexpr int W = L::W;
+    const typename L::M valid_lanes = L::mask_of(valid);
+    F u[2] = {(front - L::set(sc.lo)) * L::set(sc.scale), (back - L::set(sc.lo)) * L::set(sc.scale)};
+    I cell[2];
+    F w[2];
+    for (int e = 0; e < 2; ++e) {
+        u[e] = min(max(u[e], L::set(0.0f)), L::set(sc.last_f));
+        cell[e] = min(truncate(u[e]), L::seti(sc.n - 2));
+        w[e] = u[e] - to_float(cell[e]);
+    }
+    const I lo = select(valid_lanes, min(cell[0], cell[1]), L::seti(sc.n));
+    const I hi = select(valid_lanes, max(cell[0], cell[1]), L::seti(0));
+    if (sc.nodes_transparent(reduce_min(lo), reduce_max(hi) + 1)) return 0;  // every segment is 0
+    const I entry = cell[0] * L::seti(sc.n) + cell[1];
+    if (W == 1 || __builtin_popcount(valid) <= W / 2) {
+        alignas(64) int32_t entries[W];
+        alignas(64) float wf[W], wb[W];
+        L::storei(entries, entry);
+        L::store(wf, w[0]);
+        L::store(wb, w[1]);
+        uint32_t live = 0;
+        for (uint32_t m = valid; m; m &= m - 1) {
+            const int j = __builtin_ctz(m);
+            float c[4];
+            sc.blend(uint32_t(entries[j]), wf[j], wb[j], c);
+            for (int i = 0; i < 4; ++i) rgba[i][j] = c[i];
+            live |= uint32_t(c[3] != 0.0f) << j;
+        }
+        return live;
+    }
+    alignas(64) int32_t index0[W], index1[W];
+    L::storei(index0, entry);
+    L::storei(index1, entry + L::seti(sc.n));
+    F r0[2 * kSegmentEntryFloats], r1[2 * kSegmentEntryFloats];  // entries (i, j), (i, j + 1)
+    L::template load_rows<kSegmentEntryFloats>(sc.rows, index0, r0);
+    L::template load_rows<kSegmentEntryFloats>(sc.rows, index1, r1);
+    for (int c = 0; c < 4; ++c) {
+        const F a = r0[c] + w[1] * (r0[4 + c] - r0[c]), b = r1[c] + w[1] * (r1[4 + c] - r1[c]);
+        L::store(rgba[c], a + w[0] * (b - a));
+    }
+    return bits(L::load(rgba[3]) != L::set(0.0f)) & valid;
+}
+
+// classify_segment_lanes() as the integrators call it: out of line at the SIMD levels, one copy
+// per level for both integrators and every voxel type (the classification reads scalars,
+// whatever type they were sampled from; inline, each of the 8 integrators per level carried a
+// copy); inline in the scalar loop.
+template <class L>
+HSO_NOINLINE uint32_t classify_segment_lanes_out_of_line(const SegmentClassifier &sc, typename L::F front,
+                                                         typename L::F back, uint32_t valid, float (&rgba)[4][L::W]) {
+    return classify_segment_lanes<L>(sc, front, back, valid, rgba);
+}
+
+template <class L>
+HSO_INLINE uint32_t classify_segments(const SegmentClassifier &sc, typename L::F front, typename L::F back,
+                                      uint32_t valid, float (&rgba)[4][L::W]) {
+    if constexpr (L::W == 1) return classify_segment_lanes<L>(sc, front, back, valid, rgba);
+    else return classify_segment_lanes_out_of_line<L>(sc, front, back, valid, rgba);
 }
 
 // The mode of segments (integrate_skeleton.h), W lattice points at a time: lane j samples point
 // q + j, the back of segment q + j - 1, whose front is the lane before it (lane 0's, the last
 // point of the previous W, or the scalar the last run kept). Without a kept scalar the walk
 // starts at the run's first front, so that point's lane only supplies the next one's front.
-// Segments are classified from their two ends lane by lane (position) and blended either as
-// SegmentClassifier::blend does, one lane at a time (two 32-byte rows each), or with all W
-// lanes' rows transposed twice (load_rows): a batch with at most W / 2 segments to composite
-// takes the first, since the runs of a thin feature are a few points long (W / 2 measured best
-// at both widths, on a thin shell and a translucent function), and one lane always does. Both
-// give each lane the same bits. Shading is tested once per W points with a visible segment.
+// Segments are classified by classify_segment_lanes. Shading is tested once per W points with a
+// visible segment.
 template <class L, class T>
 struct Segments {
     static constexpr IntegratorKind kKind = IntegratorKind::Segments;
@@ -61,59 +123,19 @@ struct Segments {
 
     // Points q .. last: their segments q - 1 .. last - 1 cover [first, last).
     HSO_INLINE bool start(Run run, int64_t *q, int64_t *end) {
-        if (!segment_span(ray, run, acc, &first, &last)) return false;
+        bool fronted;
+        if (!segment_walk(ray, run, acc, &first, &last, &fronted)) return false;
         back = L::set(acc.back);
-        *q = acc.has_back && acc.next_segment == first ? first + 1 : first;
+        *q = fronted ? first + 1 : first;
         *end = last + 1;
         return true;
     }
 
     HSO_INLINE uint32_t classify(int64_t q, const F p[3], uint32_t in) {
-        const SegmentClassifier &sc = rs.segments;
         const F before = back;  // its last lane is lane 0's front
         back = sample_lanes<L, T>(rs.volume, rs.fetch, p[0], p[1], p[2]);
         const uint32_t valid = q > first ? in : in & ~uint32_t(1);  // segment q + j - 1 in [first, last)
-        const typename L::M valid_lanes = L::mask_of(valid);
-        // Both ends' grid cells (0 .. n - 2) and weights in them, lane by lane.
-        F u[2] = {(L::shift_in(before, back) - L::set(sc.lo)) * L::set(sc.scale), (back - L::set(sc.lo)) * L::set(sc.scale)};
-        I cell[2];
-        F w[2];
-        for (int e = 0; e < 2; ++e) {
-            u[e] = min(max(u[e], L::set(0.0f)), L::set(sc.last_f));
-            cell[e] = min(truncate(u[e]), L::seti(sc.n - 2));
-            w[e] = u[e] - to_float(cell[e]);
-        }
-        const I lo = select(valid_lanes, min(cell[0], cell[1]), L::seti(sc.n));
-        const I hi = select(valid_lanes, max(cell[0], cell[1]), L::seti(0));
-        if (sc.nodes_transparent(reduce_min(lo), reduce_max(hi) + 1)) return 0;  // every segment is 0
-        const I entry = cell[0] * L::seti(sc.n) + cell[1];
-        if (W == 1 || __builtin_popcount(valid) <= W / 2) {
-            alignas(64) int32_t entries[W];
-            alignas(64) float wf[W], wb[W];
-            L::storei(entries, entry);
-            L::store(wf, w[0]);
-            L::store(wb, w[1]);
-            uint32_t live = 0;
-            for (uint32_t m = valid; m; m &= m - 1) {
-                const int j = __builtin_ctz(m);
-                float c[4];
-                sc.blend(uint32_t(entries[j]), wf[j], wb[j], c);
-                for (int i = 0; i < 4; ++i) rgba[i][j] = c[i];
-                live |= uint32_t(c[3] != 0.0f) << j;
-            }
-            return live;
-        }
-        alignas(64) int32_t index0[W], index1[W];
-        L::storei(index0, entry);
-        L::storei(index1, entry + L::seti(sc.n));
-        F r0[2 * kSegmentEntryFloats], r1[2 * kSegmentEntryFloats];  // entries (i, j), (i, j + 1)
-        L::template load_rows<kSegmentEntryFloats>(sc.rows, index0, r0);
-        L::template load_rows<kSegmentEntryFloats>(sc.rows, index1, r1);
-        for (int c = 0; c < 4; ++c) {
-            const F a = r0[c] + w[1] * (r0[4 + c] - r0[c]), b = r1[c] + w[1] * (r1[4 + c] - r1[c]);
-            L::store(rgba[c], a + w[0] * (b - a));
-        }
-        return bits(L::load(rgba[3]) != L::set(0.0f)) & valid;
+        return classify_segments<L>(rs.segments, L::shift_in(before, back), back, valid, rgba);
     }
 
     HSO_INLINE void shade(const F p[3], uint32_t live) {
@@ -137,9 +159,7 @@ struct Segments {
     HSO_INLINE void finish(int64_t q) {
         alignas(64) float backs[W];
         L::store(backs, back);
-        acc.back = backs[last - (q - W)];
-        acc.has_back = 1;
-        acc.next_segment = last;
+        keep_back(acc, last, backs[last - (q - W)]);
     }
 };
 

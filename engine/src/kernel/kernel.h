@@ -19,6 +19,8 @@ struct Kernel {
     IntegrateRun integrate[uint32_t(IntegratorKind::Count)][uint32_t(VoxelKind::Count)];
     // Across rays, [type][shade]: the shaded batch is another loop (lanes wait to be shaded).
     IntegrateBatch integrate_batch[uint32_t(VoxelKind::Count)][2];
+    // Pre-integration across rays, [type]: one loop reading RenderSetup::shade.
+    IntegrateBatch integrate_batch_segments[uint32_t(VoxelKind::Count)];
     LaneTile octree;         // either octree, either leap (PreparedRender::options); nullptr: the scalar traversal
     LaneTile distance_map;   // nullptr: the scalar traversal
     RowRays rays;

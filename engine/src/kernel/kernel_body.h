@@ -1,5 +1,5 @@
 // The body of every kernel (kernel.h): the integrators over the lane type L, for each voxel type
-// (and projection or, across rays, shading), compiled once per instruction set by
+// (and projection or, across rays, shading for plain classification), compiled once per instruction set by
 // kernel_<level>.cpp. Every function it calls
 // is either a template on L (so each instruction set gets its own symbol) or forced inline; see
 // compiler.h.
@@ -9,6 +9,7 @@
 
 #include "integrate/integrate.h"
 #include "integrate/integrate_batch.h"
+#include "integrate/integrate_batch_segments.h"
 #include "integrate/integrate_extreme.h"
 #include "integrate/integrate_labels.h"
 #include "integrate/integrate_segments.h"
@@ -30,6 +31,7 @@ constexpr void add_voxel_type(Kernel &k) {
     if constexpr (L::W > 1) {
         k.integrate_batch[t][0] = integrate_batch<L, T, false>;
         k.integrate_batch[t][1] = integrate_batch<L, T, true>;
+        k.integrate_batch_segments[t] = integrate_batch_segments<L, T>;
     }
 }
 

@@ -5,11 +5,12 @@
 #pragma once
 
 // GCC 12's AVX-512 headers build some values from _mm512_undefined_*(), which its
-// -Wmaybe-uninitialized reports as uninitialised (GCC bug 105593); silenced for them alone
-// (clang has no such warning).
+// -Wmaybe-uninitialized (and, inlined into a function taking lanes by value, -Wuninitialized)
+// reports as uninitialised (GCC bug 105593); silenced for them alone (clang has no such warning).
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #endif
 #include <immintrin.h>
 #if defined(__GNUC__) && !defined(__clang__)

@@ -72,8 +72,10 @@ RenderPlan plan_render(const Engine &e, const RenderOptions &o) {
                                 : o.preintegrate                       ? IntegratorKind::Segments
                                                                        : IntegratorKind::Points;
     p.integrate = k.integrate[uint32_t(kind)][type];
-    if (kind == IntegratorKind::Points)  // plain classification: the only integrator with a batch across rays
-        p.across = k.integrate_batch[type][o.shade];
+    // Plain classification and pre-integration have a batch across rays (the SIMD levels; the
+    // scalar kernel's entries are nullptr), which the pool tells apart by options.preintegrate.
+    if (kind == IntegratorKind::Points) p.across = k.integrate_batch[type][o.shade];
+    if (kind == IntegratorKind::Segments) p.across = k.integrate_batch_segments[type];
     return p;
 }
 

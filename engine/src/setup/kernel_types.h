@@ -21,8 +21,10 @@ using IntegrateRun = bool (*)(const RenderSetup &rs, const Ray &ray, Run run, Ra
 
 struct RayBatch;
 
-// integrate_batch() (integrate_batch.h) of one level, voxel type and shading: the runs of up to
-// W rays at once, one per lane (plain classification at the SIMD levels; nullptr elsewhere).
+// integrate_batch() (integrate_batch.h) of one level, voxel type and shading, or
+// integrate_batch_segments() (integrate_batch_segments.h) of one level and voxel type: the runs
+// of up to W rays at once, one per lane (plain classification and pre-integration at the SIMD
+// levels; nullptr elsewhere).
 using IntegrateBatch = void (*)(const RenderSetup &rs, RayBatch &batch);
 
 // The integrators of a kernel table (kernel/kernel.h), by row: the modes of the integrator

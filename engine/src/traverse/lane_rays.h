@@ -8,12 +8,12 @@
 //
 // Every ray in flight has a record (RayRecord). A ray waits while its run is sampled, so it is
 // traversed and sampled in the scalar traversal's order. With an integrator across rays
-// (integrate_batch.h; plain classification) a ray whose run is complete leaves its lane for a
-// slot of the batch, and the lane takes another ray at once: one the batch has returned, else the
-// tile's next pixel. A full batch (W runs, one per ray) is sampled across rays, and the rays
-// that go on wait for a lane. So the steps keep their lanes full, and so does the integrator.
-// Without one (pre-integration, labels, projections) each run is sampled on the spot by the
-// level's integrator, along its ray.
+// (integrate_batch.h for plain classification, integrate_batch_segments.h for pre-integration)
+// a ray whose run is complete leaves its lane for a slot of the batch, and the lane takes
+// another ray at once: one the batch has returned, else the tile's next pixel. A full batch (W
+// runs, one per ray) is sampled across rays, and the rays that go on wait for a lane. So the
+// steps keep their lanes full, and so does the integrator. Without one (labels, projections)
+// each run is sampled on the spot by the level's integrator, along its ray.
 //
 // A derived traversal provides
 //   bool step(int o, uint32_t *runs, uint32_t *ended)  see OctreeLanes::step (lanes o .. o + W - 1)
@@ -117,6 +117,9 @@ struct LaneRayPool {
     int32_t own_start[kOwnState] = {};                 // a new ray's own state (the traversal's)
     LongRay trace_long;
     const bool ball_leaps;
+    // The batch walks segments (integrate_batch_segments.h): a pre-integrated render, the only
+    // other integrator with a batch (render_plan.cpp).
+    const bool segments;
 
     RayRecord records[kRecords];
     int32_t free_records[kRecords], free_count = 0;
@@ -139,7 +142,8 @@ struct LaneRayPool {
     HSO_INLINE LaneRayPool(const PreparedRender &p, IntegrateRun f, IntegrateBatch across, unsigned char *px,
                            WorkerCounters &c, PixelRect r, LongRay long_ray, bool balls)
         : pr(p), rs(p.setup), integrate(f), integrate_across(across), pixels(px), totals(c), rect(r),
-          gate(p.control, c.samples), trace_long(long_ray), ball_leaps(balls) {
+          gate(p.control, c.samples), trace_long(long_ray), ball_leaps(balls),
+          segments(p.options.preintegrate) {
         for (int i = kRecords - 1; i >= 0; --i) free_records[free_count++] = i;
         // The batch's unused lanes still take part in its arithmetic (masked out): keep them
         // harmless numbers.
@@ -353,8 +357,18 @@ struct LaneRayPool {
         const int s = __builtin_ctz(~batch_used);   // a free slot (a run not done keeps its own)
         batch_used |= uint32_t(1) << s;
         batch_record[s] = record_of[j];
-        batch.k[s] = rec.begin;
-        batch.end[s] = end;
+        if (segments) {  // the points of the run's segments (Segments::start)
+            int64_t first, last;
+            bool fronted = false;
+            const bool walk = segment_walk(*rec.ray, Run{rec.begin, end}, rec.acc, &first, &last, &fronted);
+            batch.k[s] = walk ? int32_t(fronted ? first + 1 : first) : 0;
+            batch.end[s] = walk ? int32_t(last) + 1 : 0;   // none: the run is done at once
+            batch.front[s] = rec.acc.back;
+            batch.fronted = (batch.fronted & ~(uint32_t(1) << s)) | uint32_t(walk && fronted) << s;
+        } else {
+            batch.k[s] = rec.begin;
+            batch.end[s] = end;
+        }
         for (int a = 0; a < 3; ++a) {
             batch.entry[a][s] = rec.ray->entry[a];
             batch.dir[a][s] = rec.ray->dir[a];
@@ -403,6 +417,8 @@ struct LaneRayPool {
                 continue;
             }
             rec.samples += uint64_t(rec.end - rec.begin);
+            // A walk that ended sampled its last point: the scalar there is kept for the next run.
+            if (segments && batch.end[s] > 0) keep_back(rec.acc, batch.end[s] - 1, batch.front[s]);
             if (rec.last) {
                 finish(r, rec.ray->count, false);
                 continue;

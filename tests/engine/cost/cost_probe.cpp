@@ -5,9 +5,12 @@
 //
 // counts exactly the instructions of the renders (deterministic for a given binary: the speed
 // test, tests/engine/cost/instruction_budget.py, bounds them). Without valgrind it just renders.
-// usage: hso-cost-probe VOLUME scalar|avx2|avx512 none|octree|half-skewed|distance-map SIZE [shade|opaque]
+// usage: hso-cost-probe VOLUME scalar|avx2|avx512 none|octree|half-skewed|distance-map SIZE
+//            [shade|opaque|preintegrate|opaque-preintegrate]
 // (shade: the translucent preset, shaded; opaque: the dataset's opaque preset, shaded, as
-// hso-render --opaque --shade renders it)
+// hso-render --opaque --shade renders it; preintegrate: the translucent preset pre-integrated;
+// opaque-preintegrate: the opaque preset shaded and pre-integrated, as hso-render --opaque
+// --shade --preintegrate)
 #include <valgrind/callgrind.h>
 
 #include <cstdio>
@@ -25,7 +28,7 @@ using namespace hso_tools;
 
 int main(int argc, char **argv) {
     if (argc < 5) {
-        std::fprintf(stderr, "usage: hso-cost-probe VOLUME SIMD ACCEL SIZE [shade|opaque]\n");
+        std::fprintf(stderr, "usage: hso-cost-probe VOLUME SIMD ACCEL SIZE [shade|opaque|preintegrate|opaque-preintegrate]\n");
         return 2;
     }
     try {
@@ -33,15 +36,19 @@ int main(int argc, char **argv) {
         const hso_simd simd = parse_simd("SIMD", argv[2]);
         const std::string accel = argv[3];
         const uint32_t size = uint32_t(std::stoul(argv[4]));
-        const bool opaque = argc > 5 && std::strcmp(argv[5], "opaque") == 0;
-        const bool shade = opaque || (argc > 5 && std::strcmp(argv[5], "shade") == 0);
+        const std::string mode = argc > 5 ? argv[5] : "";
+        if (!mode.empty() && mode != "shade" && mode != "opaque" && mode != "preintegrate" && mode != "opaque-preintegrate")
+            throw UsageError("MODE: '" + mode + "'");
+        const bool opaque = mode == "opaque" || mode == "opaque-preintegrate";
+        const bool shade = opaque || mode == "shade";
+        const bool preintegrate = mode == "preintegrate" || mode == "opaque-preintegrate";
         hso_accelerator a = HSO_ACCEL_NONE;
         if (accel == "octree") a = HSO_ACCEL_OCTREE;
         else if (accel == "half-skewed") a = HSO_ACCEL_HALF_SKEWED;
         else if (accel == "distance-map") a = HSO_ACCEL_DISTANCE_MAP;
         else if (accel != "none") throw UsageError("ACCEL: '" + accel + "'");
         const DatasetInfo *known = find_dataset(v.name);
-        EngineSession engine(v, 1, 0, a == HSO_ACCEL_DISTANCE_MAP, simd);
+        EngineSession engine(v, 1, 0, a == HSO_ACCEL_DISTANCE_MAP, simd, preintegrate);
         const char *preset = known ? (opaque ? known->opaque : known->translucent) : "ramp";
         const TransferTable table = bake_transfer_function(load_transfer_function(preset));
         const hso_transfer_function_desc tf = table.desc();
@@ -52,6 +59,7 @@ int main(int argc, char **argv) {
         rd.camera = orbit_camera(v, 30, 20, 1.5, 30, false, known ? known->up_sign : 1.0f);
         rd.accelerator = a;
         rd.shading = shade ? HSO_SHADING_PHONG : HSO_SHADING_NONE;
+        rd.preintegrate = preintegrate ? 1 : 0;
         hso_render_stats st;
         check(hso_render(engine.get(), &rd, &image, &st), "render");  // warm-up: bakes the table
         CALLGRIND_ZERO_STATS;

@@ -38,6 +38,11 @@ CASES = (  # name, accelerator, probe mode, counter the instructions are divided
     ("octree", "octree", "", "rays", "instructions per ray"),
     # The opaque preset, shaded: the shaded path of the integrator across rays at AVX2.
     ("octree_opaque", "octree", "opaque", "rays", "instructions per ray, opaque preset shaded"),
+    # Pre-integration: along the ray (none), and the segments batch across rays at AVX2 (the
+    # along-ray walk at scalar), translucent and opaque shaded.
+    ("none_pre", "none", "preintegrate", "samples", "instructions per composited sample, pre-integrated"),
+    ("octree_pre", "octree", "preintegrate", "rays", "instructions per ray, pre-integrated"),
+    ("octree_opaque_pre", "octree", "opaque-preintegrate", "rays", "instructions per ray, opaque preset shaded, pre-integrated"),
 )
 SKIP = 77
 
