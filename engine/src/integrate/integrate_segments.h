@@ -25,21 +25,68 @@
 
 namespace hso {
 
-// The segments of the lanes set in `valid`, lane j running from scalar front[j] to back[j],
-// classified into rgba[c][j]: the lanes with something to composite (opacity not 0). The
-// integrator along one ray (Segments) and the one across rays (integrate_batch_segments.h) both
-// classify through it, so they give each segment the same bits. Both ends' grid cells and
-// weights are computed lane by lane; the blend either as SegmentClassifier::blend does, one lane
-// at a time (two 32-byte rows each), or with all W lanes' rows transposed twice (load_rows): at
-// most W / 2 segments take the first, since the runs of a thin feature are a few points long
-// (W / 2 measured best at both widths, on a thin shell and a translucent function), and one lane
-// always does. Both give each lane the same bits.
+// The blend of the lanes set in `valid` (entry: i * n + j of each lane's front and back cells,
+// wf and wb: the weights in them) into rgba[c][j]: the lanes with something to composite
+// (opacity not 0). Either as SegmentClassifier::blend does, one lane at a time (two 32-byte rows
+// each), or with all W lanes' rows transposed twice (load_rows): at most W / 2 segments take the
+// first, since the runs of a thin feature are a few points long (W / 2 measured best at both
+// widths, on a thin shell and a translucent function), and one lane always does. Both give each
+// lane the same bits.
 template <class L>
-HSO_INLINE uint32_t classify_segment_lanes(const SegmentClassifier &sc, typename L::F front, typename L::F back,
-                                           uint32_t valid, float (&rgba)[4][L::W]) {
+HSO_INLINE uint32_t blend_segment_lanes(const SegmentClassifier &sc, typename L::I entry, typename L::F wf,
+                                        typename L::F wb, uint32_t valid, float (&rgba)[4][L::W]) {
+    using F = typename L::F;
+    constexpr int W = L::W;
+    if (W == 1 || __builtin_popcount(valid) <= W / 2) {
+        alignas(64) int32_t entries[W];
+        alignas(64) float f[W], b[W];
+        L::storei(entries, entry);
+        L::store(f, wf);
+        L::store(b, wb);
+        uint32_t live = 0;
+        for (uint32_t m = valid; m; m &= m - 1) {
+            const int j = __builtin_ctz(m);
+            float c[4];
+            sc.blend(uint32_t(entries[j]), f[j], b[j], c);
+            for (int i = 0; i < 4; ++i) rgba[i][j] = c[i];
+            live |= uint32_t(c[3] != 0.0f) << j;
+        }
+        return live;
+    }
+    alignas(64) int32_t index0[W], index1[W];
+    L::storei(index0, entry);
+    L::storei(index1, entry + L::seti(sc.n));
+    F r0[2 * kSegmentEntryFloats], r1[2 * kSegmentEntryFloats];  // entries (i, j), (i, j + 1)
+    L::template load_rows<kSegmentEntryFloats>(sc.rows, index0, r0);
+    L::template load_rows<kSegmentEntryFloats>(sc.rows, index1, r1);
+    for (int c = 0; c < 4; ++c) {
+        const F a = r0[c] + wb * (r0[4 + c] - r0[c]), b = r1[c] + wb * (r1[4 + c] - r1[c]);
+        L::store(rgba[c], a + wf * (b - a));
+    }
+    return bits(L::load(rgba[3]) != L::set(0.0f)) & valid;
+}
+
+// blend_segment_lanes() out of line at the SIMD levels: one copy per level for both integrators
+// and every voxel type (it reads scalars, whatever type they were sampled from; inline, each of
+// the 8 segment integrators of a level carried a copy, 10 KB more .text than the budget allows).
+template <class L>
+HSO_NOINLINE uint32_t blend_segment_lanes_out_of_line(const SegmentClassifier &sc, typename L::I entry,
+                                                      typename L::F wf, typename L::F wb, uint32_t valid,
+                                                      float (&rgba)[4][L::W]) {
+    return blend_segment_lanes<L>(sc, entry, wf, wb, valid, rgba);
+}
+
+// The segments of the lanes set in `valid`, lane j running from scalar front[j] to back[j],
+// classified into rgba[c][j]: the lanes with something to composite. The integrator along one ray
+// (Segments) and the one across rays (integrate_batch_segments.h) both classify through it, so
+// they give each segment the same bits. Both ends' grid cells and weights lane by lane, inline,
+// and where every segment lies between invisible nodes nothing more (the common case in sparse
+// data: no call); else the blend (out of line at the SIMD levels, inline in the scalar loop).
+template <class L>
+HSO_INLINE uint32_t classify_segments(const SegmentClassifier &sc, typename L::F front, typename L::F back,
+                                      uint32_t valid, float (&rgba)[4][L::W]) {
     using F = typename L::F;
     using I = typename L::I;
-    constexpr int W = L::W;
     const typename L::M valid_lanes = L::mask_of(valid);
     F u[2] = {(front - L::set(sc.lo)) * L::set(sc.scale), (back - L::set(sc.lo)) * L::set(sc.scale)};
     I cell[2];
@@ -53,57 +100,15 @@ HSO_INLINE uint32_t classify_segment_lanes(const SegmentClassifier &sc, typename
     const I hi = select(valid_lanes, max(cell[0], cell[1]), L::seti(0));
     if (sc.nodes_transparent(reduce_min(lo), reduce_max(hi) + 1)) return 0;  // every segment is 0
     const I entry = cell[0] * L::seti(sc.n) + cell[1];
-    if (W == 1 || __builtin_popcount(valid) <= W / 2) {
-        alignas(64) int32_t entries[W];
-        alignas(64) float wf[W], wb[W];
-        L::storei(entries, entry);
-        L::store(wf, w[0]);
-        L::store(wb, w[1]);
-        uint32_t live = 0;
-        for (uint32_t m = valid; m; m &= m - 1) {
-            const int j = __builtin_ctz(m);
-            float c[4];
-            sc.blend(uint32_t(entries[j]), wf[j], wb[j], c);
-            for (int i = 0; i < 4; ++i) rgba[i][j] = c[i];
-            live |= uint32_t(c[3] != 0.0f) << j;
-        }
-        return live;
-    }
-    alignas(64) int32_t index0[W], index1[W];
-    L::storei(index0, entry);
-    L::storei(index1, entry + L::seti(sc.n));
-    F r0[2 * kSegmentEntryFloats], r1[2 * kSegmentEntryFloats];  // entries (i, j), (i, j + 1)
-    L::template load_rows<kSegmentEntryFloats>(sc.rows, index0, r0);
-    L::template load_rows<kSegmentEntryFloats>(sc.rows, index1, r1);
-    for (int c = 0; c < 4; ++c) {
-        const F a = r0[c] + w[1] * (r0[4 + c] - r0[c]), b = r1[c] + w[1] * (r1[4 + c] - r1[c]);
-        L::store(rgba[c], a + w[0] * (b - a));
-    }
-    return bits(L::load(rgba[3]) != L::set(0.0f)) & valid;
-}
-
-// classify_segment_lanes() as the integrators call it: out of line at the SIMD levels, one copy
-// per level for both integrators and every voxel type (the classification reads scalars,
-// whatever type they were sampled from; inline, each of the 8 integrators per level carried a
-// copy); inline in the scalar loop.
-template <class L>
-HSO_NOINLINE uint32_t classify_segment_lanes_out_of_line(const SegmentClassifier &sc, typename L::F front,
-                                                         typename L::F back, uint32_t valid, float (&rgba)[4][L::W]) {
-    return classify_segment_lanes<L>(sc, front, back, valid, rgba);
-}
-
-template <class L>
-HSO_INLINE uint32_t classify_segments(const SegmentClassifier &sc, typename L::F front, typename L::F back,
-                                      uint32_t valid, float (&rgba)[4][L::W]) {
-    if constexpr (L::W == 1) return classify_segment_lanes<L>(sc, front, back, valid, rgba);
-    else return classify_segment_lanes_out_of_line<L>(sc, front, back, valid, rgba);
+    if constexpr (L::W == 1) return blend_segment_lanes<L>(sc, entry, w[0], w[1], valid, rgba);
+    else return blend_segment_lanes_out_of_line<L>(sc, entry, w[0], w[1], valid, rgba);
 }
 
 // The mode of segments (integrate_skeleton.h), W lattice points at a time: lane j samples point
 // q + j, the back of segment q + j - 1, whose front is the lane before it (lane 0's, the last
 // point of the previous W, or the scalar the last run kept). Without a kept scalar the walk
 // starts at the run's first front, so that point's lane only supplies the next one's front.
-// Segments are classified by classify_segment_lanes. Shading is tested once per W points with a
+// Segments are classified by classify_segments. Shading is tested once per W points with a
 // visible segment.
 template <class L, class T>
 struct Segments {
