@@ -25,19 +25,19 @@
 
 namespace hso {
 
-// The blend of the lanes set in `valid` (entry: i * n + j of each lane's front and back cells,
-// wf and wb: the weights in them) into rgba[c][j]: the lanes with something to composite
+// The blend of the SIMD lanes set in `valid` (entry: i * n + j of each lane's front and back
+// cells, wf and wb: the weights in them) into rgba[c][j]: the lanes with something to composite
 // (opacity not 0). Either as SegmentClassifier::blend does, one lane at a time (two 32-byte rows
 // each), or with all W lanes' rows transposed twice (load_rows): at most W / 2 segments take the
 // first, since the runs of a thin feature are a few points long (W / 2 measured best at both
-// widths, on a thin shell and a translucent function), and one lane always does. Both give each
-// lane the same bits.
+// widths, on a thin shell and a translucent function). Both give each lane SegmentClassifier::
+// blend's bits, which the scalar loop calls itself (classify_segments).
 template <class L>
 HSO_INLINE uint32_t blend_segment_lanes(const SegmentClassifier &sc, typename L::I entry, typename L::F wf,
                                         typename L::F wb, uint32_t valid, float (&rgba)[4][L::W]) {
     using F = typename L::F;
     constexpr int W = L::W;
-    if (W == 1 || __builtin_popcount(valid) <= W / 2) {
+    if (__builtin_popcount(valid) <= W / 2) {
         alignas(64) int32_t entries[W];
         alignas(64) float f[W], b[W];
         L::storei(entries, entry);
@@ -81,7 +81,9 @@ HSO_NOINLINE uint32_t blend_segment_lanes_out_of_line(const SegmentClassifier &s
 // (Segments) and the one across rays (integrate_batch_segments.h) both classify through it, so
 // they give each segment the same bits. Both ends' grid cells and weights lane by lane, inline,
 // and where every segment lies between invisible nodes nothing more (the common case in sparse
-// data: no call); else the blend (out of line at the SIMD levels, inline in the scalar loop).
+// data: no call); else the blend (out of line at the SIMD levels; in the scalar loop one
+// SegmentClassifier::blend: 4.9% fewer instructions per composited sample in none_pre.scalar
+// than through blend_segment_lanes' arrays).
 template <class L>
 HSO_INLINE uint32_t classify_segments(const SegmentClassifier &sc, typename L::F front, typename L::F back,
                                       uint32_t valid, float (&rgba)[4][L::W]) {
@@ -100,8 +102,19 @@ HSO_INLINE uint32_t classify_segments(const SegmentClassifier &sc, typename L::F
     const I hi = select(valid_lanes, max(cell[0], cell[1]), L::seti(0));
     if (sc.nodes_transparent(reduce_min(lo), reduce_max(hi) + 1)) return 0;  // every segment is 0
     const I entry = cell[0] * L::seti(sc.n) + cell[1];
-    if constexpr (L::W == 1) return blend_segment_lanes<L>(sc, entry, w[0], w[1], valid, rgba);
-    else return blend_segment_lanes_out_of_line<L>(sc, entry, w[0], w[1], valid, rgba);
+    if constexpr (L::W == 1) {  // one segment, blended as blend_segment_lanes would
+        if (!valid) return 0;
+        alignas(4) int32_t e;
+        float f, b, c[4];
+        L::storei(&e, entry);
+        L::store(&f, w[0]);
+        L::store(&b, w[1]);
+        sc.blend(uint32_t(e), f, b, c);
+        for (int i = 0; i < 4; ++i) rgba[i][0] = c[i];
+        return c[3] != 0.0f;
+    } else {
+        return blend_segment_lanes_out_of_line<L>(sc, entry, w[0], w[1], valid, rgba);
+    }
 }
 
 // The mode of segments (integrate_skeleton.h), W lattice points at a time: lane j samples point
