@@ -67,8 +67,9 @@ HSO_INLINE uint32_t blend_segment_lanes(const SegmentClassifier &sc, typename L:
 }
 
 // blend_segment_lanes() out of line at the SIMD levels: one copy per level for both integrators
-// and every voxel type (it reads scalars, whatever type they were sampled from; inline, each of
-// the 8 segment integrators of a level carried a copy, 10 KB more .text than the budget allows).
+// and every voxel type (it reads scalars, whatever type they were sampled from). Inline in the
+// 8 segment integrators of each level, libhso.a's .text was 440,210 bytes, over its budget of
+// 431,565; out of line 430,102.
 template <class L>
 HSO_NOINLINE uint32_t blend_segment_lanes_out_of_line(const SegmentClassifier &sc, typename L::I entry,
                                                       typename L::F wf, typename L::F wb, uint32_t valid,

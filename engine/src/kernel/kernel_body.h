@@ -1,8 +1,7 @@
 // The body of every kernel (kernel.h): the integrators over the lane type L, for each voxel type
-// (and projection or, across rays, shading for plain classification), compiled once per instruction set by
-// kernel_<level>.cpp. Every function it calls
-// is either a template on L (so each instruction set gets its own symbol) or forced inline; see
-// compiler.h.
+// (and projection or, across rays, shading for plain classification), compiled once per
+// instruction set by kernel_<level>.cpp. Every function it calls is either a template on L (so
+// each instruction set gets its own symbol) or forced inline; see compiler.h.
 #pragma once
 
 #include <cstdint>
