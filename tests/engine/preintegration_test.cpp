@@ -187,6 +187,50 @@ TEST_CASE("pre-integration: a feature between two grid nodes is drawn, and skipp
     }
 }
 
+TEST_CASE("pre-integration: a long step over a thin shell between two transparent intervals, with ray bounds") {
+    // Along x: value 0, then a shell of 128 two voxels thick, then 255; only values 110 .. 150
+    // are visible, so 0 and 255 lie in two different transparent intervals. At steps longer
+    // than the shell's octant in the ray bounds (level 4 here: 16 voxels, widened by a cell) a
+    // ray's last point before the visible octant and its first point after it can be
+    // neighbours: their segment crosses the shell and must be composited as the unaccelerated
+    // render does. The bounds keep both (ray_bounds.h); starting at the first point past the
+    // near depth (a ceil for the floor in ray_bounds.cpp) fails here, and so does ending one
+    // point earlier (+ 1 for + 2).
+    const Volume v = make_volume(HSO_VOXEL_UINT8, 64, 64, 64,
+                                 [](uint32_t x, uint32_t, uint32_t) { return x < 30 ? 0 : (x < 32 ? 128 : 255); });
+    Engine e(preintegrating(v, true));
+    REQUIRE(e.status() == HSO_OK);
+    Table t;
+    t.lo = 0.0f;
+    t.hi = 255.0f;
+    t.rgba.assign(4 * 256, 0.0f);
+    for (uint32_t i = 0; i < 256; ++i) {
+        t.rgba[4 * i + 0] = 1.0f;
+        t.rgba[4 * i + 3] = i >= 110 && i <= 150 ? 0.8f : 0.0f;
+    }
+    set_table(e, t);
+    for (float step : {8.0f, 16.0f, 24.0f, 40.0f}) {
+        CAPTURE(step);
+        hso_render_desc rd{};
+        const double eye[3] = {-50.0, 31.5, 31.5}, target[3] = {32.0, 31.5, 31.5}, up[3] = {0.0, 0.0, 1.0};
+        rd.camera = look(true, eye, target, up, 70.0);
+        rd.step = step;
+        rd.jitter = 1;
+        rd.preintegrate = 1;
+        rd.accelerator = HSO_ACCEL_NONE;
+        const std::vector<float> ref = render_f32(e, rd, 32, 32);
+        double opacity = 0.0;
+        for (size_t i = 3; i < ref.size(); i += 4) opacity = std::fmax(opacity, double(ref[i]));
+        CHECK(opacity > 0.05);  // the shell is drawn
+        for (const Variant &var : accelerated_variants()) {
+            rd.accelerator = var.accel;
+            rd.leap = var.leap;
+            rd.resume = var.resume;
+            CHECK_MESSAGE(same_bits(render_f32(e, rd, 32, 32), ref), var.name());
+        }
+    }
+}
+
 TEST_CASE("pre-integration: needs the engine flag, costs the table, keeps the counters' laws") {
     const Volume v = ramp_volume();
     hso_engine_desc plain_desc = engine_desc(v), pre_desc = plain_desc;

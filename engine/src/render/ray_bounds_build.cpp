@@ -77,7 +77,7 @@ void build_ray_bounds(const Engine &e, const PreparedRender &pr, const RenderPla
     }
     const ScreenProjection screen = screen_projection(cam, frame_centre);
     *out = b;
-    if (!octree || o.projection != Projection::Composite || o.preintegrate || !screen.valid || rs.top < 1) return;
+    if (!octree || o.projection != Projection::Composite || !screen.valid || rs.top < 1) return;
 
     // The widened octants absorb up to a cell of the rays' straying from the ideal rays.
     if (!rays_near_ideal(cam, space)) return;

@@ -11,6 +11,15 @@
 // from any visible octant: in transparent space, where every sample has opacity exactly 0. The
 // image is the one without bounds, bit for bit; counters count the points left out as skipped.
 //
+// Pre-integration too: it composites the segment between two skipped points whose transparent
+// octants lie in different transparent intervals of values (the path between them crossed a
+// visible octant without a lattice point in it; traverse_octree.h). The points before first
+// lie on a path that meets no visible octant, so they share one interval, and so do the points
+// from end on. The bounds keep a point of each: first is rounded down, so the traversal starts
+// on a point at or before the nearest depth (in the prefix's interval, as the unbounded
+// traversal's skipped point there), and end - 1 lies past the farthest depth, so the tail's first
+// point is tested (preintegration_test, "a long step over a thin shell ...").
+//
 // Depths are measured in index space from the eye: the distance to it (perspective) or along the
 // view axis (orthographic). Along a ray the depth at t is at most depth(entry) + |dir| t (the
 // triangle inequality) and at least (entry - eye) . dir / |dir| + |dir| t, which is what the
