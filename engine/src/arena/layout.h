@@ -78,8 +78,8 @@ struct Layout {
     size_t worker_stride;    // bytes per worker
     size_t edt_line;         // entries per distance-transform line buffer (0: no distance map)
     size_t build_line;       // offset, inside a worker's scratch, of two int32[dims[0]] rows
-    size_t tile_rays;        // offset, inside a worker's scratch, of Ray[kTileRays] (a tile's rays)
                              // the leaf builder fills with column minima and maxima
+    size_t tile_rays;        // offset, inside a worker's scratch, of Ray[kTileRays] (a tile's rays)
 
     size_t total;
     // Byte counts reported in hso_memory_requirements.
