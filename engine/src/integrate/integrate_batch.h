@@ -17,13 +17,30 @@
 
 namespace hso {
 
+// composite() in the lanes of m, each into its own ray's rgba: w = (1 - opacity) * alpha,
+// colour += w * c, opacity += w. A lane whose opacity reaches `termination` stops its ray at
+// point `at` (stop), counts as terminated and leaves `active`. Both batches across rays (this
+// file's and integrate_batch_segments.h's) composite with it.
+template <class L>
+HSO_INLINE void composite_where(typename L::M m, const typename L::F c[3], typename L::F alpha,
+                                typename L::F termination, typename L::I at, typename L::F rgba[4],
+                                typename L::I &stop, typename L::M &terminated, typename L::M &active) {
+    const typename L::F w = (L::set(1.0f) - rgba[3]) * alpha;
+    for (int i = 0; i < 3; ++i) rgba[i] = select(m, rgba[i] + w * c[i], rgba[i]);
+    rgba[3] = select(m, rgba[3] + w, rgba[3]);
+    const typename L::M done = m & (rgba[3] >= termination);
+    stop = select(done, at, stop);
+    terminated = terminated | done;
+    active = active & !done;
+}
+
 template <class L, class T, bool Shade>
 void integrate_batch(const RenderSetup &rs, RayBatch &b) {
     static_assert(L::W <= RayBatch::kLanes, "RayBatch is too narrow for these lanes");
     using F = typename L::F;
     using I = typename L::I;
     using M = typename L::M;
-    const F step = L::set(rs.step), one = L::set(1.0f), zero = L::set(0.0f), termination = L::set(rs.termination);
+    const F step = L::set(rs.step), zero = L::set(0.0f), termination = L::set(rs.termination);
     F entry[3], dir[3], view[3], rgba[4];
     for (int a = 0; a < 3; ++a) {
         entry[a] = L::load(b.entry[a]);
@@ -41,15 +58,8 @@ void integrate_batch(const RenderSetup &rs, RayBatch &b) {
         const F t = to_float(k) * step;
         for (int a = 0; a < 3; ++a) p[a] = entry[a] + dir[a] * t;
     };
-    // composite() in the lanes of m: w = (1 - opacity) * alpha, colour += w * c, opacity += w.
-    const auto composite_where = [&](M m, const F c[3], F alpha) {
-        const F w = (one - rgba[3]) * alpha;
-        for (int i = 0; i < 3; ++i) rgba[i] = select(m, rgba[i] + w * c[i], rgba[i]);
-        rgba[3] = select(m, rgba[3] + w, rgba[3]);
-        const M done = m & (rgba[3] >= termination);
-        stop = select(done, k, stop);
-        terminated = terminated | done;
-        active = active & !done;
+    const auto composite = [&](M m, const F c[3], F alpha) {
+        composite_where<L>(m, c, alpha, termination, k, rgba, stop, terminated, active);
     };
     if constexpr (!Shade) {
         while (__builtin_popcount(bits(active)) >= min_lanes) {
@@ -58,7 +68,7 @@ void integrate_batch(const RenderSetup &rs, RayBatch &b) {
             const ClassifiedLanes<L> cl =
                 classify_lanes<L>(rs.classifier, sample_lanes<L, T>(rs.volume, rs.fetch, p[0], p[1], p[2]));
             const M live = active & (cl.alpha != zero);
-            if (bits(live)) composite_where(live, cl.rgb, cl.alpha);
+            if (bits(live)) composite(live, cl.rgb, cl.alpha);
             k = increment_where(active, k);
             active = active & (k < end);
         }
@@ -92,7 +102,7 @@ void integrate_batch(const RenderSetup &rs, RayBatch &b) {
                 F p[3];
                 position(p);  // a waiting lane's k is its visible point
                 shade_live_lanes<L, T>(rs, view, p, bits(waiting), wrgb);
-                composite_where(waiting, wrgb, walpha);
+                composite(waiting, wrgb, walpha);
                 k = increment_where(waiting & active, k);
                 active = active & (k < end);
                 waiting = active & !active;

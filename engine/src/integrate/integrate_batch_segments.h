@@ -20,6 +20,7 @@
 #include <cstdint>
 
 #include "integrate/integrate.h"
+#include "integrate/integrate_batch.h"
 #include "integrate/integrate_segments.h"
 #include "setup/ray_batch.h"
 
@@ -33,7 +34,7 @@ void integrate_batch_segments(const RenderSetup &rs, RayBatch &b) {
     using I = typename L::I;
     using M = typename L::M;
     const bool shade = rs.shade;
-    const F step = L::set(rs.step), one = L::set(1.0f), zero = L::set(0.0f), termination = L::set(rs.termination);
+    const F step = L::set(rs.step), zero = L::set(0.0f), termination = L::set(rs.termination);
     F entry[3], dir[3], view[3], rgba[4];
     for (int a = 0; a < 3; ++a) {
         entry[a] = L::load(b.entry[a]);
@@ -81,14 +82,8 @@ void integrate_batch_segments(const RenderSetup &rs, RayBatch &b) {
                 position(p);  // a waiting lane's k is its segment's back
                 shade_lanes_out_of_line<L, T>(rs, view, p, bits(waiting), wrgba);
             }
-            // composite() in the waiting lanes; segment k - 1 stops its ray at its front, k - 1.
-            const F w = (one - rgba[3]) * wrgba[3];
-            for (int i = 0; i < 3; ++i) rgba[i] = select(waiting, rgba[i] + w * wrgba[i], rgba[i]);
-            rgba[3] = select(waiting, rgba[3] + w, rgba[3]);
-            const M done = waiting & (rgba[3] >= termination);
-            stop = select(done, k - L::seti(1), stop);
-            terminated = terminated | done;
-            active = active & !done;
+            // Segment k - 1 stops its ray at its front, k - 1.
+            composite_where<L>(waiting, wrgba, wrgba[3], termination, k - L::seti(1), rgba, stop, terminated, active);
             k = increment_where(waiting & active, k);
             active = active & (k < end);
             waiting = active & !active;
