@@ -141,6 +141,24 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Flags>> {
         M c_empty = node_empty(testing, tree.c_n0, tree.c_n1, tree.c_offset, lv, shift_right_arithmetic(c[0], lv),
                                shift_right_arithmetic(c[1], lv), shift_right_arithmetic(c[2], lv), bits64, bnd, &empty_key);
         vis = increment_where(testing, vis);
+        if (!Flags || !skewed) {
+            // Case 4 above the leaves, one level sooner: the child octant holding the point is
+            // read beside the octant itself (an independent gather: the latency of one), and a
+            // lane whose octant is not empty tests it in this step, as the next step would (same
+            // point, visits and shifts). (With H each level also tests its H octant.)
+            const M below = testing & (lv > one);
+            const I lc = lv - one;
+            I key;
+            const M child_empty = node_empty(below, tree.c_n0, tree.c_n1, tree.c_offset, select(below, lc, one),
+                                             shift_right_arithmetic(c[0], lc), shift_right_arithmetic(c[1], lc),
+                                             shift_right_arithmetic(c[2], lc), bits64, bnd, &key);
+            const M down = below & !c_empty;
+            lv = decrement_where(down, lv);
+            sdown = increment_where(down, sdown);
+            vis = increment_where(down, vis);
+            c_empty = c_empty | (down & child_empty);
+            empty_key = select(down & child_empty, key, empty_key);
+        }
         if (this->rs.resume == HSO_RESUME_CLIMB) {
             M climbing = c_empty & (lv < top);
             while (bits(climbing)) {
