@@ -7,7 +7,8 @@
 // Each lane performs integrate_sample()'s operations on its ray's points in ray order, so each
 // ray gets the bits and the terminating point the scalar reference gives it. A lane whose run
 // ends or whose ray terminates stops; the batch runs until fewer than b.min_lanes lanes sample
-// (ray_batch.h), and b.k says where each lane stopped (the next point it has not composited).
+// (ray_batch.h), and b.k says where each lane not done stopped (the next point it has not
+// composited).
 #pragma once
 
 #include <cstdint>
@@ -53,57 +54,64 @@ void integrate_batch(const RenderSetup &rs, RayBatch &b) {
     const M lanes = L::mask_of(b.lanes);
     M active = lanes & (k < end), terminated = active & !active;
     const int min_lanes = b.min_lanes > 1 ? int(b.min_lanes) : 1;
-    // lattice_position() in every lane.
-    const auto position = [&](F p[3]) {
-        const F t = to_float(k) * step;
+    // lattice_position() of point kk in every lane.
+    const auto position = [&](I kk, F p[3]) {
+        const F t = to_float(kk) * step;
         for (int a = 0; a < 3; ++a) p[a] = entry[a] + dir[a] * t;
     };
-    const auto composite = [&](M m, const F c[3], F alpha) {
-        composite_where<L>(m, c, alpha, termination, k, rgba, stop, terminated, active);
-    };
     if constexpr (!Shade) {
+        // A lane's point advances while its run lasts, whether or not its ray has terminated (a
+        // terminated lane is out of `active`, its stop kept, its k unused): so the next point's
+        // fetch does not wait on this point's compositing.
+        M running = active;
         while (__builtin_popcount(bits(active)) >= min_lanes) {
             F p[3];
-            position(p);
+            position(k, p);
             const ClassifiedLanes<L> cl =
                 classify_lanes<L>(rs.classifier, sample_lanes<L, T>(rs.volume, rs.fetch, p[0], p[1], p[2]));
             const M live = active & (cl.alpha != zero);
-            if (bits(live)) composite(live, cl.rgb, cl.alpha);
-            k = increment_where(active, k);
-            active = active & (k < end);
+            if (bits(live)) composite_where<L>(live, cl.rgb, cl.alpha, termination, k, rgba, stop, terminated, active);
+            k = increment_where(running, k);
+            running = running & (k < end);
+            active = active & running;
         }
     } else {
         // Shading costs six samples a lane whatever the number of lanes it is done for, and at any
         // point few lanes are visible. So a lane whose point is visible waits there, classified,
         // while the others go on; once kShadeTogether lanes wait (or no other lane can go on)
         // they are shaded together and composited. Each lane still takes its own points in order.
+        // k advances in every lane at every sample, waiting or not (a waiting lane goes back to
+        // the point after its visible one, `at`, once composited): so the next fetch waits on no
+        // classification.
         constexpr int kShadeTogether = L::W / 2;
         M waiting = active & !active;
         F wrgb[3] = {zero, zero, zero}, walpha = zero;
+        I at = k;
         for (;;) {
             const M sampling = active & !waiting;
             const bool go = __builtin_popcount(bits(active)) >= min_lanes && bits(sampling) != 0;
             if (go) {
                 F p[3];
-                position(p);
+                position(k, p);
                 const ClassifiedLanes<L> cl =
                     classify_lanes<L>(rs.classifier, sample_lanes<L, T>(rs.volume, rs.fetch, p[0], p[1], p[2]));
                 const M live = sampling & (cl.alpha != zero);
                 if (bits(live)) {
                     for (int c = 0; c < 3; ++c) wrgb[c] = select(live, cl.rgb[c], wrgb[c]);
                     walpha = select(live, cl.alpha, walpha);
+                    at = select(live, k, at);
                     waiting = waiting | live;
                 }
-                k = increment_where(sampling & !live, k);
-                active = active & (k < end);
+                k = k + L::seti(1);
+                active = active & (waiting | (k < end));
             }
             const int n = __builtin_popcount(bits(waiting));
             if (n > 0 && (!go || n >= kShadeTogether || bits(active & !waiting) == 0)) {
                 F p[3];
-                position(p);  // a waiting lane's k is its visible point
+                position(at, p);
                 shade_live_lanes<L, T>(rs, view, p, bits(waiting), wrgb);
-                composite(waiting, wrgb, walpha);
-                k = increment_where(waiting & active, k);
+                composite_where<L>(waiting, wrgb, walpha, termination, at, rgba, stop, terminated, active);
+                k = select(waiting, at + L::seti(1), k);
                 active = active & (k < end);
                 waiting = active & !active;
                 continue;

@@ -52,16 +52,20 @@ void integrate_batch_segments(const RenderSetup &rs, RayBatch &b) {
     const int together = shade ? W / 2 : 1;
     M waiting = active & !active;
     F wrgba[4] = {zero, zero, zero, zero};
-    const auto position = [&](F p[3]) {
-        const F t = to_float(k) * step;
+    const auto position = [&](I kk, F p[3]) {
+        const F t = to_float(kk) * step;
         for (int a = 0; a < 3; ++a) p[a] = entry[a] + dir[a] * t;
     };
+    // k advances in every lane at every sample, waiting or not (a waiting lane goes back to the
+    // point after its segment's back, `at`, once composited): so the next fetch waits on no
+    // classification (integrate_batch.h's shaded loop does the same).
+    I at = k;
     for (;;) {
         const M sampling = active & !waiting;
         const bool go = __builtin_popcount(bits(active)) >= min_lanes && bits(sampling) != 0;
         if (go) {
             F p[3];
-            position(p);
+            position(k, p);
             const F back = sample_lanes<L, T>(rs.volume, rs.fetch, p[0], p[1], p[2]);
             alignas(64) float c[4][W];
             const uint32_t visible = classify_segments<L>(rs.segments, front, back, bits(sampling & fronted), c);
@@ -70,21 +74,22 @@ void integrate_batch_segments(const RenderSetup &rs, RayBatch &b) {
             const M live = L::mask_of(visible);
             if (visible) {
                 for (int i = 0; i < 4; ++i) wrgba[i] = select(live, L::load(c[i]), wrgba[i]);
+                at = select(live, k, at);
                 waiting = waiting | live;
             }
-            k = increment_where(sampling & !live, k);
-            active = active & (k < end);
+            k = k + L::seti(1);
+            active = active & (waiting | (k < end));
         }
         const int n = __builtin_popcount(bits(waiting));
         if (n > 0 && (!go || n >= together || bits(active & !waiting) == 0)) {
             if (shade) {
                 F p[3];
-                position(p);  // a waiting lane's k is its segment's back
+                position(at, p);  // the segment's back
                 shade_lanes_out_of_line<L, T>(rs, view, p, bits(waiting), wrgba);
             }
-            // Segment k - 1 stops its ray at its front, k - 1.
-            composite_where<L>(waiting, wrgba, wrgba[3], termination, k - L::seti(1), rgba, stop, terminated, active);
-            k = increment_where(waiting & active, k);
+            // The segment ending at `at` stops its ray at its front, at - 1.
+            composite_where<L>(waiting, wrgba, wrgba[3], termination, at - L::seti(1), rgba, stop, terminated, active);
+            k = select(waiting, at + L::seti(1), k);
             active = active & (k < end);
             waiting = active & !active;
             continue;
