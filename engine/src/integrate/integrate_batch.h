@@ -68,7 +68,7 @@ void integrate_batch(const RenderSetup &rs, RayBatch &b) {
             F p[3];
             position(k, p);
             const ClassifiedLanes<L> cl =
-                classify_lanes<L>(rs.classifier, sample_lanes<L, T>(rs.volume, rs.fetch, p[0], p[1], p[2]));
+                classify_lanes<L, false>(rs.classifier, sample_lanes<L, T>(rs.volume, rs.fetch, p[0], p[1], p[2]));
             const M live = active & (cl.alpha != zero);
             if (bits(live)) composite_where<L>(live, cl.rgb, cl.alpha, termination, k, rgba, stop, terminated, active);
             k = increment_where(running, k);
@@ -94,7 +94,7 @@ void integrate_batch(const RenderSetup &rs, RayBatch &b) {
                 F p[3];
                 position(k, p);
                 const ClassifiedLanes<L> cl =
-                    classify_lanes<L>(rs.classifier, sample_lanes<L, T>(rs.volume, rs.fetch, p[0], p[1], p[2]));
+                    classify_lanes<L, false>(rs.classifier, sample_lanes<L, T>(rs.volume, rs.fetch, p[0], p[1], p[2]));
                 const M live = sampling & (cl.alpha != zero);
                 if (bits(live)) {
                     for (int c = 0; c < 3; ++c) wrgb[c] = select(live, cl.rgb[c], wrgb[c]);
