@@ -77,15 +77,15 @@ hso_add_test_per_simd_level(oracle hso_oracle_tests LABELS threads)
 # choices as flags; 411,013 with both, label maps one copy per level for every voxel type and
 # the single-lane shading one scalar copy (issue 26, README "Library size"): the budgets below
 # (sums: all three 411,013; -DHSO_SIMD_LEVELS=avx2 268,882; scalar only 137,394); 427,855 with
-# pre-integration sampled across rays (issue 25; avx2 only 276,502, scalar only 135,235); 424,917
-# with the child octant read beside the octant and the kernels without auto-vectorisation
-# (avx2 only 276,378). The AVX2 kernel is above its own line and the common part below its
+# pre-integration sampled across rays (issue 25; avx2 only 276,502, scalar only 135,235); 423,887
+# with the child octant read beside the octant, the kernels without auto-vectorisation and the
+# batches without the all-transparent test (avx2 only 276,162). The AVX2 kernel is above its own line and the common part below its
 # own; only the sums are enforced, so every configuration still fits with the budgets
 # unchanged. Only Release
 # builds without sanitizers are comparable.
 set(hso_text_common 144340)    # measured 135,292: kernel_scalar.cpp.o 52,221, the rest 83,071 (137,466 at 411,013)
-set(hso_text_avx2 138020)      # measured kernel_avx2.cpp.o 141,118 (131,448 at 411,013)
-set(hso_text_avx512 149205)    # measured kernel_avx512.cpp.o 148,507 (142,099 at 411,013)
+set(hso_text_avx2 138020)      # measured kernel_avx2.cpp.o 140,902 (131,448 at 411,013)
+set(hso_text_avx512 149205)    # measured kernel_avx512.cpp.o 147,693 (142,099 at 411,013)
 set(hso_text_budget ${hso_text_common})
 foreach(level IN LISTS HSO_BUILT_SIMD_LEVELS)
   math(EXPR hso_text_budget "${hso_text_budget} + ${hso_text_${level}}")
