@@ -42,10 +42,11 @@ target_compile_options(hso PRIVATE -ffp-contract=off -fno-exceptions -fno-rtti -
 # The SIMD kernels: each file alone is compiled for its instruction set, never -march=native, so
 # the library runs on any x86-64 and picks a kernel from CPUID at engine creation. No -mfma:
 # nothing may fuse. No auto-vectorisation: the kernels' lanes are written out, and the
-# vectoriser only added versions of their lane-by-lane loops (5.5 KB of .text, and the 32
-# benchmark scenes rendered 0.8% faster without them: docs/DESIGN.md, "Runs, one integrator"). HSO_SIMD_LEVELS lists the ones to build (as Embree's EMBREE_ISA_* options
-# do): an embedded build keeps one kernel, or none but the scalar one, which is always built.
-# A level left out is refused as one the CPU lacks (simd_level.cpp).
+# vectoriser only added versions of their lane-by-lane loops (5.5 KB of .text; the 32 benchmark
+# scenes rendered 0.8% faster without them: docs/DESIGN.md, "Runs, one integrator").
+# HSO_SIMD_LEVELS lists the ones to build (as Embree's EMBREE_ISA_* options do): an embedded
+# build keeps one kernel, or none but the scalar one, which is always built. A level left out
+# is refused as one the CPU lacks (simd_level.cpp).
 set(HSO_SIMD_LEVELS "avx2;avx512" CACHE STRING
     "SIMD kernels built besides the scalar one: a list of avx2, avx512 (may be empty; x86-64 only)")
 set(hso_kernel_flags_avx2 "-mavx2;-fno-tree-vectorize")

@@ -1,7 +1,8 @@
 // The octree traversal of traverse_octree.h for W rays at once, one ray per lane (the SIMD
 // kernels only; the machinery every traversal across rays shares is lane_rays.h). A step
 // advances every live lane by one octant test at its level (C, then H where H's leap would be
-// the longer one), by the leap its last run made wait, or notes that its lattice has ended;
+// the longer one; in the conventional octree, also the child where the octant is not empty),
+// by the leap its last run made wait, or notes that its lattice has ended;
 // nodes come by gathers through the per-level tables of octree_lanes.h. Each lane performs
 // OctreeRuns::next()'s operations in its order, so leaps, level shifts, runs and counters are
 // the scalar traversal's.
