@@ -82,6 +82,23 @@ double rms_error(const std::vector<float> &img, double alpha) {
     return std::sqrt(sum / double(img.size()));
 }
 
+// The largest opacity of an image.
+double largest_opacity(const std::vector<float> &img) {
+    double opacity = 0.0;
+    for (size_t i = 3; i < img.size(); i += 4) opacity = std::fmax(opacity, double(img[i]));
+    return opacity;
+}
+
+// Every accelerated variant of rd renders `ref`, bit for bit.
+void check_variants_equal(const Engine &e, hso_render_desc rd, uint32_t w, uint32_t h, const std::vector<float> &ref) {
+    for (const Variant &var : accelerated_variants()) {
+        rd.accelerator = var.accel;
+        rd.leap = var.leap;
+        rd.resume = var.resume;
+        CHECK_MESSAGE(same_bits(render_f32(e, rd, w, h), ref), var.name());
+    }
+}
+
 }  // namespace
 
 TEST_CASE("pre-integration: a ramp through a thin band matches the closed form, plain sampling does not") {
@@ -174,16 +191,10 @@ TEST_CASE("pre-integration: a feature between two grid nodes is drawn, and skipp
         hso_render_desc rd = along_x(step, true);
         rd.accelerator = HSO_ACCEL_NONE;
         const std::vector<float> ref = render_f32(e, rd, 16, 16);
-        double opacity = 0.0;
-        for (size_t i = 3; i < ref.size(); i += 4) opacity = std::fmax(opacity, double(ref[i]));
+        const double opacity = largest_opacity(ref);
         MESSAGE("step " << step << ": largest opacity of the feature " << opacity);
         CHECK(opacity > 0.05);
-        for (const Variant &var : accelerated_variants()) {
-            rd.accelerator = var.accel;
-            rd.leap = var.leap;
-            rd.resume = var.resume;
-            CHECK_MESSAGE(same_bits(render_f32(e, rd, 16, 16), ref), var.name());
-        }
+        check_variants_equal(e, rd, 16, 16, ref);
     }
 }
 
@@ -200,15 +211,7 @@ TEST_CASE("pre-integration: a long step over a thin shell between two transparen
                                  [](uint32_t x, uint32_t, uint32_t) { return x < 30 ? 0 : (x < 32 ? 128 : 255); });
     Engine e(preintegrating(v, true));
     REQUIRE(e.status() == HSO_OK);
-    Table t;
-    t.lo = 0.0f;
-    t.hi = 255.0f;
-    t.rgba.assign(4 * 256, 0.0f);
-    for (uint32_t i = 0; i < 256; ++i) {
-        t.rgba[4 * i + 0] = 1.0f;
-        t.rgba[4 * i + 3] = i >= 110 && i <= 150 ? 0.8f : 0.0f;
-    }
-    set_table(e, t);
+    set_table(e, band_table(0.0f, 255.0f, 110.0f, 150.0f, 0.8f));
     for (float step : {8.0f, 16.0f, 24.0f, 40.0f}) {
         CAPTURE(step);
         hso_render_desc rd{};
@@ -219,15 +222,8 @@ TEST_CASE("pre-integration: a long step over a thin shell between two transparen
         rd.preintegrate = 1;
         rd.accelerator = HSO_ACCEL_NONE;
         const std::vector<float> ref = render_f32(e, rd, 32, 32);
-        double opacity = 0.0;
-        for (size_t i = 3; i < ref.size(); i += 4) opacity = std::fmax(opacity, double(ref[i]));
-        CHECK(opacity > 0.05);  // the shell is drawn
-        for (const Variant &var : accelerated_variants()) {
-            rd.accelerator = var.accel;
-            rd.leap = var.leap;
-            rd.resume = var.resume;
-            CHECK_MESSAGE(same_bits(render_f32(e, rd, 32, 32), ref), var.name());
-        }
+        CHECK(largest_opacity(ref) > 0.05);  // the shell is drawn
+        check_variants_equal(e, rd, 32, 32, ref);
     }
 }
 
