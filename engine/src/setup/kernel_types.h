@@ -56,7 +56,6 @@ ShadePoint scalar_shade_point(VoxelKind type);
 void trace_octree_scalar(const RenderSetup &rs, const Ray &ray, RayAccum &acc, IntegrateRun integrate,
                          WorkerCounters &counters, bool skewed, bool exact);
 
-// Pixels [x0, x1) x [y0, y1) of the image.
 // make_ray() for pixels (x0 + i, y), i = 0 .. n - 1, into out[i] (n <= kTileSize); the SIMD
 // levels compute several at once (ray_lanes.h), bit for bit as make_ray does.
 using RowRays = void (*)(const PreparedRender &pr, uint32_t x0, uint32_t n, uint32_t y, Ray *out);

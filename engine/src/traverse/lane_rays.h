@@ -95,7 +95,7 @@ struct LaneRayPool {
     WorkerCounters &totals;
     PixelRect rect;
     Ray *const rays;                  // the tile's rays, [(y - y0) * kTileSize + x - x0]
-    uint16_t hits[kTileSize * kTileSize];   // the rays with lattice points to trace, in pixel order
+    uint16_t hits[kTileRays];         // the rays with lattice points to trace, in pixel order
     uint32_t hit_count = 0, next_hit = 0;
     RayGate gate;                     // asked before each ray whether the render goes on
 
