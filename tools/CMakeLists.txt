@@ -173,6 +173,7 @@ add_executable(hso-bench
   hso_bench/plot.cpp
   hso_bench/render_process.cpp
   hso_bench/report.cpp
+  hso_bench/step_search.cpp
   hso_bench/resample.cpp
   hso_bench/scene.cpp
   hso_bench/simd_support.cpp

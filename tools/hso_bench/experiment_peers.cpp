@@ -21,6 +21,7 @@
 #include "plot.h"
 #include "scene.h"
 #include "stats.h"
+#include "step_search.h"
 #include "vtk_driver.h"
 
 namespace hso_bench {
@@ -234,6 +235,34 @@ void run_vtk(const BenchOptions &o, DatasetCache &data, Report &report, Findings
                 for (size_t i = 0; i < n_extra; ++i)
                     candidates.push_back({config_text(kExtraConfigs[i]),
                                           image_error(extra_images[i], curves[0].reference).rmse, median_of(extra_ms[i])});
+                // The coarsest plain step as good as VTK, between the measured ones (as the VolPack
+                // headline finds its step), measured as many frames as each step above.
+                std::vector<double> plain_steps(o.steps.begin(), o.steps.end()), plain_rmse = own_rmse0;
+                for (size_t i = 0; i < n_extra; ++i)
+                    if (!kExtraConfigs[i].preintegrate) {
+                        plain_steps.push_back(kExtraConfigs[i].step);
+                        plain_rmse.push_back(candidates[n_steps + i].rmse);
+                    }
+                const double found = coarsest_step_reaching(plain_steps, plain_rmse, vtk_err, [&](double at) {
+                    const hso_render_desc d = scene_desc(v, false, shade, at);
+                    return image_error(measure(hso_variant, d, o.size, 0, 1)[0].image, curves[0].reference).rmse;
+                });
+                if (found > 0 && std::find(plain_steps.begin(), plain_steps.end(), found) == plain_steps.end()) {
+                    std::vector<double> ms;
+                    std::vector<float> image;
+                    for (uint32_t round = 0; round < o.peer_rounds; ++round) {
+                        const Measurement mh =
+                            measure(hso_variant, scene_desc(v, false, shade, found), o.size, o.warmup, o.error_frames)[0];
+                        ms.insert(ms.end(), mh.ms.begin(), mh.ms.end());
+                        image = mh.image;
+                    }
+                    const ImageError e = image_error(image, curves[0].reference);
+                    const std::string what = "step " + number_cell(found, 3).text + " (bisected)";
+                    steps.add({text_cell(name), text_cell(kind), text_cell(what), text_cell("hso"),
+                               number_cell(median_of(ms), 1), number_cell(median_of(ms), 1), number_cell(e.rmse, 6),
+                               number_cell(e.max_abs, 5), number_cell(e.rmse, 6), count_cell(ms.size())});
+                    candidates.push_back({what, e.rmse, median_of(ms)});
+                }
                 const Candidate *best = nullptr;
                 for (const Candidate &k : candidates)
                     if (k.rmse <= vtk_err && (!best || k.ms < best->ms)) best = &k;
@@ -281,8 +310,10 @@ void run_vtk(const BenchOptions &o, DatasetCache &data, Report &report, Findings
         "Headline: per scene, VTK fixed-point's RMSE at step 1 (its default sample distance) against its own "
         "converged image; hso's fastest measured configuration whose RMSE against hso's converged image is at "
         "most that, among the plain steps above, plain step 4 and pre-integration at steps 4, 2, 1 and 0.5 "
-        "(each measured in the same rounds; named per row); the ratios of VTK's time at step 1 to hso's "
-        "there.");
+        "(each measured in the same rounds), and the coarsest plain step between the measured ones that is "
+        "as good (bisected in log(step) as the VolPack headline finds its step, then timed in as many rounds "
+        "and frames, after the rounds; 'bisected' in the tables); named per row; the ratios of VTK's time at "
+        "step 1 to hso's there.");
     sec.tables.push_back(match);
     sec.tables.push_back(steps);
     sec.tables.push_back(headline);

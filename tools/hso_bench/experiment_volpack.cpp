@@ -16,6 +16,7 @@
 #include "plot.h"
 #include "scene.h"
 #include "stats.h"
+#include "step_search.h"
 #include "volpack_driver.h"
 
 namespace hso_bench {
@@ -29,30 +30,6 @@ double hso_rmse(hso_engine *engine, const hso_tools::VolumeFile &v, double step,
                 const std::vector<float> &reference) {
     const std::vector<Variant> variant{Variant{engine, Method::OctreeExact}};
     return image_error(measure(variant, scene_desc(v, true, false, step), size, 0, 1)[0].image, reference).rmse;
-}
-
-// The coarsest step whose error is at most `target`: the measured steps bracket it (the
-// coarsest one at or under the target and the next coarser one above it), then the bracket is
-// halved in log(step) six times, each midpoint rendered and scored (a bracket of one octave ends
-// within 1.1% of the crossing). The step returned was rendered and meets the target. Returns 0
-// if no measured step meets it; the coarsest measured step if that one already does.
-double step_reaching(hso_engine *engine, const hso_tools::VolumeFile &v, uint32_t size,
-                     const std::vector<float> &reference, const std::vector<double> &steps,
-                     const std::vector<double> &rmse, double target) {
-    std::vector<size_t> order(steps.size());
-    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return steps[a] > steps[b]; });
-    for (size_t k = 0; k < order.size(); ++k) {
-        if (rmse[order[k]] > target) continue;
-        if (k == 0) return steps[order[0]];
-        double fine = steps[order[k]], coarse = steps[order[k - 1]];
-        for (int i = 0; i < 6; ++i) {
-            const double mid = std::sqrt(fine * coarse);
-            (hso_rmse(engine, v, mid, size, reference) <= target ? fine : coarse) = mid;
-        }
-        return fine;
-    }
-    return 0;
 }
 
 }  // namespace
@@ -135,7 +112,9 @@ void run_volpack(const BenchOptions &o, DatasetCache &data, Report &report, Find
             double coarsest = 0;
             for (size_t i = 0; i < rmse.size(); ++i)
                 if (rmse[i] <= e.rmse) coarsest = std::max(coarsest, o.volpack_steps[i]);
-            const double step = step_reaching(two.get(), v, o.size, reference, o.volpack_steps, rmse, e.rmse);
+            const double step = coarsest_step_reaching(o.volpack_steps, rmse, e.rmse, [&](double at) {
+                return hso_rmse(two.get(), v, at, o.size, reference);
+            });
 
             // Rounds alternate VolPack's process and hso's two engines, so load from elsewhere hits
             // all three; the first VolPack run above is round 0.
