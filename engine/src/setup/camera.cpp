@@ -179,20 +179,32 @@ ScreenProjection screen_projection(const CameraFrame &cam, const double near[3])
     s.half_height = cam.half_height;
     s.width = cam.width;
     s.height = cam.height;
+    s.inv_det = 1.0 / s.det;
+    s.x_scale = 0.5 * double(cam.width) / cam.half_width;
+    s.y_scale = 0.5 * double(cam.height) / cam.half_height;
     return s;
 }
 
+// One division a point (the ray bounds project every visible coarse octant's 8 corners each
+// render): perspective, sx = (v . rr) / (v . rf), det cancelling; orthographic, (v . rr) / det.
+// The footprints and bounds widen what this gives by a pixel, far more than its rounding.
 bool ScreenProjection::to_pixel(const double p[3], double *x, double *y) const {
     const V3 v{p[0] - eye[0], p[1] - eye[1], p[2] - eye[2]};
-    const double along = dot(v, V3{rf[0], rf[1], rf[2]}) / det;
-    double sx = dot(v, V3{rr[0], rr[1], rr[2]}) / det, sy = dot(v, V3{ru[0], ru[1], ru[2]}) / det;
-    if (!orthographic) {
-        if (!(along > 1e-9 * length(v))) return false;  // at or behind the eye
-        sx /= along;
-        sy /= along;
+    const double f = dot(v, V3{rf[0], rf[1], rf[2]});
+    double sx = dot(v, V3{rr[0], rr[1], rr[2]}), sy = dot(v, V3{ru[0], ru[1], ru[2]});
+    if (orthographic) {
+        sx *= inv_det;
+        sy *= inv_det;
+    } else {
+        // At or behind the eye: along = f / det is at most 1e-9 |v|.
+        const double along = f * inv_det;
+        if (!(along > 0.0) || !(along * along > 1e-18 * dot(v, v))) return false;
+        const double q = 1.0 / f;
+        sx *= q;
+        sy *= q;
     }
-    *x = (sx / half_width + 1.0) * 0.5 * width - 0.5;
-    *y = (1.0 - sy / half_height) * 0.5 * height - 0.5;
+    *x = sx * x_scale + (0.5 * width - 0.5);
+    *y = (0.5 * height - 0.5) - sy * y_scale;
     return std::isfinite(*x) && std::isfinite(*y);
 }
 

@@ -81,6 +81,8 @@ struct ScreenProjection {
     double eye[3], rf[3], rr[3], ru[3], det;
     double half_width, half_height;
     uint32_t width, height;
+    // to_pixel's constants: 1 / det, and pixels per unit of sx and sy.
+    double inv_det, x_scale, y_scale;
     // False if p lies at or behind a perspective eye (its rays' footprint is then unbounded).
     bool to_pixel(const double p[3], double *x, double *y) const;
 };
@@ -212,8 +214,12 @@ HSO_INLINE void make_rays(const CameraFrame &cam, const RaySpace &space, uint32_
     alignas(64) double view[3][W];
     for (int a = 0; a < 3; ++a) {
         DL::store(view[a], dir[a] / len);
-        o[a] = origin[a] / DL::set(space.spacing[a]);
-        d[a] = dir[a] / len * DL::set(space.reference) / DL::set(space.spacing[a]);
+        // x / 1 is x, bit for bit: most volumes have unit spacing, and a division is what this
+        // set-up waits on.
+        const bool unit = space.spacing[a] == 1.0;
+        o[a] = unit ? origin[a] : origin[a] / DL::set(space.spacing[a]);
+        d[a] = dir[a] / len * DL::set(space.reference);
+        if (!unit) d[a] = d[a] / DL::set(space.spacing[a]);
         d[a] = select(abs(d[a]) < DL::set(kTinyDirection), DL::set(0.0), d[a]);  // also -0 to +0
         moving[a] = !(d[a] == DL::set(0.0));
         // The slab test. Where the ray does not move along a (d = +0), ta and tb are -inf and
