@@ -73,7 +73,7 @@ struct Layout {
     size_t dm_seg_map;       // the same for pre-integration's classification (0 without it)
     size_t dm_scratch;       // uint16[cells] squared distances between transform passes
 
-    size_t ray_bounds;       // float[2 * kBoundBlocks^2]: a render's ray bounds (ray_bounds.h)
+    size_t ray_bounds;       // float[2 * kBoundBlocks^2] per worker: a render's ray bounds (ray_bounds.h)
     size_t workers;          // first WorkerScratch
     size_t worker_stride;    // bytes per worker
     size_t edt_line;         // entries per distance-transform line buffer (0: no distance map)

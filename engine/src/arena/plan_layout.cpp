@@ -108,12 +108,12 @@ hso_status plan_layout(const EngineConfig &cfg, Layout *out) {
     }
     l.dm_bytes = p.end - mark;
 
-    // The ray bounds (counted with the scratch: a render's working memory), then worker
-    // scratch: counters, then (with a distance map) the line buffers of the
+    // The ray bounds, one table per worker (counted with the scratch: a render's working memory),
+    // then worker scratch: counters, then (with a distance map) the line buffers of the
     // Felzenszwalb-Huttenlocher transform, each long enough for the longest axis plus one, then
     // the leaf builder's two rows, then the rays of the tile the worker renders.
     mark = p.end;
-    l.ray_bounds = p.take(size_t(kBoundTableBytes));
+    l.ray_bounds = p.take(cfg.workers, size_t(kBoundTableBytes));
     uint32_t longest = d[0] > d[1] ? d[0] : d[1];
     longest = longest > d[2] ? longest : d[2];
     l.edt_line = cfg.distance_map ? size_t(longest) + 1 : 0;

@@ -11,7 +11,7 @@ struct PreparedRender;
 struct RenderPlan;
 
 // The bounds of one render (composite, plain classification, an octree accelerator); others get
-// active = false. The tables live in the engine's block.
-void build_ray_bounds(const Engine &e, const PreparedRender &pr, const RenderPlan &plan, RayBounds *out);
+// active = false. The tables live in the engine's block; the workers project the octants.
+void build_ray_bounds(Engine *e, const PreparedRender &pr, const RenderPlan &plan, RayBounds *out);
 
 }  // namespace hso

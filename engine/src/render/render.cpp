@@ -257,7 +257,7 @@ hso_status prepare_render(Engine *e, const hso_render_desc *desc, const hso_imag
     out->setup = RenderSetup{};
     fill_setup(*e, out->options, &out->setup);
     out->lane_octree = e->lane_octree;
-    build_ray_bounds(*e, *out, *plan, &out->bounds);
+    build_ray_bounds(e, *out, *plan, &out->bounds);
     for (uint32_t w = 0; w < e->config.workers; ++w) e->scratch(w)->counters = WorkerCounters{};
     return HSO_OK;
 }

@@ -52,7 +52,8 @@ struct RayBounds {
 // below a cell, which is the margin the widened octants already keep.
 constexpr double kBoundSlack = 0.25;
 
-// Bytes of the two per-block tables (the arena region plan_layout() reserves).
+// Bytes of the two per-block tables of one worker (plan_layout() reserves one pair per worker:
+// the workers project the octants into their own tables, merged into worker 0's).
 constexpr uint64_t kBoundTableBytes = 2 * uint64_t(kBoundBlocks) * kBoundBlocks * sizeof(float);
 
 // Narrows ray->first and ray->end for the ray of pixel (x, y) (count > 0), `step` the render's.
