@@ -122,20 +122,26 @@ struct RayView {
     HSO_INLINE explicit RayView(const Ray &ray) : v{L::set(ray.view[0]), L::set(ray.view[1]), L::set(ray.view[2])} {}
 };
 
-// Shades W lanes' colours at the points p, seen along `view`: the central-difference gradient
-// (six trilinear samples), then the headlight.
+// Shades the colours of the lanes in `live` at the points p, seen along `view`: the
+// central-difference gradient (six trilinear samples), then the headlight.
 template <class L, class T>
 HSO_INLINE void shade_lanes(const RenderSetup &rs, const typename L::F view[3], const typename L::F p[3],
-                            typename L::F rgb[3]) {
+                            typename L::F rgb[3], uint32_t live = ~uint32_t(0)) {
     using F = typename L::F;
-    F g[3];
-    for (int a = 0; a < 3; ++a) {
-        F q0[3] = {p[0], p[1], p[2]}, q1[3] = {p[0], p[1], p[2]};
-        q0[a] = q0[a] - L::set(1.0f);
-        q1[a] = q1[a] + L::set(1.0f);
-        g[a] = (sample_lanes<L, T>(rs.volume, rs.fetch, q1[0], q1[1], q1[2]) -
-                sample_lanes<L, T>(rs.volume, rs.fetch, q0[0], q0[1], q0[2])) *
-               L::set(rs.gradient_scale[a]);
+    F g[3], minus[3], plus[3];
+    if constexpr (L::W > 1) {
+        gradient_samples<L, T>(rs.volume, rs.fetch, p, live, minus, plus);
+        for (int a = 0; a < 3; ++a) g[a] = (plus[a] - minus[a]) * L::set(rs.gradient_scale[a]);
+    } else {  // the scalar reference, as it was written first (gradient_samples' bits)
+        (void)live;
+        for (int a = 0; a < 3; ++a) {
+            F q0[3] = {p[0], p[1], p[2]}, q1[3] = {p[0], p[1], p[2]};
+            q0[a] = q0[a] - L::set(1.0f);
+            q1[a] = q1[a] + L::set(1.0f);
+            g[a] = (sample_lanes<L, T>(rs.volume, rs.fetch, q1[0], q1[1], q1[2]) -
+                    sample_lanes<L, T>(rs.volume, rs.fetch, q0[0], q0[1], q0[2])) *
+                   L::set(rs.gradient_scale[a]);
+        }
     }
     F k, specular;
     headlight_lanes<L>(view, g, &k, &specular);
@@ -182,7 +188,7 @@ HSO_NOINLINE void shade_lane_by_lane(const RenderSetup &rs, const float (*view)[
 template <class L, class T>
 HSO_INLINE void shade_live_lanes(const RenderSetup &rs, const typename L::F view[3], const typename L::F p[3],
                                  uint32_t live, typename L::F rgb[3]) {
-    if (L::W == 1 || __builtin_popcount(live) > kLaneByLaneShading) return shade_lanes<L, T>(rs, view, p, rgb);
+    if (L::W == 1 || __builtin_popcount(live) > kLaneByLaneShading) return shade_lanes<L, T>(rs, view, p, rgb, live);
     alignas(64) float v[3][L::W], at[3][L::W], c[3][L::W];
     for (int a = 0; a < 3; ++a) {
         L::store(v[a], view[a]);

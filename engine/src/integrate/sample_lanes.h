@@ -171,4 +171,101 @@ HSO_INLINE typename L::F sample_lanes(const VolumeView &v, const VoxelFetch &fet
     return lerp_lanes<L>(lerp_lanes<L>(a, b, y.f), lerp_lanes<L>(c, d, y.f), z.f);
 }
 
+// The six samples of a central-difference gradient at W points p, minus[a] at p - e_a and plus[a]
+// at p + e_a (each position computed as shade_lanes computes it), with sample_lanes' bits, from
+// shared rows of voxels: for uint8 voxels in pair mode, where every lane in `live` lies a voxel
+// inside the volume on every axis (and each offset position's cell is the lane's cell -1 or +1,
+// as rounding nearly always leaves it), the six samples take their 48 corners from 12 rows: the
+// four rows around the point as one 32-bit gather each (voxels cx - 1 .. cx + 2, which hold both
+// x samples' pairs and the pairs the y and z samples share there), and the eight outer rows of
+// the y and z samples as pairs. 12 gathers instead of 24. The lanes not in `live` read voxel
+// (1, 1, 1), which such a volume has. Elsewhere, sample_lanes at each position.
+template <class L, class T>
+HSO_INLINE void gradient_samples(const VolumeView &v, const VoxelFetch &fetch, const typename L::F p[3],
+                                 uint32_t live, typename L::F minus[3], typename L::F plus[3]) {
+    using F = typename L::F;
+    using I = typename L::I;
+    using M = typename L::M;
+    const auto each = [&] {
+        for (int a = 0; a < 3; ++a) {
+            F q0[3] = {p[0], p[1], p[2]}, q1[3] = {p[0], p[1], p[2]};
+            q0[a] = q0[a] - L::set(1.0f);
+            q1[a] = q1[a] + L::set(1.0f);
+            plus[a] = sample_lanes<L, T>(v, fetch, q1[0], q1[1], q1[2]);
+            minus[a] = sample_lanes<L, T>(v, fetch, q0[0], q0[1], q0[2]);
+        }
+    };
+    if constexpr (L::W == 1 || sizeof(T) != 1) {
+        each();
+    } else {
+        if (!fetch.pairs) return each();
+        AxisLanes<L> at[3], lo[3], hi[3];
+        const M need = L::mask_of(live);
+        M inside = need;
+        for (int a = 0; a < 3; ++a) {
+            at[a] = axis_lanes<L>(p[a], v.dim[a]);
+            lo[a] = axis_lanes<L>(p[a] - L::set(1.0f), v.dim[a]);
+            hi[a] = axis_lanes<L>(p[a] + L::set(1.0f), v.dim[a]);
+            // Cells c - 1, c, c + 1 and c + 2 all exist and are the ones each sample blends.
+            inside = inside & (lo[a].c0 == at[a].c0 - L::seti(1)) & (hi[a].c0 == at[a].c0 + L::seti(1)) &
+                     (hi[a].step_up == L::seti(1));
+        }
+        if (bits(need) == 0 || bits(inside) != bits(need)) return each();
+        const I row = L::seti(int32_t(v.row)), slice = L::seti(int32_t(v.slice));
+        const I centre = select(need, at[0].c0 + at[1].c0 * row + at[2].c0 * slice,   // voxel (cx, cy, cz)
+                                L::seti(1) + row + slice);
+        // The outer rows' pairs come by 32-bit gathers too: near the volume's last bytes, where
+        // those could read past it, the samples are taken one by one (as sample_lanes does).
+        const I last = L::seti(int32_t(fetch.span) - 4);
+        if (bits((centre + L::seti(2) * row + slice > last) | (centre + row + L::seti(2) * slice > last))) return each();
+        // The four central rows, voxels cx - 1 .. cx + 2, at [dy + 2 dz].
+        I quad[4];
+        for (int r = 0; r < 4; ++r)
+            quad[r] = L::gather(v.voxels, centre - L::seti(1) + ((r & 1) ? row : L::seti(0)) + ((r & 2) ? slice : L::seti(0)));
+        const auto byte = [](I word, int i) { return shift_right_logical(word, 8 * i) & L::seti(0xff); };
+        const auto pair_at = [&](I offset, I *first, I *second) {
+            const I word = L::gather(v.voxels, offset);
+            *first = word & L::seti(0xff);
+            *second = byte(word, 1);
+        };
+        // A sample from its 8 corners, corner (dx, dy, dz) at [dx + 2 dy + 4 dz], as sample_lanes.
+        const auto blend = [](const I c[8], const AxisLanes<L> &x, const AxisLanes<L> &y, const AxisLanes<L> &z) {
+            const F a = lerp_lanes<L>(to_float(c[0]), to_float(c[1]), x.f);
+            const F b = lerp_lanes<L>(to_float(c[2]), to_float(c[3]), x.f);
+            const F cc = lerp_lanes<L>(to_float(c[4]), to_float(c[5]), x.f);
+            const F d = lerp_lanes<L>(to_float(c[6]), to_float(c[7]), x.f);
+            return lerp_lanes<L>(lerp_lanes<L>(a, b, y.f), lerp_lanes<L>(cc, d, y.f), z.f);
+        };
+        I c0[8], c1[8];
+        // x: both samples from the central rows (voxels cx - 1, cx, and cx + 1, cx + 2).
+        for (int r = 0; r < 4; ++r) {
+            c0[2 * r] = byte(quad[r], 0), c0[2 * r + 1] = byte(quad[r], 1);
+            c1[2 * r] = byte(quad[r], 2), c1[2 * r + 1] = byte(quad[r], 3);
+        }
+        minus[0] = blend(c0, lo[0], at[1], at[2]);
+        plus[0] = blend(c1, hi[0], at[1], at[2]);
+        // y: rows cy - 1, cy (minus) and cy + 1, cy + 2 (plus), at cz and cz + 1; the central
+        // rows give their pair (cx, cx + 1).
+        for (int dz = 0; dz < 2; ++dz) {
+            const I z_off = dz ? slice : L::seti(0);
+            pair_at(centre - row + z_off, &c0[4 * dz], &c0[4 * dz + 1]);
+            c0[4 * dz + 2] = byte(quad[2 * dz], 1), c0[4 * dz + 3] = byte(quad[2 * dz], 2);
+            c1[4 * dz] = byte(quad[2 * dz + 1], 1), c1[4 * dz + 1] = byte(quad[2 * dz + 1], 2);
+            pair_at(centre + L::seti(2) * row + z_off, &c1[4 * dz + 2], &c1[4 * dz + 3]);
+        }
+        minus[1] = blend(c0, at[0], lo[1], at[2]);
+        plus[1] = blend(c1, at[0], hi[1], at[2]);
+        // z: slices cz - 1, cz (minus) and cz + 1, cz + 2 (plus), at cy and cy + 1.
+        for (int dy = 0; dy < 2; ++dy) {
+            const I y_off = dy ? row : L::seti(0);
+            pair_at(centre - slice + y_off, &c0[2 * dy], &c0[2 * dy + 1]);
+            c0[4 + 2 * dy] = byte(quad[dy], 1), c0[4 + 2 * dy + 1] = byte(quad[dy], 2);
+            c1[2 * dy] = byte(quad[2 + dy], 1), c1[2 * dy + 1] = byte(quad[2 + dy], 2);
+            pair_at(centre + L::seti(2) * slice + y_off, &c1[4 + 2 * dy], &c1[4 + 2 * dy + 1]);
+        }
+        minus[2] = blend(c0, at[0], at[1], lo[2]);
+        plus[2] = blend(c1, at[0], at[1], hi[2]);
+    }
+}
+
 }  // namespace hso
