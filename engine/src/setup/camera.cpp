@@ -185,7 +185,7 @@ ScreenProjection screen_projection(const CameraFrame &cam, const double near[3])
     return s;
 }
 
-// One division a point (the ray bounds project every visible coarse octant's 8 corners each
+// One division per point (the ray bounds project every visible coarse octant's 8 corners each
 // render): perspective, sx = (v . rr) / (v . rf), det cancelling; orthographic, (v . rr) / det.
 // The footprints and bounds widen what this gives by a pixel, far more than its rounding.
 bool ScreenProjection::to_pixel(const double p[3], double *x, double *y) const {
