@@ -128,21 +128,8 @@ template <class L, class T>
 HSO_INLINE void shade_lanes(const RenderSetup &rs, const typename L::F view[3], const typename L::F p[3],
                             typename L::F rgb[3], uint32_t live = ~uint32_t(0)) {
     using F = typename L::F;
-    F g[3], minus[3], plus[3];
-    if constexpr (L::W > 1) {
-        gradient_samples<L, T>(rs.volume, rs.fetch, p, live, minus, plus);
-        for (int a = 0; a < 3; ++a) g[a] = (plus[a] - minus[a]) * L::set(rs.gradient_scale[a]);
-    } else {  // the scalar reference, as it was written first (gradient_samples' bits)
-        (void)live;
-        for (int a = 0; a < 3; ++a) {
-            F q0[3] = {p[0], p[1], p[2]}, q1[3] = {p[0], p[1], p[2]};
-            q0[a] = q0[a] - L::set(1.0f);
-            q1[a] = q1[a] + L::set(1.0f);
-            g[a] = (sample_lanes<L, T>(rs.volume, rs.fetch, q1[0], q1[1], q1[2]) -
-                    sample_lanes<L, T>(rs.volume, rs.fetch, q0[0], q0[1], q0[2])) *
-                   L::set(rs.gradient_scale[a]);
-        }
-    }
+    F g[3];
+    gradient_lanes<L, T>(rs.volume, rs.fetch, p, rs.gradient_scale, live, g);
     F k, specular;
     headlight_lanes<L>(view, g, &k, &specular);
     light_lanes<L>(k, specular, rgb);

@@ -171,31 +171,45 @@ HSO_INLINE typename L::F sample_lanes(const VolumeView &v, const VoxelFetch &fet
     return lerp_lanes<L>(lerp_lanes<L>(a, b, y.f), lerp_lanes<L>(c, d, y.f), z.f);
 }
 
-// The six samples of a central-difference gradient at W points p, minus[a] at p - e_a and plus[a]
-// at p + e_a (each position computed as shade_lanes computes it), with sample_lanes' bits, from
-// shared rows of voxels: for uint8 voxels in pair mode, where every lane in `live` lies a voxel
-// inside the volume on every axis (and each offset position's cell is the lane's cell -1 or +1,
-// as rounding nearly always leaves it), the six samples take their 48 corners from 12 rows: the
-// four rows around the point as one 32-bit gather each (voxels cx - 1 .. cx + 2, which hold both
-// x samples' pairs and the pairs the y and z samples share there), and the eight outer rows of
-// the y and z samples as pairs. 12 gathers instead of 24. The lanes not in `live` read voxel
-// (1, 1, 1), which such a volume has. Elsewhere, sample_lanes at each position.
+// The central-difference gradient of gradient_lanes one sample at a time: sample_lanes at each
+// offset position.
 template <class L, class T>
-HSO_INLINE void gradient_samples(const VolumeView &v, const VoxelFetch &fetch, const typename L::F p[3],
-                                 uint32_t live, typename L::F minus[3], typename L::F plus[3]) {
+HSO_INLINE void gradient_each(const VolumeView &v, const VoxelFetch &fetch, const typename L::F p[3],
+                              const float scale[3], typename L::F g[3]) {
+    for (int a = 0; a < 3; ++a) {
+        typename L::F q0[3] = {p[0], p[1], p[2]}, q1[3] = {p[0], p[1], p[2]};
+        q0[a] = q0[a] - L::set(1.0f);
+        q1[a] = q1[a] + L::set(1.0f);
+        g[a] = (sample_lanes<L, T>(v, fetch, q1[0], q1[1], q1[2]) - sample_lanes<L, T>(v, fetch, q0[0], q0[1], q0[2])) *
+               L::set(scale[a]);
+    }
+}
+
+// The central-difference gradient at W points p, g[a] = (sample at p + e_a - sample at p - e_a)
+// * scale[a] (each position computed as p[a] -+ 1), with sample_lanes' bits. For uint8 voxels in
+// pair mode, where every lane in `live` lies a voxel inside the volume on every axis (and each
+// offset position's cell is the lane's cell -1 or +1, as rounding nearly always leaves it), the
+// six samples take their 48 corners from 12 rows: the four rows around the point as one 32-bit
+// gather each (voxels cx - 1 .. cx + 2, which hold both x samples' pairs and the pairs the y and
+// z samples share there), and the eight outer rows of the y and z samples as pairs. 12 gathers
+// instead of 24. The lanes not in `live` read voxel (1, 1, 1), which such a volume has.
+// Elsewhere (and at W = 1, the scalar reference), sample_lanes at each position.
+template <class L, class T>
+HSO_INLINE void gradient_lanes(const VolumeView &v, const VoxelFetch &fetch, const typename L::F p[3],
+                               const float scale[3], uint32_t live, typename L::F g[3]) {
     using F = typename L::F;
     using I = typename L::I;
     using M = typename L::M;
-    const auto each = [&] {
-        for (int a = 0; a < 3; ++a) {
-            F q0[3] = {p[0], p[1], p[2]}, q1[3] = {p[0], p[1], p[2]};
-            q0[a] = q0[a] - L::set(1.0f);
-            q1[a] = q1[a] + L::set(1.0f);
-            plus[a] = sample_lanes<L, T>(v, fetch, q1[0], q1[1], q1[2]);
-            minus[a] = sample_lanes<L, T>(v, fetch, q0[0], q0[1], q0[2]);
-        }
-    };
-    if constexpr (L::W == 1 || sizeof(T) != 1) {
+    if constexpr (L::W == 1) {  // inline: 2% faster at the scalar level than through `each`
+        (void)live;
+        gradient_each<L, T>(v, fetch, p, scale, g);
+        return;
+    }
+    // One copy of the six samples per shading loop, which GCC keeps out of the loop (11 KB less
+    // of the SIMD kernels than inline).
+    const auto each = [&] { gradient_each<L, T>(v, fetch, p, scale, g); };
+    if constexpr (sizeof(T) != 1) {
+        (void)live;
         each();
     } else {
         if (!fetch.pairs) return each();
@@ -225,9 +239,10 @@ HSO_INLINE void gradient_samples(const VolumeView &v, const VoxelFetch &fetch, c
         const auto byte = [](I word, int i) { return shift_right_logical(word, 8 * i) & L::seti(0xff); };
         const auto pair_at = [&](I offset, I *first, I *second) {
             const I word = L::gather(v.voxels, offset);
-            *first = word & L::seti(0xff);
+            *first = byte(word, 0);
             *second = byte(word, 1);
         };
+        F minus[3], plus[3];
         // A sample from its 8 corners, corner (dx, dy, dz) at [dx + 2 dy + 4 dz], as sample_lanes.
         const auto blend = [](const I c[8], const AxisLanes<L> &x, const AxisLanes<L> &y, const AxisLanes<L> &z) {
             const F a = lerp_lanes<L>(to_float(c[0]), to_float(c[1]), x.f);
@@ -265,6 +280,7 @@ HSO_INLINE void gradient_samples(const VolumeView &v, const VoxelFetch &fetch, c
         }
         minus[2] = blend(c0, at[0], at[1], lo[2]);
         plus[2] = blend(c1, at[0], at[1], hi[2]);
+        for (int a = 0; a < 3; ++a) g[a] = (plus[a] - minus[a]) * L::set(scale[a]);
     }
 }
 

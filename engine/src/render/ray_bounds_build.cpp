@@ -70,7 +70,7 @@ struct BoundsJob {
     const RaySpace *space;
     const ScreenProjection *screen;
     const RayBounds *b;
-    uint32_t level, width, height;
+    uint32_t width, height;
     float *tables;                       // worker w's near and far tables at tables + w * kTableFloats
     bool started[HSO_MAX_WORKERS];       // worker w has filled its tables with "none" (only w writes it)
     static constexpr size_t kTableFloats = kBoundTableBytes / sizeof(float);
@@ -94,8 +94,8 @@ void project_slice(void *context, uint32_t z, uint32_t worker) {
         fill_none(near_depth, far_depth, cells);
         job.started[worker] = true;
     }
-    const OctreeLevel &lv = job.rs->conventional[job.level];
-    const double w = double(octant_width(job.level));
+    const OctreeLevel &lv = job.rs->conventional[b.level];
+    const double w = double(octant_width(b.level));
     for (uint32_t y = 0; y < lv.n[1]; ++y)
         for (uint32_t x = 0; x < lv.n[0]; ++x) {
             if (job.rs->transparent.empty(lv.nodes[octant_linear(lv.n, x, y, z)])) continue;
@@ -182,7 +182,7 @@ void build_ray_bounds(Engine *e, const PreparedRender &pr, const RenderPlan &pla
     if (!std::isfinite(b.base)) return;
 
     b.level = bound_level(rs, uint64_t(cam.width) * cam.height);
-    BoundsJob job{&rs, &space, &screen, &b, b.level, cam.width, cam.height, e->at<float>(e->layout.ray_bounds), {}};
+    BoundsJob job{&rs, &space, &screen, &b, cam.width, cam.height, e->at<float>(e->layout.ray_bounds), {}};
     jobs_run(&e->jobs, project_slice, &job, rs.conventional[b.level].n[2]);
 
     // Worker 0's tables become the render's, with every other worker's merged in.
