@@ -79,9 +79,9 @@ hso_add_test_per_simd_level(oracle hso_oracle_tests LABELS threads)
 # (sums: all three 411,013; -DHSO_SIMD_LEVELS=avx2 268,882; scalar only 137,394); 427,855 with
 # pre-integration sampled across rays (issue 25; avx2 only 276,502, scalar only 135,235); 423,887
 # with the child octant read beside the octant, the kernels without auto-vectorisation and the
-# batches without the all-transparent test (avx2 only 276,162); 419,934 with the shading
-# gradient's six samples from shared rows of voxels (avx512 145,216, avx2 137,316, scalar
-# 52,221, the rest 85,181). The AVX2 kernel is above its own line and the common part below its
+# batches without the all-transparent test (avx2 only 276,162); 419,963 with the shading
+# gradient's six samples from shared rows of voxels (avx512 145,000, avx2 137,513, scalar
+# 52,221, the rest 85,229). The AVX2 kernel is above its own line and the common part below its
 # own; only the sums are enforced, so every configuration still fits with the budgets
 # unchanged. Only Release
 # builds without sanitizers are comparable.
