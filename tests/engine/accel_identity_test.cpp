@@ -331,7 +331,7 @@ const FloatCase kFloatCases[] = {
 void check_float_case(const Engine &e, const Volume &v, const FloatCase &c, bool preintegrate) {
     const float lo = c.low, hi = c.high;
     const float span = float(double(hi) - double(lo));
-    // A window wider than FLT_MAX is refused (its scale would not be finite in float).
+    // A window over a range wider than FLT_MAX: +-1.5e38 (the next test case takes a wider one).
     const float wlo = std::isfinite(span) ? lo : -1.5e38f, whi = std::isfinite(span) ? hi : 1.5e38f;
     set_table(e, ramp_table(wlo, whi, 0.6f));
     check_all_equal(e, v, std::string(c.what) + ", ramp", false, 0.5f, preintegrate);
@@ -363,6 +363,38 @@ TEST_CASE("float32 pre-integrated: accelerated == unaccelerated with negative, t
         Engine e = preintegrating_engine(v);
         REQUIRE(e.status() == HSO_OK);
         check_float_case(e, v, c, true);
+    }
+}
+
+// A window wider than FLT_MAX: the classifier's s - lo overflows to +inf in float for every
+// sample above FLT_MAX + lo, which then takes the last entry, however far below window_hi its
+// double position lies (fuzz_render, CI stop 36: the octree skipped a ray `none` composited).
+// Here the voxels 0 .. 1e38 reach the visible last entry through that overflow only: at their
+// double positions (0.51 .. 0.66 of the window) the band is transparent.
+TEST_CASE("float32: a window wider than FLT_MAX, where s - lo overflows to +inf") {
+    const Volume v = tricky_float_volume(0.0f, 1e38f, kNoise);
+    const float wlo = -3.2768e38f, whi = 3.2767e38f;
+    REQUIRE(std::isinf(whi - wlo));
+    for (int preintegrate = 0; preintegrate < 2; ++preintegrate) {
+        CAPTURE(preintegrate);
+        Engine e = preintegrate ? preintegrating_engine(v) : Engine(engine_desc(v, 2, true));
+        REQUIRE(e.status() == HSO_OK);
+        for (uint32_t entries : {8u, 256u}) {
+            CAPTURE(entries);
+            Table t = band_table(0.0f, 1.0f, 0.9f, 1.0f, 0.8f, entries);  // the top tenth visible
+            t.lo = wlo;
+            t.hi = whi;
+            set_table(e, t);
+            check_all_equal(e, v, "window wider than FLT_MAX", preintegrate == 0, 0.5f, preintegrate == 1);
+            hso_render_desc rd{};
+            rd.camera = orbit(v, 30, 20, 1.5, false);
+            rd.accelerator = HSO_ACCEL_NONE;
+            rd.preintegrate = uint32_t(preintegrate);
+            const std::vector<float> img = render_f32(e, rd, 32, 32);
+            double sum = 0;
+            for (float x : img) sum += x;
+            CHECK_MESSAGE(sum > 0.0, "nothing visible: the overflow to the last entry did not happen");
+        }
     }
 }
 

@@ -22,8 +22,16 @@ void bin_node_ranges(const Quantizer &q, float window_lo, float window_hi, uint3
         const double u = (s - lo) * scale;
         return u < 0.0 ? 0.0 : (u > top ? top : u);
     };
+    // The classifier computes s - lo in float. In a window wider than FLT_MAX that overflows to
+    // +inf for the samples above FLT_MAX + lo, well below window_hi, and they take the last row
+    // (fuzz_render, CI stop 36). Float rounds to +inf from 2^128 - 2^103 up; the margin keeps
+    // the test on the safe side of the double difference's rounding. A bin that may reach the
+    // overflow then reaches the last row; its lower end keeps its double position (overflow only
+    // raises a position).
+    const double overflows = (0x1p128 - 0x1p103) * (1.0 - 0x1p-40);
     for (uint32_t b = b0; b < b1; ++b) {
-        const double u0 = position(q.edge(b) - delta), u1 = position(q.edge(b + 1) + delta);
+        const double s1 = q.edge(b + 1) + delta;
+        const double u0 = position(q.edge(b) - delta), u1 = s1 - lo >= overflows ? top : position(s1);
         const double f = std::floor(u0 - 1e-3), end = std::ceil(u1 + 1e-3);
         first[b] = f < 0.0 ? 0u : uint32_t(f);
         last[b] = end > top ? n - 1 : uint32_t(end);
