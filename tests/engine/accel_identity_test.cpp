@@ -607,6 +607,10 @@ TEST_CASE("projections: float32 with negative, tiny, huge, NaN and inf voxels") 
         set_table(e, ramp_table(float(wlo + 0.3 * (double(whi) - wlo)), float(wlo + 0.6 * (double(whi) - wlo)), 1.0f));
         check_all_equal(e, v, std::string(c.what) + ", MIP, narrow window", false, 0.5f, false, mip);
         check_all_equal(e, v, std::string(c.what) + ", MinIP, narrow window", false, 0.5f, false, minip);
+        // A window wider than FLT_MAX (s - lo overflows to +inf in float above FLT_MAX + lo).
+        set_table(e, ramp_table(-3.2768e38f, 3.2767e38f, 1.0f));
+        check_all_equal(e, v, std::string(c.what) + ", MIP, window wider than FLT_MAX", false, 0.5f, false, mip);
+        check_all_equal(e, v, std::string(c.what) + ", MinIP, window wider than FLT_MAX", false, 0.5f, false, minip);
     }
 }
 
