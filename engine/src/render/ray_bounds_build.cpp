@@ -162,8 +162,8 @@ void build_ray_bounds(Engine *e, const PreparedRender &pr, const RenderPlan &pla
 
     b.orthographic = cam.orthographic;
     const uint32_t longest = cam.width > cam.height ? cam.width : cam.height;
-    const uint32_t block = (longest + kBoundBlocks - 1) / kBoundBlocks;
-    b.set_block(block > kMinBoundBlock ? block : kMinBoundBlock);
+    b.block = (longest + kBoundBlocks - 1) / kBoundBlocks;
+    b.block = b.block > kMinBoundBlock ? b.block : kMinBoundBlock;
     b.columns = (cam.width + b.block - 1) / b.block;
     b.rows = (cam.height + b.block - 1) / b.block;
     double axis2 = 0.0;

@@ -6,7 +6,7 @@
 namespace hso {
 
 void bound_ray(const RayBounds &b, uint32_t x, uint32_t y, float step, Ray *ray) {
-    const uint32_t c = b.block_of(y) * b.columns + b.block_of(x);
+    const uint32_t c = (y / b.block) * b.columns + x / b.block;
     const double nearest = double(b.near_depth[c]) + b.base, farthest = double(b.far_depth[c]) + b.base;
     if (!(nearest <= farthest)) {  // no visible octant covers the block
         ray->first = ray->end = ray->count;
@@ -26,13 +26,12 @@ void bound_ray(const RayBounds &b, uint32_t x, uint32_t y, float step, Ray *ray)
     } else {
         rate = std::sqrt(len2);
         high = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-        low = v[0] * d[0] + v[1] * d[1] + v[2] * d[2];   // times 1 / rate, below
+        low = (v[0] * d[0] + v[1] * d[1] + v[2] * d[2]) / rate;
     }
-    // Lattice points per unit of depth: one division per ray (this is per ray, and the divider
-    // is what it waits on); per_depth * step is 1 / rate to a few ulps, far inside the slack.
-    const double per_depth = 1.0 / (rate * double(step));
-    if (!b.orthographic) low *= per_depth * double(step);
     if (!(rate > 0.0) || !std::isfinite(high) || !std::isfinite(low)) return;
+    // Lattice points per unit of depth (the rounding of this product and of the divisions above
+    // is far inside the slack).
+    const double per_depth = 1.0 / (rate * double(step));
     const double slack = kBoundSlack + 1e-9 * std::fabs(high);
     // Points k < first: depth < nearest; points k >= end: depth > farthest.
     const double first = std::floor((nearest - slack - high) * per_depth);

@@ -40,21 +40,12 @@ struct RayBounds {
     bool orthographic;
     uint32_t level;           // the C level whose octants were projected
     uint32_t block;           // pixels per block side
-    uint64_t block_magic;     // ceil(2^32 / block): v / block is (v * block_magic) >> 32
     uint32_t columns, rows;   // blocks per row and column
     double eye[3];            // in the engine's (local) index space
     double axis[3];           // orthographic: the unit view direction in index space
     double base;              // depths are stored relative to this (precision for a far eye)
     float *near_depth;        // per block: nearest depth of a visible octant over it; +inf: none
     float *far_depth;         // per block: farthest such depth; -inf: none
-
-    void set_block(uint32_t pixels) {
-        block = pixels;
-        block_magic = ((uint64_t(1) << 32) + pixels - 1) / pixels;
-    }
-    // v / block without a division (bound_ray's is per ray): exact for v < 2^16 and block <= 128,
-    // since v * (block_magic * block - 2^32) < 2^32.
-    uint32_t block_of(uint32_t v) const { return uint32_t((uint64_t(v) * block_magic) >> 32); }
 };
 
 // What rounding the double arithmetic of the bounds can cost a depth, at most (index units): far
