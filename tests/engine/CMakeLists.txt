@@ -142,6 +142,15 @@ endif()
 # functions and steps. Public API only.
 # Run once per SIMD level; at a level other than scalar each scene's unaccelerated image is also
 # compared with a scalar engine's.
-add_executable(hso_hard_cases_tests ${HSO_SIMD_MAIN} hard_cases_test.cpp)
+add_executable(hso_hard_cases_tests ${HSO_SIMD_MAIN}
+  hard_cases/hard_case_scenes.cpp
+  hard_cases/directions_test.cpp
+  hard_cases/geometry_test.cpp
+  hard_cases/sizes_test.cpp
+  hard_cases/data_test.cpp
+  hard_cases/projections_clipping_test.cpp
+  hard_cases/orientation_test.cpp
+  hard_cases/steps_transfer_functions_test.cpp
+  hard_cases/tally_test.cpp)
 target_link_libraries(hso_hard_cases_tests PRIVATE hso_test_support doctest::doctest)
 hso_add_test_per_simd_level(hard_cases hso_hard_cases_tests)

@@ -1,4 +1,4 @@
-// The one check every hard case goes through (tests/engine/hard_cases_test.cpp and any suite that
+// The one check every hard case goes through (tests/engine/hard_cases/*_test.cpp and any suite that
 // reuses it): render a scene with HSO_ACCEL_NONE, then with every accelerator x leap mode x
 // resume policy, and require
 //   - the same RGBA32F image, bit for bit (the first differing pixel is reported);
