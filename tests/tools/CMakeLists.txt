@@ -19,8 +19,9 @@ if(TARGET hso_tools_oiio)
   add_test(NAME slice_stacks COMMAND hso_slice_stack_tests)
 endif()
 
-# DICOM series (GDCM): fixtures written by the test with GDCM, then read back voxel for voxel;
-# the last case runs hso-info and hso-render on them.
+# DICOM series (GDCM): fixtures written by the tests with GDCM (dicom_fixtures.h), then read back
+# voxel for voxel (dicom_read_test.cpp) or refused with their messages (dicom_refusals_test.cpp);
+# dicom_tools_test.cpp runs the reader's helper, hso-info and hso-render on them.
 # The reader runs GDCM in hso-dicom-reader (tools/common/core/dicom_child.h), which a program
 # finds next to itself; the test executable lives in tests/, not tools/, so it is told the
 # helper's path in HSO_DICOM_READER (the generator expression names the file this build made,
@@ -29,7 +30,8 @@ endif()
 # The test starts a helper per load (about a hundred): TIMEOUT makes a hang fail the test
 # instead of using up the CI job (10-15 s Release, 16-43 s ASan, on two cores).
 if(TARGET hso_tools_gdcm AND TARGET hso-render AND TARGET hso-dicom-reader)
-  add_executable(hso_dicom_tests ${HSO_DOCTEST_MAIN} dicom_test.cpp)
+  add_executable(hso_dicom_tests ${HSO_DOCTEST_MAIN} dicom_fixtures.cpp dicom_read_test.cpp dicom_refusals_test.cpp
+                 dicom_tools_test.cpp)
   target_link_libraries(hso_dicom_tests PRIVATE hso_tools_gdcm hso_tools_oiio hso_format_fixtures gdcmMSFF doctest::doctest)
   add_dependencies(hso_dicom_tests hso-dicom-reader)
   add_test(NAME dicom COMMAND ${CMAKE_COMMAND} -E env HSO_INFO=$<TARGET_FILE:hso-info> HSO_RENDER=$<TARGET_FILE:hso-render>

@@ -2,7 +2,7 @@
 """Writes DICOM Part 10 files (explicit VR little endian, CT, 16-bit signed) whose Rows and
 Columns claim SIZE x SIZE pixels while their pixel data holds 256 bytes: the size-claim case of
 issue 27 (docs/ROBUSTNESS.md), for measuring a reader with /usr/bin/time. The doctest twin is
-tests/tools/dicom_test.cpp "size claims".
+tests/tools/dicom_refusals_test.cpp "size claims".
 
 usage: claiming_dicom.py DIR [--size 16384] [--files 2]"""
 import argparse
