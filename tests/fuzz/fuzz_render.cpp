@@ -19,7 +19,8 @@
 //     but its traversal has looked up to HSO_RUN_POINTS positions further: a run is handed to
 //     the integrator once its end is found (docs/DESIGN.md, "Runs").
 //   - on failure: the image untouched and the stats zeroed.
-// A violation prints what differed and aborts (libFuzzer saves the input).
+// A violation prints what differed and aborts (libFuzzer saves the input). Run on that input with
+// HSO_FUZZ_DUMP=DIR, the target also prints the case and writes its voxels and table (dump_case).
 #include <fuzzer/FuzzedDataProvider.h>
 
 #include <cmath>
@@ -57,6 +58,48 @@ float special_or_raw(FuzzedDataProvider &in, float scale) {
             std::memcpy(&f, &bits, sizeof f);
             return f;
         }
+    }
+}
+
+// HSO_FUZZ_DUMP=DIR, run on one input (`fuzz_render INPUT`): the case on stderr, and its voxels
+// (DIR/voxels.raw, native byte order, x fastest) and its table (DIR/transfer_function.raw, RGBA
+// floats) as files, so that a finding can be rebuilt against the public API alone (as
+// ROBUSTNESS.md's item 22 was).
+void dump_case(const char *dir, const hso_engine_desc &d, const hso_transfer_function_desc &tf,
+               const hso_render_desc &rd, uint32_t width, uint32_t height, size_t voxel_bytes) {
+    const hso_volume_desc &v = d.volume;
+    const hso_camera &c = rd.camera;
+    std::fprintf(stderr, "volume: dims %u %u %u, type %d, spacing %.9g %.9g %.9g, levels %u, preintegration %u\n",
+                 v.dims[0], v.dims[1], v.dims[2], int(v.type), v.spacing[0], v.spacing[1], v.spacing[2], d.octree_levels,
+                 d.preintegration);
+    std::fprintf(stderr, "  direction %.9g %.9g %.9g / %.9g %.9g %.9g / %.9g %.9g %.9g, origin %.9g %.9g %.9g\n",
+                 v.direction[0], v.direction[1], v.direction[2], v.direction[3], v.direction[4], v.direction[5],
+                 v.direction[6], v.direction[7], v.direction[8], v.origin[0], v.origin[1], v.origin[2]);
+    std::fprintf(stderr, "  brick: global %u %u %u, offset %u %u %u, owned %u-%u %u-%u %u-%u\n", v.global_dims[0],
+                 v.global_dims[1], v.global_dims[2], v.brick_offset[0], v.brick_offset[1], v.brick_offset[2],
+                 v.owned_first[0], v.owned_end[0], v.owned_first[1], v.owned_end[1], v.owned_first[2], v.owned_end[2]);
+    std::fprintf(stderr, "table: %u entries, window %.9g .. %.9g, labels %u\n", tf.entry_count, tf.window_lo,
+                 tf.window_hi, tf.labels);
+    std::fprintf(stderr, "camera: projection %u, position %.9g %.9g %.9g, target %.9g %.9g %.9g, up %.9g %.9g %.9g, "
+                 "fov %.9g, view height %.9g\n", unsigned(c.projection), c.position[0], c.position[1], c.position[2],
+                 c.target[0], c.target[1], c.target[2], c.up[0], c.up[1], c.up[2], c.fov_y_degrees, c.view_height);
+    std::fprintf(stderr, "render: %ux%u, step %.9g, termination %.9g, shading %d, jitter %u, mode %u, preintegrate %u, "
+                 "background %.9g %.9g %.9g %.9g\n", width, height, rd.step, rd.termination_opacity, int(rd.shading),
+                 rd.jitter, unsigned(rd.mode), rd.preintegrate, rd.background[0], rd.background[1], rd.background[2],
+                 rd.background[3]);
+    std::fprintf(stderr, "  crop %u: %u-%u %u-%u %u-%u; %u clip planes\n", rd.crop, rd.crop_box[0], rd.crop_box[1],
+                 rd.crop_box[2], rd.crop_box[3], rd.crop_box[4], rd.crop_box[5], rd.clip_plane_count);
+    for (uint32_t i = 0; i < rd.clip_plane_count && i < HSO_MAX_CLIP_PLANES; ++i)
+        std::fprintf(stderr, "  plane %.9g %.9g %.9g %.9g\n", rd.clip_planes[i][0], rd.clip_planes[i][1],
+                     rd.clip_planes[i][2], rd.clip_planes[i][3]);
+    const std::string base(dir);
+    if (FILE *f = std::fopen((base + "/voxels.raw").c_str(), "wb")) {
+        std::fwrite(v.voxels, 1, voxel_bytes, f);
+        std::fclose(f);
+    }
+    if (FILE *f = std::fopen((base + "/transfer_function.raw").c_str(), "wb")) {
+        std::fwrite(tf.rgba, sizeof(float), 4 * size_t(tf.entry_count), f);
+        std::fclose(f);
     }
 }
 
@@ -202,11 +245,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     window_lo *= value_scale;
     window_hi *= value_scale;
     const hso_transfer_function_desc tf{rgba.data(), entries, window_lo, window_hi, 0};
+    hso_transfer_function_desc applied = tf;   // the table the engine holds (dump_case)
     if (hso_engine_set_transfer_function(engine, &tf) != HSO_OK) {
         // (for float at scale 1e-42 the window's scale is not finite: then the int16 range)
         const float safe_scale = is_float && value_scale < 1e-38f ? 1.0f : value_scale;
         const hso_transfer_function_desc safe{rgba.data(), entries, float(lo) * safe_scale, float(hi) * safe_scale, 0};
         if (hso_engine_set_transfer_function(engine, &safe) != HSO_OK) finding("a valid transfer function was refused");
+        applied = safe;
     }
 
     // ---- the render desc
@@ -261,6 +306,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     if (labels) {
         hso_transfer_function_desc lt{rgba.data(), entries, window_lo, window_hi, 1};
         if (hso_engine_set_transfer_function(engine, &lt) != HSO_OK) finding("a valid label table was refused");
+        applied = lt;
     }
 
     // Keep an input's work bounded: rays * (chord / step) lattice points at most ~2e4 per render.
@@ -279,6 +325,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     const float step = rd.step == 0.0f ? 0.5f : rd.step;
     if (std::isfinite(step) && step > 0.0f && double(width) * height * (chord / step + 2.0) > kMaxLatticePoints)
         rd.step = float(double(width) * height * (chord + 2.0) / kMaxLatticePoints) + 1.0f / 1024.0f;
+
+    if (const char *dir = std::getenv("HSO_FUZZ_DUMP"))
+        dump_case(dir, desc, applied, rd, width, height, n * (is_float ? 4 : (type == HSO_VOXEL_UINT8 ? 1 : 2)));
 
     // ---- the oracle and every variant
     const size_t count = size_t(width) * height * 4;
