@@ -43,6 +43,7 @@ for tool in hso-render hso-info hso-diff; do test -x "$prefix/bin/$tool"; done
 if [ -e "$build/tools/hso-dicom-reader" ]; then test -x "$prefix/bin/hso-dicom-reader"; fi
 "$prefix/bin/hso-render" "$ball" --size 32x24 --quiet -o "$scratch/ball.png"
 test -s "$scratch/ball.png"
-"$prefix/bin/hso-info" "$ball" | grep -q "dims        16 x 16 x 16"
-"$prefix/bin/hso-diff" "$scratch/ball.png" "$scratch/ball.png" | grep -q "RMSE 0, PSNR inf dB, max error 0"
+# (Outputs read whole, then searched: under pipefail `tool | grep -q` fails if grep stops first.)
+grep -q "dims        16 x 16 x 16" <<< "$("$prefix/bin/hso-info" "$ball")"
+grep -q "RMSE 0, PSNR inf dB, max error 0" <<< "$("$prefix/bin/hso-diff" "$scratch/ball.png" "$scratch/ball.png")"
 echo "package consumer: find_package and pkg-config builds (hso, hso_io) and the installed tools passed"

@@ -22,7 +22,11 @@ HSO_CMAKE_BUILD_DIR="$work/cmake" "$python" -m pip wheel --no-build-isolation --
 wheel=$(ls "$work"/wheel/hso-*.whl)
 echo "test_installed.sh: built $(basename "$wheel")"
 case "$wheel" in *-none-any.whl) echo "test_installed.sh: the wheel is tagged pure, it holds libhso.so" >&2; exit 1 ;; esac
-"$python" -m zipfile -l "$wheel" | grep -q ' *hso/libhso\.so ' || { echo "test_installed.sh: no hso/libhso.so in the wheel" >&2; exit 1; }
+# The listing is read whole before it is searched: `zipfile -l | grep -q` under pipefail fails
+# whenever grep stops at its match while zipfile still writes (BrokenPipeError; CI, stop 38).
+listing=$("$python" -m zipfile -l "$wheel")
+in_wheel() { grep -q "$1" <<< "$listing"; }
+in_wheel ' *hso/libhso\.so ' || { echo "test_installed.sh: no hso/libhso.so in the wheel" >&2; exit 1; }
 
 "$python" -m venv --system-site-packages "$work/venv"
 "$work/venv/bin/python" -m pip install -q --no-index --no-deps "$wheel"
@@ -54,8 +58,8 @@ io_reference=$(dirname "$reference")/hso_io_reference
 unset HSO_DICOM_READER
 tools=$(dirname "$(dirname "$reference")")/tools  # the build tree's tools, beside its tests
 [ -x "$tools/hso-dicom-reader" ] && export HSO_REFERENCE_DICOM_READER="$tools/hso-dicom-reader"
-if "$python" -m zipfile -l "$wheel" | grep -q ' *hso/libhso_io\.so ' && [ -x "$io_reference" ]; then
-  if [ -x "$tools/hso-dicom-reader" ] && ! "$python" -m zipfile -l "$wheel" | grep -q ' *hso/hso-dicom-reader '; then
+if in_wheel ' *hso/libhso_io\.so ' && [ -x "$io_reference" ]; then
+  if [ -x "$tools/hso-dicom-reader" ] && ! in_wheel ' *hso/hso-dicom-reader '; then
     echo "test_installed.sh: no hso/hso-dicom-reader beside hso/libhso_io.so in the wheel" >&2; exit 1
   fi
   # 77: every test passed, the shared datasets' ones skipped (tests/python/data_skip.py).
