@@ -23,7 +23,8 @@ wheel=$(ls "$work"/wheel/hso-*.whl)
 echo "test_installed.sh: built $(basename "$wheel")"
 case "$wheel" in *-none-any.whl) echo "test_installed.sh: the wheel is tagged pure, it holds libhso.so" >&2; exit 1 ;; esac
 # The listing is read whole before it is searched: `zipfile -l | grep -q` under pipefail fails
-# whenever grep stops at its match while zipfile still writes (BrokenPipeError; CI, stop 38).
+# whenever grep stops at its match while zipfile still writes (BrokenPipeError, in a clean-clone
+# CI run of 2026-12-24).
 listing=$("$python" -m zipfile -l "$wheel")
 in_wheel() { grep -q "$1" <<< "$listing"; }
 in_wheel ' *hso/libhso\.so ' || { echo "test_installed.sh: no hso/libhso.so in the wheel" >&2; exit 1; }
