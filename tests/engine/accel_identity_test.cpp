@@ -9,6 +9,7 @@
 // clip planes and a crop box.
 #include <doctest/doctest.h>
 
+#include <cfloat>
 #include <cmath>
 #include <string>
 
@@ -370,20 +371,25 @@ TEST_CASE("float32 pre-integrated: accelerated == unaccelerated with negative, t
 // sample above FLT_MAX + lo, which then takes the last entry, however far below window_hi its
 // double position lies (fuzz_render, CI stop 36: the octree skipped a ray `none` composited).
 // Here the voxels 0 .. 1e38 reach the visible last entry through that overflow only: at their
-// double positions (0.51 .. 0.66 of the window) the band is transparent.
+// double positions (0.45 .. 0.66 of each window below) the band is transparent.
 TEST_CASE("float32: a window wider than FLT_MAX, where s - lo overflows to +inf") {
     const Volume v = tricky_float_volume(0.0f, 1e38f, kNoise);
-    const float wlo = -3.2768e38f, whi = 3.2767e38f;
-    REQUIRE(std::isinf(whi - wlo));
+    const float windows[][2] = {{-3.2768e38f, 3.2767e38f}, {-FLT_MAX, FLT_MAX}, {-2.5e38f, 3e38f}};
     for (int preintegrate = 0; preintegrate < 2; ++preintegrate) {
         CAPTURE(preintegrate);
         Engine e = preintegrate ? preintegrating_engine(v) : Engine(engine_desc(v, 2, true));
         REQUIRE(e.status() == HSO_OK);
-        for (uint32_t entries : {8u, 256u}) {
+        for (int i = 0; i < 6; ++i) {
+            const float *w = windows[i / 2];
+            const uint32_t entries = i % 2 ? 256u : 8u;
+            CAPTURE(w[0]);
+            CAPTURE(w[1]);
             CAPTURE(entries);
+            REQUIRE(std::isinf(w[1] - w[0]));
+            REQUIRE(std::isinf(1e38f - w[0]));   // the voxels' top overflows
             Table t = band_table(0.0f, 1.0f, 0.9f, 1.0f, 0.8f, entries);  // the top tenth visible
-            t.lo = wlo;
-            t.hi = whi;
+            t.lo = w[0];
+            t.hi = w[1];
             set_table(e, t);
             check_all_equal(e, v, "window wider than FLT_MAX", preintegrate == 0, 0.5f, preintegrate == 1);
             hso_render_desc rd{};
