@@ -252,8 +252,7 @@ std::string load_error(const std::string &path, const std::string &series) {
     return "(no error)";
 }
 
-std::string refusal(void (*edit)(int z, Spec *)) {
-    TempDir dir;
+void write_axial_series(const TempDir &dir, const std::function<void(int z, Spec *)> &edit) {
     for (int z = 0; z < 4; ++z) {
         Spec s;
         s.position = "0\\0\\" + std::to_string(2 * z);
@@ -262,7 +261,26 @@ std::string refusal(void (*edit)(int z, Spec *)) {
         edit(z, &s);
         write_dicom(dir.path("s" + std::to_string(z) + ".dcm"), s);
     }
+}
+
+std::string refusal(void (*edit)(int z, Spec *)) {
+    TempDir dir;
+    write_axial_series(dir, edit);
     return load_error(dir.dir());
+}
+
+void write_second_series(const std::string &path_prefix, const std::string &series_uid, const std::string &sop_prefix,
+                         const std::string &description) {
+    for (int z = 0; z < 2; ++z) {
+        Spec s;
+        s.series_uid = series_uid;
+        s.series_number = "2";
+        s.description = description;
+        s.position = "0\\0\\" + std::to_string(z);
+        s.sop_instance = sop_prefix + std::to_string(z);
+        s.pixels = ct_plane(z);
+        write_dicom(path_prefix + std::to_string(z) + ".dcm", s);
+    }
 }
 
 bool contains(const std::string &haystack, const std::string &needle) {

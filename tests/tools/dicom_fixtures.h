@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -72,8 +73,16 @@ hso_tools::VolumeFile load(const std::string &path, const std::string &series = 
 // load()'s ToolError message, or "(no error)".
 std::string load_error(const std::string &path, const std::string &series = "");
 
-// A four-slice axial series with one field changed by `edit` (slice z): load_error() on it.
+// A four-slice axial series (positions 2 apart along z), each slice changed by `edit` (slice z)
+// before it is written into dir as s<z>.dcm.
+void write_axial_series(const hso_test::TempDir &dir, const std::function<void(int z, Spec *)> &edit);
+// write_axial_series() with one field changed by `edit`: load_error() on it.
 std::string refusal(void (*edit)(int z, Spec *));
+
+// A second series of two axial slices 1 apart (series number 2), beside another: the files
+// <path_prefix><z>.dcm.
+void write_second_series(const std::string &path_prefix, const std::string &series_uid, const std::string &sop_prefix,
+                         const std::string &description = Spec{}.description);
 
 bool contains(const std::string &haystack, const std::string &needle);
 

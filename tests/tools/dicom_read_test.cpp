@@ -224,16 +224,8 @@ TEST_CASE("a study folder: series in subfolders are found and listed with their 
     write_ct_series(dir, "study");
     ::mkdir(dir.path("study/CT_2").c_str(), 0755);
     ::mkdir(dir.path("study/CT_2/deeper").c_str(), 0755);
-    for (int z = 0; z < 2; ++z) {
-        Spec s;
-        s.series_uid = "1.2.826.0.1.3680043.9.7777.300";
-        s.series_number = "2";
-        s.description = "second";
-        s.position = "0\\0\\" + std::to_string(z);
-        s.sop_instance = "1.2.826.0.1.3680043.9.7777.6." + std::to_string(z);
-        s.pixels = ct_plane(z);
-        write_dicom(dir.path("study/CT_2/deeper/s" + std::to_string(z) + ".dcm"), s);
-    }
+    write_second_series(dir.path("study/CT_2/deeper/s"), "1.2.826.0.1.3680043.9.7777.300", "1.2.826.0.1.3680043.9.7777.6.",
+                        "second");
     // Only folders at the top: a DICOM study all the same (not a slice stack).
     ::mkdir(dir.path("top").c_str(), 0755);
     ::rename(dir.path("study").c_str(), dir.path("top/study").c_str());
@@ -290,16 +282,7 @@ TEST_CASE("compressed copies (JPEG-LS, RLE, JPEG 2000 lossless) give the same vo
 TEST_CASE("two series in one directory: listed and refused, picked with --series N or UID") {
     TempDir dir;
     write_ct_series(dir);
-    for (int z = 0; z < 2; ++z) {
-        Spec s;
-        s.series_uid = "1.2.826.0.1.3680043.9.7777.200";
-        s.series_number = "2";
-        s.description = "scout";
-        s.position = "0\\0\\" + std::to_string(z);
-        s.sop_instance = "1.2.826.0.1.3680043.9.7777.5." + std::to_string(z);
-        s.pixels = ct_plane(z);
-        write_dicom(dir.path("other" + std::to_string(z) + ".dcm"), s);
-    }
+    write_second_series(dir.path("other"), "1.2.826.0.1.3680043.9.7777.200", "1.2.826.0.1.3680043.9.7777.5.", "scout");
     const std::string e = load_error(dir.dir());
     CHECK(contains(e, "2 DICOM series; pick one with --series"));
     CHECK(contains(e, "1: 1.2.826.0.1.3680043.9.7777.100  CT  'test series'  6 slices  16x8"));
@@ -313,18 +296,13 @@ TEST_CASE("two series in one directory: listed and refused, picked with --series
     CHECK(contains(load_error(dir.path("x.nrrd"), "1"), "--series is for DICOM series"));
 }
 
-// A four-slice axial series (as refusal() writes it) read with its rescale changed.
+// The four-slice axial series read with its rescale changed.
 VolumeFile rescaled_series(const std::string &slope, const std::string &intercept) {
     TempDir dir;
-    for (int z = 0; z < 4; ++z) {
-        Spec s;
-        s.position = "0\\0\\" + std::to_string(2 * z);
-        s.sop_instance = "1.2.826.0.1.3680043.9.7777.2." + std::to_string(z);
-        s.pixels = ct_plane(z);
-        s.slope = slope;
-        s.intercept = intercept;
-        write_dicom(dir.path("s" + std::to_string(z) + ".dcm"), s);
-    }
+    write_axial_series(dir, [&](int, Spec *s) {
+        s->slope = slope;
+        s->intercept = intercept;
+    });
     return load(dir.dir());
 }
 

@@ -169,15 +169,7 @@ TEST_CASE("hso-info lists and picks series, hso-render renders a DICOM directory
     CHECK(::stat(dir.path("ct.png").c_str(), &st) == 0);
     CHECK(st.st_size > 0);
 
-    for (int z = 0; z < 2; ++z) {
-        Spec s;
-        s.series_uid = "1.2.826.0.1.3680043.9.7777.200";
-        s.series_number = "2";
-        s.position = "0\\0\\" + std::to_string(z);
-        s.sop_instance = "1.2.826.0.1.3680043.9.7777.6." + std::to_string(z);
-        s.pixels = ct_plane(z);
-        write_dicom(dir.path("ct/other" + std::to_string(z) + ".dcm"), s);
-    }
+    write_second_series(dir.path("ct/other"), "1.2.826.0.1.3680043.9.7777.200", "1.2.826.0.1.3680043.9.7777.6.");
     CHECK(run(std::string(info) + " " + dir.path("ct"), &out) != 0);
     CHECK(contains(out, "2 DICOM series"));
     REQUIRE(run(std::string(info) + " " + dir.path("ct") + " --series 2", &out) == 0);
