@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <cstring>
+#include <limits>
 
 #include "arena/engine.h"
 #include "base/pixel.h"
@@ -230,28 +231,40 @@ struct TraversalJob {
     IntegrateRun integrate;   // stops: the engine's kernel
     LaneTile lanes;           // Traverse: the kernel's traversal across rays, if it has one
     unsigned char *pixels;    // Traverse with lanes: they store (unsampled) pixels
-    int64_t *stops_out;       // stops
-    const int64_t *stops_in;  // Traverse
+    RayStop *stops_out;       // stops
+    const RayStop *stops_in;  // Traverse
 };
 
-// The stops pass: trace_ray's loop over NoneRuns with the engine's integrator, keeping only
-// where the ray terminated.
+// trace_ray's loop over NoneRuns with the engine's integrator: where it stops the ray, or -1.
+int64_t stop_of(const TraversalJob &job, const RenderSetup &rs, const Ray &ray, WorkerCounters &counters) {
+    int64_t stop = -1;
+    RayAccum acc{};
+    NoneRuns source(rs, ray, acc);
+    Run run;
+    while (source.next(run, counters))
+        if (job.integrate(rs, ray, run, acc, counters, &stop)) return stop;
+    return -1;
+}
+
+// The stops pass: where each ray terminates, and where it would terminate if the smallest
+// opacity above 0 terminated it (opacity only grows: that is the first point that raises it).
 void stops_tile(void *raw, uint32_t tile, uint32_t worker) {
     TraversalJob &job = *static_cast<TraversalJob *>(raw);
     const PreparedRender &pr = *job.prepared;
-    const RenderSetup &rs = pr.setup;
+    RenderSetup first_opacity = pr.setup;
+    first_opacity.termination = std::numeric_limits<float>::denorm_min();
     WorkerCounters &counters = job.engine->scratch(worker)->counters;
     for_each_ray(pr, job.grid.rect(tile), [&](uint32_t x, uint32_t y, const Ray &ray) {
-        int64_t stop = -1;
-        if (ray.count > 0) {
-            RayAccum acc{};
-            NoneRuns source(rs, ray, acc);
-            Run run;
-            while (source.next(run, counters))
-                if (job.integrate(rs, ray, run, acc, counters, &stop)) break;
-        }
-        job.stops_out[size_t(y) * job.grid.width + x] = stop;
+        RayStop s{-1, -1};
+        if (ray.count > 0) s = RayStop{stop_of(job, pr.setup, ray, counters), stop_of(job, first_opacity, ray, counters)};
+        job.stops_out[size_t(y) * job.grid.width + x] = s;
     });
+}
+
+// The stand-ins' integrator, for a ray whose run [begin, end) holds no terminating point: the
+// ray's opacity is above 0 once a run has held its first point of opacity (1 stands for any).
+HSO_INLINE void pass_run(const RayStop &s, Run run, RayAccum &acc) {
+    if (s.first_opacity >= 0 && s.first_opacity < run.end) acc.rgba[3] = 1.0f;
 }
 
 // The set-up pass: the rays alone, from the engine's kernel a row of a tile at a time, as renders
@@ -288,17 +301,18 @@ void setup_tile(void *raw, uint32_t tile, uint32_t worker) {
 // recorded stop and counts samples as integrate_run does, without sampling.
 // The stops reach it through the worker's thread (IntegrateRun has no slot for them: the kernels'
 // set-up carries nothing for the benchmark), set by traverse_lanes_tile before the kernel runs.
-thread_local const int64_t *t_recorded_stops = nullptr;
+thread_local const RayStop *t_recorded_stops = nullptr;
 
-bool stop_at_recorded(const RenderSetup &, const Ray &ray, Run run, RayAccum &, WorkerCounters &counters,
+bool stop_at_recorded(const RenderSetup &, const Ray &ray, Run run, RayAccum &acc, WorkerCounters &counters,
                       int64_t *stop) {
-    const int64_t s = t_recorded_stops[ray.pixel];
-    if (s >= run.begin && s < run.end) {
-        counters.samples += uint64_t(s + 1 - run.begin);
-        *stop = s;
+    const RayStop &s = t_recorded_stops[ray.pixel];
+    if (s.stop >= run.begin && s.stop < run.end) {
+        counters.samples += uint64_t(s.stop + 1 - run.begin);
+        *stop = s.stop;
         return true;
     }
     counters.samples += uint64_t(run.end - run.begin);
+    pass_run(s, run, acc);
     return false;
 }
 
@@ -312,18 +326,20 @@ void traverse_lanes_tile(void *raw, uint32_t tile, uint32_t worker) {
 // trace_ray (trace.h) with the integrator replaced by the recorded stop: the same runs, the
 // same counters, no sampling.
 template <class Source>
-HSO_INLINE void trace_to_stop(const Ray &ray, Source &source, int64_t stop, WorkerCounters &counters) {
+HSO_INLINE void trace_to_stop(const Ray &ray, Source &source, const RayStop &s, RayAccum &acc,
+                              WorkerCounters &counters) {
     Run run;
     counters.skipped += uint64_t(ray.first);
     while (source.next(run, counters)) {
         ++counters.runs;
-        if (stop >= run.begin && stop < run.end) {
-            counters.samples += uint64_t(stop + 1 - run.begin);
+        if (s.stop >= run.begin && s.stop < run.end) {
+            counters.samples += uint64_t(s.stop + 1 - run.begin);
             ++counters.terminated;
-            counters.lattice_points += uint64_t(stop + 1);
+            counters.lattice_points += uint64_t(s.stop + 1);
             return;
         }
         counters.samples += uint64_t(run.end - run.begin);
+        pass_run(s, run, acc);
     }
     counters.skipped += uint64_t(ray.count - ray.end);
     counters.lattice_points += uint64_t(ray.count);
@@ -346,9 +362,9 @@ void traverse_tile(void *raw, uint32_t tile, uint32_t worker) {
             if (ray.count == 0) continue;
             RayCounters counters(totals);
             ++counters.rays_hit;
-            const RayAccum acc{};  // composite only (prepared_call): no bound to follow
+            RayAccum acc{};  // composite only (prepared_call): no bound to follow
             Source source(rs, ray, acc);
-            trace_to_stop(ray, source, job.stops_in[size_t(y) * job.grid.width + x], counters);
+            trace_to_stop(ray, source, job.stops_in[size_t(y) * job.grid.width + x], acc, counters);
         }
     }
 }
@@ -428,7 +444,7 @@ hso_status oracle_render(hso_engine *engine, const hso_render_desc *desc, const 
 }
 
 hso_status traversal_stops(hso_engine *engine, const hso_render_desc *desc, const hso_image *image,
-                           int64_t *stops) {
+                           RayStop *stops) {
     if (!stops) return HSO_ERROR_NULL_POINTER;
     TraversalJob job{};
     job.stops_out = stops;
@@ -436,7 +452,7 @@ hso_status traversal_stops(hso_engine *engine, const hso_render_desc *desc, cons
 }
 
 hso_status traversal_render(hso_engine *engine, const hso_render_desc *desc, const hso_image *image,
-                            const int64_t *stops, TraversalPass pass, hso_render_stats *stats) {
+                            const RayStop *stops, TraversalPass pass, hso_render_stats *stats) {
     if (stats) *stats = hso_render_stats{};
     if (pass == TraversalPass::Traverse && !stops) return HSO_ERROR_NULL_POINTER;
     TraversalJob job{};

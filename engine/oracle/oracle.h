@@ -38,11 +38,13 @@
 //      engine's level has one (octree and half-skewed at the SIMD levels), else the scalar
 //      source of runs (NoneRuns, OctreeRuns or DistanceMapRuns) driven exactly as trace_ray
 //      drives it. In place of the integrator a stand-in that only asks whether the run holds
-//      the recorded point, and if so ends the ray there. Nothing is sampled; the traversal
+//      the recorded point, and if so ends the ray there (and gives the ray an opacity above 0
+//      from the run holding the recorded first one on). Nothing is sampled; the traversal
 //      across rays stores its (unsampled) pixels into the image, the scalar path writes none.
 // Why the traversal pass does the real render's work and no other: a traversal never looks at a
-// sample (it reads only the octrees or the map and the ray's geometry), and the only thing the
-// integrator tells it is where the ray terminated, which step 1 recorded from a real render.
+// sample (it reads only the octrees or the map and the ray's geometry), and the only things the
+// integrator tells it are where the ray terminated and whether its opacity is still 0, which
+// step 1 recorded from a real render.
 // Every accelerator terminates a ray at the same lattice point as HSO_ACCEL_NONE (they skip only
 // points of zero opacity, which leave the accumulator unchanged), so one recording serves all
 // of them. The stand-in counts samples as integrate_run does (a run's points up to and including
@@ -88,11 +90,18 @@ hso_status oracle_record(hso_engine *engine, const hso_render_desc *desc, const 
 hso_status oracle_render(hso_engine *engine, const hso_render_desc *desc, const hso_image *image,
                          const OracleRecording &recording, hso_render_stats *stats);
 
-// Traversal alone, step 1. Writes stops[y * width + x] (width * height entries, caller's memory):
-// the lattice index at which the ray of pixel (x, y) terminated in an HSO_ACCEL_NONE render with
-// this desc (its accelerator is ignored), or -1. Writes nothing to the image.
+// What the integrator tells a traversal about one ray: where it terminated, and where its
+// opacity first rose above 0 (the length of its runs after the first follows that, run.h).
+struct RayStop {
+    int64_t stop;            // the lattice index the ray terminated at, or -1
+    int64_t first_opacity;   // the first lattice index whose sample left the ray's opacity above 0, or -1
+};
+
+// Traversal alone, step 1. Writes stops[y * width + x] (width * height entries, caller's memory)
+// for the ray of pixel (x, y) in an HSO_ACCEL_NONE render with this desc (its accelerator is
+// ignored). Writes nothing to the image.
 hso_status traversal_stops(hso_engine *engine, const hso_render_desc *desc, const hso_image *image,
-                           int64_t *stops);
+                           RayStop *stops);
 
 enum class TraversalPass {
     SetUp,     // make_ray for every pixel, bounded by the ray bounds as hso_render bounds it
@@ -106,6 +115,6 @@ enum class TraversalPass {
 // lattice points; nanoseconds = wall time of the whole call, its set-up (prepare_render)
 // included as in hso_render. Writes nothing to the image.
 hso_status traversal_render(hso_engine *engine, const hso_render_desc *desc, const hso_image *image,
-                            const int64_t *stops, TraversalPass pass, hso_render_stats *stats);
+                            const RayStop *stops, TraversalPass pass, hso_render_stats *stats);
 
 }  // namespace hso

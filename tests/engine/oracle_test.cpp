@@ -146,23 +146,29 @@ TEST_CASE("the traversal pass counts exactly what the render counts") {
     // The benchmark's traversal-only timing is honest only if the pass does the render's
     // traversal: the same bounded rays, runs, visits, leaps, shifts and skipped points.
     // A small textured ball in a large empty volume: most rays start past a bounded prefix.
+    // Four views: perspective, orthographic, shaded, pre-integrated. A ray's runs after its first
+    // are long once its opacity is above 0 (run.h), so the pass must also know where that is
+    // (hso::RayStop::first_opacity).
     const Volume v = make_volume(HSO_VOXEL_UINT8, 80, 72, 64, [](uint32_t x, uint32_t y, uint32_t z) {
         const int32_t dx = int32_t(x) - 44, dy = int32_t(y) - 30, dz = int32_t(z) - 34;
         const int32_t r2 = dx * dx + dy * dy + dz * dz;
         return r2 < 196 ? 200 - r2 / 2 + int32_t((x * 7 + y * 13 + z * 29) % 23) : 0;
     });
-    Engine e(engine_desc(v, 2, true));
+    hso_engine_desc d = engine_desc(v, 2, true);
+    d.preintegration = 1;
+    Engine e(d);
     REQUIRE(e.status() == HSO_OK);
     set_table(e, band_table(0, 255, 120, 255, 0.3f));
     const uint32_t w = 97, h = 83;
     std::vector<float> px(size_t(w) * h * 4);
     const hso_image im = image_of(px.data(), w, h, HSO_FORMAT_RGBA32F);
-    for (int view = 0; view < 3; ++view) {
+    for (int view = 0; view < 4; ++view) {
         CAPTURE(view);
         hso_render_desc rd{};
         rd.camera = orbit(v, 30 + 70 * view, 20 - 15 * view, 1.4, view == 1);
         rd.shading = view == 2 ? HSO_SHADING_PHONG : HSO_SHADING_NONE;
-        std::vector<int64_t> stops(size_t(w) * h);
+        rd.preintegrate = view == 3;
+        std::vector<hso::RayStop> stops(size_t(w) * h);
         REQUIRE(hso::traversal_stops(e.get(), &rd, &im, stops.data()) == HSO_OK);
         for (hso_accelerator a : {HSO_ACCEL_NONE, HSO_ACCEL_OCTREE, HSO_ACCEL_HALF_SKEWED, HSO_ACCEL_DISTANCE_MAP}) {
             CAPTURE(a);

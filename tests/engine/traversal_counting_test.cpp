@@ -97,3 +97,82 @@ TEST_CASE("every ray loop is bounded: iterations per lattice point stay under th
         }
     }
 }
+
+// hso.h's run lengths, counted: a ray's first run is complete at HSO_RUN_POINTS points, each
+// later one at HSO_LONG_RUN_POINTS once the ray has some opacity (HSO_RUN_POINTS while it has
+// none), and a terminated ray's traversal has looked exactly to the end of the run it terminated
+// in. Orthographic rays along +x through a volume of one value, visible everywhere, so every ray
+// has the same lattice points and the distance map (which adds visible points one at a time)
+// makes runs of exactly those lengths; the octree adds a leaf's points at a time, so its runs may
+// hold a leaf's worth more. Every SIMD level the CPU has, one worker and two.
+TEST_CASE("runs: the first holds HSO_RUN_POINTS points, later ones HSO_LONG_RUN_POINTS once the ray has opacity") {
+    const Volume v = make_volume(HSO_VOXEL_UINT8, 128, 32, 32, [](uint32_t, uint32_t, uint32_t) { return 100; });
+    hso_camera c = rays_on_face(16.0f);
+    c.position[2] = c.target[2] = 16.0f;
+    c.view_height = 24.0f;
+    const uint64_t first = HSO_RUN_POINTS, later = HSO_LONG_RUN_POINTS;
+    struct Case {
+        const char *what;
+        Table table;          // per unit length; step 0.5 makes 1 - (1 - alpha)^0.5 per point
+        uint64_t terminates;  // the point a ray terminates at (1-based), 0: never
+        bool opacity;         // whether rays composite any
+    };
+    const Case cases[] = {
+        {"1e-4: no ray terminates", constant_table(1, 1, 1, 1e-4f), 0, true},
+        {"0.2: rays terminate at their 42nd point, in their second run", constant_table(1, 1, 1, 0.2f), 42, true},
+        {"0.9: rays terminate at their 4th point, in their first run", constant_table(1, 1, 1, 0.9f), 4, true},
+        // Value 100 lies exactly on entry 100 (opacity 0), but its rows reach entry 101 (0.5): the
+        // octant is visible and each sample transparent.
+        {"visible octants of transparent samples: runs stay short", band_table(0, 255, 101, 255, 0.5f), 0, false},
+    };
+    for (hso_simd level : available_simd_levels()) {
+        for (uint32_t workers : {1u, 2u}) {
+            CAPTURE(level);
+            CAPTURE(workers);
+            hso_engine_desc d = engine_desc(v, workers, true);
+            d.simd = level;
+            Engine e(d);
+            REQUIRE(e.status() == HSO_OK);
+            for (const Case &k : cases) {
+                CAPTURE(k.what);
+                set_table(e, k.table);
+                for (hso_accelerator accel : {HSO_ACCEL_DISTANCE_MAP, HSO_ACCEL_OCTREE}) {
+                    CAPTURE(accel);
+                    hso_render_desc rd{};
+                    rd.camera = c;
+                    rd.accelerator = accel;
+                    hso_render_stats s;
+                    const std::vector<float> image = render_f32(e, rd, 1, 8, &s);
+                    REQUIRE(s.rays_hit == 8);
+                    REQUIRE(s.lattice_points % s.rays_hit == 0);
+                    const uint64_t points = s.lattice_points / s.rays_hit;  // up to the terminating one
+                    CHECK(s.samples == s.lattice_points);
+                    CHECK((image[3] > 0.0f) == k.opacity);
+                    if (k.terminates == 0) {
+                        REQUIRE(s.terminated == 0);
+                        REQUIRE(points > first + 2 * later);  // a first run, two long ones and the rest
+                        const uint64_t size = k.opacity ? later : first;
+                        const uint64_t runs = 1 + (points - first + size - 1) / size;
+                        if (accel == HSO_ACCEL_DISTANCE_MAP) {
+                            CHECK(s.runs == s.rays_hit * runs);
+                            CHECK(s.node_visits == s.lattice_points);
+                        } else {  // a leaf (two cells) adds at most 4 points at step 0.5
+                            REQUIRE(s.runs % s.rays_hit == 0);
+                            const uint64_t octree_runs = s.runs / s.rays_hit;
+                            CHECK(octree_runs <= runs);
+                            CHECK(first + 3 + (octree_runs - 1) * (size + 3) >= points);
+                        }
+                        continue;
+                    }
+                    CHECK(s.terminated == s.rays_hit);
+                    CHECK(points == k.terminates);
+                    const bool in_first = k.terminates <= first;
+                    CHECK(s.runs == s.rays_hit * (in_first ? 1 : 2));
+                    // Every point up to the end of the run it terminated in was examined, none beyond.
+                    if (accel == HSO_ACCEL_DISTANCE_MAP)
+                        CHECK(s.node_visits == s.rays_hit * (in_first ? first : first + later));
+                }
+            }
+        }
+    }
+}

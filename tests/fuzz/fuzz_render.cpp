@@ -13,10 +13,10 @@
 //   - on success: the same RGBA32F image bit for bit, every value finite in [0, 1], the same
 //     rays / hits / lattice points, samples + skipped = lattice points, and the work bounds of
 //     tests/engine/hard_cases/hard_case_check.h (lattice points per ray <= box chord / step + 2, node
-//     visits <= 3 * levels * (lattice points + HSO_RUN_POINTS * terminated rays), distance-map
-//     lookups <= lattice points + (HSO_RUN_POINTS - 1) * terminated rays, 0 <= shifts down - up
+//     visits <= 3 * levels * (lattice points + HSO_LONG_RUN_POINTS * terminated rays), distance-map
+//     lookups <= lattice points + (HSO_LONG_RUN_POINTS - 1) * terminated rays, 0 <= shifts down - up
 //     <= hits * (levels - 1)). A terminated ray's lattice_points end at its terminating point,
-//     but its traversal has looked up to HSO_RUN_POINTS positions further: a run is handed to
+//     but its traversal has looked up to HSO_LONG_RUN_POINTS positions further: a run is handed to
 //     the integrator once its end is found (docs/DESIGN.md, "Runs").
 //   - on failure: the image untouched and the stats zeroed.
 // A violation prints what differed and aborts (libFuzzer saves the input). Run on that input with
@@ -379,14 +379,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
             // A terminated ray looks up at most the rest of its run past the terminating point.
             // Pre-integrated, the terminating point may be the skipped point just before a run
             // (the segment reaching into the run terminated it), so the whole run lies past it:
-            // HSO_RUN_POINTS, as hso.h states (found by this fuzzer with float32 voxels).
-            const uint64_t look_ahead = HSO_RUN_POINTS - (preintegrate ? 0 : 1);
+            // HSO_LONG_RUN_POINTS, as hso.h states (found by this fuzzer with float32 voxels).
+            const uint64_t look_ahead = HSO_LONG_RUN_POINTS - (preintegrate ? 0 : 1);
             if (s.node_visits > s.lattice_points + look_ahead * s.terminated)
                 finding(name + ": more map lookups than lattice points plus a run's look-ahead per terminated ray");
         } else {
             const uint64_t top = info.octree_levels;
-            if (s.node_visits > 3 * top * (s.lattice_points + HSO_RUN_POINTS * s.terminated))
-                finding(name + ": node visits above 3 * levels * (points + HSO_RUN_POINTS * terminated)");
+            if (s.node_visits > 3 * top * (s.lattice_points + HSO_LONG_RUN_POINTS * s.terminated))
+                finding(name + ": node visits above 3 * levels * (points + HSO_LONG_RUN_POINTS * terminated)");
             if (s.level_shifts_down < s.level_shifts_up || s.level_shifts_down - s.level_shifts_up > s.rays_hit * (top - 1))
                 finding(name + ": level shifts out of bounds");
         }

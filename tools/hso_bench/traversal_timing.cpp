@@ -25,10 +25,10 @@ std::vector<TraversalMeasurement> measure_traversal(const std::vector<Variant> &
     im.width = im.height = size;
     im.format = HSO_FORMAT_RGBA32F;
     // The stops depend on the engine (its transfer function) and the scene, not on the method.
-    std::map<hso_engine *, std::vector<int64_t>> stops;
+    std::map<hso_engine *, std::vector<hso::RayStop>> stops;
     for (const Variant &v : variants) {
         if (v.method == Method::Oracle) throw hso_tools::ToolError("the oracle has no traversal to time");
-        std::vector<int64_t> &s = stops[v.engine];
+        std::vector<hso::RayStop> &s = stops[v.engine];
         if (!s.empty()) continue;
         s.resize(size_t(size) * size);
         hso_tools::check(hso::traversal_stops(v.engine, &scene, &im, s.data()), "traversal stops");
@@ -39,7 +39,7 @@ std::vector<TraversalMeasurement> measure_traversal(const std::vector<Variant> &
     for (uint32_t round = 0; round < warmup + frames; ++round)
         for (size_t i = 0; i < n; ++i) {
             const hso_render_desc rd = with_method(scene, variants[i].method);
-            const int64_t *s = stops[variants[i].engine].data();
+            const hso::RayStop *s = stops[variants[i].engine].data();
             hso_render_stats st{};
             hso_tools::check(hso::traversal_render(variants[i].engine, &rd, &im, nullptr, hso::TraversalPass::SetUp, &st),
                              "set-up pass");

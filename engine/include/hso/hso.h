@@ -154,9 +154,13 @@ extern "C" {
 #define HSO_MAX_OCTREE_LEVELS 16u
 #define HSO_DEFAULT_OCTREE_LEVELS 6u       /* the paper's maximum level */
 /* A traversal hands the sampler runs of consecutive lattice points, merging visible leaves
-   until a run holds at least this many points. So it may look up to this many points past the
-   point where a ray terminates (see hso_render_stats.node_visits). */
+   until a run holds at least HSO_RUN_POINTS points: a ray's first run, and every later one while
+   the ray's opacity is still 0. Once the ray has composited some opacity without terminating, it
+   is crossing translucent matter, where fewer, longer runs cost less: then HSO_LONG_RUN_POINTS.
+   So the traversal may look up to HSO_LONG_RUN_POINTS points past the point where a ray
+   terminates (see hso_render_stats.node_visits); the rule is the same at every SIMD level. */
 #define HSO_RUN_POINTS 16u
+#define HSO_LONG_RUN_POINTS 64u
 #define HSO_MAX_CLIP_PLANES 6u          /* hso_render_desc.clip_planes */
 
 /* ------------------------------------------------------------------------------------------ */
@@ -577,7 +581,7 @@ typedef struct hso_render_stats {
     uint64_t node_visits;        /* octant transparency tests (C and H each count; DM lookups
                                     too). A run is sampled once the traversal has found where it
                                     ends, so a terminated ray may count tests at up to
-                                    HSO_RUN_POINTS positions past its terminating point */
+                                    HSO_LONG_RUN_POINTS positions past its terminating point */
     uint64_t level_shifts_down;  /* descents to a child level */
     uint64_t level_shifts_up;    /* climbs to a parent level */
     uint64_t leaps;              /* leaps over transparent space, before termination */

@@ -106,6 +106,7 @@ struct LaneRayPool {
     alignas(64) float entry[3][kLanes], dir[3][kLanes];
     alignas(64) int32_t visits[kLanes], leaps[kLanes];
     alignas(64) int32_t run_end[kLanes];               // where a run a step completed ends
+    alignas(64) int32_t run_points[kLanes];            // where the run being built is complete (run.h)
     alignas(64) int32_t bound[kLanes];                 // projections: RayAccum::bound
     alignas(64) int32_t own[kOwnState][kLanes];        // the traversal's own state (kOwnState)
     // The ray's leap geometry (LeapRay), as the lane bodies of leap.h read it: inv_length for
@@ -227,6 +228,7 @@ struct LaneRayPool {
             visits[j] = rec.visits;
             leaps[j] = rec.leaps;
             bound[j] = rec.acc.bound;
+            run_points[j] = int32_t(later_run_points(rec.acc.rgba[3]));   // back from the batch
             return;
         }
         while (next_hit < hit_count && free_count > 0) {
@@ -261,6 +263,7 @@ struct LaneRayPool {
             pending[j] = -1.0f;
             visits[j] = leaps[j] = 0;
             bound[j] = rec.acc.bound;
+            run_points[j] = int32_t(kRunPoints);
             ++totals.rays_hit;
             return;
         }
@@ -329,6 +332,7 @@ struct LaneRayPool {
         }
         begin[j] = -1;
         bound[j] = rec.acc.bound;
+        run_points[j] = int32_t(later_run_points(rec.acc.rgba[3]));
         return true;
     }
 

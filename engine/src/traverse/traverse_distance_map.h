@@ -49,18 +49,21 @@ HSO_INLINE float ball_reach(const RenderSetup &rs, const float p[3], const int32
 struct DistanceMapRuns {
     const RenderSetup &rs;
     const Ray &ray;
+    const RayAccum &acc;  // its opacity sets the length of its later runs
     const LeapRay lr;
     int64_t k = 0;
     float pending_reach = -1.0f;  // > 0: a leap found after the last run, not yet taken
+    bool handed_over = false;  // a run was: the next ones are as long as the ray's opacity says (run.h)
 
-    HSO_INLINE DistanceMapRuns(const RenderSetup &setup, const Ray &r, const RayAccum &)
-        : rs(setup), ray(r), lr(make_leap_ray(r, setup.step)) {}
+    HSO_INLINE DistanceMapRuns(const RenderSetup &setup, const Ray &r, const RayAccum &a)
+        : rs(setup), ray(r), acc(a), lr(make_leap_ray(r, setup.step)) {}
 
     HSO_INLINE bool next(Run &run, WorkerCounters &counters) {
         if (pending_reach > 0.0f) {
             leap(pending_reach, counters);
             pending_reach = -1.0f;
         }
+        const int64_t run_points = handed_over ? later_run_points(acc.rgba[3]) : kRunPoints;
         const int32_t *dim = rs.volume.dim;
         int64_t begin = -1;
         while (k < ray.count) {
@@ -73,22 +76,25 @@ struct DistanceMapRuns {
             if (reach > 0.0f) {
                 if (begin >= 0) {  // the run ends here; leap once it has been sampled
                     pending_reach = reach;
-                    run = Run{begin, k};
-                    return true;
+                    return hand_over(run, begin);
                 }
                 leap(reach, counters);
                 continue;
             }
             if (begin < 0) begin = k;
             ++k;
-            if (k - begin >= kRunPoints) break;
+            if (k - begin >= run_points) break;
         }
         if (begin < 0) return false;
-        run = Run{begin, k};
-        return true;
+        return hand_over(run, begin);
     }
 
    private:
+    HSO_INLINE bool hand_over(Run &run, int64_t begin) {
+        run = Run{begin, k};
+        handed_over = true;
+        return true;
+    }
     HSO_INLINE void leap(float reach, WorkerCounters &counters) {
         const int64_t n = leap_points(lr, reach * lr.inv_length, k, ray.count);
         k += n;

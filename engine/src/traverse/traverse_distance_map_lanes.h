@@ -64,7 +64,7 @@ struct DistanceMapLanes : LaneRays<L, DistanceMapLanes<L>> {
         const I run_stop = kk;
         bg = select(visible & (bg < L::seti(0)), kk, bg);
         kk = increment_where(visible, kk);
-        const M full = visible & !(kk - bg < L::seti(int32_t(kRunPoints)));
+        const M full = visible & !(kk - bg < L::loadi(B::run_points + o));
 
         L::storei(B::k + o, kk);
         L::storei(B::begin + o, bg);

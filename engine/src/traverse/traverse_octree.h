@@ -14,7 +14,8 @@
 //
 // A visible leaf's lattice points join the run being built; the run is handed to the sampler
 // when the next octant is empty (that leap waits until the run has been sampled, so a ray that
-// terminates inside the run never leaps past its end) or when it holds kRunPoints points.
+// terminates inside the run never leaps past its end) or when it holds kRunPoints points
+// (later_run_points after the ray's first run, run.h).
 //
 // With pre-integration (rs.interval_of_bin), a point whose empty octant lies in another
 // transparent interval of values than the point skipped just before it is not leapt over but
@@ -125,6 +126,7 @@ struct OctreeRuns {
     int64_t k;
     float pending_reach = -1.0f;  // >= 0: an empty octant found after the last run, not yet leapt
     int32_t skipped_interval = -1;  // pre-integration: the interval of the point before k, if skipped
+    bool handed_over = false;  // a run was: the next ones are as long as the ray's opacity says (run.h)
 
     // (Without Flags, `half_skewed` and `exact_leaps` must be the default's false and true.)
     HSO_INLINE OctreeRuns(const RenderSetup &setup, const Ray &r, const RayAccum &a, bool half_skewed = false,
@@ -144,6 +146,7 @@ struct OctreeRuns {
             leap(pending_reach, counters);
             pending_reach = -1.0f;
         }
+        const int64_t run_points = handed_over ? later_run_points(acc.rgba[3]) : kRunPoints;
         const uint32_t top = rs.top;
         const int32_t *dim = rs.volume.dim;
         int64_t begin = -1;
@@ -188,7 +191,7 @@ struct OctreeRuns {
                     if (begin < 0) begin = k;
                     ++k;
                     skipped_interval = -1;
-                    if (k - begin >= kRunPoints) break;
+                    if (k - begin >= run_points) break;
                     continue;
                 }
                 skipped_interval = interval;
@@ -196,8 +199,7 @@ struct OctreeRuns {
             if (reach >= 0.0f) {
                 if (begin >= 0) {  // the run ends here; leap once it has been sampled
                     pending_reach = reach;
-                    run = Run{begin, k};
-                    return true;
+                    return hand_over(run, begin);
                 }
                 leap(reach, counters);
                 continue;
@@ -213,14 +215,18 @@ struct OctreeRuns {
                 counters.shifts_up += top - level;
                 level = top;
             }
-            if (k - begin >= kRunPoints) break;
+            if (k - begin >= run_points) break;
         }
         if (begin < 0) return false;
-        run = Run{begin, k};
-        return true;
+        return hand_over(run, begin);
     }
 
    private:
+    HSO_INLINE bool hand_over(Run &run, int64_t begin) {
+        run = Run{begin, k};
+        handed_over = true;
+        return true;
+    }
     HSO_INLINE void leap(float reach, WorkerCounters &counters) {
         const int64_t n = leap_points(lr, reach, k, ray.end);
         k += n;

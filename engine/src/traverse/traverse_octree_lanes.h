@@ -263,8 +263,8 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Flags>> {
             kk = increment_where(forced, kk);
         }
         // A run is complete where an empty octant ends it (run_waits: those lanes did not move,
-        // so their k is where it ends) or where it reached kRunPoints.
-        const M full = (leaf | forced) & !(kk - bg < L::seti(int32_t(kRunPoints)));
+        // so their k is where it ends) or where it reached the lane's run_points.
+        const M full = (leaf | forced) & !(kk - bg < L::loadi(B::run_points + o));
 
         L::storei(k, kk);
         L::storei(level, lv);

@@ -5,14 +5,14 @@
 //   - no NaN or infinity anywhere, every channel in [0, 1], every pixel written;
 //   - the same rays, rays_hit and lattice_points; samples + skipped == lattice_points;
 //   - bounded work: lattice_points <= rays_hit * (longest chord of the box / step + 2),
-//     node_visits <= 3 * levels * (lattice_points + HSO_RUN_POINTS * terminated) (a loop
+//     node_visits <= 3 * levels * (lattice_points + HSO_LONG_RUN_POINTS * terminated) (a loop
 //     iteration consumes >= 1 lattice point and tests at most two octants per level on the way
 //     down plus one per level climbed; a terminated ray was examined at no more than
-//     HSO_RUN_POINTS positions past its last lattice point, because a run is sampled once the
+//     HSO_LONG_RUN_POINTS positions past its last lattice point, because a run is sampled once the
 //     traversal has found its end), 0 <= level_shifts_down - level_shifts_up <= rays_hit *
 //     (levels - 1) (a ray's level stays in [1, top]), leaps <= skipped; no octant tests at all
 //     without an accelerator, and at most one distance-map lookup per lattice point plus
-//     HSO_RUN_POINTS - 1 per terminated ray (the rest of a run past its terminating point);
+//     HSO_LONG_RUN_POINTS - 1 per terminated ray (the rest of a run past its terminating point);
 // and every fourth scene again with the per-pixel lattice jitter on. When the suite runs at a
 // SIMD level other than scalar (HSO_TEST_SIMD, test_support.h), each scene's HSO_ACCEL_NONE
 // image is also rendered on a scalar engine built from the same desc, and must match the
@@ -132,12 +132,12 @@ inline void check_work(const Rig &rig, const hso_render_stats &s, const hso_rend
         CHECK_MESSAGE(s.skipped == 0, label);
         CHECK_MESSAGE(s.samples == s.lattice_points, label);
     } else if (accel == HSO_ACCEL_DISTANCE_MAP) {
-        CHECK_MESSAGE(s.node_visits <= s.lattice_points + (HSO_RUN_POINTS - 1) * s.terminated,
+        CHECK_MESSAGE(s.node_visits <= s.lattice_points + (HSO_LONG_RUN_POINTS - 1) * s.terminated,
                       label << ": " << s.node_visits << " lookups for " << s.lattice_points << " lattice points, "
                             << s.terminated << " terminated");
         CHECK_MESSAGE(s.level_shifts_down + s.level_shifts_up == 0, label);
     } else {
-        CHECK_MESSAGE(s.node_visits <= 3 * top * (s.lattice_points + HSO_RUN_POINTS * s.terminated),
+        CHECK_MESSAGE(s.node_visits <= 3 * top * (s.lattice_points + HSO_LONG_RUN_POINTS * s.terminated),
                       label << ": " << s.node_visits << " octant tests for " << s.lattice_points << " lattice points, "
                             << s.terminated << " terminated, " << top << " levels");
         CHECK_MESSAGE(s.level_shifts_down >= s.level_shifts_up, label);
