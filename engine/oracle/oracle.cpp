@@ -261,6 +261,13 @@ void stops_tile(void *raw, uint32_t tile, uint32_t worker) {
     });
 }
 
+// Whether the ray terminates in `run`: at one of its points, or (pre-integrated) at the point
+// just before it, the front of the segment that reaches into the run (segment_span, ray.h). A
+// plain ray cannot stop there: that point was skipped, or sampled by the run before.
+HSO_INLINE bool stops_in(const RayStop &s, Run run) {
+    return s.stop >= 0 && s.stop >= run.begin - 1 && s.stop < run.end;  // -1: never
+}
+
 // The stand-ins' integrator, for a ray whose run [begin, end) holds no terminating point: the
 // ray's opacity is above 0 once a run has held its first point of opacity (1 stands for any).
 HSO_INLINE void pass_run(const RayStop &s, Run run, RayAccum &acc) {
@@ -306,7 +313,7 @@ thread_local const RayStop *t_recorded_stops = nullptr;
 bool stop_at_recorded(const RenderSetup &, const Ray &ray, Run run, RayAccum &acc, WorkerCounters &counters,
                       int64_t *stop) {
     const RayStop &s = t_recorded_stops[ray.pixel];
-    if (s.stop >= run.begin && s.stop < run.end) {
+    if (stops_in(s, run)) {
         counters.samples += uint64_t(s.stop + 1 - run.begin);
         *stop = s.stop;
         return true;
@@ -332,7 +339,7 @@ HSO_INLINE void trace_to_stop(const Ray &ray, Source &source, const RayStop &s, 
     counters.skipped += uint64_t(ray.first);
     while (source.next(run, counters)) {
         ++counters.runs;
-        if (s.stop >= run.begin && s.stop < run.end) {
+        if (stops_in(s, run)) {
             counters.samples += uint64_t(s.stop + 1 - run.begin);
             ++counters.terminated;
             counters.lattice_points += uint64_t(s.stop + 1);

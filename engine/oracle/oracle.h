@@ -38,9 +38,11 @@
 //      engine's level has one (octree and half-skewed at the SIMD levels), else the scalar
 //      source of runs (NoneRuns, OctreeRuns or DistanceMapRuns) driven exactly as trace_ray
 //      drives it. In place of the integrator a stand-in that only asks whether the run holds
-//      the recorded point, and if so ends the ray there (and gives the ray an opacity above 0
-//      from the run holding the recorded first one on). Nothing is sampled; the traversal
-//      across rays stores its (unsampled) pixels into the image, the scalar path writes none.
+//      the recorded point (pre-integrated, it may be the point just before the run, the front
+//      of the segment reaching into it), and if so ends the ray there; it also gives the ray an
+//      opacity above 0 from the run holding the recorded first one on. Nothing is sampled;
+//      the traversal across rays stores its (unsampled) pixels into the image, the scalar path
+//      writes none.
 // Why the traversal pass does the real render's work and no other: a traversal never looks at a
 // sample (it reads only the octrees or the map and the ray's geometry), and the only things the
 // integrator tells it are where the ray terminated and whether its opacity is still 0, which

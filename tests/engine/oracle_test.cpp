@@ -192,3 +192,40 @@ TEST_CASE("the traversal pass counts exactly what the render counts") {
         }
     }
 }
+
+TEST_CASE("the traversal pass stops a pre-integrated ray on the point before a run") {
+    // A wall of 255 behind empty space, an opaque band over most values and a long step: a
+    // ray's last skipped point (0) and the run's first (255) bound a segment opaque enough to
+    // terminate the ray, and pre-integration stops it at that segment's front point, the one
+    // before the run. The pass must see that stop in the run, not past it.
+    const Volume v =
+        make_volume(HSO_VOXEL_UINT8, 64, 32, 32, [](uint32_t x, uint32_t, uint32_t) { return x >= 37 ? 255 : 0; });
+    hso_engine_desc d = engine_desc(v, 2, true);
+    d.preintegration = 1;
+    Engine e(d);
+    REQUIRE(e.status() == HSO_OK);
+    set_table(e, band_table(0, 255, 20, 255, 1.0f));
+    const uint32_t w = 9, h = 7;
+    std::vector<float> px(size_t(w) * h * 4);
+    const hso_image im = image_of(px.data(), w, h, HSO_FORMAT_RGBA32F);
+    hso_render_desc rd{};
+    const double eye[3] = {-40.0, 15.3, 16.2}, target[3] = {40.0, 15.9, 15.1}, up[3] = {0.0, 0.0, 1.0};
+    rd.camera = look(true, eye, target, up, 20.0);
+    rd.preintegrate = 1;
+    rd.step = 3.0f;
+    std::vector<hso::RayStop> stops(size_t(w) * h);
+    REQUIRE(hso::traversal_stops(e.get(), &rd, &im, stops.data()) == HSO_OK);
+    for (hso_accelerator a : {HSO_ACCEL_NONE, HSO_ACCEL_OCTREE, HSO_ACCEL_HALF_SKEWED, HSO_ACCEL_DISTANCE_MAP}) {
+        CAPTURE(a);
+        rd.accelerator = a;
+        hso_render_stats render{}, pass{};
+        render_f32(e, rd, w, h, &render);
+        REQUIRE(hso::traversal_render(e.get(), &rd, &im, stops.data(), hso::TraversalPass::Traverse, &pass) == HSO_OK);
+        CHECK(render.terminated == render.rays_hit);
+        CHECK(pass.terminated == render.terminated);
+        CHECK(pass.lattice_points == render.lattice_points);
+        CHECK(pass.samples == render.samples);
+        CHECK(pass.node_visits == render.node_visits);
+        CHECK(pass.runs == render.runs);
+    }
+}
