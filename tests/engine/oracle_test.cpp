@@ -142,9 +142,38 @@ TEST_CASE("a recording that no longer matches the scene is refused") {
     CHECK(hso::oracle_count(e.get(), &rd, &im, nullptr) == HSO_ERROR_NULL_POINTER);
 }
 
+namespace {
+
+// The traversal pass against the render, with every accelerator, on the stops traversal_stops
+// recorded for rd: the same bounded rays, runs, visits, leaps, shifts and skipped points.
+void check_traversal_pass(const Engine &e, hso_render_desc rd, const hso_image &im,
+                          const std::vector<hso::RayStop> &stops) {
+    for (hso_accelerator a : {HSO_ACCEL_NONE, HSO_ACCEL_OCTREE, HSO_ACCEL_HALF_SKEWED, HSO_ACCEL_DISTANCE_MAP}) {
+        CAPTURE(a);
+        rd.accelerator = a;
+        hso_render_stats render{}, setup{}, pass{};
+        render_f32(e, rd, im.width, im.height, &render);
+        REQUIRE(hso::traversal_render(e.get(), &rd, &im, nullptr, hso::TraversalPass::SetUp, &setup) == HSO_OK);
+        REQUIRE(hso::traversal_render(e.get(), &rd, &im, stops.data(), hso::TraversalPass::Traverse, &pass) == HSO_OK);
+        CHECK(setup.rays_hit == render.rays_hit);
+        CHECK(pass.rays_hit == render.rays_hit);
+        CHECK(pass.lattice_points == render.lattice_points);
+        CHECK(pass.samples == render.samples);
+        CHECK(pass.skipped == render.skipped);
+        CHECK(pass.node_visits == render.node_visits);
+        CHECK(pass.leaps == render.leaps);
+        CHECK(pass.level_shifts_down == render.level_shifts_down);
+        CHECK(pass.level_shifts_up == render.level_shifts_up);
+        CHECK(pass.runs == render.runs);
+        CHECK(pass.terminated == render.terminated);
+    }
+}
+
+}  // namespace
+
 TEST_CASE("the traversal pass counts exactly what the render counts") {
     // The benchmark's traversal-only timing is honest only if the pass does the render's
-    // traversal: the same bounded rays, runs, visits, leaps, shifts and skipped points.
+    // traversal (check_traversal_pass).
     // A small textured ball in a large empty volume: most rays start past a bounded prefix.
     // Four views: perspective, orthographic, shaded, pre-integrated. A ray's runs after its first
     // are long once its opacity is above 0 (run.h), so the pass must also know where that is
@@ -170,26 +199,7 @@ TEST_CASE("the traversal pass counts exactly what the render counts") {
         rd.preintegrate = view == 3;
         std::vector<hso::RayStop> stops(size_t(w) * h);
         REQUIRE(hso::traversal_stops(e.get(), &rd, &im, stops.data()) == HSO_OK);
-        for (hso_accelerator a : {HSO_ACCEL_NONE, HSO_ACCEL_OCTREE, HSO_ACCEL_HALF_SKEWED, HSO_ACCEL_DISTANCE_MAP}) {
-            CAPTURE(a);
-            rd.accelerator = a;
-            hso_render_stats render{}, setup{}, pass{};
-            render_f32(e, rd, w, h, &render);
-            REQUIRE(hso::traversal_render(e.get(), &rd, &im, nullptr, hso::TraversalPass::SetUp, &setup) == HSO_OK);
-            REQUIRE(hso::traversal_render(e.get(), &rd, &im, stops.data(), hso::TraversalPass::Traverse, &pass) ==
-                    HSO_OK);
-            CHECK(setup.rays_hit == render.rays_hit);
-            CHECK(pass.rays_hit == render.rays_hit);
-            CHECK(pass.lattice_points == render.lattice_points);
-            CHECK(pass.samples == render.samples);
-            CHECK(pass.skipped == render.skipped);
-            CHECK(pass.node_visits == render.node_visits);
-            CHECK(pass.leaps == render.leaps);
-            CHECK(pass.level_shifts_down == render.level_shifts_down);
-            CHECK(pass.level_shifts_up == render.level_shifts_up);
-            CHECK(pass.runs == render.runs);
-            CHECK(pass.terminated == render.terminated);
-        }
+        check_traversal_pass(e, rd, im, stops);
     }
 }
 
@@ -213,19 +223,11 @@ TEST_CASE("the traversal pass stops a pre-integrated ray on the point before a r
     rd.camera = look(true, eye, target, up, 20.0);
     rd.preintegrate = 1;
     rd.step = 3.0f;
+    hso_render_stats render{};
+    render_f32(e, rd, w, h, &render);
+    REQUIRE(render.rays_hit == w * h);
+    CHECK(render.terminated == render.rays_hit);  // every ray, on the wall's first segment
     std::vector<hso::RayStop> stops(size_t(w) * h);
     REQUIRE(hso::traversal_stops(e.get(), &rd, &im, stops.data()) == HSO_OK);
-    for (hso_accelerator a : {HSO_ACCEL_NONE, HSO_ACCEL_OCTREE, HSO_ACCEL_HALF_SKEWED, HSO_ACCEL_DISTANCE_MAP}) {
-        CAPTURE(a);
-        rd.accelerator = a;
-        hso_render_stats render{}, pass{};
-        render_f32(e, rd, w, h, &render);
-        REQUIRE(hso::traversal_render(e.get(), &rd, &im, stops.data(), hso::TraversalPass::Traverse, &pass) == HSO_OK);
-        CHECK(render.terminated == render.rays_hit);
-        CHECK(pass.terminated == render.terminated);
-        CHECK(pass.lattice_points == render.lattice_points);
-        CHECK(pass.samples == render.samples);
-        CHECK(pass.node_visits == render.node_visits);
-        CHECK(pass.runs == render.runs);
-    }
+    check_traversal_pass(e, rd, im, stops);
 }
