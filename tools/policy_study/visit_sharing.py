@@ -79,6 +79,9 @@ def main():
         sys.exit(__doc__)
     for path in sys.argv[1:]:
         a = np.fromfile(path, dtype=RECORD)
+        if len(a) == 0:
+            print('%s: no tests logged' % path)
+            continue
         ray = (a['y'].astype(np.int64) << 16) | a['x']
         key = (a['idx'].astype(np.uint64) << np.uint64(8)) | (a['level'].astype(np.uint64) << np.uint64(1)) | \
               (a['tree'] & SKEWED).astype(np.uint64)
