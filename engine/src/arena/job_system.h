@@ -29,14 +29,13 @@ struct JobSystem {
     platform::CondVar idle;   // run() waits here for workers to finish the generation
     uint32_t worker_count;
 
-    // Published under mutex. generation and busy_workers are atomics as well, so a worker (and
-    // run()) can watch them for a moment without the mutex before sleeping (job_system.cpp).
-    std::atomic<uint64_t> generation;
+    // Published under mutex.
+    uint64_t generation;
     bool quit;
     JobFunction function;
     void *context;
     uint32_t item_count;
-    std::atomic<uint32_t> busy_workers;   // helper workers still inside the current generation
+    uint32_t busy_workers;    // helper workers still inside the current generation
 
     std::atomic<uint32_t> next_item;
     WorkerSlot slots[HSO_MAX_WORKERS];

@@ -41,12 +41,4 @@ void condvar_destroy(CondVar *condvar);
 void condvar_wait(CondVar *condvar, Mutex *mutex);
 void condvar_broadcast(CondVar *condvar);
 
-// A spin-wait loop's hint to the processor (PAUSE on x86-64: it frees the core's resources
-// for the other hyperthread and eases the loop's exit); nothing elsewhere.
-inline void cpu_relax() {
-#if defined(__x86_64__) || defined(__i386__)
-    __builtin_ia32_pause();
-#endif
-}
-
 }  // namespace hso::platform
