@@ -148,6 +148,7 @@ endif()
 add_executable(hso-bench
   hso_bench/analytic.cpp
   hso_bench/child_process.cpp
+  hso_bench/cpu_pinning.cpp
   hso_bench/datasets_bench.cpp
   hso_bench/experiment_baseline.cpp
   hso_bench/experiment_error.cpp

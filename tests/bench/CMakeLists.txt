@@ -29,6 +29,14 @@ target_include_directories(hso_knob_front_tests PRIVATE ${PROJECT_SOURCE_DIR}/to
 target_link_libraries(hso_knob_front_tests PRIVATE doctest::doctest)
 add_test(NAME knob_front COMMAND hso_knob_front_tests)
 
+# hso-bench's one-thread comparisons pinned to one CPU (cpu_pinning.h): the pin holds for the
+# thread and the processes it starts, and is undone. No timing asserted.
+add_executable(hso_cpu_pinning_tests ${HSO_DOCTEST_MAIN} cpu_pinning_test.cpp
+  ${PROJECT_SOURCE_DIR}/tools/hso_bench/cpu_pinning.cpp)
+target_include_directories(hso_cpu_pinning_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+target_link_libraries(hso_cpu_pinning_tests PRIVATE doctest::doctest)
+add_test(NAME cpu_pinning COMMAND hso_cpu_pinning_tests)
+
 # hso-bench's report opens with the frame times (issue 28): the section's structure on hydrogen.
 if(TARGET hso-bench)
   add_test(NAME bench_frames COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_frames_test.sh

@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "common/core/engine_session.h"
+#include "cpu_pinning.h"
 #include "experiments.h"
 #include "image_metrics.h"
 #include "methods.h"
@@ -13,6 +14,10 @@ namespace hso_bench {
 
 void run_scaling(const BenchOptions &o, DatasetCache &data, Report &report, Findings &findings) {
     const std::string many = std::to_string(o.workers) + " workers";
+    // The one-worker engine on the fastest CPU (cpu_pinning.h): the speedup is then what the
+    // second worker adds to the best one, not partly which CPU the first landed on.
+    const std::vector<CpuSpeed> speeds = calibrate_cpus();
+    const int cpu = fastest_cpu(speeds);
     Section sec;
     sec.title = "Scaling: 1 worker against " + many;
     sec.paragraphs.push_back(
@@ -20,7 +25,8 @@ void run_scaling(const BenchOptions &o, DatasetCache &data, Report &report, Find
         std::to_string(o.size) + "x" + std::to_string(o.size) + ". Both engines render round-robin (median of " +
         std::to_string(o.frames) + " frames); builds are single measurements at engine creation, the "
         "distance-map rebuild the median of " + std::to_string(o.tf_repeats) + " transfer-function updates. "
-        "`identical` compares the two engines' images bit for bit.");
+        "`identical` compares the two engines' images bit for bit. " +
+        pinning_text(speeds, cpu, "The one-worker engine's renders") + " The builds and the rebuilds are not pinned.");
     Table renders{"scaling_render", {"dataset", "method", "1 worker ms", many + " ms", "speedup", "identical"}};
     Table builds{"scaling_build", {"dataset", "C build 1 worker ms", "C build " + many + " ms", "H build 1 worker ms",
                                    "H build " + many + " ms", "DM rebuild 1 worker ms", "DM rebuild " + many + " ms",
@@ -47,7 +53,7 @@ void run_scaling(const BenchOptions &o, DatasetCache &data, Report &report, Find
                     number_cell(median_of(dm2), 1), ratio_cell(median_of(dm1) / median_of(dm2))});
         std::vector<Variant> variants;
         for (Method m : shown) {
-            variants.push_back(Variant{one.get(), m});
+            variants.push_back(Variant{one.get(), m, cpu});
             variants.push_back(Variant{two.get(), m});
         }
         const std::vector<Measurement> ms =

@@ -9,6 +9,7 @@
 #include <cstdio>
 
 #include "common/core/engine_session.h"
+#include "cpu_pinning.h"
 #include "experiments.h"
 #include "image_metrics.h"
 #include "methods.h"
@@ -56,6 +57,13 @@ void run_volpack(const BenchOptions &o, DatasetCache &data, Report &report, Find
                    {"dataset", "tf", "VolPack RMSE", "VolPack ms", "hso step", "hso RMSE", "hso ms (1 worker)",
                     "hso ms (2 workers)", "ratio (1 worker)", "ratio (2 workers)", "coarsest measured step as good"}};
     std::string version;
+    // VolPack's one thread and hso's one worker on the same CPU, the fastest (cpu_pinning.h).
+    const std::vector<CpuSpeed> speeds = calibrate_cpus();
+    const int cpu = fastest_cpu(speeds);
+    const auto volpack_render = [&](const std::string &scene_text) {
+        const PinnedThread pin(cpu);   // the driver's process inherits the pin
+        return run_volpack_peer(driver, scene_text, o.size, o.peer_timeout);
+    };
     for (const std::string &name : o.peer_datasets) {
         const BenchDataset &bd = *find_bench_dataset(name);
         const hso_tools::VolumeFile &v = data.get(name);
@@ -72,7 +80,7 @@ void run_volpack(const BenchOptions &o, DatasetCache &data, Report &report, Find
                 hso_tools::check(hso_engine_set_transfer_function(two.get(), &tfd), "transfer function");
                 hso_tf_ms.push_back(double(two.info().transfer_function_ns) * 1e-6);
             }
-            const std::vector<Variant> hso_one{Variant{one.get(), Method::OctreeExact}};
+            const std::vector<Variant> hso_one{Variant{one.get(), Method::OctreeExact, cpu}};
             const std::vector<Variant> hso_two{Variant{two.get(), Method::OctreeExact}};
             auto scene = [&](double step) { return scene_desc(v, true, false, step); };
 
@@ -83,7 +91,7 @@ void run_volpack(const BenchOptions &o, DatasetCache &data, Report &report, Find
             vs.frames = o.frames;
             vs.classifications = o.tf_repeats;
             const std::string scene_text = volpack_scene_text(v, tf, scene(1.0).camera, vs);
-            VolpackRun vp = run_volpack_peer(driver, scene_text, o.size, o.peer_timeout);
+            VolpackRun vp = volpack_render(scene_text);
             version = vp.version;
             const ImageError e = image_error(vp.image, reference);
             const ImageError midpoint = image_error(vp.midpoint, reference);
@@ -122,7 +130,7 @@ void run_volpack(const BenchOptions &o, DatasetCache &data, Report &report, Find
             double hso_err = NAN;
             for (uint32_t round = 0; step > 0 && round < o.peer_rounds; ++round) {
                 if (round > 0) {
-                    const VolpackRun again = run_volpack_peer(driver, scene_text, o.size, o.peer_timeout);
+                    const VolpackRun again = volpack_render(scene_text);
                     vp_ms.insert(vp_ms.end(), again.render_ms.begin(), again.render_ms.end());
                     classify_ms.insert(classify_ms.end(), again.classify_ms.begin(), again.classify_ms.end());
                 }
@@ -201,7 +209,8 @@ void run_volpack(const BenchOptions &o, DatasetCache &data, Report &report, Find
         "caller's buffer; hso's is its render call. Medians over " + std::to_string(o.peer_rounds) +
         " round(s) x " + std::to_string(o.frames) + " frames after " + std::to_string(o.warmup) +
         " warm-up (" + std::to_string(o.tf_repeats) + " classifications per round), rounds alternating the "
-        "VolPack process and hso's one- and two-worker engines.");
+        "VolPack process and hso's one- and two-worker engines. " + pinning_text(speeds, cpu,
+        "VolPack's process and hso's one-worker engine") + " hso's two-worker engine runs on every CPU.");
     sec.paragraphs.push_back(
         "Headline: VolPack's RMSE against hso's step " + ref_text + " image (premultiplied RGBA, all four "
         "channels), and the coarsest hso step whose RMSE against that image is at most VolPack's: bracketed "

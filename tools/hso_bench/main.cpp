@@ -7,6 +7,7 @@
 #include "common/core/engine_session.h"
 #include "common/core/progress.h"
 #include "common/core/tool_error.h"
+#include "cpu_pinning.h"
 #include "experiments.h"
 #include "histogram.h"
 #include "machine.h"
@@ -94,6 +95,7 @@ int run(int argc, char **argv) {
     report.commit = machine.commit;
     report.settings = settings_text(o, simd);
     const std::string load_at_start = load_average();
+    const std::string cpus_at_start = cpu_speeds_text(calibrate_cpus());
     Findings findings;
     findings.baseline_label = o.baseline_label;
     const double start = hso_tools::seconds_now();
@@ -119,6 +121,7 @@ int run(int argc, char **argv) {
     const double seconds = hso_tools::seconds_now() - start;
     report.settings += "; ran in " + number_cell(seconds, 0).text + " s (" + section_times + ")";
     report.load = load_at_start + " / " + load_average();
+    report.cpu_speeds = cpus_at_start + " / " + cpu_speeds_text(calibrate_cpus());
     // The user's table first (frames, when it ran), then the targets, then the sections.
     const bool frames_ran = has(o.sections, "frames");
     report.sections.insert(report.sections.begin() + (frames_ran ? 1 : 0), targets_section(findings));

@@ -5,6 +5,7 @@
 #include "common/core/engine_session.h"
 #include "common/core/progress.h"
 #include "common/core/tool_error.h"
+#include "cpu_pinning.h"
 #include "oracle.h"
 #include "stats.h"
 
@@ -121,6 +122,7 @@ std::vector<Measurement> measure(const std::vector<Variant> &variants, const std
     for (uint32_t round = 0; round < warmup + frames; ++round) {
         for (size_t v = 0; v < n; ++v) {
             const hso_render_desc rd = with_method(scenes[v], variants[v].method);
+            const PinnedThread pin(variants[v].cpu);
             hso_render_stats stats{};
             if (variants[v].method == Method::Oracle)
                 hso_tools::check(hso::oracle_render(variants[v].engine, &rd, &images[v], records[v]->view(), &stats),

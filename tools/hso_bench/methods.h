@@ -31,6 +31,7 @@ uint64_t structure_bytes(Method m, const hso_memory_requirements &req);
 struct Variant {
     hso_engine *engine;
     Method method;
+    int cpu = -1;   // a one-worker engine's renders pinned to this CPU (cpu_pinning.h); -1: not pinned
 };
 
 struct Measurement {

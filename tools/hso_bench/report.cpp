@@ -92,7 +92,9 @@ std::string Report::markdown(const std::string &plot_prefix) const {
     md << "- Date: " << date << "\n";
     md << "- Commit: " << commit << "\n";
     md << "- Settings: " << settings << "\n";
-    md << "- Load average (1, 5, 15 min) at start and end: " << load << "\n\n";
+    md << "- Load average (1, 5, 15 min) at start and end: " << load << "\n";
+    md << "- CPU speeds at start and end (a fixed integer loop pinned to each CPU, median of 3; cpu_pinning.h): "
+       << cpu_speeds << "\n\n";
     for (const Section &s : sections) {
         md << "### " << s.title << "\n\n";
         for (const std::string &p : s.paragraphs) md << p << "\n\n";
@@ -125,7 +127,7 @@ void Report::write(const std::string &dir) const {
     hso_tools::JsonWriter j;
     j.begin_object();
     j.value("command", command).value("machine", cpu).value("simd", simd).value("date", date).value("commit", commit);
-    j.value("settings", settings).value("load_average", load);
+    j.value("settings", settings).value("load_average", load).value("cpu_speeds", cpu_speeds);
     j.begin_array("sections");
     for (const Section &s : sections) {
         j.begin_object().value("title", s.title);

@@ -50,6 +50,7 @@ struct Section {
 
 struct Report {
     std::string command, cpu, date, commit, settings, load;
+    std::string cpu_speeds;   // cpu_speeds_text at the start and at the end of the run
     std::string simd;   // the SIMD levels the engine offers here (simd_support_text)
     std::vector<Section> sections;
 
