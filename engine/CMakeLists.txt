@@ -15,6 +15,7 @@ add_library(hso STATIC
   src/arena/job_system.cpp
   src/arena/plan_layout.cpp
   src/build/bin_ranges.cpp
+  src/build/leaf_levels.cpp
   src/build/distance_map.cpp
   src/build/octree_build.cpp
   src/build/segment_table.cpp

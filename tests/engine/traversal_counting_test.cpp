@@ -81,7 +81,7 @@ TEST_CASE("every ray loop is bounded: iterations per lattice point stay under th
     REQUIRE(e.status() == HSO_OK);
     set_table(e, band_table(0, 255, 250, 255, 0.01f));
     for (hso_accelerator a : {HSO_ACCEL_OCTREE, HSO_ACCEL_HALF_SKEWED, HSO_ACCEL_DISTANCE_MAP}) {
-        for (hso_resume r : {HSO_RESUME_TOP, HSO_RESUME_STAY, HSO_RESUME_UP_ONE, HSO_RESUME_CLIMB}) {
+        for (hso_resume r : {HSO_RESUME_TOP, HSO_RESUME_STAY, HSO_RESUME_UP_ONE, HSO_RESUME_CLIMB, HSO_RESUME_HIGHEST}) {
             CAPTURE(a);
             CAPTURE(r);
             hso_render_desc rd{};

@@ -390,7 +390,7 @@ uint64_t fnv1a(const void *data, size_t bytes) {
 std::string Variant::name() const {
     static const char *accels[] = {"", "none", "octree", "half-skewed", "distance-map"};
     static const char *leaps[] = {"", "template", "exact"};
-    static const char *resumes[] = {"", "top", "stay", "up-one", "climb"};
+    static const char *resumes[] = {"", "top", "stay", "up-one", "climb", "highest"};
     return std::string(accels[accel]) + "/" + leaps[leap] + "/" + resumes[resume];
 }
 
@@ -398,7 +398,8 @@ std::vector<Variant> accelerated_variants(bool with_distance_map) {
     std::vector<Variant> v;
     for (hso_accelerator a : {HSO_ACCEL_OCTREE, HSO_ACCEL_HALF_SKEWED})
         for (hso_leap l : {HSO_LEAP_TEMPLATE, HSO_LEAP_EXACT})
-            for (hso_resume r : {HSO_RESUME_TOP, HSO_RESUME_STAY, HSO_RESUME_UP_ONE, HSO_RESUME_CLIMB})
+            for (hso_resume r :
+                 {HSO_RESUME_TOP, HSO_RESUME_STAY, HSO_RESUME_UP_ONE, HSO_RESUME_CLIMB, HSO_RESUME_HIGHEST})
                 v.push_back({a, l, r});
     if (with_distance_map) v.push_back({HSO_ACCEL_DISTANCE_MAP, HSO_LEAP_EXACT, HSO_RESUME_UP_ONE});
     return v;

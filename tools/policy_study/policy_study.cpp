@@ -31,11 +31,13 @@ std::vector<Config> configs() {
     std::vector<Config> c = {{HSO_ACCEL_NONE, HSO_LEAP_EXACT, HSO_RESUME_TOP, "none"},
                              {HSO_ACCEL_DISTANCE_MAP, HSO_LEAP_EXACT, HSO_RESUME_TOP, "dm"}};
     const char *accel[] = {"", "", "oct", "hs"}, *leap[] = {"", "tmpl", "exact"},
-               *resume[] = {"", "top", "stay", "up1", "climb"};
+               *resume[] = {"", "top", "stay", "up1", "climb", "highest"};
     for (hso_accelerator a : {HSO_ACCEL_OCTREE, HSO_ACCEL_HALF_SKEWED})
         for (hso_leap l : {HSO_LEAP_TEMPLATE, HSO_LEAP_EXACT})
             for (hso_resume r : {HSO_RESUME_TOP, HSO_RESUME_STAY, HSO_RESUME_UP_ONE, HSO_RESUME_CLIMB})
                 c.push_back({a, l, r, std::string(accel[a]) + "/" + leap[l] + "/" + resume[r]});
+    // The largest transparent octant in one read: the conventional octree's exact leaps only.
+    c.push_back({HSO_ACCEL_OCTREE, HSO_LEAP_EXACT, HSO_RESUME_HIGHEST, "oct/exact/highest"});
     return c;
 }
 

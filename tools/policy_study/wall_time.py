@@ -21,6 +21,7 @@ import sys
 
 CONFIGS = {
     "oct/exact/up1": ["--accel", "octree", "--leap", "exact", "--resume", "up-one"],
+    "oct/exact/highest": ["--accel", "octree", "--leap", "exact", "--resume", "highest"],
     "oct/exact/climb": ["--accel", "octree", "--leap", "exact", "--resume", "climb"],
     "hs/exact/climb": ["--accel", "half-skewed", "--leap", "exact", "--resume", "climb"],
     "hs/exact/up1": ["--accel", "half-skewed", "--leap", "exact", "--resume", "up-one"],

@@ -288,12 +288,17 @@ typedef enum hso_leap {
 
 /* At which octree level a ray resumes after a leap (the paper leaves this open). */
 typedef enum hso_resume {
-    HSO_RESUME_DEFAULT = 0,  /* = HSO_RESUME_UP_ONE, the fastest for both octrees at the SIMD
-                                levels (wall time, docs/DESIGN.md "Choosing the defaults") */
+    HSO_RESUME_DEFAULT = 0,  /* = HSO_RESUME_HIGHEST where it applies, else HSO_RESUME_UP_ONE:
+                                the fastest measured (docs/DESIGN.md "Choosing the defaults") */
     HSO_RESUME_TOP = 1,      /* restart at the top level after every leap and sample */
     HSO_RESUME_STAY = 2,     /* stay at the level of the leap (never climbs back up) */
     HSO_RESUME_UP_ONE = 3,   /* one level above the leap; stay at the leaf after a sample */
     HSO_RESUME_CLIMB = 4,    /* climb while the parent at the new position is transparent */
+    HSO_RESUME_HIGHEST = 5,  /* at every lattice point, the largest transparent octant of C
+                                holding it, read in one load from a byte per leaf that each
+                                transfer-function change rebuilds (one node visit a point). For
+                                the conventional octree with exact leaps and plain compositing
+                                (labels included); elsewhere it is HSO_RESUME_UP_ONE */
     HSO_RESUME_FORCE_32 = 0x7fffffff
 } hso_resume;
 
@@ -378,7 +383,8 @@ typedef struct hso_memory_requirements {
     size_t octree_bytes;         /* conventional octree C, all levels */
     size_t half_skewed_bytes;    /* half-skewed overlay H, all levels */
     size_t template_bytes;       /* distance templates */
-    size_t transfer_function_bytes;
+    size_t transfer_function_bytes; /* the tables a transfer-function change rebuilds, one byte
+                                    per level-1 octant of C among them (HSO_RESUME_HIGHEST) */
     size_t distance_map_bytes;   /* map plus its build scratch; 0 unless build_distance_map */
     size_t scratch_bytes;        /* per-worker scratch and the job system */
 } hso_memory_requirements;

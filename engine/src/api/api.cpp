@@ -9,6 +9,7 @@
 #include "base/byte_spans.h"
 #include "base/config.h"
 #include "build/distance_map.h"
+#include "build/leaf_levels.h"
 #include "build/octree_build.h"
 #include "build/transfer_function.h"
 #include "hso_platform/clock.h"
@@ -161,6 +162,7 @@ hso_status hso_engine_set_transfer_function(hso_engine *engine, const hso_transf
     if (hso_status s = validate_transfer_function(tf); s != HSO_OK) return s;
     const uint64_t t0 = platform::clock_ns();
     store_transfer_function(e, tf);
+    build_leaf_levels(e);
     decide_projection_traversals(e);
     const uint64_t t1 = platform::clock_ns();
     e->tf_ns = t1 - t0;

@@ -14,7 +14,8 @@
 //   | templates, one per level     |  uint16 chamfer distances, padded to 16 entries
 //   +------------------------------+  tf_source
 //   | transfer function            |  source table, baked rows (8 floats each), entry and bin
-//   |                              |  prefix counts, the 64 Kbit (lo, hi) transparency table;
+//   |                              |  prefix counts, the 64 Kbit (lo, hi) transparency table,
+//   |                              |  a byte per leaf (its largest transparent octant's level);
 //   |                              |  with preintegration the segment table and its own bits
 //   +------------------------------+  dm_map (only with build_distance_map)
 //   | distance map | 16-bit scratch|  one byte per cell; squared distances between passes;
@@ -61,6 +62,8 @@ struct Layout {
     size_t tf_entry_prefix;  // uint32[entries + 1]: count of entries with opacity > 0 below i
     size_t tf_bin_prefix;    // uint32[257]: count of non-transparent 8-bit bins below q
     size_t tf_range_bits;    // uint64[1024]: bit (hi << 8 | lo) set when [lo, hi] is transparent
+    size_t tf_leaf_levels;   // uint8 per octant of C, level 1 first: the level of the largest
+                             // transparent octant of C holding it, 0 if none (leaf_levels.h)
     // Pre-integration (segment_table.h), only with cfg.preintegration (else all 0):
     size_t seg_rows;         // float[4 * kSegmentNodes^2]: segment (front i, back j) at i * n + j
     size_t seg_node_prefix;  // uint32[kSegmentNodes + 1]: visible nodes below m (segment_table.cpp)

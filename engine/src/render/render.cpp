@@ -37,14 +37,14 @@ hso_status resolve_options(const Engine &e, const hso_render_desc &d, RenderOpti
     const uint32_t shading = enum_bits(d.shading), accel = enum_bits(d.accelerator),
                    leap = enum_bits(d.leap), resume = enum_bits(d.resume);
     if (shading > HSO_SHADING_PHONG || accel > HSO_ACCEL_DISTANCE_MAP || leap > HSO_LEAP_EXACT ||
-        resume > HSO_RESUME_CLIMB)
+        resume > HSO_RESUME_HIGHEST)
         return HSO_ERROR_INVALID_ENUM;
     o->shade = shading == HSO_SHADING_PHONG;
     // Defaults are the fastest exact choices measured (docs/DESIGN.md, "Choosing the defaults").
     o->accel = accel == HSO_ACCEL_DEFAULT ? HSO_ACCEL_OCTREE : hso_accelerator(accel);
     o->accel_default = accel == HSO_ACCEL_DEFAULT;
     o->exact = leap != HSO_LEAP_TEMPLATE;
-    o->resume = resume == HSO_RESUME_DEFAULT ? HSO_RESUME_UP_ONE : hso_resume(resume);
+    o->resume = resume == HSO_RESUME_DEFAULT ? HSO_RESUME_HIGHEST : hso_resume(resume);
     if (d.jitter > 1) return HSO_ERROR_INVALID_ARGUMENT;
     o->jitter = d.jitter == 1;
     if (o->accel == HSO_ACCEL_DISTANCE_MAP && !e.config.distance_map) return HSO_ERROR_NOT_BUILT;
@@ -63,6 +63,11 @@ hso_status resolve_options(const Engine &e, const hso_render_desc &d, RenderOpti
     // A brick's segments and extremes would span bricks (hso.h, BRICKS).
     if (e.config.volume.brick && (o->projection != Projection::Composite || o->preintegrate))
         return HSO_ERROR_INVALID_ARGUMENT;
+    // The leaves' levels say where plain compositing's octants of C are transparent (leaf_levels.h);
+    // everywhere else the highest octant is found level by level, as one level up does.
+    if (o->resume == HSO_RESUME_HIGHEST &&
+        (o->accel != HSO_ACCEL_OCTREE || !o->exact || o->preintegrate || o->projection != Projection::Composite))
+        o->resume = HSO_RESUME_UP_ONE;
     return HSO_OK;
 }
 
@@ -227,6 +232,7 @@ void fill_setup(const Engine &e, const RenderOptions &o, RenderSetup *rs) {
         rs->skewed[l] = OctreeLevel{e.at<const RangeNode>(h.offset), {h.n[0], h.n[1], h.n[2]}, t};
     }
     rs->distance_map = e.config.distance_map ? distance_map_for(e, o.preintegrate) : nullptr;
+    rs->leaf_levels = o.resume == HSO_RESUME_HIGHEST ? e.at<const uint8_t>(e.layout.tf_leaf_levels) : nullptr;
     uint32_t longest = v.dims[0] > v.dims[1] ? v.dims[0] : v.dims[1];
     longest = longest > v.dims[2] ? longest : v.dims[2];
     rs->margin = leap_margin(longest);

@@ -157,33 +157,50 @@ struct OctreeRuns {
             float reach = -1.0f;  // >= 0 once an empty octant to leap over is found
             RangeNode empty_node{0, 0};
             const int32_t bound = Flags && !composite ? acc.bound : kNoBound;
-            for (;;) {
-                reach = -1.0f;
-                if (conventional_empty(rs, c, level, bound, counters, &empty_node)) {
-                    if (rs.resume == HSO_RESUME_CLIMB)
-                        while (level < top && conventional_empty(rs, c, level + 1, bound, counters)) {
-                            ++level;
-                            ++counters.shifts_up;
-                        }
+            if (!Flags && rs.leaf_levels) {
+                // HSO_RESUME_HIGHEST: the largest transparent octant holding the point, in one
+                // read (leaf_levels.h), counted as one node visit; the level moves straight there.
+                const uint32_t t = rs.leaf_levels[octant_linear(rs.conventional[1].n, uint32_t(c[0] >> 1),
+                                                                uint32_t(c[1] >> 1), uint32_t(c[2] >> 1))];
+                ++counters.node_visits;
+                const uint32_t to = t > 0 ? t : 1;
+                if (to < level) counters.shifts_down += level - to;
+                else counters.shifts_up += to - level;
+                level = to;
+                if (t > 0) {
                     const int32_t first[3] = {(c[0] >> level) << level, (c[1] >> level) << level,
                                               (c[2] >> level) << level};
                     reach = reach_of(rs.conventional[level], p, c, first, level);
                 }
-                uint32_t h_index[3];
-                int32_t h_first[3];
-                if (Flags && skewed && level >= 2 && skewed_octant(c, level, h_index, h_first)) {
-                    // Cases 1-3: take the farther leap. H's reach needs no memory, so its node is
-                    // read only when H could beat what C already offers.
-                    const float h_reach = reach_of(rs.skewed[level], p, c, h_first, level);
-                    RangeNode h_node;
-                    if (h_reach > reach && skewed_empty(rs, h_index, level, bound, counters, &h_node)) {
-                        reach = h_reach;
-                        empty_node = h_node;
+            } else {
+                for (;;) {
+                    reach = -1.0f;
+                    if (conventional_empty(rs, c, level, bound, counters, &empty_node)) {
+                        if (rs.resume == HSO_RESUME_CLIMB)
+                            while (level < top && conventional_empty(rs, c, level + 1, bound, counters)) {
+                                ++level;
+                                ++counters.shifts_up;
+                            }
+                        const int32_t first[3] = {(c[0] >> level) << level, (c[1] >> level) << level,
+                                                  (c[2] >> level) << level};
+                        reach = reach_of(rs.conventional[level], p, c, first, level);
                     }
+                    uint32_t h_index[3];
+                    int32_t h_first[3];
+                    if (Flags && skewed && level >= 2 && skewed_octant(c, level, h_index, h_first)) {
+                        // Cases 1-3: take the farther leap. H's reach needs no memory, so its node is
+                        // read only when H could beat what C already offers.
+                        const float h_reach = reach_of(rs.skewed[level], p, c, h_first, level);
+                        RangeNode h_node;
+                        if (h_reach > reach && skewed_empty(rs, h_index, level, bound, counters, &h_node)) {
+                            reach = h_reach;
+                            empty_node = h_node;
+                        }
+                    }
+                    if (reach >= 0.0f || level == 1) break;
+                    --level;  // case 4 above the leaves: descend
+                    ++counters.shifts_down;
                 }
-                if (reach >= 0.0f || level == 1) break;
-                --level;  // case 4 above the leaves: descend
-                ++counters.shifts_down;
             }
             if (reach >= 0.0f && rs.interval_of_bin) {
                 const int32_t interval = rs.interval_of_bin[empty_node.lo];

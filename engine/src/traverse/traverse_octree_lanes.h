@@ -138,11 +138,29 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Flags>> {
 
         // Octant tests at the lane's level (cases 1-4 of the paper's Table 1).
         const uint64_t *bits64 = this->rs.transparent.words;
-        I empty_key;  // the empty octant's node, where one is found
-        M c_empty = node_empty(testing, tree.c_n0, tree.c_n1, tree.c_offset, lv, shift_right_arithmetic(c[0], lv),
-                               shift_right_arithmetic(c[1], lv), shift_right_arithmetic(c[2], lv), bits64, bnd, &empty_key);
+        I empty_key = L::seti(0);  // the empty octant's node, where one is found
+        M c_empty;
+        const bool highest = !Flags && this->rs.leaf_levels;
+        if (highest) {
+            // HSO_RESUME_HIGHEST: the level of the largest transparent octant holding the point,
+            // one gather (leaf_levels.h); the lane's level moves straight there, or to the leaf.
+            const I leaf = shift_right_arithmetic(c[0], 1) +
+                           L::seti(int32_t(this->rs.conventional[1].n[0])) *
+                               (shift_right_arithmetic(c[1], 1) +
+                                L::seti(int32_t(this->rs.conventional[1].n[1])) * shift_right_arithmetic(c[2], 1));
+            const I t = L::gather(this->rs.leaf_levels, zero_outside(testing, leaf)) & L::seti(0xff);
+            c_empty = testing & (t > L::seti(0));
+            const I to = select(testing, max(t, one), lv);
+            sdown = sdown + max(lv - to, L::seti(0));
+            sup = sup + max(to - lv, L::seti(0));
+            lv = to;
+        } else {
+            c_empty = node_empty(testing, tree.c_n0, tree.c_n1, tree.c_offset, lv, shift_right_arithmetic(c[0], lv),
+                                 shift_right_arithmetic(c[1], lv), shift_right_arithmetic(c[2], lv), bits64, bnd,
+                                 &empty_key);
+        }
         vis = increment_where(testing, vis);
-        if (!Flags || !skewed) {
+        if (!highest && (!Flags || !skewed)) {
             // Case 4 above the leaves, one level sooner: the child octant holding the point is
             // read beside the octant itself (an independent gather: the latency of one), and a
             // lane whose octant is not empty tests it in this step, as the next step would (same

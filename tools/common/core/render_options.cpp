@@ -81,7 +81,8 @@ bool read_render_option(ArgReader &r, const std::string &a, RenderOptions *o) {
         o->leap = pick<hso_leap>(a, r.value(a), {{"template", HSO_LEAP_TEMPLATE}, {"exact", HSO_LEAP_EXACT}});
     else if (a == "--resume")
         o->resume = pick<hso_resume>(a, r.value(a), {{"top", HSO_RESUME_TOP}, {"stay", HSO_RESUME_STAY},
-                                                     {"up-one", HSO_RESUME_UP_ONE}, {"climb", HSO_RESUME_CLIMB}});
+                                                     {"up-one", HSO_RESUME_UP_ONE}, {"climb", HSO_RESUME_CLIMB},
+                                                     {"highest", HSO_RESUME_HIGHEST}});
     else if (a == "--levels") o->levels = r.integer(a, 1, HSO_MAX_OCTREE_LEVELS);
     else if (a == "--threads") o->threads = r.integer(a, 1, HSO_MAX_WORKERS);
     else if (a == "--simd") o->simd = parse_simd(a, r.value(a));
@@ -207,6 +208,7 @@ const char *resume_name(hso_resume r) {
         case HSO_RESUME_STAY: return "stay";
         case HSO_RESUME_UP_ONE: return "up-one";
         case HSO_RESUME_CLIMB: return "climb";
+        case HSO_RESUME_HIGHEST: return "highest";
         default: return "default";
     }
 }
