@@ -35,6 +35,7 @@ set_tests_properties(voxel_bounds PROPERTIES SKIP_RETURN_CODE 77)
 add_executable(hso_internal_tests
   ${HSO_SIMD_MAIN}
   distance_map_test.cpp
+  leaf_levels_test.cpp
   leap_margin_test.cpp
   octree_structure_test.cpp
   traversal_counting_test.cpp)
