@@ -87,6 +87,13 @@ TEST_CASE("memory requirements: the parts match the structures' sizes") {
     CHECK(plain.octree_bytes == 2 * c);               // levels packed: 2 bytes a node
     CHECK(plain.half_skewed_bytes == 2 * h);
     CHECK(plain.half_skewed_bytes * 8 <= plain.octree_bytes);  // the paper's 12.5%
+    // The transfer-function tables: the source and baked rows (12 floats an entry), the entry and
+    // bin prefix counts, the 64 Kbit transparency table, and a byte per octant of C plus 4
+    // (HSO_RESUME_HIGHEST's levels), each region padded to 64 bytes.
+    const uint64_t entries = HSO_MAX_TRANSFER_FUNCTION_ENTRIES;
+    const uint64_t tables = 48 * entries + 4 * (entries + 1) + 4 * 257 + 8192 + c + 4;
+    CHECK(plain.transfer_function_bytes >= tables);
+    CHECK(plain.transfer_function_bytes <= tables + 6 * 64);
     CHECK(plain.distance_map_bytes == 0);
     CHECK(with_dm.distance_map_bytes >= 3ull * 256 * 256 * 128);
     CHECK(with_dm.size > plain.size + 3ull * 256 * 256 * 128);

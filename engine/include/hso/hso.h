@@ -383,8 +383,8 @@ typedef struct hso_memory_requirements {
     size_t octree_bytes;         /* conventional octree C, all levels */
     size_t half_skewed_bytes;    /* half-skewed overlay H, all levels */
     size_t template_bytes;       /* distance templates */
-    size_t transfer_function_bytes; /* the tables a transfer-function change rebuilds, one byte
-                                    per level-1 octant of C among them (HSO_RESUME_HIGHEST) */
+    size_t transfer_function_bytes; /* the tables a transfer-function change rebuilds, among
+                                    them a byte per octant of C (HSO_RESUME_HIGHEST) */
     size_t distance_map_bytes;   /* map plus its build scratch; 0 unless build_distance_map */
     size_t scratch_bytes;        /* per-worker scratch and the job system */
 } hso_memory_requirements;
