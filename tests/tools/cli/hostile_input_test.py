@@ -328,7 +328,7 @@ def cases():
     usage("--termination 0", ["--termination", "0"], "--termination: 0 is outside")
     usage("--accel unknown", ["--accel", "bogus"], "'bogus' is not one of none|octree|half-skewed|distance-map")
     usage("--leap unknown", ["--leap", "x"], "'x' is not one of template|exact")
-    usage("--resume unknown", ["--resume", "x"], "'x' is not one of top|stay|up-one|climb")
+    usage("--resume unknown", ["--resume", "x"], "'x' is not one of top|stay|up-one|climb|highest")
     usage("--dims 0", ["--dims", "0", "8", "8"], "--dims: 0 is outside [1, 65535]")
     usage("--dims two values", ["--dims", "8", "8"], "is not a whole number")
     usage("--type unknown", ["--type", "float"], "unknown voxel type 'float'")
