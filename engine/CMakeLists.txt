@@ -11,7 +11,6 @@
 add_library(hso STATIC
   src/classify/projection.cpp
   src/setup/camera.cpp
-  src/setup/ray_bounds.cpp
   src/arena/job_system.cpp
   src/arena/plan_layout.cpp
   src/build/bin_ranges.cpp

@@ -71,7 +71,7 @@ HSO_INLINE void for_each_ray(const PreparedRender &pr, const PixelRect &rect, Bo
     for (uint32_t y = rect.y0; y < rect.y1; ++y)
         for (uint32_t x = rect.x0; x < rect.x1; ++x) {
             Ray ray;
-            make_ray(pr.camera, pr.space, x, y, pr.setup.step, pr.options.jitter, &ray);
+            make_ray(pr.camera, pr.space, x, y, pr.setup.step, pr.options.jitter, nullptr, &ray);
             body(x, y, ray);
         }
 }
@@ -277,15 +277,6 @@ HSO_INLINE void pass_run(const RayStop &s, Run run, RayAccum &acc) {
 // The set-up pass: the rays alone, from the engine's kernel a row of a tile at a time, as renders
 // make them. Counting the hit rays and their lattice points keeps the rays alive (and gives a
 // check: the same rays_hit as a render).
-// A row of a tile's rays as hso_render's scalar path makes them: the row set-up, then each
-// hit ray bounded by its pixel block's visible depths (render_rect, render.cpp).
-void bounded_rays(const Engine &e, const PreparedRender &pr, const PixelRect &rect, uint32_t y, Ray *rays) {
-    e.kernel->rays(pr, rect.x0, rect.x1 - rect.x0, y, rays);
-    if (pr.bounds.active)
-        for (uint32_t x = rect.x0; x < rect.x1; ++x)
-            if (rays[x - rect.x0].count > 0) bound_ray(pr.bounds, x, y, pr.setup.step, &rays[x - rect.x0]);
-}
-
 void setup_tile(void *raw, uint32_t tile, uint32_t worker) {
     TraversalJob &job = *static_cast<TraversalJob *>(raw);
     const PreparedRender &pr = *job.prepared;
@@ -293,7 +284,7 @@ void setup_tile(void *raw, uint32_t tile, uint32_t worker) {
     const PixelRect rect = job.grid.rect(tile);
     Ray rays[kTileSize];
     for (uint32_t y = rect.y0; y < rect.y1; ++y) {
-        bounded_rays(*job.engine, pr, rect, y, rays);
+        job.engine->kernel->rays(pr, rect.x0, rect.x1 - rect.x0, y, rays);  // bounded as renders are
         for (uint32_t x = rect.x0; x < rect.x1; ++x) {
             const Ray &ray = rays[x - rect.x0];
             if (ray.count > 0) {
@@ -363,7 +354,7 @@ void traverse_tile(void *raw, uint32_t tile, uint32_t worker) {
     const PixelRect rect = job.grid.rect(tile);
     Ray rays[kTileSize];
     for (uint32_t y = rect.y0; y < rect.y1; ++y) {
-        bounded_rays(*job.engine, pr, rect, y, rays);
+        job.engine->kernel->rays(pr, rect.x0, rect.x1 - rect.x0, y, rays);  // bounded as renders are
         for (uint32_t x = rect.x0; x < rect.x1; ++x) {
             const Ray &ray = rays[x - rect.x0];
             if (ray.count == 0) continue;

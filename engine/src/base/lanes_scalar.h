@@ -130,6 +130,8 @@ HSO_INLINE sd operator/(sd a, sd b) { return {a.v / b.v}; }
 HSO_INLINE sd sqrt(sd a) { return {__builtin_sqrt(a.v)}; }
 HSO_INLINE sd abs(sd a) { return {__builtin_fabs(a.v)}; }
 HSO_INLINE sd floor(sd a) { return {__builtin_floor(a.v)}; }
+// The nearest float, as a double (what a Ray field stored from the lane holds).
+HSO_INLINE sd round_to_float(sd a) { return {double(float(a.v))}; }
 HSO_INLINE sd min(sd a, sd b) { return {a.v < b.v ? a.v : b.v}; }
 HSO_INLINE sd max(sd a, sd b) { return {a.v > b.v ? a.v : b.v}; }
 HSO_INLINE smd operator<(sd a, sd b) { return {a.v < b.v}; }

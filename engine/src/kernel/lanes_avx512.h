@@ -161,6 +161,7 @@ HSO_INLINE vd operator/(vd a, vd b) { return {_mm512_div_pd(a.v, b.v)}; }
 HSO_INLINE vd sqrt(vd a) { return {_mm512_sqrt_pd(a.v)}; }
 HSO_INLINE vd abs(vd a) { return {_mm512_abs_pd(a.v)}; }
 HSO_INLINE vd floor(vd a) { return {_mm512_roundscale_pd(a.v, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC)}; }
+HSO_INLINE vd round_to_float(vd a) { return {_mm512_cvtps_pd(_mm512_cvtpd_ps(a.v))}; }
 HSO_INLINE vd min(vd a, vd b) { return {_mm512_min_pd(a.v, b.v)}; }   // a < b ? a : b
 HSO_INLINE vd max(vd a, vd b) { return {_mm512_max_pd(a.v, b.v)}; }   // a > b ? a : b
 HSO_INLINE vmd operator<(vd a, vd b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_LT_OQ)}; }

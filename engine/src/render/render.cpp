@@ -117,10 +117,7 @@ void render_rect(const TileJob &job, PixelRect rect, WorkerCounters &totals) {
     RayGate gate(pr.control, totals.samples);
     for (uint32_t y = rect.y0; y < rect.y1; ++y) {
         unsigned char *row = job.pixels + size_t(y) * pr.stride;
-        job.rays(pr, rect.x0, rect.x1 - rect.x0, y, rays);
-        if (pr.bounds.active)
-            for (uint32_t x = rect.x0; x < rect.x1; ++x)
-                if (rays[x - rect.x0].count > 0) bound_ray(pr.bounds, x, y, rs.step, &rays[x - rect.x0]);
+        job.rays(pr, rect.x0, rect.x1 - rect.x0, y, rays);  // bounded where pr.bounds is active
         for (uint32_t x = rect.x0; x < rect.x1; ++x) {
             if (!gate.open(totals.samples)) return;  // the image is overwritten (render_image)
             const Ray &ray = rays[x - rect.x0];

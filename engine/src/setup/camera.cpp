@@ -239,19 +239,9 @@ PixelRect footprint(const CameraFrame &cam, const RaySpace &space) {
     return rect;
 }
 
-double pixel_jitter(uint32_t x, uint32_t y) {
-    uint32_t h = x * 0x9E3779B1u ^ (y + 0x7F4A7C15u) * 0x85EBCA77u;
-    h ^= h >> 15;
-    h *= 0x2C1B3C6Du;
-    h ^= h >> 12;
-    h *= 0x297A2D39u;
-    h ^= h >> 15;
-    return double(h >> 8) * (1.0 / 16777216.0);
-}
-
 void make_ray(const CameraFrame &cam, const RaySpace &space, uint32_t x, uint32_t y, double step,
-              bool jitter, Ray *out) {
-    make_rays<scalar::DLanes>(cam, space, x, 1, y, step, jitter, out);
+              bool jitter, const RayBounds *bounds, Ray *out) {
+    make_rays<scalar::DLanes>(cam, space, x, 1, y, step, jitter, bounds, out);
 }
 
 }  // namespace hso

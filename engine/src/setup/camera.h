@@ -7,6 +7,7 @@
 #include "base/compiler.h"
 #include "base/config.h"
 #include "base/ray.h"
+#include "setup/ray_bounds.h"
 #include "hso/hso.h"
 
 namespace hso {
@@ -61,9 +62,10 @@ constexpr double kTinyDirection = 1e-20;
 
 // The ray through the centre of pixel (x, y), clipped to the box (and to space.clip, and for a
 // brick to its share of the lattice). count = 0 if it misses. With jitter its lattice starts
-// pixel_jitter(x, y) steps past the entry. The body is make_rays' (below), at W = 1.
+// pixel_jitter(x, y) steps past the entry. With bounds, first and end are narrowed to the points
+// that may be visible (ray_bounds.h). The body is make_rays' (below), at W = 1.
 void make_ray(const CameraFrame &cam, const RaySpace &space, uint32_t x, uint32_t y, double step,
-              bool jitter, Ray *out);
+              bool jitter, const RayBounds *bounds, Ray *out);
 
 // Pixels x0 .. x1 - 1 of rows y0 .. y1 - 1.
 struct PixelRect {
@@ -102,7 +104,15 @@ bool rays_near_ideal(const CameraFrame &cam, const RaySpace &space);
 PixelRect footprint(const CameraFrame &cam, const RaySpace &space);
 
 // A fixed fraction in [0, 1) per pixel (an integer hash: the same on every run and machine).
-double pixel_jitter(uint32_t x, uint32_t y);
+HSO_INLINE double pixel_jitter(uint32_t x, uint32_t y) {
+    uint32_t h = x * 0x9E3779B1u ^ (y + 0x7F4A7C15u) * 0x85EBCA77u;
+    h ^= h >> 15;
+    h *= 0x2C1B3C6Du;
+    h ^= h >> 12;
+    h *= 0x297A2D39u;
+    h ^= h >> 15;
+    return double(h >> 8) * (1.0 / 16777216.0);
+}
 
 // make_ray's body for DL::W pixels of one image row at once, in double lanes: the SIMD kernels
 // run it on their double lanes (traverse/ray_lanes.h), make_ray (camera.cpp) on scalar::DLanes,
@@ -187,10 +197,10 @@ HSO_INLINE void brick_rays(const RaySpace &space, const typename DL::M moving[3]
 }
 
 // The rays through the centres of pixels (x0 + i, y), i = 0 .. n - 1 (n <= DL::W), into out[i]
-// (make_ray: camera.h). A ray that misses gets count 0.
+// (make_ray: camera.h), bounded by `bounds` unless it is nullptr. A ray that misses gets count 0.
 template <class DL>
 HSO_INLINE void make_rays(const CameraFrame &cam, const RaySpace &space, uint32_t x0, uint32_t n, uint32_t y,
-                          double step, bool jitter, Ray *out) {
+                          double step, bool jitter, const RayBounds *bounds, Ray *out) {
     using D = typename DL::D;
     using M = typename DL::M;
     constexpr int W = DL::W;
@@ -267,12 +277,24 @@ HSO_INLINE void make_rays(const CameraFrame &cam, const RaySpace &space, uint32_
     if (space.clip.active) clip_rays<DL>(space, moving, d, DL::set(step), e, &length, &hit);
     D points = floor(length / DL::set(step)) + DL::set(1.0);
     if (space.brick) brick_rays<DL>(space, moving, d, DL::set(step), e, &points, &hit);
-    alignas(64) double dd[3][W], ee[3][W], count[W];
+    D first = DL::set(0.0), end = points;
+    if (bounds) {
+        // From the float position and direction the Ray stores, as the traversals see them.
+        D fe[3], fd[3];
+        for (int a = 0; a < 3; ++a) {
+            fe[a] = round_to_float(e[a]);
+            fd[a] = round_to_float(d[a]);
+        }
+        bound_rays<DL>(*bounds, x0, n, y, step, fe, fd, points, &first, &end);
+    }
+    alignas(64) double dd[3][W], ee[3][W], count[W], firsts[W], ends[W];
     for (int a = 0; a < 3; ++a) {
         DL::store(dd[a], d[a]);
         DL::store(ee[a], e[a]);
     }
     DL::store(count, points);
+    DL::store(firsts, first);
+    DL::store(ends, end);
     const uint32_t hits = bits(hit);
     for (uint32_t i = 0; i < n; ++i) {
         Ray &r = out[i];
@@ -281,9 +303,10 @@ HSO_INLINE void make_rays(const CameraFrame &cam, const RaySpace &space, uint32_
             r.dir[a] = float(dd[a][i]);
             r.entry[a] = float(ee[a][i]);
         }
-        r.count = (hits >> i) & 1 ? int64_t(count[i]) : 0;
-        r.first = 0;
-        r.end = r.count;
+        const bool in = (hits >> i) & 1;
+        r.count = in ? int64_t(count[i]) : 0;
+        r.first = in ? int64_t(firsts[i]) : 0;
+        r.end = in ? int64_t(ends[i]) : 0;
         r.pixel = y * cam.width + x0 + i;
     }
 }

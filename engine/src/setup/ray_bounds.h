@@ -28,6 +28,7 @@
 
 #include <cstdint>
 
+#include "base/compiler.h"
 #include "base/ray.h"
 
 namespace hso {
@@ -56,7 +57,54 @@ constexpr double kBoundSlack = 0.25;
 // the workers project the octants into their own tables, merged into worker 0's).
 constexpr uint64_t kBoundTableBytes = 2 * uint64_t(kBoundBlocks) * kBoundBlocks * sizeof(float);
 
-// Narrows ray->first and ray->end for the ray of pixel (x, y) (count > 0), `step` the render's.
-void bound_ray(const RayBounds &b, uint32_t x, uint32_t y, float step, Ray *ray);
+// The bounds of the rays of pixels (x0 + i, y), i = 0 .. n - 1 (n <= DL::W), in DL's double lanes,
+// inside make_rays (setup/camera.h) so a ray's bounds are the same at every SIMD level, bit for
+// bit. `entry` and `dir` are the Ray's float fields, `points` its count (as a double; a miss's
+// lane is left out when the ray is stored); *first and *end come in as 0 and points and are
+// narrowed: first .. end - 1 are the points that may be visible.
+template <class DL>
+HSO_INLINE void bound_rays(const RayBounds &b, uint32_t x0, uint32_t n, uint32_t y, double step,
+                           const typename DL::D entry[3], const typename DL::D dir[3], typename DL::D points,
+                           typename DL::D *first, typename DL::D *end) {
+    using D = typename DL::D;
+    using M = typename DL::M;
+    constexpr int W = DL::W;
+    alignas(64) double near[W], far[W];
+    const uint32_t row = (y / b.block) * b.columns;
+    for (int i = 0; i < W; ++i) {
+        const uint32_t c = row + (x0 + (uint32_t(i) < n ? uint32_t(i) : 0)) / b.block;  // lanes past n: unused
+        near[i] = double(b.near_depth[c]);
+        far[i] = double(b.far_depth[c]);
+    }
+    const D zero = DL::set(0.0);
+    const D nearest = DL::load(near) + DL::set(b.base), farthest = DL::load(far) + DL::set(b.base);
+    const M covered = nearest <= farthest;  // else no visible octant covers the block: no points
+    // The ray's depth at t lies in [low + rate t, high + rate t].
+    D v[3];
+    for (int a = 0; a < 3; ++a) v[a] = entry[a] - DL::set(b.eye[a]);
+    D high, low, rate;
+    if (b.orthographic) {
+        high = low = v[0] * DL::set(b.axis[0]) + v[1] * DL::set(b.axis[1]) + v[2] * DL::set(b.axis[2]);
+        rate = dir[0] * DL::set(b.axis[0]) + dir[1] * DL::set(b.axis[1]) + dir[2] * DL::set(b.axis[2]);
+    } else {
+        rate = sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+        high = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+        low = (v[0] * dir[0] + v[1] * dir[1] + v[2] * dir[2]) / rate;
+    }
+    // A ray the depths cannot bound keeps all its points (abs(x) <= max: finite, not NaN).
+    const D largest = DL::set(__DBL_MAX__);
+    const M usable = covered & (rate > zero) & (abs(high) <= largest) & (abs(low) <= largest);
+    // Lattice points per unit of depth (the rounding of this product and of the divisions above
+    // is far inside the slack).
+    const D per_depth = DL::set(1.0) / (rate * DL::set(step));
+    const D slack = DL::set(kBoundSlack) + DL::set(1e-9) * abs(high);
+    // Points k < lo: depth < nearest; points k >= hi: depth > farthest.
+    D lo = floor((nearest - slack - high) * per_depth);
+    D hi = floor((farthest + slack - low) * per_depth) + DL::set(2.0);
+    lo = select(lo > zero, select(lo < points, lo, points), zero);  // NaN: 0
+    hi = select(hi < points, select(lo < hi, hi, lo), points);
+    *first = select(usable, lo, select(covered, *first, points));
+    *end = select(usable, hi, select(covered, *end, points));
+}
 
 }  // namespace hso

@@ -155,14 +155,13 @@ struct LaneRayPool {
     HSO_NOINLINE void set_up_tile() {
         for (uint32_t y = rect.y0; y < rect.y1; ++y) {
             Ray *row = rays + (y - rect.y0) * kTileSize;
-            row_rays<L>(pr, rect.x0, rect.x1 - rect.x0, y, row);
+            row_rays<L>(pr, rect.x0, rect.x1 - rect.x0, y, row);  // bounded where pr.bounds is active
             for (uint32_t x = rect.x0; x < rect.x1; ++x) {
                 Ray &ray = row[x - rect.x0];
                 if (ray.count == 0) {  // a miss: the background
                     store_background(x, y);
                     continue;
                 }
-                if (pr.bounds.active) bound_ray(pr.bounds, x, y, rs.step, &ray);
                 if (ray.first >= ray.end) {  // no visible space on its path (ray_bounds.h)
                     ++totals.rays_hit;
                     totals.lattice_points += uint64_t(ray.count);

@@ -1,5 +1,5 @@
 // The kernels' RowRays: make_ray's body (setup/camera.h, make_rays) on the level's double lanes, so a
-// SIMD level's rays are make_ray's bit for bit.
+// SIMD level's rays (and their bounds, ray_bounds.h) are make_ray's bit for bit.
 #pragma once
 
 #include <cstdint>
@@ -11,19 +11,20 @@
 
 namespace hso {
 
-// The kernel's RowRays (kernel.h): make_rays over a row of up to a tile's pixels. The scalar
-// level calls make_ray, the one baseline copy of the body at W = 1.
+// The kernel's RowRays (kernel.h): make_rays over a row of up to a tile's pixels, bounded where the
+// render has ray bounds. The scalar level calls make_ray, the one baseline copy of the body at W = 1.
 template <class L>
 void row_rays(const PreparedRender &pr, uint32_t x0, uint32_t n, uint32_t y, Ray *out) {
+    const RayBounds *bounds = pr.bounds.active ? &pr.bounds : nullptr;
     if constexpr (L::W > 1) {
         using DL = typename L::DLanes;
         for (uint32_t i = 0; i < n; i += DL::W) {
             const uint32_t m = n - i < uint32_t(DL::W) ? n - i : uint32_t(DL::W);
-            make_rays<DL>(pr.camera, pr.space, x0 + i, m, y, pr.setup.step, pr.options.jitter, out + i);
+            make_rays<DL>(pr.camera, pr.space, x0 + i, m, y, pr.setup.step, pr.options.jitter, bounds, out + i);
         }
         return;
     }
-    for (uint32_t i = 0; i < n; ++i) make_ray(pr.camera, pr.space, x0 + i, y, pr.setup.step, pr.options.jitter, out + i);
+    for (uint32_t i = 0; i < n; ++i) make_ray(pr.camera, pr.space, x0 + i, y, pr.setup.step, pr.options.jitter, bounds, out + i);
 }
 
 }  // namespace hso
