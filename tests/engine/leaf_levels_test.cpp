@@ -1,8 +1,10 @@
 // The leaves' levels (build/leaf_levels.h) against brute force: for every leaf of C, the level of
 // the largest transparent octant of C holding it (testing each ancestor's node against the bin
-// prefix), 0 where the leaf is not transparent; rebuilt, not stale, after each
-// transfer-function change; and HSO_RESUME_HIGHEST, which reads them, skips exactly where the
-// level-by-level traversal does (the same image and samples, one node visit per tested point).
+// prefix, or for pre-integration's own bytes against the transparent intervals), 0 where the leaf
+// is not transparent; rebuilt, not stale, after each transfer-function change; and
+// HSO_RESUME_HIGHEST, which reads them, skips exactly where the level-by-level traversal does
+// (the same image and samples, one node visit per tested point, two with pre-integration where
+// the point is transparent).
 #include <doctest/doctest.h>
 
 #include <random>
@@ -15,11 +17,11 @@ using namespace hso_test;
 
 namespace {
 
-// Mismatches between the engine's level-1 bytes and the brute-force levels.
-size_t wrong_leaves(const hso::Engine &e) {
+// Mismatches between a table of level-1 bytes and the brute-force levels, `transparent` saying
+// which nodes are.
+template <class Transparent>
+size_t wrong_leaves(const hso::Engine &e, const uint8_t *got, Transparent transparent) {
     const hso::Layout &l = e.layout;
-    const uint32_t *bins = e.at<const uint32_t>(l.tf_bin_prefix);
-    const uint8_t *got = e.at<const uint8_t>(l.tf_leaf_levels);
     const hso::LevelGrid &leaves = l.conventional[1];
     size_t wrong = 0;
     for (uint32_t k = 0; k < leaves.n[2]; ++k)
@@ -32,7 +34,7 @@ size_t wrong_leaves(const hso::Engine &e) {
                     const uint32_t s = lv - 1;
                     const hso::RangeNode n =
                         e.at<const hso::RangeNode>(g.offset)[hso::octant_linear(g.n, i >> s, j >> s, k >> s)];
-                    if (!hso::range_transparent(bins, n)) continue;
+                    if (!transparent(n)) continue;
                     if (want != lv - 1) nested = false;
                     want = lv;
                 }
@@ -43,6 +45,21 @@ size_t wrong_leaves(const hso::Engine &e) {
     return wrong;
 }
 
+// Plain classification's bytes: transparent against the bin prefix.
+size_t wrong_leaves(const hso::Engine &e) {
+    const uint32_t *bins = e.at<const uint32_t>(e.layout.tf_bin_prefix);
+    return wrong_leaves(e, e.at<const uint8_t>(e.layout.tf_leaf_levels),
+                        [&](hso::RangeNode n) { return hso::range_transparent(bins, n); });
+}
+
+// Pre-integration's bytes: transparent where the node's values lie in one transparent interval.
+size_t wrong_segment_leaves(const hso::Engine &e) {
+    const int32_t *interval = e.at<const int32_t>(e.layout.seg_interval);
+    return wrong_leaves(e, e.at<const uint8_t>(e.layout.seg_leaf_levels), [&](hso::RangeNode n) {
+        return n.lo <= n.hi && interval[n.lo] >= 0 && interval[n.lo] == interval[n.hi];
+    });
+}
+
 }  // namespace
 
 TEST_CASE("each leaf's byte is the level of its largest transparent octant, rebuilt on every transfer function") {
@@ -51,14 +68,18 @@ TEST_CASE("each leaf's byte is the level of its largest transparent octant, rebu
     const Volume v = make_volume(HSO_VOXEL_UINT16, 61, 37, 45, [&](uint32_t, uint32_t, uint32_t) -> int32_t {
         return rng() % 300 == 0 ? int32_t(rng() % 4000) : 100;
     });
-    Engine engine(engine_desc(v, 2, false, 6));
+    hso_engine_desc d = engine_desc(v, 2, false, 6);
+    d.preintegration = 1;  // pre-integration's own bytes too
+    Engine engine(d);
     REQUIRE(engine.status() == HSO_OK);
     const hso::Engine &e = *reinterpret_cast<const hso::Engine *>(engine.get());
     REQUIRE(e.layout.levels == 6);
     for (const Table &t : {ramp_table(150, 4000, 0.5f), band_table(0, 4000, 2000, 2100, 1.0f), ramp_table(0, 1, 0.5f),
-                           band_table(0, 4000, 3999, 4000, 1.0f), constant_table(1, 1, 1, 0.3f)}) {
+                           band_table(0, 4000, 3999, 4000, 1.0f), constant_table(1, 1, 1, 0.3f),
+                           band_table(0, 4000, 90, 110, 1.0f)}) {
         set_table(engine, t);
         CHECK(wrong_leaves(e) == 0);
+        CHECK(wrong_segment_leaves(e) == 0);
     }
 }
 
@@ -68,14 +89,20 @@ TEST_CASE("highest: the same image and samples as one level up, one node visit p
         const int dx = int(x) - 35, dy = int(y) - 26, dz = int(z) - 22;
         return dx * dx + dy * dy + dz * dz < 200 ? int32_t(150 + rng() % 100) : int32_t(rng() % 40);
     });
-    Engine engine(engine_desc(v, 2, false, 6));
+    hso_engine_desc d = engine_desc(v, 2, false, 6);
+    d.preintegration = 1;
+    Engine engine(d);
     REQUIRE(engine.status() == HSO_OK);
     set_table(engine, band_table(0, 255, 120, 255, 0.2f));
-    for (bool ortho : {false, true}) {
+    for (int mode = 0; mode < 4; ++mode) {
+        const bool ortho = mode & 1, preintegrate = mode >= 2;
         CAPTURE(ortho);
+        CAPTURE(preintegrate);
         hso_render_desc rd{};
         rd.camera = orbit(v, 33, 21, 1.5, ortho);
         rd.accelerator = HSO_ACCEL_OCTREE;
+        rd.preintegrate = preintegrate ? 1 : 0;
+        rd.step = preintegrate ? 1.5f : 0.0f;
         rd.resume = HSO_RESUME_UP_ONE;
         hso_render_stats up{}, high{}, def{};
         const std::vector<float> a = render_f32(engine, rd, 48, 40, &up);
@@ -91,7 +118,8 @@ TEST_CASE("highest: the same image and samples as one level up, one node visit p
         // The default is highest here: the same counters.
         CHECK(def.node_visits == high.node_visits);
         CHECK(def.level_shifts_down == high.level_shifts_down);
-        // Where up-one tests level by level (and descends), highest reads once per point.
+        // Where up-one tests level by level (and descends), highest reads once per point (and
+        // with pre-integration the leaf's node where the point is transparent, for its interval).
         CHECK(high.node_visits < up.node_visits);
         CHECK(high.node_visits >= high.leaps);
         CHECK(high.level_shifts_down >= high.level_shifts_up);
@@ -108,4 +136,34 @@ TEST_CASE("highest: the same image and samples as one level up, one node visit p
     render_f32(engine, rd, 48, 40, &high);
     CHECK(high.node_visits == up.node_visits);
     CHECK(high.level_shifts_up == up.level_shifts_up);
+}
+
+// Where pre-integration's transparency is not plain classification's: float32 bins 0 and 255
+// stand for the table's ends, so a NaN hole inside transparent values is its own interval, and
+// an octant holding the hole and the values around it is transparent to plain classification
+// but not to pre-integration (accel_identity_test, "float32 pre-integrated: NaN ...").
+TEST_CASE("pre-integration's own bytes: an octant across two transparent intervals is not transparent") {
+    const Volume v = make_float_volume(24, 20, 18, [](uint32_t x, uint32_t y, uint32_t z) -> float {
+        const int dx = int(x) - 12, dy = int(y) - 10, dz = int(z) - 9;
+        return dx * dx + dy * dy + dz * dz < 30 ? NAN : 0.9f;
+    });
+    hso_engine_desc d = engine_desc(v, 2, false, 4);
+    d.preintegration = 1;
+    Engine engine(d);
+    REQUIRE(engine.status() == HSO_OK);
+    const hso::Engine &e = *reinterpret_cast<const hso::Engine *>(engine.get());
+    set_table(engine, band_table(0.0f, 1.0f, 0.4f, 0.6f, 0.8f));  // both the hole and 0.9 transparent
+    CHECK(wrong_leaves(e) == 0);
+    CHECK(wrong_segment_leaves(e) == 0);
+    const uint8_t *plain = e.at<const uint8_t>(e.layout.tf_leaf_levels);
+    const uint8_t *segments = e.at<const uint8_t>(e.layout.seg_leaf_levels);
+    size_t plain_clear = 0, segment_clear = 0;
+    for (uint64_t i = 0; i < e.layout.conventional[1].count; ++i) {
+        plain_clear += plain[i] > 0;
+        segment_clear += segments[i] > 0;
+        CHECK(segments[i] <= plain[i]);  // pre-integration's transparent octants are plain's too
+    }
+    CHECK(plain_clear == e.layout.conventional[1].count);  // everything, hole included
+    CHECK(segment_clear < plain_clear);                    // not the leaves across the hole's edge
+    CHECK(segment_clear > 0);
 }

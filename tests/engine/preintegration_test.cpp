@@ -235,11 +235,12 @@ TEST_CASE("pre-integration: needs the engine flag, costs the table, keeps the co
     REQUIRE(hso_engine_memory_requirements(&plain_desc, &plain_req) == HSO_OK);
     REQUIRE(hso_engine_memory_requirements(&pre_desc, &pre_req) == HSO_OK);
     // 256 x 256 entries of 4 floats, the nodes' visibility prefix counts, two 8 KiB skip tables
-    // (octrees, distance map) and the bins' intervals. (The grid itself is recomputed from the
-    // caller's entries when it is needed, not kept.)
-    const size_t table = 256 * 256 * 16 + 257 * 4 + 2 * 8192 + 256 * 4;
+    // (octrees, distance map), the bins' intervals and a byte per octant of C plus 4 (its own
+    // HSO_RESUME_HIGHEST levels). (The grid itself is recomputed from the caller's entries when
+    // it is needed, not kept.)
+    const size_t table = 256 * 256 * 16 + 257 * 4 + 2 * 8192 + 256 * 4 + plain_req.octree_bytes / 2 + 4;
     CHECK(pre_req.size >= plain_req.size + table);
-    CHECK(pre_req.size < plain_req.size + table + 5 * 64);  // each of 5 regions 64-byte aligned
+    CHECK(pre_req.size < plain_req.size + table + 6 * 64);  // each of 6 regions 64-byte aligned
     CHECK(pre_req.transfer_function_bytes - plain_req.transfer_function_bytes == pre_req.size - plain_req.size);
     pre_desc.preintegration = 2;
     CHECK(hso_engine_memory_requirements(&pre_desc, &pre_req) == HSO_ERROR_INVALID_ARGUMENT);

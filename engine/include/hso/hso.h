@@ -296,9 +296,11 @@ typedef enum hso_resume {
     HSO_RESUME_CLIMB = 4,    /* climb while the parent at the new position is transparent */
     HSO_RESUME_HIGHEST = 5,  /* at every lattice point, the largest transparent octant of C
                                 holding it, read in one load from a byte per leaf that each
-                                transfer-function change rebuilds (one node visit a point). For
-                                the conventional octree with exact leaps and plain compositing
-                                (labels included); elsewhere it is HSO_RESUME_UP_ONE */
+                                transfer-function change rebuilds (one node visit a point; with
+                                pre-integration, which has its own bytes, two where the point is
+                                transparent). For the conventional octree with exact leaps and
+                                compositing (plain, labels or pre-integrated); elsewhere it is
+                                HSO_RESUME_UP_ONE */
     HSO_RESUME_FORCE_32 = 0x7fffffff
 } hso_resume;
 
@@ -384,7 +386,8 @@ typedef struct hso_memory_requirements {
     size_t half_skewed_bytes;    /* half-skewed overlay H, all levels */
     size_t template_bytes;       /* distance templates */
     size_t transfer_function_bytes; /* the tables a transfer-function change rebuilds, among
-                                    them a byte per octant of C (HSO_RESUME_HIGHEST) */
+                                    them a byte per octant of C (HSO_RESUME_HIGHEST; two with
+                                    preintegration) */
     size_t distance_map_bytes;   /* map plus its build scratch; 0 unless build_distance_map */
     size_t scratch_bytes;        /* per-worker scratch and the job system */
 } hso_memory_requirements;

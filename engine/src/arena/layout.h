@@ -17,6 +17,7 @@
 //   |                              |  prefix counts, the 64 Kbit (lo, hi) transparency table,
 //   |                              |  a byte per leaf (its largest transparent octant's level);
 //   |                              |  with preintegration the segment table and its own bits
+//   |                              |  and leaf bytes
 //   +------------------------------+  dm_map (only with build_distance_map)
 //   | distance map | 16-bit scratch|  one byte per cell; squared distances between passes;
 //   |                              |  with preintegration a second map, for its classification
@@ -70,6 +71,7 @@ struct Layout {
     size_t seg_range_bits;   // uint64[1024]: as tf_range_bits, over the segment grid's nodes
     size_t seg_interval;     // int32[256]: the transparent interval each such bin lies in
     size_t seg_dm_bits;      // uint64[1024]: only the interval the distance map may skip
+    size_t seg_leaf_levels;  // as tf_leaf_levels, for transparency under seg_range_bits
 
     uint64_t cells;          // dims[0] * dims[1] * dims[2]
     size_t dm_map;           // uint8[cells] safe distances, or 0 without a distance map

@@ -90,13 +90,15 @@ hso_status plan_layout(const EngineConfig &cfg, Layout *out) {
     l.tf_range_bits = p.take(65536 / 64, sizeof(uint64_t));
     // A byte per octant of C (leaf_levels.h), 4 for the SIMD traversal's 4-byte gather, and
     // whole 64-byte lines (so the regions' byte counts hold no padding).
-    l.tf_leaf_levels = p.take((size_t(l.conventional_nodes) + 4 + kArenaAlignment - 1) & ~(kArenaAlignment - 1), 1);
+    const size_t leaf_level_bytes = (size_t(l.conventional_nodes) + 4 + kArenaAlignment - 1) & ~(kArenaAlignment - 1);
+    l.tf_leaf_levels = p.take(leaf_level_bytes, 1);
     if (cfg.preintegration) {
         l.seg_rows = p.take(kSegmentEntryFloats * size_t(kSegmentNodes) * kSegmentNodes, sizeof(float));
         l.seg_node_prefix = p.take(kSegmentNodes + 1, sizeof(uint32_t));
         l.seg_range_bits = p.take(65536 / 64, sizeof(uint64_t));
         l.seg_interval = p.take(256, sizeof(int32_t));
         l.seg_dm_bits = p.take(65536 / 64, sizeof(uint64_t));
+        l.seg_leaf_levels = p.take(leaf_level_bytes, 1);
     }
     l.tf_bytes = p.end - mark;
 

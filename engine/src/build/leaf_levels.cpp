@@ -48,21 +48,27 @@ void build_slice(void *raw, uint32_t k, uint32_t) {
     }
 }
 
-}  // namespace
-
-void build_leaf_levels(Engine *e) {
+// One table: the bytes at `base` under transparency `bits`.
+void build_table(Engine *e, const uint64_t *bits, uint8_t *base) {
     const Layout &l = e->layout;
-    uint8_t *base = e->at<uint8_t>(l.tf_leaf_levels);
     size_t start[HSO_MAX_OCTREE_LEVELS + 2] = {};
     for (uint32_t lv = 1; lv < l.levels; ++lv) start[lv + 1] = start[lv] + size_t(l.conventional[lv].count);
     std::memset(base + start[l.levels] + size_t(l.conventional[l.levels].count), 0, 4);
     // Top down: an octant's byte is its parent's where the parent is transparent (every octant
     // inside a transparent one is transparent), else its own level if it is transparent, else 0.
     for (uint32_t lv = l.levels; lv >= 1; --lv) {
-        LevelJob job{e, TransparencyBits{e->at<const uint64_t>(l.tf_range_bits)}, lv, base + start[lv],
-                     lv < l.levels ? base + start[lv + 1] : nullptr};
+        LevelJob job{e, TransparencyBits{bits}, lv, base + start[lv], lv < l.levels ? base + start[lv + 1] : nullptr};
         jobs_run(&e->jobs, build_slice, &job, l.conventional[lv].n[2]);
     }
+}
+
+}  // namespace
+
+void build_leaf_levels(Engine *e) {
+    const Layout &l = e->layout;
+    build_table(e, e->at<const uint64_t>(l.tf_range_bits), e->at<uint8_t>(l.tf_leaf_levels));
+    if (e->config.preintegration && !e->tf.labels)  // label tables are never pre-integrated
+        build_table(e, e->at<const uint64_t>(l.seg_range_bits), e->at<uint8_t>(l.seg_leaf_levels));
 }
 
 }  // namespace hso

@@ -5,7 +5,8 @@
 // level: one byte says what testing the leaf and each ancestor in turn would find, and the
 // traversal reads it in one load per lattice point instead of testing level by level.
 //
-// Rebuilt from the transparency bits (plain classification and label tables) at every
+// Rebuilt from the transparency bits (plain classification and label tables; pre-integration's
+// segment table has its own bytes) at every
 // transfer-function change, level by level from the top: every level's octants get the same
 // byte (a parent's where it is transparent), so a level costs a copy of its parent's bytes and
 // a node test where the parent is not transparent. The traversals read level 1's.
@@ -16,7 +17,9 @@
 namespace hso {
 
 // Into the region tf_leaf_levels (layout.h): a byte per octant of C, level by level, level 1
-// first (the levels above are the build's own), then 4 zero bytes.
+// first (the levels above are the build's own), then 4 zero bytes. With pre-integration also
+// seg_leaf_levels, the same for transparency under the segment table (seg_range_bits: an octant
+// whose values lie in one transparent interval).
 void build_leaf_levels(Engine *e);
 
 }  // namespace hso

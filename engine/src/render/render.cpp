@@ -63,10 +63,11 @@ hso_status resolve_options(const Engine &e, const hso_render_desc &d, RenderOpti
     // A brick's segments and extremes would span bricks (hso.h, BRICKS).
     if (e.config.volume.brick && (o->projection != Projection::Composite || o->preintegrate))
         return HSO_ERROR_INVALID_ARGUMENT;
-    // The leaves' levels say where plain compositing's octants of C are transparent (leaf_levels.h);
-    // everywhere else the highest octant is found level by level, as one level up does.
+    // The leaves' levels say where compositing's octants of C are transparent, plain or
+    // pre-integrated (leaf_levels.h); everywhere else the highest octant is found level by level,
+    // as one level up does.
     if (o->resume == HSO_RESUME_HIGHEST &&
-        (o->accel != HSO_ACCEL_OCTREE || !o->exact || o->preintegrate || o->projection != Projection::Composite))
+        (o->accel != HSO_ACCEL_OCTREE || !o->exact || o->projection != Projection::Composite))
         o->resume = HSO_RESUME_UP_ONE;
     return HSO_OK;
 }
@@ -229,7 +230,8 @@ void fill_setup(const Engine &e, const RenderOptions &o, RenderSetup *rs) {
         rs->skewed[l] = OctreeLevel{e.at<const RangeNode>(h.offset), {h.n[0], h.n[1], h.n[2]}, t};
     }
     rs->distance_map = e.config.distance_map ? distance_map_for(e, o.preintegrate) : nullptr;
-    rs->leaf_levels = o.resume == HSO_RESUME_HIGHEST ? e.at<const uint8_t>(e.layout.tf_leaf_levels) : nullptr;
+    rs->leaf_levels = o.resume != HSO_RESUME_HIGHEST ? nullptr
+                      : e.at<const uint8_t>(o.preintegrate ? e.layout.seg_leaf_levels : e.layout.tf_leaf_levels);
     uint32_t longest = v.dims[0] > v.dims[1] ? v.dims[0] : v.dims[1];
     longest = longest > v.dims[2] ? longest : v.dims[2];
     rs->margin = leap_margin(longest);

@@ -160,9 +160,16 @@ struct OctreeRuns {
             if (!Flags && rs.leaf_levels) {
                 // HSO_RESUME_HIGHEST: the largest transparent octant holding the point, in one
                 // read (leaf_levels.h), counted as one node visit; the level moves straight there.
-                const uint32_t t = rs.leaf_levels[octant_linear(rs.conventional[1].n, uint32_t(c[0] >> 1),
-                                                                uint32_t(c[1] >> 1), uint32_t(c[2] >> 1))];
+                const uint32_t leaf = octant_linear(rs.conventional[1].n, uint32_t(c[0] >> 1), uint32_t(c[1] >> 1),
+                                                    uint32_t(c[2] >> 1));
+                const uint32_t t = rs.leaf_levels[leaf];
                 ++counters.node_visits;
+                // Pre-integration's interval is any transparent octant's holding the point (their
+                // values nest inside one interval): the leaf's node, one more visit.
+                if (t > 0 && rs.interval_of_bin) {
+                    empty_node = rs.conventional[1].nodes[leaf];
+                    ++counters.node_visits;
+                }
                 const uint32_t to = t > 0 ? t : 1;
                 if (to < level) counters.shifts_down += level - to;
                 else counters.shifts_up += to - level;

@@ -149,7 +149,14 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Flags>> {
                                (shift_right_arithmetic(c[1], 1) +
                                 L::seti(int32_t(this->rs.conventional[1].n[1])) * shift_right_arithmetic(c[2], 1));
             const I t = L::gather(this->rs.leaf_levels, zero_outside(testing, leaf)) & L::seti(0xff);
+            if (this->rs.interval_of_bin) {
+                // Pre-integration's interval: the leaf's node, one more visit where the point is
+                // transparent (OctreeRuns::next), gathered beside the byte (independent of it).
+                const I byte = zero_outside(testing, L::seti(tree.c_offset[0]) + leaf + leaf);
+                empty_key = L::gather(tree.nodes, byte) & L::seti(0xffff);
+            }
             c_empty = testing & (t > L::seti(0));
+            if (this->rs.interval_of_bin) vis = increment_where(c_empty, vis);
             const I to = select(testing, max(t, one), lv);
             sdown = sdown + max(lv - to, L::seti(0));
             sup = sup + max(to - lv, L::seti(0));
