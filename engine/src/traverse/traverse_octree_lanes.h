@@ -203,14 +203,22 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Flags>> {
             first[a] = shift_left(shift_right_arithmetic(c[a], lv), lv);
             leaf_first[a] = c[a] & L::seti(~1);
         }
-        // Both exits, out of the lane's C octant and out of its leaf, depend only on the point:
-        // computed whatever the node says, they overlap the gather's latency.
-        const F leaf_reach = exact_reach_of(o, p, leaf_first, L::seti(2));
-        F reach = L::set(-1.0f);
-        if (!Flags || exact) {
-            reach = select(c_empty, exact_reach_of(o, p, first, shift_left(one, lv)), reach);
-        } else if (bits(c_empty)) {
-            reach = select(c_empty, template_reach_of(o, c_empty, c, first, lv), reach);
+        F leaf_reach, reach = L::set(-1.0f);
+        if (highest) {
+            // One exit serves both: a lane whose point is not transparent is at the leaf (lv = 1),
+            // whose octant is its leaf, so its exit is the leaf's, bit for bit.
+            const F exit = exact_reach_of(o, p, first, shift_left(one, lv));
+            leaf_reach = exit;
+            reach = select(c_empty, exit, reach);
+        } else {
+            // Both exits, out of the lane's C octant and out of its leaf: the leaf's depends only
+            // on the point, so computed whatever the node says it overlaps the gather's latency.
+            leaf_reach = exact_reach_of(o, p, leaf_first, L::seti(2));
+            if (!Flags || exact) {
+                reach = select(c_empty, exact_reach_of(o, p, first, shift_left(one, lv)), reach);
+            } else if (bits(c_empty)) {
+                reach = select(c_empty, template_reach_of(o, c_empty, c, first, lv), reach);
+            }
         }
         if (Flags && skewed) {
             const I half = shift_left(one, lv - one);
