@@ -6,10 +6,10 @@
 // traversal reads it in one load per lattice point instead of testing level by level.
 //
 // Rebuilt from the transparency bits (plain classification and label tables; pre-integration's
-// segment table has its own bytes) at every
-// transfer-function change, level by level from the top: every level's octants get the same
-// byte (a parent's where it is transparent), so a level costs a copy of its parent's bytes and
-// a node test where the parent is not transparent. The traversals read level 1's.
+// segment table has its own bytes) at every transfer-function change, level by level from the
+// top: every level's octants get the same byte (a parent's where it is transparent), so a level
+// costs a copy of its parent's bytes and a node test where the parent is not transparent. The
+// traversals read level 1's.
 #pragma once
 
 #include "arena/engine.h"

@@ -149,14 +149,15 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Flags>> {
                                (shift_right_arithmetic(c[1], 1) +
                                 L::seti(int32_t(this->rs.conventional[1].n[1])) * shift_right_arithmetic(c[2], 1));
             const I t = L::gather(this->rs.leaf_levels, zero_outside(testing, leaf)) & L::seti(0xff);
+            c_empty = testing & (t > L::seti(0));
             if (this->rs.interval_of_bin) {
                 // Pre-integration's interval: the leaf's node, one more visit where the point is
-                // transparent (OctreeRuns::next), gathered beside the byte (independent of it).
+                // transparent (OctreeRuns::next), gathered for every testing lane so that it does
+                // not wait for the byte.
                 const I byte = zero_outside(testing, L::seti(tree.c_offset[0]) + leaf + leaf);
                 empty_key = L::gather(tree.nodes, byte) & L::seti(0xffff);
+                vis = increment_where(c_empty, vis);
             }
-            c_empty = testing & (t > L::seti(0));
-            if (this->rs.interval_of_bin) vis = increment_where(c_empty, vis);
             const I to = select(testing, max(t, one), lv);
             sdown = sdown + max(lv - to, L::seti(0));
             sup = sup + max(to - lv, L::seti(0));
@@ -198,11 +199,8 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Flags>> {
                 climbing = parent_empty & (lv < top);
             }
         }
-        I first[3], leaf_first[3];
-        for (int a = 0; a < 3; ++a) {
-            first[a] = shift_left(shift_right_arithmetic(c[a], lv), lv);
-            leaf_first[a] = c[a] & L::seti(~1);
-        }
+        I first[3];
+        for (int a = 0; a < 3; ++a) first[a] = shift_left(shift_right_arithmetic(c[a], lv), lv);
         F leaf_reach, reach = L::set(-1.0f);
         if (highest) {
             // One exit serves both: a lane whose point is not transparent is at the leaf (lv = 1),
@@ -213,6 +211,7 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Flags>> {
         } else {
             // Both exits, out of the lane's C octant and out of its leaf: the leaf's depends only
             // on the point, so computed whatever the node says it overlaps the gather's latency.
+            const I leaf_first[3] = {c[0] & L::seti(~1), c[1] & L::seti(~1), c[2] & L::seti(~1)};
             leaf_reach = exact_reach_of(o, p, leaf_first, L::seti(2));
             if (!Flags || exact) {
                 reach = select(c_empty, exact_reach_of(o, p, first, shift_left(one, lv)), reach);
