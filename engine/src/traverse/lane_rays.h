@@ -121,6 +121,8 @@ struct LaneRayPool {
     // The batch walks segments (integrate_batch_segments.h): a pre-integrated render, the only
     // other integrator with a batch (render_plan.cpp).
     const bool segments;
+    // The rays are parallel (an orthographic camera): one direction for the tile.
+    const bool parallel;
 
     RayRecord records[kRecords];
     int32_t free_records[kRecords], free_count = 0;
@@ -144,7 +146,7 @@ struct LaneRayPool {
                            Ray *tile_rays, WorkerCounters &c, PixelRect r, LongRay long_ray, bool balls)
         : pr(p), rs(p.setup), integrate(f), integrate_across(across), pixels(px), totals(c), rect(r), rays(tile_rays),
           gate(p.control, c.samples), trace_long(long_ray), ball_leaps(balls),
-          segments(p.options.preintegrate) {
+          segments(p.options.preintegrate), parallel(p.camera.orthographic) {
         for (int i = kRecords - 1; i >= 0; --i) free_records[free_count++] = i;
         // The batch's unused lanes still take part in its arithmetic (masked out): keep them
         // harmless numbers.
@@ -172,6 +174,12 @@ struct LaneRayPool {
                 hits[hit_count++] = uint16_t((y - rect.y0) * kTileSize + (x - rect.x0));
             }
         }
+        // An orthographic camera's rays all have the view's direction (make_rays), so every
+        // lane and batch slot gets it, and the lanes its leap constants, once.
+        if (parallel && hit_count > 0) {
+            for (int j = 0; j < kLanes; ++j) place_direction(j, rays[hits[0]]);
+            for (int s = 0; s < RayBatch::kLanes; ++s) batch_direction(s, rays[hits[0]]);
+        }
         for (int j = 0; j < kLanes; ++j) take(j);
     }
 
@@ -185,13 +193,10 @@ struct LaneRayPool {
         }
     }
 
-    // Lane j's ray geometry, for point() and the leaps (only what the traversal's leaps read:
-    // a division or a square root fewer per ray), and its own state.
-    HSO_INLINE void place(int j, const Ray &ray, const int32_t own_state[kOwnState]) {
-        for (int a = 0; a < 3; ++a) {
-            entry[a][j] = ray.entry[a];
-            dir[a][j] = ray.dir[a];
-        }
+    // Lane j's ray direction and what the traversal's leaps derive from it (only what they read:
+    // a division or a square root fewer per ray).
+    HSO_INLINE void place_direction(int j, const Ray &ray) {
+        for (int a = 0; a < 3; ++a) dir[a][j] = ray.dir[a];
         if (ball_leaps) {
             inv_length[j] = inverse_length(ray);
         } else {
@@ -204,6 +209,21 @@ struct LaneRayPool {
             }
             inv_max_abs[j] = leap.inv_max_abs;
         }
+    }
+
+    // Batch slot s's ray direction, and the view its shading reads.
+    HSO_INLINE void batch_direction(int s, const Ray &ray) {
+        for (int a = 0; a < 3; ++a) {
+            batch.dir[a][s] = ray.dir[a];
+            batch.view[a][s] = ray.view[a];
+        }
+    }
+
+    // Lane j's ray geometry, for point() and the leaps, and its own state. Parallel rays share
+    // their direction, which set_up_tile gave every lane.
+    HSO_INLINE void place(int j, const Ray &ray, const int32_t own_state[kOwnState]) {
+        for (int a = 0; a < 3; ++a) entry[a][j] = ray.entry[a];
+        if (!parallel) place_direction(j, ray);
         for (int s = 0; s < kOwnState; ++s) own[s][j] = own_state[s];
         count[j] = int32_t(ray.end);   // where the traversal ends (ray_bounds.h)
         alive[j] = 1;
@@ -372,11 +392,8 @@ struct LaneRayPool {
             batch.k[s] = rec.begin;
             batch.end[s] = end;
         }
-        for (int a = 0; a < 3; ++a) {
-            batch.entry[a][s] = rec.ray->entry[a];
-            batch.dir[a][s] = rec.ray->dir[a];
-            batch.view[a][s] = rec.ray->view[a];
-        }
+        for (int a = 0; a < 3; ++a) batch.entry[a][s] = rec.ray->entry[a];
+        if (!parallel) batch_direction(s, *rec.ray);
         for (int c = 0; c < 4; ++c) batch.rgba[c][s] = rec.acc.rgba[c];
         take(j);
     }
