@@ -87,8 +87,8 @@ rendering   --step S (0.5 voxels)  --termination A (0.99; 1 disables)  --shade
             none for a MIP/MinIP of dense data, where the octree costs more than it skips)
             --leap template|exact (exact)  --resume top|stay|up-one|climb|highest (the
             fastest: highest for the octree with exact leaps and compositing, plain or
-            pre-integrated, where a byte per leaf names its largest transparent octant;
-            up-one elsewhere)
+            pre-integrated, where a byte per leaf names its largest transparent octant or
+            its largest octant without a transparent leaf; up-one elsewhere)
             --levels N (6)  --threads N (2)
             --simd auto|scalar|avx2|avx512 (auto: the widest this CPU and build have; every
             level gives the same image, bit for bit)

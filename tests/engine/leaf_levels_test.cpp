@@ -1,13 +1,15 @@
 // The leaves' levels (build/leaf_levels.h) against brute force: for every leaf of C, the level of
 // the largest transparent octant of C holding it (testing each ancestor's node against the bin
-// prefix, or for pre-integration's own bytes against the transparent intervals), 0 where the leaf
-// is not transparent; rebuilt, not stale, after each transfer-function change; and
+// prefix, or for pre-integration's own bytes against the transparent intervals), or where the
+// leaf is not transparent the level of the largest octant none of whose leaves is (from the
+// leaves' own tests); rebuilt, not stale, after each transfer-function change; and
 // HSO_RESUME_HIGHEST, which reads them, skips exactly where the level-by-level traversal does
 // (the same image and samples, one node visit per tested point, two with pre-integration where
 // the point is transparent).
 #include <doctest/doctest.h>
 
 #include <random>
+#include <vector>
 
 #include "arena/engine.h"
 #include "build/transfer_function.h"
@@ -17,29 +19,51 @@ using namespace hso_test;
 
 namespace {
 
-// Mismatches between a table of level-1 bytes and the brute-force levels, `transparent` saying
-// which nodes are.
+// The transparent level a leaf's byte holds (0: the leaf is not transparent).
+uint32_t transparent_level(uint8_t byte) { return byte >= hso::kTransparent ? byte & (hso::kTransparent - 1) : 0; }
+
+// Mismatches between a table of level-1 bytes and brute force, `transparent` saying which nodes
+// are: for a transparent leaf kTransparent | the level of its largest transparent ancestor; for
+// the others the level of the largest ancestor none of whose leaves is transparent (1: itself).
 template <class Transparent>
 size_t wrong_leaves(const hso::Engine &e, const uint8_t *got, Transparent transparent) {
     const hso::Layout &l = e.layout;
     const hso::LevelGrid &leaves = l.conventional[1];
+    auto node_at = [&](uint32_t lv, uint32_t i, uint32_t j, uint32_t k) {
+        const hso::LevelGrid &g = l.conventional[lv];
+        return e.at<const hso::RangeNode>(g.offset)[hso::octant_linear(g.n, i, j, k)];
+    };
+    // Per octant of every level, whether none of its leaves is transparent, from the leaves.
+    std::vector<std::vector<uint8_t>> solid(l.levels + 1);
+    for (uint32_t lv = 1; lv <= l.levels; ++lv) solid[lv].assign(l.conventional[lv].count, 1);
+    for (uint32_t k = 0; k < leaves.n[2]; ++k)
+        for (uint32_t j = 0; j < leaves.n[1]; ++j)
+            for (uint32_t i = 0; i < leaves.n[0]; ++i)
+                if (transparent(node_at(1, i, j, k)))
+                    for (uint32_t lv = 1; lv <= l.levels; ++lv) {
+                        const uint32_t s = lv - 1;
+                        solid[lv][hso::octant_linear(l.conventional[lv].n, i >> s, j >> s, k >> s)] = 0;
+                    }
     size_t wrong = 0;
     for (uint32_t k = 0; k < leaves.n[2]; ++k)
         for (uint32_t j = 0; j < leaves.n[1]; ++j)
             for (uint32_t i = 0; i < leaves.n[0]; ++i) {
-                uint32_t want = 0;
-                bool nested = true;  // the transparent ancestors are levels 1 .. want, no gap
+                uint32_t want = 0, visible = 0;
+                bool nested = true;  // the transparent (or solid) ancestors are levels 1 .. want, no gap
                 for (uint32_t lv = 1; lv <= l.levels; ++lv) {
-                    const hso::LevelGrid &g = l.conventional[lv];
                     const uint32_t s = lv - 1;
-                    const hso::RangeNode n =
-                        e.at<const hso::RangeNode>(g.offset)[hso::octant_linear(g.n, i >> s, j >> s, k >> s)];
-                    if (!transparent(n)) continue;
-                    if (want != lv - 1) nested = false;
-                    want = lv;
+                    if (transparent(node_at(lv, i >> s, j >> s, k >> s))) {
+                        if (want != lv - 1) nested = false;
+                        want = lv;
+                    }
+                    if (solid[lv][hso::octant_linear(l.conventional[lv].n, i >> s, j >> s, k >> s)]) {
+                        if (visible != lv - 1) nested = false;
+                        visible = lv;
+                    }
                 }
                 CHECK(nested);
-                wrong += got[hso::octant_linear(leaves.n, i, j, k)] != want;
+                CHECK((want == 0) == (visible > 0));  // a leaf is transparent or solid
+                wrong += got[hso::octant_linear(leaves.n, i, j, k)] != (want > 0 ? hso::kTransparent | want : visible);
             }
     for (int t = 0; t < 4; ++t) CHECK(got[l.conventional_nodes + uint64_t(t)] == 0);  // the gathers' tail
     return wrong;
@@ -114,7 +138,9 @@ TEST_CASE("highest: the same image and samples as one level up, one node visit p
         CHECK(same_bits(a, c));
         CHECK(high.samples == up.samples);
         CHECK(high.skipped == up.skipped);
-        CHECK(high.runs == up.runs);
+        // (Not the same runs: highest adds what fits of an octant without a transparent leaf in
+        // one step, so a run ends where it is full, where up-one adds a leaf at a time and ends
+        // one past it. traversal_counting_test pins highest's run lengths.)
         // The default is highest here: the same counters.
         CHECK(def.node_visits == high.node_visits);
         CHECK(def.level_shifts_down == high.level_shifts_down);
@@ -159,9 +185,10 @@ TEST_CASE("pre-integration's own bytes: an octant across two transparent interva
     const uint8_t *segments = e.at<const uint8_t>(e.layout.seg_leaf_levels);
     size_t plain_clear = 0, segment_clear = 0;
     for (uint64_t i = 0; i < e.layout.conventional[1].count; ++i) {
-        plain_clear += plain[i] > 0;
-        segment_clear += segments[i] > 0;
-        CHECK(segments[i] <= plain[i]);  // pre-integration's transparent octants are plain's too
+        plain_clear += transparent_level(plain[i]) > 0;
+        segment_clear += transparent_level(segments[i]) > 0;
+        // pre-integration's transparent octants are plain's too
+        CHECK(transparent_level(segments[i]) <= transparent_level(plain[i]));
     }
     CHECK(plain_clear == e.layout.conventional[1].count);  // everything, hole included
     CHECK(segment_clear < plain_clear);                    // not the leaves across the hole's edge

@@ -103,8 +103,8 @@ TEST_CASE("every ray loop is bounded: iterations per lattice point stay under th
 // none), and a terminated ray's traversal has looked exactly to the end of the run it terminated
 // in. Orthographic rays along +x through a volume of one value, visible everywhere, so every ray
 // has the same lattice points and the distance map (which adds visible points one at a time)
-// makes runs of exactly those lengths; the octree adds a leaf's points at a time, so its runs may
-// hold a leaf's worth more. Every SIMD level the CPU has, one worker and two.
+// makes runs of exactly those lengths, as does the octree (which adds what fits of an octant
+// with no transparent leaf at a time). Every SIMD level the CPU has, one worker and two.
 TEST_CASE("runs: the first holds HSO_RUN_POINTS points, later ones HSO_LONG_RUN_POINTS once the ray has opacity") {
     const Volume v = make_volume(HSO_VOXEL_UINT8, 128, 32, 32, [](uint32_t, uint32_t, uint32_t) { return 100; });
     hso_camera c = rays_on_face(16.0f);
@@ -156,11 +156,13 @@ TEST_CASE("runs: the first holds HSO_RUN_POINTS points, later ones HSO_LONG_RUN_
                         if (accel == HSO_ACCEL_DISTANCE_MAP) {
                             CHECK(s.runs == s.rays_hit * runs);
                             CHECK(s.node_visits == s.lattice_points);
-                        } else {  // a leaf (two cells) adds at most 4 points at step 0.5
-                            REQUIRE(s.runs % s.rays_hit == 0);
-                            const uint64_t octree_runs = s.runs / s.rays_hit;
-                            CHECK(octree_runs <= runs);
-                            CHECK(first + 3 + (octree_runs - 1) * (size + 3) >= points);
+                        } else {
+                            // HSO_RESUME_HIGHEST (the default): no leaf of the volume is
+                            // transparent, so a step adds every point of its top-level octant
+                            // (64 cells) the run has room for: the rule's lengths exactly, and one
+                            // node visit per run plus one where each ray crosses into the second.
+                            CHECK(s.runs == s.rays_hit * runs);
+                            CHECK(s.node_visits == s.runs + s.rays_hit);
                         }
                         continue;
                     }
@@ -171,6 +173,8 @@ TEST_CASE("runs: the first holds HSO_RUN_POINTS points, later ones HSO_LONG_RUN_
                     // Every point up to the end of the run it terminated in was examined, none beyond.
                     if (accel == HSO_ACCEL_DISTANCE_MAP)
                         CHECK(s.node_visits == s.rays_hit * (in_first ? first : first + later));
+                    else  // one step per run (the second run ends 40 cells in: no crossing)
+                        CHECK(s.node_visits == s.rays_hit * (in_first ? 1 : 2));
                 }
             }
         }

@@ -298,8 +298,11 @@ typedef enum hso_resume {
                                 holding it, read in one load from a byte per leaf that each
                                 transfer-function change rebuilds (one node visit a point; with
                                 pre-integration, which has its own bytes, two where the point is
-                                transparent). For the conventional octree with exact leaps and
-                                compositing (plain, labels or pre-integrated); elsewhere it is
+                                transparent); where the point is not transparent, the largest
+                                octant with no transparent leaf, whose points join the run in one
+                                step (up to the run's length, so runs may split differently from
+                                the other resumes'). For the conventional octree with exact leaps
+                                and compositing (plain, labels or pre-integrated); elsewhere it is
                                 HSO_RESUME_UP_ONE */
     HSO_RESUME_FORCE_32 = 0x7fffffff
 } hso_resume;

@@ -64,7 +64,8 @@ struct Layout {
     size_t tf_bin_prefix;    // uint32[257]: count of non-transparent 8-bit bins below q
     size_t tf_range_bits;    // uint64[1024]: bit (hi << 8 | lo) set when [lo, hi] is transparent
     size_t tf_leaf_levels;   // uint8 per octant of C, level 1 first: the level of the largest
-                             // transparent octant of C holding it, 0 if none (leaf_levels.h)
+                             // transparent octant of C holding it, or of the largest without a
+                             // transparent leaf (leaf_levels.h)
     // Pre-integration (segment_table.h), only with cfg.preintegration (else all 0):
     size_t seg_rows;         // float[4 * kSegmentNodes^2]: segment (front i, back j) at i * n + j
     size_t seg_node_prefix;  // uint32[kSegmentNodes + 1]: visible nodes below m (segment_table.cpp)

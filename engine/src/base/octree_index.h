@@ -20,6 +20,13 @@
 
 namespace hso {
 
+// A leaf's byte for HSO_RESUME_HIGHEST (build/leaf_levels.h): kTransparent | the level of the
+// largest transparent octant holding it; or, for a leaf that is not transparent, the level of
+// the largest octant holding it none of whose leaves is transparent (1: the leaf alone), whose
+// lattice points the traversal adds to a run in one step. Either way `byte & (kTransparent - 1)`
+// is the level the traversal moves to.
+constexpr uint32_t kTransparent = 0x80;
+
 // The cell of a coordinate, clamped into the grid; the one definition both the sampler and
 // the traversals use, so they can never disagree about where a sample lies. Truncation equals
 // floor for p >= 0 and every p < 0 clamps to cell 0 either way, so this is clamp(floor(p))

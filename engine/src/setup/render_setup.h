@@ -54,9 +54,9 @@ struct RenderSetup {
     OctreeLevel conventional[HSO_MAX_OCTREE_LEVELS + 1];
     OctreeLevel skewed[HSO_MAX_OCTREE_LEVELS + 1];
     const uint8_t *distance_map;
-    // HSO_RESUME_HIGHEST (else null): per leaf of C, the level of the largest transparent
-    // octant holding it, 0 if the leaf is not transparent (leaf_levels.h); transparent as the
-    // render classifies, plain or pre-integrated.
+    // HSO_RESUME_HIGHEST (else null): per leaf of C, kTransparent | the level of the largest
+    // transparent octant holding it, or the level of the largest octant without a transparent
+    // leaf (leaf_levels.h); transparent as the render classifies, plain or pre-integrated.
     const uint8_t *leaf_levels;
 
     // Margin (index units) by which a leap stops short of an octant face, so float rounding of

@@ -162,19 +162,22 @@ struct OctreeRuns {
                 // read (leaf_levels.h), counted as one node visit; the level moves straight there.
                 const uint32_t leaf = octant_linear(rs.conventional[1].n, uint32_t(c[0] >> 1), uint32_t(c[1] >> 1),
                                                     uint32_t(c[2] >> 1));
-                const uint32_t t = rs.leaf_levels[leaf];
+                const uint32_t v = rs.leaf_levels[leaf];
+                const bool transparent = v >= kTransparent;
                 ++counters.node_visits;
                 // Pre-integration's interval is any transparent octant's holding the point (their
                 // values nest inside one interval): the leaf's node, one more visit.
-                if (t > 0 && rs.interval_of_bin) {
+                if (transparent && rs.interval_of_bin) {
                     empty_node = rs.conventional[1].nodes[leaf];
                     ++counters.node_visits;
                 }
-                const uint32_t to = t > 0 ? t : 1;
+                // Not transparent: the largest octant without a transparent leaf, whose points
+                // all join the run.
+                const uint32_t to = v & (kTransparent - 1);
                 if (to < level) counters.shifts_down += level - to;
                 else counters.shifts_up += to - level;
                 level = to;
-                if (t > 0) {
+                if (transparent) {
                     const int32_t first[3] = {(c[0] >> level) << level, (c[1] >> level) << level,
                                               (c[2] >> level) << level};
                     reach = reach_of(rs.conventional[level], p, c, first, level);
@@ -228,13 +231,16 @@ struct OctreeRuns {
                 leap(reach, counters);
                 continue;
             }
-            // A visible leaf: every lattice point it holds joins the run, without probing each.
-            // (Stopping short of its far face is harmless: the next point is probed.)
-            const int32_t first[3] = {c[0] & ~1, c[1] & ~1, c[2] & ~1};
-            const float leaf = octant_reach<true>(rs, lr, rs.conventional[1], p, c, first, 1);
+            // A visible leaf (with HSO_RESUME_HIGHEST, an octant of visible leaves): every lattice
+            // point it holds joins the run, without probing each. (Stopping short of its far face
+            // is harmless: the next point is probed.) An octant above the leaves adds no more
+            // than the run has room for.
+            const int32_t first[3] = {(c[0] >> level) << level, (c[1] >> level) << level, (c[2] >> level) << level};
+            const float exit = octant_reach<true>(rs, lr, rs.conventional[level], p, c, first, level);
             skipped_interval = -1;
             if (begin < 0) begin = k;
-            k += leap_points(lr, leaf, k, ray.end);
+            const int64_t stop_at = level > 1 && begin + run_points < ray.end ? begin + run_points : ray.end;
+            k += leap_points(lr, exit, k, stop_at);
             if (rs.resume == HSO_RESUME_TOP) {
                 counters.shifts_up += top - level;
                 level = top;

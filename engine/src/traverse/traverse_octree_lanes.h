@@ -125,7 +125,7 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Flags>> {
         if (bits(alive_m) == 0) return false;
         I kk = L::loadi(k), lv = L::loadi(level), bg = L::loadi(begin), vis = L::loadi(visits),
           sdown = L::loadi(shifts_down), sup = L::loadi(shifts_up), lps = L::loadi(leaps);
-        const I cnt = L::loadi(count);
+        const I cnt = L::loadi(count), run_points = L::loadi(B::run_points + o);
         F pend = L::load(pending);
         const I top = L::seti(int32_t(this->rs.top)), one = L::seti(1);
         const I bnd = projection_limit(o);
@@ -148,8 +148,8 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Flags>> {
                            L::seti(int32_t(this->rs.conventional[1].n[0])) *
                                (shift_right_arithmetic(c[1], 1) +
                                 L::seti(int32_t(this->rs.conventional[1].n[1])) * shift_right_arithmetic(c[2], 1));
-            const I t = L::gather(this->rs.leaf_levels, zero_outside(testing, leaf)) & L::seti(0xff);
-            c_empty = testing & (t > L::seti(0));
+            const I v = L::gather(this->rs.leaf_levels, zero_outside(testing, leaf)) & L::seti(0xff);
+            c_empty = testing & (v > L::seti(int32_t(kTransparent - 1)));
             if (this->rs.interval_of_bin) {
                 // Pre-integration's interval: the leaf's node, one more visit where the point is
                 // transparent (OctreeRuns::next), gathered for every testing lane so that it does
@@ -158,7 +158,9 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Flags>> {
                 empty_key = L::gather(tree.nodes, byte) & L::seti(0xffff);
                 vis = increment_where(c_empty, vis);
             }
-            const I to = select(testing, max(t, one), lv);
+            // Not transparent: the largest octant without a transparent leaf, whose points all
+            // join the run (one exit serves both below).
+            const I to = select(testing, v & L::seti(int32_t(kTransparent - 1)), lv);
             sdown = sdown + max(lv - to, L::seti(0));
             sup = sup + max(to - lv, L::seti(0));
             lv = to;
@@ -203,8 +205,8 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Flags>> {
         for (int a = 0; a < 3; ++a) first[a] = shift_left(shift_right_arithmetic(c[a], lv), lv);
         F leaf_reach, reach = L::set(-1.0f);
         if (highest) {
-            // One exit serves both: a lane whose point is not transparent is at the leaf (lv = 1),
-            // whose octant is its leaf, so its exit is the leaf's, bit for bit.
+            // One exit serves both: a lane whose point is not transparent is at the octant of
+            // visible leaves it adds (lv = 1: its leaf), the scalar traversal's exit bit for bit.
             const F exit = exact_reach_of(o, p, first, shift_left(one, lv));
             leaf_reach = exit;
             reach = select(c_empty, exit, reach);
@@ -261,16 +263,21 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Flags>> {
         }
         const M run_waits = found & !(bg < L::seti(0));    // the run ends here; leap after it
         const M leap_now = (found & (bg < L::seti(0))) | leaping;
-        const M descend = testing & !found & !forced & (lv > one);
-        const M leaf = testing & !found & !forced & !(lv > one);
+        // (HSO_RESUME_HIGHEST never descends: a point not transparent is in visible leaves.)
+        const M descend = highest ? (found & !found) : testing & !found & !forced & (lv > one);
+        const M leaf = testing & !found & !forced & !descend;
 
-        // Leaps (now, or the one that waited for its run) and visible leaves (every lattice
-        // point of the leaf joins the run): the lanes of each advance by one count of points.
+        // Leaps (now, or the one that waited for its run) and visible leaves or octants of them
+        // (every lattice point they hold joins the run): the lanes of each advance by one count
+        // of points.
         const M advance = leap_now | leaf;
         if (bits(advance)) {
             F t = select(leaping, pend, reach);
             t = select(leaf, leaf_reach, t);
-            const I n = leap_points<L>(t, L::set(1.0f / this->rs.step), kk, cnt);
+            bg = select(leaf & (bg < L::seti(0)), kk, bg);
+            // An octant above the leaves adds no more points than the run has room for.
+            const I stop_at = highest ? select(leaf & (lv > one), min(cnt, bg + run_points), cnt) : cnt;
+            const I n = leap_points<L>(t, L::set(1.0f / this->rs.step), kk, stop_at);
             lps = increment_where(leap_now, lps);
             if (this->rs.resume == HSO_RESUME_TOP) {
                 sup = add_where(advance, sup, top - lv);
@@ -281,7 +288,6 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Flags>> {
                 sup = increment_where(up, sup);
             }
             si = select(leaf, L::seti(-1), si);
-            bg = select(leaf & (bg < L::seti(0)), kk, bg);
             kk = add_where(advance, kk, n);
         }
         pend = select(leaping, L::set(-1.0f), select(run_waits, reach, pend));
@@ -296,7 +302,7 @@ struct OctreeLanes : LaneRays<L, OctreeLanes<L, Flags>> {
         }
         // A run is complete where an empty octant ends it (run_waits: those lanes did not move,
         // so their k is where it ends) or where it reached the lane's run_points.
-        const M full = (leaf | forced) & !(kk - bg < L::loadi(B::run_points + o));
+        const M full = (leaf | forced) & !(kk - bg < run_points);
 
         L::storei(k, kk);
         L::storei(level, lv);
