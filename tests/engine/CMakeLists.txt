@@ -38,6 +38,7 @@ add_executable(hso_internal_tests
   leaf_levels_test.cpp
   leap_margin_test.cpp
   octree_structure_test.cpp
+  ray_setup_test.cpp
   traversal_counting_test.cpp)
 target_include_directories(hso_internal_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/platform/include)
 target_link_libraries(hso_internal_tests PRIVATE hso_test_support doctest::doctest)

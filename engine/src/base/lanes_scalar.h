@@ -130,8 +130,14 @@ HSO_INLINE sd operator/(sd a, sd b) { return {a.v / b.v}; }
 HSO_INLINE sd sqrt(sd a) { return {__builtin_sqrt(a.v)}; }
 HSO_INLINE sd abs(sd a) { return {__builtin_fabs(a.v)}; }
 HSO_INLINE sd floor(sd a) { return {__builtin_floor(a.v)}; }
-// The nearest float, as a double (what a Ray field stored from the lane holds).
-HSO_INLINE sd round_to_float(sd a) { return {double(float(a.v))}; }
+// The nearest float, as a double (what a Ray field stored from the lane holds). Through a
+// volatile: GCC 12 at -O3 vectorised two of make_ray's three axes and dropped the conversions
+// there, so the scalar level bounded a few rays from their unrounded doubles (on aneurism at
+// 512x512 one ray made a node visit and a leap more than at the SIMD levels; ray_setup_test).
+HSO_INLINE sd round_to_float(sd a) {
+    volatile float f = float(a.v);
+    return {double(f)};
+}
 HSO_INLINE sd min(sd a, sd b) { return {a.v < b.v ? a.v : b.v}; }
 HSO_INLINE sd max(sd a, sd b) { return {a.v > b.v ? a.v : b.v}; }
 HSO_INLINE smd operator<(sd a, sd b) { return {a.v < b.v}; }
