@@ -83,13 +83,14 @@ hso_add_test_per_simd_level(oracle hso_oracle_tests LABELS threads)
 # with the child octant read beside the octant, the kernels without auto-vectorisation and the
 # batches without the all-transparent test (avx2 only 276,162); 419,963 with the shading
 # gradient's six samples from shared rows of voxels (avx512 145,000, avx2 137,513, scalar
-# 52,221, the rest 85,229). The AVX2 kernel is above its own line and the common part below its
-# own; only the sums are enforced, so every configuration still fits with the budgets
-# unchanged. Only Release
-# builds without sanitizers are comparable.
-set(hso_text_common 144340)    # measured 135,292: kernel_scalar.cpp.o 52,221, the rest 83,071 (137,466 at 411,013)
-set(hso_text_avx2 138020)      # measured kernel_avx2.cpp.o 140,902 (131,448 at 411,013)
-set(hso_text_avx512 149205)    # measured kernel_avx512.cpp.o 147,693 (142,099 at 411,013)
+# 52,221, the rest 85,229); 430,784 with the ray bounds in double lanes, pre-integration's own
+# leaf bytes, octants without a transparent leaf added in one step and orthographic tiles sharing
+# their direction (issue 25; avx512 147,854, avx2 141,521, scalar 53,046, the rest 88,363; avx2
+# only 282,898), when the AVX2 budget was raised from 138,020 to 142,900, its measured size plus
+# 1%. Only the sums are enforced. Only Release builds without sanitizers are comparable.
+set(hso_text_common 144340)    # measured 141,409: kernel_scalar.cpp.o 53,046, the rest 88,363 (137,466 at 411,013)
+set(hso_text_avx2 142900)      # measured kernel_avx2.cpp.o 141,521 (131,448 at 411,013)
+set(hso_text_avx512 149205)    # measured kernel_avx512.cpp.o 147,854 (142,099 at 411,013)
 set(hso_text_budget ${hso_text_common})
 foreach(level IN LISTS HSO_BUILT_SIMD_LEVELS)
   math(EXPR hso_text_budget "${hso_text_budget} + ${hso_text_${level}}")
