@@ -86,8 +86,9 @@ void mark_visible_slice(void *raw, uint32_t k, uint32_t) {
 }
 
 // Top down: an octant inside one without a transparent leaf takes its byte (the largest's). A
-// slice (z = k) of the level above, each such octant writing its children: most octants are not
-// such, so the children's level is mostly left alone.
+// slice (z = k) of the level above, each such octant writing its children (a child outside the
+// grid is its neighbour inside again, written twice): most octants are not such, so the
+// children's level is mostly left alone.
 struct InheritJob {
     const Layout *l;
     uint32_t level;           // the children's
@@ -98,18 +99,17 @@ struct InheritJob {
 void inherit_visible_slice(void *raw, uint32_t k, uint32_t) {
     const InheritJob &job = *static_cast<const InheritJob *>(raw);
     const LevelGrid &g = job.l->conventional[job.level + 1], &c = job.l->conventional[job.level];
-    const uint32_t pn0 = g.n[0], pn1 = g.n[1], cn0 = c.n[0], cn1 = c.n[1], cn2 = c.n[2];
-    for (uint32_t j = 0; j < pn1; ++j) {
+    const uint32_t z0 = 2 * k, z1 = z0 + 1 < c.n[2] ? z0 + 1 : z0, n0 = g.n[0], cn0 = c.n[0];
+    for (uint32_t j = 0; j < g.n[1]; ++j) {
         const uint8_t *in = job.parent + octant_linear(g.n, 0, j, k);
-        for (uint32_t i = 0; i < pn0; ++i) {
+        const uint32_t y0 = 2 * j, y1 = y0 + 1 < c.n[1] ? y0 + 1 : y0;
+        uint8_t *row[4] = {job.out + octant_linear(c.n, 0, y0, z0), job.out + octant_linear(c.n, 0, y1, z0),
+                           job.out + octant_linear(c.n, 0, y0, z1), job.out + octant_linear(c.n, 0, y1, z1)};
+        for (uint32_t i = 0; i < n0; ++i) {
             const uint8_t v = in[i];
             if (!all_visible(v)) continue;
-            for (uint32_t z = 2 * k; z < 2 * k + 2 && z < cn2; ++z)
-                for (uint32_t y = 2 * j; y < 2 * j + 2 && y < cn1; ++y) {
-                    uint8_t *row = job.out + octant_linear(c.n, 0, y, z);
-                    row[2 * i] = v;
-                    if (2 * i + 1 < cn0) row[2 * i + 1] = v;
-                }
+            const uint32_t x0 = 2 * i, x1 = x0 + 1 < cn0 ? x0 + 1 : x0;
+            for (uint8_t *r : row) r[x0] = r[x1] = v;
         }
     }
 }

@@ -68,6 +68,13 @@ HSO_INLINE bool skewed_octant(const int32_t c[3], uint32_t level, uint32_t index
     return true;
 }
 
+// The first cells of the C octant at `level` that holds cell c.
+struct OctantFirst {
+    int32_t cell[3];
+    HSO_INLINE OctantFirst(const int32_t c[3], uint32_t level)
+        : cell{(c[0] >> level) << level, (c[1] >> level) << level, (c[2] >> level) << level} {}
+};
+
 HSO_INLINE bool skewed_empty(const RenderSetup &rs, const uint32_t index[3], uint32_t level, int32_t bound,
                              WorkerCounters &counters, RangeNode *node) {
     const OctreeLevel &l = rs.skewed[level];
@@ -178,9 +185,8 @@ struct OctreeRuns {
                 else counters.shifts_up += to - level;
                 level = to;
                 if (transparent) {
-                    const int32_t first[3] = {(c[0] >> level) << level, (c[1] >> level) << level,
-                                              (c[2] >> level) << level};
-                    reach = reach_of(rs.conventional[level], p, c, first, level);
+                    const OctantFirst first(c, level);
+                    reach = reach_of(rs.conventional[level], p, c, first.cell, level);
                 }
             } else {
                 for (;;) {
@@ -191,9 +197,8 @@ struct OctreeRuns {
                                 ++level;
                                 ++counters.shifts_up;
                             }
-                        const int32_t first[3] = {(c[0] >> level) << level, (c[1] >> level) << level,
-                                                  (c[2] >> level) << level};
-                        reach = reach_of(rs.conventional[level], p, c, first, level);
+                        const OctantFirst first(c, level);
+                        reach = reach_of(rs.conventional[level], p, c, first.cell, level);
                     }
                     uint32_t h_index[3];
                     int32_t h_first[3];
@@ -235,8 +240,8 @@ struct OctreeRuns {
             // point it holds joins the run, without probing each. (Stopping short of its far face
             // is harmless: the next point is probed.) An octant above the leaves adds no more
             // than the run has room for.
-            const int32_t first[3] = {(c[0] >> level) << level, (c[1] >> level) << level, (c[2] >> level) << level};
-            const float exit = octant_reach<true>(rs, lr, rs.conventional[level], p, c, first, level);
+            const OctantFirst first(c, level);
+            const float exit = octant_reach<true>(rs, lr, rs.conventional[level], p, c, first.cell, level);
             skipped_interval = -1;
             if (begin < 0) begin = k;
             const int64_t stop_at = level > 1 && begin + run_points < ray.end ? begin + run_points : ray.end;
