@@ -43,7 +43,9 @@ struct Config {
     double step;
     bool preintegrate;
 };
-constexpr Config kExtraConfigs[] = {{4, false}, {4, true}, {2, true}, {1, true}, {0.5, true}};
+// Plain step 8 brackets a crossing past step 4 (hydrogen's translucent scene is as good as VTK
+// at step 4 by a factor of two).
+constexpr Config kExtraConfigs[] = {{4, false}, {8, false}, {4, true}, {2, true}, {1, true}, {0.5, true}};
 
 std::string config_text(const Config &c) {
     return (c.preintegrate ? "pre-integrated, step " : "step ") + step_text(c.step);
@@ -309,7 +311,7 @@ void run_vtk(const BenchOptions &o, DatasetCache &data, Report &report, Findings
     sec.paragraphs.push_back(
         "Headline: per scene, VTK fixed-point's RMSE at step 1 (its default sample distance) against its own "
         "converged image; hso's fastest measured configuration whose RMSE against hso's converged image is at "
-        "most that, among the plain steps above, plain step 4 and pre-integration at steps 4, 2, 1 and 0.5 "
+        "most that, among the plain steps above, plain steps 4 and 8 and pre-integration at steps 4, 2, 1 and 0.5 "
         "(each measured in the same rounds), and the coarsest plain step between the measured ones that is "
         "as good (bisected in log(step) as the VolPack headline finds its step, then timed in as many rounds "
         "and frames, after the rounds; 'bisected' in the tables); named per row; the ratios of VTK's time at "
