@@ -196,11 +196,22 @@ HSO_INLINE void brick_rays(const RaySpace &space, const typename DL::M moving[3]
     *points = k_hi - k_lo;
 }
 
-// The rays through the centres of pixels (x0 + i, y), i = 0 .. n - 1 (n <= DL::W), into out[i]
+// W rays as set_up_rays leaves them, in double lanes, before store_rays writes them as Rays: a
+// row's set-up runs all its groups of W rays first and stores them after, so that the long
+// chains of divisions of consecutive groups overlap instead of waiting behind each group's
+// scalar stores.
+template <int W>
+struct RayLanes {
+    alignas(64) double view[3][W], dir[3][W], entry[3][W], count[W], first[W], end[W];
+    uint32_t hits;   // bit i: ray i meets the box
+    bool none;       // no ray meets it: only view is set
+};
+
+// The rays through the centres of pixels (x0 + i, y), i = 0 .. n - 1 (n <= DL::W), into out
 // (make_ray: camera.h), bounded by `bounds` unless it is nullptr. A ray that misses gets count 0.
 template <class DL>
-HSO_INLINE void make_rays(const CameraFrame &cam, const RaySpace &space, uint32_t x0, uint32_t n, uint32_t y,
-                          double step, bool jitter, const RayBounds *bounds, Ray *out) {
+HSO_INLINE void set_up_rays(const CameraFrame &cam, const RaySpace &space, uint32_t x0, uint32_t n, uint32_t y,
+                            double step, bool jitter, const RayBounds *bounds, RayLanes<DL::W> &out) {
     using D = typename DL::D;
     using M = typename DL::M;
     constexpr int W = DL::W;
@@ -221,9 +232,8 @@ HSO_INLINE void make_rays(const CameraFrame &cam, const RaySpace &space, uint32_
     D t0 = DL::set(0.0), t1 = DL::set(__builtin_inf());
     D o[3], d[3];
     M moving[3];
-    alignas(64) double view[3][W];
     for (int a = 0; a < 3; ++a) {
-        DL::store(view[a], dir[a] / len);
+        DL::store(out.view[a], dir[a] / len);
         // x / 1 is x, bit for bit: most volumes have unit spacing, and a division is what this
         // set-up waits on.
         const bool unit = space.spacing[a] == 1.0;
@@ -247,15 +257,9 @@ HSO_INLINE void make_rays(const CameraFrame &cam, const RaySpace &space, uint32_
         t0 = t0 + DL::load(offset);
     }
     M hit = t0 <= t1;
-    if (bits(hit) == 0) {  // all of them miss the box (a row's ends): nothing more to set up
-        for (uint32_t i = 0; i < n; ++i) {
-            Ray &r = out[i];
-            for (int a = 0; a < 3; ++a) r.view[a] = float(view[a][i]);
-            r.count = r.first = r.end = 0;
-            r.pixel = y * cam.width + x0 + i;
-        }
-        return;
-    }
+    out.none = bits(hit) == 0;
+    out.hits = 0;
+    if (out.none) return;  // all of them miss the box (a row's ends): nothing more to set up
     D e[3];
     for (int a = 0; a < 3; ++a) {
         // Clamp the entry into the box: rounding must not put lattice point 0 outside it.
@@ -287,28 +291,44 @@ HSO_INLINE void make_rays(const CameraFrame &cam, const RaySpace &space, uint32_
         }
         bound_rays<DL>(*bounds, x0, n, y, step, fe, fd, points, &first, &end);
     }
-    alignas(64) double dd[3][W], ee[3][W], count[W], firsts[W], ends[W];
     for (int a = 0; a < 3; ++a) {
-        DL::store(dd[a], d[a]);
-        DL::store(ee[a], e[a]);
+        DL::store(out.dir[a], d[a]);
+        DL::store(out.entry[a], e[a]);
     }
-    DL::store(count, points);
-    DL::store(firsts, first);
-    DL::store(ends, end);
-    const uint32_t hits = bits(hit);
+    DL::store(out.count, points);
+    DL::store(out.first, first);
+    DL::store(out.end, end);
+    out.hits = bits(hit);
+}
+
+// Rays 0 .. n - 1 of `in`, the pixels (x0 + i, y) of an image `width` pixels wide, into out[i].
+template <int W>
+HSO_INLINE void store_rays(const RayLanes<W> &in, uint32_t x0, uint32_t n, uint32_t y, uint32_t width, Ray *out) {
     for (uint32_t i = 0; i < n; ++i) {
         Ray &r = out[i];
-        for (int a = 0; a < 3; ++a) {
-            r.view[a] = float(view[a][i]);
-            r.dir[a] = float(dd[a][i]);
-            r.entry[a] = float(ee[a][i]);
+        for (int a = 0; a < 3; ++a) r.view[a] = float(in.view[a][i]);
+        r.pixel = y * width + x0 + i;
+        if (in.none) {
+            r.count = r.first = r.end = 0;
+            continue;
         }
-        const bool in = (hits >> i) & 1;
-        r.count = in ? int64_t(count[i]) : 0;
-        r.first = in ? int64_t(firsts[i]) : 0;
-        r.end = in ? int64_t(ends[i]) : 0;
-        r.pixel = y * cam.width + x0 + i;
+        for (int a = 0; a < 3; ++a) {
+            r.dir[a] = float(in.dir[a][i]);
+            r.entry[a] = float(in.entry[a][i]);
+        }
+        const bool hit = (in.hits >> i) & 1;
+        r.count = hit ? int64_t(in.count[i]) : 0;
+        r.first = hit ? int64_t(in.first[i]) : 0;
+        r.end = hit ? int64_t(in.end[i]) : 0;
     }
+}
+
+template <class DL>
+HSO_INLINE void make_rays(const CameraFrame &cam, const RaySpace &space, uint32_t x0, uint32_t n, uint32_t y,
+                          double step, bool jitter, const RayBounds *bounds, Ray *out) {
+    RayLanes<DL::W> lanes;
+    set_up_rays<DL>(cam, space, x0, n, y, step, jitter, bounds, lanes);
+    store_rays(lanes, x0, n, y, cam.width, out);
 }
 
 }  // namespace hso

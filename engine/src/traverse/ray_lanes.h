@@ -17,11 +17,14 @@ template <class L>
 void row_rays(const PreparedRender &pr, uint32_t x0, uint32_t n, uint32_t y, Ray *out) {
     const RayBounds *bounds = pr.bounds.active ? &pr.bounds : nullptr;
     if constexpr (L::W > 1) {
+        // Every group's set-up, then every group's stores (RayLanes).
         using DL = typename L::DLanes;
-        for (uint32_t i = 0; i < n; i += DL::W) {
-            const uint32_t m = n - i < uint32_t(DL::W) ? n - i : uint32_t(DL::W);
-            make_rays<DL>(pr.camera, pr.space, x0 + i, m, y, pr.setup.step, pr.options.jitter, bounds, out + i);
-        }
+        constexpr uint32_t w = uint32_t(DL::W);
+        RayLanes<DL::W> lanes[kTileSize / w];
+        for (uint32_t i = 0; i < n; i += w)
+            set_up_rays<DL>(pr.camera, pr.space, x0 + i, n - i < w ? n - i : w, y, pr.setup.step, pr.options.jitter,
+                            bounds, lanes[i / w]);
+        for (uint32_t i = 0; i < n; i += w) store_rays(lanes[i / w], x0 + i, n - i < w ? n - i : w, y, pr.camera.width, out + i);
         return;
     }
     for (uint32_t i = 0; i < n; ++i) make_ray(pr.camera, pr.space, x0 + i, y, pr.setup.step, pr.options.jitter, bounds, out + i);
