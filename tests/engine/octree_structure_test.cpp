@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "arena/engine.h"
 #include "base/octree_index.h"
@@ -105,6 +106,33 @@ TEST_CASE("quantised 16-bit ranges round the min down and the max up") {
     CHECK(q.edge(4) > 1001.0);            // ...and ends above it
     CHECK(q.bin(65535) == 255);
     CHECK(q.bin(0) == 0);
+}
+
+TEST_CASE("the builders' bins without a division equal Quantizer::bin over whole value ranges") {
+    // Every span up to 1024 and then some hundreds up to 65536 (the largest an integer volume
+    // has), each with every value it covers and a few bases, negative ones included (int16).
+    std::vector<uint32_t> spans;
+    for (uint32_t s = 1; s <= 1024; ++s) spans.push_back(s);
+    uint32_t x = 12345;
+    for (int i = 0; i < 300; ++i) {
+        x = x * 1103515245u + 12345u;
+        spans.push_back(1 + (x >> 8) % 65536);
+    }
+    for (uint32_t s : {4095u, 4096u, 4097u, 32767u, 32768u, 65535u, 65536u}) spans.push_back(s);
+    uint64_t checked = 0, wrong = 0;
+    for (uint32_t span : spans)
+        for (int32_t base : {0, -32768, 1000}) {
+            const hso::Quantizer q{base, span};
+            const hso::BinDivider bin(q);
+            for (uint32_t d = 0; d < span; ++d) {
+                const int32_t v = base + int32_t(d);
+                wrong += bin(v) != q.bin(v);
+                ++checked;
+            }
+        }
+    CAPTURE(checked);
+    CHECK(wrong == 0);
+    CHECK(checked > 30000000u);
 }
 
 TEST_CASE("H has as many octants per level as C; the paper's 12.5% for power-of-two dims") {

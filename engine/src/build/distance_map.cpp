@@ -77,6 +77,7 @@ void pass_x(void *raw, uint32_t z, uint32_t worker) {
     const TransparencyBits empty{
         e->at<const uint64_t>(e->dm_building_segments ? e->layout.seg_dm_bits : e->layout.tf_range_bits)};
     const Quantizer qz = e->quantizer;
+    const BinDivider bin(qz);
     const EdtBuffers b = e->edt_buffers(worker);
     uint16_t *out = e->at<uint16_t>(e->layout.dm_scratch) + size_t(z) * nx * ny;
     for (int32_t y = 0; y < ny; ++y) {
@@ -110,7 +111,7 @@ void pass_x(void *raw, uint32_t z, uint32_t worker) {
                 }
                 prev_lo = lo;
                 prev_hi = hi;
-                b.f[x] = empty.empty(RangeNode{qz.bin(cell_lo), qz.bin(cell_hi)}) ? kFar : 0;
+                b.f[x] = empty.empty(RangeNode{bin(cell_lo), bin(cell_hi)}) ? kFar : 0;
             }
         }
         row_distances(b, nx, out + size_t(y) * nx);

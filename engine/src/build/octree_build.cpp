@@ -1,6 +1,8 @@
 // Builders for the value range, C and the distance templates (see octree_build.h).
 #include "build/octree_build.h"
 
+#include <type_traits>
+
 #include "arena/job_system.h"
 #include "base/octree_index.h"
 #include "base/volume.h"
@@ -42,15 +44,12 @@ void scan_slice_float(void *raw, uint32_t z, uint32_t worker) {
     s->float_max = r.hi;
 }
 
-// Leaf octant (i, j, k) covers cells [2i, 2i + 2) and so voxels 2i .. 2i + 2 (clamped). One
-// item is a row of leaves (j, k): take each voxel column's range over the row's (up to) 3 x 3
-// voxel rows first, then each leaf's range over 3 columns.
+// Leaf octant (i, j, k) covers cells [2i, 2i + 2) and so voxels 2i .. 2i + 2 (clamped). A row
+// of leaves (j, k): each voxel column's range over the row's (up to) 3 x 3 voxel rows first,
+// then each leaf's range over 3 columns.
 template <class T>
-void build_leaf_row(void *raw, uint32_t item, uint32_t worker) {
-    Engine *e = static_cast<Engine *>(raw);
-    const VolumeView v(e->config.volume);
+void build_leaf_row(Engine *e, const VolumeView &v, uint32_t j, uint32_t k, uint32_t worker) {
     const LevelGrid &g = e->layout.conventional[1];
-    const uint32_t j = item % g.n[1], k = item / g.n[1];
     const int32_t nx = v.dim[0];
     // Rows of T, not int32: SSE2 has byte and signed-16-bit min/max, so this vectorises.
     T *lo = reinterpret_cast<T *>(e->build_rows(worker)), *hi = lo + nx;
@@ -67,25 +66,46 @@ void build_leaf_row(void *raw, uint32_t item, uint32_t worker) {
             }
         }
     RangeNode *out = e->conventional(1) + octant_linear(g.n, 0, j, k);
-    const Quantizer q = e->quantizer;
-    for (uint32_t i = 0; i < g.n[0]; ++i) {
+    uint32_t i = 0;
+    if constexpr (std::is_same_v<T, uint8_t>) {
+        // uint8's bins are its values (Quantizer{0, 256}): the leaves whose three columns all lie
+        // in the row, in a loop the compiler vectorises; the last one or two below.
+        const uint32_t inside = nx >= 3 ? uint32_t(nx - 1) / 2 : 0;
+        uint8_t *node = reinterpret_cast<uint8_t *>(out);
+        for (; i < inside; ++i) {
+            const uint8_t a = lo[2 * i], b = lo[2 * i + 1], c = lo[2 * i + 2];
+            const uint8_t p = hi[2 * i], q = hi[2 * i + 1], r = hi[2 * i + 2];
+            const uint8_t ab = a < b ? a : b, pq = p > q ? p : q;
+            node[2 * i] = ab < c ? ab : c;
+            node[2 * i + 1] = pq > r ? pq : r;
+        }
+    }
+    const BinDivider bin(e->quantizer);
+    for (; i < g.n[0]; ++i) {
         const int32_t x0 = int32_t(2 * i), x1 = x0 + 2 < nx ? x0 + 2 : nx - 1;
         int32_t l = int32_t(lo[x0]), h = int32_t(hi[x0]);
         for (int32_t x = x0 + 1; x <= x1; ++x) {
             l = int32_t(lo[x]) < l ? int32_t(lo[x]) : l;
             h = int32_t(hi[x]) > h ? int32_t(hi[x]) : h;
         }
-        out[i] = RangeNode{q.bin(l), q.bin(h)};
+        out[i] = RangeNode{bin(l), bin(h)};
     }
+}
+
+// One item is a slice of leaves (k): whole slices, because a row is a few hundred nanoseconds
+// of work, about what handing out an item costs two workers (the atomic counter's cache line
+// moves between them).
+template <class T>
+void build_leaf_slice(void *raw, uint32_t k, uint32_t worker) {
+    Engine *e = static_cast<Engine *>(raw);
+    const VolumeView v(e->config.volume);
+    for (uint32_t j = 0; j < e->layout.conventional[1].n[1]; ++j) build_leaf_row<T>(e, v, j, k, worker);
 }
 
 // The same for float32 voxels, one leaf at a time over its (up to) 3 x 3 x 3 voxels: the column
 // trick above compares with <, which a NaN would silently fool. float_range.h has the rule.
-void build_leaf_row_float(void *raw, uint32_t item, uint32_t) {
-    Engine *e = static_cast<Engine *>(raw);
-    const VolumeView v(e->config.volume);
+void build_leaf_row_float(const Engine *e, const VolumeView &v, uint32_t j, uint32_t k) {
     const LevelGrid &g = e->layout.conventional[1];
-    const uint32_t j = item % g.n[1], k = item / g.n[1];
     const int32_t y0 = int32_t(2 * j), y1 = y0 + 2 < v.dim[1] ? y0 + 2 : v.dim[1] - 1;
     const int32_t z0 = int32_t(2 * k), z1 = z0 + 2 < v.dim[2] ? z0 + 2 : v.dim[2] - 1;
     RangeNode *out = e->conventional(1) + octant_linear(g.n, 0, j, k);
@@ -100,6 +120,12 @@ void build_leaf_row_float(void *raw, uint32_t item, uint32_t) {
             }
         out[i] = float_node(q, r);
     }
+}
+
+void build_leaf_slice_float(void *raw, uint32_t k, uint32_t) {
+    const Engine *e = static_cast<const Engine *>(raw);
+    const VolumeView v(e->config.volume);
+    for (uint32_t j = 0; j < e->layout.conventional[1].n[1]; ++j) build_leaf_row_float(e, v, j, k);
 }
 
 // Runs the job instantiated for the engine's voxel type.
@@ -123,11 +149,39 @@ struct MergeJob {
     uint32_t shift;
 };
 
+// Parents (i, j, k) all of whose eight children exist, i from 0 to `count`: the four child rows'
+// nodes (x = 2 i + shift and the next) in one branch-free loop.
+void merge_full_row(const uint8_t *const rows[4], uint32_t shift, uint32_t count, uint8_t *out) {
+    for (uint32_t i = 0; i < count; ++i) {
+        const uint32_t x = 2 * (2 * i + shift);  // the first child's byte
+        uint8_t lo = rows[0][x], hi = rows[0][x + 1];
+        for (int r = 0; r < 4; ++r)
+            for (uint32_t a = 0; a < 4; a += 2) {
+                lo = rows[r][x + a] < lo ? rows[r][x + a] : lo;
+                hi = rows[r][x + a + 1] > hi ? rows[r][x + a + 1] : hi;
+            }
+        out[2 * i] = lo;
+        out[2 * i + 1] = hi;
+    }
+}
+
 void merge_slab(void *raw, uint32_t k, uint32_t) {
     const MergeJob &m = *static_cast<const MergeJob *>(raw);
     const uint32_t *fn = m.from_grid->n, *tn = m.to_grid->n;
-    for (uint32_t j = 0; j < tn[1]; ++j)
-        for (uint32_t i = 0; i < tn[0]; ++i) {
+    // Parents whose children all exist along x: 2 i + 1 + shift < fn[0].
+    const uint32_t full_x = fn[0] > 1 + m.shift ? (fn[0] - 1 - m.shift + 1) / 2 : 0;
+    const bool full_z = 2 * k + 1 + m.shift < fn[2];
+    for (uint32_t j = 0; j < tn[1]; ++j) {
+        uint32_t first = 0;
+        if (full_z && 2 * j + 1 + m.shift < fn[1]) {
+            const uint32_t y = 2 * j + m.shift, z = 2 * k + m.shift;
+            const uint8_t *rows[4];
+            for (uint32_t r = 0; r < 4; ++r)
+                rows[r] = reinterpret_cast<const uint8_t *>(m.from + octant_linear(fn, 0, y + (r & 1), z + (r >> 1)));
+            first = full_x < tn[0] ? full_x : tn[0];
+            merge_full_row(rows, m.shift, first, reinterpret_cast<uint8_t *>(m.to + octant_linear(tn, 0, j, k)));
+        }
+        for (uint32_t i = first; i < tn[0]; ++i) {
             uint8_t lo = 255, hi = 0;
             for (uint32_t c = 0; c < 2; ++c) {
                 const uint32_t z = 2 * k + c + m.shift;
@@ -146,6 +200,7 @@ void merge_slab(void *raw, uint32_t k, uint32_t) {
             }
             m.to[octant_linear(tn, i, j, k)] = RangeNode{lo, hi};
         }
+    }
 }
 
 void merge_level(Engine *e, const RangeNode *from, const LevelGrid &from_grid, RangeNode *to,
@@ -199,8 +254,8 @@ void scan_value_range(Engine *e) {
 
 void build_conventional_octree(Engine *e) {
     const LevelGrid &leaves = e->layout.conventional[1];
-    run_typed(e, build_leaf_row<uint8_t>, build_leaf_row<uint16_t>, build_leaf_row<int16_t>, build_leaf_row_float,
-              leaves.n[1] * leaves.n[2]);
+    run_typed(e, build_leaf_slice<uint8_t>, build_leaf_slice<uint16_t>, build_leaf_slice<int16_t>,
+              build_leaf_slice_float, leaves.n[2]);
     for (uint32_t level = 2; level <= e->layout.levels; ++level)
         merge_level(e, e->conventional(level - 1), e->layout.conventional[level - 1],
                     e->conventional(level), e->layout.conventional[level], 0);

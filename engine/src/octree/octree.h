@@ -31,7 +31,7 @@ static_assert(sizeof(RangeNode) == 2 && alignof(RangeNode) == 1, "RangeNode must
 // bins a node of float voxels holds.
 struct Quantizer {
     int32_t base = 0;
-    uint32_t span = 256;  // >= 1
+    uint32_t span = 256;  // >= 1, at most 65536
     bool is_float = false;
     double fbase = 0.0, fspan = 1.0, fscale = 254.0;  // fscale = 254 / fspan
     uint8_t bin(int32_t v) const { return uint8_t((uint32_t(v - base) * 256u) / span); }
@@ -62,6 +62,21 @@ struct Quantizer {
     double magnitude() const {
         const double lo = std::fabs(is_float ? edge(1) : edge(0)), hi = std::fabs(is_float ? edge(255) : edge(256));
         return lo > hi ? lo : hi;
+    }
+};
+
+// Quantizer::bin() for integer voxels without its integer division, which the builders pay per
+// leaf and per cell: n = (v - base) * 256 < 2^24 and span <= 2^16, so n / span lies within 2^-43
+// of n * (1 / span) in double, and is an integer or at least 1 / span >= 2^-16 from one; adding
+// 2^-30 before truncating lifts an exact quotient that the product left just below it, and moves
+// no other past an integer. The same bins, bit for bit (octree_structure_test checks it against
+// bin() over whole value ranges).
+struct BinDivider {
+    int32_t base;
+    double inv_span;
+    explicit BinDivider(const Quantizer &q) : base(q.base), inv_span(1.0 / double(q.span)) {}
+    uint8_t operator()(int32_t v) const {
+        return uint8_t(uint32_t(double(uint32_t(v - base) * 256u) * inv_span + 0x1p-30));
     }
 };
 
