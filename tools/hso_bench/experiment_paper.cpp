@@ -27,21 +27,25 @@ double time_of(const std::vector<Method> &methods, const std::vector<Measurement
 }
 
 struct BuildTimes {
-    double octree_ms, skewed_ms;
+    double octree_ms, skewed_ms;               // medians of the re-creations
+    double first_octree_ms, first_skewed_ms;   // the engine's creation on a fresh block
 };
 
-// Median C and H build times over `repeats` engine creations (the first is the engine the
-// scenes render with; the others are created only to be timed).
-BuildTimes time_builds(const hso_tools::VolumeFile &v, const hso_engine_info &first, uint32_t workers, uint32_t repeats,
-                       hso_simd simd) {
-    std::vector<double> c{double(first.octree_build_ns) * 1e-6}, h{double(first.half_skewed_build_ns) * 1e-6};
-    for (uint32_t i = 1; i < repeats; ++i) {
-        hso_tools::EngineSession s(v, workers, 0, false, simd);
-        const hso_engine_info info = s.info();
+// C and H build times: the engine's own creation (on a block no engine had touched: its builds
+// pay the block's first-touch page faults), then the median of `repeats` re-creations in the
+// same block (engine.recreate()), which the distance map's rebuilds are compared with: they
+// too run on memory an earlier build touched. Call before setting a transfer function.
+BuildTimes time_builds(hso_tools::EngineSession &engine, uint32_t repeats) {
+    const hso_engine_info first = engine.info();
+    std::vector<double> c, h;
+    for (uint32_t i = 0; i < repeats; ++i) {
+        engine.recreate();
+        const hso_engine_info info = engine.info();
         c.push_back(double(info.octree_build_ns) * 1e-6);
         h.push_back(double(info.half_skewed_build_ns) * 1e-6);
     }
-    return BuildTimes{median_of(c), median_of(h)};
+    return BuildTimes{median_of(c), median_of(h), double(first.octree_build_ns) * 1e-6,
+                      double(first.half_skewed_build_ns) * 1e-6};
 }
 
 std::string dims_text(const hso_tools::VolumeFile &v) {
@@ -64,7 +68,8 @@ void run_paper_experiment(const BenchOptions &o, DatasetCache &data, Report &rep
         "by the oracle (the renderer taking only the samples that contribute, with no traversal).");
     Table structures{"structures", {"dataset", "dims", "C nodes", "H nodes", "H / C nodes", "C bytes", "H bytes",
                                     "H / C bytes", "template bytes",
-                                    "DM bytes", "C build ms", "H build ms", "engine bytes (no DM)", "engine bytes (DM)"}};
+                                    "DM bytes", "C build ms", "H build ms", "first C + H build ms", "engine bytes (no DM)",
+                                    "engine bytes (DM)"}};
     Table updates{"transfer_function_updates", {"dataset", "tf", "tables ms", "DM rebuild ms", "DM / (C+H build)", "DM / H build"}};
     Table renders{"renders", {"dataset", "tf", "projection", "method", "median ms", "min ms", "samples/ray",
                               "node visits/ray", "level shifts/ray", "leaps/ray", "structure bytes", "time / oracle",
@@ -79,8 +84,8 @@ void run_paper_experiment(const BenchOptions &o, DatasetCache &data, Report &rep
         std::fprintf(stderr, "paper: %s\n", name.c_str());
         hso_tools::EngineSession engine(v, o.workers, 0, true, o.simd);
         const hso_memory_requirements &req = engine.requirements();
+        const BuildTimes builds = time_builds(engine, o.build_repeats);
         const hso_engine_info info = engine.info();
-        const BuildTimes builds = time_builds(v, info, o.workers, o.build_repeats, o.simd);
         hso_memory_requirements plain{};
         {
             hso_engine_desc d{};
@@ -99,7 +104,8 @@ void run_paper_experiment(const BenchOptions &o, DatasetCache &data, Report &rep
                         count_cell(info.half_skewed_nodes), percent_cell(h_over_c_nodes), count_cell(req.octree_bytes),
                         count_cell(req.half_skewed_bytes),
                         percent_cell(h_over_c), count_cell(req.template_bytes), count_cell(req.distance_map_bytes),
-                        number_cell(builds.octree_ms, 2), number_cell(builds.skewed_ms, 2), count_cell(plain.size),
+                        number_cell(builds.octree_ms, 2), number_cell(builds.skewed_ms, 2),
+                        number_cell(builds.first_octree_ms + builds.first_skewed_ms, 2), count_cell(plain.size),
                         count_cell(req.size)});
 
         for (const std::string &kind : o.tfs) {
@@ -205,9 +211,11 @@ void run_paper_experiment(const BenchOptions &o, DatasetCache &data, Report &rep
     sec.paragraphs.push_back(
         "Speed ratios are time of the other method / time of half-skewed (above 1: half-skewed is faster), as "
         "geometric means over scenes; the paper's datasets are engine, bonsai, aneurism, teapot and cthead. "
-        "Build times are medians of " + std::to_string(o.build_repeats) + " engine creations (the C build "
-        "includes the value-range scan); distance-map rebuilds are medians of " + std::to_string(o.tf_repeats) +
-        " transfer-function updates.");
+        "Build times (the C build includes the value-range scan) are medians of " +
+        std::to_string(o.build_repeats) + " re-creations of the engine in its own block, so that, like the "
+        "distance-map rebuilds (medians of " + std::to_string(o.tf_repeats) + " transfer-function updates), they "
+        "run on memory an earlier build touched; *first C + H build ms* is the engine's first creation on a "
+        "fresh block, whose builds also pay the block's first-touch page faults.");
     sec.tables = {paper, ratios, structures, updates, renders};
     report.sections.push_back(sec);
 }

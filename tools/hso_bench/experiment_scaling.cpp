@@ -23,8 +23,8 @@ void run_scaling(const BenchOptions &o, DatasetCache &data, Report &report, Find
     sec.paragraphs.push_back(
         "The translucent transfer function, perspective, step " + general_cell(o.step).text + ", " +
         std::to_string(o.size) + "x" + std::to_string(o.size) + ". Both engines render round-robin (median of " +
-        std::to_string(o.frames) + " frames); builds are single measurements at engine creation, the "
-        "distance-map rebuild the median of " + std::to_string(o.tf_repeats) + " transfer-function updates. "
+        std::to_string(o.frames) + " frames); builds are single measurements at an engine's re-creation in "
+        "its own block (its memory already touched, as the distance map's), the distance-map rebuild the median of " + std::to_string(o.tf_repeats) + " transfer-function updates. "
         "`identical` compares the two engines' images bit for bit. " +
         pinning_text(speeds, cpu, "The one-worker engine's renders") + " The builds and the rebuilds are not pinned.");
     Table renders{"scaling_render", {"dataset", "method", "1 worker ms", many + " ms", "speedup", "identical"}};
@@ -37,6 +37,10 @@ void run_scaling(const BenchOptions &o, DatasetCache &data, Report &report, Find
         const BenchDataset &bd = *find_bench_dataset(name);
         const hso_tools::VolumeFile &v = data.get(name);
         hso_tools::EngineSession one(v, 1, 0, true, o.simd), two(v, o.workers, 0, true, o.simd);
+        // The builds timed again in the same blocks (EngineSession::recreate): no first-touch page
+        // faults, which serialise on the kernel and would cap the builds' scaling.
+        one.recreate();
+        two.recreate();
         const hso_tools::TransferTable tf = load_table(transfer_function_path(o.tf_dir, bd, "translucent"));
         const hso_transfer_function_desc tfd = tf.desc();
         std::vector<double> dm1, dm2;

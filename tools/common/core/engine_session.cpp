@@ -55,17 +55,23 @@ uint64_t engine_bytes(const VolumeFile &volume, uint32_t workers, uint32_t level
 
 EngineSession::EngineSession(const VolumeFile &volume, uint32_t workers, uint32_t levels,
                              bool distance_map, hso_simd simd, bool preintegration, const VoxelBox *owned) {
-    hso_engine_desc desc = engine_desc(volume, workers, levels, distance_map, simd, preintegration, owned);
-    check(hso_engine_memory_requirements(&desc, &requirements_), "engine memory query");
+    desc_ = engine_desc(volume, workers, levels, distance_map, simd, preintegration, owned);
+    check(hso_engine_memory_requirements(&desc_, &requirements_), "engine memory query");
     const size_t size = (requirements_.size + requirements_.alignment - 1) & ~(requirements_.alignment - 1);
     memory_ = std::aligned_alloc(requirements_.alignment, size);
     if (!memory_) throw ToolError("cannot allocate " + std::to_string(size) + " bytes for the engine");
-    const hso_status s = hso_engine_create(&desc, memory_, requirements_.size, &engine_);
+    const hso_status s = hso_engine_create(&desc_, memory_, requirements_.size, &engine_);
     if (s != HSO_OK) {
         std::free(memory_);
         memory_ = nullptr;
         check(s, "engine creation");
     }
+}
+
+void EngineSession::recreate() {
+    hso_engine_destroy(engine_);
+    engine_ = nullptr;
+    check(hso_engine_create(&desc_, memory_, requirements_.size, &engine_), "engine creation");
 }
 
 EngineSession::~EngineSession() {

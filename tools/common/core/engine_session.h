@@ -26,8 +26,13 @@ class EngineSession {
     hso_engine *get() const { return engine_; }
     const hso_memory_requirements &requirements() const { return requirements_; }
     hso_engine_info info() const;
+    // Destroys the engine and creates it again in the same block, with the same description (no
+    // transfer function: set it again). The new engine's builds run on memory the first one has
+    // touched, so they pay no first-touch page faults: what a build costs the next time.
+    void recreate();
 
    private:
+    hso_engine_desc desc_{};
     void *memory_ = nullptr;
     hso_engine *engine_ = nullptr;
     hso_memory_requirements requirements_{};
