@@ -87,8 +87,10 @@ hso_add_test_per_simd_level(oracle hso_oracle_tests LABELS threads)
 # leaf bytes, octants without a transparent leaf added in one step and orthographic tiles sharing
 # their direction (issue 25; avx512 147,854, avx2 141,521, scalar 53,046, the rest 88,363; avx2
 # only 282,898), when the AVX2 budget was raised from 138,020 to 142,900, its measured size plus
-# 1%. Only the sums are enforced. Only Release builds without sanitizers are comparable.
-set(hso_text_common 144340)    # measured 141,409: kernel_scalar.cpp.o 53,046, the rest 88,363 (137,466 at 411,013)
+# 1%. 433,700 with the C build's vectorised and branch-free loops (2.4x faster; the rest 88,363
+# -> 91,267), when the common budget was raised from 144,340 to 146,000, its measured size plus
+# 1.2%. Only the sums are enforced. Only Release builds without sanitizers are comparable.
+set(hso_text_common 146000)    # measured 144,313: kernel_scalar.cpp.o 53,046, the rest 91,267 (137,466 at 411,013)
 set(hso_text_avx2 142900)      # measured kernel_avx2.cpp.o 141,521 (131,448 at 411,013)
 set(hso_text_avx512 149205)    # measured kernel_avx512.cpp.o 147,854 (142,099 at 411,013)
 set(hso_text_budget ${hso_text_common})
