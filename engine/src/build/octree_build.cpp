@@ -168,8 +168,8 @@ void merge_full_row(const uint8_t *const rows[4], uint32_t shift, uint32_t count
 void merge_slab(void *raw, uint32_t k, uint32_t) {
     const MergeJob &m = *static_cast<const MergeJob *>(raw);
     const uint32_t *fn = m.from_grid->n, *tn = m.to_grid->n;
-    // Parents whose children all exist along x: 2 i + 1 + shift < fn[0].
-    const uint32_t full_x = fn[0] > 1 + m.shift ? (fn[0] - 1 - m.shift + 1) / 2 : 0;
+    // Parents whose children all exist along x (2 i + 1 + shift < fn[0]).
+    const uint32_t full_x = fn[0] > m.shift ? (fn[0] - m.shift) / 2 : 0;
     const bool full_z = 2 * k + 1 + m.shift < fn[2];
     for (uint32_t j = 0; j < tn[1]; ++j) {
         uint32_t first = 0;
