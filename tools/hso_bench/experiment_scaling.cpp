@@ -23,8 +23,9 @@ void run_scaling(const BenchOptions &o, DatasetCache &data, Report &report, Find
     sec.paragraphs.push_back(
         "The translucent transfer function, perspective, step " + general_cell(o.step).text + ", " +
         std::to_string(o.size) + "x" + std::to_string(o.size) + ". Both engines render round-robin (median of " +
-        std::to_string(o.frames) + " frames); builds are single measurements at an engine's re-creation in "
-        "its own block (its memory already touched, as the distance map's), the distance-map rebuild the median of " + std::to_string(o.tf_repeats) + " transfer-function updates. "
+        std::to_string(o.frames) + " frames); builds are single measurements at an engine's "
+        "re-creation in its own block (its memory already touched, as the distance map's), the "
+        "distance-map rebuild the median of " + std::to_string(o.tf_repeats) + " transfer-function updates. "
         "`identical` compares the two engines' images bit for bit. " +
         pinning_text(speeds, cpu, "The one-worker engine's renders") + " The builds and the rebuilds are not pinned.");
     Table renders{"scaling_render", {"dataset", "method", "1 worker ms", many + " ms", "speedup", "identical"}};

@@ -20,11 +20,12 @@ void row_rays(const PreparedRender &pr, uint32_t x0, uint32_t n, uint32_t y, Ray
         // Every group's set-up, then every group's stores (RayLanes).
         using DL = typename L::DLanes;
         constexpr uint32_t w = uint32_t(DL::W);
+        const auto group = [&](uint32_t i) { return n - i < w ? n - i : w; };  // rays from pixel x0 + i
         RayLanes<DL::W> lanes[kTileSize / w];
         for (uint32_t i = 0; i < n; i += w)
-            set_up_rays<DL>(pr.camera, pr.space, x0 + i, n - i < w ? n - i : w, y, pr.setup.step, pr.options.jitter,
-                            bounds, lanes[i / w]);
-        for (uint32_t i = 0; i < n; i += w) store_rays(lanes[i / w], x0 + i, n - i < w ? n - i : w, y, pr.camera.width, out + i);
+            set_up_rays<DL>(pr.camera, pr.space, x0 + i, group(i), y, pr.setup.step, pr.options.jitter, bounds,
+                            lanes[i / w]);
+        for (uint32_t i = 0; i < n; i += w) store_rays(lanes[i / w], x0 + i, group(i), y, pr.camera.width, out + i);
         return;
     }
     for (uint32_t i = 0; i < n; ++i) make_ray(pr.camera, pr.space, x0 + i, y, pr.setup.step, pr.options.jitter, bounds, out + i);
